@@ -1,0 +1,34 @@
+//! The crate-wide error type: one variant per module error, each converting with `?`.
+
+use crate::orbit::OrbitError;
+
+/// Any error of cdock-core. Module errors convert into it with `?`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// Invalid orbit, state or frame geometry.
+    #[error(transparent)]
+    Orbit(#[from] OrbitError),
+}
+
+/// Checks that `value` is finite; `name` is used in the error message.
+///
+/// # Errors
+/// [`NonFinite`] when `value` is NaN or infinite.
+pub fn finite(name: &'static str, value: f64) -> Result<f64, NonFinite> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(NonFinite { name, value })
+    }
+}
+
+/// A number that had to be finite was NaN or infinite.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("{name} must be finite, got {value}")]
+pub struct NonFinite {
+    /// Name of the quantity (with its unit).
+    pub name: &'static str,
+    /// The offending value.
+    pub value: f64,
+}

@@ -1,0 +1,56 @@
+//! # cdock-core
+//!
+//! Physics, control and allocation for Coulomb-assisted staged docking of two spacecraft
+//! with bipolar electrospray thrusters (the seed paper, "Novel Coulomb Staged-Docking with
+//! Bipolar Electrospray Thrusters using Predefined-Time Sliding Mode Control", as corrected
+//! in the project's `MODEL.md`).
+//!
+//! `#![no_std]` unless the `std` feature (default) is on; with `--no-default-features
+//! --features libm` it builds for bare-metal targets such as `thumbv7em-none-eabihf`.
+//! Nothing in the physics allocates: states are fixed-size nalgebra types.
+//!
+//! ## Units and frames
+//! SI everywhere (m, s, kg, N, V, A, C), angles in radians. Frames:
+//! - **ECI**: Earth-centred inertial, the frame of the Cartesian states.
+//! - **RTN** of a spacecraft: radial `r/|r|`, normal `(r x v)/|r x v|`, transverse
+//!   `n x r`; the Gauss equations take accelerations in the chaser's RTN frame.
+//! - **LVLH** of the target: the target's RTN axes with origin at the target; the docking
+//!   geometry lives there.
+//!
+//! ## Model map (paper equation -> code)
+//! | paper | what | code |
+//! |---|---|---|
+//! | eqs 1-6 | modified equinoctial elements | [`orbit::Mee`], [`orbit::Mee::from_classical`] |
+//! | eqs 7-10 | alpha^2, s^2, w, r | [`orbit::Mee::aux`] |
+//! | eq 25 + velocity (MODEL 1) | MEE -> ECI position/velocity | [`orbit::Mee::to_cartesian`] |
+//! | inverse of eq 25 | ECI -> MEE | [`orbit::Mee::from_cartesian`] |
+//! | eq 24 (misprinted) | classical elements | [`orbit::ClassicalElements`] |
+//! | RTN / LVLH (MODEL 1) | frames, relative state | [`orbit::frames`] |
+//! | eqs 11-19 (eq 13 corrected) | Gauss equations A(Delta), b(Delta) | [`orbit::gauss`] |
+//! | eqs 20-23 | relative MEE, L wrapped | [`orbit::gauss::relative_mee`] |
+//!
+//! Later sections of the model (perturbations, Coulomb force, thrusters, staging,
+//! integrators) are listed in the modules that implement them.
+#![cfg_attr(not(feature = "std"), no_std)]
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::indexing_slicing
+    )
+)]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!("cdock-core needs either the `std` or the `libm` feature for float functions");
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
+pub mod constants;
+pub mod error;
+pub mod math;
+pub mod orbit;
+
+pub use error::Error;

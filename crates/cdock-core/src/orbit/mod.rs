@@ -1,0 +1,85 @@
+//! Orbital states, conversions, frames and the Gauss variational equations
+//! (paper eqs 1-25, MODEL.md sections 1-2).
+
+pub mod cartesian;
+pub mod frames;
+
+pub use cartesian::CartesianState;
+pub use frames::RelativeState;
+
+/// Errors of orbital states and frames. Each names the value and the allowed range.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum OrbitError {
+    /// A number that must be finite was NaN or infinite.
+    #[error("{name} must be finite, got {value}")]
+    NonFinite {
+        /// Quantity with its unit.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The gravitational parameter must be positive.
+    #[error("gravitational parameter mu = {mu_m3_s2} m^3/s^2 must be > 0")]
+    NonPositiveMu {
+        /// mu, m^3/s^2.
+        mu_m3_s2: f64,
+    },
+    /// Semi-latus rectum p must be positive.
+    #[error("semi-latus rectum p = {p_m} m must be > 0")]
+    NonPositiveSemiLatusRectum {
+        /// p, m.
+        p_m: f64,
+    },
+    /// Semi-major axis a must be positive (closed orbits only).
+    #[error("semi-major axis a = {a_m} m must be > 0 (closed orbits only)")]
+    NonPositiveSemiMajorAxis {
+        /// a, m.
+        a_m: f64,
+    },
+    /// The orbit is not closed: eccentricity must lie in [0, 1).
+    #[error("eccentricity e = {e} must lie in [0, 1) (closed orbits only)")]
+    NotClosed {
+        /// Eccentricity, dimensionless.
+        e: f64,
+    },
+    /// Inclination outside [0, pi); MEE are singular at i = 180 deg.
+    #[error(
+        "inclination i = {i_rad} rad must lie in [0, pi) (MEE are singular at i = 180 deg)"
+    )]
+    InclinationOutOfRange {
+        /// Inclination, rad.
+        i_rad: f64,
+    },
+    /// Position vector too short to define a frame or an orbit.
+    #[error("position |r| = {r_m} m must be > 0")]
+    ZeroRadius {
+        /// |r|, m.
+        r_m: f64,
+    },
+    /// Angular momentum is (numerically) zero: rectilinear motion has no orbit plane.
+    #[error("angular momentum |r x v| = {h_m2_s} m^2/s must be > 0 (rectilinear motion)")]
+    ZeroAngularMomentum {
+        /// |r x v|, m^2/s.
+        h_m2_s: f64,
+    },
+}
+
+/// Returns `Err(NonFinite)` if `value` is not finite.
+pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<f64, OrbitError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(OrbitError::NonFinite { name, value })
+    }
+}
+
+/// Validates a gravitational parameter, m^3/s^2.
+pub(crate) fn check_mu(mu_m3_s2: f64) -> Result<f64, OrbitError> {
+    check_finite("mu (m^3/s^2)", mu_m3_s2)?;
+    if mu_m3_s2 > 0.0 {
+        Ok(mu_m3_s2)
+    } else {
+        Err(OrbitError::NonPositiveMu { mu_m3_s2 })
+    }
+}
