@@ -33,8 +33,6 @@ unary!(
     sqrt,
     /// Natural exponential.
     exp,
-    /// Natural logarithm.
-    ln,
     /// Cube root.
     cbrt,
     /// Hyperbolic tangent.
@@ -56,6 +54,20 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     #[cfg(not(feature = "std"))]
     {
         libm::atan2(y, x)
+    }
+}
+
+/// Natural logarithm.
+#[inline]
+#[must_use]
+pub fn ln(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.ln()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::log(x)
     }
 }
 
