@@ -2,10 +2,15 @@
 //! (paper eqs 1-25, MODEL.md sections 1-2).
 
 pub mod cartesian;
+pub mod classical;
 pub mod frames;
+pub mod gauss;
+pub mod mee;
 
 pub use cartesian::CartesianState;
+pub use classical::ClassicalElements;
 pub use frames::RelativeState;
+pub use mee::{Mee, MeeAux};
 
 /// Errors of orbital states and frames. Each names the value and the allowed range.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -44,9 +49,7 @@ pub enum OrbitError {
         e: f64,
     },
     /// Inclination outside [0, pi); MEE are singular at i = 180 deg.
-    #[error(
-        "inclination i = {i_rad} rad must lie in [0, pi) (MEE are singular at i = 180 deg)"
-    )]
+    #[error("inclination i = {i_rad} rad must lie in [0, pi) (MEE are singular at i = 180 deg)")]
     InclinationOutOfRange {
         /// Inclination, rad.
         i_rad: f64,

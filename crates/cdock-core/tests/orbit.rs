@@ -1,0 +1,326 @@
+//! Orbit conversions and Gauss equations against independent computations: round trips
+//! over random orbits, Basilisk reference vectors, and a finite-difference Jacobian.
+
+use std::f64::consts::PI;
+
+use cdock_core::constants::MU_EARTH_M3_S2 as MU;
+use cdock_core::math::wrap_pi;
+use cdock_core::orbit::frames::rtn_axes;
+use cdock_core::orbit::gauss::{gauss_matrix, relative_mee};
+use cdock_core::orbit::{CartesianState, ClassicalElements, Mee, OrbitError};
+use nalgebra::{Vector3, Vector6};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Relative tolerance of the round trips and the reference comparisons (issue 2).
+const ROUND_TRIP_REL: f64 = 1e-9;
+/// Angle tolerance, rad.
+const ANGLE_TOL_RAD: f64 = 1e-9;
+
+/// A random closed orbit: e up to 0.95, i up to 179 deg, with exactly circular,
+/// near-circular, exactly equatorial and near-equatorial cases over-represented.
+fn random_classical(rng: &mut ChaCha8Rng) -> ClassicalElements {
+    let e = match rng.random_range(0..6) {
+        0 => 0.0,
+        1 => 10f64.powf(rng.random_range(-12.0..-4.0)),
+        _ => rng.random_range(0.0..0.95),
+    };
+    let i_deg: f64 = match rng.random_range(0..6) {
+        0 => 0.0,
+        1 => 10f64.powf(rng.random_range(-10.0..-2.0)),
+        _ => rng.random_range(0.0..179.0),
+    };
+    // Perigee above 6500 km, apogee up to ~ 4e8 m.
+    let rp = rng.random_range(6.5e6..5e7);
+    let a = rp / (1.0 - e);
+    ClassicalElements::try_new(
+        a,
+        e,
+        i_deg.to_radians(),
+        rng.random_range(0.0..2.0 * PI),
+        rng.random_range(0.0..2.0 * PI),
+        rng.random_range(0.0..2.0 * PI),
+    )
+    .unwrap()
+}
+
+/// Asserts two element sets agree: p to `rel`, f, g to `rel` absolute (they are at most
+/// 1), h, k to `rel` relative to max(1, |h|, |k|) and L to `ANGLE_TOL_RAD` modulo 2 pi.
+fn assert_mee_close(a: &Mee, b: &Mee, rel: f64, what: &str) {
+    let d = relative_mee(a, b);
+    let hk_scale = 1f64.max(a.h().abs()).max(a.k().abs());
+    assert!(
+        d[0].abs() <= rel * a.p_m(),
+        "{what}: p {} vs {}",
+        a.p_m(),
+        b.p_m()
+    );
+    assert!(
+        d[1].abs() <= rel && d[2].abs() <= rel,
+        "{what}: f,g {a:?} vs {b:?}"
+    );
+    assert!(
+        d[3].abs() <= rel * hk_scale && d[4].abs() <= rel * hk_scale,
+        "{what}: h,k {a:?} vs {b:?}"
+    );
+    assert!(
+        d[5].abs() <= ANGLE_TOL_RAD,
+        "{what}: L {} vs {}",
+        a.l_rad(),
+        b.l_rad()
+    );
+}
+
+fn assert_vec_close(a: &Vector3<f64>, b: &Vector3<f64>, rel: f64, what: &str) {
+    assert!((a - b).norm() <= rel * a.norm(), "{what}: {a:?} vs {b:?}");
+}
+
+#[test]
+fn mee_cartesian_and_classical_round_trips_over_10000_orbits() {
+    let mut rng = ChaCha8Rng::seed_from_u64(20261213);
+    for n in 0..10_000 {
+        let c = random_classical(&mut rng);
+        let m = Mee::from_classical(&c).unwrap();
+
+        let s = m.to_cartesian(MU).unwrap();
+        let m2 = Mee::from_cartesian(&s, MU).unwrap();
+        assert_mee_close(&m, &m2, ROUND_TRIP_REL, &format!("MEE->rv->MEE #{n} {c:?}"));
+
+        let s2 = m2.to_cartesian(MU).unwrap();
+        assert_vec_close(&s.r_m, &s2.r_m, ROUND_TRIP_REL, "rv->MEE->rv position");
+        assert_vec_close(&s.v_mps, &s2.v_mps, ROUND_TRIP_REL, "rv->MEE->rv velocity");
+
+        let c2 = m.to_classical().unwrap();
+        let m3 = Mee::from_classical(&c2).unwrap();
+        assert_mee_close(
+            &m,
+            &m3,
+            ROUND_TRIP_REL,
+            &format!("MEE->coe->MEE #{n} {c:?}"),
+        );
+    }
+}
+
+#[test]
+fn classical_angles_survive_the_round_trip_where_defined() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    for _ in 0..2000 {
+        let c = ClassicalElements::try_new(
+            rng.random_range(7e6..4e7),
+            rng.random_range(0.01..0.9),
+            rng.random_range(0.01..3.1),
+            rng.random_range(0.0..2.0 * PI),
+            rng.random_range(0.0..2.0 * PI),
+            rng.random_range(0.0..2.0 * PI),
+        )
+        .unwrap();
+        let back = Mee::from_classical(&c).unwrap().to_classical().unwrap();
+        assert!((back.a_m - c.a_m).abs() <= ROUND_TRIP_REL * c.a_m);
+        assert!((back.e - c.e).abs() <= ROUND_TRIP_REL);
+        assert!((back.i_rad - c.i_rad).abs() <= ANGLE_TOL_RAD);
+        for (x, y) in [
+            (back.raan_rad, c.raan_rad),
+            (back.argp_rad, c.argp_rad),
+            (back.nu_rad, c.nu_rad),
+        ] {
+            assert!(wrap_pi(x - y).abs() <= ANGLE_TOL_RAD, "{c:?} -> {back:?}");
+        }
+    }
+}
+
+/// One row of `tests/data/elements.csv` (Basilisk 2.12.1 `elem2rv`; see its README).
+#[derive(serde::Deserialize)]
+struct ElementsRow {
+    name: String,
+    mu: f64,
+    a: f64,
+    e: f64,
+    i: f64,
+    #[serde(rename = "RAAN")]
+    raan: f64,
+    argp: f64,
+    nu: f64,
+    rx: f64,
+    ry: f64,
+    rz: f64,
+    vx: f64,
+    vy: f64,
+    vz: f64,
+    p: f64,
+    f: f64,
+    g: f64,
+    h: f64,
+    k: f64,
+    #[serde(rename = "L")]
+    l: f64,
+}
+
+fn reference_rows() -> Vec<ElementsRow> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/elements.csv");
+    let rows: Vec<ElementsRow> = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(path)
+        .unwrap()
+        .deserialize()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    assert!(rows.len() >= 15, "reference file has {} rows", rows.len());
+    rows
+}
+
+#[test]
+fn conversions_reproduce_basilisk_reference_vectors() {
+    for row in reference_rows() {
+        let c =
+            ClassicalElements::try_new(row.a, row.e, row.i, row.raan, row.argp, row.nu).unwrap();
+        let m = Mee::from_classical(&c).unwrap();
+        let reference = Mee::try_new(row.p, row.f, row.g, row.h, row.k, row.l).unwrap();
+        assert_mee_close(&reference, &m, ROUND_TRIP_REL, &row.name);
+
+        let s = m.to_cartesian(row.mu).unwrap();
+        let r_ref = Vector3::new(row.rx, row.ry, row.rz);
+        let v_ref = Vector3::new(row.vx, row.vy, row.vz);
+        assert_vec_close(&r_ref, &s.r_m, ROUND_TRIP_REL, &format!("{} r", row.name));
+        assert_vec_close(&v_ref, &s.v_mps, ROUND_TRIP_REL, &format!("{} v", row.name));
+
+        let from_ref =
+            Mee::from_cartesian(&CartesianState::try_new(r_ref, v_ref).unwrap(), row.mu).unwrap();
+        assert_mee_close(
+            &reference,
+            &from_ref,
+            ROUND_TRIP_REL,
+            &format!("{} rv->MEE", row.name),
+        );
+    }
+}
+
+/// Column j of `A` is the rate of the elements per unit RTN acceleration along axis j,
+/// i.e. d(Delta)/d(v) C e_j. Central differences of `Mee::from_cartesian` under velocity
+/// kicks of 1e-3 m/s (relative 1e-7: truncation ~1e-14, round-off ~1e-9) check it, to
+/// 1e-6 of the size of each row. Rows that (nearly) vanish, such as the L row of a
+/// near-equatorial orbit, are below what a difference quotient resolves: there the bound
+/// is the quotient's round-off floor, 16 ulp of the element's scale divided by the kick.
+#[test]
+fn gauss_matrix_is_the_jacobian_of_the_elements_under_rtn_velocity_kicks() {
+    const KICK_MPS: f64 = 1e-3;
+    const JACOBIAN_REL: f64 = 1e-6;
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    for _ in 0..500 {
+        let m = Mee::from_classical(&random_classical(&mut rng)).unwrap();
+        let s = m.to_cartesian(MU).unwrap();
+        let axes = rtn_axes(&s).unwrap();
+        let a = gauss_matrix(&m, MU).unwrap();
+        for j in 0..3 {
+            let dv = axes.column(j) * KICK_MPS;
+            let plus =
+                Mee::from_cartesian(&CartesianState::try_new(s.r_m, s.v_mps + dv).unwrap(), MU)
+                    .unwrap();
+            let minus =
+                Mee::from_cartesian(&CartesianState::try_new(s.r_m, s.v_mps - dv).unwrap(), MU)
+                    .unwrap();
+            let fd: Vector6<f64> = relative_mee(&plus, &minus) / (2.0 * KICK_MPS);
+            let hk_scale = 1f64.max(m.h().abs()).max(m.k().abs());
+            let element_scale = [m.p_m(), 1.0, 1.0, hk_scale, hk_scale, 2.0 * PI];
+            for i in 0..6 {
+                // Each row has its own unit: compare against that row's size.
+                let scale = a.row(i).norm();
+                let floor = 16.0 * f64::EPSILON * element_scale[i] / KICK_MPS;
+                assert!(
+                    (fd[i] - a[(i, j)]).abs() <= (JACOBIAN_REL * scale).max(floor),
+                    "A[{i},{j}] = {} vs finite difference {} for {m:?}",
+                    a[(i, j)],
+                    fd[i]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_orbits_are_typed_errors() {
+    assert!(matches!(
+        Mee::try_new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        Err(OrbitError::NonPositiveSemiLatusRectum { .. })
+    ));
+    assert!(matches!(
+        Mee::try_new(-7e6, 0.0, 0.0, 0.0, 0.0, 0.0),
+        Err(OrbitError::NonPositiveSemiLatusRectum { .. })
+    ));
+    assert!(matches!(
+        Mee::try_new(7e6, 0.8, 0.6, 0.0, 0.0, 0.0),
+        Err(OrbitError::NotClosed { .. })
+    ));
+    assert!(matches!(
+        Mee::try_new(7e6, f64::NAN, 0.0, 0.0, 0.0, 0.0),
+        Err(OrbitError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        Mee::try_new(7e6, 0.0, 0.0, f64::INFINITY, 0.0, 0.0),
+        Err(OrbitError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        ClassicalElements::try_new(7e6, 1.0, 0.1, 0.0, 0.0, 0.0),
+        Err(OrbitError::NotClosed { .. })
+    ));
+    assert!(matches!(
+        ClassicalElements::try_new(7e6, -0.1, 0.1, 0.0, 0.0, 0.0),
+        Err(OrbitError::NotClosed { .. })
+    ));
+    assert!(matches!(
+        ClassicalElements::try_new(-7e6, 0.1, 0.1, 0.0, 0.0, 0.0),
+        Err(OrbitError::NonPositiveSemiMajorAxis { .. })
+    ));
+    assert!(matches!(
+        ClassicalElements::try_new(7e6, 0.1, PI, 0.0, 0.0, 0.0),
+        Err(OrbitError::InclinationOutOfRange { .. })
+    ));
+    assert!(matches!(
+        ClassicalElements::try_new(7e6, 0.1, -0.1, 0.0, 0.0, 0.0),
+        Err(OrbitError::InclinationOutOfRange { .. })
+    ));
+
+    // Retrograde equatorial (i = 180 deg): h and k are infinite.
+    let retro =
+        CartesianState::try_new(Vector3::new(7e6, 0.0, 0.0), Vector3::new(0.0, -7.5e3, 0.0))
+            .unwrap();
+    assert!(matches!(
+        Mee::from_cartesian(&retro, MU),
+        Err(OrbitError::InclinationOutOfRange { .. })
+    ));
+    // Hyperbolic and rectilinear states, zero radius, bad mu.
+    let hyper =
+        CartesianState::try_new(Vector3::new(7e6, 0.0, 0.0), Vector3::new(0.0, 12e3, 0.0)).unwrap();
+    assert!(matches!(
+        Mee::from_cartesian(&hyper, MU),
+        Err(OrbitError::NotClosed { .. })
+    ));
+    let radial =
+        CartesianState::try_new(Vector3::new(7e6, 0.0, 0.0), Vector3::new(1e3, 0.0, 0.0)).unwrap();
+    assert!(matches!(
+        Mee::from_cartesian(&radial, MU),
+        Err(OrbitError::ZeroAngularMomentum { .. })
+    ));
+    assert!(matches!(
+        CartesianState::try_new(Vector3::zeros(), Vector3::new(1.0, 0.0, 0.0)),
+        Err(OrbitError::ZeroRadius { .. })
+    ));
+    assert!(matches!(
+        CartesianState::try_new(Vector3::new(f64::NAN, 0.0, 0.0), Vector3::zeros()),
+        Err(OrbitError::NonFinite { .. })
+    ));
+    let m = Mee::try_new(7e6, 0.0, 0.0, 0.0, 0.0, 0.0).unwrap();
+    assert!(matches!(
+        m.to_cartesian(-1.0),
+        Err(OrbitError::NonPositiveMu { .. })
+    ));
+    assert!(matches!(
+        gauss_matrix(&m, f64::NAN),
+        Err(OrbitError::NonFinite { .. })
+    ));
+
+    // Messages name the value and the allowed range.
+    let msg = Mee::try_new(7e6, 0.8, 0.6, 0.0, 0.0, 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("e = 1") && msg.contains("[0, 1)"), "{msg}");
+}
