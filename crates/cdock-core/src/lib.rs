@@ -49,6 +49,7 @@ compile_error!("cdock-core needs either the `std` or the `libm` feature for floa
 extern crate alloc;
 
 pub mod constants;
+pub mod control;
 pub mod error;
 pub mod math;
 pub mod orbit;

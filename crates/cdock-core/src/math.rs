@@ -71,6 +71,20 @@ pub fn ln(x: f64) -> f64 {
     }
 }
 
+/// `exp(x) - 1`, accurate for small `x`.
+#[inline]
+#[must_use]
+pub fn exp_m1(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.exp_m1()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::expm1(x)
+    }
+}
+
 /// `x` raised to the real power `y`.
 #[inline]
 #[must_use]

@@ -6,6 +6,7 @@ pub mod classical;
 pub mod frames;
 pub mod gauss;
 pub mod mee;
+pub mod relative;
 
 pub use cartesian::CartesianState;
 pub use classical::ClassicalElements;

@@ -1,0 +1,270 @@
+//! Predefined-time sliding-mode controller (paper eq 47, Theorem 2), in the well-posed
+//! form of MODEL.md section 9, implemented directly in target-LVLH coordinates.
+//!
+//! With `L` the declared length scale (m) and `tau` the declared time scale (s):
+//! - `xi_p = (rho - rho_r)/L` (dimensionless), `xi_v = (rho_dot - rho_r_dot)/L` (1/s);
+//! - `sigma = xi_v + Phi_1(xi_p)/T1` (1/s) and `z = tau sigma` (dimensionless);
+//! - the demand makes `sigma_dot = -(gamma/L) z/(|z| + eps_b) - Phi_2(z)/(tau T2)`, i.e.
+//!   `z_dot = -Phi_2(z)/T2 - ...`, so that `z` reaches 0 within `T2` (Lemma 2) for a
+//!   matched disturbance of norm at most `gamma` (m/s^2), and then `xi_p` within `T1`:
+//!
+//!   `rho_ddot_des = rho_r_ddot - L DPhi_1(xi_p) xi_v / T1 - gamma z/(|z| + eps_b)
+//!                   - (L/(tau T2)) Phi_2(z)`,
+//!   `u = (C_t^T C_c)^T (rho_ddot_des - drift)`.
+//!
+//! This is eq 47 with `sigma` on the position-level error: the paper's `epsilon` (3x6,
+//! `d sigma / d Delta_c`) times `A(Delta_c)` is `zeta = (1/L) C_t^T C_c` (up to the sign of
+//! the convention `delta = target - chaser`), a rotation scaled by `1/L`, so `zeta^-1`
+//! exists; `epsilon Pi` is the drift term. A test checks `epsilon A` against this by finite
+//! differences of `sigma` with respect to the chaser MEE.
+//!
+//! Boundary layer: with `eps_b > 0` the switching term is continuous; the reaching
+//! guarantee then holds outside `|z| <= eps_b gamma_d/(gamma - gamma_d)` for a disturbance
+//! of size `gamma_d < gamma`, and inside it `z` stays in a band of that size instead of
+//! reaching 0 exactly.
+
+use core::f64::consts::E;
+
+use nalgebra::{Vector3, Vector6};
+
+use super::phi::PhiParams;
+use super::reference::Reference;
+use super::{
+    ActuatorLimit, ControlError, ControlInput, ControlOutput, Controller, check_mass, check_param,
+};
+use crate::orbit::relative::{RelativeKinematics, relative_kinematics};
+use crate::orbit::{CartesianState, Mee};
+
+/// Parameters of the PTSMC law. [`PtsmcParams::new`] fills the documented defaults.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PtsmcParams {
+    /// Predefined time of the sliding phase `T1`, s (> 0).
+    pub t1_s: f64,
+    /// Predefined time of the reaching phase `T2`, s (> 0).
+    pub t2_s: f64,
+    /// `m1 >= 1` of `Phi_1` (acts on `xi_p`).
+    pub m1: f64,
+    /// `q1` in (0, 1/m1]; `m1 q1 <= 1/2` keeps the control bounded at the settling instant.
+    pub q1: f64,
+    /// `m2 >= 1` of `Phi_2` (acts on `z`).
+    pub m2: f64,
+    /// `q2` in (0, 1/m2].
+    pub q2: f64,
+    /// Length scale `L`, m (> 0): errors are divided by it before `Phi_1`.
+    pub length_scale_m: f64,
+    /// Time scale `tau`, s (> 0): `Phi_2` acts on `z = tau sigma`.
+    pub time_scale_s: f64,
+    /// Switching gain `gamma`, m/s^2 (>= 0): the bound on the matched disturbance.
+    pub gamma_mps2: f64,
+    /// Boundary layer `eps_b` (dimensionless, in `z`, >= 0; 0 = pure `sign`).
+    pub boundary_layer: f64,
+    /// Radius of the linear ball of both `Phi` (dimensionless, >= 0).
+    pub phi_radius: f64,
+    /// Gravitational parameter of the controller's model, m^3/s^2 (> 0).
+    pub mu_m3_s2: f64,
+}
+
+impl PtsmcParams {
+    /// Parameters with the defaults of MODEL.md section 12: `m1 q1 = 0.45` (`m1 = 1`),
+    /// `m2 q2 = 0.8` (`m2 = 1`), `tau = m1 q1 T1 / e`, `gamma = 1e-8 m/s^2`, boundary layer
+    /// 0.01, `Phi` linear inside `|x| < 1e-4`, Earth's `mu`.
+    #[must_use]
+    pub fn new(t1_s: f64, t2_s: f64, length_scale_m: f64) -> Self {
+        Self {
+            t1_s,
+            t2_s,
+            m1: 1.0,
+            q1: 0.45,
+            m2: 1.0,
+            q2: 0.8,
+            length_scale_m,
+            time_scale_s: 0.45 * t1_s / E,
+            gamma_mps2: 1e-8,
+            boundary_layer: 0.01,
+            phi_radius: 1e-4,
+            mu_m3_s2: crate::constants::MU_EARTH_M3_S2,
+        }
+    }
+
+    /// The default time scale `tau = m1 q1 T1 / e`, s, for the current `m1, q1, T1`: it
+    /// makes `|z| = 1` at rest with unit scaled error.
+    #[must_use]
+    pub fn default_time_scale_s(&self) -> f64 {
+        self.m1 * self.q1 * self.t1_s / E
+    }
+}
+
+/// The PTSMC controller: validated parameters, the reference, an optional actuator limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ptsmc {
+    params: PtsmcParams,
+    phi1: PhiParams,
+    phi2: PhiParams,
+    reference: Reference,
+    limit: Option<ActuatorLimit>,
+}
+
+impl Ptsmc {
+    /// A controller from validated parameters.
+    ///
+    /// # Errors
+    /// [`ControlError::BadParameter`] for `T1, T2, L, tau <= 0`, `gamma < 0`,
+    /// `eps_b < 0`, `mu <= 0`; [`ControlError::Phi`] for `m < 1` or `q` outside (0, 1/m].
+    pub fn try_new(
+        params: PtsmcParams,
+        reference: Reference,
+        limit: Option<ActuatorLimit>,
+    ) -> Result<Self, ControlError> {
+        let pos = |x: f64| x > 0.0;
+        let nonneg = |x: f64| x >= 0.0;
+        check_param("T1", params.t1_s, "s", "> 0", pos)?;
+        check_param("T2", params.t2_s, "s", "> 0", pos)?;
+        check_param("length scale", params.length_scale_m, "m", "> 0", pos)?;
+        check_param("time scale tau", params.time_scale_s, "s", "> 0", pos)?;
+        check_param("gamma", params.gamma_mps2, "m/s^2", ">= 0", nonneg)?;
+        check_param(
+            "boundary layer",
+            params.boundary_layer,
+            "(dimensionless)",
+            ">= 0",
+            nonneg,
+        )?;
+        check_param("mu", params.mu_m3_s2, "m^3/s^2", "> 0", pos)?;
+        let phi1 = PhiParams::try_new(params.m1, params.q1, params.phi_radius)?;
+        let phi2 = PhiParams::try_new(params.m2, params.q2, params.phi_radius)?;
+        Ok(Self {
+            params,
+            phi1,
+            phi2,
+            reference,
+            limit,
+        })
+    }
+
+    /// The parameters.
+    #[must_use]
+    pub fn params(&self) -> &PtsmcParams {
+        &self.params
+    }
+
+    /// The reference trajectory.
+    #[must_use]
+    pub fn reference(&self) -> &Reference {
+        &self.reference
+    }
+
+    /// The actuator limit, if any.
+    #[must_use]
+    pub fn limit(&self) -> Option<&ActuatorLimit> {
+        self.limit.as_ref()
+    }
+
+    /// Scaled errors `(xi_p, xi_v)` and the sliding variable `sigma` (1/s) for relative
+    /// kinematics `rel` at time `t_s`.
+    ///
+    /// # Errors
+    /// [`ControlError::Phi`] if `Phi_1` overflows.
+    pub fn sliding_variable(
+        &self,
+        rel: &RelativeKinematics,
+        t_s: f64,
+    ) -> Result<(Vector3<f64>, Vector3<f64>, Vector3<f64>), ControlError> {
+        let r = self.reference.at(t_s);
+        let l = self.params.length_scale_m;
+        let xi_p = (rel.state.position_m - r.position_m) / l;
+        let xi_v = (rel.state.velocity_mps - r.velocity_mps) / l;
+        let sigma = xi_v + self.phi1.eval(&xi_p)? / self.params.t1_s;
+        Ok((xi_p, xi_v, sigma))
+    }
+
+    /// The control law for given ECI states of both craft (see the module docs).
+    ///
+    /// # Errors
+    /// As [`Controller::step`].
+    pub fn step_cartesian(
+        &self,
+        t_s: f64,
+        target: &CartesianState,
+        chaser: &CartesianState,
+        mass_kg: f64,
+    ) -> Result<ControlOutput, ControlError> {
+        let mass_kg = check_mass(mass_kg)?;
+        let p = &self.params;
+        let rel = relative_kinematics(target, chaser, p.mu_m3_s2)?;
+        let (xi_p, xi_v, sigma) = self.sliding_variable(&rel, t_s)?;
+        let l = p.length_scale_m;
+        let z = sigma * p.time_scale_s;
+        let r = self.reference.at(t_s);
+
+        let equivalent =
+            r.acceleration_mps2 - rel.drift_mps2 - self.phi1.jacobian(&xi_p)? * xi_v * (l / p.t1_s);
+        let switching = -z * (p.gamma_mps2 / (z.norm() + p.boundary_layer));
+        let switching = if switching.iter().all(|x| x.is_finite()) {
+            switching
+        } else {
+            Vector3::zeros() // z = 0 with eps_b = 0: sign(0) = 0
+        };
+        let reaching = -self.phi2.eval(&z)? * (l / (p.time_scale_s * p.t2_s));
+
+        let to_rtn = rel.chaser_rtn_to_lvlh.transpose();
+        let equivalent_rtn = to_rtn * equivalent;
+        let switching_rtn = to_rtn * switching;
+        let reaching_rtn = to_rtn * reaching;
+        let demand = equivalent_rtn + switching_rtn + reaching_rtn;
+        let (command, saturated) = match &self.limit {
+            Some(limit) => limit.clip(&demand, mass_kg),
+            None => (demand, false),
+        };
+        Ok(ControlOutput {
+            accel_rtn_mps2: command,
+            demand_rtn_mps2: demand,
+            saturated,
+            xi: Vector6::new(xi_p.x, xi_p.y, xi_p.z, xi_v.x, xi_v.y, xi_v.z),
+            sigma,
+            equivalent_rtn_mps2: equivalent_rtn,
+            switching_rtn_mps2: switching_rtn,
+            reaching_rtn_mps2: reaching_rtn,
+        })
+    }
+
+    /// Predicted peak demand at the start, m/s^2 (norm), from the gains in closed form for
+    /// a chaser at rest relative to the reference with scaled error `|xi_p| = norm_xi0`:
+    /// `gamma + (L/(tau T2)) |Phi_2(z0)|` with `|z0| = (tau/T1) |Phi_1(xi0)|`. The drift
+    /// compensation (~`n^2 |rho|`) is not included.
+    ///
+    /// # Errors
+    /// [`ControlError::Phi`] if a `Phi` overflows at these gains (the run would too).
+    pub fn initial_demand_mps2(&self, norm_xi0: f64) -> Result<f64, ControlError> {
+        let p = &self.params;
+        let x = Vector3::new(norm_xi0, 0.0, 0.0);
+        let z0 = self.phi1.eval(&x)? * (p.time_scale_s / p.t1_s);
+        let phi2 = self.phi2.eval(&z0)?.norm();
+        Ok(p.gamma_mps2 + phi2 * p.length_scale_m / (p.time_scale_s * p.t2_s))
+    }
+}
+
+impl Controller for Ptsmc {
+    fn step(&mut self, input: &ControlInput) -> Result<ControlOutput, ControlError> {
+        let mu = self.params.mu_m3_s2;
+        let target = input.target.to_cartesian(mu)?;
+        let chaser = input.chaser.to_cartesian(mu)?;
+        self.step_cartesian(input.t_s, &target, &chaser, input.mass_kg)
+    }
+}
+
+/// The sliding variable as a function of the chaser MEE, for the finite-difference check
+/// of `zeta = epsilon A` (MODEL.md section 9).
+///
+/// # Errors
+/// As [`Ptsmc::sliding_variable`].
+pub fn sigma_of_mee(
+    controller: &Ptsmc,
+    t_s: f64,
+    target: &Mee,
+    chaser: &Mee,
+) -> Result<Vector3<f64>, ControlError> {
+    let mu = controller.params.mu_m3_s2;
+    let rel = relative_kinematics(&target.to_cartesian(mu)?, &chaser.to_cartesian(mu)?, mu)?;
+    Ok(controller.sliding_variable(&rel, t_s)?.2)
+}
