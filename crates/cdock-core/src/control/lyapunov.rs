@@ -121,7 +121,7 @@ impl Controller for Lyapunov {
 
         let mut xi =
             relative_mee(&input.target, &input.chaser) - relative_mee(&input.target, &m_ref);
-        xi[5] = wrap_pi(xi[5]);
+        xi.b = wrap_pi(xi.b);
         let pi = m_ref_rate - kepler_drift(&input.chaser, mu)?;
 
         let a = gauss_matrix(&input.chaser, mu)?;

@@ -95,6 +95,17 @@ impl PtsmcParams {
     }
 }
 
+/// Scaled tracking errors and sliding variable, target LVLH.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlidingState {
+    /// `xi_p = (rho - rho_r)/L`, dimensionless.
+    pub xi_p: Vector3<f64>,
+    /// `xi_v = (rho_dot - rho_r_dot)/L`, 1/s.
+    pub xi_v: Vector3<f64>,
+    /// `sigma = xi_v + Phi_1(xi_p)/T1`, 1/s.
+    pub sigma: Vector3<f64>,
+}
+
 /// The PTSMC controller: validated parameters, the reference, an optional actuator limit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ptsmc {
@@ -160,8 +171,7 @@ impl Ptsmc {
         self.limit.as_ref()
     }
 
-    /// Scaled errors `(xi_p, xi_v)` and the sliding variable `sigma` (1/s) for relative
-    /// kinematics `rel` at time `t_s`.
+    /// Scaled errors and the sliding variable for relative kinematics `rel` at `t_s`.
     ///
     /// # Errors
     /// [`ControlError::Phi`] if `Phi_1` overflows.
@@ -169,13 +179,13 @@ impl Ptsmc {
         &self,
         rel: &RelativeKinematics,
         t_s: f64,
-    ) -> Result<(Vector3<f64>, Vector3<f64>, Vector3<f64>), ControlError> {
+    ) -> Result<SlidingState, ControlError> {
         let r = self.reference.at(t_s);
         let l = self.params.length_scale_m;
         let xi_p = (rel.state.position_m - r.position_m) / l;
         let xi_v = (rel.state.velocity_mps - r.velocity_mps) / l;
         let sigma = xi_v + self.phi1.eval(&xi_p)? / self.params.t1_s;
-        Ok((xi_p, xi_v, sigma))
+        Ok(SlidingState { xi_p, xi_v, sigma })
     }
 
     /// The control law for given ECI states of both craft (see the module docs).
@@ -192,7 +202,7 @@ impl Ptsmc {
         let mass_kg = check_mass(mass_kg)?;
         let p = &self.params;
         let rel = relative_kinematics(target, chaser, p.mu_m3_s2)?;
-        let (xi_p, xi_v, sigma) = self.sliding_variable(&rel, t_s)?;
+        let SlidingState { xi_p, xi_v, sigma } = self.sliding_variable(&rel, t_s)?;
         let l = p.length_scale_m;
         let z = sigma * p.time_scale_s;
         let r = self.reference.at(t_s);
@@ -266,5 +276,5 @@ pub fn sigma_of_mee(
 ) -> Result<Vector3<f64>, ControlError> {
     let mu = controller.params.mu_m3_s2;
     let rel = relative_kinematics(&target.to_cartesian(mu)?, &chaser.to_cartesian(mu)?, mu)?;
-    Ok(controller.sliding_variable(&rel, t_s)?.2)
+    Ok(controller.sliding_variable(&rel, t_s)?.sigma)
 }
