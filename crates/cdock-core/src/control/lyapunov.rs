@@ -154,4 +154,8 @@ impl Controller for Lyapunov {
             reaching_rtn_mps2: reaching,
         })
     }
+
+    fn reference(&self) -> &Reference {
+        &self.reference
+    }
 }

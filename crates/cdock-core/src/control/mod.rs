@@ -161,6 +161,14 @@ pub trait Controller {
     /// [`ControlError`] for invalid measured states or a numerical failure (such as an
     /// overflow of `exp` in `Phi`), never a silent NaN.
     fn step(&mut self, input: &ControlInput) -> Result<ControlOutput, ControlError>;
+
+    /// The reference trajectory (and so the docking geometry) the controller tracks.
+    fn reference(&self) -> &Reference;
+
+    /// The predefined convergence time (`T1 + T2` for PTSMC), s, if the law has one.
+    fn guarantee_time_s(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// Checks a measured mass.

@@ -159,12 +159,6 @@ impl Ptsmc {
         &self.params
     }
 
-    /// The reference trajectory.
-    #[must_use]
-    pub fn reference(&self) -> &Reference {
-        &self.reference
-    }
-
     /// The actuator limit, if any.
     #[must_use]
     pub fn limit(&self) -> Option<&ActuatorLimit> {
@@ -260,6 +254,14 @@ impl Controller for Ptsmc {
         let target = input.target.to_cartesian(mu)?;
         let chaser = input.chaser.to_cartesian(mu)?;
         self.step_cartesian(input.t_s, &target, &chaser, input.mass_kg)
+    }
+
+    fn reference(&self) -> &Reference {
+        &self.reference
+    }
+
+    fn guarantee_time_s(&self) -> Option<f64> {
+        Some(self.params.t1_s + self.params.t2_s)
     }
 }
 

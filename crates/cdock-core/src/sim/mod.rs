@@ -1,0 +1,138 @@
+//! Closed-loop simulation (needs the `alloc` feature for its time series): both craft
+//! propagated in MEE with the Gauss equations and their perturbations, the controller
+//! sampled every control period with zero-order hold, and events located exactly: stage
+//! separations (the integrator steps to `n t_s`), docking, contact and timeout (MODEL.md
+//! sections 5, 9 and 11).
+
+mod engine;
+mod record;
+
+pub use engine::simulate;
+pub use record::{Guarantee, Outcome, Record, Separation, Summary, SimResult};
+
+use crate::control::ControlError;
+use crate::integrate::AdaptiveSettings;
+use crate::orbit::{Mee, OrbitError};
+use crate::perturbation::PerturbationSet;
+use crate::staging::{SeparationDirection, StageSchedule};
+
+/// Size of the integrated state: target MEE (6), chaser MEE (6), control delta-v (1).
+pub const STATE_DIM: usize = 13;
+
+/// Errors of a simulation set-up.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// A simulation setting is outside its allowed range.
+    #[error("simulation setting {name} = {value} {unit} must be {range}")]
+    BadSetting {
+        /// Setting name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// Its unit.
+        unit: &'static str,
+        /// The allowed range, in words.
+        range: &'static str,
+    },
+    /// The controller failed at a control instant.
+    #[error("controller failed at t = {t_s} s: {source}")]
+    Controller {
+        /// Time of the failure, s.
+        t_s: f64,
+        /// What failed.
+        source: ControlError,
+    },
+    /// The initial states are not valid orbits or frames.
+    #[error(transparent)]
+    Orbit(#[from] OrbitError),
+}
+
+/// How the run decides that the chaser has docked (MODEL.md section 11).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct DockingTolerance {
+    /// Distance to the docking point below which the chaser may dock, m (default 0.05).
+    pub position_m: f64,
+    /// Relative speed below which it may dock, m/s (default 1e-3); also the speed above
+    /// which a contact of the spheres is a collision.
+    pub velocity_mps: f64,
+}
+
+impl Default for DockingTolerance {
+    fn default() -> Self {
+        Self { position_m: 0.05, velocity_mps: 1e-3 }
+    }
+}
+
+/// Stage separations: the schedule of eq 30 and the separation impulse (MODEL.md
+/// section 5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Staging {
+    /// Masses and times.
+    pub schedule: StageSchedule,
+    /// Ejection speed of a stage relative to the chaser, m/s (>= 0).
+    pub v_sep_mps: f64,
+    /// Ejection direction rule.
+    pub direction: SeparationDirection,
+}
+
+/// Everything a run needs besides the controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimConfig {
+    /// Gravitational parameter of the truth model, m^3/s^2.
+    pub mu_m3_s2: f64,
+    /// Initial target MEE.
+    pub target: Mee,
+    /// Initial chaser MEE.
+    pub chaser: Mee,
+    /// Perturbations on the target (it is not controlled: MODEL.md section 2).
+    pub target_perturbations: PerturbationSet,
+    /// Perturbations on the chaser (including any bounded test disturbance).
+    pub chaser_perturbations: PerturbationSet,
+    /// Chaser mass without staging, kg (ignored when `staging` is set).
+    pub chaser_mass_kg: f64,
+    /// Stage separations, if any.
+    pub staging: Option<Staging>,
+    /// Control period (zero-order hold), s.
+    pub control_period_s: f64,
+    /// Run length before a timeout, s.
+    pub duration_s: f64,
+    /// Docking and collision thresholds.
+    pub docking: DockingTolerance,
+    /// Integrator settings for the 13-element state.
+    pub integrator: AdaptiveSettings<STATE_DIM>,
+    /// Record every this many control steps (>= 1); the first and last instants are always
+    /// recorded.
+    pub record_every: u32,
+}
+
+impl SimConfig {
+    /// Checks the settings that the types do not already guarantee.
+    ///
+    /// # Errors
+    /// [`SimError::BadSetting`] naming the first bad value.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let check = |name, value: f64, unit, range, ok: bool| {
+            if value.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(SimError::BadSetting { name, value, unit, range })
+            }
+        };
+        check("mu", self.mu_m3_s2, "m^3/s^2", "> 0", self.mu_m3_s2 > 0.0)?;
+        check("chaser mass", self.chaser_mass_kg, "kg", "> 0", self.chaser_mass_kg > 0.0)?;
+        let dt = self.control_period_s;
+        check("control period", dt, "s", "> 0", dt > 0.0)?;
+        check("duration", self.duration_s, "s", "> 0", self.duration_s > 0.0)?;
+        let tol = self.docking;
+        check("docking position tolerance", tol.position_m, "m", "> 0", tol.position_m > 0.0)?;
+        check("docking velocity tolerance", tol.velocity_mps, "m/s", "> 0", tol.velocity_mps > 0.0)?;
+        let every = f64::from(self.record_every);
+        check("record_every", every, "control steps", ">= 1", self.record_every >= 1)?;
+        if let Some(s) = &self.staging {
+            check("separation speed", s.v_sep_mps, "m/s", ">= 0", s.v_sep_mps >= 0.0)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,123 @@
+//! What a run produces: a decimated time series and a summary.
+
+use alloc::vec::Vec;
+
+/// One recorded control instant. Arrays are `[x, y, z]` or the six MEE
+/// `(p [m], f, g, h, k, L [rad])`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Record {
+    /// Time since the start, s.
+    pub t_s: f64,
+    /// Target MEE.
+    pub target_mee: [f64; 6],
+    /// Chaser MEE.
+    pub chaser_mee: [f64; 6],
+    /// Chaser position relative to the target, m, target LVLH.
+    pub rho_m: [f64; 3],
+    /// Chaser velocity relative to the target (rotating frame), m/s, target LVLH.
+    pub rho_dot_mps: [f64; 3],
+    /// Distance to the docking point, m.
+    pub dock_error_m: f64,
+    /// Controller tracking error (see `ControlOutput::xi`).
+    pub xi: [f64; 6],
+    /// PTSMC sliding variable, 1/s, target LVLH (zeros for the Lyapunov law).
+    pub sigma: [f64; 3],
+    /// Commanded acceleration, m/s^2, chaser RTN.
+    pub u_rtn_mps2: [f64; 3],
+    /// Unsaturated demand, m/s^2, chaser RTN.
+    pub demand_rtn_mps2: [f64; 3],
+    /// Whether the command was clipped.
+    pub saturated: bool,
+    /// Chaser mass, kg.
+    pub mass_kg: f64,
+    /// Stage index `n` (separations so far).
+    pub stage: u32,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Outcome {
+    /// Within the docking tolerances (position and speed).
+    Docked,
+    /// The spheres touched faster than the velocity tolerance.
+    Collision,
+    /// The spheres touched slower than the velocity tolerance, before docking.
+    SoftContact,
+    /// Neither docked nor touched within the run length.
+    Timeout,
+}
+
+/// Whether the predefined-time guarantee `T1 + T2` held (MODEL.md section 9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Guarantee {
+    /// Never saturated and docked before `T1 + T2`.
+    Held,
+    /// Never saturated, yet not docked by `T1 + T2` (a disturbance above `gamma`, the
+    /// boundary layer or the regularisation can do this).
+    Missed,
+    /// The actuators saturated: the theorem's premise failed, the bound is void.
+    VoidSaturated,
+    /// The controller makes no time guarantee (Lyapunov law).
+    NotApplicable,
+}
+
+/// One stage separation as it happened.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Separation {
+    /// Separation number `n` (1-based).
+    pub n: u32,
+    /// Time, s.
+    pub t_s: f64,
+    /// Chaser mass just after, kg.
+    pub mass_after_kg: f64,
+    /// Chaser velocity change, m/s, chaser RTN.
+    pub dv_rtn_mps: [f64; 3],
+}
+
+/// Summary of a run.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Summary {
+    /// How the run ended.
+    pub outcome: Outcome,
+    /// Time of the ending event (docking, contact) or of the timeout, s.
+    pub end_time_s: f64,
+    /// Distance to the docking point at the end, m.
+    pub final_position_error_m: f64,
+    /// Relative speed at the end, m/s.
+    pub final_velocity_error_mps: f64,
+    /// Smallest centre distance over the run (at control instants and the end), m.
+    pub min_distance_m: f64,
+    /// Control delta-v, integral of |u| dt, m/s.
+    pub delta_v_mps: f64,
+    /// Control steps taken.
+    pub control_steps: u64,
+    /// Control steps whose demand was clipped.
+    pub saturated_steps: u64,
+    /// `saturated_steps / control_steps`.
+    pub saturated_fraction: f64,
+    /// Largest demanded acceleration norm, m/s^2.
+    pub peak_demand_mps2: f64,
+    /// `T1 + T2` of the controller, s, if it has one.
+    pub guarantee_time_s: Option<f64>,
+    /// Whether the predefined-time guarantee held.
+    pub guarantee: Guarantee,
+    /// The stage separations.
+    pub separations: Vec<Separation>,
+    /// Chaser mass at the end, kg.
+    pub final_mass_kg: f64,
+}
+
+/// A complete run: time series and summary.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct SimResult {
+    /// Decimated records, in time order.
+    pub records: Vec<Record>,
+    /// The summary.
+    pub summary: Summary,
+}
