@@ -75,6 +75,7 @@ pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<f64, OrbitE
 }
 
 /// Validates a gravitational parameter, m^3/s^2.
+#[allow(dead_code)] // for the MEE conversions, not on this branch yet
 pub(crate) fn check_mu(mu_m3_s2: f64) -> Result<f64, OrbitError> {
     check_finite("mu (m^3/s^2)", mu_m3_s2)?;
     if mu_m3_s2 > 0.0 {
