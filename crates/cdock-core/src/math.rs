@@ -130,6 +130,23 @@ pub fn wrap_two_pi(x: f64) -> f64 {
     if y >= two_pi { 0.0 } else { y }
 }
 
+/// How far from 1 the norm of a vector given as a unit direction may be before it is
+/// rejected (dimensionless). Within it the vector is normalised.
+pub const UNIT_NORM_TOLERANCE: f64 = 1e-9;
+
+/// `v` normalised, when it is finite and `| |v| - 1 | <= UNIT_NORM_TOLERANCE`; otherwise
+/// `Err(|v|)` so the caller can name the norm in its own error.
+pub(crate) fn unit_direction(
+    v: &nalgebra::Vector3<f64>,
+) -> Result<nalgebra::Unit<nalgebra::Vector3<f64>>, f64> {
+    let norm = v.norm();
+    if norm.is_finite() && (norm - 1.0).abs() <= UNIT_NORM_TOLERANCE {
+        Ok(nalgebra::Unit::new_unchecked(v / norm))
+    } else {
+        Err(norm)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
