@@ -1,6 +1,9 @@
 //! The crate-wide error type: one variant per module error, each converting with `?`.
 
+use crate::coulomb::CoulombError;
 use crate::orbit::OrbitError;
+use crate::staging::StagingError;
+use crate::thruster::ThrusterError;
 
 /// Any error of cdock-core. Module errors convert into it with `?`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -9,6 +12,15 @@ pub enum Error {
     /// Invalid orbit, state or frame geometry.
     #[error(transparent)]
     Orbit(#[from] OrbitError),
+    /// Invalid sphere, Coulomb model or geometry (intersecting spheres).
+    #[error(transparent)]
+    Coulomb(#[from] CoulombError),
+    /// Invalid thruster, gun, current or charge-balance input.
+    #[error(transparent)]
+    Thruster(#[from] ThrusterError),
+    /// Invalid stage schedule, separation or mass.
+    #[error(transparent)]
+    Staging(#[from] StagingError),
 }
 
 /// Checks that `value` is finite; `name` is used in the error message.

@@ -28,9 +28,12 @@
 //! | RTN / LVLH (MODEL 1) | frames, relative state | [`orbit::frames`] |
 //! | eqs 11-19 (eq 13 corrected) | Gauss equations A(Delta), b(Delta) | [`orbit::gauss`] |
 //! | eqs 20-23 | relative MEE, L wrapped | [`orbit::gauss::relative_mee`] |
+//! | eqs 26-27 (eq 27 corrected, MODEL 3) | Coulomb force and charges: point charge, Debye, two-sphere; `beta` | [`coulomb`] |
+//! | eqs 28-29, 64-69 (MODEL 4, 10) | electrospray thrust, `c+-(V_c)`, flow, eq 29 inverse, charge gun, charge balance | [`thruster`] |
+//! | eq 30 (MODEL 5) | stage mass schedule, separation dv | [`staging`] |
 //!
-//! Later sections of the model (perturbations, Coulomb force, thrusters, staging,
-//! integrators) are listed in the modules that implement them.
+//! Later sections of the model (perturbations, integrators, control, allocation) are
+//! listed in the modules that implement them.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![cfg_attr(
     not(test),
@@ -49,8 +52,11 @@ compile_error!("cdock-core needs either the `std` or the `libm` feature for floa
 extern crate alloc;
 
 pub mod constants;
+pub mod coulomb;
 pub mod error;
 pub mod math;
 pub mod orbit;
+pub mod staging;
+pub mod thruster;
 
 pub use error::Error;
