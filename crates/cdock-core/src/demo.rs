@@ -1,0 +1,110 @@
+//! The demo scenario of MODEL.md section 12 as runtime types: a GEO docking from 50 m
+//! behind the target on V-bar, PTSMC with `T1 = T2 = 10 h`, three stage separations.
+//! Tests, benches, the CLI's built-in run and the Python package start from it.
+
+use core::f64::consts::PI;
+
+use nalgebra::Vector3;
+
+use crate::Error;
+use crate::constants::MU_EARTH_M3_S2;
+use crate::control::{
+    ActuatorLimit, Approach, ControlError, DockingGeometry, Ptsmc, PtsmcParams, Reference,
+};
+use crate::integrate::{AbsTol, AdaptiveSettings};
+use crate::orbit::frames::{RelativeState, chaser_from_lvlh};
+use crate::orbit::{ClassicalElements, Mee};
+use crate::perturbation::{J2Gravity, PerturbationSet};
+use crate::sim::{DockingTolerance, STATE_DIM, SimConfig, Staging};
+use crate::staging::{SeparationDirection, StageSchedule};
+use crate::thruster::{Electrospray, Polarity};
+
+/// Initial chaser offset from the target, m, target LVLH (50 m behind on V-bar).
+pub const DEMO_OFFSET_LVLH_M: [f64; 3] = [0.0, -50.0, 0.0];
+/// `T1 = T2` of the demo, s (10 h).
+pub const DEMO_T_S: f64 = 36_000.0;
+/// Chaser sphere potential at which the demo's actuator authority is computed, V.
+pub const DEMO_CHASER_VOLTAGE_V: f64 = 20_000.0;
+
+/// The demo's pieces: the run settings, the controller's parameters and reference, and the
+/// actuator authority.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Demo {
+    /// Run settings (no test disturbance; J2 on both craft; three separations).
+    pub config: SimConfig,
+    /// PTSMC parameters (MODEL.md section 12 defaults, length scale = the initial
+    /// distance to the docking point).
+    pub ptsmc: PtsmcParams,
+    /// Docking geometry and approach (hold the docking point).
+    pub reference: Reference,
+    /// Per-axis authority of one thruster at `I_max = 0.5 mA` with the boosted polarity at
+    /// `V_c = +20 kV`, N (about 147 uN).
+    pub limit: ActuatorLimit,
+}
+
+impl Demo {
+    /// The PTSMC controller of the demo, with or without the actuator limit.
+    ///
+    /// # Errors
+    /// [`Error::Control`] if the parameters were made invalid.
+    pub fn controller(&self, limited: bool) -> Result<Ptsmc, Error> {
+        Ok(Ptsmc::try_new(self.ptsmc, self.reference, limited.then_some(self.limit))?)
+    }
+}
+
+/// The GEO target orbit of the demo: `a = 42164 km`, `e = 0`, `i = 0.05 deg`.
+///
+/// # Errors
+/// Never for these constants; typed for uniformity.
+pub fn demo_target() -> Result<Mee, Error> {
+    let coe = ClassicalElements::try_new(42_164e3, 0.0, 0.05 * PI / 180.0, 0.0, 0.0, 0.0)?;
+    Ok(Mee::from_classical(&coe)?)
+}
+
+/// Builds the demo scenario of MODEL.md section 12.
+///
+/// # Errors
+/// Never for these constants; typed for uniformity.
+pub fn demo() -> Result<Demo, Error> {
+    let mu = MU_EARTH_M3_S2;
+    let target = demo_target()?;
+    let offset = Vector3::from(DEMO_OFFSET_LVLH_M);
+    let rel = RelativeState { position_m: offset, velocity_mps: Vector3::zeros() };
+    let chaser = Mee::from_cartesian(&chaser_from_lvlh(&target.to_cartesian(mu)?, &rel)?, mu)?;
+
+    let geometry = DockingGeometry::try_new(1.0, 1.0, 0.5, Vector3::new(0.0, -1.0, 0.0))
+        .map_err(ControlError::from)?;
+    let reference = Reference::try_new(geometry, Approach::Hold).map_err(ControlError::from)?;
+    let length_scale = (offset - geometry.docking_point_m()).norm();
+    let ptsmc = PtsmcParams::new(DEMO_T_S, DEMO_T_S, length_scale);
+
+    let [thruster, ..] = Electrospray::six_axis(0.5e-3, 1_500.0, 5e5)?;
+    let boosted = thruster.output(Polarity::Positive, 0.5e-3, DEMO_CHASER_VOLTAGE_V)?;
+    let limit = ActuatorLimit::try_new(Vector3::repeat(boosted.thrust_n))?;
+
+    let schedule = StageSchedule::try_new(150.0, 10.0, 9_000.0, 3)?;
+    let j2 = PerturbationSet { j2: Some(J2Gravity::default()), ..PerturbationSet::default() };
+    // Element tolerances: p to 1 um, f..k and L to 1e-15 (4e-8 m at GEO).
+    let atol = AbsTol::Vector(nalgebra::SVector::<f64, STATE_DIM>::from_column_slice(&[
+        1e-6, 1e-15, 1e-15, 1e-15, 1e-15, 1e-15, 1e-6, 1e-15, 1e-15, 1e-15, 1e-15, 1e-15, 1e-12,
+    ]));
+    let config = SimConfig {
+        mu_m3_s2: mu,
+        target,
+        chaser,
+        target_perturbations: j2,
+        chaser_perturbations: j2,
+        chaser_mass_kg: schedule.initial_mass_kg(),
+        staging: Some(Staging {
+            schedule,
+            v_sep_mps: 1e-3,
+            direction: SeparationDirection::AwayFromTarget,
+        }),
+        control_period_s: 1.0,
+        duration_s: 2.0 * DEMO_T_S,
+        docking: DockingTolerance::default(),
+        integrator: AdaptiveSettings { rtol: 1e-13, atol, ..AdaptiveSettings::default() },
+        record_every: 60,
+    };
+    Ok(Demo { config, ptsmc, reference, limit })
+}

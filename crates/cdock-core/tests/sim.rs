@@ -1,0 +1,169 @@
+//! Closed-loop runs of the demo scenario (MODEL.md section 12): PTSMC with ideal and with
+//! limited actuators, the Lyapunov law, stage separations and determinism.
+
+use cdock_core::control::{Controller, Lyapunov, LyapunovParams};
+use cdock_core::demo::{DEMO_T_S, demo};
+use cdock_core::perturbation::{BoundedDisturbance, DisturbanceParams};
+use cdock_core::sim::{Guarantee, Outcome, SimConfig, simulate};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// `T1 + T2` of the demo, s.
+const GUARANTEE_S: f64 = 2.0 * DEMO_T_S;
+
+fn with_disturbance(config: &SimConfig, seed: u64, bound_mps2: f64) -> SimConfig {
+    let mut c = *config;
+    let params = DisturbanceParams { seed, bound_m_s2: bound_mps2, ..DisturbanceParams::default() };
+    c.chaser_perturbations.disturbance = Some(BoundedDisturbance::try_new(&params).unwrap());
+    c
+}
+
+/// Issue 3: with ideal (unlimited) actuators and a disturbance bounded below gamma, the
+/// position error is below the docking tolerance before T1 + T2, for 100 seeds.
+#[test]
+fn ptsmc_ideal_actuators_dock_before_t1_plus_t2_for_100_disturbances() {
+    let demo = demo().unwrap();
+    let gamma = demo.ptsmc.gamma_mps2;
+    let results: Vec<_> = (0..100_u64)
+        .into_par_iter()
+        .map(|seed| {
+            let config = with_disturbance(&demo.config, seed, 0.5 * gamma);
+            let mut ctrl = demo.controller(false).unwrap();
+            (seed, simulate(&config, &mut ctrl).unwrap().summary)
+        })
+        .collect();
+    let mut latest = 0.0_f64;
+    for (seed, s) in &results {
+        assert_eq!(s.outcome, Outcome::Docked, "seed {seed}: {s:?}");
+        assert!(s.end_time_s < GUARANTEE_S, "seed {seed}: docked at {} s", s.end_time_s);
+        assert!(s.final_position_error_m < demo.config.docking.position_m);
+        assert_eq!(s.guarantee, Guarantee::Held, "seed {seed}");
+        latest = latest.max(s.end_time_s);
+    }
+    println!("ideal PTSMC, 100 disturbances: latest docking {latest:.0} s of {GUARANTEE_S} s");
+}
+
+/// Issue 3: with the actuator limit of MODEL.md section 12 (one boosted thruster per
+/// axis) and the demo's T1 = T2 = 10 h, the demand is feasible: docks, no collision, the
+/// summary says the guarantee held.
+#[test]
+fn ptsmc_with_actuator_limit_docks_and_the_guarantee_holds() {
+    let demo = demo().unwrap();
+    let mut ctrl = demo.controller(true).unwrap();
+    // The closed-form initial demand is within the authority at the initial mass.
+    let a0 = ctrl.initial_demand_mps2(1.0).unwrap();
+    let a_max = demo.limit.force_max_n().x / demo.config.chaser_mass_kg;
+    assert!(a0 < a_max, "initial demand {a0} vs authority {a_max}");
+    let s = simulate(&demo.config, &mut ctrl).unwrap().summary;
+    assert_eq!(s.outcome, Outcome::Docked, "{s:?}");
+    assert_eq!(s.saturated_steps, 0);
+    assert_eq!(s.guarantee, Guarantee::Held);
+    assert!(s.min_distance_m > 2.0, "closest approach {} m", s.min_distance_m);
+    println!("limited PTSMC: docked at {:.0} s, dv {:.3e} m/s, peak demand {:.3e} m/s^2", s.end_time_s, s.delta_v_mps, s.peak_demand_mps2);
+}
+
+/// With T1 = T2 = 1 h the same limit saturates: the run must say the bound is void.
+#[test]
+fn saturation_is_detected_and_voids_the_guarantee() {
+    let demo = demo().unwrap();
+    let mut d = demo.clone();
+    d.ptsmc = cdock_core::control::PtsmcParams::new(3_600.0, 3_600.0, demo.ptsmc.length_scale_m);
+    d.config.duration_s = 7_200.0;
+    let mut ctrl = d.controller(true).unwrap();
+    let s = simulate(&d.config, &mut ctrl).unwrap().summary;
+    assert!(s.saturated_steps > 0);
+    assert!(s.saturated_fraction > 0.0 && s.saturated_fraction <= 1.0);
+    assert_eq!(s.guarantee, Guarantee::VoidSaturated);
+}
+
+/// Stage separations happen at exactly n t_s with the mass drop of eq 30 and the
+/// separation impulse dv = (m_s / m_after) v_sep toward the target.
+#[test]
+fn stage_separations_at_exactly_n_ts_with_mass_and_velocity_jumps() {
+    let demo = demo().unwrap();
+    let mut config = demo.config;
+    // A larger v_sep makes the jump stand out from 1 s of control (~1e-6 m/s).
+    config.staging.as_mut().unwrap().v_sep_mps = 1e-2;
+    config.record_every = 1;
+    config.duration_s = 30_000.0;
+    let mut ctrl = demo.controller(true).unwrap();
+    let r = simulate(&config, &mut ctrl).unwrap();
+    let seps = &r.summary.separations;
+    assert_eq!(seps.len(), 3);
+    for (i, sep) in seps.iter().enumerate() {
+        let n = i as u32 + 1;
+        assert_eq!(sep.n, n);
+        assert_eq!(sep.t_s, f64::from(n) * 9_000.0, "separation {n} time");
+        let m_after = 150.0 - 10.0 * f64::from(n);
+        assert_eq!(sep.mass_after_kg, m_after);
+        let dv = Vector3::from(sep.dv_rtn_mps);
+        assert!((dv.norm() - 10.0 * 1e-2 / m_after).abs() < 1e-15, "dv {}", dv.norm());
+        // Recorded instants: the one before the separation and the one at it (after).
+        let before = r.records.iter().find(|x| x.t_s == sep.t_s - 1.0).unwrap();
+        let after = r.records.iter().find(|x| x.t_s == sep.t_s).unwrap();
+        assert_eq!(before.mass_kg, m_after + 10.0);
+        assert_eq!(after.mass_kg, m_after);
+        assert_eq!(after.stage, n);
+        let jump = Vector3::from(after.rho_dot_mps) - Vector3::from(before.rho_dot_mps);
+        // Toward the target: rho points from the target to the chaser.
+        let toward = -Vector3::from(after.rho_m).normalize();
+        assert!((jump - toward * dv.norm()).norm() < 0.02 * dv.norm(), "jump {jump} vs {}", dv.norm());
+    }
+}
+
+/// The Lyapunov law of eq 33 with the right pseudo-inverse on the demo: the actuated
+/// elements (p, f, g, h, k) converge; the L error is what remains (reported in README).
+#[test]
+fn lyapunov_converges_in_p_f_g_h_k_and_leaves_l() {
+    let demo = demo().unwrap();
+    let mut config = demo.config;
+    config.staging = None;
+    config.duration_s = 20_000.0;
+    config.record_every = 600;
+    let mut ctrl = Lyapunov::try_new(LyapunovParams::new(2_000.0), demo.reference, None).unwrap();
+    let r = simulate(&config, &mut ctrl).unwrap();
+    let first = r.records.first().unwrap();
+    let last = r.records.last().unwrap();
+    let p_scale = first.chaser_mee[0];
+    let actuated = |xi: &[f64; 6]| {
+        (xi[0] / p_scale).abs().max(xi[1].abs()).max(xi[2].abs()).max(xi[3].abs()).max(xi[4].abs())
+    };
+    let (e0, e1) = (actuated(&first.xi), actuated(&last.xi));
+    println!(
+        "Lyapunov: actuated error {e0:.3e} -> {e1:.3e}; L error {:.3e} -> {:.3e} rad; dock error {:.2} -> {:.2} m",
+        first.xi[5], last.xi[5], first.dock_error_m, last.dock_error_m
+    );
+    assert!(e0 > 1e-7, "the demo starts with an element error ({e0})");
+    assert!(e1 < 1e-3 * e0, "p, f, g, h, k errors must converge: {e0} -> {e1}");
+    assert_eq!(r.summary.guarantee, Guarantee::NotApplicable);
+    let _ = ctrl.guarantee_time_s();
+}
+
+/// Same scenario and seed, same bits.
+#[test]
+fn runs_are_bit_identical() {
+    let demo = demo().unwrap();
+    let config = with_disturbance(&demo.config, 7, 5e-9);
+    let mut config = config;
+    config.duration_s = 5_000.0;
+    let a = simulate(&config, &mut demo.controller(true).unwrap()).unwrap();
+    let b = simulate(&config, &mut demo.controller(true).unwrap()).unwrap();
+    assert_eq!(a, b);
+}
+
+#[test]
+fn bad_simulation_settings_are_typed_errors() {
+    let demo = demo().unwrap();
+    for (what, change) in [
+        ("control period", (|c: &mut SimConfig| c.control_period_s = 0.0) as fn(&mut SimConfig)),
+        ("duration", |c| c.duration_s = f64::NAN),
+        ("record_every", |c| c.record_every = 0),
+        ("docking position tolerance", |c| c.docking.position_m = -1.0),
+        ("mu", |c| c.mu_m3_s2 = 0.0),
+    ] {
+        let mut c = demo.config;
+        change(&mut c);
+        let err = simulate(&c, &mut demo.controller(true).unwrap()).unwrap_err();
+        assert!(err.to_string().contains(what), "{what}: {err}");
+    }
+}
