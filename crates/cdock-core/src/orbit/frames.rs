@@ -17,13 +17,13 @@ use super::{CartesianState, OrbitError};
 /// `r x v = 0` (no orbit plane).
 pub fn rtn_axes(state: &CartesianState) -> Result<Matrix3<f64>, OrbitError> {
     let r = state.r_m.norm();
-    if !(r > 0.0) {
+    if r.is_nan() || r <= 0.0 {
         return Err(OrbitError::ZeroRadius { r_m: r });
     }
     let h = state.angular_momentum();
     let h_norm = h.norm();
     // Relative to |r||v|: below ~1e-14 the direction of r x v is round-off.
-    if !(h_norm > 1e-14 * r * state.v_mps.norm()) || !h_norm.is_finite() {
+    if !h_norm.is_finite() || h_norm <= 1e-14 * r * state.v_mps.norm() {
         return Err(OrbitError::ZeroAngularMomentum { h_m2_s: h_norm });
     }
     let r_hat = state.r_m / r;

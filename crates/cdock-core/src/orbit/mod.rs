@@ -44,9 +44,7 @@ pub enum OrbitError {
         e: f64,
     },
     /// Inclination outside [0, pi); MEE are singular at i = 180 deg.
-    #[error(
-        "inclination i = {i_rad} rad must lie in [0, pi) (MEE are singular at i = 180 deg)"
-    )]
+    #[error("inclination i = {i_rad} rad must lie in [0, pi) (MEE are singular at i = 180 deg)")]
     InclinationOutOfRange {
         /// Inclination, rad.
         i_rad: f64,
