@@ -1,5 +1,6 @@
 //! The crate-wide error type: one variant per module error, each converting with `?`.
 
+use crate::integrate::IntegrateError;
 use crate::orbit::OrbitError;
 
 /// Any error of cdock-core. Module errors convert into it with `?`.
@@ -9,6 +10,9 @@ pub enum Error {
     /// Invalid orbit, state or frame geometry.
     #[error(transparent)]
     Orbit(#[from] OrbitError),
+    /// Invalid integrator settings, or an integration that could not proceed.
+    #[error(transparent)]
+    Integrate(#[from] IntegrateError),
 }
 
 /// Checks that `value` is finite; `name` is used in the error message.

@@ -50,6 +50,7 @@ extern crate alloc;
 
 pub mod constants;
 pub mod error;
+pub mod integrate;
 pub mod math;
 pub mod orbit;
 
