@@ -383,8 +383,9 @@ impl<const N: usize> Dopri5<N> {
     }
 
     /// Takes one accepted step toward `t_end_s` (s, either side of the current time),
-    /// never beyond it: a step that would end within 1 % of a step length of `t_end_s`
-    /// is stretched or shortened to land on it exactly. Returns the step's dense output.
+    /// never beyond it: when `t_end_s` is closer than the proposed step (or up to 1 %
+    /// farther, within `h_max_s`), the step lands on it exactly. Returns the step's dense
+    /// output.
     ///
     /// # Errors
     /// [`IntegrateError::EmptyInterval`] when `t_end_s` equals the current time,
@@ -449,7 +450,9 @@ impl<const N: usize> Dopri5<N> {
             *budget -= 1;
             let h_proposed = self.h_s.min(s.h_max_s);
             let remaining = (t_end_s - self.t_s).abs();
-            let last = 1.01 * h_proposed >= remaining;
+            // Land on t_end when it is within 1 % beyond the proposed step (but never
+            // beyond h_max), so that no sliver of a step is left over.
+            let last = remaining <= (1.01 * h_proposed).min(s.h_max_s);
             let h_mag = if last { remaining } else { h_proposed };
             if !last && (h_mag < s.h_min_s || h_mag <= 10.0 * f64::EPSILON * self.t_s.abs()) {
                 return Err(IntegrateError::StepSizeUnderflow {
