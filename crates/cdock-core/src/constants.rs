@@ -12,3 +12,5 @@ pub const K_COULOMB_N_M2_C2: f64 = 8.987_551_792_3e9;
 pub const SRP_1AU_N_M2: f64 = 4.56e-6;
 /// Standard gravity g0, m/s^2 (for specific impulse conversions).
 pub const G0_M_S2: f64 = 9.806_65;
+/// Earth's rotation rate about the ECI z axis, rad/s (IERS nominal, Vallado 4th ed.).
+pub const OMEGA_EARTH_RAD_S: f64 = 7.292_115e-5;

@@ -2,6 +2,7 @@
 
 use crate::integrate::IntegrateError;
 use crate::orbit::OrbitError;
+use crate::perturbation::PerturbationError;
 
 /// Any error of cdock-core. Module errors convert into it with `?`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -13,6 +14,9 @@ pub enum Error {
     /// Invalid integrator settings, or an integration that could not proceed.
     #[error(transparent)]
     Integrate(#[from] IntegrateError),
+    /// Invalid perturbation parameters, or a state a perturbation model rejects.
+    #[error(transparent)]
+    Perturbation(#[from] PerturbationError),
 }
 
 /// Checks that `value` is finite; `name` is used in the error message.

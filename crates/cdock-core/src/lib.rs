@@ -53,5 +53,6 @@ pub mod error;
 pub mod integrate;
 pub mod math;
 pub mod orbit;
+pub mod perturbation;
 
 pub use error::Error;
