@@ -28,9 +28,11 @@
 //! | RTN / LVLH (MODEL 1) | frames, relative state | [`orbit::frames`] |
 //! | eqs 11-19 (eq 13 corrected) | Gauss equations A(Delta), b(Delta) | [`orbit::gauss`] |
 //! | eqs 20-23 | relative MEE, L wrapped | [`orbit::gauss::relative_mee`] |
+//! | MODEL 2: perturbations as RTN accelerations | J2, exponential drag, cannonball SRP, bounded test disturbance; their sum | [`perturbation`], [`perturbation::PerturbationSet`] |
+//! | MODEL 2, 5: propagation, staging events | RK4; adaptive DOPRI5 with dense output and reset after impulses; event location | [`integrate`] |
 //!
-//! Later sections of the model (perturbations, Coulomb force, thrusters, staging,
-//! integrators) are listed in the modules that implement them.
+//! Later sections of the model (Coulomb force, thrusters, staging, control, allocation)
+//! are listed in the modules that implement them.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![cfg_attr(
     not(test),
