@@ -85,7 +85,7 @@ pub fn demo() -> Result<Demo, Error> {
     let schedule = StageSchedule::try_new(150.0, 10.0, 9_000.0, 3)?;
     let j2 = PerturbationSet { j2: Some(J2Gravity::default()), ..PerturbationSet::default() };
     // Element tolerances: p to 1 um, f..k and L to 1e-15 (4e-8 m at GEO).
-    let atol = AbsTol::Vector(nalgebra::SVector::<f64, STATE_DIM>::from_column_slice(&[
+    let atol = AbsTol::PerComponent(nalgebra::SVector::<f64, STATE_DIM>::from_column_slice(&[
         1e-6, 1e-15, 1e-15, 1e-15, 1e-15, 1e-15, 1e-6, 1e-15, 1e-15, 1e-15, 1e-15, 1e-15, 1e-12,
     ]));
     let config = SimConfig {

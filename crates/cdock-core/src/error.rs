@@ -2,7 +2,11 @@
 
 use crate::control::ControlError;
 use crate::coulomb::CoulombError;
+use crate::integrate::IntegrateError;
 use crate::orbit::OrbitError;
+use crate::perturbation::PerturbationError;
+#[cfg(feature = "alloc")]
+use crate::sim::SimError;
 use crate::staging::StagingError;
 use crate::thruster::ThrusterError;
 
@@ -25,6 +29,16 @@ pub enum Error {
     /// Invalid stage schedule, separation or mass.
     #[error(transparent)]
     Staging(#[from] StagingError),
+    /// Invalid integrator settings, or an integration that could not proceed.
+    #[error(transparent)]
+    Integrate(#[from] IntegrateError),
+    /// Invalid perturbation parameters, or a state a perturbation model rejects.
+    #[error(transparent)]
+    Perturbation(#[from] PerturbationError),
+    /// Invalid simulation settings or a failed run.
+    #[cfg(feature = "alloc")]
+    #[error(transparent)]
+    Sim(#[from] SimError),
 }
 
 /// Checks that `value` is finite; `name` is used in the error message.

@@ -28,12 +28,19 @@
 //! | RTN / LVLH (MODEL 1) | frames, relative state | [`orbit::frames`] |
 //! | eqs 11-19 (eq 13 corrected) | Gauss equations A(Delta), b(Delta) | [`orbit::gauss`] |
 //! | eqs 20-23 | relative MEE, L wrapped | [`orbit::gauss::relative_mee`] |
+//! | MODEL 9: relative motion in LVLH | drift of rho under two-body gravity | [`orbit::relative`] |
+//! | MODEL 2: perturbations as RTN accelerations | J2, exponential drag, cannonball SRP, bounded test disturbance; their sum | [`perturbation`], [`perturbation::PerturbationSet`] |
 //! | eqs 26-27 (eq 27 corrected, MODEL 3) | Coulomb force and charges: point charge, Debye, two-sphere; `beta` | [`coulomb`] |
 //! | eqs 28-29, 64-69 (MODEL 4, 10) | electrospray thrust, `c+-(V_c)`, flow, eq 29 inverse, charge gun, charge balance | [`thruster`] |
 //! | eq 30 (MODEL 5) | stage mass schedule, separation dv | [`staging`] |
-//!
-//! Later sections of the model (perturbations, integrators, control, allocation) are
-//! listed in the modules that implement them.
+//! | eq 31 | control acceleration in chaser RTN | [`control::ControlOutput`] |
+//! | eqs 32-33 (MODEL 7) | Lyapunov MEE controller, right pseudo-inverse of A | [`control::lyapunov`] |
+//! | eqs 41-46 (MODEL 8) | predefined-time functions Phi, Lemma 2 settling time | [`control::phi`] |
+//! | eq 47 (MODEL 9, made well-posed) | PTSMC in LVLH form; zeta = epsilon A | [`control::ptsmc`] |
+//! | MODEL 9, 11 | docking geometry and reference trajectory | [`control::reference`] |
+//! | MODEL 2, 5: propagation, staging events | RK4; adaptive DOPRI5 with dense output and reset after impulses; event location | [`integrate`] |
+//! | MODEL 5, 11 | closed-loop run: ZOH control, separations, docking/collision events | `sim` (feature `alloc`) |
+//! | MODEL 12 | the demo scenario | `demo` (feature `alloc`) |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![cfg_attr(
     not(test),
@@ -54,9 +61,15 @@ extern crate alloc;
 pub mod constants;
 pub mod control;
 pub mod coulomb;
+#[cfg(feature = "alloc")]
+pub mod demo;
 pub mod error;
+pub mod integrate;
 pub mod math;
 pub mod orbit;
+pub mod perturbation;
+#[cfg(feature = "alloc")]
+pub mod sim;
 pub mod staging;
 pub mod thruster;
 
