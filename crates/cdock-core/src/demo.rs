@@ -48,7 +48,11 @@ impl Demo {
     /// # Errors
     /// [`Error::Control`] if the parameters were made invalid.
     pub fn controller(&self, limited: bool) -> Result<Ptsmc, Error> {
-        Ok(Ptsmc::try_new(self.ptsmc, self.reference, limited.then_some(self.limit))?)
+        Ok(Ptsmc::try_new(
+            self.ptsmc,
+            self.reference,
+            limited.then_some(self.limit),
+        )?)
     }
 }
 
@@ -69,7 +73,10 @@ pub fn demo() -> Result<Demo, Error> {
     let mu = MU_EARTH_M3_S2;
     let target = demo_target()?;
     let offset = Vector3::from(DEMO_OFFSET_LVLH_M);
-    let rel = RelativeState { position_m: offset, velocity_mps: Vector3::zeros() };
+    let rel = RelativeState {
+        position_m: offset,
+        velocity_mps: Vector3::zeros(),
+    };
     let chaser = Mee::from_cartesian(&chaser_from_lvlh(&target.to_cartesian(mu)?, &rel)?, mu)?;
 
     let geometry = DockingGeometry::try_new(1.0, 1.0, 0.5, Vector3::new(0.0, -1.0, 0.0))
@@ -83,7 +90,10 @@ pub fn demo() -> Result<Demo, Error> {
     let limit = ActuatorLimit::try_new(Vector3::repeat(boosted.thrust_n))?;
 
     let schedule = StageSchedule::try_new(150.0, 10.0, 9_000.0, 3)?;
-    let j2 = PerturbationSet { j2: Some(J2Gravity::default()), ..PerturbationSet::default() };
+    let j2 = PerturbationSet {
+        j2: Some(J2Gravity::default()),
+        ..PerturbationSet::default()
+    };
     // Element tolerances: p to 1 um, f..k and L to 1e-15 (4e-8 m at GEO).
     let atol = AbsTol::PerComponent(nalgebra::SVector::<f64, STATE_DIM>::from_column_slice(&[
         1e-6, 1e-15, 1e-15, 1e-15, 1e-15, 1e-15, 1e-6, 1e-15, 1e-15, 1e-15, 1e-15, 1e-15, 1e-12,
@@ -103,8 +113,17 @@ pub fn demo() -> Result<Demo, Error> {
         control_period_s: 1.0,
         duration_s: 2.0 * DEMO_T_S,
         docking: DockingTolerance::default(),
-        integrator: AdaptiveSettings { rtol: 1e-13, atol, ..AdaptiveSettings::default() },
+        integrator: AdaptiveSettings {
+            rtol: 1e-13,
+            atol,
+            ..AdaptiveSettings::default()
+        },
         record_every: 60,
     };
-    Ok(Demo { config, ptsmc, reference, limit })
+    Ok(Demo {
+        config,
+        ptsmc,
+        reference,
+        limit,
+    })
 }

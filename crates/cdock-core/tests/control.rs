@@ -284,22 +284,36 @@ fn bad_ptsmc_parameters_are_typed_errors() {
 /// (`eps^{mq} = 1e-3 T_s / T_c`), so the crossing time must lie within 1 % of `T_s`.
 #[test]
 fn lemma_2_settling_time_over_1000_random_initial_conditions() {
-    use cdock_core::integrate::{AbsTol, AdaptiveSettings, Dopri5, EventDirection, EventSettings, find_event};
+    use cdock_core::integrate::{
+        AbsTol, AdaptiveSettings, Dopri5, EventDirection, EventSettings, find_event,
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(2022);
     let mqs = [0.1, 0.25, 0.45, 1.0];
     let mut worst = 0.0_f64;
     for case in 0..1000 {
         let mq = mqs[case % 4];
         // m = 1 and m = 2 alternate: only the product mq matters.
-        let m = if case % 8 < 4 { 1.0 } else { 2.0_f64.min(1.0 / mq) };
+        let m = if case % 8 < 4 {
+            1.0
+        } else {
+            2.0_f64.min(1.0 / mq)
+        };
         let phi = PhiParams::try_new(m, mq / m, 0.0).unwrap();
         let norm0 = 10f64.powf(rng.random_range(-3.0..1.0));
         let t_c = 10f64.powf(rng.random_range(0.0..4.0));
         let t_s = phi.settling_time_s(norm0, t_c);
         let eps = (1e-3 * t_s / t_c).powf(1.0 / mq);
         let settle = |x0: &[f64]| -> f64 {
-            fn run<const N: usize>(phi: &PhiParams, x0: SVector<f64, N>, t_c: f64, eps: f64, t_s: f64) -> f64 {
-                let mut f = |_t: f64, x: &SVector<f64, N>| Ok(-phi.eval(x)? / t_c);
+            fn run<const N: usize>(
+                phi: &PhiParams,
+                x0: SVector<f64, N>,
+                t_c: f64,
+                eps: f64,
+                t_s: f64,
+            ) -> f64 {
+                let mut f = |_t: f64, x: &SVector<f64, N>| -> Result<_, cdock_core::Error> {
+                    Ok(-phi.eval(x).map_err(ControlError::from)? / t_c)
+                };
                 let settings = AdaptiveSettings::<N> {
                     rtol: 1e-10,
                     atol: AbsTol::Scalar(1e-300),
@@ -307,29 +321,60 @@ fn lemma_2_settling_time_over_1000_random_initial_conditions() {
                     ..AdaptiveSettings::default()
                 };
                 let mut stepper = Dopri5::new(&mut f, 0.0, &x0, settings).unwrap();
-                let events = EventSettings { direction: EventDirection::Falling, time_tol_s: 1e-12 * t_s, ..EventSettings::default() };
+                let events = EventSettings {
+                    direction: EventDirection::Falling,
+                    time_tol_s: 1e-12 * t_s,
+                    ..EventSettings::default()
+                };
                 loop {
                     let dense = stepper.step(&mut f, 2.0 * t_c).unwrap();
-                    if let Some(e) = find_event(&dense, &mut |_, x: &SVector<f64, N>| Ok(x.norm().ln() - eps.ln()), &events).unwrap() {
+                    if let Some(e) = find_event(
+                        &dense,
+                        &mut |_, x: &SVector<f64, N>| Ok(x.norm().ln() - eps.ln()),
+                        &events,
+                    )
+                    .unwrap()
+                    {
                         return e.t_s;
                     }
                     assert!(stepper.t_s() < 2.0 * t_c, "never settled");
                 }
             }
             match x0.len() {
-                3 => run(&phi, SVector::<f64, 3>::from_column_slice(x0), t_c, eps, t_s),
-                _ => run(&phi, SVector::<f64, 6>::from_column_slice(x0), t_c, eps, t_s),
+                3 => run(
+                    &phi,
+                    SVector::<f64, 3>::from_column_slice(x0),
+                    t_c,
+                    eps,
+                    t_s,
+                ),
+                _ => run(
+                    &phi,
+                    SVector::<f64, 6>::from_column_slice(x0),
+                    t_c,
+                    eps,
+                    t_s,
+                ),
             }
         };
         let x0: Vec<f64> = if case % 2 == 0 {
-            (random_unit::<3>(&mut rng) * norm0).iter().copied().collect()
+            (random_unit::<3>(&mut rng) * norm0)
+                .iter()
+                .copied()
+                .collect()
         } else {
-            (random_unit::<6>(&mut rng) * norm0).iter().copied().collect()
+            (random_unit::<6>(&mut rng) * norm0)
+                .iter()
+                .copied()
+                .collect()
         };
         let t_hit = settle(&x0);
         let rel = (t_hit - t_s).abs() / t_s;
         worst = worst.max(rel);
-        assert!(rel <= 0.01, "case {case}: mq={mq} |x0|={norm0} T_c={t_c}: reached eps at {t_hit}, lemma says {t_s}");
+        assert!(
+            rel <= 0.01,
+            "case {case}: mq={mq} |x0|={norm0} T_c={t_c}: reached eps at {t_hit}, lemma says {t_s}"
+        );
         assert!(t_hit <= t_c, "case {case}: settled after T_c");
     }
     println!("Lemma 2: worst relative settling-time error {worst:.2e}");

@@ -13,7 +13,11 @@ const GUARANTEE_S: f64 = 2.0 * DEMO_T_S;
 
 fn with_disturbance(config: &SimConfig, seed: u64, bound_mps2: f64) -> SimConfig {
     let mut c = *config;
-    let params = DisturbanceParams { seed, bound_m_s2: bound_mps2, ..DisturbanceParams::default() };
+    let params = DisturbanceParams {
+        seed,
+        bound_m_s2: bound_mps2,
+        ..DisturbanceParams::default()
+    };
     c.chaser_perturbations.disturbance = Some(BoundedDisturbance::try_new(&params).unwrap());
     c
 }
@@ -35,8 +39,18 @@ fn ptsmc_ideal_actuators_dock_before_t1_plus_t2_for_100_disturbances() {
     let mut latest = 0.0_f64;
     for (seed, s) in &results {
         assert_eq!(s.outcome, Outcome::Docked, "seed {seed}: {s:?}");
-        assert!(s.end_time_s < GUARANTEE_S, "seed {seed}: docked at {} s", s.end_time_s);
-        assert!(s.final_position_error_m < demo.config.docking.position_m);
+        assert!(
+            s.end_time_s < GUARANTEE_S,
+            "seed {seed}: docked at {} s",
+            s.end_time_s
+        );
+        // The docking event is located where the error crosses the tolerance. rho is the
+        // difference of two ECI positions of 4.2e7 m (ulp 7.5e-9 m), so the crossing is
+        // resolved to ~1e-8 m: allow 1e-7 m.
+        assert!(
+            s.final_position_error_m <= demo.config.docking.position_m + 1e-7,
+            "seed {seed}: {s:?}"
+        );
         assert_eq!(s.guarantee, Guarantee::Held, "seed {seed}");
         latest = latest.max(s.end_time_s);
     }
@@ -58,8 +72,15 @@ fn ptsmc_with_actuator_limit_docks_and_the_guarantee_holds() {
     assert_eq!(s.outcome, Outcome::Docked, "{s:?}");
     assert_eq!(s.saturated_steps, 0);
     assert_eq!(s.guarantee, Guarantee::Held);
-    assert!(s.min_distance_m > 2.0, "closest approach {} m", s.min_distance_m);
-    println!("limited PTSMC: docked at {:.0} s, dv {:.3e} m/s, peak demand {:.3e} m/s^2", s.end_time_s, s.delta_v_mps, s.peak_demand_mps2);
+    assert!(
+        s.min_distance_m > 2.0,
+        "closest approach {} m",
+        s.min_distance_m
+    );
+    println!(
+        "limited PTSMC: docked at {:.0} s, dv {:.3e} m/s, peak demand {:.3e} m/s^2",
+        s.end_time_s, s.delta_v_mps, s.peak_demand_mps2
+    );
 }
 
 /// With T1 = T2 = 1 h the same limit saturates: the run must say the bound is void.
@@ -97,7 +118,11 @@ fn stage_separations_at_exactly_n_ts_with_mass_and_velocity_jumps() {
         let m_after = 150.0 - 10.0 * f64::from(n);
         assert_eq!(sep.mass_after_kg, m_after);
         let dv = Vector3::from(sep.dv_rtn_mps);
-        assert!((dv.norm() - 10.0 * 1e-2 / m_after).abs() < 1e-15, "dv {}", dv.norm());
+        assert!(
+            (dv.norm() - 10.0 * 1e-2 / m_after).abs() < 1e-15,
+            "dv {}",
+            dv.norm()
+        );
         // Recorded instants: the one before the separation and the one at it (after).
         let before = r.records.iter().find(|x| x.t_s == sep.t_s - 1.0).unwrap();
         let after = r.records.iter().find(|x| x.t_s == sep.t_s).unwrap();
@@ -107,7 +132,11 @@ fn stage_separations_at_exactly_n_ts_with_mass_and_velocity_jumps() {
         let jump = Vector3::from(after.rho_dot_mps) - Vector3::from(before.rho_dot_mps);
         // Toward the target: rho points from the target to the chaser.
         let toward = -Vector3::from(after.rho_m).normalize();
-        assert!((jump - toward * dv.norm()).norm() < 0.02 * dv.norm(), "jump {jump} vs {}", dv.norm());
+        assert!(
+            (jump - toward * dv.norm()).norm() < 0.02 * dv.norm(),
+            "jump {jump} vs {}",
+            dv.norm()
+        );
     }
 }
 
@@ -118,23 +147,54 @@ fn lyapunov_converges_in_p_f_g_h_k_and_leaves_l() {
     let demo = demo().unwrap();
     let mut config = demo.config;
     config.staging = None;
-    config.duration_s = 20_000.0;
-    config.record_every = 600;
+    config.duration_s = 5.0 * 86_164.0;
+    config.record_every = 3_600;
+    // The demo chaser is on the target's circular orbit (a rigid rotation of it), so only
+    // L differs. Add an insertion error in the other elements for the law to remove.
+    let c = config.chaser.to_vector();
+    config.chaser = cdock_core::orbit::Mee::try_new(
+        c[0] + 100.0,
+        c[1] + 1e-6,
+        c[2] - 1e-6,
+        c[3] + 1e-6,
+        c[4] + 1e-6,
+        c[5],
+    )
+    .unwrap();
     let mut ctrl = Lyapunov::try_new(LyapunovParams::new(2_000.0), demo.reference, None).unwrap();
     let r = simulate(&config, &mut ctrl).unwrap();
     let first = r.records.first().unwrap();
     let last = r.records.last().unwrap();
     let p_scale = first.chaser_mee[0];
     let actuated = |xi: &[f64; 6]| {
-        (xi[0] / p_scale).abs().max(xi[1].abs()).max(xi[2].abs()).max(xi[3].abs()).max(xi[4].abs())
+        (xi[0] / p_scale)
+            .abs()
+            .max(xi[1].abs())
+            .max(xi[2].abs())
+            .max(xi[3].abs())
+            .max(xi[4].abs())
     };
     let (e0, e1) = (actuated(&first.xi), actuated(&last.xi));
     println!(
         "Lyapunov: actuated error {e0:.3e} -> {e1:.3e}; L error {:.3e} -> {:.3e} rad; dock error {:.2} -> {:.2} m",
         first.xi[5], last.xi[5], first.dock_error_m, last.dock_error_m
     );
-    assert!(e0 > 1e-7, "the demo starts with an element error ({e0})");
-    assert!(e1 < 1e-3 * e0, "p, f, g, h, k errors must converge: {e0} -> {e1}");
+    assert!(e0 > 1e-7, "the run starts with an element error ({e0})");
+    // Least squares shares u1, u2 between p, f and g, so they converge over orbits, not
+    // at the 2000 s time constant: after five GEO days the error is ~3 % of its start.
+    assert!(
+        e1 < 0.05 * e0,
+        "p, f, g, h, k errors must converge: {e0} -> {e1}"
+    );
+    let p_err: Vec<f64> = r.records.iter().map(|x| x.xi[0].abs()).collect();
+    assert!(
+        p_err.windows(2).all(|w| w[1] <= w[0] * (1.0 + 1e-9)),
+        "p error decreases monotonically"
+    );
+    // L is not actuated (row 6 of A is ~tan(i/2) ~ 4e-4 of the others): the along-track
+    // error grows with the residual p error and the chaser never reaches the dock.
+    assert!(last.xi[5].abs() > 10.0 * first.xi[5].abs());
+    assert_eq!(r.summary.outcome, Outcome::Timeout);
     assert_eq!(r.summary.guarantee, Guarantee::NotApplicable);
     let _ = ctrl.guarantee_time_s();
 }
@@ -155,10 +215,15 @@ fn runs_are_bit_identical() {
 fn bad_simulation_settings_are_typed_errors() {
     let demo = demo().unwrap();
     for (what, change) in [
-        ("control period", (|c: &mut SimConfig| c.control_period_s = 0.0) as fn(&mut SimConfig)),
+        (
+            "control period",
+            (|c: &mut SimConfig| c.control_period_s = 0.0) as fn(&mut SimConfig),
+        ),
         ("duration", |c| c.duration_s = f64::NAN),
         ("record_every", |c| c.record_every = 0),
-        ("docking position tolerance", |c| c.docking.position_m = -1.0),
+        ("docking position tolerance", |c| {
+            c.docking.position_m = -1.0
+        }),
         ("mu", |c| c.mu_m3_s2 = 0.0),
     ] {
         let mut c = demo.config;

@@ -4,7 +4,7 @@ use alloc::vec::Vec;
 
 use nalgebra::{SVector, Vector3, Vector6};
 
-use super::record::{Guarantee, Outcome, Record, Separation, Summary, SimResult};
+use super::record::{Guarantee, Outcome, Record, Separation, SimResult, Summary};
 use super::{STATE_DIM, SimConfig, SimError};
 use crate::Error;
 use crate::control::{ControlInput, ControlOutput, Controller};
@@ -95,8 +95,10 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
     dynamics.chaser.set_mass_kg(mass)?;
 
     let mut y = State::zeros();
-    y.fixed_rows_mut::<6>(0).copy_from(&config.target.to_vector());
-    y.fixed_rows_mut::<6>(6).copy_from(&config.chaser.to_vector());
+    y.fixed_rows_mut::<6>(0)
+        .copy_from(&config.target.to_vector());
+    y.fixed_rows_mut::<6>(6)
+        .copy_from(&config.chaser.to_vector());
     let rel0 = relative(&y, mu)?;
     if rel0.position_m.norm() <= contact_m {
         return Err(SimError::BadSetting {
@@ -115,16 +117,18 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
     let mut next_separation = 1_u32;
     let mut separations = Vec::new();
 
-    let event_settings = EventSettings { direction: EventDirection::Falling, ..EventSettings::default() };
+    let event_settings = EventSettings {
+        direction: EventDirection::Falling,
+        ..EventSettings::default()
+    };
     let dock_g = |y: &State| -> Result<f64, Error> {
         let rel = relative(y, mu)?;
         let pos = (rel.position_m - dock_point).norm() / tol.position_m;
         let vel = rel.velocity_mps.norm() / tol.velocity_mps;
         Ok(pos.max(vel) - 1.0)
     };
-    let contact_g = |y: &State| -> Result<f64, Error> {
-        Ok(relative(y, mu)?.position_m.norm() - contact_m)
-    };
+    let contact_g =
+        |y: &State| -> Result<f64, Error> { Ok(relative(y, mu)?.position_m.norm() - contact_m) };
 
     let mut stepper = {
         let mut f = |t: f64, y: &State| dynamics.rate(t, y);
@@ -138,7 +142,12 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
     let mut t = 0.0_f64;
     let mut k = 0_u64;
 
-    let record = |t_s: f64, y: &State, out: &ControlOutput, mass_kg: f64, stage: u32| -> Result<Record, Error> {
+    let record = |t_s: f64,
+                  y: &State,
+                  out: &ControlOutput,
+                  mass_kg: f64,
+                  stage: u32|
+     -> Result<Record, Error> {
         let rel = relative(y, mu)?;
         Ok(Record {
             t_s,
@@ -160,7 +169,12 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
     let (outcome, t_end, y_end, last_out) = 'run: loop {
         let (target, chaser) = split(&y)?;
         let out = controller
-            .step(&ControlInput { t_s: t, target, chaser, mass_kg: mass })
+            .step(&ControlInput {
+                t_s: t,
+                target,
+                chaser,
+                mass_kg: mass,
+            })
             .map_err(|source| SimError::Controller { t_s: t, source })?;
         control_steps += 1;
         saturated_steps += u64::from(out.saturated);
@@ -202,7 +216,9 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
             if sep_t == Some(stepper.t_s()) {
                 let Some(staging) = config.staging else { break };
                 // Mass drop and separation impulse (MODEL.md section 5).
-                mass = staging.schedule.mass_after_separation_kg(next_separation, 0.0)?;
+                mass = staging
+                    .schedule
+                    .mass_after_separation_kg(next_separation, 0.0)?;
                 dynamics.chaser.set_mass_kg(mass)?;
                 let (target, chaser) = split(&y)?;
                 let ts = target.to_cartesian(mu)?;

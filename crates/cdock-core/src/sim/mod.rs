@@ -8,7 +8,7 @@ mod engine;
 mod record;
 
 pub use engine::simulate;
-pub use record::{Guarantee, Outcome, Record, Separation, Summary, SimResult};
+pub use record::{Guarantee, Outcome, Record, Separation, SimResult, Summary};
 
 use crate::control::ControlError;
 use crate::integrate::AdaptiveSettings;
@@ -61,7 +61,10 @@ pub struct DockingTolerance {
 
 impl Default for DockingTolerance {
     fn default() -> Self {
-        Self { position_m: 0.05, velocity_mps: 1e-3 }
+        Self {
+            position_m: 0.05,
+            velocity_mps: 1e-3,
+        }
     }
 }
 
@@ -117,21 +120,62 @@ impl SimConfig {
             if value.is_finite() && ok {
                 Ok(())
             } else {
-                Err(SimError::BadSetting { name, value, unit, range })
+                Err(SimError::BadSetting {
+                    name,
+                    value,
+                    unit,
+                    range,
+                })
             }
         };
         check("mu", self.mu_m3_s2, "m^3/s^2", "> 0", self.mu_m3_s2 > 0.0)?;
-        check("chaser mass", self.chaser_mass_kg, "kg", "> 0", self.chaser_mass_kg > 0.0)?;
+        check(
+            "chaser mass",
+            self.chaser_mass_kg,
+            "kg",
+            "> 0",
+            self.chaser_mass_kg > 0.0,
+        )?;
         let dt = self.control_period_s;
         check("control period", dt, "s", "> 0", dt > 0.0)?;
-        check("duration", self.duration_s, "s", "> 0", self.duration_s > 0.0)?;
+        check(
+            "duration",
+            self.duration_s,
+            "s",
+            "> 0",
+            self.duration_s > 0.0,
+        )?;
         let tol = self.docking;
-        check("docking position tolerance", tol.position_m, "m", "> 0", tol.position_m > 0.0)?;
-        check("docking velocity tolerance", tol.velocity_mps, "m/s", "> 0", tol.velocity_mps > 0.0)?;
+        check(
+            "docking position tolerance",
+            tol.position_m,
+            "m",
+            "> 0",
+            tol.position_m > 0.0,
+        )?;
+        check(
+            "docking velocity tolerance",
+            tol.velocity_mps,
+            "m/s",
+            "> 0",
+            tol.velocity_mps > 0.0,
+        )?;
         let every = f64::from(self.record_every);
-        check("record_every", every, "control steps", ">= 1", self.record_every >= 1)?;
+        check(
+            "record_every",
+            every,
+            "control steps",
+            ">= 1",
+            self.record_every >= 1,
+        )?;
         if let Some(s) = &self.staging {
-            check("separation speed", s.v_sep_mps, "m/s", ">= 0", s.v_sep_mps >= 0.0)?;
+            check(
+                "separation speed",
+                s.v_sep_mps,
+                "m/s",
+                ">= 0",
+                s.v_sep_mps >= 0.0,
+            )?;
         }
         Ok(())
     }
