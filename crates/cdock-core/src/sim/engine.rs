@@ -17,16 +17,27 @@ use crate::perturbation::PerturbationSet;
 
 type State = SVector<f64, STATE_DIM>;
 
-/// The truth dynamics of both craft with the chaser's command held (zero-order hold).
-struct Dynamics {
-    mu: f64,
-    target: PerturbationSet,
-    chaser: PerturbationSet,
-    u_rtn_mps2: Vector3<f64>,
+/// The truth dynamics of both craft with the chaser's command held (zero-order hold):
+/// the Gauss equations for target and chaser with their perturbations, plus the control
+/// delta-v. State: target MEE, chaser MEE, delta-v (m/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dynamics {
+    /// Gravitational parameter, m^3/s^2.
+    pub mu: f64,
+    /// Perturbations of the target.
+    pub target: PerturbationSet,
+    /// Perturbations of the chaser.
+    pub chaser: PerturbationSet,
+    /// Held command, m/s^2, chaser RTN.
+    pub u_rtn_mps2: Vector3<f64>,
 }
 
 impl Dynamics {
-    fn rate(&self, t_s: f64, y: &State) -> Result<State, Error> {
+    /// Rate of the 13-element state at `t_s` (s).
+    ///
+    /// # Errors
+    /// An invalid orbit in `y` or a perturbation model's error.
+    pub fn rate(&self, t_s: f64, y: &State) -> Result<State, Error> {
         let (target, chaser) = split(y)?;
         let ts = target.to_cartesian(self.mu)?;
         let cs = chaser.to_cartesian(self.mu)?;

@@ -7,7 +7,7 @@
 mod engine;
 mod record;
 
-pub use engine::simulate;
+pub use engine::{Dynamics, simulate};
 pub use record::{Guarantee, Outcome, Record, Separation, SimResult, Summary};
 
 use crate::control::ControlError;
