@@ -379,3 +379,42 @@ fn lemma_2_settling_time_over_1000_random_initial_conditions() {
     }
     println!("Lemma 2: worst relative settling-time error {worst:.2e}");
 }
+
+/// The glide reference: its rate and acceleration are the time derivatives of its
+/// position (central differences), it starts at the start point and ends at the docking
+/// point at rest.
+#[test]
+fn glide_reference_derivatives_match_finite_differences() {
+    let geometry = DockingGeometry::try_new(1.0, 1.5, 0.5, Vector3::new(0.0, -1.0, 0.0)).unwrap();
+    let start = Vector3::new(3.0, -50.0, 1.0);
+    let r = Reference::try_new(
+        geometry,
+        Approach::Glide {
+            start_lvlh_m: start,
+            duration_s: 20_000.0,
+        },
+    )
+    .unwrap();
+    assert_eq!(r.at(0.0).position_m, start);
+    assert!((r.at(20_000.0).position_m - Vector3::new(0.0, -3.0, 0.0)).norm() < 1e-12);
+    assert_eq!(r.at(30_000.0).velocity_mps, Vector3::zeros());
+    let h = 1.0;
+    for &t in &[10.0, 5_000.0, 10_000.0, 19_990.0] {
+        let fd_v = (r.at(t + h).position_m - r.at(t - h).position_m) / (2.0 * h);
+        let fd_a = (r.at(t + h).velocity_mps - r.at(t - h).velocity_mps) / (2.0 * h);
+        assert!((fd_v - r.at(t).velocity_mps).norm() < 1e-9, "t={t}");
+        assert!((fd_a - r.at(t).acceleration_mps2).norm() < 1e-12, "t={t}");
+    }
+    assert!(matches!(
+        Reference::try_new(
+            geometry,
+            Approach::Glide {
+                start_lvlh_m: start,
+                duration_s: 0.0
+            }
+        ),
+        Err(cdock_core::control::ReferenceError::BadDuration { .. })
+    ));
+    assert!(DockingGeometry::try_new(-1.0, 1.0, 0.5, Vector3::y()).is_err());
+    assert!(DockingGeometry::try_new(1.0, 1.0, 0.5, Vector3::zeros()).is_err());
+}

@@ -232,3 +232,29 @@ fn bad_simulation_settings_are_typed_errors() {
         assert!(err.to_string().contains(what), "{what}: {err}");
     }
 }
+
+/// PTSMC tracking a glide reference (rather than holding the docking point) docks too,
+/// before T1 + T2 plus the glide.
+#[test]
+fn ptsmc_tracking_a_glide_reference_docks() {
+    use cdock_core::control::{Approach, Reference};
+    let demo = demo().unwrap();
+    let mut d = demo.clone();
+    let start = Vector3::from(cdock_core::demo::DEMO_OFFSET_LVLH_M);
+    d.reference = Reference::try_new(
+        *demo.reference.geometry(),
+        Approach::Glide {
+            start_lvlh_m: start,
+            duration_s: 30_000.0,
+        },
+    )
+    .unwrap();
+    let mut ctrl = d.controller(true).unwrap();
+    let s = simulate(&d.config, &mut ctrl).unwrap().summary;
+    assert_eq!(s.outcome, Outcome::Docked, "{s:?}");
+    assert_eq!(s.saturated_steps, 0);
+    println!(
+        "glide: docked at {:.0} s, dv {:.3e} m/s",
+        s.end_time_s, s.delta_v_mps
+    );
+}
