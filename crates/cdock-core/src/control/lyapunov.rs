@@ -76,6 +76,18 @@ impl Lyapunov {
         })
     }
 
+    /// The parameters.
+    #[must_use]
+    pub fn params(&self) -> &LyapunovParams {
+        &self.params
+    }
+
+    /// The actuator limit, if any.
+    #[must_use]
+    pub fn limit(&self) -> Option<&ActuatorLimit> {
+        self.limit.as_ref()
+    }
+
     /// The reference elements `Delta_r` and their rate, for the target state and the
     /// reference point.
     ///

@@ -171,6 +171,71 @@ pub trait Controller {
     }
 }
 
+/// Either controller behind one type, for code that chooses the law at run time (the
+/// scenario layer, the CLI, the Python package). Every call delegates.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AnyController {
+    /// The predefined-time sliding mode controller.
+    Ptsmc(Ptsmc),
+    /// The Lyapunov MEE controller.
+    Lyapunov(Lyapunov),
+}
+
+impl AnyController {
+    /// The actuator limit, if any.
+    #[must_use]
+    pub fn limit(&self) -> Option<&ActuatorLimit> {
+        match self {
+            Self::Ptsmc(c) => c.limit(),
+            Self::Lyapunov(c) => c.limit(),
+        }
+    }
+
+    /// `"ptsmc"` or `"lyapunov"` (the scenario file's `controller.kind`).
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Ptsmc(_) => "ptsmc",
+            Self::Lyapunov(_) => "lyapunov",
+        }
+    }
+}
+
+impl Controller for AnyController {
+    fn step(&mut self, input: &ControlInput) -> Result<ControlOutput, ControlError> {
+        match self {
+            Self::Ptsmc(c) => c.step(input),
+            Self::Lyapunov(c) => c.step(input),
+        }
+    }
+
+    fn reference(&self) -> &Reference {
+        match self {
+            Self::Ptsmc(c) => c.reference(),
+            Self::Lyapunov(c) => c.reference(),
+        }
+    }
+
+    fn guarantee_time_s(&self) -> Option<f64> {
+        match self {
+            Self::Ptsmc(c) => c.guarantee_time_s(),
+            Self::Lyapunov(c) => c.guarantee_time_s(),
+        }
+    }
+}
+
+impl From<Ptsmc> for AnyController {
+    fn from(c: Ptsmc) -> Self {
+        Self::Ptsmc(c)
+    }
+}
+
+impl From<Lyapunov> for AnyController {
+    fn from(c: Lyapunov) -> Self {
+        Self::Lyapunov(c)
+    }
+}
+
 /// Checks a measured mass.
 pub(crate) fn check_mass(mass_kg: f64) -> Result<f64, ControlError> {
     if mass_kg.is_finite() && mass_kg > 0.0 {
