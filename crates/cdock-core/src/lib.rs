@@ -41,6 +41,7 @@
 //! | MODEL 2, 5: propagation, staging events | RK4; adaptive DOPRI5 with dense output and reset after impulses; event location | [`integrate`] |
 //! | MODEL 5, 11 | closed-loop run: ZOH control, separations, docking/collision events | `sim` (feature `alloc`) |
 //! | MODEL 12 | the demo scenario | `demo` (feature `alloc`) |
+//! | MODEL 1-9, 11-12: every parameter from a file | TOML scenario spec, validation with key paths, build into `SimConfig` + controller | `scenario` (feature `scenario`) |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![cfg_attr(
     not(test),
@@ -68,6 +69,8 @@ pub mod integrate;
 pub mod math;
 pub mod orbit;
 pub mod perturbation;
+#[cfg(feature = "scenario")]
+pub mod scenario;
 #[cfg(feature = "alloc")]
 pub mod sim;
 pub mod staging;

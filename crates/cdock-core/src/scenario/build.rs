@@ -1,0 +1,865 @@
+//! From a [`Scenario`] to the runtime objects: [`SimConfig`] and an [`AnyController`].
+//!
+//! Every value goes through the core's validating constructors; their typed errors are
+//! mapped to the key that holds the value ([`ScenarioError::out_of_range`]). The build
+//! also runs the pre-flight check of MODEL.md section 9: the closed-form demand at
+//! `t = 0` against the actuator authority.
+
+use core::f64::consts::PI;
+
+use nalgebra::{SVector, Vector3, Vector6};
+
+use super::spec::{
+    ActuatorSpec, ApproachKind, AtmosphereKind, ControllerKind, CraftPerturbationsSpec,
+    DEFAULT_STAGE_INTERVAL_S, DirectionKind, IntegratorSpec, LYAPUNOV_DEFAULT_DURATION_S,
+    LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind, Scenario,
+};
+use super::{ErrorKind, ScenarioError};
+use crate::control::{
+    ActuatorLimit, AnyController, Approach, ControlError, Controller, DockingGeometry, Lyapunov,
+    LyapunovParams, PhiError, PhiParams, Ptsmc, PtsmcParams, Reference, ReferenceError,
+};
+use crate::integrate::{AbsTol, AdaptiveSettings, IntegrateError};
+use crate::orbit::frames::{RelativeState, chaser_from_lvlh};
+use crate::orbit::{ClassicalElements, Mee, OrbitError};
+use crate::perturbation::{
+    Atmosphere, AtmosphereLayer, BoundedDisturbance, DisturbanceParams, ExponentialDrag, J2Gravity,
+    PerturbationError, PerturbationSet, SolarRadiationPressure,
+};
+use crate::sim::{DockingTolerance, STATE_DIM, SimConfig, SimError, Staging};
+use crate::staging::{
+    SeparationDirection, StageSchedule, StagingError, interval_from_mission_duration,
+};
+use crate::thruster::{Electrospray, Polarity, ThrusterError};
+
+/// The closed-form demand at `t = 0` against the actuator authority (MODEL.md section 9).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AuthorityCheck {
+    /// `gamma + (L/(tau T2)) |Phi_2(z0)|` for the initial scaled error, m/s^2 (the drift
+    /// compensation, zero at rest on V-bar, is not included).
+    pub initial_demand_mps2: f64,
+    /// Smallest per-axis authority at the initial mass, m/s^2 (`None`: no limit).
+    pub authority_mps2: Option<f64>,
+    /// Whether the demand exceeds the authority (the run will saturate at the start).
+    pub exceeded: bool,
+}
+
+/// A validated scenario: what [`crate::sim::simulate`] takes, and what to tell the user
+/// before the run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Built {
+    /// The run settings.
+    pub config: SimConfig,
+    /// The controller, with its actuator limit.
+    pub controller: AnyController,
+    /// The actuator limit (also inside the controller).
+    pub limit: Option<ActuatorLimit>,
+    /// The pre-flight check (PTSMC only).
+    pub authority: Option<AuthorityCheck>,
+    /// Things the user should know before running (loud, but not errors).
+    pub warnings: Vec<String>,
+}
+
+fn oor(path: &str) -> impl Fn(crate::Error) -> ScenarioError + '_ {
+    move |e| ScenarioError::out_of_range(path, e)
+}
+
+fn finite3(path: &str, name: &'static str, v: &[f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
+    for x in v {
+        if !x.is_finite() {
+            return Err(ScenarioError::out_of_range(
+                path,
+                OrbitError::NonFinite { name, value: *x },
+            ));
+        }
+    }
+    Ok(Vector3::from(*v))
+}
+
+fn missing(path: &str, why: &str) -> ScenarioError {
+    ScenarioError::new(ErrorKind::MissingKey, path, format!("missing: {why}"))
+}
+
+fn conflict(path: &str, why: &str) -> ScenarioError {
+    ScenarioError::new(ErrorKind::Conflict, path, why.to_owned())
+}
+
+fn deg(x: f64) -> f64 {
+    x * PI / 180.0
+}
+
+impl Scenario {
+    /// Validates the scenario and builds the runtime objects.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] naming the key (no location: see [`Scenario::from_toml_str`]).
+    pub fn build(&self) -> Result<Built, ScenarioError> {
+        if self.allocation.is_some() {
+            return Err(ScenarioError::new(
+                ErrorKind::NotImplemented,
+                "allocation",
+                "the [allocation] section (voltages, currents, charge guns, Coulomb model) is reserved and not implemented yet",
+            ));
+        }
+        if let Some(name) = &self.name {
+            let ok = !name.is_empty()
+                && name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+                && !name.starts_with('.');
+            if !ok {
+                return Err(ScenarioError::new(
+                    ErrorKind::OutOfRange,
+                    "name",
+                    format!("name {name:?} is not a valid folder name"),
+                ));
+            }
+        }
+        let mu = self.orbit.mu_m3_s2;
+        if !(mu.is_finite() && mu > 0.0) {
+            return Err(ScenarioError::out_of_range(
+                "orbit.mu_m3_s2",
+                OrbitError::NonPositiveMu { mu_m3_s2: mu },
+            ));
+        }
+        let target = self.target_mee()?;
+
+        // Chaser initial state, from its offset in target LVLH.
+        let offset = finite3(
+            "chaser.offset_lvlh_m",
+            "chaser offset (m, target LVLH)",
+            &self.chaser.offset_lvlh_m,
+        )?;
+        let velocity = finite3(
+            "chaser.velocity_lvlh_mps",
+            "chaser velocity (m/s, target LVLH)",
+            &self.chaser.velocity_lvlh_mps,
+        )?;
+        let rel = RelativeState {
+            position_m: offset,
+            velocity_mps: velocity,
+        };
+        let target_state = target
+            .to_cartesian(mu)
+            .map_err(|e| oor("orbit")(e.into()))?;
+        let chaser = chaser_from_lvlh(&target_state, &rel)
+            .and_then(|s| Mee::from_cartesian(&s, mu))
+            .map_err(|e| oor("chaser.velocity_lvlh_mps")(e.into()))?;
+
+        let reference = self.reference(offset)?;
+        let geometry = *reference.geometry();
+        let contact = geometry.contact_distance_m();
+        if offset.norm() <= contact {
+            return Err(ScenarioError::out_of_range(
+                "chaser.offset_lvlh_m",
+                SimError::BadSetting {
+                    name: "initial centre distance",
+                    value: offset.norm(),
+                    unit: "m",
+                    range: "> R_t + R_c (spheres may not intersect)",
+                },
+            ));
+        }
+
+        let m0 = self.chaser.mass_kg;
+        let staging = self.staging(m0)?;
+        let limit = self.limit()?;
+        let (controller, authority, mut warnings) =
+            self.controller(mu, &reference, offset, limit, m0)?;
+
+        let target_perturbations = craft_perturbations(
+            &self.perturbations.target,
+            "perturbations.target",
+            mu,
+            self.target.mass_kg,
+            "target.mass_kg",
+            geometry.radius_target_m(),
+        )?;
+        let chaser_perturbations = craft_perturbations(
+            &self.perturbations.chaser,
+            "perturbations.chaser",
+            mu,
+            m0,
+            "chaser.mass_kg",
+            geometry.radius_chaser_m(),
+        )?;
+
+        let sim = &self.simulation;
+        let duration_s = match (sim.duration_s, controller.guarantee_time_s()) {
+            (Some(d), _) => d,
+            (None, Some(t)) => t,
+            (None, None) => LYAPUNOV_DEFAULT_DURATION_S,
+        };
+        let config = SimConfig {
+            mu_m3_s2: mu,
+            target,
+            chaser,
+            target_perturbations,
+            chaser_perturbations,
+            chaser_mass_kg: staging.map_or(m0, |s| s.schedule.initial_mass_kg()),
+            staging,
+            control_period_s: sim.control_period_s,
+            duration_s,
+            docking: DockingTolerance {
+                position_m: sim.position_tolerance_m,
+                velocity_mps: sim.velocity_tolerance_mps,
+            },
+            integrator: integrator(&sim.integrator)?,
+            record_every: sim.record_every,
+        };
+        config.validate().map_err(|e| {
+            let path = match e {
+                SimError::BadSetting { name, .. } => match name {
+                    "mu" => "orbit.mu_m3_s2",
+                    "chaser mass" => "chaser.mass_kg",
+                    "control period" => "simulation.control_period_s",
+                    "duration" => "simulation.duration_s",
+                    "docking position tolerance" => "simulation.position_tolerance_m",
+                    "docking velocity tolerance" => "simulation.velocity_tolerance_mps",
+                    "record_every" => "simulation.record_every",
+                    "separation speed" => "staging.v_sep_mps",
+                    _ => "simulation",
+                },
+                _ => "simulation",
+            };
+            ScenarioError::out_of_range(path, e)
+        })?;
+        if let Some(check) = authority {
+            if check.exceeded {
+                warnings.push(format!(
+                    "the closed-form demand at t = 0, {:.3e} m/s^2, exceeds the actuator authority {:.3e} m/s^2 (smallest axis at m_0): the run will saturate, the T1 + T2 guarantee is void and the run may diverge; lengthen controller.ptsmc.t1_s / t2_s or raise the authority",
+                    check.initial_demand_mps2,
+                    check.authority_mps2.unwrap_or(f64::INFINITY)
+                ));
+            }
+        }
+        Ok(Built {
+            config,
+            controller,
+            limit,
+            authority,
+            warnings,
+        })
+    }
+
+    fn target_mee(&self) -> Result<Mee, ScenarioError> {
+        match (&self.orbit.classical, &self.orbit.mee) {
+            (Some(_), Some(_)) => Err(conflict(
+                "orbit.mee",
+                "give either [orbit.classical] or [orbit.mee], not both",
+            )),
+            (classical, None) => {
+                let c = classical.unwrap_or_default();
+                let p = "orbit.classical";
+                let key = |e: &OrbitError| match e {
+                    OrbitError::NonPositiveSemiMajorAxis { .. } => "a_m",
+                    OrbitError::NotClosed { .. } => "e",
+                    OrbitError::InclinationOutOfRange { .. } => "inclination_deg",
+                    OrbitError::NonFinite { name, .. } => match *name {
+                        "a (m)" => "a_m",
+                        "e" => "e",
+                        "i (rad)" => "inclination_deg",
+                        "RAAN (rad)" => "raan_deg",
+                        "argp (rad)" => "argp_deg",
+                        _ => "true_anomaly_deg",
+                    },
+                    _ => "a_m",
+                };
+                ClassicalElements::try_new(
+                    c.a_m,
+                    c.e,
+                    deg(c.inclination_deg),
+                    deg(c.raan_deg),
+                    deg(c.argp_deg),
+                    deg(c.true_anomaly_deg),
+                )
+                .and_then(|coe| Mee::from_classical(&coe))
+                .map_err(|e| ScenarioError::out_of_range(format!("{p}.{}", key(&e)), e))
+            }
+            (None, Some(m)) => {
+                let key = |e: &OrbitError| match e {
+                    OrbitError::NonPositiveSemiLatusRectum { .. } => "p_m",
+                    OrbitError::NotClosed { .. } => {
+                        if m.f.abs() >= m.g.abs() {
+                            "f"
+                        } else {
+                            "g"
+                        }
+                    }
+                    OrbitError::NonFinite { name, .. } => match *name {
+                        "p (m)" => "p_m",
+                        "f" => "f",
+                        "g" => "g",
+                        "h" => "h",
+                        "k" => "k",
+                        _ => "l_deg",
+                    },
+                    _ => "p_m",
+                };
+                Mee::try_new(m.p_m, m.f, m.g, m.h, m.k, deg(m.l_deg))
+                    .map_err(|e| ScenarioError::out_of_range(format!("orbit.mee.{}", key(&e)), e))
+            }
+        }
+    }
+
+    fn reference(&self, offset: Vector3<f64>) -> Result<Reference, ScenarioError> {
+        let g = &self.geometry;
+        let axis = Vector3::from(g.docking_axis_lvlh);
+        let geometry =
+            DockingGeometry::try_new(g.radius_target_m, g.radius_chaser_m, g.margin_m, axis)
+                .map_err(|e| {
+                    let key = match e {
+                        ReferenceError::BadLength { name, .. } => match name {
+                            "target radius R_t" => "radius_target_m",
+                            "chaser radius R_c" => "radius_chaser_m",
+                            _ => "margin_m",
+                        },
+                        _ => "docking_axis_lvlh",
+                    };
+                    ScenarioError::out_of_range(format!("geometry.{key}"), ControlError::from(e))
+                })?;
+        let approach = match g.approach {
+            ApproachKind::Hold => Approach::Hold,
+            ApproachKind::Glide => Approach::Glide {
+                start_lvlh_m: g.glide_start_lvlh_m.map_or(offset, Vector3::from),
+                duration_s: g.glide_duration_s.ok_or_else(|| {
+                    missing(
+                        "geometry.glide_duration_s",
+                        "required when geometry.approach = \"glide\"",
+                    )
+                })?,
+            },
+        };
+        Reference::try_new(geometry, approach).map_err(|e| {
+            let key = match e {
+                ReferenceError::BadDuration { .. } => "glide_duration_s",
+                _ => "glide_start_lvlh_m",
+            };
+            ScenarioError::out_of_range(format!("geometry.{key}"), ControlError::from(e))
+        })
+    }
+
+    fn staging(&self, m0: f64) -> Result<Option<Staging>, ScenarioError> {
+        let s = &self.staging;
+        if s.separations == 0 {
+            return Ok(None);
+        }
+        let (interval, interval_key) = match (s.interval_s, s.mission_duration_s) {
+            (Some(_), Some(_)) => {
+                return Err(conflict(
+                    "staging.mission_duration_s",
+                    "give either staging.interval_s or staging.mission_duration_s, not both",
+                ));
+            }
+            (Some(t), None) => (t, "staging.interval_s"),
+            (None, Some(d)) => (
+                interval_from_mission_duration(d, s.separations)
+                    .map_err(|e| oor("staging.mission_duration_s")(e.into()))?,
+                "staging.mission_duration_s",
+            ),
+            (None, None) => (DEFAULT_STAGE_INTERVAL_S, "staging.interval_s"),
+        };
+        let staging_key = |e: &StagingError| match e {
+            StagingError::NonPositiveMass { name, .. } if name.starts_with("initial") => {
+                "chaser.mass_kg"
+            }
+            StagingError::NonFinite(n) if n.name.starts_with("initial") => "chaser.mass_kg",
+            StagingError::NonPositiveInterval { .. } => interval_key,
+            StagingError::NonFinite(n) if n.name.starts_with("stage interval") => interval_key,
+            StagingError::NegativePropellant { .. } => "staging.propellant_budget_kg",
+            StagingError::NonFinite(n) if n.name.starts_with("propellant") => {
+                "staging.propellant_budget_kg"
+            }
+            StagingError::FinalMassNonPositive { .. } if s.propellant_budget_kg.is_some() => {
+                "staging.propellant_budget_kg"
+            }
+            _ => "staging.stage_mass_kg",
+        };
+        let mut schedule = StageSchedule::try_new(m0, s.stage_mass_kg, interval, s.separations)
+            .map_err(|e| ScenarioError::out_of_range(staging_key(&e), e))?;
+        if let Some(budget) = s.propellant_budget_kg {
+            schedule = schedule
+                .with_propellant_budget(budget)
+                .map_err(|e| ScenarioError::out_of_range(staging_key(&e), e))?;
+        }
+        let direction = match s.direction {
+            DirectionKind::AwayFromTarget => SeparationDirection::AwayFromTarget,
+            DirectionKind::Fixed => {
+                let d = s.direction_rtn.ok_or_else(|| {
+                    missing(
+                        "staging.direction_rtn",
+                        "required when staging.direction = \"fixed\"",
+                    )
+                })?;
+                SeparationDirection::fixed(Vector3::from(d))
+                    .map_err(|e| oor("staging.direction_rtn")(e.into()))?
+            }
+        };
+        Ok(Some(Staging {
+            schedule,
+            v_sep_mps: s.v_sep_mps,
+            direction,
+        }))
+    }
+
+    fn limit(&self) -> Result<Option<ActuatorLimit>, ScenarioError> {
+        let ActuatorSpec {
+            limit,
+            force_max_n,
+            thrusters: t,
+        } = &self.actuator;
+        match limit {
+            LimitKind::None => Ok(None),
+            LimitKind::Force => {
+                let f = force_max_n.ok_or_else(|| {
+                    missing(
+                        "actuator.force_max_n",
+                        "required when actuator.limit = \"force\"",
+                    )
+                })?;
+                ActuatorLimit::try_new(Vector3::from(f))
+                    .map(Some)
+                    .map_err(|e| oor("actuator.force_max_n")(e.into()))
+            }
+            LimitKind::Thrusters => {
+                let key = |e: &ThrusterError| match e {
+                    ThrusterError::NonPositiveMaxCurrent { .. } => "current_max_a",
+                    ThrusterError::NonPositiveExtractionVoltage { .. } => "v_th_v",
+                    ThrusterError::NonPositiveSpecificCharge { .. } => "q_over_m_c_per_kg",
+                    ThrusterError::NonFinite(n) => match n.name {
+                        "I_max (A)" => "current_max_a",
+                        "V_th (V)" => "v_th_v",
+                        "q/m (C/kg)" => "q_over_m_c_per_kg",
+                        _ => "chaser_voltage_v",
+                    },
+                    _ => "chaser_voltage_v",
+                };
+                let err = |e: ThrusterError| {
+                    ScenarioError::out_of_range(format!("actuator.thrusters.{}", key(&e)), e)
+                };
+                let [thruster, ..] =
+                    Electrospray::six_axis(t.current_max_a, t.v_th_v, t.q_over_m_c_per_kg)
+                        .map_err(err)?;
+                // The boosted polarity: the craft's potential speeds its ions up.
+                let mut thrust_n = 0.0_f64;
+                for polarity in [Polarity::Positive, Polarity::Negative] {
+                    let out = thruster
+                        .output(polarity, t.current_max_a, t.chaser_voltage_v)
+                        .map_err(err)?;
+                    thrust_n = thrust_n.max(out.thrust_n);
+                }
+                ActuatorLimit::try_new(Vector3::repeat(thrust_n))
+                    .map(Some)
+                    .map_err(|e| oor("actuator.thrusters")(e.into()))
+            }
+        }
+    }
+
+    fn controller(
+        &self,
+        orbit_mu: f64,
+        reference: &Reference,
+        offset: Vector3<f64>,
+        limit: Option<ActuatorLimit>,
+        m0: f64,
+    ) -> Result<(AnyController, Option<AuthorityCheck>, Vec<String>), ScenarioError> {
+        let mut warnings = Vec::new();
+        match self.controller.kind {
+            ControllerKind::Ptsmc => {
+                let s = &self.controller.ptsmc;
+                let p = "controller.ptsmc";
+                let phi = |m: f64, q: f64, mk: &str, qk: &str| {
+                    PhiParams::try_new(m, q, s.phi_radius).map_err(|e| {
+                        let key = match e {
+                            PhiError::MOutOfRange { .. } => mk,
+                            PhiError::QOutOfRange { .. } => qk,
+                            _ => "phi_radius",
+                        };
+                        ScenarioError::out_of_range(format!("{p}.{key}"), ControlError::from(e))
+                    })
+                };
+                let phi1 = phi(s.m1, s.q1, "m1", "q1")?;
+                phi(s.m2, s.q2, "m2", "q2")?;
+                let rho_r0 = reference.at(0.0).position_m;
+                let initial_error_m = (offset - rho_r0).norm();
+                let dock = reference.geometry().docking_point_m();
+                let mut params = PtsmcParams {
+                    t1_s: s.t1_s,
+                    t2_s: s.t2_s,
+                    m1: s.m1,
+                    q1: s.q1,
+                    m2: s.m2,
+                    q2: s.q2,
+                    length_scale_m: s.length_scale_m.unwrap_or((offset - dock).norm()),
+                    time_scale_s: 0.0,
+                    gamma_mps2: s.gamma_mps2,
+                    boundary_layer: s.boundary_layer,
+                    phi_radius: s.phi_radius,
+                    mu_m3_s2: s.mu_m3_s2.unwrap_or(orbit_mu),
+                };
+                params.time_scale_s = s.time_scale_s.unwrap_or(params.default_time_scale_s());
+                let ctrl = Ptsmc::try_new(params, *reference, limit).map_err(|e| {
+                    let key = match e {
+                        ControlError::BadParameter { name, .. } => match name {
+                            "T1" => "t1_s",
+                            "T2" => "t2_s",
+                            "length scale" => "length_scale_m",
+                            "time scale tau" => {
+                                if s.time_scale_s.is_some() {
+                                    "time_scale_s"
+                                } else {
+                                    "t1_s"
+                                }
+                            }
+                            "gamma" => "gamma_mps2",
+                            "boundary layer" => "boundary_layer",
+                            "mu" => "mu_m3_s2",
+                            _ => "",
+                        },
+                        _ => "",
+                    };
+                    let path = if key.is_empty() {
+                        p.to_owned()
+                    } else {
+                        format!("{p}.{key}")
+                    };
+                    ScenarioError::out_of_range(path, e)
+                })?;
+                if phi1.mq() > 0.5 + 1e-12 {
+                    warnings.push(format!(
+                        "controller.ptsmc: m1 q1 = {} > 1/2: the control is unbounded at the settling instant (MODEL.md section 8)",
+                        phi1.mq()
+                    ));
+                }
+                let xi0 = initial_error_m / params.length_scale_m;
+                let a0 = ctrl.initial_demand_mps2(xi0).map_err(|e| {
+                    let mut err = ScenarioError::out_of_range(p, e);
+                    err.message = format!(
+                        "the demand at t = 0 overflows exp() in Phi at these gains ({}); check t1_s, t2_s, length_scale_m and time_scale_s",
+                        err.message
+                    );
+                    err
+                })?;
+                let authority = limit.map(|l| l.force_max_n().min() / m0);
+                let check = AuthorityCheck {
+                    initial_demand_mps2: a0,
+                    authority_mps2: authority,
+                    exceeded: authority.is_some_and(|a| a0 > a),
+                };
+                Ok((AnyController::Ptsmc(ctrl), Some(check), warnings))
+            }
+            ControllerKind::Lyapunov => {
+                let s = &self.controller.lyapunov;
+                let p = "controller.lyapunov";
+                let (gains, key) = match (s.time_constant_s, s.gains_per_s) {
+                    (Some(_), Some(_)) => {
+                        return Err(conflict(
+                            "controller.lyapunov.gains_per_s",
+                            "give either time_constant_s or gains_per_s, not both",
+                        ));
+                    }
+                    (None, Some(g)) => (Vector6::from(g), "gains_per_s"),
+                    (t, None) => {
+                        let tc = t.unwrap_or(LYAPUNOV_DEFAULT_TIME_CONSTANT_S);
+                        if !(tc.is_finite() && tc > 0.0) {
+                            return Err(ScenarioError::out_of_range(
+                                format!("{p}.time_constant_s"),
+                                ControlError::BadParameter {
+                                    name: "Lyapunov time constant",
+                                    value: tc,
+                                    unit: "s",
+                                    range: "> 0",
+                                },
+                            ));
+                        }
+                        (Vector6::repeat(1.0 / tc), "time_constant_s")
+                    }
+                };
+                let params = LyapunovParams {
+                    gain_inv_s: gains,
+                    mu_m3_s2: s.mu_m3_s2.unwrap_or(orbit_mu),
+                };
+                let ctrl = Lyapunov::try_new(params, *reference, limit).map_err(|e| {
+                    let key = match e {
+                        ControlError::BadParameter { name: "mu", .. } => "mu_m3_s2",
+                        _ => key,
+                    };
+                    ScenarioError::out_of_range(format!("{p}.{key}"), e)
+                })?;
+                Ok((AnyController::Lyapunov(ctrl), None, warnings))
+            }
+        }
+    }
+}
+
+fn craft_perturbations(
+    spec: &CraftPerturbationsSpec,
+    prefix: &str,
+    orbit_mu: f64,
+    mass_kg: f64,
+    mass_key: &str,
+    radius_m: f64,
+) -> Result<PerturbationSet, ScenarioError> {
+    // `key` is relative to `prefix`, except the craft's mass, which lives elsewhere.
+    let at = |key: &str, e: PerturbationError| {
+        let path = if key == mass_key {
+            key.to_owned()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        ScenarioError::out_of_range(path, e)
+    };
+    let mut set = PerturbationSet::default();
+    let j = &spec.j2;
+    if j.enabled {
+        let j2 = J2Gravity {
+            mu_m3_s2: j.mu_m3_s2.unwrap_or(orbit_mu),
+            j2: j.j2,
+            r_eq_m: j.r_eq_m,
+        };
+        j2.validate().map_err(|e| {
+            let key = match &e {
+                PerturbationError::Orbit(_) => "j2.mu_m3_s2",
+                PerturbationError::NonFinite { name, .. } if name.starts_with("J2") => "j2.j2",
+                _ => "j2.r_eq_m",
+            };
+            at(key, e)
+        })?;
+        set.j2 = Some(j2);
+    }
+    let area = |a: Option<f64>| a.unwrap_or(PI * radius_m * radius_m);
+    let d = &spec.drag;
+    if d.enabled {
+        let atmosphere = match d.atmosphere {
+            AtmosphereKind::Vallado => Atmosphere::ValladoTable,
+            AtmosphereKind::SingleLayer => {
+                let need = |v: Option<f64>, key: &str| {
+                    v.ok_or_else(|| {
+                        missing(
+                            &format!("{prefix}.drag.{key}"),
+                            "required when atmosphere = \"single_layer\"",
+                        )
+                    })
+                };
+                Atmosphere::SingleLayer(AtmosphereLayer {
+                    base_altitude_m: need(d.layer_base_altitude_m, "layer_base_altitude_m")?,
+                    density_kg_m3: need(d.layer_density_kg_m3, "layer_density_kg_m3")?,
+                    scale_height_m: need(d.layer_scale_height_m, "layer_scale_height_m")?,
+                })
+            }
+        };
+        let drag = ExponentialDrag {
+            drag_coefficient: d.drag_coefficient,
+            area_m2: area(d.area_m2),
+            mass_kg,
+            atmosphere,
+            earth_rate_rad_s: d.earth_rate_rad_s,
+        };
+        drag.validate().map_err(|e| {
+            let key = match &e {
+                PerturbationError::NonPositiveDragCoefficient { .. } => "drag.drag_coefficient",
+                PerturbationError::NonPositiveArea { .. } => "drag.area_m2",
+                PerturbationError::NonPositiveMass { .. } => mass_key,
+                PerturbationError::NonFinite { name, .. }
+                | PerturbationError::NonPositive { name, .. } => match *name {
+                    "base altitude h0 (m)" => "drag.layer_base_altitude_m",
+                    "base density rho0 (kg/m^3)" => "drag.layer_density_kg_m3",
+                    "scale height H (m)" => "drag.layer_scale_height_m",
+                    _ => "drag.earth_rate_rad_s",
+                },
+                _ => "drag",
+            };
+            at(key, e)
+        })?;
+        set.drag = Some(drag);
+    }
+    let s = &spec.srp;
+    if s.enabled {
+        let srp = SolarRadiationPressure {
+            reflectivity: s.reflectivity,
+            area_m2: area(s.area_m2),
+            mass_kg,
+            pressure_n_m2: s.pressure_n_m2,
+            sun_direction_eci: Vector3::from(s.sun_direction_eci),
+            cylindrical_shadow: s.cylindrical_shadow,
+        };
+        srp.validate().map_err(|e| {
+            let key = match &e {
+                PerturbationError::ReflectivityOutOfRange { .. } => "srp.reflectivity",
+                PerturbationError::NonPositiveArea { .. } => "srp.area_m2",
+                PerturbationError::NonPositiveMass { .. } => mass_key,
+                PerturbationError::NonPositive { .. } => "srp.pressure_n_m2",
+                PerturbationError::NonFinite { name, .. } if name.starts_with("radiation") => {
+                    "srp.pressure_n_m2"
+                }
+                _ => "srp.sun_direction_eci",
+            };
+            at(key, e)
+        })?;
+        set.srp = Some(srp);
+    }
+    let w = &spec.disturbance;
+    if w.enabled {
+        let params = DisturbanceParams {
+            seed: w.seed,
+            bound_m_s2: w.bound_mps2,
+            f_min_hz: w.f_min_hz,
+            f_max_hz: w.f_max_hz,
+        };
+        let dist = BoundedDisturbance::try_new(&params).map_err(|e| {
+            let key = match &e {
+                PerturbationError::InvalidBand { f_min_hz, .. } => {
+                    if f_min_hz.is_finite() && *f_min_hz > 0.0 {
+                        "disturbance.f_max_hz"
+                    } else {
+                        "disturbance.f_min_hz"
+                    }
+                }
+                _ => "disturbance.bound_mps2",
+            };
+            at(key, e)
+        })?;
+        set.disturbance = Some(dist);
+    }
+    Ok(set)
+}
+
+fn integrator(s: &IntegratorSpec) -> Result<AdaptiveSettings<STATE_DIM>, ScenarioError> {
+    let (p, e, dv) = (s.atol_p_m, s.atol_elements, s.atol_delta_v_mps);
+    let atol = AbsTol::PerComponent(SVector::<f64, STATE_DIM>::from_column_slice(&[
+        p, e, e, e, e, e, p, e, e, e, e, e, dv,
+    ]));
+    let settings = AdaptiveSettings {
+        rtol: s.rtol,
+        atol,
+        h_initial_s: s.h_initial_s,
+        h_min_s: s.h_min_s,
+        h_max_s: s.h_max_s,
+        max_steps: s.max_steps,
+        safety: s.safety,
+        factor_min: s.factor_min,
+        factor_max: s.factor_max,
+        beta: s.beta,
+    };
+    settings.validate().map_err(|err| {
+        let key = match err {
+            IntegrateError::InvalidRelTol { .. } => "rtol",
+            IntegrateError::InvalidAbsTol { index, .. } => match index {
+                0 | 6 => "atol_p_m",
+                12 => "atol_delta_v_mps",
+                _ => "atol_elements",
+            },
+            IntegrateError::InvalidInitialStep { .. } => "h_initial_s",
+            IntegrateError::InvalidStepBounds { h_min_s, .. } => {
+                if h_min_s.is_finite() && h_min_s >= 0.0 {
+                    "h_max_s"
+                } else {
+                    "h_min_s"
+                }
+            }
+            IntegrateError::ZeroMaxSteps => "max_steps",
+            IntegrateError::InvalidSafety { .. } => "safety",
+            IntegrateError::InvalidStepFactors { factor_min, .. } => {
+                if factor_min > 0.0 && factor_min < 1.0 {
+                    "factor_max"
+                } else {
+                    "factor_min"
+                }
+            }
+            _ => "beta",
+        };
+        ScenarioError::out_of_range(format!("simulation.integrator.{key}"), err)
+    })?;
+    Ok(settings)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::demo::demo;
+    use crate::scenario::DEMO_TOML;
+
+    /// `scenarios/demo.toml` and `demo()` are the same scenario, bit for bit: the two
+    /// cannot drift.
+    #[test]
+    fn demo_toml_builds_exactly_the_demo() {
+        let d = demo().unwrap();
+        let built = Scenario::from_toml_str(DEMO_TOML).unwrap().build().unwrap();
+        assert_eq!(built.config, d.config);
+        assert_eq!(built.limit, Some(d.limit));
+        assert_eq!(
+            built.controller,
+            AnyController::Ptsmc(d.controller(true).unwrap())
+        );
+        match &built.controller {
+            AnyController::Ptsmc(c) => assert_eq!(*c.params(), d.ptsmc),
+            AnyController::Lyapunov(_) => panic!("the demo is PTSMC"),
+        }
+        assert_eq!(*built.controller.reference(), d.reference);
+        assert!(built.warnings.is_empty(), "{:?}", built.warnings);
+        let check = built.authority.unwrap();
+        assert!(!check.exceeded);
+    }
+
+    /// The defaults are the demo too: an empty file builds the same objects.
+    #[test]
+    fn an_empty_scenario_is_the_demo() {
+        let d = demo().unwrap();
+        let built = Scenario::from_toml_str("").unwrap().build().unwrap();
+        assert_eq!(built.config, d.config);
+        assert_eq!(
+            built.controller,
+            AnyController::Ptsmc(d.controller(true).unwrap())
+        );
+    }
+
+    #[test]
+    fn out_of_range_values_name_their_key() {
+        for (text, path) in [
+            ("[orbit.classical]\ne = 1.0", "orbit.classical.e"),
+            (
+                "[orbit.classical]\ninclination_deg = 180.0",
+                "orbit.classical.inclination_deg",
+            ),
+            ("[chaser]\nmass_kg = -1.0", "chaser.mass_kg"),
+            ("[controller.ptsmc]\nt1_s = 0.0", "controller.ptsmc.t1_s"),
+            ("[controller.ptsmc]\nq1 = 2.0", "controller.ptsmc.q1"),
+            ("[staging]\nstage_mass_kg = 60.0", "staging.stage_mass_kg"),
+            ("[simulation]\nrecord_every = 0", "simulation.record_every"),
+            (
+                "[simulation.integrator]\nrtol = 2.0",
+                "simulation.integrator.rtol",
+            ),
+            (
+                "[perturbations.chaser.srp]\nenabled = true\nreflectivity = 3.0",
+                "perturbations.chaser.srp.reflectivity",
+            ),
+            (
+                "[target]\nmass_kg = 0.0\n[perturbations.target.drag]\nenabled = true",
+                "target.mass_kg",
+            ),
+            (
+                "[chaser]\noffset_lvlh_m = [0.0, -1.5, 0.0]",
+                "chaser.offset_lvlh_m",
+            ),
+            ("[actuator]\nlimit = \"force\"", "actuator.force_max_n"),
+            (
+                "[orbit.mee]\np_m = 1.0\nf = 0.0\ng = 0.0\nh = 0.0\nk = 0.0\nl_deg = 0.0\n[orbit.classical]\n",
+                "orbit.mee",
+            ),
+        ] {
+            let err = Scenario::from_toml_str(text).unwrap_err();
+            assert_eq!(err.path, path, "{text}: {err}");
+            assert!(err.location.is_some(), "{text}: {err}");
+        }
+    }
+
+    #[test]
+    fn lyapunov_and_mee_scenarios_build() {
+        let text = "[orbit.mee]\np_m = 42164e3\nf = 0.0\ng = 0.0\nh = 0.0\nk = 0.0\nl_deg = 10.0\n[controller]\nkind = \"lyapunov\"\n[controller.lyapunov]\ntime_constant_s = 1000.0\n";
+        let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
+        assert!(matches!(built.controller, AnyController::Lyapunov(_)));
+        assert_eq!(built.config.duration_s, LYAPUNOV_DEFAULT_DURATION_S);
+        assert!(built.authority.is_none());
+    }
+}
