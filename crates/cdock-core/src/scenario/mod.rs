@@ -24,11 +24,6 @@
 //! assert_eq!(err.location.unwrap().line, 2);
 //! ```
 
-// A `ScenarioError` carries its whole context (path, location, expectation, suggestion,
-// the core's error) so that one value tells the user everything; it is built once, on
-// the cold path, so its size does not matter.
-#![allow(clippy::result_large_err)]
-
 pub mod build;
 pub mod spec;
 
@@ -86,10 +81,16 @@ impl Location {
     }
 }
 
-/// An invalid scenario: where, which key, what is wrong and what was expected.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+/// An invalid scenario: where, which key, what is wrong and what was expected. The
+/// details are boxed (the error stays one pointer wide in `Result`s) and read through
+/// `Deref`: `err.path`, `err.location`, ...
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioError(Box<ErrorDetail>);
+
+/// The details of a [`ScenarioError`].
+#[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
-pub struct ScenarioError {
+pub struct ErrorDetail {
     /// What kind of problem.
     pub kind: ErrorKind,
     /// Dotted key path (`orbit.classical.e`); empty when the error is not about one key.
@@ -103,8 +104,29 @@ pub struct ScenarioError {
     /// The nearest valid key or choice, for a misspelt one.
     pub suggestion: Option<String>,
     /// The core's validation error behind an out-of-range value.
-    #[source]
     pub source: Option<crate::Error>,
+}
+
+impl core::ops::Deref for ScenarioError {
+    type Target = ErrorDetail;
+    fn deref(&self) -> &ErrorDetail {
+        &self.0
+    }
+}
+
+impl core::ops::DerefMut for ScenarioError {
+    fn deref_mut(&mut self) -> &mut ErrorDetail {
+        &mut self.0
+    }
+}
+
+impl std::error::Error for ScenarioError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.0
+            .source
+            .as_ref()
+            .map(|e| e as &(dyn std::error::Error + 'static))
+    }
 }
 
 impl core::fmt::Display for ScenarioError {
@@ -121,7 +143,7 @@ impl ScenarioError {
     #[must_use]
     pub fn new(kind: ErrorKind, path: impl Into<String>, message: impl Into<String>) -> Self {
         let path = path.into();
-        Self {
+        Self(Box::new(ErrorDetail {
             kind,
             expected: spec::expected_text(&path),
             path,
@@ -129,7 +151,7 @@ impl ScenarioError {
             message: message.into(),
             suggestion: None,
             source: None,
-        }
+        }))
     }
 
     /// An out-of-range value at `path`, explained by the core's error `source`.
@@ -287,7 +309,10 @@ fn nearest<'a>(word: &str, candidates: impl Iterator<Item = &'a str>) -> Option<
     let mut best: Option<(&str, f64)> = None;
     for c in candidates {
         let mut score = strsim::normalized_damerau_levenshtein(word, c);
-        if c.starts_with(word) || word.starts_with(c) {
+        // A prefix is most likely a key with its unit suffix left out (`t1` for `t1_s`).
+        if word.len() >= 2 && c.starts_with(word) {
+            score = score.max(0.9);
+        } else if word.starts_with(c) {
             score = score.max(0.6);
         }
         if score >= 0.6 && best.is_none_or(|(_, s)| score > s) {
@@ -321,6 +346,11 @@ pub fn all_key_paths() -> Vec<String> {
 /// The documented key path nearest to `path` (for sweep parameters and other tools).
 #[must_use]
 pub fn nearest_key_path(path: &str) -> Option<String> {
+    // Within the table first (when it exists), then among every key path.
+    let (parent, name) = path.rsplit_once('.').unwrap_or(("", path));
+    if let Some(k) = nearest_key(parent, name) {
+        return Some(join(parent, &k));
+    }
     let all = all_key_paths();
     nearest(path, all.iter().map(String::as_str)).map(str::to_owned)
 }

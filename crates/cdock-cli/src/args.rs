@@ -1,0 +1,87 @@
+//! Command-line arguments (clap derive; the doc comments are the `--help` text).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+/// Exit codes, shown at the end of `--help` (and in docs/cli.md).
+pub const EXIT_CODES_HELP: &str = "\
+Exit codes:
+  0  the command completed (for `run`: the run completed, docked or not)
+  1  internal failure: the simulation could not be completed (e.g. a controller
+     overflow or an orbit driven open), or results could not be written
+  2  invalid input: a bad scenario or sweep file, a missing file, bad arguments";
+
+/// Coulomb-assisted staged docking: run, check, sweep and plot scenarios.
+///
+/// A scenario is a TOML file (reference of every key: `cdock keys`, docs/scenario.md).
+/// Without a file, `cdock run` runs the built-in demo of MODEL.md section 12.
+#[derive(Debug, Parser)]
+#[command(name = "cdock", version, after_help = EXIT_CODES_HELP)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scenario and write its results folder (timeseries.csv, summary.json,
+    /// scenario.toml; figures with --plot).
+    #[command(after_help = EXIT_CODES_HELP)]
+    Run(RunArgs),
+    /// Validate a scenario file without running it.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Check(CheckArgs),
+    /// Run a Monte Carlo or grid sweep over scenario parameters, in parallel (cases.csv,
+    /// stats.json).
+    #[command(after_help = EXIT_CODES_HELP)]
+    Sweep(SweepArgs),
+    /// Draw the figures (PNG and SVG) of a results folder written by `cdock run`.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Plot(PlotArgs),
+    /// Print the reference of every scenario key (type, unit, default, allowed range) as
+    /// Markdown: the generated part of docs/scenario.md.
+    Keys,
+}
+
+/// `cdock run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML). Default: the built-in demo (scenarios/demo.toml).
+    pub scenario: Option<PathBuf>,
+    /// Results folder. Default: results/<scenario name>.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Also draw the figures into the results folder.
+    #[arg(long)]
+    pub plot: bool,
+}
+
+/// `cdock check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Scenario file (TOML).
+    pub scenario: PathBuf,
+}
+
+/// `cdock sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Sweep file (TOML): a base scenario and the parameters to vary (see docs/cli.md).
+    pub sweep: PathBuf,
+    /// Results folder. Default: results/<sweep name>.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: one per core). The results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub threads: Option<u32>,
+}
+
+/// `cdock plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// Results folder written by `cdock run`.
+    pub results: PathBuf,
+}

@@ -1,0 +1,53 @@
+//! `cdock check`: validate a scenario without running it.
+
+use cdock_core::control::Controller;
+
+use crate::args::CheckArgs;
+use crate::error::CliError;
+use crate::load::load;
+
+/// Parses and builds the scenario; prints `ok` with a one-line description, or the error
+/// (`file:line:column: error: ...`, exit code 2).
+pub fn check(args: &CheckArgs) -> Result<(), CliError> {
+    let loaded = load(Some(&args.scenario))?;
+    let built = loaded
+        .scenario
+        .build()
+        .map_err(|e| CliError::scenario(&loaded.label, &e.located_in(&loaded.text)))?;
+    for w in &built.warnings {
+        eprintln!("{}: warning: {w}", loaded.label);
+    }
+    let c = &built.config;
+    let stages = c.staging.map_or(0, |s| s.schedule.separations());
+    println!(
+        "{}: ok: scenario `{}`, {} controller, {} separation(s), {:.0} s run, control every {} s{}",
+        loaded.label,
+        loaded.name,
+        built.controller.kind(),
+        stages,
+        c.duration_s,
+        c.control_period_s,
+        built
+            .controller
+            .guarantee_time_s()
+            .map_or_else(String::new, |t| format!(", T1 + T2 = {t:.0} s"))
+    );
+    if let Some(a) = built.authority {
+        println!(
+            "  pre-flight: closed-form demand at t = 0 {:.3e} m/s^2, authority {}",
+            a.initial_demand_mps2,
+            a.authority_mps2.map_or_else(
+                || "unlimited".to_owned(),
+                |x| format!(
+                    "{x:.3e} m/s^2 ({})",
+                    if a.exceeded {
+                        "EXCEEDED: will saturate"
+                    } else {
+                        "ok"
+                    }
+                )
+            )
+        );
+    }
+    Ok(())
+}

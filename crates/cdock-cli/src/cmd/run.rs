@@ -1,0 +1,150 @@
+//! `cdock run`: run one scenario and write its results folder.
+
+use std::path::PathBuf;
+
+use cdock_core::control::Controller;
+use cdock_core::sim::{Guarantee, Outcome, SimResult, simulate};
+
+use crate::args::RunArgs;
+use crate::error::CliError;
+use crate::figures;
+use crate::load::{Loaded, load};
+use crate::output::{
+    Preflight, ResultsDir, ScenarioInfo, SummaryFile, prepare_dir, write_atomic, write_json,
+};
+use crate::timeseries;
+
+/// Runs the scenario (or the built-in demo), writes timeseries.csv, scenario.toml and
+/// summary.json (last), the figures with `--plot`, and prints a short summary.
+pub fn run(args: &RunArgs) -> Result<(), CliError> {
+    let loaded = load(args.scenario.as_deref())?;
+    let mut built = loaded
+        .scenario
+        .build()
+        .map_err(|e| CliError::scenario(&loaded.label, &e.located_in(&loaded.text)))?;
+    for w in &built.warnings {
+        eprintln!("{}: warning: {w}", loaded.label);
+    }
+    let out = ResultsDir {
+        dir: args
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("results").join(&loaded.name)),
+    };
+    let mut stale = vec![
+        ResultsDir::TIMESERIES,
+        ResultsDir::SUMMARY,
+        ResultsDir::SCENARIO,
+    ];
+    stale.extend(figures::file_names());
+    prepare_dir(&out.dir, &stale)?;
+
+    let result = simulate(&built.config, &mut built.controller).map_err(|e| {
+        CliError::Internal(format!(
+            "{}: error: the simulation failed: {e}",
+            loaded.label
+        ))
+    })?;
+
+    let kind = built.controller.kind();
+    let csv = timeseries::to_csv(&result.records, kind)
+        .map_err(|e| CliError::write(&out.file(ResultsDir::TIMESERIES), e))?;
+    write_atomic(&out.file(ResultsDir::TIMESERIES), &csv)?;
+    write_atomic(&out.file(ResultsDir::SCENARIO), loaded.text.as_bytes())?;
+    let summary = summary_file(&loaded, &built, &result);
+    write_json(&out.file(ResultsDir::SUMMARY), &summary)?;
+    let mut written = vec![
+        ResultsDir::TIMESERIES,
+        ResultsDir::SUMMARY,
+        ResultsDir::SCENARIO,
+    ];
+    if args.plot {
+        figures::draw_all(&out.dir)?;
+        written.push("figures");
+    }
+    print_summary(&summary, &result, &out, &written);
+    Ok(())
+}
+
+fn summary_file(
+    loaded: &Loaded,
+    built: &cdock_core::scenario::Built,
+    result: &SimResult,
+) -> SummaryFile {
+    let s = &result.summary;
+    let geometry = built.controller.reference().geometry();
+    let docked = s.outcome == Outcome::Docked;
+    SummaryFile {
+        cdock_version: env!("CARGO_PKG_VERSION").to_owned(),
+        scenario: ScenarioInfo {
+            name: loaded.name.clone(),
+            source: loaded.label.clone(),
+            controller: built.controller.kind().to_owned(),
+        },
+        docked,
+        docking_time_s: docked.then_some(s.end_time_s),
+        guarantee_time_s: s.guarantee_time_s,
+        docking_point_lvlh_m: geometry.docking_point_m().into(),
+        radius_target_m: geometry.radius_target_m(),
+        radius_chaser_m: geometry.radius_chaser_m(),
+        position_tolerance_m: built.config.docking.position_m,
+        force_max_n: built.limit.map(|l| l.force_max_n().into()),
+        preflight: built.authority.map(|a| Preflight {
+            initial_demand_mps2: a.initial_demand_mps2,
+            authority_mps2: a.authority_mps2,
+            exceeded: a.exceeded,
+        }),
+        warnings: built.warnings.clone(),
+        summary: s.clone(),
+    }
+}
+
+/// `12345 s (3.43 h)`.
+fn time_text(t_s: f64) -> String {
+    format!("{t_s:.0} s ({:.2} h)", t_s / 3600.0)
+}
+
+fn print_summary(f: &SummaryFile, result: &SimResult, out: &ResultsDir, written: &[&str]) {
+    let s = &result.summary;
+    let what = match s.outcome {
+        Outcome::Docked => format!("docked at {}", time_text(s.end_time_s)),
+        Outcome::Collision => format!("COLLISION at {}", time_text(s.end_time_s)),
+        Outcome::SoftContact => format!("soft contact (not docked) at {}", time_text(s.end_time_s)),
+        Outcome::Timeout => format!(
+            "not docked by the end of the run, {} (distance to the docking point {:.3} m)",
+            time_text(s.end_time_s),
+            s.final_position_error_m
+        ),
+    };
+    println!("{}: {what}", f.scenario.name);
+    println!(
+        "  delta-v {:.4e} m/s; final mass {:.1} kg after {} separation(s)",
+        s.delta_v_mps,
+        s.final_mass_kg,
+        s.separations.len()
+    );
+    println!(
+        "  saturated {:.1} % of {} control steps; peak demand {:.3e} m/s^2",
+        100.0 * s.saturated_fraction,
+        s.control_steps,
+        s.peak_demand_mps2
+    );
+    let guarantee = match (s.guarantee, s.guarantee_time_s) {
+        (Guarantee::Held, Some(t)) => format!("held (docked before T1 + T2 = {})", time_text(t)),
+        (Guarantee::Missed, Some(t)) => {
+            format!(
+                "missed (no saturation, yet not docked by T1 + T2 = {})",
+                time_text(t)
+            )
+        }
+        (Guarantee::VoidSaturated, _) => "void (the actuators saturated)".to_owned(),
+        _ => "not applicable (the Lyapunov law has no predefined time)".to_owned(),
+    };
+    println!("  predefined-time guarantee: {guarantee}");
+    println!(
+        "  closest approach {:.3} m between centres (contact at {:.3} m)",
+        s.min_distance_m,
+        f.radius_target_m + f.radius_chaser_m
+    );
+    println!("  results: {} ({})", out.dir.display(), written.join(", "));
+}

@@ -1,0 +1,347 @@
+//! `cdock sweep`: run every case of a sweep in parallel and write cases.csv and
+//! stats.json.
+//!
+//! Cases run on a rayon pool of `--threads` workers; each case's scenario and random
+//! values depend only on its index (see [`crate::sweep_spec`]), and results are
+//! collected in index order, so both files are byte-identical for any thread count.
+
+use std::path::{Path, PathBuf};
+
+use cdock_core::scenario::Scenario;
+use cdock_core::sim::{Guarantee, Outcome, Summary, simulate};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::args::SweepArgs;
+use crate::error::CliError;
+use crate::load::read_text;
+use crate::output::{fmt_f64, prepare_dir, write_atomic, write_json};
+use crate::progress::Progress;
+use crate::sweep_spec::{Case, Sweep};
+
+/// cases.csv.
+pub const CASES: &str = "cases.csv";
+/// stats.json.
+pub const STATS: &str = "stats.json";
+
+/// What became of one case.
+#[derive(Debug, Clone)]
+enum CaseResult {
+    /// The run completed.
+    Ran(Box<Summary>),
+    /// The case's scenario is invalid (e.g. a dispersed mass below zero).
+    Invalid(String),
+    /// The simulation failed.
+    Failed(String),
+}
+
+fn outcome_name(o: Outcome) -> &'static str {
+    match o {
+        Outcome::Docked => "docked",
+        Outcome::Collision => "collision",
+        Outcome::SoftContact => "soft_contact",
+        Outcome::Timeout => "timeout",
+    }
+}
+
+fn guarantee_name(g: Guarantee) -> &'static str {
+    match g {
+        Guarantee::Held => "held",
+        Guarantee::Missed => "missed",
+        Guarantee::VoidSaturated => "void_saturated",
+        Guarantee::NotApplicable => "not_applicable",
+    }
+}
+
+fn run_case(sweep: &Sweep, case: &Case) -> CaseResult {
+    let table = sweep.case_table(case);
+    let built = match Scenario::from_toml_table(&table).and_then(|s| s.build()) {
+        Ok(b) => b,
+        Err(e) => return CaseResult::Invalid(e.describe()),
+    };
+    let mut controller = built.controller;
+    match simulate(&built.config, &mut controller) {
+        Ok(r) => CaseResult::Ran(Box::new(r.summary)),
+        Err(e) => CaseResult::Failed(e.to_string()),
+    }
+}
+
+/// Runs the sweep and writes its folder.
+pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
+    let text = read_text(&args.sweep)?;
+    let label = args.sweep.display().to_string();
+    let dir = args.sweep.parent().unwrap_or(Path::new("."));
+    let stem = args
+        .sweep
+        .file_stem()
+        .map_or_else(|| "sweep".to_owned(), |s| s.to_string_lossy().into_owned());
+    let sweep = Sweep::parse(&text, &label, dir, &stem)?;
+    let n = sweep
+        .case_count()
+        .ok_or_else(|| CliError::Input(format!("{label}: error: too many cases")))?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(&sweep.name));
+    prepare_dir(&out, &[CASES, STATS])?;
+
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = args.threads {
+        pool = pool.num_threads(t as usize);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| CliError::Internal(format!("error: cannot start worker threads: {e}")))?;
+    eprintln!(
+        "sweep `{}`: {n} case(s) on {} thread(s), base {}",
+        sweep.name,
+        pool.current_num_threads(),
+        sweep.base_label
+    );
+    let progress = Progress::new(n as u64, "cases");
+    let cases: Vec<Case> = (0..n).map(|i| sweep.case(i)).collect();
+    let results: Vec<CaseResult> = pool.install(|| {
+        cases
+            .par_iter()
+            .map(|c| {
+                let r = run_case(&sweep, c);
+                progress.inc();
+                r
+            })
+            .collect()
+    });
+    progress.finish();
+
+    let csv =
+        cases_csv(&sweep, &cases, &results).map_err(|e| CliError::write(&out.join(CASES), e))?;
+    write_atomic(&out.join(CASES), &csv)?;
+    let stats = stats(&sweep, &results);
+    write_json(&out.join(STATS), &stats)?;
+    println!(
+        "sweep `{}`: {} of {} case(s) docked ({:.1} %), {} invalid, {} failed",
+        sweep.name,
+        stats.outcomes.docked,
+        stats.cases,
+        100.0 * stats.success_rate,
+        stats.outcomes.invalid,
+        stats.outcomes.failed
+    );
+    if let (Some(t), Some(dv)) = (&stats.docking_time_s, &stats.delta_v_mps) {
+        println!(
+            "  docking time median {:.0} s (p5 {:.0}, p95 {:.0}); delta-v median {:.4e} m/s (p95 {:.4e})",
+            t.p50, t.p5, t.p95, dv.p50, dv.p95
+        );
+    }
+    println!("  results: {} ({CASES}, {STATS})", out.display());
+    Ok(())
+}
+
+/// Columns after the parameters.
+const OUTCOME_COLUMNS: &[&str] = &[
+    "outcome",
+    "docked",
+    "end_time_s",
+    "docking_time_s",
+    "delta_v_mps",
+    "saturated_fraction",
+    "guarantee",
+    "final_position_error_m",
+    "min_distance_m",
+    "peak_demand_mps2",
+    "final_mass_kg",
+    "message",
+];
+
+fn value_cells(v: &toml::Value, out: &mut Vec<String>) {
+    match v {
+        toml::Value::Float(x) => out.push(fmt_f64(*x)),
+        toml::Value::Integer(i) => out.push(i.to_string()),
+        toml::Value::Array(a) => a.iter().for_each(|x| value_cells(x, out)),
+        toml::Value::String(s) => out.push(s.clone()),
+        other => out.push(other.to_string()),
+    }
+}
+
+fn cases_csv(sweep: &Sweep, cases: &[Case], results: &[CaseResult]) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["case".to_owned()];
+    header.extend(sweep.parameter_columns());
+    header.extend(OUTCOME_COLUMNS.iter().map(|s| (*s).to_owned()));
+    w.write_record(&header)?;
+    for (case, result) in cases.iter().zip(results) {
+        let mut row = vec![case.index.to_string()];
+        for (p, v) in sweep.parameters.iter().zip(&case.values) {
+            for _ in &p.paths {
+                value_cells(v, &mut row);
+            }
+        }
+        match result {
+            CaseResult::Ran(s) => {
+                let docked = s.outcome == Outcome::Docked;
+                row.extend([
+                    outcome_name(s.outcome).to_owned(),
+                    u8::from(docked).to_string(),
+                    fmt_f64(s.end_time_s),
+                    if docked {
+                        fmt_f64(s.end_time_s)
+                    } else {
+                        String::new()
+                    },
+                    fmt_f64(s.delta_v_mps),
+                    fmt_f64(s.saturated_fraction),
+                    guarantee_name(s.guarantee).to_owned(),
+                    fmt_f64(s.final_position_error_m),
+                    fmt_f64(s.min_distance_m),
+                    fmt_f64(s.peak_demand_mps2),
+                    fmt_f64(s.final_mass_kg),
+                    String::new(),
+                ]);
+            }
+            CaseResult::Invalid(m) | CaseResult::Failed(m) => {
+                let name = if matches!(result, CaseResult::Invalid(_)) {
+                    "invalid"
+                } else {
+                    "failed"
+                };
+                row.push(name.to_owned());
+                row.push("0".to_owned());
+                row.extend(std::iter::repeat_n(
+                    String::new(),
+                    OUTCOME_COLUMNS.len() - 3,
+                ));
+                row.push(m.clone());
+            }
+        }
+        w.write_record(&row)?;
+    }
+    w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
+}
+
+/// stats.json.
+#[derive(Debug, Serialize)]
+struct Stats {
+    name: String,
+    base: String,
+    seed: u64,
+    cases: usize,
+    outcomes: Outcomes,
+    /// Docked cases / all cases.
+    success_rate: f64,
+    /// Cases whose predefined-time guarantee held / all cases.
+    guarantee_held_rate: f64,
+    /// Over docked cases (null if none docked).
+    docking_time_s: Option<Percentiles>,
+    /// Over docked cases (null if none docked).
+    delta_v_mps: Option<Percentiles>,
+    /// Over completed runs (null if none completed).
+    saturated_fraction: Option<Percentiles>,
+    /// How the percentiles are computed.
+    percentile_method: &'static str,
+}
+
+#[derive(Debug, Default, Serialize)]
+struct Outcomes {
+    docked: usize,
+    timeout: usize,
+    collision: usize,
+    soft_contact: usize,
+    invalid: usize,
+    failed: usize,
+}
+
+#[derive(Debug, Serialize)]
+struct Percentiles {
+    count: usize,
+    min: f64,
+    p5: f64,
+    p25: f64,
+    p50: f64,
+    p75: f64,
+    p95: f64,
+    max: f64,
+    mean: f64,
+}
+
+/// Percentile `p` (0-100) of sorted `v`, linear between closest ranks (numpy's default).
+fn percentile(v: &[f64], p: f64) -> f64 {
+    let pos = p / 100.0 * (v.len() - 1) as f64;
+    let lo = pos.floor() as usize;
+    let hi = pos.ceil() as usize;
+    let (a, b) = (
+        v.get(lo).copied().unwrap_or(f64::NAN),
+        v.get(hi).copied().unwrap_or(f64::NAN),
+    );
+    a + (b - a) * (pos - lo as f64)
+}
+
+fn percentiles(mut v: Vec<f64>) -> Option<Percentiles> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    Some(Percentiles {
+        count: v.len(),
+        min: v[0],
+        p5: percentile(&v, 5.0),
+        p25: percentile(&v, 25.0),
+        p50: percentile(&v, 50.0),
+        p75: percentile(&v, 75.0),
+        p95: percentile(&v, 95.0),
+        max: v[v.len() - 1],
+        mean: v.iter().sum::<f64>() / v.len() as f64,
+    })
+}
+
+fn stats(sweep: &Sweep, results: &[CaseResult]) -> Stats {
+    let mut o = Outcomes::default();
+    let (mut times, mut dvs, mut sats) = (Vec::new(), Vec::new(), Vec::new());
+    let mut held = 0;
+    for r in results {
+        match r {
+            CaseResult::Ran(s) => {
+                sats.push(s.saturated_fraction);
+                held += usize::from(s.guarantee == Guarantee::Held);
+                match s.outcome {
+                    Outcome::Docked => {
+                        o.docked += 1;
+                        times.push(s.end_time_s);
+                        dvs.push(s.delta_v_mps);
+                    }
+                    Outcome::Timeout => o.timeout += 1,
+                    Outcome::Collision => o.collision += 1,
+                    Outcome::SoftContact => o.soft_contact += 1,
+                }
+            }
+            CaseResult::Invalid(_) => o.invalid += 1,
+            CaseResult::Failed(_) => o.failed += 1,
+        }
+    }
+    let n = results.len().max(1) as f64;
+    Stats {
+        name: sweep.name.clone(),
+        base: sweep.base_label.clone(),
+        seed: sweep.seed,
+        cases: results.len(),
+        success_rate: o.docked as f64 / n,
+        guarantee_held_rate: held as f64 / n,
+        outcomes: o,
+        docking_time_s: percentiles(times),
+        delta_v_mps: percentiles(dvs),
+        saturated_fraction: percentiles(sats),
+        percentile_method: "linear interpolation between closest ranks (numpy default)",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentiles_interpolate_like_numpy() {
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(percentile(&v, 50.0), 3.0);
+        assert_eq!(percentile(&v, 25.0), 2.0);
+        assert!((percentile(&v, 5.0) - 1.2).abs() < 1e-12);
+        assert_eq!(percentile(&[7.0], 95.0), 7.0);
+    }
+}

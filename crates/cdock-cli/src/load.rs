@@ -1,0 +1,53 @@
+//! Reading scenario files (the core does no file I/O).
+
+use std::path::Path;
+
+use cdock_core::scenario::{DEMO_TOML, Scenario};
+
+use crate::error::CliError;
+
+/// A parsed and validated scenario with where it came from.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The TOML text it was read from.
+    pub text: String,
+    /// How to name it in messages: the path as given, or `<built-in demo>`.
+    pub label: String,
+    /// Its name: `name` in the file, else the file's stem (`demo` for the built-in).
+    pub name: String,
+}
+
+/// Reads a file's text; a missing or unreadable file is bad input (exit 2).
+pub fn read_text(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path)
+        .map_err(|e| CliError::Input(format!("{}: error: cannot read file: {e}", path.display())))
+}
+
+/// Loads the scenario at `path`, or the built-in demo for `None`.
+pub fn load(path: Option<&Path>) -> Result<Loaded, CliError> {
+    let (text, label, stem) = match path {
+        Some(p) => (
+            read_text(p)?,
+            p.display().to_string(),
+            p.file_stem().map_or_else(
+                || "scenario".to_owned(),
+                |s| s.to_string_lossy().into_owned(),
+            ),
+        ),
+        None => (
+            DEMO_TOML.to_owned(),
+            "<built-in demo>".to_owned(),
+            "demo".to_owned(),
+        ),
+    };
+    let scenario = Scenario::from_toml_str(&text).map_err(|e| CliError::scenario(&label, &e))?;
+    let name = scenario.name.clone().unwrap_or(stem);
+    Ok(Loaded {
+        scenario,
+        text,
+        label,
+        name,
+    })
+}

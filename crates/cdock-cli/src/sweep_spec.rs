@@ -1,0 +1,712 @@
+//! The sweep file: a base scenario, the parameters to vary, and the cases they make.
+//!
+//! ```toml
+//! [sweep]
+//! name = "demo-dispersion"   # results/<name> by default (else the file's stem)
+//! base = "demo.toml"         # base scenario, relative to this file; or an inline
+//!                            # [scenario] table; neither = the built-in demo
+//! seed = 1                   # master seed of the Monte Carlo draws
+//! samples = 16               # Monte Carlo draws per grid point (default 1)
+//!
+//! [[parameter]]              # a grid: every value, crossed with the other grids
+//! paths = ["controller.ptsmc.t1_s", "controller.ptsmc.t2_s"]   # set together
+//! values = [36000.0, 54000.0]
+//!
+//! [[parameter]]              # a distribution: one draw per case
+//! path = "chaser.offset_lvlh_m"
+//! distribution = "normal"    # "uniform" (low, high), "normal" (mean, std),
+//! mean = [0.0, -50.0, 0.0]   # "integer" (low, high inclusive), "seed"
+//! std = [0.5, 2.0, 0.5]
+//! ```
+//!
+//! Cases: `grid points x samples`, grid parameters in file order with the first varying
+//! slowest, samples fastest. Case `c` draws its random values from a ChaCha8 generator
+//! seeded with the master seed on stream `c`, parameters in file order, so every case is
+//! the same whatever the number of threads or the order in which cases run.
+
+use std::path::Path;
+
+use cdock_core::scenario::spec::{self, DefaultDoc};
+use cdock_core::scenario::{Location, nearest_key_path};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
+
+use crate::error::CliError;
+
+/// The whole sweep file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// Settings.
+    pub sweep: SweepSection,
+    /// Inline base scenario (instead of `sweep.base`).
+    #[serde(default)]
+    pub scenario: Option<toml::Table>,
+    /// The parameters to vary.
+    #[serde(default, rename = "parameter")]
+    pub parameters: Vec<ParameterSpec>,
+}
+
+/// `[sweep]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSection {
+    /// Name (default: the file's stem).
+    pub name: Option<String>,
+    /// Base scenario file, relative to the sweep file.
+    pub base: Option<String>,
+    /// Master seed.
+    #[serde(default)]
+    pub seed: u64,
+    /// Monte Carlo draws per grid point.
+    #[serde(default = "one")]
+    pub samples: u32,
+}
+
+fn one() -> u32 {
+    1
+}
+
+/// How a random parameter is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Distribution {
+    /// Uniform in `[low, high)` (floats; arrays component-wise).
+    Uniform,
+    /// Normal with `mean`, `std` (floats; arrays component-wise).
+    Normal,
+    /// Uniform integer in `[low, high]`.
+    Integer,
+    /// A fresh seed in `[0, 2^63)`.
+    Seed,
+}
+
+/// `[[parameter]]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParameterSpec {
+    /// One scenario key path (`chaser.offset_lvlh_m`, or one component `...[1]`).
+    pub path: Option<String>,
+    /// Several key paths set to the same value.
+    pub paths: Option<Vec<String>>,
+    /// Grid values.
+    pub values: Option<Vec<toml::Value>>,
+    /// Or a distribution.
+    pub distribution: Option<Distribution>,
+    /// Lower bound (uniform, integer).
+    pub low: Option<toml::Value>,
+    /// Upper bound (uniform, integer).
+    pub high: Option<toml::Value>,
+    /// Mean (normal).
+    pub mean: Option<toml::Value>,
+    /// Standard deviation (normal).
+    pub std: Option<toml::Value>,
+}
+
+/// A validated parameter.
+#[derive(Debug, Clone)]
+pub struct Parameter {
+    /// The key paths it sets.
+    pub paths: Vec<String>,
+    /// Grid values or a sampler.
+    pub kind: ParamKind,
+    /// Number of scalar components of its value (1, or the array length).
+    pub width: usize,
+}
+
+/// Grid or random.
+#[derive(Debug, Clone)]
+pub enum ParamKind {
+    /// Grid values.
+    Grid(Vec<toml::Value>),
+    /// Uniform per component.
+    Uniform(Vec<f64>, Vec<f64>),
+    /// Normal per component.
+    Normal(Vec<f64>, Vec<f64>),
+    /// Integer in `[low, high]`.
+    Integer(i64, i64),
+    /// A random seed.
+    Seed,
+}
+
+/// A validated sweep.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// Name.
+    pub name: String,
+    /// Base scenario as a table.
+    pub base: toml::Table,
+    /// What the base was (for messages).
+    pub base_label: String,
+    /// Master seed.
+    pub seed: u64,
+    /// Draws per grid point.
+    pub samples: u32,
+    /// Parameters in file order.
+    pub parameters: Vec<Parameter>,
+}
+
+/// One case: its index and the value of every parameter.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// Case index, from 0.
+    pub index: usize,
+    /// One value per parameter.
+    pub values: Vec<toml::Value>,
+}
+
+fn bad(file: &str, text: &str, span: Option<std::ops::Range<usize>>, msg: &str) -> CliError {
+    match span {
+        Some(s) => {
+            let l = Location::in_text(text, s);
+            CliError::Input(format!("{file}:{}:{}: error: {msg}", l.line, l.column))
+        }
+        None => CliError::Input(format!("{file}: error: {msg}")),
+    }
+}
+
+/// The span of `parameter[index].key` in the sweep text, if present.
+fn param_span(text: &str, index: usize, key: &str) -> Option<std::ops::Range<usize>> {
+    let doc = toml::de::DeTable::parse(text).ok()?;
+    let arr = doc.get_ref().get("parameter")?.get_ref().as_array()?;
+    let item = arr.get(index)?;
+    let t = item.get_ref().as_table()?;
+    Some(t.get(key).map_or_else(|| item.span(), |v| v.span()))
+}
+
+fn numbers(v: &toml::Value) -> Option<Vec<f64>> {
+    match v {
+        toml::Value::Float(x) => Some(vec![*x]),
+        toml::Value::Integer(i) => Some(vec![*i as f64]),
+        toml::Value::Array(a) => a
+            .iter()
+            .map(|x| match x {
+                toml::Value::Float(f) => Some(*f),
+                toml::Value::Integer(i) => Some(*i as f64),
+                _ => None,
+            })
+            .collect(),
+        _ => None,
+    }
+}
+
+/// The documented TOML type of a key path (with an optional `[i]` suffix: one element).
+fn key_type(path: &str) -> Option<(String, Option<usize>)> {
+    let (base, index) = match path.strip_suffix(']').and_then(|p| p.rsplit_once('[')) {
+        Some((b, i)) => (b, Some(i.parse::<usize>().ok()?)),
+        None => (path, None),
+    };
+    let (_, k) = spec::key(base)?;
+    let ty = if index.is_some() {
+        if !k.ty.starts_with("array of") {
+            return None;
+        }
+        "float".to_owned()
+    } else {
+        k.ty.to_owned()
+    };
+    Some((ty, index))
+}
+
+fn array_len(ty: &str) -> usize {
+    ty.strip_prefix("array of ")
+        .and_then(|r| r.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(1)
+}
+
+impl Sweep {
+    /// Reads and validates a sweep file (`file` names it in messages; a relative `base`
+    /// is resolved against `dir`).
+    pub fn parse(text: &str, file: &str, dir: &Path, stem: &str) -> Result<Self, CliError> {
+        let spec: SweepFile =
+            toml::from_str(text).map_err(|e| bad(file, text, e.span(), e.message()))?;
+        let (base, base_label) = match (&spec.sweep.base, &spec.scenario) {
+            (Some(_), Some(_)) => {
+                return Err(bad(
+                    file,
+                    text,
+                    None,
+                    "give either sweep.base or an inline [scenario] table, not both",
+                ));
+            }
+            (Some(b), None) => {
+                let p = dir.join(b);
+                let t = crate::load::read_text(&p)?;
+                let label = p.display().to_string();
+                // Validate the base with locations in its own file.
+                cdock_core::scenario::Scenario::from_toml_str(&t)
+                    .map_err(|e| CliError::scenario(&label, &e))?;
+                let table: toml::Table = toml::from_str(&t)
+                    .map_err(|e| CliError::Input(format!("{label}: error: {}", e.message())))?;
+                (table, label)
+            }
+            (None, Some(t)) => {
+                let label = format!("{file} [scenario]");
+                cdock_core::scenario::Scenario::from_toml_table(t)
+                    .map_err(|e| CliError::scenario(&label, &e))?;
+                (t.clone(), label)
+            }
+            (None, None) => {
+                let t = cdock_core::scenario::DEMO_TOML;
+                let table: toml::Table = toml::from_str(t)
+                    .map_err(|e| CliError::Internal(format!("built-in demo: {e}")))?;
+                (table, "<built-in demo>".to_owned())
+            }
+        };
+        if spec.sweep.samples == 0 {
+            return Err(bad(file, text, None, "sweep.samples must be >= 1"));
+        }
+        let mut parameters = Vec::new();
+        for (i, p) in spec.parameters.iter().enumerate() {
+            parameters.push(Self::parameter(p, i, file, text, &base)?);
+        }
+        let name = spec.sweep.name.clone().unwrap_or_else(|| stem.to_owned());
+        let sweep = Self {
+            name,
+            base,
+            base_label,
+            seed: spec.sweep.seed,
+            samples: spec.sweep.samples,
+            parameters,
+        };
+        if sweep.case_count().is_none() {
+            return Err(bad(file, text, None, "too many cases"));
+        }
+        Ok(sweep)
+    }
+
+    fn parameter(
+        p: &ParameterSpec,
+        i: usize,
+        file: &str,
+        text: &str,
+        base: &toml::Table,
+    ) -> Result<Parameter, CliError> {
+        let here = |key: &str, msg: String| bad(file, text, param_span(text, i, key), &msg);
+        let paths = match (&p.path, &p.paths) {
+            (Some(one), None) => vec![one.clone()],
+            (None, Some(many)) if !many.is_empty() => many.clone(),
+            _ => {
+                return Err(here(
+                    "path",
+                    format!("parameter {}: give `path` or a non-empty `paths`", i + 1),
+                ));
+            }
+        };
+        let key_of = if p.path.is_some() { "path" } else { "paths" };
+        let mut ty: Option<String> = None;
+        for path in &paths {
+            let Some((t, index)) = key_type(path) else {
+                let hint = nearest_key_path(path.split('[').next().unwrap_or(path))
+                    .map_or_else(String::new, |s| format!("; did you mean `{s}`?"));
+                return Err(here(
+                    key_of,
+                    format!("parameter {}: `{path}` is not a scenario key{hint}", i + 1),
+                ));
+            };
+            if let Some(idx) = index {
+                let base_path = path.split('[').next().unwrap_or(path);
+                let (table, k) = spec::key(base_path)
+                    .ok_or_else(|| here(key_of, format!("`{path}` is not a scenario key")))?;
+                let n = array_len(k.ty);
+                if idx >= n {
+                    return Err(here(
+                        key_of,
+                        format!("`{path}`: index {idx} out of range (the array has {n} elements)"),
+                    ));
+                }
+                if lookup(base, base_path).is_none()
+                    && (k.default != DefaultDoc::Value || !table.defaults.contains_key(k.name))
+                {
+                    return Err(here(
+                        key_of,
+                        format!(
+                            "`{path}`: the base scenario has no `{base_path}` to take the other elements from; vary the whole array"
+                        ),
+                    ));
+                }
+            }
+            if ty.as_ref().is_some_and(|prev| *prev != t) {
+                return Err(here(
+                    key_of,
+                    format!("parameter {}: the paths have different types", i + 1),
+                ));
+            }
+            ty = Some(t);
+        }
+        let ty = ty.unwrap_or_default();
+        let width = array_len(&ty);
+        let is_float = ty == "float" || ty.starts_with("array of");
+        let need_numbers = |key: &str, v: &Option<toml::Value>| -> Result<Vec<f64>, CliError> {
+            let v = v.as_ref().ok_or_else(|| {
+                here(
+                    "distribution",
+                    format!("parameter {}: `{key}` is required", i + 1),
+                )
+            })?;
+            let n = numbers(v).ok_or_else(|| {
+                here(
+                    key,
+                    format!(
+                        "parameter {}: `{key}` must be a number or an array of numbers",
+                        i + 1
+                    ),
+                )
+            })?;
+            match n.len() {
+                1 => Ok(vec![n[0]; width]),
+                m if m == width => Ok(n),
+                m => Err(here(
+                    key,
+                    format!(
+                        "parameter {}: `{key}` has {m} elements, the key takes {width}",
+                        i + 1
+                    ),
+                )),
+            }
+        };
+        let kind = match (&p.values, p.distribution) {
+            (Some(values), None) => {
+                if values.is_empty() {
+                    return Err(here(
+                        "values",
+                        format!("parameter {}: `values` is empty", i + 1),
+                    ));
+                }
+                let mut out = Vec::new();
+                for v in values {
+                    out.push(coerce(v, &ty).ok_or_else(|| {
+                        here(
+                            "values",
+                            format!(
+                                "parameter {}: value {v} does not fit the key's type ({ty})",
+                                i + 1
+                            ),
+                        )
+                    })?);
+                }
+                ParamKind::Grid(out)
+            }
+            (None, Some(d)) => match d {
+                Distribution::Uniform | Distribution::Normal if !is_float => {
+                    return Err(here(
+                        "distribution",
+                        format!(
+                            "parameter {}: a {d:?} distribution needs a float key, `{}` is {ty}",
+                            i + 1,
+                            paths[0]
+                        ),
+                    ));
+                }
+                Distribution::Uniform => {
+                    let (lo, hi) = (need_numbers("low", &p.low)?, need_numbers("high", &p.high)?);
+                    if lo
+                        .iter()
+                        .zip(&hi)
+                        .any(|(a, b)| !(a <= b && a.is_finite() && b.is_finite()))
+                    {
+                        return Err(here(
+                            "high",
+                            format!("parameter {}: need finite low <= high", i + 1),
+                        ));
+                    }
+                    ParamKind::Uniform(lo, hi)
+                }
+                Distribution::Normal => {
+                    let (m, s) = (need_numbers("mean", &p.mean)?, need_numbers("std", &p.std)?);
+                    if s.iter().chain(&m).any(|x| !x.is_finite()) || s.iter().any(|x| *x < 0.0) {
+                        return Err(here(
+                            "std",
+                            format!("parameter {}: need finite mean and std >= 0", i + 1),
+                        ));
+                    }
+                    ParamKind::Normal(m, s)
+                }
+                Distribution::Integer | Distribution::Seed if ty != "integer" => {
+                    return Err(here(
+                        "distribution",
+                        format!(
+                            "parameter {}: a {d:?} distribution needs an integer key, `{}` is {ty}",
+                            i + 1,
+                            paths[0]
+                        ),
+                    ));
+                }
+                Distribution::Integer => {
+                    let int = |key: &str, v: &Option<toml::Value>| match v {
+                        Some(toml::Value::Integer(x)) => Ok(*x),
+                        _ => Err(here(
+                            key,
+                            format!("parameter {}: `{key}` must be an integer", i + 1),
+                        )),
+                    };
+                    let (lo, hi) = (int("low", &p.low)?, int("high", &p.high)?);
+                    if lo > hi {
+                        return Err(here(
+                            "high",
+                            format!("parameter {}: need low <= high", i + 1),
+                        ));
+                    }
+                    ParamKind::Integer(lo, hi)
+                }
+                Distribution::Seed => ParamKind::Seed,
+            },
+            _ => {
+                return Err(here(
+                    "values",
+                    format!(
+                        "parameter {}: give either `values` (a grid) or `distribution`",
+                        i + 1
+                    ),
+                ));
+            }
+        };
+        Ok(Parameter { paths, kind, width })
+    }
+
+    /// Number of grid points.
+    fn grid_points(&self) -> Option<usize> {
+        self.parameters
+            .iter()
+            .try_fold(1_usize, |n, p| match &p.kind {
+                ParamKind::Grid(v) => n.checked_mul(v.len()),
+                _ => Some(n),
+            })
+    }
+
+    /// Number of cases: grid points x samples.
+    pub fn case_count(&self) -> Option<usize> {
+        self.grid_points()?.checked_mul(self.samples as usize)
+    }
+
+    /// Case `index` (deterministic: see the module docs).
+    pub fn case(&self, index: usize) -> Case {
+        let samples = self.samples as usize;
+        let mut grid = index / samples;
+        // Mixed radix, first grid parameter slowest.
+        let sizes: Vec<usize> = self
+            .parameters
+            .iter()
+            .map(|p| match &p.kind {
+                ParamKind::Grid(v) => v.len(),
+                _ => 1,
+            })
+            .collect();
+        let mut digits = vec![0_usize; sizes.len()];
+        for (d, s) in digits.iter_mut().zip(&sizes).rev() {
+            *d = grid % s;
+            grid /= s;
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        rng.set_stream(index as u64);
+        let values = self
+            .parameters
+            .iter()
+            .zip(&digits)
+            .map(|(p, &d)| match &p.kind {
+                ParamKind::Grid(v) => v.get(d).cloned().unwrap_or(toml::Value::Float(f64::NAN)),
+                ParamKind::Uniform(lo, hi) => floats(
+                    p.width,
+                    lo.iter()
+                        .zip(hi)
+                        .map(|(a, b)| a + (b - a) * rng.random::<f64>())
+                        .collect(),
+                ),
+                ParamKind::Normal(m, s) => floats(
+                    p.width,
+                    m.iter()
+                        .zip(s)
+                        .map(|(m, s)| m + s * normal(&mut rng))
+                        .collect(),
+                ),
+                ParamKind::Integer(lo, hi) => {
+                    let span = (hi - lo) as u64 + 1;
+                    toml::Value::Integer(lo + (rng.random::<u64>() % span) as i64)
+                }
+                ParamKind::Seed => toml::Value::Integer((rng.random::<u64>() >> 1) as i64),
+            })
+            .collect();
+        Case { index, values }
+    }
+
+    /// The scenario table of a case: the base with every parameter set.
+    pub fn case_table(&self, case: &Case) -> toml::Table {
+        let mut t = self.base.clone();
+        for (p, v) in self.parameters.iter().zip(&case.values) {
+            for path in &p.paths {
+                set_path(&mut t, path, v.clone());
+            }
+        }
+        t
+    }
+
+    /// cases.csv column names of the parameters.
+    pub fn parameter_columns(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for p in &self.parameters {
+            for path in &p.paths {
+                if p.width == 1 {
+                    out.push(path.clone());
+                } else {
+                    out.extend((0..p.width).map(|i| format!("{path}[{i}]")));
+                }
+            }
+        }
+        out
+    }
+}
+
+/// A float or an array of floats.
+fn floats(width: usize, v: Vec<f64>) -> toml::Value {
+    if width == 1 {
+        toml::Value::Float(v.first().copied().unwrap_or(f64::NAN))
+    } else {
+        toml::Value::Array(v.into_iter().map(toml::Value::Float).collect())
+    }
+}
+
+/// A standard normal draw (Box-Muller; two uniforms per draw, so the stream is fixed).
+fn normal(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = 1.0 - rng.random::<f64>(); // (0, 1]
+    let u2: f64 = rng.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+/// `v` as a value of TOML type `ty` (integers are accepted for floats).
+fn coerce(v: &toml::Value, ty: &str) -> Option<toml::Value> {
+    match (ty, v) {
+        ("float", toml::Value::Float(_)) => Some(v.clone()),
+        ("float", toml::Value::Integer(i)) => Some(toml::Value::Float(*i as f64)),
+        ("integer", toml::Value::Integer(_))
+        | ("boolean", toml::Value::Boolean(_))
+        | ("string", toml::Value::String(_)) => Some(v.clone()),
+        (t, toml::Value::Array(_)) if t.starts_with("array of") => {
+            let n = numbers(v)?;
+            (n.len() == array_len(t)).then(|| floats(n.len(), n))
+        }
+        _ => None,
+    }
+}
+
+/// The value at dotted `path` in `t`.
+fn lookup<'a>(t: &'a toml::Table, path: &str) -> Option<&'a toml::Value> {
+    let mut parts = path.split('.');
+    let first = parts.next()?;
+    let mut v = t.get(first)?;
+    for p in parts {
+        v = v.as_table()?.get(p)?;
+    }
+    Some(v)
+}
+
+/// Sets dotted `path` (optionally `key[i]`: one element of an array) in `t`, creating
+/// tables on the way; the other elements of an array come from the base value or the
+/// documented default.
+fn set_path(t: &mut toml::Table, path: &str, value: toml::Value) {
+    let (base_path, index) = match path.strip_suffix(']').and_then(|p| p.rsplit_once('[')) {
+        Some((b, i)) => (b, i.parse::<usize>().ok()),
+        None => (path, None),
+    };
+    let mut parts: Vec<&str> = base_path.split('.').collect();
+    let Some(last) = parts.pop() else { return };
+    let mut table = t;
+    for p in parts {
+        let entry = table
+            .entry(p.to_owned())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if !entry.is_table() {
+            *entry = toml::Value::Table(toml::Table::new());
+        }
+        let toml::Value::Table(next) = entry else {
+            return;
+        };
+        table = next;
+    }
+    match index {
+        None => {
+            table.insert(last.to_owned(), value);
+        }
+        Some(i) => {
+            let current = table.get(last).cloned().or_else(|| {
+                let (doc, k) = spec::key(base_path)?;
+                doc.defaults.get(k.name).cloned()
+            });
+            if let Some(toml::Value::Array(mut a)) = current {
+                if let Some(slot) = a.get_mut(i) {
+                    *slot = value;
+                }
+                table.insert(last.to_owned(), toml::Value::Array(a));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SWEEP: &str = r#"
+[sweep]
+seed = 7
+samples = 3
+[[parameter]]
+paths = ["controller.ptsmc.t1_s", "controller.ptsmc.t2_s"]
+values = [36000, 54000.0]
+[[parameter]]
+path = "chaser.offset_lvlh_m"
+distribution = "normal"
+mean = [0.0, -50.0, 0.0]
+std = 1.0
+[[parameter]]
+path = "perturbations.chaser.disturbance.seed"
+distribution = "seed"
+[[parameter]]
+path = "chaser.offset_lvlh_m[2]"
+values = [0.5, 1.0]
+"#;
+
+    #[test]
+    fn cases_are_a_pure_function_of_the_index() {
+        let s = Sweep::parse(SWEEP, "s.toml", Path::new("."), "s").unwrap();
+        assert_eq!(s.case_count(), Some(2 * 2 * 3));
+        let a: Vec<_> = (0..12).map(|i| s.case(i).values).collect();
+        let b: Vec<_> = (0..12).rev().map(|i| s.case(i).values).collect();
+        let b: Vec<_> = b.into_iter().rev().collect();
+        assert_eq!(a, b);
+        // Grid: first parameter slowest.
+        assert_eq!(a[0][0], toml::Value::Float(36000.0));
+        assert_eq!(a[6][0], toml::Value::Float(54000.0));
+        assert_eq!(a[0][3], toml::Value::Float(0.5));
+        assert_eq!(a[3][3], toml::Value::Float(1.0));
+        // Different cases draw different values.
+        assert_ne!(a[0][1], a[1][1]);
+        let t = s.case_table(&s.case(4));
+        let offset = lookup(&t, "chaser.offset_lvlh_m")
+            .unwrap()
+            .as_array()
+            .unwrap();
+        assert_eq!(offset[2], toml::Value::Float(1.0));
+        assert_eq!(
+            s.parameter_columns()[2..5],
+            [
+                "chaser.offset_lvlh_m[0]",
+                "chaser.offset_lvlh_m[1]",
+                "chaser.offset_lvlh_m[2]"
+            ]
+        );
+    }
+
+    #[test]
+    fn unknown_parameter_paths_are_located_and_suggested() {
+        let text = "[sweep]\n[[parameter]]\npath = \"controller.ptsmc.t1\"\nvalues = [1.0]\n";
+        let err = Sweep::parse(text, "s.toml", Path::new("."), "s").unwrap_err();
+        let msg = err.to_string();
+        assert!(msg.starts_with("s.toml:3:8: error:"), "{msg}");
+        assert!(
+            msg.contains("did you mean `controller.ptsmc.t1_s`?"),
+            "{msg}"
+        );
+    }
+}
