@@ -21,7 +21,7 @@
 //! let err = Scenario::from_toml_str("[orbit.classical]\ninclinaton_deg = 5.0\n").unwrap_err();
 //! assert_eq!(err.path, "orbit.classical.inclinaton_deg");
 //! assert_eq!(err.suggestion.as_deref(), Some("inclination_deg"));
-//! assert_eq!(err.location.unwrap().line, 2);
+//! assert_eq!(err.location.as_ref().map(|l| (l.line, l.column)), Some((2, 1)));
 //! ```
 
 pub mod build;

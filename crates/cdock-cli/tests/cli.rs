@@ -1,0 +1,522 @@
+//! End-to-end tests of the `cdock` binary: results files, example scenarios, error
+//! messages and exit codes, sweep determinism across thread counts, atomic writes under
+//! SIGKILL/SIGTERM, and the generated key reference in docs/scenario.md.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_cdock");
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn cdock(args: &[&str], cwd: &Path) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(cwd)
+        .env_remove("CDOCK_TEST_DELAY_BEFORE_RENAME_MS")
+        .output()
+        .expect("the cdock binary runs")
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    let s = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    serde_json::from_str(&s).unwrap()
+}
+
+/// Every line of a CSV has the header's number of fields and the file ends with a newline.
+fn assert_complete_csv(path: &Path) -> usize {
+    let s = std::fs::read_to_string(path).unwrap();
+    assert!(
+        s.ends_with('\n'),
+        "{} does not end with a newline",
+        path.display()
+    );
+    let mut lines = s.lines();
+    let n = lines.next().unwrap().split(',').count();
+    let mut rows = 0;
+    for l in lines {
+        assert_eq!(l.split(',').count(), n, "{}: short row {l}", path.display());
+        rows += 1;
+    }
+    rows
+}
+
+#[test]
+fn demo_run_writes_every_promised_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("demo");
+    let o = cdock(
+        &["run", "--out", out.to_str().unwrap(), "--plot"],
+        tmp.path(),
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(o.status.code(), Some(0));
+    let stdout = text(&o.stdout);
+    assert!(stdout.contains("demo: docked at"), "{stdout}");
+    assert!(
+        stdout.contains("predefined-time guarantee: held"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("saturated 0.0 %"), "{stdout}");
+
+    let rows = assert_complete_csv(&out.join("timeseries.csv"));
+    assert!(rows > 100, "{rows} rows");
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    for col in [
+        "t_s",
+        "rho_t_m",
+        "dock_error_m",
+        "u_r_mps2",
+        "mass_kg",
+        "saturated",
+    ] {
+        assert!(header.split(',').any(|h| h == col), "missing column {col}");
+    }
+    let s = summary(&out);
+    assert_eq!(s["docked"], true);
+    assert_eq!(s["summary"]["outcome"], "Docked");
+    assert_eq!(s["summary"]["guarantee"], "Held");
+    assert_eq!(s["scenario"]["name"], "demo");
+    assert_eq!(s["summary"]["separations"].as_array().unwrap().len(), 3);
+    assert_eq!(
+        std::fs::read_to_string(out.join("scenario.toml")).unwrap(),
+        std::fs::read_to_string(repo().join("scenarios/demo.toml")).unwrap()
+    );
+    for fig in ["trajectory", "error", "mass", "acceleration"] {
+        let png = std::fs::read(out.join(format!("{fig}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{fig}.png");
+        assert!(png.len() > 20_000, "{fig}.png is suspiciously small");
+        let svg = std::fs::read_to_string(out.join(format!("{fig}.svg"))).unwrap();
+        assert!(
+            svg.contains("<svg") && svg.contains("<text"),
+            "{fig}.svg has no text"
+        );
+    }
+    // No temporary file is left behind.
+    for e in std::fs::read_dir(&out).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!name.starts_with(".cdock-tmp-"), "stray {name}");
+    }
+}
+
+#[test]
+fn default_results_folder_is_results_slash_name_and_plot_redraws_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = cdock(&["run"], tmp.path());
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let out = tmp.path().join("results/demo");
+    assert!(out.join("summary.json").is_file());
+    assert!(!out.join("error.png").exists(), "no figures without --plot");
+    let o = cdock(&["plot", "results/demo"], tmp.path());
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(out.join("error.png").is_file() && out.join("trajectory.svg").is_file());
+    // A folder that is not a results folder is bad input.
+    let o = cdock(&["plot", "."], tmp.path());
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn each_example_scenario_checks_runs_and_docks() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut n = 0;
+    let mut entries: Vec<_> = std::fs::read_dir(repo().join("scenarios"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    entries.sort();
+    for path in entries {
+        let p = path.to_str().unwrap();
+        let o = cdock(&["check", p], tmp.path());
+        assert!(o.status.success(), "check {p}: {}", text(&o.stderr));
+        assert!(text(&o.stderr).is_empty(), "{p} warns: {}", text(&o.stderr));
+        let out = tmp.path().join(path.file_stem().unwrap());
+        let o = cdock(&["run", p, "--out", out.to_str().unwrap()], tmp.path());
+        assert!(o.status.success(), "run {p}: {}", text(&o.stderr));
+        let s = summary(&out);
+        assert_eq!(s["docked"], true, "{p}: {}", text(&o.stdout));
+        assert_eq!(s["summary"]["guarantee"], "Held", "{p}");
+        n += 1;
+    }
+    assert!(n >= 4, "expected the four example scenarios, found {n}");
+}
+
+/// Writes `body` to `dir/name` and runs `cdock check` and `cdock run` on it: both must
+/// exit 2 with a message on stderr, which is returned.
+fn invalid(dir: &Path, name: &str, body: &str) -> String {
+    std::fs::write(dir.join(name), body).unwrap();
+    let check = cdock(&["check", name], dir);
+    assert_eq!(
+        check.status.code(),
+        Some(2),
+        "check {name}: {}",
+        text(&check.stdout)
+    );
+    let run = cdock(&["run", name, "--out", "out"], dir);
+    assert_eq!(run.status.code(), Some(2), "run {name}");
+    assert!(!dir.join("out/timeseries.csv").exists());
+    let msg = text(&check.stderr);
+    assert_eq!(
+        msg,
+        text(&run.stderr),
+        "check and run report the same error"
+    );
+    msg
+}
+
+#[test]
+fn invalid_scenarios_exit_2_naming_file_line_column_and_key() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+
+    let m = invalid(d, "malformed.toml", "[orbit.classical\na_m = 1.0\n");
+    assert!(m.starts_with("malformed.toml:1:"), "{m}");
+    assert!(m.contains("error:"), "{m}");
+
+    let m = invalid(
+        d,
+        "type.toml",
+        "[staging]\nseparations = 3\nstage_mass_kg = \"ten\"\n",
+    );
+    assert!(
+        m.starts_with("type.toml:3:17: error: key `staging.stage_mass_kg`"),
+        "{m}"
+    );
+    assert!(m.contains("expected float in kg"), "{m}");
+
+    let m = invalid(
+        d,
+        "range.toml",
+        "[orbit.classical]\na_m = 42164e3\ne = 1.2\n",
+    );
+    assert!(
+        m.starts_with("range.toml:3:5: error: key `orbit.classical.e`"),
+        "{m}"
+    );
+    assert!(m.contains("[0, 1)"), "{m}");
+
+    let m = invalid(d, "mass.toml", "[chaser]\nmass_kg = -150.0\n");
+    assert!(
+        m.starts_with("mass.toml:2:11: error: key `chaser.mass_kg`"),
+        "{m}"
+    );
+    assert!(m.contains("> 0"), "{m}");
+
+    let m = invalid(d, "t1.toml", "[controller.ptsmc]\nt1_s = 0.0\n");
+    assert!(
+        m.starts_with("t1.toml:2:8: error: key `controller.ptsmc.t1_s`"),
+        "{m}"
+    );
+
+    let m = invalid(
+        d,
+        "incl.toml",
+        "[orbit.classical]\ninclination_deg = 180.0\n",
+    );
+    assert!(
+        m.contains("incl.toml:2:19: error: key `orbit.classical.inclination_deg`"),
+        "{m}"
+    );
+    assert!(m.contains("[0, 180)"), "{m}");
+
+    let m = invalid(d, "unknown.toml", "name = \"x\"\n[orbit]\nwobble = 1.0\n");
+    assert!(
+        m.starts_with("unknown.toml:3:1: error: key `orbit.wobble`"),
+        "{m}"
+    );
+    assert!(m.contains("unknown key"), "{m}");
+
+    let m = invalid(
+        d,
+        "typo.toml",
+        "[orbit.classical]\na_m = 42164e3\ninclinaton_deg = 5.0\n",
+    );
+    assert!(
+        m.starts_with("typo.toml:3:1: error: key `orbit.classical.inclinaton_deg`"),
+        "{m}"
+    );
+    assert!(m.contains("did you mean `inclination_deg`?"), "{m}");
+
+    let m = invalid(d, "table.toml", "[simulaton]\nduration_s = 10.0\n");
+    assert!(m.contains("did you mean `simulation`?"), "{m}");
+
+    let m = invalid(d, "choice.toml", "[controller]\nkind = \"ptsm\"\n");
+    assert!(
+        m.starts_with("choice.toml:2:8: error: key `controller.kind`"),
+        "{m}"
+    );
+    assert!(m.contains("did you mean `ptsmc`?"), "{m}");
+
+    let m = invalid(d, "reserved.toml", "[allocation]\nvoltage_max_v = 2e4\n");
+    assert!(
+        m.contains("key `allocation`") && m.contains("not implemented"),
+        "{m}"
+    );
+
+    // A missing file.
+    let o = cdock(&["check", "nowhere.toml"], d);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("nowhere.toml"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = cdock(&["run", "nowhere.toml"], d);
+    assert_eq!(o.status.code(), Some(2));
+
+    // Bad arguments.
+    let o = cdock(&["run", "--bogus"], d);
+    assert_eq!(o.status.code(), Some(2));
+    let o = cdock(&["sweep", "x.toml", "--threads", "0"], d);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn help_documents_the_exit_codes() {
+    let tmp = tempfile::tempdir().unwrap();
+    for args in [&["--help"][..], &["run", "--help"][..]] {
+        let o = cdock(args, tmp.path());
+        assert!(o.status.success());
+        let s = text(&o.stdout);
+        assert!(
+            s.contains("Exit codes:") && s.contains("2  invalid input"),
+            "{s}"
+        );
+    }
+}
+
+#[test]
+fn docs_scenario_md_matches_the_generated_key_reference() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = cdock(&["keys"], tmp.path());
+    assert!(o.status.success());
+    let generated = text(&o.stdout);
+    let page = std::fs::read_to_string(repo().join("docs/scenario.md")).unwrap();
+    let begin = "<!-- BEGIN GENERATED: cdock keys -->\n";
+    let end = "<!-- END GENERATED: cdock keys -->";
+    let start = page.find(begin).expect("begin marker") + begin.len();
+    let stop = page.find(end).expect("end marker");
+    assert!(
+        page[start..stop] == generated,
+        "docs/scenario.md is out of date: regenerate the part between the markers with `cdock keys`"
+    );
+    // Every documented key appears in the demo's reference.
+    assert!(generated.contains("| `inclination_deg` | float | deg | 0.05 | [0, 180) |"));
+}
+
+const SWEEP: &str = r#"
+[sweep]
+name = "determinism"
+seed = 2024
+samples = 32
+
+[scenario]
+[scenario.controller.ptsmc]
+t1_s = 7200.0
+t2_s = 7200.0
+[scenario.actuator]
+limit = "none"
+[scenario.staging]
+separations = 1
+interval_s = 3000.0
+[scenario.perturbations.chaser.disturbance]
+enabled = true
+bound_mps2 = 5e-9
+
+[[parameter]]
+path = "staging.separations"
+values = [0, 1]
+
+[[parameter]]
+path = "chaser.offset_lvlh_m"
+distribution = "normal"
+mean = [0.0, -30.0, 0.0]
+std = [0.5, 3.0, 0.5]
+
+[[parameter]]
+path = "perturbations.chaser.disturbance.seed"
+distribution = "seed"
+
+[[parameter]]
+path = "chaser.mass_kg"
+distribution = "uniform"
+low = 100.0
+high = 200.0
+"#;
+
+#[test]
+fn sweep_of_64_cases_is_byte_identical_with_1_and_2_threads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    std::fs::write(d.join("sweep.toml"), SWEEP).unwrap();
+    let mut outputs = Vec::new();
+    for threads in ["1", "2"] {
+        let out = format!("out{threads}");
+        let o = cdock(
+            &["sweep", "sweep.toml", "--threads", threads, "--out", &out],
+            d,
+        );
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        // Not a terminal: plain progress lines on stderr, nothing on stdout but the summary.
+        assert!(
+            text(&o.stderr).contains("64/64 cases done"),
+            "{}",
+            text(&o.stderr)
+        );
+        let cases = std::fs::read(d.join(&out).join("cases.csv")).unwrap();
+        let stats = std::fs::read(d.join(&out).join("stats.json")).unwrap();
+        outputs.push((cases, stats));
+    }
+    assert!(
+        outputs[0].0 == outputs[1].0,
+        "cases.csv differs between 1 and 2 threads"
+    );
+    assert!(
+        outputs[0].1 == outputs[1].1,
+        "stats.json differs between 1 and 2 threads"
+    );
+    let rows = assert_complete_csv(&d.join("out1/cases.csv"));
+    assert_eq!(rows, 64);
+    let csv = text(&outputs[0].0);
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with("case,staging.separations,chaser.offset_lvlh_m[0],"),
+        "{header}"
+    );
+    assert!(
+        header.contains(",outcome,docked,end_time_s,docking_time_s,delta_v_mps,"),
+        "{header}"
+    );
+    // Cases differ from each other (the draws depend on the case index).
+    let offsets: std::collections::BTreeSet<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(3).unwrap())
+        .collect();
+    assert_eq!(offsets.len(), 64);
+    let stats: serde_json::Value = serde_json::from_slice(&outputs[0].1).unwrap();
+    assert_eq!(stats["cases"], 64);
+    let rate = stats["success_rate"].as_f64().unwrap();
+    assert!(rate > 0.9, "success rate {rate}");
+    let p50 = stats["docking_time_s"]["p50"].as_f64().unwrap();
+    assert!(p50 > 0.0 && p50 < 14_400.0, "median docking time {p50}");
+    assert!(stats["delta_v_mps"]["p95"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn sweep_reports_invalid_cases_and_rejects_unknown_paths() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let sweep = r#"
+[sweep]
+[scenario.simulation]
+duration_s = 60.0
+[[parameter]]
+path = "chaser.mass_kg"
+values = [150.0, -1.0]
+"#;
+    std::fs::write(d.join("s.toml"), sweep).unwrap();
+    let o = cdock(&["sweep", "s.toml", "--out", "o"], d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let csv = std::fs::read_to_string(d.join("o/cases.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert!(rows[1].starts_with("0,150,timeout,"), "{}", rows[1]);
+    assert!(rows[2].starts_with("1,-1,invalid,0,"), "{}", rows[2]);
+    assert!(rows[2].contains("chaser.mass_kg"), "{}", rows[2]);
+
+    std::fs::write(
+        d.join("bad.toml"),
+        "[sweep]\n[[parameter]]\npath = \"controller.ptsmc.t1\"\nvalues = [1.0]\n",
+    )
+    .unwrap();
+    let o = cdock(&["sweep", "bad.toml"], d);
+    assert_eq!(o.status.code(), Some(2));
+    let m = text(&o.stderr);
+    assert!(m.starts_with("bad.toml:3:8: error:"), "{m}");
+    assert!(m.contains("did you mean `controller.ptsmc.t1_s`?"), "{m}");
+}
+
+/// Spawns `cdock run` with the test delay between each file's write and its rename,
+/// waits until `ready` holds for the results folder, then sends `signal`.
+fn kill_during_writes(signal: &str, ready: impl Fn(&Path) -> bool) -> PathBuf {
+    let tmp = tempfile::tempdir().unwrap().keep();
+    let out = tmp.join("out");
+    let mut child = Command::new(BIN)
+        .args(["run", "--out", out.to_str().unwrap()])
+        .current_dir(&tmp)
+        .env("CDOCK_TEST_DELAY_BEFORE_RENAME_MS", "1500")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while !ready(&out) {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the run never got there"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before the kill"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let status = Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let exit = child.wait().unwrap();
+    assert!(!exit.success(), "killed with {signal}");
+    out
+}
+
+fn temp_files(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .map(|r| {
+            r.flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.starts_with(".cdock-tmp-"))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+#[test]
+fn a_run_killed_while_writing_leaves_no_partial_results_file() {
+    // Killed while timeseries.csv is still a temporary file: no results file at all.
+    let out = kill_during_writes("-KILL", |d| !temp_files(d).is_empty());
+    assert!(!out.join("timeseries.csv").exists());
+    assert!(!out.join("summary.json").exists());
+    assert_eq!(temp_files(&out).len(), 1, "the interrupted temporary file");
+
+    // Killed (SIGTERM) after timeseries.csv is in place, while the next file is being
+    // written: timeseries.csv is complete, summary.json absent.
+    let out = kill_during_writes("-TERM", |d| {
+        d.join("timeseries.csv").exists() && !temp_files(d).is_empty()
+    });
+    let rows = assert_complete_csv(&out.join("timeseries.csv"));
+    assert!(rows > 100);
+    assert!(!out.join("summary.json").exists());
+
+    // The next run into the same folder clears the leftovers and completes.
+    let o = cdock(
+        &["run", "--out", out.to_str().unwrap()],
+        out.parent().unwrap(),
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(
+        temp_files(&out).is_empty(),
+        "stray temporary files were not removed"
+    );
+    assert!(out.join("summary.json").is_file());
+    let _ = std::fs::remove_dir_all(out.parent().unwrap());
+}
