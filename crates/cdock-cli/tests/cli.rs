@@ -280,6 +280,74 @@ fn invalid_scenarios_exit_2_naming_file_line_column_and_key() {
 }
 
 #[test]
+fn internal_failures_exit_1() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    // A separation impulse above escape speed drives the orbit open at t = 10 s: the
+    // simulation fails (the scenario itself is valid).
+    std::fs::write(
+        d.join("steps.toml"),
+        "[staging]\ninterval_s = 10.0\nv_sep_mps = 1e5\n",
+    )
+    .unwrap();
+    let o = cdock(&["run", "steps.toml", "--out", "o"], d);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("the simulation failed"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(!d.join("o/summary.json").exists());
+    // A results folder that cannot be created (a file is in the way).
+    std::fs::write(d.join("file"), "").unwrap();
+    let o = cdock(&["run", "--out", "file/sub"], d);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+}
+
+#[test]
+fn a_lyapunov_run_writes_its_mee_error_columns() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    std::fs::write(
+        d.join("lyap.toml"),
+        "[controller]\nkind = \"lyapunov\"\n[simulation]\nduration_s = 3600.0\n",
+    )
+    .unwrap();
+    let o = cdock(&["run", "lyap.toml", "--out", "o", "--plot"], d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stdout).contains("not applicable"),
+        "{}",
+        text(&o.stdout)
+    );
+    let csv = std::fs::read_to_string(d.join("o/timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.contains(",xi_p_m,xi_f,xi_g,xi_h,xi_k,xi_l_rad,"),
+        "{header}"
+    );
+    let s = summary(&d.join("o"));
+    assert_eq!(s["summary"]["guarantee"], "NotApplicable");
+    assert!(s["guarantee_time_s"].is_null());
+    assert!(d.join("o/error.png").is_file());
+}
+
+#[test]
+fn running_into_the_input_folder_keeps_the_input() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let body = "name = \"here\"\n[simulation]\nduration_s = 60.0\n";
+    std::fs::write(d.join("scenario.toml"), body).unwrap();
+    let o = cdock(&["run", "scenario.toml", "--out", "."], d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(
+        std::fs::read_to_string(d.join("scenario.toml")).unwrap(),
+        body
+    );
+    assert!(d.join("summary.json").is_file());
+}
+
+#[test]
 fn help_documents_the_exit_codes() {
     let tmp = tempfile::tempdir().unwrap();
     for args in [&["--help"][..], &["run", "--help"][..]] {

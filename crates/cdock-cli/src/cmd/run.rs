@@ -31,11 +31,20 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             .clone()
             .unwrap_or_else(|| PathBuf::from("results").join(&loaded.name)),
     };
-    let mut stale = vec![
-        ResultsDir::TIMESERIES,
-        ResultsDir::SUMMARY,
-        ResultsDir::SCENARIO,
-    ];
+    // Never delete or overwrite the input itself (`cdock run scenario.toml --out .`).
+    let copy_is_input = args.scenario.as_ref().is_some_and(|p| {
+        match (
+            p.canonicalize(),
+            out.file(ResultsDir::SCENARIO).canonicalize(),
+        ) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => false,
+        }
+    });
+    let mut stale = vec![ResultsDir::TIMESERIES, ResultsDir::SUMMARY];
+    if !copy_is_input {
+        stale.push(ResultsDir::SCENARIO);
+    }
     stale.extend(figures::file_names());
     prepare_dir(&out.dir, &stale)?;
 
@@ -50,7 +59,9 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let csv = timeseries::to_csv(&result.records, kind)
         .map_err(|e| CliError::write(&out.file(ResultsDir::TIMESERIES), e))?;
     write_atomic(&out.file(ResultsDir::TIMESERIES), &csv)?;
-    write_atomic(&out.file(ResultsDir::SCENARIO), loaded.text.as_bytes())?;
+    if !copy_is_input {
+        write_atomic(&out.file(ResultsDir::SCENARIO), loaded.text.as_bytes())?;
+    }
     let summary = summary_file(&loaded, &built, &result);
     write_json(&out.file(ResultsDir::SUMMARY), &summary)?;
     let mut written = vec![

@@ -60,6 +60,15 @@ pub struct Built {
     pub warnings: Vec<String>,
 }
 
+impl TryFrom<&Scenario> for Built {
+    type Error = ScenarioError;
+
+    /// The same as [`Scenario::build`].
+    fn try_from(s: &Scenario) -> Result<Self, ScenarioError> {
+        s.build()
+    }
+}
+
 fn oor(path: &str) -> impl Fn(crate::Error) -> ScenarioError + '_ {
     move |e| ScenarioError::out_of_range(path, e)
 }
@@ -851,6 +860,40 @@ mod tests {
             let err = Scenario::from_toml_str(text).unwrap_err();
             assert_eq!(err.path, path, "{text}: {err}");
             assert!(err.location.is_some(), "{text}: {err}");
+        }
+    }
+
+    #[test]
+    fn a_glide_starts_at_the_chaser_and_ends_at_the_docking_point() {
+        let text = "[geometry]\napproach = \"glide\"\nglide_duration_s = 20000.0\n";
+        let built = Built::try_from(&Scenario::from_toml_str(text).unwrap()).unwrap();
+        let r = built.controller.reference();
+        assert_eq!(r.at(0.0).position_m, Vector3::new(0.0, -50.0, 0.0));
+        assert_eq!(r.at(20_000.0).position_m, r.geometry().docking_point_m());
+        let err = Scenario::from_toml_str("[geometry]\napproach = \"glide\"\n").unwrap_err();
+        assert_eq!(err.path, "geometry.glide_duration_s");
+        assert_eq!(err.kind, ErrorKind::MissingKey);
+    }
+
+    #[test]
+    fn conflicting_keys_are_reported() {
+        for (text, path) in [
+            (
+                "[staging]\ninterval_s = 1.0\nmission_duration_s = 2.0",
+                "staging.mission_duration_s",
+            ),
+            (
+                "[controller]\nkind = \"lyapunov\"\n[controller.lyapunov]\ntime_constant_s = 1.0\ngains_per_s = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]",
+                "controller.lyapunov.gains_per_s",
+            ),
+            ("[staging]\ndirection = \"fixed\"", "staging.direction_rtn"),
+            (
+                "[perturbations.chaser.drag]\nenabled = true\natmosphere = \"single_layer\"",
+                "perturbations.chaser.drag.layer_base_altitude_m",
+            ),
+        ] {
+            let err = Scenario::from_toml_str(text).unwrap_err();
+            assert_eq!(err.path, path, "{text}: {err}");
         }
     }
 

@@ -1435,7 +1435,7 @@ const INTEGRATOR_KEYS: &[KeyDoc] = &[
         "integer",
         "-",
         ">= 1",
-        "Step attempts allowed per integrator call (one control period)."
+        "Step attempts (accepted + rejected) allowed per integrator call; the run calls it once per step, so this bounds the rejections of one step."
     ),
     key!("safety", FLOAT, "-", "(0, 1)", "Step-size safety factor."),
     key!(
