@@ -264,6 +264,20 @@ fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
         .draw()
 }
 
+/// The predefined-time guarantee in words, for the legend.
+fn guarantee_text(s: &SummaryFile) -> String {
+    use cdock_core::sim::Guarantee;
+    match s.summary.guarantee {
+        Guarantee::Held => "guarantee held".to_owned(),
+        Guarantee::Missed => "guarantee missed".to_owned(),
+        Guarantee::VoidSaturated => format!(
+            "guarantee void: saturated {:.1} % of steps",
+            100.0 * s.summary.saturated_fraction
+        ),
+        Guarantee::NotApplicable => "no guarantee".to_owned(),
+    }
+}
+
 fn title(d: &RunData, what: &str) -> String {
     format!("{}: {what}", d.summary.scenario.name)
 }
@@ -319,7 +333,11 @@ fn error<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) -> Draw
                 6,
                 RED.stroke_width(3),
             ))?
-            .label(format!("T1 + T2 = {:.2} {tl}", g / tu))
+            .label(format!(
+                "T1 + T2 = {} {tl} ({})",
+                lin_tick(g / tu),
+                guarantee_text(s)
+            ))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], RED.stroke_width(3)));
     }
     if let Some(td) = s.docking_time_s {
@@ -330,7 +348,10 @@ fn error<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) -> Draw
                 4,
                 BLACK.stroke_width(2),
             ))?
-            .label(format!("docked at {:.2} {tl}", td / tu))
+            .label(format!(
+                "docked at {} {tl}",
+                lin_tick((td / tu * 100.0).round() / 100.0)
+            ))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], BLACK.stroke_width(2)));
     }
     draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
@@ -535,6 +556,7 @@ fn acceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) 
         (FONT, CAPTION),
     )?;
     let panels = root.split_evenly((3, 1));
+    let mut limit_drawn = false;
     for (i, (panel, (u, dm, axis))) in panels.iter().zip(axes).enumerate() {
         let uc = d.col(u);
         let dc = d.col(dm);
@@ -598,8 +620,16 @@ fn acceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) 
                 .label("limit +-F_max/m")
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], RED.stroke_width(2)));
             chart.draw_series(DashedLineSeries::new(lower, 10, 6, RED.stroke_width(2)))?;
+            limit_drawn = true;
+        } else if i == 2 && limit_drawn {
+            // The legend is in this panel: name the limit drawn in the others.
+            chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+                .label("limit +-F_max/m")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], RED.stroke_width(2)));
         }
-        if i == 0 {
+        // In the normal-axis panel, usually the quietest for an in-plane approach.
+        if i == 2 {
             draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
         }
     }
