@@ -12,7 +12,7 @@ echo "== cargo fmt --check"
 cargo fmt --all --check
 
 echo "== cargo clippy (all targets, warnings are errors)"
-cargo clippy --workspace --all-targets -- -D warnings
+cargo clippy --workspace --all-targets --all-features -- -D warnings
 
 echo "== no_std build of cdock-core for thumbv7em-none-eabihf"
 cargo build -p cdock-core --no-default-features --features libm --target thumbv7em-none-eabihf
@@ -20,4 +20,4 @@ cargo build -p cdock-core --no-default-features --features libm,serde --target t
 cargo build -p cdock-core --features serde
 
 echo "== cargo test"
-cargo test --workspace
+cargo test --workspace --all-features
