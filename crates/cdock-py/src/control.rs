@@ -1,0 +1,796 @@
+//! Controllers (`cdock_core::control`): predefined-time functions, the PTSMC and the
+//! Lyapunov law with a `step` a user can call from their own simulator.
+
+use cdock_core::control::{
+    ActuatorLimit, Approach, ControlInput, ControlOutput, Controller, DockingGeometry, Lyapunov,
+    LyapunovParams, PhiParams, Ptsmc, PtsmcParams, Reference,
+};
+use cdock_core::orbit::Mee;
+use nalgebra::{SVector, Vector3, Vector6};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::convert::{Batch, finite, float_array, to_numpy, vector};
+use crate::errors::{BindError, BindResult};
+use crate::orbit::cartesian;
+
+/// `Phi_{m,q}` of each row of `d` numbers (`flat` is row-major, `d` in 1..=6).
+///
+/// # Errors
+/// [`BindError::Shape`] for another `d`; NaN (`ModelError`) or an `exp()` overflow
+/// (`ControlError`) in a row, named by its index when `batched`.
+pub fn phi_rows(params: &PhiParams, d: usize, flat: &[f64], batched: bool) -> BindResult<Vec<f64>> {
+    fn eval<const N: usize>(p: &PhiParams, flat: &[f64], batched: bool) -> BindResult<Vec<f64>> {
+        let mut out = Vec::with_capacity(flat.len());
+        for (i, chunk) in flat.chunks_exact(N).enumerate() {
+            let x = SVector::<f64, N>::from_column_slice(chunk);
+            let y = p.eval(&x).map_err(|e| {
+                let e = BindError::from(e);
+                if batched { e.at_row(i) } else { e }
+            })?;
+            out.extend_from_slice(y.as_slice());
+        }
+        Ok(out)
+    }
+    match d {
+        1 => eval::<1>(params, flat, batched),
+        2 => eval::<2>(params, flat, batched),
+        3 => eval::<3>(params, flat, batched),
+        4 => eval::<4>(params, flat, batched),
+        5 => eval::<5>(params, flat, batched),
+        6 => eval::<6>(params, flat, batched),
+        _ => Err(BindError::Shape(format!(
+            "x must have 1 to 6 components (its last axis), got {d}"
+        ))),
+    }
+}
+
+/// Lemma 2's settling time `T_c (1 - exp(-|x0|^{mq}))`, s, after checking the inputs.
+///
+/// # Errors
+/// `ControlError` for bad exponents or `T_c`, `ModelError` for a NaN or negative norm.
+pub fn settling_time(params: &PhiParams, norm_x0: f64, t_c_s: f64) -> BindResult<f64> {
+    if !(norm_x0.is_finite() && norm_x0 >= 0.0) {
+        return Err(BindError::Model(format!(
+            "norm_x0 = {norm_x0} (dimensionless) must be finite and >= 0"
+        )));
+    }
+    if !(t_c_s.is_finite() && t_c_s > 0.0) {
+        return Err(BindError::Control(format!(
+            "t_c_s = {t_c_s} s must be finite and > 0"
+        )));
+    }
+    Ok(params.settling_time_s(norm_x0, t_c_s))
+}
+
+/// Docking geometry and approach of a controller's reference.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceSpec {
+    /// Target sphere radius, m.
+    pub radius_target_m: f64,
+    /// Chaser sphere radius, m.
+    pub radius_chaser_m: f64,
+    /// Stand-off margin, m.
+    pub margin_m: f64,
+    /// Docking axis, target LVLH (normalised by the core).
+    pub axis_lvlh: [f64; 3],
+    /// Glide start (target LVLH, m) and duration (s), or hold the docking point.
+    pub glide: Option<([f64; 3], f64)>,
+}
+
+impl ReferenceSpec {
+    /// The validated reference.
+    ///
+    /// # Errors
+    /// `ControlError` for bad radii, margin, axis or glide.
+    pub fn build(&self) -> BindResult<Reference> {
+        let geometry = DockingGeometry::try_new(
+            self.radius_target_m,
+            self.radius_chaser_m,
+            self.margin_m,
+            Vector3::from(self.axis_lvlh),
+        )?;
+        let approach = match self.glide {
+            None => Approach::Hold,
+            Some((start, duration_s)) => Approach::Glide {
+                start_lvlh_m: Vector3::from(start),
+                duration_s,
+            },
+        };
+        Ok(Reference::try_new(geometry, approach)?)
+    }
+}
+
+/// One controller step from MEE rows.
+///
+/// # Errors
+/// `ModelError` for invalid states, NaN time or a bad mass; `ControlError` for a
+/// controller failure (e.g. `Phi` overflow).
+pub fn step<C: Controller + Clone>(
+    controller: &C,
+    t_s: f64,
+    target_mee: &[f64; 6],
+    chaser_mee: &[f64; 6],
+    mass_kg: f64,
+) -> BindResult<ControlOutput> {
+    let input = ControlInput {
+        t_s: finite("t_s (s)", t_s)?,
+        target: Mee::try_from(*target_mee)?,
+        chaser: Mee::try_from(*chaser_mee)?,
+        mass_kg,
+    };
+    // `step` takes `&mut self` for stateful laws; these two are stateless, so a copy
+    // keeps the Python objects immutable (and shareable between threads).
+    Ok(controller.clone().step(&input)?)
+}
+
+fn actuator_limit(force_max_n: Option<&Bound<'_, PyAny>>) -> BindResult<Option<ActuatorLimit>> {
+    let Some(obj) = force_max_n else {
+        return Ok(None);
+    };
+    let array = float_array("force_max_n", obj)?;
+    let view = array.as_array();
+    let f = match view.shape() {
+        [] => [view.iter().next().copied().unwrap_or(f64::NAN); 3],
+        [3] => {
+            let mut f = [0.0; 3];
+            for (x, v) in f.iter_mut().zip(view.iter()) {
+                *x = *v;
+            }
+            f
+        }
+        shape => {
+            return Err(BindError::Shape(format!(
+                "force_max_n must be a number or have shape (3,), got {}",
+                crate::convert::fmt_shape(shape)
+            )));
+        }
+    };
+    Ok(Some(ActuatorLimit::try_new(Vector3::from(f))?))
+}
+
+fn reference_spec(
+    radius_target_m: f64,
+    radius_chaser_m: f64,
+    margin_m: f64,
+    docking_axis_lvlh: Option<&Bound<'_, PyAny>>,
+    glide_start_lvlh_m: Option<&Bound<'_, PyAny>>,
+    glide_duration_s: Option<f64>,
+) -> BindResult<ReferenceSpec> {
+    let axis_lvlh = match docking_axis_lvlh {
+        Some(a) => vector::<3>("docking_axis_lvlh", a)?,
+        None => [0.0, -1.0, 0.0],
+    };
+    let glide = match (glide_start_lvlh_m, glide_duration_s) {
+        (None, None) => None,
+        (Some(start), Some(duration)) => {
+            Some((vector::<3>("glide_start_lvlh_m", start)?, duration))
+        }
+        _ => {
+            return Err(BindError::Control(
+                "glide_start_lvlh_m and glide_duration_s must be given together".to_owned(),
+            ));
+        }
+    };
+    Ok(ReferenceSpec {
+        radius_target_m,
+        radius_chaser_m,
+        margin_m,
+        axis_lvlh,
+        glide,
+    })
+}
+
+fn vec3(py: Python<'_>, v: &Vector3<f64>) -> PyResult<Py<PyAny>> {
+    Ok(to_numpy(py, &[3], v.as_slice().to_vec())?.unbind())
+}
+
+fn vec6(py: Python<'_>, v: &Vector6<f64>) -> PyResult<Py<PyAny>> {
+    Ok(to_numpy(py, &[6], v.as_slice().to_vec())?.unbind())
+}
+
+fn reference_dict<'py>(py: Python<'py>, r: &Reference) -> PyResult<Bound<'py, PyDict>> {
+    let g = r.geometry();
+    let d = PyDict::new(py);
+    d.set_item("radius_target_m", g.radius_target_m())?;
+    d.set_item("radius_chaser_m", g.radius_chaser_m())?;
+    d.set_item("margin_m", g.margin_m())?;
+    d.set_item("docking_axis_lvlh", vec3(py, &g.axis_lvlh())?)?;
+    match r.approach() {
+        Approach::Hold => {
+            d.set_item("glide_start_lvlh_m", py.None())?;
+            d.set_item("glide_duration_s", py.None())?;
+        }
+        Approach::Glide {
+            start_lvlh_m,
+            duration_s,
+        } => {
+            d.set_item("glide_start_lvlh_m", vec3(py, start_lvlh_m)?)?;
+            d.set_item("glide_duration_s", *duration_s)?;
+        }
+    }
+    Ok(d)
+}
+
+/// The result of one controller step: the command and the terms it is made of.
+#[pyclass(frozen, module = "cdock._cdock", name = "ControlOutput")]
+pub struct PyControlOutput {
+    inner: ControlOutput,
+}
+
+#[pymethods]
+impl PyControlOutput {
+    /// Commanded non-gravitational acceleration, m/s^2, chaser RTN, shape (3,) (after the
+    /// actuator limit, if one is set).
+    #[getter]
+    fn accel_rtn_mps2(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        vec3(py, &self.inner.accel_rtn_mps2)
+    }
+    /// The unsaturated demand, m/s^2, chaser RTN, shape (3,).
+    #[getter]
+    fn demand_rtn_mps2(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        vec3(py, &self.inner.demand_rtn_mps2)
+    }
+    /// Whether the actuator limit clipped the demand.
+    #[getter]
+    fn saturated(&self) -> bool {
+        self.inner.saturated
+    }
+    /// Tracking error, shape (6,). PTSMC: ``(xi_p, xi_v)``, the scaled LVLH position error
+    /// (dimensionless) and its rate (1/s). Lyapunov: the MEE error ``delta - delta_r``
+    /// ``(m, 1, 1, 1, 1, rad)``.
+    #[getter]
+    fn xi(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        vec6(py, &self.inner.xi)
+    }
+    /// PTSMC sliding variable ``sigma``, 1/s, target LVLH, shape (3,) (zeros for the
+    /// Lyapunov law).
+    #[getter]
+    fn sigma(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        vec3(py, &self.inner.sigma)
+    }
+    /// Equivalent control (cancels the known dynamics, follows the reference), m/s^2,
+    /// chaser RTN, shape (3,).
+    #[getter]
+    fn equivalent_rtn_mps2(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        vec3(py, &self.inner.equivalent_rtn_mps2)
+    }
+    /// Robust switching term (PTSMC: ``-gamma z/(|z| + eps_b)``), m/s^2, chaser RTN,
+    /// shape (3,).
+    #[getter]
+    fn switching_rtn_mps2(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        vec3(py, &self.inner.switching_rtn_mps2)
+    }
+    /// Convergence term (PTSMC: the ``Phi_2`` reaching law; Lyapunov: ``A^+ P^-1 xi``),
+    /// m/s^2, chaser RTN, shape (3,).
+    #[getter]
+    fn reaching_rtn_mps2(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        vec3(py, &self.inner.reaching_rtn_mps2)
+    }
+
+    /// The fields as a dict (arrays and a bool).
+    fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("accel_rtn_mps2", self.accel_rtn_mps2(py)?)?;
+        d.set_item("demand_rtn_mps2", self.demand_rtn_mps2(py)?)?;
+        d.set_item("saturated", self.saturated())?;
+        d.set_item("xi", self.xi(py)?)?;
+        d.set_item("sigma", self.sigma(py)?)?;
+        d.set_item("equivalent_rtn_mps2", self.equivalent_rtn_mps2(py)?)?;
+        d.set_item("switching_rtn_mps2", self.switching_rtn_mps2(py)?)?;
+        d.set_item("reaching_rtn_mps2", self.reaching_rtn_mps2(py)?)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        let a = self.inner.accel_rtn_mps2;
+        format!(
+            "ControlOutput(accel_rtn_mps2=[{:e}, {:e}, {:e}], saturated={})",
+            a.x,
+            a.y,
+            a.z,
+            if self.inner.saturated {
+                "True"
+            } else {
+                "False"
+            }
+        )
+    }
+}
+
+/// The predefined-time sliding-mode controller (paper eq 47 made well-posed, MODEL.md
+/// section 9), in target-LVLH form.
+///
+/// ``xi_p = (rho - rho_r)/L``, ``xi_v = (rho_dot - rho_r_dot)/L``,
+/// ``sigma = xi_v + Phi_1(xi_p)/T1``, ``z = tau sigma``; the command makes ``z`` reach 0
+/// within ``T2`` and then ``xi_p`` within ``T1`` (absent saturation, for a matched
+/// disturbance below ``gamma``).
+///
+/// Parameters
+/// ----------
+/// t1_s, t2_s : float
+///     Predefined times ``T1`` (sliding phase) and ``T2`` (reaching phase), s (> 0).
+/// length_scale_m : float
+///     Length scale ``L``, m (> 0): position errors are divided by it before ``Phi_1``.
+/// m1, q1, m2, q2 : float, optional
+///     Exponents of ``Phi_1`` (on ``xi_p``) and ``Phi_2`` (on ``z``): ``m >= 1``,
+///     ``0 < q <= 1/m``; defaults ``m1 q1 = 0.45``, ``m2 q2 = 0.8``. ``m1 q1 <= 1/2``
+///     keeps the control bounded at the settling instant.
+/// time_scale_s : float, optional
+///     ``tau``, s (> 0); default ``m1 q1 T1 / e``.
+/// gamma_mps2 : float, optional
+///     Switching gain, m/s^2 (>= 0, default 1e-8): the matched-disturbance bound.
+/// boundary_layer : float, optional
+///     ``eps_b`` in ``z`` (>= 0, default 0.01; 0 is a pure sign function).
+/// phi_radius : float, optional
+///     Radius of the linear ball of both ``Phi`` (dimensionless, default 1e-4).
+/// mu : float, optional
+///     Gravitational parameter of the controller's model, m^3/s^2 (default Earth).
+/// radius_target_m, radius_chaser_m, margin_m : float, optional
+///     Docking geometry, m (defaults 1, 1, 0.5): the docking point lies at
+///     ``R_t + R_c + margin`` along ``docking_axis_lvlh``.
+/// docking_axis_lvlh : array_like, shape (3,), optional
+///     Docking axis in target LVLH (normalised); default ``(0, -1, 0)``, V-bar behind.
+/// glide_start_lvlh_m : array_like, shape (3,), optional
+///     Start of a minimum-jerk glide of the reference, m, target LVLH (with
+///     ``glide_duration_s``, s); default: hold the docking point.
+/// glide_duration_s : float, optional
+///     Duration of the glide, s.
+/// force_max_n : float or array_like, shape (3,), optional
+///     Per-axis actuator authority, N, chaser RTN: demands above it are clipped and
+///     flagged ``saturated``. Default: no limit.
+///
+/// Raises
+/// ------
+/// ControlError
+///     A parameter outside its range (the message names it, with unit and range).
+#[pyclass(frozen, module = "cdock._cdock", name = "Ptsmc")]
+pub struct PyPtsmc {
+    inner: Ptsmc,
+}
+
+#[pymethods]
+impl PyPtsmc {
+    #[new]
+    #[pyo3(signature = (
+        t1_s, t2_s, length_scale_m, *, m1 = 1.0, q1 = 0.45, m2 = 1.0, q2 = 0.8,
+        time_scale_s = None, gamma_mps2 = 1e-8, boundary_layer = 0.01, phi_radius = 1e-4,
+        mu = 3.986004418e14, radius_target_m = 1.0,
+        radius_chaser_m = 1.0, margin_m = 0.5, docking_axis_lvlh = None,
+        glide_start_lvlh_m = None, glide_duration_s = None, force_max_n = None
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        t1_s: f64,
+        t2_s: f64,
+        length_scale_m: f64,
+        m1: f64,
+        q1: f64,
+        m2: f64,
+        q2: f64,
+        time_scale_s: Option<f64>,
+        gamma_mps2: f64,
+        boundary_layer: f64,
+        phi_radius: f64,
+        mu: f64,
+        radius_target_m: f64,
+        radius_chaser_m: f64,
+        margin_m: f64,
+        docking_axis_lvlh: Option<&Bound<'_, PyAny>>,
+        glide_start_lvlh_m: Option<&Bound<'_, PyAny>>,
+        glide_duration_s: Option<f64>,
+        force_max_n: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let mut params = PtsmcParams::new(t1_s, t2_s, length_scale_m);
+        params.m1 = m1;
+        params.q1 = q1;
+        params.m2 = m2;
+        params.q2 = q2;
+        params.time_scale_s = time_scale_s.unwrap_or_else(|| params.default_time_scale_s());
+        params.gamma_mps2 = gamma_mps2;
+        params.boundary_layer = boundary_layer;
+        params.phi_radius = phi_radius;
+        params.mu_m3_s2 = mu;
+        let reference = reference_spec(
+            radius_target_m,
+            radius_chaser_m,
+            margin_m,
+            docking_axis_lvlh,
+            glide_start_lvlh_m,
+            glide_duration_s,
+        )?
+        .build()?;
+        let limit = actuator_limit(force_max_n)?;
+        let inner = Ptsmc::try_new(params, reference, limit).map_err(BindError::from)?;
+        Ok(Self { inner })
+    }
+
+    /// The demo scenario's controller (MODEL.md section 12): ``T1 = T2 = 10 h``,
+    /// ``L`` = the initial distance to the docking point (47.5 m), V-bar docking behind
+    /// the target; with ``limited=True`` the per-axis authority of one boosted thruster
+    /// at ``V_c = +20 kV`` (about 147 uN).
+    #[staticmethod]
+    #[pyo3(signature = (limited = true))]
+    fn demo(limited: bool) -> PyResult<Self> {
+        let d = cdock_core::demo::demo().map_err(BindError::from)?;
+        let inner = d.controller(limited).map_err(BindError::from)?;
+        Ok(Self { inner })
+    }
+
+    /// One control step from both craft's MEE.
+    ///
+    /// Parameters
+    /// ----------
+    /// t_s : float
+    ///     Time since the start of the run, s (the reference depends on it).
+    /// target_mee, chaser_mee : array_like, shape (6,)
+    ///     MEE ``p [m], f, g, h, k, L [rad]`` of target and chaser.
+    /// mass_kg : float
+    ///     Chaser mass, kg (> 0; used by the actuator limit).
+    ///
+    /// Returns
+    /// -------
+    /// ControlOutput
+    ///
+    /// Raises
+    /// ------
+    /// ModelError
+    ///     Invalid states or mass, NaN.
+    /// ControlError
+    ///     ``exp()`` in ``Phi`` would overflow (errors far outside the declared scales).
+    /// ShapeError
+    ///     A state not of shape (6,).
+    fn step(
+        &self,
+        t_s: f64,
+        target_mee: &Bound<'_, PyAny>,
+        chaser_mee: &Bound<'_, PyAny>,
+        mass_kg: f64,
+    ) -> PyResult<PyControlOutput> {
+        let t = vector::<6>("target_mee", target_mee)?;
+        let c = vector::<6>("chaser_mee", chaser_mee)?;
+        let inner = step(&self.inner, t_s, &t, &c, mass_kg)?;
+        Ok(PyControlOutput { inner })
+    }
+
+    /// One control step from both craft's ECI states ``r [m], v [m/s]`` (shape (6,)).
+    ///
+    /// Same as :meth:`step` without the MEE -> Cartesian conversion.
+    fn step_cartesian(
+        &self,
+        t_s: f64,
+        target_rv: &Bound<'_, PyAny>,
+        chaser_rv: &Bound<'_, PyAny>,
+        mass_kg: f64,
+    ) -> PyResult<PyControlOutput> {
+        let t = cartesian(&vector::<6>("target_rv", target_rv)?)?;
+        let c = cartesian(&vector::<6>("chaser_rv", chaser_rv)?)?;
+        let t_s = finite("t_s (s)", t_s)?;
+        let inner = self
+            .inner
+            .step_cartesian(t_s, &t, &c, mass_kg)
+            .map_err(BindError::from)?;
+        Ok(PyControlOutput { inner })
+    }
+
+    /// Predicted demand norm at the start, m/s^2, in closed form for a chaser at rest
+    /// relative to the reference with scaled error ``|xi_p| = norm_xi0``:
+    /// ``gamma + (L/(tau T2)) |Phi_2(z0)|``, ``|z0| = (tau/T1) |Phi_1(xi0)|`` (no drift
+    /// compensation, no boundary layer).
+    #[pyo3(signature = (norm_xi0 = 1.0))]
+    fn initial_demand_mps2(&self, norm_xi0: f64) -> PyResult<f64> {
+        let x = finite("norm_xi0", norm_xi0)?;
+        Ok(self.inner.initial_demand_mps2(x).map_err(BindError::from)?)
+    }
+
+    /// ``T1 + T2``, s: the predefined convergence time.
+    #[getter]
+    fn guarantee_time_s(&self) -> f64 {
+        self.inner.guarantee_time_s().unwrap_or(f64::NAN)
+    }
+
+    /// Docking point, m, target LVLH, shape (3,).
+    #[getter]
+    fn docking_point_lvlh_m(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        vec3(py, &self.inner.reference().geometry().docking_point_m())
+    }
+
+    /// Per-axis actuator authority, N, chaser RTN, shape (3,), or ``None``.
+    #[getter]
+    fn force_max_n(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.inner
+            .limit()
+            .map(|l| vec3(py, &l.force_max_n()))
+            .transpose()
+    }
+
+    /// The parameters (as the constructor's keywords) and the reference, as a dict.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = self.inner.params();
+        let d = PyDict::new(py);
+        d.set_item("t1_s", p.t1_s)?;
+        d.set_item("t2_s", p.t2_s)?;
+        d.set_item("length_scale_m", p.length_scale_m)?;
+        d.set_item("m1", p.m1)?;
+        d.set_item("q1", p.q1)?;
+        d.set_item("m2", p.m2)?;
+        d.set_item("q2", p.q2)?;
+        d.set_item("time_scale_s", p.time_scale_s)?;
+        d.set_item("gamma_mps2", p.gamma_mps2)?;
+        d.set_item("boundary_layer", p.boundary_layer)?;
+        d.set_item("phi_radius", p.phi_radius)?;
+        d.set_item("mu", p.mu_m3_s2)?;
+        d.update(reference_dict(py, self.inner.reference())?.as_mapping())?;
+        d.set_item("force_max_n", self.force_max_n(py)?)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        let p = self.inner.params();
+        format!(
+            "Ptsmc(t1_s={}, t2_s={}, length_scale_m={}, ...)",
+            p.t1_s, p.t2_s, p.length_scale_m
+        )
+    }
+}
+
+/// The paper's Lyapunov controller on the MEE error (eq 33, MODEL.md section 7), with
+/// the weighted right pseudo-inverse of ``A``: ``U = A^+ (Pi + P^-1 xi)``.
+///
+/// ``V_dot = -xi^T xi`` holds only on the range of ``A``: the part of ``xi`` outside it
+/// (notably the ``L`` error of a near-equatorial orbit) is not actuated.
+///
+/// Parameters
+/// ----------
+/// gain_inv_s : float or array_like, shape (6,)
+///     Diagonal of ``P^-1``, 1/s (each > 0), for ``p, f, g, h, k, L``; a number applies to
+///     all six (e.g. ``1/2000``).
+/// mu : float, optional
+///     Gravitational parameter, m^3/s^2 (default Earth).
+/// radius_target_m, radius_chaser_m, margin_m, docking_axis_lvlh, glide_start_lvlh_m,
+/// glide_duration_s, force_max_n
+///     As for :class:`Ptsmc`.
+///
+/// Raises
+/// ------
+/// ControlError
+///     A non-positive gain or ``mu``, or a bad geometry.
+#[pyclass(frozen, module = "cdock._cdock", name = "Lyapunov")]
+pub struct PyLyapunov {
+    inner: Lyapunov,
+    params: LyapunovParams,
+    reference: Reference,
+}
+
+#[pymethods]
+impl PyLyapunov {
+    #[new]
+    #[pyo3(signature = (
+        gain_inv_s, *, mu = 3.986004418e14, radius_target_m = 1.0,
+        radius_chaser_m = 1.0, margin_m = 0.5, docking_axis_lvlh = None,
+        glide_start_lvlh_m = None, glide_duration_s = None, force_max_n = None
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        gain_inv_s: &Bound<'_, PyAny>,
+        mu: f64,
+        radius_target_m: f64,
+        radius_chaser_m: f64,
+        margin_m: f64,
+        docking_axis_lvlh: Option<&Bound<'_, PyAny>>,
+        glide_start_lvlh_m: Option<&Bound<'_, PyAny>>,
+        glide_duration_s: Option<f64>,
+        force_max_n: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let array = float_array("gain_inv_s", gain_inv_s)?;
+        let view = array.as_array();
+        let gains: Vec<f64> = match view.shape() {
+            [] => vec![view.iter().next().copied().unwrap_or(f64::NAN); 6],
+            [6] => view.iter().copied().collect(),
+            shape => {
+                return Err(BindError::Shape(format!(
+                    "gain_inv_s must be a number or have shape (6,), got {}",
+                    crate::convert::fmt_shape(shape)
+                ))
+                .into());
+            }
+        };
+        let params = LyapunovParams {
+            gain_inv_s: Vector6::from_column_slice(&gains),
+            mu_m3_s2: mu,
+        };
+        let reference = reference_spec(
+            radius_target_m,
+            radius_chaser_m,
+            margin_m,
+            docking_axis_lvlh,
+            glide_start_lvlh_m,
+            glide_duration_s,
+        )?
+        .build()?;
+        let limit = actuator_limit(force_max_n)?;
+        let inner = Lyapunov::try_new(params, reference, limit).map_err(BindError::from)?;
+        Ok(Self {
+            inner,
+            params,
+            reference,
+        })
+    }
+
+    /// One control step from both craft's MEE; arguments and errors as
+    /// :meth:`Ptsmc.step`.
+    fn step(
+        &self,
+        t_s: f64,
+        target_mee: &Bound<'_, PyAny>,
+        chaser_mee: &Bound<'_, PyAny>,
+        mass_kg: f64,
+    ) -> PyResult<PyControlOutput> {
+        let t = vector::<6>("target_mee", target_mee)?;
+        let c = vector::<6>("chaser_mee", chaser_mee)?;
+        let inner = step(&self.inner, t_s, &t, &c, mass_kg)?;
+        Ok(PyControlOutput { inner })
+    }
+
+    /// Docking point, m, target LVLH, shape (3,).
+    #[getter]
+    fn docking_point_lvlh_m(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        vec3(py, &self.reference.geometry().docking_point_m())
+    }
+
+    /// The parameters and the reference, as a dict.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("gain_inv_s", vec6(py, &self.params.gain_inv_s)?)?;
+        d.set_item("mu", self.params.mu_m3_s2)?;
+        d.update(reference_dict(py, &self.reference)?.as_mapping())?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Lyapunov(gain_inv_s={:?}, ...)",
+            self.params.gain_inv_s.as_slice()
+        )
+    }
+}
+
+/// Python wrappers of the predefined-time functions (registered by `lib.rs`).
+pub mod py {
+    // Defaults are written as literals (`mu = 3.986004418e14`, `k_c = 8.9875517923e9`) so
+    // that Python's signatures show them; tests/python check them against the constants.
+    use super::*;
+
+    /// The predefined-time function ``Phi_{m,q}(x) = (1/(mq)) exp(|x|^{mq}) x / |x|^{mq}``
+    /// (paper eqs 41-46, MODEL.md section 8), on a dimensionless vector ``x``.
+    ///
+    /// Parameters
+    /// ----------
+    /// x : float or array_like, shape (d,) or (N, d), 1 <= d <= 6
+    ///     Dimensionless argument(s); a batch applies ``Phi`` to each row.
+    /// m, q : float
+    ///     Exponents, ``m >= 1``, ``0 < q <= 1/m``.
+    /// radius : float, optional
+    ///     Inside ``|x| < radius`` ``Phi`` is the linear map matching it on the sphere
+    ///     (default 0: no regularisation; ``Phi(0) = 0`` still).
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray
+    ///     ``Phi(x)``, the shape of ``x``.
+    ///
+    /// Raises
+    /// ------
+    /// ControlError
+    ///     Bad exponents or radius, or ``|x|^{mq} > 700`` (``exp`` would overflow).
+    /// ModelError
+    ///     NaN in ``x``.
+    /// ShapeError
+    ///     ``x`` of more than 2 dimensions or with more than 6 components.
+    #[pyfunction]
+    #[pyo3(signature = (x, m, q, *, radius = 0.0))]
+    pub fn phi<'py>(
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        m: f64,
+        q: f64,
+        radius: f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let params = PhiParams::try_new(m, q, radius).map_err(BindError::from)?;
+        let array = float_array("x", x)?;
+        let view = array.as_array();
+        let shape = view.shape().to_vec();
+        let (d, batched) = match shape.as_slice() {
+            [] => (1, false),
+            [d] => (*d, false),
+            [_, d] => (*d, true),
+            other => {
+                return Err(BindError::Shape(format!(
+                    "x must have shape (d,) or (N, d), got {}",
+                    crate::convert::fmt_shape(other)
+                ))
+                .into());
+            }
+        };
+        let flat: Vec<f64> = view.iter().copied().collect();
+        let out = py.detach(|| phi_rows(&params, d, &flat, batched))?;
+        Ok(to_numpy(py, &shape, out)?)
+    }
+
+    /// Lemma 2's settling time of ``x_dot = -Phi_{m,q}(x)/T_c`` from ``|x0|``:
+    /// ``T_c (1 - exp(-|x0|^{mq}))``, s, always below ``T_c``.
+    ///
+    /// Parameters
+    /// ----------
+    /// norm_x0 : float or array_like
+    ///     Initial norm ``|x0|`` (dimensionless, >= 0); any shape.
+    /// t_c_s : float
+    ///     Predefined time ``T_c``, s (> 0).
+    /// m, q : float
+    ///     Exponents, ``m >= 1``, ``0 < q <= 1/m``.
+    ///
+    /// Returns
+    /// -------
+    /// float or numpy.ndarray
+    ///     Settling time, s: a float for a number, else an array of the shape of
+    ///     ``norm_x0``.
+    ///
+    /// Raises
+    /// ------
+    /// ControlError
+    ///     Bad exponents or ``t_c_s``.
+    /// ModelError
+    ///     A negative or NaN norm.
+    #[pyfunction]
+    pub fn settling_time<'py>(
+        py: Python<'py>,
+        norm_x0: &Bound<'py, PyAny>,
+        t_c_s: f64,
+        m: f64,
+        q: f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let params = PhiParams::try_new(m, q, 0.0).map_err(BindError::from)?;
+        let array = float_array("norm_x0", norm_x0)?;
+        let view = array.as_array();
+        let shape = view.shape().to_vec();
+        let input = Batch {
+            items: view.iter().copied().collect(),
+            batched: !shape.is_empty(),
+        };
+        let out = input.map(|x| super::settling_time(&params, *x, t_c_s))?;
+        if shape.is_empty() {
+            let t = out.items.first().copied().unwrap_or(f64::NAN);
+            return Ok(t.into_pyobject(py)?.into_any());
+        }
+        Ok(to_numpy(py, &shape, out.items)?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phi_dispatches_on_dimension() {
+        let p = PhiParams::try_new(1.0, 0.5, 0.0).unwrap_or_else(|_| unreachable!());
+        let out = phi_rows(&p, 2, &[3.0, 4.0, 0.0, 0.0], true).unwrap_or_default();
+        // |x| = 5: Phi = exp(sqrt 5)/(0.5 sqrt 5) x.
+        let c = 5f64.sqrt().exp() / (0.5 * 5f64.sqrt());
+        assert!((out[0] - 3.0 * c).abs() < 1e-12 && (out[1] - 4.0 * c).abs() < 1e-12);
+        assert_eq!(&out[2..], &[0.0, 0.0]);
+        assert!(phi_rows(&p, 7, &[0.0; 7], false).is_err());
+        let overflow = phi_rows(&p, 1, &[0.0, 1e7], true);
+        assert!(overflow.is_err_and(|e| e.to_string().starts_with("row 1: ")));
+    }
+
+    #[test]
+    fn settling_time_checks_inputs() {
+        let p = PhiParams::try_new(1.0, 0.45, 0.0).unwrap_or_else(|_| unreachable!());
+        let t = settling_time(&p, 1.0, 100.0).unwrap_or(f64::NAN);
+        assert!((t - 100.0 * (1.0 - (-1.0f64).exp())).abs() < 1e-12);
+        assert!(settling_time(&p, -1.0, 100.0).is_err());
+        assert!(settling_time(&p, 1.0, 0.0).is_err());
+    }
+}

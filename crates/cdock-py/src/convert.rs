@@ -1,0 +1,329 @@
+//! Python objects <-> plain Rust data.
+//!
+//! Inputs are read as float64 arrays (`numpy.asarray(x, dtype=float64)`, so lists and
+//! integer arrays work) and copied into `Vec`s of fixed-size rows, so that the pure-Rust
+//! halves of the bindings never see a Python object and can run with the GIL released.
+//! A "batch" is either one item (an input of shape `(K,)`, or `()` for scalars) or `N`
+//! items (`(N, K)` / `(N,)`); batched and single inputs broadcast against each other
+//! along the leading axis, as numpy would.
+
+use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
+use numpy::{AllowTypeChange, Element, IntoPyArray, PyArrayLikeDyn};
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyString};
+
+use crate::errors::{BindError, BindResult};
+
+/// Formats a shape as Python prints it: `()`, `(5,)`, `(3, 4)`.
+#[must_use]
+pub fn fmt_shape(shape: &[usize]) -> String {
+    match shape {
+        [] => "()".to_owned(),
+        [n] => format!("({n},)"),
+        _ => {
+            let parts: Vec<String> = shape.iter().map(ToString::to_string).collect();
+            format!("({})", parts.join(", "))
+        }
+    }
+}
+
+/// Reads `obj` as a float64 array; `name` is the argument's name for messages.
+///
+/// # Errors
+/// [`BindError::Type`] for `None`, strings, bytes and objects numpy cannot convert.
+pub fn float_array<'py>(
+    name: &str,
+    obj: &Bound<'py, PyAny>,
+) -> BindResult<PyArrayLikeDyn<'py, f64, AllowTypeChange>> {
+    let type_name = || {
+        obj.get_type()
+            .name()
+            .map_or_else(|_| "?".to_owned(), |n| n.to_string())
+    };
+    // numpy would turn None into NaN and "1.5" into 1.5: refuse both as wrong types.
+    if obj.is_none() || obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
+        return Err(BindError::Type(format!(
+            "{name} must be a number or an array-like of numbers, got {}",
+            type_name()
+        )));
+    }
+    obj.extract::<PyArrayLikeDyn<'py, f64, AllowTypeChange>>()
+        .map_err(|e| {
+            BindError::Type(format!(
+                "{name} must be a number or an array-like of numbers, got {} ({e})",
+                type_name()
+            ))
+        })
+}
+
+/// Checks that an input number is finite (NaN and infinities are `ModelError`s naming it).
+///
+/// # Errors
+/// [`BindError::Model`] naming `name` and the value.
+pub fn finite(name: &str, value: f64) -> BindResult<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(BindError::Model(format!(
+            "{name} must be finite, got {value}"
+        )))
+    }
+}
+
+/// A batch of items: one (`batched == false`) or many.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Batch<T> {
+    /// The items (exactly one when not batched).
+    pub items: Vec<T>,
+    /// Whether the input had a leading batch axis.
+    pub batched: bool,
+}
+
+impl<T: Copy> Batch<T> {
+    /// One item, not batched.
+    #[must_use]
+    pub fn single(item: T) -> Self {
+        Self {
+            items: vec![item],
+            batched: false,
+        }
+    }
+
+    /// Number of rows if batched.
+    #[must_use]
+    pub fn rows(&self) -> Option<usize> {
+        self.batched.then_some(self.items.len())
+    }
+
+    /// Item `i` of the broadcast batch (the single item for every `i` when not batched).
+    ///
+    /// # Errors
+    /// [`BindError::Shape`] if `i` is out of range (a bug: lengths are checked first).
+    pub fn get(&self, i: usize) -> BindResult<T> {
+        let j = if self.batched { i } else { 0 };
+        self.items
+            .get(j)
+            .copied()
+            .ok_or_else(|| BindError::Shape(format!("row {i} out of range")))
+    }
+
+    /// Applies `f` to every item; a failure names its row when the input was batched.
+    ///
+    /// # Errors
+    /// The first error of `f`.
+    pub fn map<O>(&self, f: impl Fn(&T) -> BindResult<O>) -> BindResult<Batch<O>> {
+        let items = self
+            .items
+            .iter()
+            .enumerate()
+            .map(|(i, x)| f(x).map_err(|e| if self.batched { e.at_row(i) } else { e }))
+            .collect::<BindResult<Vec<O>>>()?;
+        Ok(Batch {
+            items,
+            batched: self.batched,
+        })
+    }
+}
+
+/// Common row count of several batches: `None` if none is batched.
+///
+/// # Errors
+/// [`BindError::Shape`] when two batched arguments have different row counts.
+pub fn common_rows(args: &[(&str, Option<usize>)]) -> BindResult<Option<usize>> {
+    let mut found: Option<(&str, usize)> = None;
+    for &(name, rows) in args {
+        let Some(n) = rows else { continue };
+        match found {
+            None => found = Some((name, n)),
+            Some((first, m)) if m != n => {
+                return Err(BindError::Shape(format!(
+                    "{first} has {m} rows but {name} has {n}: batched arguments must have the same number of rows"
+                )));
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(found.map(|(_, n)| n))
+}
+
+/// Applies `f` to row `i` of a broadcast set of batches of common length `rows` (one
+/// row if `None`); a failure names its row when batched.
+///
+/// # Errors
+/// The first error of `f`.
+pub fn map_broadcast<O>(
+    rows: Option<usize>,
+    f: impl Fn(usize) -> BindResult<O>,
+) -> BindResult<Batch<O>> {
+    let n = rows.unwrap_or(1);
+    let items = (0..n)
+        .map(|i| f(i).map_err(|e| if rows.is_some() { e.at_row(i) } else { e }))
+        .collect::<BindResult<Vec<O>>>()?;
+    Ok(Batch {
+        items,
+        batched: rows.is_some(),
+    })
+}
+
+fn copy_row<const K: usize>(view: &ArrayViewD<'_, f64>, i: usize) -> [f64; K] {
+    let mut row = [0.0; K];
+    for (j, x) in row.iter_mut().enumerate() {
+        if let Some(v) = view.get([i, j].as_slice()) {
+            *x = *v;
+        }
+    }
+    row
+}
+
+/// Rows of `K` numbers: shape `(K,)` (one row) or `(N, K)`.
+///
+/// # Errors
+/// [`BindError::Type`] as [`float_array`], [`BindError::Shape`] for any other shape.
+pub fn rows<const K: usize>(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<Batch<[f64; K]>> {
+    let array = float_array(name, obj)?;
+    let view = array.as_array();
+    match view.shape() {
+        &[k] if k == K => {
+            let mut row = [0.0; K];
+            for (x, v) in row.iter_mut().zip(view.iter()) {
+                *x = *v;
+            }
+            Ok(Batch::single(row))
+        }
+        &[n, k] if k == K => Ok(Batch {
+            items: (0..n).map(|i| copy_row::<K>(&view, i)).collect(),
+            batched: true,
+        }),
+        shape => Err(BindError::Shape(format!(
+            "{name} must have shape ({K},) or (N, {K}), got {}",
+            fmt_shape(shape)
+        ))),
+    }
+}
+
+/// Exactly one row of `K` numbers, shape `(K,)`.
+///
+/// # Errors
+/// As [`rows`]; [`BindError::Shape`] for a batch.
+pub fn vector<const K: usize>(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<[f64; K]> {
+    let b = rows::<K>(name, obj)?;
+    match (b.batched, b.items.first()) {
+        (false, Some(row)) => Ok(*row),
+        _ => Err(BindError::Shape(format!(
+            "{name} must have shape ({K},), got ({}, {K})",
+            b.items.len()
+        ))),
+    }
+}
+
+/// Scalars: shape `()` (one) or `(N,)`.
+///
+/// # Errors
+/// [`BindError::Type`] as [`float_array`], [`BindError::Shape`] for any other shape.
+pub fn scalars(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<Batch<f64>> {
+    let array = float_array(name, obj)?;
+    let view = array.as_array();
+    match view.ndim() {
+        0 => Ok(Batch::single(
+            view.iter().next().copied().unwrap_or(f64::NAN),
+        )),
+        1 => Ok(Batch {
+            items: view.iter().copied().collect(),
+            batched: true,
+        }),
+        _ => Err(BindError::Shape(format!(
+            "{name} must be a number or have shape (N,), got {}",
+            fmt_shape(view.shape())
+        ))),
+    }
+}
+
+/// A numpy array of `shape` from row-major `flat` data.
+///
+/// # Errors
+/// [`BindError::Shape`] if the sizes disagree (a bug in the caller).
+pub fn to_numpy<'py, T: Element>(
+    py: Python<'py>,
+    shape: &[usize],
+    flat: Vec<T>,
+) -> BindResult<Bound<'py, PyAny>> {
+    let array = ArrayD::from_shape_vec(IxDyn(shape), flat)
+        .map_err(|e| BindError::Shape(format!("internal shape error: {e}")))?;
+    Ok(array.into_pyarray(py).into_any())
+}
+
+/// A batch of `K`-rows as `(N, K)`, or `(K,)` when not batched.
+///
+/// # Errors
+/// As [`to_numpy`].
+pub fn rows_to_numpy<'py, const K: usize>(
+    py: Python<'py>,
+    batch: &Batch<[f64; K]>,
+) -> BindResult<Bound<'py, PyAny>> {
+    let flat: Vec<f64> = batch.items.iter().flatten().copied().collect();
+    if batch.batched {
+        to_numpy(py, &[batch.items.len(), K], flat)
+    } else {
+        to_numpy(py, &[K], flat)
+    }
+}
+
+/// A batch of scalars as `(N,)`, or a 0-d array when not batched.
+///
+/// # Errors
+/// As [`to_numpy`].
+pub fn scalars_to_numpy<'py, T: Element + Copy>(
+    py: Python<'py>,
+    batch: &Batch<T>,
+) -> BindResult<Bound<'py, PyAny>> {
+    if batch.batched {
+        to_numpy(py, &[batch.items.len()], batch.items.clone())
+    } else {
+        to_numpy(py, &[], batch.items.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shapes_print_like_python() {
+        assert_eq!(fmt_shape(&[]), "()");
+        assert_eq!(fmt_shape(&[5]), "(5,)");
+        assert_eq!(fmt_shape(&[3, 4]), "(3, 4)");
+    }
+
+    #[test]
+    fn common_rows_broadcasts_single_items_and_refuses_mismatches() {
+        assert_eq!(common_rows(&[("a", None), ("b", None)]), Ok(None));
+        assert_eq!(common_rows(&[("a", None), ("b", Some(4))]), Ok(Some(4)));
+        let e = common_rows(&[("a", Some(3)), ("b", Some(4))]);
+        assert!(matches!(e, Err(BindError::Shape(m)) if m.contains("a has 3 rows but b has 4")));
+    }
+
+    #[test]
+    fn batch_map_names_the_row_only_when_batched() {
+        let fail = |x: &f64| {
+            if *x < 0.0 {
+                Err(BindError::from(cdock_core::orbit::OrbitError::NotClosed {
+                    e: *x,
+                }))
+            } else {
+                Ok(*x)
+            }
+        };
+        let batch = Batch {
+            items: vec![1.0, -2.0],
+            batched: true,
+        };
+        let e = batch
+            .map(fail)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(e.starts_with("row 1: "), "{e}");
+        let single = Batch::single(-2.0).map(fail).err().map(|e| e.to_string());
+        assert!(single.is_some_and(|m| m.starts_with("eccentricity")));
+    }
+}

@@ -1,0 +1,292 @@
+//! Errors of the bindings and their Python exception classes.
+//!
+//! The classes live in the pure-Python module `cdock.errors` (a real hierarchy with
+//! multiple inheritance, which `create_exception!` cannot express):
+//!
+//! | class | bases | raised for |
+//! |---|---|---|
+//! | `CdockError` | `Exception` | base of all; also any core error not classified below |
+//! | `ModelError` | `CdockError, ValueError` | invalid physics input: orbits, masses, spheres, thrusters, NaN |
+//! | `ControlError` | `CdockError, ValueError` | controller parameters, reference geometry, `Phi` overflow |
+//! | `ShapeError` | `CdockError, ValueError` | arrays of the wrong shape or inconsistent row counts |
+//! | `ScenarioError` | `CdockError, ValueError` | simulation settings (phase 2: scenario files) |
+//! | `SimulationError` | `CdockError, RuntimeError` | a run that could not proceed (integrator failure) |
+//!
+//! Wrong Python types (a string where an array belongs) raise the built-in `TypeError`.
+//! [`classify`] is the pure-Rust half: which class a core [`Error`] maps to.
+
+use core::fmt;
+
+use cdock_core::Error;
+use cdock_core::control::{ControlError, PhiError};
+use cdock_core::sim::SimError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyType;
+
+/// Python module that defines the exception classes.
+pub const ERRORS_MODULE: &str = "cdock.errors";
+
+/// The Python exception class an error is raised as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorClass {
+    /// `cdock.CdockError` itself (an error the bindings do not classify further).
+    Base,
+    /// `cdock.ModelError`: invalid physics input.
+    Model,
+    /// `cdock.ControlError`: controller parameters or a controller failure.
+    Control,
+    /// `cdock.ShapeError`: wrong array shape.
+    Shape,
+    /// `cdock.ScenarioError`: invalid simulation settings.
+    Scenario,
+    /// `cdock.SimulationError`: a run that could not proceed.
+    Simulation,
+    /// The built-in `TypeError`: a Python object of the wrong type.
+    Type,
+}
+
+impl ErrorClass {
+    /// Name of the class in `cdock.errors` (`None` for the built-in `TypeError`).
+    #[must_use]
+    pub fn class_name(self) -> Option<&'static str> {
+        match self {
+            Self::Base => Some("CdockError"),
+            Self::Model => Some("ModelError"),
+            Self::Control => Some("ControlError"),
+            Self::Shape => Some("ShapeError"),
+            Self::Scenario => Some("ScenarioError"),
+            Self::Simulation => Some("SimulationError"),
+            Self::Type => None,
+        }
+    }
+}
+
+/// The class of a controller error: invalid measured states and masses are physics input
+/// (`ModelError`), as is a NaN reaching `Phi`; everything else is the controller's own.
+fn classify_control(e: &ControlError) -> ErrorClass {
+    match e {
+        ControlError::Orbit(_) | ControlError::BadMass { .. } => ErrorClass::Model,
+        ControlError::Phi(PhiError::NonFinite { .. }) => ErrorClass::Model,
+        _ => ErrorClass::Control,
+    }
+}
+
+/// The Python exception class of a core error (every variant of [`Error`]).
+#[must_use]
+pub fn classify(e: &Error) -> ErrorClass {
+    match e {
+        Error::Orbit(_)
+        | Error::Coulomb(_)
+        | Error::Thruster(_)
+        | Error::Staging(_)
+        | Error::Perturbation(_) => ErrorClass::Model,
+        Error::Control(c) => classify_control(c),
+        Error::Integrate(_) => ErrorClass::Simulation,
+        Error::Sim(s) => match s {
+            SimError::BadSetting { .. } => ErrorClass::Scenario,
+            SimError::Controller { source, .. } => classify_control(source),
+            SimError::Orbit(_) => ErrorClass::Model,
+            _ => ErrorClass::Base,
+        },
+        _ => ErrorClass::Base,
+    }
+}
+
+/// An error of a binding: a core error (possibly at one row of a batch) or a problem with
+/// the Python arguments themselves.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BindError {
+    /// A core error, with the row of the batch it happened at (if the input was a batch).
+    Core {
+        /// Row index of a batched input, `None` for a single input.
+        row: Option<usize>,
+        /// What the core said.
+        error: Error,
+    },
+    /// An argument of the wrong shape.
+    Shape(String),
+    /// An invalid argument value found by the bindings (unknown model name, NaN).
+    Model(String),
+    /// An invalid controller argument found by the bindings.
+    Control(String),
+    /// A Python object of the wrong type.
+    Type(String),
+}
+
+impl BindError {
+    /// The Python exception class this error is raised as.
+    #[must_use]
+    pub fn class(&self) -> ErrorClass {
+        match self {
+            Self::Core { error, .. } => classify(error),
+            Self::Shape(_) => ErrorClass::Shape,
+            Self::Model(_) => ErrorClass::Model,
+            Self::Control(_) => ErrorClass::Control,
+            Self::Type(_) => ErrorClass::Type,
+        }
+    }
+
+    /// Attaches a row index to a core error.
+    #[must_use]
+    pub fn at_row(self, row: usize) -> Self {
+        match self {
+            Self::Core { error, .. } => Self::Core {
+                row: Some(row),
+                error,
+            },
+            other => other,
+        }
+    }
+}
+
+impl fmt::Display for BindError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Core {
+                row: Some(row),
+                error,
+            } => write!(f, "row {row}: {error}"),
+            Self::Core { row: None, error } => write!(f, "{error}"),
+            Self::Shape(m) | Self::Model(m) | Self::Control(m) | Self::Type(m) => f.write_str(m),
+        }
+    }
+}
+
+macro_rules! from_core {
+    ($($t:ty),* $(,)?) => {$(
+        impl From<$t> for BindError {
+            fn from(e: $t) -> Self {
+                Self::Core {
+                    row: None,
+                    error: e.into(),
+                }
+            }
+        }
+    )*};
+}
+
+from_core!(
+    Error,
+    cdock_core::orbit::OrbitError,
+    ControlError,
+    cdock_core::coulomb::CoulombError,
+    cdock_core::thruster::ThrusterError,
+    cdock_core::staging::StagingError,
+    cdock_core::integrate::IntegrateError,
+    cdock_core::perturbation::PerturbationError,
+    SimError,
+);
+
+impl From<PhiError> for BindError {
+    fn from(e: PhiError) -> Self {
+        ControlError::from(e).into()
+    }
+}
+
+impl From<cdock_core::control::ReferenceError> for BindError {
+    fn from(e: cdock_core::control::ReferenceError) -> Self {
+        ControlError::from(e).into()
+    }
+}
+
+/// Result of a binding.
+pub type BindResult<T> = Result<T, BindError>;
+
+static CLASSES: [PyOnceLock<Py<PyType>>; 6] = [
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+    PyOnceLock::new(),
+];
+
+fn cell(class: ErrorClass) -> Option<&'static PyOnceLock<Py<PyType>>> {
+    let i = match class {
+        ErrorClass::Base => 0,
+        ErrorClass::Model => 1,
+        ErrorClass::Control => 2,
+        ErrorClass::Shape => 3,
+        ErrorClass::Scenario => 4,
+        ErrorClass::Simulation => 5,
+        ErrorClass::Type => return None,
+    };
+    CLASSES.get(i)
+}
+
+/// The Python exception for `e`, of the class [`BindError::class`] says.
+pub fn to_pyerr(py: Python<'_>, e: &BindError) -> PyErr {
+    let message = e.to_string();
+    let class = e.class();
+    let (Some(name), Some(cell)) = (class.class_name(), cell(class)) else {
+        return PyTypeError::new_err(message);
+    };
+    match cell.import(py, ERRORS_MODULE, name) {
+        Ok(ty) => PyErr::from_type(ty.clone(), message),
+        // Only if `cdock.errors` cannot be imported (a broken installation): still a
+        // ValueError with the message, never a panic.
+        Err(import_error) => PyValueError::new_err(format!(
+            "{message} (and {ERRORS_MODULE} failed: {import_error})"
+        )),
+    }
+}
+
+impl From<BindError> for PyErr {
+    fn from(e: BindError) -> Self {
+        Python::attach(|py| to_pyerr(py, &e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cdock_core::control::ReferenceError;
+    use cdock_core::integrate::IntegrateError;
+    use cdock_core::orbit::OrbitError;
+    use cdock_core::thruster::ThrusterError;
+
+    #[test]
+    fn core_errors_map_to_their_documented_classes() {
+        let orbit = Error::from(OrbitError::NotClosed { e: 1.5 });
+        assert_eq!(classify(&orbit), ErrorClass::Model);
+        let thr = Error::from(ThrusterError::NonPositiveThrust { thrust_n: -1.0 });
+        assert_eq!(classify(&thr), ErrorClass::Model);
+        let mass = Error::from(ControlError::BadMass { mass_kg: -1.0 });
+        assert_eq!(classify(&mass), ErrorClass::Model);
+        let nan_phi = Error::from(ControlError::Phi(PhiError::NonFinite { norm: f64::NAN }));
+        assert_eq!(classify(&nan_phi), ErrorClass::Model);
+        let overflow = Error::from(ControlError::Phi(PhiError::Overflow {
+            norm: 1e9,
+            exponent: 1e4,
+        }));
+        assert_eq!(classify(&overflow), ErrorClass::Control);
+        let geometry = Error::from(ControlError::Reference(ReferenceError::BadDuration {
+            duration_s: 0.0,
+        }));
+        assert_eq!(classify(&geometry), ErrorClass::Control);
+        let integ = Error::from(IntegrateError::ZeroSteps);
+        assert_eq!(classify(&integ), ErrorClass::Simulation);
+        let setting = Error::from(SimError::BadSetting {
+            name: "duration",
+            value: -1.0,
+            unit: "s",
+            range: "> 0",
+        });
+        assert_eq!(classify(&setting), ErrorClass::Scenario);
+        let in_run = Error::from(SimError::Controller {
+            t_s: 3.0,
+            source: ControlError::Orbit(OrbitError::NotClosed { e: 1.0 }),
+        });
+        assert_eq!(classify(&in_run), ErrorClass::Model);
+    }
+
+    #[test]
+    fn row_index_prefixes_the_message() {
+        let e = BindError::from(OrbitError::NotClosed { e: 1.5 }).at_row(7);
+        let text = e.to_string();
+        assert!(text.starts_with("row 7: eccentricity e = 1.5"), "{text}");
+        assert_eq!(BindError::Shape("x".into()).at_row(3).to_string(), "x");
+    }
+}

@@ -1,0 +1,74 @@
+//! # cdock-py
+//!
+//! The extension module `cdock._cdock` of the Python package `cdock` (pyo3 0.30 + numpy
+//! 0.30, built by maturin from the repository's `pyproject.toml`). The package itself
+//! (`python/cdock`) re-exports everything, holds the exception classes (`cdock.errors`)
+//! and the hand-written stubs (`_cdock.pyi`).
+//!
+//! Each Python function is a pure-Rust function on plain data (fixed-size rows, `f64`s,
+//! core types) plus a thin `#[pyfunction]` wrapper in a `py` submodule that converts the
+//! arguments ([`convert`]), releases the GIL for the work and maps errors ([`errors`]).
+//! Nothing here panics on user input: every core error becomes a `cdock.CdockError`
+//! subclass.
+//!
+//! | file | Python API |
+//! |---|---|
+//! | [`orbit`] | `mee_from_classical`, `classical_from_mee`, `cartesian_from_mee`, `mee_from_cartesian`, `gauss_matrix`, `mee_rate`, `relative_lvlh`, `chaser_from_lvlh` |
+//! | [`physics`] | `coulomb_force` (`CoulombForce`), `electrospray_thrust` (`ThrusterOutput`) |
+//! | [`control`] | `phi`, `settling_time`, `Ptsmc`, `Lyapunov`, `ControlOutput` |
+//! | [`sim`] | `run_demo` (`SimResult`); phase 2 adds `run` and `sweep` here |
+//!
+//! Phase 2 (after `cdock_core::scenario` and `cdock_core::allocation` land) adds
+//! `scenario.rs` (`Scenario` from TOML strings or dicts, errors as `ScenarioError`) and
+//! `run`/`sweep` beside `run_demo` in [`sim`].
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::indexing_slicing
+    )
+)]
+
+pub mod control;
+pub mod convert;
+pub mod errors;
+pub mod orbit;
+pub mod physics;
+pub mod sim;
+
+/// The extension module `cdock._cdock`.
+#[pyo3::pymodule]
+mod _cdock {
+    use pyo3::prelude::*;
+
+    #[pymodule_export]
+    use crate::control::py::{phi, settling_time};
+    #[pymodule_export]
+    use crate::control::{PyControlOutput, PyLyapunov, PyPtsmc};
+    #[pymodule_export]
+    use crate::orbit::py::{
+        cartesian_from_mee, chaser_from_lvlh, classical_from_mee, gauss_matrix, mee_from_cartesian,
+        mee_from_classical, mee_rate, relative_lvlh,
+    };
+    #[pymodule_export]
+    use crate::physics::py::{coulomb_force, electrospray_thrust};
+    #[pymodule_export]
+    use crate::physics::{PyCoulombForce, PyThrusterOutput};
+    #[pymodule_export]
+    use crate::sim::PySimResult;
+    #[pymodule_export]
+    use crate::sim::py::run_demo;
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        use cdock_core::constants as c;
+        m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        m.add("MU_EARTH_M3_S2", c::MU_EARTH_M3_S2)?;
+        m.add("R_EARTH_M", c::R_EARTH_M)?;
+        m.add("J2_EARTH", c::J2_EARTH)?;
+        m.add("K_COULOMB_N_M2_C2", c::K_COULOMB_N_M2_C2)?;
+        Ok(())
+    }
+}
