@@ -1,0 +1,97 @@
+"""cdock: Coulomb-assisted staged spacecraft docking.
+
+A Rust core (``cdock-core``) with a numpy API. SI units everywhere (m, s, kg, N, V, A, C),
+angles in radians. Frames: ECI (Earth-centred inertial); RTN of a craft (radial
+``r/|r|``, transverse ``n x r``, normal ``(r x v)/|r x v|``); LVLH of the target (the
+target's RTN axes, origin at the target).
+
+Array conventions: functions on states take one row of shape ``(6,)`` or a batch of
+shape ``(N, 6)`` (float64; lists and integer arrays are converted) and return the same
+rank. Column orders:
+
+- MEE: ``p [m], f, g, h, k, L [rad]``
+- classical elements: ``a [m], e, i [rad], raan [rad], argp [rad], nu [rad]``
+- Cartesian (ECI): ``rx, ry, rz [m], vx, vy, vz [m/s]``
+- relative (target LVLH): ``rho_R, rho_T, rho_N [m], rho_dot_R, rho_dot_T, rho_dot_N [m/s]``
+
+Building blocks
+---------------
+Orbits: :func:`mee_from_classical`, :func:`classical_from_mee`, :func:`cartesian_from_mee`,
+:func:`mee_from_cartesian`, :func:`gauss_matrix`, :func:`mee_rate`,
+:func:`relative_lvlh`, :func:`chaser_from_lvlh`.
+Physics: :func:`coulomb_force`, :func:`electrospray_thrust`.
+Control: :class:`Ptsmc`, :class:`Lyapunov` (each with ``step``), :func:`phi`,
+:func:`settling_time`.
+Runs: :func:`run_demo` (phase 2 adds ``Scenario``, ``run`` and ``sweep``).
+Errors: :mod:`cdock.errors` (all re-exported here).
+"""
+
+from __future__ import annotations
+
+from cdock._cdock import (
+    J2_EARTH,
+    K_COULOMB_N_M2_C2,
+    MU_EARTH_M3_S2,
+    R_EARTH_M,
+    ControlOutput,
+    CoulombForce,
+    Lyapunov,
+    Ptsmc,
+    SimResult,
+    ThrusterOutput,
+    __version__,
+    cartesian_from_mee,
+    chaser_from_lvlh,
+    classical_from_mee,
+    coulomb_force,
+    electrospray_thrust,
+    gauss_matrix,
+    mee_from_cartesian,
+    mee_from_classical,
+    mee_rate,
+    phi,
+    relative_lvlh,
+    run_demo,
+    settling_time,
+)
+from cdock.errors import (
+    CdockError,
+    ControlError,
+    ModelError,
+    ScenarioError,
+    ShapeError,
+    SimulationError,
+)
+
+__all__ = [
+    "J2_EARTH",
+    "K_COULOMB_N_M2_C2",
+    "MU_EARTH_M3_S2",
+    "R_EARTH_M",
+    "CdockError",
+    "ControlError",
+    "ControlOutput",
+    "CoulombForce",
+    "Lyapunov",
+    "ModelError",
+    "Ptsmc",
+    "ScenarioError",
+    "ShapeError",
+    "SimResult",
+    "SimulationError",
+    "ThrusterOutput",
+    "__version__",
+    "cartesian_from_mee",
+    "chaser_from_lvlh",
+    "classical_from_mee",
+    "coulomb_force",
+    "electrospray_thrust",
+    "gauss_matrix",
+    "mee_from_cartesian",
+    "mee_from_classical",
+    "mee_rate",
+    "phi",
+    "relative_lvlh",
+    "run_demo",
+    "settling_time",
+]

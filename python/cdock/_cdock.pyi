@@ -1,0 +1,212 @@
+# Hand-written stubs of the extension module cdock._cdock (crates/cdock-py).
+# Checked against the built module by `python -m mypy.stubtest cdock._cdock` in
+# scripts/test-all.sh. Units: SI; angles in rad. Docstrings live in the Rust sources.
+
+from typing import Any, Final, TypeAlias, final, overload
+
+import numpy as np
+import numpy.typing as npt
+
+_F64: TypeAlias = npt.NDArray[np.float64]
+
+__all__ = [
+    "J2_EARTH",
+    "K_COULOMB_N_M2_C2",
+    "MU_EARTH_M3_S2",
+    "R_EARTH_M",
+    "ControlOutput",
+    "CoulombForce",
+    "Lyapunov",
+    "Ptsmc",
+    "SimResult",
+    "ThrusterOutput",
+    "__version__",
+    "cartesian_from_mee",
+    "chaser_from_lvlh",
+    "classical_from_mee",
+    "coulomb_force",
+    "electrospray_thrust",
+    "gauss_matrix",
+    "mee_from_cartesian",
+    "mee_from_classical",
+    "mee_rate",
+    "phi",
+    "relative_lvlh",
+    "run_demo",
+    "settling_time",
+]
+
+__version__: Final[str]
+MU_EARTH_M3_S2: Final[float]
+R_EARTH_M: Final[float]
+J2_EARTH: Final[float]
+K_COULOMB_N_M2_C2: Final[float]
+
+# --- orbits -------------------------------------------------------------------------------
+
+def mee_from_classical(coe: npt.ArrayLike) -> _F64: ...
+def classical_from_mee(mee: npt.ArrayLike) -> _F64: ...
+def cartesian_from_mee(mee: npt.ArrayLike, *, mu: float = ...) -> _F64: ...
+def mee_from_cartesian(rv: npt.ArrayLike, *, mu: float = ...) -> _F64: ...
+def gauss_matrix(mee: npt.ArrayLike, *, mu: float = ...) -> _F64: ...
+def mee_rate(mee: npt.ArrayLike, accel_rtn_mps2: npt.ArrayLike, *, mu: float = ...) -> _F64: ...
+def relative_lvlh(target_rv: npt.ArrayLike, chaser_rv: npt.ArrayLike) -> _F64: ...
+def chaser_from_lvlh(target_rv: npt.ArrayLike, rel: npt.ArrayLike) -> _F64: ...
+
+# --- physics ------------------------------------------------------------------------------
+
+@final
+class CoulombForce:
+    @property
+    def force_eci_n(self) -> _F64: ...
+    @property
+    def charge_target_c(self) -> _F64: ...
+    @property
+    def charge_chaser_c(self) -> _F64: ...
+    @property
+    def distance_m(self) -> _F64: ...
+    def as_dict(self) -> dict[str, _F64]: ...
+
+def coulomb_force(
+    target_pos: npt.ArrayLike,
+    chaser_pos: npt.ArrayLike,
+    v_t: npt.ArrayLike,
+    v_c: npt.ArrayLike,
+    model: str = "point",
+    *,
+    radius_target_m: npt.ArrayLike | None = None,
+    radius_chaser_m: npt.ArrayLike | None = None,
+    debye_length_m: float | None = None,
+    k_c: float = ...,
+) -> CoulombForce: ...
+
+@final
+class ThrusterOutput:
+    @property
+    def thrust_n(self) -> _F64: ...
+    @property
+    def v_eff_v(self) -> _F64: ...
+    @property
+    def mass_flow_kg_s(self) -> _F64: ...
+    @property
+    def emitted_current_a(self) -> _F64: ...
+    @property
+    def cut_off(self) -> npt.NDArray[np.bool_]: ...
+    def as_dict(self) -> dict[str, npt.NDArray[Any]]: ...
+
+def electrospray_thrust(
+    current_a: npt.ArrayLike,
+    v_c: npt.ArrayLike,
+    polarity: npt.ArrayLike | None = None,
+    *,
+    v_th_v: float = 1500.0,
+    q_over_m: float = 5e5,
+    current_max_a: float | None = None,
+) -> ThrusterOutput: ...
+
+# --- control ------------------------------------------------------------------------------
+
+def phi(x: npt.ArrayLike, m: float, q: float, *, radius: float = 0.0) -> _F64: ...
+@overload
+def settling_time(norm_x0: float, t_c_s: float, m: float, q: float) -> float: ...
+@overload
+def settling_time(norm_x0: npt.NDArray[Any], t_c_s: float, m: float, q: float) -> _F64: ...
+@overload
+def settling_time(norm_x0: npt.ArrayLike, t_c_s: float, m: float, q: float) -> float | _F64: ...
+
+@final
+class ControlOutput:
+    @property
+    def accel_rtn_mps2(self) -> _F64: ...
+    @property
+    def demand_rtn_mps2(self) -> _F64: ...
+    @property
+    def saturated(self) -> bool: ...
+    @property
+    def xi(self) -> _F64: ...
+    @property
+    def sigma(self) -> _F64: ...
+    @property
+    def equivalent_rtn_mps2(self) -> _F64: ...
+    @property
+    def switching_rtn_mps2(self) -> _F64: ...
+    @property
+    def reaching_rtn_mps2(self) -> _F64: ...
+    def as_dict(self) -> dict[str, Any]: ...
+
+@final
+class Ptsmc:
+    def __new__(
+        cls,
+        t1_s: float,
+        t2_s: float,
+        length_scale_m: float,
+        *,
+        m1: float = 1.0,
+        q1: float = 0.45,
+        m2: float = 1.0,
+        q2: float = 0.8,
+        time_scale_s: float | None = None,
+        gamma_mps2: float = 1e-8,
+        boundary_layer: float = 0.01,
+        phi_radius: float = 1e-4,
+        mu: float = ...,
+        radius_target_m: float = 1.0,
+        radius_chaser_m: float = 1.0,
+        margin_m: float = 0.5,
+        docking_axis_lvlh: npt.ArrayLike | None = None,
+        glide_start_lvlh_m: npt.ArrayLike | None = None,
+        glide_duration_s: float | None = None,
+        force_max_n: npt.ArrayLike | None = None,
+    ) -> Ptsmc: ...
+    @staticmethod
+    def demo(limited: bool = True) -> Ptsmc: ...
+    def step(
+        self, t_s: float, target_mee: npt.ArrayLike, chaser_mee: npt.ArrayLike, mass_kg: float
+    ) -> ControlOutput: ...
+    def step_cartesian(
+        self, t_s: float, target_rv: npt.ArrayLike, chaser_rv: npt.ArrayLike, mass_kg: float
+    ) -> ControlOutput: ...
+    def initial_demand_mps2(self, norm_xi0: float = 1.0) -> float: ...
+    @property
+    def guarantee_time_s(self) -> float: ...
+    @property
+    def docking_point_lvlh_m(self) -> _F64: ...
+    @property
+    def force_max_n(self) -> _F64 | None: ...
+    @property
+    def params(self) -> dict[str, Any]: ...
+
+@final
+class Lyapunov:
+    def __new__(
+        cls,
+        gain_inv_s: npt.ArrayLike,
+        *,
+        mu: float = ...,
+        radius_target_m: float = 1.0,
+        radius_chaser_m: float = 1.0,
+        margin_m: float = 0.5,
+        docking_axis_lvlh: npt.ArrayLike | None = None,
+        glide_start_lvlh_m: npt.ArrayLike | None = None,
+        glide_duration_s: float | None = None,
+        force_max_n: npt.ArrayLike | None = None,
+    ) -> Lyapunov: ...
+    def step(
+        self, t_s: float, target_mee: npt.ArrayLike, chaser_mee: npt.ArrayLike, mass_kg: float
+    ) -> ControlOutput: ...
+    @property
+    def docking_point_lvlh_m(self) -> _F64: ...
+    @property
+    def params(self) -> dict[str, Any]: ...
+
+# --- runs ---------------------------------------------------------------------------------
+
+@final
+class SimResult:
+    @property
+    def series(self) -> dict[str, npt.NDArray[Any]]: ...
+    @property
+    def summary(self) -> dict[str, Any]: ...
+
+def run_demo(*, limited: bool = True, record_every: int | None = None) -> SimResult: ...
