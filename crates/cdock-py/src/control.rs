@@ -212,7 +212,10 @@ fn reference_dict<'py>(py: Python<'py>, r: &Reference) -> PyResult<Bound<'py, Py
     Ok(d)
 }
 
-/// The result of one controller step: the command and the terms it is made of.
+/// The result of one controller step (read-only): the command and the terms it is made
+/// of, ``demand = equivalent + switching + reaching`` (m/s^2, chaser RTN), the command
+/// ``accel_rtn_mps2`` being the demand after the actuator limit, and the tracking errors
+/// ``xi`` (6,) and ``sigma`` (3,).
 #[pyclass(frozen, module = "cdock._cdock", name = "ControlOutput")]
 pub struct PyControlOutput {
     inner: ControlOutput,

@@ -160,7 +160,16 @@ pub fn electrospray(
     Ok(e.output(polarity(kappa)?, current_a, v_c_v)?)
 }
 
-/// The result of :func:`coulomb_force`.
+/// The result of :func:`coulomb_force` (read-only).
+///
+/// Attributes
+/// ----------
+/// force_eci_n : numpy.ndarray, shape (3,) or (N, 3)
+///     Force on the chaser, N, ECI (the force on the target is its negative).
+/// charge_target_c, charge_chaser_c : numpy.ndarray, shape () or (N,)
+///     Charges ``q_t``, ``q_c`` the model implies, C.
+/// distance_m : numpy.ndarray, shape () or (N,)
+///     Centre distance ``d = |r_c - r_t|``, m.
 #[pyclass(frozen, module = "cdock._cdock", name = "CoulombForce")]
 pub struct PyCoulombForce {
     /// Force on the chaser, N, ECI, shape (3,) or (N, 3); the force on the target is its
@@ -201,7 +210,21 @@ impl PyCoulombForce {
     }
 }
 
-/// The result of :func:`electrospray_thrust`.
+/// The result of :func:`electrospray_thrust` (read-only); every field has the broadcast
+/// shape of the inputs, () or (N,).
+///
+/// Attributes
+/// ----------
+/// thrust_n : numpy.ndarray
+///     Thrust, N (zero when cut off).
+/// v_eff_v : numpy.ndarray
+///     Effective accelerating voltage ``V_eff = V_th + kappa V_c``, V (may be <= 0).
+/// mass_flow_kg_s : numpy.ndarray
+///     Propellant flow ``I / (q/m)``, kg/s (zero when cut off).
+/// emitted_current_a : numpy.ndarray
+///     Signed current leaving the craft, ``kappa I``, A (zero when cut off).
+/// cut_off : numpy.ndarray of bool
+///     ``True`` where ``V_eff <= 0``: the beam cannot escape the craft's potential.
 #[pyclass(frozen, module = "cdock._cdock", name = "ThrusterOutput")]
 pub struct PyThrusterOutput {
     /// Thrust, N (zero when cut off), shape () or (N,).
