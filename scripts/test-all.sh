@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Every test of cdock, from a fresh clone: sets up what it needs, then runs formatting,
-# lints, the Rust tests and the bare-metal (no_std) build.
+# lints, the Rust tests and the bare-metal (no_std) build, then the Python package: a
+# virtual environment in .venv, an editable (maturin, release-profile) install, ruff,
+# mypy (the package and tests, strict), mypy.stubtest on the hand-written stubs, pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,3 +23,31 @@ cargo build -p cdock-core --features serde
 
 echo "== cargo test"
 cargo test --workspace
+
+echo "== python: virtual environment .venv and its tools (tests/python/requirements.txt)"
+python_start=$SECONDS
+if ! .venv/bin/python -c "import sys" >/dev/null 2>&1; then
+    rm -rf .venv
+    python3 -m venv .venv
+fi
+export VIRTUAL_ENV="$PWD/.venv"
+export PATH="$VIRTUAL_ENV/bin:$PATH"
+python -m pip install --quiet -r tests/python/requirements.txt
+
+echo "== python: pip install -e . (maturin, release profile, target/release)"
+# --no-build-isolation: build with the maturin just installed instead of fetching one
+# into a throw-away environment on every run. Cargo rebuilds only what changed.
+python -m pip install --quiet --no-build-isolation --editable .
+
+echo "== python: ruff (lint and format)"
+ruff check python tests/python
+ruff format --check python tests/python
+
+echo "== python: mypy (strict) and stubtest of the hand-written stubs"
+mypy python/cdock tests/python
+python -m mypy.stubtest cdock._cdock
+
+echo "== python: pytest"
+# A run that collects no test exits 5 and fails this script like any other failure.
+python -m pytest tests/python
+echo "== python part took $((SECONDS - python_start)) s"
