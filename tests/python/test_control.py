@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -195,3 +196,20 @@ def test_lyapunov_at_the_reference_point_demands_only_the_equivalent_control() -
     far = law.step(0.0, target, chaser, MASS_KG)
     assert abs(far.xi[5]) == pytest.approx(47.5 / 42_164e3, rel=1e-3)
     assert np.all(np.isfinite(far.accel_rtn_mps2))
+
+
+def test_controllers_pickle_to_equal_controllers() -> None:
+    """Phase 2 sends controllers to Dask workers: a pickled controller steps identically."""
+    target, chaser = demo_states()
+    controllers: list[cdock.Ptsmc | cdock.Lyapunov] = [
+        cdock.Ptsmc.demo(limited=True),
+        cdock.Ptsmc(1e4, 2e4, 30.0, q2=0.5, glide_start_lvlh_m=[0, -40, 1], glide_duration_s=5e3),
+        cdock.Lyapunov(np.linspace(1e-4, 6e-4, 6), force_max_n=[1e-4, 2e-4, 3e-4]),
+    ]
+    for ctrl in controllers:
+        copy = pickle.loads(pickle.dumps(ctrl))
+        assert type(copy) is type(ctrl)
+        a = ctrl.step(100.0, target, chaser, MASS_KG).as_dict()
+        b = copy.step(100.0, target, chaser, MASS_KG).as_dict()
+        for key in a:
+            assert np.array_equal(a[key], b[key]), (ctrl, key)

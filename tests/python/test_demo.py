@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pickle
 import threading
 import time
 
@@ -89,6 +90,14 @@ def test_summary_holds_plain_python_values(run: cdock.SimResult) -> None:
         assert type(sep["n"]) is int and type(sep["t_s"]) is float
         assert [type(x) for x in sep["dv_rtn_mps"]] == [float, float, float]
     assert type(run.summary["control_steps"]) is int
+
+
+def test_results_pickle(run: cdock.SimResult) -> None:
+    copy = pickle.loads(pickle.dumps(run))
+    assert copy.summary == run.summary
+    assert copy.series.keys() == run.series.keys()
+    for key, column in run.series.items():
+        assert np.array_equal(copy.series[key], column), key
 
 
 def test_options() -> None:

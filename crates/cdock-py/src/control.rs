@@ -354,6 +354,8 @@ pub struct PyPtsmc {
 
 #[pymethods]
 impl PyPtsmc {
+    // `mu` is written as a literal so that Python's signature shows it; tests/python check
+    // it against cdock.MU_EARTH_M3_S2.
     #[new]
     #[pyo3(signature = (
         t1_s, t2_s, length_scale_m, *, m1 = 1.0, q1 = 0.45, m2 = 1.0, q2 = 0.8,
@@ -507,7 +509,7 @@ impl PyPtsmc {
             .transpose()
     }
 
-    /// The parameters (as the constructor's keywords) and the reference, as a dict.
+    /// The parameters and the reference, as a dict of the constructor's keywords.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let p = self.inner.params();
@@ -527,6 +529,20 @@ impl PyPtsmc {
         d.update(reference_dict(py, self.inner.reference())?.as_mapping())?;
         d.set_item("force_max_n", self.force_max_n(py)?)?;
         Ok(d)
+    }
+
+    /// Pickle support (e.g. to send a controller to Dask workers): the constructor's
+    /// arguments, rebuilt and re-validated by ``__new__``.
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<((f64, f64, f64), Bound<'py, PyDict>)> {
+        let d = self.params(py)?;
+        let p = self.inner.params();
+        for key in ["t1_s", "t2_s", "length_scale_m"] {
+            d.del_item(key)?;
+        }
+        Ok(((p.t1_s, p.t2_s, p.length_scale_m), d))
     }
 
     fn __repr__(&self) -> String {
@@ -564,6 +580,7 @@ pub struct PyLyapunov {
     inner: Lyapunov,
     params: LyapunovParams,
     reference: Reference,
+    limit: Option<ActuatorLimit>,
 }
 
 #[pymethods]
@@ -618,6 +635,7 @@ impl PyLyapunov {
             inner,
             params,
             reference,
+            limit,
         })
     }
 
@@ -642,14 +660,36 @@ impl PyLyapunov {
         vec3(py, &self.reference.geometry().docking_point_m())
     }
 
-    /// The parameters and the reference, as a dict.
+    /// The parameters and the reference, as a dict of the constructor's keywords.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         d.set_item("gain_inv_s", vec6(py, &self.params.gain_inv_s)?)?;
         d.set_item("mu", self.params.mu_m3_s2)?;
         d.update(reference_dict(py, &self.reference)?.as_mapping())?;
+        d.set_item("force_max_n", self.force_max_n(py)?)?;
         Ok(d)
+    }
+
+    /// Pickle support: the constructor's arguments, rebuilt and re-validated by
+    /// ``__new__``.
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<((Py<PyAny>,), Bound<'py, PyDict>)> {
+        let d = self.params(py)?;
+        let gains = vec6(py, &self.params.gain_inv_s)?;
+        d.del_item("gain_inv_s")?;
+        Ok(((gains,), d))
+    }
+
+    /// Per-axis actuator authority, N, chaser RTN, shape (3,), or ``None``.
+    #[getter]
+    fn force_max_n(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        self.limit
+            .as_ref()
+            .map(|l| vec3(py, &l.force_max_n()))
+            .transpose()
     }
 
     fn __repr__(&self) -> String {
@@ -662,8 +702,6 @@ impl PyLyapunov {
 
 /// Python wrappers of the predefined-time functions (registered by `lib.rs`).
 pub mod py {
-    // Defaults are written as literals (`mu = 3.986004418e14`, `k_c = 8.9875517923e9`) so
-    // that Python's signatures show them; tests/python check them against the constants.
     use super::*;
 
     /// The predefined-time function ``Phi_{m,q}(x) = (1/(mq)) exp(|x|^{mq}) x / |x|^{mq}``

@@ -195,6 +195,20 @@ impl PySimResult {
 
 #[pymethods]
 impl PySimResult {
+    /// A result from its two dicts (what pickling uses; runs create results themselves).
+    #[new]
+    fn new(series: Bound<'_, PyDict>, summary: Bound<'_, PyDict>) -> Self {
+        Self {
+            series: series.unbind(),
+            summary: summary.unbind(),
+        }
+    }
+
+    /// Pickle support (e.g. to return results from Dask workers).
+    fn __getnewargs__(&self, py: Python<'_>) -> (Py<PyDict>, Py<PyDict>) {
+        (self.series.clone_ref(py), self.summary.clone_ref(py))
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let s = self.summary.bind(py);
         let get = |k: &str| -> PyResult<String> {
