@@ -5,7 +5,7 @@ use std::hint::black_box;
 
 use cdock_core::control::{ControlInput, Controller};
 use cdock_core::demo::demo;
-use cdock_core::sim::{Dynamics, STATE_DIM, simulate};
+use cdock_core::sim::{Dynamics, HeldCommand, STATE_DIM, simulate};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{SVector, Vector3};
 
@@ -29,7 +29,7 @@ fn dynamics_evaluation(c: &mut Criterion) {
         mu: d.config.mu_m3_s2,
         target: d.config.target_perturbations,
         chaser: d.config.chaser_perturbations,
-        u_rtn_mps2: Vector3::new(1e-7, -2e-7, 3e-8),
+        command: HeldCommand::Acceleration(Vector3::new(1e-7, -2e-7, 3e-8)),
     };
     let mut y = SVector::<f64, STATE_DIM>::zeros();
     y.fixed_rows_mut::<6>(0)

@@ -133,6 +133,7 @@ mod tests {
             saturated: true,
             mass_kg: 150.0,
             stage: 0,
+            actuator: None,
         };
         assert_eq!(row(&r).len(), header("ptsmc").len());
         assert_eq!(row(&r).len(), header("lyapunov").len());

@@ -15,7 +15,7 @@ use crate::integrate::{AbsTol, AdaptiveSettings};
 use crate::orbit::frames::{RelativeState, chaser_from_lvlh};
 use crate::orbit::{ClassicalElements, Mee};
 use crate::perturbation::{J2Gravity, PerturbationSet};
-use crate::sim::{DockingTolerance, STATE_DIM, SimConfig, Staging};
+use crate::sim::{Actuation, DockingTolerance, STATE_DIM, SimConfig, Staging};
 use crate::staging::{SeparationDirection, StageSchedule};
 use crate::thruster::{Electrospray, Polarity};
 
@@ -119,6 +119,7 @@ pub fn demo() -> Result<Demo, Error> {
             ..AdaptiveSettings::default()
         },
         record_every: 60,
+        actuation: Actuation::Ideal,
     };
     Ok(Demo {
         config,

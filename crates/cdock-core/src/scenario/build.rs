@@ -26,7 +26,7 @@ use crate::perturbation::{
     Atmosphere, AtmosphereLayer, BoundedDisturbance, DisturbanceParams, ExponentialDrag, J2Gravity,
     PerturbationError, PerturbationSet, SolarRadiationPressure,
 };
-use crate::sim::{DockingTolerance, STATE_DIM, SimConfig, SimError, Staging};
+use crate::sim::{Actuation, DockingTolerance, STATE_DIM, SimConfig, SimError, Staging};
 use crate::staging::{
     SeparationDirection, StageSchedule, StagingError, interval_from_mission_duration,
 };
@@ -215,6 +215,7 @@ impl Scenario {
             },
             integrator: integrator(&sim.integrator)?,
             record_every: sim.record_every,
+            actuation: Actuation::Ideal,
         };
         config.validate().map_err(|e| {
             let path = match e {

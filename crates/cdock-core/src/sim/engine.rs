@@ -4,9 +4,12 @@ use alloc::vec::Vec;
 
 use nalgebra::{SVector, Vector3, Vector6};
 
-use super::record::{Guarantee, Outcome, Record, Separation, SimResult, Summary};
+use super::actuation::{Actuation, AnyAllocator};
+use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 use super::{STATE_DIM, SimConfig, SimError};
 use crate::Error;
+use crate::allocation::{Allocation, AllocationStatus, Demand, MAX_THRUSTERS};
+use crate::coulomb::CoulombInteraction;
 use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_event};
 use crate::math::wrap_pi;
@@ -16,6 +19,31 @@ use crate::orbit::{CartesianState, Mee};
 use crate::perturbation::PerturbationSet;
 
 type State = SVector<f64, STATE_DIM>;
+
+/// The command held over one control period (zero-order hold).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HeldCommand {
+    /// An acceleration, m/s^2, chaser RTN (ideal actuation).
+    Acceleration(Vector3<f64>),
+    /// Allocated potentials and thrust: the Coulomb force follows the geometry through the
+    /// truth model, the mass falls with the propellant flow.
+    Forces {
+        /// Thrust, N, chaser RTN (body = RTN).
+        thrust_rtn_n: Vector3<f64>,
+        /// Target potential, V.
+        target_potential_v: f64,
+        /// Chaser potential, V.
+        chaser_potential_v: f64,
+        /// Truth Coulomb model.
+        coulomb: CoulombInteraction,
+        /// Chaser mass at `t_start_s`, kg.
+        mass_kg: f64,
+        /// Propellant flow, kg/s.
+        mass_flow_kg_s: f64,
+        /// Start of the hold, s.
+        t_start_s: f64,
+    },
+}
 
 /// The truth dynamics of both craft with the chaser's command held (zero-order hold):
 /// the Gauss equations for target and chaser with their perturbations, plus the control
@@ -28,27 +56,62 @@ pub struct Dynamics {
     pub target: PerturbationSet,
     /// Perturbations of the chaser.
     pub chaser: PerturbationSet,
-    /// Held command, m/s^2, chaser RTN.
-    pub u_rtn_mps2: Vector3<f64>,
+    /// Held command.
+    pub command: HeldCommand,
 }
 
 impl Dynamics {
+    /// Non-gravitational control acceleration of the chaser, m/s^2, chaser RTN, and the
+    /// Coulomb force on it, N, chaser RTN (zero for ideal actuation).
+    ///
+    /// # Errors
+    /// The Coulomb model's error (intersecting spheres) or an exhausted mass.
+    pub fn control_acceleration(
+        &self,
+        t_s: f64,
+        target: &CartesianState,
+        chaser: &CartesianState,
+    ) -> Result<(Vector3<f64>, Vector3<f64>), Error> {
+        match self.command {
+            HeldCommand::Acceleration(u) => Ok((u, Vector3::zeros())),
+            HeldCommand::Forces {
+                thrust_rtn_n,
+                target_potential_v,
+                chaser_potential_v,
+                coulomb,
+                mass_kg,
+                mass_flow_kg_s,
+                t_start_s,
+            } => {
+                let f = coulomb.force(&target.r_m, &chaser.r_m, target_potential_v, chaser_potential_v)?;
+                let f_rtn = f.on_chaser_rtn_n(chaser)?;
+                let m = mass_kg - mass_flow_kg_s * (t_s - t_start_s);
+                if !(m > 0.0) {
+                    return Err(SimError::MassExhausted { t_s, mass_kg: m }.into());
+                }
+                Ok(((f_rtn + thrust_rtn_n) / m, f_rtn))
+            }
+        }
+    }
+
     /// Rate of the 13-element state at `t_s` (s).
     ///
     /// # Errors
-    /// An invalid orbit in `y` or a perturbation model's error.
+    /// An invalid orbit in `y`, a perturbation model's error, or as
+    /// [`Dynamics::control_acceleration`].
     pub fn rate(&self, t_s: f64, y: &State) -> Result<State, Error> {
         let (target, chaser) = split(y)?;
         let ts = target.to_cartesian(self.mu)?;
         let cs = chaser.to_cartesian(self.mu)?;
+        let (u, _) = self.control_acceleration(t_s, &ts, &cs)?;
         let a_t = self.target.acceleration_rtn(t_s, &ts)?;
-        let a_c = self.chaser.acceleration_rtn(t_s, &cs)? + self.u_rtn_mps2;
+        let a_c = self.chaser.acceleration_rtn(t_s, &cs)? + u;
         let dt = mee_rate(&target, self.mu, &a_t)?;
         let dc = mee_rate(&chaser, self.mu, &a_c)?;
         let mut out = State::zeros();
         out.fixed_rows_mut::<6>(0).copy_from(&dt);
         out.fixed_rows_mut::<6>(6).copy_from(&dc);
-        out.fixed_rows_mut::<1>(12).fill(self.u_rtn_mps2.norm());
+        out.fixed_rows_mut::<1>(12).fill(u.norm());
         Ok(out)
     }
 }
@@ -87,23 +150,35 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
     let contact_m = geometry.contact_distance_m();
     let tol = config.docking;
     let dt = config.control_period_s;
-
-    let mass_at = |t_s: f64| -> Result<f64, Error> {
-        match &config.staging {
-            Some(s) => Ok(s.schedule.mass_kg(t_s, 0.0)?),
-            None => Ok(config.chaser_mass_kg),
-        }
+    let arcing_limit_v = match &config.actuation {
+        Actuation::Allocated(a) => a.arcing_limit_v,
+        Actuation::Ideal => f64::INFINITY,
     };
-    let mut mass = mass_at(0.0)?;
+
+    // Chaser mass = stage mass (eq 30) - propellant used; propellant flows at the held
+    // allocation's rate, so it is exact under zero-order hold.
+    let mut stage_mass = match &config.staging {
+        Some(s) => s.schedule.mass_kg(0.0, 0.0)?,
+        None => config.chaser_mass_kg,
+    };
+    let mut propellant_kg = 0.0_f64;
+    let mut mass_flow = 0.0_f64;
+    let mut hold_start = 0.0_f64;
+    let propellant_at = |t_s: f64, base: f64, flow: f64, start: f64| base + flow * (t_s - start);
+    let mut mass = stage_mass;
     let mut dynamics = Dynamics {
         mu,
         target: config.target_perturbations,
         chaser: config.chaser_perturbations,
-        u_rtn_mps2: Vector3::zeros(),
+        command: HeldCommand::Acceleration(Vector3::zeros()),
     };
     dynamics.target.validate()?;
     dynamics.chaser.validate()?;
     dynamics.chaser.set_mass_kg(mass)?;
+    let mut allocator = match &config.actuation {
+        Actuation::Ideal => None,
+        Actuation::Allocated(a) => Some(AnyAllocator::try_new(a.kind, a.config)?),
+    };
 
     let mut y = State::zeros();
     y.fixed_rows_mut::<6>(0)
@@ -146,20 +221,14 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
         Dopri5::new(&mut f, 0.0, &y, config.integrator)?
     };
     let mut records = Vec::new();
-    let mut control_steps = 0_u64;
-    let mut saturated_steps = 0_u64;
-    let mut peak_demand = 0.0_f64;
+    let mut totals = Totals::default();
     let mut min_distance = f64::INFINITY;
     let mut t = 0.0_f64;
     let mut k = 0_u64;
 
-    let record = |t_s: f64,
-                  y: &State,
-                  out: &ControlOutput,
-                  mass_kg: f64,
-                  stage: u32|
-     -> Result<Record, Error> {
+    let record = |t_s: f64, y: &State, step: &Step, mass_kg: f64, stage: u32| -> Result<Record, Error> {
         let rel = relative(y, mu)?;
+        let out = &step.control;
         Ok(Record {
             t_s,
             target_mee: to_array(&y.fixed_rows::<6>(0).into_owned()),
@@ -169,15 +238,16 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
             dock_error_m: (rel.position_m - dock_point).norm(),
             xi: to_array(&out.xi),
             sigma: to_array(&out.sigma),
-            u_rtn_mps2: to_array(&out.accel_rtn_mps2),
+            u_rtn_mps2: to_array(&step.applied_rtn_mps2),
             demand_rtn_mps2: to_array(&out.demand_rtn_mps2),
-            saturated: out.saturated,
+            saturated: step.saturated,
             mass_kg,
             stage,
+            actuator: step.actuator,
         })
     };
 
-    let (outcome, t_end, y_end, last_out) = 'run: loop {
+    let (outcome, t_end, y_end, last_step) = 'run: loop {
         let (target, chaser) = split(&y)?;
         let out = controller
             .step(&ControlInput {
@@ -187,20 +257,54 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
                 mass_kg: mass,
             })
             .map_err(|source| SimError::Controller { t_s: t, source })?;
-        control_steps += 1;
-        saturated_steps += u64::from(out.saturated);
-        peak_demand = peak_demand.max(out.demand_rtn_mps2.norm());
+        let step = match (&config.actuation, allocator.as_mut()) {
+            (Actuation::Allocated(a), Some(alloc)) => {
+                let ts = target.to_cartesian(mu)?;
+                let cs = chaser.to_cartesian(mu)?;
+                let axes = rtn_axes(&cs)?;
+                let target_from_chaser = axes.tr_mul(&(ts.r_m - cs.r_m));
+                let demand = Demand {
+                    force_rtn_n: out.accel_rtn_mps2 * mass,
+                    target_from_chaser_rtn_m: target_from_chaser,
+                    max_potential_difference_v: (target_from_chaser.norm() < a.final_distance_m)
+                        .then_some(a.safe_potential_difference_v),
+                    environment_current_a: a.environment_current_a,
+                };
+                let allocation = alloc
+                    .allocate(&demand)
+                    .map_err(|source| SimError::Allocation { t_s: t, source })?;
+                mass_flow = allocation.mass_flow_kg_s;
+                dynamics.command = HeldCommand::Forces {
+                    thrust_rtn_n: allocation.thrust_force_rtn_n,
+                    target_potential_v: allocation.target_potential_v,
+                    chaser_potential_v: allocation.chaser_potential_v,
+                    coulomb: a.truth_coulomb,
+                    mass_kg: mass,
+                    mass_flow_kg_s: mass_flow,
+                    t_start_s: t,
+                };
+                let (u, coulomb) = dynamics.control_acceleration(t, &ts, &cs)?;
+                Step::allocated(out, u, coulomb, &allocation)
+            }
+            _ => {
+                mass_flow = 0.0;
+                dynamics.command = HeldCommand::Acceleration(out.accel_rtn_mps2);
+                Step::ideal(out)
+            }
+        };
+        hold_start = t;
+        totals.add_step(&step, mass);
         min_distance = min_distance.min(relative(&y, mu)?.position_m.norm());
         if k % u64::from(config.record_every) == 0 {
-            records.push(record(t, &y, &out, mass, next_separation - 1)?);
+            records.push(record(t, &y, &step, mass, next_separation - 1)?);
         }
-        dynamics.u_rtn_mps2 = out.accel_rtn_mps2;
 
         // Control instants are k dt exactly (no accumulated round-off).
         let segment_end = ((k + 1) as f64 * dt).min(config.duration_s);
         while stepper.t_s() < segment_end {
             let sep_t = separation_time(next_separation).filter(|&ts| ts > stepper.t_s());
             let stop = sep_t.map_or(segment_end, |ts| ts.min(segment_end));
+            let t_before = stepper.t_s();
             let dense = {
                 let mut f = |t: f64, y: &State| dynamics.rate(t, y);
                 stepper.step(&mut f, stop)?
@@ -214,23 +318,37 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
                 (None, None) => None,
             };
             if let Some((event, is_contact)) = first {
-                let outcome = if !is_contact {
+                let arcing = step
+                    .actuator
+                    .is_some_and(|r| (r.target_potential_v - r.chaser_potential_v).abs() > arcing_limit_v);
+                let outcome = if arcing {
+                    Outcome::Arcing
+                } else if !is_contact {
                     Outcome::Docked
                 } else if relative(&event.y, mu)?.velocity_mps.norm() > tol.velocity_mps {
                     Outcome::Collision
                 } else {
                     Outcome::SoftContact
                 };
-                break 'run (outcome, event.t_s, event.y, out);
+                totals.add_time(&step, event.t_s - t_before);
+                break 'run (outcome, event.t_s, event.y, step);
             }
+            totals.add_time(&step, stepper.t_s() - t_before);
             y = stepper.y();
             if sep_t == Some(stepper.t_s()) {
                 let Some(staging) = config.staging else { break };
+                let t_sep = stepper.t_s();
                 // Mass drop and separation impulse (MODEL.md section 5).
-                mass = staging
-                    .schedule
-                    .mass_after_separation_kg(next_separation, 0.0)?;
+                let used = propellant_at(t_sep, propellant_kg, mass_flow, hold_start);
+                mass = staging.schedule.mass_after_separation_kg(next_separation, used)?;
+                stage_mass = mass + used;
                 dynamics.chaser.set_mass_kg(mass)?;
+                if let HeldCommand::Forces { mass_kg, t_start_s, .. } = &mut dynamics.command {
+                    *mass_kg = mass;
+                    *t_start_s = t_sep;
+                }
+                propellant_kg = used;
+                hold_start = t_sep;
                 let (target, chaser) = split(&y)?;
                 let ts = target.to_cartesian(mu)?;
                 let cs = chaser.to_cartesian(mu)?;
@@ -239,7 +357,7 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
                 let dv_rtn = staging.schedule.separation_dv_vector_mps(
                     next_separation,
                     staging.v_sep_mps,
-                    0.0,
+                    used,
                     &staging.direction,
                     &toward_target_rtn,
                 )?;
@@ -250,10 +368,10 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
                 let new = new.with_true_longitude(l)?;
                 y.fixed_rows_mut::<6>(6).copy_from(&new.to_vector());
                 let mut f = |t: f64, y: &State| dynamics.rate(t, y);
-                stepper.reset(&mut f, stepper.t_s(), &y)?;
+                stepper.reset(&mut f, t_sep, &y)?;
                 separations.push(Separation {
                     n: next_separation,
-                    t_s: stepper.t_s(),
+                    t_s: t_sep,
                     mass_after_kg: mass,
                     dv_rtn_mps: to_array(&dv_rtn),
                 });
@@ -262,14 +380,24 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
         }
         t = segment_end;
         k += 1;
+        propellant_kg = propellant_at(t, propellant_kg, mass_flow, hold_start);
+        hold_start = t;
+        mass = stage_mass - propellant_kg;
+        if !(mass > 0.0) {
+            return Err(SimError::MassExhausted { t_s: t, mass_kg: mass }.into());
+        }
         if t >= config.duration_s {
-            break 'run (Outcome::Timeout, t, y, out);
+            break 'run (Outcome::Timeout, t, y, step);
         }
     };
 
-    records.push(record(t_end, &y_end, &last_out, mass, next_separation - 1)?);
+    let propellant_end = propellant_at(t_end, propellant_kg, mass_flow, hold_start);
+    let mass_end = stage_mass - propellant_end;
+    records.push(record(t_end, &y_end, &last_step, mass_end, next_separation - 1)?);
     let rel = relative(&y_end, mu)?;
     min_distance = min_distance.min(rel.position_m.norm());
+    let saturated_steps = totals.saturated_steps;
+    let control_steps = totals.control_steps;
     let guarantee_time_s = controller.guarantee_time_s();
     let guarantee = match guarantee_time_s {
         None => Guarantee::NotApplicable,
@@ -287,11 +415,93 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
         control_steps,
         saturated_steps,
         saturated_fraction: saturated_steps as f64 / control_steps as f64,
-        peak_demand_mps2: peak_demand,
+        peak_demand_mps2: totals.peak_demand_mps2,
+        propellant_kg: propellant_end,
+        thruster_delta_v_mps: totals.thruster_delta_v_mps,
+        coulomb_impulse_ns: totals.coulomb_impulse_ns,
+        peak_current_a: totals.peak_current_a,
+        max_charge_residual_a: totals.max_charge_residual_a,
         guarantee_time_s,
         guarantee,
         separations,
-        final_mass_kg: mass,
+        final_mass_kg: mass_end,
     };
     Ok(SimResult { records, summary })
+}
+
+/// What one control step commanded: the controller's output, the acceleration actually
+/// applied at the control instant, and the allocation, if any.
+#[derive(Debug, Clone, Copy)]
+struct Step {
+    control: ControlOutput,
+    applied_rtn_mps2: Vector3<f64>,
+    saturated: bool,
+    actuator: Option<ActuatorRecord>,
+}
+
+impl Step {
+    fn ideal(control: ControlOutput) -> Self {
+        Self { control, applied_rtn_mps2: control.accel_rtn_mps2, saturated: control.saturated, actuator: None }
+    }
+
+    fn allocated(control: ControlOutput, applied: Vector3<f64>, coulomb_rtn_n: Vector3<f64>, a: &Allocation) -> Self {
+        let mut currents = [[0.0; 2]; MAX_THRUSTERS];
+        for (slot, c) in currents.iter_mut().zip(a.thruster_currents()) {
+            *slot = [c.positive_a, c.negative_a];
+        }
+        let infeasible = matches!(a.status, AllocationStatus::Infeasible { .. });
+        Self {
+            control,
+            applied_rtn_mps2: applied,
+            saturated: control.saturated || infeasible,
+            actuator: Some(ActuatorRecord {
+                chaser_potential_v: a.chaser_potential_v,
+                target_potential_v: a.target_potential_v,
+                gun_current_a: a.gun_current_a,
+                thruster_currents_a: currents,
+                thruster_count: a.thruster_count,
+                coulomb_force_rtn_n: to_array(&coulomb_rtn_n),
+                thrust_force_rtn_n: to_array(&a.thrust_force_rtn_n),
+                charge_residual_a: a.charge_balance_residual_a,
+                force_residual_n: a.residual_n(),
+                mass_flow_kg_s: a.mass_flow_kg_s,
+            }),
+        }
+    }
+}
+
+/// Running totals over the control steps.
+#[derive(Debug, Clone, Copy, Default)]
+struct Totals {
+    control_steps: u64,
+    saturated_steps: u64,
+    peak_demand_mps2: f64,
+    thruster_delta_v_mps: f64,
+    coulomb_impulse_ns: f64,
+    peak_current_a: f64,
+    max_charge_residual_a: f64,
+    mass_kg: f64,
+}
+
+impl Totals {
+    fn add_step(&mut self, step: &Step, mass_kg: f64) {
+        self.control_steps += 1;
+        self.saturated_steps += u64::from(step.saturated);
+        self.peak_demand_mps2 = self.peak_demand_mps2.max(step.control.demand_rtn_mps2.norm());
+        self.mass_kg = mass_kg;
+        if let Some(a) = &step.actuator {
+            let total: f64 = a.thruster_currents_a.iter().map(|[p, n]| p + n).sum();
+            self.peak_current_a = self.peak_current_a.max(total);
+            self.max_charge_residual_a = self.max_charge_residual_a.max(a.charge_residual_a.abs());
+        }
+    }
+
+    /// Accumulates the held step's thrust delta-v and Coulomb impulse over `dt_s` (the
+    /// Coulomb force at the control instant; it changes by ~1e-6 of itself in a second).
+    fn add_time(&mut self, step: &Step, dt_s: f64) {
+        if let Some(a) = &step.actuator {
+            self.thruster_delta_v_mps += Vector3::from(a.thrust_force_rtn_n).norm() / self.mass_kg * dt_s;
+            self.coulomb_impulse_ns += Vector3::from(a.coulomb_force_rtn_n).norm() * dt_s;
+        }
+    }
 }

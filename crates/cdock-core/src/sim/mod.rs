@@ -4,12 +4,15 @@
 //! separations (the integrator steps to `n t_s`), docking, contact and timeout (MODEL.md
 //! sections 5, 9 and 11).
 
+mod actuation;
 mod engine;
 mod record;
 
-pub use engine::{Dynamics, simulate};
-pub use record::{Guarantee, Outcome, Record, Separation, SimResult, Summary};
+pub use actuation::{Actuation, Allocated, AllocatorKind};
+pub use engine::{Dynamics, HeldCommand, simulate};
+pub use record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 
+use crate::allocation::AllocationError;
 use crate::control::ControlError;
 use crate::integrate::AdaptiveSettings;
 use crate::orbit::{Mee, OrbitError};
@@ -46,6 +49,22 @@ pub enum SimError {
     /// The initial states are not valid orbits or frames.
     #[error(transparent)]
     Orbit(#[from] OrbitError),
+    /// The allocator failed at a control instant.
+    #[error("allocation failed at t = {t_s} s: {source}")]
+    Allocation {
+        /// Time of the failure, s.
+        t_s: f64,
+        /// What failed.
+        source: AllocationError,
+    },
+    /// The propellant ran out: the chaser mass reached zero.
+    #[error("chaser mass {mass_kg} kg at t = {t_s} s must stay > 0 (propellant exhausted)")]
+    MassExhausted {
+        /// Time, s.
+        t_s: f64,
+        /// Mass, kg.
+        mass_kg: f64,
+    },
 }
 
 /// How the run decides that the chaser has docked (MODEL.md section 11).
@@ -108,6 +127,8 @@ pub struct SimConfig {
     /// Record every this many control steps (>= 1); the first and last instants are always
     /// recorded.
     pub record_every: u32,
+    /// How the command becomes force.
+    pub actuation: Actuation,
 }
 
 impl SimConfig {

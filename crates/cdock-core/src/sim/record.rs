@@ -33,6 +33,34 @@ pub struct Record {
     pub mass_kg: f64,
     /// Stage index `n` (separations so far).
     pub stage: u32,
+    /// The allocation in force (allocated actuation only).
+    pub actuator: Option<ActuatorRecord>,
+}
+
+/// The allocated voltages and currents at a control instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ActuatorRecord {
+    /// Chaser potential `V_c`, V.
+    pub chaser_potential_v: f64,
+    /// Target potential `V_t`, V.
+    pub target_potential_v: f64,
+    /// Chaser gun current, A.
+    pub gun_current_a: f64,
+    /// Per thruster `[I+, I-]`, A, layout order; unused slots are zero.
+    pub thruster_currents_a: [[f64; 2]; crate::allocation::MAX_THRUSTERS],
+    /// Thrusters in the layout.
+    pub thruster_count: usize,
+    /// Coulomb force on the chaser (truth model), N, chaser RTN.
+    pub coulomb_force_rtn_n: [f64; 3],
+    /// Thrust, N, chaser RTN.
+    pub thrust_force_rtn_n: [f64; 3],
+    /// Charge-balance residual, A.
+    pub charge_residual_a: f64,
+    /// Force the allocation could not meet, N (0 when feasible).
+    pub force_residual_n: f64,
+    /// Propellant flow, kg/s.
+    pub mass_flow_kg_s: f64,
 }
 
 /// How a run ended.
@@ -47,6 +75,8 @@ pub enum Outcome {
     SoftContact,
     /// Neither docked nor touched within the run length.
     Timeout,
+    /// Docked or touched with `|V_t - V_c|` above the arcing limit: the craft discharge.
+    Arcing,
 }
 
 /// Whether the predefined-time guarantee `T1 + T2` held (MODEL.md section 9).
@@ -108,6 +138,16 @@ pub struct Summary {
     pub guarantee: Guarantee,
     /// The stage separations.
     pub separations: Vec<Separation>,
+    /// Propellant used, kg.
+    pub propellant_kg: f64,
+    /// Delta-v from the thrusters alone, integral of |F_thrust|/m dt, m/s.
+    pub thruster_delta_v_mps: f64,
+    /// Coulomb impulse, integral of |F_coulomb| dt, N s.
+    pub coulomb_impulse_ns: f64,
+    /// Largest total thruster current, sum over thrusters of `I+ + I-`, A.
+    pub peak_current_a: f64,
+    /// Largest charge-balance residual, A.
+    pub max_charge_residual_a: f64,
     /// Chaser mass at the end, kg.
     pub final_mass_kg: f64,
 }

@@ -1,0 +1,86 @@
+//! How the controller's command becomes force on the chaser (MODEL.md sections 4, 6, 10,
+//! 11): applied ideally, or allocated to voltages and currents, in which case the chaser
+//! feels exactly the allocated Coulomb force (through the truth force model) plus the
+//! allocated thrust, and the propellant flow lowers its mass.
+
+use crate::allocation::{
+    ActiveSetAllocator, Allocation, AllocationError, Allocator, AllocatorConfig,
+    SimplifiedAllocator,
+};
+#[cfg(feature = "clarabel")]
+use crate::allocation::ClarabelAllocator;
+use crate::coulomb::CoulombInteraction;
+
+/// Which allocator turns the demanded force into voltages and currents.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum AllocatorKind {
+    /// The no_std active-set allocator (flight software).
+    ActiveSet,
+    /// The clarabel reference (feature `clarabel`).
+    #[cfg(feature = "clarabel")]
+    Clarabel,
+    /// The paper's per-axis closed form (eq 71; no charge balance).
+    Simplified,
+}
+
+/// Allocated actuation: the allocator, the force model the chaser really feels, and the
+/// potential rules before contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Allocated {
+    /// Which allocator.
+    pub kind: AllocatorKind,
+    /// Thrusters, Coulomb model the allocator plans with, voltage limits, gun, objective.
+    pub config: AllocatorConfig,
+    /// The Coulomb model of the truth dynamics (may differ from the allocator's, e.g.
+    /// two-sphere truth against a point-charge plan).
+    pub truth_coulomb: CoulombInteraction,
+    /// Centre distance, m, below which `|V_t - V_c|` must stay within
+    /// `safe_potential_difference_v` (MODEL.md section 11).
+    pub final_distance_m: f64,
+    /// Largest `|V_t - V_c|`, V, allowed inside `final_distance_m`.
+    pub safe_potential_difference_v: f64,
+    /// A docking (or contact) with `|V_t - V_c|` above this, V, is an arcing failure.
+    pub arcing_limit_v: f64,
+    /// Net positive current the chaser collects from the plasma, A.
+    pub environment_current_a: f64,
+}
+
+/// How the command becomes force.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Actuation {
+    /// The commanded acceleration is applied as it is (after the controller's own
+    /// actuator limit, if any).
+    Ideal,
+    /// Voltages and currents from an allocator.
+    Allocated(Allocated),
+}
+
+/// The allocator chosen by [`AllocatorKind`], behind one type.
+#[derive(Debug, Clone)]
+pub(crate) enum AnyAllocator {
+    ActiveSet(ActiveSetAllocator),
+    #[cfg(feature = "clarabel")]
+    Clarabel(ClarabelAllocator),
+    Simplified(SimplifiedAllocator),
+}
+
+impl AnyAllocator {
+    pub(crate) fn try_new(kind: AllocatorKind, config: AllocatorConfig) -> Result<Self, AllocationError> {
+        Ok(match kind {
+            AllocatorKind::ActiveSet => Self::ActiveSet(ActiveSetAllocator::try_new(config)?),
+            #[cfg(feature = "clarabel")]
+            AllocatorKind::Clarabel => Self::Clarabel(ClarabelAllocator::try_new(config)?),
+            AllocatorKind::Simplified => Self::Simplified(SimplifiedAllocator::try_new(config)?),
+        })
+    }
+
+    pub(crate) fn allocate(&mut self, demand: &crate::allocation::Demand) -> Result<Allocation, AllocationError> {
+        match self {
+            Self::ActiveSet(a) => a.allocate(demand),
+            #[cfg(feature = "clarabel")]
+            Self::Clarabel(a) => a.allocate(demand),
+            Self::Simplified(a) => a.allocate(demand),
+        }
+    }
+}
