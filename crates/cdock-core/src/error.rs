@@ -1,5 +1,6 @@
 //! The crate-wide error type: one variant per module error, each converting with `?`.
 
+use crate::allocation::AllocationError;
 use crate::control::ControlError;
 use crate::coulomb::CoulombError;
 use crate::integrate::IntegrateError;
@@ -35,6 +36,9 @@ pub enum Error {
     /// Invalid perturbation parameters, or a state a perturbation model rejects.
     #[error(transparent)]
     Perturbation(#[from] PerturbationError),
+    /// Invalid allocator configuration or demand, or an allocation that failed.
+    #[error(transparent)]
+    Allocation(#[from] AllocationError),
     /// Invalid simulation settings or a failed run.
     #[cfg(feature = "alloc")]
     #[error(transparent)]

@@ -38,6 +38,7 @@
 //! | eqs 41-46 (MODEL 8) | predefined-time functions Phi, Lemma 2 settling time | [`control::phi`] |
 //! | eq 47 (MODEL 9, made well-posed) | PTSMC in LVLH form; zeta = epsilon A | [`control::ptsmc`] |
 //! | MODEL 9, 11 | docking geometry and reference trajectory | [`control::reference`] |
+//! | eqs 63-73 (MODEL 10) | allocation: voltages, gun and thruster currents; V_c search; active-set (no_std), clarabel (feature `clarabel`) and the eq 71 closed form | [`allocation`] |
 //! | MODEL 2, 5: propagation, staging events | RK4; adaptive DOPRI5 with dense output and reset after impulses; event location | [`integrate`] |
 //! | MODEL 5, 11 | closed-loop run: ZOH control, separations, docking/collision events | `sim` (feature `alloc`) |
 //! | MODEL 12 | the demo scenario | `demo` (feature `alloc`) |
@@ -58,6 +59,7 @@ compile_error!("cdock-core needs either the `std` or the `libm` feature for floa
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
+pub mod allocation;
 pub mod constants;
 pub mod control;
 pub mod coulomb;

@@ -1,0 +1,2 @@
+//! Criterion benches of the allocators (placeholder, filled in below).
+fn main() {}

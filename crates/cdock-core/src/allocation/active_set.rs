@@ -1,0 +1,745 @@
+//! The no_std allocator: the fixed-`V_c` problem solved by a dense Goldfarb-Idnani
+//! active-set QP on fixed-size nalgebra matrices, with no heap and no clarabel. It handles
+//! any layout up to [`MAX_THRUSTERS`](super::MAX_THRUSTERS) thrusters.
+//!
+//! ## The fixed-`V_c` solve (see [`super::problem`] for the scaled problem)
+//! 1. **Meet the force.** The Coulomb variable costs nothing, so it is eliminated to make
+//!    the QP strictly convex: along `u` the force balance gives `f_c = F_u - u^T T x`,
+//!    which becomes the two inequalities `f_lo <= F_u - u^T T x <= f_hi`; the two
+//!    components normal to `u` and the charge balance stay equalities. (When the Coulomb
+//!    force is fixed, all three force rows are equalities.) The Goldfarb-Idnani dual
+//!    method starts from the unconstrained minimum, adds violated constraints one at a
+//!    time and proves infeasibility when a violated constraint cannot be added.
+//!    For [`Objective::TotalCurrent`](super::Objective) the QP is a linear programme: it
+//!    is solved by proximal-point iterations `min l^T x + (rho/2) |x - x_k|^2`, which
+//!    reach an exact LP optimum in finitely many steps.
+//! 2. **Otherwise, come as close as possible.** `min 1/2 |T x + u f_c - F|^2 +
+//!    delta (1/2 x^T diag(h') x + l^T x + f_c^2 / 2)` over the bounds and the charge
+//!    balance, with `delta = 1e-8` in scaled units: among near-least residuals the least
+//!    current. The residual exceeds the least one by about `(delta G)^2 / (2 t*)` (`G`
+//!    the cost's gradient, `t*` the least residual): negligible. The Hessian's
+//!    conditioning (`1/delta`) costs accuracy in the charge balance (~1e-8 scaled), which
+//!    a final least-norm correction of the interior currents removes.
+//!
+//! Every row is normalised to unit length; tolerances are in scaled units. Workspace
+//! lives in the allocator (about 30 kB), not on the stack. Indices run over fixed-size
+//! nalgebra matrices with loop bounds `n <= NV`, `m <= MI` set at construction.
+
+use nalgebra::{SMatrix, SVector, Vector3};
+
+use super::problem::{NX, Setup, VcProblem};
+use super::search::search;
+use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
+
+/// Most QP variables: the currents and the Coulomb force.
+const NV: usize = NX + 1;
+/// Most equality constraints: three force rows and the charge balance.
+const ME: usize = 4;
+/// Most inequality constraints: lower bounds, groups, two Coulomb bounds.
+const MI: usize = NV + super::problem::MAX_GROUPS + 2;
+/// Active-set slots: at most `NV` active constraints and the one being added.
+const NA: usize = NV + 1;
+
+/// Weight of the current objective against the squared force residual when the force
+/// cannot be met (scaled units).
+const LEAST_RESIDUAL_WEIGHT: f64 = 1e-8;
+/// Variables closer than this to a bound (scaled) are left alone by the charge polish.
+const POLISH_MARGIN: f64 = 1e-9;
+/// Proximal weight `rho` of the LP iterations (scaled units).
+const PROXIMAL_WEIGHT: f64 = 1e-3;
+/// Most proximal iterations of the LP.
+const MAX_PROXIMAL_ITERATIONS: usize = 50;
+/// Proximal iterations stop when no scaled current moves by more than this.
+const PROXIMAL_TOLERANCE: f64 = 1e-13;
+/// A constraint is violated below this slack (scaled units, unit-length rows).
+const FEASIBILITY_TOLERANCE: f64 = 1e-11;
+/// A new constraint normal is linearly dependent on the active ones when its component
+/// outside their span is below this fraction of its size.
+const DEPENDENCE_TOLERANCE: f64 = 1e-12;
+/// A row shorter than this is treated as zero.
+const ZERO_ROW: f64 = 1e-14;
+
+const SOLVER: &str = "active-set";
+
+/// Which constraint occupies an active-set slot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Active {
+    Equality(usize),
+    Inequality(usize),
+}
+
+/// A dense strictly convex QP `min 1/2 x^T H x + g^T x` subject to `E^T x = e` and
+/// `C^T x >= c` (columns of `E`, `C` are the constraint normals), with the
+/// Goldfarb-Idnani workspace.
+#[derive(Debug, Clone)]
+struct Qp {
+    n: usize,
+    me: usize,
+    mi: usize,
+    h: SMatrix<f64, NV, NV>,
+    g: SVector<f64, NV>,
+    eq: SMatrix<f64, NV, ME>,
+    eq_rhs: SVector<f64, ME>,
+    ineq: SMatrix<f64, NV, MI>,
+    ineq_rhs: SVector<f64, MI>,
+    // Workspace.
+    x: SVector<f64, NV>,
+    l: SMatrix<f64, NV, NV>,
+    j: SMatrix<f64, NV, NV>,
+    r: SMatrix<f64, NV, NV>,
+    d: SVector<f64, NV>,
+    z: SVector<f64, NV>,
+    dual_step: SVector<f64, NV>,
+    u: SVector<f64, NA>,
+    active: [Active; NA],
+    is_active: SVector<bool, MI>,
+    slack: SVector<f64, MI>,
+    r_norm: f64,
+}
+
+impl Qp {
+    fn new() -> Self {
+        Self {
+            n: 0,
+            me: 0,
+            mi: 0,
+            h: SMatrix::zeros(),
+            g: SVector::zeros(),
+            eq: SMatrix::zeros(),
+            eq_rhs: SVector::zeros(),
+            ineq: SMatrix::zeros(),
+            ineq_rhs: SVector::zeros(),
+            x: SVector::zeros(),
+            l: SMatrix::zeros(),
+            j: SMatrix::zeros(),
+            r: SMatrix::zeros(),
+            d: SVector::zeros(),
+            z: SVector::zeros(),
+            dual_step: SVector::zeros(),
+            u: SVector::zeros(),
+            active: [Active::Equality(0); NA],
+            is_active: SVector::repeat(false),
+            slack: SVector::zeros(),
+            r_norm: 1.0,
+        }
+    }
+
+    /// Clears the problem for `n` variables.
+    fn reset(&mut self, n: usize) {
+        self.n = n;
+        self.me = 0;
+        self.mi = 0;
+        self.h.fill(0.0);
+        self.g.fill(0.0);
+        self.eq.fill(0.0);
+        self.ineq.fill(0.0);
+    }
+
+    /// Adds `row^T x = rhs` (normalised). `Ok(false)`: a zero row with non-zero `rhs`,
+    /// i.e. an inconsistent constraint.
+    fn push_eq(&mut self, row: &SVector<f64, NV>, rhs: f64) -> bool {
+        let norm = row.norm();
+        if norm <= ZERO_ROW {
+            return rhs.abs() <= FEASIBILITY_TOLERANCE;
+        }
+        if self.me < ME {
+            self.eq.set_column(self.me, &(row / norm));
+            self.eq_rhs[self.me] = rhs / norm;
+            self.me += 1;
+        }
+        true
+    }
+
+    /// Adds `row^T x >= rhs` (normalised). `Ok(false)`: a zero row that can never hold.
+    fn push_ineq(&mut self, row: &SVector<f64, NV>, rhs: f64) -> bool {
+        let norm = row.norm();
+        if norm <= ZERO_ROW {
+            return rhs <= FEASIBILITY_TOLERANCE;
+        }
+        if self.mi < MI {
+            self.ineq.set_column(self.mi, &(row / norm));
+            self.ineq_rhs[self.mi] = rhs / norm;
+            self.mi += 1;
+        }
+        true
+    }
+
+    /// Adds the lower bound `x_k >= lo`.
+    fn push_lower(&mut self, k: usize, lo: f64) {
+        let mut row = SVector::<f64, NV>::zeros();
+        row[k] = 1.0;
+        self.push_ineq(&row, lo);
+    }
+
+    /// Solves the QP. `Ok(true)`: optimal, the solution in `self.x`; `Ok(false)`:
+    /// infeasible.
+    ///
+    /// # Errors
+    /// [`AllocationError::Solver`] when the Hessian is not positive definite or the
+    /// iteration limit is reached.
+    fn solve(&mut self) -> Result<bool, AllocationError> {
+        let n = self.n;
+        self.factor()?;
+        // x = -H^-1 g, the unconstrained minimum.
+        for i in 0..n {
+            let mut s = -self.g[i];
+            for k in 0..i {
+                s -= self.l[(i, k)] * self.x[k];
+            }
+            self.x[i] = s / self.l[(i, i)];
+        }
+        for i in (0..n).rev() {
+            let mut s = self.x[i];
+            for k in i + 1..n {
+                s -= self.l[(k, i)] * self.x[k];
+            }
+            self.x[i] = s / self.l[(i, i)];
+        }
+        for i in n..NV {
+            self.x[i] = 0.0;
+        }
+        self.r.fill(0.0);
+        self.u.fill(0.0);
+        self.is_active.fill(false);
+        self.r_norm = 1.0;
+        let mut iq = 0;
+
+        // Equalities: full steps, never dropped.
+        for i in 0..self.me {
+            let normal: SVector<f64, NV> = self.eq.column(i).into();
+            let violation = self.eq_rhs[i] - normal.dot(&self.x);
+            self.step_direction(&normal, iq);
+            if self.dependent(iq) {
+                // In the span of the active equalities: redundant or inconsistent.
+                if violation.abs() > FEASIBILITY_TOLERANCE {
+                    return Ok(false);
+                }
+                continue;
+            }
+            let t = violation / self.z.dot(&normal);
+            self.x += self.z * t;
+            for k in 0..iq {
+                self.u[k] -= t * self.dual_step[k];
+            }
+            self.u[iq] = t;
+            self.active[iq] = Active::Equality(i);
+            self.add_constraint(&mut iq);
+        }
+        let n_eq = iq;
+
+        let max_iterations = 20 * (n + self.mi + 1);
+        let mut iterations = 0;
+        loop {
+            iterations += 1;
+            if iterations > max_iterations {
+                return Err(AllocationError::Solver {
+                    solver: SOLVER,
+                    reason: "iteration limit reached",
+                });
+            }
+            // Step 1: the most violated inequality.
+            let mut worst: Option<(usize, f64)> = None;
+            for i in 0..self.mi {
+                let s = self.ineq.view((0, i), (n, 1)).dot(&self.x.rows(0, n)) - self.ineq_rhs[i];
+                self.slack[i] = s;
+                if !self.is_active[i]
+                    && s < -FEASIBILITY_TOLERANCE
+                    && worst.is_none_or(|(_, w)| s < w)
+                {
+                    worst = Some((i, s));
+                }
+            }
+            let Some((p, _)) = worst else {
+                return Ok(true);
+            };
+            let normal: SVector<f64, NV> = self.ineq.column(p).into();
+            self.u[iq] = 0.0;
+            // Step 2: move until p is satisfied, dropping constraints that block.
+            loop {
+                self.step_direction(&normal, iq);
+                // Partial (dual) step: the first active inequality whose multiplier
+                // reaches zero.
+                let mut t1 = f64::INFINITY;
+                let mut drop: Option<usize> = None;
+                for k in n_eq..iq {
+                    if self.dual_step[k] > 0.0 {
+                        let t = self.u[k] / self.dual_step[k];
+                        if t < t1 {
+                            t1 = t;
+                            drop = Some(k);
+                        }
+                    }
+                }
+                // Full (primal) step.
+                let t2 = if self.dependent(iq) {
+                    f64::INFINITY
+                } else {
+                    -self.slack[p] / self.z.dot(&normal)
+                };
+                let t = t1.min(t2);
+                if t == f64::INFINITY {
+                    return Ok(false);
+                }
+                if t2 < f64::INFINITY {
+                    self.x += self.z * t;
+                }
+                for k in 0..iq {
+                    self.u[k] -= t * self.dual_step[k];
+                }
+                self.u[iq] += t;
+                if t2 <= t1 {
+                    self.active[iq] = Active::Inequality(p);
+                    self.is_active[p] = true;
+                    self.add_constraint(&mut iq);
+                    break;
+                }
+                if let Some(k) = drop {
+                    self.drop_constraint(k, &mut iq);
+                }
+                self.slack[p] = normal.dot(&self.x) - self.ineq_rhs[p];
+            }
+        }
+    }
+
+    /// Cholesky factor `H = L L^T` and `J = L^-T`.
+    fn factor(&mut self) -> Result<(), AllocationError> {
+        let n = self.n;
+        self.l.fill(0.0);
+        for i in 0..n {
+            for k in 0..=i {
+                let mut s = self.h[(i, k)];
+                for m in 0..k {
+                    s -= self.l[(i, m)] * self.l[(k, m)];
+                }
+                if i == k {
+                    if !(s > 0.0) {
+                        return Err(AllocationError::Solver {
+                            solver: SOLVER,
+                            reason: "the Hessian is not positive definite",
+                        });
+                    }
+                    self.l[(i, i)] = crate::math::sqrt(s);
+                } else {
+                    self.l[(i, k)] = s / self.l[(k, k)];
+                }
+            }
+        }
+        // Column i of J solves L^T z = e_i (upper triangular).
+        self.j.fill(0.0);
+        for i in 0..n {
+            for k in (0..=i).rev() {
+                let mut s = if k == i { 1.0 } else { 0.0 };
+                for m in k + 1..=i {
+                    s -= self.l[(m, k)] * self.j[(m, i)];
+                }
+                self.j[(k, i)] = s / self.l[(k, k)];
+            }
+        }
+        Ok(())
+    }
+
+    /// `d = J^T n`, primal step `z = J_2 d_2`, dual step `r = R^-1 d_1` for `iq` active.
+    fn step_direction(&mut self, normal: &SVector<f64, NV>, iq: usize) {
+        let n = self.n;
+        for i in 0..n {
+            let mut s = 0.0;
+            for k in 0..n {
+                s += self.j[(k, i)] * normal[k];
+            }
+            self.d[i] = s;
+        }
+        for i in 0..n {
+            let mut s = 0.0;
+            for k in iq..n {
+                s += self.j[(i, k)] * self.d[k];
+            }
+            self.z[i] = s;
+        }
+        for i in (0..iq).rev() {
+            let mut s = self.d[i];
+            for k in i + 1..iq {
+                s -= self.r[(i, k)] * self.dual_step[k];
+            }
+            self.dual_step[i] = s / self.r[(i, i)];
+        }
+    }
+
+    /// Whether the last normal passed to [`Qp::step_direction`] lies in the span of the
+    /// `iq` active normals.
+    fn dependent(&self, iq: usize) -> bool {
+        let n = self.n;
+        let mut outside = 0.0;
+        let mut total = 0.0;
+        for k in 0..n {
+            let dk = self.d[k] * self.d[k];
+            total += dk;
+            if k >= iq {
+                outside += dk;
+            }
+        }
+        crate::math::sqrt(outside)
+            <= DEPENDENCE_TOLERANCE * self.r_norm.max(crate::math::sqrt(total))
+    }
+
+    /// Adds the constraint whose `d` was last computed: Givens rotations zero `d` below
+    /// position `iq`, and `d_1` becomes column `iq` of `R`.
+    fn add_constraint(&mut self, iq: &mut usize) {
+        let n = self.n;
+        for jj in (*iq + 1..n).rev() {
+            let (cc, ss) = (self.d[jj - 1], self.d[jj]);
+            let h = cc.hypot(ss);
+            if h == 0.0 {
+                continue;
+            }
+            self.d[jj] = 0.0;
+            let (mut cc, mut ss) = (cc / h, ss / h);
+            if cc < 0.0 {
+                cc = -cc;
+                ss = -ss;
+                self.d[jj - 1] = -h;
+            } else {
+                self.d[jj - 1] = h;
+            }
+            let xny = ss / (1.0 + cc);
+            for k in 0..n {
+                let t1 = self.j[(k, jj - 1)];
+                let t2 = self.j[(k, jj)];
+                let new = t1 * cc + t2 * ss;
+                self.j[(k, jj - 1)] = new;
+                self.j[(k, jj)] = xny * (t1 + new) - t2;
+            }
+        }
+        for i in 0..=*iq {
+            self.r[(i, *iq)] = self.d[i];
+        }
+        self.r_norm = self.r_norm.max(self.d[*iq].abs());
+        *iq += 1;
+    }
+
+    /// Drops the active constraint in slot `slot` (an inequality) and restores the
+    /// triangular `R` with Givens rotations, applied to `J` as well.
+    fn drop_constraint(&mut self, slot: usize, iq: &mut usize) {
+        let n = self.n;
+        if let Active::Inequality(i) = self.active[slot] {
+            self.is_active[i] = false;
+        }
+        // Shift the later slots (and the pending multiplier at iq) down by one.
+        for i in slot..*iq {
+            self.active[i] = self.active[i + 1];
+            self.u[i] = self.u[i + 1];
+            for k in 0..n {
+                self.r[(k, i)] = if i + 1 < *iq { self.r[(k, i + 1)] } else { 0.0 };
+            }
+        }
+        self.u[*iq] = 0.0;
+        *iq -= 1;
+        for jj in slot..*iq {
+            let (cc, ss) = (self.r[(jj, jj)], self.r[(jj + 1, jj)]);
+            let h = cc.hypot(ss);
+            if h == 0.0 {
+                continue;
+            }
+            let (mut cc, mut ss) = (cc / h, ss / h);
+            self.r[(jj + 1, jj)] = 0.0;
+            if cc < 0.0 {
+                self.r[(jj, jj)] = -h;
+                cc = -cc;
+                ss = -ss;
+            } else {
+                self.r[(jj, jj)] = h;
+            }
+            let xny = ss / (1.0 + cc);
+            for k in jj + 1..*iq {
+                let t1 = self.r[(jj, k)];
+                let t2 = self.r[(jj + 1, k)];
+                let new = t1 * cc + t2 * ss;
+                self.r[(jj, k)] = new;
+                self.r[(jj + 1, k)] = xny * (t1 + new) - t2;
+            }
+            for k in 0..n {
+                let t1 = self.j[(k, jj)];
+                let t2 = self.j[(k, jj + 1)];
+                let new = t1 * cc + t2 * ss;
+                self.j[(k, jj)] = new;
+                self.j[(k, jj + 1)] = xny * (new + t1) - t2;
+            }
+        }
+    }
+}
+
+/// Two unit vectors completing `u` to an orthonormal basis.
+fn normal_basis(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let seed = if u.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let e1 = (seed - u * seed.dot(u)).normalize();
+    (e1, u.cross(&e1))
+}
+
+/// Row `k` of the thrust matrix projected on `axis`, padded to the QP size.
+fn projected_row(p: &VcProblem, axis: &Vector3<f64>) -> SVector<f64, NV> {
+    let mut row = SVector::<f64, NV>::zeros();
+    for k in 0..p.n {
+        row[k] = p.thrust.column(k).dot(axis);
+    }
+    row
+}
+
+/// The no_std allocator: shared `V_c` search, Goldfarb-Idnani QP at fixed `V_c`.
+#[derive(Debug, Clone)]
+pub struct ActiveSetAllocator {
+    config: AllocatorConfig,
+    qp: Qp,
+}
+
+impl ActiveSetAllocator {
+    /// An allocator for a configuration (validated here).
+    ///
+    /// # Errors
+    /// As [`AllocatorConfig::validate`].
+    pub fn try_new(config: AllocatorConfig) -> Result<Self, AllocationError> {
+        config.validate()?;
+        Ok(Self {
+            config,
+            qp: Qp::new(),
+        })
+    }
+
+    /// The allocation at fixed `V_c`: `None` where the charge cannot be balanced.
+    fn solve_at(
+        qp: &mut Qp,
+        setup: &Setup<'_>,
+        vc: f64,
+    ) -> Result<Option<Allocation>, AllocationError> {
+        let p = VcProblem::new(setup, vc)?;
+        if !p.charge_feasible {
+            return Ok(None);
+        }
+        let (x, coulomb, met) = match meet_force(qp, &p)? {
+            Some((x, coulomb)) => (x, coulomb, true),
+            None => match least_residual(qp, &p)? {
+                Some((x, coulomb)) => (x, coulomb, false),
+                None => return Ok(None),
+            },
+        };
+        p.allocation(setup, &x, coulomb, met).map(Some)
+    }
+}
+
+impl Allocator for ActiveSetAllocator {
+    fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
+        let config = self.config;
+        let setup = Setup::new(&config, demand)?;
+        let qp = &mut self.qp;
+        search(&setup, |vc| Self::solve_at(qp, &setup, vc))
+    }
+
+    fn config(&self) -> &AllocatorConfig {
+        &self.config
+    }
+}
+
+/// The currents (padded to `NX`) and the Coulomb force (units of `F_s`).
+type Point = (SVector<f64, NX>, f64);
+
+fn currents_of(x: &SVector<f64, NV>) -> SVector<f64, NX> {
+    x.fixed_rows::<NX>(0).into()
+}
+
+/// Step 1 of the module docs: the least-cost currents that meet the force exactly, or
+/// `None` if no currents within the limits do.
+fn meet_force(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, AllocationError> {
+    let n = p.n;
+    let is_lp = p.hess.iter().take(n).all(|&h| h == 0.0);
+    let mut prox_center = SVector::<f64, NV>::zeros();
+    for _ in 0..MAX_PROXIMAL_ITERATIONS {
+        qp.reset(n);
+        for k in 0..n {
+            if is_lp {
+                qp.h[(k, k)] = PROXIMAL_WEIGHT;
+                qp.g[k] = p.lin[k] - PROXIMAL_WEIGHT * prox_center[k];
+            } else {
+                qp.h[(k, k)] = p.hess[k];
+                qp.g[k] = p.lin[k];
+            }
+        }
+        let u = p.u;
+        let along_u = projected_row(p, &u);
+        let mut consistent = true;
+        if p.coulomb_fixed() {
+            let target = p.force - u * p.coulomb_lo;
+            for (axis, f) in [Vector3::x(), Vector3::y(), Vector3::z()]
+                .iter()
+                .zip(target.iter())
+            {
+                consistent &= qp.push_eq(&projected_row(p, axis), *f);
+            }
+        } else {
+            let (e1, e2) = normal_basis(&u);
+            consistent &= qp.push_eq(&projected_row(p, &e1), p.force.dot(&e1));
+            consistent &= qp.push_eq(&projected_row(p, &e2), p.force.dot(&e2));
+            let f_u = p.force.dot(&u);
+            // f_lo <= F_u - u^T T x <= f_hi
+            consistent &= qp.push_ineq(&along_u, f_u - p.coulomb_hi);
+            consistent &= qp.push_ineq(&(-along_u), p.coulomb_lo - f_u);
+        }
+        push_charge_and_bounds(qp, p);
+        if !consistent || !qp.solve()? {
+            return Ok(None);
+        }
+        let moved = (qp.x - prox_center).amax();
+        prox_center = qp.x;
+        if !is_lp || moved <= PROXIMAL_TOLERANCE {
+            break;
+        }
+    }
+    // The Coulomb force that closes the force balance along u.
+    let coulomb = if p.coulomb_fixed() {
+        p.coulomb_lo
+    } else {
+        p.force.dot(&p.u) - projected_row(p, &p.u).dot(&prox_center)
+    };
+    Ok(Some((currents_of(&prox_center), coulomb)))
+}
+
+/// Step 2 of the module docs: the least force residual, then the least current.
+fn least_residual(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, AllocationError> {
+    let n = p.n;
+    let free_coulomb = !p.coulomb_fixed();
+    let nv = if free_coulomb { n + 1 } else { n };
+    qp.reset(nv);
+    // Columns of M = [T, u] and the target F' (F less a fixed Coulomb force).
+    let mut m = SMatrix::<f64, 3, NV>::zeros();
+    for k in 0..n {
+        m.set_column(k, &p.thrust.column(k));
+    }
+    let target = if free_coulomb {
+        m.set_column(n, &p.u);
+        p.force
+    } else {
+        p.force - p.u * p.coulomb_lo
+    };
+    qp.h = m.transpose() * m;
+    qp.g = -(m.transpose() * target);
+    for k in 0..n {
+        let (h, l) = if p.hess[k] > 0.0 {
+            (p.hess[k], 0.0)
+        } else {
+            (1.0, p.lin[k])
+        };
+        qp.h[(k, k)] += LEAST_RESIDUAL_WEIGHT * h;
+        qp.g[k] += LEAST_RESIDUAL_WEIGHT * l;
+    }
+    if free_coulomb {
+        qp.h[(n, n)] += LEAST_RESIDUAL_WEIGHT;
+        qp.push_lower(n, p.coulomb_lo);
+        let mut row = SVector::<f64, NV>::zeros();
+        row[n] = -1.0;
+        qp.push_ineq(&row, -p.coulomb_hi);
+    }
+    push_charge_and_bounds(qp, p);
+    if !qp.solve()? {
+        return Ok(None);
+    }
+    let mut x = currents_of(&qp.x);
+    polish_charge(p, &mut x);
+    let coulomb = if free_coulomb { qp.x[n] } else { p.coulomb_lo };
+    Ok(Some((x, coulomb)))
+}
+
+/// Removes the charge-balance error that the ill-conditioned least-residual QP leaves
+/// (up to ~1e-8 in scaled units) by the least-norm change of the currents strictly inside
+/// their bounds; skipped if that change would leave the bounds.
+fn polish_charge(p: &VcProblem, x: &mut SVector<f64, NX>) {
+    let n = p.n;
+    let error = p.charge.rows(0, n).dot(&x.rows(0, n)) - p.charge_target;
+    // Room of each variable to its nearest bound (its own and its group's).
+    let mut room = SVector::<f64, NX>::zeros();
+    for k in 0..n {
+        room[k] = x[k].min(1.0 - x[k]);
+    }
+    for g in p.groups() {
+        let spare = 1.0 - x[g.first] - g.second.map_or(0.0, |k| x[k]);
+        room[g.first] = room[g.first].min(spare);
+        if let Some(k) = g.second {
+            room[k] = room[k].min(spare);
+        }
+    }
+    let mut norm2 = 0.0;
+    for k in 0..n {
+        if room[k] > POLISH_MARGIN {
+            norm2 += p.charge[k] * p.charge[k];
+        }
+    }
+    if norm2 == 0.0 {
+        return;
+    }
+    let step = error / norm2;
+    let fits = (0..n).all(|k| room[k] <= POLISH_MARGIN || (step * p.charge[k]).abs() < room[k]);
+    if fits {
+        for k in 0..n {
+            if room[k] > POLISH_MARGIN {
+                x[k] -= step * p.charge[k];
+            }
+        }
+    }
+}
+
+/// The charge balance, `x >= 0` and the group limits, for the current variables.
+fn push_charge_and_bounds(qp: &mut Qp, p: &VcProblem) {
+    let n = p.n;
+    let mut charge = SVector::<f64, NV>::zeros();
+    for k in 0..n {
+        charge[k] = p.charge[k];
+    }
+    qp.push_eq(&charge, p.charge_target);
+    for k in 0..n {
+        qp.push_lower(k, 0.0);
+    }
+    for g in p.groups() {
+        let mut row = SVector::<f64, NV>::zeros();
+        row[g.first] = -1.0;
+        if let Some(second) = g.second {
+            row[second] = -1.0;
+        }
+        qp.push_ineq(&row, -1.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// min 1/2 |x|^2 - x_1 - x_2 s.t. x_1 + x_2 = 1, x_1 >= 0.8: x = (0.8, 0.2).
+    #[test]
+    fn small_qp() {
+        let mut qp = Qp::new();
+        qp.reset(2);
+        qp.h[(0, 0)] = 1.0;
+        qp.h[(1, 1)] = 1.0;
+        qp.g[0] = -1.0;
+        qp.g[1] = -1.0;
+        let mut row = SVector::<f64, NV>::zeros();
+        row[0] = 1.0;
+        row[1] = 1.0;
+        assert!(qp.push_eq(&row, 1.0));
+        qp.push_lower(0, 0.8);
+        assert!(qp.solve().unwrap());
+        assert!((qp.x[0] - 0.8).abs() < 1e-14 && (qp.x[1] - 0.2).abs() < 1e-14);
+    }
+
+    /// x >= 1 and -x >= 0 cannot both hold.
+    #[test]
+    fn detects_infeasibility() {
+        let mut qp = Qp::new();
+        qp.reset(1);
+        qp.h[(0, 0)] = 1.0;
+        qp.push_lower(0, 1.0);
+        let mut row = SVector::<f64, NV>::zeros();
+        row[0] = -1.0;
+        qp.push_ineq(&row, 0.0);
+        assert!(!qp.solve().unwrap());
+    }
+}

@@ -1,0 +1,325 @@
+//! The reference allocator (feature `clarabel`): the scaled fixed-`V_c` problem of
+//! [`super::problem`] handed to the clarabel interior-point conic solver, for any layout,
+//! inside the shared `V_c` search. The only file that touches clarabel.
+//!
+//! Variables `z = (x, f_c)` (currents in units of their maxima, Coulomb force along `u`
+//! in units of `F_s`; `f_c` is left out when it is fixed), all of order one: MODEL.md
+//! section 10 warns that the unscaled problem comes back "Solved" far from the optimum.
+//!
+//! 1. **Meet the force**: the QP `min 1/2 x^T diag(h) x + l^T x` with the force and charge
+//!    rows in a zero cone and the bounds in a non-negative cone.
+//! 2. If clarabel proves it primal infeasible: **least residual, then least current**, as
+//!    the SOCP `min cost + lambda t` with `(t, F - T x - u f_c)` in a second-order cone and
+//!    `lambda = 1e4`. The norm (not its square) is an exact penalty: with `lambda` far
+//!    above the cost's gradient (order one, scaled) `t` exceeds the least residual `t*`
+//!    only by about `t* (|grad cost| / lambda)^2 / 2`, i.e. 1e-8 relative. (Minimising
+//!    `t` first and then the cost within `t <= t* (1 + eps)` is the textbook form, but
+//!    clarabel stops that second problem at "AlmostSolved": its feasible set is a thin
+//!    cap of the achievable set.)
+//!
+//! Every status other than `Solved` (and primal infeasibility in step 1) is an error.
+
+use ::clarabel::algebra::CscMatrix;
+use ::clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+use nalgebra::{SVector, Vector3};
+
+use super::problem::{NX, Setup, VcProblem};
+use super::search::search;
+use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
+
+/// Weight `lambda` of the residual norm when the force cannot be met (scaled units).
+const RESIDUAL_WEIGHT: f64 = 1e4;
+/// Clarabel's gap and feasibility tolerances (scaled problem).
+const TOLERANCE: f64 = 1e-8;
+
+const SOLVER: &str = "clarabel";
+
+/// Rows `a^T z (op) b` of one cone block.
+#[derive(Debug, Default)]
+struct Block {
+    rows: Vec<(Vec<f64>, f64)>,
+}
+
+impl Block {
+    fn push(&mut self, row: Vec<f64>, rhs: f64) {
+        self.rows.push((row, rhs));
+    }
+}
+
+/// The reference allocator: shared `V_c` search, clarabel at fixed `V_c`.
+#[derive(Debug, Clone)]
+pub struct ClarabelAllocator {
+    config: AllocatorConfig,
+    settings: DefaultSettings<f64>,
+}
+
+impl ClarabelAllocator {
+    /// An allocator for a configuration (validated here).
+    ///
+    /// # Errors
+    /// As [`AllocatorConfig::validate`]; [`AllocationError::Solver`] if clarabel rejects
+    /// its settings.
+    pub fn try_new(config: AllocatorConfig) -> Result<Self, AllocationError> {
+        config.validate()?;
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .max_iter(200)
+            .tol_gap_abs(TOLERANCE)
+            .tol_gap_rel(TOLERANCE)
+            .tol_feas(TOLERANCE)
+            .tol_infeas_abs(TOLERANCE)
+            .tol_infeas_rel(TOLERANCE)
+            .build()
+            .map_err(|_| AllocationError::Solver {
+                solver: SOLVER,
+                reason: "settings rejected",
+            })?;
+        Ok(Self { config, settings })
+    }
+
+    /// The allocation at fixed `V_c`: `None` where the charge cannot be balanced.
+    fn solve_at(&self, setup: &Setup<'_>, vc: f64) -> Result<Option<Allocation>, AllocationError> {
+        let p = VcProblem::new(setup, vc)?;
+        if !p.charge_feasible {
+            return Ok(None);
+        }
+        let layout = Layout::of(&p);
+        let nz = layout.nz;
+        let cost_p: Vec<f64> = (0..nz)
+            .map(|k| if k < p.n { p.hess[k] } else { 0.0 })
+            .collect();
+        let cost_q: Vec<f64> = (0..nz)
+            .map(|k| if k < p.n { p.lin[k] } else { 0.0 })
+            .collect();
+        let bounds = layout.bounds(&p, nz);
+
+        // Step 1: meet the force.
+        let mut zero = layout.charge(&p, nz);
+        for (row, rhs) in layout.force_rows(&p, nz) {
+            zero.push(row, rhs);
+        }
+        let (status, z) = self.run(&cost_p, &cost_q, &zero, &bounds, None)?;
+        match status {
+            SolverStatus::Solved => return layout.allocation(&p, setup, &z, true).map(Some),
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {}
+            other => return Err(failure(other)),
+        }
+
+        // Step 2: min cost + lambda t with (t, F - T x - u f_c) in a second-order cone.
+        let zero = layout.charge(&p, nz + 1);
+        let bounds_t = layout.bounds(&p, nz + 1);
+        let mut cone = Block::default();
+        let mut t_row = vec![0.0; nz + 1];
+        if let Some(t) = t_row.last_mut() {
+            *t = -1.0;
+        }
+        cone.push(t_row, 0.0);
+        for (row, rhs) in layout.force_rows(&p, nz + 1) {
+            cone.push(row, rhs);
+        }
+        let mut cost_p_t = cost_p;
+        cost_p_t.push(0.0);
+        let mut cost_q_t = cost_q;
+        cost_q_t.push(RESIDUAL_WEIGHT);
+        let (status, z) = self.run(&cost_p_t, &cost_q_t, &zero, &bounds_t, Some(&cone))?;
+        if status != SolverStatus::Solved {
+            return Err(failure(status));
+        }
+        layout.allocation(&p, setup, &z, false).map(Some)
+    }
+
+    /// Runs clarabel on `min 1/2 z^T diag(p_diag) z + q^T z` with the zero-cone rows,
+    /// the non-negative rows and an optional second-order cone; returns the status and
+    /// `z`.
+    fn run(
+        &self,
+        p_diag: &[f64],
+        q: &[f64],
+        zero: &Block,
+        nonneg: &Block,
+        soc: Option<&Block>,
+    ) -> Result<(SolverStatus, Vec<f64>), AllocationError> {
+        let n = q.len();
+        let mut rows: Vec<&(Vec<f64>, f64)> = Vec::new();
+        let mut cones = Vec::new();
+        for (block, cone) in [
+            (
+                Some(zero),
+                SupportedConeT::ZeroConeT as fn(usize) -> SupportedConeT<f64>,
+            ),
+            (Some(nonneg), SupportedConeT::NonnegativeConeT),
+            (soc, SupportedConeT::SecondOrderConeT),
+        ] {
+            if let Some(block) = block.filter(|b| !b.rows.is_empty()) {
+                rows.extend(block.rows.iter());
+                cones.push(cone(block.rows.len()));
+            }
+        }
+        let m = rows.len();
+        // Dense to compressed sparse column, skipping zeros.
+        let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
+        for col in 0..n {
+            for (i, (row, _)) in rows.iter().enumerate() {
+                if let Some(&v) = row.get(col).filter(|v| **v != 0.0) {
+                    rowval.push(i);
+                    nzval.push(v);
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        let a = CscMatrix::new(m, n, colptr, rowval, nzval);
+        let b: Vec<f64> = rows.iter().map(|(_, rhs)| *rhs).collect();
+        let (mut pcol, mut prow, mut pval) = (vec![0], Vec::new(), Vec::new());
+        for (k, &h) in p_diag.iter().enumerate() {
+            if h != 0.0 {
+                prow.push(k);
+                pval.push(h);
+            }
+            pcol.push(prow.len());
+        }
+        let p = CscMatrix::new(n, n, pcol, prow, pval);
+        let mut solver =
+            DefaultSolver::new(&p, q, &a, &b, &cones, self.settings.clone()).map_err(|_| {
+                AllocationError::Solver {
+                    solver: SOLVER,
+                    reason: "problem data rejected",
+                }
+            })?;
+        solver.solve();
+        Ok((solver.solution.status, solver.solution.x.clone()))
+    }
+}
+
+/// Where the variables sit in `z`.
+#[derive(Debug, Clone, Copy)]
+struct Layout {
+    /// Number of variables (currents, then `f_c` unless fixed).
+    nz: usize,
+    /// Whether `f_c` is a variable.
+    free_coulomb: bool,
+}
+
+impl Layout {
+    fn of(p: &VcProblem) -> Self {
+        let free_coulomb = !p.coulomb_fixed();
+        Self {
+            nz: p.n + usize::from(free_coulomb),
+            free_coulomb,
+        }
+    }
+
+    /// Rows `T x + u f_c = F` (or `T x = F - u f_lo`), padded to `width`.
+    fn force_rows(&self, p: &VcProblem, width: usize) -> Vec<(Vec<f64>, f64)> {
+        let target: Vector3<f64> = if self.free_coulomb {
+            p.force
+        } else {
+            p.force - p.u * p.coulomb_lo
+        };
+        (0..3)
+            .map(|axis| {
+                let mut row = vec![0.0; width];
+                for (k, slot) in row.iter_mut().enumerate().take(p.n) {
+                    *slot = p.thrust[(axis, k)];
+                }
+                if self.free_coulomb {
+                    if let Some(slot) = row.get_mut(p.n) {
+                        *slot = p.u[axis];
+                    }
+                }
+                (row, target[axis])
+            })
+            .collect()
+    }
+
+    /// The charge-balance row, padded to `width`.
+    fn charge(&self, p: &VcProblem, width: usize) -> Block {
+        let mut row = vec![0.0; width];
+        for (k, slot) in row.iter_mut().enumerate().take(p.n) {
+            *slot = p.charge[k];
+        }
+        let mut block = Block::default();
+        block.push(row, p.charge_target);
+        block
+    }
+
+    /// `x >= 0`, the groups and the Coulomb bounds as rows `a^T z <= b`, padded to `width`.
+    fn bounds(&self, p: &VcProblem, width: usize) -> Block {
+        let mut block = Block::default();
+        let unit = |k: usize, v: f64| {
+            let mut row = vec![0.0; width];
+            if let Some(slot) = row.get_mut(k) {
+                *slot = v;
+            }
+            row
+        };
+        for k in 0..p.n {
+            block.push(unit(k, -1.0), 0.0);
+        }
+        for g in p.groups() {
+            let mut row = unit(g.first, 1.0);
+            if let Some(slot) = g.second.and_then(|k| row.get_mut(k)) {
+                *slot = 1.0;
+            }
+            block.push(row, 1.0);
+        }
+        if self.free_coulomb {
+            block.push(unit(p.n, 1.0), p.coulomb_hi);
+            block.push(unit(p.n, -1.0), -p.coulomb_lo);
+        }
+        block
+    }
+
+    /// The physical allocation of a solution `z`.
+    fn allocation(
+        &self,
+        p: &VcProblem,
+        setup: &Setup<'_>,
+        z: &[f64],
+        met: bool,
+    ) -> Result<Allocation, AllocationError> {
+        let mut x = SVector::<f64, NX>::zeros();
+        for (k, v) in z.iter().take(p.n).enumerate() {
+            x[k] = *v;
+        }
+        let coulomb = if self.free_coulomb {
+            z.get(p.n).copied().unwrap_or(p.coulomb_lo)
+        } else {
+            p.coulomb_lo
+        };
+        p.allocation(setup, &x, coulomb, met)
+    }
+}
+
+fn failure(status: SolverStatus) -> AllocationError {
+    let reason = match status {
+        SolverStatus::Unsolved => "Unsolved",
+        SolverStatus::Solved => "Solved",
+        SolverStatus::PrimalInfeasible => "PrimalInfeasible",
+        SolverStatus::DualInfeasible => "DualInfeasible",
+        SolverStatus::AlmostSolved => "AlmostSolved",
+        SolverStatus::AlmostPrimalInfeasible => "AlmostPrimalInfeasible",
+        SolverStatus::AlmostDualInfeasible => "AlmostDualInfeasible",
+        SolverStatus::MaxIterations => "MaxIterations",
+        SolverStatus::MaxTime => "MaxTime",
+        SolverStatus::NumericalError => "NumericalError",
+        SolverStatus::InsufficientProgress => "InsufficientProgress",
+        SolverStatus::CallbackTerminated => "CallbackTerminated",
+    };
+    AllocationError::Solver {
+        solver: SOLVER,
+        reason,
+    }
+}
+
+impl Allocator for ClarabelAllocator {
+    fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
+        let setup = Setup::new(&self.config, demand)?;
+        search(&setup, |vc| self.solve_at(&setup, vc))
+    }
+
+    fn config(&self) -> &AllocatorConfig {
+        &self.config
+    }
+}
