@@ -12,14 +12,15 @@
 //!    time and proves infeasibility when a violated constraint cannot be added.
 //!    For [`Objective::TotalCurrent`](super::Objective) the QP is a linear programme: it
 //!    is solved by proximal-point iterations `min l^T x + (rho/2) |x - x_k|^2`, which
-//!    reach an exact LP optimum in finitely many steps.
+//!    reach an exact LP optimum in finitely many steps (`rho = 1e-3`, then one step
+//!    with `rho = 1` for accuracy).
 //! 2. **Otherwise, come as close as possible.** `min 1/2 |T x + u f_c - F|^2 +
 //!    delta (1/2 x^T diag(h') x + l^T x + f_c^2 / 2)` over the bounds and the charge
 //!    balance, with `delta = 1e-8` in scaled units: among near-least residuals the least
 //!    current. The residual exceeds the least one by about `(delta G)^2 / (2 t*)` (`G`
 //!    the cost's gradient, `t*` the least residual): negligible. The Hessian's
 //!    conditioning (`1/delta`) costs accuracy in the charge balance (~1e-8 scaled), which
-//!    a final least-norm correction of the interior currents removes.
+//!    a final least-norm correction of the interior currents removes (`VcProblem::polish`).
 //!
 //! Every row is normalised to unit length; tolerances are in scaled units. Workspace
 //! lives in the allocator (about 30 kB), not on the stack. Indices run over fixed-size
@@ -43,14 +44,13 @@ const NA: usize = NV + 1;
 /// Weight of the current objective against the squared force residual when the force
 /// cannot be met (scaled units).
 const LEAST_RESIDUAL_WEIGHT: f64 = 1e-8;
-/// Variables closer than this to a bound (scaled) are left alone by the charge polish.
-const POLISH_MARGIN: f64 = 1e-9;
 /// Proximal weight `rho` of the LP iterations (scaled units).
 const PROXIMAL_WEIGHT: f64 = 1e-3;
 /// Most proximal iterations of the LP.
 const MAX_PROXIMAL_ITERATIONS: usize = 50;
-/// Proximal iterations stop when no scaled current moves by more than this.
-const PROXIMAL_TOLERANCE: f64 = 1e-13;
+/// Proximal iterations stop when no scaled current moves by more than this (the last,
+/// unit-weight step then removes what is left).
+const PROXIMAL_TOLERANCE: f64 = 1e-10;
 /// A constraint is violated below this slack (scaled units, unit-length rows).
 const FEASIBILITY_TOLERANCE: f64 = 1e-11;
 /// A new constraint normal is linearly dependent on the active ones when its component
@@ -124,15 +124,14 @@ impl Qp {
         }
     }
 
-    /// Clears the problem for `n` variables.
+    /// Clears the problem for `n` variables (constraint columns are overwritten whole
+    /// when pushed; only the used block of `H` needs clearing).
     fn reset(&mut self, n: usize) {
         self.n = n;
         self.me = 0;
         self.mi = 0;
-        self.h.fill(0.0);
+        self.h.view_mut((0, 0), (n, n)).fill(0.0);
         self.g.fill(0.0);
-        self.eq.fill(0.0);
-        self.ineq.fill(0.0);
     }
 
     /// Adds `row^T x = rhs` (normalised). `Ok(false)`: a zero row with non-zero `rhs`,
@@ -198,7 +197,6 @@ impl Qp {
         for i in n..NV {
             self.x[i] = 0.0;
         }
-        self.r.fill(0.0);
         self.u.fill(0.0);
         self.is_active.fill(false);
         self.r_norm = 1.0;
@@ -304,7 +302,24 @@ impl Qp {
     /// Cholesky factor `H = L L^T` and `J = L^-T`.
     fn factor(&mut self) -> Result<(), AllocationError> {
         let n = self.n;
-        self.l.fill(0.0);
+        // Only the leading n x n blocks are read; L's upper part never.
+        self.j.view_mut((0, 0), (n, n)).fill(0.0);
+        let diagonal = (0..n).all(|i| (0..i).all(|k| self.h[(i, k)] == 0.0));
+        if diagonal {
+            self.l.view_mut((0, 0), (n, n)).fill(0.0);
+            for i in 0..n {
+                let h = self.h[(i, i)];
+                if !(h > 0.0) {
+                    return Err(AllocationError::Solver {
+                        solver: SOLVER,
+                        reason: "the Hessian is not positive definite",
+                    });
+                }
+                self.l[(i, i)] = crate::math::sqrt(h);
+                self.j[(i, i)] = 1.0 / self.l[(i, i)];
+            }
+            return Ok(());
+        }
         for i in 0..n {
             for k in 0..=i {
                 let mut s = self.h[(i, k)];
@@ -325,7 +340,6 @@ impl Qp {
             }
         }
         // Column i of J solves L^T z = e_i (upper triangular).
-        self.j.fill(0.0);
         for i in 0..n {
             for k in (0..=i).rev() {
                 let mut s = if k == i { 1.0 } else { 0.0 };
@@ -387,7 +401,7 @@ impl Qp {
         let n = self.n;
         for jj in (*iq + 1..n).rev() {
             let (cc, ss) = (self.d[jj - 1], self.d[jj]);
-            let h = cc.hypot(ss);
+            let h = crate::math::sqrt(cc * cc + ss * ss);
             if h == 0.0 {
                 continue;
             }
@@ -409,8 +423,8 @@ impl Qp {
                 self.j[(k, jj)] = xny * (t1 + new) - t2;
             }
         }
-        for i in 0..=*iq {
-            self.r[(i, *iq)] = self.d[i];
+        for i in 0..n {
+            self.r[(i, *iq)] = if i <= *iq { self.d[i] } else { 0.0 };
         }
         self.r_norm = self.r_norm.max(self.d[*iq].abs());
         *iq += 1;
@@ -435,7 +449,7 @@ impl Qp {
         *iq -= 1;
         for jj in slot..*iq {
             let (cc, ss) = (self.r[(jj, jj)], self.r[(jj + 1, jj)]);
-            let h = cc.hypot(ss);
+            let h = crate::math::sqrt(cc * cc + ss * ss);
             if h == 0.0 {
                 continue;
             }
@@ -551,57 +565,85 @@ fn currents_of(x: &SVector<f64, NV>) -> SVector<f64, NX> {
 /// Step 1 of the module docs: the least-cost currents that meet the force exactly, or
 /// `None` if no currents within the limits do.
 fn meet_force(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, AllocationError> {
-    let n = p.n;
-    let is_lp = p.hess.iter().take(n).all(|&h| h == 0.0);
-    let mut prox_center = SVector::<f64, NV>::zeros();
-    for _ in 0..MAX_PROXIMAL_ITERATIONS {
-        qp.reset(n);
-        for k in 0..n {
-            if is_lp {
-                qp.h[(k, k)] = PROXIMAL_WEIGHT;
-                qp.g[k] = p.lin[k] - PROXIMAL_WEIGHT * prox_center[k];
-            } else {
-                qp.h[(k, k)] = p.hess[k];
-                qp.g[k] = p.lin[k];
+    let is_lp = p.hess.iter().take(p.n).all(|&h| h == 0.0);
+    let x = if is_lp {
+        // Proximal point: small steps reach an LP optimum (in practice in one or two
+        // iterations, since a small weight is an exact regularisation); a last step with
+        // a unit weight from there recovers full accuracy (the small weight scales the
+        // unconstrained minimum up by 1/rho).
+        let mut center = SVector::<f64, NV>::zeros();
+        for _ in 0..MAX_PROXIMAL_ITERATIONS {
+            if !solve_meet(qp, p, Some((PROXIMAL_WEIGHT, &center)))? {
+                return Ok(None);
+            }
+            let moved = (qp.x - center).amax();
+            center = qp.x;
+            if moved <= PROXIMAL_TOLERANCE {
+                break;
             }
         }
-        let u = p.u;
-        let along_u = projected_row(p, &u);
-        let mut consistent = true;
-        if p.coulomb_fixed() {
-            let target = p.force - u * p.coulomb_lo;
-            for (axis, f) in [Vector3::x(), Vector3::y(), Vector3::z()]
-                .iter()
-                .zip(target.iter())
-            {
-                consistent &= qp.push_eq(&projected_row(p, axis), *f);
-            }
-        } else {
-            let (e1, e2) = normal_basis(&u);
-            consistent &= qp.push_eq(&projected_row(p, &e1), p.force.dot(&e1));
-            consistent &= qp.push_eq(&projected_row(p, &e2), p.force.dot(&e2));
-            let f_u = p.force.dot(&u);
-            // f_lo <= F_u - u^T T x <= f_hi
-            consistent &= qp.push_ineq(&along_u, f_u - p.coulomb_hi);
-            consistent &= qp.push_ineq(&(-along_u), p.coulomb_lo - f_u);
-        }
-        push_charge_and_bounds(qp, p);
-        if !consistent || !qp.solve()? {
+        if !solve_meet(qp, p, Some((1.0, &center)))? {
             return Ok(None);
         }
-        let moved = (qp.x - prox_center).amax();
-        prox_center = qp.x;
-        if !is_lp || moved <= PROXIMAL_TOLERANCE {
-            break;
+        qp.x
+    } else {
+        if !solve_meet(qp, p, None)? {
+            return Ok(None);
         }
-    }
+        qp.x
+    };
     // The Coulomb force that closes the force balance along u.
     let coulomb = if p.coulomb_fixed() {
         p.coulomb_lo
     } else {
-        p.force.dot(&p.u) - projected_row(p, &p.u).dot(&prox_center)
+        p.force.dot(&p.u) - projected_row(p, &p.u).dot(&x)
     };
-    Ok(Some((currents_of(&prox_center), coulomb)))
+    Ok(Some((currents_of(&x), coulomb)))
+}
+
+/// One QP of step 1: the cost `1/2 x^T diag(h) x + l^T x`, or with `prox = (rho,
+/// center)` the proximal LP step `l^T x + rho/2 |x - center|^2`. `Ok(false)`: infeasible.
+fn solve_meet(
+    qp: &mut Qp,
+    p: &VcProblem,
+    prox: Option<(f64, &SVector<f64, NV>)>,
+) -> Result<bool, AllocationError> {
+    let n = p.n;
+    qp.reset(n);
+    for k in 0..n {
+        match prox {
+            Some((rho, center)) => {
+                qp.h[(k, k)] = rho;
+                qp.g[k] = p.lin[k] - rho * center[k];
+            }
+            None => {
+                qp.h[(k, k)] = p.hess[k];
+                qp.g[k] = p.lin[k];
+            }
+        }
+    }
+    let u = p.u;
+    let mut consistent = true;
+    if p.coulomb_fixed() {
+        let target = p.force - u * p.coulomb_lo;
+        for (axis, f) in [Vector3::x(), Vector3::y(), Vector3::z()]
+            .iter()
+            .zip(target.iter())
+        {
+            consistent &= qp.push_eq(&projected_row(p, axis), *f);
+        }
+    } else {
+        let (e1, e2) = normal_basis(&u);
+        consistent &= qp.push_eq(&projected_row(p, &e1), p.force.dot(&e1));
+        consistent &= qp.push_eq(&projected_row(p, &e2), p.force.dot(&e2));
+        let along_u = projected_row(p, &u);
+        let f_u = p.force.dot(&u);
+        // f_lo <= F_u - u^T T x <= f_hi
+        consistent &= qp.push_ineq(&along_u, f_u - p.coulomb_hi);
+        consistent &= qp.push_ineq(&(-along_u), p.coulomb_lo - f_u);
+    }
+    push_charge_and_bounds(qp, p);
+    Ok(consistent && qp.solve()?)
 }
 
 /// Step 2 of the module docs: the least force residual, then the least current.
@@ -644,47 +686,9 @@ fn least_residual(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, Allocatio
         return Ok(None);
     }
     let mut x = currents_of(&qp.x);
-    polish_charge(p, &mut x);
-    let coulomb = if free_coulomb { qp.x[n] } else { p.coulomb_lo };
+    let mut coulomb = if free_coulomb { qp.x[n] } else { p.coulomb_lo };
+    p.polish(&mut x, &mut coulomb, false);
     Ok(Some((x, coulomb)))
-}
-
-/// Removes the charge-balance error that the ill-conditioned least-residual QP leaves
-/// (up to ~1e-8 in scaled units) by the least-norm change of the currents strictly inside
-/// their bounds; skipped if that change would leave the bounds.
-fn polish_charge(p: &VcProblem, x: &mut SVector<f64, NX>) {
-    let n = p.n;
-    let error = p.charge.rows(0, n).dot(&x.rows(0, n)) - p.charge_target;
-    // Room of each variable to its nearest bound (its own and its group's).
-    let mut room = SVector::<f64, NX>::zeros();
-    for k in 0..n {
-        room[k] = x[k].min(1.0 - x[k]);
-    }
-    for g in p.groups() {
-        let spare = 1.0 - x[g.first] - g.second.map_or(0.0, |k| x[k]);
-        room[g.first] = room[g.first].min(spare);
-        if let Some(k) = g.second {
-            room[k] = room[k].min(spare);
-        }
-    }
-    let mut norm2 = 0.0;
-    for k in 0..n {
-        if room[k] > POLISH_MARGIN {
-            norm2 += p.charge[k] * p.charge[k];
-        }
-    }
-    if norm2 == 0.0 {
-        return;
-    }
-    let step = error / norm2;
-    let fits = (0..n).all(|k| room[k] <= POLISH_MARGIN || (step * p.charge[k]).abs() < room[k]);
-    if fits {
-        for k in 0..n {
-            if room[k] > POLISH_MARGIN {
-                x[k] -= step * p.charge[k];
-            }
-        }
-    }
 }
 
 /// The charge balance, `x >= 0` and the group limits, for the current variables.

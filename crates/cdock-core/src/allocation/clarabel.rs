@@ -8,16 +8,24 @@
 //!
 //! 1. **Meet the force**: the QP `min 1/2 x^T diag(h) x + l^T x` with the force and charge
 //!    rows in a zero cone and the bounds in a non-negative cone.
-//! 2. If clarabel proves it primal infeasible: **least residual, then least current**, as
-//!    the SOCP `min cost + lambda t` with `(t, F - T x - u f_c)` in a second-order cone and
-//!    `lambda = 1e4`. The norm (not its square) is an exact penalty: with `lambda` far
-//!    above the cost's gradient (order one, scaled) `t` exceeds the least residual `t*`
-//!    only by about `t* (|grad cost| / lambda)^2 / 2`, i.e. 1e-8 relative. (Minimising
-//!    `t` first and then the cost within `t <= t* (1 + eps)` is the textbook form, but
-//!    clarabel stops that second problem at "AlmostSolved": its feasible set is a thin
-//!    cap of the achievable set.)
+//! 2. If clarabel proves it primal infeasible: **least residual**, the SOCP `min t` with
+//!    `(t, F - T x - u f_c)` in a second-order cone; then **least current** as the
+//!    refinement `min cost + lambda t` (`lambda = 1e4`; the norm, not its square, is an
+//!    exact penalty, so `t` exceeds the least residual `t*` only by about
+//!    `t* (|grad cost| / lambda)^2 / 2`). The refinement is kept if it comes back
+//!    `Solved` with `t <= t* (1 + 1e-7)`; otherwise the least-residual solution stands
+//!    (it meets the first criterion exactly; a larger `lambda`, or minimising the cost
+//!    within `t <= t* (1 + eps)`, makes clarabel stop at "AlmostSolved": the feasible set
+//!    is then a thin cap of the achievable set).
 //!
-//! Every status other than `Solved` (and primal infeasibility in step 1) is an error.
+//! The interior point's equality residuals (about its tolerance) are removed by a
+//! least-norm correction of the interior variables (`VcProblem::polish`).
+//!
+//! No solution is used unless clarabel reports it `Solved`: a failed step 2a is an
+//! error; step 1 proving infeasibility, or stalling (a marginally reachable force can
+//! end in `NumericalError` or `MaxIterations`), hands over to step 2, which is strictly
+//! feasible and decides (met when `t* <= 1e-9`, scaled); a failed refinement 2b leaves
+//! the 2a solution.
 
 use ::clarabel::algebra::CscMatrix;
 use ::clarabel::solver::{
@@ -29,8 +37,16 @@ use super::problem::{NX, Setup, VcProblem};
 use super::search::search;
 use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
 
-/// Weight `lambda` of the residual norm when the force cannot be met (scaled units).
+/// Weight `lambda` of the residual norm in the refinement step (scaled units).
 const RESIDUAL_WEIGHT: f64 = 1e4;
+/// The refinement is kept when its residual exceeds the least one by at most this
+/// fraction...
+const RESIDUAL_SLACK: f64 = 1e-7;
+/// ...plus this (scaled units).
+const RESIDUAL_FLOOR: f64 = 1e-12;
+/// When step 1 stalls (rather than proving infeasibility), the force counts as met if
+/// the least residual is below this (scaled units); the polish then closes it.
+const MET_TOLERANCE: f64 = 1e-9;
 /// Clarabel's gap and feasibility tolerances (scaled problem).
 const TOLERANCE: f64 = 1e-8;
 
@@ -65,7 +81,7 @@ impl ClarabelAllocator {
         config.validate()?;
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
-            .max_iter(200)
+            .max_iter(1000)
             .tol_gap_abs(TOLERANCE)
             .tol_gap_rel(TOLERANCE)
             .tol_feas(TOLERANCE)
@@ -101,11 +117,13 @@ impl ClarabelAllocator {
             zero.push(row, rhs);
         }
         let (status, z) = self.run(&cost_p, &cost_q, &zero, &bounds, None)?;
-        match status {
+        let proved_infeasible = match status {
             SolverStatus::Solved => return layout.allocation(&p, setup, &z, true).map(Some),
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {}
-            other => return Err(failure(other)),
-        }
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => true,
+            // Marginal problems (the force just reachable) can stall the QP; step 2 is
+            // strictly feasible and decides.
+            _ => false,
+        };
 
         // Step 2: min cost + lambda t with (t, F - T x - u f_c) in a second-order cone.
         let zero = layout.charge(&p, nz + 1);
@@ -119,15 +137,33 @@ impl ClarabelAllocator {
         for (row, rhs) in layout.force_rows(&p, nz + 1) {
             cone.push(row, rhs);
         }
+        // Step 2a: min t, the least residual.
+        let mut unit_t = vec![0.0; nz + 1];
+        if let Some(t) = unit_t.last_mut() {
+            *t = 1.0;
+        }
+        let (status, least) =
+            self.run(&vec![0.0; nz + 1], &unit_t, &zero, &bounds_t, Some(&cone))?;
+        if status != SolverStatus::Solved {
+            return Err(failure(status));
+        }
+        let t_least = least.last().copied().unwrap_or(0.0);
+        // Step 2b: min cost + lambda t, kept if it is solved and as close.
         let mut cost_p_t = cost_p;
         cost_p_t.push(0.0);
         let mut cost_q_t = cost_q;
         cost_q_t.push(RESIDUAL_WEIGHT);
-        let (status, z) = self.run(&cost_p_t, &cost_q_t, &zero, &bounds_t, Some(&cone))?;
-        if status != SolverStatus::Solved {
-            return Err(failure(status));
-        }
-        layout.allocation(&p, setup, &z, false).map(Some)
+        let (status, refined) = self.run(&cost_p_t, &cost_q_t, &zero, &bounds_t, Some(&cone))?;
+        let t_refined = refined.last().copied().unwrap_or(f64::INFINITY);
+        let z = if status == SolverStatus::Solved
+            && t_refined <= t_least * (1.0 + RESIDUAL_SLACK) + RESIDUAL_FLOOR
+        {
+            refined
+        } else {
+            least
+        };
+        let met = !proved_infeasible && t_least <= MET_TOLERANCE;
+        layout.allocation(&p, setup, &z, met).map(Some)
     }
 
     /// Runs clarabel on `min 1/2 z^T diag(p_diag) z + q^T z` with the zero-cone rows,
@@ -283,11 +319,14 @@ impl Layout {
         for (k, v) in z.iter().take(p.n).enumerate() {
             x[k] = *v;
         }
-        let coulomb = if self.free_coulomb {
+        let mut coulomb = if self.free_coulomb {
             z.get(p.n).copied().unwrap_or(p.coulomb_lo)
         } else {
             p.coulomb_lo
         };
+        // The interior point leaves equality residuals of about its tolerance (1e-8
+        // scaled, i.e. ~1e-12 A in the charge balance): remove them.
+        p.polish(&mut x, &mut coulomb, met);
         p.allocation(setup, &x, coulomb, met)
     }
 }

@@ -4,10 +4,13 @@
 //! 1. A grid: [`SearchSettings::grid_points`](super::SearchSettings) uniform points over
 //!    `[-V_c,lim, V_c,lim]` (ends included) and the breakpoints where the fixed-`V_c`
 //!    problem changes form (`0`, `+-V_th,j`, the gun's emission limit), in increasing order.
-//! 2. Golden-section search on the bracket formed by the best grid point's neighbours,
-//!    down to [`SearchSettings::tolerance_v`](super::SearchSettings).
+//! 2. Golden-section search on the brackets formed by the neighbours of the two best
+//!    local minima of the grid, down to [`SearchSettings::tolerance_v`](super::SearchSettings).
+//!    The problem is nearly symmetric under `V_c -> -V_c` (the gun and `I_env` break
+//!    the symmetry), so its two best valleys are often of nearly equal depth on either
+//!    side of zero, and the better grid point need not lie in the deeper one.
 //!
-//! Candidates are compared lexicographically ([`better`]): least force residual (zero
+//! Candidates are compared lexicographically (`Merit`): least force residual (zero
 //! when the force is met), then least objective, then least `|V_c|`, then positive `V_c`.
 //! The best point evaluated anywhere is returned, so a grid point (such as the end of the
 //! interval) is returned exactly.
@@ -21,29 +24,69 @@ const INV_PHI: f64 = 0.618_033_988_749_894_8;
 const MAX_GOLDEN_ITERATIONS: usize = 200;
 /// Most grid points including breakpoints.
 const MAX_POINTS: usize = MAX_GRID_POINTS + MAX_BREAKPOINTS;
+/// How many of the best local minima of the grid are refined.
+const REFINED_MINIMA: usize = 2;
 
-/// Whether `a` is a better allocation than `b` (see the module docs).
-pub(crate) fn better(a: &Allocation, b: &Allocation) -> bool {
-    let (ra, rb) = (a.residual_n(), b.residual_n());
-    if ra != rb {
-        return ra < rb;
-    }
-    if a.objective != b.objective {
-        return a.objective < b.objective;
-    }
-    let (va, vb) = (a.chaser_potential_v, b.chaser_potential_v);
-    if va.abs() != vb.abs() {
-        return va.abs() < vb.abs();
-    }
-    va > vb
+/// What candidates are ranked by (see the module docs).
+#[derive(Debug, Clone, Copy)]
+struct Merit {
+    residual_n: f64,
+    objective: f64,
+    vc_v: f64,
 }
 
-/// `Some` beats `None` (a potential at which the charge cannot be balanced).
-fn better_option(a: Option<&Allocation>, b: Option<&Allocation>) -> bool {
-    match (a, b) {
-        (Some(a), Some(b)) => better(a, b),
-        (Some(_), None) => true,
-        _ => false,
+impl Merit {
+    /// The merit of an allocation at `vc` (V); `None` (charge not balanced) ranks last.
+    fn of(candidate: Option<&Allocation>, vc: f64) -> Self {
+        match candidate {
+            Some(a) => Self {
+                residual_n: a.residual_n(),
+                objective: a.objective,
+                vc_v: a.chaser_potential_v,
+            },
+            None => Self {
+                residual_n: f64::INFINITY,
+                objective: f64::INFINITY,
+                vc_v: vc,
+            },
+        }
+    }
+
+    fn better(&self, other: &Self) -> bool {
+        if self.residual_n != other.residual_n {
+            return self.residual_n < other.residual_n;
+        }
+        if self.objective != other.objective {
+            return self.objective < other.objective;
+        }
+        let (a, b) = (self.vc_v, other.vc_v);
+        if a.abs() != b.abs() {
+            return a.abs() < b.abs();
+        }
+        a > b
+    }
+}
+
+/// The solver handed to the search: the allocation at a chaser potential (V), or `None`
+/// where the charge balance cannot be met.
+type Solve<'s> = dyn FnMut(f64) -> Result<Option<Allocation>, AllocationError> + 's;
+
+/// The best allocation found so far and its merit.
+struct Best {
+    allocation: Option<Allocation>,
+    merit: Merit,
+}
+
+impl Best {
+    /// Evaluates `vc`, keeps the allocation if it is the best, returns its merit.
+    fn evaluate(&mut self, solve: &mut Solve<'_>, vc: f64) -> Result<Merit, AllocationError> {
+        let candidate = solve(vc)?;
+        let merit = Merit::of(candidate.as_ref(), vc);
+        if candidate.is_some() && merit.better(&self.merit) {
+            self.allocation = candidate;
+            self.merit = merit;
+        }
+        Ok(merit)
     }
 }
 
@@ -57,71 +100,90 @@ pub(crate) fn search(
     setup: &Setup<'_>,
     mut solve: impl FnMut(f64) -> Result<Option<Allocation>, AllocationError>,
 ) -> Result<Allocation, AllocationError> {
+    let solve: &mut Solve<'_> = &mut solve;
     let (points, count) = grid(setup);
     let grid = points.get(..count).unwrap_or(&[]);
+    let mut best = Best {
+        allocation: None,
+        merit: Merit::of(None, 0.0),
+    };
+    let mut merits = [Merit::of(None, 0.0); MAX_POINTS];
+    for (&vc, slot) in grid.iter().zip(merits.iter_mut()) {
+        *slot = best.evaluate(solve, vc)?;
+    }
+    let merits = merits.get(..count).unwrap_or(&[]);
 
-    let mut best: Option<Allocation> = None;
-    let mut best_index = 0;
-    for (i, &vc) in grid.iter().enumerate() {
-        let candidate = solve(vc)?;
-        if better_option(candidate.as_ref(), best.as_ref()) {
-            best = candidate;
-            best_index = i;
+    // The best grid points that are not worse than their neighbours.
+    let mut refine: [Option<usize>; REFINED_MINIMA] = [None; REFINED_MINIMA];
+    for (i, m) in merits.iter().enumerate() {
+        let left = i.checked_sub(1).and_then(|j| merits.get(j));
+        let right = merits.get(i + 1);
+        let local = [left, right].into_iter().flatten().all(|n| !n.better(m));
+        if !local || m.residual_n == f64::INFINITY {
+            continue;
+        }
+        // Insert into the ranked list of local minima.
+        let mut current = Some(i);
+        for slot in refine.iter_mut() {
+            let Some(c) = current else { break };
+            match *slot {
+                Some(s)
+                    if merits
+                        .get(s)
+                        .is_some_and(|ms| !merits.get(c).is_some_and(|mc| mc.better(ms))) => {}
+                _ => {
+                    current = *slot;
+                    *slot = Some(c);
+                }
+            }
         }
     }
-    let Some(mut best) = best else {
-        return Err(AllocationError::ChargeBalanceInfeasible {
-            environment_current_a: setup.demand.environment_current_a,
-        });
-    };
-
-    let at = |i: usize| grid.get(i).copied().unwrap_or(best.chaser_potential_v);
-    let a = at(best_index.saturating_sub(1));
-    let b = at(best_index + 1);
     let tolerance = setup.config.search.tolerance_v;
-    if b - a > tolerance {
-        golden(&mut solve, a, b, tolerance, &mut best)?;
+    for i in refine.into_iter().flatten() {
+        let at = |j: usize| grid.get(j).copied().unwrap_or(0.0);
+        let a = at(i.saturating_sub(1));
+        let b = at((i + 1).min(count.saturating_sub(1)));
+        if b - a > tolerance {
+            golden(solve, &mut best, a, b, tolerance)?;
+        }
     }
-    Ok(best)
+    best.allocation
+        .ok_or(AllocationError::ChargeBalanceInfeasible {
+            environment_current_a: setup.demand.environment_current_a,
+        })
 }
 
-/// Golden-section search of `[a, b]` (V) down to `tolerance` (V); improves `best`.
+/// Golden-section search of `[a, b]` (V) down to `tolerance` (V), updating `best`.
 fn golden(
-    solve: &mut impl FnMut(f64) -> Result<Option<Allocation>, AllocationError>,
+    solve: &mut Solve<'_>,
+    best: &mut Best,
     mut a: f64,
     mut b: f64,
     tolerance: f64,
-    best: &mut Allocation,
 ) -> Result<(), AllocationError> {
     let mut c = b - INV_PHI * (b - a);
     let mut d = a + INV_PHI * (b - a);
-    let mut fc = solve(c)?;
-    let mut fd = solve(d)?;
-    let mut iterations = 0;
-    loop {
-        for candidate in [&fc, &fd].into_iter().flatten() {
-            if better(candidate, best) {
-                *best = *candidate;
-            }
+    let mut fc = best.evaluate(solve, c)?;
+    let mut fd = best.evaluate(solve, d)?;
+    for _ in 0..MAX_GOLDEN_ITERATIONS {
+        if b - a <= tolerance {
+            break;
         }
-        if b - a <= tolerance || iterations >= MAX_GOLDEN_ITERATIONS {
-            return Ok(());
-        }
-        iterations += 1;
-        if better_option(fc.as_ref(), fd.as_ref()) {
+        if fc.better(&fd) {
             b = d;
             d = c;
             fd = fc;
             c = b - INV_PHI * (b - a);
-            fc = solve(c)?;
+            fc = best.evaluate(solve, c)?;
         } else {
             a = c;
             c = d;
             fc = fd;
             d = a + INV_PHI * (b - a);
-            fd = solve(d)?;
+            fd = best.evaluate(solve, d)?;
         }
     }
+    Ok(())
 }
 
 /// The grid of step 1, sorted and without duplicates; returns the points and their count.
