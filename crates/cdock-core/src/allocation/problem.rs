@@ -36,8 +36,10 @@ pub(crate) const NX: usize = 2 * MAX_THRUSTERS + 1;
 pub(crate) const MAX_GROUPS: usize = MAX_THRUSTERS + 1;
 /// Columns of the polishing step: the currents and `f_c`.
 const NV_POLISH: usize = NX + 1;
-/// Variables closer than this to a bound (scaled) are left alone by [`VcProblem::polish`].
-const POLISH_MARGIN: f64 = 1e-9;
+/// Correction rounds of [`VcProblem::polish`] (each followed by clamping into the bounds).
+const POLISH_ROUNDS: usize = 4;
+/// [`VcProblem::polish`] stops when no equality residual exceeds this (scaled units).
+const POLISH_DONE: f64 = 1e-16;
 /// Most breakpoints of the `V_c` search: `0`, `+-V_th,j`, the gun's emission limit.
 pub(crate) const MAX_BREAKPOINTS: usize = 2 * MAX_THRUSTERS + 2;
 
@@ -486,12 +488,20 @@ impl VcProblem {
     /// residuals (the charge balance and, when `force_rows`, the force balance) by the
     /// least-norm change of the
     /// variables strictly inside their bounds (`x` scaled currents, `coulomb` = `f_c`,
-    /// units of `F_s`). Skipped when that change would leave the bounds or the rows are
-    /// (numerically) dependent on the free variables.
+    /// units of `F_s`), clamping into the bounds after each of a few rounds.
     pub fn polish(&self, x: &mut SVector<f64, NX>, coulomb: &mut f64, force_rows: bool) {
-        let n = self.n;
-        // Into the bounds first (an interior point ends slightly outside them).
-        for k in 0..n {
+        self.clamp_into_bounds(x, coulomb);
+        for _ in 0..POLISH_ROUNDS {
+            if !self.correct(x, coulomb, force_rows) {
+                break;
+            }
+            self.clamp_into_bounds(x, coulomb);
+        }
+    }
+
+    /// Moves `x` into `[0, 1]` and the groups, `coulomb` into its range.
+    fn clamp_into_bounds(&self, x: &mut SVector<f64, NX>, coulomb: &mut f64) {
+        for k in 0..self.n {
             x[k] = x[k].clamp(0.0, 1.0);
         }
         for g in self.groups() {
@@ -504,26 +514,36 @@ impl VcProblem {
             }
         }
         *coulomb = coulomb.clamp(self.coulomb_lo, self.coulomb_hi.max(self.coulomb_lo));
-        // Room of each variable to its nearest bound (its own and its group's).
-        let mut room = SVector::<f64, NX>::zeros();
-        for k in 0..n {
-            room[k] = x[k].min(1.0 - x[k]);
-        }
-        for g in self.groups() {
-            let spare = 1.0 - x[g.first] - g.second.map_or(0.0, |k| x[k]);
-            room[g.first] = room[g.first].min(spare);
-            if let Some(k) = g.second {
-                room[k] = room[k].min(spare);
+    }
+
+    /// One least-norm correction of the equality residuals over the variables strictly
+    /// inside their bounds; `false` when there is nothing (left) to correct.
+    fn correct(&self, x: &mut SVector<f64, NX>, coulomb: &mut f64, force_rows: bool) -> bool {
+        let n = self.n;
+        let mut residual = nalgebra::Vector4::<f64>::zeros();
+        residual[0] = self.charge.rows(0, n).dot(&x.rows(0, n)) - self.charge_target;
+        if force_rows {
+            let force = self.thrust.columns(0, n) * x.rows(0, n) + self.u * *coulomb - self.force;
+            for i in 0..3 {
+                residual[i + 1] = force[i];
             }
         }
-        let free = |k: usize| room[k] > POLISH_MARGIN;
-        let coulomb_room = (*coulomb - self.coulomb_lo).min(self.coulomb_hi - *coulomb);
-        let coulomb_free = force_rows && coulomb_room > POLISH_MARGIN;
+        if residual.amax() <= POLISH_DONE {
+            return false;
+        }
+        // Free: strictly inside its own bounds and its group's.
+        let mut free = SVector::<bool, NX>::repeat(false);
+        for g in self.groups() {
+            let spare = 1.0 - x[g.first] - g.second.map_or(0.0, |k| x[k]);
+            for k in [Some(g.first), g.second].into_iter().flatten() {
+                free[k] = spare > 0.0 && x[k] > 0.0 && x[k] < 1.0;
+            }
+        }
+        let coulomb_free = force_rows && *coulomb > self.coulomb_lo && *coulomb < self.coulomb_hi;
         // Rows: charge, then force; columns: the currents, then f_c.
         let rows = if force_rows { 4 } else { 1 };
         let mut a = SMatrix::<f64, 4, NV_POLISH>::zeros();
-        let mut residual = nalgebra::Vector4::<f64>::zeros();
-        for k in (0..n).filter(|&k| free(k)) {
+        for k in (0..n).filter(|&k| free[k]) {
             a[(0, k)] = self.charge[k];
             if force_rows {
                 for i in 0..3 {
@@ -531,34 +551,25 @@ impl VcProblem {
                 }
             }
         }
-        residual[0] = self.charge.rows(0, n).dot(&x.rows(0, n)) - self.charge_target;
-        if force_rows {
-            let force = self.thrust.columns(0, n) * x.rows(0, n) + self.u * *coulomb - self.force;
+        if coulomb_free {
             for i in 0..3 {
-                residual[i + 1] = force[i];
-                if coulomb_free {
-                    a[(i + 1, NX)] = self.u[i];
-                }
+                a[(i + 1, NX)] = self.u[i];
             }
         }
-        let normal =
-            a.view((0, 0), (rows, NV_POLISH)) * a.view((0, 0), (rows, NV_POLISH)).transpose();
         let mut gram = nalgebra::Matrix4::<f64>::identity();
-        gram.view_mut((0, 0), (rows, rows)).copy_from(&normal);
-        let scale = gram.diagonal().amax();
-        let Some(chol) = (gram + nalgebra::Matrix4::identity() * (1e-14 * scale)).cholesky() else {
-            return;
+        gram.view_mut((0, 0), (rows, rows)).copy_from(
+            &(a.view((0, 0), (rows, NV_POLISH)) * a.view((0, 0), (rows, NV_POLISH)).transpose()),
+        );
+        let regularised = gram + nalgebra::Matrix4::identity() * (1e-14 * gram.diagonal().amax());
+        let Some(cholesky) = regularised.cholesky() else {
+            return false;
         };
-        let multipliers = chol.solve(&residual);
-        let step = a.transpose() * multipliers;
-        let fits = (0..n).all(|k| step[k].abs() < room[k].max(0.0) || step[k] == 0.0)
-            && (step[NX] == 0.0 || step[NX].abs() < coulomb_room);
-        if fits {
-            for k in 0..n {
-                x[k] -= step[k];
-            }
-            *coulomb -= step[NX];
+        let step = a.transpose() * cholesky.solve(&residual);
+        for k in 0..n {
+            x[k] -= step[k];
         }
+        *coulomb -= step[NX];
+        true
     }
 
     /// The physical allocation for scaled currents `x` and Coulomb force `f_c` (units of
