@@ -40,6 +40,8 @@ const ME: usize = 4;
 const MI: usize = NV + super::problem::MAX_GROUPS + 2;
 /// Active-set slots: at most `NV` active constraints and the one being added.
 const NA: usize = NV + 1;
+/// Marks an inequality whose normal is stored densely.
+const DENSE: usize = usize::MAX;
 
 /// Weight of the current objective against the squared force residual when the force
 /// cannot be met (scaled units).
@@ -82,6 +84,9 @@ struct Qp {
     eq_rhs: SVector<f64, ME>,
     ineq: SMatrix<f64, NV, MI>,
     ineq_rhs: SVector<f64, MI>,
+    /// For a bound `x_k >= rhs`, `k` (its normal is the unit vector, not stored in
+    /// `ineq`); `DENSE` otherwise.
+    ineq_unit: SVector<usize, MI>,
     // Workspace.
     x: SVector<f64, NV>,
     l: SMatrix<f64, NV, NV>,
@@ -109,6 +114,7 @@ impl Qp {
             eq_rhs: SVector::zeros(),
             ineq: SMatrix::zeros(),
             ineq_rhs: SVector::zeros(),
+            ineq_unit: SVector::repeat(DENSE),
             x: SVector::zeros(),
             l: SMatrix::zeros(),
             j: SMatrix::zeros(),
@@ -158,6 +164,7 @@ impl Qp {
         if self.mi < MI {
             self.ineq.set_column(self.mi, &(row / norm));
             self.ineq_rhs[self.mi] = rhs / norm;
+            self.ineq_unit[self.mi] = DENSE;
             self.mi += 1;
         }
         true
@@ -165,9 +172,19 @@ impl Qp {
 
     /// Adds the lower bound `x_k >= lo`.
     fn push_lower(&mut self, k: usize, lo: f64) {
-        let mut row = SVector::<f64, NV>::zeros();
-        row[k] = 1.0;
-        self.push_ineq(&row, lo);
+        if self.mi < MI {
+            self.ineq_rhs[self.mi] = lo;
+            self.ineq_unit[self.mi] = k;
+            self.mi += 1;
+        }
+    }
+
+    /// `a_i^T v` for inequality `i`.
+    fn ineq_dot(&self, i: usize, v: &SVector<f64, NV>) -> f64 {
+        match self.ineq_unit[i] {
+            DENSE => self.ineq.view((0, i), (self.n, 1)).dot(&v.rows(0, self.n)),
+            k => v[k],
+        }
     }
 
     /// Solves the QP. `Ok(true)`: optimal, the solution in `self.x`; `Ok(false)`:
@@ -238,7 +255,7 @@ impl Qp {
             // Step 1: the most violated inequality.
             let mut worst: Option<(usize, f64)> = None;
             for i in 0..self.mi {
-                let s = self.ineq.view((0, i), (n, 1)).dot(&self.x.rows(0, n)) - self.ineq_rhs[i];
+                let s = self.ineq_dot(i, &self.x) - self.ineq_rhs[i];
                 self.slack[i] = s;
                 if !self.is_active[i]
                     && s < -FEASIBILITY_TOLERANCE
@@ -250,11 +267,20 @@ impl Qp {
             let Some((p, _)) = worst else {
                 return Ok(true);
             };
-            let normal: SVector<f64, NV> = self.ineq.column(p).into();
+            let unit = self.ineq_unit[p];
+            let normal: SVector<f64, NV> = if unit == DENSE {
+                self.ineq.column(p).into()
+            } else {
+                SVector::zeros()
+            };
             self.u[iq] = 0.0;
             // Step 2: move until p is satisfied, dropping constraints that block.
             loop {
-                self.step_direction(&normal, iq);
+                if unit == DENSE {
+                    self.step_direction(&normal, iq);
+                } else {
+                    self.step_direction_unit(unit, iq);
+                }
                 // Partial (dual) step: the first active inequality whose multiplier
                 // reaches zero.
                 let mut t1 = f64::INFINITY;
@@ -272,7 +298,7 @@ impl Qp {
                 let t2 = if self.dependent(iq) {
                     f64::INFINITY
                 } else {
-                    -self.slack[p] / self.z.dot(&normal)
+                    -self.slack[p] / self.ineq_dot(p, &self.z)
                 };
                 let t = t1.min(t2);
                 if t == f64::INFINITY {
@@ -294,7 +320,7 @@ impl Qp {
                 if let Some(k) = drop {
                     self.drop_constraint(k, &mut iq);
                 }
-                self.slack[p] = normal.dot(&self.x) - self.ineq_rhs[p];
+                self.slack[p] = self.ineq_dot(p, &self.x) - self.ineq_rhs[p];
             }
         }
     }
@@ -362,6 +388,20 @@ impl Qp {
             }
             self.d[i] = s;
         }
+        self.steps_from_d(iq);
+    }
+
+    /// [`Qp::step_direction`] for the unit normal `e_k`: `d` is row `k` of `J`.
+    fn step_direction_unit(&mut self, k: usize, iq: usize) {
+        for i in 0..self.n {
+            self.d[i] = self.j[(k, i)];
+        }
+        self.steps_from_d(iq);
+    }
+
+    /// `z` and `r` from `d`.
+    fn steps_from_d(&mut self, iq: usize) {
+        let n = self.n;
         for i in 0..n {
             let mut s = 0.0;
             for k in iq..n {

@@ -5,7 +5,8 @@
 //!    `[-V_c,lim, V_c,lim]` (ends included) and the breakpoints where the fixed-`V_c`
 //!    problem changes form (`0`, `+-V_th,j`, the gun's emission limit), in increasing order.
 //! 2. Golden-section search on the brackets formed by the neighbours of the two best
-//!    local minima of the grid, down to [`SearchSettings::tolerance_v`](super::SearchSettings).
+//!    local minima of the grid (the second only if its grid value is within 25 % of the
+//!    best), down to [`SearchSettings::tolerance_v`](super::SearchSettings).
 //!    The problem is nearly symmetric under `V_c -> -V_c` (the gun and `I_env` break
 //!    the symmetry), so its two best valleys are often of nearly equal depth on either
 //!    side of zero, and the better grid point need not lie in the deeper one.
@@ -26,6 +27,9 @@ const MAX_GOLDEN_ITERATIONS: usize = 200;
 const MAX_POINTS: usize = MAX_GRID_POINTS + MAX_BREAKPOINTS;
 /// How many of the best local minima of the grid are refined.
 const REFINED_MINIMA: usize = 2;
+/// The second local minimum is refined only if its grid value (residual, or objective
+/// when both meet the force) is within this fraction of the best one's.
+const VALLEY_MARGIN: f64 = 0.25;
 
 /// What candidates are ranked by (see the module docs).
 #[derive(Debug, Clone, Copy)]
@@ -49,6 +53,16 @@ impl Merit {
                 objective: f64::INFINITY,
                 vc_v: vc,
             },
+        }
+    }
+
+    /// Whether this grid merit is within [`VALLEY_MARGIN`] of `best`'s.
+    fn competitive_with(&self, best: &Self) -> bool {
+        let margin = 1.0 + VALLEY_MARGIN;
+        if best.residual_n > 0.0 || self.residual_n > 0.0 {
+            self.residual_n <= best.residual_n * margin
+        } else {
+            self.objective <= best.objective * margin
         }
     }
 
@@ -139,7 +153,18 @@ pub(crate) fn search(
         }
     }
     let tolerance = setup.config.search.tolerance_v;
+    let first = refine
+        .first()
+        .copied()
+        .flatten()
+        .and_then(|i| merits.get(i).copied());
     for i in refine.into_iter().flatten() {
+        // A valley much shallower than the best on the grid is not refined.
+        if let (Some(first), Some(m)) = (first, merits.get(i)) {
+            if !m.competitive_with(&first) {
+                continue;
+            }
+        }
         let at = |j: usize| grid.get(j).copied().unwrap_or(0.0);
         let a = at(i.saturating_sub(1));
         let b = at((i + 1).min(count.saturating_sub(1)));
