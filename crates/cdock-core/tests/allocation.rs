@@ -146,8 +146,8 @@ fn random_case(rng: &mut ChaCha8Rng, general: bool) -> (AllocatorConfig, Demand)
     if rng.random_range(0.0..1.0) < 0.15 {
         config.objective = Objective::TotalCurrent;
     }
-    config.search.grid_points = 12;
-    config.search.tolerance_v = 1e-2;
+    // A coarser grid than the default keeps clarabel's 10,000 searches affordable.
+    config.search.grid_points = 8;
     let distance_m = rng.random_range(2.5..100.0);
     let position = unit(rng) * distance_m;
     let draw = rng.random_range(0.0..1.0);
@@ -418,11 +418,569 @@ mod against_clarabel {
     /// on the authority.
     #[test]
     fn active_set_matches_clarabel_on_10000_random_cases() {
-        let six = run(1, 500, false);
+        let six = run(1, 5000, false);
         report("six-axis", &six);
-        let general = run(2, 500, true);
+        let general = run(2, 5000, true);
         report("random layouts", &general);
-        assert!(six.both_feasible > 100 && six.infeasible > 50);
-        assert!(general.both_feasible > 100 && general.infeasible > 50);
+        assert!(six.both_feasible > 1000 && six.infeasible > 1000);
+        assert!(general.both_feasible > 1000 && general.infeasible > 1000);
     }
+}
+
+/// The closed-form split of one thruster's force `f >= 0` (N) between its polarities,
+/// minimising `I+^2 + I-^2` with `c+ I+ + c- I- = f`, `I+ + I- <= I_max`.
+fn split(f: f64, c_pos: f64, c_neg: f64, i_max: f64) -> Option<(f64, f64)> {
+    if f == 0.0 {
+        return Some((0.0, 0.0));
+    }
+    let s = c_pos * c_pos + c_neg * c_neg;
+    let (a, b) = (f * c_pos / s, f * c_neg / s);
+    if a + b <= i_max {
+        return Some((a, b));
+    }
+    if c_pos <= c_neg {
+        return None;
+    }
+    // On I+ + I- = I_max.
+    let a = (f - c_neg * i_max) / (c_pos - c_neg);
+    (0.0..=i_max).contains(&a).then_some((a, i_max - a))
+}
+
+/// Brute force for the demo configuration with `I_env = 0`: a grid over `V_c in [0,
+/// V_c,max]` and `V_t in [-V_t,max, V_t,max]`; at each point every axis's remaining
+/// force is met by the thruster pushing that way alone ([`split`]) and the electron gun
+/// takes the net current. Every grid point so evaluated is a feasible allocation, so
+/// the allocators' optimum can never be above the grid's best. Returns the best
+/// objective (A^2), if any point is feasible.
+fn brute_force_objective(config: &AllocatorConfig, demand: &Demand, n: usize) -> Option<f64> {
+    let thrusters = config.thrusters.as_slice();
+    let gun = config.gun.unwrap();
+    let mut best: Option<f64> = None;
+    for i in 0..n {
+        let vc = config.chaser_voltage_max_v * i as f64 / (n - 1) as f64;
+        for k in 0..n {
+            let vt = config.target_voltage_max_v * (2.0 * k as f64 / (n - 1) as f64 - 1.0);
+            let coulomb = config
+                .coulomb
+                .force(&demand.target_from_chaser_rtn_m, &Vector3::zeros(), vt, vc)
+                .unwrap()
+                .on_chaser_eci_n;
+            let rest = demand.force_rtn_n - coulomb;
+            let mut cost = 0.0;
+            let mut net = 0.0;
+            let mut ok = true;
+            for (axis, f) in rest.iter().enumerate() {
+                let t = &thrusters[2 * axis + usize::from(*f < 0.0)];
+                let c_pos = t
+                    .thrust_coefficient_n_per_a(Polarity::Positive, vc)
+                    .unwrap();
+                let c_neg = t
+                    .thrust_coefficient_n_per_a(Polarity::Negative, vc)
+                    .unwrap();
+                match split(f.abs(), c_pos, c_neg, t.current_max_a()) {
+                    Some((a, b)) => {
+                        cost += a * a + b * b;
+                        net += a - b;
+                    }
+                    None => ok = false,
+                }
+            }
+            // Electron gun: sum (I+ - I-) - I_g = 0.
+            if ok && net >= 0.0 && net <= gun.current_max_a() && gun.can_emit(vc) {
+                let cost = cost + config.gun_weight * net * net;
+                if best.is_none_or(|b| cost < b) {
+                    best = Some(cost);
+                }
+            }
+        }
+    }
+    best
+}
+
+/// Brute-force least residual for the demo configuration with `I_env = 0`. For `V_c >=
+/// 0` the thrust the six axes can give is exactly the box `|F_i| <= I_max c+(V_c)` (the
+/// boosted polarity everywhere, the gun taking the net current; the slowed polarity only
+/// costs current), and for `V_c < 0` it lies inside the box of `|V_c|` (a thruster gives at
+/// most `I_max c-(V_c) = I_max c+(|V_c|)`), with the same Coulomb segment: so the least
+/// residual over `V_c >= 0` is the least residual. Grid over `V_c` and `V_t`; returns the
+/// least residual (N) and a bound on the grid's error (N).
+fn brute_force_residual(config: &AllocatorConfig, demand: &Demand, n: usize) -> (f64, f64) {
+    let t = &config.thrusters.as_slice()[0];
+    let (vc_max, vt_max) = (config.chaser_voltage_max_v, config.target_voltage_max_v);
+    let mut best = f64::INFINITY;
+    for i in 0..n {
+        let vc = vc_max * i as f64 / (n - 1) as f64;
+        let half = t.current_max_a()
+            * t.thrust_coefficient_n_per_a(Polarity::Positive, vc)
+                .unwrap();
+        for k in 0..n {
+            let vt = vt_max * (2.0 * k as f64 / (n - 1) as f64 - 1.0);
+            let coulomb = config
+                .coulomb
+                .force(&demand.target_from_chaser_rtn_m, &Vector3::zeros(), vt, vc)
+                .unwrap()
+                .on_chaser_eci_n;
+            let rest = demand.force_rtn_n - coulomb;
+            let outside = rest.map(|f| (f.abs() - half).max(0.0));
+            best = best.min(outside.norm());
+        }
+    }
+    // The residual is 1-Lipschitz in the achievable force, which moves with V_c by at
+    // most sqrt(3) I_max dc+/dV + beta V_t,max per volt and with V_t by beta V_c,max.
+    let d = demand.target_from_chaser_rtn_m.norm();
+    let beta = config.coulomb.force_coefficient_n_per_v2(d).unwrap();
+    let c0 = t
+        .thrust_coefficient_n_per_a(Polarity::Positive, 0.0)
+        .unwrap();
+    let dc_dv = c0 / (2.0 * t.v_th_v());
+    let (dvc, dvt) = (vc_max / (n - 1) as f64, 2.0 * vt_max / (n - 1) as f64);
+    let grid_error =
+        (3f64.sqrt() * t.current_max_a() * dc_dv + beta * vt_max) * dvc + beta * vc_max * dvt;
+    (best, grid_error)
+}
+
+/// The allocators to compare with the brute force: the active-set one, and clarabel
+/// when the feature is on.
+fn allocators(config: AllocatorConfig) -> Vec<(&'static str, Box<dyn Allocator + Send>)> {
+    let mut list: Vec<(&'static str, Box<dyn Allocator + Send>)> = vec![(
+        "active-set",
+        Box::new(ActiveSetAllocator::try_new(config).unwrap()),
+    )];
+    #[cfg(feature = "clarabel")]
+    list.push((
+        "clarabel",
+        Box::new(cdock_core::allocation::ClarabelAllocator::try_new(config).unwrap()),
+    ));
+    list
+}
+
+/// What an allocator is held to against a brute force that evaluates exact feasible
+/// points: relative slack and an absolute floor (objective / I_max^2). The active-set
+/// allocator solves each QP exactly; clarabel to its tolerances (1e-8, scaled).
+fn accuracy(name: &str) -> (f64, f64) {
+    if name == "active-set" {
+        (1e-9, 1e-15)
+    } else {
+        (1e-6, 1e-7)
+    }
+}
+
+/// Brute-force case: the demo configuration at a random distance and direction, with a
+/// demand of the given size relative to the thrust box at `V_c,max` (`infeasible`: to
+/// the largest force the thrusters and the Coulomb force could give together).
+fn brute_case(
+    rng: &mut ChaCha8Rng,
+    size: core::ops::Range<f64>,
+    infeasible: bool,
+) -> (AllocatorConfig, Demand) {
+    let config = demo_config();
+    let distance_m = rng.random_range(2.5..100.0);
+    let box_n = I_MAX_A * c_of(V_TH_V + V_MAX_V, Q_OVER_M);
+    let reach_n = if infeasible {
+        3f64.sqrt() * box_n + V_MAX_V * V_MAX_V / (K_C * distance_m * distance_m)
+    } else {
+        box_n
+    };
+    let demand = Demand::new(
+        unit(rng) * rng.random_range(size) * reach_n,
+        unit(rng) * distance_m,
+    );
+    (config, demand)
+}
+
+/// 200 feasible cases: neither allocator is ever above the brute-force grid optimum.
+#[test]
+fn allocators_beat_the_brute_force_grid() {
+    use rayon::prelude::*;
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let cases: Vec<_> = (0..200)
+        .map(|_| brute_case(&mut rng, 0.0..1.0, false))
+        .collect();
+    let gaps: Vec<f64> = cases
+        .par_iter()
+        .flat_map(|(config, demand)| {
+            let Some(brute) = brute_force_objective(config, demand, 161) else {
+                return vec![];
+            };
+            allocators(*config)
+                .into_iter()
+                .map(|(name, mut a)| {
+                    let a = a.allocate(demand).unwrap();
+                    assert_eq!(a.status, AllocationStatus::Feasible, "{name}: {demand:?}");
+                    assert_limits(config, demand, &a, name);
+                    let (rel, floor) = accuracy(name);
+                    assert!(
+                        a.objective <= brute * (1.0 + rel) + floor * I_MAX_A * I_MAX_A,
+                        "{name}: objective {} above the brute-force {brute} ({demand:?})",
+                        a.objective
+                    );
+                    (brute - a.objective) / brute.max(1e-300)
+                })
+                .collect()
+        })
+        .collect();
+    assert!(
+        gaps.len() >= 200,
+        "too few feasible brute-force cases: {}",
+        gaps.len()
+    );
+    let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
+    let max = gaps.iter().copied().fold(0.0, f64::max);
+    eprintln!(
+        "brute force: {} comparisons, allocators below the grid optimum by {mean:.2e} on \
+         average, {max:.2e} at most (relative)",
+        gaps.len()
+    );
+}
+
+/// 100 infeasible cases (demands beyond what thrust and Coulomb force could give
+/// together): status Infeasible,
+/// limits respected, and the residual equals the brute-force least residual within the
+/// grid's error (and is never above it).
+#[test]
+fn infeasible_demands_meet_the_brute_force_least_residual() {
+    use rayon::prelude::*;
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    let cases: Vec<_> = (0..100)
+        .map(|_| brute_case(&mut rng, 1.05..3.0, true))
+        .collect();
+    let worst = cases
+        .par_iter()
+        .map(|(config, demand)| {
+            let (brute, grid_error) = brute_force_residual(config, demand, 201);
+            let mut worst: f64 = 0.0;
+            for (name, mut a) in allocators(*config) {
+                let a = a.allocate(demand).unwrap();
+                assert_limits(config, demand, &a, name);
+                assert_balance(config, demand, &a, name);
+                let AllocationStatus::Infeasible { residual_n } = a.status else {
+                    panic!("{name}: {demand:?} reported feasible");
+                };
+                let (rel, _) = accuracy(name);
+                assert!(
+                    residual_n <= brute * (1.0 + rel),
+                    "{name}: residual {residual_n} N above the brute force {brute} N"
+                );
+                assert!(
+                    brute - residual_n <= grid_error,
+                    "{name}: residual {residual_n} N below the brute force {brute} N by more \
+                     than its grid error {grid_error} N"
+                );
+                worst = worst.max((brute - residual_n) / grid_error);
+            }
+            worst
+        })
+        .reduce(|| 0.0, f64::max);
+    eprintln!("infeasible: brute force - allocators <= {worst:.2e} grid errors");
+}
+
+/// A demand far along +R with the target on V-bar: only the +R thruster can push along
+/// R, at most `I_max c+(V_c,max)`, and the Coulomb force is normal to R; so the residual
+/// is `F_R - I_max c+(20 kV)`, exactly.
+#[test]
+fn infeasible_radial_demand_has_the_exact_residual() {
+    let config = demo_config();
+    let demand = Demand::new(Vector3::new(1e-2, 0.0, 0.0), Vector3::new(0.0, 10.0, 0.0));
+    let expected = 1e-2 - I_MAX_A * c_of(V_TH_V + V_MAX_V, Q_OVER_M);
+    for (name, mut a) in allocators(config) {
+        let a = a.allocate(&demand).unwrap();
+        assert_limits(&config, &demand, &a, name);
+        match a.status {
+            AllocationStatus::Infeasible { residual_n } => assert!(
+                (residual_n - expected).abs() <= 1e-9 * expected,
+                "{name}: residual {residual_n} N, expected {expected} N"
+            ),
+            AllocationStatus::Feasible => panic!("{name}: reported feasible"),
+        }
+        assert!((a.chaser_potential_v - V_MAX_V).abs() < 1e-9, "{name}");
+        assert!(
+            (a.thruster_currents()[0].positive_a - I_MAX_A).abs() < 1e-12,
+            "{name}"
+        );
+    }
+}
+
+/// Eq 71 by hand: `V_c = V_c,lim` (both the Coulomb interval and `c` grow with `|V_c|`),
+/// `P = V_t V_c = clamp(u . F / beta, +-V_c V_t,max)`, `|I_i| = (F_i - beta u_i P) /
+/// (chi_i c)` with `c = sqrt(2 (V_th + V_c)/(q/m))`, thruster `chi_i` of axis `i`,
+/// positive ions; no charge balance.
+#[test]
+fn simplified_allocator_reproduces_eq_71() {
+    // (gun, demand N, target position m)
+    let cases = [
+        (
+            true,
+            Vector3::new(2e-5, -1e-4, 3e-5),
+            Vector3::new(0.0, 10.0, 0.0),
+        ),
+        (
+            true,
+            Vector3::new(2e-5, -5e-4, 3e-5),
+            Vector3::new(0.0, 10.0, 0.0),
+        ),
+        (
+            true,
+            Vector3::new(-4e-5, 1e-5, 2e-5),
+            Vector3::new(3.0, -4.0, 12.0),
+        ),
+        (
+            false,
+            Vector3::new(1e-5, -1e-5, 5e-6),
+            Vector3::new(0.0, 10.0, 0.0),
+        ),
+    ];
+    for (gun, force, target) in cases {
+        let mut config = demo_config();
+        if !gun {
+            config.gun = None;
+        }
+        let mut allocator = SimplifiedAllocator::try_new(config).unwrap();
+        let demand = Demand::new(force, target);
+        let a = allocator.allocate(&demand).unwrap();
+        // By hand.
+        let vc = if gun { V_MAX_V } else { V_TH_V };
+        let d = target.norm();
+        let u = -target / d;
+        let beta = 1.0 * 1.0 / (K_C * d * d);
+        let p_max = vc * V_MAX_V;
+        let p = (u.dot(&force) / beta).clamp(-p_max, p_max);
+        let c = (2.0 * (V_TH_V + vc) / Q_OVER_M).sqrt();
+        assert!(
+            (a.chaser_potential_v - vc).abs() < 1e-9,
+            "V_c {}",
+            a.chaser_potential_v
+        );
+        assert!((a.target_potential_v - p / vc).abs() < 1e-9 * V_MAX_V);
+        assert_eq!(a.gun_current_a, 0.0);
+        for axis in 0..3 {
+            let rest = force[axis] - beta * u[axis] * p;
+            let chi = if rest >= 0.0 { 1.0 } else { -1.0 };
+            let magnitude = rest / (chi * c);
+            let on = 2 * axis + usize::from(chi < 0.0);
+            let off = 2 * axis + usize::from(chi > 0.0);
+            let got = a.thruster_currents()[on];
+            assert!(
+                (got.positive_a - magnitude).abs() <= 1e-12 * magnitude.max(1e-9),
+                "axis {axis}: {} vs eq 71 {magnitude}",
+                got.positive_a
+            );
+            assert_eq!(got.negative_a, 0.0);
+            assert_eq!(a.thruster_currents()[off].positive_a, 0.0);
+        }
+        // The force is met (within the limits), and the charge balance is not enforced.
+        assert_eq!(a.status, AllocationStatus::Feasible);
+        assert!(a.force_residual_rtn_n.norm() <= 1e-12 * force.norm());
+        let net: f64 = a
+            .thruster_currents()
+            .iter()
+            .map(|i| i.positive_a - i.negative_a)
+            .sum();
+        assert!((a.charge_balance_residual_a - net).abs() < 1e-18);
+        assert!(net > 0.0);
+    }
+}
+
+/// With `V_c,max = V_t,max = 0` the allocation is the thrusters-only one: for `I_env = 0`
+/// each axis's force comes from its thruster alone, split equally between the polarities
+/// (`c+ = c-`), `I+ = I- = |F_i| / (2 c0)`; Coulomb force zero, gun idle.
+#[test]
+fn zero_voltage_limits_give_the_thrusters_only_allocation() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let c0 = c_of(V_TH_V, Q_OVER_M);
+    for gun in [false, true] {
+        let mut config = demo_config();
+        config.chaser_voltage_max_v = 0.0;
+        config.target_voltage_max_v = 0.0;
+        if !gun {
+            config.gun = None;
+        }
+        for _ in 0..100 {
+            let force = unit(&mut rng) * rng.random_range(0.0..0.9) * I_MAX_A * c0;
+            let demand = Demand::new(force, unit(&mut rng) * rng.random_range(2.5..100.0));
+            let expected: f64 = force
+                .iter()
+                .map(|f| 2.0 * (f.abs() / (2.0 * c0)).powi(2))
+                .sum();
+            for (name, mut a) in allocators(config) {
+                let a = a.allocate(&demand).unwrap();
+                assert_eq!(a.status, AllocationStatus::Feasible, "{name}");
+                assert_eq!(a.chaser_potential_v, 0.0);
+                assert_eq!(a.target_potential_v, 0.0);
+                assert_eq!(a.coulomb_force_rtn_n, Vector3::zeros());
+                let (rel, floor) = accuracy(name);
+                assert!(
+                    (a.objective - expected).abs() <= rel * expected + floor * I_MAX_A * I_MAX_A,
+                    "{name}: objective {} vs {expected}",
+                    a.objective
+                );
+                if name != "active-set" {
+                    // Clarabel's currents carry its tolerance; its objective is checked.
+                    continue;
+                }
+                assert!(
+                    a.gun_current_a <= 1e-12 * I_MAX_A,
+                    "I_g {}",
+                    a.gun_current_a
+                );
+                for axis in 0..3 {
+                    let f = force[axis];
+                    let half = f.abs() / (2.0 * c0);
+                    let on = 2 * axis + usize::from(f < 0.0);
+                    for (j, i) in a
+                        .thruster_currents()
+                        .iter()
+                        .enumerate()
+                        .skip(2 * axis)
+                        .take(2)
+                    {
+                        let want = if j == on { half } else { 0.0 };
+                        for got in [i.positive_a, i.negative_a] {
+                            assert!(
+                                (got - want).abs() <= 1e-12 * I_MAX_A,
+                                "thruster {j}: {got} A vs {want} A"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The two-sphere model (c): the force the allocation reports, recomputed from the
+/// model's charges at the chosen potentials, meets the demand to 1e-9 relative, at
+/// close range (2.5 to 10 m centre distance) where it differs most from point charges.
+#[test]
+fn two_sphere_model_meets_the_force() {
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let mut config = demo_config();
+    config.coulomb = interaction(CoulombModel::TwoSphere);
+    let mut allocator = ActiveSetAllocator::try_new(config).unwrap();
+    let mut feasible = 0;
+    let mut worst: f64 = 0.0;
+    for _ in 0..300 {
+        let d = rng.random_range(2.5..10.0);
+        let target = unit(&mut rng) * d;
+        // Along u up to most of the Coulomb force, across it within the thrust.
+        let u = -target / d;
+        let coulomb_max = V_MAX_V * V_MAX_V / (K_C * d * d);
+        let box_n = I_MAX_A * c_of(V_TH_V + V_MAX_V, Q_OVER_M);
+        let force = u * rng.random_range(-0.8..0.8) * coulomb_max
+            + unit(&mut rng) * rng.random_range(0.0..0.8) * box_n;
+        let mut demand = Demand::new(force, target);
+        if rng.random_range(0.0..1.0) < 0.3 {
+            demand.max_potential_difference_v = Some(rng.random_range(0.0..V_MAX_V));
+        }
+        let a = allocator.allocate(&demand).unwrap();
+        assert_limits(&config, &demand, &a, "two-sphere");
+        assert_balance(&config, &demand, &a, "two-sphere");
+        if a.status == AllocationStatus::Feasible {
+            feasible += 1;
+            let (q_t, q_c) = config
+                .coulomb
+                .charges_c(d, a.target_potential_v, a.chaser_potential_v)
+                .unwrap();
+            let coulomb = -target / d * (K_C * q_t * q_c / (d * d));
+            let error = (coulomb - a.coulomb_force_rtn_n).norm();
+            let balance = (force - coulomb - a.thrust_force_rtn_n).norm();
+            let scale = force.norm() + coulomb.norm() + a.thrust_force_rtn_n.norm();
+            worst = worst.max(balance / scale);
+            assert!(
+                error <= 1e-12 * coulomb.norm().max(1e-300) + 1e-300,
+                "{error}"
+            );
+            assert!(
+                balance <= 1e-9 * scale,
+                "force balance {balance} N of {scale} N"
+            );
+        }
+    }
+    assert!(feasible > 150, "only {feasible} feasible two-sphere cases");
+    eprintln!("two-sphere: {feasible} feasible, worst force balance {worst:.2e} relative");
+}
+
+/// Bad configurations and demands give typed errors.
+#[test]
+fn bad_configuration_and_demands_are_typed_errors() {
+    use cdock_core::Error;
+    assert!(matches!(
+        ThrusterLayout::try_new(&[]),
+        Err(AllocationError::ThrusterCount { count: 0, .. })
+    ));
+    let many = [Electrospray::six_axis(I_MAX_A, V_TH_V, Q_OVER_M).unwrap()[0]; 13];
+    assert!(matches!(
+        ThrusterLayout::try_new(&many),
+        Err(AllocationError::ThrusterCount { count: 13, .. })
+    ));
+    assert!(Electrospray::try_new(Vector3::x(), 0.0, V_TH_V, Q_OVER_M).is_err());
+    assert!(ChargeGun::try_new(GunKind::Electron, GUN_ENERGY_EV, -1.0).is_err());
+
+    let bad = |edit: fn(&mut AllocatorConfig)| {
+        let mut c = demo_config();
+        edit(&mut c);
+        ActiveSetAllocator::try_new(c).err()
+    };
+    for (edit, name) in [
+        (
+            (|c| c.chaser_voltage_max_v = -1.0) as fn(&mut AllocatorConfig),
+            "V_c,max",
+        ),
+        (|c| c.target_voltage_max_v = f64::NAN, "V_t,max"),
+        (|c| c.gun_weight = 0.0, "gun weight w_g"),
+        (|c| c.search.grid_points = 2, "search grid points"),
+        (|c| c.search.tolerance_v = 0.0, "search tolerance"),
+    ] {
+        match bad(edit) {
+            Some(AllocationError::BadParameter { name: got, .. }) => assert_eq!(got, name),
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+
+    let mut allocator = ActiveSetAllocator::try_new(demo_config()).unwrap();
+    let good = Demand::new(Vector3::new(1e-5, 0.0, 0.0), Vector3::new(0.0, 10.0, 0.0));
+    let mut nan = good;
+    nan.force_rtn_n.y = f64::NAN;
+    assert!(matches!(
+        allocator.allocate(&nan),
+        Err(AllocationError::NonFinite(_))
+    ));
+    let mut touching = good;
+    touching.target_from_chaser_rtn_m = Vector3::new(0.0, 1.5, 0.0);
+    assert!(matches!(
+        allocator.allocate(&touching),
+        Err(AllocationError::Coulomb(
+            CoulombError::IntersectingSpheres { .. }
+        ))
+    ));
+    let mut negative = good;
+    negative.max_potential_difference_v = Some(-1.0);
+    assert!(matches!(
+        allocator.allocate(&negative),
+        Err(AllocationError::BadParameter { .. })
+    ));
+    // 1 A from the environment: far beyond what 3 mA of emitters can shed.
+    let mut flooded = good;
+    flooded.environment_current_a = 1.0;
+    let err = allocator.allocate(&flooded).unwrap_err();
+    assert!(matches!(
+        err,
+        AllocationError::ChargeBalanceInfeasible { .. }
+    ));
+    assert!(matches!(Error::from(err), Error::Allocation(_)));
+
+    // The simplified allocator: six-axis layout and a bilinear model only.
+    let mut four = demo_config();
+    four.thrusters =
+        ThrusterLayout::try_new(&Electrospray::six_axis(I_MAX_A, V_TH_V, Q_OVER_M).unwrap()[..4])
+            .unwrap();
+    assert!(matches!(
+        SimplifiedAllocator::try_new(four),
+        Err(AllocationError::NotSixAxis { index: 4 })
+    ));
+    let mut two_sphere = demo_config();
+    two_sphere.coulomb = interaction(CoulombModel::TwoSphere);
+    assert!(matches!(
+        SimplifiedAllocator::try_new(two_sphere),
+        Err(AllocationError::Coulomb(CoulombError::NotBilinear))
+    ));
 }
