@@ -29,7 +29,7 @@
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::problem::{NX, Setup, VcProblem};
-use super::search::search;
+use super::search::{at_potential, search};
 use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
 
 /// Most QP variables: the currents and the Coulomb force.
@@ -588,6 +588,13 @@ impl Allocator for ActiveSetAllocator {
         let setup = Setup::new(&config, demand)?;
         let qp = &mut self.qp;
         search(&setup, |vc| Self::solve_at(qp, &setup, vc))
+    }
+
+    fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
+        let config = self.config;
+        let setup = Setup::new(&config, demand)?;
+        let qp = &mut self.qp;
+        at_potential(&setup, vc, |v| Self::solve_at(qp, &setup, v))
     }
 
     fn config(&self) -> &AllocatorConfig {

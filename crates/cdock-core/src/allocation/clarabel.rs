@@ -19,10 +19,12 @@
 //!    is then a thin cap of the achievable set).
 //!
 //! The interior point's equality residuals (about its tolerance) are removed by a
-//! least-norm correction of the interior variables (`VcProblem::polish`).
+//! least-norm correction of the interior variables (`VcProblem::polish`); where nothing
+//! free is left to close the force balance (a just-reachable demand), the allocation is
+//! reported infeasible with the residual that remains.
 //!
-//! No solution is used unless clarabel reports it `Solved`: a failed step 2a is an
-//! error; step 1 proving infeasibility, or stalling (a marginally reachable force can
+//! No solution is used unless clarabel reports it `Solved`: steps 2a and 2b both failing
+//! is an error (either alone stands in for the other); step 1 proving infeasibility, or stalling (a marginally reachable force can
 //! end in `NumericalError` or `MaxIterations`), hands over to step 2, which is strictly
 //! feasible and decides (met when `t* <= 1e-9`, scaled); a failed refinement 2b leaves
 //! the 2a solution.
@@ -34,7 +36,7 @@ use ::clarabel::solver::{
 use nalgebra::{SVector, Vector3};
 
 use super::problem::{NX, Setup, VcProblem};
-use super::search::search;
+use super::search::{at_potential, search};
 use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
 
 /// Weight `lambda` of the residual norm in the refinement step (scaled units).
@@ -44,6 +46,9 @@ const RESIDUAL_WEIGHT: f64 = 1e4;
 const RESIDUAL_SLACK: f64 = 1e-7;
 /// ...plus this (scaled units).
 const RESIDUAL_FLOOR: f64 = 1e-12;
+/// A solution of step 1 counts as meeting the force only if the polish brings the force
+/// residual below this (scaled units).
+const POLISHED_TOLERANCE: f64 = 1e-12;
 /// When step 1 stalls (rather than proving infeasibility), the force counts as met if
 /// the least residual is below this (scaled units); the polish then closes it.
 const MET_TOLERANCE: f64 = 1e-9;
@@ -142,25 +147,26 @@ impl ClarabelAllocator {
         if let Some(t) = unit_t.last_mut() {
             *t = 1.0;
         }
-        let (status, least) =
+        let (least_status, least) =
             self.run(&vec![0.0; nz + 1], &unit_t, &zero, &bounds_t, Some(&cone))?;
-        if status != SolverStatus::Solved {
-            return Err(failure(status));
-        }
         let t_least = least.last().copied().unwrap_or(0.0);
-        // Step 2b: min cost + lambda t, kept if it is solved and as close.
+        // Step 2b: min cost + lambda t, kept if it is solved and as close (or if 2a
+        // failed: it is a least-residual formulation of its own).
         let mut cost_p_t = cost_p;
         cost_p_t.push(0.0);
         let mut cost_q_t = cost_q;
         cost_q_t.push(RESIDUAL_WEIGHT);
         let (status, refined) = self.run(&cost_p_t, &cost_q_t, &zero, &bounds_t, Some(&cone))?;
         let t_refined = refined.last().copied().unwrap_or(f64::INFINITY);
-        let z = if status == SolverStatus::Solved
-            && t_refined <= t_least * (1.0 + RESIDUAL_SLACK) + RESIDUAL_FLOOR
-        {
-            refined
-        } else {
-            least
+        let (z, t_least) = match (least_status, status) {
+            (SolverStatus::Solved, SolverStatus::Solved)
+                if t_refined <= t_least * (1.0 + RESIDUAL_SLACK) + RESIDUAL_FLOOR =>
+            {
+                (refined, t_least)
+            }
+            (SolverStatus::Solved, _) => (least, t_least),
+            (_, SolverStatus::Solved) => (refined, t_refined),
+            (failed, _) => return Err(failure(failed)),
         };
         let met = !proved_infeasible && t_least <= MET_TOLERANCE;
         layout.allocation(&p, setup, &z, met).map(Some)
@@ -327,6 +333,10 @@ impl Layout {
         // The interior point leaves equality residuals of about its tolerance (1e-8
         // scaled, i.e. ~1e-12 A in the charge balance): remove them.
         p.polish(&mut x, &mut coulomb, met);
+        // A marginal force (a thruster at its limit and the Coulomb force at its bound)
+        // can leave the tolerance's residual with nothing free to close it: then it was
+        // not met, and the status says so.
+        let met = met && p.force_residual(&x, coulomb) <= POLISHED_TOLERANCE;
         p.allocation(setup, &x, coulomb, met)
     }
 }
@@ -356,6 +366,11 @@ impl Allocator for ClarabelAllocator {
     fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
         let setup = Setup::new(&self.config, demand)?;
         search(&setup, |vc| self.solve_at(&setup, vc))
+    }
+
+    fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
+        let setup = Setup::new(&self.config, demand)?;
+        at_potential(&setup, vc, |v| self.solve_at(&setup, v))
     }
 
     fn config(&self) -> &AllocatorConfig {

@@ -498,6 +498,20 @@ pub trait Allocator {
     /// An unreachable force is not an error: it gives [`AllocationStatus::Infeasible`].
     fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError>;
 
+    /// The allocation at a commanded chaser potential (V, within
+    /// `[-V_c,lim, V_c,lim]`): the fixed-`V_c` solve alone, without the search (e.g. to
+    /// hold the potential, or to compare fixed-`V_c` solvers).
+    ///
+    /// # Errors
+    /// As [`Allocator::allocate`]; [`AllocationError::BadParameter`] for a potential
+    /// outside the limit, [`AllocationError::ChargeBalanceInfeasible`] where the charge
+    /// cannot be balanced at it.
+    fn allocate_at(
+        &mut self,
+        demand: &Demand,
+        chaser_potential_v: f64,
+    ) -> Result<Allocation, AllocationError>;
+
     /// The validated configuration.
     fn config(&self) -> &AllocatorConfig;
 }

@@ -484,6 +484,12 @@ impl VcProblem {
         self.charge_target >= lo - slack && self.charge_target <= hi + slack
     }
 
+    /// `|T x + u f_c - F|`, scaled units.
+    pub fn force_residual(&self, x: &SVector<f64, NX>, coulomb: f64) -> f64 {
+        let n = self.n;
+        (self.thrust.columns(0, n) * x.rows(0, n) + self.u * coulomb - self.force).norm()
+    }
+
     /// Moves a solution into the bounds, then removes what is left of the equality
     /// residuals (the charge balance and, when `force_rows`, the force balance) by the
     /// least-norm change of the

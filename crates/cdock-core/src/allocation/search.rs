@@ -178,6 +178,31 @@ pub(crate) fn search(
         })
 }
 
+/// The allocation at a commanded chaser potential `vc` (V): no search, one fixed-`V_c`
+/// solve.
+///
+/// # Errors
+/// [`AllocationError::BadParameter`] for `vc` outside `[-V_c,lim, V_c,lim]`;
+/// [`AllocationError::ChargeBalanceInfeasible`] where the charge cannot be balanced at
+/// `vc`; errors of `solve`.
+pub(crate) fn at_potential(
+    setup: &Setup<'_>,
+    vc: f64,
+    mut solve: impl FnMut(f64) -> Result<Option<Allocation>, AllocationError>,
+) -> Result<Allocation, AllocationError> {
+    let limit = setup.vc_limit_v;
+    super::check_param(
+        "commanded V_c",
+        vc,
+        "V",
+        "within [-V_c,lim, V_c,lim]",
+        |v| v.abs() <= limit,
+    )?;
+    solve(vc)?.ok_or(AllocationError::ChargeBalanceInfeasible {
+        environment_current_a: setup.demand.environment_current_a,
+    })
+}
+
 /// Golden-section search of `[a, b]` (V) down to `tolerance` (V), updating `best`.
 fn golden(
     solve: &mut Solve<'_>,

@@ -23,7 +23,7 @@
 use nalgebra::Vector3;
 
 use super::problem::Setup;
-use super::search::search;
+use super::search::{at_potential, search};
 use super::{
     Allocation, AllocationError, Allocator, AllocatorConfig, Demand, MAX_THRUSTERS,
     ThrusterCurrents,
@@ -183,6 +183,15 @@ impl Allocator for SimplifiedAllocator {
             .coulomb
             .force_coefficient_n_per_v2(demand.target_from_chaser_rtn_m.norm())?;
         search(&setup, |vc| self.solve_at(&setup, beta, vc).map(Some))
+    }
+
+    fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
+        let setup = Setup::new(&self.config, demand)?;
+        let beta = self
+            .config
+            .coulomb
+            .force_coefficient_n_per_v2(demand.target_from_chaser_rtn_m.norm())?;
+        at_potential(&setup, vc, |v| self.solve_at(&setup, beta, v).map(Some))
     }
 
     fn config(&self) -> &AllocatorConfig {
