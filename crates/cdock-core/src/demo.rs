@@ -7,17 +7,21 @@ use core::f64::consts::PI;
 use nalgebra::Vector3;
 
 use crate::Error;
+use crate::allocation::{AllocatorConfig, ThrusterLayout};
 use crate::constants::MU_EARTH_M3_S2;
 use crate::control::{
     ActuatorLimit, Approach, ControlError, DockingGeometry, Ptsmc, PtsmcParams, Reference,
 };
+use crate::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
 use crate::integrate::{AbsTol, AdaptiveSettings};
 use crate::orbit::frames::{RelativeState, chaser_from_lvlh};
 use crate::orbit::{ClassicalElements, Mee};
 use crate::perturbation::{J2Gravity, PerturbationSet};
-use crate::sim::{Actuation, DockingTolerance, STATE_DIM, SimConfig, Staging};
+use crate::sim::{
+    Actuation, Allocated, AllocatorKind, DockingTolerance, STATE_DIM, SimConfig, Staging,
+};
 use crate::staging::{SeparationDirection, StageSchedule};
-use crate::thruster::{Electrospray, Polarity};
+use crate::thruster::{ChargeGun, Electrospray, GunKind, Polarity};
 
 /// Initial chaser offset from the target, m, target LVLH (50 m behind on V-bar).
 pub const DEMO_OFFSET_LVLH_M: [f64; 3] = [0.0, -50.0, 0.0];
@@ -42,7 +46,61 @@ pub struct Demo {
     pub limit: ActuatorLimit,
 }
 
+/// Centre distance, m, inside which the demo brings the potentials together.
+pub const DEMO_FINAL_DISTANCE_M: f64 = 5.0;
+/// Potential difference, V, above which a contact in the demo counts as arcing.
+pub const DEMO_ARCING_LIMIT_V: f64 = 100.0;
+
+/// The actuation of MODEL.md section 12: six bipolar thrusters (+-R, +-T, +-N,
+/// `I_max = 0.5 mA`, `V_th = 1.5 kV`, `q/m = 5e5 C/kg`), both potentials limited to
+/// `voltage_max_v` (V; 20 kV in the demo, 0 for thrusters only), a 30 keV, 3 mA electron
+/// gun on the chaser, Debye-shielded Coulomb force (`lambda_D = 200 m`) for plan and
+/// truth, potentials brought together (`|V_t - V_c| = 0`) inside 5 m, the no_std
+/// active-set allocator.
+///
+/// # Errors
+/// [`Error::Allocation`] / [`Error::Coulomb`] / [`Error::Thruster`] for a negative or
+/// non-finite `voltage_max_v`.
+pub fn demo_actuation(voltage_max_v: f64) -> Result<Allocated, Error> {
+    let thrusters = Electrospray::six_axis(0.5e-3, 1_500.0, 5e5)?;
+    let spheres = SpherePair::try_new(1.0, 1.0)?;
+    let coulomb = CoulombInteraction::try_new(
+        spheres,
+        CoulombModel::DebyeShielded {
+            debye_length_m: 200.0,
+        },
+    )?;
+    let mut config = AllocatorConfig::new(
+        ThrusterLayout::try_new(&thrusters)?,
+        coulomb,
+        voltage_max_v,
+        voltage_max_v,
+    );
+    config.gun = Some(ChargeGun::try_new(GunKind::Electron, 30e3, 3e-3)?);
+    config.validate()?;
+    Ok(Allocated {
+        kind: AllocatorKind::ActiveSet,
+        config,
+        truth_coulomb: coulomb,
+        final_distance_m: DEMO_FINAL_DISTANCE_M,
+        safe_potential_difference_v: 0.0,
+        arcing_limit_v: DEMO_ARCING_LIMIT_V,
+        environment_current_a: 0.0,
+    })
+}
+
 impl Demo {
+    /// The demo with allocated actuation [`demo_actuation`]`(voltage_max_v)`: run it with
+    /// `controller(false)`, the allocator is the limit.
+    ///
+    /// # Errors
+    /// As [`demo_actuation`].
+    pub fn allocated(&self, voltage_max_v: f64) -> Result<Self, Error> {
+        let mut d = self.clone();
+        d.config.actuation = Actuation::Allocated(demo_actuation(voltage_max_v)?);
+        Ok(d)
+    }
+
     /// The PTSMC controller of the demo, with or without the actuator limit.
     ///
     /// # Errors
@@ -120,6 +178,7 @@ pub fn demo() -> Result<Demo, Error> {
         },
         record_every: 60,
         actuation: Actuation::Ideal,
+        stop_on_saturation: false,
     };
     Ok(Demo {
         config,

@@ -35,6 +35,8 @@ pub fn outcome_name(o: Outcome) -> &'static str {
         Outcome::Collision => "collision",
         Outcome::SoftContact => "soft_contact",
         Outcome::Timeout => "timeout",
+        Outcome::Arcing => "arcing",
+        Outcome::StoppedSaturated => "stopped_saturated",
     }
 }
 

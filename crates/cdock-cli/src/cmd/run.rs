@@ -121,6 +121,14 @@ fn print_summary(f: &SummaryFile, result: &SimResult, out: &ResultsDir, written:
         Outcome::Docked => format!("docked at {}", time_text(s.end_time_s)),
         Outcome::Collision => format!("COLLISION at {}", time_text(s.end_time_s)),
         Outcome::SoftContact => format!("soft contact (not docked) at {}", time_text(s.end_time_s)),
+        Outcome::Arcing => format!(
+            "ARCING: docked or touched at {} with the potentials apart",
+            time_text(s.end_time_s)
+        ),
+        Outcome::StoppedSaturated => format!(
+            "stopped at the first saturated step, {}",
+            time_text(s.end_time_s)
+        ),
         Outcome::Timeout => format!(
             "not docked by the end of the run, {} (distance to the docking point {:.3} m)",
             time_text(s.end_time_s),

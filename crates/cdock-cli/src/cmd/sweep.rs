@@ -41,6 +41,8 @@ fn outcome_name(o: Outcome) -> &'static str {
         Outcome::Collision => "collision",
         Outcome::SoftContact => "soft_contact",
         Outcome::Timeout => "timeout",
+        Outcome::Arcing => "arcing",
+        Outcome::StoppedSaturated => "stopped_saturated",
     }
 }
 
@@ -245,6 +247,8 @@ struct Outcomes {
     timeout: usize,
     collision: usize,
     soft_contact: usize,
+    arcing: usize,
+    stopped_saturated: usize,
     invalid: usize,
     failed: usize,
 }
@@ -310,6 +314,8 @@ fn stats(sweep: &Sweep, results: &[CaseResult]) -> Stats {
                     Outcome::Timeout => o.timeout += 1,
                     Outcome::Collision => o.collision += 1,
                     Outcome::SoftContact => o.soft_contact += 1,
+                    Outcome::Arcing => o.arcing += 1,
+                    Outcome::StoppedSaturated => o.stopped_saturated += 1,
                 }
             }
             CaseResult::Invalid(_) => o.invalid += 1,

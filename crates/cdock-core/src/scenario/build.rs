@@ -216,6 +216,7 @@ impl Scenario {
             integrator: integrator(&sim.integrator)?,
             record_every: sim.record_every,
             actuation: Actuation::Ideal,
+            stop_on_saturation: false,
         };
         config.validate().map_err(|e| {
             let path = match e {

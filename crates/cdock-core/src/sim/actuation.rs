@@ -3,12 +3,12 @@
 //! feels exactly the allocated Coulomb force (through the truth force model) plus the
 //! allocated thrust, and the propellant flow lowers its mass.
 
+#[cfg(feature = "clarabel")]
+use crate::allocation::ClarabelAllocator;
 use crate::allocation::{
     ActiveSetAllocator, Allocation, AllocationError, Allocator, AllocatorConfig,
     SimplifiedAllocator,
 };
-#[cfg(feature = "clarabel")]
-use crate::allocation::ClarabelAllocator;
 use crate::coulomb::CoulombInteraction;
 
 /// Which allocator turns the demanded force into voltages and currents.
@@ -66,7 +66,10 @@ pub(crate) enum AnyAllocator {
 }
 
 impl AnyAllocator {
-    pub(crate) fn try_new(kind: AllocatorKind, config: AllocatorConfig) -> Result<Self, AllocationError> {
+    pub(crate) fn try_new(
+        kind: AllocatorKind,
+        config: AllocatorConfig,
+    ) -> Result<Self, AllocationError> {
         Ok(match kind {
             AllocatorKind::ActiveSet => Self::ActiveSet(ActiveSetAllocator::try_new(config)?),
             #[cfg(feature = "clarabel")]
@@ -75,7 +78,10 @@ impl AnyAllocator {
         })
     }
 
-    pub(crate) fn allocate(&mut self, demand: &crate::allocation::Demand) -> Result<Allocation, AllocationError> {
+    pub(crate) fn allocate(
+        &mut self,
+        demand: &crate::allocation::Demand,
+    ) -> Result<Allocation, AllocationError> {
         match self {
             Self::ActiveSet(a) => a.allocate(demand),
             #[cfg(feature = "clarabel")]

@@ -9,8 +9,8 @@ use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimR
 use super::{STATE_DIM, SimConfig, SimError};
 use crate::Error;
 use crate::allocation::{Allocation, AllocationStatus, Demand, MAX_THRUSTERS};
-use crate::coulomb::CoulombInteraction;
 use crate::control::{ControlInput, ControlOutput, Controller};
+use crate::coulomb::CoulombInteraction;
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_event};
 use crate::math::wrap_pi;
 use crate::orbit::frames::{RelativeState, relative_lvlh, rtn_axes};
@@ -83,7 +83,12 @@ impl Dynamics {
                 mass_flow_kg_s,
                 t_start_s,
             } => {
-                let f = coulomb.force(&target.r_m, &chaser.r_m, target_potential_v, chaser_potential_v)?;
+                let f = coulomb.force(
+                    &target.r_m,
+                    &chaser.r_m,
+                    target_potential_v,
+                    chaser_potential_v,
+                )?;
                 let f_rtn = f.on_chaser_rtn_n(chaser)?;
                 let m = mass_kg - mass_flow_kg_s * (t_s - t_start_s);
                 if !(m > 0.0) {
@@ -162,8 +167,8 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
         None => config.chaser_mass_kg,
     };
     let mut propellant_kg = 0.0_f64;
-    let mut mass_flow = 0.0_f64;
-    let mut hold_start = 0.0_f64;
+    let mut mass_flow: f64;
+    let mut hold_start: f64;
     let propellant_at = |t_s: f64, base: f64, flow: f64, start: f64| base + flow * (t_s - start);
     let mut mass = stage_mass;
     let mut dynamics = Dynamics {
@@ -226,26 +231,27 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
     let mut t = 0.0_f64;
     let mut k = 0_u64;
 
-    let record = |t_s: f64, y: &State, step: &Step, mass_kg: f64, stage: u32| -> Result<Record, Error> {
-        let rel = relative(y, mu)?;
-        let out = &step.control;
-        Ok(Record {
-            t_s,
-            target_mee: to_array(&y.fixed_rows::<6>(0).into_owned()),
-            chaser_mee: to_array(&y.fixed_rows::<6>(6).into_owned()),
-            rho_m: to_array(&rel.position_m),
-            rho_dot_mps: to_array(&rel.velocity_mps),
-            dock_error_m: (rel.position_m - dock_point).norm(),
-            xi: to_array(&out.xi),
-            sigma: to_array(&out.sigma),
-            u_rtn_mps2: to_array(&step.applied_rtn_mps2),
-            demand_rtn_mps2: to_array(&out.demand_rtn_mps2),
-            saturated: step.saturated,
-            mass_kg,
-            stage,
-            actuator: step.actuator,
-        })
-    };
+    let record =
+        |t_s: f64, y: &State, step: &Step, mass_kg: f64, stage: u32| -> Result<Record, Error> {
+            let rel = relative(y, mu)?;
+            let out = &step.control;
+            Ok(Record {
+                t_s,
+                target_mee: to_array(&y.fixed_rows::<6>(0).into_owned()),
+                chaser_mee: to_array(&y.fixed_rows::<6>(6).into_owned()),
+                rho_m: to_array(&rel.position_m),
+                rho_dot_mps: to_array(&rel.velocity_mps),
+                dock_error_m: (rel.position_m - dock_point).norm(),
+                xi: to_array(&out.xi),
+                sigma: to_array(&out.sigma),
+                u_rtn_mps2: to_array(&step.applied_rtn_mps2),
+                demand_rtn_mps2: to_array(&out.demand_rtn_mps2),
+                saturated: step.saturated,
+                mass_kg,
+                stage,
+                actuator: step.actuator,
+            })
+        };
 
     let (outcome, t_end, y_end, last_step) = 'run: loop {
         let (target, chaser) = split(&y)?;
@@ -298,6 +304,9 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
         if k % u64::from(config.record_every) == 0 {
             records.push(record(t, &y, &step, mass, next_separation - 1)?);
         }
+        if config.stop_on_saturation && step.saturated {
+            break 'run (Outcome::StoppedSaturated, t, y, step);
+        }
 
         // Control instants are k dt exactly (no accumulated round-off).
         let segment_end = ((k + 1) as f64 * dt).min(config.duration_s);
@@ -318,9 +327,9 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
                 (None, None) => None,
             };
             if let Some((event, is_contact)) = first {
-                let arcing = step
-                    .actuator
-                    .is_some_and(|r| (r.target_potential_v - r.chaser_potential_v).abs() > arcing_limit_v);
+                let arcing = step.actuator.is_some_and(|r| {
+                    (r.target_potential_v - r.chaser_potential_v).abs() > arcing_limit_v
+                });
                 let outcome = if arcing {
                     Outcome::Arcing
                 } else if !is_contact {
@@ -340,10 +349,15 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
                 let t_sep = stepper.t_s();
                 // Mass drop and separation impulse (MODEL.md section 5).
                 let used = propellant_at(t_sep, propellant_kg, mass_flow, hold_start);
-                mass = staging.schedule.mass_after_separation_kg(next_separation, used)?;
+                mass = staging
+                    .schedule
+                    .mass_after_separation_kg(next_separation, used)?;
                 stage_mass = mass + used;
                 dynamics.chaser.set_mass_kg(mass)?;
-                if let HeldCommand::Forces { mass_kg, t_start_s, .. } = &mut dynamics.command {
+                if let HeldCommand::Forces {
+                    mass_kg, t_start_s, ..
+                } = &mut dynamics.command
+                {
                     *mass_kg = mass;
                     *t_start_s = t_sep;
                 }
@@ -384,7 +398,11 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
         hold_start = t;
         mass = stage_mass - propellant_kg;
         if !(mass > 0.0) {
-            return Err(SimError::MassExhausted { t_s: t, mass_kg: mass }.into());
+            return Err(SimError::MassExhausted {
+                t_s: t,
+                mass_kg: mass,
+            }
+            .into());
         }
         if t >= config.duration_s {
             break 'run (Outcome::Timeout, t, y, step);
@@ -393,7 +411,13 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
 
     let propellant_end = propellant_at(t_end, propellant_kg, mass_flow, hold_start);
     let mass_end = stage_mass - propellant_end;
-    records.push(record(t_end, &y_end, &last_step, mass_end, next_separation - 1)?);
+    records.push(record(
+        t_end,
+        &y_end,
+        &last_step,
+        mass_end,
+        next_separation - 1,
+    )?);
     let rel = relative(&y_end, mu)?;
     min_distance = min_distance.min(rel.position_m.norm());
     let saturated_steps = totals.saturated_steps;
@@ -441,10 +465,20 @@ struct Step {
 
 impl Step {
     fn ideal(control: ControlOutput) -> Self {
-        Self { control, applied_rtn_mps2: control.accel_rtn_mps2, saturated: control.saturated, actuator: None }
+        Self {
+            control,
+            applied_rtn_mps2: control.accel_rtn_mps2,
+            saturated: control.saturated,
+            actuator: None,
+        }
     }
 
-    fn allocated(control: ControlOutput, applied: Vector3<f64>, coulomb_rtn_n: Vector3<f64>, a: &Allocation) -> Self {
+    fn allocated(
+        control: ControlOutput,
+        applied: Vector3<f64>,
+        coulomb_rtn_n: Vector3<f64>,
+        a: &Allocation,
+    ) -> Self {
         let mut currents = [[0.0; 2]; MAX_THRUSTERS];
         for (slot, c) in currents.iter_mut().zip(a.thruster_currents()) {
             *slot = [c.positive_a, c.negative_a];
@@ -487,7 +521,9 @@ impl Totals {
     fn add_step(&mut self, step: &Step, mass_kg: f64) {
         self.control_steps += 1;
         self.saturated_steps += u64::from(step.saturated);
-        self.peak_demand_mps2 = self.peak_demand_mps2.max(step.control.demand_rtn_mps2.norm());
+        self.peak_demand_mps2 = self
+            .peak_demand_mps2
+            .max(step.control.demand_rtn_mps2.norm());
         self.mass_kg = mass_kg;
         if let Some(a) = &step.actuator {
             let total: f64 = a.thruster_currents_a.iter().map(|[p, n]| p + n).sum();
@@ -500,7 +536,8 @@ impl Totals {
     /// Coulomb force at the control instant; it changes by ~1e-6 of itself in a second).
     fn add_time(&mut self, step: &Step, dt_s: f64) {
         if let Some(a) = &step.actuator {
-            self.thruster_delta_v_mps += Vector3::from(a.thrust_force_rtn_n).norm() / self.mass_kg * dt_s;
+            self.thruster_delta_v_mps +=
+                Vector3::from(a.thrust_force_rtn_n).norm() / self.mass_kg * dt_s;
             self.coulomb_impulse_ns += Vector3::from(a.coulomb_force_rtn_n).norm() * dt_s;
         }
     }

@@ -6,6 +6,7 @@
 
 mod actuation;
 mod engine;
+pub mod horizon;
 mod record;
 
 pub use actuation::{Actuation, Allocated, AllocatorKind};
@@ -129,6 +130,9 @@ pub struct SimConfig {
     pub record_every: u32,
     /// How the command becomes force.
     pub actuation: Actuation,
+    /// End the run at the first saturated control step (for feasibility searches, where
+    /// the rest of a saturated run is of no interest). Default false.
+    pub stop_on_saturation: bool,
 }
 
 impl SimConfig {

@@ -77,6 +77,8 @@ pub enum Outcome {
     Timeout,
     /// Docked or touched with `|V_t - V_c|` above the arcing limit: the craft discharge.
     Arcing,
+    /// Stopped at the first saturated step (`SimConfig::stop_on_saturation`).
+    StoppedSaturated,
 }
 
 /// Whether the predefined-time guarantee `T1 + T2` held (MODEL.md section 9).

@@ -1,0 +1,379 @@
+//! The reference allocator (feature `clarabel`): the scaled fixed-`V_c` problem of
+//! [`super::problem`] handed to the clarabel interior-point conic solver, for any layout,
+//! inside the shared `V_c` search. The only file that touches clarabel.
+//!
+//! Variables `z = (x, f_c)` (currents in units of their maxima, Coulomb force along `u`
+//! in units of `F_s`; `f_c` is left out when it is fixed), all of order one: MODEL.md
+//! section 10 warns that the unscaled problem comes back "Solved" far from the optimum.
+//!
+//! 1. **Meet the force**: the QP `min 1/2 x^T diag(h) x + l^T x` with the force and charge
+//!    rows in a zero cone and the bounds in a non-negative cone.
+//! 2. If clarabel proves it primal infeasible: **least residual**, the SOCP `min t` with
+//!    `(t, F - T x - u f_c)` in a second-order cone; then **least current** as the
+//!    refinement `min cost + lambda t` (`lambda = 1e4`; the norm, not its square, is an
+//!    exact penalty, so `t` exceeds the least residual `t*` only by about
+//!    `t* (|grad cost| / lambda)^2 / 2`). The refinement is kept if it comes back
+//!    `Solved` with `t <= t* (1 + 1e-7)`; otherwise the least-residual solution stands
+//!    (it meets the first criterion exactly; a larger `lambda`, or minimising the cost
+//!    within `t <= t* (1 + eps)`, makes clarabel stop at "AlmostSolved": the feasible set
+//!    is then a thin cap of the achievable set).
+//!
+//! The interior point's equality residuals (about its tolerance) are removed by a
+//! least-norm correction of the interior variables (`VcProblem::polish`); where nothing
+//! free is left to close the force balance (a just-reachable demand), the allocation is
+//! reported infeasible with the residual that remains.
+//!
+//! No solution is used unless clarabel reports it `Solved`: steps 2a and 2b both failing
+//! is an error (either alone stands in for the other); step 1 proving infeasibility, or stalling (a marginally reachable force can
+//! end in `NumericalError` or `MaxIterations`), hands over to step 2, which is strictly
+//! feasible and decides (met when `t* <= 1e-9`, scaled); a failed refinement 2b leaves
+//! the 2a solution.
+
+use ::clarabel::algebra::CscMatrix;
+use ::clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+use nalgebra::{SVector, Vector3};
+
+use super::problem::{NX, Setup, VcProblem};
+use super::search::{at_potential, search};
+use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
+
+/// Weight `lambda` of the residual norm in the refinement step (scaled units).
+const RESIDUAL_WEIGHT: f64 = 1e4;
+/// The refinement is kept when its residual exceeds the least one by at most this
+/// fraction...
+const RESIDUAL_SLACK: f64 = 1e-7;
+/// ...plus this (scaled units).
+const RESIDUAL_FLOOR: f64 = 1e-12;
+/// A solution of step 1 counts as meeting the force only if the polish brings the force
+/// residual below this (scaled units).
+const POLISHED_TOLERANCE: f64 = 1e-12;
+/// When step 1 stalls (rather than proving infeasibility), the force counts as met if
+/// the least residual is below this (scaled units); the polish then closes it.
+const MET_TOLERANCE: f64 = 1e-9;
+/// Clarabel's gap and feasibility tolerances (scaled problem).
+const TOLERANCE: f64 = 1e-8;
+
+const SOLVER: &str = "clarabel";
+
+/// Rows `a^T z (op) b` of one cone block.
+#[derive(Debug, Default)]
+struct Block {
+    rows: Vec<(Vec<f64>, f64)>,
+}
+
+impl Block {
+    fn push(&mut self, row: Vec<f64>, rhs: f64) {
+        self.rows.push((row, rhs));
+    }
+}
+
+/// The reference allocator: shared `V_c` search, clarabel at fixed `V_c`.
+#[derive(Debug, Clone)]
+pub struct ClarabelAllocator {
+    config: AllocatorConfig,
+    settings: DefaultSettings<f64>,
+}
+
+impl ClarabelAllocator {
+    /// An allocator for a configuration (validated here).
+    ///
+    /// # Errors
+    /// As [`AllocatorConfig::validate`]; [`AllocationError::Solver`] if clarabel rejects
+    /// its settings.
+    pub fn try_new(config: AllocatorConfig) -> Result<Self, AllocationError> {
+        config.validate()?;
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .max_iter(1000)
+            .tol_gap_abs(TOLERANCE)
+            .tol_gap_rel(TOLERANCE)
+            .tol_feas(TOLERANCE)
+            .tol_infeas_abs(TOLERANCE)
+            .tol_infeas_rel(TOLERANCE)
+            .build()
+            .map_err(|_| AllocationError::Solver {
+                solver: SOLVER,
+                reason: "settings rejected",
+            })?;
+        Ok(Self { config, settings })
+    }
+
+    /// The allocation at fixed `V_c`: `None` where the charge cannot be balanced.
+    fn solve_at(&self, setup: &Setup<'_>, vc: f64) -> Result<Option<Allocation>, AllocationError> {
+        let p = VcProblem::new(setup, vc)?;
+        if !p.charge_feasible {
+            return Ok(None);
+        }
+        let layout = Layout::of(&p);
+        let nz = layout.nz;
+        let cost_p: Vec<f64> = (0..nz)
+            .map(|k| if k < p.n { p.hess[k] } else { 0.0 })
+            .collect();
+        let cost_q: Vec<f64> = (0..nz)
+            .map(|k| if k < p.n { p.lin[k] } else { 0.0 })
+            .collect();
+        let bounds = layout.bounds(&p, nz);
+
+        // Step 1: meet the force.
+        let mut zero = layout.charge(&p, nz);
+        for (row, rhs) in layout.force_rows(&p, nz) {
+            zero.push(row, rhs);
+        }
+        let (status, z) = self.run(&cost_p, &cost_q, &zero, &bounds, None)?;
+        let proved_infeasible = match status {
+            SolverStatus::Solved => return layout.allocation(&p, setup, &z, true).map(Some),
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => true,
+            // Marginal problems (the force just reachable) can stall the QP; step 2 is
+            // strictly feasible and decides.
+            _ => false,
+        };
+
+        // Step 2: min cost + lambda t with (t, F - T x - u f_c) in a second-order cone.
+        let zero = layout.charge(&p, nz + 1);
+        let bounds_t = layout.bounds(&p, nz + 1);
+        let mut cone = Block::default();
+        let mut t_row = vec![0.0; nz + 1];
+        if let Some(t) = t_row.last_mut() {
+            *t = -1.0;
+        }
+        cone.push(t_row, 0.0);
+        for (row, rhs) in layout.force_rows(&p, nz + 1) {
+            cone.push(row, rhs);
+        }
+        // Step 2a: min t, the least residual.
+        let mut unit_t = vec![0.0; nz + 1];
+        if let Some(t) = unit_t.last_mut() {
+            *t = 1.0;
+        }
+        let (least_status, least) =
+            self.run(&vec![0.0; nz + 1], &unit_t, &zero, &bounds_t, Some(&cone))?;
+        let t_least = least.last().copied().unwrap_or(0.0);
+        // Step 2b: min cost + lambda t, kept if it is solved and as close (or if 2a
+        // failed: it is a least-residual formulation of its own).
+        let mut cost_p_t = cost_p;
+        cost_p_t.push(0.0);
+        let mut cost_q_t = cost_q;
+        cost_q_t.push(RESIDUAL_WEIGHT);
+        let (status, refined) = self.run(&cost_p_t, &cost_q_t, &zero, &bounds_t, Some(&cone))?;
+        let t_refined = refined.last().copied().unwrap_or(f64::INFINITY);
+        let (z, t_least) = match (least_status, status) {
+            (SolverStatus::Solved, SolverStatus::Solved)
+                if t_refined <= t_least * (1.0 + RESIDUAL_SLACK) + RESIDUAL_FLOOR =>
+            {
+                (refined, t_least)
+            }
+            (SolverStatus::Solved, _) => (least, t_least),
+            (_, SolverStatus::Solved) => (refined, t_refined),
+            (failed, _) => return Err(failure(failed)),
+        };
+        let met = !proved_infeasible && t_least <= MET_TOLERANCE;
+        layout.allocation(&p, setup, &z, met).map(Some)
+    }
+
+    /// Runs clarabel on `min 1/2 z^T diag(p_diag) z + q^T z` with the zero-cone rows,
+    /// the non-negative rows and an optional second-order cone; returns the status and
+    /// `z`.
+    fn run(
+        &self,
+        p_diag: &[f64],
+        q: &[f64],
+        zero: &Block,
+        nonneg: &Block,
+        soc: Option<&Block>,
+    ) -> Result<(SolverStatus, Vec<f64>), AllocationError> {
+        let n = q.len();
+        let mut rows: Vec<&(Vec<f64>, f64)> = Vec::new();
+        let mut cones = Vec::new();
+        for (block, cone) in [
+            (
+                Some(zero),
+                SupportedConeT::ZeroConeT as fn(usize) -> SupportedConeT<f64>,
+            ),
+            (Some(nonneg), SupportedConeT::NonnegativeConeT),
+            (soc, SupportedConeT::SecondOrderConeT),
+        ] {
+            if let Some(block) = block.filter(|b| !b.rows.is_empty()) {
+                rows.extend(block.rows.iter());
+                cones.push(cone(block.rows.len()));
+            }
+        }
+        let m = rows.len();
+        // Dense to compressed sparse column, skipping zeros.
+        let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
+        for col in 0..n {
+            for (i, (row, _)) in rows.iter().enumerate() {
+                if let Some(&v) = row.get(col).filter(|v| **v != 0.0) {
+                    rowval.push(i);
+                    nzval.push(v);
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        let a = CscMatrix::new(m, n, colptr, rowval, nzval);
+        let b: Vec<f64> = rows.iter().map(|(_, rhs)| *rhs).collect();
+        let (mut pcol, mut prow, mut pval) = (vec![0], Vec::new(), Vec::new());
+        for (k, &h) in p_diag.iter().enumerate() {
+            if h != 0.0 {
+                prow.push(k);
+                pval.push(h);
+            }
+            pcol.push(prow.len());
+        }
+        let p = CscMatrix::new(n, n, pcol, prow, pval);
+        let mut solver =
+            DefaultSolver::new(&p, q, &a, &b, &cones, self.settings.clone()).map_err(|_| {
+                AllocationError::Solver {
+                    solver: SOLVER,
+                    reason: "problem data rejected",
+                }
+            })?;
+        solver.solve();
+        Ok((solver.solution.status, solver.solution.x.clone()))
+    }
+}
+
+/// Where the variables sit in `z`.
+#[derive(Debug, Clone, Copy)]
+struct Layout {
+    /// Number of variables (currents, then `f_c` unless fixed).
+    nz: usize,
+    /// Whether `f_c` is a variable.
+    free_coulomb: bool,
+}
+
+impl Layout {
+    fn of(p: &VcProblem) -> Self {
+        let free_coulomb = !p.coulomb_fixed();
+        Self {
+            nz: p.n + usize::from(free_coulomb),
+            free_coulomb,
+        }
+    }
+
+    /// Rows `T x + u f_c = F` (or `T x = F - u f_lo`), padded to `width`.
+    fn force_rows(&self, p: &VcProblem, width: usize) -> Vec<(Vec<f64>, f64)> {
+        let target: Vector3<f64> = if self.free_coulomb {
+            p.force
+        } else {
+            p.force - p.u * p.coulomb_lo
+        };
+        (0..3)
+            .map(|axis| {
+                let mut row = vec![0.0; width];
+                for (k, slot) in row.iter_mut().enumerate().take(p.n) {
+                    *slot = p.thrust[(axis, k)];
+                }
+                if self.free_coulomb {
+                    if let Some(slot) = row.get_mut(p.n) {
+                        *slot = p.u[axis];
+                    }
+                }
+                (row, target[axis])
+            })
+            .collect()
+    }
+
+    /// The charge-balance row, padded to `width`.
+    fn charge(&self, p: &VcProblem, width: usize) -> Block {
+        let mut row = vec![0.0; width];
+        for (k, slot) in row.iter_mut().enumerate().take(p.n) {
+            *slot = p.charge[k];
+        }
+        let mut block = Block::default();
+        block.push(row, p.charge_target);
+        block
+    }
+
+    /// `x >= 0`, the groups and the Coulomb bounds as rows `a^T z <= b`, padded to `width`.
+    fn bounds(&self, p: &VcProblem, width: usize) -> Block {
+        let mut block = Block::default();
+        let unit = |k: usize, v: f64| {
+            let mut row = vec![0.0; width];
+            if let Some(slot) = row.get_mut(k) {
+                *slot = v;
+            }
+            row
+        };
+        for k in 0..p.n {
+            block.push(unit(k, -1.0), 0.0);
+        }
+        for g in p.groups() {
+            let mut row = unit(g.first, 1.0);
+            if let Some(slot) = g.second.and_then(|k| row.get_mut(k)) {
+                *slot = 1.0;
+            }
+            block.push(row, 1.0);
+        }
+        if self.free_coulomb {
+            block.push(unit(p.n, 1.0), p.coulomb_hi);
+            block.push(unit(p.n, -1.0), -p.coulomb_lo);
+        }
+        block
+    }
+
+    /// The physical allocation of a solution `z`.
+    fn allocation(
+        &self,
+        p: &VcProblem,
+        setup: &Setup<'_>,
+        z: &[f64],
+        met: bool,
+    ) -> Result<Allocation, AllocationError> {
+        let mut x = SVector::<f64, NX>::zeros();
+        for (k, v) in z.iter().take(p.n).enumerate() {
+            x[k] = *v;
+        }
+        let mut coulomb = if self.free_coulomb {
+            z.get(p.n).copied().unwrap_or(p.coulomb_lo)
+        } else {
+            p.coulomb_lo
+        };
+        // The interior point leaves equality residuals of about its tolerance (1e-8
+        // scaled, i.e. ~1e-12 A in the charge balance): remove them.
+        p.polish(&mut x, &mut coulomb, met);
+        // A marginal force (a thruster at its limit and the Coulomb force at its bound)
+        // can leave the tolerance's residual with nothing free to close it: then it was
+        // not met, and the status says so.
+        let met = met && p.force_residual(&x, coulomb) <= POLISHED_TOLERANCE;
+        p.allocation(setup, &x, coulomb, met)
+    }
+}
+
+fn failure(status: SolverStatus) -> AllocationError {
+    let reason = match status {
+        SolverStatus::Unsolved => "Unsolved",
+        SolverStatus::Solved => "Solved",
+        SolverStatus::PrimalInfeasible => "PrimalInfeasible",
+        SolverStatus::DualInfeasible => "DualInfeasible",
+        SolverStatus::AlmostSolved => "AlmostSolved",
+        SolverStatus::AlmostPrimalInfeasible => "AlmostPrimalInfeasible",
+        SolverStatus::AlmostDualInfeasible => "AlmostDualInfeasible",
+        SolverStatus::MaxIterations => "MaxIterations",
+        SolverStatus::MaxTime => "MaxTime",
+        SolverStatus::NumericalError => "NumericalError",
+        SolverStatus::InsufficientProgress => "InsufficientProgress",
+        SolverStatus::CallbackTerminated => "CallbackTerminated",
+    };
+    AllocationError::Solver {
+        solver: SOLVER,
+        reason,
+    }
+}
+
+impl Allocator for ClarabelAllocator {
+    fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
+        let setup = Setup::new(&self.config, demand)?;
+        search(&setup, |vc| self.solve_at(&setup, vc))
+    }
+
+    fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
+        let setup = Setup::new(&self.config, demand)?;
+        at_potential(&setup, vc, |v| self.solve_at(&setup, v))
+    }
+
+    fn config(&self) -> &AllocatorConfig {
+        &self.config
+    }
+}

@@ -1,0 +1,135 @@
+//! Closed-loop runs with allocated actuation (MODEL.md sections 4, 10, 11): the chaser
+//! feels the allocated Coulomb force and thrust, propellant lowers its mass.
+
+use cdock_core::demo::demo;
+use cdock_core::sim::{Guarantee, Outcome, simulate};
+
+/// Issue 4: the demo with the no_std allocator (hybrid, 20 kV) docks without collision;
+/// mass and charge bookkeeping close.
+#[test]
+fn hybrid_demo_with_the_no_std_allocator_docks_and_the_books_close() {
+    let d = demo().unwrap().allocated(20e3).unwrap();
+    let r = simulate(&d.config, &mut d.controller(false).unwrap()).unwrap();
+    let s = &r.summary;
+    println!(
+        "hybrid: {:?} at {:.0} s, propellant {:.3e} kg, thruster dv {:.3e}, Coulomb impulse {:.3e} N s, peak current {:.3e} A, saturated {}",
+        s.outcome,
+        s.end_time_s,
+        s.propellant_kg,
+        s.thruster_delta_v_mps,
+        s.coulomb_impulse_ns,
+        s.peak_current_a,
+        s.saturated_steps
+    );
+    assert_eq!(s.outcome, Outcome::Docked, "{s:?}");
+    assert!(s.min_distance_m > 2.0);
+    // Mass: m0 = final + propellant + ejected stages.
+    let ejected = 10.0 * s.separations.len() as f64;
+    assert!(
+        (150.0 - (s.final_mass_kg + s.propellant_kg + ejected)).abs() < 1e-12,
+        "mass books: {} + {} + {ejected}",
+        s.final_mass_kg,
+        s.propellant_kg
+    );
+    assert!(s.propellant_kg > 0.0);
+    // Charge: every allocation held the potential.
+    assert!(
+        s.max_charge_residual_a <= 1e-12,
+        "charge residual {}",
+        s.max_charge_residual_a
+    );
+    assert!(s.coulomb_impulse_ns > 0.0);
+    let _ = Guarantee::Held;
+}
+
+/// Issue 4: with all voltage limits zero, the hybrid run (gun on board, truth Coulomb
+/// model evaluated at zero potentials) is the thrusters-only run (no gun): no Coulomb
+/// force, an idle gun, and the same trajectory and currents. The two QPs differ by the gun
+/// variable, so their solutions agree to the solver's rounding (1e-11 of I_max), not bit
+/// for bit.
+#[test]
+fn zero_voltage_limits_give_exactly_the_thrusters_only_run() {
+    let mut base = demo().unwrap();
+    // T1 = T2 = 20 h keeps the thrusters-only demand feasible: the least-current solution
+    // is then unique (an infeasible step's least-residual set need not be).
+    base.ptsmc =
+        cdock_core::control::PtsmcParams::new(72_000.0, 72_000.0, base.ptsmc.length_scale_m);
+    let mut config = base.config;
+    config.duration_s = 3_000.0;
+    config.record_every = 100;
+    let hybrid = {
+        let mut c = config;
+        c.actuation = base.allocated(0.0).unwrap().config.actuation;
+        simulate(&c, &mut base.controller(false).unwrap()).unwrap()
+    };
+    let thrusters_only = {
+        let mut c = config;
+        let mut a = cdock_core::demo::demo_actuation(0.0).unwrap();
+        a.config.gun = None;
+        c.actuation = cdock_core::sim::Actuation::Allocated(a);
+        simulate(&c, &mut base.controller(false).unwrap()).unwrap()
+    };
+    assert_eq!(hybrid.records.len(), thrusters_only.records.len());
+    for (h, t) in hybrid.records.iter().zip(&thrusters_only.records) {
+        let (ha, ta) = (h.actuator.unwrap(), t.actuator.unwrap());
+        assert_eq!(ha.chaser_potential_v, 0.0);
+        assert_eq!(ha.target_potential_v, 0.0);
+        assert_eq!(ha.coulomb_force_rtn_n, [0.0; 3]);
+        assert!(ha.gun_current_a <= 1e-15, "gun {}", ha.gun_current_a);
+        for (a, b) in ha
+            .thruster_currents_a
+            .iter()
+            .flatten()
+            .zip(ta.thruster_currents_a.iter().flatten())
+        {
+            // Two solutions, each within ~1e-12 of I_max: compare at 1e-11 of I_max.
+            assert!((a - b).abs() <= 1e-11 * 0.5e-3, "currents {a} vs {b}");
+        }
+        let d = (0..3)
+            .map(|i| (h.rho_m[i] - t.rho_m[i]).abs())
+            .fold(0.0, f64::max);
+        assert!(d < 1e-6, "trajectories differ by {d} m at t = {}", h.t_s);
+    }
+    assert_eq!(hybrid.summary.saturated_steps, 0);
+    assert_eq!(hybrid.summary.outcome, thrusters_only.summary.outcome);
+    assert!(
+        (hybrid.summary.propellant_kg - thrusters_only.summary.propellant_kg).abs()
+            < 1e-12 * hybrid.summary.propellant_kg.max(1e-300) + 1e-18
+    );
+    assert_eq!(hybrid.summary.coulomb_impulse_ns, 0.0);
+    assert!(hybrid.summary.propellant_kg > 0.0);
+}
+
+/// The bisection finds the shortest feasible T (T1 = T2 = T) for the ideal actuator with
+/// per-axis limit a_max; the closed-form initial demand (MODEL.md section 9, unit scaled
+/// error, z0 = 1 with tau = m1 q1 T1 / e) gives it independently:
+/// gamma + L e^2 / (m1 q1 m2 q2 T^2) = a_max.
+#[test]
+fn bisection_finds_the_horizon_the_closed_form_predicts() {
+    use cdock_core::control::PtsmcParams;
+    use cdock_core::sim::horizon::shortest_feasible_horizon;
+    use std::f64::consts::E;
+    let base = demo().unwrap();
+    let a_max = base.limit.force_max_n().x / 150.0;
+    let p = base.ptsmc;
+    let t_star =
+        (p.length_scale_m * E * E / (p.m1 * p.q1 * p.m2 * p.q2 * (a_max - p.gamma_mps2))).sqrt();
+    let run = |t: f64| {
+        let mut d = base.clone();
+        d.ptsmc = PtsmcParams::new(t, t, p.length_scale_m);
+        d.config.duration_s = 2.0 * t;
+        d.config.stop_on_saturation = true;
+        d.config.staging = None;
+        Ok(simulate(&d.config, &mut d.controller(true)?)?.summary)
+    };
+    let h = shortest_feasible_horizon(run, 1_000.0, 100_000.0, 1e-3).unwrap();
+    println!(
+        "horizon {:.1} s vs closed form {t_star:.1} s in {} runs",
+        h.horizon_s, h.runs
+    );
+    assert!(
+        (h.horizon_s - t_star).abs() < 0.02 * t_star,
+        "{} vs {t_star}",
+        h.horizon_s
+    );
+}
