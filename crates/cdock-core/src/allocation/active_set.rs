@@ -28,6 +28,7 @@
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
+use super::dense::At;
 use super::problem::{NX, Setup, VcProblem};
 use super::search::{at_potential, search};
 use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
@@ -70,6 +71,12 @@ enum Active {
     Inequality(usize),
 }
 
+impl Default for Active {
+    fn default() -> Self {
+        Self::Equality(0)
+    }
+}
+
 /// A dense strictly convex QP `min 1/2 x^T H x + g^T x` subject to `E^T x = e` and
 /// `C^T x >= c` (columns of `E`, `C` are the constraint normals), with the
 /// Goldfarb-Idnani workspace.
@@ -96,7 +103,7 @@ struct Qp {
     z: SVector<f64, NV>,
     dual_step: SVector<f64, NV>,
     u: SVector<f64, NA>,
-    active: [Active; NA],
+    active: SVector<Active, NA>,
     is_active: SVector<bool, MI>,
     slack: SVector<f64, MI>,
     r_norm: f64,
@@ -123,7 +130,7 @@ impl Qp {
             z: SVector::zeros(),
             dual_step: SVector::zeros(),
             u: SVector::zeros(),
-            active: [Active::Equality(0); NA],
+            active: SVector::repeat(Active::Equality(0)),
             is_active: SVector::repeat(false),
             slack: SVector::zeros(),
             r_norm: 1.0,
@@ -149,7 +156,7 @@ impl Qp {
         }
         if self.me < ME {
             self.eq.set_column(self.me, &(row / norm));
-            self.eq_rhs[self.me] = rhs / norm;
+            self.eq_rhs.put(self.me, 0, rhs / norm);
             self.me += 1;
         }
         true
@@ -163,8 +170,8 @@ impl Qp {
         }
         if self.mi < MI {
             self.ineq.set_column(self.mi, &(row / norm));
-            self.ineq_rhs[self.mi] = rhs / norm;
-            self.ineq_unit[self.mi] = DENSE;
+            self.ineq_rhs.put(self.mi, 0, rhs / norm);
+            self.ineq_unit.put(self.mi, 0, DENSE);
             self.mi += 1;
         }
         true
@@ -173,15 +180,15 @@ impl Qp {
     /// Adds the lower bound `x_k >= lo`.
     fn push_lower(&mut self, k: usize, lo: f64) {
         if self.mi < MI {
-            self.ineq_rhs[self.mi] = lo;
-            self.ineq_unit[self.mi] = k;
+            self.ineq_rhs.put(self.mi, 0, lo);
+            self.ineq_unit.put(self.mi, 0, k);
             self.mi += 1;
         }
     }
 
     /// `a_i^T v` for inequality `i`.
     fn ineq_dot(&self, i: usize, v: &SVector<f64, NV>) -> f64 {
-        match self.ineq_unit[i] {
+        match self.ineq_unit.at(i, 0) {
             DENSE => self.ineq.view((0, i), (self.n, 1)).dot(&v.rows(0, self.n)),
             k => v[k],
         }
@@ -198,21 +205,21 @@ impl Qp {
         self.factor()?;
         // x = -H^-1 g, the unconstrained minimum.
         for i in 0..n {
-            let mut s = -self.g[i];
+            let mut s = -self.g.at(i, 0);
             for k in 0..i {
-                s -= self.l[(i, k)] * self.x[k];
+                s -= self.l.at(i, k) * self.x.at(k, 0);
             }
-            self.x[i] = s / self.l[(i, i)];
+            self.x.put(i, 0, s / self.l.at(i, i));
         }
         for i in (0..n).rev() {
-            let mut s = self.x[i];
+            let mut s = self.x.at(i, 0);
             for k in i + 1..n {
-                s -= self.l[(k, i)] * self.x[k];
+                s -= self.l.at(k, i) * self.x.at(k, 0);
             }
-            self.x[i] = s / self.l[(i, i)];
+            self.x.put(i, 0, s / self.l.at(i, i));
         }
         for i in n..NV {
-            self.x[i] = 0.0;
+            self.x.put(i, 0, 0.0);
         }
         self.u.fill(0.0);
         self.is_active.fill(false);
@@ -222,7 +229,7 @@ impl Qp {
         // Equalities: full steps, never dropped.
         for i in 0..self.me {
             let normal: SVector<f64, NV> = self.eq.column(i).into();
-            let violation = self.eq_rhs[i] - normal.dot(&self.x);
+            let violation = self.eq_rhs.at(i, 0) - normal.dot(&self.x);
             self.step_direction(&normal, iq);
             if self.dependent(iq) {
                 // In the span of the active equalities: redundant or inconsistent.
@@ -234,10 +241,11 @@ impl Qp {
             let t = violation / self.z.dot(&normal);
             self.x += self.z * t;
             for k in 0..iq {
-                self.u[k] -= t * self.dual_step[k];
+                self.u
+                    .put(k, 0, self.u.at(k, 0) - (t * self.dual_step.at(k, 0)));
             }
-            self.u[iq] = t;
-            self.active[iq] = Active::Equality(i);
+            self.u.put(iq, 0, t);
+            self.active.put(iq, 0, Active::Equality(i));
             self.add_constraint(&mut iq);
         }
         let n_eq = iq;
@@ -255,9 +263,9 @@ impl Qp {
             // Step 1: the most violated inequality.
             let mut worst: Option<(usize, f64)> = None;
             for i in 0..self.mi {
-                let s = self.ineq_dot(i, &self.x) - self.ineq_rhs[i];
-                self.slack[i] = s;
-                if !self.is_active[i]
+                let s = self.ineq_dot(i, &self.x) - self.ineq_rhs.at(i, 0);
+                self.slack.put(i, 0, s);
+                if !self.is_active.at(i, 0)
                     && s < -FEASIBILITY_TOLERANCE
                     && worst.is_none_or(|(_, w)| s < w)
                 {
@@ -267,13 +275,13 @@ impl Qp {
             let Some((p, _)) = worst else {
                 return Ok(true);
             };
-            let unit = self.ineq_unit[p];
+            let unit = self.ineq_unit.at(p, 0);
             let normal: SVector<f64, NV> = if unit == DENSE {
                 self.ineq.column(p).into()
             } else {
                 SVector::zeros()
             };
-            self.u[iq] = 0.0;
+            self.u.put(iq, 0, 0.0);
             // Step 2: move until p is satisfied, dropping constraints that block.
             loop {
                 if unit == DENSE {
@@ -286,8 +294,8 @@ impl Qp {
                 let mut t1 = f64::INFINITY;
                 let mut drop: Option<usize> = None;
                 for k in n_eq..iq {
-                    if self.dual_step[k] > 0.0 {
-                        let t = self.u[k] / self.dual_step[k];
+                    if self.dual_step.at(k, 0) > 0.0 {
+                        let t = self.u.at(k, 0) / self.dual_step.at(k, 0);
                         if t < t1 {
                             t1 = t;
                             drop = Some(k);
@@ -298,7 +306,7 @@ impl Qp {
                 let t2 = if self.dependent(iq) {
                     f64::INFINITY
                 } else {
-                    -self.slack[p] / self.ineq_dot(p, &self.z)
+                    -self.slack.at(p, 0) / self.ineq_dot(p, &self.z)
                 };
                 let t = t1.min(t2);
                 if t == f64::INFINITY {
@@ -308,19 +316,21 @@ impl Qp {
                     self.x += self.z * t;
                 }
                 for k in 0..iq {
-                    self.u[k] -= t * self.dual_step[k];
+                    self.u
+                        .put(k, 0, self.u.at(k, 0) - (t * self.dual_step.at(k, 0)));
                 }
-                self.u[iq] += t;
+                self.u.put(iq, 0, self.u.at(iq, 0) + (t));
                 if t2 <= t1 {
-                    self.active[iq] = Active::Inequality(p);
-                    self.is_active[p] = true;
+                    self.active.put(iq, 0, Active::Inequality(p));
+                    self.is_active.put(p, 0, true);
                     self.add_constraint(&mut iq);
                     break;
                 }
                 if let Some(k) = drop {
                     self.drop_constraint(k, &mut iq);
                 }
-                self.slack[p] = self.ineq_dot(p, &self.x) - self.ineq_rhs[p];
+                self.slack
+                    .put(p, 0, self.ineq_dot(p, &self.x) - self.ineq_rhs.at(p, 0));
             }
         }
     }
@@ -330,27 +340,27 @@ impl Qp {
         let n = self.n;
         // Only the leading n x n blocks are read; L's upper part never.
         self.j.view_mut((0, 0), (n, n)).fill(0.0);
-        let diagonal = (0..n).all(|i| (0..i).all(|k| self.h[(i, k)] == 0.0));
+        let diagonal = (0..n).all(|i| (0..i).all(|k| self.h.at(i, k) == 0.0));
         if diagonal {
             self.l.view_mut((0, 0), (n, n)).fill(0.0);
             for i in 0..n {
-                let h = self.h[(i, i)];
+                let h = self.h.at(i, i);
                 if !(h > 0.0) {
                     return Err(AllocationError::Solver {
                         solver: SOLVER,
                         reason: "the Hessian is not positive definite",
                     });
                 }
-                self.l[(i, i)] = crate::math::sqrt(h);
-                self.j[(i, i)] = 1.0 / self.l[(i, i)];
+                self.l.put(i, i, crate::math::sqrt(h));
+                self.j.put(i, i, 1.0 / self.l.at(i, i));
             }
             return Ok(());
         }
         for i in 0..n {
             for k in 0..=i {
-                let mut s = self.h[(i, k)];
+                let mut s = self.h.at(i, k);
                 for m in 0..k {
-                    s -= self.l[(i, m)] * self.l[(k, m)];
+                    s -= self.l.at(i, m) * self.l.at(k, m);
                 }
                 if i == k {
                     if !(s > 0.0) {
@@ -359,9 +369,9 @@ impl Qp {
                             reason: "the Hessian is not positive definite",
                         });
                     }
-                    self.l[(i, i)] = crate::math::sqrt(s);
+                    self.l.put(i, i, crate::math::sqrt(s));
                 } else {
-                    self.l[(i, k)] = s / self.l[(k, k)];
+                    self.l.put(i, k, s / self.l.at(k, k));
                 }
             }
         }
@@ -370,9 +380,9 @@ impl Qp {
             for k in (0..=i).rev() {
                 let mut s = if k == i { 1.0 } else { 0.0 };
                 for m in k + 1..=i {
-                    s -= self.l[(m, k)] * self.j[(m, i)];
+                    s -= self.l.at(m, k) * self.j.at(m, i);
                 }
-                self.j[(k, i)] = s / self.l[(k, k)];
+                self.j.put(k, i, s / self.l.at(k, k));
             }
         }
         Ok(())
@@ -384,9 +394,9 @@ impl Qp {
         for i in 0..n {
             let mut s = 0.0;
             for k in 0..n {
-                s += self.j[(k, i)] * normal[k];
+                s += self.j.at(k, i) * normal.at(k, 0);
             }
-            self.d[i] = s;
+            self.d.put(i, 0, s);
         }
         self.steps_from_d(iq);
     }
@@ -394,7 +404,7 @@ impl Qp {
     /// [`Qp::step_direction`] for the unit normal `e_k`: `d` is row `k` of `J`.
     fn step_direction_unit(&mut self, k: usize, iq: usize) {
         for i in 0..self.n {
-            self.d[i] = self.j[(k, i)];
+            self.d.put(i, 0, self.j.at(k, i));
         }
         self.steps_from_d(iq);
     }
@@ -405,16 +415,16 @@ impl Qp {
         for i in 0..n {
             let mut s = 0.0;
             for k in iq..n {
-                s += self.j[(i, k)] * self.d[k];
+                s += self.j.at(i, k) * self.d.at(k, 0);
             }
-            self.z[i] = s;
+            self.z.put(i, 0, s);
         }
         for i in (0..iq).rev() {
-            let mut s = self.d[i];
+            let mut s = self.d.at(i, 0);
             for k in i + 1..iq {
-                s -= self.r[(i, k)] * self.dual_step[k];
+                s -= self.r.at(i, k) * self.dual_step.at(k, 0);
             }
-            self.dual_step[i] = s / self.r[(i, i)];
+            self.dual_step.put(i, 0, s / self.r.at(i, i));
         }
     }
 
@@ -425,7 +435,7 @@ impl Qp {
         let mut outside = 0.0;
         let mut total = 0.0;
         for k in 0..n {
-            let dk = self.d[k] * self.d[k];
+            let dk = self.d.at(k, 0) * self.d.at(k, 0);
             total += dk;
             if k >= iq {
                 outside += dk;
@@ -440,33 +450,34 @@ impl Qp {
     fn add_constraint(&mut self, iq: &mut usize) {
         let n = self.n;
         for jj in (*iq + 1..n).rev() {
-            let (cc, ss) = (self.d[jj - 1], self.d[jj]);
+            let (cc, ss) = (self.d.at(jj - 1, 0), self.d.at(jj, 0));
             let h = crate::math::sqrt(cc * cc + ss * ss);
             if h == 0.0 {
                 continue;
             }
-            self.d[jj] = 0.0;
+            self.d.put(jj, 0, 0.0);
             let (mut cc, mut ss) = (cc / h, ss / h);
             if cc < 0.0 {
                 cc = -cc;
                 ss = -ss;
-                self.d[jj - 1] = -h;
+                self.d.put(jj - 1, 0, -h);
             } else {
-                self.d[jj - 1] = h;
+                self.d.put(jj - 1, 0, h);
             }
             let xny = ss / (1.0 + cc);
             for k in 0..n {
-                let t1 = self.j[(k, jj - 1)];
-                let t2 = self.j[(k, jj)];
+                let t1 = self.j.at(k, jj - 1);
+                let t2 = self.j.at(k, jj);
                 let new = t1 * cc + t2 * ss;
-                self.j[(k, jj - 1)] = new;
-                self.j[(k, jj)] = xny * (t1 + new) - t2;
+                self.j.put(k, jj - 1, new);
+                self.j.put(k, jj, xny * (t1 + new) - t2);
             }
         }
         for i in 0..n {
-            self.r[(i, *iq)] = if i <= *iq { self.d[i] } else { 0.0 };
+            self.r
+                .put(i, *iq, if i <= *iq { self.d.at(i, 0) } else { 0.0 });
         }
-        self.r_norm = self.r_norm.max(self.d[*iq].abs());
+        self.r_norm = self.r_norm.max(self.d.at(*iq, 0).abs());
         *iq += 1;
     }
 
@@ -474,48 +485,56 @@ impl Qp {
     /// triangular `R` with Givens rotations, applied to `J` as well.
     fn drop_constraint(&mut self, slot: usize, iq: &mut usize) {
         let n = self.n;
-        if let Active::Inequality(i) = self.active[slot] {
-            self.is_active[i] = false;
+        if let Active::Inequality(i) = self.active.at(slot, 0) {
+            self.is_active.put(i, 0, false);
         }
         // Shift the later slots (and the pending multiplier at iq) down by one.
         for i in slot..*iq {
-            self.active[i] = self.active[i + 1];
-            self.u[i] = self.u[i + 1];
+            self.active.put(i, 0, self.active.at(i + 1, 0));
+            self.u.put(i, 0, self.u.at(i + 1, 0));
             for k in 0..n {
-                self.r[(k, i)] = if i + 1 < *iq { self.r[(k, i + 1)] } else { 0.0 };
+                self.r.put(
+                    k,
+                    i,
+                    if i + 1 < *iq {
+                        self.r.at(k, i + 1)
+                    } else {
+                        0.0
+                    },
+                );
             }
         }
-        self.u[*iq] = 0.0;
+        self.u.put(*iq, 0, 0.0);
         *iq -= 1;
         for jj in slot..*iq {
-            let (cc, ss) = (self.r[(jj, jj)], self.r[(jj + 1, jj)]);
+            let (cc, ss) = (self.r.at(jj, jj), self.r.at(jj + 1, jj));
             let h = crate::math::sqrt(cc * cc + ss * ss);
             if h == 0.0 {
                 continue;
             }
             let (mut cc, mut ss) = (cc / h, ss / h);
-            self.r[(jj + 1, jj)] = 0.0;
+            self.r.put(jj + 1, jj, 0.0);
             if cc < 0.0 {
-                self.r[(jj, jj)] = -h;
+                self.r.put(jj, jj, -h);
                 cc = -cc;
                 ss = -ss;
             } else {
-                self.r[(jj, jj)] = h;
+                self.r.put(jj, jj, h);
             }
             let xny = ss / (1.0 + cc);
             for k in jj + 1..*iq {
-                let t1 = self.r[(jj, k)];
-                let t2 = self.r[(jj + 1, k)];
+                let t1 = self.r.at(jj, k);
+                let t2 = self.r.at(jj + 1, k);
                 let new = t1 * cc + t2 * ss;
-                self.r[(jj, k)] = new;
-                self.r[(jj + 1, k)] = xny * (t1 + new) - t2;
+                self.r.put(jj, k, new);
+                self.r.put(jj + 1, k, xny * (t1 + new) - t2);
             }
             for k in 0..n {
-                let t1 = self.j[(k, jj)];
-                let t2 = self.j[(k, jj + 1)];
+                let t1 = self.j.at(k, jj);
+                let t2 = self.j.at(k, jj + 1);
                 let new = t1 * cc + t2 * ss;
-                self.j[(k, jj)] = new;
-                self.j[(k, jj + 1)] = xny * (new + t1) - t2;
+                self.j.put(k, jj, new);
+                self.j.put(k, jj + 1, xny * (new + t1) - t2);
             }
         }
     }
@@ -536,7 +555,7 @@ fn normal_basis(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
 fn projected_row(p: &VcProblem, axis: &Vector3<f64>) -> SVector<f64, NV> {
     let mut row = SVector::<f64, NV>::zeros();
     for k in 0..p.n {
-        row[k] = p.thrust.column(k).dot(axis);
+        row.put(k, 0, p.thrust.column(k).dot(axis));
     }
     row
 }
@@ -660,12 +679,12 @@ fn solve_meet(
     for k in 0..n {
         match prox {
             Some((rho, center)) => {
-                qp.h[(k, k)] = rho;
-                qp.g[k] = p.lin[k] - rho * center[k];
+                qp.h.put(k, k, rho);
+                qp.g.put(k, 0, p.lin.at(k, 0) - rho * center.at(k, 0));
             }
             None => {
-                qp.h[(k, k)] = p.hess[k];
-                qp.g[k] = p.lin[k];
+                qp.h.put(k, k, p.hess.at(k, 0));
+                qp.g.put(k, 0, p.lin.at(k, 0));
             }
         }
     }
@@ -713,19 +732,19 @@ fn least_residual(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, Allocatio
     qp.h = m.transpose() * m;
     qp.g = -(m.transpose() * target);
     for k in 0..n {
-        let (h, l) = if p.hess[k] > 0.0 {
-            (p.hess[k], 0.0)
+        let (h, l) = if p.hess.at(k, 0) > 0.0 {
+            (p.hess.at(k, 0), 0.0)
         } else {
-            (1.0, p.lin[k])
+            (1.0, p.lin.at(k, 0))
         };
-        qp.h[(k, k)] += LEAST_RESIDUAL_WEIGHT * h;
-        qp.g[k] += LEAST_RESIDUAL_WEIGHT * l;
+        qp.h.put(k, k, qp.h.at(k, k) + (LEAST_RESIDUAL_WEIGHT * h));
+        qp.g.put(k, 0, qp.g.at(k, 0) + (LEAST_RESIDUAL_WEIGHT * l));
     }
     if free_coulomb {
-        qp.h[(n, n)] += LEAST_RESIDUAL_WEIGHT;
+        qp.h.put(n, n, qp.h.at(n, n) + (LEAST_RESIDUAL_WEIGHT));
         qp.push_lower(n, p.coulomb_lo);
         let mut row = SVector::<f64, NV>::zeros();
-        row[n] = -1.0;
+        row.put(n, 0, -1.0);
         qp.push_ineq(&row, -p.coulomb_hi);
     }
     push_charge_and_bounds(qp, p);
@@ -733,7 +752,11 @@ fn least_residual(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, Allocatio
         return Ok(None);
     }
     let mut x = currents_of(&qp.x);
-    let mut coulomb = if free_coulomb { qp.x[n] } else { p.coulomb_lo };
+    let mut coulomb = if free_coulomb {
+        qp.x.at(n, 0)
+    } else {
+        p.coulomb_lo
+    };
     p.polish(&mut x, &mut coulomb, false);
     Ok(Some((x, coulomb)))
 }
@@ -743,7 +766,7 @@ fn push_charge_and_bounds(qp: &mut Qp, p: &VcProblem) {
     let n = p.n;
     let mut charge = SVector::<f64, NV>::zeros();
     for k in 0..n {
-        charge[k] = p.charge[k];
+        charge.put(k, 0, p.charge.at(k, 0));
     }
     qp.push_eq(&charge, p.charge_target);
     for k in 0..n {
@@ -751,9 +774,9 @@ fn push_charge_and_bounds(qp: &mut Qp, p: &VcProblem) {
     }
     for g in p.groups() {
         let mut row = SVector::<f64, NV>::zeros();
-        row[g.first] = -1.0;
+        row.put(g.first, 0, -1.0);
         if let Some(second) = g.second {
-            row[second] = -1.0;
+            row.put(second, 0, -1.0);
         }
         qp.push_ineq(&row, -1.0);
     }

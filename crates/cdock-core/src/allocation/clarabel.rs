@@ -35,6 +35,7 @@ use ::clarabel::solver::{
 };
 use nalgebra::{SVector, Vector3};
 
+use super::dense::At;
 use super::problem::{NX, Setup, VcProblem};
 use super::search::{at_potential, search};
 use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
@@ -109,10 +110,10 @@ impl ClarabelAllocator {
         let layout = Layout::of(&p);
         let nz = layout.nz;
         let cost_p: Vec<f64> = (0..nz)
-            .map(|k| if k < p.n { p.hess[k] } else { 0.0 })
+            .map(|k| if k < p.n { p.hess.at(k, 0) } else { 0.0 })
             .collect();
         let cost_q: Vec<f64> = (0..nz)
-            .map(|k| if k < p.n { p.lin[k] } else { 0.0 })
+            .map(|k| if k < p.n { p.lin.at(k, 0) } else { 0.0 })
             .collect();
         let bounds = layout.bounds(&p, nz);
 
@@ -263,14 +264,14 @@ impl Layout {
             .map(|axis| {
                 let mut row = vec![0.0; width];
                 for (k, slot) in row.iter_mut().enumerate().take(p.n) {
-                    *slot = p.thrust[(axis, k)];
+                    *slot = p.thrust.at(axis, k);
                 }
                 if self.free_coulomb {
                     if let Some(slot) = row.get_mut(p.n) {
-                        *slot = p.u[axis];
+                        *slot = p.u.at(axis, 0);
                     }
                 }
-                (row, target[axis])
+                (row, target.at(axis, 0))
             })
             .collect()
     }
@@ -279,7 +280,7 @@ impl Layout {
     fn charge(&self, p: &VcProblem, width: usize) -> Block {
         let mut row = vec![0.0; width];
         for (k, slot) in row.iter_mut().enumerate().take(p.n) {
-            *slot = p.charge[k];
+            *slot = p.charge.at(k, 0);
         }
         let mut block = Block::default();
         block.push(row, p.charge_target);
@@ -323,7 +324,7 @@ impl Layout {
     ) -> Result<Allocation, AllocationError> {
         let mut x = SVector::<f64, NX>::zeros();
         for (k, v) in z.iter().take(p.n).enumerate() {
-            x[k] = *v;
+            x.put(k, 0, *v);
         }
         let mut coulomb = if self.free_coulomb {
             z.get(p.n).copied().unwrap_or(p.coulomb_lo)

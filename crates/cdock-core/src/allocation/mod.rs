@@ -56,6 +56,7 @@
 mod active_set;
 #[cfg(feature = "clarabel")]
 mod clarabel;
+mod dense;
 mod problem;
 mod search;
 mod simplified;

@@ -23,6 +23,8 @@
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
+use super::dense::At;
+
 use super::{
     Allocation, AllocationError, AllocationStatus, AllocatorConfig, Demand, MAX_THRUSTERS,
     Objective, ThrusterCurrents,
@@ -439,13 +441,13 @@ impl VcProblem {
         let k = self.n;
         if let Some(slot) = self.vars.get_mut(k) {
             *slot = var;
-            self.unit_a[k] = unit_a;
+            self.unit_a.put(k, 0, unit_a);
             self.thrust.set_column(k, &thrust);
-            self.charge[k] = charge;
+            self.charge.put(k, 0, charge);
             let ratio = unit_a / i_s;
             match objective {
-                Objective::SumOfSquares => self.hess[k] = 2.0 * weight * ratio * ratio,
-                Objective::TotalCurrent => self.lin[k] = weight * ratio,
+                Objective::SumOfSquares => self.hess.put(k, 0, 2.0 * weight * ratio * ratio),
+                Objective::TotalCurrent => self.lin.put(k, 0, weight * ratio),
             }
             self.n += 1;
         }
@@ -475,8 +477,8 @@ impl VcProblem {
     fn charge_reachable(&self) -> bool {
         let (mut lo, mut hi) = (0.0, 0.0);
         for g in self.groups() {
-            let a1 = self.charge[g.first];
-            let a2 = g.second.map_or(0.0, |k| self.charge[k]);
+            let a1 = self.charge.at(g.first, 0);
+            let a2 = g.second.map_or(0.0, |k| self.charge.at(k, 0));
             lo += a1.min(a2).min(0.0);
             hi += a1.max(a2).max(0.0);
         }
@@ -527,11 +529,15 @@ impl VcProblem {
     fn correct(&self, x: &mut SVector<f64, NX>, coulomb: &mut f64, force_rows: bool) -> bool {
         let n = self.n;
         let mut residual = nalgebra::Vector4::<f64>::zeros();
-        residual[0] = self.charge.rows(0, n).dot(&x.rows(0, n)) - self.charge_target;
+        residual.put(
+            0,
+            0,
+            self.charge.rows(0, n).dot(&x.rows(0, n)) - self.charge_target,
+        );
         if force_rows {
             let force = self.thrust.columns(0, n) * x.rows(0, n) + self.u * *coulomb - self.force;
             for i in 0..3 {
-                residual[i + 1] = force[i];
+                residual.put(i + 1, 0, force.at(i, 0));
             }
         }
         if residual.amax() <= POLISH_DONE {
@@ -542,39 +548,40 @@ impl VcProblem {
         for g in self.groups() {
             let spare = 1.0 - x[g.first] - g.second.map_or(0.0, |k| x[k]);
             for k in [Some(g.first), g.second].into_iter().flatten() {
-                free[k] = spare > 0.0 && x[k] > 0.0 && x[k] < 1.0;
+                free.put(k, 0, spare > 0.0 && x.at(k, 0) > 0.0 && x.at(k, 0) < 1.0);
             }
         }
         let coulomb_free = force_rows && *coulomb > self.coulomb_lo && *coulomb < self.coulomb_hi;
         // Rows: charge, then force; columns: the currents, then f_c.
         let rows = if force_rows { 4 } else { 1 };
         let mut a = SMatrix::<f64, 4, NV_POLISH>::zeros();
-        for k in (0..n).filter(|&k| free[k]) {
-            a[(0, k)] = self.charge[k];
+        for k in (0..n).filter(|&k| free.at(k, 0)) {
+            a.put(0, k, self.charge.at(k, 0));
             if force_rows {
                 for i in 0..3 {
-                    a[(i + 1, k)] = self.thrust[(i, k)];
+                    a.put(i + 1, k, self.thrust.at(i, k));
                 }
             }
         }
         if coulomb_free {
             for i in 0..3 {
-                a[(i + 1, NX)] = self.u[i];
+                a.put(i + 1, NX, self.u.at(i, 0));
             }
         }
-        let mut gram = nalgebra::Matrix4::<f64>::identity();
-        gram.view_mut((0, 0), (rows, rows)).copy_from(
-            &(a.view((0, 0), (rows, NV_POLISH)) * a.view((0, 0), (rows, NV_POLISH)).transpose()),
-        );
+        // Rows past `rows` are zero: give them a unit diagonal so the factor exists.
+        let mut gram = a * a.transpose();
+        for i in rows..4 {
+            gram.put(i, i, 1.0);
+        }
         let regularised = gram + nalgebra::Matrix4::identity() * (1e-14 * gram.diagonal().amax());
         let Some(cholesky) = regularised.cholesky() else {
             return false;
         };
         let step = a.transpose() * cholesky.solve(&residual);
         for k in 0..n {
-            x[k] -= step[k];
+            x.put(k, 0, x.at(k, 0) - (step.at(k, 0)));
         }
-        *coulomb -= step[NX];
+        *coulomb -= step.at(NX, 0);
         true
     }
 
@@ -591,7 +598,7 @@ impl VcProblem {
         let mut currents = [ThrusterCurrents::default(); MAX_THRUSTERS];
         let mut gun = 0.0;
         for (k, var) in self.vars.iter().take(self.n).enumerate() {
-            let current = x[k].clamp(0.0, 1.0) * self.unit_a[k];
+            let current = x.at(k, 0).clamp(0.0, 1.0) * self.unit_a.at(k, 0);
             match *var {
                 Var::Thruster { index, polarity } => {
                     if let Some(c) = currents.get_mut(index) {
