@@ -11,13 +11,13 @@ rustup target add thumbv7em-none-eabihf
 echo "== cargo fmt --check"
 cargo fmt --all --check
 
-echo "== cargo clippy (all targets, warnings are errors)"
-cargo clippy --workspace --all-targets -- -D warnings
+echo "== cargo clippy (all targets and features, warnings are errors)"
+cargo clippy --workspace --all-targets --all-features -- -D warnings
 
 echo "== no_std build of cdock-core for thumbv7em-none-eabihf"
 cargo build -p cdock-core --no-default-features --features libm --target thumbv7em-none-eabihf
 cargo build -p cdock-core --no-default-features --features libm,serde --target thumbv7em-none-eabihf
 cargo build -p cdock-core --features serde
 
-echo "== cargo test"
-cargo test --workspace
+echo "== cargo test (all features: the clarabel reference allocator too)"
+cargo test --workspace --all-features

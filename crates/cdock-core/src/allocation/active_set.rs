@@ -22,8 +22,10 @@
 //!    conditioning (`1/delta`) costs accuracy in the charge balance (~1e-8 scaled), which
 //!    a final least-norm correction of the interior currents removes (`VcProblem::polish`).
 //!
-//! Every row is normalised to unit length; tolerances are in scaled units. Workspace
-//! lives in the allocator (about 30 kB), not on the stack. Indices run over fixed-size
+//! Every row is normalised to unit length; tolerances are in scaled units. The QP
+//! workspace lives in the allocator (about 34 kB: four 26 x 26 matrices and the
+//! constraints), not on the stack; one allocation uses a few kB of stack (about 12 kB in
+//! the least-residual path). No heap. Indices run over fixed-size
 //! nalgebra matrices with loop bounds `n <= NV`, `m <= MI` set at construction.
 
 use nalgebra::{SMatrix, SVector, Vector3};
