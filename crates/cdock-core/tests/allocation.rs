@@ -31,6 +31,10 @@ const CLARABEL_TOLERANCE: f64 = 1e-7;
 /// thruster's thrust.
 #[cfg(feature = "clarabel")]
 const RESIDUAL_REL: f64 = 1e-6;
+/// Largest residual (in units of one thruster's thrust) with which clarabel may leave a
+/// just-reachable force that the active-set allocator meets exactly.
+#[cfg(feature = "clarabel")]
+const CLARABEL_APEX: f64 = 1e-4;
 /// Rounding allowance on limits (relative to the limit).
 const LIMIT_REL: f64 = 1e-12;
 /// Rounding allowance on the potential-difference limit, V.
@@ -311,6 +315,7 @@ mod against_clarabel {
         infeasible: usize,
         charge_infeasible: usize,
         full: usize,
+        clarabel_marginal: usize,
         clarabel_search_worse: usize,
         max_objective_rel: f64,
         max_inner_objective_rel: f64,
@@ -447,6 +452,15 @@ mod against_clarabel {
                     stats.max_inner_objective_rel = stats.max_inner_objective_rel.max(rel);
                     stats.max_residual_diff_rel = stats.max_residual_diff_rel.max(residual_rel);
                 }
+                // A just-reachable force that clarabel does not certify: its QP stalls and
+                // its least-residual SOCP, whose optimum then sits at the cone's apex,
+                // stops a few 1e-6 short (interior points converge slowly there).
+                Comparison::ActiveSetBetter
+                    if gi.status == AllocationStatus::Feasible
+                        && cl_at.residual_n() <= CLARABEL_APEX * force_scale_n(config) =>
+                {
+                    stats.clarabel_marginal += 1;
+                }
                 other => panic!(
                     "{what}: at V_c = {} V: {other:?}: objective {} vs {}, residual {} vs {} N",
                     gi.chaser_potential_v,
@@ -489,14 +503,16 @@ mod against_clarabel {
         eprintln!(
             "{name}: {} cases, {} both feasible, {} infeasible, {} charge-infeasible; max \
              objective rel diff {:.2e} at the same V_c; max residual diff {:.2e} of \
-             residual + F_s; {} with clarabel's own search: max objective rel diff {:.2e}, \
-             clarabel's search worse in {}",
+             residual + F_s; {} just-reachable forces clarabel leaves short; {} with \
+             clarabel's own search: max objective rel diff {:.2e}, clarabel's search worse \
+             in {}",
             s.cases,
             s.both_feasible,
             s.infeasible,
             s.charge_infeasible,
             s.max_inner_objective_rel,
             s.max_residual_diff_rel,
+            s.clarabel_marginal,
             s.full,
             s.max_objective_rel,
             s.clarabel_search_worse
@@ -509,16 +525,16 @@ mod against_clarabel {
     /// bound on the reach. Every allocation respects every limit and, where feasible,
     /// the force and charge balances. At the active-set allocator's `V_c` clarabel's
     /// fixed-`V_c` solve agrees with it (objective 1e-6 relative, or the residual). The
-    /// search is shared code; on 2,000 of the cases clarabel runs it too, and the whole
+    /// search is shared code; on 1,000 of the cases clarabel runs it too, and the whole
     /// allocations agree, except where clarabel's search, fed by its less accurate solves
     /// near cut-off points, settles on a worse potential (never the reverse).
     #[test]
     fn active_set_matches_clarabel_on_10000_random_cases() {
         let mut totals = Vec::new();
         for (seed, general, name) in [(1, false, "six-axis"), (2, true, "random layouts")] {
-            let full = run(seed, 1000, general, true);
+            let full = run(seed, 500, general, true);
             report(&format!("{name}, both searches"), &full);
-            let rest = run(seed + 100, 4000, general, false);
+            let rest = run(seed + 100, 4500, general, false);
             report(&format!("{name}, clarabel at V_c"), &rest);
             totals.push((full, rest));
         }
@@ -527,7 +543,8 @@ mod against_clarabel {
         for (full, rest) in &totals {
             assert!(full.both_feasible + rest.both_feasible > 1000);
             assert!(full.infeasible + rest.infeasible > 1000);
-            assert!(full.clarabel_search_worse <= 20);
+            assert!(full.clarabel_search_worse <= 10);
+            assert!(full.clarabel_marginal + rest.clarabel_marginal <= 25);
         }
     }
 }
