@@ -25,8 +25,9 @@
 //! Every row is normalised to unit length; tolerances are in scaled units. The QP
 //! workspace lives in the allocator (about 34 kB: four 26 x 26 matrices and the
 //! constraints), not on the stack; one allocation uses a few kB of stack (about 12 kB in
-//! the least-residual path). No heap. Indices run over fixed-size
-//! nalgebra matrices with loop bounds `n <= NV`, `m <= MI` set at construction.
+//! the least-residual path). No heap. Elements of the fixed-size nalgebra matrices are
+//! reached through [`super::dense::At`] (no indexing that could panic); loop bounds
+//! `n <= NV`, `m <= MI` keep them in range.
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
