@@ -46,9 +46,9 @@ fn unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
     }
 }
 
-/// The fixed demands: force up to 1.2 times the reach (thrust box at 20 kV plus the
-/// largest Coulomb force at that distance), so some are infeasible.
-fn demands() -> Vec<Demand> {
+/// The fixed demands: force up to `fraction` times the reach (thrust box at 20 kV plus
+/// the largest Coulomb force at that distance); with 1.2 some are infeasible.
+fn demands(fraction: f64) -> Vec<Demand> {
     let mut rng = ChaCha8Rng::seed_from_u64(2024);
     (0..DEMANDS)
         .map(|_| {
@@ -56,7 +56,7 @@ fn demands() -> Vec<Demand> {
             let reach = 3f64.sqrt() * 0.5e-3 * (2.0 * 21_500.0 / 5e5_f64).sqrt()
                 + 20e3 * 20e3 / (8.987_551_792_3e9 * d * d);
             Demand::new(
-                unit(&mut rng) * rng.random_range(0.0..1.2) * reach,
+                unit(&mut rng) * rng.random_range(0.0..fraction) * reach,
                 unit(&mut rng) * d,
             )
         })
@@ -78,14 +78,23 @@ fn bench_one(c: &mut Criterion, name: &str, allocator: &mut dyn Allocator, deman
 }
 
 fn allocation(c: &mut Criterion) {
-    let demands = demands();
     let config = demo_config();
     let mut active_set = ActiveSetAllocator::try_new(config).expect("active-set allocator");
     let mut clarabel = ClarabelAllocator::try_new(config).expect("clarabel allocator");
     let mut simplified = SimplifiedAllocator::try_new(config).expect("simplified allocator");
-    bench_one(c, "active_set", &mut active_set, &demands);
-    bench_one(c, "simplified_eq71", &mut simplified, &demands);
-    bench_one(c, "clarabel", &mut clarabel, &demands);
+    // "reachable": up to 0.3 of the reach (all 64 met); "mixed": up to 1.2 (26 of the 64
+    // cannot be met and take the least-residual path).
+    for (set, fraction) in [("reachable", 0.3), ("mixed", 1.2)] {
+        let demands = demands(fraction);
+        bench_one(c, &format!("active_set/{set}"), &mut active_set, &demands);
+        bench_one(
+            c,
+            &format!("simplified_eq71/{set}"),
+            &mut simplified,
+            &demands,
+        );
+        bench_one(c, &format!("clarabel/{set}"), &mut clarabel, &demands);
+    }
 }
 
 criterion_group! {
