@@ -13,7 +13,7 @@ rustup target add thumbv7em-none-eabihf
 echo "== cargo fmt --check"
 cargo fmt --all --check
 
-echo "== cargo clippy (all targets, warnings are errors)"
+echo "== cargo clippy (all targets and features, warnings are errors)"
 cargo clippy --workspace --all-targets --all-features -- -D warnings
 
 echo "== no_std build of cdock-core for thumbv7em-none-eabihf"
