@@ -10,6 +10,7 @@ use crate::allocation::{
     SimplifiedAllocator,
 };
 use crate::coulomb::CoulombInteraction;
+use alloc::boxed::Box;
 
 /// Which allocator turns the demanded force into voltages and currents.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,6 +48,9 @@ pub struct Allocated {
 }
 
 /// How the command becomes force.
+// `SimConfig` is `Copy` and built once per run: the size of the allocated variant (the
+// thruster layout is a fixed array) costs nothing that boxing would save.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Actuation {
     /// The commanded acceleration is applied as it is (after the controller's own
@@ -59,10 +63,11 @@ pub enum Actuation {
 /// The allocator chosen by [`AllocatorKind`], behind one type.
 #[derive(Debug, Clone)]
 pub(crate) enum AnyAllocator {
-    ActiveSet(ActiveSetAllocator),
+    // The active-set workspace is ~34 kB: on the heap, not in the simulation's frame.
+    ActiveSet(Box<ActiveSetAllocator>),
     #[cfg(feature = "clarabel")]
-    Clarabel(ClarabelAllocator),
-    Simplified(SimplifiedAllocator),
+    Clarabel(Box<ClarabelAllocator>),
+    Simplified(Box<SimplifiedAllocator>),
 }
 
 impl AnyAllocator {
@@ -71,10 +76,16 @@ impl AnyAllocator {
         config: AllocatorConfig,
     ) -> Result<Self, AllocationError> {
         Ok(match kind {
-            AllocatorKind::ActiveSet => Self::ActiveSet(ActiveSetAllocator::try_new(config)?),
+            AllocatorKind::ActiveSet => {
+                Self::ActiveSet(Box::new(ActiveSetAllocator::try_new(config)?))
+            }
             #[cfg(feature = "clarabel")]
-            AllocatorKind::Clarabel => Self::Clarabel(ClarabelAllocator::try_new(config)?),
-            AllocatorKind::Simplified => Self::Simplified(SimplifiedAllocator::try_new(config)?),
+            AllocatorKind::Clarabel => {
+                Self::Clarabel(Box::new(ClarabelAllocator::try_new(config)?))
+            }
+            AllocatorKind::Simplified => {
+                Self::Simplified(Box::new(SimplifiedAllocator::try_new(config)?))
+            }
         })
     }
 
