@@ -133,3 +133,15 @@ fn bisection_finds_the_horizon_the_closed_form_predicts() {
         h.horizon_s
     );
 }
+
+/// MODEL.md section 11: without bringing the potentials together before contact, the
+/// hybrid demo docks with the craft at different potentials, which is an arcing failure.
+#[test]
+fn docking_with_the_potentials_apart_is_reported_as_arcing() {
+    let mut d = demo().unwrap().allocated(20e3).unwrap();
+    if let cdock_core::sim::Actuation::Allocated(a) = &mut d.config.actuation {
+        a.final_distance_m = 0.0;
+    }
+    let s = simulate(&d.config, &mut d.controller(false).unwrap()).unwrap().summary;
+    assert_eq!(s.outcome, Outcome::Arcing, "{:?}", s.outcome);
+}
