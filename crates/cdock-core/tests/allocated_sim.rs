@@ -142,6 +142,8 @@ fn docking_with_the_potentials_apart_is_reported_as_arcing() {
     if let cdock_core::sim::Actuation::Allocated(a) = &mut d.config.actuation {
         a.final_distance_m = 0.0;
     }
-    let s = simulate(&d.config, &mut d.controller(false).unwrap()).unwrap().summary;
+    let s = simulate(&d.config, &mut d.controller(false).unwrap())
+        .unwrap()
+        .summary;
     assert_eq!(s.outcome, Outcome::Arcing, "{:?}", s.outcome);
 }

@@ -30,25 +30,13 @@ pub const SERIES_COLUMNS: [(&str, usize, &str); 13] = [
 /// Python name of an outcome.
 #[must_use]
 pub fn outcome_name(o: Outcome) -> &'static str {
-    match o {
-        Outcome::Docked => "docked",
-        Outcome::Collision => "collision",
-        Outcome::SoftContact => "soft_contact",
-        Outcome::Timeout => "timeout",
-        Outcome::Arcing => "arcing",
-        Outcome::StoppedSaturated => "stopped_saturated",
-    }
+    o.name()
 }
 
 /// Python name of a guarantee verdict.
 #[must_use]
 pub fn guarantee_name(g: Guarantee) -> &'static str {
-    match g {
-        Guarantee::Held => "held",
-        Guarantee::Missed => "missed",
-        Guarantee::VoidSaturated => "void_saturated",
-        Guarantee::NotApplicable => "not_applicable",
-    }
+    g.name()
 }
 
 /// The demo run (MODEL.md section 12) with the PTSMC, limited to one boosted thruster's

@@ -35,26 +35,6 @@ enum CaseResult {
     Failed(String),
 }
 
-fn outcome_name(o: Outcome) -> &'static str {
-    match o {
-        Outcome::Docked => "docked",
-        Outcome::Collision => "collision",
-        Outcome::SoftContact => "soft_contact",
-        Outcome::Timeout => "timeout",
-        Outcome::Arcing => "arcing",
-        Outcome::StoppedSaturated => "stopped_saturated",
-    }
-}
-
-fn guarantee_name(g: Guarantee) -> &'static str {
-    match g {
-        Guarantee::Held => "held",
-        Guarantee::Missed => "missed",
-        Guarantee::VoidSaturated => "void_saturated",
-        Guarantee::NotApplicable => "not_applicable",
-    }
-}
-
 fn run_case(sweep: &Sweep, case: &Case) -> CaseResult {
     let table = sweep.case_table(case);
     let built = match Scenario::from_toml_table(&table).and_then(|s| s.build()) {
@@ -181,7 +161,7 @@ fn cases_csv(sweep: &Sweep, cases: &[Case], results: &[CaseResult]) -> Result<Ve
             CaseResult::Ran(s) => {
                 let docked = s.outcome == Outcome::Docked;
                 row.extend([
-                    outcome_name(s.outcome).to_owned(),
+                    s.outcome.name().to_owned(),
                     u8::from(docked).to_string(),
                     fmt_f64(s.end_time_s),
                     if docked {
@@ -191,7 +171,7 @@ fn cases_csv(sweep: &Sweep, cases: &[Case], results: &[CaseResult]) -> Result<Ve
                     },
                     fmt_f64(s.delta_v_mps),
                     fmt_f64(s.saturated_fraction),
-                    guarantee_name(s.guarantee).to_owned(),
+                    s.guarantee.name().to_owned(),
                     fmt_f64(s.final_position_error_m),
                     fmt_f64(s.min_distance_m),
                     fmt_f64(s.peak_demand_mps2),

@@ -17,7 +17,8 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 
 use super::reference::{Reference, ReferencePoint};
 use super::{
-    ActuatorLimit, ControlError, ControlInput, ControlOutput, Controller, check_mass, check_param,
+    ActuatorLimit, ControlError, ControlInput, ControlOutput, Controller, apply_limit, check_mass,
+    check_param,
 };
 use crate::math::wrap_pi;
 use crate::orbit::frames::{RelativeState, chaser_from_lvlh, rtn_angular_velocity, rtn_axes};
@@ -151,10 +152,7 @@ impl Controller for Lyapunov {
         let equivalent: Vector3<f64> = pinv * pi;
         let reaching: Vector3<f64> = pinv * self.params.gain_inv_s.component_mul(&xi);
         let demand = equivalent + reaching;
-        let (command, saturated) = match &self.limit {
-            Some(limit) => limit.clip(&demand, mass_kg),
-            None => (demand, false),
-        };
+        let (command, saturated) = apply_limit(self.limit.as_ref(), &demand, mass_kg);
         Ok(ControlOutput {
             accel_rtn_mps2: command,
             demand_rtn_mps2: demand,

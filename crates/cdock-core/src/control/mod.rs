@@ -127,6 +127,15 @@ impl ActuatorLimit {
     }
 }
 
+/// Applies an optional limit: the command and whether it was clipped.
+pub(crate) fn apply_limit(
+    limit: Option<&ActuatorLimit>,
+    demand_mps2: &Vector3<f64>,
+    mass_kg: f64,
+) -> (Vector3<f64>, bool) {
+    limit.map_or((*demand_mps2, false), |l| l.clip(demand_mps2, mass_kg))
+}
+
 /// What a controller step returns: the command and the terms it is made of.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlOutput {

@@ -30,7 +30,8 @@ use nalgebra::{Vector3, Vector6};
 use super::phi::PhiParams;
 use super::reference::Reference;
 use super::{
-    ActuatorLimit, ControlError, ControlInput, ControlOutput, Controller, check_mass, check_param,
+    ActuatorLimit, ControlError, ControlInput, ControlOutput, Controller, apply_limit, check_mass,
+    check_param,
 };
 use crate::orbit::relative::{RelativeKinematics, relative_kinematics};
 use crate::orbit::{CartesianState, Mee};
@@ -216,10 +217,7 @@ impl Ptsmc {
         let switching_rtn = to_rtn * switching;
         let reaching_rtn = to_rtn * reaching;
         let demand = equivalent_rtn + switching_rtn + reaching_rtn;
-        let (command, saturated) = match &self.limit {
-            Some(limit) => limit.clip(&demand, mass_kg),
-            None => (demand, false),
-        };
+        let (command, saturated) = apply_limit(self.limit.as_ref(), &demand, mass_kg);
         Ok(ControlOutput {
             accel_rtn_mps2: command,
             demand_rtn_mps2: demand,

@@ -81,6 +81,21 @@ pub enum Outcome {
     StoppedSaturated,
 }
 
+impl Outcome {
+    /// The snake_case name used in results files and by the Python package.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Docked => "docked",
+            Self::Collision => "collision",
+            Self::SoftContact => "soft_contact",
+            Self::Timeout => "timeout",
+            Self::Arcing => "arcing",
+            Self::StoppedSaturated => "stopped_saturated",
+        }
+    }
+}
+
 /// Whether the predefined-time guarantee `T1 + T2` held (MODEL.md section 9).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -94,6 +109,19 @@ pub enum Guarantee {
     VoidSaturated,
     /// The controller makes no time guarantee (Lyapunov law).
     NotApplicable,
+}
+
+impl Guarantee {
+    /// The snake_case name used in results files and by the Python package.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Held => "held",
+            Self::Missed => "missed",
+            Self::VoidSaturated => "void_saturated",
+            Self::NotApplicable => "not_applicable",
+        }
+    }
 }
 
 /// One stage separation as it happened.
