@@ -25,21 +25,14 @@ impl CliError {
         }
     }
 
-    /// An invalid scenario in `file`: `file:line:column: error: key ...`.
+    /// An invalid scenario in `file`: `file:line:column: error: key ...` (the core's
+    /// [`ScenarioError::display_in`], which the Python package uses too).
     pub fn scenario(file: &str, e: &ScenarioError) -> Self {
-        Self::Input(scenario_message(file, e))
+        Self::Input(e.display_in(file))
     }
 
     /// An I/O failure while writing results.
     pub fn write(path: &Path, e: impl std::fmt::Display) -> Self {
         Self::Internal(format!("error: cannot write {}: {e}", path.display()))
-    }
-}
-
-/// `file:line:column: error: key `path`: ...` (without the location if it has none).
-pub fn scenario_message(file: &str, e: &ScenarioError) -> String {
-    match &e.location {
-        Some(l) => format!("{file}:{}:{}: error: {}", l.line, l.column, e.describe()),
-        None => format!("{file}: error: {}", e.describe()),
     }
 }

@@ -17,7 +17,9 @@ use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
 use crate::error::CliError;
-use crate::output::{ResultsDir, SummaryFile, write_atomic, write_atomic_with};
+use cdock_core::scenario::RunReport;
+
+use crate::output::{ResultsDir, write_atomic, write_atomic_with};
 
 /// Pixel size of every figure.
 const SIZE: (u32, u32) = (1400, 900);
@@ -96,7 +98,7 @@ pub fn file_names() -> Vec<&'static str> {
 /// A results folder read back: the time series by column and the summary.
 pub struct RunData {
     cols: HashMap<String, Vec<f64>>,
-    summary: SummaryFile,
+    summary: RunReport,
 }
 
 impl RunData {
@@ -124,7 +126,7 @@ impl RunData {
         }
         let sp = dir.join(ResultsDir::SUMMARY);
         let text = std::fs::read_to_string(&sp).map_err(|e| bad(&sp, &e))?;
-        let summary: SummaryFile = serde_json::from_str(&text).map_err(|e| bad(&sp, &e))?;
+        let summary: RunReport = serde_json::from_str(&text).map_err(|e| bad(&sp, &e))?;
         Ok(Self { cols, summary })
     }
 
@@ -265,7 +267,7 @@ fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
 }
 
 /// The predefined-time guarantee in words, for the legend.
-fn guarantee_text(s: &SummaryFile) -> String {
+fn guarantee_text(s: &RunReport) -> String {
     use cdock_core::sim::Guarantee;
     match s.summary.guarantee {
         Guarantee::Held => "guarantee held".to_owned(),

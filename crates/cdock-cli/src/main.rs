@@ -9,8 +9,6 @@ mod figures;
 mod load;
 mod output;
 mod progress;
-mod sweep_spec;
-mod timeseries;
 
 use std::process::ExitCode;
 

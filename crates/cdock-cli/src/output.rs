@@ -1,5 +1,6 @@
-//! Writing results: atomic file writes, number formatting, the time series and the run
-//! summary.
+//! Writing results: atomic file writes and the results folder. What goes into the files
+//! (the time-series columns, the number format, the run report) is the core's
+//! (`cdock_core::scenario::output`), shared with the Python package.
 //!
 //! Every results file is written to a temporary file in the same folder (`.cdock-tmp-*`)
 //! and renamed into place, so an interrupted command leaves each file either complete or
@@ -10,7 +11,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::error::CliError;
 
@@ -94,79 +95,11 @@ pub fn prepare_dir(dir: &Path, names: &[&str]) -> Result<(), CliError> {
     Ok(())
 }
 
-/// A float in the shortest text that reads back to the same value: plain for
-/// `1e-4 <= |x| < 1e15` and zero, scientific otherwise. The same value always gives the
-/// same text (results are byte-reproducible).
-pub fn fmt_f64(x: f64) -> String {
-    let a = x.abs();
-    if x == 0.0 || (1e-4..1e15).contains(&a) {
-        format!("{x}")
-    } else if x.is_finite() {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
-}
-
 /// Serialises `value` as pretty JSON and writes it atomically.
 pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), CliError> {
     let mut bytes = serde_json::to_vec_pretty(value).map_err(|e| CliError::write(path, e))?;
     bytes.push(b'\n');
     write_atomic(path, &bytes)
-}
-
-/// The `preflight` block of summary.json: the closed-form demand at t = 0 against the
-/// authority (MODEL.md section 9).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Preflight {
-    /// Closed-form demand at t = 0, m/s^2.
-    pub initial_demand_mps2: f64,
-    /// Smallest per-axis authority at the initial mass, m/s^2 (null: no limit).
-    pub authority_mps2: Option<f64>,
-    /// Whether the demand exceeds the authority.
-    pub exceeded: bool,
-}
-
-/// Where a run came from.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct ScenarioInfo {
-    /// Scenario name.
-    pub name: String,
-    /// File it was read from, or `<built-in demo>`.
-    pub source: String,
-    /// `ptsmc` or `lyapunov`.
-    pub controller: String,
-}
-
-/// summary.json: the core's run summary plus what the figures and readers need.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SummaryFile {
-    /// Version of cdock that wrote it.
-    pub cdock_version: String,
-    /// The scenario.
-    pub scenario: ScenarioInfo,
-    /// Whether the chaser docked.
-    pub docked: bool,
-    /// Docking time, s (null if it did not dock).
-    pub docking_time_s: Option<f64>,
-    /// `T1 + T2`, s (null for the Lyapunov law).
-    pub guarantee_time_s: Option<f64>,
-    /// Docking point, m, target LVLH.
-    pub docking_point_lvlh_m: [f64; 3],
-    /// Target sphere radius, m.
-    pub radius_target_m: f64,
-    /// Chaser sphere radius, m.
-    pub radius_chaser_m: f64,
-    /// Docking position tolerance, m.
-    pub position_tolerance_m: f64,
-    /// Per-axis actuator force limit, N, chaser RTN (null: none).
-    pub force_max_n: Option<[f64; 3]>,
-    /// The pre-flight check (PTSMC only).
-    pub preflight: Option<Preflight>,
-    /// Warnings printed before the run.
-    pub warnings: Vec<String>,
-    /// The core's summary (outcome, times, delta-v, saturation, guarantee, separations).
-    pub summary: cdock_core::sim::Summary,
 }
 
 /// Paths of the files of a results folder.

@@ -2,23 +2,20 @@
 
 use std::path::PathBuf;
 
-use cdock_core::control::Controller;
-use cdock_core::sim::{Guarantee, Outcome, SimResult, simulate};
+use cdock_core::scenario::{RunError, RunReport, timeseries_csv};
+use cdock_core::sim::{Guarantee, Outcome};
 
 use crate::args::RunArgs;
 use crate::error::CliError;
 use crate::figures;
-use crate::load::{Loaded, load};
-use crate::output::{
-    Preflight, ResultsDir, ScenarioInfo, SummaryFile, prepare_dir, write_atomic, write_json,
-};
-use crate::timeseries;
+use crate::load::load;
+use crate::output::{ResultsDir, prepare_dir, write_atomic};
 
 /// Runs the scenario (or the built-in demo), writes timeseries.csv, scenario.toml and
 /// summary.json (last), the figures with `--plot`, and prints a short summary.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let loaded = load(args.scenario.as_deref())?;
-    let mut built = loaded
+    let built = loaded
         .scenario
         .build()
         .map_err(|e| CliError::scenario(&loaded.label, &e.located_in(&loaded.text)))?;
@@ -48,22 +45,21 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     stale.extend(figures::file_names());
     prepare_dir(&out.dir, &stale)?;
 
-    let result = simulate(&built.config, &mut built.controller).map_err(|e| {
-        CliError::Internal(format!(
-            "{}: error: the simulation failed: {e}",
-            loaded.label
-        ))
+    let run = loaded.scenario.run().map_err(|e| match e {
+        RunError::Scenario(e) => CliError::scenario(&loaded.label, &e.located_in(&loaded.text)),
+        other => CliError::Internal(format!("{}: error: {other}", loaded.label)),
     })?;
 
-    let kind = built.controller.kind();
-    let csv = timeseries::to_csv(&result.records, kind)
-        .map_err(|e| CliError::write(&out.file(ResultsDir::TIMESERIES), e))?;
-    write_atomic(&out.file(ResultsDir::TIMESERIES), &csv)?;
+    let summary = run.report(&loaded.name, &loaded.label);
+    let csv = timeseries_csv(&run.result.records, &summary.scenario.controller);
+    write_atomic(&out.file(ResultsDir::TIMESERIES), csv.as_bytes())?;
     if !copy_is_input {
         write_atomic(&out.file(ResultsDir::SCENARIO), loaded.text.as_bytes())?;
     }
-    let summary = summary_file(&loaded, &built, &result);
-    write_json(&out.file(ResultsDir::SUMMARY), &summary)?;
+    let json = summary
+        .to_json()
+        .map_err(|e| CliError::write(&out.file(ResultsDir::SUMMARY), e))?;
+    write_atomic(&out.file(ResultsDir::SUMMARY), json.as_bytes())?;
     let mut written = vec![
         ResultsDir::TIMESERIES,
         ResultsDir::SUMMARY,
@@ -73,41 +69,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         figures::draw_all(&out.dir)?;
         written.push("figures");
     }
-    print_summary(&summary, &result, &out, &written);
+    print_summary(&summary, &out, &written);
     Ok(())
-}
-
-fn summary_file(
-    loaded: &Loaded,
-    built: &cdock_core::scenario::Built,
-    result: &SimResult,
-) -> SummaryFile {
-    let s = &result.summary;
-    let geometry = built.controller.reference().geometry();
-    let docked = s.outcome == Outcome::Docked;
-    SummaryFile {
-        cdock_version: env!("CARGO_PKG_VERSION").to_owned(),
-        scenario: ScenarioInfo {
-            name: loaded.name.clone(),
-            source: loaded.label.clone(),
-            controller: built.controller.kind().to_owned(),
-        },
-        docked,
-        docking_time_s: docked.then_some(s.end_time_s),
-        guarantee_time_s: s.guarantee_time_s,
-        docking_point_lvlh_m: geometry.docking_point_m().into(),
-        radius_target_m: geometry.radius_target_m(),
-        radius_chaser_m: geometry.radius_chaser_m(),
-        position_tolerance_m: built.config.docking.position_m,
-        force_max_n: built.limit.map(|l| l.force_max_n().into()),
-        preflight: built.authority.map(|a| Preflight {
-            initial_demand_mps2: a.initial_demand_mps2,
-            authority_mps2: a.authority_mps2,
-            exceeded: a.exceeded,
-        }),
-        warnings: built.warnings.clone(),
-        summary: s.clone(),
-    }
 }
 
 /// `12345 s (3.43 h)`.
@@ -115,8 +78,8 @@ fn time_text(t_s: f64) -> String {
     format!("{t_s:.0} s ({:.2} h)", t_s / 3600.0)
 }
 
-fn print_summary(f: &SummaryFile, result: &SimResult, out: &ResultsDir, written: &[&str]) {
-    let s = &result.summary;
+fn print_summary(f: &RunReport, out: &ResultsDir, written: &[&str]) {
+    let s = &f.summary;
     let what = match s.outcome {
         Outcome::Docked => format!("docked at {}", time_text(s.end_time_s)),
         Outcome::Collision => format!("COLLISION at {}", time_text(s.end_time_s)),

@@ -2,22 +2,24 @@
 //! stats.json.
 //!
 //! Cases run on a rayon pool of `--threads` workers; each case's scenario and random
-//! values depend only on its index (see [`crate::sweep_spec`]), and results are
-//! collected in index order, so both files are byte-identical for any thread count.
+//! values depend only on its index (see [`cdock_core::scenario::sweep`], which the
+//! Python package's `SweepPlan` uses too), every case runs through
+//! [`cdock_core::scenario::Scenario::run`], and results are collected in index order, so
+//! both files are byte-identical for any thread count.
 
 use std::path::{Path, PathBuf};
 
-use cdock_core::scenario::Scenario;
-use cdock_core::sim::{Guarantee, Outcome, Summary, simulate};
+use cdock_core::scenario::sweep::Case;
+use cdock_core::scenario::{RunError, Sweep, fmt_f64};
+use cdock_core::sim::{Guarantee, Outcome, Summary};
 use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::args::SweepArgs;
 use crate::error::CliError;
 use crate::load::read_text;
-use crate::output::{fmt_f64, prepare_dir, write_atomic, write_json};
+use crate::output::{prepare_dir, write_atomic, write_json};
 use crate::progress::Progress;
-use crate::sweep_spec::{Case, Sweep};
 
 /// cases.csv.
 pub const CASES: &str = "cases.csv";
@@ -35,33 +37,15 @@ enum CaseResult {
     Failed(String),
 }
 
-fn outcome_name(o: Outcome) -> &'static str {
-    match o {
-        Outcome::Docked => "docked",
-        Outcome::Collision => "collision",
-        Outcome::SoftContact => "soft_contact",
-        Outcome::Timeout => "timeout",
-    }
-}
-
-fn guarantee_name(g: Guarantee) -> &'static str {
-    match g {
-        Guarantee::Held => "held",
-        Guarantee::Missed => "missed",
-        Guarantee::VoidSaturated => "void_saturated",
-        Guarantee::NotApplicable => "not_applicable",
-    }
-}
-
 fn run_case(sweep: &Sweep, case: &Case) -> CaseResult {
-    let table = sweep.case_table(case);
-    let built = match Scenario::from_toml_table(&table).and_then(|s| s.build()) {
-        Ok(b) => b,
+    let scenario = match sweep.case_scenario(case) {
+        Ok(s) => s,
         Err(e) => return CaseResult::Invalid(e.describe()),
     };
-    let mut controller = built.controller;
-    match simulate(&built.config, &mut controller) {
-        Ok(r) => CaseResult::Ran(Box::new(r.summary)),
+    match scenario.run() {
+        Ok(r) => CaseResult::Ran(Box::new(r.result.summary)),
+        Err(RunError::Scenario(e)) => CaseResult::Invalid(e.describe()),
+        Err(RunError::Simulation(e)) => CaseResult::Failed(e.to_string()),
         Err(e) => CaseResult::Failed(e.to_string()),
     }
 }
@@ -75,7 +59,12 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         .sweep
         .file_stem()
         .map_or_else(|| "sweep".to_owned(), |s| s.to_string_lossy().into_owned());
-    let sweep = Sweep::parse(&text, &label, dir, &stem)?;
+    let sweep = Sweep::parse(&text, &label, &stem, |base| {
+        let p = dir.join(base);
+        let t = read_text(&p).map_err(|e| e.to_string())?;
+        Ok((t, p.display().to_string()))
+    })
+    .map_err(|e| CliError::Input(e.display_in(&label)))?;
     let n = sweep
         .case_count()
         .ok_or_else(|| CliError::Input(format!("{label}: error: too many cases")))?;
@@ -152,13 +141,12 @@ const OUTCOME_COLUMNS: &[&str] = &[
     "message",
 ];
 
-fn value_cells(v: &toml::Value, out: &mut Vec<String>) {
+fn value_cell(v: &toml::Value) -> String {
     match v {
-        toml::Value::Float(x) => out.push(fmt_f64(*x)),
-        toml::Value::Integer(i) => out.push(i.to_string()),
-        toml::Value::Array(a) => a.iter().for_each(|x| value_cells(x, out)),
-        toml::Value::String(s) => out.push(s.clone()),
-        other => out.push(other.to_string()),
+        toml::Value::Float(x) => fmt_f64(*x),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
     }
 }
 
@@ -170,16 +158,12 @@ fn cases_csv(sweep: &Sweep, cases: &[Case], results: &[CaseResult]) -> Result<Ve
     w.write_record(&header)?;
     for (case, result) in cases.iter().zip(results) {
         let mut row = vec![case.index.to_string()];
-        for (p, v) in sweep.parameters.iter().zip(&case.values) {
-            for _ in &p.paths {
-                value_cells(v, &mut row);
-            }
-        }
+        row.extend(sweep.case_cells(case).iter().map(value_cell));
         match result {
             CaseResult::Ran(s) => {
                 let docked = s.outcome == Outcome::Docked;
                 row.extend([
-                    outcome_name(s.outcome).to_owned(),
+                    s.outcome.name().to_owned(),
                     u8::from(docked).to_string(),
                     fmt_f64(s.end_time_s),
                     if docked {
@@ -189,7 +173,7 @@ fn cases_csv(sweep: &Sweep, cases: &[Case], results: &[CaseResult]) -> Result<Ve
                     },
                     fmt_f64(s.delta_v_mps),
                     fmt_f64(s.saturated_fraction),
-                    guarantee_name(s.guarantee).to_owned(),
+                    s.guarantee.name().to_owned(),
                     fmt_f64(s.final_position_error_m),
                     fmt_f64(s.min_distance_m),
                     fmt_f64(s.peak_demand_mps2),

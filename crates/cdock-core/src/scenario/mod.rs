@@ -6,6 +6,14 @@
 //! - [`build`]: the validated runtime objects: [`crate::sim::SimConfig`] and an
 //!   [`crate::control::AnyController`], with a pre-flight check of the initial demand
 //!   against the actuator authority.
+//! - [`paths`]: parameter paths (`controller.ptsmc.t1_s`, `chaser.offset_lvlh_m[1]`) and
+//!   [`Scenario::with_overrides`].
+//! - [`sweep`]: the sweep file and its cases (per-case seeds from the case index).
+//! - [`run`]: [`Scenario::run`], the one way every front end runs a case.
+//! - [`output`]: the results as files: `timeseries.csv` text and the run report
+//!   (`summary.json`).
+//!
+//! The CLI and the Python package both sit on this layer and never on each other.
 //!
 //! [`Scenario::from_toml_str`] parses and validates; every error is a [`ScenarioError`]
 //! that names the line and column, the key path, what was expected (type, unit, allowed
@@ -25,12 +33,19 @@
 //! ```
 
 pub mod build;
+pub mod output;
+pub mod paths;
+pub mod run;
 pub mod spec;
+pub mod sweep;
 
 use core::ops::Range;
 
 pub use build::{AuthorityCheck, Built};
+pub use output::{RunReport, fmt_f64, timeseries_csv, timeseries_header};
+pub use run::{Run, RunError};
 pub use spec::Scenario;
+pub use sweep::{Sweep, SweepError};
 
 /// The demo scenario of MODEL.md section 12 as a scenario file (`scenarios/demo.toml`);
 /// building it gives exactly [`crate::demo::demo`].
@@ -179,6 +194,16 @@ impl ScenarioError {
             s.push_str(&format!("; did you mean `{sugg}`?"));
         }
         s
+    }
+
+    /// The error as the CLI prints it: `file:line:column: error: key `path`: ...` (without
+    /// the line and column if it has no location); `file` names the scenario's source.
+    #[must_use]
+    pub fn display_in(&self, file: &str) -> String {
+        match &self.location {
+            Some(l) => format!("{file}:{}:{}: error: {}", l.line, l.column, self.describe()),
+            None => format!("{file}: error: {}", self.describe()),
+        }
     }
 
     /// Fills the location from `text` (the TOML the scenario came from) by finding the

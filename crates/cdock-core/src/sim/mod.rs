@@ -4,9 +4,11 @@
 //! separations (the integrator steps to `n t_s`), docking, contact and timeout (MODEL.md
 //! sections 5, 9 and 11).
 
+pub mod columns;
 mod engine;
 mod record;
 
+pub use columns::{COLUMNS, Column, ColumnType};
 pub use engine::{Dynamics, simulate};
 pub use record::{Guarantee, Outcome, Record, Separation, SimResult, Summary};
 

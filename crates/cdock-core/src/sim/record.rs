@@ -49,6 +49,29 @@ pub enum Outcome {
     Timeout,
 }
 
+impl Outcome {
+    /// Every outcome.
+    pub const ALL: [Self; 4] = [
+        Self::Docked,
+        Self::Collision,
+        Self::SoftContact,
+        Self::Timeout,
+    ];
+
+    /// The snake_case name used in `cases.csv` and by the Python package (`docked`,
+    /// `collision`, `soft_contact`, `timeout`). `summary.json` uses the serde variant
+    /// names (`Docked`, ...).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Docked => "docked",
+            Self::Collision => "collision",
+            Self::SoftContact => "soft_contact",
+            Self::Timeout => "timeout",
+        }
+    }
+}
+
 /// Whether the predefined-time guarantee `T1 + T2` held (MODEL.md section 9).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -62,6 +85,28 @@ pub enum Guarantee {
     VoidSaturated,
     /// The controller makes no time guarantee (Lyapunov law).
     NotApplicable,
+}
+
+impl Guarantee {
+    /// Every verdict.
+    pub const ALL: [Self; 4] = [
+        Self::Held,
+        Self::Missed,
+        Self::VoidSaturated,
+        Self::NotApplicable,
+    ];
+
+    /// The snake_case name used in `cases.csv` and by the Python package (`held`,
+    /// `missed`, `void_saturated`, `not_applicable`).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Held => "held",
+            Self::Missed => "missed",
+            Self::VoidSaturated => "void_saturated",
+            Self::NotApplicable => "not_applicable",
+        }
+    }
 }
 
 /// One stage separation as it happened.

@@ -1,4 +1,6 @@
-//! The sweep file: a base scenario, the parameters to vary, and the cases they make.
+//! The sweep file: a base scenario, the parameters to vary, and the cases they make
+//! (`cdock sweep`, and `cdock.SweepPlan` in Python: one implementation, so a case is the
+//! same scenario in both).
 //!
 //! ```toml
 //! [sweep]
@@ -22,17 +24,80 @@
 //! Cases: `grid points x samples`, grid parameters in file order with the first varying
 //! slowest, samples fastest. Case `c` draws its random values from a ChaCha8 generator
 //! seeded with the master seed on stream `c`, parameters in file order, so every case is
-//! the same whatever the number of threads or the order in which cases run.
+//! the same whatever the number of threads or the order in which cases run. Parameter
+//! paths mean what they mean everywhere ([`super::paths`]).
+//!
+//! No file I/O happens here: [`Sweep::parse`] takes a callback that reads a `base` file.
 
-use std::path::Path;
+use core::fmt;
 
-use cdock_core::scenario::spec::{self, DefaultDoc};
-use cdock_core::scenario::{Location, nearest_key_path};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use crate::error::CliError;
+use super::paths::{PathTarget, array_len, check_path, coerce, floats, numbers, set_path};
+use super::{DEMO_TOML, Location, Scenario, ScenarioError};
+
+/// Why a sweep file was refused.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum SweepError {
+    /// A problem in the sweep file itself, where it is (if known).
+    Sweep {
+        /// What is wrong.
+        message: String,
+        /// Where in the sweep file's text.
+        location: Option<Location>,
+    },
+    /// The base scenario (named `label`: its file, or the inline table) is invalid.
+    Base {
+        /// The base's name in messages.
+        label: String,
+        /// What is wrong with it (located in the base file's text, when it has one).
+        error: ScenarioError,
+    },
+    /// The base scenario file could not be read: the reader's message.
+    Read(String),
+}
+
+impl fmt::Display for SweepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Sweep {
+                message,
+                location: Some(l),
+            } => write!(f, "{}:{}: {message}", l.line, l.column),
+            Self::Sweep {
+                message,
+                location: None,
+            } => f.write_str(message),
+            Self::Base { label, error } => write!(f, "{}", error.display_in(label)),
+            Self::Read(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for SweepError {}
+
+impl SweepError {
+    /// The error as `file:line:column: error: message` (`file` names the sweep file; an
+    /// error in the base scenario names the base instead).
+    #[must_use]
+    pub fn display_in(&self, file: &str) -> String {
+        match self {
+            Self::Sweep {
+                message,
+                location: Some(l),
+            } => format!("{file}:{}:{}: error: {message}", l.line, l.column),
+            Self::Sweep {
+                message,
+                location: None,
+            } => format!("{file}: error: {message}"),
+            Self::Base { label, error } => error.display_in(label),
+            Self::Read(m) => m.clone(),
+        }
+    }
+}
 
 /// The whole sweep file.
 #[derive(Debug, Clone, Deserialize)]
@@ -156,18 +221,15 @@ pub struct Case {
     pub values: Vec<toml::Value>,
 }
 
-fn bad(file: &str, text: &str, span: Option<std::ops::Range<usize>>, msg: &str) -> CliError {
-    match span {
-        Some(s) => {
-            let l = Location::in_text(text, s);
-            CliError::Input(format!("{file}:{}:{}: error: {msg}", l.line, l.column))
-        }
-        None => CliError::Input(format!("{file}: error: {msg}")),
+fn bad(text: &str, span: Option<core::ops::Range<usize>>, msg: &str) -> SweepError {
+    SweepError::Sweep {
+        message: msg.to_owned(),
+        location: span.map(|s| Location::in_text(text, s)),
     }
 }
 
 /// The span of `parameter[index].key` in the sweep text, if present.
-fn param_span(text: &str, index: usize, key: &str) -> Option<std::ops::Range<usize>> {
+fn param_span(text: &str, index: usize, key: &str) -> Option<core::ops::Range<usize>> {
     let doc = toml::de::DeTable::parse(text).ok()?;
     let arr = doc.get_ref().get("parameter")?.get_ref().as_array()?;
     let item = arr.get(index)?;
@@ -175,92 +237,62 @@ fn param_span(text: &str, index: usize, key: &str) -> Option<std::ops::Range<usi
     Some(t.get(key).map_or_else(|| item.span(), |v| v.span()))
 }
 
-fn numbers(v: &toml::Value) -> Option<Vec<f64>> {
-    match v {
-        toml::Value::Float(x) => Some(vec![*x]),
-        toml::Value::Integer(i) => Some(vec![*i as f64]),
-        toml::Value::Array(a) => a
-            .iter()
-            .map(|x| match x {
-                toml::Value::Float(f) => Some(*f),
-                toml::Value::Integer(i) => Some(*i as f64),
-                _ => None,
-            })
-            .collect(),
-        _ => None,
-    }
-}
-
-/// The documented TOML type of a key path (with an optional `[i]` suffix: one element).
-fn key_type(path: &str) -> Option<(String, Option<usize>)> {
-    let (base, index) = match path.strip_suffix(']').and_then(|p| p.rsplit_once('[')) {
-        Some((b, i)) => (b, Some(i.parse::<usize>().ok()?)),
-        None => (path, None),
-    };
-    let (_, k) = spec::key(base)?;
-    let ty = if index.is_some() {
-        if !k.ty.starts_with("array of") {
-            return None;
-        }
-        "float".to_owned()
-    } else {
-        k.ty.to_owned()
-    };
-    Some((ty, index))
-}
-
-fn array_len(ty: &str) -> usize {
-    ty.strip_prefix("array of ")
-        .and_then(|r| r.split(' ').next())
-        .and_then(|n| n.parse().ok())
-        .unwrap_or(1)
-}
-
 impl Sweep {
-    /// Reads and validates a sweep file (`file` names it in messages; a relative `base`
-    /// is resolved against `dir`).
-    pub fn parse(text: &str, file: &str, dir: &Path, stem: &str) -> Result<Self, CliError> {
-        let spec: SweepFile =
-            toml::from_str(text).map_err(|e| bad(file, text, e.span(), e.message()))?;
+    /// Reads and validates a sweep file. `file` names it in labels (`FILE [scenario]` for
+    /// an inline base), `stem` names the sweep when the file gives no `name`; `read_base` reads the file named by `sweep.base` (as written in the sweep
+    /// file, typically relative to it) and returns its text and its name for messages.
+    ///
+    /// # Errors
+    /// [`SweepError`]: the sweep file's problem with its location, an invalid base
+    /// scenario, or the reader's error.
+    pub fn parse(
+        text: &str,
+        file: &str,
+        stem: &str,
+        read_base: impl FnOnce(&str) -> Result<(String, String), String>,
+    ) -> Result<Self, SweepError> {
+        let spec: SweepFile = toml::from_str(text).map_err(|e| bad(text, e.span(), e.message()))?;
         let (base, base_label) = match (&spec.sweep.base, &spec.scenario) {
             (Some(_), Some(_)) => {
                 return Err(bad(
-                    file,
                     text,
                     None,
                     "give either sweep.base or an inline [scenario] table, not both",
                 ));
             }
             (Some(b), None) => {
-                let p = dir.join(b);
-                let t = crate::load::read_text(&p)?;
-                let label = p.display().to_string();
+                let (t, label) = read_base(b).map_err(SweepError::Read)?;
                 // Validate the base with locations in its own file.
-                cdock_core::scenario::Scenario::from_toml_str(&t)
-                    .map_err(|e| CliError::scenario(&label, &e))?;
-                let table: toml::Table = toml::from_str(&t)
-                    .map_err(|e| CliError::Input(format!("{label}: error: {}", e.message())))?;
+                Scenario::from_toml_str(&t).map_err(|error| SweepError::Base {
+                    label: label.clone(),
+                    error,
+                })?;
+                let table: toml::Table = toml::from_str(&t).map_err(|e| SweepError::Base {
+                    label: label.clone(),
+                    error: ScenarioError::new(super::ErrorKind::Syntax, "", e.message()),
+                })?;
                 (table, label)
             }
             (None, Some(t)) => {
                 let label = format!("{file} [scenario]");
-                cdock_core::scenario::Scenario::from_toml_table(t)
-                    .map_err(|e| CliError::scenario(&label, &e))?;
+                Scenario::from_toml_table(t).map_err(|error| SweepError::Base {
+                    label: label.clone(),
+                    error,
+                })?;
                 (t.clone(), label)
             }
             (None, None) => {
-                let t = cdock_core::scenario::DEMO_TOML;
-                let table: toml::Table = toml::from_str(t)
-                    .map_err(|e| CliError::Internal(format!("built-in demo: {e}")))?;
+                let table: toml::Table = toml::from_str(DEMO_TOML)
+                    .map_err(|e| bad(text, None, &format!("the built-in demo: {}", e.message())))?;
                 (table, "<built-in demo>".to_owned())
             }
         };
         if spec.sweep.samples == 0 {
-            return Err(bad(file, text, None, "sweep.samples must be >= 1"));
+            return Err(bad(text, None, "sweep.samples must be >= 1"));
         }
         let mut parameters = Vec::new();
         for (i, p) in spec.parameters.iter().enumerate() {
-            parameters.push(Self::parameter(p, i, file, text, &base)?);
+            parameters.push(Self::parameter(p, i, text, &base)?);
         }
         let name = spec.sweep.name.clone().unwrap_or_else(|| stem.to_owned());
         let sweep = Self {
@@ -272,7 +304,7 @@ impl Sweep {
             parameters,
         };
         if sweep.case_count().is_none() {
-            return Err(bad(file, text, None, "too many cases"));
+            return Err(bad(text, None, "too many cases"));
         }
         Ok(sweep)
     }
@@ -280,11 +312,10 @@ impl Sweep {
     fn parameter(
         p: &ParameterSpec,
         i: usize,
-        file: &str,
         text: &str,
         base: &toml::Table,
-    ) -> Result<Parameter, CliError> {
-        let here = |key: &str, msg: String| bad(file, text, param_span(text, i, key), &msg);
+    ) -> Result<Parameter, SweepError> {
+        let here = |key: &str, msg: String| bad(text, param_span(text, i, key), &msg);
         let paths = match (&p.path, &p.paths) {
             (Some(one), None) => vec![one.clone()],
             (None, Some(many)) if !many.is_empty() => many.clone(),
@@ -296,38 +327,32 @@ impl Sweep {
             }
         };
         let key_of = if p.path.is_some() { "path" } else { "paths" };
+        let first = paths.first().cloned().unwrap_or_default();
         let mut ty: Option<String> = None;
         for path in &paths {
-            let Some((t, index)) = key_type(path) else {
-                let hint = nearest_key_path(path.split('[').next().unwrap_or(path))
-                    .map_or_else(String::new, |s| format!("; did you mean `{s}`?"));
-                return Err(here(
-                    key_of,
-                    format!("parameter {}: `{path}` is not a scenario key{hint}", i + 1),
-                ));
-            };
-            if let Some(idx) = index {
-                let base_path = path.split('[').next().unwrap_or(path);
-                let (table, k) = spec::key(base_path)
-                    .ok_or_else(|| here(key_of, format!("`{path}` is not a scenario key")))?;
-                let n = array_len(k.ty);
-                if idx >= n {
-                    return Err(here(
-                        key_of,
-                        format!("`{path}`: index {idx} out of range (the array has {n} elements)"),
-                    ));
-                }
-                if lookup(base, base_path).is_none()
-                    && (k.default != DefaultDoc::Value || !table.defaults.contains_key(k.name))
-                {
+            let t = match check_path(path, base) {
+                Ok(PathTarget::Key { ty, .. }) => ty,
+                Ok(PathTarget::Table) => {
                     return Err(here(
                         key_of,
                         format!(
-                            "`{path}`: the base scenario has no `{base_path}` to take the other elements from; vary the whole array"
+                            "parameter {}: `{path}` is a table; vary one of its keys",
+                            i + 1
                         ),
                     ));
                 }
-            }
+                Err(e) if e.kind == super::ErrorKind::UnknownKey => {
+                    let hint = e
+                        .suggestion
+                        .as_ref()
+                        .map_or_else(String::new, |s| format!("; did you mean `{s}`?"));
+                    return Err(here(
+                        key_of,
+                        format!("parameter {}: `{path}` is not a scenario key{hint}", i + 1),
+                    ));
+                }
+                Err(e) => return Err(here(key_of, format!("`{path}`: {}", e.message))),
+            };
             if ty.as_ref().is_some_and(|prev| *prev != t) {
                 return Err(here(
                     key_of,
@@ -339,7 +364,7 @@ impl Sweep {
         let ty = ty.unwrap_or_default();
         let width = array_len(&ty);
         let is_float = ty == "float" || ty.starts_with("array of");
-        let need_numbers = |key: &str, v: &Option<toml::Value>| -> Result<Vec<f64>, CliError> {
+        let need_numbers = |key: &str, v: &Option<toml::Value>| -> Result<Vec<f64>, SweepError> {
             let v = v.as_ref().ok_or_else(|| {
                 here(
                     "distribution",
@@ -355,14 +380,15 @@ impl Sweep {
                     ),
                 )
             })?;
-            match n.len() {
-                1 => Ok(vec![n[0]; width]),
-                m if m == width => Ok(n),
+            match n.as_slice() {
+                [x] => Ok(vec![*x; width]),
+                m if m.len() == width => Ok(n),
                 m => Err(here(
                     key,
                     format!(
-                        "parameter {}: `{key}` has {m} elements, the key takes {width}",
-                        i + 1
+                        "parameter {}: `{key}` has {} elements, the key takes {width}",
+                        i + 1,
+                        m.len()
                     ),
                 )),
             }
@@ -396,7 +422,7 @@ impl Sweep {
                         format!(
                             "parameter {}: a {d:?} distribution needs a float key, `{}` is {ty}",
                             i + 1,
-                            paths[0]
+                            first
                         ),
                     ));
                 }
@@ -430,7 +456,7 @@ impl Sweep {
                         format!(
                             "parameter {}: a {d:?} distribution needs an integer key, `{}` is {ty}",
                             i + 1,
-                            paths[0]
+                            first
                         ),
                     ));
                 }
@@ -522,8 +548,10 @@ impl Sweep {
                         .collect(),
                 ),
                 ParamKind::Integer(lo, hi) => {
-                    let span = (hi - lo) as u64 + 1;
-                    toml::Value::Integer(lo + (rng.random::<u64>() % span) as i64)
+                    // hi - lo + 1 values; the whole i64 range has 2^64 (every u64 draw).
+                    let draw = rng.random::<u64>();
+                    let offset = hi.abs_diff(*lo).checked_add(1).map_or(draw, |n| draw % n);
+                    toml::Value::Integer(lo.wrapping_add_unsigned(offset))
                 }
                 ParamKind::Seed => toml::Value::Integer((rng.random::<u64>() >> 1) as i64),
             })
@@ -542,6 +570,34 @@ impl Sweep {
         t
     }
 
+    /// The validated scenario of a case.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] if the case's values make an invalid scenario (for instance a
+    /// dispersed mass below zero): the sweep's `invalid` outcome.
+    pub fn case_scenario(&self, case: &Case) -> Result<Scenario, ScenarioError> {
+        Scenario::from_toml_table(&self.case_table(case))
+    }
+
+    /// The parameter values of a case, one per column of [`Sweep::parameter_columns`]
+    /// (arrays one element per column).
+    #[must_use]
+    pub fn case_cells(&self, case: &Case) -> Vec<toml::Value> {
+        fn flat(v: &toml::Value, out: &mut Vec<toml::Value>) {
+            match v {
+                toml::Value::Array(a) => a.iter().for_each(|x| flat(x, out)),
+                other => out.push(other.clone()),
+            }
+        }
+        let mut out = Vec::new();
+        for (p, v) in self.parameters.iter().zip(&case.values) {
+            for _ in &p.paths {
+                flat(v, &mut out);
+            }
+        }
+        out
+    }
+
     /// cases.csv column names of the parameters.
     pub fn parameter_columns(&self) -> Vec<String> {
         let mut out = Vec::new();
@@ -558,94 +614,22 @@ impl Sweep {
     }
 }
 
-/// A float or an array of floats.
-fn floats(width: usize, v: Vec<f64>) -> toml::Value {
-    if width == 1 {
-        toml::Value::Float(v.first().copied().unwrap_or(f64::NAN))
-    } else {
-        toml::Value::Array(v.into_iter().map(toml::Value::Float).collect())
-    }
-}
-
 /// A standard normal draw (Box-Muller; two uniforms per draw, so the stream is fixed).
 fn normal(rng: &mut ChaCha8Rng) -> f64 {
     let u1: f64 = 1.0 - rng.random::<f64>(); // (0, 1]
     let u2: f64 = rng.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-}
-
-/// `v` as a value of TOML type `ty` (integers are accepted for floats).
-fn coerce(v: &toml::Value, ty: &str) -> Option<toml::Value> {
-    match (ty, v) {
-        ("float", toml::Value::Float(_)) => Some(v.clone()),
-        ("float", toml::Value::Integer(i)) => Some(toml::Value::Float(*i as f64)),
-        ("integer", toml::Value::Integer(_))
-        | ("boolean", toml::Value::Boolean(_))
-        | ("string", toml::Value::String(_)) => Some(v.clone()),
-        (t, toml::Value::Array(_)) if t.starts_with("array of") => {
-            let n = numbers(v)?;
-            (n.len() == array_len(t)).then(|| floats(n.len(), n))
-        }
-        _ => None,
-    }
-}
-
-/// The value at dotted `path` in `t`.
-fn lookup<'a>(t: &'a toml::Table, path: &str) -> Option<&'a toml::Value> {
-    let mut parts = path.split('.');
-    let first = parts.next()?;
-    let mut v = t.get(first)?;
-    for p in parts {
-        v = v.as_table()?.get(p)?;
-    }
-    Some(v)
-}
-
-/// Sets dotted `path` (optionally `key[i]`: one element of an array) in `t`, creating
-/// tables on the way; the other elements of an array come from the base value or the
-/// documented default.
-fn set_path(t: &mut toml::Table, path: &str, value: toml::Value) {
-    let (base_path, index) = match path.strip_suffix(']').and_then(|p| p.rsplit_once('[')) {
-        Some((b, i)) => (b, i.parse::<usize>().ok()),
-        None => (path, None),
-    };
-    let mut parts: Vec<&str> = base_path.split('.').collect();
-    let Some(last) = parts.pop() else { return };
-    let mut table = t;
-    for p in parts {
-        let entry = table
-            .entry(p.to_owned())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        if !entry.is_table() {
-            *entry = toml::Value::Table(toml::Table::new());
-        }
-        let toml::Value::Table(next) = entry else {
-            return;
-        };
-        table = next;
-    }
-    match index {
-        None => {
-            table.insert(last.to_owned(), value);
-        }
-        Some(i) => {
-            let current = table.get(last).cloned().or_else(|| {
-                let (doc, k) = spec::key(base_path)?;
-                doc.defaults.get(k.name).cloned()
-            });
-            if let Some(toml::Value::Array(mut a)) = current {
-                if let Some(slot) = a.get_mut(i) {
-                    *slot = value;
-                }
-                table.insert(last.to_owned(), toml::Value::Array(a));
-            }
-        }
-    }
+    use crate::math::{cos, ln, sqrt};
+    sqrt(-2.0 * ln(u1)) * cos(2.0 * core::f64::consts::PI * u2)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scenario::paths::lookup;
+
+    fn no_base(_: &str) -> Result<(String, String), String> {
+        Err("no base files here".to_owned())
+    }
 
     const SWEEP: &str = r#"
 [sweep]
@@ -669,7 +653,7 @@ values = [0.5, 1.0]
 
     #[test]
     fn cases_are_a_pure_function_of_the_index() {
-        let s = Sweep::parse(SWEEP, "s.toml", Path::new("."), "s").unwrap();
+        let s = Sweep::parse(SWEEP, "s.toml", "s", no_base).unwrap();
         assert_eq!(s.case_count(), Some(2 * 2 * 3));
         let a: Vec<_> = (0..12).map(|i| s.case(i).values).collect();
         let b: Vec<_> = (0..12).rev().map(|i| s.case(i).values).collect();
@@ -688,6 +672,15 @@ values = [0.5, 1.0]
             .as_array()
             .unwrap();
         assert_eq!(offset[2], toml::Value::Float(1.0));
+        let cells = s.case_cells(&s.case(4));
+        assert_eq!(cells.len(), s.parameter_columns().len());
+        let drawn = s.case(4).values[1].as_array().unwrap().clone();
+        assert_eq!(cells[2..5], drawn);
+        assert_eq!(cells[6], toml::Value::Float(1.0));
+        assert_eq!(
+            s.case_scenario(&s.case(4)).unwrap().chaser.offset_lvlh_m[2],
+            1.0
+        );
         assert_eq!(
             s.parameter_columns()[2..5],
             [
@@ -701,12 +694,14 @@ values = [0.5, 1.0]
     #[test]
     fn unknown_parameter_paths_are_located_and_suggested() {
         let text = "[sweep]\n[[parameter]]\npath = \"controller.ptsmc.t1\"\nvalues = [1.0]\n";
-        let err = Sweep::parse(text, "s.toml", Path::new("."), "s").unwrap_err();
-        let msg = err.to_string();
+        let err = Sweep::parse(text, "s.toml", "s", no_base).unwrap_err();
+        let msg = err.display_in("s.toml");
         assert!(msg.starts_with("s.toml:3:8: error:"), "{msg}");
         assert!(
             msg.contains("did you mean `controller.ptsmc.t1_s`?"),
             "{msg}"
         );
+        let err = Sweep::parse("[sweep]\nbase = \"x.toml\"\n", "s.toml", "s", no_base).unwrap_err();
+        assert_eq!(err, SweepError::Read("no base files here".to_owned()));
     }
 }

@@ -1,0 +1,254 @@
+//! The results of a run as the CLI writes them and the Python package returns them: the
+//! time series as CSV text (columns from [`crate::sim::COLUMNS`]), and the run report
+//! (`summary.json`: the core's [`Summary`] plus what a reader needs to draw the run).
+//!
+//! Floats are written in the shortest text that reads back to the same `f64` ([`fmt_f64`];
+//! serde_json does the same for the report), so a reader gets the simulation's values bit
+//! for bit.
+
+use serde::{Deserialize, Serialize};
+
+use super::Built;
+use crate::control::Controller;
+use crate::sim::{COLUMNS, ColumnType, Outcome, Record, SimResult, Summary};
+
+/// A float in the shortest text that reads back to the same value: plain for
+/// `1e-4 <= |x| < 1e15` and zero, scientific otherwise (`inf`, `-inf`, `NaN` for the
+/// others). The same value always gives the same text (results are byte-reproducible).
+#[must_use]
+pub fn fmt_f64(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || (1e-4..1e15).contains(&a) || !x.is_finite() {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// The `timeseries.csv` header for controller `kind` (`ptsmc` or `lyapunov`).
+#[must_use]
+pub fn timeseries_header(kind: &str) -> Vec<&'static str> {
+    COLUMNS
+        .iter()
+        .flat_map(|c| c.csv_names(kind).iter().copied())
+        .collect()
+}
+
+/// Every column name either controller can write (for documentation checks).
+#[must_use]
+pub fn all_timeseries_names() -> Vec<&'static str> {
+    let mut names = timeseries_header("ptsmc");
+    for n in timeseries_header("lyapunov") {
+        if !names.contains(&n) {
+            names.push(n);
+        }
+    }
+    names
+}
+
+/// The cells of one CSV row.
+fn row_cells(r: &Record, out: &mut Vec<String>) {
+    let mut v = Vec::new();
+    for c in COLUMNS {
+        v.clear();
+        (c.values)(r, &mut v);
+        out.extend(v.iter().map(|x| match c.ty {
+            ColumnType::Float => fmt_f64(*x),
+            ColumnType::Bool => u8::from(*x != 0.0).to_string(),
+            // Counts are small non-negative integers, exact in f64.
+            ColumnType::Integer => format!("{x:.0}"),
+        }));
+    }
+}
+
+/// The whole `timeseries.csv` text: the header and one line per record, `\n`-terminated.
+/// No cell needs quoting (names and numbers only).
+#[must_use]
+pub fn timeseries_csv(records: &[Record], kind: &str) -> String {
+    let mut s = timeseries_header(kind).join(",");
+    s.push('\n');
+    let mut cells = Vec::new();
+    for r in records {
+        cells.clear();
+        row_cells(r, &mut cells);
+        s.push_str(&cells.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+/// The `preflight` block of the report: the closed-form demand at t = 0 against the
+/// authority (MODEL.md section 9).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Preflight {
+    /// Closed-form demand at t = 0, m/s^2.
+    pub initial_demand_mps2: f64,
+    /// Smallest per-axis authority at the initial mass, m/s^2 (null: no limit).
+    pub authority_mps2: Option<f64>,
+    /// Whether the demand exceeds the authority.
+    pub exceeded: bool,
+}
+
+/// Where a run came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioInfo {
+    /// Scenario name.
+    pub name: String,
+    /// File it was read from, or `<built-in demo>` (Python: `<string>`, `<dict>`).
+    pub source: String,
+    /// `ptsmc` or `lyapunov`.
+    pub controller: String,
+}
+
+/// The run report (`summary.json`): the core's run summary plus what the figures and
+/// readers need.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunReport {
+    /// Version of cdock that wrote it.
+    pub cdock_version: String,
+    /// The scenario.
+    pub scenario: ScenarioInfo,
+    /// Whether the chaser docked.
+    pub docked: bool,
+    /// Docking time, s (null if it did not dock).
+    pub docking_time_s: Option<f64>,
+    /// `T1 + T2`, s (null for the Lyapunov law).
+    pub guarantee_time_s: Option<f64>,
+    /// Docking point, m, target LVLH.
+    pub docking_point_lvlh_m: [f64; 3],
+    /// Target sphere radius, m.
+    pub radius_target_m: f64,
+    /// Chaser sphere radius, m.
+    pub radius_chaser_m: f64,
+    /// Docking position tolerance, m.
+    pub position_tolerance_m: f64,
+    /// Per-axis actuator force limit, N, chaser RTN (null: none).
+    pub force_max_n: Option<[f64; 3]>,
+    /// The pre-flight check (PTSMC only).
+    pub preflight: Option<Preflight>,
+    /// Warnings printed before the run.
+    pub warnings: Vec<String>,
+    /// The core's summary (outcome, times, delta-v, saturation, guarantee, separations).
+    pub summary: Summary,
+}
+
+impl RunReport {
+    /// The report of a run of `built` named `name`, read from `source`.
+    #[must_use]
+    pub fn new(name: &str, source: &str, built: &Built, result: &SimResult) -> Self {
+        let s = &result.summary;
+        let geometry = built.controller.reference().geometry();
+        let docked = s.outcome == Outcome::Docked;
+        Self {
+            cdock_version: env!("CARGO_PKG_VERSION").to_owned(),
+            scenario: ScenarioInfo {
+                name: name.to_owned(),
+                source: source.to_owned(),
+                controller: built.controller.kind().to_owned(),
+            },
+            docked,
+            docking_time_s: docked.then_some(s.end_time_s),
+            guarantee_time_s: s.guarantee_time_s,
+            docking_point_lvlh_m: geometry.docking_point_m().into(),
+            radius_target_m: geometry.radius_target_m(),
+            radius_chaser_m: geometry.radius_chaser_m(),
+            position_tolerance_m: built.config.docking.position_m,
+            force_max_n: built.limit.map(|l| l.force_max_n().into()),
+            preflight: built.authority.map(|a| Preflight {
+                initial_demand_mps2: a.initial_demand_mps2,
+                authority_mps2: a.authority_mps2,
+                exceeded: a.exceeded,
+            }),
+            warnings: built.warnings.clone(),
+            summary: s.clone(),
+        }
+    }
+
+    /// The report as pretty JSON with a final newline (the text of `summary.json`).
+    ///
+    /// # Errors
+    /// Only if serde_json fails (not expected for these types).
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        let mut s = serde_json::to_string_pretty(self)?;
+        s.push('\n');
+        Ok(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floats_round_trip_bit_for_bit() {
+        let mut x = 1.234_567_890_123_456_7e-300_f64;
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1e-4,
+            9.999_999_999_999_999e-5,
+            1e15,
+            999_999_999_999_999.9,
+            0.1 + 0.2,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            -f64::MAX,
+            31_820.460_492_846_33,
+        ];
+        while x < 1e300 {
+            values.push(x);
+            values.push(-x * 1.000_000_1);
+            x *= 7.77;
+        }
+        for v in values {
+            let s = fmt_f64(v);
+            let back: f64 = s.parse().unwrap();
+            assert_eq!(back.to_bits(), v.to_bits(), "{v:e} -> {s}");
+        }
+        assert_eq!(fmt_f64(1.5e-7), "1.5e-7");
+        assert_eq!(fmt_f64(60.0), "60");
+        assert_eq!(fmt_f64(f64::INFINITY), "inf");
+    }
+
+    #[test]
+    fn header_and_rows_agree() {
+        let r = Record {
+            t_s: 60.0,
+            target_mee: [1.0; 6],
+            chaser_mee: [2.0; 6],
+            rho_m: [0.0, -50.0, 1e-20],
+            rho_dot_mps: [0.0; 3],
+            dock_error_m: 1.0,
+            xi: [0.0; 6],
+            sigma: [0.0; 3],
+            u_rtn_mps2: [0.0; 3],
+            demand_rtn_mps2: [0.0; 3],
+            saturated: true,
+            mass_kg: 150.0,
+            stage: 2,
+        };
+        let csv = timeseries_csv(&[r, r], "ptsmc");
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 3);
+        let n = lines[0].split(',').count();
+        assert_eq!(n, 38);
+        assert!(lines[1].starts_with("60,0,-50,1e-20,"), "{}", lines[1]);
+        assert!(lines[1].contains(",1,150,2,"), "{}", lines[1]);
+        assert_eq!(lines[1].split(',').count(), n);
+        assert_eq!(timeseries_header("lyapunov").len(), n);
+        assert_eq!(all_timeseries_names().len(), n + 6);
+    }
+
+    /// docs/cli.md documents every column (with its unit and frame).
+    #[test]
+    fn every_column_is_documented() {
+        let docs = include_str!("../../../../docs/cli.md");
+        for c in all_timeseries_names() {
+            assert!(
+                docs.contains(&format!("| `{c}` |")),
+                "docs/cli.md lacks column `{c}`"
+            );
+        }
+    }
+}
