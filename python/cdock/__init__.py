@@ -22,7 +22,17 @@ Orbits: :func:`mee_from_classical`, :func:`classical_from_mee`, :func:`cartesian
 Physics: :func:`coulomb_force`, :func:`electrospray_thrust`.
 Control: :class:`Ptsmc`, :class:`Lyapunov` (each with ``step``), :func:`phi`,
 :func:`settling_time`.
-Runs: :func:`run_demo` (phase 2 adds ``Scenario``, ``run`` and ``sweep``).
+Runs
+----
+:class:`Scenario` (from a TOML file, TOML text or a dict, with the ``cdock`` command's schema
+and error messages; :meth:`Scenario.with_overrides` for parameter studies),
+:func:`run` (one scenario, GIL released), :func:`sweep` (many, in parallel in Rust),
+:class:`SweepPlan` (the cases of a sweep file, as ``cdock sweep`` makes them),
+:class:`SimResult` (``series``: dict of numpy arrays, ``summary``: plain values,
+``to_pandas()``), :func:`series_columns`, :func:`run_demo`.
+
+Optional modules: :mod:`cdock.plot` (matplotlib figures, extra ``plot``) and
+:mod:`cdock.distributed` (the same sweep on a Dask cluster, extra ``dask``).
 Errors: :mod:`cdock.errors` (all re-exported here).
 """
 
@@ -37,7 +47,9 @@ from cdock._cdock import (
     CoulombForce,
     Lyapunov,
     Ptsmc,
+    Scenario,
     SimResult,
+    SweepPlan,
     ThrusterOutput,
     __version__,
     cartesian_from_mee,
@@ -51,8 +63,11 @@ from cdock._cdock import (
     mee_rate,
     phi,
     relative_lvlh,
+    run,
     run_demo,
+    series_columns,
     settling_time,
+    sweep,
 )
 from cdock.errors import (
     CdockError,
@@ -75,10 +90,12 @@ __all__ = [
     "Lyapunov",
     "ModelError",
     "Ptsmc",
+    "Scenario",
     "ScenarioError",
     "ShapeError",
     "SimResult",
     "SimulationError",
+    "SweepPlan",
     "ThrusterOutput",
     "__version__",
     "cartesian_from_mee",
@@ -92,6 +109,9 @@ __all__ = [
     "mee_rate",
     "phi",
     "relative_lvlh",
+    "run",
     "run_demo",
+    "series_columns",
     "settling_time",
+    "sweep",
 ]

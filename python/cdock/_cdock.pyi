@@ -2,12 +2,15 @@
 # Checked against the built module by `python -m mypy.stubtest cdock._cdock` in
 # scripts/test-all.sh. Units: SI; angles in rad. Docstrings live in the Rust sources.
 
-from typing import Any, Final, TypeAlias, final, overload
+from collections.abc import Iterable, Mapping
+from os import PathLike
+from typing import Any, ClassVar, Final, Literal, TypeAlias, final, overload
 
 import numpy as np
 import numpy.typing as npt
 
 _F64: TypeAlias = npt.NDArray[np.float64]
+_Path: TypeAlias = str | PathLike[str]
 
 __all__ = [
     "J2_EARTH",
@@ -18,7 +21,9 @@ __all__ = [
     "CoulombForce",
     "Lyapunov",
     "Ptsmc",
+    "Scenario",
     "SimResult",
+    "SweepPlan",
     "ThrusterOutput",
     "__version__",
     "cartesian_from_mee",
@@ -32,8 +37,11 @@ __all__ = [
     "mee_rate",
     "phi",
     "relative_lvlh",
+    "run",
     "run_demo",
+    "series_columns",
     "settling_time",
+    "sweep",
 ]
 
 __version__: Final[str]
@@ -204,6 +212,65 @@ class Lyapunov:
     @property
     def params(self) -> dict[str, Any]: ...
 
+# --- scenarios ----------------------------------------------------------------------------
+
+@final
+class Scenario:
+    __hash__: ClassVar[None]  # type: ignore[assignment]
+    def __new__(cls, path: _Path) -> Scenario: ...
+    @staticmethod
+    def from_file(path: _Path) -> Scenario: ...
+    @staticmethod
+    def from_toml(text: str, *, source: str = "<string>") -> Scenario: ...
+    @staticmethod
+    def from_dict(d: Mapping[str, Any], *, source: str = "<dict>") -> Scenario: ...
+    def with_overrides(self, overrides: Mapping[str, Any]) -> Scenario: ...
+    def get(self, path: str) -> Any: ...
+    def to_toml(self) -> str: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def controller(self) -> str: ...
+    @property
+    def guarantee_time_s(self) -> float | None: ...
+    @property
+    def duration_s(self) -> float: ...
+    @property
+    def warnings(self) -> list[str]: ...
+    @property
+    def preflight(self) -> dict[str, Any] | None: ...
+    def __reduce__(self) -> tuple[Any, tuple[str, str, str]]: ...
+    @staticmethod
+    def _restore(text: str, default_name: str, source: str) -> Scenario: ...
+    def __eq__(self, value: object, /) -> bool: ...
+
+@final
+class SweepPlan:
+    def __new__(cls, path: _Path) -> SweepPlan: ...
+    @staticmethod
+    def from_file(path: _Path) -> SweepPlan: ...
+    @staticmethod
+    def from_toml(
+        text: str, *, base_dir: _Path | None = None, source: str = "<string>"
+    ) -> SweepPlan: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def samples(self) -> int: ...
+    @property
+    def base(self) -> str: ...
+    @property
+    def parameter_columns(self) -> list[str]: ...
+    def __len__(self) -> int: ...
+    def case(self, index: int) -> Scenario: ...
+    def cases(self) -> list[Scenario]: ...
+    def case_values(self, index: int) -> dict[str, Any]: ...
+
 # --- runs ---------------------------------------------------------------------------------
 
 @final
@@ -214,5 +281,24 @@ class SimResult:
     def series(self) -> dict[str, npt.NDArray[Any]]: ...
     @property
     def summary(self) -> dict[str, Any]: ...
+    def to_pandas(self) -> Any: ...
 
 def run_demo(*, limited: bool = True, record_every: int | None = None) -> SimResult: ...
+def run(scenario: Scenario) -> SimResult: ...
+@overload
+def sweep(
+    scenarios: Iterable[Scenario],
+    workers: int | None = None,
+    *,
+    keep_series: bool = False,
+    return_exceptions: Literal[False] = False,
+) -> list[SimResult]: ...
+@overload
+def sweep(
+    scenarios: Iterable[Scenario],
+    workers: int | None = None,
+    *,
+    keep_series: bool = False,
+    return_exceptions: bool,
+) -> list[SimResult | BaseException]: ...
+def series_columns(controller: str = "ptsmc") -> list[dict[str, Any]]: ...

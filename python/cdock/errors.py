@@ -18,14 +18,26 @@ class                     bases                       raised for
                                                       overflow in ``Phi``
 :class:`ShapeError`       ``CdockError, ValueError``  arrays of the wrong shape, or batched
                                                       arguments with different row counts
-:class:`ScenarioError`    ``CdockError, ValueError``  invalid simulation settings; phase 2:
-                                                      invalid scenario files and dicts
+:class:`ScenarioError`    ``CdockError, ValueError``  invalid scenarios (files, TOML text,
+                                                      dicts, overrides, sweep files) and
+                                                      simulation settings
 :class:`SimulationError`  ``CdockError, RuntimeError``  a run that could not proceed (the
-                                                      integrator failed)
+                                                      integrator failed, an orbit was driven
+                                                      open, a controller overflowed)
 ========================  ==========================  ========================================
 
 Messages name the offending quantity with its unit and allowed range, and the row of a
 batched input (``"row 17: eccentricity e = 1.2 must lie in [0, 1) ..."``).
+
+A :class:`ScenarioError` about a scenario has the message the ``cdock`` command prints
+(``"demo.toml:3:1: error: key `orbit.classical.inclinaton_deg`: unknown key (...); did
+you mean `inclination_deg`?"``) and its parts as attributes: ``file``, ``line``,
+``column``, ``key``, ``suggestion``, ``expected`` and ``kind``. An error of one case of
+:func:`cdock.sweep` has the case's index in ``case``. Attributes that do not apply are
+``None``. Exceptions pickle with their attributes (they cross Dask's process boundary).
+
+Bad plain arguments (``workers=0``) raise the built-in :class:`ValueError`; files that
+cannot be read raise :class:`FileNotFoundError` or another :class:`OSError`.
 """
 
 from __future__ import annotations
@@ -41,7 +53,16 @@ __all__ = [
 
 
 class CdockError(Exception):
-    """Base class of every error raised by cdock."""
+    """Base class of every error raised by cdock.
+
+    Attributes
+    ----------
+    case : int or None
+        Index of the failed case, for an error of one case of :func:`cdock.sweep` (or of
+        :meth:`cdock.SweepPlan.case`); ``None`` otherwise.
+    """
+
+    case: int | None = None
 
 
 class ModelError(CdockError, ValueError):
@@ -57,8 +78,47 @@ class ShapeError(CdockError, ValueError):
 
 
 class ScenarioError(CdockError, ValueError):
-    """Invalid simulation settings (phase 2: invalid scenario files and dicts)."""
+    """An invalid scenario (file, TOML text, dict, override or sweep file), or invalid
+    simulation settings.
+
+    The message is the ``cdock`` command's: ``FILE:LINE:COLUMN: error: key `PATH`: WHAT
+    (expected TYPE in UNIT, RANGE); did you mean `KEY`?`` (no line and column for a dict or
+    an override).
+
+    Attributes
+    ----------
+    file : str or None
+        The scenario's source: the path as given, ``"<string>"``, ``"<dict>"``; with
+        ``" with overrides"`` appended for :meth:`cdock.Scenario.with_overrides`.
+    line, column : int or None
+        Where in the text (1-based; columns in characters).
+    key : str or None
+        Dotted key path (``"orbit.classical.e"``).
+    suggestion : str or None
+        The nearest valid key (or choice) for a misspelt one.
+    expected : str or None
+        Type, unit and allowed range of the key.
+    kind : str or None
+        ``"syntax"``, ``"unknown_key"``, ``"wrong_type"``, ``"missing_key"``,
+        ``"out_of_range"``, ``"conflict"``, ``"not_implemented"`` or ``"sweep"``.
+    """
+
+    file: str | None = None
+    line: int | None = None
+    column: int | None = None
+    key: str | None = None
+    suggestion: str | None = None
+    expected: str | None = None
+    kind: str | None = None
 
 
 class SimulationError(CdockError, RuntimeError):
-    """A simulation run that could not proceed (for example, the integrator failed)."""
+    """A simulation run that could not proceed (for example, the integrator failed).
+
+    Attributes
+    ----------
+    file : str or None
+        The source of the scenario whose run failed.
+    """
+
+    file: str | None = None

@@ -3,13 +3,21 @@
 from __future__ import annotations
 
 import csv
+import os
+import shutil
+import subprocess
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 import pytest
 
-DATA = Path(__file__).resolve().parents[1] / "data"
+import cdock
+
+REPO = Path(__file__).resolve().parents[2]
+DATA = REPO / "tests" / "data"
+SCENARIOS = REPO / "scenarios"
 
 #: Seed of every random data set in these tests.
 SEED = 20_240_613
@@ -54,3 +62,99 @@ def wrap_pi(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(SEED)
+
+
+@pytest.fixture(scope="session")
+def cdock_bin() -> Path:
+    """The ``cdock`` command: ``$CDOCK_BIN`` if set, else ``target/release/cdock`` brought up
+    to date with ``cargo build --release -p cdock-cli`` (a no-op when scripts/test-all.sh
+    has just built it), so the comparison never runs against a stale binary."""
+    given = os.environ.get("CDOCK_BIN")
+    if given:
+        return Path(given)
+    binary = REPO / "target" / "release" / "cdock"
+    cargo = shutil.which("cargo")
+    if cargo is not None:
+        subprocess.run(
+            [cargo, "build", "--quiet", "--release", "-p", "cdock-cli"], cwd=REPO, check=True
+        )
+    if not binary.is_file():
+        pytest.fail("no cdock binary: set CDOCK_BIN or run cargo build --release -p cdock-cli")
+    return binary
+
+
+#: 2 grid points x 32 draws: per-case offsets, masses and disturbance seeds from the
+#: sweep's master seed (cases that depend only on their index). Short runs: T1 = T2 =
+#: 30 min, ideal actuators, so a case takes ~10 ms.
+SWEEP_64 = """
+[sweep]
+name = "sixty-four"
+seed = 2024
+samples = 32
+
+[scenario.controller.ptsmc]
+t1_s = 1800.0
+t2_s = 1800.0
+[scenario.actuator]
+limit = "none"
+[scenario.staging]
+separations = 1
+interval_s = 1200.0
+[scenario.simulation]
+record_every = 300
+[scenario.perturbations.chaser.disturbance]
+enabled = true
+bound_mps2 = 5e-9
+
+[[parameter]]
+path = "staging.separations"
+values = [0, 1]
+
+[[parameter]]
+path = "chaser.offset_lvlh_m"
+distribution = "normal"
+mean = [0.0, -10.0, 0.0]
+std = [0.5, 1.0, 0.5]
+
+[[parameter]]
+path = "perturbations.chaser.disturbance.seed"
+distribution = "seed"
+
+[[parameter]]
+path = "chaser.mass_kg"
+distribution = "uniform"
+low = 100.0
+high = 200.0
+"""
+
+
+@pytest.fixture(scope="session")
+def cases() -> list[cdock.Scenario]:
+    plan = cdock.SweepPlan.from_toml(SWEEP_64)
+    assert len(plan) == 64
+    return plan.cases()
+
+
+@pytest.fixture(scope="session")
+def singles(cases: list[cdock.Scenario]) -> list[cdock.SimResult]:
+    return [cdock.run(c) for c in cases]
+
+
+def same_series(a: dict[str, Any], b: dict[str, Any]) -> bool:
+    """The same columns with the same dtypes and values."""
+    return a.keys() == b.keys() and all(
+        a[k].dtype == b[k].dtype and np.array_equal(a[k], b[k]) for k in a
+    )
+
+
+def assert_same(results: list[Any], singles: list[cdock.SimResult], series: bool) -> None:
+    """``results`` are SimResults with the summaries (and, with ``series``, the series) of
+    ``singles``; without ``series`` their series are empty."""
+    assert len(results) == len(singles)
+    for i, (r, s) in enumerate(zip(results, singles, strict=True)):
+        assert isinstance(r, cdock.SimResult), (i, r)
+        assert r.summary == s.summary, i
+        if series:
+            assert same_series(r.series, s.series), i
+        else:
+            assert r.series == {}, i

@@ -17,7 +17,9 @@ def test_reexports_are_explicit_and_complete() -> None:
     # Everything the extension exports is re-exported, under the same object.
     for name in ext.__all__:
         assert getattr(cdock, name) is getattr(ext, name), name
-    public = {n for n in dir(cdock) if not n.startswith("_")} - {"errors", "annotations"}
+    # Submodules become attributes once imported (cdock.plot, cdock.distributed).
+    submodules = {"errors", "plot", "distributed", "annotations"}
+    public = {n for n in dir(cdock) if not n.startswith("_")} - submodules
     assert public <= set(cdock.__all__), public - set(cdock.__all__)
 
 

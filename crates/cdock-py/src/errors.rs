@@ -9,16 +9,23 @@
 //! | `ModelError` | `CdockError, ValueError` | invalid physics input: orbits, masses, spheres, thrusters, NaN |
 //! | `ControlError` | `CdockError, ValueError` | controller parameters, reference geometry, `Phi` overflow |
 //! | `ShapeError` | `CdockError, ValueError` | arrays of the wrong shape or inconsistent row counts |
-//! | `ScenarioError` | `CdockError, ValueError` | simulation settings (phase 2: scenario files) |
-//! | `SimulationError` | `CdockError, RuntimeError` | a run that could not proceed (integrator failure) |
+//! | `ScenarioError` | `CdockError, ValueError` | scenario files, strings, dicts, overrides and sweep files; simulation settings |
+//! | `SimulationError` | `CdockError, RuntimeError` | a run that could not proceed (integrator failure, an orbit driven open) |
 //!
-//! Wrong Python types (a string where an array belongs) raise the built-in `TypeError`.
+//! Wrong Python types (a string where an array belongs) raise the built-in `TypeError`,
+//! bad plain arguments (`workers=0`) the built-in `ValueError`.
 //! [`classify`] is the pure-Rust half: which class a core [`Error`] maps to.
+//!
+//! A `ScenarioError` from a scenario carries the message the CLI prints
+//! (`FILE:LINE:COLUMN: error: key `PATH`: ...`) and its parts as attributes: `file`,
+//! `line`, `column`, `key`, `suggestion`, `expected`, `kind` (each `None` when unknown).
+//! An error of one case of `cdock.sweep` has the case's index in `case`.
 
 use core::fmt;
 
 use cdock_core::Error;
 use cdock_core::control::{ControlError, PhiError};
+use cdock_core::scenario::{ErrorKind, Location, ScenarioError, SweepError};
 use cdock_core::sim::SimError;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -45,6 +52,8 @@ pub enum ErrorClass {
     Simulation,
     /// The built-in `TypeError`: a Python object of the wrong type.
     Type,
+    /// The built-in `ValueError`: a bad plain argument (not physics, not a scenario).
+    Value,
 }
 
 impl ErrorClass {
@@ -58,7 +67,7 @@ impl ErrorClass {
             Self::Shape => Some("ShapeError"),
             Self::Scenario => Some("ScenarioError"),
             Self::Simulation => Some("SimulationError"),
-            Self::Type => None,
+            Self::Type | Self::Value => None,
         }
     }
 }
@@ -113,6 +122,38 @@ pub enum BindError {
     Control(String),
     /// A Python object of the wrong type.
     Type(String),
+    /// A bad plain argument value (raised as the built-in `ValueError`).
+    Value(String),
+    /// An invalid scenario from `label` (a file, `<string>`, `<dict>`).
+    Scenario {
+        /// The scenario's source, as the CLI names it in messages.
+        label: String,
+        /// What is wrong, where.
+        error: ScenarioError,
+    },
+    /// An invalid sweep file `label`.
+    Sweep {
+        /// The sweep file's name in messages.
+        label: String,
+        /// What is wrong.
+        error: SweepError,
+    },
+    /// A valid scenario whose simulation failed.
+    Run {
+        /// The scenario's source.
+        label: String,
+        /// What the core said.
+        error: Error,
+    },
+    /// One case of a batch of runs failed.
+    Case {
+        /// The case's index in the input.
+        index: usize,
+        /// Its error.
+        error: Box<BindError>,
+    },
+    /// Something outside the model failed (no worker threads).
+    Other(String),
 }
 
 impl BindError {
@@ -125,6 +166,56 @@ impl BindError {
             Self::Model(_) => ErrorClass::Model,
             Self::Control(_) => ErrorClass::Control,
             Self::Type(_) => ErrorClass::Type,
+            Self::Value(_) => ErrorClass::Value,
+            Self::Scenario { .. } | Self::Sweep { .. } => ErrorClass::Scenario,
+            Self::Run { .. } => ErrorClass::Simulation,
+            Self::Case { error, .. } => error.class(),
+            Self::Other(_) => ErrorClass::Base,
+        }
+    }
+
+    /// The attributes of the Python exception besides its message: the parts of a
+    /// scenario error, the case index.
+    #[must_use]
+    pub fn attributes(&self) -> Attributes {
+        let located = |file: &str, location: Option<&Location>| Attributes {
+            file: Some(file.to_owned()),
+            line: location.map(|l| l.line),
+            column: location.map(|l| l.column),
+            ..Attributes::default()
+        };
+        match self {
+            Self::Scenario { label, error } => Attributes {
+                key: (!error.path.is_empty()).then(|| error.path.clone()),
+                suggestion: error.suggestion.clone(),
+                expected: error.expected.clone(),
+                kind: Some(kind_name(error.kind)),
+                ..located(label, error.location.as_ref())
+            },
+            Self::Sweep { label, error } => match error {
+                SweepError::Sweep { location, .. } => Attributes {
+                    kind: Some("sweep"),
+                    ..located(label, location.as_ref())
+                },
+                SweepError::Base { label, error } => Self::Scenario {
+                    label: label.clone(),
+                    error: error.clone(),
+                }
+                .attributes(),
+                _ => Attributes {
+                    kind: Some("sweep"),
+                    ..located(label, None)
+                },
+            },
+            Self::Run { label, .. } => Attributes {
+                file: Some(label.clone()),
+                ..Attributes::default()
+            },
+            Self::Case { index, error } => Attributes {
+                case: Some(*index),
+                ..error.attributes()
+            },
+            _ => Attributes::default(),
         }
     }
 
@@ -149,7 +240,18 @@ impl fmt::Display for BindError {
                 error,
             } => write!(f, "row {row}: {error}"),
             Self::Core { row: None, error } => write!(f, "{error}"),
-            Self::Shape(m) | Self::Model(m) | Self::Control(m) | Self::Type(m) => f.write_str(m),
+            Self::Shape(m)
+            | Self::Model(m)
+            | Self::Control(m)
+            | Self::Type(m)
+            | Self::Value(m)
+            | Self::Other(m) => f.write_str(m),
+            Self::Scenario { label, error } => f.write_str(&error.display_in(label)),
+            Self::Sweep { label, error } => f.write_str(&error.display_in(label)),
+            Self::Run { label, error } => {
+                write!(f, "{label}: error: the simulation failed: {error}")
+            }
+            Self::Case { index, error } => write!(f, "case {index}: {error}"),
         }
     }
 }
@@ -194,6 +296,42 @@ impl From<cdock_core::control::ReferenceError> for BindError {
 /// Result of a binding.
 pub type BindResult<T> = Result<T, BindError>;
 
+/// Extra attributes of a raised exception (`None`: not set, the class default applies).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Attributes {
+    /// The scenario's (or sweep file's) source.
+    pub file: Option<String>,
+    /// Line, from 1.
+    pub line: Option<usize>,
+    /// Column, from 1.
+    pub column: Option<usize>,
+    /// Dotted key path.
+    pub key: Option<String>,
+    /// The nearest valid key or choice.
+    pub suggestion: Option<String>,
+    /// Expected type, unit and range.
+    pub expected: Option<String>,
+    /// The kind of scenario problem (`unknown_key`, `wrong_type`, ...).
+    pub kind: Option<&'static str>,
+    /// Index of the failed case in a batch.
+    pub case: Option<usize>,
+}
+
+/// The snake_case name of a scenario error kind.
+#[must_use]
+pub fn kind_name(kind: ErrorKind) -> &'static str {
+    match kind {
+        ErrorKind::Syntax => "syntax",
+        ErrorKind::UnknownKey => "unknown_key",
+        ErrorKind::WrongType => "wrong_type",
+        ErrorKind::MissingKey => "missing_key",
+        ErrorKind::OutOfRange => "out_of_range",
+        ErrorKind::Conflict => "conflict",
+        ErrorKind::NotImplemented => "not_implemented",
+        _ => "other",
+    }
+}
+
 static CLASSES: [PyOnceLock<Py<PyType>>; 6] = [
     PyOnceLock::new(),
     PyOnceLock::new(),
@@ -211,7 +349,7 @@ fn cell(class: ErrorClass) -> Option<&'static PyOnceLock<Py<PyType>>> {
         ErrorClass::Shape => 3,
         ErrorClass::Scenario => 4,
         ErrorClass::Simulation => 5,
-        ErrorClass::Type => return None,
+        ErrorClass::Type | ErrorClass::Value => return None,
     };
     CLASSES.get(i)
 }
@@ -221,16 +359,56 @@ pub fn to_pyerr(py: Python<'_>, e: &BindError) -> PyErr {
     let message = e.to_string();
     let class = e.class();
     let (Some(name), Some(cell)) = (class.class_name(), cell(class)) else {
-        return PyTypeError::new_err(message);
+        return if class == ErrorClass::Value {
+            PyValueError::new_err(message)
+        } else {
+            PyTypeError::new_err(message)
+        };
     };
-    match cell.import(py, ERRORS_MODULE, name) {
-        Ok(ty) => PyErr::from_type(ty.clone(), message),
+    let ty = match cell.import(py, ERRORS_MODULE, name) {
+        Ok(ty) => ty,
         // Only if `cdock.errors` cannot be imported (a broken installation): still a
         // ValueError with the message, never a panic.
-        Err(import_error) => PyValueError::new_err(format!(
-            "{message} (and {ERRORS_MODULE} failed: {import_error})"
-        )),
+        Err(import_error) => {
+            return PyValueError::new_err(format!(
+                "{message} (and {ERRORS_MODULE} failed: {import_error})"
+            ));
+        }
+    };
+    let attrs = e.attributes();
+    if attrs == Attributes::default() {
+        return PyErr::from_type(ty.clone(), message);
     }
+    // Instantiate now to set the attributes (pickled with the exception's __dict__).
+    let with_attributes = || -> PyResult<PyErr> {
+        let value = ty.call1((message.clone(),))?;
+        if let Some(x) = &attrs.file {
+            value.setattr("file", x)?;
+        }
+        if let Some(x) = attrs.line {
+            value.setattr("line", x)?;
+        }
+        if let Some(x) = attrs.column {
+            value.setattr("column", x)?;
+        }
+        if let Some(x) = &attrs.key {
+            value.setattr("key", x)?;
+        }
+        if let Some(x) = &attrs.suggestion {
+            value.setattr("suggestion", x)?;
+        }
+        if let Some(x) = &attrs.expected {
+            value.setattr("expected", x)?;
+        }
+        if let Some(x) = attrs.kind {
+            value.setattr("kind", x)?;
+        }
+        if let Some(x) = attrs.case {
+            value.setattr("case", x)?;
+        }
+        Ok(PyErr::from_value(value))
+    };
+    with_attributes().unwrap_or_else(|err| err)
 }
 
 impl From<BindError> for PyErr {

@@ -16,11 +16,12 @@
 //! | [`orbit`] | `mee_from_classical`, `classical_from_mee`, `cartesian_from_mee`, `mee_from_cartesian`, `gauss_matrix`, `mee_rate`, `relative_lvlh`, `chaser_from_lvlh` |
 //! | [`physics`] | `coulomb_force` (`CoulombForce`), `electrospray_thrust` (`ThrusterOutput`) |
 //! | [`control`] | `phi`, `settling_time`, `Ptsmc`, `Lyapunov`, `ControlOutput` |
-//! | [`sim`] | `run_demo` (`SimResult`); phase 2 adds `run` and `sweep` here |
+//! | [`scenario`] | `Scenario` (from a file, TOML text or a dict; `with_overrides`), `SweepPlan` (the cases of a sweep file) |
+//! | [`sim`] | `run`, `sweep` (parallel, local rayon pool), `run_demo`, `series_columns` (`SimResult`) |
 //!
-//! Phase 2 (after `cdock_core::scenario` and `cdock_core::allocation` land) adds
-//! `scenario.rs` (`Scenario` from TOML strings or dicts, errors as `ScenarioError`) and
-//! `run`/`sweep` beside `run_demo` in [`sim`].
+//! Scenarios, overrides, sweep cases, the time-series columns and the run report all come
+//! from `cdock_core::scenario` (feature `scenario`), the layer the CLI uses: the two front
+//! ends never depend on each other and cannot drift apart.
 #![cfg_attr(
     not(test),
     deny(
@@ -36,6 +37,7 @@ pub mod convert;
 pub mod errors;
 pub mod orbit;
 pub mod physics;
+pub mod scenario;
 pub mod sim;
 
 /// The extension module `cdock._cdock`.
@@ -57,9 +59,11 @@ mod _cdock {
     #[pymodule_export]
     use crate::physics::{PyCoulombForce, PyThrusterOutput};
     #[pymodule_export]
+    use crate::scenario::{PyScenario, PySweepPlan};
+    #[pymodule_export]
     use crate::sim::PySimResult;
     #[pymodule_export]
-    use crate::sim::py::run_demo;
+    use crate::sim::py::{run, run_demo, series_columns, sweep};
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

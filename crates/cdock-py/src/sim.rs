@@ -1,52 +1,142 @@
-//! Closed-loop runs (`cdock_core::sim`): the built-in demo now, `cdock.run` in phase 2.
+//! Closed-loop runs: `run` (one scenario), `sweep` (many, in parallel on a local rayon
+//! pool) and `run_demo`, all through [`cdock_core::scenario::Scenario::run`], the function
+//! the CLI runs too.
 //!
-//! A run becomes a [`PySimResult`]: `series`, a dict of numpy arrays with one row per
-//! recorded control instant, and `summary`, a dict of plain Python values.
+//! A run becomes a [`PySimResult`]: `series`, a dict of numpy arrays built from the core's
+//! column table ([`cdock_core::sim::COLUMNS`]: a column added there appears here, in
+//! `timeseries.csv` and in `to_pandas()` without further changes), and `summary`, a dict
+//! of plain Python values converted from the run report (`summary.json`) by serde.
 
-use cdock_core::sim::{Guarantee, Outcome, Record, SimResult, Summary};
+use cdock_core::scenario::{DEMO_TOML, RunError, RunReport};
+use cdock_core::sim::{COLUMNS, ColumnType, Guarantee, Outcome, Record, SimResult};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use rayon::prelude::*;
 
 use crate::convert::to_numpy;
 use crate::errors::{BindError, BindResult};
+use crate::scenario::{PyScenario, ScenarioData};
 
-/// Columns of `series`: name, per-row width (0 for a scalar column), unit/frame.
-pub const SERIES_COLUMNS: [(&str, usize, &str); 13] = [
-    ("t_s", 0, "s since the start"),
-    ("target_mee", 6, "p [m], f, g, h, k, L [rad]"),
-    ("chaser_mee", 6, "p [m], f, g, h, k, L [rad]"),
-    ("rho_m", 3, "m, target LVLH"),
-    ("rho_dot_mps", 3, "m/s, target LVLH (rotating frame)"),
-    ("dock_error_m", 0, "m, distance to the docking point"),
-    ("xi", 6, "controller tracking error"),
-    ("sigma", 3, "1/s, target LVLH"),
-    ("u_rtn_mps2", 3, "m/s^2, chaser RTN (commanded)"),
-    ("demand_rtn_mps2", 3, "m/s^2, chaser RTN (unsaturated)"),
-    ("saturated", 0, "bool"),
-    ("mass_kg", 0, "kg"),
-    ("stage", 0, "separations so far (int64)"),
-];
-
-/// Python name of an outcome.
+/// Python name of an outcome (the core's [`Outcome::name`]).
 #[must_use]
 pub fn outcome_name(o: Outcome) -> &'static str {
-    match o {
-        Outcome::Docked => "docked",
-        Outcome::Collision => "collision",
-        Outcome::SoftContact => "soft_contact",
-        Outcome::Timeout => "timeout",
-    }
+    o.name()
 }
 
-/// Python name of a guarantee verdict.
+/// Python name of a guarantee verdict (the core's [`Guarantee::name`]).
 #[must_use]
 pub fn guarantee_name(g: Guarantee) -> &'static str {
-    match g {
-        Guarantee::Held => "held",
-        Guarantee::Missed => "missed",
-        Guarantee::VoidSaturated => "void_saturated",
-        Guarantee::NotApplicable => "not_applicable",
+    g.name()
+}
+
+/// A finished run: the core's result and its report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finished {
+    /// Time series (emptied when a sweep does not keep series) and summary.
+    pub result: SimResult,
+    /// The run report (`summary.json`).
+    pub report: RunReport,
+}
+
+/// Runs one scenario.
+///
+/// # Errors
+/// [`BindError::Scenario`] if it does not build, [`BindError::Run`] if the simulation fails.
+pub fn run_data(data: &ScenarioData) -> BindResult<Finished> {
+    let run = data.spec.run().map_err(|e| match e {
+        RunError::Scenario(error) => BindError::Scenario {
+            label: data.source.clone(),
+            error,
+        },
+        RunError::Simulation(error) => BindError::Run {
+            label: data.source.clone(),
+            error,
+        },
+        other => BindError::Other(other.to_string()),
+    })?;
+    let report = run.report(data.name(), &data.source);
+    Ok(Finished {
+        result: run.result,
+        report,
+    })
+}
+
+/// Runs every scenario on a local pool of `workers` threads (rayon's default, one per
+/// core, for `None`); results in input order, each case's error at its place.
+/// Deterministic: a case's result depends only on its scenario. Without `keep_series`,
+/// each case's records are dropped as soon as it finishes.
+///
+/// # Errors
+/// [`BindError::Value`] for `workers < 1`, [`BindError::Other`] if the pool cannot start.
+pub fn run_many(
+    items: &[ScenarioData],
+    workers: Option<i64>,
+    keep_series: bool,
+) -> BindResult<Vec<BindResult<Finished>>> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(w) = workers {
+        let n = usize::try_from(w)
+            .ok()
+            .filter(|n| *n >= 1)
+            .ok_or_else(|| BindError::Value(format!("workers must be >= 1, got {w}")))?;
+        pool = pool.num_threads(n);
     }
+    let pool = pool
+        .build()
+        .map_err(|e| BindError::Other(format!("cannot start worker threads: {e}")))?;
+    Ok(pool.install(|| {
+        items
+            .par_iter()
+            .enumerate()
+            .map(|(i, d)| {
+                run_data(d)
+                    .map(|mut f| {
+                        if !keep_series {
+                            f.result.records = Vec::new();
+                        }
+                        f
+                    })
+                    .map_err(|e| BindError::Case {
+                        index: i,
+                        error: Box::new(e),
+                    })
+            })
+            .collect()
+    }))
+}
+
+/// The demo scenario (`scenarios/demo.toml`, the CLI's built-in), optionally with ideal
+/// actuators and another decimation.
+///
+/// # Errors
+/// [`BindError::Scenario`] for a bad `record_every`.
+pub fn demo_data(limited: bool, record_every: Option<i64>) -> BindResult<ScenarioData> {
+    let source = "<built-in demo>";
+    let demo = ScenarioData::from_text(DEMO_TOML, "demo", source)?;
+    let mut overrides = Vec::new();
+    if !limited {
+        overrides.push((
+            "actuator.limit".to_owned(),
+            Some(toml::Value::String("none".to_owned())),
+        ));
+    }
+    if let Some(n) = record_every {
+        overrides.push((
+            "simulation.record_every".to_owned(),
+            Some(toml::Value::Integer(n)),
+        ));
+    }
+    if overrides.is_empty() {
+        return Ok(demo);
+    }
+    let spec = demo
+        .spec
+        .with_overrides(overrides.iter().map(|(p, v)| (p.as_str(), v.clone())))
+        .map_err(|error| BindError::Scenario {
+            label: source.to_owned(),
+            error,
+        })?;
+    ScenarioData::new(spec, "demo", source)
 }
 
 /// The demo run (MODEL.md section 12) with the PTSMC, limited to one boosted thruster's
@@ -54,122 +144,130 @@ pub fn guarantee_name(g: Guarantee) -> &'static str {
 ///
 /// # Errors
 /// `ScenarioError` for `record_every < 1`; the run's own errors.
-pub fn run_demo(limited: bool, record_every: Option<i64>) -> BindResult<SimResult> {
-    let d = cdock_core::demo::demo()?;
-    let mut config = d.config;
-    if let Some(n) = record_every {
-        config.record_every = u32::try_from(n).map_err(|_| {
-            BindError::from(cdock_core::sim::SimError::BadSetting {
-                name: "record_every",
-                value: n as f64,
-                unit: "control steps",
-                range: ">= 1",
-            })
-        })?;
-    }
-    let mut controller = d.controller(limited)?;
-    Ok(cdock_core::sim::simulate(&config, &mut controller)?)
+pub fn run_demo(limited: bool, record_every: Option<i64>) -> BindResult<Finished> {
+    run_data(&demo_data(limited, record_every)?)
 }
 
-fn column<'py, const K: usize>(
-    py: Python<'py>,
-    records: &[Record],
-    f: impl Fn(&Record) -> [f64; K],
-) -> BindResult<Bound<'py, PyAny>> {
-    let flat: Vec<f64> = records.iter().flat_map(f).collect();
-    to_numpy(py, &[records.len(), K], flat)
-}
-
-fn scalar_column<'py, T: numpy::Element>(
-    py: Python<'py>,
-    records: &[Record],
-    f: impl Fn(&Record) -> T,
-) -> BindResult<Bound<'py, PyAny>> {
-    to_numpy(py, &[records.len()], records.iter().map(f).collect())
-}
-
-/// The time series as a dict of arrays (columns of [`SERIES_COLUMNS`]).
+/// The time series as a dict of arrays, one per column of [`COLUMNS`]: `(N,)` for a
+/// scalar column, `(N, k)` for a vector; float64, bool or int64 as the column says.
 ///
 /// # Errors
 /// Only a failure to build a numpy array or dict.
 pub fn series_dict<'py>(py: Python<'py>, records: &[Record]) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("t_s", scalar_column(py, records, |r| r.t_s)?)?;
-    d.set_item("target_mee", column(py, records, |r| r.target_mee)?)?;
-    d.set_item("chaser_mee", column(py, records, |r| r.chaser_mee)?)?;
-    d.set_item("rho_m", column(py, records, |r| r.rho_m)?)?;
-    d.set_item("rho_dot_mps", column(py, records, |r| r.rho_dot_mps)?)?;
-    d.set_item(
-        "dock_error_m",
-        scalar_column(py, records, |r| r.dock_error_m)?,
-    )?;
-    d.set_item("xi", column(py, records, |r| r.xi)?)?;
-    d.set_item("sigma", column(py, records, |r| r.sigma)?)?;
-    d.set_item("u_rtn_mps2", column(py, records, |r| r.u_rtn_mps2)?)?;
-    d.set_item(
-        "demand_rtn_mps2",
-        column(py, records, |r| r.demand_rtn_mps2)?,
-    )?;
-    d.set_item("saturated", scalar_column(py, records, |r| r.saturated)?)?;
-    d.set_item("mass_kg", scalar_column(py, records, |r| r.mass_kg)?)?;
-    d.set_item("stage", scalar_column(py, records, |r| i64::from(r.stage))?)?;
+    let mut v = Vec::new();
+    for c in COLUMNS {
+        v.clear();
+        for r in records {
+            (c.values)(r, &mut v);
+        }
+        let shape: Vec<usize> = if c.is_vector() {
+            vec![records.len(), c.width()]
+        } else {
+            vec![records.len()]
+        };
+        let array = match c.ty {
+            ColumnType::Float => to_numpy(py, &shape, v.clone())?,
+            ColumnType::Bool => to_numpy(py, &shape, v.iter().map(|x| *x != 0.0).collect())?,
+            // Counts are exact integers in f64.
+            ColumnType::Integer => to_numpy(py, &shape, v.iter().map(|x| *x as i64).collect())?,
+        };
+        d.set_item(c.key, array)?;
+    }
     Ok(d)
 }
 
-/// The summary as a dict of plain Python values.
+/// A JSON value as a plain Python object.
+fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value;
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        Value::Number(n) => match (n.as_u64(), n.as_i64()) {
+            (Some(u), _) => u.into_pyobject(py)?.into_any(),
+            (None, Some(i)) => i.into_pyobject(py)?.into_any(),
+            _ => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any(),
+        },
+        Value::String(s) => s.into_pyobject(py)?.into_any(),
+        Value::Array(a) => {
+            let l = PyList::empty(py);
+            for x in a {
+                l.append(json_to_py(py, x)?)?;
+            }
+            l.into_any()
+        }
+        Value::Object(o) => {
+            let d = PyDict::new(py);
+            for (k, x) in o {
+                d.set_item(k, json_to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+/// The summary as a dict of plain Python values: the core's summary (as
+/// `summary.json["summary"]`, with the snake_case outcome and guarantee names), then the
+/// rest of the run report (as the top level of `summary.json`). Converted by serde, so
+/// fields added to the core's summary or report appear here unchanged.
 ///
 /// # Errors
-/// Only a failure to build a dict or list.
-pub fn summary_dict<'py>(py: Python<'py>, s: &Summary) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("outcome", outcome_name(s.outcome))?;
-    d.set_item("end_time_s", s.end_time_s)?;
-    d.set_item("final_position_error_m", s.final_position_error_m)?;
-    d.set_item("final_velocity_error_mps", s.final_velocity_error_mps)?;
-    d.set_item("min_distance_m", s.min_distance_m)?;
-    d.set_item("delta_v_mps", s.delta_v_mps)?;
-    d.set_item("control_steps", s.control_steps)?;
-    d.set_item("saturated_steps", s.saturated_steps)?;
-    d.set_item("saturated_fraction", s.saturated_fraction)?;
-    d.set_item("peak_demand_mps2", s.peak_demand_mps2)?;
-    d.set_item("guarantee_time_s", s.guarantee_time_s)?;
-    d.set_item("guarantee", guarantee_name(s.guarantee))?;
-    let seps = PyList::empty(py);
-    for sep in &s.separations {
-        let e = PyDict::new(py);
-        e.set_item("n", sep.n)?;
-        e.set_item("t_s", sep.t_s)?;
-        e.set_item("mass_after_kg", sep.mass_after_kg)?;
-        e.set_item("dv_rtn_mps", sep.dv_rtn_mps.to_vec())?;
-        seps.append(e)?;
+/// Only a failure to build Python objects.
+pub fn summary_dict<'py>(py: Python<'py>, report: &RunReport) -> PyResult<Bound<'py, PyDict>> {
+    let err = |e: serde_json::Error| BindError::Other(format!("summary: {e}"));
+    let mut top = match serde_json::to_value(report).map_err(err)? {
+        serde_json::Value::Object(o) => o,
+        _ => serde_json::Map::new(),
+    };
+    let mut summary = match top.remove("summary") {
+        Some(serde_json::Value::Object(o)) => o,
+        _ => serde_json::Map::new(),
+    };
+    summary.insert("outcome".into(), report.summary.outcome.name().into());
+    summary.insert("guarantee".into(), report.summary.guarantee.name().into());
+    for (k, v) in top {
+        summary.entry(k).or_insert(v);
     }
-    d.set_item("separations", seps)?;
-    d.set_item("final_mass_kg", s.final_mass_kg)?;
+    let d = PyDict::new(py);
+    for (k, v) in &summary {
+        d.set_item(k, json_to_py(py, v)?)?;
+    }
     Ok(d)
 }
 
-/// The result of a closed-loop run.
+/// The result of a closed-loop run (:func:`cdock.run`, :func:`cdock.sweep`,
+/// :func:`cdock.run_demo`). Pickles (for Dask workers).
 ///
 /// Attributes
 /// ----------
 /// series : dict[str, numpy.ndarray]
-///     One row per recorded control instant (N rows; the first and last instants are
-///     always recorded), SI units:
-///     ``t_s`` (N,) s; ``target_mee``, ``chaser_mee`` (N, 6) ``p [m], f, g, h, k,
-///     L [rad]``; ``rho_m`` (N, 3) m and ``rho_dot_mps`` (N, 3) m/s, chaser relative to
-///     the target in target LVLH (rate in the rotating frame); ``dock_error_m`` (N,) m,
-///     distance to the docking point; ``xi`` (N, 6) tracking error (PTSMC: scaled LVLH
-///     position error and its rate, 1/s); ``sigma`` (N, 3) 1/s; ``u_rtn_mps2`` (N, 3)
+///     One row per recorded control instant (N rows: every ``simulation.record_every``
+///     control steps, plus the first and last instants), SI units; the columns of
+///     ``timeseries.csv`` grouped by quantity (:func:`cdock.series_columns` lists them with
+///     their CSV names): ``t_s`` (N,) s; ``rho_m`` (N, 3) m and ``rho_dot_mps`` (N, 3)
+///     m/s, chaser relative to the target in target LVLH (rate in the rotating frame);
+///     ``dock_error_m`` (N,) m, distance to the docking point; ``u_rtn_mps2`` (N, 3)
 ///     commanded and ``demand_rtn_mps2`` (N, 3) unsaturated acceleration, m/s^2, chaser
 ///     RTN; ``saturated`` (N,) bool; ``mass_kg`` (N,) kg; ``stage`` (N,) int64,
-///     separations so far.
+///     separations so far; ``sigma`` (N, 3) 1/s, target LVLH; ``xi`` (N, 6) tracking error
+///     (PTSMC: LVLH position error / length scale and its rate, 1/s; Lyapunov: MEE error
+///     ``p [m], f, g, h, k, L [rad]``); ``target_mee``, ``chaser_mee`` (N, 6) ``p [m], f,
+///     g, h, k, L [rad]``. Empty (``{}``) for a :func:`cdock.sweep` result without
+///     ``keep_series``.
 /// summary : dict[str, object]
-///     ``outcome`` ("docked", "collision", "soft_contact", "timeout"), ``end_time_s``,
-///     ``final_position_error_m``, ``final_velocity_error_mps``, ``min_distance_m``,
-///     ``delta_v_mps``, ``control_steps``, ``saturated_steps``, ``saturated_fraction``,
-///     ``peak_demand_mps2``, ``guarantee_time_s`` (float or None), ``guarantee``
-///     ("held", "missed", "void_saturated", "not_applicable"), ``separations`` (list of
-///     dicts ``n, t_s, mass_after_kg, dv_rtn_mps``), ``final_mass_kg``.
+///     Plain Python values (``summary.json`` flattened): the core's summary, ``outcome``
+///     ("docked", "collision", "soft_contact", "timeout"), ``end_time_s`` (s),
+///     ``final_position_error_m``, ``final_velocity_error_mps``, ``min_distance_m``
+///     (centre distance), ``delta_v_mps`` (control delta-v), ``control_steps``,
+///     ``saturated_steps``, ``saturated_fraction``, ``peak_demand_mps2``,
+///     ``guarantee_time_s`` (``T1 + T2`` in s, or None), ``guarantee`` ("held", "missed",
+///     "void_saturated", "not_applicable"), ``separations`` (list of dicts ``n, t_s,
+///     mass_after_kg, dv_rtn_mps``), ``final_mass_kg``; and the run report:
+///     ``cdock_version``, ``scenario`` (``name``, ``source``, ``controller``), ``docked``,
+///     ``docking_time_s`` (or None), ``docking_point_lvlh_m`` (m, target LVLH),
+///     ``radius_target_m``, ``radius_chaser_m``, ``position_tolerance_m``, ``force_max_n``
+///     (per-axis limit in N, chaser RTN, or None), ``preflight`` (``initial_demand_mps2``,
+///     ``authority_mps2``, ``exceeded``, or None), ``warnings``.
 #[pyclass(frozen, module = "cdock._cdock", name = "SimResult")]
 pub struct PySimResult {
     /// The time series, a dict of numpy arrays.
@@ -181,14 +279,18 @@ pub struct PySimResult {
 }
 
 impl PySimResult {
-    /// Converts a core result.
+    /// Converts a finished run; without `series`, the series dict is empty.
     ///
     /// # Errors
     /// Only a failure to build the arrays or dicts.
-    pub fn from_core(py: Python<'_>, r: &SimResult) -> PyResult<Self> {
+    pub fn from_finished(py: Python<'_>, f: &Finished, series: bool) -> PyResult<Self> {
         Ok(Self {
-            series: series_dict(py, &r.records)?.unbind(),
-            summary: summary_dict(py, &r.summary)?.unbind(),
+            series: if series {
+                series_dict(py, &f.result.records)?.unbind()
+            } else {
+                PyDict::new(py).unbind()
+            },
+            summary: summary_dict(py, &f.report)?.unbind(),
         })
     }
 }
@@ -207,6 +309,26 @@ impl PySimResult {
     /// Pickle support (e.g. to return results from Dask workers).
     fn __getnewargs__(&self, py: Python<'_>) -> (Py<PyDict>, Py<PyDict>) {
         (self.series.clone_ref(py), self.summary.clone_ref(py))
+    }
+
+    /// The time series as a pandas DataFrame: one column per scalar, in SI units; a
+    /// vector column ``key`` of width 3 becomes ``key_x, key_y, key_z`` (the frame's
+    /// axes: R, T, N for LVLH and RTN), any other width ``key_0 .. key_{k-1}``.
+    ///
+    /// Returns
+    /// -------
+    /// pandas.DataFrame
+    ///     N rows; dtypes float64, bool (``saturated``) and int64 (``stage``).
+    ///
+    /// Raises
+    /// ------
+    /// ImportError
+    ///     pandas is not installed (``pip install "cdock[pandas]"``).
+    /// ValueError
+    ///     The result has no series (a sweep result without ``keep_series``).
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        py.import("cdock._frames")?
+            .call_method1("series_frame", (self.series.bind(py),))
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
@@ -239,13 +361,14 @@ pub mod py {
     /// on V-bar at rest, docking point 2.5 m behind the target, 1 m spheres, chaser 150 kg
     /// with three 10 kg separations every 2.5 h, control period 1 s, J2 on both craft,
     /// PTSMC ``T1 = T2 = 10 h``. It docks at about 8.8 h (93 ms of compute in a release
-    /// build). A preview of phase 2's ``cdock.run``.
+    /// build). The same as ``cdock.run(cdock.Scenario.from_file("scenarios/demo.toml"))``
+    /// (the CLI's built-in scenario), with the source ``"<built-in demo>"``.
     ///
     /// Parameters
     /// ----------
     /// limited : bool, optional
     ///     Clip the command to one boosted thruster's authority per axis (default True);
-    ///     False: ideal actuators.
+    ///     False: ideal actuators (``actuator.limit = "none"``).
     /// record_every : int, optional
     ///     Record every this many control steps (>= 1; the demo's default is 60).
     ///
@@ -257,7 +380,7 @@ pub mod py {
     /// Raises
     /// ------
     /// ScenarioError
-    ///     ``record_every < 1``.
+    ///     ``record_every < 1`` (``key`` is ``simulation.record_every``).
     /// SimulationError
     ///     The integrator could not proceed.
     #[pyfunction]
@@ -267,8 +390,183 @@ pub mod py {
         limited: bool,
         record_every: Option<i64>,
     ) -> PyResult<PySimResult> {
-        let result = py.detach(|| super::run_demo(limited, record_every))?;
-        PySimResult::from_core(py, &result)
+        let finished = py.detach(|| super::run_demo(limited, record_every))?;
+        PySimResult::from_finished(py, &finished, true)
+    }
+
+    /// Runs a scenario with the GIL released: the same computation as ``cdock run FILE``,
+    /// bit for bit (the same function in the Rust core), so ``series`` equals the CLI's
+    /// ``timeseries.csv`` and ``summary`` its ``summary.json``.
+    ///
+    /// Parameters
+    /// ----------
+    /// scenario : Scenario
+    ///     The scenario (validated when it was made).
+    ///
+    /// Returns
+    /// -------
+    /// SimResult
+    ///     ``series`` (dict of (N, ...) arrays, SI) and ``summary`` (plain values).
+    ///
+    /// Raises
+    /// ------
+    /// SimulationError
+    ///     The simulation could not be completed (an integrator failure, an orbit driven
+    ///     open, a controller overflow): ``FILE: error: the simulation failed: ...``.
+    /// TypeError
+    ///     ``scenario`` is not a :class:`Scenario`.
+    #[pyfunction]
+    pub fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<PySimResult> {
+        let data = scenario
+            .cast::<PyScenario>()
+            .map_err(|_| {
+                BindError::Type(format!(
+                    "scenario must be a cdock.Scenario, got {}",
+                    type_name(scenario)
+                ))
+            })?
+            .get()
+            .data
+            .clone();
+        let finished = py.detach(|| super::run_data(&data))?;
+        PySimResult::from_finished(py, &finished, true)
+    }
+
+    /// Runs many scenarios in parallel in Rust (a local rayon pool of ``workers``
+    /// threads) with the GIL released; results in input order. Deterministic: a case's
+    /// result depends only on its scenario (per-case seeds are in the scenarios, e.g. from
+    /// :class:`SweepPlan`), never on ``workers`` or on which case finishes first.
+    ///
+    /// Parameters
+    /// ----------
+    /// scenarios : iterable of Scenario
+    ///     The cases.
+    /// workers : int, optional
+    ///     Threads (>= 1); default one per core.
+    /// keep_series : bool, optional
+    ///     Keep each case's time series (default False: ``series`` is ``{}`` and only the
+    ///     summaries are kept, so large sweeps stay small in memory).
+    /// return_exceptions : bool, optional
+    ///     Put a failed case's exception in its place in the list instead of raising it
+    ///     (default False: the first failed case, in input order, is raised after every
+    ///     case ran).
+    ///
+    /// Returns
+    /// -------
+    /// list[SimResult]
+    ///     One per scenario, in input order.
+    ///
+    /// Raises
+    /// ------
+    /// SimulationError
+    ///     A case failed (``case`` holds its index; message ``case I: ...``).
+    /// TypeError
+    ///     An item is not a :class:`Scenario`.
+    /// ValueError
+    ///     ``workers < 1``.
+    #[pyfunction]
+    #[pyo3(signature = (scenarios, workers = None, *, keep_series = false, return_exceptions = false))]
+    pub fn sweep<'py>(
+        py: Python<'py>,
+        scenarios: &Bound<'py, PyAny>,
+        workers: Option<i64>,
+        keep_series: bool,
+        return_exceptions: bool,
+    ) -> PyResult<Vec<Bound<'py, PyAny>>> {
+        let mut items = Vec::new();
+        for (i, item) in scenarios.try_iter()?.enumerate() {
+            let item = item?;
+            let s = item.cast::<PyScenario>().map_err(|_| {
+                BindError::Type(format!(
+                    "scenarios[{i}] must be a cdock.Scenario, got {}",
+                    type_name(&item)
+                ))
+            })?;
+            items.push(s.get().data.clone());
+        }
+        let results = py.detach(|| super::run_many(&items, workers, keep_series))?;
+        let mut out = Vec::with_capacity(results.len());
+        for r in results {
+            match r {
+                Ok(f) => {
+                    let r = PySimResult::from_finished(py, &f, keep_series)?;
+                    out.push(Bound::new(py, r)?.into_any());
+                }
+                Err(e) if return_exceptions => {
+                    out.push(
+                        crate::errors::to_pyerr(py, &e)
+                            .into_value(py)
+                            .into_bound(py)
+                            .into_any(),
+                    );
+                }
+                Err(e) => return Err(e.into()),
+            }
+        }
+        Ok(out)
+    }
+
+    /// The columns of :attr:`SimResult.series`, in ``timeseries.csv`` order.
+    ///
+    /// Parameters
+    /// ----------
+    /// controller : str, optional
+    ///     ``"ptsmc"`` (default) or ``"lyapunov"``: the CSV names of ``xi`` differ.
+    ///
+    /// Returns
+    /// -------
+    /// list[dict[str, object]]
+    ///     ``key`` (the series key), ``csv`` (the CSV column of each component),
+    ///     ``shape`` (per row: ``()`` or ``(k,)``), ``dtype`` (``"float64"``, ``"bool"``,
+    ///     ``"int64"``), ``unit`` (unit and frame) and ``doc``.
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     An unknown controller name.
+    #[pyfunction]
+    #[pyo3(signature = (controller = "ptsmc"))]
+    pub fn series_columns<'py>(
+        py: Python<'py>,
+        controller: &str,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        if !matches!(controller, "ptsmc" | "lyapunov") {
+            return Err(BindError::Value(format!(
+                "controller must be \"ptsmc\" or \"lyapunov\", got {controller:?}"
+            ))
+            .into());
+        }
+        COLUMNS
+            .iter()
+            .map(|c| {
+                let d = PyDict::new(py);
+                d.set_item("key", c.key)?;
+                d.set_item("csv", c.csv_names(controller).to_vec())?;
+                let shape: Vec<usize> = if c.is_vector() {
+                    vec![c.width()]
+                } else {
+                    vec![]
+                };
+                d.set_item("shape", pyo3::types::PyTuple::new(py, shape)?)?;
+                d.set_item(
+                    "dtype",
+                    match c.ty {
+                        ColumnType::Float => "float64",
+                        ColumnType::Bool => "bool",
+                        ColumnType::Integer => "int64",
+                    },
+                )?;
+                d.set_item("unit", c.unit)?;
+                d.set_item("doc", c.doc)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
+    fn type_name(obj: &Bound<'_, PyAny>) -> String {
+        obj.get_type()
+            .name()
+            .map_or_else(|_| "?".to_owned(), |n| n.to_string())
     }
 }
 
@@ -288,5 +586,50 @@ mod tests {
         assert!(e.is_some_and(|e| e.class() == crate::errors::ErrorClass::Scenario));
         let e = run_demo(true, Some(-3)).err();
         assert!(e.is_some_and(|e| e.to_string().contains("record_every")));
+    }
+
+    /// The demo through the scenario layer is the core's demo, bit for bit.
+    #[test]
+    fn run_demo_is_the_core_demo() {
+        let d = cdock_core::demo::demo().unwrap();
+        for limited in [true, false] {
+            let mut config = d.config;
+            config.record_every = 3_600;
+            let mut c = d.controller(limited).unwrap();
+            let direct = cdock_core::sim::simulate(&config, &mut c).unwrap();
+            let ours = run_demo(limited, Some(3_600)).unwrap();
+            assert_eq!(ours.result, direct, "limited = {limited}");
+            assert_eq!(ours.report.scenario.source, "<built-in demo>");
+        }
+    }
+
+    #[test]
+    fn many_runs_equal_single_runs_for_any_worker_count() {
+        let base = demo_data(false, Some(600)).unwrap();
+        let items: Vec<ScenarioData> = [3_600.0, 5_400.0, 7_200.0]
+            .iter()
+            .map(|t| {
+                let o = [
+                    (
+                        "controller.ptsmc.t1_s".to_owned(),
+                        Some(toml::Value::Float(*t)),
+                    ),
+                    (
+                        "controller.ptsmc.t2_s".to_owned(),
+                        Some(toml::Value::Float(*t)),
+                    ),
+                    ("simulation.duration_s".to_owned(), None),
+                ];
+                base.with_overrides(&o).unwrap()
+            })
+            .collect();
+        let singles: Vec<Finished> = items.iter().map(|d| run_data(d).unwrap()).collect();
+        for workers in [Some(1), Some(2), None] {
+            let many = run_many(&items, workers, true).unwrap();
+            for (m, s) in many.iter().zip(&singles) {
+                assert_eq!(m.as_ref().unwrap(), s);
+            }
+        }
+        assert!(run_many(&items, Some(0), true).is_err());
     }
 }

@@ -1,0 +1,867 @@
+//! Scenarios (`cdock_core::scenario`): `Scenario` from a TOML file, string or dict, with
+//! the CLI's schema and error messages; parameter overrides by path; `SweepPlan`, the
+//! cases of a sweep file as the CLI's `cdock sweep` makes them.
+//!
+//! The pure-Rust half is [`ScenarioData`] (a validated spec with its name and source) and
+//! the TOML <-> Python value conversions; the Python classes wrap them.
+
+use std::path::{Path, PathBuf};
+
+use cdock_core::control::Controller;
+use cdock_core::scenario::paths::{check_path, lookup};
+use cdock_core::scenario::{AuthorityCheck, ErrorKind, Scenario, ScenarioError, Sweep};
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyTypeError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+
+use crate::errors::{BindError, BindResult};
+
+/// A validated scenario with where it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioData {
+    /// The spec (validated: it builds).
+    pub spec: Scenario,
+    /// Name when the spec has no `name` (the file's stem, `scenario`, ...).
+    pub default_name: String,
+    /// Where it came from, for messages and the run report.
+    pub source: String,
+    /// `ptsmc` or `lyapunov`.
+    pub controller: &'static str,
+    /// The build's warnings (e.g. an initial demand above the authority).
+    pub warnings: Vec<String>,
+    /// `T1 + T2`, s (PTSMC).
+    pub guarantee_time_s: Option<f64>,
+    /// Run length, s.
+    pub duration_s: f64,
+    /// The pre-flight check (PTSMC).
+    pub preflight: Option<AuthorityCheck>,
+}
+
+impl ScenarioData {
+    /// Wraps a spec that [`Scenario::from_toml_str`] or [`Scenario::from_toml_table`]
+    /// accepted.
+    ///
+    /// # Errors
+    /// [`BindError::Scenario`] if it does not build (not expected after validation).
+    pub fn new(spec: Scenario, default_name: &str, source: &str) -> BindResult<Self> {
+        let built = spec.build().map_err(|error| BindError::Scenario {
+            label: source.to_owned(),
+            error,
+        })?;
+        Ok(Self {
+            controller: built.controller.kind(),
+            warnings: built.warnings.clone(),
+            guarantee_time_s: built.controller.guarantee_time_s(),
+            duration_s: built.config.duration_s,
+            preflight: built.authority,
+            spec,
+            default_name: default_name.to_owned(),
+            source: source.to_owned(),
+        })
+    }
+
+    /// Its name: `name` in the spec, else the default.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        self.spec.name.as_deref().unwrap_or(&self.default_name)
+    }
+
+    /// Parses and validates TOML text; errors as the CLI reports them for `source`.
+    ///
+    /// # Errors
+    /// [`BindError::Scenario`] with the line and column.
+    pub fn from_text(text: &str, default_name: &str, source: &str) -> BindResult<Self> {
+        let spec = Scenario::from_toml_str(text).map_err(|error| BindError::Scenario {
+            label: source.to_owned(),
+            error,
+        })?;
+        Self::new(spec, default_name, source)
+    }
+
+    /// Validates a table (a Python dict); errors carry the key path but no location.
+    ///
+    /// # Errors
+    /// [`BindError::Scenario`].
+    pub fn from_table(table: &toml::Table, default_name: &str, source: &str) -> BindResult<Self> {
+        let spec = Scenario::from_toml_table(table).map_err(|error| BindError::Scenario {
+            label: source.to_owned(),
+            error,
+        })?;
+        Self::new(spec, default_name, source)
+    }
+
+    /// A copy with parameters set by path (`None` removes a key: its default applies).
+    ///
+    /// # Errors
+    /// [`BindError::Scenario`] naming the path.
+    pub fn with_overrides(&self, overrides: &[(String, Option<toml::Value>)]) -> BindResult<Self> {
+        let source = if self.source.ends_with(OVERRIDDEN) {
+            self.source.clone()
+        } else {
+            format!("{}{OVERRIDDEN}", self.source)
+        };
+        let spec = self
+            .spec
+            .with_overrides(overrides.iter().map(|(p, v)| (p.as_str(), v.clone())))
+            .map_err(|error| BindError::Scenario {
+                label: source.clone(),
+                error,
+            })?;
+        Self::new(spec, &self.default_name, &source)
+    }
+
+    /// The canonical TOML text (every key, defaults included).
+    ///
+    /// # Errors
+    /// [`BindError::Scenario`] if the spec cannot be written (not expected).
+    pub fn to_toml(&self) -> BindResult<String> {
+        self.spec
+            .to_toml_string()
+            .map_err(|error| BindError::Scenario {
+                label: self.source.clone(),
+                error,
+            })
+    }
+}
+
+/// What `with_overrides` appends to the source.
+const OVERRIDDEN: &str = " with overrides";
+
+/// A scenario error about `path` (no location).
+fn wrong(path: &str, message: String) -> ScenarioError {
+    ScenarioError::new(ErrorKind::WrongType, path, message)
+}
+
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map_or_else(|_| "?".to_owned(), |n| n.to_string())
+}
+
+fn join(parent: &str, key: &str) -> String {
+    if parent.is_empty() {
+        key.to_owned()
+    } else {
+        format!("{parent}.{key}")
+    }
+}
+
+/// A Python value as a TOML value: bool, int, float, str, list/tuple, dict, and numpy
+/// scalars and arrays (through `tolist()`). `path` names it in errors.
+///
+/// # Errors
+/// [`ScenarioError`] (`WrongType`) for `None`, non-string dict keys, integers beyond 64
+/// bits and objects TOML cannot hold.
+pub fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, ScenarioError> {
+    if obj.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(obj.is_truthy().unwrap_or(false)));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        return obj.extract::<i64>().map(toml::Value::Integer).map_err(|_| {
+            wrong(
+                path,
+                format!("integer {obj} does not fit in 64 bits (TOML integers are i64)"),
+            )
+        });
+    }
+    if let Ok(f) = obj.cast::<PyFloat>() {
+        return Ok(toml::Value::Float(f.value()));
+    }
+    if let Ok(s) = obj.cast::<PyString>() {
+        return Ok(toml::Value::String(s.to_string()));
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        return dict_to_table(d, path).map(toml::Value::Table);
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let mut out = Vec::new();
+        for (i, item) in obj
+            .try_iter()
+            .map_err(|e| wrong(path, e.to_string()))?
+            .enumerate()
+        {
+            let item = item.map_err(|e| wrong(path, e.to_string()))?;
+            out.push(to_toml(&item, &format!("{path}[{i}]"))?);
+        }
+        return Ok(toml::Value::Array(out));
+    }
+    if obj.is_none() {
+        return Err(wrong(
+            path,
+            "None is not a value (leave the key out for its default)".to_owned(),
+        ));
+    }
+    // numpy scalars and arrays: their Python equivalents.
+    if obj.hasattr("dtype").unwrap_or(false) && obj.hasattr("tolist").unwrap_or(false) {
+        let plain = obj
+            .call_method0("tolist")
+            .map_err(|e| wrong(path, e.to_string()))?;
+        if !plain.hasattr("dtype").unwrap_or(false) {
+            return to_toml(&plain, path);
+        }
+    }
+    Err(wrong(
+        path,
+        format!(
+            "a {} is not a scenario value (expected a number, string, boolean, list or dict)",
+            type_name(obj)
+        ),
+    ))
+}
+
+/// A Python dict as a TOML table (keys must be strings).
+///
+/// # Errors
+/// As [`to_toml`].
+pub fn dict_to_table(d: &Bound<'_, PyDict>, path: &str) -> Result<toml::Table, ScenarioError> {
+    let mut t = toml::Table::new();
+    for (k, v) in d.iter() {
+        let Ok(key) = k.cast::<PyString>() else {
+            return Err(wrong(
+                path,
+                format!("keys must be strings, got {} {k}", type_name(&k)),
+            ));
+        };
+        let key = key.to_string();
+        let value = to_toml(&v, &join(path, &key))?;
+        t.insert(key, value);
+    }
+    Ok(t)
+}
+
+/// A TOML value as a plain Python object.
+///
+/// # Errors
+/// Only a failure to build Python objects.
+pub fn from_toml<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(f) => f.into_pyobject(py)?.into_any(),
+        toml::Value::Boolean(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        toml::Value::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
+        toml::Value::Array(a) => {
+            let l = PyList::empty(py);
+            for x in a {
+                l.append(from_toml(py, x)?)?;
+            }
+            l.into_any()
+        }
+        toml::Value::Table(t) => table_to_dict(py, t)?.into_any(),
+    })
+}
+
+/// A TOML table as a Python dict.
+///
+/// # Errors
+/// Only a failure to build Python objects.
+pub fn table_to_dict<'py>(py: Python<'py>, t: &toml::Table) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in t {
+        d.set_item(k, from_toml(py, v)?)?;
+    }
+    Ok(d)
+}
+
+/// Reads a file's text; I/O errors are Python's own (`FileNotFoundError`, ...) naming the
+/// path, text that is not UTF-8 a `ScenarioError`.
+fn read_text(path: &Path) -> PyResult<String> {
+    let shown = path.display().to_string();
+    std::fs::read(path)
+        .map_err(|e| {
+            let m = format!("{shown}: cannot read file: {e}");
+            match e.kind() {
+                std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(m),
+                std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(m),
+                _ => PyOSError::new_err(m),
+            }
+        })
+        .and_then(|bytes| {
+            String::from_utf8(bytes).map_err(|e| {
+                BindError::Scenario {
+                    label: shown.clone(),
+                    error: ScenarioError::new(
+                        ErrorKind::Syntax,
+                        "",
+                        format!("not UTF-8 text ({e})"),
+                    ),
+                }
+                .into()
+            })
+        })
+}
+
+fn stem(path: &Path, default: &str) -> String {
+    path.file_stem()
+        .map_or_else(|| default.to_owned(), |s| s.to_string_lossy().into_owned())
+}
+
+/// A scenario: every physical and numerical parameter of a run, validated with the CLI's
+/// schema (docs/scenario.md lists every key, its unit and range).
+///
+/// ``Scenario(path)`` is ``Scenario.from_file(path)``; ``Scenario.from_toml(text)`` and
+/// ``Scenario.from_dict(d)`` take the same content as a string or a dict. An empty
+/// scenario is the demo (every key defaults to it). Scenarios are immutable:
+/// :meth:`with_overrides` returns a modified copy. They pickle (for Dask workers) and
+/// compare equal when their content and name are equal.
+///
+/// Parameters
+/// ----------
+/// path : str or os.PathLike
+///     A scenario TOML file.
+///
+/// Raises
+/// ------
+/// ScenarioError
+///     Invalid content, with the CLI's message ``FILE:LINE:COLUMN: error: key `PATH`:
+///     ...`` and the attributes ``file``, ``line``, ``column``, ``key``, ``suggestion``
+///     (the nearest valid key for a misspelt one), ``expected`` and ``kind``.
+/// FileNotFoundError, OSError
+///     The file cannot be read.
+#[pyclass(frozen, eq, module = "cdock._cdock", name = "Scenario")]
+#[derive(Debug, Clone)]
+pub struct PyScenario {
+    /// The validated scenario.
+    pub data: ScenarioData,
+}
+
+/// Equal content and name (the source is provenance, not content).
+impl PartialEq for PyScenario {
+    fn eq(&self, other: &Self) -> bool {
+        self.data.spec == other.data.spec && self.data.name() == other.data.name()
+    }
+}
+
+impl PyScenario {
+    fn file(path: &Path) -> PyResult<Self> {
+        let text = read_text(path)?;
+        let data =
+            ScenarioData::from_text(&text, &stem(path, "scenario"), &path.display().to_string())?;
+        Ok(Self { data })
+    }
+}
+
+#[pymethods]
+impl PyScenario {
+    #[new]
+    fn py_new(path: PathBuf) -> PyResult<Self> {
+        Self::file(&path)
+    }
+
+    /// Reads a scenario file (the CLI's ``cdock run FILE``). Its name is the file's
+    /// ``name`` key, else the file's stem.
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The TOML file.
+    ///
+    /// Returns
+    /// -------
+    /// Scenario
+    ///
+    /// Raises
+    /// ------
+    /// ScenarioError
+    ///     ``path:LINE:COLUMN: error: key `...`: ...`` (the CLI's message).
+    /// FileNotFoundError, OSError
+    ///     The file cannot be read.
+    #[staticmethod]
+    fn from_file(path: PathBuf) -> PyResult<Self> {
+        Self::file(&path)
+    }
+
+    /// Parses a scenario from TOML text.
+    ///
+    /// Parameters
+    /// ----------
+    /// text : str
+    ///     The TOML content (an empty string is the demo).
+    /// source : str, optional
+    ///     How to name it in messages and in the run report (default ``"<string>"``).
+    ///
+    /// Returns
+    /// -------
+    /// Scenario
+    ///
+    /// Raises
+    /// ------
+    /// ScenarioError
+    ///     ``<string>:LINE:COLUMN: error: key `...`: ...``.
+    #[staticmethod]
+    #[pyo3(signature = (text, *, source = "<string>"))]
+    fn from_toml(text: &str, source: &str) -> PyResult<Self> {
+        Ok(Self {
+            data: ScenarioData::from_text(text, "scenario", source)?,
+        })
+    }
+
+    /// A scenario from a dict with the file's structure (nested dicts for tables, e.g.
+    /// ``{"controller": {"ptsmc": {"t1_s": 7200.0}}}``); lists and numpy arrays for
+    /// arrays, ints accepted for floats.
+    ///
+    /// Parameters
+    /// ----------
+    /// d : dict
+    ///     The content.
+    /// source : str, optional
+    ///     How to name it in messages (default ``"<dict>"``).
+    ///
+    /// Returns
+    /// -------
+    /// Scenario
+    ///
+    /// Raises
+    /// ------
+    /// ScenarioError
+    ///     ``<dict>: error: key `...`: ...`` (no line and column); also for values TOML
+    ///     cannot hold (``None``, objects).
+    /// TypeError
+    ///     ``d`` is not a dict.
+    #[staticmethod]
+    #[pyo3(signature = (d, *, source = "<dict>"))]
+    fn from_dict(d: &Bound<'_, PyAny>, source: &str) -> PyResult<Self> {
+        let d = d
+            .cast::<PyDict>()
+            .map_err(|_| PyTypeError::new_err(format!("d must be a dict, got {}", type_name(d))))?;
+        let table = dict_to_table(d, "").map_err(|error| BindError::Scenario {
+            label: source.to_owned(),
+            error,
+        })?;
+        Ok(Self {
+            data: ScenarioData::from_table(&table, "scenario", source)?,
+        })
+    }
+
+    /// A copy with parameters set by path, for parameter studies: the sweep file's paths
+    /// (``"controller.ptsmc.t1_s"``, one array element ``"chaser.offset_lvlh_m[1]"``, or a
+    /// whole table as a dict). A value of ``None`` removes the key, so that its default
+    /// (or computed default, e.g. ``simulation.duration_s = T1 + T2``) applies again. The
+    /// result is validated like a file; its source gets `` with overrides`` appended.
+    ///
+    /// Parameters
+    /// ----------
+    /// overrides : dict[str, object]
+    ///     Path -> value, applied in order; values in the file's units (SI, angles in
+    ///     degrees where the key says ``_deg``).
+    ///
+    /// Returns
+    /// -------
+    /// Scenario
+    ///
+    /// Raises
+    /// ------
+    /// ScenarioError
+    ///     An unknown path (``suggestion`` holds the nearest key path), a value of the
+    ///     wrong type, or a value out of range; ``key`` names the path.
+    /// TypeError
+    ///     ``overrides`` is not a dict or has non-string keys.
+    fn with_overrides(&self, overrides: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let d = overrides.cast::<PyDict>().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "overrides must be a dict of path -> value, got {}",
+                type_name(overrides)
+            ))
+        })?;
+        let label = format!(
+            "{}{OVERRIDDEN}",
+            self.data.source.trim_end_matches(OVERRIDDEN)
+        );
+        let mut list = Vec::new();
+        for (k, v) in d.iter() {
+            let path: String = k.extract().map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "override paths must be strings, got {}",
+                    type_name(&k)
+                ))
+            })?;
+            let value = if v.is_none() {
+                None
+            } else {
+                Some(to_toml(&v, &path).map_err(|error| BindError::Scenario {
+                    label: label.clone(),
+                    error,
+                })?)
+            };
+            list.push((path, value));
+        }
+        Ok(Self {
+            data: self.data.with_overrides(&list)?,
+        })
+    }
+
+    /// The value at a path (``"controller.ptsmc.t1_s"``, ``"chaser.offset_lvlh_m[1]"``,
+    /// a table as a dict); ``None`` for a key whose default is computed and not given.
+    ///
+    /// Raises
+    /// ------
+    /// ScenarioError
+    ///     Not a scenario key (with a suggestion).
+    fn get<'py>(&self, py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyAny>> {
+        let table = self
+            .data
+            .spec
+            .to_table()
+            .map_err(|error| BindError::Scenario {
+                label: self.data.source.clone(),
+                error,
+            })?;
+        check_path(path, &table).map_err(|error| BindError::Scenario {
+            label: self.data.source.clone(),
+            error,
+        })?;
+        match lookup(&table, path) {
+            Some(v) => from_toml(py, v),
+            None => Ok(py.None().into_bound(py)),
+        }
+    }
+
+    /// The scenario as TOML text with every key (defaults written out; keys whose default
+    /// is computed only if given). ``Scenario.from_toml`` reads it back to an equal
+    /// scenario.
+    fn to_toml(&self) -> PyResult<String> {
+        Ok(self.data.to_toml()?)
+    }
+
+    /// The scenario as a dict (the structure of :meth:`to_toml`).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let table = self
+            .data
+            .spec
+            .to_table()
+            .map_err(|error| BindError::Scenario {
+                label: self.data.source.clone(),
+                error,
+            })?;
+        table_to_dict(py, &table)
+    }
+
+    /// Name: the ``name`` key, else the file's stem (``"scenario"`` for strings and dicts).
+    #[getter]
+    fn name(&self) -> &str {
+        self.data.name()
+    }
+
+    /// Where it came from: the path as given, ``"<string>"`` or ``"<dict>"`` (plus
+    /// `` with overrides``).
+    #[getter]
+    fn source(&self) -> &str {
+        &self.data.source
+    }
+
+    /// ``"ptsmc"`` or ``"lyapunov"``.
+    #[getter]
+    fn controller(&self) -> &str {
+        self.data.controller
+    }
+
+    /// ``T1 + T2`` of the PTSMC, s (``None`` for the Lyapunov law).
+    #[getter]
+    fn guarantee_time_s(&self) -> Option<f64> {
+        self.data.guarantee_time_s
+    }
+
+    /// Run length, s (``simulation.duration_s`` or its computed default).
+    #[getter]
+    fn duration_s(&self) -> f64 {
+        self.data.duration_s
+    }
+
+    /// What the CLI warns about before a run (e.g. an initial demand above the actuator
+    /// authority, which voids the ``T1 + T2`` guarantee).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.data.warnings.clone()
+    }
+
+    /// The pre-flight check (PTSMC): ``initial_demand_mps2`` (m/s^2), ``authority_mps2``
+    /// (m/s^2, ``None``: no limit) and ``exceeded``; ``None`` for the Lyapunov law.
+    #[getter]
+    fn preflight<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.data
+            .preflight
+            .map(|a| {
+                let d = PyDict::new(py);
+                d.set_item("initial_demand_mps2", a.initial_demand_mps2)?;
+                d.set_item("authority_mps2", a.authority_mps2)?;
+                d.set_item("exceeded", a.exceeded)?;
+                Ok(d)
+            })
+            .transpose()
+    }
+
+    /// Pickle support: the canonical TOML text, the default name and the source.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (String, String, String))> {
+        let me = slf.get();
+        let restore = slf.get_type().getattr("_restore")?;
+        Ok((
+            restore,
+            (
+                me.data.to_toml()?,
+                me.data.default_name.clone(),
+                me.data.source.clone(),
+            ),
+        ))
+    }
+
+    /// Unpickling: the inverse of ``__reduce__``.
+    #[staticmethod]
+    fn _restore(text: &str, default_name: &str, source: &str) -> PyResult<Self> {
+        Ok(Self {
+            data: ScenarioData::from_text(text, default_name, source)?,
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Scenario(name={:?}, source={:?}, controller={:?})",
+            self.data.name(),
+            self.data.source,
+            self.data.controller
+        )
+    }
+}
+
+/// The cases of a sweep file, exactly as ``cdock sweep`` makes them (the same parser,
+/// grid expansion and per-case seeds: case ``c`` draws from a ChaCha8 generator seeded with
+/// the master seed on stream ``c``, so a case depends only on its index). The sweep file
+/// format is in docs/cli.md.
+///
+/// ``SweepPlan(path)`` is ``SweepPlan.from_file(path)``. Run the cases with
+/// :func:`cdock.sweep` or :func:`cdock.distributed.sweep`.
+///
+/// Raises
+/// ------
+/// ScenarioError
+///     An invalid sweep file (``FILE:LINE:COLUMN: error: ...``) or base scenario.
+/// FileNotFoundError, OSError
+///     A file cannot be read.
+#[pyclass(frozen, module = "cdock._cdock", name = "SweepPlan")]
+pub struct PySweepPlan {
+    sweep: Sweep,
+    source: String,
+}
+
+impl PySweepPlan {
+    fn parse(text: &str, source: &str, stem: &str, dir: &Path) -> PyResult<Self> {
+        let sweep = Sweep::parse(text, source, stem, |base| {
+            let p = dir.join(base);
+            let shown = p.display().to_string();
+            let t = std::fs::read_to_string(&p)
+                .map_err(|e| format!("{shown}: error: cannot read file: {e}"))?;
+            Ok((t, shown))
+        })
+        .map_err(|error| BindError::Sweep {
+            label: source.to_owned(),
+            error,
+        })?;
+        Ok(Self {
+            sweep,
+            source: source.to_owned(),
+        })
+    }
+
+    fn file(path: &Path) -> PyResult<Self> {
+        let text = read_text(path)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        Self::parse(
+            &text,
+            &path.display().to_string(),
+            &stem(path, "sweep"),
+            dir,
+        )
+    }
+
+    fn case_data(&self, index: usize) -> BindResult<ScenarioData> {
+        let case = self.sweep.case(index);
+        let source = format!("{} case {index}", self.source);
+        let spec = self
+            .sweep
+            .case_scenario(&case)
+            .map_err(|error| BindError::Case {
+                index,
+                error: Box::new(BindError::Scenario {
+                    label: source.clone(),
+                    error,
+                }),
+            })?;
+        ScenarioData::new(spec, &self.sweep.name, &source)
+    }
+
+    fn checked(&self, index: i64) -> PyResult<usize> {
+        let n = self.sweep.case_count().unwrap_or(0);
+        let i = if index < 0 { index + n as i64 } else { index };
+        usize::try_from(i).ok().filter(|i| *i < n).ok_or_else(|| {
+            pyo3::exceptions::PyIndexError::new_err(format!(
+                "case {index} out of range ({n} cases)"
+            ))
+        })
+    }
+}
+
+#[pymethods]
+impl PySweepPlan {
+    #[new]
+    fn py_new(path: PathBuf) -> PyResult<Self> {
+        Self::file(&path)
+    }
+
+    /// Reads a sweep file; a relative ``sweep.base`` is read relative to it.
+    ///
+    /// Raises
+    /// ------
+    /// ScenarioError, FileNotFoundError, OSError
+    #[staticmethod]
+    fn from_file(path: PathBuf) -> PyResult<Self> {
+        Self::file(&path)
+    }
+
+    /// Parses a sweep file's text; a relative ``sweep.base`` is read relative to
+    /// ``base_dir`` (default: the working directory).
+    ///
+    /// Raises
+    /// ------
+    /// ScenarioError, FileNotFoundError, OSError
+    #[staticmethod]
+    #[pyo3(signature = (text, *, base_dir = None, source = "<string>"))]
+    fn from_toml(text: &str, base_dir: Option<PathBuf>, source: &str) -> PyResult<Self> {
+        let dir = base_dir.unwrap_or_else(|| PathBuf::from("."));
+        Self::parse(text, source, "sweep", &dir)
+    }
+
+    /// The sweep's name (``sweep.name``, else the file's stem).
+    #[getter]
+    fn name(&self) -> &str {
+        &self.sweep.name
+    }
+
+    /// The master seed.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.sweep.seed
+    }
+
+    /// Monte Carlo draws per grid point.
+    #[getter]
+    fn samples(&self) -> u32 {
+        self.sweep.samples
+    }
+
+    /// The base scenario: its file, ``"FILE [scenario]"`` or ``"<built-in demo>"``.
+    #[getter]
+    fn base(&self) -> &str {
+        &self.sweep.base_label
+    }
+
+    /// The parameter columns of ``cases.csv`` (array values one column per element,
+    /// ``path[i]``).
+    #[getter]
+    fn parameter_columns(&self) -> Vec<String> {
+        self.sweep.parameter_columns()
+    }
+
+    fn __len__(&self) -> usize {
+        self.sweep.case_count().unwrap_or(0)
+    }
+
+    /// The scenario of case ``index`` (negative indices count from the end).
+    ///
+    /// Raises
+    /// ------
+    /// ScenarioError
+    ///     The case's values make an invalid scenario (``cdock sweep`` reports the case as
+    ///     ``invalid``); ``case`` holds the index.
+    /// IndexError
+    ///     No such case.
+    fn case(&self, index: i64) -> PyResult<PyScenario> {
+        let i = self.checked(index)?;
+        Ok(PyScenario {
+            data: self.case_data(i)?,
+        })
+    }
+
+    /// Every case's scenario, in case order.
+    ///
+    /// Raises
+    /// ------
+    /// ScenarioError
+    ///     The first invalid case (``case`` holds its index).
+    fn cases(&self) -> PyResult<Vec<PyScenario>> {
+        (0..self.__len__())
+            .map(|i| {
+                Ok(PyScenario {
+                    data: self.case_data(i)?,
+                })
+            })
+            .collect()
+    }
+
+    /// The parameter values of case ``index``: column of :attr:`parameter_columns` ->
+    /// value (as in ``cases.csv``).
+    ///
+    /// Raises
+    /// ------
+    /// IndexError
+    ///     No such case.
+    fn case_values<'py>(&self, py: Python<'py>, index: i64) -> PyResult<Bound<'py, PyDict>> {
+        let i = self.checked(index)?;
+        let case = self.sweep.case(i);
+        let d = PyDict::new(py);
+        for (col, v) in self
+            .sweep
+            .parameter_columns()
+            .iter()
+            .zip(self.sweep.case_cells(&case))
+        {
+            d.set_item(col, from_toml(py, &v)?)?;
+        }
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "SweepPlan(name={:?}, cases={}, base={:?})",
+            self.sweep.name,
+            self.__len__(),
+            self.sweep.base_label
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cdock_core::scenario::DEMO_TOML;
+
+    #[test]
+    fn overrides_mark_the_source_once() {
+        let d = ScenarioData::from_text(DEMO_TOML, "demo", "demo.toml").unwrap();
+        let o = d
+            .with_overrides(&[(
+                "staging.separations".to_owned(),
+                Some(toml::Value::Integer(0)),
+            )])
+            .unwrap();
+        assert_eq!(o.source, "demo.toml with overrides");
+        assert_eq!(o.spec.staging.separations, 0);
+        let oo = o.with_overrides(&[]).unwrap();
+        assert_eq!(oo.source, "demo.toml with overrides");
+        assert_eq!(oo.name(), "demo");
+    }
+
+    #[test]
+    fn scenario_errors_read_like_the_cli() {
+        let e = ScenarioData::from_text("[chaser]\nmass_kg = -1.0\n", "x", "x.toml").unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.starts_with("x.toml:2:11: error: key `chaser.mass_kg`:"),
+            "{m}"
+        );
+        let a = e.attributes();
+        assert_eq!((a.line, a.column), (Some(2), Some(11)));
+        assert_eq!(a.key.as_deref(), Some("chaser.mass_kg"));
+        assert_eq!(a.kind, Some("out_of_range"));
+    }
+}
