@@ -2,7 +2,8 @@
 # Every test of cdock, from a fresh clone: sets up what it needs, then runs formatting,
 # lints, the Rust tests and the bare-metal (no_std) build, then the Python package: a
 # virtual environment in .venv, an editable (maturin, release-profile) install, ruff,
-# mypy (the package and tests, strict), mypy.stubtest on the hand-written stubs, pytest.
+# mypy (the package, tests and examples, strict), mypy.stubtest on the hand-written
+# stubs, and pytest (which compares Python's runs with the release `cdock` binary's).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -40,12 +41,16 @@ echo "== python: pip install -e . (maturin, release profile, target/release)"
 python -m pip install --quiet --no-build-isolation --editable .
 
 echo "== python: ruff (lint and format)"
-ruff check python tests/python
-ruff format --check python tests/python
+ruff check python tests/python examples
+ruff format --check python tests/python examples
 
 echo "== python: mypy (strict) and stubtest of the hand-written stubs"
-mypy python/cdock tests/python
+mypy python/cdock tests/python examples
 python -m mypy.stubtest cdock._cdock
+
+echo "== python: cargo build --release -p cdock-cli (the binary the parity tests run)"
+cargo build --release -p cdock-cli
+export CDOCK_BIN="$PWD/target/release/cdock"
 
 echo "== python: pytest"
 # A run that collects no test exits 5 and fails this script like any other failure.
