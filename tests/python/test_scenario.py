@@ -208,6 +208,19 @@ def test_bad_dicts_raise_scenario_errors(d: dict[Any, Any], key: str, pattern: s
     assert e.value.key == key
 
 
+def test_self_referencing_values_do_not_crash() -> None:
+    loop: list[Any] = []
+    loop.append(loop)
+    with pytest.raises(cdock.ScenarioError, match="nested more than 32 deep"):
+        cdock.Scenario.from_dict({"chaser": {"offset_lvlh_m": loop}})
+    table: dict[str, Any] = {}
+    table["t"] = table
+    with pytest.raises(cdock.ScenarioError, match="nested more than 32 deep"):
+        cdock.Scenario.from_dict(table)
+    with pytest.raises(cdock.ScenarioError, match="nested more than 32 deep"):
+        cdock.Scenario.from_toml("").with_overrides({"chaser.offset_lvlh_m": loop})
+
+
 def test_wrong_python_types_are_type_errors(tmp_path: Path) -> None:
     with pytest.raises(TypeError, match="d must be a dict, got list"):
         cdock.Scenario.from_dict([("chaser", {})])  # type: ignore[arg-type]
@@ -237,3 +250,62 @@ def test_a_failing_run_is_a_simulation_error() -> None:
     assert str(e.value).startswith(f"{DEMO} with overrides: error: the simulation failed: ")
     assert e.value.file == s.source
     assert isinstance(e.value, RuntimeError)
+
+
+def test_sweep_plans_report_bad_files_like_the_cli(tmp_path: Path) -> None:
+    text = '[sweep]\n[[parameter]]\npath = "controller.ptsmc.t1"\nvalues = [1.0]\n'
+    with pytest.raises(cdock.ScenarioError) as e:
+        cdock.SweepPlan.from_toml(text, source="s.toml")
+    assert str(e.value).startswith("s.toml:3:8: error: parameter 1: `controller.ptsmc.t1`")
+    assert str(e.value).endswith("did you mean `controller.ptsmc.t1_s`?")
+    assert (e.value.line, e.value.column, e.value.kind) == (3, 8, "sweep")
+    (tmp_path / "bad_base.toml").write_text("[chaser]\nmass_kg = -1.0\n")
+    (tmp_path / "s.toml").write_text('[sweep]\nbase = "bad_base.toml"\n')
+    with pytest.raises(cdock.ScenarioError, match=r"bad_base\.toml:2:11: error: key `chaser") as e:
+        cdock.SweepPlan(tmp_path / "s.toml")
+    assert e.value.key == "chaser.mass_kg"
+    (tmp_path / "m.toml").write_text('[sweep]\nbase = "missing.toml"\n')
+    with pytest.raises(cdock.ScenarioError, match="cannot read file"):
+        cdock.SweepPlan(tmp_path / "m.toml")
+    with pytest.raises(FileNotFoundError):
+        cdock.SweepPlan(tmp_path / "none.toml")
+
+
+def test_sweep_plan_cases_and_values() -> None:
+    text = f"""
+[sweep]
+base = "{(SCENARIOS / "demo.toml").as_posix()}"
+seed = 3
+samples = 2
+[[parameter]]
+paths = ["controller.ptsmc.t1_s", "controller.ptsmc.t2_s"]
+values = [7200, 10800.0]
+[[parameter]]
+path = "perturbations.chaser.disturbance.seed"
+distribution = "integer"
+low = -9223372036854775808
+high = 9223372036854775807
+"""
+    plan = cdock.SweepPlan.from_toml(text)
+    assert len(plan) == 4 and plan.base.endswith("demo.toml")
+    assert plan.parameter_columns == [
+        "controller.ptsmc.t1_s",
+        "controller.ptsmc.t2_s",
+        "perturbations.chaser.disturbance.seed",
+    ]
+    values = [plan.case_values(i) for i in range(4)]
+    assert [v["controller.ptsmc.t1_s"] for v in values] == [7200.0, 7200.0, 10800.0, 10800.0]
+    assert isinstance(values[0]["controller.ptsmc.t1_s"], float)
+    assert plan.case_values(-1) == values[3]
+    with pytest.raises(IndexError):
+        plan.case(4)
+    # The full integer range draws without overflow; negative seeds make invalid cases.
+    seeds = [v["perturbations.chaser.disturbance.seed"] for v in values]
+    assert len(set(seeds)) == 4
+    for i, seed in enumerate(seeds):
+        if seed < 0:
+            with pytest.raises(cdock.ScenarioError) as e:
+                plan.case(i)
+            assert e.value.case == i
+        else:
+            assert plan.case(i).get("perturbations.chaser.disturbance.seed") == seed

@@ -146,13 +146,31 @@ fn join(parent: &str, key: &str) -> String {
     }
 }
 
+/// How deeply values may nest (tables in tables, lists in lists): far beyond any scenario,
+/// and a guard against self-referencing lists and dicts.
+pub const MAX_DEPTH: usize = 32;
+
 /// A Python value as a TOML value: bool, int, float, str, list/tuple, dict, and numpy
 /// scalars and arrays (through `tolist()`). `path` names it in errors.
 ///
 /// # Errors
 /// [`ScenarioError`] (`WrongType`) for `None`, non-string dict keys, integers beyond 64
-/// bits and objects TOML cannot hold.
+/// bits, values nested deeper than [`MAX_DEPTH`] and objects TOML cannot hold.
 pub fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, ScenarioError> {
+    to_toml_at(obj, path, 0)
+}
+
+fn to_toml_at(
+    obj: &Bound<'_, PyAny>,
+    path: &str,
+    depth: usize,
+) -> Result<toml::Value, ScenarioError> {
+    if depth > MAX_DEPTH {
+        return Err(wrong(
+            path,
+            format!("values nested more than {MAX_DEPTH} deep (a list or dict containing itself?)"),
+        ));
+    }
     if obj.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(obj.is_truthy().unwrap_or(false)));
     }
@@ -171,7 +189,7 @@ pub fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Scenar
         return Ok(toml::Value::String(s.to_string()));
     }
     if let Ok(d) = obj.cast::<PyDict>() {
-        return dict_to_table(d, path).map(toml::Value::Table);
+        return dict_to_table_at(d, path, depth + 1).map(toml::Value::Table);
     }
     if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
         let mut out = Vec::new();
@@ -181,7 +199,7 @@ pub fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Scenar
             .enumerate()
         {
             let item = item.map_err(|e| wrong(path, e.to_string()))?;
-            out.push(to_toml(&item, &format!("{path}[{i}]"))?);
+            out.push(to_toml_at(&item, &format!("{path}[{i}]"), depth + 1)?);
         }
         return Ok(toml::Value::Array(out));
     }
@@ -197,7 +215,7 @@ pub fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Scenar
             .call_method0("tolist")
             .map_err(|e| wrong(path, e.to_string()))?;
         if !plain.hasattr("dtype").unwrap_or(false) {
-            return to_toml(&plain, path);
+            return to_toml_at(&plain, path, depth + 1);
         }
     }
     Err(wrong(
@@ -214,6 +232,14 @@ pub fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Scenar
 /// # Errors
 /// As [`to_toml`].
 pub fn dict_to_table(d: &Bound<'_, PyDict>, path: &str) -> Result<toml::Table, ScenarioError> {
+    dict_to_table_at(d, path, 0)
+}
+
+fn dict_to_table_at(
+    d: &Bound<'_, PyDict>,
+    path: &str,
+    depth: usize,
+) -> Result<toml::Table, ScenarioError> {
     let mut t = toml::Table::new();
     for (k, v) in d.iter() {
         let Ok(key) = k.cast::<PyString>() else {
@@ -223,7 +249,7 @@ pub fn dict_to_table(d: &Bound<'_, PyDict>, path: &str) -> Result<toml::Table, S
             ));
         };
         let key = key.to_string();
-        let value = to_toml(&v, &join(path, &key))?;
+        let value = to_toml_at(&v, &join(path, &key), depth)?;
         t.insert(key, value);
     }
     Ok(t)

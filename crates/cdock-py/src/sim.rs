@@ -79,7 +79,8 @@ pub fn run_many(
             .ok()
             .filter(|n| *n >= 1)
             .ok_or_else(|| BindError::Value(format!("workers must be >= 1, got {w}")))?;
-        pool = pool.num_threads(n);
+        // No thread without a case to run (results do not depend on the count).
+        pool = pool.num_threads(n.min(items.len().max(1)));
     }
     let pool = pool
         .build()
