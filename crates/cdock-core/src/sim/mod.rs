@@ -5,11 +5,13 @@
 //! sections 5, 9 and 11).
 
 mod actuation;
+pub mod columns;
 mod engine;
 pub mod horizon;
 mod record;
 
 pub use actuation::{Actuation, Allocated, AllocatorKind};
+pub use columns::{COLUMNS, Column, ColumnType};
 pub use engine::{Dynamics, HeldCommand, simulate};
 pub use record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 

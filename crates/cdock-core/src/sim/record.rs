@@ -82,9 +82,21 @@ pub enum Outcome {
 }
 
 impl Outcome {
-    /// The snake_case name used in results files and by the Python package.
+    /// Every outcome.
+    pub const ALL: [Self; 6] = [
+        Self::Docked,
+        Self::Collision,
+        Self::SoftContact,
+        Self::Timeout,
+        Self::Arcing,
+        Self::StoppedSaturated,
+    ];
+
+    /// The snake_case name used in `cases.csv` and by the Python package (`docked`,
+    /// `collision`, `soft_contact`, `timeout`, `arcing`, `stopped_saturated`).
+    /// `summary.json` uses the serde variant names (`Docked`, ...).
     #[must_use]
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Self::Docked => "docked",
             Self::Collision => "collision",
@@ -112,9 +124,18 @@ pub enum Guarantee {
 }
 
 impl Guarantee {
-    /// The snake_case name used in results files and by the Python package.
+    /// Every verdict.
+    pub const ALL: [Self; 4] = [
+        Self::Held,
+        Self::Missed,
+        Self::VoidSaturated,
+        Self::NotApplicable,
+    ];
+
+    /// The snake_case name used in `cases.csv` and by the Python package (`held`,
+    /// `missed`, `void_saturated`, `not_applicable`).
     #[must_use]
-    pub fn name(self) -> &'static str {
+    pub const fn name(self) -> &'static str {
         match self {
             Self::Held => "held",
             Self::Missed => "missed",
