@@ -8,7 +8,9 @@
 //! of plain Python values converted from the run report (`summary.json`) by serde.
 
 use cdock_core::scenario::{DEMO_TOML, RunError, RunReport};
-use cdock_core::sim::{COLUMNS, ColumnType, Guarantee, Outcome, Record, SimResult};
+use cdock_core::sim::{
+    ACTUATOR_COLUMNS, COLUMNS, ColumnType, Guarantee, Outcome, Record, SimResult, columns_for,
+};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
@@ -149,31 +151,29 @@ pub fn run_demo(limited: bool, record_every: Option<i64>) -> BindResult<Finished
     run_data(&demo_data(limited, record_every)?)
 }
 
-/// The time series as a dict of arrays, one per column of [`COLUMNS`]: `(N,)` for a
-/// scalar column, `(N, k)` for a vector; float64, bool or int64 as the column says.
+/// The time series as a dict of arrays, one per column of the run
+/// ([`columns_for`]: [`COLUMNS`], and the actuator columns of an allocated run): `(N,)`
+/// for a scalar column, `(N, k)` for a vector, `(N, n, 2)` for the per-thruster currents;
+/// float64, bool or int64 as the column says.
 ///
 /// # Errors
 /// Only a failure to build a numpy array or dict.
 pub fn series_dict<'py>(py: Python<'py>, records: &[Record]) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let mut v = Vec::new();
-    for c in COLUMNS {
+    for c in columns_for(records) {
         v.clear();
         for r in records {
-            (c.values)(r, &mut v);
+            (c.column.values)(r, &mut v);
         }
-        let shape: Vec<usize> = if c.is_vector() {
-            vec![records.len(), c.width()]
-        } else {
-            vec![records.len()]
-        };
-        let array = match c.ty {
+        let shape = c.shape(records.len());
+        let array = match c.column.ty {
             ColumnType::Float => to_numpy(py, &shape, v.clone())?,
             ColumnType::Bool => to_numpy(py, &shape, v.iter().map(|x| *x != 0.0).collect())?,
             // Counts are exact integers in f64.
             ColumnType::Integer => to_numpy(py, &shape, v.iter().map(|x| *x as i64).collect())?,
         };
-        d.set_item(c.key, array)?;
+        d.set_item(c.column.key, array)?;
     }
     Ok(d)
 }
@@ -513,23 +513,29 @@ pub mod py {
     /// ----------
     /// controller : str, optional
     ///     ``"ptsmc"`` (default) or ``"lyapunov"``: the CSV names of ``xi`` differ.
+    /// thrusters : int, optional
+    ///     ``None`` (default): the columns of a run with ideal actuation. The number of
+    ///     thrusters of an allocated run (``actuator.limit = "allocated"``): its columns,
+    ///     with the actuator columns after the others.
     ///
     /// Returns
     /// -------
     /// list[dict[str, object]]
     ///     ``key`` (the series key), ``csv`` (the CSV column of each component),
-    ///     ``shape`` (per row: ``()`` or ``(k,)``), ``dtype`` (``"float64"``, ``"bool"``,
-    ///     ``"int64"``), ``unit`` (unit and frame) and ``doc``.
+    ///     ``shape`` (per row: ``()``, ``(k,)``, or ``(thrusters, 2)`` for the currents),
+    ///     ``dtype`` (``"float64"``, ``"bool"``, ``"int64"``), ``unit`` (unit and frame),
+    ///     ``doc`` and ``allocated_only`` (whether only allocated runs have it).
     ///
     /// Raises
     /// ------
     /// ValueError
-    ///     An unknown controller name.
+    ///     An unknown controller name, or ``thrusters`` outside 1..=12.
     #[pyfunction]
-    #[pyo3(signature = (controller = "ptsmc"))]
+    #[pyo3(signature = (controller = "ptsmc", thrusters = None))]
     pub fn series_columns<'py>(
         py: Python<'py>,
         controller: &str,
+        thrusters: Option<i64>,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
         if !matches!(controller, "ptsmc" | "lyapunov") {
             return Err(BindError::Value(format!(
@@ -537,18 +543,41 @@ pub mod py {
             ))
             .into());
         }
+        let max = cdock_core::allocation::MAX_THRUSTERS;
+        let thrusters = thrusters
+            .map(|n| {
+                usize::try_from(n)
+                    .ok()
+                    .filter(|k| (1..=max).contains(k))
+                    .ok_or_else(|| {
+                        BindError::Value(format!("thrusters must be in 1..={max}, got {n}"))
+                    })
+            })
+            .transpose()?;
+        let actuator: &[cdock_core::sim::Column] = if thrusters.is_some() {
+            ACTUATOR_COLUMNS
+        } else {
+            &[]
+        };
         COLUMNS
             .iter()
-            .map(|c| {
+            .map(|c| (c, false))
+            .chain(actuator.iter().map(|c| (c, true)))
+            .map(|(c, allocated_only)| {
                 let d = PyDict::new(py);
-                d.set_item("key", c.key)?;
-                d.set_item("csv", c.csv_names(controller).to_vec())?;
-                let shape: Vec<usize> = if c.is_vector() {
-                    vec![c.width()]
-                } else {
-                    vec![]
+                let width = match thrusters {
+                    Some(n) if c.per_thruster => 2 * n,
+                    _ => c.width(),
                 };
-                d.set_item("shape", pyo3::types::PyTuple::new(py, shape)?)?;
+                let run_column = cdock_core::sim::RunColumn { column: c, width };
+                d.set_item("key", c.key)?;
+                d.set_item("csv", run_column.csv_names(controller).to_vec())?;
+                let shape = run_column.shape(1);
+                d.set_item(
+                    "shape",
+                    pyo3::types::PyTuple::new(py, shape.get(1..).unwrap_or(&[]))?,
+                )?;
+                d.set_item("allocated_only", allocated_only)?;
                 d.set_item(
                     "dtype",
                     match c.ty {

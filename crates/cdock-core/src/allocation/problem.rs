@@ -487,6 +487,7 @@ impl VcProblem {
     }
 
     /// `|T x + u f_c - F|`, scaled units.
+    #[cfg(feature = "clarabel")]
     pub fn force_residual(&self, x: &SVector<f64, NX>, coulomb: f64) -> f64 {
         let n = self.n;
         (self.thrust.columns(0, n) * x.rows(0, n) + self.u * coulomb - self.force).norm()

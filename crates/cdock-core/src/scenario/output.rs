@@ -10,7 +10,8 @@ use serde::{Deserialize, Serialize};
 
 use super::Built;
 use crate::control::Controller;
-use crate::sim::{COLUMNS, ColumnType, Outcome, Record, SimResult, Summary};
+use crate::sim::columns::{RunColumn, columns_for};
+use crate::sim::{ACTUATOR_COLUMNS, COLUMNS, ColumnType, Outcome, Record, SimResult, Summary};
 
 /// A float in the shortest text that reads back to the same value: plain for
 /// `1e-4 <= |x| < 1e15` and zero, scientific otherwise (`inf`, `-inf`, `NaN` for the
@@ -25,34 +26,45 @@ pub fn fmt_f64(x: f64) -> String {
     }
 }
 
-/// The `timeseries.csv` header for controller `kind` (`ptsmc` or `lyapunov`).
+/// The `timeseries.csv` header of a run with these records, for controller `kind`
+/// (`ptsmc` or `lyapunov`): [`COLUMNS`], then the actuator columns of an allocated run.
 #[must_use]
-pub fn timeseries_header(kind: &str) -> Vec<&'static str> {
-    COLUMNS
+pub fn timeseries_header(records: &[Record], kind: &str) -> Vec<&'static str> {
+    columns_for(records)
         .iter()
         .flat_map(|c| c.csv_names(kind).iter().copied())
         .collect()
 }
 
-/// Every column name either controller can write (for documentation checks).
+/// Every column name a run can write (for documentation checks); the per-thruster
+/// currents as the patterns `i_plus_<k>_a`, `i_minus_<k>_a`.
 #[must_use]
 pub fn all_timeseries_names() -> Vec<&'static str> {
-    let mut names = timeseries_header("ptsmc");
-    for n in timeseries_header("lyapunov") {
-        if !names.contains(&n) {
-            names.push(n);
+    let mut names = Vec::new();
+    for kind in ["ptsmc", "lyapunov"] {
+        for c in COLUMNS.iter().chain(ACTUATOR_COLUMNS) {
+            let these: &[&'static str] = if c.per_thruster {
+                &["i_plus_<k>_a", "i_minus_<k>_a"]
+            } else {
+                c.csv_names(kind)
+            };
+            for n in these {
+                if !names.contains(n) {
+                    names.push(*n);
+                }
+            }
         }
     }
     names
 }
 
 /// The cells of one CSV row.
-fn row_cells(r: &Record, out: &mut Vec<String>) {
+fn row_cells(r: &Record, columns: &[RunColumn], out: &mut Vec<String>) {
     let mut v = Vec::new();
-    for c in COLUMNS {
+    for c in columns {
         v.clear();
-        (c.values)(r, &mut v);
-        out.extend(v.iter().map(|x| match c.ty {
+        (c.column.values)(r, &mut v);
+        out.extend(v.iter().map(|x| match c.column.ty {
             ColumnType::Float => fmt_f64(*x),
             ColumnType::Bool => u8::from(*x != 0.0).to_string(),
             // Counts are small non-negative integers, exact in f64.
@@ -65,12 +77,13 @@ fn row_cells(r: &Record, out: &mut Vec<String>) {
 /// No cell needs quoting (names and numbers only).
 #[must_use]
 pub fn timeseries_csv(records: &[Record], kind: &str) -> String {
-    let mut s = timeseries_header(kind).join(",");
+    let columns = columns_for(records);
+    let mut s = timeseries_header(records, kind).join(",");
     s.push('\n');
     let mut cells = Vec::new();
     for r in records {
         cells.clear();
-        row_cells(r, &mut cells);
+        row_cells(r, &columns, &mut cells);
         s.push_str(&cells.join(","));
         s.push('\n');
     }
@@ -237,8 +250,9 @@ mod tests {
         assert!(lines[1].starts_with("60,0,-50,1e-20,"), "{}", lines[1]);
         assert!(lines[1].contains(",1,150,2,"), "{}", lines[1]);
         assert_eq!(lines[1].split(',').count(), n);
-        assert_eq!(timeseries_header("lyapunov").len(), n);
-        assert_eq!(all_timeseries_names().len(), n + 6);
+        assert_eq!(timeseries_header(&[r], "lyapunov").len(), n);
+        // 38 + 6 Lyapunov names + 2 + 1 + 2 current patterns + 6 + 3 actuator names.
+        assert_eq!(all_timeseries_names().len(), n + 6 + 14);
     }
 
     /// docs/cli.md documents every column (with its unit and frame).

@@ -5,10 +5,15 @@
 //! numpy array per [`Column::key`], shape `(N,)` for a scalar column and `(N, k)` for a
 //! vector column). A new [`Record`] field becomes a new output column in both by adding
 //! one entry to [`COLUMNS`].
+//!
+//! A run with allocated actuation (`sim::Actuation::Allocated`) also writes
+//! [`ACTUATOR_COLUMNS`] (voltages, gun and thruster currents, Coulomb force and thrust),
+//! after the others; [`columns_for`] gives the columns of a run's records.
 
 use alloc::vec::Vec;
 
-use super::Record;
+use super::{ActuatorRecord, Record};
+use crate::allocation::MAX_THRUSTERS;
 
 /// What a column's values are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,7 +42,11 @@ pub struct Column {
     pub unit: &'static str,
     /// What it is.
     pub doc: &'static str,
-    /// Appends the column's components of one record (flags as 0/1, counts exactly).
+    /// Whether the components are `[I+, I-]` pairs, one per thruster slot, of which a run
+    /// writes only its layout's (`2 n` of the listed names; Python shape `(N, n, 2)`).
+    pub per_thruster: bool,
+    /// Appends the column's components of one record (flags as 0/1, counts exactly; a
+    /// per-thruster column appends its layout's `2 n` currents).
     pub values: fn(&Record, &mut Vec<f64>),
 }
 
@@ -73,6 +82,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "s",
         doc: "time since the start",
+        per_thruster: false,
         values: |r, v| v.push(r.t_s),
     },
     Column {
@@ -82,6 +92,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "m, target LVLH",
         doc: "chaser position relative to the target (radial, transverse = V-bar, normal)",
+        per_thruster: false,
         values: |r, v| v.extend(r.rho_m),
     },
     Column {
@@ -91,6 +102,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "m/s, target LVLH",
         doc: "chaser velocity relative to the target, seen in the rotating LVLH frame",
+        per_thruster: false,
         values: |r, v| v.extend(r.rho_dot_mps),
     },
     Column {
@@ -100,6 +112,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "m",
         doc: "distance to the docking point",
+        per_thruster: false,
         values: |r, v| v.push(r.dock_error_m),
     },
     Column {
@@ -109,6 +122,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "m/s^2, chaser RTN",
         doc: "commanded acceleration after the actuator limit",
+        per_thruster: false,
         values: |r, v| v.extend(r.u_rtn_mps2),
     },
     Column {
@@ -118,6 +132,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "m/s^2, chaser RTN",
         doc: "the controller's unsaturated demand",
+        per_thruster: false,
         values: |r, v| v.extend(r.demand_rtn_mps2),
     },
     Column {
@@ -127,6 +142,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "0/1",
         doc: "whether the limit clipped the demand at this step",
+        per_thruster: false,
         values: |r, v| v.push(f64::from(u8::from(r.saturated))),
     },
     Column {
@@ -136,6 +152,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "kg",
         doc: "chaser mass",
+        per_thruster: false,
         values: |r, v| v.push(r.mass_kg),
     },
     Column {
@@ -145,6 +162,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "-",
         doc: "stage separations so far",
+        per_thruster: false,
         values: |r, v| v.push(f64::from(r.stage)),
     },
     Column {
@@ -154,6 +172,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "1/s, target LVLH",
         doc: "PTSMC sliding variable (zeros for the Lyapunov law)",
+        per_thruster: false,
         values: |r, v| v.extend(r.sigma),
     },
     Column {
@@ -170,6 +189,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: Some(&["xi_p_m", "xi_f", "xi_g", "xi_h", "xi_k", "xi_l_rad"]),
         unit: "PTSMC: -, 1/s (target LVLH); Lyapunov: MEE error p [m], f, g, h, k, L [rad]",
         doc: "tracking error: PTSMC position error / length scale and its rate; Lyapunov MEE error",
+        per_thruster: false,
         values: |r, v| v.extend(r.xi),
     },
     Column {
@@ -186,6 +206,7 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "p [m], f, g, h, k, L [rad]",
         doc: "target MEE (L continuous, not wrapped)",
+        per_thruster: false,
         values: |r, v| v.extend(r.target_mee),
     },
     Column {
@@ -202,22 +223,214 @@ pub const COLUMNS: &[Column] = &[
         lyapunov_components: None,
         unit: "p [m], f, g, h, k, L [rad]",
         doc: "chaser MEE (L continuous, not wrapped)",
+        per_thruster: false,
         values: |r, v| v.extend(r.chaser_mee),
     },
 ];
 
-/// The column whose [`Column::key`] is `key`.
-#[must_use]
-pub fn column(key: &str) -> Option<&'static Column> {
-    COLUMNS.iter().find(|c| c.key == key)
+/// Names of the per-thruster current components, `[I+, I-]` for each slot in layout order
+/// (1-based), as many as [`MAX_THRUSTERS`] allows.
+const THRUSTER_CURRENT_NAMES: [&str; 2 * MAX_THRUSTERS] = [
+    "i_plus_1_a",
+    "i_minus_1_a",
+    "i_plus_2_a",
+    "i_minus_2_a",
+    "i_plus_3_a",
+    "i_minus_3_a",
+    "i_plus_4_a",
+    "i_minus_4_a",
+    "i_plus_5_a",
+    "i_minus_5_a",
+    "i_plus_6_a",
+    "i_minus_6_a",
+    "i_plus_7_a",
+    "i_minus_7_a",
+    "i_plus_8_a",
+    "i_minus_8_a",
+    "i_plus_9_a",
+    "i_minus_9_a",
+    "i_plus_10_a",
+    "i_minus_10_a",
+    "i_plus_11_a",
+    "i_minus_11_a",
+    "i_plus_12_a",
+    "i_minus_12_a",
+];
+
+/// An actuator record's value, or NaN for a record without one (never written: see
+/// [`columns_for`]).
+fn actuator<const K: usize>(r: &Record, v: &mut Vec<f64>, f: fn(&ActuatorRecord) -> [f64; K]) {
+    v.extend(r.actuator.as_ref().map_or([f64::NAN; K], f));
 }
 
-/// The values of every column of one record, in [`COLUMNS`] order (one CSV row).
+/// The columns of allocated runs only (from [`Record::actuator`]), in CSV order after
+/// [`COLUMNS`].
+pub const ACTUATOR_COLUMNS: &[Column] = &[
+    Column {
+        key: "potentials_v",
+        ty: ColumnType::Float,
+        components: &["chaser_potential_v", "target_potential_v"],
+        lyapunov_components: None,
+        unit: "V",
+        doc: "allocated chaser and target potentials V_c, V_t",
+        per_thruster: false,
+        values: |r, v| actuator(r, v, |a| [a.chaser_potential_v, a.target_potential_v]),
+    },
+    Column {
+        key: "gun_current_a",
+        ty: ColumnType::Float,
+        components: &["gun_current_a"],
+        lyapunov_components: None,
+        unit: "A",
+        doc: "chaser charge-gun current (0 without a gun)",
+        per_thruster: false,
+        values: |r, v| actuator(r, v, |a| [a.gun_current_a]),
+    },
+    Column {
+        key: "thruster_currents_a",
+        ty: ColumnType::Float,
+        components: &THRUSTER_CURRENT_NAMES,
+        lyapunov_components: None,
+        unit: "A",
+        doc: "emitter currents [I+, I-] per thruster, layout order (six-axis: +R, -R, +T, -T, +N, -N)",
+        per_thruster: true,
+        values: |r, v| {
+            if let Some(a) = &r.actuator {
+                let n = a.thruster_count.min(MAX_THRUSTERS);
+                v.extend(a.thruster_currents_a.iter().take(n).flatten());
+            }
+        },
+    },
+    Column {
+        key: "coulomb_force_rtn_n",
+        ty: ColumnType::Float,
+        components: &["coulomb_r_n", "coulomb_t_n", "coulomb_n_n"],
+        lyapunov_components: None,
+        unit: "N, chaser RTN",
+        doc: "Coulomb force on the chaser (truth model at the actual geometry)",
+        per_thruster: false,
+        values: |r, v| actuator(r, v, |a| a.coulomb_force_rtn_n),
+    },
+    Column {
+        key: "thrust_force_rtn_n",
+        ty: ColumnType::Float,
+        components: &["thrust_r_n", "thrust_t_n", "thrust_n_n"],
+        lyapunov_components: None,
+        unit: "N, chaser RTN",
+        doc: "total electrospray thrust on the chaser",
+        per_thruster: false,
+        values: |r, v| actuator(r, v, |a| a.thrust_force_rtn_n),
+    },
+    Column {
+        key: "charge_residual_a",
+        ty: ColumnType::Float,
+        components: &["charge_residual_a"],
+        lyapunov_components: None,
+        unit: "A",
+        doc: "net current into the chaser left by the allocation (0 = charge balanced)",
+        per_thruster: false,
+        values: |r, v| actuator(r, v, |a| [a.charge_residual_a]),
+    },
+    Column {
+        key: "force_residual_n",
+        ty: ColumnType::Float,
+        components: &["force_residual_n"],
+        lyapunov_components: None,
+        unit: "N",
+        doc: "norm of the demanded force the allocation could not meet (0 when feasible)",
+        per_thruster: false,
+        values: |r, v| actuator(r, v, |a| [a.force_residual_n]),
+    },
+    Column {
+        key: "mass_flow_kg_s",
+        ty: ColumnType::Float,
+        components: &["mass_flow_kg_s"],
+        lyapunov_components: None,
+        unit: "kg/s",
+        doc: "propellant flow of all thrusters",
+        per_thruster: false,
+        values: |r, v| actuator(r, v, |a| [a.mass_flow_kg_s]),
+    },
+];
+
+/// One column of a particular run: the column and how many values it has per record.
+#[derive(Debug, Clone, Copy)]
+pub struct RunColumn {
+    /// The column.
+    pub column: &'static Column,
+    /// Values per record: the column's width, or `2 n` for a per-thruster column.
+    pub width: usize,
+}
+
+impl RunColumn {
+    /// The CSV names for controller `kind` (`ptsmc` or `lyapunov`), `width` of them.
+    #[must_use]
+    pub fn csv_names(&self, kind: &str) -> &'static [&'static str] {
+        let names = self.column.csv_names(kind);
+        names.get(..self.width).unwrap_or(names)
+    }
+
+    /// The array shape of the column over `n` records (`(n,)`, `(n, k)`, or `(n, thrusters, 2)`).
+    #[must_use]
+    pub fn shape(&self, n: usize) -> Vec<usize> {
+        if self.column.per_thruster {
+            alloc::vec![n, self.width / 2, 2]
+        } else if self.column.is_vector() {
+            alloc::vec![n, self.width]
+        } else {
+            alloc::vec![n]
+        }
+    }
+}
+
+/// The columns a run's records fill, in CSV order: [`COLUMNS`], then [`ACTUATOR_COLUMNS`]
+/// when every record carries an actuator record (an allocated run; the per-thruster
+/// currents cut to the first record's layout). `None` records, or an ideal run, give
+/// [`COLUMNS`] only.
 #[must_use]
-pub fn row(r: &Record) -> Vec<f64> {
-    let mut v = Vec::with_capacity(COLUMNS.iter().map(Column::width).sum());
-    for c in COLUMNS {
-        (c.values)(r, &mut v);
+pub fn columns_for(records: &[Record]) -> Vec<RunColumn> {
+    let fixed = |column: &'static Column| RunColumn {
+        column,
+        width: column.width(),
+    };
+    let mut out: Vec<RunColumn> = COLUMNS.iter().map(fixed).collect();
+    let thrusters = match records.first().and_then(|r| r.actuator) {
+        Some(a)
+            if records.iter().all(|r| {
+                r.actuator
+                    .is_some_and(|b| b.thruster_count == a.thruster_count)
+            }) =>
+        {
+            a.thruster_count.min(MAX_THRUSTERS)
+        }
+        _ => return out,
+    };
+    out.extend(ACTUATOR_COLUMNS.iter().map(|column| RunColumn {
+        column,
+        width: if column.per_thruster {
+            2 * thrusters
+        } else {
+            column.width()
+        },
+    }));
+    out
+}
+
+/// The column whose [`Column::key`] is `key` (either table).
+#[must_use]
+pub fn column(key: &str) -> Option<&'static Column> {
+    COLUMNS
+        .iter()
+        .chain(ACTUATOR_COLUMNS)
+        .find(|c| c.key == key)
+}
+
+/// The values of every column of one record, in the order of `columns` (one CSV row).
+#[must_use]
+pub fn row(r: &Record, columns: &[RunColumn]) -> Vec<f64> {
+    let mut v = Vec::with_capacity(columns.iter().map(|c| c.width).sum());
+    for c in columns {
+        (c.column.values)(r, &mut v);
     }
     v
 }
@@ -245,21 +458,92 @@ mod tests {
         }
     }
 
+    fn allocated(thrusters: usize) -> Record {
+        let mut currents = [[0.0; 2]; MAX_THRUSTERS];
+        for (k, c) in currents.iter_mut().enumerate().take(thrusters) {
+            *c = [1e-4 * (k as f64 + 1.0), -2e-4 * (k as f64 + 1.0)];
+        }
+        Record {
+            actuator: Some(ActuatorRecord {
+                chaser_potential_v: 20e3,
+                target_potential_v: -15e3,
+                gun_current_a: 1e-3,
+                thruster_currents_a: currents,
+                thruster_count: thrusters,
+                coulomb_force_rtn_n: [1.0, 2.0, 3.0],
+                thrust_force_rtn_n: [4.0, 5.0, 6.0],
+                charge_residual_a: 1e-13,
+                force_residual_n: 0.0,
+                mass_flow_kg_s: 7e-10,
+            }),
+            ..record()
+        }
+    }
+
     #[test]
     fn each_column_gives_as_many_values_as_it_has_components() {
         let r = record();
-        for c in COLUMNS {
+        let columns = columns_for(&[r, r]);
+        assert_eq!(
+            columns.len(),
+            COLUMNS.len(),
+            "an ideal run has no actuator columns"
+        );
+        for c in &columns {
             let mut v = Vec::new();
-            (c.values)(&r, &mut v);
-            assert_eq!(v.len(), c.width(), "{}", c.key);
-            assert_eq!(c.csv_names("lyapunov").len(), c.width(), "{}", c.key);
+            (c.column.values)(&r, &mut v);
+            assert_eq!(v.len(), c.width, "{}", c.column.key);
+            assert_eq!(c.csv_names("lyapunov").len(), c.width, "{}", c.column.key);
         }
-        assert_eq!(row(&r).len(), 38);
-        let keys: Vec<&str> = COLUMNS.iter().map(|c| c.key).collect();
+        assert_eq!(row(&r, &columns).len(), 38);
+        let keys: Vec<&str> = COLUMNS
+            .iter()
+            .chain(ACTUATOR_COLUMNS)
+            .map(|c| c.key)
+            .collect();
         let mut unique = keys.clone();
         unique.sort_unstable();
         unique.dedup();
         assert_eq!(unique.len(), keys.len(), "duplicate keys");
         assert_eq!(column("stage").map(|c| c.ty), Some(ColumnType::Integer));
+        assert!(column("potentials_v").is_some());
+    }
+
+    #[test]
+    fn allocated_runs_add_the_actuator_columns_cut_to_their_layout() {
+        for n in [1, 6, MAX_THRUSTERS] {
+            let r = allocated(n);
+            let columns = columns_for(&[r, r]);
+            assert_eq!(columns.len(), COLUMNS.len() + ACTUATOR_COLUMNS.len());
+            let values = row(&r, &columns);
+            // 38 fixed, 2 potentials, gun, 2n currents, 3 + 3 forces, 3 scalars.
+            assert_eq!(values.len(), 38 + 2 + 1 + 2 * n + 6 + 3, "n = {n}");
+            let names: Vec<&str> = columns
+                .iter()
+                .flat_map(|c| c.csv_names("ptsmc").iter().copied())
+                .collect();
+            assert_eq!(names.len(), values.len());
+            let at = |name: &str| names.iter().position(|x| *x == name).map(|i| values[i]);
+            assert_eq!(at("chaser_potential_v"), Some(20e3));
+            assert_eq!(at("target_potential_v"), Some(-15e3));
+            assert_eq!(at("i_plus_1_a"), Some(1e-4));
+            assert_eq!(at(&alloc::format!("i_minus_{n}_a")), Some(-2e-4 * n as f64));
+            assert_eq!(at(&alloc::format!("i_plus_{}_a", n + 1)), None);
+            assert_eq!(at("coulomb_n_n"), Some(3.0));
+            assert_eq!(at("thrust_r_n"), Some(4.0));
+            assert_eq!(at("mass_flow_kg_s"), Some(7e-10));
+            let currents = columns
+                .iter()
+                .find(|c| c.column.per_thruster)
+                .map(|c| c.shape(5));
+            assert_eq!(currents, Some(alloc::vec![5, n, 2]));
+        }
+        // A mix of records with and without allocation (or of layouts) is not an
+        // allocated run: the fixed columns only, never a ragged row.
+        assert_eq!(columns_for(&[allocated(6), record()]).len(), COLUMNS.len());
+        assert_eq!(
+            columns_for(&[allocated(6), allocated(4)]).len(),
+            COLUMNS.len()
+        );
     }
 }

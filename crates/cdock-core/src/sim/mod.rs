@@ -11,7 +11,7 @@ pub mod horizon;
 mod record;
 
 pub use actuation::{Actuation, Allocated, AllocatorKind};
-pub use columns::{COLUMNS, Column, ColumnType};
+pub use columns::{ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, RunColumn, columns_for};
 pub use engine::{Dynamics, HeldCommand, simulate};
 pub use record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 
