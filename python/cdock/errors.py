@@ -100,7 +100,7 @@ class ScenarioError(CdockError, ValueError):
         Type, unit and allowed range of the key.
     kind : str or None
         ``"syntax"``, ``"unknown_key"``, ``"wrong_type"``, ``"missing_key"``,
-        ``"out_of_range"``, ``"conflict"``, ``"not_implemented"`` or ``"sweep"``.
+        ``"out_of_range"``, ``"conflict"`` or ``"sweep"``.
     """
 
     file: str | None = None

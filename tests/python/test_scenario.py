@@ -199,7 +199,17 @@ def test_misspelt_keys_carry_the_suggestion_and_location() -> None:
         ({"chaser": {1: 2.0}}, "chaser", "keys must be strings"),
         ({"chaser": 5}, "chaser", "invalid type"),
         ({"controller": {"kind": "pid"}}, "controller.kind", "unknown variant"),
-        ({"allocation": {"mode": "hybrid"}}, "allocation", "not implemented"),
+        ({"allocation": {"mode": "hybrid"}}, "allocation.mode", "unknown key"),
+        (
+            {"actuator": {"limit": "allocated"}, "allocation": {"chaser_voltage_max_v": -1.0}},
+            "allocation.chaser_voltage_max_v",
+            ">= 0",
+        ),
+        (
+            {"actuator": {"limit": "allocated"}, "allocation": {"allocator": "qp"}},
+            "allocation.allocator",
+            "unknown variant",
+        ),
     ],
 )
 def test_bad_dicts_raise_scenario_errors(d: dict[Any, Any], key: str, pattern: str) -> None:

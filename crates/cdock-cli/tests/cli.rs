@@ -255,11 +255,28 @@ fn invalid_scenarios_exit_2_naming_file_line_column_and_key() {
     );
     assert!(m.contains("did you mean `ptsmc`?"), "{m}");
 
-    let m = invalid(d, "reserved.toml", "[allocation]\nvoltage_max_v = 2e4\n");
+    // A misspelt allocation key: named, with the nearest valid one.
+    let m = invalid(
+        d,
+        "allocation.toml",
+        "[actuator]\nlimit = \"allocated\"\n[allocation]\nchaser_voltage_max = 2e4\n",
+    );
     assert!(
-        m.contains("key `allocation`") && m.contains("not implemented"),
+        m.starts_with("allocation.toml:4:1: error: key `allocation.chaser_voltage_max`"),
         "{m}"
     );
+    assert!(m.contains("did you mean `chaser_voltage_max_v`?"), "{m}");
+    // An out-of-range allocation value: the key, its unit and range.
+    let m = invalid(
+        d,
+        "voltage.toml",
+        "[actuator]\nlimit = \"allocated\"\n[allocation]\nchaser_voltage_max_v = -2e4\n",
+    );
+    assert!(
+        m.starts_with("voltage.toml:4:") && m.contains("key `allocation.chaser_voltage_max_v`"),
+        "{m}"
+    );
+    assert!(m.contains(">= 0"), "{m}");
 
     // A missing file.
     let o = cdock(&["check", "nowhere.toml"], d);

@@ -50,6 +50,12 @@ pub struct Demo {
 pub const DEMO_FINAL_DISTANCE_M: f64 = 5.0;
 /// Potential difference, V, above which a contact in the demo counts as arcing.
 pub const DEMO_ARCING_LIMIT_V: f64 = 100.0;
+/// Debye length of the demo's plasma (GEO), m.
+pub const DEMO_DEBYE_LENGTH_M: f64 = 200.0;
+/// Beam energy of the demo's electron gun, eV.
+pub const DEMO_GUN_BEAM_ENERGY_EV: f64 = 30e3;
+/// Maximum current of the demo's electron gun, A.
+pub const DEMO_GUN_CURRENT_MAX_A: f64 = 3e-3;
 
 /// The actuation of MODEL.md section 12: six bipolar thrusters (+-R, +-T, +-N,
 /// `I_max = 0.5 mA`, `V_th = 1.5 kV`, `q/m = 5e5 C/kg`), both potentials limited to
@@ -67,7 +73,7 @@ pub fn demo_actuation(voltage_max_v: f64) -> Result<Allocated, Error> {
     let coulomb = CoulombInteraction::try_new(
         spheres,
         CoulombModel::DebyeShielded {
-            debye_length_m: 200.0,
+            debye_length_m: DEMO_DEBYE_LENGTH_M,
         },
     )?;
     let mut config = AllocatorConfig::new(
@@ -76,7 +82,11 @@ pub fn demo_actuation(voltage_max_v: f64) -> Result<Allocated, Error> {
         voltage_max_v,
         voltage_max_v,
     );
-    config.gun = Some(ChargeGun::try_new(GunKind::Electron, 30e3, 3e-3)?);
+    config.gun = Some(ChargeGun::try_new(
+        GunKind::Electron,
+        DEMO_GUN_BEAM_ENERGY_EV,
+        DEMO_GUN_CURRENT_MAX_A,
+    )?);
     config.validate()?;
     Ok(Allocated {
         kind: AllocatorKind::ActiveSet,

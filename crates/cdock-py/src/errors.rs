@@ -327,7 +327,6 @@ pub fn kind_name(kind: ErrorKind) -> &'static str {
         ErrorKind::MissingKey => "missing_key",
         ErrorKind::OutOfRange => "out_of_range",
         ErrorKind::Conflict => "conflict",
-        ErrorKind::NotImplemented => "not_implemented",
         _ => "other",
     }
 }

@@ -10,15 +10,20 @@ use core::f64::consts::PI;
 use nalgebra::{SVector, Vector3, Vector6};
 
 use super::spec::{
-    ActuatorSpec, ApproachKind, AtmosphereKind, ControllerKind, CraftPerturbationsSpec,
-    DEFAULT_STAGE_INTERVAL_S, DirectionKind, IntegratorSpec, LYAPUNOV_DEFAULT_DURATION_S,
-    LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind, Scenario,
+    ActuatorSpec, AllocationSpec, AllocatorChoice, ApproachKind, AtmosphereKind, ControllerKind,
+    CoulombChoice, CraftPerturbationsSpec, DEFAULT_STAGE_INTERVAL_S, DirectionKind, GunChoice,
+    IntegratorSpec, LYAPUNOV_DEFAULT_DURATION_S, LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind,
+    ObjectiveChoice, Scenario,
 };
 use super::{ErrorKind, ScenarioError};
+use crate::allocation::{
+    AllocationError, AllocatorConfig, Objective, SearchSettings, ThrusterLayout,
+};
 use crate::control::{
     ActuatorLimit, AnyController, Approach, ControlError, Controller, DockingGeometry, Lyapunov,
     LyapunovParams, PhiError, PhiParams, Ptsmc, PtsmcParams, Reference, ReferenceError,
 };
+use crate::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
 use crate::integrate::{AbsTol, AdaptiveSettings, IntegrateError};
 use crate::orbit::frames::{RelativeState, chaser_from_lvlh};
 use crate::orbit::{ClassicalElements, Mee, OrbitError};
@@ -26,11 +31,13 @@ use crate::perturbation::{
     Atmosphere, AtmosphereLayer, BoundedDisturbance, DisturbanceParams, ExponentialDrag, J2Gravity,
     PerturbationError, PerturbationSet, SolarRadiationPressure,
 };
-use crate::sim::{Actuation, DockingTolerance, STATE_DIM, SimConfig, SimError, Staging};
+use crate::sim::{
+    Actuation, Allocated, AllocatorKind, DockingTolerance, STATE_DIM, SimConfig, SimError, Staging,
+};
 use crate::staging::{
     SeparationDirection, StageSchedule, StagingError, interval_from_mission_duration,
 };
-use crate::thruster::{Electrospray, Polarity, ThrusterError};
+use crate::thruster::{ChargeGun, Electrospray, GunKind, Polarity, ThrusterError};
 
 /// The closed-form demand at `t = 0` against the actuator authority (MODEL.md section 9).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,6 +100,28 @@ fn conflict(path: &str, why: &str) -> ScenarioError {
     ScenarioError::new(ErrorKind::Conflict, path, why.to_owned())
 }
 
+fn oor_alloc(path: &str) -> impl Fn(AllocationError) -> ScenarioError + '_ {
+    move |e| ScenarioError::out_of_range(path, e)
+}
+
+/// A thruster error at the `[actuator.thrusters]` key that holds the value.
+fn thruster_error(e: ThrusterError) -> ScenarioError {
+    let key = match &e {
+        ThrusterError::NonPositiveMaxCurrent { .. } => "current_max_a",
+        ThrusterError::NonPositiveExtractionVoltage { .. } => "v_th_v",
+        ThrusterError::NonPositiveSpecificCharge { .. } => "q_over_m_c_per_kg",
+        ThrusterError::DirectionNotUnit { .. } => "directions_body",
+        ThrusterError::NonFinite(n) => match n.name {
+            "I_max (A)" => "current_max_a",
+            "V_th (V)" => "v_th_v",
+            "q/m (C/kg)" => "q_over_m_c_per_kg",
+            _ => "chaser_voltage_v",
+        },
+        _ => "chaser_voltage_v",
+    };
+    ScenarioError::out_of_range(format!("actuator.thrusters.{key}"), e)
+}
+
 fn deg(x: f64) -> f64 {
     x * PI / 180.0
 }
@@ -103,13 +132,6 @@ impl Scenario {
     /// # Errors
     /// [`ScenarioError`] naming the key (no location: see [`Scenario::from_toml_str`]).
     pub fn build(&self) -> Result<Built, ScenarioError> {
-        if self.allocation.is_some() {
-            return Err(ScenarioError::new(
-                ErrorKind::NotImplemented,
-                "allocation",
-                "the [allocation] section (voltages, currents, charge guns, Coulomb model) is reserved and not implemented yet",
-            ));
-        }
         if let Some(name) = &self.name {
             let ok = !name.is_empty()
                 && name
@@ -215,7 +237,7 @@ impl Scenario {
             },
             integrator: integrator(&sim.integrator)?,
             record_every: sim.record_every,
-            actuation: Actuation::Ideal,
+            actuation: self.actuation(&geometry)?,
             stop_on_saturation: false,
         };
         config.validate().map_err(|e| {
@@ -235,6 +257,14 @@ impl Scenario {
             };
             ScenarioError::out_of_range(path, e)
         })?;
+        if self.actuator.limit != LimitKind::Allocated
+            && self.allocation != AllocationSpec::default()
+        {
+            warnings.push(
+                "the [allocation] table is set but actuator.limit is not \"allocated\": it is not used"
+                    .to_owned(),
+            );
+        }
         if let Some(check) = authority {
             if check.exceeded {
                 warnings.push(format!(
@@ -432,22 +462,9 @@ impl Scenario {
                     .map(Some)
                     .map_err(|e| oor("actuator.force_max_n")(e.into()))
             }
+            LimitKind::Allocated => Ok(None),
             LimitKind::Thrusters => {
-                let key = |e: &ThrusterError| match e {
-                    ThrusterError::NonPositiveMaxCurrent { .. } => "current_max_a",
-                    ThrusterError::NonPositiveExtractionVoltage { .. } => "v_th_v",
-                    ThrusterError::NonPositiveSpecificCharge { .. } => "q_over_m_c_per_kg",
-                    ThrusterError::NonFinite(n) => match n.name {
-                        "I_max (A)" => "current_max_a",
-                        "V_th (V)" => "v_th_v",
-                        "q/m (C/kg)" => "q_over_m_c_per_kg",
-                        _ => "chaser_voltage_v",
-                    },
-                    _ => "chaser_voltage_v",
-                };
-                let err = |e: ThrusterError| {
-                    ScenarioError::out_of_range(format!("actuator.thrusters.{}", key(&e)), e)
-                };
+                let err = thruster_error;
                 let [thruster, ..] =
                     Electrospray::six_axis(t.current_max_a, t.v_th_v, t.q_over_m_c_per_kg)
                         .map_err(err)?;
@@ -464,6 +481,136 @@ impl Scenario {
                     .map_err(|e| oor("actuator.thrusters")(e.into()))
             }
         }
+    }
+
+    /// The actuation: ideal, or the `[allocation]` allocator over the thrusters of
+    /// `[actuator.thrusters]` for `actuator.limit = "allocated"`.
+    fn actuation(&self, geometry: &DockingGeometry) -> Result<Actuation, ScenarioError> {
+        if self.actuator.limit != LimitKind::Allocated {
+            return Ok(Actuation::Ideal);
+        }
+        let a = &self.allocation;
+        let t = &self.actuator.thrusters;
+        let directions: Vec<Vector3<f64>> = match &t.directions_body {
+            Some(d) => d.iter().map(|v| Vector3::from(*v)).collect(),
+            None => Electrospray::six_axis(t.current_max_a, t.v_th_v, t.q_over_m_c_per_kg)
+                .map_err(thruster_error)?
+                .iter()
+                .map(Electrospray::direction_body)
+                .collect(),
+        };
+        let thrusters = directions
+            .iter()
+            .map(|d| Electrospray::try_new(*d, t.current_max_a, t.v_th_v, t.q_over_m_c_per_kg))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(thruster_error)?;
+        let layout = ThrusterLayout::try_new(&thrusters)
+            .map_err(oor_alloc("actuator.thrusters.directions_body"))?;
+
+        let spheres = SpherePair::try_new(geometry.radius_target_m(), geometry.radius_chaser_m())
+            .map_err(|e| oor("geometry")(e.into()))?;
+        let model = |choice: CoulombChoice, debye_length_m: f64, path: &str| {
+            let m = match choice {
+                CoulombChoice::Point => CoulombModel::PointCharge,
+                CoulombChoice::Debye => CoulombModel::DebyeShielded { debye_length_m },
+                CoulombChoice::TwoSphere => CoulombModel::TwoSphere,
+            };
+            CoulombInteraction::try_new(spheres, m).map_err(|e| oor(path)(e.into()))
+        };
+        let plan = model(
+            a.coulomb_model,
+            a.debye_length_m,
+            "allocation.debye_length_m",
+        )?;
+        let truth = model(
+            a.truth_coulomb_model.unwrap_or(a.coulomb_model),
+            a.truth_debye_length_m.unwrap_or(a.debye_length_m),
+            if a.truth_debye_length_m.is_some() {
+                "allocation.truth_debye_length_m"
+            } else {
+                "allocation.debye_length_m"
+            },
+        )?;
+
+        let mut config =
+            AllocatorConfig::new(layout, plan, a.chaser_voltage_max_v, a.target_voltage_max_v);
+        let g = &a.gun;
+        let kind = match g.kind {
+            GunChoice::None => None,
+            GunChoice::Electron => Some(GunKind::Electron),
+            GunChoice::Ion => Some(GunKind::Ion),
+        };
+        config.gun = kind
+            .map(|k| {
+                ChargeGun::try_new(k, g.beam_energy_ev, g.current_max_a).map_err(|e| {
+                    let key = match e {
+                        ThrusterError::NonPositiveBeamEnergy { .. } => "beam_energy_ev",
+                        ThrusterError::NonFinite(n) if n.name.starts_with("E_g") => {
+                            "beam_energy_ev"
+                        }
+                        _ => "current_max_a",
+                    };
+                    ScenarioError::out_of_range(format!("allocation.gun.{key}"), e)
+                })
+            })
+            .transpose()?;
+        config.objective = match a.objective {
+            ObjectiveChoice::SumOfSquares => Objective::SumOfSquares,
+            ObjectiveChoice::TotalCurrent => Objective::TotalCurrent,
+        };
+        config.gun_weight = a.gun_weight;
+        config.search = SearchSettings {
+            grid_points: usize::try_from(a.search.grid_points).unwrap_or(usize::MAX),
+            tolerance_v: a.search.tolerance_v,
+        };
+        let kind = match a.allocator {
+            AllocatorChoice::ActiveSet => AllocatorKind::ActiveSet,
+            #[cfg(feature = "clarabel")]
+            AllocatorChoice::Clarabel => AllocatorKind::Clarabel,
+            #[cfg(not(feature = "clarabel"))]
+            AllocatorChoice::Clarabel => {
+                return Err(conflict(
+                    "allocation.allocator",
+                    "allocator = \"clarabel\" needs cdock-core built with its `clarabel` feature (the cdock command and the Python package have it)",
+                ));
+            }
+            AllocatorChoice::Simplified => AllocatorKind::Simplified,
+        };
+        let allocated = Allocated {
+            kind,
+            config,
+            truth_coulomb: truth,
+            final_distance_m: a.final_distance_m,
+            safe_potential_difference_v: a.safe_potential_difference_v,
+            arcing_limit_v: a.arcing_limit_v,
+            environment_current_a: a.environment_current_a,
+        };
+        allocated.validate().map_err(|e| {
+            let path = match &e {
+                AllocationError::BadParameter { name, .. } => match *name {
+                    "V_c,max" => "allocation.chaser_voltage_max_v",
+                    "V_t,max" => "allocation.target_voltage_max_v",
+                    "gun weight w_g" => "allocation.gun_weight",
+                    "search tolerance" => "allocation.search.tolerance_v",
+                    "search grid points" => "allocation.search.grid_points",
+                    "final distance" => "allocation.final_distance_m",
+                    "safe potential difference" => "allocation.safe_potential_difference_v",
+                    "arcing limit" => "allocation.arcing_limit_v",
+                    "environment current I_env" => "allocation.environment_current_a",
+                    _ => "allocation",
+                },
+                AllocationError::NonFinite(n) => match n.name {
+                    "V_c,max" => "allocation.chaser_voltage_max_v",
+                    "V_t,max" => "allocation.target_voltage_max_v",
+                    _ => "allocation",
+                },
+                AllocationError::NotSixAxis { .. } => "allocation.allocator",
+                AllocationError::ThrusterCount { .. } => "actuator.thrusters.directions_body",
+                _ => "allocation",
+            };
+            ScenarioError::out_of_range(path, e)
+        })?;
+        Ok(Actuation::Allocated(allocated))
     }
 
     fn controller(
@@ -863,6 +1010,196 @@ mod tests {
             assert_eq!(err.path, path, "{text}: {err}");
             assert!(err.location.is_some(), "{text}: {err}");
         }
+    }
+
+    /// `actuator.limit = "allocated"` with the default `[allocation]` builds the hybrid
+    /// demo of `demo::demo_actuation(20e3)` (constructed there by hand, not from the
+    /// scenario), with the PTSMC unlimited: the allocator is the limit.
+    #[test]
+    fn allocated_defaults_are_the_hybrid_demo() {
+        let d = demo().unwrap().allocated(20e3).unwrap();
+        let text = "[actuator]\nlimit = \"allocated\"\n";
+        let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
+        assert_eq!(built.config, d.config);
+        assert_eq!(built.limit, None);
+        assert_eq!(
+            built.controller,
+            AnyController::Ptsmc(d.controller(false).unwrap())
+        );
+        assert!(built.warnings.is_empty(), "{:?}", built.warnings);
+        // Thrusters only: zero potential limits.
+        let text = "[actuator]\nlimit = \"allocated\"\n[allocation]\nchaser_voltage_max_v = 0.0\ntarget_voltage_max_v = 0.0\n";
+        let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
+        let d0 = demo().unwrap().allocated(0.0).unwrap();
+        assert_eq!(built.config, d0.config);
+    }
+
+    #[test]
+    fn every_allocation_setting_reaches_the_allocator() {
+        let text = r#"
+[geometry]
+radius_target_m = 1.5
+[actuator]
+limit = "allocated"
+[actuator.thrusters]
+current_max_a = 1e-3
+directions_body = [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [0.0, 0.6, 0.8]]
+[allocation]
+allocator = "clarabel"
+objective = "total_current"
+chaser_voltage_max_v = 15e3
+target_voltage_max_v = 10e3
+gun_weight = 0.5
+coulomb_model = "point"
+truth_coulomb_model = "two_sphere"
+final_distance_m = 4.0
+safe_potential_difference_v = 50.0
+arcing_limit_v = 200.0
+environment_current_a = 1e-6
+[allocation.gun]
+kind = "ion"
+beam_energy_ev = 10e3
+current_max_a = 1e-3
+[allocation.search]
+grid_points = 16
+tolerance_v = 0.01
+"#;
+        let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
+        let Actuation::Allocated(a) = built.config.actuation else {
+            panic!("not allocated");
+        };
+        assert_eq!(a.kind, AllocatorKind::Clarabel);
+        let c = &a.config;
+        assert_eq!(c.objective, Objective::TotalCurrent);
+        assert_eq!(c.chaser_voltage_max_v, 15e3);
+        assert_eq!(c.target_voltage_max_v, 10e3);
+        assert_eq!(c.gun_weight, 0.5);
+        assert_eq!(c.coulomb.model(), CoulombModel::PointCharge);
+        assert_eq!(a.truth_coulomb.model(), CoulombModel::TwoSphere);
+        assert_eq!(c.coulomb.spheres().radius_target_m(), 1.5);
+        let t = c.thrusters.as_slice();
+        assert_eq!(t.len(), 7);
+        assert_eq!(t[6].direction_body(), Vector3::new(0.0, 0.6, 0.8));
+        assert!(t.iter().all(|e| e.current_max_a() == 1e-3));
+        let g = c.gun.unwrap();
+        assert_eq!(
+            (g.kind(), g.beam_energy_ev(), g.current_max_a()),
+            (GunKind::Ion, 10e3, 1e-3)
+        );
+        assert_eq!(c.search.grid_points, 16);
+        assert_eq!(c.search.tolerance_v, 0.01);
+        assert_eq!(
+            (
+                a.final_distance_m,
+                a.safe_potential_difference_v,
+                a.arcing_limit_v,
+                a.environment_current_a
+            ),
+            (4.0, 50.0, 200.0, 1e-6)
+        );
+        let none = "[actuator]\nlimit = \"allocated\"\n[allocation.gun]\nkind = \"none\"\n";
+        let built = Scenario::from_toml_str(none).unwrap().build().unwrap();
+        let Actuation::Allocated(a) = built.config.actuation else {
+            panic!("not allocated");
+        };
+        assert!(a.config.gun.is_none());
+    }
+
+    #[test]
+    fn bad_allocation_values_name_their_key() {
+        let allocated = "[actuator]\nlimit = \"allocated\"\n";
+        for (text, path) in [
+            (
+                "[allocation]\nchaser_voltage_max_v = -1.0",
+                "allocation.chaser_voltage_max_v",
+            ),
+            (
+                "[allocation]\ntarget_voltage_max_v = nan",
+                "allocation.target_voltage_max_v",
+            ),
+            ("[allocation]\ngun_weight = 0.0", "allocation.gun_weight"),
+            (
+                "[allocation]\ndebye_length_m = 0.0",
+                "allocation.debye_length_m",
+            ),
+            (
+                "[allocation]\ntruth_debye_length_m = -5.0",
+                "allocation.truth_debye_length_m",
+            ),
+            (
+                "[allocation]\nfinal_distance_m = -1.0",
+                "allocation.final_distance_m",
+            ),
+            (
+                "[allocation]\nsafe_potential_difference_v = -1.0",
+                "allocation.safe_potential_difference_v",
+            ),
+            (
+                "[allocation]\narcing_limit_v = inf",
+                "allocation.arcing_limit_v",
+            ),
+            (
+                "[allocation]\nenvironment_current_a = nan",
+                "allocation.environment_current_a",
+            ),
+            (
+                "[allocation.gun]\ncurrent_max_a = 0.0",
+                "allocation.gun.current_max_a",
+            ),
+            (
+                "[allocation.gun]\nbeam_energy_ev = -1.0",
+                "allocation.gun.beam_energy_ev",
+            ),
+            (
+                "[allocation.search]\ngrid_points = 2",
+                "allocation.search.grid_points",
+            ),
+            (
+                "[allocation.search]\ntolerance_v = 0.0",
+                "allocation.search.tolerance_v",
+            ),
+            (
+                "[actuator.thrusters]\ndirections_body = [[1.0, 1.0, 0.0]]",
+                "actuator.thrusters.directions_body",
+            ),
+            (
+                "[actuator.thrusters]\ndirections_body = []",
+                "actuator.thrusters.directions_body",
+            ),
+            (
+                "[actuator.thrusters]\nv_th_v = 0.0",
+                "actuator.thrusters.v_th_v",
+            ),
+            (
+                "[actuator.thrusters]\ndirections_body = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]\n[allocation]\nallocator = \"simplified\"",
+                "allocation.allocator",
+            ),
+        ] {
+            let full = format!("{allocated}{text}\n");
+            let err = Scenario::from_toml_str(&full).unwrap_err();
+            assert_eq!(err.path, path, "{text}: {err}");
+            assert_eq!(err.kind, ErrorKind::OutOfRange, "{text}: {err}");
+            assert!(err.location.is_some(), "{text}: {err}");
+        }
+        let thirteen = format!(
+            "{allocated}[actuator.thrusters]\ndirections_body = [{}]\n",
+            vec!["[1.0, 0.0, 0.0]"; 13].join(", ")
+        );
+        let err = Scenario::from_toml_str(&thirteen).unwrap_err();
+        assert_eq!(err.path, "actuator.thrusters.directions_body", "{err}");
+        assert!(err.to_string().contains("13"), "{err}");
+    }
+
+    #[test]
+    fn an_unused_allocation_table_is_a_warning() {
+        let text = "[allocation]\nchaser_voltage_max_v = 1e4\n";
+        let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
+        assert_eq!(built.config.actuation, Actuation::Ideal);
+        assert!(
+            built.warnings.iter().any(|w| w.contains("[allocation]")),
+            "{:?}",
+            built.warnings
+        );
     }
 
     #[test]

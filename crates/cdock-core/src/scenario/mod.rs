@@ -67,8 +67,6 @@ pub enum ErrorKind {
     OutOfRange,
     /// Keys that exclude each other, or a key that another key's choice requires.
     Conflict,
-    /// A part of the format that is reserved but not implemented yet.
-    NotImplemented,
 }
 
 /// Line and column (1-based, columns in characters) of the offending text, with its byte

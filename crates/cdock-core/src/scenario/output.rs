@@ -11,7 +11,11 @@ use serde::{Deserialize, Serialize};
 use super::Built;
 use crate::control::Controller;
 use crate::sim::columns::{RunColumn, columns_for};
-use crate::sim::{ACTUATOR_COLUMNS, COLUMNS, ColumnType, Outcome, Record, SimResult, Summary};
+use crate::sim::{
+    ACTUATOR_COLUMNS, Actuation, AllocatorKind, COLUMNS, ColumnType, Outcome, Record, SimResult,
+    Summary,
+};
+use crate::thruster::Electrospray;
 
 /// A float in the shortest text that reads back to the same value: plain for
 /// `1e-4 <= |x| < 1e15` and zero, scientific otherwise (`inf`, `-inf`, `NaN` for the
@@ -102,6 +106,64 @@ pub struct Preflight {
     pub exceeded: bool,
 }
 
+/// The `actuation` block of the report for an allocated run: what the figures draw the
+/// limits from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ActuationInfo {
+    /// `active_set`, `clarabel` or `simplified`.
+    pub allocator: String,
+    /// Thrusters in the layout.
+    pub thruster_count: usize,
+    /// Thrust direction of each thruster, chaser body frame (= chaser RTN).
+    pub thruster_directions_body: Vec<[f64; 3]>,
+    /// Maximum current of each emitter polarity, A.
+    pub thruster_current_max_a: Vec<f64>,
+    /// Chaser potential limit in use, V (`V_c,max`, or `min V_th` without a gun).
+    pub chaser_voltage_limit_v: f64,
+    /// Target potential limit `V_t,max`, V.
+    pub target_voltage_max_v: f64,
+    /// Maximum gun current, A (null: no gun).
+    pub gun_current_max_a: Option<f64>,
+    /// Centre distance inside which the potentials are brought together, m.
+    pub final_distance_m: f64,
+    /// Largest `|V_t - V_c|` inside it, V.
+    pub safe_potential_difference_v: f64,
+    /// Contact above this `|V_t - V_c|` is arcing, V.
+    pub arcing_limit_v: f64,
+}
+
+impl ActuationInfo {
+    /// The block for `actuation` (`None` for ideal actuation).
+    #[must_use]
+    pub fn of(actuation: &Actuation) -> Option<Self> {
+        let Actuation::Allocated(a) = actuation else {
+            return None;
+        };
+        let thrusters = a.config.thrusters.as_slice();
+        Some(Self {
+            allocator: match a.kind {
+                AllocatorKind::ActiveSet => "active_set",
+                #[cfg(feature = "clarabel")]
+                AllocatorKind::Clarabel => "clarabel",
+                AllocatorKind::Simplified => "simplified",
+            }
+            .to_owned(),
+            thruster_count: thrusters.len(),
+            thruster_directions_body: thrusters
+                .iter()
+                .map(|t| t.direction_body().into())
+                .collect(),
+            thruster_current_max_a: thrusters.iter().map(Electrospray::current_max_a).collect(),
+            chaser_voltage_limit_v: a.config.chaser_voltage_limit_v(),
+            target_voltage_max_v: a.config.target_voltage_max_v,
+            gun_current_max_a: a.config.gun.map(|g| g.current_max_a()),
+            final_distance_m: a.final_distance_m,
+            safe_potential_difference_v: a.safe_potential_difference_v,
+            arcing_limit_v: a.arcing_limit_v,
+        })
+    }
+}
+
 /// Where a run came from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScenarioInfo {
@@ -139,6 +201,8 @@ pub struct RunReport {
     pub force_max_n: Option<[f64; 3]>,
     /// The pre-flight check (PTSMC only).
     pub preflight: Option<Preflight>,
+    /// The allocation's limits (null: ideal actuation).
+    pub actuation: Option<ActuationInfo>,
     /// Warnings printed before the run.
     pub warnings: Vec<String>,
     /// The core's summary (outcome, times, delta-v, saturation, guarantee, separations).
@@ -172,6 +236,7 @@ impl RunReport {
                 authority_mps2: a.authority_mps2,
                 exceeded: a.exceeded,
             }),
+            actuation: ActuationInfo::of(&built.config.actuation),
             warnings: built.warnings.clone(),
             summary: s.clone(),
         }

@@ -44,12 +44,9 @@ pub struct Scenario {
     pub perturbations: PerturbationsSpec,
     /// Run settings.
     pub simulation: SimulationSpec,
-    /// Reserved for the allocation section (chaser and target voltages and their limits,
-    /// thruster currents, charge guns, the Coulomb model; MODEL.md section 10). Not
-    /// implemented yet: a scenario that has it is rejected with a clear error. When
-    /// allocation lands, this becomes its spec table.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub allocation: Option<toml::Table>,
+    /// Allocation of the demand to voltages and currents (used with
+    /// `actuator.limit = "allocated"`).
+    pub allocation: AllocationSpec,
 }
 
 /// `[orbit]`: the target's initial orbit, as classical elements or MEE (one of the two
@@ -314,10 +311,14 @@ pub enum LimitKind {
     /// Per-axis limit derived from the electrospray thrusters (`[actuator.thrusters]`).
     #[default]
     Thrusters,
+    /// No limit in the controller: the allocator of `[allocation]` turns the demand into
+    /// potentials and thruster currents, the chaser feels the allocated Coulomb force and
+    /// thrust, and the allocator's reach is the limit (MODEL.md section 10).
+    Allocated,
 }
 
 /// `[actuator]`: the chaser's actuator authority (per axis, chaser RTN).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct ActuatorSpec {
     /// How the command is limited.
@@ -329,10 +330,11 @@ pub struct ActuatorSpec {
     pub thrusters: ThrustersSpec,
 }
 
-/// `[actuator.thrusters]`: the six-axis electrospray layout (+-R, +-T, +-N) of MODEL.md
-/// section 4. The per-axis authority is one emitter at `I_max` with the polarity boosted
-/// by the chaser potential `chaser_voltage_v`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// `[actuator.thrusters]`: the electrospray emitters of MODEL.md section 4, by default the
+/// six-axis layout (+-R, +-T, +-N). The per-axis authority (`limit = "thrusters"`) is one
+/// emitter at `I_max` with the polarity boosted by the chaser potential `chaser_voltage_v`;
+/// an allocated run uses every emitter of the layout.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ThrustersSpec {
     /// Maximum current per emitter `I_max`, A.
@@ -343,6 +345,10 @@ pub struct ThrustersSpec {
     pub q_over_m_c_per_kg: f64,
     /// Chaser potential at which the authority is evaluated, V.
     pub chaser_voltage_v: f64,
+    /// Thrust directions of the emitters, unit vectors, chaser body frame (= chaser RTN);
+    /// absent = the six-axis layout +R, -R, +T, -T, +N, -N.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub directions_body: Option<Vec<[f64; 3]>>,
 }
 
 impl Default for ThrustersSpec {
@@ -352,6 +358,163 @@ impl Default for ThrustersSpec {
             v_th_v: 1_500.0,
             q_over_m_c_per_kg: 5e5,
             chaser_voltage_v: crate::demo::DEMO_CHASER_VOLTAGE_V,
+            directions_body: None,
+        }
+    }
+}
+
+/// Which allocator turns the demand into potentials and currents.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum AllocatorChoice {
+    /// The no_std active-set solver (flight software).
+    #[default]
+    ActiveSet,
+    /// The clarabel conic solver (reference).
+    Clarabel,
+    /// The paper's per-axis closed form (eq 71; no charge balance).
+    Simplified,
+}
+
+/// What the allocator minimises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ObjectiveChoice {
+    /// `sum (I+^2 + I-^2) + w_g I_g^2`.
+    #[default]
+    SumOfSquares,
+    /// `sum (I+ + I-) + w_g I_g` (propellant).
+    TotalCurrent,
+}
+
+/// Which Coulomb force model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum CoulombChoice {
+    /// Isolated point charges in vacuum (the paper's model, eq 26 corrected).
+    Point,
+    /// Debye-shielded plasma with `debye_length_m`.
+    #[default]
+    Debye,
+    /// Two-sphere elastance (mutual induction; close proximity).
+    TwoSphere,
+}
+
+/// The chaser's charge-control gun.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum GunChoice {
+    /// No gun: the thrusters alone balance the charge, and `|V_c| <= min V_th`.
+    None,
+    /// An electron gun (emitting raises the craft's charge).
+    #[default]
+    Electron,
+    /// An ion gun (emitting lowers the craft's charge).
+    Ion,
+}
+
+/// `[allocation]`: the allocator, the potential limits, the Coulomb models and the
+/// potential rules before contact (MODEL.md sections 6, 10, 11). Used when
+/// `actuator.limit = "allocated"`; defaults are `cdock_core::demo::demo_actuation(20e3)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AllocationSpec {
+    /// Which allocator.
+    pub allocator: AllocatorChoice,
+    /// What it minimises.
+    pub objective: ObjectiveChoice,
+    /// Chaser potential limit `V_c,max`, V.
+    pub chaser_voltage_max_v: f64,
+    /// Target potential limit `V_t,max`, V.
+    pub target_voltage_max_v: f64,
+    /// Weight `w_g` of the gun current in the objective.
+    pub gun_weight: f64,
+    /// Coulomb model the allocator plans with.
+    pub coulomb_model: CoulombChoice,
+    /// Debye length `lambda_D` of the plan's model, m (used by `debye`).
+    pub debye_length_m: f64,
+    /// Coulomb model of the truth dynamics (default: the plan's model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub truth_coulomb_model: Option<CoulombChoice>,
+    /// Debye length of the truth model, m (default: `debye_length_m`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub truth_debye_length_m: Option<f64>,
+    /// Centre distance, m, inside which `|V_t - V_c|` is kept within
+    /// `safe_potential_difference_v`.
+    pub final_distance_m: f64,
+    /// Largest `|V_t - V_c|`, V, inside `final_distance_m`.
+    pub safe_potential_difference_v: f64,
+    /// Contact with `|V_t - V_c|` above this, V, is an arcing failure.
+    pub arcing_limit_v: f64,
+    /// Net positive current the chaser collects from the plasma, A.
+    pub environment_current_a: f64,
+    /// The chaser's charge-control gun.
+    pub gun: GunSpec,
+    /// The outer search over `V_c`.
+    pub search: SearchSpec,
+}
+
+impl Default for AllocationSpec {
+    fn default() -> Self {
+        Self {
+            allocator: AllocatorChoice::ActiveSet,
+            objective: ObjectiveChoice::SumOfSquares,
+            chaser_voltage_max_v: crate::demo::DEMO_CHASER_VOLTAGE_V,
+            target_voltage_max_v: crate::demo::DEMO_CHASER_VOLTAGE_V,
+            gun_weight: crate::allocation::DEFAULT_GUN_WEIGHT,
+            coulomb_model: CoulombChoice::Debye,
+            debye_length_m: crate::demo::DEMO_DEBYE_LENGTH_M,
+            truth_coulomb_model: None,
+            truth_debye_length_m: None,
+            final_distance_m: crate::demo::DEMO_FINAL_DISTANCE_M,
+            safe_potential_difference_v: 0.0,
+            arcing_limit_v: crate::demo::DEMO_ARCING_LIMIT_V,
+            environment_current_a: 0.0,
+            gun: GunSpec::default(),
+            search: SearchSpec::default(),
+        }
+    }
+}
+
+/// `[allocation.gun]`: the chaser's charge-control gun (MODEL.md section 6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GunSpec {
+    /// Electron, ion or none.
+    pub kind: GunChoice,
+    /// Beam energy `E_g`, eV (the beam's accelerating voltage, V).
+    pub beam_energy_ev: f64,
+    /// Maximum current `I_g,max`, A.
+    pub current_max_a: f64,
+}
+
+impl Default for GunSpec {
+    fn default() -> Self {
+        Self {
+            kind: GunChoice::Electron,
+            beam_energy_ev: crate::demo::DEMO_GUN_BEAM_ENERGY_EV,
+            current_max_a: crate::demo::DEMO_GUN_CURRENT_MAX_A,
+        }
+    }
+}
+
+/// `[allocation.search]`: the outer search over the chaser potential.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SearchSpec {
+    /// Uniform grid points over `[-V_c,lim, V_c,lim]`.
+    pub grid_points: u32,
+    /// Golden-section bracket width, V.
+    pub tolerance_v: f64,
+}
+
+impl Default for SearchSpec {
+    fn default() -> Self {
+        let d = crate::allocation::SearchSettings::default();
+        Self {
+            // The default grid (24) is far inside u32.
+            grid_points: u32::try_from(d.grid_points).unwrap_or(24),
+            tolerance_v: d.tolerance_v,
         }
     }
 }
@@ -1097,8 +1260,8 @@ const ACTUATOR_KEYS: &[KeyDoc] = &[
         "limit",
         "string",
         "-",
-        "\"none\", \"force\" or \"thrusters\"",
-        "Ideal actuator without limit, ideal actuator with the per-axis limit `force_max_n`, or the limit derived from `[actuator.thrusters]`. A clipped command is reported as saturation."
+        "\"none\", \"force\", \"thrusters\" or \"allocated\"",
+        "Ideal actuator without limit, ideal actuator with the per-axis limit `force_max_n`, the limit derived from `[actuator.thrusters]` (a clipped command is reported as saturation), or allocated actuation: the `[allocation]` allocator turns the demand into potentials and the currents of every emitter of `[actuator.thrusters]`, and the chaser feels the allocated Coulomb force and thrust (a demand beyond its reach is reported as saturation)."
     ),
     key!(
         "force_max_n",
@@ -1131,7 +1294,15 @@ const THRUSTERS_KEYS: &[KeyDoc] = &[
         FLOAT,
         "V",
         "finite",
-        "Chaser potential `V_c` at which the per-axis authority (one emitter at `I_max`, boosted polarity) is evaluated; 0 = thrusters only."
+        "Chaser potential `V_c` at which the per-axis authority (one emitter at `I_max`, boosted polarity) is evaluated; 0 = thrusters only. Not used by allocated runs (the allocator chooses `V_c`)."
+    ),
+    key!(
+        "directions_body",
+        "array of arrays of 3 floats",
+        "-",
+        "1 to 12 unit vectors",
+        DefaultDoc::Computed("six-axis: +R, -R, +T, -T, +N, -N"),
+        "Thrust direction of each emitter, chaser body frame (= chaser RTN); all share `current_max_a`, `v_th_v` and `q_over_m_c_per_kg`. Used by allocated runs (the per-axis limit assumes the six-axis layout)."
     ),
 ];
 
@@ -1461,7 +1632,144 @@ const INTEGRATOR_KEYS: &[KeyDoc] = &[
     ),
 ];
 
-const ALLOCATION_DOC: &str = "Reserved for allocation (voltages, currents, charge guns, Coulomb model; MODEL.md section 10): not implemented yet, a scenario that has this table is rejected.";
+const ALLOCATION_KEYS: &[KeyDoc] = &[
+    key!(
+        "allocator",
+        "string",
+        "-",
+        "\"active_set\", \"clarabel\" or \"simplified\"",
+        "The no_std active-set solver (flight software), the clarabel conic solver (reference), or the paper's per-axis closed form (eq 71; no charge balance)."
+    ),
+    key!(
+        "objective",
+        "string",
+        "-",
+        "\"sum_of_squares\" or \"total_current\"",
+        "Minimise `sum (I+^2 + I-^2) + w_g I_g^2` (spreads the current; eq 72 squared) or `sum (I+ + I-) + w_g I_g` (propellant)."
+    ),
+    key!(
+        "chaser_voltage_max_v",
+        FLOAT,
+        "V",
+        ">= 0 (0 = no Coulomb force)",
+        "Chaser potential limit `V_c,max`: `|V_c| <= V_c,max` (and `<= min V_th` without a gun)."
+    ),
+    key!(
+        "target_voltage_max_v",
+        FLOAT,
+        "V",
+        ">= 0",
+        "Target potential limit `V_t,max`: `|V_t| <= V_t,max`."
+    ),
+    key!(
+        "gun_weight",
+        FLOAT,
+        "-",
+        "> 0",
+        "Weight `w_g` of the gun current in the objective."
+    ),
+    key!(
+        "coulomb_model",
+        "string",
+        "-",
+        "\"point\", \"debye\" or \"two_sphere\"",
+        "Coulomb model the allocator plans with: point charges in vacuum, Debye-shielded, or two-sphere elastance (MODEL.md section 3)."
+    ),
+    key!(
+        "debye_length_m",
+        FLOAT,
+        "m",
+        "> 0",
+        "Debye length `lambda_D` of the plan's model (used by `debye`; ~200 m at GEO)."
+    ),
+    key!(
+        "truth_coulomb_model",
+        "string",
+        "-",
+        "as `coulomb_model`",
+        DefaultDoc::Computed("`coulomb_model`"),
+        "Coulomb model of the truth dynamics: the force the chaser really feels at the allocated potentials."
+    ),
+    key!(
+        "truth_debye_length_m",
+        FLOAT,
+        "m",
+        "> 0",
+        DefaultDoc::Computed("`debye_length_m`"),
+        "Debye length of the truth model."
+    ),
+    key!(
+        "final_distance_m",
+        FLOAT,
+        "m",
+        ">= 0",
+        "Centre distance inside which `|V_t - V_c|` is brought within `safe_potential_difference_v` before contact (MODEL.md section 11)."
+    ),
+    key!(
+        "safe_potential_difference_v",
+        FLOAT,
+        "V",
+        ">= 0",
+        "Largest `|V_t - V_c|` inside `final_distance_m`."
+    ),
+    key!(
+        "arcing_limit_v",
+        FLOAT,
+        "V",
+        ">= 0",
+        "Docking or contact with `|V_t - V_c|` above this is an arcing failure."
+    ),
+    key!(
+        "environment_current_a",
+        FLOAT,
+        "A",
+        "finite",
+        "Net positive current `I_env` the chaser collects from the plasma; the allocation balances it."
+    ),
+];
+
+const GUN_KEYS: &[KeyDoc] = &[
+    key!(
+        "kind",
+        "string",
+        "-",
+        "\"electron\", \"ion\" or \"none\"",
+        "The chaser's charge-control gun (electrons raise the craft's charge, ions lower it)."
+    ),
+    key!(
+        "beam_energy_ev",
+        FLOAT,
+        "eV",
+        "> 0",
+        "Beam energy `E_g` (the beam's accelerating voltage): the gun cannot emit against a potential beyond it."
+    ),
+    key!(
+        "current_max_a",
+        FLOAT,
+        "A",
+        "> 0",
+        "Maximum gun current `I_g,max`."
+    ),
+];
+
+const SEARCH_KEYS: &[KeyDoc] = &[
+    key!(
+        "grid_points",
+        "integer",
+        "-",
+        "3 to 64",
+        "Uniform grid points over `[-V_c,lim, V_c,lim]` (0, the cut-offs `+-V_th` and the gun limit are added)."
+    ),
+    key!(
+        "tolerance_v",
+        FLOAT,
+        "V",
+        "> 0",
+        "Width down to which golden-section search shrinks the bracket around the best grid point."
+    ),
+];
+
+const ALLOCATION_DOC: &str = "Allocation of the demanded force to the chaser and target potentials, the gun and the thruster currents with least current (MODEL.md section 10), and the potential rules before contact (section 11). Used when `actuator.limit = \"allocated\"`; the defaults are the hybrid demo (`cdock_core::demo::demo_actuation(20e3)`).";
 
 fn serialized<T: Serialize>(value: &T) -> toml::Table {
     // Every spec type serialises to a table; an empty one is a safe fallback.
@@ -1652,9 +1960,23 @@ pub fn tables() -> Vec<TableDoc> {
     out.push(TableDoc {
         path: "allocation",
         doc: ALLOCATION_DOC,
-        keys: &[],
+        keys: ALLOCATION_KEYS,
+        tables: &["gun", "search"],
+        defaults: serialized(&AllocationSpec::default()),
+    });
+    out.push(TableDoc {
+        path: "allocation.gun",
+        doc: "The chaser's charge-control gun (MODEL.md section 6).",
+        keys: GUN_KEYS,
         tables: &[],
-        defaults: toml::Table::new(),
+        defaults: serialized(&GunSpec::default()),
+    });
+    out.push(TableDoc {
+        path: "allocation.search",
+        doc: "The outer search over the chaser potential `V_c` (grid, then golden section).",
+        keys: SEARCH_KEYS,
+        tables: &[],
+        defaults: serialized(&SearchSpec::default()),
     });
     out
 }
@@ -1835,6 +2157,9 @@ mod tests {
             ),
             ("simulation", fields::<SimulationSpec>()),
             ("simulation.integrator", fields::<IntegratorSpec>()),
+            ("allocation", fields::<AllocationSpec>()),
+            ("allocation.gun", fields::<GunSpec>()),
+            ("allocation.search", fields::<SearchSpec>()),
         ];
         for (path, serde_fields) in &cases {
             assert_eq!(&documented(path), serde_fields, "table [{path}]");

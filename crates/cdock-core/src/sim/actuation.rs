@@ -7,7 +7,7 @@
 use crate::allocation::ClarabelAllocator;
 use crate::allocation::{
     ActiveSetAllocator, Allocation, AllocationError, Allocator, AllocatorConfig,
-    SimplifiedAllocator,
+    SimplifiedAllocator, check_param,
 };
 use crate::coulomb::CoulombInteraction;
 use alloc::boxed::Box;
@@ -45,6 +45,49 @@ pub struct Allocated {
     pub arcing_limit_v: f64,
     /// Net positive current the chaser collects from the plasma, A.
     pub environment_current_a: f64,
+}
+
+impl Allocated {
+    /// Checks the potential rules and the environment current, then builds the allocator
+    /// once (which validates the configuration, e.g. the simplified allocator's six-axis
+    /// layout).
+    ///
+    /// # Errors
+    /// [`AllocationError::BadParameter`] naming the value (`final distance`,
+    /// `safe potential difference`, `arcing limit`, `environment current I_env`), or the
+    /// allocator's own configuration error.
+    pub fn validate(&self) -> Result<(), AllocationError> {
+        let non_negative = |x: f64| x >= 0.0;
+        check_param(
+            "final distance",
+            self.final_distance_m,
+            "m",
+            ">= 0",
+            non_negative,
+        )?;
+        check_param(
+            "safe potential difference",
+            self.safe_potential_difference_v,
+            "V",
+            ">= 0",
+            non_negative,
+        )?;
+        check_param(
+            "arcing limit",
+            self.arcing_limit_v,
+            "V",
+            ">= 0",
+            non_negative,
+        )?;
+        check_param(
+            "environment current I_env",
+            self.environment_current_a,
+            "A",
+            "finite",
+            |_| true,
+        )?;
+        AnyAllocator::try_new(self.kind, self.config).map(|_| ())
+    }
 }
 
 /// How the command becomes force.

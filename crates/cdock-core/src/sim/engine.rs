@@ -182,7 +182,10 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
     dynamics.chaser.set_mass_kg(mass)?;
     let mut allocator = match &config.actuation {
         Actuation::Ideal => None,
-        Actuation::Allocated(a) => Some(AnyAllocator::try_new(a.kind, a.config)?),
+        Actuation::Allocated(a) => {
+            a.validate()?;
+            Some(AnyAllocator::try_new(a.kind, a.config)?)
+        }
     };
 
     let mut y = State::zeros();
