@@ -1,16 +1,16 @@
 #!/usr/bin/env python3
-"""Compare scenario variants from Python: staged against unstaged, and thrusters-only
-authority against the boosted (Coulomb-potential) authority of the demo.
+"""Compare scenario variants from Python: hybrid Coulomb + electrospray actuation against
+electrosprays only, and staged against unstaged.
 
-Each variant is a base scenario file from ``scenarios/`` plus one dict of overrides
+Each variant is a base scenario file from ``scenarios/`` (``hybrid.toml``: allocated
+actuation with +-20 kV potentials and an electron gun; ``thrusters_only.toml``: the same
+allocator with zero potentials and no gun, T1 = T2 = 20 h) plus one dict of overrides
 (``Scenario.with_overrides`` paths, the same paths as a sweep file's parameters); every
 variant runs in parallel in Rust with ``cdock.sweep``. The script prints one table per
-comparison (outcome, docking time, control delta-v, fraction of saturated control steps,
-predefined-time guarantee) and, with ``--figures DIR``, saves one overlay figure per
-comparison and the standard figures of every variant (``cdock.plot``).
-
-The hybrid Coulomb + thrusters comparison joins when allocation lands: it is one more
-entry in ``VARIANTS`` (an ``[allocation]`` override) and one more comparison.
+comparison (outcome, docking time, propellant, Coulomb impulse, control delta-v, fraction
+of saturated control steps, predefined-time guarantee) and, with ``--figures DIR``, saves
+one overlay figure per comparison and the standard figures of every variant
+(``cdock.plot``).
 
 Usage::
 
@@ -31,40 +31,55 @@ import cdock
 #: The repository's scenario files.
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 
+#: The demo's horizon, s (T1 = T2 = 10 h).
+TEN_HOURS_S = 36_000.0
+
 #: name -> (base scenario file in scenarios/, overrides). One variant = one dict.
 VARIANTS: dict[str, tuple[str, dict[str, Any]]] = {
-    "staged, boosted (demo)": ("demo.toml", {}),
-    "unstaged, boosted": ("demo.toml", {"staging.separations": 0}),
-    "staged, thrusters only, T1 = T2 = 10 h": (
-        "demo.toml",
-        {"actuator.thrusters.chaser_voltage_v": 0.0},
+    "hybrid, staged": ("hybrid.toml", {}),
+    "hybrid, unstaged": ("hybrid.toml", {"staging.separations": 0}),
+    "thrusters only, staged, T1 = T2 = 10 h": (
+        "thrusters_only.toml",
+        {
+            "controller.ptsmc.t1_s": TEN_HOURS_S,
+            "controller.ptsmc.t2_s": TEN_HOURS_S,
+            # Saturated, the guarantee is void: run as long as the 20 h variant.
+            "simulation.duration_s": 4 * TEN_HOURS_S,
+        },
     ),
-    "unstaged, thrusters only, T1 = T2 = 10 h": (
-        "demo.toml",
-        {"actuator.thrusters.chaser_voltage_v": 0.0, "staging.separations": 0},
+    "thrusters only, staged, T1 = T2 = 20 h": ("thrusters_only.toml", {}),
+    "thrusters only, unstaged, T1 = T2 = 20 h": (
+        "thrusters_only.toml",
+        {"staging.separations": 0},
     ),
-    # scenarios/thrusters_only.toml: V_c = 0 and T1 = T2 = 20 h (duration T1 + T2).
-    "staged, thrusters only, T1 = T2 = 20 h": ("thrusters_only.toml", {}),
-    # When allocation lands (an [allocation] section in the scenario format):
-    # "staged, hybrid Coulomb + thrusters": ("demo.toml", {"allocation.mode": "hybrid"}),
 }
 
 #: title -> the variants it compares.
 COMPARISONS: dict[str, list[str]] = {
-    "staged against unstaged (boosted authority)": [
-        "staged, boosted (demo)",
-        "unstaged, boosted",
+    "hybrid against thrusters only": [
+        "hybrid, staged",
+        "thrusters only, staged, T1 = T2 = 10 h",
+        "thrusters only, staged, T1 = T2 = 20 h",
     ],
-    "thrusters-only against boosted authority": [
-        "staged, boosted (demo)",
-        "staged, thrusters only, T1 = T2 = 10 h",
-        "unstaged, thrusters only, T1 = T2 = 10 h",
-        "staged, thrusters only, T1 = T2 = 20 h",
+    "staged against unstaged": [
+        "hybrid, staged",
+        "hybrid, unstaged",
+        "thrusters only, staged, T1 = T2 = 20 h",
+        "thrusters only, unstaged, T1 = T2 = 20 h",
     ],
 }
 
 #: Columns of the printed table.
-HEADER = ("variant", "outcome", "docking time", "delta-v (m/s)", "saturated", "guarantee")
+HEADER = (
+    "variant",
+    "outcome",
+    "docking time",
+    "propellant (mg)",
+    "Coulomb impulse (N s)",
+    "delta-v (m/s)",
+    "saturated",
+    "guarantee",
+)
 
 
 def scenarios(fast: bool) -> dict[str, cdock.Scenario]:
@@ -78,9 +93,10 @@ def scenarios(fast: bool) -> dict[str, cdock.Scenario]:
 
 
 def row(name: str, result: cdock.SimResult | BaseException) -> tuple[str, ...]:
-    """One table row: the variant's outcome, docking time (h), delta-v, saturation, guarantee."""
+    """One table row: the variant's outcome, docking time (h), propellant, Coulomb impulse,
+    delta-v, saturation, guarantee."""
     if isinstance(result, BaseException):
-        return (name, "failed", "-", "-", "-", str(result).splitlines()[0][:60])
+        return (name, "failed", "-", "-", "-", "-", "-", str(result).splitlines()[0][:60])
     s = result.summary
     docked = s["docking_time_s"]
     when = f"{docked / 3600:.2f} h" if docked is not None else f"> {s['end_time_s'] / 3600:.1f} h"
@@ -91,6 +107,8 @@ def row(name: str, result: cdock.SimResult | BaseException) -> tuple[str, ...]:
         name,
         s["outcome"],
         when,
+        f"{1e6 * s['propellant_kg']:.2f}",
+        f"{s['coulomb_impulse_ns']:.3f}",
         f"{s['delta_v_mps']:.3e}",
         f"{100 * s['saturated_fraction']:.1f} %",
         g,

@@ -24,6 +24,8 @@ ENUM_NAMES = {
     "Collision": "collision",
     "SoftContact": "soft_contact",
     "Timeout": "timeout",
+    "Arcing": "arcing",
+    "StoppedSaturated": "stopped_saturated",
     "Held": "held",
     "Missed": "missed",
     "VoidSaturated": "void_saturated",
@@ -68,6 +70,24 @@ PTSMC_CSV = {
 }
 LYAPUNOV_XI = ["xi_p_m", "xi_f", "xi_g", "xi_h", "xi_k", "xi_l_rad"]
 
+#: The actuator columns an allocated run with six thrusters adds after PTSMC_CSV (docs/cli.md),
+#: with the series key and index each holds.
+ALLOCATED_CSV = {
+    "chaser_potential_v": ("potentials_v", (0,)),
+    "target_potential_v": ("potentials_v", (1,)),
+    "gun_current_a": ("gun_current_a", ()),
+    **{
+        f"i_{sign}_{k + 1}_a": ("thruster_currents_a", (k, j))
+        for k in range(6)
+        for j, sign in enumerate(["plus", "minus"])
+    },
+    **{f"coulomb_{a}_n": ("coulomb_force_rtn_n", (i,)) for i, a in enumerate("rtn")},
+    **{f"thrust_{a}_n": ("thrust_force_rtn_n", (i,)) for i, a in enumerate("rtn")},
+    "charge_residual_a": ("charge_residual_a", ()),
+    "force_residual_n": ("force_residual_n", ()),
+    "mass_flow_kg_s": ("mass_flow_kg_s", ()),
+}
+
 
 def cli(binary: Path, *args: str, cwd: Path = REPO) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
@@ -107,9 +127,10 @@ def same_bits(a: np.ndarray[Any, Any], b: np.ndarray[Any, Any]) -> bool:
 def series_from_csv(header: list[str], rows: list[list[str]]) -> dict[str, np.ndarray[Any, Any]]:
     """The CSV columns regrouped into the Python series' arrays (cdock.series_columns)."""
     controller = "lyapunov" if "xi_p_m" in header else "ptsmc"
+    thrusters = sum(name.startswith("i_plus_") for name in header) or None
     index = {name: j for j, name in enumerate(header)}
     out: dict[str, np.ndarray[Any, Any]] = {}
-    for col in cdock.series_columns(controller):
+    for col in cdock.series_columns(controller, thrusters):
         cells = [[row[index[name]] for name in col["csv"]] for row in rows]
         if col["dtype"] == "float64":
             values = np.array([[assert_shortest(c) for c in r] for r in cells], dtype=np.float64)
@@ -118,7 +139,7 @@ def series_from_csv(header: list[str], rows: list[list[str]]) -> dict[str, np.nd
             values = np.array([[c == "1" for c in r] for r in cells], dtype=np.bool_)
         else:
             values = np.array([[int(c) for c in r] for r in cells], dtype=np.int64)
-        out[col["key"]] = values if col["shape"] else values[:, 0]
+        out[col["key"]] = values.reshape(len(rows), *col["shape"])
     return out
 
 
@@ -168,6 +189,41 @@ def test_demo_equals_the_cli_bit_for_bit(cdock_bin: Path, tmp_path: Path) -> Non
     }
 
 
+@pytest.mark.parametrize(
+    ("base", "overrides"),
+    [
+        ("hybrid.toml", "[simulation]\nduration_s = 2400.0\nrecord_every = 20\n"),
+        ("thrusters_only.toml", ""),
+    ],
+)
+def test_allocated_runs_equal_the_cli_bit_for_bit(
+    cdock_bin: Path, tmp_path: Path, base: str, overrides: str
+) -> None:
+    path = tmp_path / base
+    path.write_text((REPO / "scenarios" / base).read_text() + overrides)
+    done = cli(cdock_bin, "run", str(path), "--out", str(tmp_path / "out"))
+    assert done.returncode == 0, done.stderr
+    header, rows = read_csv(tmp_path / "out" / "timeseries.csv")
+    assert header == list(PTSMC_CSV) + list(ALLOCATED_CSV)
+    result = cdock.run(cdock.Scenario.from_file(path))
+    from_cli = series_from_csv(header, rows)
+    assert set(result.series) == set(from_cli)
+    for key, column in from_cli.items():
+        assert same_bits(result.series[key], column), key
+    # The actuator columns through the hand-written mapping.
+    for name, (key, i) in ALLOCATED_CSV.items():
+        dims = result.series[key].shape[1:]
+        ours = result.series[key].reshape(len(rows), -1)[
+            :, int(np.ravel_multi_index(i, dims)) if i else 0
+        ]
+        theirs = np.array([float(row[header.index(name)]) for row in rows])
+        assert same_bits(ours, theirs), name
+    assert result.series["thruster_currents_a"].shape == (len(rows), 6, 2)
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["actuation"]["thruster_count"] == 6
+    assert_same_summary(summary, result.summary)
+
+
 def test_a_lyapunov_run_equals_the_cli(cdock_bin: Path, tmp_path: Path) -> None:
     text = (
         "[orbit.mee]\np_m = 42164e3\nf = 0.0\ng = 0.0\nh = 0.0\nk = 0.0\nl_deg = 10.0\n"
@@ -193,7 +249,9 @@ BAD = {
     "syntax.toml": "[chaser\nmass_kg = 1.0\n",
     "negative_mass.toml": "[chaser]\nmass_kg = -5.0\n",
     "allocation_key.toml": "[allocation]\nchaser_voltage_max = 1\n",
-    "allocation_range.toml": '[actuator]\nlimit = "allocated"\n[allocation.gun]\ncurrent_max_a = 0.0\n',
+    "allocation_range.toml": (
+        '[actuator]\nlimit = "allocated"\n[allocation.gun]\ncurrent_max_a = 0.0\n'
+    ),
 }
 
 
@@ -293,5 +351,8 @@ def test_sweep_plan_and_sweep_equal_cdock_sweep(cdock_bin: Path, tmp_path: Path)
             "min_distance_m",
             "peak_demand_mps2",
             "final_mass_kg",
+            "propellant_kg",
+            "coulomb_impulse_ns",
+            "peak_current_a",
         ):
             assert float(by_name[key]) == s[key], (i, key)

@@ -26,17 +26,35 @@ def test_compare_variants_prints_both_comparisons_and_saves_figures(tmp_path: Pa
     )
     assert done.returncode == 0, done.stderr
     out = done.stdout
-    assert "staged against unstaged" in out and "thrusters-only against boosted authority" in out
+    assert "hybrid against thrusters only" in out and "staged against unstaged" in out
     assert out.count("variant  ") == 2  # two tables with their header
-    rows = {line.split("  ")[0]: line for line in out.splitlines() if "  " in line}
-    # The README's numbers: the demo docks at 8.84 h with 9.43e-3 m/s, guarantee held;
-    # thrusters only at 10 h saturates (guarantee void); at 20 h it docks unsaturated.
-    demo = rows["staged, boosted (demo)"]
-    assert "docked" in demo and "8.84 h" in demo and "9.430e-03" in demo and "held" in demo
-    assert "docked" in rows["unstaged, boosted"] and "8.93 h" in rows["unstaged, boosted"]
-    assert "void_saturated" in rows["staged, thrusters only, T1 = T2 = 10 h"]
-    twenty = rows["staged, thrusters only, T1 = T2 = 20 h"]
-    assert "docked" in twenty and "0.0 %" in twenty and "held" in twenty
+    rows: dict[str, list[str]] = {}
+    for line in out.splitlines():
+        cells = [c.strip() for c in line.split("  ") if c.strip()]
+        if len(cells) == 8 and cells[0] not in ("variant",) and not cells[0].startswith("-"):
+            rows[cells[0]] = cells
+
+    def hours(name: str) -> float:
+        return float(rows[name][2].removesuffix(" h"))
+
+    def number(name: str, column: int) -> float:
+        return float(rows[name][column])
+
+    hybrid = "hybrid, staged"
+    slow = "thrusters only, staged, T1 = T2 = 20 h"
+    # Hybrid and the feasible thrusters-only run dock unsaturated with the guarantee held;
+    # the hybrid docks sooner on less propellant, and only it uses the Coulomb force.
+    for name in (hybrid, "hybrid, unstaged", slow, "thrusters only, unstaged, T1 = T2 = 20 h"):
+        assert rows[name][1] == "docked" and rows[name][6] == "0.0 %", rows[name]
+        assert rows[name][7].startswith("held"), rows[name]
+    assert hours(hybrid) < hours(slow)
+    assert number(hybrid, 3) < number(slow, 3)
+    assert number(hybrid, 4) > 0.0 and number(slow, 4) == 0.0
+    # Thrusters only on the demo's 10 h horizon saturates: the guarantee is void.
+    assert rows["thrusters only, staged, T1 = T2 = 10 h"][7].startswith("void_saturated")
+    # Staging saves propellant (the chaser is lighter after each separation).
+    assert number(hybrid, 3) < number("hybrid, unstaged", 3)
+    assert number(slow, 3) < number("thrusters only, unstaged, T1 = T2 = 20 h", 3)
     pngs = sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*.png"))
     assert "comparison_1.png" in pngs and "comparison_2.png" in pngs
     assert "variant_1/trajectory.png" in pngs

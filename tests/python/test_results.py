@@ -63,3 +63,18 @@ def test_run_results_pickle(run: cdock.SimResult) -> None:
     copy = pickle.loads(pickle.dumps(run))
     assert copy.summary == run.summary
     assert all(np.array_equal(copy.series[k], v) for k, v in run.series.items())
+
+
+def test_series_columns_of_an_allocated_run() -> None:
+    ideal = cdock.series_columns()
+    cols = {c["key"]: c for c in cdock.series_columns(thrusters=4)}
+    assert [c["key"] for c in ideal] == list(cols)[: len(ideal)]
+    assert not any(c["allocated_only"] for c in ideal)
+    currents = cols["thruster_currents_a"]
+    assert currents["allocated_only"] and currents["shape"] == (4, 2)
+    assert currents["csv"] == [f"i_{s}_{k}_a" for k in range(1, 5) for s in ("plus", "minus")]
+    assert cols["potentials_v"]["csv"] == ["chaser_potential_v", "target_potential_v"]
+    assert cols["coulomb_force_rtn_n"]["unit"] == "N, chaser RTN"
+    for bad in (0, 13):
+        with pytest.raises(ValueError, match=r"thrusters must be in 1\.\.=12"):
+            cdock.series_columns(thrusters=bad)

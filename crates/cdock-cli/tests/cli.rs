@@ -496,6 +496,60 @@ fn sweep_of_64_cases_is_byte_identical_with_1_and_2_threads() {
     assert!(stats["delta_v_mps"]["p95"].as_f64().unwrap() > 0.0);
 }
 
+/// `scenarios/sweeps/voltages.toml` as shipped, cut to 3000 s per case: the Coulomb
+/// impulse is zero without potentials and grows with the voltage limit, and the
+/// propellant falls as the Coulomb force and the potential boost take over.
+#[test]
+fn voltage_sweep_trades_propellant_for_coulomb_force() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let shipped = std::fs::read_to_string(repo().join("scenarios/sweeps/voltages.toml")).unwrap();
+    let hybrid = repo().join("scenarios/hybrid.toml");
+    let cut = shipped.replace(
+        "base = \"../hybrid.toml\"",
+        &format!("base = {:?}", hybrid.to_str().unwrap()),
+    ) + "\n[[parameter]]\npath = \"simulation.duration_s\"\nvalues = [3000.0]\n";
+    assert_ne!(cut, shipped);
+    std::fs::write(d.join("v.toml"), cut).unwrap();
+    let o = cdock(&["sweep", "v.toml", "--out", "out"], d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let csv = std::fs::read_to_string(d.join("out/cases.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (volts, seps) = (
+        col("allocation.chaser_voltage_max_v"),
+        col("staging.separations"),
+    );
+    let (prop, coulomb) = (col("propellant_kg"), col("coulomb_impulse_ns"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 8);
+    for staged in ["3", "0"] {
+        let series: Vec<(f64, f64, f64)> = rows
+            .iter()
+            .filter(|r| r[seps] == staged)
+            .map(|r| {
+                let f = |i: usize| r[i].parse::<f64>().unwrap();
+                (f(volts), f(prop), f(coulomb))
+            })
+            .collect();
+        assert_eq!(series.len(), 4);
+        assert_eq!(series[0].0, 0.0);
+        assert_eq!(series[0].2, 0.0, "no Coulomb impulse at 0 V");
+        for w in series.windows(2) {
+            assert!(w[1].0 > w[0].0);
+            assert!(
+                w[1].2 > w[0].2,
+                "Coulomb impulse grows with the voltage: {series:?}"
+            );
+            assert!(
+                w[1].1 < w[0].1,
+                "propellant falls with the voltage: {series:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn sweep_reports_invalid_cases_and_rejects_unknown_paths() {
     let tmp = tempfile::tempdir().unwrap();

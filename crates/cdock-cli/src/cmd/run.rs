@@ -105,6 +105,16 @@ fn print_summary(f: &RunReport, out: &ResultsDir, written: &[&str]) {
         s.final_mass_kg,
         s.separations.len()
     );
+    if let Some(a) = &f.actuation {
+        println!(
+            "  allocated ({}): propellant {:.3} mg, thruster delta-v {:.4e} m/s, Coulomb impulse {:.3} N s, peak current {:.3} mA",
+            a.allocator,
+            s.propellant_kg * 1e6,
+            s.thruster_delta_v_mps,
+            s.coulomb_impulse_ns,
+            s.peak_current_a * 1e3
+        );
+    }
     println!(
         "  saturated {:.1} % of {} control steps; peak demand {:.3e} m/s^2",
         100.0 * s.saturated_fraction,

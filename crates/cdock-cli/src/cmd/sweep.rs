@@ -120,6 +120,14 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
             "  docking time median {:.0} s (p5 {:.0}, p95 {:.0}); delta-v median {:.4e} m/s (p95 {:.4e})",
             t.p50, t.p5, t.p95, dv.p50, dv.p95
         );
+        if let Some(p) = stats.propellant_kg.as_ref().filter(|p| p.max > 0.0) {
+            println!(
+                "  propellant median {:.3} mg (p5 {:.3}, p95 {:.3})",
+                p.p50 * 1e6,
+                p.p5 * 1e6,
+                p.p95 * 1e6
+            );
+        }
     }
     println!("  results: {} ({CASES}, {STATS})", out.display());
     Ok(())
@@ -138,6 +146,9 @@ const OUTCOME_COLUMNS: &[&str] = &[
     "min_distance_m",
     "peak_demand_mps2",
     "final_mass_kg",
+    "propellant_kg",
+    "coulomb_impulse_ns",
+    "peak_current_a",
     "message",
 ];
 
@@ -178,6 +189,9 @@ fn cases_csv(sweep: &Sweep, cases: &[Case], results: &[CaseResult]) -> Result<Ve
                     fmt_f64(s.min_distance_m),
                     fmt_f64(s.peak_demand_mps2),
                     fmt_f64(s.final_mass_kg),
+                    fmt_f64(s.propellant_kg),
+                    fmt_f64(s.coulomb_impulse_ns),
+                    fmt_f64(s.peak_current_a),
                     String::new(),
                 ]);
             }
@@ -217,6 +231,9 @@ struct Stats {
     docking_time_s: Option<Percentiles>,
     /// Over docked cases (null if none docked).
     delta_v_mps: Option<Percentiles>,
+    /// Propellant used, kg, over docked cases (null if none docked; 0 for ideal
+    /// actuation, which does not model propellant).
+    propellant_kg: Option<Percentiles>,
     /// Over completed runs (null if none completed).
     saturated_fraction: Option<Percentiles>,
     /// How the percentiles are computed.
@@ -280,7 +297,8 @@ fn percentiles(mut v: Vec<f64>) -> Option<Percentiles> {
 
 fn stats(sweep: &Sweep, results: &[CaseResult]) -> Stats {
     let mut o = Outcomes::default();
-    let (mut times, mut dvs, mut sats) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut times, mut dvs, mut sats, mut props) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut held = 0;
     for r in results {
         match r {
@@ -292,6 +310,7 @@ fn stats(sweep: &Sweep, results: &[CaseResult]) -> Stats {
                         o.docked += 1;
                         times.push(s.end_time_s);
                         dvs.push(s.delta_v_mps);
+                        props.push(s.propellant_kg);
                     }
                     Outcome::Timeout => o.timeout += 1,
                     Outcome::Collision => o.collision += 1,
@@ -315,6 +334,7 @@ fn stats(sweep: &Sweep, results: &[CaseResult]) -> Stats {
         outcomes: o,
         docking_time_s: percentiles(times),
         delta_v_mps: percentiles(dvs),
+        propellant_kg: percentiles(props),
         saturated_fraction: percentiles(sats),
         percentile_method: "linear interpolation between closest ranks (numpy default)",
     }
