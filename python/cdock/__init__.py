@@ -22,6 +22,8 @@ Orbits: :func:`mee_from_classical`, :func:`classical_from_mee`, :func:`cartesian
 Physics: :func:`coulomb_force`, :func:`electrospray_thrust`.
 Control: :class:`Ptsmc`, :class:`Lyapunov` (each with ``step``), :func:`phi`,
 :func:`settling_time`.
+Allocation: :class:`Allocator` (a scenario's ``[allocation]``, or the hybrid demo's;
+``allocate`` one demand or a batch) returning :class:`Allocation`.
 Runs
 ----
 :class:`Scenario` (from a TOML file, TOML text or a dict, with the ``cdock`` command's schema
@@ -43,6 +45,8 @@ from cdock._cdock import (
     K_COULOMB_N_M2_C2,
     MU_EARTH_M3_S2,
     R_EARTH_M,
+    Allocation,
+    Allocator,
     ControlOutput,
     CoulombForce,
     Lyapunov,
@@ -83,6 +87,8 @@ __all__ = [
     "K_COULOMB_N_M2_C2",
     "MU_EARTH_M3_S2",
     "R_EARTH_M",
+    "Allocation",
+    "Allocator",
     "CdockError",
     "ControlError",
     "ControlOutput",

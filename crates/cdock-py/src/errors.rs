@@ -93,6 +93,11 @@ pub fn classify(e: &Error) -> ErrorClass {
         | Error::Perturbation(_) => ErrorClass::Model,
         Error::Control(c) => classify_control(c),
         Error::Integrate(_) => ErrorClass::Simulation,
+        // A solver failure is the library's, not the caller's input.
+        Error::Allocation(cdock_core::allocation::AllocationError::Solver { .. }) => {
+            ErrorClass::Base
+        }
+        Error::Allocation(_) => ErrorClass::Model,
         Error::Sim(s) => match s {
             SimError::BadSetting { .. } => ErrorClass::Scenario,
             SimError::Controller { source, .. } => classify_control(source),
@@ -279,6 +284,7 @@ from_core!(
     cdock_core::integrate::IntegrateError,
     cdock_core::perturbation::PerturbationError,
     SimError,
+    cdock_core::allocation::AllocationError,
 );
 
 impl From<PhiError> for BindError {
@@ -457,6 +463,16 @@ mod tests {
             source: ControlError::Orbit(OrbitError::NotClosed { e: 1.0 }),
         });
         assert_eq!(classify(&in_run), ErrorClass::Model);
+        use cdock_core::allocation::AllocationError;
+        let balance = Error::from(AllocationError::ChargeBalanceInfeasible {
+            environment_current_a: 1.0,
+        });
+        assert_eq!(classify(&balance), ErrorClass::Model);
+        let solver = Error::from(AllocationError::Solver {
+            solver: "clarabel",
+            reason: "max iterations",
+        });
+        assert_eq!(classify(&solver), ErrorClass::Base);
     }
 
     #[test]

@@ -16,6 +16,7 @@
 //! | [`orbit`] | `mee_from_classical`, `classical_from_mee`, `cartesian_from_mee`, `mee_from_cartesian`, `gauss_matrix`, `mee_rate`, `relative_lvlh`, `chaser_from_lvlh` |
 //! | [`physics`] | `coulomb_force` (`CoulombForce`), `electrospray_thrust` (`ThrusterOutput`) |
 //! | [`control`] | `phi`, `settling_time`, `Ptsmc`, `Lyapunov`, `ControlOutput` |
+//! | [`allocation`] | `Allocator` (from a scenario's `[allocation]`, or the hybrid demo's), `Allocation` |
 //! | [`scenario`] | `Scenario` (from a file, TOML text or a dict; `with_overrides`), `SweepPlan` (the cases of a sweep file) |
 //! | [`sim`] | `run`, `sweep` (parallel, local rayon pool), `run_demo`, `series_columns` (`SimResult`) |
 //!
@@ -32,6 +33,7 @@
     )
 )]
 
+pub mod allocation;
 pub mod control;
 pub mod convert;
 pub mod errors;
@@ -45,6 +47,8 @@ pub mod sim;
 mod _cdock {
     use pyo3::prelude::*;
 
+    #[pymodule_export]
+    use crate::allocation::{PyAllocation, PyAllocator};
     #[pymodule_export]
     use crate::control::py::{phi, settling_time};
     #[pymodule_export]

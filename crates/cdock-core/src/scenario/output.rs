@@ -12,8 +12,7 @@ use super::Built;
 use crate::control::Controller;
 use crate::sim::columns::{RunColumn, columns_for};
 use crate::sim::{
-    ACTUATOR_COLUMNS, Actuation, AllocatorKind, COLUMNS, ColumnType, Outcome, Record, SimResult,
-    Summary,
+    ACTUATOR_COLUMNS, Actuation, COLUMNS, ColumnType, Outcome, Record, SimResult, Summary,
 };
 use crate::thruster::Electrospray;
 
@@ -141,13 +140,7 @@ impl ActuationInfo {
         };
         let thrusters = a.config.thrusters.as_slice();
         Some(Self {
-            allocator: match a.kind {
-                AllocatorKind::ActiveSet => "active_set",
-                #[cfg(feature = "clarabel")]
-                AllocatorKind::Clarabel => "clarabel",
-                AllocatorKind::Simplified => "simplified",
-            }
-            .to_owned(),
+            allocator: a.kind.name().to_owned(),
             thruster_count: thrusters.len(),
             thruster_directions_body: thrusters
                 .iter()

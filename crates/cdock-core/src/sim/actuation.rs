@@ -6,7 +6,7 @@
 #[cfg(feature = "clarabel")]
 use crate::allocation::ClarabelAllocator;
 use crate::allocation::{
-    ActiveSetAllocator, Allocation, AllocationError, Allocator, AllocatorConfig,
+    ActiveSetAllocator, Allocation, AllocationError, Allocator, AllocatorConfig, Demand,
     SimplifiedAllocator, check_param,
 };
 use crate::coulomb::CoulombInteraction;
@@ -103,21 +103,27 @@ pub enum Actuation {
     Allocated(Allocated),
 }
 
-/// The allocator chosen by [`AllocatorKind`], behind one type.
+/// The allocator chosen by [`AllocatorKind`], behind one type (what the simulation and
+/// the Python package's `Allocator` use).
 #[derive(Debug, Clone)]
-pub(crate) enum AnyAllocator {
-    // The active-set workspace is ~34 kB: on the heap, not in the simulation's frame.
+pub enum AnyAllocator {
+    /// The no_std active-set allocator; its workspace (~34 kB) lives on the heap, not in
+    /// the caller's frame.
     ActiveSet(Box<ActiveSetAllocator>),
+    /// The clarabel reference.
     #[cfg(feature = "clarabel")]
     Clarabel(Box<ClarabelAllocator>),
+    /// The eq 71 closed form.
     Simplified(Box<SimplifiedAllocator>),
 }
 
 impl AnyAllocator {
-    pub(crate) fn try_new(
-        kind: AllocatorKind,
-        config: AllocatorConfig,
-    ) -> Result<Self, AllocationError> {
+    /// The allocator of `kind` for `config`.
+    ///
+    /// # Errors
+    /// The allocator's configuration errors ([`AllocatorConfig::validate`], the
+    /// simplified allocator's six-axis layout).
+    pub fn try_new(kind: AllocatorKind, config: AllocatorConfig) -> Result<Self, AllocationError> {
         Ok(match kind {
             AllocatorKind::ActiveSet => {
                 Self::ActiveSet(Box::new(ActiveSetAllocator::try_new(config)?))
@@ -132,15 +138,60 @@ impl AnyAllocator {
         })
     }
 
-    pub(crate) fn allocate(
-        &mut self,
-        demand: &crate::allocation::Demand,
-    ) -> Result<Allocation, AllocationError> {
+    /// Which allocator it is.
+    #[must_use]
+    pub fn kind(&self) -> AllocatorKind {
         match self {
-            Self::ActiveSet(a) => a.allocate(demand),
+            Self::ActiveSet(_) => AllocatorKind::ActiveSet,
             #[cfg(feature = "clarabel")]
-            Self::Clarabel(a) => a.allocate(demand),
-            Self::Simplified(a) => a.allocate(demand),
+            Self::Clarabel(_) => AllocatorKind::Clarabel,
+            Self::Simplified(_) => AllocatorKind::Simplified,
+        }
+    }
+
+    fn inner(&mut self) -> &mut dyn Allocator {
+        match self {
+            Self::ActiveSet(a) => a.as_mut(),
+            #[cfg(feature = "clarabel")]
+            Self::Clarabel(a) => a.as_mut(),
+            Self::Simplified(a) => a.as_mut(),
+        }
+    }
+}
+
+impl Allocator for AnyAllocator {
+    fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
+        self.inner().allocate(demand)
+    }
+
+    fn allocate_at(
+        &mut self,
+        demand: &Demand,
+        chaser_potential_v: f64,
+    ) -> Result<Allocation, AllocationError> {
+        self.inner().allocate_at(demand, chaser_potential_v)
+    }
+
+    fn config(&self) -> &AllocatorConfig {
+        match self {
+            Self::ActiveSet(a) => a.config(),
+            #[cfg(feature = "clarabel")]
+            Self::Clarabel(a) => a.config(),
+            Self::Simplified(a) => a.config(),
+        }
+    }
+}
+
+impl AllocatorKind {
+    /// The snake_case name used in scenario files, `summary.json` and by Python
+    /// (`active_set`, `clarabel`, `simplified`).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::ActiveSet => "active_set",
+            #[cfg(feature = "clarabel")]
+            Self::Clarabel => "clarabel",
+            Self::Simplified => "simplified",
         }
     }
 }

@@ -8,6 +8,7 @@ use super::actuation::{Actuation, AnyAllocator};
 use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 use super::{STATE_DIM, SimConfig, SimError};
 use crate::Error;
+use crate::allocation::Allocator as _;
 use crate::allocation::{Allocation, AllocationStatus, Demand, MAX_THRUSTERS};
 use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::coulomb::CoulombInteraction;
