@@ -1057,10 +1057,12 @@ fn currents<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) -> D
     let y = -0.04 * y_top..y_top;
     let has_gun = act.is_none_or(|a| a.gun_current_max_a.is_some());
 
-    let root = root.titled(
-        &title(d, "emitter currents per thruster and gun current"),
-        (FONT, CAPTION),
-    )?;
+    let what = if has_gun {
+        "emitter currents per thruster and gun current"
+    } else {
+        "emitter currents per thruster"
+    };
+    let root = root.titled(&title(d, what), (FONT, CAPTION))?;
     let (cols, rows) = thruster_grid(n);
     let h = i32::try_from(root.dim_in_pixel().1).unwrap_or(i32::MAX);
     let rows_i = i32::try_from(rows).unwrap_or(1);
