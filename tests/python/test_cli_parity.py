@@ -193,7 +193,9 @@ BAD = {
     "syntax.toml": "[chaser\nmass_kg = 1.0\n",
     "negative_mass.toml": "[chaser]\nmass_kg = -5.0\n",
     "allocation_key.toml": "[allocation]\nchaser_voltage_max = 1\n",
-    "allocation_range.toml": '[actuator]\nlimit = "allocated"\n[allocation.gun]\ncurrent_max_a = 0.0\n',
+    "allocation_range.toml": (
+        '[actuator]\nlimit = "allocated"\n[allocation.gun]\ncurrent_max_a = 0.0\n'
+    ),
 }
 
 
