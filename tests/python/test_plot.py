@@ -122,9 +122,10 @@ def test_drawing_into_given_axes_and_the_generic_series_figure(run: cdock.SimRes
 
 def test_all_figures_skip_what_the_result_lacks(run: cdock.SimResult, tmp_path: Path) -> None:
     figures = cdock.plot.all_figures(run)
+    # The demo's actuation is not allocated: the allocation figures are skipped.
     assert (
         list(figures)
-        == list(cdock.plot.FIGURES)
+        == list(cdock.plot.FIGURES)[:4]
         == [
             "trajectory",
             "error",
