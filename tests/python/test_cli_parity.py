@@ -30,6 +30,7 @@ ENUM_NAMES = {
     "Missed": "missed",
     "VoidSaturated": "void_saturated",
     "NotApplicable": "not_applicable",
+    "Undecided": "undecided",
 }
 
 #: The CSV header of a PTSMC run, written out here (docs/cli.md) rather than taken from

@@ -319,6 +319,7 @@ fn guarantee_text(s: &RunReport) -> String {
             100.0 * s.summary.saturated_fraction
         ),
         Guarantee::NotApplicable => "no guarantee".to_owned(),
+        Guarantee::Undecided => "guarantee undecided (run ended before T1 + T2)".to_owned(),
     }
 }
 

@@ -97,6 +97,33 @@ fn saturation_is_detected_and_voids_the_guarantee() {
     assert_eq!(s.guarantee, Guarantee::VoidSaturated);
 }
 
+/// A run cut short before T1 + T2 (a timeout, never saturated) cannot tell whether the
+/// guarantee holds: undecided, not missed. Past T1 + T2 undocked it is missed.
+#[test]
+fn a_run_shorter_than_the_horizon_leaves_the_guarantee_undecided() {
+    let demo = demo().unwrap();
+    let mut short = demo.clone();
+    short.config.duration_s = 3_600.0;
+    let s = simulate(&short.config, &mut short.controller(true).unwrap())
+        .unwrap()
+        .summary;
+    assert_eq!(s.outcome, Outcome::Timeout);
+    assert_eq!(s.saturated_steps, 0);
+    assert_eq!(s.guarantee, Guarantee::Undecided);
+    // The same controller with its horizon shorter than this run, made unable to dock by
+    // a position tolerance no trajectory can meet: past T1 + T2 undocked is missed.
+    let mut long = demo.clone();
+    long.ptsmc = cdock_core::control::PtsmcParams::new(1_000.0, 1_000.0, demo.ptsmc.length_scale_m);
+    long.config.duration_s = 3_000.0;
+    long.config.docking.position_m = 1e-12;
+    let s = simulate(&long.config, &mut long.controller(false).unwrap())
+        .unwrap()
+        .summary;
+    assert_ne!(s.outcome, Outcome::Docked);
+    assert_eq!(s.saturated_steps, 0);
+    assert_eq!(s.guarantee, Guarantee::Missed, "{s:?}");
+}
+
 /// Stage separations happen at exactly n t_s with the mass drop of eq 30 and the
 /// separation impulse dv = (m_s / m_after) v_sep toward the target.
 #[test]

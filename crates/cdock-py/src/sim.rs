@@ -262,8 +262,11 @@ pub fn summary_dict<'py>(py: Python<'py>, report: &RunReport) -> PyResult<Bound<
 ///     (centre distance), ``delta_v_mps`` (control delta-v), ``control_steps``,
 ///     ``saturated_steps``, ``saturated_fraction``, ``peak_demand_mps2``,
 ///     ``guarantee_time_s`` (``T1 + T2`` in s, or None), ``guarantee`` ("held", "missed",
-///     "void_saturated", "not_applicable"), ``separations`` (list of dicts ``n, t_s,
-///     mass_after_kg, dv_rtn_mps``), ``final_mass_kg``; and the run report:
+///     "void_saturated", "not_applicable", "undecided": a timeout before ``T1 + T2``),
+///     ``separations`` (list of dicts ``n, t_s, mass_after_kg, dv_rtn_mps``),
+///     ``propellant_kg``, ``thruster_delta_v_mps``, ``coulomb_impulse_ns``,
+///     ``peak_current_a``, ``max_charge_residual_a`` (zero for ideal actuation),
+///     ``final_mass_kg``; and the run report:
 ///     ``cdock_version``, ``scenario`` (``name``, ``source``, ``controller``), ``docked``,
 ///     ``docking_time_s`` (or None), ``docking_point_lvlh_m`` (m, target LVLH),
 ///     ``radius_target_m``, ``radius_chaser_m``, ``position_tolerance_m``, ``force_max_n``

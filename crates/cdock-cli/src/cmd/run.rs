@@ -130,6 +130,10 @@ fn print_summary(f: &RunReport, out: &ResultsDir, written: &[&str]) {
             )
         }
         (Guarantee::VoidSaturated, _) => "void (the actuators saturated)".to_owned(),
+        (Guarantee::Undecided, Some(t)) => format!(
+            "undecided (the run ended before T1 + T2 = {}, not docked yet)",
+            time_text(t)
+        ),
         _ => "not applicable (the Lyapunov law has no predefined time)".to_owned(),
     };
     println!("  predefined-time guarantee: {guarantee}");

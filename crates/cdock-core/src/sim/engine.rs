@@ -431,6 +431,7 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
         None => Guarantee::NotApplicable,
         Some(_) if saturated_steps > 0 => Guarantee::VoidSaturated,
         Some(limit) if outcome == Outcome::Docked && t_end <= limit => Guarantee::Held,
+        Some(limit) if outcome == Outcome::Timeout && t_end < limit => Guarantee::Undecided,
         Some(_) => Guarantee::Missed,
     };
     let summary = Summary {

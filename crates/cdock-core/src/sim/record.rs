@@ -121,19 +121,23 @@ pub enum Guarantee {
     VoidSaturated,
     /// The controller makes no time guarantee (Lyapunov law).
     NotApplicable,
+    /// The run ended (timeout) before `T1 + T2`, undocked and never saturated: too short
+    /// to tell.
+    Undecided,
 }
 
 impl Guarantee {
     /// Every verdict.
-    pub const ALL: [Self; 4] = [
+    pub const ALL: [Self; 5] = [
         Self::Held,
         Self::Missed,
         Self::VoidSaturated,
         Self::NotApplicable,
+        Self::Undecided,
     ];
 
     /// The snake_case name used in `cases.csv` and by the Python package (`held`,
-    /// `missed`, `void_saturated`, `not_applicable`).
+    /// `missed`, `void_saturated`, `not_applicable`, `undecided`).
     #[must_use]
     pub const fn name(self) -> &'static str {
         match self {
@@ -141,6 +145,7 @@ impl Guarantee {
             Self::Missed => "missed",
             Self::VoidSaturated => "void_saturated",
             Self::NotApplicable => "not_applicable",
+            Self::Undecided => "undecided",
         }
     }
 }
