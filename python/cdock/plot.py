@@ -127,6 +127,8 @@ def _guarantee_text(summary: dict[str, Any]) -> str:
     if g == "void_saturated":
         fraction = 100 * summary.get("saturated_fraction", 0.0)
         return f"guarantee void: saturated {fraction:.1f} % of steps"
+    if g == "undecided":
+        return "guarantee undecided (run ended before T1 + T2)"
     return "no guarantee"
 
 
