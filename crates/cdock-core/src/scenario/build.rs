@@ -499,11 +499,34 @@ impl Scenario {
                 .map(Electrospray::direction_body)
                 .collect(),
         };
+        let currents = match &t.currents_max_a {
+            None => vec![t.current_max_a; directions.len()],
+            Some(c) if c.len() == directions.len() => c.clone(),
+            Some(c) => {
+                return Err(conflict(
+                    "actuator.thrusters.currents_max_a",
+                    &format!(
+                        "{} currents for {} emitters: give one per entry of directions_body (six-axis layout without it)",
+                        c.len(),
+                        directions.len()
+                    ),
+                ));
+            }
+        };
         let thrusters = directions
             .iter()
-            .map(|d| Electrospray::try_new(*d, t.current_max_a, t.v_th_v, t.q_over_m_c_per_kg))
+            .zip(&currents)
+            .map(|(d, i_max)| Electrospray::try_new(*d, *i_max, t.v_th_v, t.q_over_m_c_per_kg))
             .collect::<Result<Vec<_>, _>>()
-            .map_err(thruster_error)?;
+            .map_err(|e| {
+                let current = matches!(e, ThrusterError::NonPositiveMaxCurrent { .. })
+                    || matches!(&e, ThrusterError::NonFinite(n) if n.name.starts_with("I_max"));
+                if current && t.currents_max_a.is_some() {
+                    ScenarioError::out_of_range("actuator.thrusters.currents_max_a", e)
+                } else {
+                    thruster_error(e)
+                }
+            })?;
         let layout = ThrusterLayout::try_new(&thrusters)
             .map_err(oor_alloc("actuator.thrusters.directions_body"))?;
 
@@ -1103,6 +1126,27 @@ tolerance_v = 0.01
             panic!("not allocated");
         };
         assert!(a.config.gun.is_none());
+        let per = "[actuator]\nlimit = \"allocated\"\n[actuator.thrusters]\ncurrents_max_a = [1e-4, 2e-4, 3e-4, 4e-4, 5e-4, 6e-4]\n";
+        let built = Scenario::from_toml_str(per).unwrap().build().unwrap();
+        let Actuation::Allocated(a) = built.config.actuation else {
+            panic!("not allocated");
+        };
+        let i_max: Vec<f64> = a
+            .config
+            .thrusters
+            .as_slice()
+            .iter()
+            .map(Electrospray::current_max_a)
+            .collect();
+        assert_eq!(i_max, [1e-4, 2e-4, 3e-4, 4e-4, 5e-4, 6e-4]);
+        let wrong = "[actuator]\nlimit = \"allocated\"\n[actuator.thrusters]\ncurrents_max_a = [1e-4, 2e-4]\n";
+        let err = Scenario::from_toml_str(wrong).unwrap_err();
+        assert_eq!(err.path, "actuator.thrusters.currents_max_a");
+        assert_eq!(err.kind, ErrorKind::Conflict);
+        assert!(
+            err.to_string().contains("2 currents for 6 emitters"),
+            "{err}"
+        );
     }
 
     #[test]

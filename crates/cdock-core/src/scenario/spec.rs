@@ -349,6 +349,10 @@ pub struct ThrustersSpec {
     /// absent = the six-axis layout +R, -R, +T, -T, +N, -N.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub directions_body: Option<Vec<[f64; 3]>>,
+    /// Maximum current of each emitter, A, in the order of `directions_body` (absent:
+    /// every emitter has `current_max_a`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub currents_max_a: Option<Vec<f64>>,
 }
 
 impl Default for ThrustersSpec {
@@ -359,6 +363,7 @@ impl Default for ThrustersSpec {
             q_over_m_c_per_kg: 5e5,
             chaser_voltage_v: crate::demo::DEMO_CHASER_VOLTAGE_V,
             directions_body: None,
+            currents_max_a: None,
         }
     }
 }
@@ -1302,7 +1307,15 @@ const THRUSTERS_KEYS: &[KeyDoc] = &[
         "-",
         "1 to 12 unit vectors",
         DefaultDoc::Computed("six-axis: +R, -R, +T, -T, +N, -N"),
-        "Thrust direction of each emitter, chaser body frame (= chaser RTN); all share `current_max_a`, `v_th_v` and `q_over_m_c_per_kg`. Used by allocated runs (the per-axis limit assumes the six-axis layout)."
+        "Thrust direction of each emitter, chaser body frame (= chaser RTN); all share `v_th_v` and `q_over_m_c_per_kg`. Used by allocated runs (the per-axis limit assumes the six-axis layout)."
+    ),
+    key!(
+        "currents_max_a",
+        "array of floats",
+        "A",
+        "each > 0; one per emitter",
+        DefaultDoc::Computed("`current_max_a` for every emitter"),
+        "Maximum current `I_max` of each emitter, in layout order (allocated runs)."
     ),
 ];
 
