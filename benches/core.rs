@@ -48,6 +48,19 @@ fn demo_run(c: &mut Criterion) {
     group.bench_function("ptsmc_limited_docking_run", |b| {
         b.iter(|| simulate(black_box(&d.config), &mut d.controller(true).unwrap()).unwrap())
     });
+    // The hybrid demo (every control step allocated by the no_std active set), its first
+    // hour: 3600 allocations, the run's cost per simulated hour.
+    let mut hybrid = d.allocated(20e3).unwrap();
+    hybrid.config.duration_s = 3_600.0;
+    group.bench_function("hybrid_allocated_first_hour", |b| {
+        b.iter(|| {
+            simulate(
+                black_box(&hybrid.config),
+                &mut hybrid.controller(false).unwrap(),
+            )
+            .unwrap()
+        })
+    });
     group.finish();
 }
 
