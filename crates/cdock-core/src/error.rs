@@ -70,3 +70,42 @@ pub struct NonFinite {
     /// The offending value.
     pub value: f64,
 }
+
+/// A parameter outside its allowed range, with the four fields that the `BadParameter`
+/// variants of [`crate::allocation::AllocationError`] and [`crate::control::ControlError`]
+/// carry; each module error converts it into its own variant with `?`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct BadParameter {
+    /// Parameter name.
+    pub name: &'static str,
+    /// The value given.
+    pub value: f64,
+    /// Its unit.
+    pub unit: &'static str,
+    /// The allowed range, in words.
+    pub range: &'static str,
+}
+
+/// Checks a parameter: finite and accepted by the predicate `ok`, else the error naming
+/// it with its unit and allowed range.
+///
+/// # Errors
+/// [`BadParameter`] when `value` is NaN, infinite or refused by `ok`.
+pub(crate) fn check_param(
+    name: &'static str,
+    value: f64,
+    unit: &'static str,
+    range: &'static str,
+    ok: impl Fn(f64) -> bool,
+) -> Result<f64, BadParameter> {
+    if value.is_finite() && ok(value) {
+        Ok(value)
+    } else {
+        Err(BadParameter {
+            name,
+            value,
+            unit,
+            range,
+        })
+    }
+}

@@ -64,7 +64,7 @@ mod simplified;
 use nalgebra::Vector3;
 
 use crate::coulomb::{CoulombError, CoulombInteraction};
-use crate::error::{NonFinite, finite};
+use crate::error::{BadParameter, NonFinite, check_param, finite};
 use crate::thruster::{ChargeGun, Electrospray, ThrusterError};
 
 #[cfg(feature = "clarabel")]
@@ -137,23 +137,20 @@ pub enum AllocationError {
     },
 }
 
-/// Checks a parameter with a predicate and builds the error naming it.
-pub(crate) fn check_param(
-    name: &'static str,
-    value: f64,
-    unit: &'static str,
-    range: &'static str,
-    ok: impl Fn(f64) -> bool,
-) -> Result<f64, AllocationError> {
-    if value.is_finite() && ok(value) {
-        Ok(value)
-    } else {
-        Err(AllocationError::BadParameter {
+impl From<BadParameter> for AllocationError {
+    fn from(e: BadParameter) -> Self {
+        let BadParameter {
             name,
             value,
             unit,
             range,
-        })
+        } = e;
+        Self::BadParameter {
+            name,
+            value,
+            unit,
+            range,
+        }
     }
 }
 

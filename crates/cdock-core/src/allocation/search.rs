@@ -191,7 +191,7 @@ pub(crate) fn at_potential(
     mut solve: impl FnMut(f64) -> Result<Option<Allocation>, AllocationError>,
 ) -> Result<Allocation, AllocationError> {
     let limit = setup.vc_limit_v;
-    super::check_param(
+    crate::error::check_param(
         "commanded V_c",
         vc,
         "V",

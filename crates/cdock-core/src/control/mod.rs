@@ -12,6 +12,7 @@ pub mod reference;
 
 use nalgebra::{Vector3, Vector6};
 
+use crate::error::{BadParameter, check_param};
 use crate::orbit::{Mee, OrbitError};
 pub use lyapunov::{Lyapunov, LyapunovParams};
 pub use phi::{PhiError, PhiParams};
@@ -51,23 +52,20 @@ pub enum ControlError {
     },
 }
 
-/// Checks a parameter with a predicate and builds the error naming it.
-pub(crate) fn check_param(
-    name: &'static str,
-    value: f64,
-    unit: &'static str,
-    range: &'static str,
-    ok: impl Fn(f64) -> bool,
-) -> Result<f64, ControlError> {
-    if value.is_finite() && ok(value) {
-        Ok(value)
-    } else {
-        Err(ControlError::BadParameter {
+impl From<BadParameter> for ControlError {
+    fn from(e: BadParameter) -> Self {
+        let BadParameter {
             name,
             value,
             unit,
             range,
-        })
+        } = e;
+        Self::BadParameter {
+            name,
+            value,
+            unit,
+            range,
+        }
     }
 }
 

@@ -31,8 +31,8 @@ use super::phi::PhiParams;
 use super::reference::Reference;
 use super::{
     ActuatorLimit, ControlError, ControlInput, ControlOutput, Controller, apply_limit, check_mass,
-    check_param,
 };
+use crate::error::check_param;
 use crate::orbit::relative::{RelativeKinematics, relative_kinematics};
 use crate::orbit::{CartesianState, Mee};
 

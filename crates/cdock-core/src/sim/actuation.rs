@@ -7,9 +7,10 @@
 use crate::allocation::ClarabelAllocator;
 use crate::allocation::{
     ActiveSetAllocator, Allocation, AllocationError, Allocator, AllocatorConfig,
-    SimplifiedAllocator, check_param,
+    SimplifiedAllocator,
 };
 use crate::coulomb::CoulombInteraction;
+use crate::error::check_param;
 use alloc::boxed::Box;
 
 /// Which allocator turns the demanded force into voltages and currents.
