@@ -86,6 +86,25 @@ pub(crate) struct BadParameter {
     pub range: &'static str,
 }
 
+/// `From<BadParameter>` for each module error with a `BadParameter { name, value, unit,
+/// range }` variant, so that [`check_param`] serves them all with `?`.
+macro_rules! from_bad_parameter {
+    ($($error:ty),+ $(,)?) => {$(
+        impl From<BadParameter> for $error {
+            fn from(e: BadParameter) -> Self {
+                Self::BadParameter {
+                    name: e.name,
+                    value: e.value,
+                    unit: e.unit,
+                    range: e.range,
+                }
+            }
+        }
+    )+};
+}
+
+from_bad_parameter!(AllocationError, ControlError);
+
 /// Checks a parameter: finite and accepted by the predicate `ok`, else the error naming
 /// it with its unit and allowed range.
 ///

@@ -64,7 +64,7 @@ mod simplified;
 use nalgebra::Vector3;
 
 use crate::coulomb::{CoulombError, CoulombInteraction};
-use crate::error::{BadParameter, NonFinite, check_param, finite};
+use crate::error::{NonFinite, check_param, finite};
 use crate::thruster::{ChargeGun, Electrospray, ThrusterError};
 
 #[cfg(feature = "clarabel")]
@@ -135,23 +135,6 @@ pub enum AllocationError {
         /// What happened (for clarabel, its status).
         reason: &'static str,
     },
-}
-
-impl From<BadParameter> for AllocationError {
-    fn from(e: BadParameter) -> Self {
-        let BadParameter {
-            name,
-            value,
-            unit,
-            range,
-        } = e;
-        Self::BadParameter {
-            name,
-            value,
-            unit,
-            range,
-        }
-    }
 }
 
 /// The chaser's electrospray thrusters: 1 to [`MAX_THRUSTERS`] of them in a fixed-capacity

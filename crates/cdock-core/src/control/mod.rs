@@ -12,7 +12,7 @@ pub mod reference;
 
 use nalgebra::{Vector3, Vector6};
 
-use crate::error::{BadParameter, check_param};
+use crate::error::check_param;
 use crate::orbit::{Mee, OrbitError};
 pub use lyapunov::{Lyapunov, LyapunovParams};
 pub use phi::{PhiError, PhiParams};
@@ -50,23 +50,6 @@ pub enum ControlError {
         /// The value given, kg.
         mass_kg: f64,
     },
-}
-
-impl From<BadParameter> for ControlError {
-    fn from(e: BadParameter) -> Self {
-        let BadParameter {
-            name,
-            value,
-            unit,
-            range,
-        } = e;
-        Self::BadParameter {
-            name,
-            value,
-            unit,
-            range,
-        }
-    }
 }
 
 /// What a controller measures at one control instant.
