@@ -89,9 +89,10 @@ pub struct AdaptiveSettings<const N: usize> {
     pub h_min_s: f64,
     /// Largest step, s, >= `h_min_s`; `f64::INFINITY` (default) means no limit.
     pub h_max_s: f64,
-    /// Step attempts (accepted + rejected) allowed in one call of
-    /// [`integrate_adaptive`], [`Dopri5::advance_to`] or [`Dopri5::step`], >= 1.
-    /// Default 100 000.
+    /// Step attempts (accepted + rejected) allowed in one call, >= 1. Default 100 000.
+    /// For [`Dopri5::step`] that is the attempts of one accepted step (its rejections
+    /// plus one), whatever the length of the whole integration; for
+    /// [`Dopri5::advance_to`] and [`integrate_adaptive`], of the whole interval.
     pub max_steps: u64,
     /// Safety factor on the optimal step, in (0, 1). Default 0.9.
     pub safety: f64,

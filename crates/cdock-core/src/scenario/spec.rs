@@ -790,7 +790,9 @@ pub struct IntegratorSpec {
     pub h_min_s: f64,
     /// Largest step, s (`inf` = no limit).
     pub h_max_s: f64,
-    /// Step attempts allowed per integrator call.
+    /// Step attempts (accepted + rejected) allowed for one integrator step: the run takes
+    /// its steps one at a time ([`crate::integrate::Dopri5::step`]), so this bounds the
+    /// rejections of one step, not the number of steps of the run.
     pub max_steps: u64,
     /// Step-size safety factor.
     pub safety: f64,
