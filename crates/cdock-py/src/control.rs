@@ -10,7 +10,7 @@ use nalgebra::{SVector, Vector3, Vector6};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{Batch, finite, float_array, to_numpy, vector};
+use crate::convert::{Batch, finite, float_array, number_or_vector, to_numpy, vector};
 use crate::errors::{BindError, BindResult};
 use crate::orbit::cartesian;
 
@@ -124,39 +124,44 @@ pub fn step<C: Controller + Clone>(
     Ok(controller.clone().step(&input)?)
 }
 
+/// One controller step from Python MEE rows (shape (6,)), as the classes' ``step``.
+fn step_objects<C: Controller + Clone>(
+    controller: &C,
+    t_s: f64,
+    target_mee: &Bound<'_, PyAny>,
+    chaser_mee: &Bound<'_, PyAny>,
+    mass_kg: f64,
+) -> PyResult<PyControlOutput> {
+    let t = vector::<6>("target_mee", target_mee)?;
+    let c = vector::<6>("chaser_mee", chaser_mee)?;
+    let inner = step(controller, t_s, &t, &c, mass_kg)?;
+    Ok(PyControlOutput { inner })
+}
+
 fn actuator_limit(force_max_n: Option<&Bound<'_, PyAny>>) -> BindResult<Option<ActuatorLimit>> {
     let Some(obj) = force_max_n else {
         return Ok(None);
     };
-    let array = float_array("force_max_n", obj)?;
-    let view = array.as_array();
-    let f = match view.shape() {
-        [] => [view.iter().next().copied().unwrap_or(f64::NAN); 3],
-        [3] => {
-            let mut f = [0.0; 3];
-            for (x, v) in f.iter_mut().zip(view.iter()) {
-                *x = *v;
-            }
-            f
-        }
-        shape => {
-            return Err(BindError::Shape(format!(
-                "force_max_n must be a number or have shape (3,), got {}",
-                crate::convert::fmt_shape(shape)
-            )));
-        }
-    };
+    let f = number_or_vector::<3>("force_max_n", obj)?;
     Ok(Some(ActuatorLimit::try_new(Vector3::from(f))?))
 }
 
-fn reference_spec(
+/// The ``force_max_n`` property: the limit's per-axis authority, shape (3,), or ``None``.
+fn limit_array(py: Python<'_>, limit: Option<&ActuatorLimit>) -> PyResult<Option<Py<PyAny>>> {
+    limit.map(|l| vec3(py, &l.force_max_n())).transpose()
+}
+
+/// The reference and the actuator limit from the keywords both controller classes share
+/// (checked in that order).
+fn reference_and_limit(
     radius_target_m: f64,
     radius_chaser_m: f64,
     margin_m: f64,
     docking_axis_lvlh: Option<&Bound<'_, PyAny>>,
     glide_start_lvlh_m: Option<&Bound<'_, PyAny>>,
     glide_duration_s: Option<f64>,
-) -> BindResult<ReferenceSpec> {
+    force_max_n: Option<&Bound<'_, PyAny>>,
+) -> BindResult<(Reference, Option<ActuatorLimit>)> {
     let axis_lvlh = match docking_axis_lvlh {
         Some(a) => vector::<3>("docking_axis_lvlh", a)?,
         None => [0.0, -1.0, 0.0],
@@ -172,13 +177,15 @@ fn reference_spec(
             ));
         }
     };
-    Ok(ReferenceSpec {
+    let reference = ReferenceSpec {
         radius_target_m,
         radius_chaser_m,
         margin_m,
         axis_lvlh,
         glide,
-    })
+    }
+    .build()?;
+    Ok((reference, actuator_limit(force_max_n)?))
 }
 
 fn vec3(py: Python<'_>, v: &Vector3<f64>) -> PyResult<Py<PyAny>> {
@@ -396,16 +403,15 @@ impl PyPtsmc {
         params.boundary_layer = boundary_layer;
         params.phi_radius = phi_radius;
         params.mu_m3_s2 = mu;
-        let reference = reference_spec(
+        let (reference, limit) = reference_and_limit(
             radius_target_m,
             radius_chaser_m,
             margin_m,
             docking_axis_lvlh,
             glide_start_lvlh_m,
             glide_duration_s,
-        )?
-        .build()?;
-        let limit = actuator_limit(force_max_n)?;
+            force_max_n,
+        )?;
         let inner = Ptsmc::try_new(params, reference, limit).map_err(BindError::from)?;
         Ok(Self { inner })
     }
@@ -452,10 +458,7 @@ impl PyPtsmc {
         chaser_mee: &Bound<'_, PyAny>,
         mass_kg: f64,
     ) -> PyResult<PyControlOutput> {
-        let t = vector::<6>("target_mee", target_mee)?;
-        let c = vector::<6>("chaser_mee", chaser_mee)?;
-        let inner = step(&self.inner, t_s, &t, &c, mass_kg)?;
-        Ok(PyControlOutput { inner })
+        step_objects(&self.inner, t_s, target_mee, chaser_mee, mass_kg)
     }
 
     /// One control step from both craft's ECI states ``r [m], v [m/s]`` (shape (6,)).
@@ -503,10 +506,7 @@ impl PyPtsmc {
     /// Per-axis actuator authority, N, chaser RTN, shape (3,), or ``None``.
     #[getter]
     fn force_max_n(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
-        self.inner
-            .limit()
-            .map(|l| vec3(py, &l.force_max_n()))
-            .transpose()
+        limit_array(py, self.inner.limit())
     }
 
     /// The parameters and the reference, as a dict of the constructor's keywords.
@@ -603,33 +603,19 @@ impl PyLyapunov {
         glide_duration_s: Option<f64>,
         force_max_n: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let array = float_array("gain_inv_s", gain_inv_s)?;
-        let view = array.as_array();
-        let gains: Vec<f64> = match view.shape() {
-            [] => vec![view.iter().next().copied().unwrap_or(f64::NAN); 6],
-            [6] => view.iter().copied().collect(),
-            shape => {
-                return Err(BindError::Shape(format!(
-                    "gain_inv_s must be a number or have shape (6,), got {}",
-                    crate::convert::fmt_shape(shape)
-                ))
-                .into());
-            }
-        };
         let params = LyapunovParams {
-            gain_inv_s: Vector6::from_column_slice(&gains),
+            gain_inv_s: Vector6::from(number_or_vector::<6>("gain_inv_s", gain_inv_s)?),
             mu_m3_s2: mu,
         };
-        let reference = reference_spec(
+        let (reference, limit) = reference_and_limit(
             radius_target_m,
             radius_chaser_m,
             margin_m,
             docking_axis_lvlh,
             glide_start_lvlh_m,
             glide_duration_s,
-        )?
-        .build()?;
-        let limit = actuator_limit(force_max_n)?;
+            force_max_n,
+        )?;
         let inner = Lyapunov::try_new(params, reference, limit).map_err(BindError::from)?;
         Ok(Self {
             inner,
@@ -648,10 +634,7 @@ impl PyLyapunov {
         chaser_mee: &Bound<'_, PyAny>,
         mass_kg: f64,
     ) -> PyResult<PyControlOutput> {
-        let t = vector::<6>("target_mee", target_mee)?;
-        let c = vector::<6>("chaser_mee", chaser_mee)?;
-        let inner = step(&self.inner, t_s, &t, &c, mass_kg)?;
-        Ok(PyControlOutput { inner })
+        step_objects(&self.inner, t_s, target_mee, chaser_mee, mass_kg)
     }
 
     /// Docking point, m, target LVLH, shape (3,).
@@ -686,10 +669,7 @@ impl PyLyapunov {
     /// Per-axis actuator authority, N, chaser RTN, shape (3,), or ``None``.
     #[getter]
     fn force_max_n(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
-        self.limit
-            .as_ref()
-            .map(|l| vec3(py, &l.force_max_n()))
-            .transpose()
+        limit_array(py, self.limit.as_ref())
     }
 
     fn __repr__(&self) -> String {

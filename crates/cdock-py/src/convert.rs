@@ -216,6 +216,32 @@ pub fn vector<const K: usize>(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<
     }
 }
 
+/// `K` numbers from a number (the same for all `K`) or an array of shape `(K,)`.
+///
+/// # Errors
+/// [`BindError::Type`] as [`float_array`], [`BindError::Shape`] for any other shape.
+pub fn number_or_vector<const K: usize>(
+    name: &str,
+    obj: &Bound<'_, PyAny>,
+) -> BindResult<[f64; K]> {
+    let array = float_array(name, obj)?;
+    let view = array.as_array();
+    match view.shape() {
+        [] => Ok([view.iter().next().copied().unwrap_or(f64::NAN); K]),
+        &[k] if k == K => {
+            let mut out = [0.0; K];
+            for (x, v) in out.iter_mut().zip(view.iter()) {
+                *x = *v;
+            }
+            Ok(out)
+        }
+        shape => Err(BindError::Shape(format!(
+            "{name} must be a number or have shape ({K},), got {}",
+            fmt_shape(shape)
+        ))),
+    }
+}
+
 /// Scalars: shape `()` (one) or `(N,)`.
 ///
 /// # Errors
