@@ -27,6 +27,14 @@ pub fn fmt_shape(shape: &[usize]) -> String {
     }
 }
 
+/// The name of `obj`'s Python type, for messages (`?` if it has none).
+#[must_use]
+pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map_or_else(|_| "?".to_owned(), |n| n.to_string())
+}
+
 /// Reads `obj` as a float64 array; `name` is the argument's name for messages.
 ///
 /// # Errors
@@ -35,23 +43,18 @@ pub fn float_array<'py>(
     name: &str,
     obj: &Bound<'py, PyAny>,
 ) -> BindResult<PyArrayLikeDyn<'py, f64, AllowTypeChange>> {
-    let type_name = || {
-        obj.get_type()
-            .name()
-            .map_or_else(|_| "?".to_owned(), |n| n.to_string())
-    };
     // numpy would turn None into NaN and "1.5" into 1.5: refuse both as wrong types.
     if obj.is_none() || obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
         return Err(BindError::Type(format!(
             "{name} must be a number or an array-like of numbers, got {}",
-            type_name()
+            type_name(obj)
         )));
     }
     obj.extract::<PyArrayLikeDyn<'py, f64, AllowTypeChange>>()
         .map_err(|e| {
             BindError::Type(format!(
                 "{name} must be a number or an array-like of numbers, got {} ({e})",
-                type_name()
+                type_name(obj)
             ))
         })
 }

@@ -157,6 +157,14 @@ pub enum BindError {
 }
 
 impl BindError {
+    /// For `map_err`: a core scenario error as an invalid scenario from `label`.
+    pub fn invalid_scenario(label: &str) -> impl Fn(ScenarioError) -> Self + '_ {
+        move |error| Self::Scenario {
+            label: label.to_owned(),
+            error,
+        }
+    }
+
     /// The Python exception class this error is raised as.
     #[must_use]
     pub fn class(&self) -> ErrorClass {

@@ -14,6 +14,7 @@ use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyType
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
+use crate::convert::type_name;
 use crate::errors::{BindError, BindResult};
 
 /// A validated scenario with where it came from.
@@ -44,10 +45,7 @@ impl ScenarioData {
     /// # Errors
     /// [`BindError::Scenario`] if it does not build (not expected after validation).
     pub fn new(spec: Scenario, default_name: &str, source: &str) -> BindResult<Self> {
-        let built = spec.build().map_err(|error| BindError::Scenario {
-            label: source.to_owned(),
-            error,
-        })?;
+        let built = spec.build().map_err(BindError::invalid_scenario(source))?;
         Ok(Self {
             controller: built.controller.kind(),
             warnings: built.warnings.clone(),
@@ -71,10 +69,7 @@ impl ScenarioData {
     /// # Errors
     /// [`BindError::Scenario`] with the line and column.
     pub fn from_text(text: &str, default_name: &str, source: &str) -> BindResult<Self> {
-        let spec = Scenario::from_toml_str(text).map_err(|error| BindError::Scenario {
-            label: source.to_owned(),
-            error,
-        })?;
+        let spec = Scenario::from_toml_str(text).map_err(BindError::invalid_scenario(source))?;
         Self::new(spec, default_name, source)
     }
 
@@ -83,10 +78,7 @@ impl ScenarioData {
     /// # Errors
     /// [`BindError::Scenario`].
     pub fn from_table(table: &toml::Table, default_name: &str, source: &str) -> BindResult<Self> {
-        let spec = Scenario::from_toml_table(table).map_err(|error| BindError::Scenario {
-            label: source.to_owned(),
-            error,
-        })?;
+        let spec = Scenario::from_toml_table(table).map_err(BindError::invalid_scenario(source))?;
         Self::new(spec, default_name, source)
     }
 
@@ -103,11 +95,18 @@ impl ScenarioData {
         let spec = self
             .spec
             .with_overrides(overrides.iter().map(|(p, v)| (p.as_str(), v.clone())))
-            .map_err(|error| BindError::Scenario {
-                label: source.clone(),
-                error,
-            })?;
+            .map_err(BindError::invalid_scenario(&source))?;
         Self::new(spec, &self.default_name, &source)
+    }
+
+    /// The spec as a TOML table (the structure of [`Self::to_toml`]).
+    ///
+    /// # Errors
+    /// [`BindError::Scenario`] if the spec cannot be written (not expected).
+    pub fn to_table(&self) -> BindResult<toml::Table> {
+        self.spec
+            .to_table()
+            .map_err(BindError::invalid_scenario(&self.source))
     }
 
     /// The canonical TOML text (every key, defaults included).
@@ -117,10 +116,7 @@ impl ScenarioData {
     pub fn to_toml(&self) -> BindResult<String> {
         self.spec
             .to_toml_string()
-            .map_err(|error| BindError::Scenario {
-                label: self.source.clone(),
-                error,
-            })
+            .map_err(BindError::invalid_scenario(&self.source))
     }
 }
 
@@ -130,12 +126,6 @@ const OVERRIDDEN: &str = " with overrides";
 /// A scenario error about `path` (no location).
 fn wrong(path: &str, message: String) -> ScenarioError {
     ScenarioError::new(ErrorKind::WrongType, path, message)
-}
-
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map_or_else(|_| "?".to_owned(), |n| n.to_string())
 }
 
 fn join(parent: &str, key: &str) -> String {
@@ -450,10 +440,7 @@ impl PyScenario {
         let d = d
             .cast::<PyDict>()
             .map_err(|_| PyTypeError::new_err(format!("d must be a dict, got {}", type_name(d))))?;
-        let table = dict_to_table(d, "").map_err(|error| BindError::Scenario {
-            label: source.to_owned(),
-            error,
-        })?;
+        let table = dict_to_table(d, "").map_err(BindError::invalid_scenario(source))?;
         Ok(Self {
             data: ScenarioData::from_table(&table, "scenario", source)?,
         })
@@ -504,10 +491,7 @@ impl PyScenario {
             let value = if v.is_none() {
                 None
             } else {
-                Some(to_toml(&v, &path).map_err(|error| BindError::Scenario {
-                    label: label.clone(),
-                    error,
-                })?)
+                Some(to_toml(&v, &path).map_err(BindError::invalid_scenario(&label))?)
             };
             list.push((path, value));
         }
@@ -524,18 +508,8 @@ impl PyScenario {
     /// ScenarioError
     ///     Not a scenario key (with a suggestion).
     fn get<'py>(&self, py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyAny>> {
-        let table = self
-            .data
-            .spec
-            .to_table()
-            .map_err(|error| BindError::Scenario {
-                label: self.data.source.clone(),
-                error,
-            })?;
-        check_path(path, &table).map_err(|error| BindError::Scenario {
-            label: self.data.source.clone(),
-            error,
-        })?;
+        let table = self.data.to_table()?;
+        check_path(path, &table).map_err(BindError::invalid_scenario(&self.data.source))?;
         match lookup(&table, path) {
             Some(v) => from_toml(py, v),
             None => Ok(py.None().into_bound(py)),
@@ -551,14 +525,7 @@ impl PyScenario {
 
     /// The scenario as a dict (the structure of :meth:`to_toml`).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let table = self
-            .data
-            .spec
-            .to_table()
-            .map_err(|error| BindError::Scenario {
-                label: self.data.source.clone(),
-                error,
-            })?;
+        let table = self.data.to_table()?;
         table_to_dict(py, &table)
     }
 

@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
 
-use crate::convert::to_numpy;
+use crate::convert::{to_numpy, type_name};
 use crate::errors::{BindError, BindResult};
 use crate::scenario::{PyScenario, ScenarioData};
 
@@ -135,10 +135,7 @@ pub fn demo_data(limited: bool, record_every: Option<i64>) -> BindResult<Scenari
     let spec = demo
         .spec
         .with_overrides(overrides.iter().map(|(p, v)| (p.as_str(), v.clone())))
-        .map_err(|error| BindError::Scenario {
-            label: source.to_owned(),
-            error,
-        })?;
+        .map_err(BindError::invalid_scenario(source))?;
     ScenarioData::new(spec, "demo", source)
 }
 
@@ -591,12 +588,6 @@ pub mod py {
                 Ok(d)
             })
             .collect()
-    }
-
-    fn type_name(obj: &Bound<'_, PyAny>) -> String {
-        obj.get_type()
-            .name()
-            .map_or_else(|_| "?".to_owned(), |n| n.to_string())
     }
 }
 
