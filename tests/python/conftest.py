@@ -6,6 +6,9 @@ import csv
 import os
 import shutil
 import subprocess
+import threading
+import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -57,6 +60,27 @@ def random_classical(n: int, rng: np.random.Generator) -> npt.NDArray[np.float64
 def wrap_pi(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """Angles wrapped to (-pi, pi]."""
     return np.asarray(np.pi - np.mod(np.pi - x, 2 * np.pi))
+
+
+def ticks_during(work: Callable[[], object]) -> tuple[int, float]:
+    """Runs ``work`` in another thread while this one spins on ``time.perf_counter()``:
+    how many ticks this thread got inside the work's window, and the window's length, s.
+    A call that held the GIL throughout would leave (almost) no ticks inside it."""
+    window: dict[str, float] = {}
+
+    def worker() -> None:
+        window["start"] = time.perf_counter()
+        work()
+        window["end"] = time.perf_counter()
+
+    thread = threading.Thread(target=worker)
+    ticks: list[float] = []
+    thread.start()
+    while thread.is_alive():
+        ticks.append(time.perf_counter())
+    thread.join()
+    inside = [t for t in ticks if window["start"] < t < window["end"]]
+    return len(inside), window["end"] - window["start"]
 
 
 @pytest.fixture

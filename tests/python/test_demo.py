@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import pickle
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import cdock
+from conftest import ticks_during
 
 #: Column -> per-row shape of SimResult.series (documented in its docstring).
 SERIES_SHAPES = {
@@ -111,19 +110,6 @@ def test_options() -> None:
 
 def test_run_releases_the_gil() -> None:
     """While a run computes in another thread, this thread keeps running Python."""
-    window: dict[str, float] = {}
-
-    def worker() -> None:
-        window["start"] = time.perf_counter()
-        cdock.run_demo(record_every=10_000)
-        window["end"] = time.perf_counter()
-
-    thread = threading.Thread(target=worker)
-    ticks: list[float] = []
-    thread.start()
-    while thread.is_alive():
-        ticks.append(time.perf_counter())
-    thread.join()
-    inside = [t for t in ticks if window["start"] < t < window["end"]]
+    inside, seconds = ticks_during(lambda: cdock.run_demo(record_every=10_000))
     # Holding the GIL for the ~0.1-2 s run would leave (almost) no ticks inside it.
-    assert len(inside) > 1_000, (len(inside), window["end"] - window["start"])
+    assert inside > 1_000, (inside, seconds)

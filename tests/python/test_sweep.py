@@ -3,13 +3,10 @@ exactly, in input order, whatever the number of workers (Dask: test_distributed.
 
 from __future__ import annotations
 
-import threading
-import time
-
 import pytest
 
 import cdock
-from conftest import SCENARIOS, assert_same
+from conftest import SCENARIOS, assert_same, ticks_during
 
 
 def test_the_cases_differ_and_mostly_dock(singles: list[cdock.SimResult]) -> None:
@@ -67,18 +64,5 @@ def test_bad_arguments(cases: list[cdock.Scenario]) -> None:
 
 
 def test_sweep_releases_the_gil(cases: list[cdock.Scenario]) -> None:
-    window: dict[str, float] = {}
-
-    def worker() -> None:
-        window["start"] = time.perf_counter()
-        cdock.sweep(cases[:16], workers=1)
-        window["end"] = time.perf_counter()
-
-    thread = threading.Thread(target=worker)
-    ticks: list[float] = []
-    thread.start()
-    while thread.is_alive():
-        ticks.append(time.perf_counter())
-    thread.join()
-    inside = [t for t in ticks if window["start"] < t < window["end"]]
-    assert len(inside) > 1_000, (len(inside), window["end"] - window["start"])
+    inside, seconds = ticks_during(lambda: cdock.sweep(cases[:16], workers=1))
+    assert inside > 1_000, (inside, seconds)
