@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use cdock_core::scenario::{DEMO_TOML, Scenario};
+use cdock_core::scenario::{Built, DEMO_TOML, Scenario, ScenarioError};
 
 use crate::error::CliError;
 
@@ -17,6 +17,25 @@ pub struct Loaded {
     pub label: String,
     /// Its name: `name` in the file, else the file's stem (`demo` for the built-in).
     pub name: String,
+}
+
+impl Loaded {
+    /// A scenario error of this scenario, located in its text (`label:line:column`).
+    pub fn error(&self, e: ScenarioError) -> CliError {
+        CliError::scenario(&self.label, &e.located_in(&self.text))
+    }
+
+    /// Builds the scenario and prints its warnings on stderr (`label: warning: ...`).
+    ///
+    /// # Errors
+    /// The build's error, as [`Loaded::error`].
+    pub fn build(&self) -> Result<Built, CliError> {
+        let built = self.scenario.build().map_err(|e| self.error(e))?;
+        for w in &built.warnings {
+            eprintln!("{}: warning: {w}", self.label);
+        }
+        Ok(built)
+    }
 }
 
 /// Reads a file's text; a missing or unreadable file is bad input (exit 2).

@@ -10,13 +10,7 @@ use crate::load::load;
 /// (`file:line:column: error: ...`, exit code 2).
 pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     let loaded = load(Some(&args.scenario))?;
-    let built = loaded
-        .scenario
-        .build()
-        .map_err(|e| CliError::scenario(&loaded.label, &e.located_in(&loaded.text)))?;
-    for w in &built.warnings {
-        eprintln!("{}: warning: {w}", loaded.label);
-    }
+    let built = loaded.build()?;
     let c = &built.config;
     let stages = c.staging.map_or(0, |s| s.schedule.separations());
     println!(

@@ -15,13 +15,8 @@ use crate::output::{ResultsDir, prepare_dir, write_atomic};
 /// summary.json (last), the figures with `--plot`, and prints a short summary.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let loaded = load(args.scenario.as_deref())?;
-    let built = loaded
-        .scenario
-        .build()
-        .map_err(|e| CliError::scenario(&loaded.label, &e.located_in(&loaded.text)))?;
-    for w in &built.warnings {
-        eprintln!("{}: warning: {w}", loaded.label);
-    }
+    // Fail (and warn) before touching the results folder.
+    loaded.build()?;
     let out = ResultsDir {
         dir: args
             .out
@@ -46,7 +41,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     prepare_dir(&out.dir, &stale)?;
 
     let run = loaded.scenario.run().map_err(|e| match e {
-        RunError::Scenario(e) => CliError::scenario(&loaded.label, &e.located_in(&loaded.text)),
+        RunError::Scenario(e) => loaded.error(e),
         other => CliError::Internal(format!("{}: error: {other}", loaded.label)),
     })?;
 
