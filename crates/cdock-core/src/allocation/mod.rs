@@ -64,7 +64,7 @@ mod simplified;
 use nalgebra::Vector3;
 
 use crate::coulomb::{CoulombError, CoulombInteraction};
-use crate::error::{NonFinite, finite};
+use crate::error::{NonFinite, check_param, finite};
 use crate::thruster::{ChargeGun, Electrospray, ThrusterError};
 
 #[cfg(feature = "clarabel")]
@@ -135,26 +135,6 @@ pub enum AllocationError {
         /// What happened (for clarabel, its status).
         reason: &'static str,
     },
-}
-
-/// Checks a parameter with a predicate and builds the error naming it.
-pub(crate) fn check_param(
-    name: &'static str,
-    value: f64,
-    unit: &'static str,
-    range: &'static str,
-    ok: impl Fn(f64) -> bool,
-) -> Result<f64, AllocationError> {
-    if value.is_finite() && ok(value) {
-        Ok(value)
-    } else {
-        Err(AllocationError::BadParameter {
-            name,
-            value,
-            unit,
-            range,
-        })
-    }
 }
 
 /// The chaser's electrospray thrusters: 1 to [`MAX_THRUSTERS`] of them in a fixed-capacity

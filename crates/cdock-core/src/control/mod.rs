@@ -12,6 +12,7 @@ pub mod reference;
 
 use nalgebra::{Vector3, Vector6};
 
+use crate::error::check_param;
 use crate::orbit::{Mee, OrbitError};
 pub use lyapunov::{Lyapunov, LyapunovParams};
 pub use phi::{PhiError, PhiParams};
@@ -49,26 +50,6 @@ pub enum ControlError {
         /// The value given, kg.
         mass_kg: f64,
     },
-}
-
-/// Checks a parameter with a predicate and builds the error naming it.
-pub(crate) fn check_param(
-    name: &'static str,
-    value: f64,
-    unit: &'static str,
-    range: &'static str,
-    ok: impl Fn(f64) -> bool,
-) -> Result<f64, ControlError> {
-    if value.is_finite() && ok(value) {
-        Ok(value)
-    } else {
-        Err(ControlError::BadParameter {
-            name,
-            value,
-            unit,
-            range,
-        })
-    }
 }
 
 /// What a controller measures at one control instant.
