@@ -18,7 +18,8 @@ use crate::orbit::frames::{RelativeState, chaser_from_lvlh};
 use crate::orbit::{ClassicalElements, Mee};
 use crate::perturbation::{J2Gravity, PerturbationSet};
 use crate::sim::{
-    Actuation, Allocated, AllocatorKind, DockingTolerance, STATE_DIM, SimConfig, Staging,
+    Actuation, Allocated, AllocatorKind, DockingTolerance, FinalPotentials, STATE_DIM, SimConfig,
+    Staging,
 };
 use crate::staging::{SeparationDirection, StageSchedule};
 use crate::thruster::{ChargeGun, Electrospray, GunKind, Polarity};
@@ -61,7 +62,7 @@ pub const DEMO_GUN_CURRENT_MAX_A: f64 = 3e-3;
 /// `I_max = 0.5 mA`, `V_th = 1.5 kV`, `q/m = 5e5 C/kg`), both potentials limited to
 /// `voltage_max_v` (V; 20 kV in the demo, 0 for thrusters only), a 30 keV, 3 mA electron
 /// gun on the chaser, Debye-shielded Coulomb force (`lambda_D = 200 m`) for plan and
-/// truth, potentials brought together (`|V_t - V_c| = 0`) inside 5 m, the no_std
+/// truth, both potentials brought to zero inside 5 m (MODEL.md section 11), the no_std
 /// active-set allocator.
 ///
 /// # Errors
@@ -94,6 +95,7 @@ pub fn demo_actuation(voltage_max_v: f64) -> Result<Allocated, Error> {
         truth_coulomb: coulomb,
         final_distance_m: DEMO_FINAL_DISTANCE_M,
         safe_potential_difference_v: 0.0,
+        final_potentials: FinalPotentials::Zero,
         arcing_limit_v: DEMO_ARCING_LIMIT_V,
         environment_current_a: 0.0,
     })

@@ -147,3 +147,49 @@ fn docking_with_the_potentials_apart_is_reported_as_arcing() {
         .summary;
     assert_eq!(s.outcome, Outcome::Arcing, "{:?}", s.outcome);
 }
+
+/// MODEL.md section 11: inside the final distance the potentials are brought together, to
+/// zero by default (`FinalPotentials::Zero`: V_c held at 0, V_t within the safe difference
+/// of it) or to a common value the allocator picks (`Equal`). A final distance the chaser
+/// crosses early (49.5 m, it starts 50 m out) keeps the runs short.
+#[test]
+fn inside_the_final_distance_the_potentials_go_to_zero_or_together() {
+    use cdock_core::sim::{Actuation, FinalPotentials};
+    let run = |mode: FinalPotentials| {
+        let mut d = demo().unwrap().allocated(20e3).unwrap();
+        d.config.duration_s = 1_500.0;
+        d.config.record_every = 1;
+        if let Actuation::Allocated(a) = &mut d.config.actuation {
+            a.final_distance_m = 49.5;
+            a.final_potentials = mode;
+        }
+        simulate(&d.config, &mut d.controller(false).unwrap()).unwrap()
+    };
+    let inside = |r: &cdock_core::sim::SimResult| -> Vec<cdock_core::sim::ActuatorRecord> {
+        r.records
+            .iter()
+            .filter(|rec| (nalgebra::Vector3::from(rec.rho_m)).norm() < 49.5 - 1e-3)
+            .filter_map(|rec| rec.actuator)
+            .collect()
+    };
+    let zero = run(FinalPotentials::Zero);
+    let z = inside(&zero);
+    assert!(z.len() > 100, "{} records inside", z.len());
+    for a in &z {
+        assert_eq!(a.chaser_potential_v, 0.0);
+        assert!(
+            a.target_potential_v.abs() <= 1e-9,
+            "{}",
+            a.target_potential_v
+        );
+        assert!(a.coulomb_force_rtn_n.iter().all(|f| f.abs() < 1e-15));
+    }
+    let equal = run(FinalPotentials::Equal);
+    let e = inside(&equal);
+    assert!(e.len() > 100);
+    for a in &e {
+        assert!((a.target_potential_v - a.chaser_potential_v).abs() <= 1e-9);
+    }
+    // Held together at a common potential, not at zero: the chaser keeps a potential.
+    assert!(e.iter().any(|a| a.chaser_potential_v.abs() > 100.0));
+}

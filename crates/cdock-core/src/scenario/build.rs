@@ -11,9 +11,9 @@ use nalgebra::{SVector, Vector3, Vector6};
 
 use super::spec::{
     ActuatorSpec, AllocationSpec, AllocatorChoice, ApproachKind, AtmosphereKind, ControllerKind,
-    CoulombChoice, CraftPerturbationsSpec, DEFAULT_STAGE_INTERVAL_S, DirectionKind, GunChoice,
-    IntegratorSpec, LYAPUNOV_DEFAULT_DURATION_S, LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind,
-    ObjectiveChoice, Scenario,
+    CoulombChoice, CraftPerturbationsSpec, DEFAULT_STAGE_INTERVAL_S, DirectionKind,
+    FinalPotentialsChoice, GunChoice, IntegratorSpec, LYAPUNOV_DEFAULT_DURATION_S,
+    LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind, ObjectiveChoice, Scenario,
 };
 use super::{ErrorKind, ScenarioError};
 use crate::allocation::{
@@ -32,7 +32,8 @@ use crate::perturbation::{
     PerturbationError, PerturbationSet, SolarRadiationPressure,
 };
 use crate::sim::{
-    Actuation, Allocated, AllocatorKind, DockingTolerance, STATE_DIM, SimConfig, SimError, Staging,
+    Actuation, Allocated, AllocatorKind, DockingTolerance, FinalPotentials, STATE_DIM, SimConfig,
+    SimError, Staging,
 };
 use crate::staging::{
     SeparationDirection, StageSchedule, StagingError, interval_from_mission_duration,
@@ -605,6 +606,10 @@ impl Scenario {
             truth_coulomb: truth,
             final_distance_m: a.final_distance_m,
             safe_potential_difference_v: a.safe_potential_difference_v,
+            final_potentials: match a.final_potentials {
+                FinalPotentialsChoice::Zero => FinalPotentials::Zero,
+                FinalPotentialsChoice::Equal => FinalPotentials::Equal,
+            },
             arcing_limit_v: a.arcing_limit_v,
             environment_current_a: a.environment_current_a,
         };
@@ -1077,6 +1082,7 @@ coulomb_model = "point"
 truth_coulomb_model = "two_sphere"
 final_distance_m = 4.0
 safe_potential_difference_v = 50.0
+final_potentials = "equal"
 arcing_limit_v = 200.0
 environment_current_a = 1e-6
 [allocation.gun]
@@ -1120,6 +1126,7 @@ tolerance_v = 0.01
             ),
             (4.0, 50.0, 200.0, 1e-6)
         );
+        assert_eq!(a.final_potentials, FinalPotentials::Equal);
         let none = "[actuator]\nlimit = \"allocated\"\n[allocation.gun]\nkind = \"none\"\n";
         let built = Scenario::from_toml_str(none).unwrap().build().unwrap();
         let Actuation::Allocated(a) = built.config.actuation else {

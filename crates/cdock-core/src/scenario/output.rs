@@ -12,7 +12,8 @@ use super::Built;
 use crate::control::Controller;
 use crate::sim::columns::{RunColumn, columns_for};
 use crate::sim::{
-    ACTUATOR_COLUMNS, Actuation, COLUMNS, ColumnType, Outcome, Record, SimResult, Summary,
+    ACTUATOR_COLUMNS, Actuation, COLUMNS, ColumnType, FinalPotentials, Outcome, Record, SimResult,
+    Summary,
 };
 use crate::thruster::Electrospray;
 
@@ -127,6 +128,8 @@ pub struct ActuationInfo {
     pub final_distance_m: f64,
     /// Largest `|V_t - V_c|` inside it, V.
     pub safe_potential_difference_v: f64,
+    /// `zero` (both potentials to zero inside the final distance) or `equal`.
+    pub final_potentials: String,
     /// Contact above this `|V_t - V_c|` is arcing, V.
     pub arcing_limit_v: f64,
 }
@@ -152,6 +155,11 @@ impl ActuationInfo {
             gun_current_max_a: a.config.gun.map(|g| g.current_max_a()),
             final_distance_m: a.final_distance_m,
             safe_potential_difference_v: a.safe_potential_difference_v,
+            final_potentials: match a.final_potentials {
+                FinalPotentials::Zero => "zero",
+                FinalPotentials::Equal => "equal",
+            }
+            .to_owned(),
             arcing_limit_v: a.arcing_limit_v,
         })
     }

@@ -405,6 +405,17 @@ pub enum CoulombChoice {
     TwoSphere,
 }
 
+/// Where the potentials go inside the final distance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FinalPotentialsChoice {
+    /// Both to zero (MODEL.md section 11's default).
+    #[default]
+    Zero,
+    /// Together at a common potential the allocator chooses.
+    Equal,
+}
+
 /// The chaser's charge-control gun.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -449,6 +460,8 @@ pub struct AllocationSpec {
     pub final_distance_m: f64,
     /// Largest `|V_t - V_c|`, V, inside `final_distance_m`.
     pub safe_potential_difference_v: f64,
+    /// Where the potentials go inside `final_distance_m`.
+    pub final_potentials: FinalPotentialsChoice,
     /// Contact with `|V_t - V_c|` above this, V, is an arcing failure.
     pub arcing_limit_v: f64,
     /// Net positive current the chaser collects from the plasma, A.
@@ -473,6 +486,7 @@ impl Default for AllocationSpec {
             truth_debye_length_m: None,
             final_distance_m: crate::demo::DEMO_FINAL_DISTANCE_M,
             safe_potential_difference_v: 0.0,
+            final_potentials: FinalPotentialsChoice::Zero,
             arcing_limit_v: crate::demo::DEMO_ARCING_LIMIT_V,
             environment_current_a: 0.0,
             gun: GunSpec::default(),
@@ -1726,6 +1740,13 @@ const ALLOCATION_KEYS: &[KeyDoc] = &[
         "V",
         ">= 0",
         "Largest `|V_t - V_c|` inside `final_distance_m`."
+    ),
+    key!(
+        "final_potentials",
+        "string",
+        "-",
+        "\"zero\" or \"equal\"",
+        "Inside `final_distance_m`: both potentials to zero (`V_c = 0`, `|V_t|` within the safe difference; MODEL.md section 11's default), or together at a common potential the allocator chooses (the Coulomb force stays available to the end)."
     ),
     key!(
         "arcing_limit_v",

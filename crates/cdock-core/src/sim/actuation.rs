@@ -26,6 +26,20 @@ pub enum AllocatorKind {
     Simplified,
 }
 
+/// Where the potentials go inside the final distance (MODEL.md section 11: "brought
+/// together, to zero by default").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum FinalPotentials {
+    /// Both to zero: the chaser is held at `V_c = 0` and `|V_t|` within the safe
+    /// difference (the Coulomb force fades out; the thrusters finish the approach).
+    #[default]
+    Zero,
+    /// Together at whatever common potential the allocator prefers: only
+    /// `|V_t - V_c|` within the safe difference (the Coulomb force stays available).
+    Equal,
+}
+
 /// Allocated actuation: the allocator, the force model the chaser really feels, and the
 /// potential rules before contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,6 +56,8 @@ pub struct Allocated {
     pub final_distance_m: f64,
     /// Largest `|V_t - V_c|`, V, allowed inside `final_distance_m`.
     pub safe_potential_difference_v: f64,
+    /// Where the potentials go inside `final_distance_m`.
+    pub final_potentials: FinalPotentials,
     /// A docking (or contact) with `|V_t - V_c|` above this, V, is an arcing failure.
     pub arcing_limit_v: f64,
     /// Net positive current the chaser collects from the plasma, A.

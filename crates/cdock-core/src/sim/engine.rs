@@ -4,7 +4,7 @@ use alloc::vec::Vec;
 
 use nalgebra::{SVector, Vector3, Vector6};
 
-use super::actuation::{Actuation, AnyAllocator};
+use super::actuation::{Actuation, AnyAllocator, FinalPotentials};
 use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 use super::{STATE_DIM, SimConfig, SimError};
 use crate::Error;
@@ -273,16 +273,19 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
                 let cs = chaser.to_cartesian(mu)?;
                 let axes = rtn_axes(&cs)?;
                 let target_from_chaser = axes.tr_mul(&(ts.r_m - cs.r_m));
+                let last_metres = target_from_chaser.norm() < a.final_distance_m;
                 let demand = Demand {
                     force_rtn_n: out.accel_rtn_mps2 * mass,
                     target_from_chaser_rtn_m: target_from_chaser,
-                    max_potential_difference_v: (target_from_chaser.norm() < a.final_distance_m)
+                    max_potential_difference_v: last_metres
                         .then_some(a.safe_potential_difference_v),
                     environment_current_a: a.environment_current_a,
                 };
-                let allocation = alloc
-                    .allocate(&demand)
-                    .map_err(|source| SimError::Allocation { t_s: t, source })?;
+                let allocation = match (last_metres, a.final_potentials) {
+                    (true, FinalPotentials::Zero) => alloc.allocate_at(&demand, 0.0),
+                    _ => alloc.allocate(&demand),
+                }
+                .map_err(|source| SimError::Allocation { t_s: t, source })?;
                 mass_flow = allocation.mass_flow_kg_s;
                 dynamics.command = HeldCommand::Forces {
                     thrust_rtn_n: allocation.thrust_force_rtn_n,

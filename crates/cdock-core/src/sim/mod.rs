@@ -10,7 +10,7 @@ mod engine;
 pub mod horizon;
 mod record;
 
-pub use actuation::{Actuation, Allocated, AllocatorKind, AnyAllocator};
+pub use actuation::{Actuation, Allocated, AllocatorKind, AnyAllocator, FinalPotentials};
 pub use columns::{ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, RunColumn, columns_for};
 pub use engine::{Dynamics, HeldCommand, simulate};
 pub use record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
