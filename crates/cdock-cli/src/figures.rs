@@ -13,7 +13,9 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Once;
 
+use plotters::chart::MeshStyle;
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::ValueFormatter;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -294,6 +296,35 @@ fn log_tick(v: f64) -> String {
     }
 }
 
+fn lin_label(v: &f64) -> String {
+    lin_tick(*v)
+}
+
+fn log_label(v: &f64) -> String {
+    log_tick(*v)
+}
+
+/// The mesh of every chart: axis descriptions at `desc_size`, ticks at [`TICK`], linear x
+/// tick labels, linear or (`log_y`) logarithmic y tick labels. Callers add the
+/// descriptions and draw.
+fn styled_mesh<'a, 'b, DB, X, Y>(
+    chart: &'b mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    desc_size: u32,
+    log_y: bool,
+) -> MeshStyle<'a, 'b, X, Y, DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let mut mesh = chart.configure_mesh();
+    mesh.axis_desc_style((FONT, desc_size))
+        .label_style((FONT, TICK))
+        .x_label_formatter(&lin_label)
+        .y_label_formatter(if log_y { &log_label } else { &lin_label });
+    mesh
+}
+
 fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,
@@ -344,14 +375,9 @@ fn error<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) -> Draw
         .x_label_area_size(60)
         .y_label_area_size(100)
         .build_cartesian_2d(0.0..t_max * 1.03 / tu, (y_lo..y_hi).log_scale())?;
-    chart
-        .configure_mesh()
+    styled_mesh(&mut chart, LABEL, true)
         .x_desc(format!("time ({tl})"))
         .y_desc("distance to the docking point (m, log scale)")
-        .axis_desc_style((FONT, LABEL))
-        .label_style((FONT, TICK))
-        .x_label_formatter(&|v| lin_tick(*v))
-        .y_label_formatter(&|v| log_tick(*v))
         .draw()?;
     chart
         .draw_series(LineSeries::new(
@@ -462,14 +488,9 @@ fn trajectory<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) ->
             .x_label_area_size(TRAJ_X_LABELS)
             .y_label_area_size(TRAJ_Y_LABELS)
             .build_cartesian_2d(xr, yr)?;
-        chart
-            .configure_mesh()
+        styled_mesh(&mut chart, LABEL, false)
             .x_desc("along-track T (m)")
             .y_desc(ylabel)
-            .axis_desc_style((FONT, LABEL))
-            .label_style((FONT, TICK))
-            .x_label_formatter(&|v| lin_tick(*v))
-            .y_label_formatter(&|v| lin_tick(*v))
             .draw()?;
         let circle: Vec<(f64, f64)> = (0..=72)
             .map(|k| {
@@ -532,14 +553,9 @@ fn mass<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) -> DrawR
         .x_label_area_size(60)
         .y_label_area_size(90)
         .build_cartesian_2d(0.0..t_max * 1.03 / tu, y_lo..y_hi)?;
-    chart
-        .configure_mesh()
+    styled_mesh(&mut chart, LABEL, false)
         .x_desc(format!("time ({tl})"))
         .y_desc("chaser mass (kg)")
-        .axis_desc_style((FONT, LABEL))
-        .label_style((FONT, TICK))
-        .x_label_formatter(&|v| lin_tick(*v))
-        .y_label_formatter(&|v| lin_tick(*v))
         .draw()?;
     // The mass is piecewise constant: draw it as steps.
     let mut steps = Vec::with_capacity(2 * t.len());
@@ -625,13 +641,8 @@ fn acceleration<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) 
             .y_label_area_size(110)
             .build_cartesian_2d(0.0..t_max * 1.03 / tu, padded(ys, 0.1))?;
         let y_desc = format!("{axis} ({prefix}m/s²)");
-        let mut mesh = chart.configure_mesh();
-        mesh.y_desc(y_desc)
-            .axis_desc_style((FONT, TICK))
-            .label_style((FONT, TICK))
-            .x_label_formatter(&|v| lin_tick(*v))
-            .y_label_formatter(&|v| lin_tick(*v))
-            .y_labels(5);
+        let mut mesh = styled_mesh(&mut chart, TICK, false);
+        mesh.y_desc(y_desc).y_labels(5);
         if i == 2 {
             mesh.x_desc(format!("time ({tl})"));
         }
@@ -897,13 +908,8 @@ fn voltages<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) -> D
         .x_label_area_size(30)
         .y_label_area_size(100)
         .build_cartesian_2d(0.0..x_end, y.clone())?;
-    chart
-        .configure_mesh()
+    styled_mesh(&mut chart, TICK, false)
         .y_desc("potential (kV)")
-        .axis_desc_style((FONT, TICK))
-        .label_style((FONT, TICK))
-        .x_label_formatter(&|v| lin_tick(*v))
-        .y_label_formatter(&|v| lin_tick(*v))
         .y_labels(7)
         .draw()?;
     // V_c wide under V_t narrow: both stay visible where they are equal (near contact).
@@ -966,14 +972,9 @@ fn voltages<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) -> D
         .x_label_area_size(55)
         .y_label_area_size(100)
         .build_cartesian_2d(0.0..x_end, (floor..y_hi).log_scale())?;
-    chart
-        .configure_mesh()
+    styled_mesh(&mut chart, TICK, true)
         .x_desc(format!("time ({tl})"))
         .y_desc("|V_t - V_c| (V, log scale)")
-        .axis_desc_style((FONT, TICK))
-        .label_style((FONT, TICK))
-        .x_label_formatter(&|v| lin_tick(*v))
-        .y_label_formatter(&|v| log_tick(*v))
         .draw()?;
     let d_stroke = Stroke::Solid(PURPLE, 3);
     let mut keys = vec![
@@ -1085,12 +1086,8 @@ fn currents<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) -> D
             .x_label_area_size(if bottom { 55 } else { 28 })
             .y_label_area_size(85)
             .build_cartesian_2d(0.0..x_end, y.clone())?;
-        let mut mesh = chart.configure_mesh();
+        let mut mesh = styled_mesh(&mut chart, TICK, false);
         mesh.y_desc("current (mA)")
-            .axis_desc_style((FONT, TICK))
-            .label_style((FONT, TICK))
-            .x_label_formatter(&|v| lin_tick(*v))
-            .y_label_formatter(&|v| lin_tick(*v))
             .y_labels(4)
             .x_labels(if cols > 2 { 6 } else { 10 });
         if bottom {
@@ -1156,14 +1153,9 @@ fn currents<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) -> D
         .x_label_area_size(55)
         .y_label_area_size(85)
         .build_cartesian_2d(0.0..x_end, -0.04 * top..top)?;
-    chart
-        .configure_mesh()
+    styled_mesh(&mut chart, TICK, false)
         .x_desc(format!("time ({tl})"))
         .y_desc("current (mA)")
-        .axis_desc_style((FONT, TICK))
-        .label_style((FONT, TICK))
-        .x_label_formatter(&|v| lin_tick(*v))
-        .y_label_formatter(&|v| lin_tick(*v))
         .y_labels(4)
         .draw()?;
     let g_stroke = Stroke::Solid(GREEN, 2);
@@ -1242,13 +1234,8 @@ fn forces<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) -> Dra
             .x_label_area_size(28)
             .y_label_area_size(100)
             .build_cartesian_2d(0.0..x_end, padded(ys, 0.1))?;
-        chart
-            .configure_mesh()
+        styled_mesh(&mut chart, TICK, false)
             .y_desc(format!("{axis} ({prefix}N)"))
-            .axis_desc_style((FONT, TICK))
-            .label_style((FONT, TICK))
-            .x_label_formatter(&|v| lin_tick(*v))
-            .y_label_formatter(&|v| lin_tick(*v))
             .y_labels(5)
             .draw()?;
         line(
@@ -1281,14 +1268,9 @@ fn forces<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &RunData) -> Dra
         .x_label_area_size(55)
         .y_label_area_size(100)
         .build_cartesian_2d(0.0..x_end, -0.04 * top..top * 1.1)?;
-    chart
-        .configure_mesh()
+    styled_mesh(&mut chart, TICK, false)
         .x_desc(format!("time ({tl})"))
         .y_desc(format!("norm ({prefix}N)"))
-        .axis_desc_style((FONT, TICK))
-        .label_style((FONT, TICK))
-        .x_label_formatter(&|v| lin_tick(*v))
-        .y_label_formatter(&|v| lin_tick(*v))
         .y_labels(5)
         .draw()?;
     let sum_stroke = Stroke::Solid(BLACK, 1);
