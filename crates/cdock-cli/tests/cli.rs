@@ -3,27 +3,11 @@
 //! SIGKILL/SIGTERM, and the generated key reference in docs/scenario.md.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_cdock");
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn cdock(args: &[&str], cwd: &Path) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("CDOCK_TEST_DELAY_BEFORE_RENAME_MS")
-        .output()
-        .expect("the cdock binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+mod common;
+use common::{BIN, cdock, repo, text};
 
 fn summary(dir: &Path) -> serde_json::Value {
     let s = std::fs::read_to_string(dir.join("summary.json")).unwrap();

@@ -3,24 +3,12 @@
 //! `actuation` block of `summary.json`, and cleaned from a folder that an ideal run reuses.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_cdock");
+mod common;
+use common::{cdock, text};
+
 const ALLOCATION_FIGURES: [&str; 3] = ["voltages", "currents", "forces"];
 const BASIC_FIGURES: [&str; 4] = ["trajectory", "error", "mass", "acceleration"];
-
-fn cdock(args: &[&str], cwd: &Path) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(cwd)
-        .env_remove("CDOCK_TEST_DELAY_BEFORE_RENAME_MS")
-        .output()
-        .expect("the cdock binary runs")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
 
 /// Runs `body` as `NAME.toml` in `dir` into `dir/NAME` with `--plot`; returns the folder.
 fn run_plotted(dir: &Path, name: &str, body: &str) -> std::path::PathBuf {
