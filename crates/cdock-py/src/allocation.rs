@@ -76,7 +76,7 @@ pub fn allocator_of(scenario: Option<&PyScenario>) -> BindResult<AnyAllocator> {
             }
         }
     };
-    Ok(AnyAllocator::try_new(allocated.kind, allocated.config)?)
+    Ok(allocated.allocator()?)
 }
 
 /// The result of :meth:`Allocator.allocate` (read-only). For one demand the fields are

@@ -70,10 +70,18 @@ impl Allocated {
     /// layout).
     ///
     /// # Errors
+    /// As [`Allocated::allocator`].
+    pub fn validate(&self) -> Result<(), AllocationError> {
+        self.allocator().map(|_| ())
+    }
+
+    /// The allocator of [`Allocated::kind`], after the checks of [`Allocated::validate`].
+    ///
+    /// # Errors
     /// [`AllocationError::BadParameter`] naming the value (`final distance`,
     /// `safe potential difference`, `arcing limit`, `environment current I_env`), or the
     /// allocator's own configuration error.
-    pub fn validate(&self) -> Result<(), AllocationError> {
+    pub fn allocator(&self) -> Result<AnyAllocator, AllocationError> {
         let non_negative = |x: f64| x >= 0.0;
         check_param(
             "final distance",
@@ -103,7 +111,7 @@ impl Allocated {
             "finite",
             |_| true,
         )?;
-        AnyAllocator::try_new(self.kind, self.config).map(|_| ())
+        AnyAllocator::try_new(self.kind, self.config)
     }
 }
 

@@ -4,7 +4,7 @@ use alloc::vec::Vec;
 
 use nalgebra::{SVector, Vector3, Vector6};
 
-use super::actuation::{Actuation, AnyAllocator, FinalPotentials};
+use super::actuation::{Actuation, FinalPotentials};
 use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 use super::{STATE_DIM, SimConfig, SimError};
 use crate::Error;
@@ -183,10 +183,7 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
     dynamics.chaser.set_mass_kg(mass)?;
     let mut allocator = match &config.actuation {
         Actuation::Ideal => None,
-        Actuation::Allocated(a) => {
-            a.validate()?;
-            Some(AnyAllocator::try_new(a.kind, a.config)?)
-        }
+        Actuation::Allocated(a) => Some(a.allocator()?),
     };
 
     let mut y = State::zeros();
