@@ -4,6 +4,10 @@
 //! from zero to beyond the actuators' reach. Each measurement allocates the whole set;
 //! criterion reports the time per allocation (throughput in elements).
 //!
+//! The active-set allocator is measured cold (its warm start forgotten before every call)
+//! over the set and on the set's median and slowest demand, and warm along the first hour
+//! of the hybrid docking (the demands the simulation hands it, in order).
+//!
 //! `cargo bench -p cdock-core --features clarabel --bench allocation`
 
 use std::hint::black_box;
@@ -13,6 +17,10 @@ use cdock_core::allocation::{
     ThrusterLayout,
 };
 use cdock_core::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
+use cdock_core::demo::demo;
+use cdock_core::orbit::Mee;
+use cdock_core::orbit::frames::rtn_axes;
+use cdock_core::sim::{Actuation, simulate};
 use cdock_core::thruster::{ChargeGun, Electrospray, GunKind};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::Vector3;
@@ -77,8 +85,93 @@ fn bench_one(c: &mut Criterion, name: &str, allocator: &mut dyn Allocator, deman
     group.finish();
 }
 
+/// The hybrid demo's allocator configuration and the demands of its first hour, in order
+/// (chaser RTN), rebuilt from its records at every control step.
+fn hybrid_demands() -> (AllocatorConfig, Vec<Demand>) {
+    let mut d = demo().expect("demo").allocated(20e3).expect("hybrid demo");
+    d.config.duration_s = 3_600.0;
+    d.config.record_every = 1;
+    let run = simulate(&d.config, &mut d.controller(false).expect("controller")).expect("run");
+    let Actuation::Allocated(a) = d.config.actuation else {
+        unreachable!("the hybrid demo allocates")
+    };
+    let mee = |x: &[f64; 6]| Mee::try_new(x[0], x[1], x[2], x[3], x[4], x[5]).expect("MEE");
+    let demands = run
+        .records
+        .iter()
+        .filter(|r| r.t_s.fract() == 0.0)
+        .map(|r| {
+            let ts = mee(&r.target_mee)
+                .to_cartesian(d.config.mu_m3_s2)
+                .expect("target");
+            let cs = mee(&r.chaser_mee)
+                .to_cartesian(d.config.mu_m3_s2)
+                .expect("chaser");
+            let axes = rtn_axes(&cs).expect("axes");
+            let mut demand = Demand::new(
+                Vector3::from(r.demand_rtn_mps2) * r.mass_kg,
+                axes.tr_mul(&(ts.r_m - cs.r_m)),
+            );
+            demand.environment_current_a = a.environment_current_a;
+            demand
+        })
+        .collect();
+    (a.config, demands)
+}
+
+/// The cold allocation of one demand (the warm start forgotten first).
+fn cold(allocator: &mut ActiveSetAllocator, demand: &Demand) {
+    allocator.reset_warm_start();
+    let _ = black_box(allocator.allocate(black_box(demand)));
+}
+
+/// The active-set allocator cold over a set, and on its median and slowest demand (picked
+/// by a timing pass; the pick may change between runs, the measurement is criterion's).
+fn bench_cold(
+    c: &mut Criterion,
+    set: &str,
+    allocator: &mut ActiveSetAllocator,
+    demands: &[Demand],
+) {
+    let mut group = c.benchmark_group("allocation");
+    group.throughput(Throughput::Elements(demands.len() as u64));
+    group.bench_function(format!("active_set_cold/{set}"), |b| {
+        b.iter(|| demands.iter().for_each(|d| cold(allocator, d)));
+    });
+    let mut timed: Vec<(std::time::Duration, usize)> = demands
+        .iter()
+        .enumerate()
+        .map(|(k, d)| {
+            let start = std::time::Instant::now();
+            for _ in 0..50 {
+                cold(allocator, d);
+            }
+            (start.elapsed(), k)
+        })
+        .collect();
+    timed.sort();
+    group.throughput(Throughput::Elements(1));
+    for (name, pick) in [("median", timed.len() / 2), ("slowest", timed.len() - 1)] {
+        let demand = demands[timed[pick].1];
+        group.bench_function(format!("active_set_cold/{set}_{name}_demand"), |b| {
+            b.iter(|| cold(allocator, &demand));
+        });
+    }
+    group.finish();
+}
+
 fn allocation(c: &mut Criterion) {
     let config = demo_config();
+    let (hybrid, trajectory) = hybrid_demands();
+    {
+        let mut warm = ActiveSetAllocator::try_new(hybrid).expect("active-set allocator");
+        bench_one(
+            c,
+            "active_set_warm/hybrid_first_hour",
+            &mut warm,
+            &trajectory,
+        );
+    }
     let mut active_set = ActiveSetAllocator::try_new(config).expect("active-set allocator");
     let mut clarabel = ClarabelAllocator::try_new(config).expect("clarabel allocator");
     let mut simplified = SimplifiedAllocator::try_new(config).expect("simplified allocator");
@@ -86,7 +179,7 @@ fn allocation(c: &mut Criterion) {
     // cannot be met and take the least-residual path).
     for (set, fraction) in [("reachable", 0.3), ("mixed", 1.2)] {
         let demands = demands(fraction);
-        bench_one(c, &format!("active_set/{set}"), &mut active_set, &demands);
+        bench_cold(c, set, &mut active_set, &demands);
         bench_one(
             c,
             &format!("simplified_eq71/{set}"),

@@ -31,25 +31,16 @@
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
+use super::bound::{Cut, CutKind};
 use super::dense::At;
+use super::hot_start::WorkingSet;
 use super::problem::{NX, Setup, VcProblem};
-use super::search::{at_potential, search};
+use super::qp::{Dual, NV, Qp};
+use super::search::{
+    Candidate, Certificate, LEAST_RESIDUAL_WEIGHT, Solve, at_potential, search, warm,
+};
 use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
 
-/// Most QP variables: the currents and the Coulomb force.
-const NV: usize = NX + 1;
-/// Most equality constraints: three force rows and the charge balance.
-const ME: usize = 4;
-/// Most inequality constraints: lower bounds, groups, two Coulomb bounds.
-const MI: usize = NV + super::problem::MAX_GROUPS + 2;
-/// Active-set slots: at most `NV` active constraints and the one being added.
-const NA: usize = NV + 1;
-/// Marks an inequality whose normal is stored densely.
-const DENSE: usize = usize::MAX;
-
-/// Weight of the current objective against the squared force residual when the force
-/// cannot be met (scaled units).
-const LEAST_RESIDUAL_WEIGHT: f64 = 1e-8;
 /// Proximal weight `rho` of the LP iterations (scaled units).
 const PROXIMAL_WEIGHT: f64 = 1e-3;
 /// Most proximal iterations of the LP.
@@ -57,494 +48,9 @@ const MAX_PROXIMAL_ITERATIONS: usize = 50;
 /// Proximal iterations stop when no scaled current moves by more than this (the last,
 /// unit-weight step then removes what is left).
 const PROXIMAL_TOLERANCE: f64 = 1e-10;
-/// A constraint is violated below this slack (scaled units, unit-length rows).
-const FEASIBILITY_TOLERANCE: f64 = 1e-11;
-/// A new constraint normal is linearly dependent on the active ones when its component
-/// outside their span is below this fraction of its size.
-const DEPENDENCE_TOLERANCE: f64 = 1e-12;
-/// A row shorter than this is treated as zero.
-const ZERO_ROW: f64 = 1e-14;
-
-const SOLVER: &str = "active-set";
-
-/// Which constraint occupies an active-set slot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Active {
-    Equality(usize),
-    Inequality(usize),
-}
-
-impl Default for Active {
-    fn default() -> Self {
-        Self::Equality(0)
-    }
-}
-
-/// A dense strictly convex QP `min 1/2 x^T H x + g^T x` subject to `E^T x = e` and
-/// `C^T x >= c` (columns of `E`, `C` are the constraint normals), with the
-/// Goldfarb-Idnani workspace.
-#[derive(Debug, Clone)]
-struct Qp {
-    n: usize,
-    me: usize,
-    mi: usize,
-    h: SMatrix<f64, NV, NV>,
-    g: SVector<f64, NV>,
-    eq: SMatrix<f64, NV, ME>,
-    eq_rhs: SVector<f64, ME>,
-    ineq: SMatrix<f64, NV, MI>,
-    ineq_rhs: SVector<f64, MI>,
-    /// For a bound `x_k >= rhs`, `k` (its normal is the unit vector, not stored in
-    /// `ineq`); `DENSE` otherwise.
-    ineq_unit: SVector<usize, MI>,
-    // Workspace.
-    x: SVector<f64, NV>,
-    l: SMatrix<f64, NV, NV>,
-    j: SMatrix<f64, NV, NV>,
-    r: SMatrix<f64, NV, NV>,
-    d: SVector<f64, NV>,
-    z: SVector<f64, NV>,
-    dual_step: SVector<f64, NV>,
-    u: SVector<f64, NA>,
-    active: SVector<Active, NA>,
-    is_active: SVector<bool, MI>,
-    slack: SVector<f64, MI>,
-    r_norm: f64,
-}
-
-impl Qp {
-    fn new() -> Self {
-        Self {
-            n: 0,
-            me: 0,
-            mi: 0,
-            h: SMatrix::zeros(),
-            g: SVector::zeros(),
-            eq: SMatrix::zeros(),
-            eq_rhs: SVector::zeros(),
-            ineq: SMatrix::zeros(),
-            ineq_rhs: SVector::zeros(),
-            ineq_unit: SVector::repeat(DENSE),
-            x: SVector::zeros(),
-            l: SMatrix::zeros(),
-            j: SMatrix::zeros(),
-            r: SMatrix::zeros(),
-            d: SVector::zeros(),
-            z: SVector::zeros(),
-            dual_step: SVector::zeros(),
-            u: SVector::zeros(),
-            active: SVector::repeat(Active::Equality(0)),
-            is_active: SVector::repeat(false),
-            slack: SVector::zeros(),
-            r_norm: 1.0,
-        }
-    }
-
-    /// Clears the problem for `n` variables (constraint columns are overwritten whole
-    /// when pushed; only the used block of `H` needs clearing).
-    fn reset(&mut self, n: usize) {
-        self.n = n;
-        self.me = 0;
-        self.mi = 0;
-        self.h.view_mut((0, 0), (n, n)).fill(0.0);
-        self.g.fill(0.0);
-    }
-
-    /// Adds `row^T x = rhs` (normalised). `Ok(false)`: a zero row with non-zero `rhs`,
-    /// i.e. an inconsistent constraint.
-    fn push_eq(&mut self, row: &SVector<f64, NV>, rhs: f64) -> bool {
-        let norm = row.norm();
-        if norm <= ZERO_ROW {
-            return rhs.abs() <= FEASIBILITY_TOLERANCE;
-        }
-        if self.me < ME {
-            self.eq.set_column(self.me, &(row / norm));
-            self.eq_rhs.put(self.me, 0, rhs / norm);
-            self.me += 1;
-        }
-        true
-    }
-
-    /// Adds `row^T x >= rhs` (normalised). `Ok(false)`: a zero row that can never hold.
-    fn push_ineq(&mut self, row: &SVector<f64, NV>, rhs: f64) -> bool {
-        let norm = row.norm();
-        if norm <= ZERO_ROW {
-            return rhs <= FEASIBILITY_TOLERANCE;
-        }
-        if self.mi < MI {
-            self.ineq.set_column(self.mi, &(row / norm));
-            self.ineq_rhs.put(self.mi, 0, rhs / norm);
-            self.ineq_unit.put(self.mi, 0, DENSE);
-            self.mi += 1;
-        }
-        true
-    }
-
-    /// Adds the lower bound `x_k >= lo`.
-    fn push_lower(&mut self, k: usize, lo: f64) {
-        if self.mi < MI {
-            self.ineq_rhs.put(self.mi, 0, lo);
-            self.ineq_unit.put(self.mi, 0, k);
-            self.mi += 1;
-        }
-    }
-
-    /// `a_i^T v` for inequality `i`.
-    fn ineq_dot(&self, i: usize, v: &SVector<f64, NV>) -> f64 {
-        match self.ineq_unit.at(i, 0) {
-            DENSE => self.ineq.view((0, i), (self.n, 1)).dot(&v.rows(0, self.n)),
-            k => v[k],
-        }
-    }
-
-    /// Solves the QP. `Ok(true)`: optimal, the solution in `self.x`; `Ok(false)`:
-    /// infeasible.
-    ///
-    /// # Errors
-    /// [`AllocationError::Solver`] when the Hessian is not positive definite or the
-    /// iteration limit is reached.
-    fn solve(&mut self) -> Result<bool, AllocationError> {
-        let n = self.n;
-        self.factor()?;
-        // x = -H^-1 g, the unconstrained minimum.
-        for i in 0..n {
-            let mut s = -self.g.at(i, 0);
-            for k in 0..i {
-                s -= self.l.at(i, k) * self.x.at(k, 0);
-            }
-            self.x.put(i, 0, s / self.l.at(i, i));
-        }
-        for i in (0..n).rev() {
-            let mut s = self.x.at(i, 0);
-            for k in i + 1..n {
-                s -= self.l.at(k, i) * self.x.at(k, 0);
-            }
-            self.x.put(i, 0, s / self.l.at(i, i));
-        }
-        for i in n..NV {
-            self.x.put(i, 0, 0.0);
-        }
-        self.u.fill(0.0);
-        self.is_active.fill(false);
-        self.r_norm = 1.0;
-        let mut iq = 0;
-
-        // Equalities: full steps, never dropped.
-        for i in 0..self.me {
-            let normal: SVector<f64, NV> = self.eq.column(i).into();
-            let violation = self.eq_rhs.at(i, 0) - normal.dot(&self.x);
-            self.step_direction(&normal, iq);
-            if self.dependent(iq) {
-                // In the span of the active equalities: redundant or inconsistent.
-                if violation.abs() > FEASIBILITY_TOLERANCE {
-                    return Ok(false);
-                }
-                continue;
-            }
-            let t = violation / self.z.dot(&normal);
-            self.x += self.z * t;
-            for k in 0..iq {
-                self.u
-                    .put(k, 0, self.u.at(k, 0) - (t * self.dual_step.at(k, 0)));
-            }
-            self.u.put(iq, 0, t);
-            self.active.put(iq, 0, Active::Equality(i));
-            self.add_constraint(&mut iq);
-        }
-        let n_eq = iq;
-
-        let max_iterations = 20 * (n + self.mi + 1);
-        let mut iterations = 0;
-        loop {
-            iterations += 1;
-            if iterations > max_iterations {
-                return Err(AllocationError::Solver {
-                    solver: SOLVER,
-                    reason: "iteration limit reached",
-                });
-            }
-            // Step 1: the most violated inequality.
-            let mut worst: Option<(usize, f64)> = None;
-            for i in 0..self.mi {
-                let s = self.ineq_dot(i, &self.x) - self.ineq_rhs.at(i, 0);
-                self.slack.put(i, 0, s);
-                if !self.is_active.at(i, 0)
-                    && s < -FEASIBILITY_TOLERANCE
-                    && worst.is_none_or(|(_, w)| s < w)
-                {
-                    worst = Some((i, s));
-                }
-            }
-            let Some((p, _)) = worst else {
-                return Ok(true);
-            };
-            let unit = self.ineq_unit.at(p, 0);
-            let normal: SVector<f64, NV> = if unit == DENSE {
-                self.ineq.column(p).into()
-            } else {
-                SVector::zeros()
-            };
-            self.u.put(iq, 0, 0.0);
-            // Step 2: move until p is satisfied, dropping constraints that block.
-            loop {
-                if unit == DENSE {
-                    self.step_direction(&normal, iq);
-                } else {
-                    self.step_direction_unit(unit, iq);
-                }
-                // Partial (dual) step: the first active inequality whose multiplier
-                // reaches zero.
-                let mut t1 = f64::INFINITY;
-                let mut drop: Option<usize> = None;
-                for k in n_eq..iq {
-                    if self.dual_step.at(k, 0) > 0.0 {
-                        let t = self.u.at(k, 0) / self.dual_step.at(k, 0);
-                        if t < t1 {
-                            t1 = t;
-                            drop = Some(k);
-                        }
-                    }
-                }
-                // Full (primal) step.
-                let t2 = if self.dependent(iq) {
-                    f64::INFINITY
-                } else {
-                    -self.slack.at(p, 0) / self.ineq_dot(p, &self.z)
-                };
-                let t = t1.min(t2);
-                if t == f64::INFINITY {
-                    return Ok(false);
-                }
-                if t2 < f64::INFINITY {
-                    self.x += self.z * t;
-                }
-                for k in 0..iq {
-                    self.u
-                        .put(k, 0, self.u.at(k, 0) - (t * self.dual_step.at(k, 0)));
-                }
-                self.u.put(iq, 0, self.u.at(iq, 0) + (t));
-                if t2 <= t1 {
-                    self.active.put(iq, 0, Active::Inequality(p));
-                    self.is_active.put(p, 0, true);
-                    self.add_constraint(&mut iq);
-                    break;
-                }
-                if let Some(k) = drop {
-                    self.drop_constraint(k, &mut iq);
-                }
-                self.slack
-                    .put(p, 0, self.ineq_dot(p, &self.x) - self.ineq_rhs.at(p, 0));
-            }
-        }
-    }
-
-    /// Cholesky factor `H = L L^T` and `J = L^-T`.
-    fn factor(&mut self) -> Result<(), AllocationError> {
-        let n = self.n;
-        // Only the leading n x n blocks are read; L's upper part never.
-        self.j.view_mut((0, 0), (n, n)).fill(0.0);
-        let diagonal = (0..n).all(|i| (0..i).all(|k| self.h.at(i, k) == 0.0));
-        if diagonal {
-            self.l.view_mut((0, 0), (n, n)).fill(0.0);
-            for i in 0..n {
-                let h = self.h.at(i, i);
-                if !(h > 0.0) {
-                    return Err(AllocationError::Solver {
-                        solver: SOLVER,
-                        reason: "the Hessian is not positive definite",
-                    });
-                }
-                self.l.put(i, i, crate::math::sqrt(h));
-                self.j.put(i, i, 1.0 / self.l.at(i, i));
-            }
-            return Ok(());
-        }
-        for i in 0..n {
-            for k in 0..=i {
-                let mut s = self.h.at(i, k);
-                for m in 0..k {
-                    s -= self.l.at(i, m) * self.l.at(k, m);
-                }
-                if i == k {
-                    if !(s > 0.0) {
-                        return Err(AllocationError::Solver {
-                            solver: SOLVER,
-                            reason: "the Hessian is not positive definite",
-                        });
-                    }
-                    self.l.put(i, i, crate::math::sqrt(s));
-                } else {
-                    self.l.put(i, k, s / self.l.at(k, k));
-                }
-            }
-        }
-        // Column i of J solves L^T z = e_i (upper triangular).
-        for i in 0..n {
-            for k in (0..=i).rev() {
-                let mut s = if k == i { 1.0 } else { 0.0 };
-                for m in k + 1..=i {
-                    s -= self.l.at(m, k) * self.j.at(m, i);
-                }
-                self.j.put(k, i, s / self.l.at(k, k));
-            }
-        }
-        Ok(())
-    }
-
-    /// `d = J^T n`, primal step `z = J_2 d_2`, dual step `r = R^-1 d_1` for `iq` active.
-    fn step_direction(&mut self, normal: &SVector<f64, NV>, iq: usize) {
-        let n = self.n;
-        for i in 0..n {
-            let mut s = 0.0;
-            for k in 0..n {
-                s += self.j.at(k, i) * normal.at(k, 0);
-            }
-            self.d.put(i, 0, s);
-        }
-        self.steps_from_d(iq);
-    }
-
-    /// [`Qp::step_direction`] for the unit normal `e_k`: `d` is row `k` of `J`.
-    fn step_direction_unit(&mut self, k: usize, iq: usize) {
-        for i in 0..self.n {
-            self.d.put(i, 0, self.j.at(k, i));
-        }
-        self.steps_from_d(iq);
-    }
-
-    /// `z` and `r` from `d`.
-    fn steps_from_d(&mut self, iq: usize) {
-        let n = self.n;
-        for i in 0..n {
-            let mut s = 0.0;
-            for k in iq..n {
-                s += self.j.at(i, k) * self.d.at(k, 0);
-            }
-            self.z.put(i, 0, s);
-        }
-        for i in (0..iq).rev() {
-            let mut s = self.d.at(i, 0);
-            for k in i + 1..iq {
-                s -= self.r.at(i, k) * self.dual_step.at(k, 0);
-            }
-            self.dual_step.put(i, 0, s / self.r.at(i, i));
-        }
-    }
-
-    /// Whether the last normal passed to [`Qp::step_direction`] lies in the span of the
-    /// `iq` active normals.
-    fn dependent(&self, iq: usize) -> bool {
-        let n = self.n;
-        let mut outside = 0.0;
-        let mut total = 0.0;
-        for k in 0..n {
-            let dk = self.d.at(k, 0) * self.d.at(k, 0);
-            total += dk;
-            if k >= iq {
-                outside += dk;
-            }
-        }
-        crate::math::sqrt(outside)
-            <= DEPENDENCE_TOLERANCE * self.r_norm.max(crate::math::sqrt(total))
-    }
-
-    /// Adds the constraint whose `d` was last computed: Givens rotations zero `d` below
-    /// position `iq`, and `d_1` becomes column `iq` of `R`.
-    fn add_constraint(&mut self, iq: &mut usize) {
-        let n = self.n;
-        for jj in (*iq + 1..n).rev() {
-            let (cc, ss) = (self.d.at(jj - 1, 0), self.d.at(jj, 0));
-            let h = crate::math::sqrt(cc * cc + ss * ss);
-            if h == 0.0 {
-                continue;
-            }
-            self.d.put(jj, 0, 0.0);
-            let (mut cc, mut ss) = (cc / h, ss / h);
-            if cc < 0.0 {
-                cc = -cc;
-                ss = -ss;
-                self.d.put(jj - 1, 0, -h);
-            } else {
-                self.d.put(jj - 1, 0, h);
-            }
-            let xny = ss / (1.0 + cc);
-            for k in 0..n {
-                let t1 = self.j.at(k, jj - 1);
-                let t2 = self.j.at(k, jj);
-                let new = t1 * cc + t2 * ss;
-                self.j.put(k, jj - 1, new);
-                self.j.put(k, jj, xny * (t1 + new) - t2);
-            }
-        }
-        for i in 0..n {
-            self.r
-                .put(i, *iq, if i <= *iq { self.d.at(i, 0) } else { 0.0 });
-        }
-        self.r_norm = self.r_norm.max(self.d.at(*iq, 0).abs());
-        *iq += 1;
-    }
-
-    /// Drops the active constraint in slot `slot` (an inequality) and restores the
-    /// triangular `R` with Givens rotations, applied to `J` as well.
-    fn drop_constraint(&mut self, slot: usize, iq: &mut usize) {
-        let n = self.n;
-        if let Active::Inequality(i) = self.active.at(slot, 0) {
-            self.is_active.put(i, 0, false);
-        }
-        // Shift the later slots (and the pending multiplier at iq) down by one.
-        for i in slot..*iq {
-            self.active.put(i, 0, self.active.at(i + 1, 0));
-            self.u.put(i, 0, self.u.at(i + 1, 0));
-            for k in 0..n {
-                self.r.put(
-                    k,
-                    i,
-                    if i + 1 < *iq {
-                        self.r.at(k, i + 1)
-                    } else {
-                        0.0
-                    },
-                );
-            }
-        }
-        self.u.put(*iq, 0, 0.0);
-        *iq -= 1;
-        for jj in slot..*iq {
-            let (cc, ss) = (self.r.at(jj, jj), self.r.at(jj + 1, jj));
-            let h = crate::math::sqrt(cc * cc + ss * ss);
-            if h == 0.0 {
-                continue;
-            }
-            let (mut cc, mut ss) = (cc / h, ss / h);
-            self.r.put(jj + 1, jj, 0.0);
-            if cc < 0.0 {
-                self.r.put(jj, jj, -h);
-                cc = -cc;
-                ss = -ss;
-            } else {
-                self.r.put(jj, jj, h);
-            }
-            let xny = ss / (1.0 + cc);
-            for k in jj + 1..*iq {
-                let t1 = self.r.at(jj, k);
-                let t2 = self.r.at(jj + 1, k);
-                let new = t1 * cc + t2 * ss;
-                self.r.put(jj, k, new);
-                self.r.put(jj + 1, k, xny * (t1 + new) - t2);
-            }
-            for k in 0..n {
-                let t1 = self.j.at(k, jj);
-                let t2 = self.j.at(k, jj + 1);
-                let new = t1 * cc + t2 * ss;
-                self.j.put(k, jj, new);
-                self.j.put(k, jj + 1, xny * (new + t1) - t2);
-            }
-        }
-    }
-}
 
 /// Two unit vectors completing `u` to an orthonormal basis.
-fn normal_basis(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+pub(super) fn normal_basis(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     let seed = if u.x.abs() < 0.9 {
         Vector3::x()
     } else {
@@ -563,11 +69,15 @@ fn projected_row(p: &VcProblem, axis: &Vector3<f64>) -> SVector<f64, NV> {
     row
 }
 
-/// The no_std allocator: shared `V_c` search, Goldfarb-Idnani QP at fixed `V_c`.
+/// The no_std allocator: the certified `V_c` search of [`super::search`] (warm-started
+/// from the previous call's certificate), Goldfarb-Idnani QP at fixed `V_c`.
 #[derive(Debug, Clone)]
 pub struct ActiveSetAllocator {
     config: AllocatorConfig,
     qp: Qp,
+    certificate: Certificate,
+    /// The working set of the last solve that met the force (hot start).
+    hot: Option<WorkingSet>,
 }
 
 impl ActiveSetAllocator {
@@ -580,27 +90,82 @@ impl ActiveSetAllocator {
         Ok(Self {
             config,
             qp: Qp::new(),
+            certificate: Certificate::default(),
+            hot: None,
         })
     }
 
-    /// The allocation at fixed `V_c`: `None` where the charge cannot be balanced.
+    /// Forgets what the previous calls proved: the next [`Allocator::allocate`] runs the
+    /// cold search. (A warm call returns the cold call's optimum to the solver tolerance;
+    /// this exists to compare the two.)
+    pub fn reset_warm_start(&mut self) {
+        self.certificate.invalidate();
+        self.hot = None;
+    }
+
+    /// The candidate at fixed `V_c`, with its multipliers.
     fn solve_at(
         qp: &mut Qp,
+        hot: &mut Option<WorkingSet>,
         setup: &Setup<'_>,
-        vc: f64,
-    ) -> Result<Option<Allocation>, AllocationError> {
-        let p = VcProblem::new(setup, vc)?;
-        if !p.charge_feasible {
-            return Ok(None);
-        }
-        let (x, coulomb, met) = match meet_force(qp, &p)? {
-            Some((x, coulomb)) => (x, coulomb, true),
-            None => match least_residual(qp, &p)? {
-                Some((x, coulomb)) => (x, coulomb, false),
-                None => return Ok(None),
-            },
+        p: &VcProblem,
+    ) -> Result<Option<Candidate>, AllocationError> {
+        let value_of = |x: &SVector<f64, NX>| {
+            (0..p.n)
+                .map(|k| {
+                    let xk = x.at(k, 0);
+                    0.5 * p.hess.at(k, 0) * xk * xk + p.lin.at(k, 0) * xk
+                })
+                .sum::<f64>()
         };
-        p.allocation(setup, &x, coulomb, met).map(Some)
+        if let Some((x, coulomb, cut)) = hot.as_ref().and_then(|ws| ws.solve(p)) {
+            return Ok(Some(Candidate {
+                allocation: p.allocation(setup, &x, coulomb, true)?,
+                met: true,
+                value: value_of(&x),
+                cut: Some(cut),
+            }));
+        }
+        if let Some((x, coulomb)) = meet_force(qp, p)? {
+            *hot = Some(WorkingSet::of(p, &x, coulomb));
+            let (lambda, nu) = qp.multipliers();
+            return Ok(Some(Candidate {
+                allocation: p.allocation(setup, &x, coulomb, true)?,
+                met: true,
+                value: value_of(&x),
+                cut: Some(Cut {
+                    lambda,
+                    nu,
+                    kind: CutKind::Meet,
+                }),
+            }));
+        }
+        let Some((x, coulomb, cut)) = least_residual(qp, p)? else {
+            return Ok(None);
+        };
+        let n = p.n;
+        let residual = p.force - p.thrust.columns(0, n) * x.rows(0, n) - p.u * coulomb;
+        let cost: f64 = (0..n)
+            .map(|k| {
+                let (h, l) = if p.hess.at(k, 0) > 0.0 {
+                    (p.hess.at(k, 0), 0.0)
+                } else {
+                    (1.0, p.lin.at(k, 0))
+                };
+                0.5 * h * x.at(k, 0) * x.at(k, 0) + l * x.at(k, 0)
+            })
+            .sum();
+        let free_coulomb = if p.coulomb_fixed() {
+            0.0
+        } else {
+            0.5 * coulomb * coulomb
+        };
+        Ok(Some(Candidate {
+            allocation: p.allocation(setup, &x, coulomb, false)?,
+            met: false,
+            value: 0.5 * residual.norm_squared() + LEAST_RESIDUAL_WEIGHT * (cost + free_coulomb),
+            cut: Some(cut),
+        }))
     }
 }
 
@@ -608,15 +173,21 @@ impl Allocator for ActiveSetAllocator {
     fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
         let config = self.config;
         let setup = Setup::new(&config, demand)?;
-        let qp = &mut self.qp;
-        search(&setup, |vc| Self::solve_at(qp, &setup, vc))
+        let (qp, hot) = (&mut self.qp, &mut self.hot);
+        let solve: &mut Solve<'_> = &mut |p: &VcProblem| Self::solve_at(qp, hot, &setup, p);
+        if let Some(allocation) = warm(&setup, solve, &mut self.certificate)? {
+            return Ok(allocation);
+        }
+        search(&setup, solve, &mut self.certificate)
     }
 
     fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
         let config = self.config;
         let setup = Setup::new(&config, demand)?;
-        let qp = &mut self.qp;
-        at_potential(&setup, vc, |v| Self::solve_at(qp, &setup, v))
+        let (qp, hot) = (&mut self.qp, &mut self.hot);
+        at_potential(&setup, vc, &mut |p: &VcProblem| {
+            Self::solve_at(qp, hot, &setup, p)
+        })
     }
 
     fn config(&self) -> &AllocatorConfig {
@@ -699,24 +270,27 @@ fn solve_meet(
             .iter()
             .zip(target.iter())
         {
-            consistent &= qp.push_eq(&projected_row(p, axis), *f);
+            consistent &= qp.push_eq(&projected_row(p, axis), *f, Dual::Force(*axis));
         }
     } else {
         let (e1, e2) = normal_basis(&u);
-        consistent &= qp.push_eq(&projected_row(p, &e1), p.force.dot(&e1));
-        consistent &= qp.push_eq(&projected_row(p, &e2), p.force.dot(&e2));
+        consistent &= qp.push_eq(&projected_row(p, &e1), p.force.dot(&e1), Dual::Force(e1));
+        consistent &= qp.push_eq(&projected_row(p, &e2), p.force.dot(&e2), Dual::Force(e2));
         let along_u = projected_row(p, &u);
         let f_u = p.force.dot(&u);
         // f_lo <= F_u - u^T T x <= f_hi
-        consistent &= qp.push_ineq(&along_u, f_u - p.coulomb_hi);
-        consistent &= qp.push_ineq(&(-along_u), p.coulomb_lo - f_u);
+        consistent &= qp.push_ineq(&along_u, f_u - p.coulomb_hi, Dual::Force(u));
+        consistent &= qp.push_ineq(&(-along_u), p.coulomb_lo - f_u, Dual::Force(-u));
     }
     push_charge_and_bounds(qp, p);
     Ok(consistent && qp.solve()?)
 }
 
 /// Step 2 of the module docs: the least force residual, then the least current.
-fn least_residual(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, AllocationError> {
+fn least_residual(
+    qp: &mut Qp,
+    p: &VcProblem,
+) -> Result<Option<(SVector<f64, NX>, f64, Cut)>, AllocationError> {
     let n = p.n;
     let free_coulomb = !p.coulomb_fixed();
     let nv = if free_coulomb { n + 1 } else { n };
@@ -748,7 +322,7 @@ fn least_residual(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, Allocatio
         qp.push_lower(n, p.coulomb_lo);
         let mut row = SVector::<f64, NV>::zeros();
         row.put(n, 0, -1.0);
-        qp.push_ineq(&row, -p.coulomb_hi);
+        qp.push_ineq(&row, -p.coulomb_hi, Dual::None);
     }
     push_charge_and_bounds(qp, p);
     if !qp.solve()? {
@@ -760,8 +334,15 @@ fn least_residual(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, Allocatio
     } else {
         p.coulomb_lo
     };
+    // The multipliers: lambda = r (the residual, which the dualised r = F - T x - u f_c
+    // makes the force rows' multiplier), nu from the charge row.
+    let cut = Cut {
+        lambda: p.force - p.thrust.columns(0, n) * x.rows(0, n) - p.u * coulomb,
+        nu: qp.multipliers().1,
+        kind: CutKind::Residual,
+    };
     p.polish(&mut x, &mut coulomb, false);
-    Ok(Some((x, coulomb)))
+    Ok(Some((x, coulomb, cut)))
 }
 
 /// The charge balance, `x >= 0` and the group limits, for the current variables.
@@ -771,7 +352,7 @@ fn push_charge_and_bounds(qp: &mut Qp, p: &VcProblem) {
     for k in 0..n {
         charge.put(k, 0, p.charge.at(k, 0));
     }
-    qp.push_eq(&charge, p.charge_target);
+    qp.push_eq(&charge, p.charge_target, Dual::Charge);
     for k in 0..n {
         qp.push_lower(k, 0.0);
     }
@@ -781,42 +362,207 @@ fn push_charge_and_bounds(qp: &mut Qp, p: &VcProblem) {
         if let Some(second) = g.second {
             row.put(second, 0, -1.0);
         }
-        qp.push_ineq(&row, -1.0);
+        qp.push_ineq(&row, -1.0, Dual::None);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::allocation::ThrusterLayout;
+    use crate::allocation::bound::{Target, lower_bound};
+    use crate::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
+    use crate::thruster::{ChargeGun, Electrospray, GunKind};
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
-    /// min 1/2 |x|^2 - x_1 - x_2 s.t. x_1 + x_2 = 1, x_1 >= 0.8: x = (0.8, 0.2).
-    #[test]
-    fn small_qp() {
-        let mut qp = Qp::new();
-        qp.reset(2);
-        qp.h[(0, 0)] = 1.0;
-        qp.h[(1, 1)] = 1.0;
-        qp.g[0] = -1.0;
-        qp.g[1] = -1.0;
-        let mut row = SVector::<f64, NV>::zeros();
-        row[0] = 1.0;
-        row[1] = 1.0;
-        assert!(qp.push_eq(&row, 1.0));
-        qp.push_lower(0, 0.8);
-        assert!(qp.solve().unwrap());
-        assert!((qp.x[0] - 0.8).abs() < 1e-14 && (qp.x[1] - 0.2).abs() < 1e-14);
+    fn config(model: CoulombModel, gun: bool) -> AllocatorConfig {
+        let thrusters = Electrospray::six_axis(0.5e-3, 1500.0, 5e5).unwrap();
+        let layout = ThrusterLayout::try_new(&thrusters).unwrap();
+        let spheres = SpherePair::try_new(1.0, 1.0).unwrap();
+        let coulomb = CoulombInteraction::try_new(spheres, model).unwrap();
+        let mut config = AllocatorConfig::new(layout, coulomb, 20e3, 20e3);
+        if gun {
+            config.gun = Some(ChargeGun::try_new(GunKind::Electron, 30e3, 3e-3).unwrap());
+        }
+        config
     }
 
-    /// x >= 1 and -x >= 0 cannot both hold.
+    fn unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+        loop {
+            let v = Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            );
+            if v.norm() > 0.1 && v.norm() <= 1.0 {
+                return v.normalize();
+            }
+        }
+    }
+
+    /// Weak and strong duality of the cuts: a cut bounds the value from below at every
+    /// potential of an interval (checked against solves on a grid), and equals it at its
+    /// own potential, for both problems, all three Coulomb models and with and without
+    /// gun and potential-difference limit.
     #[test]
-    fn detects_infeasibility() {
+    fn cuts_bound_the_value_and_are_tight_at_their_potential() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
         let mut qp = Qp::new();
-        qp.reset(1);
-        qp.h[(0, 0)] = 1.0;
-        qp.push_lower(0, 1.0);
-        let mut row = SVector::<f64, NV>::zeros();
-        row[0] = -1.0;
-        qp.push_ineq(&row, 0.0);
-        assert!(!qp.solve().unwrap());
+        let mut checked = 0;
+        for case in 0..120 {
+            let model = match case % 3 {
+                0 => CoulombModel::PointCharge,
+                1 => CoulombModel::DebyeShielded {
+                    debye_length_m: 200.0,
+                },
+                _ => CoulombModel::TwoSphere,
+            };
+            let config = config(model, case % 2 == 0);
+            let d = rng.random_range(2.5..60.0);
+            let size = rng.random_range(0.0..3e-4);
+            let mut demand = Demand::new(unit(&mut rng) * size, unit(&mut rng) * d);
+            if case % 4 == 1 {
+                demand.max_potential_difference_v = Some(rng.random_range(0.0..20e3));
+            }
+            let setup = Setup::new(&config, &demand).unwrap();
+            let limit = setup.vc_limit_v;
+            let (breaks, n) = setup.breakpoints();
+            let v0 = rng.random_range(-limit..limit);
+            // The piece of the segment of v0 that lies within 2 kV of it.
+            // Inside the open limits at +-limit (no gun: +-V_th, where a polarity stops).
+            let mut lo = (v0 - 2e3).max(-limit + 1.0);
+            let mut hi = (v0 + 2e3).min(limit - 1.0);
+            for &b in breaks.iter().take(n) {
+                if b < v0 {
+                    lo = lo.max(b + 1.0);
+                } else {
+                    hi = hi.min(b - 1.0);
+                }
+            }
+            if lo > v0 || hi < v0 {
+                continue;
+            }
+            let p0 = VcProblem::new(&setup, v0).unwrap();
+            if !p0.charge_feasible {
+                continue;
+            }
+            let Some(c0) = ActiveSetAllocator::solve_at(&mut qp, &mut None, &setup, &p0).unwrap()
+            else {
+                continue;
+            };
+            let cut = c0.cut.unwrap();
+            let own = lower_bound(&cut, Target::Value, LEAST_RESIDUAL_WEIGHT, &setup, &p0, &p0);
+            // A residual cut leaves out the delta f_c^2 / 2 of its problem (a valid
+            // lower bound): tight to delta times the scaled force squared.
+            let scale = c0.value.abs().max(1e-12);
+            let slack = if c0.met {
+                1e-8 * scale
+            } else {
+                1e-8 * scale + LEAST_RESIDUAL_WEIGHT * 1e3
+            };
+            assert!(
+                own <= c0.value + 1e-12 * scale && c0.value - own <= slack,
+                "case {case}: bound {own} at its own V_c vs value {} (met {})",
+                c0.value,
+                c0.met
+            );
+            let p_lo = VcProblem::new(&setup, lo).unwrap();
+            let p_hi = VcProblem::new(&setup, hi).unwrap();
+            let bound = lower_bound(
+                &cut,
+                Target::Value,
+                LEAST_RESIDUAL_WEIGHT,
+                &setup,
+                &p_lo,
+                &p_hi,
+            );
+            for i in 0..=40 {
+                let v = lo + (hi - lo) * f64::from(i) / 40.0;
+                let p = VcProblem::new(&setup, v).unwrap();
+                let Some(c) = ActiveSetAllocator::solve_at(&mut qp, &mut None, &setup, &p).unwrap()
+                else {
+                    continue;
+                };
+                // A meet cut bounds J where the force is met; a residual cut bounds R.
+                if c.met == c0.met {
+                    assert!(
+                        bound <= c.value + 1e-12 * c.value.abs(),
+                        "case {case}: bound {bound} above the value {} at {v} V",
+                        c.value
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 2000, "only {checked} comparisons");
+    }
+
+    /// The hot start returns the cold solve's optimum or nothing: for random demands,
+    /// the working set of the cold solution, applied to the same demand and to demands
+    /// perturbed by 1e-6 and 1e-2 (relative), gives the cold optimum of each to 1e-10
+    /// (scaled currents, multipliers) whenever it gives anything.
+    #[test]
+    fn hot_start_gives_the_cold_optimum_or_nothing() {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let mut qp = Qp::new();
+        let (mut hits, mut tries) = (0, 0);
+        for case in 0..300 {
+            let model = match case % 3 {
+                0 => CoulombModel::PointCharge,
+                1 => CoulombModel::DebyeShielded {
+                    debye_length_m: 200.0,
+                },
+                _ => CoulombModel::TwoSphere,
+            };
+            let config = config(model, case % 2 == 0);
+            let force = unit(&mut rng) * rng.random_range(0.0..2e-4);
+            let position = unit(&mut rng) * rng.random_range(2.5..60.0);
+            let vc = rng.random_range(-1.0..1.0) * config.chaser_voltage_limit_v();
+            let base = Demand::new(force, position);
+            let setup = Setup::new(&config, &base).unwrap();
+            let p = VcProblem::new(&setup, vc).unwrap();
+            if !p.charge_feasible {
+                continue;
+            }
+            let Some((x, coulomb)) = meet_force(&mut qp, &p).unwrap() else {
+                continue;
+            };
+            let ws = WorkingSet::of(&p, &x, coulomb);
+            for scale in [0.0, 1e-6, 1e-2] {
+                let mut demand = base;
+                demand.force_rtn_n += unit(&mut rng) * (scale * force.norm());
+                let setup = Setup::new(&config, &demand).unwrap();
+                let p = VcProblem::new(&setup, vc).unwrap();
+                let cold = meet_force(&mut qp, &p).unwrap();
+                let (lambda, nu) = qp.multipliers();
+                tries += 1;
+                let Some((xh, ch, cut)) = ws.solve(&p) else {
+                    assert!(
+                        scale > 0.0 || cold.is_none(),
+                        "case {case}: no hot start on its own demand"
+                    );
+                    continue;
+                };
+                let (xc, cc) = cold.expect("the hot start found an optimum the cold solve did not");
+                hits += 1;
+                let n = p.n;
+                assert!(
+                    (xh.rows(0, n) - xc.rows(0, n)).amax() <= 1e-10,
+                    "case {case} scale {scale}: currents"
+                );
+                assert!(
+                    (ch - cc).abs() <= 1e-10 * (1.0 + cc.abs()),
+                    "case {case}: Coulomb"
+                );
+                let size = 1.0 + lambda.norm() + nu.abs();
+                assert!(
+                    (cut.lambda - lambda).norm() <= 1e-8 * size,
+                    "case {case}: lambda"
+                );
+                assert!((cut.nu - nu).abs() <= 1e-8 * size, "case {case}: nu");
+            }
+        }
+        assert!(hits > tries / 2, "hot start used in {hits} of {tries}");
     }
 }

@@ -29,15 +29,18 @@
 //! feasible and decides (met when `t* <= 1e-9`, scaled); a failed refinement 2b leaves
 //! the 2a solution.
 
+use core::cell::RefCell;
+
 use ::clarabel::algebra::CscMatrix;
 use ::clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 use nalgebra::{SVector, Vector3};
 
+use super::bound::{Cut, CutKind};
 use super::dense::At;
 use super::problem::{NX, Setup, VcProblem};
-use super::search::{at_potential, search};
+use super::search::{Candidate, Certificate, Solve, at_potential, search};
 use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
 
 /// Weight `lambda` of the residual norm in the refinement step (scaled units).
@@ -70,11 +73,52 @@ impl Block {
     }
 }
 
-/// The reference allocator: shared `V_c` search, clarabel at fixed `V_c`.
-#[derive(Debug, Clone)]
+/// Most clarabel solvers kept for data updates (one per sparsity pattern met).
+const MAX_CACHED_SOLVERS: usize = 8;
+
+/// A problem's sparsity pattern: `A`'s and `P`'s column pointers and row indices, and
+/// the cones (kind, size).
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct Pattern {
+    a: (Vec<usize>, Vec<usize>),
+    p: (Vec<usize>, Vec<usize>),
+    cones: Vec<(u8, usize)>,
+}
+
+/// A solver set up once, re-solved with new values on the same sparsity pattern.
+struct CachedSolver {
+    pattern: Pattern,
+    solver: DefaultSolver<f64>,
+}
+
+/// The reference allocator: the certified `V_c` search, clarabel at fixed `V_c`. Its
+/// solvers are set up once per sparsity pattern and then re-solved through clarabel's
+/// data updates (`update_P`, `update_q`, `update_A`, `update_b`), not rebuilt per
+/// `V_c`.
 pub struct ClarabelAllocator {
     config: AllocatorConfig,
     settings: DefaultSettings<f64>,
+    solvers: RefCell<Vec<CachedSolver>>,
+}
+
+impl Clone for ClarabelAllocator {
+    /// A copy with the same configuration and no solvers set up yet.
+    fn clone(&self) -> Self {
+        Self {
+            config: self.config,
+            settings: self.settings.clone(),
+            solvers: RefCell::new(Vec::new()),
+        }
+    }
+}
+
+impl core::fmt::Debug for ClarabelAllocator {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("ClarabelAllocator")
+            .field("config", &self.config)
+            .field("cached_solvers", &self.solvers.borrow().len())
+            .finish()
+    }
 }
 
 impl ClarabelAllocator {
@@ -93,20 +137,29 @@ impl ClarabelAllocator {
             .tol_feas(TOLERANCE)
             .tol_infeas_abs(TOLERANCE)
             .tol_infeas_rel(TOLERANCE)
+            // Data updates need the problem as given: no presolve, no dropped zeros (chordal
+            // decomposition applies to semidefinite cones only).
+            .presolve_enable(false)
+            .input_sparse_dropzeros(false)
             .build()
             .map_err(|_| AllocationError::Solver {
                 solver: SOLVER,
                 reason: "settings rejected",
             })?;
-        Ok(Self { config, settings })
+        Ok(Self {
+            config,
+            settings,
+            solvers: RefCell::new(Vec::new()),
+        })
     }
 
     /// The allocation at fixed `V_c`: `None` where the charge cannot be balanced.
-    fn solve_at(&self, setup: &Setup<'_>, vc: f64) -> Result<Option<Allocation>, AllocationError> {
-        let p = VcProblem::new(setup, vc)?;
-        if !p.charge_feasible {
-            return Ok(None);
-        }
+    fn solve_at(
+        &self,
+        setup: &Setup<'_>,
+        p: &VcProblem,
+    ) -> Result<Option<Candidate>, AllocationError> {
+        let p = *p;
         let layout = Layout::of(&p);
         let nz = layout.nz;
         let cost_p: Vec<f64> = (0..nz)
@@ -122,9 +175,34 @@ impl ClarabelAllocator {
         for (row, rhs) in layout.force_rows(&p, nz) {
             zero.push(row, rhs);
         }
-        let (status, z) = self.run(&cost_p, &cost_q, &zero, &bounds, None)?;
+        let (status, z, duals) = self.run(&cost_p, &cost_q, &zero, &bounds, None)?;
         let proved_infeasible = match status {
-            SolverStatus::Solved => return layout.allocation(&p, setup, &z, true).map(Some),
+            SolverStatus::Solved => {
+                // Clarabel's duals y satisfy P z + q + A^T y = 0: the rows' multipliers
+                // in the allocation's sign convention are -y (charge first, then force).
+                let dual = |i: usize| -duals.get(i).copied().unwrap_or(0.0);
+                let cut = Cut {
+                    lambda: nalgebra::Vector3::new(dual(1), dual(2), dual(3)),
+                    nu: dual(0),
+                    kind: CutKind::Meet,
+                };
+                let allocation = layout.allocation(&p, setup, &z, true)?;
+                let value = 0.5
+                    * (0..p.n)
+                        .map(|k| p.hess.at(k, 0) * z.get(k).copied().unwrap_or(0.0).powi(2))
+                        .sum::<f64>()
+                    + (0..p.n)
+                        .map(|k| p.lin.at(k, 0) * z.get(k).copied().unwrap_or(0.0))
+                        .sum::<f64>();
+                // The polish may find the force not met after all.
+                let met = allocation.status == super::AllocationStatus::Feasible;
+                return Ok(Some(Candidate {
+                    allocation,
+                    met,
+                    value: if met { value } else { f64::INFINITY },
+                    cut: met.then_some(cut),
+                }));
+            }
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => true,
             // Marginal problems (the force just reachable) can stall the QP; step 2 is
             // strictly feasible and decides.
@@ -148,7 +226,7 @@ impl ClarabelAllocator {
         if let Some(t) = unit_t.last_mut() {
             *t = 1.0;
         }
-        let (least_status, least) =
+        let (least_status, least, least_duals) =
             self.run(&vec![0.0; nz + 1], &unit_t, &zero, &bounds_t, Some(&cone))?;
         let t_least = least.last().copied().unwrap_or(0.0);
         // Step 2b: min cost + lambda t, kept if it is solved and as close (or if 2a
@@ -157,7 +235,7 @@ impl ClarabelAllocator {
         cost_p_t.push(0.0);
         let mut cost_q_t = cost_q;
         cost_q_t.push(RESIDUAL_WEIGHT);
-        let (status, refined) = self.run(&cost_p_t, &cost_q_t, &zero, &bounds_t, Some(&cone))?;
+        let (status, refined, _) = self.run(&cost_p_t, &cost_q_t, &zero, &bounds_t, Some(&cone))?;
         let t_refined = refined.last().copied().unwrap_or(f64::INFINITY);
         let (z, t_least) = match (least_status, status) {
             (SolverStatus::Solved, SolverStatus::Solved)
@@ -170,7 +248,35 @@ impl ClarabelAllocator {
             (failed, _) => return Err(failure(failed)),
         };
         let met = !proved_infeasible && t_least <= MET_TOLERANCE;
-        layout.allocation(&p, setup, &z, met).map(Some)
+        let allocation = layout.allocation(&p, setup, &z, met)?;
+        let met = allocation.status == super::AllocationStatus::Feasible;
+        // The residual (scaled) is the least-residual problem's multiplier of the force
+        // rows; the charge multiplier of `min |r|^2 / 2` is `|r|` times that of `min |r|`
+        // (step 2a, clarabel's dual of the charge row with its sign turned, as above).
+        // Any multipliers give a valid bound; these make it tight.
+        let residual = allocation.force_residual_rtn_n / setup.force_scale_n;
+        let nu = -residual.norm() * least_duals.first().copied().unwrap_or(0.0);
+        let cost = allocation.objective
+            / match self.config.objective {
+                super::Objective::SumOfSquares => setup.current_scale_a * setup.current_scale_a,
+                super::Objective::TotalCurrent => setup.current_scale_a,
+            };
+        let value = if met {
+            cost
+        } else {
+            0.5 * residual.norm_squared() + super::search::LEAST_RESIDUAL_WEIGHT * cost
+        };
+        let cut = (!met).then_some(Cut {
+            lambda: residual,
+            nu,
+            kind: CutKind::Residual,
+        });
+        Ok(Some(Candidate {
+            allocation,
+            met,
+            value,
+            cut,
+        }))
     }
 
     /// Runs clarabel on `min 1/2 z^T diag(p_diag) z + q^T z` with the zero-cone rows,
@@ -183,7 +289,7 @@ impl ClarabelAllocator {
         zero: &Block,
         nonneg: &Block,
         soc: Option<&Block>,
-    ) -> Result<(SolverStatus, Vec<f64>), AllocationError> {
+    ) -> Result<(SolverStatus, Vec<f64>, Vec<f64>), AllocationError> {
         let n = q.len();
         let mut rows: Vec<&(Vec<f64>, f64)> = Vec::new();
         let mut cones = Vec::new();
@@ -222,16 +328,49 @@ impl ClarabelAllocator {
             }
             pcol.push(prow.len());
         }
+        let cone_key: Vec<(u8, usize)> = cones
+            .iter()
+            .map(|c| match c {
+                SupportedConeT::ZeroConeT(k) => (0, *k),
+                SupportedConeT::NonnegativeConeT(k) => (1, *k),
+                SupportedConeT::SecondOrderConeT(k) => (2, *k),
+                _ => (3, 0),
+            })
+            .collect();
+        let pattern = Pattern {
+            a: (a.colptr.clone(), a.rowval.clone()),
+            p: (pcol.clone(), prow.clone()),
+            cones: cone_key,
+        };
         let p = CscMatrix::new(n, n, pcol, prow, pval);
-        let mut solver =
-            DefaultSolver::new(&p, q, &a, &b, &cones, self.settings.clone()).map_err(|_| {
-                AllocationError::Solver {
-                    solver: SOLVER,
-                    reason: "problem data rejected",
+        let mut solvers = self.solvers.borrow_mut();
+        let updated = solvers
+            .iter_mut()
+            .position(|c| c.pattern == pattern)
+            .filter(|&i| {
+                solvers
+                    .get_mut(i)
+                    .is_some_and(|c| c.solver.update_data(&p, &q.to_vec(), &a, &b).is_ok())
+            });
+        let index = match updated {
+            Some(i) => i,
+            None => {
+                let solver = DefaultSolver::new(&p, q, &a, &b, &cones, self.settings.clone())
+                    .map_err(|_| rejected())?;
+                if solvers.len() >= MAX_CACHED_SOLVERS {
+                    solvers.remove(0);
                 }
-            })?;
+                solvers.push(CachedSolver { pattern, solver });
+                solvers.len() - 1
+            }
+        };
+        let solver = &mut solvers.get_mut(index).ok_or(rejected())?.solver;
         solver.solve();
-        Ok((solver.solution.status, solver.solution.x.clone()))
+        Ok((
+            solver.solution.status,
+            solver.solution.x.clone(),
+            solver.solution.z.clone(),
+        ))
     }
 }
 
@@ -342,6 +481,14 @@ impl Layout {
     }
 }
 
+/// Clarabel refused the problem data.
+fn rejected() -> AllocationError {
+    AllocationError::Solver {
+        solver: SOLVER,
+        reason: "problem data rejected",
+    }
+}
+
 fn failure(status: SolverStatus) -> AllocationError {
     let reason = match status {
         SolverStatus::Unsolved => "Unsolved",
@@ -366,12 +513,13 @@ fn failure(status: SolverStatus) -> AllocationError {
 impl Allocator for ClarabelAllocator {
     fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
         let setup = Setup::new(&self.config, demand)?;
-        search(&setup, |vc| self.solve_at(&setup, vc))
+        let solve: &mut Solve<'_> = &mut |p: &VcProblem| self.solve_at(&setup, p);
+        search(&setup, solve, &mut Certificate::default())
     }
 
     fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
         let setup = Setup::new(&self.config, demand)?;
-        at_potential(&setup, vc, |v| self.solve_at(&setup, v))
+        at_potential(&setup, vc, &mut |p: &VcProblem| self.solve_at(&setup, p))
     }
 
     fn config(&self) -> &AllocatorConfig {

@@ -39,10 +39,20 @@
 //! `f_c` by the root of that quadratic in the interval. The force is met exactly by
 //! construction for every model, with no surrogate and no correction step.
 //!
-//! `V_c` is found by a one-dimensional outer search shared by every allocator (`search`):
-//! a grid over the allowed interval that includes `0`, the cut-off points `+-V_th,j` and
-//! the gun's emission limit, then golden-section refinement around the best grid point.
-//! The allocators differ only in the fixed-`V_c` solver:
+//! `V_c` is found by a one-dimensional outer search shared by the active-set and clarabel
+//! allocators (`search`), a branch and bound that proves its result globally optimal
+//! within a relative gap of 1e-7: the interval is cut into segments at the breakpoints
+//! (`0`, the cut-off points `+-V_th,j`, the gun's emission limit), a cut-off point being an
+//! *open* limit [`OPEN_LIMIT_MARGIN_V`] short of which its working side ends; every
+//! fixed-`V_c` solve returns the multipliers of its force and charge rows, which bound the
+//! optimum from below over any piece of any segment in closed form (`bound`, weak
+//! duality); pieces are split and evaluated until each is pruned by such a bound or
+//! narrower than the search tolerance, and Brent's minimisation refines the valleys found.
+//! The active-set allocator keeps what the last search proved and, for the next demand of
+//! a run, re-checks it instead of searching again (a warm start, with the QP itself
+//! hot-started from the previous working set, `hot_start`); it falls back to the cold
+//! search whenever the proof no longer holds. The allocators differ only in the
+//! fixed-`V_c` solver:
 //! - [`ActiveSetAllocator`] (no_std, no heap): a dense Goldfarb-Idnani active-set QP on
 //!   fixed-size nalgebra matrices, any layout up to [`MAX_THRUSTERS`] thrusters;
 //! - [`ClarabelAllocator`] (feature `clarabel`): the same problem through the clarabel
@@ -54,10 +64,14 @@
 //! [`AllocationStatus::Infeasible`] with the residual.
 
 mod active_set;
+mod bound;
 #[cfg(feature = "clarabel")]
 mod clarabel;
 mod dense;
+mod grid;
+mod hot_start;
 mod problem;
+mod qp;
 mod search;
 mod simplified;
 
@@ -70,6 +84,7 @@ use crate::thruster::{ChargeGun, Electrospray, ThrusterError};
 #[cfg(feature = "clarabel")]
 pub use self::clarabel::ClarabelAllocator;
 pub use active_set::ActiveSetAllocator;
+pub use search::OPEN_LIMIT_MARGIN_V;
 pub use simplified::SimplifiedAllocator;
 
 /// Largest number of thrusters a layout may have.
@@ -202,11 +217,12 @@ pub enum Objective {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SearchSettings {
-    /// Uniform grid points over `[-V_c,lim, V_c,lim]` (3 to 64), to which `0`, the
-    /// cut-off points `+-V_th,j` and the gun's emission limit are added. Default 24.
+    /// Uniform grid points over `[-V_c,lim, V_c,lim]` (3 to 64) of the eq 71 allocator's
+    /// grid search, used when a potential-difference limit applies (the certified search
+    /// of the other allocators needs no grid). Default 24.
     pub grid_points: usize,
-    /// Width, V (> 0), down to which golden-section search shrinks the bracket around the
-    /// best grid point. Default 1e-3 V.
+    /// Width, V (> 0), below which the search stops splitting an interval of `V_c` (and
+    /// Brent's and golden-section refinement stop). Default 1e-3 V.
     pub tolerance_v: f64,
 }
 

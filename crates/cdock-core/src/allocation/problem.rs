@@ -163,6 +163,38 @@ impl<'a> Setup<'a> {
         (points, count)
     }
 
+    /// The form of the fixed-`V_c` problem at `vc` (V): a bit per thruster polarity that
+    /// can emit there and one for the gun. The form is constant between breakpoints.
+    pub fn form(&self, vc: f64) -> Result<u32, AllocationError> {
+        let mut bits = 0_u32;
+        let mut bit = 1_u32;
+        for t in self.config.thrusters.as_slice() {
+            for polarity in [Polarity::Positive, Polarity::Negative] {
+                if t.thrust_coefficient_n_per_a(polarity, vc)? > 0.0 {
+                    bits |= bit;
+                }
+                bit <<= 1;
+            }
+        }
+        if self.config.gun.is_some_and(|g| g.can_emit(vc)) {
+            bits |= bit;
+        }
+        Ok(bits)
+    }
+
+    /// A Lipschitz constant (N/V) of the ends of the Coulomb range
+    /// ([`Setup::coulomb_range_n`]) in `V_c`: zero for the bilinear models (whose range
+    /// over an interval is found exactly), else the largest `|df/dV_t| + |df/dV_c|` over
+    /// the allowed potentials (the `V_t` interval moves at most one volt per volt).
+    pub fn coulomb_lipschitz_n_per_v(&self) -> f64 {
+        if self.q_tt == 0.0 && self.q_cc == 0.0 {
+            return 0.0;
+        }
+        let (t, c) = (self.config.target_voltage_max_v, self.vc_limit_v);
+        let (a, b, d) = (self.q_tt.abs(), self.q_tc.abs(), self.q_cc.abs());
+        2.0 * (a * t + b * c) + 2.0 * (b * t + d * c)
+    }
+
     /// Allowed target potentials at chaser potential `vc` (V): `[-V_t,max, V_t,max]`,
     /// narrowed to `[vc - dV, vc + dV]` when the demand limits the difference; V.
     pub fn target_interval_v(&self, vc: f64) -> (f64, f64) {
@@ -424,6 +456,14 @@ impl VcProblem {
         p.coulomb_lo = f_lo / f_s;
         p.coulomb_hi = f_hi / f_s;
         p.charge_feasible = p.charge_reachable();
+        if p.charge_pinned() {
+            // Every current carries charge of one sign and none may flow: the only
+            // feasible currents are zero (e.g. below -V_th with an electron gun, where
+            // only negative ions escape). Without them the problem keeps the Coulomb
+            // force alone; the lower bounds of `bound` see the same.
+            p.n = 0;
+            p.n_groups = 0;
+        }
         Ok(p)
     }
 
@@ -484,6 +524,15 @@ impl VcProblem {
         }
         let slack = 1e-12 * (1.0 + hi - lo);
         self.charge_target >= lo - slack && self.charge_target <= hi + slack
+    }
+
+    /// Whether the charge balance can only be met with every current at zero: all
+    /// charge coefficients of one sign (or zero) and `I_env = 0`.
+    fn charge_pinned(&self) -> bool {
+        let coefficients = self.charge.iter().take(self.n);
+        let all_non_negative = coefficients.clone().all(|&a| a >= 0.0);
+        let all_non_positive = self.charge.iter().take(self.n).all(|&a| a <= 0.0);
+        self.n > 0 && self.charge_target == 0.0 && (all_non_negative || all_non_positive)
     }
 
     /// `|T x + u f_c - F|`, scaled units.

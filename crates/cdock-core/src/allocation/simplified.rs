@@ -22,8 +22,8 @@
 
 use nalgebra::Vector3;
 
+use super::grid::grid_search;
 use super::problem::Setup;
-use super::search::{at_potential, search};
 use super::{
     Allocation, AllocationError, Allocator, AllocatorConfig, Demand, MAX_THRUSTERS,
     ThrusterCurrents,
@@ -175,23 +175,43 @@ impl SimplifiedAllocator {
     }
 }
 
-impl Allocator for SimplifiedAllocator {
-    fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
-        let setup = Setup::new(&self.config, demand)?;
-        let beta = self
+impl SimplifiedAllocator {
+    /// `beta` (N/V^2) of the demand's distance.
+    fn beta(&self, demand: &Demand) -> Result<f64, AllocationError> {
+        Ok(self
             .config
             .coulomb
-            .force_coefficient_n_per_v2(demand.target_from_chaser_rtn_m.norm())?;
-        search(&setup, |vc| self.solve_at(&setup, beta, vc).map(Some))
+            .force_coefficient_n_per_v2(demand.target_from_chaser_rtn_m.norm())?)
+    }
+}
+
+impl Allocator for SimplifiedAllocator {
+    /// Without a potential-difference limit the optimum is `+V_c,lim` in closed form (the
+    /// Coulomb interval `[-V_t,max |V_c|, V_t,max |V_c|]` and the boosted `c` both grow
+    /// with `|V_c|`, and `-V_c,lim` mirrors it with the other polarity, a tie that goes to
+    /// the positive side): one evaluation. With one, the grid search of
+    /// [`super::grid`].
+    fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
+        let setup = Setup::new(&self.config, demand)?;
+        let beta = self.beta(demand)?;
+        if demand.max_potential_difference_v.is_none() {
+            return self.solve_at(&setup, beta, setup.vc_limit_v);
+        }
+        grid_search(&setup, |vc| self.solve_at(&setup, beta, vc).map(Some))
     }
 
     fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
         let setup = Setup::new(&self.config, demand)?;
-        let beta = self
-            .config
-            .coulomb
-            .force_coefficient_n_per_v2(demand.target_from_chaser_rtn_m.norm())?;
-        at_potential(&setup, vc, |v| self.solve_at(&setup, beta, v).map(Some))
+        let beta = self.beta(demand)?;
+        let limit = setup.vc_limit_v;
+        crate::error::check_param(
+            "commanded V_c",
+            vc,
+            "V",
+            "within [-V_c,lim, V_c,lim]",
+            |v| v.abs() <= limit,
+        )?;
+        self.solve_at(&setup, beta, vc)
     }
 
     fn config(&self) -> &AllocatorConfig {

@@ -1,0 +1,324 @@
+//! Lower bounds on the fixed-`V_c` optimum over an interval of `V_c` (Lagrangian cuts):
+//! the reason the outer search in [`super::search`] finds the global optimum.
+//!
+//! For fixed `V_c` the scaled problem of [`super::problem`] is a convex QP. Dualise its
+//! equality rows (force `T x + u f_c = F` with multipliers `lambda` in R^3, charge `a^T x
+//! = q` with `nu`) and keep the bounds (`x >= 0`, the groups, `f_c` in its range): for
+//! *any* `(lambda, nu)` and *any* `V_c`, weak duality gives
+//!
+//! `J(V_c) >= lambda^T F + nu q + sum_groups min_{x in group} (1/2 h x^2 + g(V_c)^T x)
+//!            + min_{f in [f_lo(V_c), f_hi(V_c)]} (-lambda^T u) f`,
+//!
+//! with `g_k(V_c) = l_k - nu a_k - lambda^T T_k(V_c)`, and equality at the `V_c` whose
+//! optimal multipliers are used (strong duality of a convex QP). A *cut* is such a pair
+//! `(lambda, nu)`, taken from any solve. Over an interval `[alpha, beta]` inside one
+//! segment (the same variables throughout), `lambda^T T_k(V_c) = (lambda^T d_k) s_k(V_c)`
+//! with `s_k` the thrust per unit current, monotone in `V_c`; each group's minimum is
+//! nondecreasing in every `g_k`, so using for each `g_k` the smaller of its values at the
+//! two ends, and for `f` an enclosure of the Coulomb range over the interval, bounds `J`
+//! from below on the whole interval in closed form (no QP).
+//!
+//! The least-residual problem (when the force cannot be met) has the same structure:
+//! `R = 1/2 |r|^2 + delta cost` with `r = F - T x - u f_c` dualised by `lambda` (its
+//! optimum `lambda = r*`) adds `-|lambda|^2 / 2` and scales the costs by `delta`; with the
+//! costs dropped it bounds `|r|^2 / 2` itself and so proves that no `V_c` in the interval
+//! meets the force.
+
+use nalgebra::Vector3;
+
+use super::dense::At;
+use super::problem::{Setup, VcProblem};
+
+/// Which problem a cut bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum CutKind {
+    /// The meet-the-force QP: bounds `J` (scaled objective).
+    Meet,
+    /// The least-residual QP with cost weight `delta`: bounds `R = 1/2 |r|^2 + delta cost`.
+    Residual,
+}
+
+/// Multipliers of the equality rows of one fixed-`V_c` solve (scaled units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Cut {
+    /// Force-row multipliers, chaser RTN, scaled.
+    pub lambda: Vector3<f64>,
+    /// Charge-row multiplier, scaled.
+    pub nu: f64,
+    /// The problem it bounds.
+    pub kind: CutKind,
+}
+
+/// What a bound is asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Target {
+    /// The objective of the cut's own problem (`J` or `R`).
+    Value,
+    /// `|r|^2 / 2` alone (residual cuts): a positive bound proves the force unreachable.
+    PureResidual,
+}
+
+/// `min 1/2 h x^2 + g x` over `0 <= x <= 1`.
+fn single_min(h: f64, g: f64) -> f64 {
+    if h > 0.0 {
+        let x = (-g / h).clamp(0.0, 1.0);
+        0.5 * h * x * x + g * x
+    } else {
+        g.min(0.0)
+    }
+}
+
+/// `min 1/2 h1 x1^2 + g1 x1 + 1/2 h2 x2^2 + g2 x2` over `x >= 0`, `x1 + x2 <= 1`.
+/// Nondecreasing in `g1` and `g2`.
+fn pair_min(h1: f64, g1: f64, h2: f64, g2: f64) -> f64 {
+    let clamp = |h: f64, g: f64| {
+        if h > 0.0 {
+            (-g / h).clamp(0.0, 1.0)
+        } else if g < 0.0 {
+            1.0
+        } else {
+            0.0
+        }
+    };
+    let (x1, x2) = (clamp(h1, g1), clamp(h2, g2));
+    if x1 + x2 <= 1.0 {
+        return 0.5 * h1 * x1 * x1 + g1 * x1 + 0.5 * h2 * x2 * x2 + g2 * x2;
+    }
+    // The sum constraint is active: x1 = t, x2 = 1 - t.
+    let t = if h1 + h2 > 0.0 {
+        ((h2 + g2 - g1) / (h1 + h2)).clamp(0.0, 1.0)
+    } else if g1 < g2 {
+        1.0
+    } else {
+        0.0
+    };
+    let s = 1.0 - t;
+    0.5 * h1 * t * t + g1 * t + 0.5 * h2 * s * s + g2 * s
+}
+
+/// The demand-independent part of a cut's bound over `[p_lo.vc, p_hi.vc]`: the sum of the
+/// groups' minima. `p_lo` and `p_hi` are the problems at the interval's ends (same
+/// segment, so the same variables).
+pub(crate) fn group_term(
+    cut: &Cut,
+    target: Target,
+    residual_weight: f64,
+    p_lo: &VcProblem,
+    p_hi: &VcProblem,
+) -> f64 {
+    // Cost curvature and slope of variable k in the bounded problem.
+    let cost = |k: usize| -> (f64, f64) {
+        let hess = p_lo.hess.at(k, 0);
+        match (cut.kind, target) {
+            (CutKind::Meet, _) => (hess, p_lo.lin.at(k, 0)),
+            (CutKind::Residual, Target::PureResidual) => (0.0, 0.0),
+            (CutKind::Residual, Target::Value) if hess > 0.0 => (residual_weight * hess, 0.0),
+            (CutKind::Residual, Target::Value) => {
+                (residual_weight, residual_weight * p_lo.lin.at(k, 0))
+            }
+        }
+    };
+    let g = |k: usize| -> f64 {
+        let base = cost(k).1 - cut.nu * p_lo.charge.at(k, 0);
+        let a = cut.lambda.dot(&p_lo.thrust.column(k));
+        let b = cut.lambda.dot(&p_hi.thrust.column(k));
+        base - a.max(b)
+    };
+    let h = |k: usize| cost(k).0;
+    p_lo.groups()
+        .iter()
+        .map(|grp| match grp.second {
+            Some(s) => pair_min(h(grp.first), g(grp.first), h(s), g(s)),
+            None => single_min(h(grp.first), g(grp.first)),
+        })
+        .sum()
+}
+
+/// The demand-dependent part of a cut's bound: the constant `lambda^T F + nu q` (less
+/// `|lambda|^2 / 2` for residual cuts) and the Coulomb term over the enclosure
+/// `[f_lo, f_hi]` (scaled).
+pub(crate) fn demand_term(
+    cut: &Cut,
+    force: &Vector3<f64>,
+    charge_target: f64,
+    u: &Vector3<f64>,
+    coulomb: (f64, f64),
+) -> f64 {
+    let mut constant = cut.lambda.dot(force) + cut.nu * charge_target;
+    if cut.kind == CutKind::Residual {
+        constant -= 0.5 * cut.lambda.norm_squared();
+    }
+    let kappa = -cut.lambda.dot(u);
+    let (f_lo, f_hi) = coulomb;
+    constant
+        + if kappa >= 0.0 {
+            kappa * f_lo
+        } else {
+            kappa * f_hi
+        }
+}
+
+/// Enclosure (N) of the Coulomb force along `u` over every allowed `V_t` and every `V_c`
+/// in `[alpha, beta]` (V). For the bilinear models `f = k V_t V_c` its extremes over that
+/// polygon lie where `V_c` is an end, a kink of the `V_t` interval (`+-(V_t,max - dV)`)
+/// or the vertex of a diagonal edge (`+-dV/2`): the hull of the exact fixed-`V_c` ranges
+/// there is exact. For the two-sphere model the hull at the ends is widened by a
+/// Lipschitz bound of the range's ends times half the width.
+pub(crate) fn coulomb_enclosure_n(setup: &Setup<'_>, alpha: f64, beta: f64) -> (f64, f64) {
+    let (mut lo, mut hi) = setup.coulomb_range_n(alpha);
+    let mut include = |v: f64| {
+        let (l, h) = setup.coulomb_range_n(v);
+        lo = lo.min(l);
+        hi = hi.max(h);
+    };
+    include(beta);
+    if let Some(dv) = setup.demand.max_potential_difference_v {
+        let vt = setup.config.target_voltage_max_v;
+        for v in [0.5 * dv, -0.5 * dv, vt - dv, dv - vt] {
+            if v > alpha && v < beta {
+                include(v);
+            }
+        }
+    }
+    let pad = 0.5 * (beta - alpha) * setup.coulomb_lipschitz_n_per_v();
+    (lo - pad, hi + pad)
+}
+
+/// A cut's lower bound over `[p_lo.vc, p_hi.vc]` (scaled units of its problem): the larger
+/// of the first-order bound (each group at its worst end) and, where it applies, the
+/// second-order bound of [`curvature_bound`].
+pub(crate) fn lower_bound(
+    cut: &Cut,
+    target: Target,
+    residual_weight: f64,
+    setup: &Setup<'_>,
+    p_lo: &VcProblem,
+    p_hi: &VcProblem,
+) -> f64 {
+    let (f_lo, f_hi) = coulomb_enclosure_n(setup, p_lo.vc_v, p_hi.vc_v);
+    let f_s = setup.force_scale_n;
+    let first = group_term(cut, target, residual_weight, p_lo, p_hi)
+        + demand_term(
+            cut,
+            &p_lo.force,
+            p_lo.charge_target,
+            &p_lo.u,
+            (f_lo / f_s, f_hi / f_s),
+        );
+    match curvature_bound(cut, target, residual_weight, setup, p_lo, p_hi) {
+        Some(second) => first.max(second),
+        None => first,
+    }
+}
+
+/// The dual function of a cut at one potential (the problem `p` there), exact.
+fn dual_at(cut: &Cut, target: Target, residual_weight: f64, p: &VcProblem) -> f64 {
+    group_term(cut, target, residual_weight, p, p)
+        + demand_term(
+            cut,
+            &p.force,
+            p.charge_target,
+            &p.u,
+            (p.coulomb_lo, p.coulomb_hi),
+        )
+}
+
+/// The second-order bound over `[alpha, beta]` (the potentials of `p_lo`, `p_hi`): the
+/// dual function is a concave function `G` of the thrust columns `T_k(V_c)` (each group's
+/// minimum is concave in its linear coefficients, which are affine in the columns) and,
+/// for the bilinear models without a potential-difference limit on a piece that does not
+/// straddle `0`, of the Coulomb range's ends, which are linear in `V_c` there. Along the
+/// chord between the two ends a concave function is at least its smaller end value; the
+/// columns leave the chord by at most `w^2/8 max |T_k''|` (`T_k ~ sqrt(V_eff)`, so
+/// `|T_k''| = |T_k| / (4 V_eff^2)`) and `G` changes by at most `|lambda^T dT_k|` per
+/// column change (its current is at most one). So `min(G(alpha), G(beta))` less that
+/// remainder bounds the dual function on the whole piece, tight to second order in the
+/// width: this is what lets a piece next to a smooth minimum be pruned.
+fn curvature_bound(
+    cut: &Cut,
+    target: Target,
+    residual_weight: f64,
+    setup: &Setup<'_>,
+    p_lo: &VcProblem,
+    p_hi: &VcProblem,
+) -> Option<f64> {
+    let (alpha, beta) = (p_lo.vc_v, p_hi.vc_v);
+    let bilinear = setup.coulomb_lipschitz_n_per_v() == 0.0;
+    let straddles = alpha < 0.0 && beta > 0.0;
+    if !bilinear || straddles || setup.demand.max_potential_difference_v.is_some() {
+        return None;
+    }
+    let w = beta - alpha;
+    let thrusters = setup.config.thrusters.as_slice();
+    let mut remainder = 0.0;
+    for (k, var) in p_lo.vars.iter().enumerate().take(p_lo.n) {
+        let super::problem::Var::Thruster { index, polarity } = *var else {
+            continue;
+        };
+        let v_th = thrusters.get(index)?.v_th_v();
+        let curvature = |p: &VcProblem, v: f64| {
+            let v_eff = v_th + polarity.kappa() * v;
+            cut.lambda.dot(&p.thrust.column(k)).abs() / (4.0 * v_eff * v_eff)
+        };
+        remainder += curvature(p_lo, alpha).max(curvature(p_hi, beta)) * w * w / 8.0;
+    }
+    let ends = dual_at(cut, target, residual_weight, p_lo).min(dual_at(
+        cut,
+        target,
+        residual_weight,
+        p_hi,
+    ));
+    Some(ends - remainder)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed-form group minima against a fine grid.
+    #[test]
+    fn pair_min_matches_a_grid() {
+        let cases = [
+            (1.0, -0.3, 2.0, -0.4),
+            (1.0, -2.0, 1.0, -2.0),
+            (0.5, 0.2, 3.0, -5.0),
+            (0.0, -1.0, 0.0, -0.5),
+            (0.0, 0.3, 1.0, -0.2),
+            (2.0, 1.0, 2.0, 1.0),
+        ];
+        for (h1, g1, h2, g2) in cases {
+            let n = 2000;
+            let mut best = f64::INFINITY;
+            for i in 0..=n {
+                for j in 0..=(n - i) {
+                    let (x1, x2) = (i as f64 / n as f64, j as f64 / n as f64);
+                    best = best.min(0.5 * h1 * x1 * x1 + g1 * x1 + 0.5 * h2 * x2 * x2 + g2 * x2);
+                }
+            }
+            let exact = pair_min(h1, g1, h2, g2);
+            assert!(
+                exact <= best + 1e-12,
+                "{h1} {g1} {h2} {g2}: {exact} > grid {best}"
+            );
+            assert!(
+                best - exact < 1e-5,
+                "{h1} {g1} {h2} {g2}: {exact} vs grid {best}"
+            );
+        }
+        for (h, g) in [
+            (1.0, -0.5),
+            (1.0, -3.0),
+            (0.0, -1.0),
+            (0.0, 1.0),
+            (2.0, 0.1),
+        ] {
+            let best = (0..=10_000)
+                .map(|i| {
+                    let x = i as f64 / 10_000.0;
+                    0.5 * h * x * x + g * x
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!((single_min(h, g) - best).abs() < 1e-7);
+        }
+    }
+}
