@@ -42,6 +42,11 @@ fn phi_jacobian_matches_central_differences() {
                 (fd - j).norm() <= 1e-6 * j.norm(),
                 "mq={mq} |x|={norm}: {fd} vs {j}"
             );
+            // Together they are the same two results, to the bit.
+            assert_eq!(
+                phi.eval_with_jacobian(&x).unwrap(),
+                (phi.eval(&x).unwrap(), j)
+            );
         }
     }
 }
@@ -54,6 +59,12 @@ fn phi_is_continuous_at_the_regularisation_radius_and_zero_at_zero() {
     let outside = phi.eval(&(u * (1e-3 * (1.0 + 1e-12)))).unwrap();
     assert!((inside - outside).norm() <= 1e-9 * outside.norm());
     assert_eq!(phi.eval(&Vector3::zeros()).unwrap(), Vector3::zeros());
+    // Inside the radius (dc = 0) and at zero with no radius (c = dc = 0), too.
+    let x = u * 1e-4;
+    assert_eq!(
+        phi.eval_with_jacobian(&x).unwrap(),
+        (phi.eval(&x).unwrap(), phi.jacobian(&x).unwrap())
+    );
     let bare = PhiParams::try_new(1.0, 0.5, 0.0).unwrap();
     assert_eq!(bare.eval(&Vector3::zeros()).unwrap(), Vector3::zeros());
 }

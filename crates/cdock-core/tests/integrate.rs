@@ -4,7 +4,7 @@
 use cdock_core::Error;
 use cdock_core::integrate::{
     AbsTol, AdaptiveSettings, Dopri5, EventDirection, EventSettings, IntegrateError, find_event,
-    integrate_adaptive, rk4_integrate, rk4_step,
+    find_events, integrate_adaptive, rk4_integrate, rk4_step,
 };
 use cdock_core::orbit::OrbitError;
 use core::f64::consts::PI;
@@ -720,6 +720,84 @@ fn event_location_finds_the_analytic_node_crossing() {
         }
     };
     assert!(event.rising && (event.t_s - t_asc).abs() < 1e-6);
+}
+
+#[test]
+fn events_sampled_together_are_those_found_one_by_one() {
+    // Three functions over two orbits: the node (y = 0, crosses twice an orbit), x - 3000 km
+    // (crosses twice an orbit, at other times) and |r| (never zero). Each component of
+    // find_events must be find_event on that function alone, with the start values
+    // evaluated or handed over from the previous step's end.
+    let y0 = ORBIT.state(0.1);
+    let mut stepper = Dopri5::new(&mut two_body, 0.0, &y0, kepler_settings(1e-10)).unwrap();
+    let mut g = |_t: f64, y: &Vector6<f64>| -> Result<[f64; 3], Error> {
+        Ok([y[1], y[0] - 3_000e3, y.fixed_rows::<3>(0).norm()])
+    };
+    let t_end = 2.0 * ORBIT.period();
+    for direction in [
+        EventDirection::Any,
+        EventDirection::Rising,
+        EventDirection::Falling,
+    ] {
+        let settings = EventSettings {
+            direction,
+            ..EventSettings::default()
+        };
+        let mut stepper = stepper;
+        let mut carried = None;
+        let mut crossings = [0; 3];
+        while stepper.t_s() < t_end {
+            let dense = stepper.step(&mut two_body, t_end).unwrap();
+            let together = find_events(&dense, &mut g, None, &settings).unwrap();
+            let handed_over = find_events(&dense, &mut g, carried, &settings).unwrap();
+            assert_eq!(together, handed_over);
+            for (i, first) in together.first.iter().enumerate() {
+                let mut alone =
+                    |t: f64, y: &Vector6<f64>| -> Result<f64, Error> { Ok(g(t, y)?[i]) };
+                assert_eq!(*first, find_event(&dense, &mut alone, &settings).unwrap());
+                crossings[i] += usize::from(first.is_some());
+            }
+            match together.g_end {
+                Some(end) => {
+                    assert!(together.first.iter().all(Option::is_none));
+                    assert_eq!(end, g(dense.t_end_s(), &dense.y_end()).unwrap());
+                }
+                None => assert!(together.first.iter().any(Option::is_some)),
+            }
+            carried = together.g_end;
+        }
+        // Two node and two x crossings per orbit in either direction, none of |r|.
+        let per_direction = if direction == EventDirection::Any {
+            4
+        } else {
+            2
+        };
+        assert_eq!(
+            crossings,
+            [per_direction, per_direction, 0],
+            "{direction:?}"
+        );
+    }
+    let dense = stepper.step(&mut two_body, t_end).unwrap();
+    // A non-finite value is an error for a function searched for.
+    let mut nan = |_t: f64, y: &Vector6<f64>| -> Result<[f64; 2], Error> { Ok([y[0], f64::NAN]) };
+    assert!(matches!(
+        find_events(&dense, &mut nan, None, &EventSettings::default()),
+        Err(Error::Integrate(
+            IntegrateError::NonFiniteEventFunction { .. }
+        ))
+    ));
+    assert!(matches!(
+        find_events(
+            &dense,
+            &mut g,
+            Some([0.0, f64::INFINITY, 1.0]),
+            &EventSettings::default()
+        ),
+        Err(Error::Integrate(
+            IntegrateError::NonFiniteEventFunction { .. }
+        ))
+    ));
 }
 
 #[test]

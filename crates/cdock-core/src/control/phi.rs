@@ -157,6 +157,21 @@ impl PhiParams {
         Ok(x * c)
     }
 
+    /// `Phi(x)` and its Jacobian together, as [`PhiParams::eval`] and
+    /// [`PhiParams::jacobian`] give them (to the bit), from one evaluation of the gain
+    /// (one `powf` and one `exp` instead of two each).
+    ///
+    /// # Errors
+    /// As [`PhiParams::eval`].
+    pub fn eval_with_jacobian<const N: usize>(
+        &self,
+        x: &SVector<f64, N>,
+    ) -> Result<(SVector<f64, N>, SMatrix<f64, N, N>), PhiError> {
+        let s = x.norm();
+        let (c, dc) = self.gain(s)?;
+        Ok((x * c, jacobian_from_gain(x, s, c, dc)))
+    }
+
     /// Jacobian `dPhi/dx = c I + (c'(s)/s) x x^T` at `x`, `s = |x|` (the second term is 0
     /// inside the regularisation ball).
     ///
@@ -168,11 +183,7 @@ impl PhiParams {
     ) -> Result<SMatrix<f64, N, N>, PhiError> {
         let s = x.norm();
         let (c, dc) = self.gain(s)?;
-        let mut j = SMatrix::<f64, N, N>::identity() * c;
-        if dc != 0.0 {
-            j += x * x.transpose() * (dc / s);
-        }
-        Ok(j)
+        Ok(jacobian_from_gain(x, s, c, dc))
     }
 
     /// Settling time of `x_dot = -Phi(x)/T_c` from `|x0| = norm_x0` (Lemma 2, without
@@ -181,6 +192,20 @@ impl PhiParams {
     pub fn settling_time_s(&self, norm_x0: f64, t_c_s: f64) -> f64 {
         settling_time_s(self.mq(), norm_x0, t_c_s)
     }
+}
+
+/// The Jacobian `c I + (dc / s) x x^T` of `Phi` at `x` (norm `s`) from its gain `(c, dc)`.
+fn jacobian_from_gain<const N: usize>(
+    x: &SVector<f64, N>,
+    s: f64,
+    c: f64,
+    dc: f64,
+) -> SMatrix<f64, N, N> {
+    let mut j = SMatrix::<f64, N, N>::identity() * c;
+    if dc != 0.0 {
+        j += x * x.transpose() * (dc / s);
+    }
+    j
 }
 
 /// Lemma 2's settling time `T_c (1 - exp(-|x0|^{mq}))`, s, for the product `mq`, the

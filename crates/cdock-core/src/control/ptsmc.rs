@@ -175,12 +175,23 @@ impl Ptsmc {
         rel: &RelativeKinematics,
         t_s: f64,
     ) -> Result<SlidingState, ControlError> {
+        let (xi_p, xi_v) = self.scaled_errors(rel, t_s);
+        let sigma = self.sigma(&xi_v, &self.phi1.eval(&xi_p)?);
+        Ok(SlidingState { xi_p, xi_v, sigma })
+    }
+
+    /// `xi_p` (dimensionless) and `xi_v` (1/s) of [`SlidingState`].
+    fn scaled_errors(&self, rel: &RelativeKinematics, t_s: f64) -> (Vector3<f64>, Vector3<f64>) {
         let r = self.reference.at(t_s);
         let l = self.params.length_scale_m;
         let xi_p = (rel.state.position_m - r.position_m) / l;
         let xi_v = (rel.state.velocity_mps - r.velocity_mps) / l;
-        let sigma = xi_v + self.phi1.eval(&xi_p)? / self.params.t1_s;
-        Ok(SlidingState { xi_p, xi_v, sigma })
+        (xi_p, xi_v)
+    }
+
+    /// The sliding variable, 1/s, from `xi_v` and `Phi_1(xi_p)`.
+    fn sigma(&self, xi_v: &Vector3<f64>, phi1_xi_p: &Vector3<f64>) -> Vector3<f64> {
+        xi_v + phi1_xi_p / self.params.t1_s
     }
 
     /// The control law for given ECI states of both craft (see the module docs).
@@ -197,13 +208,15 @@ impl Ptsmc {
         let mass_kg = check_mass(mass_kg)?;
         let p = &self.params;
         let rel = relative_kinematics(target, chaser, p.mu_m3_s2)?;
-        let SlidingState { xi_p, xi_v, sigma } = self.sliding_variable(&rel, t_s)?;
+        // As sliding_variable, with Phi_1's Jacobian from the same gain evaluation.
+        let (xi_p, xi_v) = self.scaled_errors(&rel, t_s);
+        let (phi1_xi_p, phi1_jacobian) = self.phi1.eval_with_jacobian(&xi_p)?;
+        let sigma = self.sigma(&xi_v, &phi1_xi_p);
         let l = p.length_scale_m;
         let z = sigma * p.time_scale_s;
         let r = self.reference.at(t_s);
 
-        let equivalent =
-            r.acceleration_mps2 - rel.drift_mps2 - self.phi1.jacobian(&xi_p)? * xi_v * (l / p.t1_s);
+        let equivalent = r.acceleration_mps2 - rel.drift_mps2 - phi1_jacobian * xi_v * (l / p.t1_s);
         let switching = -z * (p.gamma_mps2 / (z.norm() + p.boundary_layer));
         let switching = if switching.iter().all(|x| x.is_finite()) {
             switching

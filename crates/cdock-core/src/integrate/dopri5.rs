@@ -524,9 +524,17 @@ impl<const N: usize> Dopri5<N> {
         let k7 = eval_rhs(f, t_new, &y1)?;
         let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
         let rtol = self.settings.rtol;
+        // Over slices: nalgebra's matrix iterators (which handle strides) made this loop
+        // a tenth of the step's cost.
         let sum: f64 = e
+            .as_slice()
             .iter()
-            .zip(y.iter().zip(y1.iter()).zip(self.atol.iter()))
+            .zip(
+                y.as_slice()
+                    .iter()
+                    .zip(y1.as_slice())
+                    .zip(self.atol.as_slice()),
+            )
             .map(|(ei, ((y0i, y1i), atol))| {
                 let scale = atol + rtol * y0i.abs().max(y1i.abs());
                 (ei / scale) * (ei / scale)

@@ -102,46 +102,136 @@ pub fn find_event<G, const N: usize>(
 where
     G: FnMut(f64, &SVector<f64, N>) -> Result<f64, Error>,
 {
+    let mut g_one = |t_s: f64, y: &SVector<f64, N>| -> Result<[f64; 1], Error> { Ok([g(t_s, y)?]) };
+    let [first] = find_events(dense, &mut g_one, None, settings)?.first;
+    Ok(first)
+}
+
+/// What [`find_events`] found in one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Events<const N: usize, const M: usize> {
+    /// For each event function, its first crossing in the step, exactly as
+    /// [`find_event`] would return it for that function alone.
+    pub first: [Option<Event<N>>; M],
+    /// The functions' values at the end of the step when none of them crossed in it
+    /// (`None` otherwise): the values at the start of the next step, if the state is not
+    /// changed in between (the dense output returns its stored end state exactly).
+    pub g_end: Option<[f64; M]>,
+}
+
+/// [`find_event`] for `M` event functions at once: `g(t_s, y)` returns all their values,
+/// so that work they share (a frame conversion, say) is done once per sample. Component
+/// `i` of [`Events::first`] is what [`find_event`] returns for component `i` of `g`
+/// alone: the functions are sampled at the same times, each crossing is located by
+/// Brent's method on its own function, and sampling stops once every function has
+/// crossed.
+///
+/// `g_start` are the values at the start of the step if the caller has them (for instance
+/// [`Events::g_end`] of the previous step); they must equal `g` at `dense.y_start()`.
+/// `None` evaluates them.
+///
+/// # Errors
+/// As [`find_event`]; a non-finite value of a function is an error only while that
+/// function is still searched for.
+pub fn find_events<G, const N: usize, const M: usize>(
+    dense: &DenseOutput<N>,
+    g: &mut G,
+    g_start: Option<[f64; M]>,
+    settings: &EventSettings,
+) -> Result<Events<N, M>, Error>
+where
+    G: FnMut(f64, &SVector<f64, N>) -> Result<[f64; M], Error>,
+{
     settings.validate()?;
     let (t_a, t_b) = (dense.t_start_s(), dense.t_end_s());
-    let mut eval_g = |t_s: f64| -> Result<f64, Error> {
-        let value = g(t_s, &dense.eval(t_s)?)?;
-        if value.is_finite() {
-            Ok(value)
-        } else {
-            Err(IntegrateError::NonFiniteEventFunction { t_s, value }.into())
+    // The values at `t_s`; those of the functions still searched for must be finite.
+    let mut eval_g = |t_s: f64, searching: &[bool; M]| -> Result<[f64; M], Error> {
+        let values = g(t_s, &dense.eval(t_s)?)?;
+        check_event_values(t_s, &values, searching)?;
+        Ok(values)
+    };
+    let mut searching = [true; M];
+    let mut first: [Option<Event<N>>; M] = [None; M];
+    let mut g_prev = match g_start {
+        Some(values) => {
+            check_event_values(t_a, &values, &searching)?;
+            values
         }
+        None => eval_g(t_a, &searching)?,
     };
     let n = f64::from(settings.samples);
     let mut t_prev = t_a;
-    let mut g_prev = eval_g(t_a)?;
     for i in 1..=settings.samples {
         let t_i = if i == settings.samples {
             t_b
         } else {
             t_a + (t_b - t_a) * (f64::from(i) / n)
         };
-        let g_i = eval_g(t_i)?;
-        let rising = g_prev < 0.0 && g_i >= 0.0;
-        let falling = g_prev > 0.0 && g_i <= 0.0;
-        let wanted = match settings.direction {
-            EventDirection::Any => rising || falling,
-            EventDirection::Rising => rising,
-            EventDirection::Falling => falling,
-        };
-        if wanted {
-            let (t_s, g_root) = brent(&mut eval_g, t_prev, g_prev, t_i, g_i, settings)?;
-            return Ok(Some(Event {
-                t_s,
-                y: dense.eval(t_s)?,
-                g: g_root,
-                rising,
-            }));
+        let g_i = eval_g(t_i, &searching)?;
+        for (index, ((slot, search), (&prev, &now))) in first
+            .iter_mut()
+            .zip(searching.iter_mut())
+            .zip(g_prev.iter().zip(g_i.iter()))
+            .enumerate()
+        {
+            if !*search {
+                continue;
+            }
+            let rising = prev < 0.0 && now >= 0.0;
+            let falling = prev > 0.0 && now <= 0.0;
+            let wanted = match settings.direction {
+                EventDirection::Any => rising || falling,
+                EventDirection::Rising => rising,
+                EventDirection::Falling => falling,
+            };
+            if wanted {
+                // Only this function is located (and checked) inside the sub-interval.
+                let mut only = [false; M];
+                for (j, o) in only.iter_mut().enumerate() {
+                    *o = j == index;
+                }
+                let mut eval_one = |t_s: f64| -> Result<f64, Error> {
+                    let values = eval_g(t_s, &only)?;
+                    Ok(values.get(index).copied().unwrap_or(f64::NAN))
+                };
+                let (t_s, g_root) = brent(&mut eval_one, t_prev, prev, t_i, now, settings)?;
+                *slot = Some(Event {
+                    t_s,
+                    y: dense.eval(t_s)?,
+                    g: g_root,
+                    rising,
+                });
+                *search = false;
+            }
+        }
+        if searching.iter().all(|s| !s) {
+            return Ok(Events { first, g_end: None });
         }
         t_prev = t_i;
         g_prev = g_i;
     }
-    Ok(None)
+    let none_crossed = first.iter().all(Option::is_none);
+    Ok(Events {
+        first,
+        g_end: none_crossed.then_some(g_prev),
+    })
+}
+
+/// [`IntegrateError::NonFiniteEventFunction`] for the first non-finite value among those
+/// flagged in `checked`.
+fn check_event_values<const M: usize>(
+    t_s: f64,
+    values: &[f64; M],
+    checked: &[bool; M],
+) -> Result<(), IntegrateError> {
+    match values
+        .iter()
+        .zip(checked.iter())
+        .find(|&(v, &c)| c && !v.is_finite())
+    {
+        None => Ok(()),
+        Some((&value, _)) => Err(IntegrateError::NonFiniteEventFunction { t_s, value }),
+    }
 }
 
 /// Brent's method on a bracket `[a, b]` with `g(a) g(b) <= 0`, `g(a) != 0`. Returns the

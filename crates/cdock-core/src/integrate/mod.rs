@@ -7,7 +7,8 @@
 //!   Norsett & Wanner, *Solving Ordinary Differential Equations I*, 2nd ed., section II.5
 //!   and II.6 (code `DOPRI5`).
 //! - [`find_event`]: the first sign change of a scalar event function inside one step,
-//!   located by Brent's method on the dense output.
+//!   located by Brent's method on the dense output; [`find_events`] does the same for
+//!   several functions sampled together.
 //!
 //! The state is an `SVector<f64, N>` of any dimension `N`; nothing allocates. Time is in
 //! seconds; the state components have whatever units the caller's dynamics use (the
@@ -27,7 +28,7 @@ mod event;
 mod rk4;
 
 pub use dopri5::{AbsTol, AdaptiveSettings, DenseOutput, Dopri5, Stats, integrate_adaptive};
-pub use event::{Event, EventDirection, EventSettings, find_event};
+pub use event::{Event, EventDirection, EventSettings, Events, find_event, find_events};
 pub use rk4::{rk4_integrate, rk4_step};
 
 use nalgebra::SVector;
@@ -210,7 +211,8 @@ fn check_time(name: &'static str, value: f64) -> Result<f64, IntegrateError> {
 
 /// Index and value of the first non-finite component of `y`, if any.
 fn first_non_finite<const N: usize>(y: &SVector<f64, N>) -> Option<(usize, f64)> {
-    y.iter()
+    y.as_slice()
+        .iter()
         .enumerate()
         .find(|(_, x)| !x.is_finite())
         .map(|(i, &x)| (i, x))

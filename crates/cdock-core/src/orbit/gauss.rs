@@ -7,7 +7,7 @@
 
 use nalgebra::{Matrix6x3, Vector3, Vector6};
 
-use super::{Mee, OrbitError, check_mu};
+use super::{Mee, MeeAux, OrbitError, check_mu};
 use crate::math;
 
 /// Matrix `A(Delta)` of eq 18: the rate of `(p [m], f, g, h, k, L [rad])` per unit RTN
@@ -16,8 +16,12 @@ use crate::math;
 /// # Errors
 /// [`OrbitError::NonPositiveMu`] / [`OrbitError::NonFinite`] for a bad `mu_m3_s2`.
 pub fn gauss_matrix(mee: &Mee, mu_m3_s2: f64) -> Result<Matrix6x3<f64>, OrbitError> {
+    gauss_matrix_with(mee, &mee.aux(), mu_m3_s2)
+}
+
+/// [`gauss_matrix`] with `aux = mee.aux()` already computed.
+fn gauss_matrix_with(mee: &Mee, a: &MeeAux, mu_m3_s2: f64) -> Result<Matrix6x3<f64>, OrbitError> {
     let mu = check_mu(mu_m3_s2)?;
-    let a = mee.aux();
     let (f, g, h, k, p) = (mee.f(), mee.g(), mee.h(), mee.k(), mee.p_m());
     let (sl, cl, w) = (a.sin_l, a.cos_l, a.w);
     let hk = h * sl - k * cl;
@@ -40,8 +44,13 @@ pub fn gauss_matrix(mee: &Mee, mu_m3_s2: f64) -> Result<Matrix6x3<f64>, OrbitErr
 /// # Errors
 /// [`OrbitError::NonPositiveMu`] / [`OrbitError::NonFinite`] for a bad `mu_m3_s2`.
 pub fn kepler_drift(mee: &Mee, mu_m3_s2: f64) -> Result<Vector6<f64>, OrbitError> {
+    kepler_drift_with(mee, &mee.aux(), mu_m3_s2)
+}
+
+/// [`kepler_drift`] with `aux = mee.aux()` already computed.
+fn kepler_drift_with(mee: &Mee, aux: &MeeAux, mu_m3_s2: f64) -> Result<Vector6<f64>, OrbitError> {
     let mu = check_mu(mu_m3_s2)?;
-    let w = mee.aux().w;
+    let w = aux.w;
     let p = mee.p_m();
     let l_dot = math::sqrt(mu * p) * (w / p) * (w / p);
     Ok(Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, l_dot))
@@ -57,7 +66,24 @@ pub fn mee_rate(
     mu_m3_s2: f64,
     u_rtn_m_s2: &Vector3<f64>,
 ) -> Result<Vector6<f64>, OrbitError> {
-    Ok(gauss_matrix(mee, mu_m3_s2)? * u_rtn_m_s2 + kepler_drift(mee, mu_m3_s2)?)
+    mee_rate_with(mee, &mee.aux(), mu_m3_s2, u_rtn_m_s2)
+}
+
+/// [`mee_rate`] with `aux = mee.aux()` already computed: the simulation's dynamics also
+/// convert the elements to Cartesian, and `sin L`, `cos L` are the costly part of both.
+///
+/// # Errors
+/// As [`gauss_matrix`].
+pub(crate) fn mee_rate_with(
+    mee: &Mee,
+    aux: &MeeAux,
+    mu_m3_s2: f64,
+    u_rtn_m_s2: &Vector3<f64>,
+) -> Result<Vector6<f64>, OrbitError> {
+    Ok(
+        gauss_matrix_with(mee, aux, mu_m3_s2)? * u_rtn_m_s2
+            + kepler_drift_with(mee, aux, mu_m3_s2)?,
+    )
 }
 
 /// Relative elements `delta = Delta_t - Delta_c` (eq 20) with the `L` difference wrapped

@@ -164,6 +164,20 @@ impl Mee {
     /// # Errors
     /// [`OrbitError::NonPositiveMu`] / [`OrbitError::NonFinite`] for a bad `mu`.
     pub fn to_cartesian(&self, mu_m3_s2: f64) -> Result<CartesianState, OrbitError> {
+        self.cartesian_with_aux(&self.aux(), mu_m3_s2)
+    }
+
+    /// [`Mee::to_cartesian`] with this orbit's [`Mee::aux`] already computed, so that a
+    /// caller who also needs the Gauss equations evaluates `sin L`, `cos L` once.
+    /// `aux` must be `self.aux()`.
+    ///
+    /// # Errors
+    /// As [`Mee::to_cartesian`].
+    pub(crate) fn cartesian_with_aux(
+        &self,
+        aux: &MeeAux,
+        mu_m3_s2: f64,
+    ) -> Result<CartesianState, OrbitError> {
         let mu = check_mu(mu_m3_s2)?;
         let MeeAux {
             w,
@@ -172,7 +186,7 @@ impl Mee {
             r_m: r,
             sin_l: sl,
             cos_l: cl,
-        } = self.aux();
+        } = *aux;
         let (f, g, h, k) = (self.f, self.g, self.h, self.k);
         let hk2 = 2.0 * h * k;
         let pos = Vector3::new(
