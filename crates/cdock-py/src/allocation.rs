@@ -22,7 +22,8 @@ pub struct DemandRow {
     pub chaser_potential_v: Option<f64>,
 }
 
-/// Allocates every row in order (the allocator's result depends only on the row).
+/// Allocates every row in order, each cold (the warm start of the previous row
+/// forgotten), so that a row's result depends on that row alone, in any order and batch.
 ///
 /// # Errors
 /// The first row's error, with its index when `batched`.
@@ -35,6 +36,7 @@ pub fn allocate_rows(
         .iter()
         .enumerate()
         .map(|(i, d)| {
+            allocator.reset_warm_start();
             let out = match d.chaser_potential_v {
                 None => allocator.allocate(&d.demand),
                 Some(v) => allocator.allocate_at(&d.demand, v),

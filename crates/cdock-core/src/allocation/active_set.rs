@@ -95,14 +95,6 @@ impl ActiveSetAllocator {
         })
     }
 
-    /// Forgets what the previous calls proved: the next [`Allocator::allocate`] runs the
-    /// cold search. (A warm call returns the cold call's optimum to the solver tolerance;
-    /// this exists to compare the two.)
-    pub fn reset_warm_start(&mut self) {
-        self.certificate.invalidate();
-        self.hot = None;
-    }
-
     /// The candidate at fixed `V_c`, with its multipliers.
     fn solve_at(
         qp: &mut Qp,
@@ -192,6 +184,12 @@ impl Allocator for ActiveSetAllocator {
 
     fn config(&self) -> &AllocatorConfig {
         &self.config
+    }
+
+    /// Forgets the certificate and the hot-start working set.
+    fn reset_warm_start(&mut self) {
+        self.certificate.invalidate();
+        self.hot = None;
     }
 }
 

@@ -511,4 +511,10 @@ pub trait Allocator {
 
     /// The validated configuration.
     fn config(&self) -> &AllocatorConfig;
+
+    /// Forgets what earlier calls left behind (the warm start of
+    /// [`ActiveSetAllocator`]): the next call is cold, and its result depends on its
+    /// demand alone. A warm call returns the cold call's optimum to the solver tolerance;
+    /// allocators without state do nothing.
+    fn reset_warm_start(&mut self) {}
 }

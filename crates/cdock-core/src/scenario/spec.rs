@@ -1794,14 +1794,14 @@ const SEARCH_KEYS: &[KeyDoc] = &[
         "integer",
         "-",
         "3 to 64",
-        "Uniform grid points over `[-V_c,lim, V_c,lim]` (0, the cut-offs `+-V_th` and the gun limit are added)."
+        "Uniform grid points over `[-V_c,lim, V_c,lim]` of the eq 71 (`simplified`) allocator's grid search, used when a potential-difference limit applies; the certified search of the other allocators needs no grid."
     ),
     key!(
         "tolerance_v",
         FLOAT,
         "V",
         "> 0",
-        "Width down to which golden-section search shrinks the bracket around the best grid point."
+        "Width below which the search stops splitting an interval of `V_c` (and its valley refinement stops)."
     ),
 ];
 
@@ -2009,7 +2009,7 @@ pub fn tables() -> Vec<TableDoc> {
     });
     out.push(TableDoc {
         path: "allocation.search",
-        doc: "The outer search over the chaser potential `V_c` (grid, then golden section).",
+        doc: "The outer search over the chaser potential `V_c`: a branch and bound over the segments between breakpoints, proved optimal within 1e-7 relative by lower bounds from each solve's multipliers (warm-started from the previous control step).",
         keys: SEARCH_KEYS,
         tables: &[],
         defaults: serialized(&SearchSpec::default()),

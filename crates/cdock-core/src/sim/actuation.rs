@@ -197,6 +197,10 @@ impl Allocator for AnyAllocator {
         self.inner().allocate_at(demand, chaser_potential_v)
     }
 
+    fn reset_warm_start(&mut self) {
+        self.inner().reset_warm_start();
+    }
+
     fn config(&self) -> &AllocatorConfig {
         match self {
             Self::ActiveSet(a) => a.config(),
