@@ -1,6 +1,7 @@
 //! The crate-wide error type: one variant per module error, each converting with `?`.
 
 use crate::allocation::AllocationError;
+use crate::charging::ChargingError;
 use crate::control::ControlError;
 use crate::coulomb::CoulombError;
 use crate::integrate::IntegrateError;
@@ -36,6 +37,9 @@ pub enum Error {
     /// Invalid perturbation parameters, or a state a perturbation model rejects.
     #[error(transparent)]
     Perturbation(#[from] PerturbationError),
+    /// Invalid charging environment or surface, or no floating potential.
+    #[error(transparent)]
+    Charging(#[from] ChargingError),
     /// Invalid allocator configuration or demand, or an allocation that failed.
     #[error(transparent)]
     Allocation(#[from] AllocationError),
@@ -72,8 +76,8 @@ pub struct NonFinite {
 }
 
 /// A parameter outside its allowed range, with the four fields that the `BadParameter`
-/// variants of [`crate::allocation::AllocationError`] and [`crate::control::ControlError`]
-/// carry; each module error converts it into its own variant with `?`.
+/// variants of [`crate::allocation::AllocationError`], [`crate::control::ControlError`] and
+/// [`crate::charging::ChargingError`] carry; each module error converts it into its own variant with `?`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct BadParameter {
     /// Parameter name.
@@ -103,7 +107,7 @@ macro_rules! from_bad_parameter {
     )+};
 }
 
-from_bad_parameter!(AllocationError, ControlError);
+from_bad_parameter!(AllocationError, ControlError, ChargingError);
 
 /// Checks a parameter: finite and accepted by the predicate `ok`, else the error naming
 /// it with its unit and allowed range.

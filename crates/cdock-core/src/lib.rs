@@ -31,6 +31,7 @@
 //! | MODEL 9: relative motion in LVLH | drift of rho under two-body gravity | [`orbit::relative`] |
 //! | MODEL 2: perturbations as RTN accelerations | J2, exponential drag, cannonball SRP, bounded test disturbance; their sum | [`perturbation`], [`perturbation::PerturbationSet`] |
 //! | eqs 26-27 (eq 27 corrected, MODEL 3) | Coulomb force and charges: point charge, Debye, two-sphere; `beta` | [`coulomb`] |
+//! | issue 13: spacecraft charging | Maxwellian OML and tabulated-spectrum currents (secondaries, backscatter, photoelectrons), the electron beam between the craft, floating potential, time constant `C/|dI/dphi|`, sunlit fraction from the cylindrical shadow | [`charging`] |
 //! | eqs 28-29, 64-69 (MODEL 4, 10) | electrospray thrust, `c+-(V_c)`, flow, eq 29 inverse, charge gun, charge balance | [`thruster`] |
 //! | eq 30 (MODEL 5) | stage mass schedule, separation dv | [`staging`] |
 //! | eq 31 | control acceleration in chaser RTN | [`control::ControlOutput`] |
@@ -61,6 +62,7 @@ compile_error!("cdock-core needs either the `std` or the `libm` feature for floa
 extern crate alloc;
 
 pub mod allocation;
+pub mod charging;
 pub mod constants;
 pub mod control;
 pub mod coulomb;

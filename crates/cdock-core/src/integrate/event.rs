@@ -146,7 +146,7 @@ where
 
 /// Brent's method on a bracket `[a, b]` with `g(a) g(b) <= 0`, `g(a) != 0`. Returns the
 /// time and the function value there.
-fn brent<G>(
+pub(crate) fn brent<G>(
     g: &mut G,
     a0: f64,
     fa0: f64,

@@ -27,6 +27,7 @@ mod event;
 mod rk4;
 
 pub use dopri5::{AbsTol, AdaptiveSettings, DenseOutput, Dopri5, Stats, integrate_adaptive};
+pub(crate) use event::brent;
 pub use event::{Event, EventDirection, EventSettings, find_event};
 pub use rk4::{rk4_integrate, rk4_step};
 
