@@ -12,7 +12,9 @@ class                     bases                       raised for
 :class:`ModelError`       ``CdockError, ValueError``  invalid physics input: a bad orbit
                                                       (``e >= 1``, ``p <= 0``), a negative
                                                       mass, intersecting spheres, a bad
-                                                      thruster setting, NaN or inf anywhere
+                                                      thruster setting, a bad charging
+                                                      environment or no floating potential
+                                                      in the bracket, NaN or inf anywhere
 :class:`ControlError`     ``CdockError, ValueError``  controller parameters or docking
                                                       geometry out of range, ``exp()``
                                                       overflow in ``Phi``
@@ -66,7 +68,8 @@ class CdockError(Exception):
 
 
 class ModelError(CdockError, ValueError):
-    """Invalid physics input: orbit, state, mass, sphere, thruster, or a NaN/inf value."""
+    """Invalid physics input: orbit, state, mass, sphere, thruster, charging environment
+    (or no floating potential in the bracket), or a NaN/inf value."""
 
 
 class ControlError(CdockError, ValueError):

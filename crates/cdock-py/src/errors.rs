@@ -6,7 +6,7 @@
 //! | class | bases | raised for |
 //! |---|---|---|
 //! | `CdockError` | `Exception` | base of all; also any core error not classified below |
-//! | `ModelError` | `CdockError, ValueError` | invalid physics input: orbits, masses, spheres, thrusters, NaN |
+//! | `ModelError` | `CdockError, ValueError` | invalid physics input: orbits, masses, spheres, thrusters, charging environments (and no floating potential in the bracket), NaN |
 //! | `ControlError` | `CdockError, ValueError` | controller parameters, reference geometry, `Phi` overflow |
 //! | `ShapeError` | `CdockError, ValueError` | arrays of the wrong shape or inconsistent row counts |
 //! | `ScenarioError` | `CdockError, ValueError` | scenario files, strings, dicts, overrides and sweep files; simulation settings |
@@ -92,6 +92,12 @@ pub fn classify(e: &Error) -> ErrorClass {
         | Error::Staging(_)
         | Error::Perturbation(_) => ErrorClass::Model,
         Error::Control(c) => classify_control(c),
+        // Bad environments, surfaces and spectra, and no floating potential in the
+        // bracket, are physics input; a root finder that did not converge is not.
+        Error::Charging(cdock_core::charging::ChargingError::RootNotConverged { .. }) => {
+            ErrorClass::Base
+        }
+        Error::Charging(_) => ErrorClass::Model,
         Error::Integrate(_) => ErrorClass::Simulation,
         // A solver failure is the library's, not the caller's input.
         Error::Allocation(cdock_core::allocation::AllocationError::Solver { .. }) => {
@@ -293,6 +299,7 @@ from_core!(
     cdock_core::perturbation::PerturbationError,
     SimError,
     cdock_core::allocation::AllocationError,
+    cdock_core::charging::ChargingError,
 );
 
 impl From<PhiError> for BindError {

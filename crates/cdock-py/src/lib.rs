@@ -15,6 +15,7 @@
 //! |---|---|
 //! | [`orbit`] | `mee_from_classical`, `classical_from_mee`, `cartesian_from_mee`, `mee_from_cartesian`, `gauss_matrix`, `mee_rate`, `relative_lvlh`, `chaser_from_lvlh` |
 //! | [`physics`] | `coulomb_force` (`CoulombForce`), `electrospray_thrust` (`ThrusterOutput`) |
+//! | [`charging`] | `maxwellian_currents`, `spectrum_currents` (`ChargingCurrents`), `maxwellian_floating_potential`, `spectrum_floating_potential` (`FloatingPotential`) |
 //! | [`control`] | `phi`, `settling_time`, `Ptsmc`, `Lyapunov`, `ControlOutput` |
 //! | [`allocation`] | `Allocator` (from a scenario's `[allocation]`, or the hybrid demo's), `Allocation` |
 //! | [`scenario`] | `Scenario` (from a file, TOML text or a dict; `with_overrides`), `SweepPlan` (the cases of a sweep file) |
@@ -34,6 +35,7 @@
 )]
 
 pub mod allocation;
+pub mod charging;
 pub mod control;
 pub mod convert;
 pub mod errors;
@@ -49,6 +51,13 @@ mod _cdock {
 
     #[pymodule_export]
     use crate::allocation::{PyAllocation, PyAllocator};
+    #[pymodule_export]
+    use crate::charging::py::{
+        maxwellian_currents, maxwellian_floating_potential, spectrum_currents,
+        spectrum_floating_potential,
+    };
+    #[pymodule_export]
+    use crate::charging::{PyChargingCurrents, PyFloatingPotential};
     #[pymodule_export]
     use crate::control::py::{phi, settling_time};
     #[pymodule_export]
@@ -77,6 +86,16 @@ mod _cdock {
         m.add("R_EARTH_M", c::R_EARTH_M)?;
         m.add("J2_EARTH", c::J2_EARTH)?;
         m.add("K_COULOMB_N_M2_C2", c::K_COULOMB_N_M2_C2)?;
+        m.add("ELEMENTARY_CHARGE_C", c::ELEMENTARY_CHARGE_C)?;
+        m.add("PROTON_MASS_KG", c::PROTON_MASS_KG)?;
+        m.add(
+            "BASILISK_PROTON_MASS_KG",
+            cdock_core::charging::BASILISK_PROTON_MASS_KG,
+        )?;
+        m.add(
+            "BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C",
+            cdock_core::charging::BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C,
+        )?;
         Ok(())
     }
 }
