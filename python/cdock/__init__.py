@@ -20,6 +20,9 @@ Orbits: :func:`mee_from_classical`, :func:`classical_from_mee`, :func:`cartesian
 :func:`mee_from_cartesian`, :func:`gauss_matrix`, :func:`mee_rate`,
 :func:`relative_lvlh`, :func:`chaser_from_lvlh`.
 Physics: :func:`coulomb_force`, :func:`electrospray_thrust`.
+Charging: :func:`maxwellian_currents`, :func:`spectrum_currents` (:class:`ChargingCurrents`),
+:func:`maxwellian_floating_potential`, :func:`spectrum_floating_potential`
+(:class:`FloatingPotential`).
 Control: :class:`Ptsmc`, :class:`Lyapunov` (each with ``step``), :func:`phi`,
 :func:`settling_time`.
 Allocation: :class:`Allocator` (a scenario's ``[allocation]``, or the hybrid demo's;
@@ -41,14 +44,20 @@ Errors: :mod:`cdock.errors` (all re-exported here).
 from __future__ import annotations
 
 from cdock._cdock import (
+    BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C,
+    BASILISK_PROTON_MASS_KG,
+    ELEMENTARY_CHARGE_C,
     J2_EARTH,
     K_COULOMB_N_M2_C2,
     MU_EARTH_M3_S2,
+    PROTON_MASS_KG,
     R_EARTH_M,
     Allocation,
     Allocator,
+    ChargingCurrents,
     ControlOutput,
     CoulombForce,
+    FloatingPotential,
     Lyapunov,
     Ptsmc,
     Scenario,
@@ -62,6 +71,8 @@ from cdock._cdock import (
     coulomb_force,
     electrospray_thrust,
     gauss_matrix,
+    maxwellian_currents,
+    maxwellian_floating_potential,
     mee_from_cartesian,
     mee_from_classical,
     mee_rate,
@@ -71,6 +82,8 @@ from cdock._cdock import (
     run_demo,
     series_columns,
     settling_time,
+    spectrum_currents,
+    spectrum_floating_potential,
     sweep,
 )
 from cdock.errors import (
@@ -83,16 +96,22 @@ from cdock.errors import (
 )
 
 __all__ = [
+    "BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C",
+    "BASILISK_PROTON_MASS_KG",
+    "ELEMENTARY_CHARGE_C",
     "J2_EARTH",
     "K_COULOMB_N_M2_C2",
     "MU_EARTH_M3_S2",
+    "PROTON_MASS_KG",
     "R_EARTH_M",
     "Allocation",
     "Allocator",
     "CdockError",
+    "ChargingCurrents",
     "ControlError",
     "ControlOutput",
     "CoulombForce",
+    "FloatingPotential",
     "Lyapunov",
     "ModelError",
     "Ptsmc",
@@ -110,6 +129,8 @@ __all__ = [
     "coulomb_force",
     "electrospray_thrust",
     "gauss_matrix",
+    "maxwellian_currents",
+    "maxwellian_floating_potential",
     "mee_from_cartesian",
     "mee_from_classical",
     "mee_rate",
@@ -119,5 +140,7 @@ __all__ = [
     "run_demo",
     "series_columns",
     "settling_time",
+    "spectrum_currents",
+    "spectrum_floating_potential",
     "sweep",
 ]

@@ -13,14 +13,20 @@ _F64: TypeAlias = npt.NDArray[np.float64]
 _Path: TypeAlias = str | PathLike[str]
 
 __all__ = [
+    "BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C",
+    "BASILISK_PROTON_MASS_KG",
+    "ELEMENTARY_CHARGE_C",
     "J2_EARTH",
     "K_COULOMB_N_M2_C2",
     "MU_EARTH_M3_S2",
+    "PROTON_MASS_KG",
     "R_EARTH_M",
     "Allocation",
     "Allocator",
+    "ChargingCurrents",
     "ControlOutput",
     "CoulombForce",
+    "FloatingPotential",
     "Lyapunov",
     "Ptsmc",
     "Scenario",
@@ -34,6 +40,8 @@ __all__ = [
     "coulomb_force",
     "electrospray_thrust",
     "gauss_matrix",
+    "maxwellian_currents",
+    "maxwellian_floating_potential",
     "mee_from_cartesian",
     "mee_from_classical",
     "mee_rate",
@@ -43,6 +51,8 @@ __all__ = [
     "run_demo",
     "series_columns",
     "settling_time",
+    "spectrum_currents",
+    "spectrum_floating_potential",
     "sweep",
 ]
 
@@ -51,6 +61,10 @@ MU_EARTH_M3_S2: Final[float]
 R_EARTH_M: Final[float]
 J2_EARTH: Final[float]
 K_COULOMB_N_M2_C2: Final[float]
+ELEMENTARY_CHARGE_C: Final[float]
+PROTON_MASS_KG: Final[float]
+BASILISK_PROTON_MASS_KG: Final[float]
+BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C: Final[float]
 
 # --- orbits -------------------------------------------------------------------------------
 
@@ -113,6 +127,115 @@ def electrospray_thrust(
     q_over_m: float = 5e5,
     current_max_a: float | None = None,
 ) -> ThrusterOutput: ...
+
+# --- charging -----------------------------------------------------------------------------
+
+@final
+class ChargingCurrents:
+    @property
+    def electron_a(self) -> _F64: ...
+    @property
+    def ion_a(self) -> _F64: ...
+    @property
+    def see_electron_a(self) -> _F64: ...
+    @property
+    def see_ion_a(self) -> _F64: ...
+    @property
+    def backscatter_a(self) -> _F64: ...
+    @property
+    def photoelectron_a(self) -> _F64: ...
+    @property
+    def total_a(self) -> _F64: ...
+    @property
+    def slope_a_per_v(self) -> _F64: ...
+    def as_dict(self) -> dict[str, _F64]: ...
+
+@final
+class FloatingPotential:
+    @property
+    def phi_v(self) -> _F64: ...
+    @property
+    def slope_a_per_v(self) -> _F64: ...
+    @property
+    def tau_s(self) -> _F64 | None: ...
+    def as_dict(self) -> dict[str, _F64 | None]: ...
+
+def maxwellian_currents(
+    phi: npt.ArrayLike,
+    *,
+    n_e: npt.ArrayLike,
+    t_e: npt.ArrayLike,
+    n_i: npt.ArrayLike,
+    t_i: npt.ArrayLike,
+    area_m2: npt.ArrayLike,
+    sunlit_area_m2: npt.ArrayLike | None = None,
+    ram_area_m2: npt.ArrayLike | None = None,
+    ion_flow_speed: npt.ArrayLike | None = None,
+    j_ph: npt.ArrayLike | None = None,
+    t_ph: float = 2.0,
+    ion_mass_kg: float = ...,
+    ram_area: Literal["projected", "sunlit"] = "projected",
+) -> ChargingCurrents: ...
+def maxwellian_floating_potential(
+    *,
+    n_e: npt.ArrayLike,
+    t_e: npt.ArrayLike,
+    n_i: npt.ArrayLike,
+    t_i: npt.ArrayLike,
+    area_m2: npt.ArrayLike,
+    sunlit_area_m2: npt.ArrayLike | None = None,
+    ram_area_m2: npt.ArrayLike | None = None,
+    ion_flow_speed: npt.ArrayLike | None = None,
+    j_ph: npt.ArrayLike | None = None,
+    t_ph: float = 2.0,
+    ion_mass_kg: float = ...,
+    ram_area: Literal["projected", "sunlit"] = "projected",
+    capacitance_f: npt.ArrayLike | None = None,
+    lo_v: float = ...,
+    hi_v: float = 4e5,
+    tol_v: float = 1e-9,
+) -> FloatingPotential: ...
+def spectrum_currents(
+    phi: npt.ArrayLike,
+    energies_ev: npt.ArrayLike,
+    electron_flux: npt.ArrayLike,
+    ion_flux: npt.ArrayLike,
+    *,
+    area_m2: float,
+    sunlit_area_m2: npt.ArrayLike | None = None,
+    yield_see_electron: npt.ArrayLike | None = None,
+    yield_see_ion: npt.ArrayLike | None = None,
+    yield_backscatter: npt.ArrayLike | None = None,
+    j_ph: float = 4e-5,
+    t_ph: float = 2.0,
+    t_see: float = 5.0,
+    t_bs: float = 5.0,
+    min_energy_ev: float = 0.1,
+    trapezoids: int = 1000,
+    elementary_charge_c: float = ...,
+) -> ChargingCurrents: ...
+def spectrum_floating_potential(
+    energies_ev: npt.ArrayLike,
+    electron_flux: npt.ArrayLike,
+    ion_flux: npt.ArrayLike,
+    *,
+    area_m2: float,
+    sunlit_area_m2: npt.ArrayLike | None = None,
+    yield_see_electron: npt.ArrayLike | None = None,
+    yield_see_ion: npt.ArrayLike | None = None,
+    yield_backscatter: npt.ArrayLike | None = None,
+    j_ph: float = 4e-5,
+    t_ph: float = 2.0,
+    t_see: float = 5.0,
+    t_bs: float = 5.0,
+    min_energy_ev: float = 0.1,
+    trapezoids: int = 1000,
+    elementary_charge_c: float = ...,
+    capacitance_f: npt.ArrayLike | None = None,
+    lo_v: float = ...,
+    hi_v: float = 4e5,
+    tol_v: float = 1e-9,
+) -> FloatingPotential: ...
 
 # --- control ------------------------------------------------------------------------------
 
