@@ -1003,6 +1003,13 @@ fn bad_spectra_and_yields_are_typed_errors() {
             },
             "number of trapezoids",
         ),
+        (
+            SpectrumSettings {
+                elementary_charge_c: 1.7e-19,
+                ..SpectrumSettings::default()
+            },
+            "elementary charge q",
+        ),
     ] {
         bad(
             SpectrumCraft::try_new(s, None, photo, surface, settings),

@@ -8,7 +8,7 @@
 
 use super::{ChargingError, CraftCurrents, ElectronBeam, check_potential, param};
 use crate::Error;
-use crate::integrate::{EventSettings, IntegrateError, brent};
+use crate::integrate::{EventSettings, brent};
 
 /// Bracket and tolerance of the floating-potential root. Default: Basilisk's bracket
 /// `[-4e5, 4e5]` V, tolerance 1e-9 V, 200 iterations.
@@ -104,15 +104,15 @@ where
     let mut g = |phi_v: f64| current_at(&mut current, phi_v).map_err(Error::from);
     match brent(&mut g, lo, f_lo, hi, f_hi, &brent_settings) {
         Ok((phi_v, _)) => Ok(phi_v),
+        // The current's own error, passed through.
         Err(Error::Charging(e)) => Err(e),
-        Err(Error::Integrate(IntegrateError::EventNotConverged { .. }) | _) => {
-            Err(ChargingError::RootNotConverged {
-                lo_v: lo,
-                hi_v: hi,
-                tol_v: settings.tol_v,
-                max_iterations: settings.max_iterations,
-            })
-        }
+        // Brent's only other error: IntegrateError::EventNotConverged.
+        Err(_) => Err(ChargingError::RootNotConverged {
+            lo_v: lo,
+            hi_v: hi,
+            tol_v: settings.tol_v,
+            max_iterations: settings.max_iterations,
+        }),
     }
 }
 

@@ -239,6 +239,53 @@ pub struct SpectrumSettings {
     pub elementary_charge_c: f64,
 }
 
+impl SpectrumSettings {
+    /// Checks every field against its documented range (the upper bound of
+    /// `min_energy_ev`, the top of the grid, is checked by [`SpectrumCraft::try_new`]).
+    ///
+    /// # Errors
+    /// [`ChargingError::BadParameter`] naming the field.
+    pub fn validate(&self) -> Result<(), ChargingError> {
+        let settings = self;
+        param(
+            "secondary electron temperature T_SEE",
+            settings.see_temperature_ev,
+            "eV",
+            "> 0",
+            |x| x > 0.0,
+        )?;
+        param(
+            "backscatter electron temperature T_BS",
+            settings.backscatter_temperature_ev,
+            "eV",
+            "> 0",
+            |x| x > 0.0,
+        )?;
+        param(
+            "elementary charge q",
+            settings.elementary_charge_c,
+            "C",
+            "within 1e-6 relative of 1.602176634e-19 (a rounding of e)",
+            |x| ((x - ELEMENTARY_CHARGE_C) / ELEMENTARY_CHARGE_C).abs() <= 1e-6,
+        )?;
+        param(
+            "minimum integration energy E_min",
+            settings.min_energy_ev,
+            "eV",
+            "> 0",
+            |x| x > 0.0,
+        )?;
+        param(
+            "number of trapezoids",
+            f64::from(settings.trapezoids),
+            "-",
+            ">= 1",
+            |x| x >= 1.0,
+        )?;
+        Ok(())
+    }
+}
+
 impl Default for SpectrumSettings {
     fn default() -> Self {
         Self {
@@ -289,27 +336,7 @@ impl<'a> SpectrumCraft<'a> {
         surface: Surface,
         settings: SpectrumSettings,
     ) -> Result<Self, ChargingError> {
-        param(
-            "secondary electron temperature T_SEE",
-            settings.see_temperature_ev,
-            "eV",
-            "> 0",
-            |x| x > 0.0,
-        )?;
-        param(
-            "backscatter electron temperature T_BS",
-            settings.backscatter_temperature_ev,
-            "eV",
-            "> 0",
-            |x| x > 0.0,
-        )?;
-        param(
-            "elementary charge q",
-            settings.elementary_charge_c,
-            "C",
-            "within 1e-6 relative of 1.602176634e-19 (a rounding of e)",
-            |x| ((x - ELEMENTARY_CHARGE_C) / ELEMENTARY_CHARGE_C).abs() <= 1e-6,
-        )?;
+        settings.validate()?;
         let top = spectrum.max_energy_ev();
         param(
             "minimum integration energy E_min",
@@ -317,13 +344,6 @@ impl<'a> SpectrumCraft<'a> {
             "eV",
             "in (0, top of the energy grid)",
             |x| x > 0.0 && x < top,
-        )?;
-        param(
-            "number of trapezoids",
-            f64::from(settings.trapezoids),
-            "-",
-            ">= 1",
-            |x| x >= 1.0,
         )?;
         if let Some(y) = &yields {
             if y.energies_ev != spectrum.energies_ev {
