@@ -488,6 +488,21 @@ mod tests {
             reason: "max iterations",
         });
         assert_eq!(classify(&solver), ErrorClass::Base);
+        use cdock_core::charging::ChargingError;
+        let no_root = Error::from(ChargingError::NoSignChange {
+            lo_v: -1.0,
+            hi_v: 1.0,
+            current_lo_a: -1e-6,
+            current_hi_a: -2e-6,
+        });
+        assert_eq!(classify(&no_root), ErrorClass::Model);
+        let not_converged = Error::from(ChargingError::RootNotConverged {
+            lo_v: -1.0,
+            hi_v: 1.0,
+            tol_v: 1e-9,
+            max_iterations: 2,
+        });
+        assert_eq!(classify(&not_converged), ErrorClass::Base);
     }
 
     #[test]
