@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test of cdock, from a fresh clone: sets up what it needs, then runs formatting,
-# lints, the Rust tests and the bare-metal (no_std) build, then the Python package: a
-# virtual environment in .venv, an editable (maturin, release-profile) install, ruff,
+# lints, the Rust tests and the bare-metal (no_std) build, the firmware in QEMU on two
+# emulated Cortex-M boards (installing qemu-system-arm if it is missing), then the Python
+# package: a virtual environment in .venv, an editable (maturin, release-profile) install, ruff,
 # mypy (the package, tests and examples, strict), mypy.stubtest on the hand-written
 # stubs, and pytest (which compares Python's runs with the release `cdock` binary's).
 set -euo pipefail
@@ -24,6 +25,32 @@ cargo build -p cdock-core --features serde
 
 echo "== cargo test"
 cargo test --workspace --all-features
+
+echo "== firmware: the PTSMC step and the allocator on emulated Cortex-M4F and Cortex-M7 (QEMU)"
+# crates/cdock-firmware (bare metal) and crates/cdock-firmware-reference (its host twin
+# with libm) are their own workspaces: formatted and linted here, built and run by the
+# runner, which fails on any panic, hard fault, stack overflow, timeout or difference.
+firmware_start=$SECONDS
+if ! command -v qemu-system-arm >/dev/null 2>&1; then
+    echo "qemu-system-arm is missing: installing the Debian package qemu-system-arm"
+    sudo_cmd=""
+    if [ "$(id -u)" -ne 0 ] && command -v sudo >/dev/null 2>&1; then sudo_cmd="sudo"; fi
+    if ! { $sudo_cmd apt-get update && DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y qemu-system-arm; }; then
+        echo "ERROR: the firmware test needs qemu-system-arm and it could not be installed;" >&2
+        echo "       install the Debian package qemu-system-arm (apt-get install -y qemu-system-arm)" >&2
+        exit 1
+    fi
+fi
+qemu-system-arm --version | head -n 1
+for crate in cdock-firmware cdock-firmware-reference; do
+    (cd "crates/$crate" && cargo fmt --check)
+done
+(cd crates/cdock-firmware && cargo clippy --locked --release --target thumbv7em-none-eabihf \
+    --target-dir ../../target/firmware/clippy -- -D warnings)
+(cd crates/cdock-firmware-reference && cargo clippy --locked --release \
+    --target-dir ../../target/firmware/reference -- -D warnings)
+cargo run --release -p cdock-firmware-host
+echo "== firmware part took $((SECONDS - firmware_start)) s"
 
 echo "== python: virtual environment .venv and its tools (tests/python/requirements.txt)"
 python_start=$SECONDS

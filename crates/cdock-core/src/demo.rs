@@ -1,6 +1,11 @@
 //! The demo scenario of MODEL.md section 12 as runtime types: a GEO docking from 50 m
 //! behind the target on V-bar, PTSMC with `T1 = T2 = 10 h`, three stage separations.
 //! Tests, benches, the CLI's built-in run and the Python package start from it.
+//!
+//! Without the `alloc` feature only the on-board pieces are here (the target orbit, the
+//! controller's parameters and reference, the allocator configuration and the potential
+//! rules), which the bare-metal firmware builds its controller and allocator from;
+//! [`demo`] (feature `alloc`) assembles the same pieces into a simulation.
 
 use core::f64::consts::PI;
 
@@ -9,20 +14,26 @@ use nalgebra::Vector3;
 use crate::Error;
 use crate::allocation::{AllocatorConfig, ThrusterLayout};
 use crate::constants::MU_EARTH_M3_S2;
-use crate::control::{
-    ActuatorLimit, Approach, ControlError, DockingGeometry, Ptsmc, PtsmcParams, Reference,
-};
+#[cfg(feature = "alloc")]
+use crate::control::ActuatorLimit;
+use crate::control::{Approach, ControlError, DockingGeometry, Ptsmc, PtsmcParams, Reference};
 use crate::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
+#[cfg(feature = "alloc")]
 use crate::integrate::{AbsTol, AdaptiveSettings};
+use crate::onboard::{FinalPotentials, PotentialRules};
 use crate::orbit::frames::{RelativeState, chaser_from_lvlh};
 use crate::orbit::{ClassicalElements, Mee};
+#[cfg(feature = "alloc")]
 use crate::perturbation::{J2Gravity, PerturbationSet};
+#[cfg(feature = "alloc")]
 use crate::sim::{
-    Actuation, Allocated, AllocatorKind, DockingTolerance, FinalPotentials, STATE_DIM, SimConfig,
-    Staging,
+    Actuation, Allocated, AllocatorKind, DockingTolerance, STATE_DIM, SimConfig, Staging,
 };
+#[cfg(feature = "alloc")]
 use crate::staging::{SeparationDirection, StageSchedule};
-use crate::thruster::{ChargeGun, Electrospray, GunKind, Polarity};
+#[cfg(feature = "alloc")]
+use crate::thruster::Polarity;
+use crate::thruster::{ChargeGun, Electrospray, GunKind};
 
 /// Initial chaser offset from the target, m, target LVLH (50 m behind on V-bar).
 pub const DEMO_OFFSET_LVLH_M: [f64; 3] = [0.0, -50.0, 0.0];
@@ -31,6 +42,7 @@ pub const DEMO_T_S: f64 = 36_000.0;
 /// Chaser sphere potential at which the demo's actuator authority is computed, V.
 pub const DEMO_CHASER_VOLTAGE_V: f64 = 20_000.0;
 
+#[cfg(feature = "alloc")]
 /// The demo's pieces: the run settings, the controller's parameters and reference, and the
 /// actuator authority.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,28 +70,19 @@ pub const DEMO_GUN_BEAM_ENERGY_EV: f64 = 30e3;
 /// Maximum current of the demo's electron gun, A.
 pub const DEMO_GUN_CURRENT_MAX_A: f64 = 3e-3;
 
-/// The actuation of MODEL.md section 12: six bipolar thrusters (+-R, +-T, +-N,
-/// `I_max = 0.5 mA`, `V_th = 1.5 kV`, `q/m = 5e5 C/kg`), both potentials limited to
+/// The allocator configuration of MODEL.md section 12: six bipolar thrusters (+-R, +-T,
+/// +-N, `I_max = 0.5 mA`, `V_th = 1.5 kV`, `q/m = 5e5 C/kg`), both potentials limited to
 /// `voltage_max_v` (V; 20 kV in the demo, 0 for thrusters only), a 30 keV, 3 mA electron
-/// gun on the chaser, Debye-shielded Coulomb force (`lambda_D = 200 m`) for plan and
-/// truth, both potentials brought to zero inside 5 m (MODEL.md section 11), the no_std
-/// active-set allocator.
+/// gun on the chaser, Debye-shielded Coulomb force (`lambda_D = 200 m`).
 ///
 /// # Errors
 /// [`Error::Allocation`] / [`Error::Coulomb`] / [`Error::Thruster`] for a negative or
 /// non-finite `voltage_max_v`.
-pub fn demo_actuation(voltage_max_v: f64) -> Result<Allocated, Error> {
+pub fn demo_allocator_config(voltage_max_v: f64) -> Result<AllocatorConfig, Error> {
     let thrusters = Electrospray::six_axis(0.5e-3, 1_500.0, 5e5)?;
-    let spheres = SpherePair::try_new(1.0, 1.0)?;
-    let coulomb = CoulombInteraction::try_new(
-        spheres,
-        CoulombModel::DebyeShielded {
-            debye_length_m: DEMO_DEBYE_LENGTH_M,
-        },
-    )?;
     let mut config = AllocatorConfig::new(
         ThrusterLayout::try_new(&thrusters)?,
-        coulomb,
+        demo_coulomb()?,
         voltage_max_v,
         voltage_max_v,
     );
@@ -89,18 +92,57 @@ pub fn demo_actuation(voltage_max_v: f64) -> Result<Allocated, Error> {
         DEMO_GUN_CURRENT_MAX_A,
     )?);
     config.validate()?;
-    Ok(Allocated {
-        kind: AllocatorKind::ActiveSet,
-        config,
-        truth_coulomb: coulomb,
+    Ok(config)
+}
+
+/// The demo's Coulomb model, for plan and truth: two 1 m spheres, Debye-shielded
+/// (`lambda_D = 200 m`).
+///
+/// # Errors
+/// Never for these constants; typed for uniformity.
+pub fn demo_coulomb() -> Result<CoulombInteraction, Error> {
+    Ok(CoulombInteraction::try_new(
+        SpherePair::try_new(1.0, 1.0)?,
+        CoulombModel::DebyeShielded {
+            debye_length_m: DEMO_DEBYE_LENGTH_M,
+        },
+    )?)
+}
+
+/// The demo's potential rules: both potentials brought to zero inside 5 m (MODEL.md
+/// section 11), no plasma current.
+#[must_use]
+pub fn demo_potential_rules() -> PotentialRules {
+    PotentialRules {
         final_distance_m: DEMO_FINAL_DISTANCE_M,
         safe_potential_difference_v: 0.0,
         final_potentials: FinalPotentials::Zero,
-        arcing_limit_v: DEMO_ARCING_LIMIT_V,
         environment_current_a: 0.0,
+    }
+}
+
+/// The actuation of MODEL.md section 12: [`demo_allocator_config`]`(voltage_max_v)` for
+/// the no_std active-set allocator, the same Coulomb model as truth,
+/// [`demo_potential_rules`], arcing above 100 V.
+///
+/// # Errors
+/// As [`demo_allocator_config`].
+#[cfg(feature = "alloc")]
+pub fn demo_actuation(voltage_max_v: f64) -> Result<Allocated, Error> {
+    let rules = demo_potential_rules();
+    Ok(Allocated {
+        kind: AllocatorKind::ActiveSet,
+        config: demo_allocator_config(voltage_max_v)?,
+        truth_coulomb: demo_coulomb()?,
+        final_distance_m: rules.final_distance_m,
+        safe_potential_difference_v: rules.safe_potential_difference_v,
+        final_potentials: rules.final_potentials,
+        arcing_limit_v: DEMO_ARCING_LIMIT_V,
+        environment_current_a: rules.environment_current_a,
     })
 }
 
+#[cfg(feature = "alloc")]
 impl Demo {
     /// The demo with allocated actuation [`demo_actuation`]`(voltage_max_v)`: run it with
     /// `controller(false)`, the allocator is the limit.
@@ -135,25 +177,69 @@ pub fn demo_target() -> Result<Mee, Error> {
     Ok(Mee::from_classical(&coe)?)
 }
 
+/// The demo's initial chaser MEE: 50 m behind the target on V-bar, at rest in LVLH.
+///
+/// # Errors
+/// Never for these constants; typed for uniformity.
+pub fn demo_chaser() -> Result<Mee, Error> {
+    let mu = MU_EARTH_M3_S2;
+    let target = demo_target()?;
+    let rel = RelativeState {
+        position_m: Vector3::from(DEMO_OFFSET_LVLH_M),
+        velocity_mps: Vector3::zeros(),
+    };
+    Ok(Mee::from_cartesian(
+        &chaser_from_lvlh(&target.to_cartesian(mu)?, &rel)?,
+        mu,
+    )?)
+}
+
+/// The demo's docking geometry (1 m spheres, 0.5 m margin, docking along -T of the
+/// target LVLH) and reference (hold the docking point).
+///
+/// # Errors
+/// Never for these constants; typed for uniformity.
+pub fn demo_reference() -> Result<Reference, Error> {
+    let geometry = DockingGeometry::try_new(1.0, 1.0, 0.5, Vector3::new(0.0, -1.0, 0.0))
+        .map_err(ControlError::from)?;
+    Ok(Reference::try_new(geometry, Approach::Hold).map_err(ControlError::from)?)
+}
+
+/// The demo's PTSMC parameters: `T1 = T2 = 10 h`, MODEL.md section 12 defaults, length
+/// scale = the initial distance to the docking point, m.
+///
+/// # Errors
+/// Never for these constants; typed for uniformity.
+pub fn demo_ptsmc_params() -> Result<PtsmcParams, Error> {
+    let offset = Vector3::from(DEMO_OFFSET_LVLH_M);
+    let length_scale = (offset - demo_reference()?.geometry().docking_point_m()).norm();
+    Ok(PtsmcParams::new(DEMO_T_S, DEMO_T_S, length_scale))
+}
+
+/// The controller of the allocated demo (no actuator limit: the allocator is the limit),
+/// `Demo::controller(false)`.
+///
+/// # Errors
+/// Never for these constants; typed for uniformity.
+pub fn demo_allocated_controller() -> Result<Ptsmc, Error> {
+    Ok(Ptsmc::try_new(
+        demo_ptsmc_params()?,
+        demo_reference()?,
+        None,
+    )?)
+}
+
 /// Builds the demo scenario of MODEL.md section 12.
 ///
 /// # Errors
 /// Never for these constants; typed for uniformity.
+#[cfg(feature = "alloc")]
 pub fn demo() -> Result<Demo, Error> {
     let mu = MU_EARTH_M3_S2;
     let target = demo_target()?;
-    let offset = Vector3::from(DEMO_OFFSET_LVLH_M);
-    let rel = RelativeState {
-        position_m: offset,
-        velocity_mps: Vector3::zeros(),
-    };
-    let chaser = Mee::from_cartesian(&chaser_from_lvlh(&target.to_cartesian(mu)?, &rel)?, mu)?;
-
-    let geometry = DockingGeometry::try_new(1.0, 1.0, 0.5, Vector3::new(0.0, -1.0, 0.0))
-        .map_err(ControlError::from)?;
-    let reference = Reference::try_new(geometry, Approach::Hold).map_err(ControlError::from)?;
-    let length_scale = (offset - geometry.docking_point_m()).norm();
-    let ptsmc = PtsmcParams::new(DEMO_T_S, DEMO_T_S, length_scale);
+    let chaser = demo_chaser()?;
+    let reference = demo_reference()?;
+    let ptsmc = demo_ptsmc_params()?;
 
     let [thruster, ..] = Electrospray::six_axis(0.5e-3, 1_500.0, 5e5)?;
     let boosted = thruster.output(Polarity::Positive, 0.5e-3, DEMO_CHASER_VOLTAGE_V)?;

@@ -41,7 +41,8 @@
 //! | eqs 63-73 (MODEL 10) | allocation: voltages, gun and thruster currents; V_c search; active-set (no_std), clarabel (feature `clarabel`) and the eq 71 closed form | [`allocation`] |
 //! | MODEL 2, 5: propagation, staging events | RK4; adaptive DOPRI5 with dense output and reset after impulses; event location | [`integrate`] |
 //! | MODEL 5, 11 | closed-loop run: ZOH control, separations, docking/collision events | `sim` (feature `alloc`) |
-//! | MODEL 12 | the demo scenario | `demo` (feature `alloc`) |
+//! | MODEL 11 | per-step allocation on board: demand, final-distance rules | [`onboard`] |
+//! | MODEL 12 | the demo scenario (its on-board pieces without `alloc`) | [`demo`] |
 //! | MODEL 1-9, 11-12: every parameter from a file | TOML scenario spec, validation with key paths, build into `SimConfig` + controller | `scenario` (feature `scenario`) |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![cfg_attr(
@@ -64,11 +65,11 @@ pub mod allocation;
 pub mod constants;
 pub mod control;
 pub mod coulomb;
-#[cfg(feature = "alloc")]
 pub mod demo;
 pub mod error;
 pub mod integrate;
 pub mod math;
+pub mod onboard;
 pub mod orbit;
 pub mod perturbation;
 #[cfg(feature = "scenario")]

@@ -11,6 +11,8 @@ use crate::allocation::{
 };
 use crate::coulomb::CoulombInteraction;
 use crate::error::check_param;
+pub use crate::onboard::FinalPotentials;
+use crate::onboard::PotentialRules;
 use alloc::boxed::Box;
 
 /// Which allocator turns the demanded force into voltages and currents.
@@ -24,20 +26,6 @@ pub enum AllocatorKind {
     Clarabel,
     /// The paper's per-axis closed form (eq 71; no charge balance).
     Simplified,
-}
-
-/// Where the potentials go inside the final distance (MODEL.md section 11: "brought
-/// together, to zero by default").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub enum FinalPotentials {
-    /// Both to zero: the chaser is held at `V_c = 0` and `|V_t|` within the safe
-    /// difference (the Coulomb force fades out; the thrusters finish the approach).
-    #[default]
-    Zero,
-    /// Together at whatever common potential the allocator prefers: only
-    /// `|V_t - V_c|` within the safe difference (the Coulomb force stays available).
-    Equal,
 }
 
 /// Allocated actuation: the allocator, the force model the chaser really feels, and the
@@ -73,6 +61,18 @@ impl Allocated {
     /// As [`Allocated::allocator`].
     pub fn validate(&self) -> Result<(), AllocationError> {
         self.allocator().map(|_| ())
+    }
+
+    /// The potential rules and plasma current the per-step allocation applies
+    /// ([`PotentialRules::allocate`]).
+    #[must_use]
+    pub fn potential_rules(&self) -> PotentialRules {
+        PotentialRules {
+            final_distance_m: self.final_distance_m,
+            safe_potential_difference_v: self.safe_potential_difference_v,
+            final_potentials: self.final_potentials,
+            environment_current_a: self.environment_current_a,
+        }
     }
 
     /// The allocator of [`Allocated::kind`], after the checks of [`Allocated::validate`].

@@ -4,16 +4,16 @@ use alloc::vec::Vec;
 
 use nalgebra::{SVector, Vector3, Vector6};
 
-use super::actuation::{Actuation, FinalPotentials};
+use super::actuation::Actuation;
 use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 use super::{STATE_DIM, SimConfig, SimError};
 use crate::Error;
-use crate::allocation::Allocator as _;
-use crate::allocation::{Allocation, AllocationStatus, Demand, MAX_THRUSTERS};
+use crate::allocation::{Allocation, AllocationStatus, MAX_THRUSTERS};
 use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::coulomb::CoulombInteraction;
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_event};
 use crate::math::wrap_pi;
+use crate::onboard::target_from_chaser_rtn_m;
 use crate::orbit::frames::{RelativeState, relative_lvlh, rtn_axes};
 use crate::orbit::gauss::mee_rate;
 use crate::orbit::{CartesianState, Mee};
@@ -268,21 +268,15 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
             (Actuation::Allocated(a), Some(alloc)) => {
                 let ts = target.to_cartesian(mu)?;
                 let cs = chaser.to_cartesian(mu)?;
-                let axes = rtn_axes(&cs)?;
-                let target_from_chaser = axes.tr_mul(&(ts.r_m - cs.r_m));
-                let last_metres = target_from_chaser.norm() < a.final_distance_m;
-                let demand = Demand {
-                    force_rtn_n: out.accel_rtn_mps2 * mass,
-                    target_from_chaser_rtn_m: target_from_chaser,
-                    max_potential_difference_v: last_metres
-                        .then_some(a.safe_potential_difference_v),
-                    environment_current_a: a.environment_current_a,
-                };
-                let allocation = match (last_metres, a.final_potentials) {
-                    (true, FinalPotentials::Zero) => alloc.allocate_at(&demand, 0.0),
-                    _ => alloc.allocate(&demand),
-                }
-                .map_err(|source| SimError::Allocation { t_s: t, source })?;
+                // The on-board step (crate::onboard), shared with the firmware.
+                let allocation = a
+                    .potential_rules()
+                    .allocate(
+                        alloc,
+                        &(out.accel_rtn_mps2 * mass),
+                        &target_from_chaser_rtn_m(&ts, &cs)?,
+                    )
+                    .map_err(|source| SimError::Allocation { t_s: t, source })?;
                 mass_flow = allocation.mass_flow_kg_s;
                 dynamics.command = HeldCommand::Forces {
                     thrust_rtn_n: allocation.thrust_force_rtn_n,

@@ -1,0 +1,233 @@
+//! What the flight software does at each control instant once the controller has
+//! spoken (no heap, no_std): the potential rules near contact (MODEL.md section 11), the
+//! allocator's [`Demand`] built from the commanded acceleration and the geometry, and the
+//! choice between the `V_c` search ([`Allocator::allocate`]) and the potential held at
+//! zero ([`Allocator::allocate_at`]).
+//!
+//! The closed-loop simulation (`sim`) and the bare-metal program of
+//! `crates/cdock-firmware` both go through [`PotentialRules::allocate`], so what runs on
+//! the microcontroller is what the simulation ran, call for call: the allocator is called
+//! once per control step, in order, and keeps whatever state it keeps between calls.
+
+use nalgebra::Vector3;
+
+use crate::Error;
+use crate::allocation::{Allocation, AllocationError, Allocator, Demand};
+use crate::control::{ControlInput, ControlOutput};
+use crate::orbit::frames::rtn_axes;
+use crate::orbit::{CartesianState, OrbitError};
+
+/// Where the potentials go inside the final distance (MODEL.md section 11: "brought
+/// together, to zero by default").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum FinalPotentials {
+    /// Both to zero: the chaser is held at `V_c = 0` and `|V_t|` within the safe
+    /// difference (the Coulomb force fades out; the thrusters finish the approach).
+    #[default]
+    Zero,
+    /// Together at whatever common potential the allocator prefers: only
+    /// `|V_t - V_c|` within the safe difference (the Coulomb force stays available).
+    Equal,
+}
+
+/// The potential rules of the approach and the plasma current, as the allocation needs
+/// them at every control step (MODEL.md section 11).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PotentialRules {
+    /// Centre distance, m, below which `|V_t - V_c|` must stay within
+    /// `safe_potential_difference_v`.
+    pub final_distance_m: f64,
+    /// Largest `|V_t - V_c|`, V, allowed inside `final_distance_m`.
+    pub safe_potential_difference_v: f64,
+    /// Where the potentials go inside `final_distance_m`.
+    pub final_potentials: FinalPotentials,
+    /// Net positive current the chaser collects from the plasma, A.
+    pub environment_current_a: f64,
+}
+
+/// Position of the target's centre relative to the chaser's, m, chaser RTN, from the ECI
+/// states of both craft.
+///
+/// # Errors
+/// [`OrbitError`] when the chaser's RTN frame is undefined (zero radius or angular
+/// momentum).
+pub fn target_from_chaser_rtn_m(
+    target: &CartesianState,
+    chaser: &CartesianState,
+) -> Result<Vector3<f64>, OrbitError> {
+    Ok(rtn_axes(chaser)?.tr_mul(&(target.r_m - chaser.r_m)))
+}
+
+impl PotentialRules {
+    /// Whether the centres are inside the final distance (`|d| < final_distance_m`).
+    #[must_use]
+    pub fn inside_final_distance(&self, target_from_chaser_rtn_m: &Vector3<f64>) -> bool {
+        target_from_chaser_rtn_m.norm() < self.final_distance_m
+    }
+
+    /// The allocator's request for the demanded force `force_rtn_n` (N, chaser RTN) with
+    /// the target at `target_from_chaser_rtn_m` (m, chaser RTN): the potential-difference
+    /// limit applies inside the final distance only.
+    #[must_use]
+    pub fn demand(
+        &self,
+        force_rtn_n: &Vector3<f64>,
+        target_from_chaser_rtn_m: &Vector3<f64>,
+    ) -> Demand {
+        Demand {
+            force_rtn_n: *force_rtn_n,
+            target_from_chaser_rtn_m: *target_from_chaser_rtn_m,
+            max_potential_difference_v: self
+                .inside_final_distance(target_from_chaser_rtn_m)
+                .then_some(self.safe_potential_difference_v),
+            environment_current_a: self.environment_current_a,
+        }
+    }
+
+    /// The chaser potential the allocation must hold, V, if any: zero inside the final
+    /// distance with [`FinalPotentials::Zero`], otherwise `None` (the `V_c` search).
+    #[must_use]
+    pub fn held_chaser_potential_v(&self, target_from_chaser_rtn_m: &Vector3<f64>) -> Option<f64> {
+        match self.final_potentials {
+            FinalPotentials::Zero if self.inside_final_distance(target_from_chaser_rtn_m) => {
+                Some(0.0)
+            }
+            _ => None,
+        }
+    }
+
+    /// One control step's allocation: [`PotentialRules::demand`], then
+    /// [`Allocator::allocate_at`] at the held potential or [`Allocator::allocate`].
+    ///
+    /// # Errors
+    /// The allocator's [`AllocationError`].
+    pub fn allocate<A: Allocator + ?Sized>(
+        &self,
+        allocator: &mut A,
+        force_rtn_n: &Vector3<f64>,
+        target_from_chaser_rtn_m: &Vector3<f64>,
+    ) -> Result<Allocation, AllocationError> {
+        let demand = self.demand(force_rtn_n, target_from_chaser_rtn_m);
+        match self.held_chaser_potential_v(target_from_chaser_rtn_m) {
+            Some(v) => allocator.allocate_at(&demand, v),
+            None => allocator.allocate(&demand),
+        }
+    }
+}
+
+/// The allocation of one controller command, from what the controller measured: the ECI
+/// states from `input`'s MEE (gravitational parameter `mu_m3_s2`, m^3/s^2), the demanded
+/// force `m U` from `command`'s acceleration and `input`'s mass, then
+/// [`PotentialRules::allocate`]. This is the simulation's per-step sequence.
+///
+/// # Errors
+/// [`Error::Orbit`] for states that are not orbits, [`Error::Allocation`] for the
+/// allocator's errors.
+pub fn allocate_command<A: Allocator + ?Sized>(
+    allocator: &mut A,
+    rules: &PotentialRules,
+    mu_m3_s2: f64,
+    input: &ControlInput,
+    command: &ControlOutput,
+) -> Result<Allocation, Error> {
+    let target = input.target.to_cartesian(mu_m3_s2)?;
+    let chaser = input.chaser.to_cartesian(mu_m3_s2)?;
+    let d = target_from_chaser_rtn_m(&target, &chaser)?;
+    let force = command.accel_rtn_mps2 * input.mass_kg;
+    Ok(rules.allocate(allocator, &force, &d)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::allocation::{ActiveSetAllocator, AllocatorConfig, ThrusterLayout};
+    use crate::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
+    use crate::thruster::Electrospray;
+
+    fn allocator() -> ActiveSetAllocator {
+        let thrusters = Electrospray::six_axis(0.5e-3, 1_500.0, 5e5).unwrap();
+        let coulomb = CoulombInteraction::try_new(
+            SpherePair::try_new(1.0, 1.0).unwrap(),
+            CoulombModel::PointCharge,
+        )
+        .unwrap();
+        let config = AllocatorConfig::new(
+            ThrusterLayout::try_new(&thrusters).unwrap(),
+            coulomb,
+            1_000.0,
+            20_000.0,
+        );
+        ActiveSetAllocator::try_new(config).unwrap()
+    }
+
+    fn rules(final_potentials: FinalPotentials) -> PotentialRules {
+        PotentialRules {
+            final_distance_m: 5.0,
+            safe_potential_difference_v: 10.0,
+            final_potentials,
+            environment_current_a: 1e-6,
+        }
+    }
+
+    /// Outside the final distance: no limit, the search; inside: the safe difference and,
+    /// with `Zero`, the potential held at zero; with `Equal`, the search under the limit.
+    /// Each compared with the allocator called directly on the demand built by hand.
+    #[test]
+    fn the_rules_choose_the_limit_and_the_call() {
+        let force = Vector3::new(2e-5, -3e-5, 1e-6);
+        let far = Vector3::new(0.0, -10.0, 0.0);
+        let near = Vector3::new(0.0, -4.0, 0.5);
+        let by_hand = |d: Vector3<f64>, limit: Option<f64>| Demand {
+            force_rtn_n: force,
+            target_from_chaser_rtn_m: d,
+            max_potential_difference_v: limit,
+            environment_current_a: 1e-6,
+        };
+        for mode in [FinalPotentials::Zero, FinalPotentials::Equal] {
+            let r = rules(mode);
+            assert_eq!(r.demand(&force, &far), by_hand(far, None));
+            assert_eq!(r.demand(&force, &near), by_hand(near, Some(10.0)));
+            assert_eq!(r.held_chaser_potential_v(&far), None);
+            let got_far = r.allocate(&mut allocator(), &force, &far).unwrap();
+            let want_far = allocator().allocate(&by_hand(far, None)).unwrap();
+            assert_eq!(got_far, want_far);
+            let got_near = r.allocate(&mut allocator(), &force, &near).unwrap();
+            let want_near = match mode {
+                FinalPotentials::Zero => allocator()
+                    .allocate_at(&by_hand(near, Some(10.0)), 0.0)
+                    .unwrap(),
+                FinalPotentials::Equal => allocator().allocate(&by_hand(near, Some(10.0))).unwrap(),
+            };
+            assert_eq!(got_near, want_near);
+            if mode == FinalPotentials::Zero {
+                assert_eq!(got_near.chaser_potential_v, 0.0);
+                assert!(got_near.target_potential_v.abs() <= 10.0);
+            }
+        }
+        // Exactly at the final distance is outside (`<`).
+        let at = Vector3::new(0.0, 0.0, 5.0);
+        assert!(!rules(FinalPotentials::Zero).inside_final_distance(&at));
+    }
+
+    /// The geometry: `R_c^T (r_t - r_c)` with the RTN axes built independently here.
+    #[test]
+    fn target_position_in_chaser_rtn() {
+        let chaser = CartesianState::try_new(
+            Vector3::new(7.0e6, 1.0e5, -2.0e4),
+            Vector3::new(-10.0, 7.5e3, 30.0),
+        )
+        .unwrap();
+        let target =
+            CartesianState::try_new(chaser.r_m + Vector3::new(3.0, -4.0, 12.0), chaser.v_mps)
+                .unwrap();
+        let r_hat = chaser.r_m.normalize();
+        let n_hat = chaser.r_m.cross(&chaser.v_mps).normalize();
+        let t_hat = n_hat.cross(&r_hat);
+        let dr = target.r_m - chaser.r_m;
+        let want = Vector3::new(dr.dot(&r_hat), dr.dot(&t_hat), dr.dot(&n_hat));
+        let got = target_from_chaser_rtn_m(&target, &chaser).unwrap();
+        assert!((got - want).norm() < 1e-12 * dr.norm());
+        assert!((got.norm() - 13.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,407 @@
+//! The emulated boards: building the image, running it in QEMU with a time limit, reading
+//! its report, and the image sizes.
+
+use std::io::Read as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use object::{Object as _, ObjectSection as _, SectionFlags};
+
+use crate::protocol::{StepReport, parse_step};
+
+/// One emulated board and how to build for it.
+pub struct Board {
+    /// Short name.
+    pub name: &'static str,
+    /// QEMU machine.
+    pub machine: &'static str,
+    /// QEMU CPU.
+    pub cpu: &'static str,
+    /// rustc flags beyond the linker script.
+    pub rustflags: &'static str,
+    /// Expected CPUID part number (0xC24 Cortex-M4, 0xC27 Cortex-M7).
+    pub part: u32,
+    /// Typical clock of a part with this core, Hz (for the time per step).
+    pub clock_hz: f64,
+}
+
+/// The Cortex-M4F (single-precision FPU: f64 in software) and the Cortex-M7
+/// (double-precision FPU, FPv5-D16).
+pub const BOARDS: [Board; 2] = [
+    Board {
+        name: "M4F (mps2-an386)",
+        machine: "mps2-an386",
+        cpu: "cortex-m4",
+        rustflags: "-C target-cpu=cortex-m4",
+        part: 0xC24,
+        clock_hz: 168e6,
+    },
+    Board {
+        name: "M7 (mps2-an500)",
+        machine: "mps2-an500",
+        cpu: "cortex-m7",
+        // LLVM's cortex-m7 has the FPv5-D16 double-precision unit (`fp-armv8d16`): adding
+        // `-C target-feature=+fp-armv8d16` gives the same instruction counts to one
+        // SysTick tick, and rustc warns that it is an unstable feature.
+        rustflags: "-C target-cpu=cortex-m7",
+        part: 0xC27,
+        clock_hz: 600e6,
+    },
+];
+
+/// The version line of `qemu-system-arm`, or an error naming the package.
+pub fn qemu_version() -> Result<String, String> {
+    let missing = |e: String| {
+        format!(
+            "qemu-system-arm is needed to run the firmware ({e}): install the Debian package qemu-system-arm (apt-get install -y qemu-system-arm)"
+        )
+    };
+    let out = Command::new("qemu-system-arm")
+        .arg("--version")
+        .output()
+        .map_err(|e| missing(e.to_string()))?;
+    if !out.status.success() {
+        return Err(missing(format!("--version exited with {}", out.status)));
+    }
+    Ok(String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .next()
+        .unwrap_or("")
+        .to_string())
+}
+
+/// How a QEMU run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// Exit status 0 and the `END` line with every frame reported.
+    Completed,
+    /// A failure status or a missing `END`: the firmware's message if it printed one.
+    Failed {
+        /// The failure line (`FAILURE`, `PANIC`, `HARDFAULT`) or what was wrong.
+        message: String,
+        /// QEMU's exit status.
+        status: String,
+    },
+    /// Killed at the time limit, s.
+    Timeout(u64),
+}
+
+impl Outcome {
+    /// In words.
+    pub fn describe(&self) -> String {
+        match self {
+            Self::Completed => "completed".into(),
+            Self::Failed { message, status } => format!("failed ({status}): {message}"),
+            Self::Timeout(s) => format!("emulator timeout: killed after {s} s"),
+        }
+    }
+}
+
+/// What the firmware printed.
+#[derive(Debug, Clone, Default)]
+pub struct Report {
+    /// All lines.
+    pub lines: Vec<String>,
+    /// The `S` lines.
+    pub steps: Vec<StepReport>,
+    /// CPUID register.
+    pub cpuid: Option<u32>,
+    /// Calibration: instructions and ticks.
+    pub calibration: Option<(f64, f64)>,
+    /// Peak stack of the control steps, bytes.
+    pub stack_steps: u64,
+    /// Peak stack of the set-up (allocator built on the stack), bytes.
+    pub stack_setup: u64,
+    /// Size of the stack region, bytes.
+    pub stack_region: u64,
+}
+
+fn field(line: &str, key: &str) -> Option<u64> {
+    line.split(' ')
+        .find_map(|w| w.strip_prefix(key)?.strip_prefix('='))
+        .and_then(|v| v.parse().ok())
+}
+
+impl Report {
+    fn parse(text: &str) -> Self {
+        let mut r = Self::default();
+        for line in text.lines() {
+            let line = line.trim_end();
+            if let Some(s) = parse_step(line) {
+                r.steps.push(s);
+            } else if let Some(hex) = line.strip_prefix("BOARD cpuid=0x") {
+                r.cpuid = u32::from_str_radix(hex, 16).ok();
+            } else if line.starts_with("CALIBRATION") {
+                if let (Some(i), Some(t)) = (field(line, "instructions"), field(line, "ticks")) {
+                    r.calibration = Some((i as f64, t as f64));
+                }
+            } else if line.starts_with("STACK") {
+                r.stack_steps = field(line, "steps_peak").unwrap_or(0);
+                r.stack_setup = field(line, "setup_peak").unwrap_or(0);
+                r.stack_region = field(line, "region").unwrap_or(0);
+            }
+            r.lines.push(line.to_string());
+        }
+        r
+    }
+
+    /// The last `n` lines (step lines shortened).
+    pub fn tail(&self, n: usize) -> String {
+        let skip = self.lines.len().saturating_sub(n);
+        self.lines
+            .iter()
+            .skip(skip)
+            .map(|l| {
+                if l.len() > 120 {
+                    format!("{}...", l.get(..120).unwrap_or(l))
+                } else {
+                    l.clone()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+
+    /// Instructions per SysTick tick, from the calibration loop (NaN without one).
+    pub fn instructions_per_tick(&self) -> f64 {
+        self.calibration.map_or(f64::NAN, |(i, t)| i / t)
+    }
+
+    /// Instructions of each controller step.
+    pub fn control_instructions(&self) -> Vec<f64> {
+        let k = self.instructions_per_tick();
+        self.steps
+            .iter()
+            .map(|s| f64::from(s.control_ticks) * k)
+            .collect()
+    }
+
+    /// Instructions of each allocation.
+    pub fn allocation_instructions(&self) -> Vec<f64> {
+        let k = self.instructions_per_tick();
+        self.steps
+            .iter()
+            .map(|s| f64::from(s.allocation_ticks) * k)
+            .collect()
+    }
+
+    /// The largest controller step + allocation, instructions.
+    pub fn worst_total_instructions(&self) -> f64 {
+        let k = self.instructions_per_tick();
+        self.steps
+            .iter()
+            .map(|s| f64::from(s.control_ticks + s.allocation_ticks) * k)
+            .fold(0.0, f64::max)
+    }
+
+    fn failure(&self) -> Option<String> {
+        self.lines
+            .iter()
+            .find(|l| {
+                ["FAILURE", "PANIC", "HARDFAULT", "qemu: fatal"]
+                    .iter()
+                    .any(|p| l.starts_with(p))
+            })
+            .cloned()
+    }
+
+    fn completed(&self) -> bool {
+        self.lines.iter().any(|l| {
+            matches!(
+                (field(l, "frames"), field(l, "expected")),
+                (Some(a), Some(b)) if l.starts_with("END") && a == b && a as usize == self.steps.len()
+            )
+        })
+    }
+}
+
+/// A run's outcome, report and wall time.
+pub struct BoardRun {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// What it printed.
+    pub report: Report,
+    /// Wall-clock seconds of the emulation.
+    pub seconds: f64,
+}
+
+impl Board {
+    /// Builds the image with `inputs` embedded into `dir/<machine>`; returns the ELF.
+    pub fn build(&self, root: &Path, dir: &Path, inputs: &Path) -> Result<PathBuf, String> {
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let target_dir = dir.join(self.machine);
+        let crate_dir = root.join("crates/cdock-firmware");
+        // From the crate's directory, so that its .cargo/config.toml applies too.
+        let status = Command::new(cargo)
+            .current_dir(&crate_dir)
+            .args(["build", "--release", "--locked"])
+            .args(["--target", "thumbv7em-none-eabihf", "--target-dir"])
+            .arg(&target_dir)
+            .env(
+                "RUSTFLAGS",
+                format!("-C link-arg=-Tlink.x {}", self.rustflags),
+            )
+            .env("CDOCK_FIRMWARE_INPUTS", inputs)
+            .env_remove("CARGO_TARGET_DIR")
+            .env_remove("CARGO_BUILD_TARGET")
+            .status()
+            .map_err(|e| format!("{}: cargo build: {e}", self.name))?;
+        if !status.success() {
+            return Err(format!(
+                "{}: building the firmware failed ({status}); is the rustup target thumbv7em-none-eabihf installed?",
+                self.name
+            ));
+        }
+        Ok(target_dir.join("thumbv7em-none-eabihf/release/cdock-firmware"))
+    }
+
+    /// Runs `elf` in QEMU with `append` on the semihosting command line, killed after
+    /// `timeout_s` seconds.
+    pub fn run(&self, elf: &Path, append: &str, timeout_s: u64) -> Result<BoardRun, String> {
+        let mut cmd = Command::new("qemu-system-arm");
+        cmd.args(["-machine", self.machine, "-cpu", self.cpu])
+            .args(["-nographic", "-monitor", "none", "-serial", "none"])
+            .args(["-semihosting-config", "enable=on,target=native"])
+            .args(["-icount", "shift=0"])
+            .arg("-kernel")
+            .arg(elf);
+        if !append.is_empty() {
+            cmd.args(["-append", append]);
+        }
+        let mut child = cmd
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .map_err(|e| format!("{}: qemu-system-arm: {e}", self.name))?;
+        let read = |pipe: Option<Box<dyn std::io::Read + Send>>| {
+            std::thread::spawn(move || {
+                let mut s = String::new();
+                if let Some(mut p) = pipe {
+                    let _ = p.read_to_string(&mut s);
+                }
+                s
+            })
+        };
+        let out = read(child.stdout.take().map(|p| Box::new(p) as _));
+        let err = read(child.stderr.take().map(|p| Box::new(p) as _));
+        let start = Instant::now();
+        let limit = Duration::from_secs(timeout_s);
+        let status = loop {
+            if let Some(s) = child.try_wait().map_err(|e| e.to_string())? {
+                break Some(s);
+            }
+            if start.elapsed() > limit {
+                let _ = child.kill();
+                let _ = child.wait();
+                break None;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        let seconds = start.elapsed().as_secs_f64();
+        let text = out.join().unwrap_or_default() + &err.join().unwrap_or_default();
+        let report = Report::parse(&text);
+        let outcome = match status {
+            None => Outcome::Timeout(timeout_s),
+            Some(s) => match report.failure() {
+                Some(message) => Outcome::Failed {
+                    message,
+                    status: s.to_string(),
+                },
+                None if s.success() && report.completed() => Outcome::Completed,
+                None => Outcome::Failed {
+                    message: "no END line with every frame reported".into(),
+                    status: s.to_string(),
+                },
+            },
+        };
+        Ok(BoardRun {
+            outcome,
+            report,
+            seconds,
+        })
+    }
+
+    /// Checks that QEMU emulated the core this board stands for.
+    pub fn check_cpu(&self, report: &Report) -> Result<(), String> {
+        let part = report.cpuid.map(|c| (c >> 4) & 0xFFF);
+        if part == Some(self.part) {
+            Ok(())
+        } else {
+            Err(format!(
+                "{}: CPUID {:x?} is not part {:#x}",
+                self.name, report.cpuid, self.part
+            ))
+        }
+    }
+}
+
+/// Builds `crates/cdock-firmware-reference` (the firmware's loop on the host, cdock-core
+/// without std: libm math) into `dir/reference` and runs it on `inputs`: the outputs the
+/// firmware must reproduce bit for bit.
+pub fn libm_reference(root: &Path, dir: &Path, inputs: &Path) -> Result<Vec<StepReport>, String> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let target_dir = dir.join("reference");
+    let status = Command::new(cargo)
+        .current_dir(root.join("crates/cdock-firmware-reference"))
+        .args(["build", "--release", "--locked", "--target-dir"])
+        .arg(&target_dir)
+        .env_remove("CARGO_TARGET_DIR")
+        .env_remove("RUSTFLAGS")
+        .status()
+        .map_err(|e| format!("cdock-firmware-reference: cargo build: {e}"))?;
+    if !status.success() {
+        return Err(format!(
+            "building cdock-firmware-reference failed ({status})"
+        ));
+    }
+    let out = Command::new(target_dir.join("release/cdock-firmware-reference"))
+        .arg(inputs)
+        .output()
+        .map_err(|e| format!("cdock-firmware-reference: {e}"))?;
+    let report = Report::parse(&String::from_utf8_lossy(&out.stdout));
+    if !out.status.success() || !report.completed() {
+        return Err(format!(
+            "cdock-firmware-reference failed ({}):\n{}",
+            out.status,
+            report.tail(5)
+        ));
+    }
+    Ok(report.steps)
+}
+
+/// Image sizes, bytes.
+#[derive(Debug, Clone, Copy)]
+pub struct Sizes {
+    /// Flash: allocated sections in the code region plus the initial values of `.data`.
+    pub flash: u64,
+    /// Static RAM: `.data`, `.bss`, `.uninit` (without the stack).
+    pub ram: u64,
+}
+
+/// RAM starts here on both boards (`crates/cdock-firmware/memory.x`).
+const RAM_ORIGIN: u64 = 0x2000_0000;
+
+/// Flash and static RAM of the ELF image, from its allocated sections.
+pub fn sizes(elf: &Path) -> Result<Sizes, String> {
+    let data = std::fs::read(elf).map_err(|e| format!("{}: {e}", elf.display()))?;
+    let file = object::File::parse(&*data).map_err(|e| format!("{}: {e}", elf.display()))?;
+    let mut s = Sizes { flash: 0, ram: 0 };
+    for sec in file.sections() {
+        let alloc = matches!(sec.flags(), SectionFlags::Elf { sh_flags } if sh_flags & u64::from(object::elf::SHF_ALLOC) != 0);
+        if !alloc || sec.size() == 0 {
+            continue;
+        }
+        let name = sec.name().unwrap_or("");
+        if sec.address() >= RAM_ORIGIN {
+            s.ram += sec.size();
+            if name == ".data" {
+                s.flash += sec.size();
+            }
+        } else {
+            s.flash += sec.size();
+        }
+    }
+    Ok(s)
+}
