@@ -193,3 +193,70 @@ fn inside_the_final_distance_the_potentials_go_to_zero_or_together() {
     // Held together at a common potential, not at zero: the chaser keeps a potential.
     assert!(e.iter().any(|a| a.chaser_potential_v.abs() > 100.0));
 }
+
+/// Issue 11: the on-board sequence the firmware runs (the no_std demo pieces, the PTSMC
+/// step, `onboard::allocate_command` on one allocator called in order) replays the
+/// simulation's first 40 control steps bit for bit: the simulation's per-step allocation
+/// is that sequence.
+#[test]
+fn the_on_board_sequence_replays_the_simulation() {
+    use cdock_core::allocation::ActiveSetAllocator;
+    use cdock_core::control::{ControlInput, Controller as _};
+    use cdock_core::demo::{
+        demo_allocated_controller, demo_allocator_config, demo_potential_rules,
+    };
+    use cdock_core::onboard::allocate_command;
+    use cdock_core::orbit::Mee;
+    use cdock_core::sim::Actuation;
+    use nalgebra::{Vector3, Vector6};
+
+    let d = demo().unwrap().allocated(20e3).unwrap();
+    let mut config = d.config;
+    config.record_every = 1;
+    config.duration_s = 40.0;
+    let r = simulate(&config, &mut d.controller(false).unwrap()).unwrap();
+    let Actuation::Allocated(a) = config.actuation else {
+        panic!("not allocated")
+    };
+    assert_eq!(a.potential_rules(), demo_potential_rules());
+    let mut controller = demo_allocated_controller().unwrap();
+    let mut allocator = ActiveSetAllocator::try_new(demo_allocator_config(20e3).unwrap()).unwrap();
+    let steps = r.summary.control_steps as usize;
+    assert_eq!(steps, 40);
+    for rec in r.records.iter().take(steps) {
+        let input = ControlInput {
+            t_s: rec.t_s,
+            target: Mee::try_from_vector(&Vector6::from(rec.target_mee)).unwrap(),
+            chaser: Mee::try_from_vector(&Vector6::from(rec.chaser_mee)).unwrap(),
+            mass_kg: rec.mass_kg,
+        };
+        let out = controller.step(&input).unwrap();
+        let alloc = allocate_command(
+            &mut allocator,
+            &a.potential_rules(),
+            config.mu_m3_s2,
+            &input,
+            &out,
+        )
+        .unwrap();
+        let act = rec.actuator.unwrap();
+        let bits = |x: f64| x.to_bits();
+        assert_eq!(
+            out.demand_rtn_mps2.map(bits),
+            Vector3::from(rec.demand_rtn_mps2).map(bits),
+            "t = {}",
+            rec.t_s
+        );
+        assert_eq!(bits(alloc.chaser_potential_v), bits(act.chaser_potential_v));
+        assert_eq!(bits(alloc.target_potential_v), bits(act.target_potential_v));
+        assert_eq!(bits(alloc.gun_current_a), bits(act.gun_current_a));
+        assert_eq!(bits(alloc.mass_flow_kg_s), bits(act.mass_flow_kg_s));
+        for (c, [p, n]) in alloc
+            .thruster_currents()
+            .iter()
+            .zip(act.thruster_currents_a)
+        {
+            assert_eq!((bits(c.positive_a), bits(c.negative_a)), (bits(p), bits(n)));
+        }
+    }
+}
