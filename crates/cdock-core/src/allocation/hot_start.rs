@@ -12,10 +12,11 @@ use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::bound::{Cut, CutKind};
 use super::dense::At;
-use super::problem::{MAX_GROUPS, NX, Var, VcProblem};
+use super::problem::{NX, Var, VcProblem};
 
-/// Most rows of the KKT system: three force rows, the charge row, the groups.
-const MR: usize = 4 + MAX_GROUPS;
+/// Most rows of the KKT system: three force rows, the charge row and up to four thrusters
+/// at their limit (a working set with more goes to the cold solve).
+const MR: usize = 8;
 /// Primal tolerance of the optimality check (scaled units).
 const PRIMAL_TOLERANCE: f64 = 1e-12;
 /// Dual tolerance of the optimality check (scaled units).
@@ -100,7 +101,10 @@ impl WorkingSet {
     /// The optimum of `p` (sum of squares, force met) if this working set is optimal
     /// there: currents, Coulomb force (scaled) and the multipliers; `None` otherwise.
     pub fn solve(&self, p: &VcProblem) -> Option<(SVector<f64, NX>, f64, Cut)> {
-        if !self.fits(p) || p.hess.iter().take(p.n).any(|&h| !(h > 0.0)) {
+        if !self.fits(p)
+            || p.hess.iter().take(p.n).any(|&h| !(h > 0.0))
+            || self.full.count_ones() as usize > MR - 4
+        {
             return None;
         }
         let n = p.n;
@@ -152,18 +156,27 @@ impl WorkingSet {
             b.put(rows, 0, 1.0);
             rows += 1;
         }
-        // x = H^-1 A^T mu with (A H^-1 A^T) mu = b.
-        let mut h_inv = SVector::<f64, NX>::zeros();
+        // x = H^-1 A^T mu with (A H^-1 A^T) mu = b: the Gram matrix of the used rows
+        // over the free currents, factored in place (loops over the used block only).
+        let mut gram = SMatrix::<f64, MR, MR>::zeros();
+        for i in 0..rows {
+            for j in 0..=i {
+                let mut sum = 0.0;
+                for k in (0..n).filter(|&k| free(k)) {
+                    sum += a.at(i, k) * a.at(j, k) / p.hess.at(k, 0);
+                }
+                gram.put(i, j, sum);
+            }
+        }
+        let mu = cholesky_solve(&mut gram, &b, rows)?;
+        let mut x = SVector::<f64, NX>::zeros();
         for k in (0..n).filter(|&k| free(k)) {
-            h_inv.put(k, 0, 1.0 / p.hess.at(k, 0));
+            let mut sum = 0.0;
+            for i in 0..rows {
+                sum += a.at(i, k) * mu.at(i, 0);
+            }
+            x.put(k, 0, sum / p.hess.at(k, 0));
         }
-        let scaled = SMatrix::<f64, NX, MR>::from_fn(|k, i| h_inv.at(k, 0) * a.at(i, k));
-        let mut m = a * scaled;
-        for i in rows..MR {
-            m.put(i, i, 1.0);
-        }
-        let mu = m.cholesky()?.solve(&b);
-        let x = scaled * mu;
         // Primal feasibility of what is not in the working set.
         if (0..n).any(|k| free(k) && x.at(k, 0) < -PRIMAL_TOLERANCE) {
             return None;
@@ -233,6 +246,50 @@ impl WorkingSet {
             },
         ))
     }
+}
+
+/// Solves `G mu = b` for the leading `m x m` block of the symmetric positive definite `G`
+/// (lower triangle given), by Cholesky factorisation in place; `None` when it is not
+/// positive definite (a working set with dependent rows).
+fn cholesky_solve(
+    g: &mut SMatrix<f64, MR, MR>,
+    b: &SVector<f64, MR>,
+    m: usize,
+) -> Option<SVector<f64, MR>> {
+    for j in 0..m {
+        let mut d = g.at(j, j);
+        for k in 0..j {
+            d -= g.at(j, k) * g.at(j, k);
+        }
+        if !(d > 0.0) {
+            return None;
+        }
+        let d = crate::math::sqrt(d);
+        g.put(j, j, d);
+        for i in j + 1..m {
+            let mut s = g.at(i, j);
+            for k in 0..j {
+                s -= g.at(i, k) * g.at(j, k);
+            }
+            g.put(i, j, s / d);
+        }
+    }
+    let mut y = SVector::<f64, MR>::zeros();
+    for i in 0..m {
+        let mut s = b.at(i, 0);
+        for k in 0..i {
+            s -= g.at(i, k) * y.at(k, 0);
+        }
+        y.put(i, 0, s / g.at(i, i));
+    }
+    for i in (0..m).rev() {
+        let mut s = y.at(i, 0);
+        for k in i + 1..m {
+            s -= g.at(k, i) * y.at(k, 0);
+        }
+        y.put(i, 0, s / g.at(i, i));
+    }
+    Some(y)
 }
 
 /// Two unit vectors completing `u` to an orthonormal basis (as the cold solve uses).

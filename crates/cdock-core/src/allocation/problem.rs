@@ -501,6 +501,27 @@ impl VcProblem {
         }
     }
 
+    /// The same problem for another demand of the same allocator at the same `V_c`: only
+    /// the demand's terms change (force, charge target, direction `u`, Coulomb range);
+    /// the currents' coefficients depend on `V_c` and the configuration alone. `false`
+    /// (and nothing changed) when the new charge target pins the currents at zero, or the
+    /// old one did, since the variables then differ.
+    pub fn refresh_demand(&mut self, setup: &Setup<'_>) -> bool {
+        let (f_s, i_s) = (setup.force_scale_n, setup.current_scale_a);
+        let charge_target = setup.demand.environment_current_a / i_s;
+        if self.n == 0 || charge_target == 0.0 && self.charge_pinned() {
+            return false;
+        }
+        self.charge_target = charge_target;
+        self.force = setup.demand.force_rtn_n / f_s;
+        self.u = setup.u;
+        let (f_lo, f_hi) = setup.coulomb_range_n(self.vc_v);
+        self.coulomb_lo = f_lo / f_s;
+        self.coulomb_hi = f_hi / f_s;
+        self.charge_feasible = self.charge_reachable();
+        true
+    }
+
     /// The upper-bound groups in use.
     pub fn groups(&self) -> &[Group] {
         self.groups.get(..self.n_groups).unwrap_or(&[])

@@ -136,10 +136,18 @@ pub(crate) struct Certificate {
     /// The `V_c` limit and potential-difference limit it was proved for.
     vc_limit_v: f64,
     max_difference_v: Option<f64>,
+    /// The environment current it was proved for, A (it decides whether the currents
+    /// are pinned at zero, which changes the problems' variables).
+    environment_current_a: f64,
     cuts: [Option<Cut>; MAX_CUTS],
     n_cuts: usize,
     pieces: [Piece; MAX_PIECES],
     n_pieces: usize,
+    /// The fixed-`V_c` problem at the optimum, refreshed with each warm demand.
+    problem: Option<VcProblem>,
+    /// The piece that holds the optimum and the problems at its ends (its bound is the
+    /// one that must be renewed at almost every warm call: it is tight at the optimum).
+    star: Option<(usize, VcProblem, VcProblem)>,
 }
 
 impl Default for Certificate {
@@ -149,6 +157,7 @@ impl Default for Certificate {
             vc_v: 0.0,
             vc_limit_v: 0.0,
             max_difference_v: None,
+            environment_current_a: 0.0,
             cuts: [None; MAX_CUTS],
             n_cuts: 0,
             pieces: [Piece {
@@ -159,6 +168,8 @@ impl Default for Certificate {
                 target: Target::Value,
             }; MAX_PIECES],
             n_pieces: 0,
+            problem: None,
+            star: None,
         }
     }
 }
@@ -648,8 +659,21 @@ pub(crate) fn search(
     let capped = state.capped;
     cert.valid = !capped && best.met && at_end;
     cert.vc_v = vc;
+    cert.problem = Some(VcProblem::new(setup, vc)?);
+    cert.star = None;
+    if let Some((i, piece)) = cert
+        .pieces
+        .iter()
+        .take(cert.n_pieces)
+        .enumerate()
+        .find(|(_, p)| p.cut.is_some() && p.lo <= vc && vc <= p.hi)
+    {
+        let (lo, hi) = (piece.lo, piece.hi);
+        cert.star = Some((i, VcProblem::new(setup, lo)?, VcProblem::new(setup, hi)?));
+    }
     cert.vc_limit_v = setup.vc_limit_v;
     cert.max_difference_v = setup.demand.max_potential_difference_v;
+    cert.environment_current_a = setup.demand.environment_current_a;
     // Accepted pieces must lie next to the optimum for a warm start to stand on them.
     let tolerance = setup.config.search.tolerance_v;
     let near = |p: &Piece| p.lo - tolerance <= vc && vc <= p.hi + tolerance;
@@ -677,19 +701,23 @@ pub(crate) fn warm(
     if !cert.valid
         || cert.vc_limit_v != setup.vc_limit_v
         || cert.max_difference_v != setup.demand.max_potential_difference_v
+        || cert.environment_current_a != setup.demand.environment_current_a
     {
         return Ok(None);
     }
-    let p = VcProblem::new(setup, cert.vc_v)?;
-    if !p.charge_feasible {
+    let Some(p) = cert.problem.as_mut() else {
+        return Ok(None);
+    };
+    if !p.refresh_demand(setup) || !p.charge_feasible {
         return Ok(None);
     }
-    let Some(candidate) = solve(&p)? else {
+    let Some(candidate) = solve(p)? else {
         return Ok(None);
     };
     if !candidate.met {
         return Ok(None);
     }
+    let (force, charge_target, u) = (p.force, p.charge_target, p.u);
     let level = threshold(candidate.value);
     let f_s = setup.force_scale_n;
     let mut fresh: Option<usize> = None;
@@ -704,7 +732,7 @@ pub(crate) fn warm(
         let (f_lo, f_hi) = coulomb_enclosure_n(setup, piece.lo, piece.hi);
         let coulomb = (f_lo / f_s, f_hi / f_s);
         let holds = |cut: &Cut, groups: f64| {
-            let bound = groups + demand_term(cut, &p.force, p.charge_target, &p.u, coulomb);
+            let bound = groups + demand_term(cut, &force, charge_target, &u, coulomb);
             match piece.target {
                 Target::Value => bound >= level,
                 Target::PureResidual => bound > UNREACHABLE,
@@ -718,9 +746,16 @@ pub(crate) fn warm(
             cert.invalidate();
             return Ok(None);
         };
-        let p_lo = VcProblem::new(setup, piece.lo)?;
-        let p_hi = VcProblem::new(setup, piece.hi)?;
-        let groups = group_term(&new_cut, Target::Value, LEAST_RESIDUAL_WEIGHT, &p_lo, &p_hi);
+        let groups = match &cert.star {
+            Some((star, p_lo, p_hi)) if *star == i => {
+                group_term(&new_cut, Target::Value, LEAST_RESIDUAL_WEIGHT, p_lo, p_hi)
+            }
+            _ => {
+                let p_lo = VcProblem::new(setup, piece.lo)?;
+                let p_hi = VcProblem::new(setup, piece.hi)?;
+                group_term(&new_cut, Target::Value, LEAST_RESIDUAL_WEIGHT, &p_lo, &p_hi)
+            }
+        };
         if !holds(&new_cut, groups) {
             cert.invalidate();
             return Ok(None);
