@@ -31,7 +31,8 @@ and error messages; :meth:`Scenario.with_overrides` for parameter studies),
 :func:`run` (one scenario, GIL released), :func:`sweep` (many, in parallel in Rust),
 :class:`SweepPlan` (the cases of a sweep file, as ``cdock sweep`` makes them),
 :class:`SimResult` (``series``: dict of numpy arrays, ``summary``: plain values,
-``to_pandas()``), :func:`series_columns`, :func:`run_demo`.
+``to_pandas()``), :func:`series_columns`, :func:`run_demo` (the built-in demo: the
+hybrid docking, as ``cdock run`` without a file).
 
 Optional modules: :mod:`cdock.plot` (matplotlib figures, extra ``plot``) and
 :mod:`cdock.distributed` (the same sweep on a Dask cluster, extra ``dask``).

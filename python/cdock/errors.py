@@ -30,7 +30,7 @@ Messages name the offending quantity with its unit and allowed range, and the ro
 batched input (``"row 17: eccentricity e = 1.2 must lie in [0, 1) ..."``).
 
 A :class:`ScenarioError` about a scenario has the message the ``cdock`` command prints
-(``"demo.toml:3:1: error: key `orbit.classical.inclinaton_deg`: unknown key (...); did
+(``"scenario.toml:3:1: error: key `orbit.classical.inclinaton_deg`: unknown key (...); did
 you mean `inclination_deg`?"``) and its parts as attributes: ``file``, ``line``,
 ``column``, ``key``, ``suggestion``, ``expected`` and ``kind``. An error of one case of
 :func:`cdock.sweep` has the case's index in ``case``. Attributes that do not apply are

@@ -215,3 +215,31 @@ def test_bad_input_raises_the_documented_exception(
     args.update(kwargs)
     with pytest.raises(error, match=pattern):
         cdock.Allocator().allocate(**args)
+
+
+def test_the_eq71_mode_warns_with_its_largest_charge_residual() -> None:
+    """allocator = "simplified" keeps no charge balance: its run summary warns with the
+    run's largest charge-balance residual, which is the largest net current into the chaser
+    recomputed here from the recorded currents (every step recorded); the charge-balanced
+    allocators and ideal actuation do not warn."""
+    text = (
+        '[actuator]\nlimit = "allocated"\n[allocation]\nallocator = "{}"\n'
+        "[simulation]\nduration_s = 120.0\nrecord_every = 1\n"
+    )
+    scenario = cdock.Scenario.from_toml(text.format("simplified"))
+    assert scenario.warnings == []  # nothing to report before the run
+    eq71 = cdock.run(scenario)
+    s = eq71.series
+    i_plus, i_minus = s["thruster_currents_a"][..., 0], s["thruster_currents_a"][..., 1]
+    net = i_plus.sum(axis=1) - i_minus.sum(axis=1) - s["gun_current_a"]
+    largest = float(np.abs(net).max())
+    assert largest > 1e-5  # far from balanced
+    assert eq71.summary["max_charge_residual_a"] == pytest.approx(largest, rel=1e-12)
+    [warning] = eq71.summary["warnings"]
+    assert 'allocator = "simplified"' in warning and "keeps no charge balance" in warning
+    shown = warning.split("residual of this run is ")[1].split(" ")[0]
+    assert float(shown) == eq71.summary["max_charge_residual_a"]
+    for allocator in ("active_set", "clarabel"):
+        balanced = cdock.run(cdock.Scenario.from_toml(text.format(allocator)))
+        assert balanced.summary["warnings"] == [], allocator
+    assert cdock.run_demo(limited=False, duration_s=60.0).summary["warnings"] == []

@@ -155,9 +155,9 @@ def assert_same_summary(cli_json: dict[str, Any], py: dict[str, Any]) -> None:
         assert type(py[key]) is type(value), key
 
 
-def test_demo_equals_the_cli_bit_for_bit(cdock_bin: Path, tmp_path: Path) -> None:
-    out = tmp_path / "demo"
-    done = cli(cdock_bin, "run", "scenarios/demo.toml", "--out", str(out))
+def test_per_axis_run_equals_the_cli_bit_for_bit(cdock_bin: Path, tmp_path: Path) -> None:
+    out = tmp_path / "per_axis"
+    done = cli(cdock_bin, "run", "scenarios/per_axis.toml", "--out", str(out))
     assert done.returncode == 0, done.stderr
 
     header, rows = read_csv(out / "timeseries.csv")
@@ -165,7 +165,7 @@ def test_demo_equals_the_cli_bit_for_bit(cdock_bin: Path, tmp_path: Path) -> Non
     from_cli = series_from_csv(header, rows)
     assert len(rows) > 500
 
-    result = cdock.run(cdock.Scenario.from_file("scenarios/demo.toml"))
+    result = cdock.run(cdock.Scenario.from_file("scenarios/per_axis.toml"))
     assert set(result.series) == set(from_cli)
     for key, column in from_cli.items():
         assert same_bits(result.series[key], column), key
@@ -181,13 +181,8 @@ def test_demo_equals_the_cli_bit_for_bit(cdock_bin: Path, tmp_path: Path) -> Non
             assert same_bits(ours, np.array([float(x) for x in theirs])), name
 
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["scenario"]["source"] == "scenarios/demo.toml"
+    assert summary["scenario"]["source"] == "scenarios/per_axis.toml"
     assert_same_summary(summary, result.summary)
-    # The built-in demo of both: the same numbers, the same source name.
-    demo = cdock.run_demo()
-    assert demo.summary == result.summary | {
-        "scenario": {"name": "demo", "source": "<built-in demo>", "controller": "ptsmc"}
-    }
 
 
 @pytest.mark.parametrize(
@@ -222,6 +217,36 @@ def test_allocated_runs_equal_the_cli_bit_for_bit(
     assert result.series["thruster_currents_a"].shape == (len(rows), 6, 2)
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["actuation"]["thruster_count"] == 6
+    assert_same_summary(summary, result.summary)
+    if base == "hybrid.toml":
+        # The built-in demo of both (`cdock run` without a file, run_demo) is hybrid.toml:
+        # run_demo with the same cuts gives the CLI's numbers under the built-in's name.
+        demo = cdock.run_demo(duration_s=2400.0, record_every=20)
+        assert set(demo.series) == set(from_cli)
+        for key, column in from_cli.items():
+            assert same_bits(demo.series[key], column), key
+        summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+        summary["scenario"]["source"] = "<built-in demo>"
+        assert_same_summary(summary, demo.summary)
+
+
+def test_the_eq71_warning_equals_the_cli(cdock_bin: Path, tmp_path: Path) -> None:
+    """A run of the eq 71 mode warns alike in both: the CLI's stderr line after the run,
+    summary.json's warnings and Python's summary["warnings"] (the largest charge-balance
+    residual of the run, to the bit)."""
+    path = tmp_path / "eq71.toml"
+    path.write_text(
+        '[actuator]\nlimit = "allocated"\n[allocation]\nallocator = "simplified"\n'
+        "[simulation]\nduration_s = 120.0\n"
+    )
+    done = cli(cdock_bin, "run", "eq71.toml", "--out", "out", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    result = cdock.run(cdock.Scenario(path))
+    [warning] = result.summary["warnings"]
+    assert "keeps no charge balance" in warning
+    assert done.stderr == f"eq71.toml: warning: {warning}\n"
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["warnings"] == [warning]
     assert_same_summary(summary, result.summary)
 
 

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import cdock
+from conftest import SCENARIOS
 
 # The demo of MODEL.md section 12, restated here from the model notes (not from the code).
 T1_S = T2_S = 36_000.0
@@ -119,7 +120,12 @@ def test_ptsmc_initial_demand_matches_model_closed_form() -> None:
 
 
 def test_ptsmc_step_matches_the_rust_demo_run() -> None:
-    run = cdock.run_demo(record_every=100_000)  # first and last records only
+    # The per-axis demo (the PTSMC limited to one boosted emitter per axis, as
+    # Ptsmc.demo()): its first record, at t = 0.
+    per_axis = cdock.Scenario(SCENARIOS / "per_axis.toml").with_overrides(
+        {"simulation.duration_s": 60.0, "simulation.record_every": 100_000}
+    )
+    run = cdock.run(per_axis)  # first and last records only
     s = run.series
     ctrl = cdock.Ptsmc.demo()
     out = ctrl.step(

@@ -53,7 +53,7 @@ def test_dask_takes_toml_strings_and_reports_failed_cases(
         assert {k: v for k, v in r.summary.items() if k != "scenario"} == {
             k: v for k, v in s.summary.items() if k != "scenario"
         }
-    bad = cdock.Scenario(SCENARIOS / "demo.toml").with_overrides(
+    bad = cdock.Scenario(SCENARIOS / "per_axis.toml").with_overrides(
         {"staging.interval_s": 10.0, "staging.v_sep_mps": 1e5}
     )
     with pytest.raises(cdock.SimulationError, match=r"^case 1: ") as e:
@@ -87,6 +87,6 @@ def test_missing_optional_dependencies_fail_clearly(monkeypatch: pytest.MonkeyPa
         with pytest.raises(ImportError, match=r"pip install \"cdock\[(dask|plot)\]\""):
             importlib.import_module(module)
     monkeypatch.setitem(sys.modules, "pandas", None)
-    result = cdock.run_demo(record_every=10_000)
+    result = cdock.run_demo(duration_s=60.0)
     with pytest.raises(ImportError, match=r"needs pandas.*pip install \"cdock\[pandas\]\""):
         result.to_pandas()

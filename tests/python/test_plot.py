@@ -19,7 +19,9 @@ import cdock.plot
 
 @pytest.fixture(scope="module")
 def run() -> cdock.SimResult:
-    return cdock.run(cdock.Scenario.from_file(Path(__file__).parents[2] / "scenarios/demo.toml"))
+    return cdock.run(
+        cdock.Scenario.from_file(Path(__file__).parents[2] / "scenarios/per_axis.toml")
+    )
 
 
 @pytest.fixture(scope="module")
@@ -51,7 +53,7 @@ def test_trajectory_has_two_equal_aspect_views(run: cdock.SimResult) -> None:
         assert len(path) == run.series["t_s"].shape[0]
     dock = np.asarray(left.get_lines()[2].get_xydata())[0]
     assert list(dock) == [-2.5, 0.0]
-    assert "demo: trajectory" in fig.get_suptitle()
+    assert "per_axis: trajectory" in fig.get_suptitle()
 
 
 def test_error_has_the_log_axis_tolerance_guarantee_and_docking_lines(run: cdock.SimResult) -> None:
@@ -90,7 +92,7 @@ def test_acceleration_has_one_panel_per_axis_and_the_limit_when_near(
         "transverse T (nm/s²)",
         "normal N (nm/s²)",
     ]
-    # The demo's transverse command starts at 76 % of the limit: drawn there only.
+    # The per-axis demo's transverse command starts at 76 % of the limit: drawn there only.
     assert [len(ax.get_lines()) for ax in fig.axes] == [2, 4, 3]
     assert labels(fig.axes[2])[:2] == ["demand (unsaturated)", "command (after the limit)"]
     assert fig.axes[2].get_legend() is not None
@@ -122,7 +124,7 @@ def test_drawing_into_given_axes_and_the_generic_series_figure(run: cdock.SimRes
 
 def test_all_figures_skip_what_the_result_lacks(run: cdock.SimResult, tmp_path: Path) -> None:
     figures = cdock.plot.all_figures(run)
-    # The demo's actuation is not allocated: the allocation figures are skipped.
+    # The per-axis demo's actuation is not allocated: the allocation figures are skipped.
     assert (
         list(figures)
         == list(cdock.plot.FIGURES)[:4]

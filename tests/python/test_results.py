@@ -15,7 +15,7 @@ from conftest import SCENARIOS
 
 @pytest.fixture(scope="module")
 def run() -> cdock.SimResult:
-    return cdock.run(cdock.Scenario(SCENARIOS / "demo.toml"))
+    return cdock.run(cdock.Scenario(SCENARIOS / "per_axis.toml"))
 
 
 def test_series_columns_describe_the_series(run: cdock.SimResult) -> None:

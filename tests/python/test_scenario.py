@@ -14,7 +14,7 @@ import pytest
 import cdock
 from conftest import SCENARIOS
 
-DEMO = SCENARIOS / "demo.toml"
+DEMO = SCENARIOS / "per_axis.toml"  # every key at its default
 
 
 def test_file_string_and_dict_give_the_same_scenario() -> None:
@@ -22,10 +22,10 @@ def test_file_string_and_dict_give_the_same_scenario() -> None:
     b = cdock.Scenario.from_file(str(DEMO))
     c = cdock.Scenario.from_toml(DEMO.read_text())
     d = cdock.Scenario.from_dict(a.to_dict())
-    e = cdock.Scenario.from_toml("")  # the defaults are the demo
+    e = cdock.Scenario.from_toml("")  # the defaults are the per-axis demo
     assert a == b == c == d
     assert cdock.Scenario.from_toml(a.to_toml()) == a
-    assert (a.name, a.source, a.controller) == ("demo", str(DEMO), "ptsmc")
+    assert (a.name, a.source, a.controller) == ("per_axis", str(DEMO), "ptsmc")
     assert (c.source, d.source) == ("<string>", "<dict>")
     assert e.name == "scenario" and cdock.Scenario.from_toml("", source="x").source == "x"
     assert a.guarantee_time_s == 72_000.0 and a.duration_s == 72_000.0
@@ -33,7 +33,7 @@ def test_file_string_and_dict_give_the_same_scenario() -> None:
     pre = a.preflight
     assert pre is not None and not pre["exceeded"]
     assert pre["initial_demand_mps2"] == pytest.approx(7.6e-7, rel=0.01)
-    assert "demo" in repr(a)
+    assert "per_axis" in repr(a)
     # The stem names a file without a name key.
     unstaged = cdock.Scenario(SCENARIOS / "unstaged.toml")
     assert unstaged.name == "unstaged" and unstaged.get("staging.separations") == 0
@@ -241,7 +241,7 @@ def test_wrong_python_types_are_type_errors(tmp_path: Path) -> None:
     with pytest.raises(TypeError, match="override paths must be strings"):
         cdock.Scenario(DEMO).with_overrides({1: 2.0})  # type: ignore[dict-item]
     with pytest.raises(TypeError, match=r"scenario must be a cdock\.Scenario, got str"):
-        cdock.run("scenarios/demo.toml")  # type: ignore[arg-type]
+        cdock.run("scenarios/per_axis.toml")  # type: ignore[arg-type]
     with pytest.raises(TypeError):
         cdock.Scenario(42)  # type: ignore[arg-type]
     with pytest.raises(FileNotFoundError, match="cannot read file"):
@@ -284,7 +284,7 @@ def test_sweep_plans_report_bad_files_like_the_cli(tmp_path: Path) -> None:
 def test_sweep_plan_cases_and_values() -> None:
     text = f"""
 [sweep]
-base = "{(SCENARIOS / "demo.toml").as_posix()}"
+base = "{(SCENARIOS / "per_axis.toml").as_posix()}"
 seed = 3
 samples = 2
 [[parameter]]
@@ -297,7 +297,7 @@ low = -9223372036854775808
 high = 9223372036854775807
 """
     plan = cdock.SweepPlan.from_toml(text)
-    assert len(plan) == 4 and plan.base.endswith("demo.toml")
+    assert len(plan) == 4 and plan.base.endswith("per_axis.toml")
     assert plan.parameter_columns == [
         "controller.ptsmc.t1_s",
         "controller.ptsmc.t2_s",

@@ -38,7 +38,7 @@ def test_failed_cases_raise_in_order_or_come_back_in_place(
     cases: list[cdock.Scenario], singles: list[cdock.SimResult]
 ) -> None:
     # A separation impulse above escape speed: the orbit is driven open, the run fails.
-    bad = cdock.Scenario(SCENARIOS / "demo.toml").with_overrides(
+    bad = cdock.Scenario(SCENARIOS / "per_axis.toml").with_overrides(
         {"staging.interval_s": 10.0, "staging.v_sep_mps": 1e5}
     )
     mixed = [cases[0], bad, cases[1], bad]
@@ -56,7 +56,7 @@ def test_bad_arguments(cases: list[cdock.Scenario]) -> None:
     with pytest.raises(ValueError, match="workers must be >= 1, got 0"):
         cdock.sweep(cases[:1], workers=0)
     with pytest.raises(TypeError, match=r"scenarios\[1\] must be a cdock.Scenario, got str"):
-        cdock.sweep([cases[0], "demo.toml"])  # type: ignore[list-item]
+        cdock.sweep([cases[0], "per_axis.toml"])  # type: ignore[list-item]
     with pytest.raises(TypeError):
         cdock.sweep(42)  # type: ignore[call-overload]
     with pytest.raises(TypeError):

@@ -15,7 +15,9 @@ Exit codes:
 /// Coulomb-assisted staged docking: run, check, sweep and plot scenarios.
 ///
 /// A scenario is a TOML file (reference of every key: `cdock keys`, docs/scenario.md).
-/// Without a file, `cdock run` runs the built-in demo of MODEL.md section 12.
+/// Without a file, `cdock run` runs the built-in demo: the paper's hybrid docking
+/// (scenarios/hybrid.toml: allocated Coulomb force, electron gun and electrosprays,
+/// staging; MODEL.md sections 10-12).
 #[derive(Debug, Parser)]
 #[command(name = "cdock", version, after_help = EXIT_CODES_HELP)]
 pub struct Cli {
@@ -49,7 +51,8 @@ pub enum Command {
 /// `cdock run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Scenario file (TOML). Default: the built-in demo (scenarios/demo.toml).
+    /// Scenario file (TOML). Default: the built-in demo, the hybrid docking
+    /// (scenarios/hybrid.toml; the per-axis idealisation is scenarios/per_axis.toml).
     pub scenario: Option<PathBuf>,
     /// Results folder. Default: results/<scenario name>.
     #[arg(long, value_name = "DIR")]

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use cdock_core::scenario::{Built, DEMO_TOML, Scenario, ScenarioError};
+use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Built, Scenario, ScenarioError};
 
 use crate::error::CliError;
 
@@ -15,7 +15,8 @@ pub struct Loaded {
     pub text: String,
     /// How to name it in messages: the path as given, or `<built-in demo>`.
     pub label: String,
-    /// Its name: `name` in the file, else the file's stem (`demo` for the built-in).
+    /// Its name: `name` in the file, else the file's stem (`hybrid` for the built-in,
+    /// which is `scenarios/hybrid.toml` and names itself so).
     pub name: String,
 }
 
@@ -44,7 +45,8 @@ pub fn read_text(path: &Path) -> Result<String, CliError> {
         .map_err(|e| CliError::Input(format!("{}: error: cannot read file: {e}", path.display())))
 }
 
-/// Loads the scenario at `path`, or the built-in demo for `None`.
+/// Loads the scenario at `path`, or for `None` the built-in demo: the hybrid docking,
+/// `scenarios/hybrid.toml` embedded in the binary.
 pub fn load(path: Option<&Path>) -> Result<Loaded, CliError> {
     let (text, label, stem) = match path {
         Some(p) => (
@@ -56,9 +58,9 @@ pub fn load(path: Option<&Path>) -> Result<Loaded, CliError> {
             ),
         ),
         None => (
-            DEMO_TOML.to_owned(),
-            "<built-in demo>".to_owned(),
-            "demo".to_owned(),
+            BUILTIN_TOML.to_owned(),
+            BUILTIN_LABEL.to_owned(),
+            "hybrid".to_owned(),
         ),
     };
     let scenario = Scenario::from_toml_str(&text).map_err(|e| CliError::scenario(&label, &e))?;

@@ -1,6 +1,14 @@
 //! The demo scenario of MODEL.md section 12 as runtime types: a GEO docking from 50 m
 //! behind the target on V-bar, PTSMC with `T1 = T2 = 10 h`, three stage separations.
-//! Tests, benches, the CLI's built-in run and the Python package start from it.
+//! Tests, benches, the scenario defaults and the Python package start from it.
+//!
+//! - [`demo`]: the base, every scenario key at its default (`scenarios/per_axis.toml`):
+//!   the controller's command applied through the per-axis idealised authority of one
+//!   boosted emitter ([`Actuation::Ideal`] clipped to [`Demo::limit`]).
+//! - [`hybrid`]: the paper's system, the main job (`scenarios/hybrid.toml`, the CLI's
+//!   built-in run and Python's `run_demo`): the base with allocated actuation
+//!   ([`demo_actuation`]`(`[`DEMO_VOLTAGE_MAX_V`]`)`: Coulomb force, electron gun and six
+//!   bipolar electrosprays chosen by the allocator every control step, staging).
 
 use core::f64::consts::PI;
 
@@ -30,6 +38,8 @@ pub const DEMO_OFFSET_LVLH_M: [f64; 3] = [0.0, -50.0, 0.0];
 pub const DEMO_T_S: f64 = 36_000.0;
 /// Chaser sphere potential at which the demo's actuator authority is computed, V.
 pub const DEMO_CHASER_VOLTAGE_V: f64 = 20_000.0;
+/// Limit of both potentials in the hybrid demo, `V_c,max = V_t,max`, V.
+pub const DEMO_VOLTAGE_MAX_V: f64 = 20_000.0;
 
 /// The demo's pieces: the run settings, the controller's parameters and reference, and the
 /// actuator authority.
@@ -135,7 +145,20 @@ pub fn demo_target() -> Result<Mee, Error> {
     Ok(Mee::from_classical(&coe)?)
 }
 
-/// Builds the demo scenario of MODEL.md section 12.
+/// The hybrid docking of MODEL.md sections 10-12, the main job: [`demo`] with allocated
+/// actuation [`demo_actuation`]`(`[`DEMO_VOLTAGE_MAX_V`]`)`. Run it with
+/// `controller(false)`: the allocator is the limit. `scenarios/hybrid.toml` (the CLI's
+/// built-in scenario) builds exactly this.
+///
+/// # Errors
+/// Never for these constants; typed for uniformity.
+pub fn hybrid() -> Result<Demo, Error> {
+    demo()?.allocated(DEMO_VOLTAGE_MAX_V)
+}
+
+/// Builds the demo scenario of MODEL.md section 12 with the per-axis idealised authority
+/// (every scenario key's default; `scenarios/per_axis.toml`). The paper's system is
+/// [`hybrid`].
 ///
 /// # Errors
 /// Never for these constants; typed for uniformity.

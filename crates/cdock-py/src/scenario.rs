@@ -826,22 +826,22 @@ impl PySweepPlan {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use cdock_core::scenario::DEMO_TOML;
+    use cdock_core::scenario::PER_AXIS_TOML;
 
     #[test]
     fn overrides_mark_the_source_once() {
-        let d = ScenarioData::from_text(DEMO_TOML, "demo", "demo.toml").unwrap();
+        let d = ScenarioData::from_text(PER_AXIS_TOML, "per_axis", "per_axis.toml").unwrap();
         let o = d
             .with_overrides(&[(
                 "staging.separations".to_owned(),
                 Some(toml::Value::Integer(0)),
             )])
             .unwrap();
-        assert_eq!(o.source, "demo.toml with overrides");
+        assert_eq!(o.source, "per_axis.toml with overrides");
         assert_eq!(o.spec.staging.separations, 0);
         let oo = o.with_overrides(&[]).unwrap();
-        assert_eq!(oo.source, "demo.toml with overrides");
-        assert_eq!(oo.name(), "demo");
+        assert_eq!(oo.source, "per_axis.toml with overrides");
+        assert_eq!(oo.name(), "per_axis");
     }
 
     #[test]

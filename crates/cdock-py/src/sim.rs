@@ -7,7 +7,7 @@
 //! `timeseries.csv` and in `to_pandas()` without further changes), and `summary`, a dict
 //! of plain Python values converted from the run report (`summary.json`) by serde.
 
-use cdock_core::scenario::{DEMO_TOML, RunError, RunReport};
+use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, RunError, RunReport};
 use cdock_core::sim::{
     ACTUATOR_COLUMNS, COLUMNS, ColumnType, Guarantee, Outcome, Record, SimResult, columns_for,
 };
@@ -108,14 +108,18 @@ pub fn run_many(
     }))
 }
 
-/// The demo scenario (`scenarios/demo.toml`, the CLI's built-in), optionally with ideal
-/// actuators and another decimation.
+/// The built-in demo (the CLI's built-in scenario, `scenarios/hybrid.toml`: the hybrid
+/// docking), optionally with ideal actuators, another decimation and another run length.
 ///
 /// # Errors
-/// [`BindError::Scenario`] for a bad `record_every`.
-pub fn demo_data(limited: bool, record_every: Option<i64>) -> BindResult<ScenarioData> {
-    let source = "<built-in demo>";
-    let demo = ScenarioData::from_text(DEMO_TOML, "demo", source)?;
+/// [`BindError::Scenario`] for a bad `record_every` or `duration_s`.
+pub fn demo_data(
+    limited: bool,
+    record_every: Option<i64>,
+    duration_s: Option<f64>,
+) -> BindResult<ScenarioData> {
+    let source = BUILTIN_LABEL;
+    let demo = ScenarioData::from_text(BUILTIN_TOML, "hybrid", source)?;
     let mut overrides = Vec::new();
     if !limited {
         overrides.push((
@@ -129,6 +133,12 @@ pub fn demo_data(limited: bool, record_every: Option<i64>) -> BindResult<Scenari
             Some(toml::Value::Integer(n)),
         ));
     }
+    if let Some(d) = duration_s {
+        overrides.push((
+            "simulation.duration_s".to_owned(),
+            Some(toml::Value::Float(d)),
+        ));
+    }
     if overrides.is_empty() {
         return Ok(demo);
     }
@@ -136,16 +146,21 @@ pub fn demo_data(limited: bool, record_every: Option<i64>) -> BindResult<Scenari
         .spec
         .with_overrides(overrides.iter().map(|(p, v)| (p.as_str(), v.clone())))
         .map_err(BindError::invalid_scenario(source))?;
-    ScenarioData::new(spec, "demo", source)
+    ScenarioData::new(spec, "hybrid", source)
 }
 
-/// The demo run (MODEL.md section 12) with the PTSMC, limited to one boosted thruster's
-/// authority per axis or ideal; `record_every` overrides the decimation.
+/// The demo run: the hybrid docking (MODEL.md sections 10-12) with the PTSMC and allocated
+/// actuation, or ideal actuators; `record_every` overrides the decimation, `duration_s`
+/// (s) the run length.
 ///
 /// # Errors
-/// `ScenarioError` for `record_every < 1`; the run's own errors.
-pub fn run_demo(limited: bool, record_every: Option<i64>) -> BindResult<Finished> {
-    run_data(&demo_data(limited, record_every)?)
+/// `ScenarioError` for `record_every < 1` or a bad `duration_s`; the run's own errors.
+pub fn run_demo(
+    limited: bool,
+    record_every: Option<i64>,
+    duration_s: Option<f64>,
+) -> BindResult<Finished> {
+    run_data(&demo_data(limited, record_every, duration_s)?)
 }
 
 /// The time series as a dict of arrays, one per column of the run
@@ -268,7 +283,11 @@ pub fn summary_dict<'py>(py: Python<'py>, report: &RunReport) -> PyResult<Bound<
 ///     ``docking_time_s`` (or None), ``docking_point_lvlh_m`` (m, target LVLH),
 ///     ``radius_target_m``, ``radius_chaser_m``, ``position_tolerance_m``, ``force_max_n``
 ///     (per-axis limit in N, chaser RTN, or None), ``preflight`` (``initial_demand_mps2``,
-///     ``authority_mps2``, ``exceeded``, or None), ``warnings``.
+///     ``authority_mps2``, ``exceeded``, or None), ``actuation`` (allocated runs: the
+///     allocator and its limits, or None), ``warnings`` (list of str: the pre-flight
+///     warnings, then the finished run's; a run with ``allocation.allocator =
+///     "simplified"``, the eq 71 mode that keeps no charge balance, warns with its largest
+///     charge-balance residual in A).
 #[pyclass(frozen, module = "cdock._cdock", name = "SimResult")]
 pub struct PySimResult {
     /// The time series, a dict of numpy arrays.
@@ -356,42 +375,53 @@ impl PySimResult {
 pub mod py {
     use super::*;
 
-    /// Runs the built-in demo docking (MODEL.md section 12) with the GIL released.
+    /// Runs the built-in demo, the paper's hybrid docking, with the GIL released.
     ///
     /// GEO (``a = 42164 km``, ``e = 0``, ``i = 0.05 deg``), chaser 50 m behind the target
     /// on V-bar at rest, docking point 2.5 m behind the target, 1 m spheres, chaser 150 kg
     /// with three 10 kg separations every 2.5 h, control period 1 s, J2 on both craft,
-    /// PTSMC ``T1 = T2 = 10 h``. It docks at about 8.8 h (93 ms of compute in a release
-    /// build). The same as ``cdock.run(cdock.Scenario.from_file("scenarios/demo.toml"))``
-    /// (the CLI's built-in scenario), with the source ``"<built-in demo>"``.
+    /// PTSMC ``T1 = T2 = 10 h`` (MODEL.md section 12), with allocated actuation (sections
+    /// 10 and 11): every control step the allocator chooses the chaser and target
+    /// potentials (up to +-20 kV), the 30 keV electron gun's current and the currents of six
+    /// bipolar electrosprays, with the chaser's charge balanced, and the chaser feels the
+    /// Coulomb force and the thrust. It docks at about 8.8 h on about 11 mg of propellant.
+    /// The same as ``cdock.run(cdock.Scenario.from_file("scenarios/hybrid.toml"))`` and as
+    /// ``cdock run`` without a file (the CLI's built-in scenario), with the source
+    /// ``"<built-in demo>"``. The per-axis idealisation is ``scenarios/per_axis.toml``.
     ///
     /// Parameters
     /// ----------
     /// limited : bool, optional
-    ///     Clip the command to one boosted thruster's authority per axis (default True);
-    ///     False: ideal actuators (``actuator.limit = "none"``).
+    ///     Allocate the command (default True); False: ideal actuators
+    ///     (``actuator.limit = "none"``: the PTSMC's command applied as it is).
     /// record_every : int, optional
     ///     Record every this many control steps (>= 1; the demo's default is 60).
+    /// duration_s : float, optional
+    ///     Run length in s (> 0; default ``T1 + T2`` = 72 000 s); a shorter run ends in a
+    ///     timeout before docking.
     ///
     /// Returns
     /// -------
     /// SimResult
-    ///     ``series`` (dict of arrays, N rows) and ``summary`` (dict of plain values).
+    ///     ``series`` (dict of arrays, N rows, with the allocation's columns when limited)
+    ///     and ``summary`` (dict of plain values).
     ///
     /// Raises
     /// ------
     /// ScenarioError
-    ///     ``record_every < 1`` (``key`` is ``simulation.record_every``).
+    ///     ``record_every < 1`` (``key`` is ``simulation.record_every``) or a bad
+    ///     ``duration_s`` (``key`` is ``simulation.duration_s``).
     /// SimulationError
-    ///     The integrator could not proceed.
+    ///     The integrator or the allocator could not proceed.
     #[pyfunction]
-    #[pyo3(signature = (*, limited = true, record_every = None))]
+    #[pyo3(signature = (*, limited = true, record_every = None, duration_s = None))]
     pub fn run_demo(
         py: Python<'_>,
         limited: bool,
         record_every: Option<i64>,
+        duration_s: Option<f64>,
     ) -> PyResult<PySimResult> {
-        let finished = py.detach(|| super::run_demo(limited, record_every))?;
+        let finished = py.detach(|| super::run_demo(limited, record_every, duration_s))?;
         PySimResult::from_finished(py, &finished, true)
     }
 
@@ -606,30 +636,38 @@ mod tests {
 
     #[test]
     fn record_every_zero_is_a_scenario_error() {
-        let e = run_demo(true, Some(0)).err();
+        let e = run_demo(true, Some(0), None).err();
         assert!(e.is_some_and(|e| e.class() == crate::errors::ErrorClass::Scenario));
-        let e = run_demo(true, Some(-3)).err();
+        let e = run_demo(true, Some(-3), None).err();
         assert!(e.is_some_and(|e| e.to_string().contains("record_every")));
+        let e = run_demo(true, None, Some(-1.0)).err();
+        assert!(e.is_some_and(|e| e.to_string().contains("simulation.duration_s")));
     }
 
-    /// The demo through the scenario layer is the core's demo, bit for bit.
+    /// The demo through the scenario layer is the core's, bit for bit: limited, the hybrid
+    /// docking (`demo::hybrid()`, the allocator the limit; cut to 10 min, a full allocated
+    /// run is what the CLI's tests do); ideal, the demo's run with an unlimited PTSMC.
     #[test]
     fn run_demo_is_the_core_demo() {
-        let d = cdock_core::demo::demo().unwrap();
-        for limited in [true, false] {
-            let mut config = d.config;
-            config.record_every = 3_600;
-            let mut c = d.controller(limited).unwrap();
-            let direct = cdock_core::sim::simulate(&config, &mut c).unwrap();
-            let ours = run_demo(limited, Some(3_600)).unwrap();
+        let mut hybrid = cdock_core::demo::hybrid().unwrap();
+        hybrid.config.record_every = 60;
+        hybrid.config.duration_s = 600.0;
+        let mut ideal = cdock_core::demo::demo().unwrap();
+        ideal.config.record_every = 3_600;
+        for (limited, d, duration) in [(true, hybrid, Some(600.0)), (false, ideal, None)] {
+            let mut c = d.controller(false).unwrap();
+            let direct = cdock_core::sim::simulate(&d.config, &mut c).unwrap();
+            let ours = run_demo(limited, Some(d.config.record_every.into()), duration).unwrap();
             assert_eq!(ours.result, direct, "limited = {limited}");
             assert_eq!(ours.report.scenario.source, "<built-in demo>");
+            assert_eq!(ours.report.scenario.name, "hybrid");
+            assert_eq!(ours.report.actuation.is_some(), limited);
         }
     }
 
     #[test]
     fn many_runs_equal_single_runs_for_any_worker_count() {
-        let base = demo_data(false, Some(600)).unwrap();
+        let base = demo_data(false, Some(600), None).unwrap();
         let items: Vec<ScenarioData> = [3_600.0, 5_400.0, 7_200.0]
             .iter()
             .map(|t| {

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use cdock_core::scenario::{RunError, RunReport, timeseries_csv};
+use cdock_core::scenario::{RunError, RunReport, run_warnings, timeseries_csv};
 use cdock_core::sim::{Guarantee, Outcome};
 
 use crate::args::RunArgs;
@@ -11,8 +11,10 @@ use crate::figures;
 use crate::load::load;
 use crate::output::{ResultsDir, prepare_dir, write_atomic};
 
-/// Runs the scenario (or the built-in demo), writes timeseries.csv, scenario.toml and
-/// summary.json (last), the figures with `--plot`, and prints a short summary.
+/// Runs the scenario (or the built-in demo, the hybrid docking), writes timeseries.csv,
+/// scenario.toml and summary.json (last), the figures with `--plot`, and prints a short
+/// summary. Warnings go to stderr: the pre-flight ones before the run, those of the
+/// finished run (the eq 71 mode's charge balance) after it.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let loaded = load(args.scenario.as_deref())?;
     // Fail (and warn) before touching the results folder.
@@ -45,6 +47,9 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         other => CliError::Internal(format!("{}: error: {other}", loaded.label)),
     })?;
 
+    for w in run_warnings(&run.built.config.actuation, &run.result.summary) {
+        eprintln!("{}: warning: {w}", loaded.label);
+    }
     let summary = run.report(&loaded.name, &loaded.label);
     let csv = timeseries_csv(&run.result.records, &summary.scenario.controller);
     write_atomic(&out.file(ResultsDir::TIMESERIES), csv.as_bytes())?;

@@ -962,15 +962,18 @@ fn integrator(s: &IntegratorSpec) -> Result<AdaptiveSettings<STATE_DIM>, Scenari
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::demo::demo;
-    use crate::scenario::DEMO_TOML;
+    use crate::demo::{demo, hybrid};
+    use crate::scenario::{BUILTIN_TOML, PER_AXIS_TOML};
 
-    /// `scenarios/demo.toml` and `demo()` are the same scenario, bit for bit: the two
+    /// `scenarios/per_axis.toml` and `demo()` are the same scenario, bit for bit: the two
     /// cannot drift.
     #[test]
-    fn demo_toml_builds_exactly_the_demo() {
+    fn per_axis_toml_builds_exactly_the_demo() {
         let d = demo().unwrap();
-        let built = Scenario::from_toml_str(DEMO_TOML).unwrap().build().unwrap();
+        let built = Scenario::from_toml_str(PER_AXIS_TOML)
+            .unwrap()
+            .build()
+            .unwrap();
         assert_eq!(built.config, d.config);
         assert_eq!(built.limit, Some(d.limit));
         assert_eq!(
@@ -984,6 +987,31 @@ mod tests {
         assert_eq!(*built.controller.reference(), d.reference);
         assert!(built.warnings.is_empty(), "{:?}", built.warnings);
         let check = built.authority.unwrap();
+        assert!(!check.exceeded);
+    }
+
+    /// The built-in scenario (`scenarios/hybrid.toml`) and `hybrid()` are the same scenario,
+    /// bit for bit: allocated actuation (the demo's `demo_actuation(20 kV)`, constructed
+    /// there by hand), the PTSMC unlimited (the allocator is the limit, so the pre-flight
+    /// check has no authority) and no warning.
+    #[test]
+    fn the_builtin_toml_builds_exactly_the_hybrid_demo() {
+        let d = hybrid().unwrap();
+        assert!(matches!(d.config.actuation, Actuation::Allocated(_)));
+        let built = Scenario::from_toml_str(BUILTIN_TOML)
+            .unwrap()
+            .build()
+            .unwrap();
+        assert_eq!(built.config, d.config);
+        assert_eq!(built.limit, None);
+        assert_eq!(
+            built.controller,
+            AnyController::Ptsmc(d.controller(false).unwrap())
+        );
+        assert_eq!(*built.controller.reference(), d.reference);
+        assert!(built.warnings.is_empty(), "{:?}", built.warnings);
+        let check = built.authority.unwrap();
+        assert_eq!(check.authority_mps2, None);
         assert!(!check.exceeded);
     }
 

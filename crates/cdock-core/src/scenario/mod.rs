@@ -2,7 +2,8 @@
 //! the CLI and the Python package.
 //!
 //! - [`spec`]: the serde types (every table `deny_unknown_fields`, defaults = the MODEL.md
-//!   section 12 demo) and the documentation of every key ([`spec::tables`]).
+//!   section 12 demo with the per-axis authority, [`PER_AXIS_TOML`]) and the documentation
+//!   of every key ([`spec::tables`]).
 //! - [`build`]: the validated runtime objects: [`crate::sim::SimConfig`] and an
 //!   [`crate::control::AnyController`], with a pre-flight check of the initial demand
 //!   against the actuator authority.
@@ -21,8 +22,8 @@
 //! caller reads the file and passes its text.
 //!
 //! ```
-//! use cdock_core::scenario::{Scenario, DEMO_TOML};
-//! let scenario = Scenario::from_toml_str(DEMO_TOML).unwrap();
+//! use cdock_core::scenario::{Scenario, PER_AXIS_TOML};
+//! let scenario = Scenario::from_toml_str(PER_AXIS_TOML).unwrap();
 //! let built = scenario.build().unwrap();
 //! assert_eq!(built.config.control_period_s, 1.0);
 //!
@@ -42,14 +43,24 @@ pub mod sweep;
 use core::ops::Range;
 
 pub use build::{AuthorityCheck, Built};
-pub use output::{RunReport, fmt_f64, timeseries_csv, timeseries_header};
+pub use output::{RunReport, fmt_f64, run_warnings, timeseries_csv, timeseries_header};
 pub use run::{Run, RunError};
 pub use spec::Scenario;
 pub use sweep::{Sweep, SweepError};
 
-/// The demo scenario of MODEL.md section 12 as a scenario file (`scenarios/demo.toml`);
-/// building it gives exactly [`crate::demo::demo`].
-pub const DEMO_TOML: &str = include_str!("../../../../scenarios/demo.toml");
+/// The built-in scenario: `cdock run` without a file, Python's `cdock.run_demo()` and a
+/// sweep without a base run it. It is `scenarios/hybrid.toml`, the paper's hybrid docking
+/// (allocated Coulomb force with a gun and six bipolar electrosprays, staging); building
+/// it gives exactly [`crate::demo::hybrid`].
+pub const BUILTIN_TOML: &str = include_str!("../../../../scenarios/hybrid.toml");
+
+/// The MODEL.md section 12 demo with the per-axis idealised authority of one boosted
+/// emitter (`scenarios/per_axis.toml`, every key at its default); building it gives
+/// exactly [`crate::demo::demo`].
+pub const PER_AXIS_TOML: &str = include_str!("../../../../scenarios/per_axis.toml");
+
+/// How the CLI and the Python package name the built-in scenario's source.
+pub const BUILTIN_LABEL: &str = "<built-in demo>";
 
 /// What kind of problem a [`ScenarioError`] is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

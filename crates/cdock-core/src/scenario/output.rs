@@ -12,8 +12,8 @@ use super::Built;
 use crate::control::Controller;
 use crate::sim::columns::{RunColumn, columns_for};
 use crate::sim::{
-    ACTUATOR_COLUMNS, Actuation, COLUMNS, ColumnType, FinalPotentials, Outcome, Record, SimResult,
-    Summary,
+    ACTUATOR_COLUMNS, Actuation, AllocatorKind, COLUMNS, ColumnType, FinalPotentials, Outcome,
+    Record, SimResult, Summary,
 };
 use crate::thruster::Electrospray;
 
@@ -165,6 +165,25 @@ impl ActuationInfo {
     }
 }
 
+/// The warnings a finished run adds to the pre-flight ones of [`Built::warnings`] (the CLI
+/// prints them on stderr after the run; [`RunReport::warnings`] holds both).
+///
+/// One today: the eq 71 mode (`allocator = "simplified"`) keeps no charge balance by
+/// design, so its chaser potential (the `V_c` limit, +20 kV in the demo) is not one the
+/// craft could hold; the warning names the largest charge-balance residual of the run
+/// ([`Summary::max_charge_residual_a`], A, in the shortest text that reads back to it).
+#[must_use]
+pub fn run_warnings(actuation: &Actuation, summary: &Summary) -> Vec<String> {
+    match actuation {
+        Actuation::Allocated(a) if a.kind == AllocatorKind::Simplified => vec![format!(
+            "allocator = \"simplified\" (the paper's eq 71) keeps no charge balance: the largest charge-balance residual of this run is {} A, so its chaser potential (limit {} V) is not one the craft could hold; allocator = \"active_set\" keeps the charge balanced",
+            fmt_f64(summary.max_charge_residual_a),
+            fmt_f64(a.config.chaser_voltage_limit_v()),
+        )],
+        _ => Vec::new(),
+    }
+}
+
 /// Where a run came from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScenarioInfo {
@@ -204,7 +223,8 @@ pub struct RunReport {
     pub preflight: Option<Preflight>,
     /// The allocation's limits (null: ideal actuation).
     pub actuation: Option<ActuationInfo>,
-    /// Warnings printed before the run.
+    /// Warnings: the pre-flight ones printed before the run ([`Built::warnings`]), then
+    /// those of the finished run ([`run_warnings`]: the eq 71 mode's charge balance).
     pub warnings: Vec<String>,
     /// The core's summary (outcome, times, delta-v, saturation, guarantee, separations).
     pub summary: Summary,
@@ -238,7 +258,12 @@ impl RunReport {
                 exceeded: a.exceeded,
             }),
             actuation: ActuationInfo::of(&built.config.actuation),
-            warnings: built.warnings.clone(),
+            warnings: built
+                .warnings
+                .iter()
+                .cloned()
+                .chain(run_warnings(&built.config.actuation, s))
+                .collect(),
             summary: s.clone(),
         }
     }
@@ -319,6 +344,55 @@ mod tests {
         assert_eq!(timeseries_header(&[r], "lyapunov").len(), n);
         // 38 + 6 Lyapunov names + 2 + 1 + 2 current patterns + 6 + 3 actuator names.
         assert_eq!(all_timeseries_names().len(), n + 6 + 14);
+    }
+
+    /// A short run of `actuator.limit = "allocated"` with `allocator = ALLOCATOR`, every
+    /// control step recorded.
+    fn short_allocated_run(allocator: &str) -> (RunReport, Vec<Record>) {
+        let text = format!(
+            "[actuator]\nlimit = \"allocated\"\n[allocation]\nallocator = \"{allocator}\"\n\
+             [simulation]\nduration_s = 30.0\nrecord_every = 1\n"
+        );
+        let run = crate::scenario::Scenario::from_toml_str(&text)
+            .unwrap()
+            .run()
+            .unwrap();
+        (run.report("short", "<string>"), run.result.records)
+    }
+
+    /// The eq 71 mode warns with the run's largest charge-balance residual, which is the
+    /// largest `|charge_residual_a|` of the records (every step recorded: an independent
+    /// path from the records rather than the summary's running maximum), far from zero.
+    #[test]
+    fn the_simplified_allocator_warns_with_its_largest_charge_residual() {
+        let (report, records) = short_allocated_run("simplified");
+        assert_eq!(report.warnings.len(), 1, "{:?}", report.warnings);
+        let w = &report.warnings[0];
+        assert!(w.contains("keeps no charge balance"), "{w}");
+        let from_records = records
+            .iter()
+            .filter_map(|r| r.actuator)
+            .map(|a| a.charge_residual_a.abs())
+            .fold(0.0, f64::max);
+        assert!(from_records > 1e-5, "residual {from_records} A");
+        assert_eq!(report.summary.max_charge_residual_a, from_records);
+        let shown = w
+            .split("residual of this run is ")
+            .nth(1)
+            .and_then(|rest| rest.split(' ').next())
+            .unwrap();
+        assert_eq!(shown.parse::<f64>().unwrap(), from_records, "{w}");
+        assert!(w.contains("(limit 20000 V)"), "{w}");
+    }
+
+    /// Charge-balanced allocators do not warn (their residual is round-off).
+    #[test]
+    fn balanced_allocators_do_not_warn() {
+        for allocator in ["active_set", "clarabel"] {
+            let (report, _) = short_allocated_run(allocator);
+            assert!(report.warnings.is_empty(), "{allocator}: {:?}", report.warnings);
+            assert!(report.summary.max_charge_residual_a < 1e-9, "{allocator}");
+        }
     }
 
     /// docs/cli.md documents every column (with its unit and frame).

@@ -305,12 +305,13 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::DEMO_TOML;
+    use crate::scenario::{BUILTIN_TOML, PER_AXIS_TOML};
 
     #[test]
     fn a_scenario_round_trips_through_its_table_and_text() {
         for text in [
-            DEMO_TOML,
+            PER_AXIS_TOML,
+            BUILTIN_TOML,
             "",
             "[geometry]\napproach = \"glide\"\nglide_duration_s = 20000.0\n",
             "[controller]\nkind = \"lyapunov\"\n[simulation]\nduration_s = 0.1\n",
@@ -328,7 +329,7 @@ mod tests {
 
     #[test]
     fn overrides_set_keys_elements_and_remove_keys() {
-        let demo = Scenario::from_toml_str(DEMO_TOML).unwrap();
+        let demo = Scenario::from_toml_str(PER_AXIS_TOML).unwrap();
         let s = demo
             .with_overrides([
                 ("controller.ptsmc.t1_s", Some(toml::Value::Integer(7200))),
@@ -347,7 +348,7 @@ mod tests {
 
     #[test]
     fn bad_overrides_name_the_path() {
-        let demo = Scenario::from_toml_str(DEMO_TOML).unwrap();
+        let demo = Scenario::from_toml_str(PER_AXIS_TOML).unwrap();
         let e = demo
             .with_overrides([("controller.ptsmc.t1", Some(toml::Value::Float(1.0)))])
             .unwrap_err();

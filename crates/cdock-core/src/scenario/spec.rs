@@ -1,7 +1,10 @@
 //! The scenario file's serde types and the documentation of every key.
 //!
 //! Every table is `deny_unknown_fields` and `default`: a key left out takes its default,
-//! and the defaults are the MODEL.md section 12 demo, so an empty file is the demo. Keys
+//! and the defaults are the MODEL.md section 12 demo with the per-axis authority
+//! ([`crate::demo::demo`], `scenarios/per_axis.toml`), so an empty file is that; the
+//! hybrid docking (the built-in scenario, `scenarios/hybrid.toml`) adds
+//! `[actuator] limit = "allocated"`, whose `[allocation]` defaults are the hybrid demo's. Keys
 //! whose default depends on other keys are `Option`s (absent = computed, see the key's
 //! documentation); keys that only matter for one choice (a glide duration, a fixed
 //! separation direction) are `Option`s that the build step requires when that choice is
@@ -477,8 +480,8 @@ impl Default for AllocationSpec {
         Self {
             allocator: AllocatorChoice::ActiveSet,
             objective: ObjectiveChoice::SumOfSquares,
-            chaser_voltage_max_v: crate::demo::DEMO_CHASER_VOLTAGE_V,
-            target_voltage_max_v: crate::demo::DEMO_CHASER_VOLTAGE_V,
+            chaser_voltage_max_v: crate::demo::DEMO_VOLTAGE_MAX_V,
+            target_voltage_max_v: crate::demo::DEMO_VOLTAGE_MAX_V,
             gun_weight: crate::allocation::DEFAULT_GUN_WEIGHT,
             coulomb_model: CoulombChoice::Debye,
             debye_length_m: crate::demo::DEMO_DEBYE_LENGTH_M,
@@ -972,7 +975,7 @@ const ROOT_KEYS: &[KeyDoc] = &[
         "string",
         "-",
         "non-empty; letters, digits, `-`, `_`, `.`",
-        DefaultDoc::Computed("the file name's stem (`demo` for the built-in demo)"),
+        DefaultDoc::Computed("the file name's stem"),
         "Scenario name; `cdock run` writes to `results/<name>` by default."
     ),
     key!(
@@ -1667,7 +1670,7 @@ const ALLOCATION_KEYS: &[KeyDoc] = &[
         "string",
         "-",
         "\"active_set\", \"clarabel\" or \"simplified\"",
-        "The no_std active-set solver (flight software), the clarabel conic solver (reference), or the paper's per-axis closed form (eq 71; no charge balance)."
+        "The no_std active-set solver (flight software), the clarabel conic solver (reference), or the paper's per-axis closed form (eq 71; no charge balance: its runs warn with their largest charge-balance residual, in summary.json and on stderr)."
     ),
     key!(
         "objective",

@@ -5,8 +5,9 @@
 //! ```toml
 //! [sweep]
 //! name = "demo-dispersion"   # results/<name> by default (else the file's stem)
-//! base = "demo.toml"         # base scenario, relative to this file; or an inline
+//! base = "per_axis.toml"     # base scenario, relative to this file; or an inline
 //!                            # [scenario] table; neither = the built-in demo
+//!                            # (hybrid.toml, as `cdock run` without a file)
 //! seed = 1                   # master seed of the Monte Carlo draws
 //! samples = 16               # Monte Carlo draws per grid point (default 1)
 //!
@@ -36,7 +37,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
 use super::paths::{PathTarget, array_len, check_path, coerce, floats, numbers, set_path};
-use super::{DEMO_TOML, Location, Scenario, ScenarioError};
+use super::{BUILTIN_LABEL, BUILTIN_TOML, Location, Scenario, ScenarioError};
 
 /// Why a sweep file was refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -282,9 +283,9 @@ impl Sweep {
                 (t.clone(), label)
             }
             (None, None) => {
-                let table: toml::Table = toml::from_str(DEMO_TOML)
+                let table: toml::Table = toml::from_str(BUILTIN_TOML)
                     .map_err(|e| bad(text, None, &format!("the built-in demo: {}", e.message())))?;
-                (table, "<built-in demo>".to_owned())
+                (table, BUILTIN_LABEL.to_owned())
             }
         };
         if spec.sweep.samples == 0 {
