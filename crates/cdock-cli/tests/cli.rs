@@ -34,7 +34,8 @@ fn assert_complete_csv(path: &Path) -> usize {
 
 /// A PNG of at least `min_bytes` and an SVG with text.
 fn assert_figure(dir: &Path, fig: &str, min_bytes: usize) {
-    let png = std::fs::read(dir.join(format!("{fig}.png"))).unwrap_or_else(|e| panic!("{fig}.png: {e}"));
+    let png =
+        std::fs::read(dir.join(format!("{fig}.png"))).unwrap_or_else(|e| panic!("{fig}.png: {e}"));
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{fig}.png");
     assert!(png.len() > min_bytes, "{fig}.png is suspiciously small");
     let svg = std::fs::read_to_string(dir.join(format!("{fig}.svg"))).unwrap();
@@ -305,11 +306,18 @@ fn the_simplified_allocator_warns_with_its_largest_charge_residual() {
     assert!(from_csv > 1e-5, "residual {from_csv} A");
     assert_eq!(shown, from_csv, "{warning}");
     let s = summary(&d.join("eq71"));
-    assert_eq!(s["summary"]["max_charge_residual_a"].as_f64(), Some(from_csv));
+    assert_eq!(
+        s["summary"]["max_charge_residual_a"].as_f64(),
+        Some(from_csv)
+    );
     assert_eq!(s["warnings"], serde_json::json!([warning]));
     // `check` does not run: no residual to report.
     let o = cdock(&["check", "eq71.toml"], d);
-    assert!(o.status.success() && o.stderr.is_empty(), "{}", text(&o.stderr));
+    assert!(
+        o.status.success() && o.stderr.is_empty(),
+        "{}",
+        text(&o.stderr)
+    );
 
     std::fs::write(d.join("balanced.toml"), body("active_set")).unwrap();
     std::fs::write(d.join("ideal.toml"), "[simulation]\nduration_s = 120.0\n").unwrap();
@@ -793,7 +801,12 @@ fn kill_during_writes(signal: &str, ready: impl Fn(&Path) -> bool) -> PathBuf {
     let out = tmp.join("out");
     let scenario = repo().join("scenarios/per_axis.toml");
     let mut child = Command::new(BIN)
-        .args(["run", scenario.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args([
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .current_dir(&tmp)
         .env("CDOCK_TEST_DELAY_BEFORE_RENAME_MS", "1500")
         .stdout(Stdio::null())
@@ -853,7 +866,12 @@ fn a_run_killed_while_writing_leaves_no_partial_results_file() {
     // The next run into the same folder clears the leftovers and completes.
     let scenario = repo().join("scenarios/per_axis.toml");
     let o = cdock(
-        &["run", scenario.to_str().unwrap(), "--out", out.to_str().unwrap()],
+        &[
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
         out.parent().unwrap(),
     );
     assert!(o.status.success(), "{}", text(&o.stderr));

@@ -390,7 +390,11 @@ mod tests {
     fn balanced_allocators_do_not_warn() {
         for allocator in ["active_set", "clarabel"] {
             let (report, _) = short_allocated_run(allocator);
-            assert!(report.warnings.is_empty(), "{allocator}: {:?}", report.warnings);
+            assert!(
+                report.warnings.is_empty(),
+                "{allocator}: {:?}",
+                report.warnings
+            );
             assert!(report.summary.max_charge_residual_a < 1e-9, "{allocator}");
         }
     }
