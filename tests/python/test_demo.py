@@ -39,12 +39,12 @@ ALLOCATED_SHAPES = {
     "force_residual_n": (),
     "mass_flow_kg_s": (),
 }
-#: README: the hybrid demo docks at 31 821 s, using 11.4 mg of propellant, 8.4e-3 m/s of
-#: thruster delta-v and a Coulomb impulse of 0.37 N s.
+#: README: the hybrid demo docks at 31 821 s, using 11.36 mg of propellant, 8.4e-3 m/s of
+#: thruster delta-v and a Coulomb impulse of 0.374 N s.
 DOCK_TIME_S = 31_821.0
-PROPELLANT_KG = 11.4e-6
+PROPELLANT_KG = 11.36e-6
 THRUSTER_DV_MPS = 8.4e-3
-COULOMB_IMPULSE_NS = 0.37
+COULOMB_IMPULSE_NS = 0.374
 
 
 @pytest.fixture(scope="module")
@@ -115,7 +115,7 @@ def test_the_demo_docks(run: cdock.SimResult) -> None:
     assert m["peak_demand_mps2"] == pytest.approx(7.6e-7, rel=0.01)
     assert m["propellant_kg"] == pytest.approx(PROPELLANT_KG, rel=0.01)
     assert m["thruster_delta_v_mps"] == pytest.approx(THRUSTER_DV_MPS, rel=0.01)
-    assert m["coulomb_impulse_ns"] == pytest.approx(COULOMB_IMPULSE_NS, rel=0.02)
+    assert m["coulomb_impulse_ns"] == pytest.approx(COULOMB_IMPULSE_NS, rel=0.01)
     # The mass books close: 150 kg = final + propellant + three 10 kg stages.
     assert m["final_mass_kg"] + m["propellant_kg"] + 30.0 == pytest.approx(150.0, abs=1e-12)
     assert [sep["t_s"] for sep in m["separations"]] == [9_000.0, 18_000.0, 27_000.0]
