@@ -239,12 +239,12 @@ def test_the_eq71_warning_equals_the_cli(cdock_bin: Path, tmp_path: Path) -> Non
         '[actuator]\nlimit = "allocated"\n[allocation]\nallocator = "simplified"\n'
         "[simulation]\nduration_s = 120.0\n"
     )
-    done = cli(cdock_bin, "run", "eq71.toml", "--out", "out", cwd=tmp_path)
+    done = cli(cdock_bin, "run", str(path), "--out", "out", cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     result = cdock.run(cdock.Scenario(path))
     [warning] = result.summary["warnings"]
     assert "keeps no charge balance" in warning
-    assert done.stderr == f"eq71.toml: warning: {warning}\n"
+    assert done.stderr == f"{path}: warning: {warning}\n"
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["warnings"] == [warning]
     assert_same_summary(summary, result.summary)
