@@ -11,7 +11,7 @@ mod protocol;
 
 use std::process::ExitCode;
 
-use cdock_core::allocation::ActiveSetAllocator;
+use cdock_core::allocation::{ActiveSetAllocator, Allocator as _};
 use cdock_core::constants::MU_EARTH_M3_S2;
 use cdock_core::control::Controller as _;
 use cdock_core::demo::{demo_allocated_controller, demo_allocator_config, demo_potential_rules};
@@ -35,7 +35,8 @@ fn run() -> Result<(), String> {
     let mut count = 0_u32;
     for frame in frames(&bytes) {
         if window != Some(frame.window) {
-            allocator = ActiveSetAllocator::try_new(config).map_err(|e| e.to_string())?;
+            // A window starts cold, as on the target.
+            allocator.reset_warm_start();
             window = Some(frame.window);
         }
         let input = frame.input().map_err(|e| e.to_string())?;

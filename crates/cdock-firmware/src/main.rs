@@ -30,7 +30,7 @@ mod protocol;
 use core::fmt;
 use core::hint::black_box;
 
-use cdock_core::allocation::ActiveSetAllocator;
+use cdock_core::allocation::{ActiveSetAllocator, Allocator as _};
 use cdock_core::constants::MU_EARTH_M3_S2;
 use cdock_core::control::Controller as _;
 use cdock_core::demo::{demo_allocated_controller, demo_allocator_config, demo_potential_rules};
@@ -228,7 +228,9 @@ fn run() -> Result<(), Failure> {
     let mut count = 0_u32;
     for frame in frames(INPUTS) {
         if window != Some(frame.window) {
-            *allocator = ActiveSetAllocator::try_new(config).map_err(cdock_core::Error::from)?;
+            // A window starts cold (no warm start from the previous window), in place:
+            // a fresh allocator would be built on the stack first.
+            allocator.reset_warm_start();
             window = Some(frame.window);
         }
         let input = frame.input().map_err(Failure::Orbit)?;
