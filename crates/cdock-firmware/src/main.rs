@@ -72,7 +72,8 @@ impl fmt::Display for Failure {
             Self::AllocatorTaken => write!(f, "allocator static already taken"),
             Self::StackOverflow => write!(
                 f,
-                "stack overflow: the stack reached the end of its region ({} bytes)",
+                "stack overflow: the stack came within {} bytes of the end of its region ({} bytes)",
+                STACK_GUARD_BYTES,
                 cortex_m_stack::stack_size()
             ),
             Self::Report => write!(f, "report line too long"),
@@ -126,11 +127,19 @@ fn ticks_between(start: u32, end: u32) -> u32 {
     start.wrapping_sub(end) & SYST_MASK
 }
 
-/// Stack bytes used since the last repaint, and whether the stack reached the end of its
-/// region.
+/// Untouched bytes at the end of the stack region below which the stack counts as
+/// overflowed. The end itself is not enough: a frame that runs past it need not write the
+/// word at the end (padding, unused slots), so the paint there can survive an overflow.
+const STACK_GUARD_BYTES: u32 = 1024;
+
+/// Stack bytes used since the last repaint, and whether the stack came within
+/// [`STACK_GUARD_BYTES`] of the end of its region (an overflow).
 fn stack_used() -> (u32, bool) {
     let painted = cortex_m_stack::stack_painted();
-    (cortex_m_stack::stack_size() - painted, painted == 0)
+    (
+        cortex_m_stack::stack_size() - painted,
+        painted < STACK_GUARD_BYTES,
+    )
 }
 
 /// The semihosting command line (QEMU: the kernel path and `-append`).

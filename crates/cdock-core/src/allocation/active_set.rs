@@ -96,6 +96,7 @@ impl ActiveSetAllocator {
     }
 
     /// The candidate at fixed `V_c`, with its multipliers.
+    #[inline(never)]
     fn solve_at(
         qp: &mut Qp,
         hot: &mut Option<WorkingSet>,
@@ -202,6 +203,7 @@ fn currents_of(x: &SVector<f64, NV>) -> SVector<f64, NX> {
 
 /// Step 1 of the module docs: the least-cost currents that meet the force exactly, or
 /// `None` if no currents within the limits do.
+#[inline(never)]
 fn meet_force(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, AllocationError> {
     let is_lp = p.hess.iter().take(p.n).all(|&h| h == 0.0);
     let x = if is_lp {
@@ -285,6 +287,7 @@ fn solve_meet(
 }
 
 /// Step 2 of the module docs: the least force residual, then the least current.
+#[inline(never)]
 fn least_residual(
     qp: &mut Qp,
     p: &VcProblem,

@@ -187,6 +187,7 @@ pub(crate) fn coulomb_enclosure_n(setup: &Setup<'_>, alpha: f64, beta: f64) -> (
 /// A cut's lower bound over `[p_lo.vc, p_hi.vc]` (scaled units of its problem): the larger
 /// of the first-order bound (each group at its worst end) and, where it applies, the
 /// second-order bound of [`curvature_bound`].
+#[inline(never)]
 pub(crate) fn lower_bound(
     cut: &Cut,
     target: Target,

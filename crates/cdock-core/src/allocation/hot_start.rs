@@ -100,6 +100,7 @@ impl WorkingSet {
 
     /// The optimum of `p` (sum of squares, force met) if this working set is optimal
     /// there: currents, Coulomb force (scaled) and the multipliers; `None` otherwise.
+    #[inline(never)]
     pub fn solve(&self, p: &VcProblem) -> Option<(SVector<f64, NX>, f64, Cut)> {
         if !self.fits(p)
             || p.hess.iter().take(p.n).any(|&h| !(h > 0.0))

@@ -383,6 +383,7 @@ pub(crate) struct VcProblem {
 
 impl VcProblem {
     /// The problem at chaser potential `vc` (V, within the allowed interval).
+    #[inline(never)]
     pub fn new(setup: &Setup<'_>, vc: f64) -> Result<Self, AllocationError> {
         let config = setup.config;
         let (f_s, i_s) = (setup.force_scale_n, setup.current_scale_a);

@@ -238,6 +238,10 @@ impl State<'_, '_> {
     }
 
     /// Solves at `vc`, records its cut, keeps it if it is the best; its candidate.
+    // This and the other `#[inline(never)]` functions of the allocator hold or build the
+    // fixed-size problems (a few kB each): inlined into one frame, every call site would
+    // keep its own copies on the stack at once (the firmware measures the stack).
+    #[inline(never)]
     fn evaluate(&mut self, vc: f64) -> Result<Option<Candidate>, AllocationError> {
         if self.n_evaluated >= MAX_EVALUATIONS {
             self.capped = true;
@@ -298,6 +302,7 @@ impl State<'_, '_> {
 
     /// The pruning evidence for `[lo, hi]`: `Ok(piece)` if it is pruned, else the best
     /// lower bound of the value there (`-inf` without one).
+    #[inline(never)]
     fn prune(&self, lo: f64, hi: f64) -> Result<Result<Piece, f64>, AllocationError> {
         let Some(best) = self.best else {
             return Ok(Err(f64::NEG_INFINITY));
@@ -433,6 +438,7 @@ impl State<'_, '_> {
     /// Where the best point is a segment end, probes [`END_PROBE_STEPS`] tolerances
     /// inward; if that is better, the valley that runs into the end (within the gap of the
     /// bounds, which cannot tell it from the end) is refined by Brent's minimisation.
+    #[inline(never)]
     fn polish_end(&mut self, segs: &[(f64, f64)]) -> Result<(), AllocationError> {
         let Some(best) = self.best else {
             return Ok(());
@@ -461,6 +467,7 @@ impl State<'_, '_> {
     /// Refines a valley: when the new best point `mid` (value `fm`) lies below both ends
     /// of its piece `[a, b]`, Brent's minimisation there; otherwise the piece's lower end
     /// is the better side and the bisection goes on.
+    #[inline(never)]
     fn valley(
         &mut self,
         a: f64,
@@ -479,6 +486,7 @@ impl State<'_, '_> {
 
     /// Brent's minimisation of the value over `[a, b]` from the point `x` (value `fx`),
     /// among points of the same kind (met or not) as `x`.
+    #[inline(never)]
     fn brent(
         &mut self,
         mut a: f64,
