@@ -29,8 +29,6 @@
 //! feasible and decides (met when `t* <= 1e-9`, scaled); a failed refinement 2b leaves
 //! the 2a solution.
 
-use core::cell::RefCell;
-
 use ::clarabel::algebra::CscMatrix;
 use ::clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
@@ -98,7 +96,7 @@ struct CachedSolver {
 pub struct ClarabelAllocator {
     config: AllocatorConfig,
     settings: DefaultSettings<f64>,
-    solvers: RefCell<Vec<CachedSolver>>,
+    solvers: Vec<CachedSolver>,
 }
 
 impl Clone for ClarabelAllocator {
@@ -107,7 +105,7 @@ impl Clone for ClarabelAllocator {
         Self {
             config: self.config,
             settings: self.settings.clone(),
-            solvers: RefCell::new(Vec::new()),
+            solvers: Vec::new(),
         }
     }
 }
@@ -116,7 +114,7 @@ impl core::fmt::Debug for ClarabelAllocator {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.debug_struct("ClarabelAllocator")
             .field("config", &self.config)
-            .field("cached_solvers", &self.solvers.borrow().len())
+            .field("cached_solvers", &self.solvers.len())
             .finish()
     }
 }
@@ -149,13 +147,13 @@ impl ClarabelAllocator {
         Ok(Self {
             config,
             settings,
-            solvers: RefCell::new(Vec::new()),
+            solvers: Vec::new(),
         })
     }
 
     /// The allocation at fixed `V_c`: `None` where the charge cannot be balanced.
     fn solve_at(
-        &self,
+        &mut self,
         setup: &Setup<'_>,
         p: &VcProblem,
     ) -> Result<Option<Candidate>, AllocationError> {
@@ -283,7 +281,7 @@ impl ClarabelAllocator {
     /// the non-negative rows and an optional second-order cone; returns the status and
     /// `z`.
     fn run(
-        &self,
+        &mut self,
         p_diag: &[f64],
         q: &[f64],
         zero: &Block,
@@ -343,7 +341,8 @@ impl ClarabelAllocator {
             cones: cone_key,
         };
         let p = CscMatrix::new(n, n, pcol, prow, pval);
-        let mut solvers = self.solvers.borrow_mut();
+        let settings = self.settings.clone();
+        let solvers = &mut self.solvers;
         let updated = solvers
             .iter_mut()
             .position(|c| c.pattern == pattern)
@@ -355,7 +354,7 @@ impl ClarabelAllocator {
         let index = match updated {
             Some(i) => i,
             None => {
-                let solver = DefaultSolver::new(&p, q, &a, &b, &cones, self.settings.clone())
+                let solver = DefaultSolver::new(&p, q, &a, &b, &cones, settings)
                     .map_err(|_| rejected())?;
                 if solvers.len() >= MAX_CACHED_SOLVERS {
                     solvers.remove(0);
@@ -512,13 +511,15 @@ fn failure(status: SolverStatus) -> AllocationError {
 
 impl Allocator for ClarabelAllocator {
     fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
-        let setup = Setup::new(&self.config, demand)?;
+        let config = self.config;
+        let setup = Setup::new(&config, demand)?;
         let solve: &mut Solve<'_> = &mut |p: &VcProblem| self.solve_at(&setup, p);
         search(&setup, solve, &mut Certificate::default())
     }
 
     fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
-        let setup = Setup::new(&self.config, demand)?;
+        let config = self.config;
+        let setup = Setup::new(&config, demand)?;
         at_potential(&setup, vc, &mut |p: &VcProblem| self.solve_at(&setup, p))
     }
 
