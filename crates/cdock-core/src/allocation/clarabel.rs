@@ -354,8 +354,8 @@ impl ClarabelAllocator {
         let index = match updated {
             Some(i) => i,
             None => {
-                let solver = DefaultSolver::new(&p, q, &a, &b, &cones, settings)
-                    .map_err(|_| rejected())?;
+                let solver =
+                    DefaultSolver::new(&p, q, &a, &b, &cones, settings).map_err(|_| rejected())?;
                 if solvers.len() >= MAX_CACHED_SOLVERS {
                     solvers.remove(0);
                 }
