@@ -47,6 +47,9 @@ pub enum Error {
     #[cfg(feature = "alloc")]
     #[error(transparent)]
     Sim(#[from] SimError),
+    /// A settings field outside its documented range ([`crate::param::Settings::validate`]).
+    #[error(transparent)]
+    Parameter(#[from] BadParameter),
     /// Bad bracket of the horizon bisection, or no feasible horizon in it.
     #[cfg(feature = "alloc")]
     #[error(transparent)]
@@ -78,8 +81,9 @@ pub struct NonFinite {
 /// A parameter outside its allowed range, with the four fields that the `BadParameter`
 /// variants of [`crate::allocation::AllocationError`], [`crate::control::ControlError`] and
 /// [`crate::charging::ChargingError`] carry; each module error converts it into its own variant with `?`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct BadParameter {
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("{name} = {value} {unit} must be {range}")]
+pub struct BadParameter {
     /// Parameter name.
     pub name: &'static str,
     /// The value given.

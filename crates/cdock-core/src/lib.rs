@@ -73,6 +73,7 @@ pub mod integrate;
 pub mod math;
 pub mod onboard;
 pub mod orbit;
+pub mod param;
 pub mod perturbation;
 #[cfg(feature = "scenario")]
 pub mod scenario;

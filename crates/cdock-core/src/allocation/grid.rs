@@ -220,7 +220,7 @@ fn grid(setup: &Setup<'_>) -> ([f64; MAX_POINTS], usize) {
     let limit = setup.vc_limit_v;
     let mut count = 0;
     if limit > 0.0 {
-        let n = setup.config.search.grid_points;
+        let n = setup.config.search.grid_points as usize;
         let step = 2.0 * limit / (n - 1) as f64;
         for (i, slot) in points.iter_mut().take(n).enumerate() {
             *slot = if i + 1 == n {

@@ -213,25 +213,14 @@ pub enum Objective {
     TotalCurrent,
 }
 
-/// The outer search over the chaser potential.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct SearchSettings {
-    /// Uniform grid points over `[-V_c,lim, V_c,lim]` (3 to 64) of the eq 71 allocator's
-    /// grid search, used when a potential-difference limit applies (the certified search
-    /// of the other allocators needs no grid). Default 24.
-    pub grid_points: usize,
-    /// Width, V (> 0), below which the search stops splitting an interval of `V_c` (and
-    /// Brent's and golden-section refinement stop). Default 1e-3 V.
-    pub tolerance_v: f64,
-}
-
-impl Default for SearchSettings {
-    fn default() -> Self {
-        Self {
-            grid_points: 24,
-            tolerance_v: 1e-3,
-        }
+crate::param::settings! {
+    /// The outer search over the chaser potential `V_c`: a branch and bound over the segments between breakpoints, proved optimal within 1e-7 relative by lower bounds from each solve's multipliers (warm-started from the previous control step).
+    #[derive(Copy)]
+    pub struct SearchSettings {
+        /// Uniform grid points over `[-V_c,lim, V_c,lim]` of the eq 71 (`simplified`) allocator's grid search, used when a potential-difference limit applies; the certified search of the other allocators needs no grid.
+        grid_points: u32 = 24; "-", crate::param::Range::new("3 to 64", |n| (3.0..=64.0).contains(&n)), crate::param::DefaultKind::Value,
+        /// Width below which the search stops splitting an interval of `V_c` (and Brent's and golden-section refinement stop).
+        tolerance_v: f64 = 1e-3; "V", crate::param::Range::POSITIVE, crate::param::DefaultKind::Value,
     }
 }
 
@@ -314,22 +303,7 @@ impl AllocatorConfig {
             "> 0",
             |x| x > 0.0,
         )?;
-        check_param(
-            "search tolerance",
-            self.search.tolerance_v,
-            "V",
-            "> 0",
-            |x| x > 0.0,
-        )?;
-        let grid = self.search.grid_points;
-        if !(3..=MAX_GRID_POINTS).contains(&grid) {
-            return Err(AllocationError::BadParameter {
-                name: "search grid points",
-                value: grid as f64,
-                unit: "(count)",
-                range: "in 3..=64",
-            });
-        }
+        crate::param::Settings::validate(&self.search)?;
         if self.thrusters.is_empty() {
             return Err(AllocationError::ThrusterCount {
                 count: 0,

@@ -16,9 +16,7 @@ use super::spec::{
     LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind, ObjectiveChoice, Scenario,
 };
 use super::{ErrorKind, ScenarioError};
-use crate::allocation::{
-    AllocationError, AllocatorConfig, Objective, SearchSettings, ThrusterLayout,
-};
+use crate::allocation::{AllocationError, AllocatorConfig, Objective, ThrusterLayout};
 use crate::control::{
     ActuatorLimit, AnyController, Approach, ControlError, Controller, DockingGeometry, Lyapunov,
     LyapunovParams, PhiError, PhiParams, Ptsmc, PtsmcParams, Reference, ReferenceError,
@@ -147,13 +145,11 @@ impl Scenario {
                 ));
             }
         }
-        let mu = self.orbit.mu_m3_s2;
-        if !(mu.is_finite() && mu > 0.0) {
-            return Err(ScenarioError::out_of_range(
-                "orbit.mu_m3_s2",
-                OrbitError::NonPositiveMu { mu_m3_s2: mu },
-            ));
+        // Every key against its documented range, named by its path.
+        if let Some((path, e)) = crate::param::Table::first_invalid(self, "") {
+            return Err(ScenarioError::out_of_range(path, e));
         }
+        let mu = self.orbit.mu_m3_s2;
         let target = self.target_mee()?;
 
         // Chaser initial state, from its offset in target LVLH.
@@ -583,10 +579,7 @@ impl Scenario {
             ObjectiveChoice::TotalCurrent => Objective::TotalCurrent,
         };
         config.gun_weight = a.gun_weight;
-        config.search = SearchSettings {
-            grid_points: usize::try_from(a.search.grid_points).unwrap_or(usize::MAX),
-            tolerance_v: a.search.tolerance_v,
-        };
+        config.search = a.search;
         let kind = match a.allocator {
             AllocatorChoice::ActiveSet => AllocatorKind::ActiveSet,
             #[cfg(feature = "clarabel")]

@@ -361,9 +361,9 @@ fn nearest<'a>(word: &str, candidates: impl Iterator<Item = &'a str>) -> Option<
 pub fn nearest_key(parent: &str, name: &str) -> Option<String> {
     let t = spec::table(parent)?;
     let names = t
-        .keys
+        .fields
         .iter()
-        .map(|k| k.name)
+        .map(|k| k.key)
         .chain(t.tables.iter().copied());
     nearest(name, names).map(str::to_owned)
 }
@@ -373,7 +373,7 @@ pub fn nearest_key(parent: &str, name: &str) -> Option<String> {
 pub fn all_key_paths() -> Vec<String> {
     spec::tables()
         .iter()
-        .flat_map(|t| t.keys.iter().map(move |k| join(t.path, k.name)))
+        .flat_map(|t| t.fields.iter().map(move |k| join(&t.path, k.key)))
         .collect()
 }
 

@@ -139,7 +139,7 @@ pub fn set_path(t: &mut toml::Table, path: &str, value: toml::Value) {
         Some(i) => {
             let current = table.get(last).cloned().or_else(|| {
                 let (doc, k) = spec::key(base_path)?;
-                doc.defaults.get(k.name).cloned()
+                doc.defaults.get(k.key).cloned()
             });
             if let Some(toml::Value::Array(mut a)) = current {
                 if let Some(slot) = a.get_mut(i) {
@@ -218,7 +218,7 @@ pub fn check_path(path: &str, base: &toml::Table) -> Result<PathTarget, Scenario
             ));
         }
         if lookup(base, base_path).is_none()
-            && (k.default != DefaultDoc::Value || !table.defaults.contains_key(k.name))
+            && (k.default != DefaultDoc::Value || !table.defaults.contains_key(k.key))
         {
             return Err(ScenarioError::new(
                 ErrorKind::MissingKey,

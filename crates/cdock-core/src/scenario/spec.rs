@@ -1,166 +1,563 @@
-//! The scenario file's serde types and the documentation of every key.
+//! The scenario file's tables, each declared once with its keys' defaults, units, ranges
+//! and docs ([`crate::param`]).
 //!
-//! Every table is `deny_unknown_fields` and `default`: a key left out takes its default,
-//! and the defaults are the MODEL.md section 12 demo with the per-axis authority
-//! ([`crate::demo::demo`], `scenarios/per_axis.toml`), so an empty file is that; the
-//! hybrid docking (the built-in scenario, `scenarios/hybrid.toml`) adds
-//! `[actuator] limit = "allocated"`, whose `[allocation]` defaults are the hybrid demo's. Keys
-//! whose default depends on other keys are `Option`s (absent = computed, see the key's
-//! documentation); keys that only matter for one choice (a glide duration, a fixed
-//! separation direction) are `Option`s that the build step requires when that choice is
-//! made.
+//! Every table refuses unknown keys and gives a left-out key its default; the defaults are
+//! the MODEL.md section 12 demo with the per-axis authority ([`crate::demo::demo`],
+//! `scenarios/per_axis.toml`), so an empty file is that; the hybrid docking (the built-in
+//! scenario, `scenarios/hybrid.toml`) adds `[actuator] limit = "allocated"`, whose
+//! `[allocation]` defaults are the hybrid demo's. Keys whose default depends on other keys
+//! are `Option`s (absent = computed, see the key's documentation); keys that only matter for
+//! one choice (a glide duration, a fixed separation direction) are `Option`s that the build
+//! step requires when that choice is made.
 //!
-//! [`tables`] documents every table and key (type, unit, default, allowed range); the
-//! `cdock keys` command prints it and `docs/scenario.md` is checked against it. A unit
-//! test checks that the documented keys are exactly the serde fields of each table.
+//! [`tables`] walks the declarations from [`Scenario`] down; `cdock keys` prints it and
+//! `docs/scenario.md` is checked against it.
 
 use serde::{Deserialize, Serialize};
 
 use crate::constants::{J2_EARTH, MU_EARTH_M3_S2, OMEGA_EARTH_RAD_S, R_EARTH_M, SRP_1AU_N_M2};
+use crate::param::{DefaultKind, Field, Range, Settings, Table, TableInfo, choice, settings};
 
-/// A whole scenario: the target orbit, both craft, the docking geometry, the controller,
-/// the actuator, staging, perturbations and the simulation settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct Scenario {
-    /// Scenario name (results go to `results/<name>`); default: the file name's stem.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub name: Option<String>,
-    /// Free text.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub description: Option<String>,
-    /// The target's orbit.
-    pub orbit: OrbitSpec,
-    /// Target properties.
-    pub target: TargetSpec,
-    /// Chaser initial state and mass.
-    pub chaser: ChaserSpec,
-    /// Spheres, docking point and approach.
-    pub geometry: GeometrySpec,
-    /// Control law and gains.
-    pub controller: ControllerSpec,
-    /// Actuator authority.
-    pub actuator: ActuatorSpec,
-    /// Stage separations.
-    pub staging: StagingSpec,
-    /// Perturbations on both craft.
-    pub perturbations: PerturbationsSpec,
-    /// Run settings.
-    pub simulation: SimulationSpec,
-    /// Allocation of the demand to voltages and currents (used with
-    /// `actuator.limit = "allocated"`).
-    pub allocation: AllocationSpec,
+use DefaultKind::{Computed, Required, Value};
+
+/// `> 0`, possibly infinite (`inf` = no limit).
+const POSITIVE_OR_INF: Range = Range::new("> 0, >= h_min_s (inf = no limit)", |x| x > 0.0);
+/// `(0, 1)`.
+const UNIT_OPEN: Range = Range::new("(0, 1)", |x| x > 0.0 && x < 1.0);
+/// `>= 1`.
+const AT_LEAST_ONE: Range = Range::new(">= 1", |x| x.is_finite() && x >= 1.0);
+/// Exponent `q` of `Phi`: positive (the `<= 1/m` part is checked with `m`).
+const Q_EXPONENT: Range = Range::POSITIVE;
+/// Not numeric: serde or the owner checks it.
+const fn choice(text: &'static str) -> Range {
+    Range::choice(text)
 }
 
-/// `[orbit]`: the target's initial orbit, as classical elements or MEE (one of the two
-/// sub-tables; neither = the demo's classical elements).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct OrbitSpec {
-    /// Gravitational parameter of the truth model, m^3/s^2.
-    pub mu_m3_s2: f64,
-    /// Classical elements of the target.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub classical: Option<ClassicalSpec>,
-    /// Modified equinoctial elements of the target.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub mee: Option<MeeSpec>,
-}
-
-impl Default for OrbitSpec {
-    fn default() -> Self {
-        Self {
-            mu_m3_s2: MU_EARTH_M3_S2,
-            classical: None,
-            mee: None,
-        }
+settings! {
+    /// Top level.
+    pub struct Scenario {
+        /// Scenario name; `cdock run` writes to `results/<name>` by default.
+        name: Option<String> = None; "-", choice("non-empty; letters, digits, `-`, `_`, `.`"), Computed("the file name's stem"),
+        /// Free text.
+        description: Option<String> = None; "-", choice("any"), Computed("none"),
+    }
+    tables {
+        /// The target's orbit.
+        orbit: OrbitSpec,
+        /// Target properties.
+        target: TargetSpec,
+        /// Chaser initial state and mass.
+        chaser: ChaserSpec,
+        /// Spheres, docking point and approach.
+        geometry: GeometrySpec,
+        /// Control law and gains.
+        controller: ControllerSpec,
+        /// Actuator authority.
+        actuator: ActuatorSpec,
+        /// Stage separations.
+        staging: StagingSpec,
+        /// Perturbations on both craft.
+        perturbations: PerturbationsSpec,
+        /// Run settings.
+        simulation: SimulationSpec,
+        /// Allocation of the demand to voltages and currents (used with
+        /// `actuator.limit = "allocated"`).
+        allocation: AllocationSpec,
     }
 }
 
-/// `[orbit.classical]`: classical elements, angles in degrees.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ClassicalSpec {
-    /// Semi-major axis, m.
-    pub a_m: f64,
-    /// Eccentricity.
-    pub e: f64,
-    /// Inclination, deg.
-    pub inclination_deg: f64,
-    /// Right ascension of the ascending node, deg.
-    pub raan_deg: f64,
-    /// Argument of periapsis, deg.
-    pub argp_deg: f64,
-    /// True anomaly, deg.
-    pub true_anomaly_deg: f64,
-}
-
-impl Default for ClassicalSpec {
-    fn default() -> Self {
-        Self {
-            a_m: 42_164e3,
-            e: 0.0,
-            inclination_deg: 0.05,
-            raan_deg: 0.0,
-            argp_deg: 0.0,
-            true_anomaly_deg: 0.0,
-        }
+settings! {
+    /// The target's initial orbit: give `[orbit.classical]` or `[orbit.mee]` (neither: the demo's classical elements).
+    pub struct OrbitSpec {
+        /// Gravitational parameter of the truth model (and default of every other `mu_m3_s2`).
+        mu_m3_s2: f64 = MU_EARTH_M3_S2; "m^3/s^2", Range::POSITIVE, Value,
+    }
+    tables {
+        /// Classical elements of the target.
+        classical: Option<ClassicalSpec>,
+        /// Modified equinoctial elements of the target.
+        mee: Option<MeeSpec>,
     }
 }
 
-/// `[orbit.mee]`: modified equinoctial elements; every key is required.
+settings! {
+    /// Classical elements of the target, angles in degrees.
+    #[derive(Copy)]
+    pub struct ClassicalSpec {
+        /// Semi-major axis of the target.
+        a_m: f64 = 42_164e3; "m", Range::POSITIVE, Value,
+        /// Eccentricity (closed orbits only).
+        e: f64 = 0.0; "-", Range::new("[0, 1)", |x| (0.0..1.0).contains(&x)), Value,
+        /// Inclination (MEE are singular at 180 deg).
+        inclination_deg: f64 = 0.05; "deg", Range::new("[0, 180)", |x| (0.0..180.0).contains(&x)), Value,
+        /// Right ascension of the ascending node.
+        raan_deg: f64 = 0.0; "deg", Range::FINITE, Value,
+        /// Argument of periapsis.
+        argp_deg: f64 = 0.0; "deg", Range::FINITE, Value,
+        /// True anomaly at the start.
+        true_anomaly_deg: f64 = 0.0; "deg", Range::FINITE, Value,
+    }
+}
+
+/// Modified equinoctial elements of the target (all keys required).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct MeeSpec {
     /// Semi-latus rectum, m.
     pub p_m: f64,
-    /// `f = e cos(argp + RAAN)`.
+    /// `e cos(argp + RAAN)`.
     pub f: f64,
-    /// `g = e sin(argp + RAAN)`.
+    /// `e sin(argp + RAAN)`.
     pub g: f64,
-    /// `h = tan(i/2) cos RAAN`.
+    /// `tan(i/2) cos RAAN`.
     pub h: f64,
-    /// `k = tan(i/2) sin RAAN`.
+    /// `tan(i/2) sin RAAN`.
     pub k: f64,
     /// True longitude, deg.
     pub l_deg: f64,
 }
 
-/// `[target]`: properties of the (uncontrolled) target.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct TargetSpec {
-    /// Target mass, kg (used by the target's drag and SRP).
-    pub mass_kg: f64,
-}
+/// The keys of [`MeeSpec`], written by hand: every one is required, so the table has no
+/// `Default` for serde to fill.
+const MEE_FIELDS: &[Field] = &[
+    mee_field("p_m", "m", Range::POSITIVE, "Semi-latus rectum."),
+    mee_field(
+        "f",
+        "-",
+        Range::FINITE.described("f^2 + g^2 < 1"),
+        "`e cos(argp + RAAN)`.",
+    ),
+    mee_field(
+        "g",
+        "-",
+        Range::FINITE.described("f^2 + g^2 < 1"),
+        "`e sin(argp + RAAN)`.",
+    ),
+    mee_field("h", "-", Range::FINITE, "`tan(i/2) cos RAAN`."),
+    mee_field("k", "-", Range::FINITE, "`tan(i/2) sin RAAN`."),
+    mee_field("l_deg", "deg", Range::FINITE, "True longitude."),
+];
 
-impl Default for TargetSpec {
-    fn default() -> Self {
-        Self { mass_kg: 150.0 }
+const fn mee_field(
+    key: &'static str,
+    unit: &'static str,
+    range: Range,
+    doc: &'static str,
+) -> Field {
+    Field {
+        key,
+        ty: "float",
+        unit,
+        range,
+        default: Required,
+        doc,
     }
 }
 
-/// `[chaser]`: initial state relative to the target and mass.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ChaserSpec {
-    /// Initial position, m, target LVLH (radial, transverse, normal).
-    pub offset_lvlh_m: [f64; 3],
-    /// Initial velocity in the rotating frame, m/s, target LVLH.
-    pub velocity_lvlh_mps: [f64; 3],
-    /// Initial mass `m_0`, kg (with the stages).
-    pub mass_kg: f64,
-}
+impl Settings for MeeSpec {
+    const DOC: &'static str = "Modified equinoctial elements of the target (all keys required).";
+    const FIELDS: &'static [Field] = MEE_FIELDS;
+    const TABLES: &'static [&'static str] = &[];
 
-impl Default for ChaserSpec {
-    fn default() -> Self {
-        Self {
-            offset_lvlh_m: crate::demo::DEMO_OFFSET_LVLH_M,
-            velocity_lvlh_mps: [0.0; 3],
-            mass_kg: 150.0,
-        }
+    fn validate(&self) -> Result<(), crate::error::BadParameter> {
+        let values = [self.p_m, self.f, self.g, self.h, self.k, self.l_deg];
+        MEE_FIELDS
+            .iter()
+            .zip(values)
+            .try_for_each(|(f, v)| crate::param::CheckValue::check(&v, f))
     }
 }
+
+impl Table for MeeSpec {
+    fn walk(path: &str, out: &mut Vec<TableInfo>) {
+        let mut t = TableInfo::of::<Self>(path);
+        t.defaults = toml::Table::new();
+        out.push(t);
+    }
+    fn first_invalid(&self, path: &str) -> Option<(String, crate::error::BadParameter)> {
+        self.validate()
+            .err()
+            .map(|e| (crate::param::join(path, e.name), e))
+    }
+}
+
+settings! {
+    /// The target (uncontrolled; it stays on its natural orbit, MODEL.md section 2).
+    #[derive(Copy)]
+    pub struct TargetSpec {
+        /// Target mass (used only by the target's drag and SRP).
+        mass_kg: f64 = 150.0; "kg", Range::POSITIVE, Value,
+    }
+}
+
+settings! {
+    /// The chaser's initial state relative to the target and its mass.
+    #[derive(Copy)]
+    pub struct ChaserSpec {
+        /// Initial chaser position relative to the target, target LVLH (radial, transverse, normal).
+        offset_lvlh_m: [f64; 3] = crate::demo::DEMO_OFFSET_LVLH_M; "m", Range::FINITE.described("finite; centre distance > R_t + R_c"), Value,
+        /// Initial chaser velocity relative to the target, seen in the rotating LVLH frame.
+        velocity_lvlh_mps: [f64; 3] = [0.0; 3]; "m/s", Range::FINITE.described("finite"), Value,
+        /// Initial chaser mass `m_0`, stages included.
+        mass_kg: f64 = 150.0; "kg", Range::POSITIVE, Value,
+    }
+}
+
+settings! {
+    /// Spheres, docking point and the reference's approach profile (MODEL.md sections 9, 11).
+    #[derive(Copy)]
+    pub struct GeometrySpec {
+        /// Target sphere radius `R_t`.
+        radius_target_m: f64 = 1.0; "m", Range::POSITIVE, Value,
+        /// Chaser sphere radius `R_c`.
+        radius_chaser_m: f64 = 1.0; "m", Range::POSITIVE, Value,
+        /// Gap between the spheres at the docking point (docking point at `R_t + R_c + margin` along the axis).
+        margin_m: f64 = 0.5; "m", Range::NON_NEGATIVE, Value,
+        /// Docking axis from the target's centre, target LVLH (`[0, -1, 0]`: from behind on V-bar).
+        docking_axis_lvlh: [f64; 3] = [0.0, -1.0, 0.0]; "-", Range::FINITE.described("finite, non-zero (normalised)"), Value,
+        /// Reference profile: hold the docking point, or a minimum-jerk glide to it.
+        approach: ApproachKind = ApproachKind::Hold; "-", choice("\"hold\" or \"glide\""), Value,
+        /// Duration of the glide.
+        glide_duration_s: Option<f64> = None; "s", Range::POSITIVE, Computed("required for `approach = \"glide\"`"),
+        /// Start point of the glide, target LVLH.
+        glide_start_lvlh_m: Option<[f64; 3]> = None; "m", Range::FINITE.described("finite"), Computed("`chaser.offset_lvlh_m`"),
+    }
+}
+
+settings! {
+    /// The control law.
+    #[derive(Copy)]
+    pub struct ControllerSpec {
+        /// Control law; only its table (`[controller.ptsmc]` or `[controller.lyapunov]`) is used.
+        kind: ControllerKind = ControllerKind::Ptsmc; "-", choice("\"ptsmc\" or \"lyapunov\""), Value,
+    }
+    tables {
+        /// PTSMC parameters.
+        ptsmc: PtsmcSpec,
+        /// Lyapunov parameters.
+        lyapunov: LyapunovSpec,
+    }
+}
+
+settings! {
+    /// Predefined-time sliding mode controller (MODEL.md sections 8, 9; defaults of section 12).
+    #[derive(Copy)]
+    pub struct PtsmcSpec {
+        /// Predefined time of the sliding phase `T1`.
+        t1_s: f64 = crate::demo::DEMO_T_S; "s", Range::POSITIVE, Value,
+        /// Predefined time of the reaching phase `T2`.
+        t2_s: f64 = crate::demo::DEMO_T_S; "s", Range::POSITIVE, Value,
+        /// Exponent `m1` of `Phi_1`.
+        m1: f64 = 1.0; "-", AT_LEAST_ONE, Value,
+        /// Exponent `q1` of `Phi_1`.
+        q1: f64 = 0.45; "-", Q_EXPONENT.described("(0, 1/m1]; m1 q1 <= 1/2 keeps the control bounded"), Value,
+        /// Exponent `m2` of `Phi_2`.
+        m2: f64 = 1.0; "-", AT_LEAST_ONE, Value,
+        /// Exponent `q2` of `Phi_2`.
+        q2: f64 = 0.8; "-", Q_EXPONENT.described("(0, 1/m2]"), Value,
+        /// Length scale `L`: position errors are divided by it before `Phi_1`.
+        length_scale_m: Option<f64> = None; "m", Range::POSITIVE, Computed("initial distance to the docking point"),
+        /// Time scale `tau`: `Phi_2` acts on `z = tau sigma`.
+        time_scale_s: Option<f64> = None; "s", Range::POSITIVE, Computed("`m1 q1 T1 / e`"),
+        /// Switching gain `gamma`: the bound on the matched disturbance.
+        gamma_mps2: f64 = 1e-8; "m/s^2", Range::NON_NEGATIVE, Value,
+        /// Boundary layer `eps_b` of the switching term, in `z` (0 = pure sign).
+        boundary_layer: f64 = 0.01; "-", Range::NON_NEGATIVE, Value,
+        /// Radius (scaled) of the ball in which `Phi` is linear (regularisation).
+        phi_radius: f64 = 1e-4; "-", Range::NON_NEGATIVE, Value,
+        /// Gravitational parameter of the controller's model.
+        mu_m3_s2: Option<f64> = None; "m^3/s^2", Range::POSITIVE, Computed("`orbit.mu_m3_s2`"),
+    }
+}
+
+/// Default time constant of the Lyapunov law when no gains are given, s.
+pub const LYAPUNOV_DEFAULT_TIME_CONSTANT_S: f64 = 2_000.0;
+
+settings! {
+    /// Lyapunov MEE controller with the right pseudo-inverse of A (MODEL.md section 7).
+    #[derive(Copy)]
+    pub struct LyapunovSpec {
+        /// One time constant for all six elements: `P^-1 = I / time_constant_s`. Give this or `gains_per_s`.
+        time_constant_s: Option<f64> = None; "s", Range::POSITIVE, Computed("2000.0 when `gains_per_s` is absent"),
+        /// Diagonal of `P^-1` for `(p, f, g, h, k, L)`.
+        gains_per_s: Option<[f64; 6]> = None; "1/s", Range::POSITIVE.described("each > 0"), Computed("from `time_constant_s`"),
+        /// Gravitational parameter of the controller's model.
+        mu_m3_s2: Option<f64> = None; "m^3/s^2", Range::POSITIVE, Computed("`orbit.mu_m3_s2`"),
+    }
+}
+
+settings! {
+    /// The chaser's actuator authority, per axis of the chaser RTN frame.
+    pub struct ActuatorSpec {
+        /// Ideal actuator without limit, ideal actuator with the per-axis limit `force_max_n`, the limit derived from `[actuator.thrusters]` (a clipped command is reported as saturation), or allocated actuation: the `[allocation]` allocator turns the demand into potentials and the currents of every emitter of `[actuator.thrusters]`, and the chaser feels the allocated Coulomb force and thrust (a demand beyond its reach is reported as saturation).
+        limit: LimitKind = LimitKind::Thrusters; "-", choice("\"none\", \"force\", \"thrusters\" or \"allocated\""), Value,
+        /// Per-axis force limit, chaser RTN.
+        force_max_n: Option<[f64; 3]> = None; "N", Range::POSITIVE.described("each > 0"), Computed("required for `limit = \"force\"`"),
+    }
+    tables {
+        /// Electrospray thrusters (used for `limit = "thrusters"` and allocated runs).
+        thrusters: ThrustersSpec,
+    }
+}
+
+settings! {
+    /// Six-axis bipolar electrospray layout (+-R, +-T, +-N; MODEL.md section 4).
+    pub struct ThrustersSpec {
+        /// Maximum current of one emitter `I_max`.
+        current_max_a: f64 = 0.5e-3; "A", Range::POSITIVE, Value,
+        /// Extraction voltage `V_th`.
+        v_th_v: f64 = 1_500.0; "V", Range::POSITIVE, Value,
+        /// Specific charge `q/m` of the propellant ions.
+        q_over_m_c_per_kg: f64 = 5e5; "C/kg", Range::POSITIVE, Value,
+        /// Chaser potential `V_c` at which the per-axis authority (one emitter at `I_max`, boosted polarity) is evaluated; 0 = thrusters only. Not used by allocated runs (the allocator chooses `V_c`).
+        chaser_voltage_v: f64 = crate::demo::DEMO_CHASER_VOLTAGE_V; "V", Range::FINITE.described("finite"), Value,
+        /// Thrust direction of each emitter, chaser body frame (= chaser RTN); all share `v_th_v` and `q_over_m_c_per_kg`. Used by allocated runs (the per-axis limit assumes the six-axis layout).
+        directions_body: Option<Vec<[f64; 3]>> = None; "-", Range::FINITE.described("1 to 12 unit vectors"), Computed("six-axis: +R, -R, +T, -T, +N, -N"),
+        /// Maximum current `I_max` of each emitter, in layout order (allocated runs).
+        currents_max_a: Option<Vec<f64>> = None; "A", Range::POSITIVE.described("each > 0; one per emitter"), Computed("`current_max_a` for every emitter"),
+    }
+}
+
+settings! {
+    /// Allocation of the demanded force to the chaser and target potentials, the gun and the thruster currents with least current (MODEL.md section 10), and the potential rules before contact (section 11). Used when `actuator.limit = "allocated"`; the defaults are the hybrid demo (`cdock_core::demo::demo_actuation(20e3)`).
+    #[derive(Copy)]
+    pub struct AllocationSpec {
+        /// The no_std active-set solver (flight software), the clarabel conic solver (reference), or the paper's per-axis closed form (eq 71; no charge balance: its runs warn with their largest charge-balance residual, in summary.json and on stderr).
+        allocator: AllocatorChoice = AllocatorChoice::ActiveSet; "-", choice("\"active_set\", \"clarabel\" or \"simplified\""), Value,
+        /// Minimise `sum (I+^2 + I-^2) + w_g I_g^2` (spreads the current; eq 72 squared) or `sum (I+ + I-) + w_g I_g` (propellant).
+        objective: ObjectiveChoice = ObjectiveChoice::SumOfSquares; "-", choice("\"sum_of_squares\" or \"total_current\""), Value,
+        /// Chaser potential limit `V_c,max`: `|V_c| <= V_c,max` (and `<= min V_th` without a gun).
+        chaser_voltage_max_v: f64 = crate::demo::DEMO_VOLTAGE_MAX_V; "V", Range::NON_NEGATIVE.described(">= 0 (0 = no Coulomb force)"), Value,
+        /// Target potential limit `V_t,max`: `|V_t| <= V_t,max`.
+        target_voltage_max_v: f64 = crate::demo::DEMO_VOLTAGE_MAX_V; "V", Range::NON_NEGATIVE, Value,
+        /// Weight `w_g` of the gun current in the objective.
+        gun_weight: f64 = crate::allocation::DEFAULT_GUN_WEIGHT; "-", Range::POSITIVE, Value,
+        /// Coulomb model the allocator plans with: point charges in vacuum, Debye-shielded, or two-sphere elastance (MODEL.md section 3).
+        coulomb_model: CoulombChoice = CoulombChoice::Debye; "-", choice("\"point\", \"debye\" or \"two_sphere\""), Value,
+        /// Debye length `lambda_D` of the plan's model (used by `debye`; ~200 m at GEO).
+        debye_length_m: f64 = crate::demo::DEMO_DEBYE_LENGTH_M; "m", Range::POSITIVE, Value,
+        /// Coulomb model of the truth dynamics: the force the chaser really feels at the allocated potentials.
+        truth_coulomb_model: Option<CoulombChoice> = None; "-", choice("as `coulomb_model`"), Computed("`coulomb_model`"),
+        /// Debye length of the truth model.
+        truth_debye_length_m: Option<f64> = None; "m", Range::POSITIVE, Computed("`debye_length_m`"),
+        /// Centre distance inside which `|V_t - V_c|` is brought within `safe_potential_difference_v` before contact (MODEL.md section 11).
+        final_distance_m: f64 = crate::demo::DEMO_FINAL_DISTANCE_M; "m", Range::NON_NEGATIVE, Value,
+        /// Largest `|V_t - V_c|` inside `final_distance_m`.
+        safe_potential_difference_v: f64 = 0.0; "V", Range::NON_NEGATIVE, Value,
+        /// Inside `final_distance_m`: both potentials to zero (`V_c = 0`, `|V_t|` within the safe difference; MODEL.md section 11's default), or together at a common potential the allocator chooses (the Coulomb force stays available to the end).
+        final_potentials: FinalPotentialsChoice = FinalPotentialsChoice::Zero; "-", choice("\"zero\" or \"equal\""), Value,
+        /// Docking or contact with `|V_t - V_c|` above this is an arcing failure.
+        arcing_limit_v: f64 = crate::demo::DEMO_ARCING_LIMIT_V; "V", Range::NON_NEGATIVE, Value,
+        /// Net positive current `I_env` the chaser collects from the plasma; the allocation balances it.
+        environment_current_a: f64 = 0.0; "A", Range::FINITE.described("finite"), Value,
+    }
+    tables {
+        /// The chaser's charge-control gun.
+        gun: GunSpec,
+        /// The outer search over `V_c`.
+        search: crate::allocation::SearchSettings,
+    }
+}
+
+settings! {
+    /// The chaser's charge-control gun (MODEL.md section 6).
+    #[derive(Copy)]
+    pub struct GunSpec {
+        /// The chaser's charge-control gun (electrons raise the craft's charge, ions lower it).
+        kind: GunChoice = GunChoice::Electron; "-", choice("\"electron\", \"ion\" or \"none\""), Value,
+        /// Beam energy `E_g` (the beam's accelerating voltage): the gun cannot emit against a potential beyond it.
+        beam_energy_ev: f64 = crate::demo::DEMO_GUN_BEAM_ENERGY_EV; "eV", Range::POSITIVE, Value,
+        /// Maximum gun current `I_g,max`.
+        current_max_a: f64 = crate::demo::DEMO_GUN_CURRENT_MAX_A; "A", Range::POSITIVE, Value,
+    }
+}
+
+/// Default stage interval when neither `interval_s` nor `mission_duration_s` is given, s
+/// (2.5 h, MODEL.md section 12).
+pub const DEFAULT_STAGE_INTERVAL_S: f64 = 9_000.0;
+
+settings! {
+    /// Stage separations (eq 30, MODEL.md section 5).
+    #[derive(Copy)]
+    pub struct StagingSpec {
+        /// Number of stage separations `N`.
+        separations: u32 = 3; "-", choice(">= 0 (0 = unstaged)"), Value,
+        /// Mass of one stage `m_s`.
+        stage_mass_kg: f64 = 10.0; "kg", Range::POSITIVE.described("> 0; m_0 - N m_s > 0"), Value,
+        /// Interval between separations `t_s` (separation n at `n t_s`). Give this or `mission_duration_s`.
+        interval_s: Option<f64> = None; "s", Range::POSITIVE, Computed("9000.0, or from `mission_duration_s`"),
+        /// Mission duration: `t_s = duration / (N + 1)`.
+        mission_duration_s: Option<f64> = None; "s", Range::POSITIVE, Computed("none"),
+        /// Ejection speed of a stage relative to the chaser; the chaser gets `(m_s / m_after) v_sep`.
+        v_sep_mps: f64 = 1e-3; "m/s", Range::NON_NEGATIVE, Value,
+        /// Ejection direction rule.
+        direction: DirectionKind = DirectionKind::AwayFromTarget; "-", choice("\"away_from_target\" or \"fixed\""), Value,
+        /// Fixed ejection direction of the stage, chaser RTN (the chaser is pushed the other way).
+        direction_rtn: Option<[f64; 3]> = None; "-", Range::FINITE.described("unit norm (within 1e-9)"), Computed("required for `direction = \"fixed\"`"),
+        /// Propellant budget checked against the final mass (the run does not yet deplete propellant).
+        propellant_budget_kg: Option<f64> = None; "kg", Range::NON_NEGATIVE.described(">= 0; m_0 - N m_s - budget > 0"), Computed("none"),
+    }
+}
+
+settings! {
+    /// Perturbations on each craft (RTN accelerations in the Gauss equations, MODEL.md section 2).
+    #[derive(Copy)]
+    pub struct PerturbationsSpec {}
+    tables {
+        /// On the target.
+        target: CraftPerturbationsSpec,
+        /// On the chaser.
+        chaser: CraftPerturbationsSpec,
+    }
+}
+
+settings! {
+    /// The models acting on this craft.
+    #[derive(Copy)]
+    pub struct CraftPerturbationsSpec {}
+    tables {
+        /// Earth oblateness.
+        j2: J2Spec,
+        /// Atmospheric drag.
+        drag: DragSpec,
+        /// Solar radiation pressure.
+        srp: SrpSpec,
+        /// Bounded test disturbance.
+        disturbance: DisturbanceSpec,
+    }
+}
+
+settings! {
+    /// Earth oblateness (J2).
+    #[derive(Copy)]
+    pub struct J2Spec {
+        /// Switch J2 on.
+        enabled: bool = true; "-", choice("true or false"), Value,
+        /// Second zonal harmonic.
+        j2: f64 = J2_EARTH; "-", Range::FINITE.described("finite"), Value,
+        /// Equatorial radius of the central body.
+        r_eq_m: f64 = R_EARTH_M; "m", Range::POSITIVE, Value,
+        /// Gravitational parameter in the J2 term.
+        mu_m3_s2: Option<f64> = None; "m^3/s^2", Range::POSITIVE, Computed("`orbit.mu_m3_s2`"),
+    }
+}
+
+settings! {
+    /// Drag in an exponential atmosphere rotating with the Earth.
+    #[derive(Copy)]
+    pub struct DragSpec {
+        /// Switch drag on.
+        enabled: bool = false; "-", choice("true or false"), Value,
+        /// Drag coefficient `C_D`.
+        drag_coefficient: f64 = 2.2; "-", Range::POSITIVE, Value,
+        /// Cross-section facing the flow.
+        area_m2: Option<f64> = None; "m^2", Range::POSITIVE, Computed("`pi R^2` of the craft's sphere"),
+        /// Density model: Vallado's exponential table, or one layer from the `layer_*` keys.
+        atmosphere: AtmosphereKind = AtmosphereKind::Vallado; "-", choice("\"vallado\" or \"single_layer\""), Value,
+        /// Single layer: base altitude `h0`.
+        layer_base_altitude_m: Option<f64> = None; "m", Range::FINITE.described("finite"), Computed("required for `atmosphere = \"single_layer\"`"),
+        /// Single layer: density at the base `rho0`.
+        layer_density_kg_m3: Option<f64> = None; "kg/m^3", Range::POSITIVE, Computed("required for `atmosphere = \"single_layer\"`"),
+        /// Single layer: scale height `H`.
+        layer_scale_height_m: Option<f64> = None; "m", Range::POSITIVE, Computed("required for `atmosphere = \"single_layer\"`"),
+        /// Rotation rate of the atmosphere about ECI z.
+        earth_rate_rad_s: f64 = OMEGA_EARTH_RAD_S; "rad/s", Range::FINITE.described("finite"), Value,
+    }
+}
+
+settings! {
+    /// Cannonball solar radiation pressure, the Sun at infinity.
+    #[derive(Copy)]
+    pub struct SrpSpec {
+        /// Switch SRP on.
+        enabled: bool = false; "-", choice("true or false"), Value,
+        /// Reflectivity coefficient `C_R` (1 absorbing, 2 mirror).
+        reflectivity: f64 = 1.3; "-", Range::new("[1, 2]", |x| (1.0..=2.0).contains(&x)), Value,
+        /// Cross-section facing the Sun.
+        area_m2: Option<f64> = None; "m^2", Range::POSITIVE, Computed("`pi R^2` of the craft's sphere"),
+        /// Radiation pressure at the craft (default: at 1 AU).
+        pressure_n_m2: f64 = SRP_1AU_N_M2; "N/m^2", Range::POSITIVE, Value,
+        /// Unit vector toward the Sun, ECI.
+        sun_direction_eci: [f64; 3] = [1.0, 0.0, 0.0]; "-", Range::FINITE.described("unit norm (within 1e-6)"), Value,
+        /// Switch the cylindrical Earth shadow on.
+        cylindrical_shadow: bool = false; "-", choice("true or false"), Value,
+    }
+}
+
+settings! {
+    /// Seeded, smooth test disturbance in RTN with a guaranteed norm bound.
+    #[derive(Copy)]
+    pub struct DisturbanceSpec {
+        /// Switch the bounded test disturbance on.
+        enabled: bool = false; "-", choice("true or false"), Value,
+        /// Seed of the generator (same seed, same disturbance).
+        seed: u64 = 0; "-", choice("[0, 2^63)"), Value,
+        /// Bound on the disturbance's norm.
+        bound_mps2: f64 = 1e-8; "m/s^2", Range::POSITIVE, Value,
+        /// Lowest frequency.
+        f_min_hz: f64 = 1e-5; "Hz", Range::POSITIVE, Value,
+        /// Highest frequency.
+        f_max_hz: f64 = 1e-3; "Hz", Range::POSITIVE.described(">= f_min_hz, finite"), Value,
+    }
+}
+
+/// Default run length of the Lyapunov law (which has no predefined time), s.
+pub const LYAPUNOV_DEFAULT_DURATION_S: f64 = 72_000.0;
+
+settings! {
+    /// Run settings and docking tolerances (MODEL.md section 11).
+    #[derive(Copy)]
+    pub struct SimulationSpec {
+        /// Control period (zero-order hold).
+        control_period_s: f64 = 1.0; "s", Range::POSITIVE, Value,
+        /// Run length before a timeout.
+        duration_s: Option<f64> = None; "s", Range::POSITIVE, Computed("`T1 + T2` (PTSMC), 72000.0 (Lyapunov)"),
+        /// Docked when the distance to the docking point is below this...
+        position_tolerance_m: f64 = 0.05; "m", Range::POSITIVE, Value,
+        /// ...and the relative speed below this; a contact faster than this is a collision.
+        velocity_tolerance_mps: f64 = 1e-3; "m/s", Range::POSITIVE, Value,
+        /// Record every this many control steps (the first and last instants always).
+        record_every: u32 = 60; "control steps", AT_LEAST_ONE, Value,
+    }
+    tables {
+        /// Integrator settings.
+        integrator: IntegratorSpec,
+    }
+}
+
+settings! {
+    /// Adaptive DOPRI5 settings for the 13-element state (both MEE sets and the delta-v).
+    #[derive(Copy)]
+    pub struct IntegratorSpec {
+        /// Relative tolerance.
+        rtol: f64 = 1e-13; "-", UNIT_OPEN, Value,
+        /// Absolute tolerance on `p` of both craft.
+        atol_p_m: f64 = 1e-6; "m", Range::POSITIVE, Value,
+        /// Absolute tolerance on `f, g, h, k, L` of both craft.
+        atol_elements: f64 = 1e-15; "- (rad for L)", Range::POSITIVE, Value,
+        /// Absolute tolerance on the accumulated control delta-v.
+        atol_delta_v_mps: f64 = 1e-12; "m/s", Range::POSITIVE, Value,
+        /// First step.
+        h_initial_s: f64 = 0.0; "s", Range::NON_NEGATIVE.described(">= 0 (0 = automatic)"), Value,
+        /// Smallest step.
+        h_min_s: f64 = 0.0; "s", Range::NON_NEGATIVE, Value,
+        /// Largest step.
+        h_max_s: f64 = f64::INFINITY; "s", POSITIVE_OR_INF, Value,
+        /// Step attempts (accepted + rejected) allowed per integrator call; the run calls it once per step, so this bounds the rejections of one step.
+        max_steps: u64 = 100_000; "-", AT_LEAST_ONE, Value,
+        /// Step-size safety factor.
+        safety: f64 = 0.9; "-", UNIT_OPEN, Value,
+        /// Smallest ratio new step / old step.
+        factor_min: f64 = 0.2; "-", UNIT_OPEN, Value,
+        /// Largest ratio new step / old step.
+        factor_max: f64 = 10.0; "-", Range::new("> 1, finite", |x| x.is_finite() && x > 1.0), Value,
+        /// Lund stabilisation exponent of the PI step control.
+        beta: f64 = 0.04; "-", Range::new("[0, 0.2]", |x| (0.0..=0.2).contains(&x)), Value,
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// String choices.
 
 /// How the reference reaches the docking point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -173,42 +570,6 @@ pub enum ApproachKind {
     Glide,
 }
 
-/// `[geometry]`: spheres, docking point and approach profile.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct GeometrySpec {
-    /// Target sphere radius `R_t`, m.
-    pub radius_target_m: f64,
-    /// Chaser sphere radius `R_c`, m.
-    pub radius_chaser_m: f64,
-    /// Stand-off between the spheres at the docking point, m.
-    pub margin_m: f64,
-    /// Docking axis, target LVLH (normalised).
-    pub docking_axis_lvlh: [f64; 3],
-    /// Approach profile.
-    pub approach: ApproachKind,
-    /// Glide duration, s (required for a glide).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub glide_duration_s: Option<f64>,
-    /// Glide start point, m, target LVLH (default: the chaser's initial offset).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub glide_start_lvlh_m: Option<[f64; 3]>,
-}
-
-impl Default for GeometrySpec {
-    fn default() -> Self {
-        Self {
-            radius_target_m: 1.0,
-            radius_chaser_m: 1.0,
-            margin_m: 0.5,
-            docking_axis_lvlh: [0.0, -1.0, 0.0],
-            approach: ApproachKind::Hold,
-            glide_duration_s: None,
-            glide_start_lvlh_m: None,
-        }
-    }
-}
-
 /// Which control law runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -218,89 +579,6 @@ pub enum ControllerKind {
     Ptsmc,
     /// Lyapunov MEE law (eq 33, MODEL.md section 7).
     Lyapunov,
-}
-
-/// `[controller]`: the law and its parameters (only the chosen law's table is used).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct ControllerSpec {
-    /// The control law.
-    pub kind: ControllerKind,
-    /// PTSMC parameters.
-    pub ptsmc: PtsmcSpec,
-    /// Lyapunov parameters.
-    pub lyapunov: LyapunovSpec,
-}
-
-/// `[controller.ptsmc]`: PTSMC parameters (MODEL.md sections 8, 9, 12).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct PtsmcSpec {
-    /// `T1`, s.
-    pub t1_s: f64,
-    /// `T2`, s.
-    pub t2_s: f64,
-    /// `m1`.
-    pub m1: f64,
-    /// `q1`.
-    pub q1: f64,
-    /// `m2`.
-    pub m2: f64,
-    /// `q2`.
-    pub q2: f64,
-    /// Length scale `L`, m (default: initial distance to the docking point).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub length_scale_m: Option<f64>,
-    /// Time scale `tau`, s (default `m1 q1 T1 / e`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub time_scale_s: Option<f64>,
-    /// Switching gain `gamma`, m/s^2.
-    pub gamma_mps2: f64,
-    /// Boundary layer `eps_b` (in `z`).
-    pub boundary_layer: f64,
-    /// Radius of the linear ball of `Phi` (scaled).
-    pub phi_radius: f64,
-    /// The controller's gravitational parameter, m^3/s^2 (default `orbit.mu_m3_s2`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub mu_m3_s2: Option<f64>,
-}
-
-impl Default for PtsmcSpec {
-    fn default() -> Self {
-        Self {
-            t1_s: crate::demo::DEMO_T_S,
-            t2_s: crate::demo::DEMO_T_S,
-            m1: 1.0,
-            q1: 0.45,
-            m2: 1.0,
-            q2: 0.8,
-            length_scale_m: None,
-            time_scale_s: None,
-            gamma_mps2: 1e-8,
-            boundary_layer: 0.01,
-            phi_radius: 1e-4,
-            mu_m3_s2: None,
-        }
-    }
-}
-
-/// Default time constant of the Lyapunov law when no gains are given, s.
-pub const LYAPUNOV_DEFAULT_TIME_CONSTANT_S: f64 = 2_000.0;
-
-/// `[controller.lyapunov]`: Lyapunov parameters (MODEL.md section 7).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct LyapunovSpec {
-    /// One time constant for all six elements, s (default 2000 s when `gains_per_s` is
-    /// absent).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub time_constant_s: Option<f64>,
-    /// Diagonal of `P^-1`, 1/s, for `(p, f, g, h, k, L)`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub gains_per_s: Option<[f64; 6]>,
-    /// The controller's gravitational parameter, m^3/s^2 (default `orbit.mu_m3_s2`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub mu_m3_s2: Option<f64>,
 }
 
 /// How the controller's command is limited.
@@ -318,57 +596,6 @@ pub enum LimitKind {
     /// potentials and thruster currents, the chaser feels the allocated Coulomb force and
     /// thrust, and the allocator's reach is the limit (MODEL.md section 10).
     Allocated,
-}
-
-/// `[actuator]`: the chaser's actuator authority (per axis, chaser RTN).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct ActuatorSpec {
-    /// How the command is limited.
-    pub limit: LimitKind,
-    /// Per-axis force limit, N, chaser RTN (required for `limit = "force"`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub force_max_n: Option<[f64; 3]>,
-    /// Electrospray thrusters (used for `limit = "thrusters"`).
-    pub thrusters: ThrustersSpec,
-}
-
-/// `[actuator.thrusters]`: the electrospray emitters of MODEL.md section 4, by default the
-/// six-axis layout (+-R, +-T, +-N). The per-axis authority (`limit = "thrusters"`) is one
-/// emitter at `I_max` with the polarity boosted by the chaser potential `chaser_voltage_v`;
-/// an allocated run uses every emitter of the layout.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ThrustersSpec {
-    /// Maximum current per emitter `I_max`, A.
-    pub current_max_a: f64,
-    /// Extraction voltage `V_th`, V.
-    pub v_th_v: f64,
-    /// Propellant specific charge `q/m`, C/kg.
-    pub q_over_m_c_per_kg: f64,
-    /// Chaser potential at which the authority is evaluated, V.
-    pub chaser_voltage_v: f64,
-    /// Thrust directions of the emitters, unit vectors, chaser body frame (= chaser RTN);
-    /// absent = the six-axis layout +R, -R, +T, -T, +N, -N.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub directions_body: Option<Vec<[f64; 3]>>,
-    /// Maximum current of each emitter, A, in the order of `directions_body` (absent:
-    /// every emitter has `current_max_a`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub currents_max_a: Option<Vec<f64>>,
-}
-
-impl Default for ThrustersSpec {
-    fn default() -> Self {
-        Self {
-            current_max_a: 0.5e-3,
-            v_th_v: 1_500.0,
-            q_over_m_c_per_kg: 5e5,
-            chaser_voltage_v: crate::demo::DEMO_CHASER_VOLTAGE_V,
-            directions_body: None,
-            currents_max_a: None,
-        }
-    }
 }
 
 /// Which allocator turns the demand into potentials and currents.
@@ -432,115 +659,6 @@ pub enum GunChoice {
     Ion,
 }
 
-/// `[allocation]`: the allocator, the potential limits, the Coulomb models and the
-/// potential rules before contact (MODEL.md sections 6, 10, 11). Used when
-/// `actuator.limit = "allocated"`; defaults are `cdock_core::demo::demo_actuation(20e3)`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct AllocationSpec {
-    /// Which allocator.
-    pub allocator: AllocatorChoice,
-    /// What it minimises.
-    pub objective: ObjectiveChoice,
-    /// Chaser potential limit `V_c,max`, V.
-    pub chaser_voltage_max_v: f64,
-    /// Target potential limit `V_t,max`, V.
-    pub target_voltage_max_v: f64,
-    /// Weight `w_g` of the gun current in the objective.
-    pub gun_weight: f64,
-    /// Coulomb model the allocator plans with.
-    pub coulomb_model: CoulombChoice,
-    /// Debye length `lambda_D` of the plan's model, m (used by `debye`).
-    pub debye_length_m: f64,
-    /// Coulomb model of the truth dynamics (default: the plan's model).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub truth_coulomb_model: Option<CoulombChoice>,
-    /// Debye length of the truth model, m (default: `debye_length_m`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub truth_debye_length_m: Option<f64>,
-    /// Centre distance, m, inside which `|V_t - V_c|` is kept within
-    /// `safe_potential_difference_v`.
-    pub final_distance_m: f64,
-    /// Largest `|V_t - V_c|`, V, inside `final_distance_m`.
-    pub safe_potential_difference_v: f64,
-    /// Where the potentials go inside `final_distance_m`.
-    pub final_potentials: FinalPotentialsChoice,
-    /// Contact with `|V_t - V_c|` above this, V, is an arcing failure.
-    pub arcing_limit_v: f64,
-    /// Net positive current the chaser collects from the plasma, A.
-    pub environment_current_a: f64,
-    /// The chaser's charge-control gun.
-    pub gun: GunSpec,
-    /// The outer search over `V_c`.
-    pub search: SearchSpec,
-}
-
-impl Default for AllocationSpec {
-    fn default() -> Self {
-        Self {
-            allocator: AllocatorChoice::ActiveSet,
-            objective: ObjectiveChoice::SumOfSquares,
-            chaser_voltage_max_v: crate::demo::DEMO_VOLTAGE_MAX_V,
-            target_voltage_max_v: crate::demo::DEMO_VOLTAGE_MAX_V,
-            gun_weight: crate::allocation::DEFAULT_GUN_WEIGHT,
-            coulomb_model: CoulombChoice::Debye,
-            debye_length_m: crate::demo::DEMO_DEBYE_LENGTH_M,
-            truth_coulomb_model: None,
-            truth_debye_length_m: None,
-            final_distance_m: crate::demo::DEMO_FINAL_DISTANCE_M,
-            safe_potential_difference_v: 0.0,
-            final_potentials: FinalPotentialsChoice::Zero,
-            arcing_limit_v: crate::demo::DEMO_ARCING_LIMIT_V,
-            environment_current_a: 0.0,
-            gun: GunSpec::default(),
-            search: SearchSpec::default(),
-        }
-    }
-}
-
-/// `[allocation.gun]`: the chaser's charge-control gun (MODEL.md section 6).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct GunSpec {
-    /// Electron, ion or none.
-    pub kind: GunChoice,
-    /// Beam energy `E_g`, eV (the beam's accelerating voltage, V).
-    pub beam_energy_ev: f64,
-    /// Maximum current `I_g,max`, A.
-    pub current_max_a: f64,
-}
-
-impl Default for GunSpec {
-    fn default() -> Self {
-        Self {
-            kind: GunChoice::Electron,
-            beam_energy_ev: crate::demo::DEMO_GUN_BEAM_ENERGY_EV,
-            current_max_a: crate::demo::DEMO_GUN_CURRENT_MAX_A,
-        }
-    }
-}
-
-/// `[allocation.search]`: the outer search over the chaser potential.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SearchSpec {
-    /// Uniform grid points over `[-V_c,lim, V_c,lim]`.
-    pub grid_points: u32,
-    /// Golden-section bracket width, V.
-    pub tolerance_v: f64,
-}
-
-impl Default for SearchSpec {
-    fn default() -> Self {
-        let d = crate::allocation::SearchSettings::default();
-        Self {
-            // The default grid (24) is far inside u32.
-            grid_points: u32::try_from(d.grid_points).unwrap_or(24),
-            tolerance_v: d.tolerance_v,
-        }
-    }
-}
-
 /// Which way stages are ejected.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -550,101 +668,6 @@ pub enum DirectionKind {
     AwayFromTarget,
     /// Ejected along `direction_rtn` (chaser RTN).
     Fixed,
-}
-
-/// Default stage interval when neither `interval_s` nor `mission_duration_s` is given, s
-/// (2.5 h, MODEL.md section 12).
-pub const DEFAULT_STAGE_INTERVAL_S: f64 = 9_000.0;
-
-/// `[staging]`: stage separations (eq 30, MODEL.md section 5).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct StagingSpec {
-    /// Number of separations `N` (0 = unstaged).
-    pub separations: u32,
-    /// Mass of one stage `m_s`, kg.
-    pub stage_mass_kg: f64,
-    /// Interval `t_s`, s.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub interval_s: Option<f64>,
-    /// Mission duration from which `t_s = duration / (N + 1)`, s.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub mission_duration_s: Option<f64>,
-    /// Ejection speed of a stage relative to the chaser, m/s.
-    pub v_sep_mps: f64,
-    /// Ejection direction rule.
-    pub direction: DirectionKind,
-    /// Fixed ejection direction, chaser RTN, unit vector (for `direction = "fixed"`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub direction_rtn: Option<[f64; 3]>,
-    /// Propellant budget, kg: the schedule must keep `m_0 - N m_s - budget > 0`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub propellant_budget_kg: Option<f64>,
-}
-
-impl Default for StagingSpec {
-    fn default() -> Self {
-        Self {
-            separations: 3,
-            stage_mass_kg: 10.0,
-            interval_s: None,
-            mission_duration_s: None,
-            v_sep_mps: 1e-3,
-            direction: DirectionKind::AwayFromTarget,
-            direction_rtn: None,
-            propellant_budget_kg: None,
-        }
-    }
-}
-
-/// `[perturbations]`: the models on each craft.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct PerturbationsSpec {
-    /// On the target.
-    pub target: CraftPerturbationsSpec,
-    /// On the chaser.
-    pub chaser: CraftPerturbationsSpec,
-}
-
-/// `[perturbations.target]` / `[perturbations.chaser]`: the models on one craft.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct CraftPerturbationsSpec {
-    /// Earth oblateness.
-    pub j2: J2Spec,
-    /// Atmospheric drag.
-    pub drag: DragSpec,
-    /// Solar radiation pressure.
-    pub srp: SrpSpec,
-    /// Bounded test disturbance.
-    pub disturbance: DisturbanceSpec,
-}
-
-/// `[perturbations.*.j2]`: the J2 term.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct J2Spec {
-    /// Switch.
-    pub enabled: bool,
-    /// J2.
-    pub j2: f64,
-    /// Equatorial radius, m.
-    pub r_eq_m: f64,
-    /// Gravitational parameter, m^3/s^2 (default `orbit.mu_m3_s2`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub mu_m3_s2: Option<f64>,
-}
-
-impl Default for J2Spec {
-    fn default() -> Self {
-        Self {
-            enabled: true,
-            j2: J2_EARTH,
-            r_eq_m: R_EARTH_M,
-            mu_m3_s2: None,
-        }
-    }
 }
 
 /// Density model of the drag.
@@ -658,257 +681,47 @@ pub enum AtmosphereKind {
     SingleLayer,
 }
 
-/// `[perturbations.*.drag]`: exponential-atmosphere drag.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct DragSpec {
-    /// Switch.
-    pub enabled: bool,
-    /// Drag coefficient `C_D`.
-    pub drag_coefficient: f64,
-    /// Cross-section, m^2 (default `pi R^2` of the craft's sphere).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub area_m2: Option<f64>,
-    /// Density model.
-    pub atmosphere: AtmosphereKind,
-    /// Single layer: base altitude, m.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub layer_base_altitude_m: Option<f64>,
-    /// Single layer: density at the base, kg/m^3.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub layer_density_kg_m3: Option<f64>,
-    /// Single layer: scale height, m.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub layer_scale_height_m: Option<f64>,
-    /// Rotation rate of the atmosphere about ECI z, rad/s.
-    pub earth_rate_rad_s: f64,
-}
-
-impl Default for DragSpec {
-    fn default() -> Self {
-        Self {
-            enabled: false,
-            drag_coefficient: 2.2,
-            area_m2: None,
-            atmosphere: AtmosphereKind::Vallado,
-            layer_base_altitude_m: None,
-            layer_density_kg_m3: None,
-            layer_scale_height_m: None,
-            earth_rate_rad_s: OMEGA_EARTH_RAD_S,
-        }
-    }
-}
-
-/// `[perturbations.*.srp]`: cannonball solar radiation pressure.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SrpSpec {
-    /// Switch.
-    pub enabled: bool,
-    /// Reflectivity coefficient `C_R`.
-    pub reflectivity: f64,
-    /// Cross-section, m^2 (default `pi R^2` of the craft's sphere).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub area_m2: Option<f64>,
-    /// Radiation pressure, N/m^2.
-    pub pressure_n_m2: f64,
-    /// Unit vector toward the Sun, ECI.
-    pub sun_direction_eci: [f64; 3],
-    /// Cylindrical Earth shadow.
-    pub cylindrical_shadow: bool,
-}
-
-impl Default for SrpSpec {
-    fn default() -> Self {
-        Self {
-            enabled: false,
-            reflectivity: 1.3,
-            area_m2: None,
-            pressure_n_m2: SRP_1AU_N_M2,
-            sun_direction_eci: [1.0, 0.0, 0.0],
-            cylindrical_shadow: false,
-        }
-    }
-}
-
-/// `[perturbations.*.disturbance]`: seeded bounded test disturbance (RTN).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct DisturbanceSpec {
-    /// Switch.
-    pub enabled: bool,
-    /// Seed of the generator.
-    pub seed: u64,
-    /// Bound on the norm, m/s^2.
-    pub bound_mps2: f64,
-    /// Lowest frequency, Hz.
-    pub f_min_hz: f64,
-    /// Highest frequency, Hz.
-    pub f_max_hz: f64,
-}
-
-impl Default for DisturbanceSpec {
-    fn default() -> Self {
-        Self {
-            enabled: false,
-            seed: 0,
-            bound_mps2: 1e-8,
-            f_min_hz: 1e-5,
-            f_max_hz: 1e-3,
-        }
-    }
-}
-
-/// Default run length of the Lyapunov law (which has no predefined time), s.
-pub const LYAPUNOV_DEFAULT_DURATION_S: f64 = 72_000.0;
-
-/// `[simulation]`: run settings.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SimulationSpec {
-    /// Control period (zero-order hold), s.
-    pub control_period_s: f64,
-    /// Run length, s (default `T1 + T2` for PTSMC, 72000 s for Lyapunov).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub duration_s: Option<f64>,
-    /// Docking position tolerance, m.
-    pub position_tolerance_m: f64,
-    /// Docking (and collision) speed tolerance, m/s.
-    pub velocity_tolerance_mps: f64,
-    /// Record every this many control steps.
-    pub record_every: u32,
-    /// Integrator settings.
-    pub integrator: IntegratorSpec,
-}
-
-impl Default for SimulationSpec {
-    fn default() -> Self {
-        Self {
-            control_period_s: 1.0,
-            duration_s: None,
-            position_tolerance_m: 0.05,
-            velocity_tolerance_mps: 1e-3,
-            record_every: 60,
-            integrator: IntegratorSpec::default(),
-        }
-    }
-}
-
-/// `[simulation.integrator]`: adaptive DOPRI5 settings for the 13-element state.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct IntegratorSpec {
-    /// Relative tolerance.
-    pub rtol: f64,
-    /// Absolute tolerance on `p` of both craft, m.
-    pub atol_p_m: f64,
-    /// Absolute tolerance on `f, g, h, k` and `L` (rad) of both craft.
-    pub atol_elements: f64,
-    /// Absolute tolerance on the accumulated control delta-v, m/s.
-    pub atol_delta_v_mps: f64,
-    /// First step, s (0 = automatic).
-    pub h_initial_s: f64,
-    /// Smallest step, s.
-    pub h_min_s: f64,
-    /// Largest step, s (`inf` = no limit).
-    pub h_max_s: f64,
-    /// Step attempts (accepted + rejected) allowed for one integrator step: the run takes
-    /// its steps one at a time ([`crate::integrate::Dopri5::step`]), so this bounds the
-    /// rejections of one step, not the number of steps of the run.
-    pub max_steps: u64,
-    /// Step-size safety factor.
-    pub safety: f64,
-    /// Smallest step ratio.
-    pub factor_min: f64,
-    /// Largest step ratio.
-    pub factor_max: f64,
-    /// PI stabilisation exponent.
-    pub beta: f64,
-}
-
-impl Default for IntegratorSpec {
-    fn default() -> Self {
-        Self {
-            rtol: 1e-13,
-            atol_p_m: 1e-6,
-            atol_elements: 1e-15,
-            atol_delta_v_mps: 1e-12,
-            h_initial_s: 0.0,
-            h_min_s: 0.0,
-            h_max_s: f64::INFINITY,
-            max_steps: 100_000,
-            safety: 0.9,
-            factor_min: 0.2,
-            factor_max: 10.0,
-            beta: 0.04,
-        }
-    }
-}
+choice!(
+    ApproachKind,
+    ControllerKind,
+    LimitKind,
+    AllocatorChoice,
+    ObjectiveChoice,
+    CoulombChoice,
+    FinalPotentialsChoice,
+    GunChoice,
+    DirectionKind,
+    AtmosphereKind,
+);
 
 // ---------------------------------------------------------------------------------------
-// Documentation of every key.
+// Documentation of every key, read from the declarations above.
 
-/// Where a key's default comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DefaultDoc {
-    /// The value in the table's `Default` (read by serialising it).
-    Value,
-    /// Computed from other keys (or absent), as described.
-    Computed(&'static str),
-    /// No default: the key must be given when its table is.
-    Required,
-}
+/// The documentation of one table (see [`TableInfo`]).
+pub type TableDoc = TableInfo;
+/// The documentation of one key (see [`Field`]).
+pub type KeyDoc = Field;
+/// Where a key's default comes from (see [`DefaultKind`]).
+pub type DefaultDoc = DefaultKind;
 
-/// One key of a table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct KeyDoc {
-    /// Key name.
-    pub name: &'static str,
-    /// TOML type: `float`, `integer`, `boolean`, `string`, `array of N floats`.
-    pub ty: &'static str,
-    /// Unit (`-` for dimensionless).
-    pub unit: &'static str,
-    /// Allowed values.
-    pub range: &'static str,
-    /// Default.
-    pub default: DefaultDoc,
-    /// What it is.
-    pub doc: &'static str,
-}
-
-/// One table of the scenario file.
-#[derive(Debug, Clone)]
-pub struct TableDoc {
-    /// Dotted path (`""` for the top level).
-    pub path: &'static str,
-    /// What it is.
-    pub doc: &'static str,
-    /// Its keys.
-    pub keys: &'static [KeyDoc],
-    /// Names of its sub-tables.
-    pub tables: &'static [&'static str],
-    /// The table's `Default`, serialised (for the defaults column).
-    pub defaults: toml::Table,
-}
-
-impl TableDoc {
+impl TableInfo {
     /// The documented default of `key` as text (`toml` syntax for values).
     #[must_use]
-    pub fn default_text(&self, key: &KeyDoc) -> String {
+    pub fn default_text(&self, key: &Field) -> String {
         match key.default {
-            DefaultDoc::Value => self
+            Value => self
                 .defaults
-                .get(key.name)
+                .get(key.key)
                 .map_or_else(|| "(none)".to_owned(), format_value),
-            DefaultDoc::Computed(text) => text.to_owned(),
-            DefaultDoc::Required => "required".to_owned(),
+            Computed(text) => text.to_owned(),
+            Required => "required".to_owned(),
         }
     }
 
     /// The key named `name`, if any.
     #[must_use]
-    pub fn key(&self, name: &str) -> Option<&'static KeyDoc> {
-        self.keys.iter().find(|k| k.name == name)
+    pub fn key(&self, name: &str) -> Option<&'static Field> {
+        self.fields.iter().find(|k| k.key == name)
     }
 }
 
@@ -943,1092 +756,23 @@ fn format_float(x: f64) -> String {
     }
 }
 
-const FLOAT: &str = "float";
-const V3: &str = "array of 3 floats";
-
-macro_rules! key {
-    ($name:literal, $ty:expr, $unit:literal, $range:literal, $doc:literal) => {
-        KeyDoc {
-            name: $name,
-            ty: $ty,
-            unit: $unit,
-            range: $range,
-            default: DefaultDoc::Value,
-            doc: $doc,
-        }
-    };
-    ($name:literal, $ty:expr, $unit:literal, $range:literal, $default:expr, $doc:literal) => {
-        KeyDoc {
-            name: $name,
-            ty: $ty,
-            unit: $unit,
-            range: $range,
-            default: $default,
-            doc: $doc,
-        }
-    };
-}
-
-const ROOT_KEYS: &[KeyDoc] = &[
-    key!(
-        "name",
-        "string",
-        "-",
-        "non-empty; letters, digits, `-`, `_`, `.`",
-        DefaultDoc::Computed("the file name's stem"),
-        "Scenario name; `cdock run` writes to `results/<name>` by default."
-    ),
-    key!(
-        "description",
-        "string",
-        "-",
-        "any",
-        DefaultDoc::Computed("none"),
-        "Free text."
-    ),
-];
-
-const ORBIT_KEYS: &[KeyDoc] = &[key!(
-    "mu_m3_s2",
-    FLOAT,
-    "m^3/s^2",
-    "> 0",
-    "Gravitational parameter of the truth model (and default of every other `mu_m3_s2`)."
-)];
-
-const CLASSICAL_KEYS: &[KeyDoc] = &[
-    key!("a_m", FLOAT, "m", "> 0", "Semi-major axis of the target."),
-    key!(
-        "e",
-        FLOAT,
-        "-",
-        "[0, 1)",
-        "Eccentricity (closed orbits only)."
-    ),
-    key!(
-        "inclination_deg",
-        FLOAT,
-        "deg",
-        "[0, 180)",
-        "Inclination (MEE are singular at 180 deg)."
-    ),
-    key!(
-        "raan_deg",
-        FLOAT,
-        "deg",
-        "any finite",
-        "Right ascension of the ascending node."
-    ),
-    key!(
-        "argp_deg",
-        FLOAT,
-        "deg",
-        "any finite",
-        "Argument of periapsis."
-    ),
-    key!(
-        "true_anomaly_deg",
-        FLOAT,
-        "deg",
-        "any finite",
-        "True anomaly at the start."
-    ),
-];
-
-const MEE_KEYS: &[KeyDoc] = &[
-    key!(
-        "p_m",
-        FLOAT,
-        "m",
-        "> 0",
-        DefaultDoc::Required,
-        "Semi-latus rectum."
-    ),
-    key!(
-        "f",
-        FLOAT,
-        "-",
-        "f^2 + g^2 < 1",
-        DefaultDoc::Required,
-        "`e cos(argp + RAAN)`."
-    ),
-    key!(
-        "g",
-        FLOAT,
-        "-",
-        "f^2 + g^2 < 1",
-        DefaultDoc::Required,
-        "`e sin(argp + RAAN)`."
-    ),
-    key!(
-        "h",
-        FLOAT,
-        "-",
-        "any finite",
-        DefaultDoc::Required,
-        "`tan(i/2) cos RAAN`."
-    ),
-    key!(
-        "k",
-        FLOAT,
-        "-",
-        "any finite",
-        DefaultDoc::Required,
-        "`tan(i/2) sin RAAN`."
-    ),
-    key!(
-        "l_deg",
-        FLOAT,
-        "deg",
-        "any finite",
-        DefaultDoc::Required,
-        "True longitude."
-    ),
-];
-
-const TARGET_KEYS: &[KeyDoc] = &[key!(
-    "mass_kg",
-    FLOAT,
-    "kg",
-    "> 0",
-    "Target mass (used only by the target's drag and SRP)."
-)];
-
-const CHASER_KEYS: &[KeyDoc] = &[
-    key!(
-        "offset_lvlh_m",
-        V3,
-        "m",
-        "finite; centre distance > R_t + R_c",
-        "Initial chaser position relative to the target, target LVLH (radial, transverse, normal)."
-    ),
-    key!(
-        "velocity_lvlh_mps",
-        V3,
-        "m/s",
-        "finite",
-        "Initial chaser velocity relative to the target, seen in the rotating LVLH frame."
-    ),
-    key!(
-        "mass_kg",
-        FLOAT,
-        "kg",
-        "> 0",
-        "Initial chaser mass `m_0`, stages included."
-    ),
-];
-
-const GEOMETRY_KEYS: &[KeyDoc] = &[
-    key!(
-        "radius_target_m",
-        FLOAT,
-        "m",
-        "> 0",
-        "Target sphere radius `R_t`."
-    ),
-    key!(
-        "radius_chaser_m",
-        FLOAT,
-        "m",
-        "> 0",
-        "Chaser sphere radius `R_c`."
-    ),
-    key!(
-        "margin_m",
-        FLOAT,
-        "m",
-        ">= 0",
-        "Gap between the spheres at the docking point (docking point at `R_t + R_c + margin` along the axis)."
-    ),
-    key!(
-        "docking_axis_lvlh",
-        V3,
-        "-",
-        "finite, non-zero (normalised)",
-        "Docking axis from the target's centre, target LVLH (`[0, -1, 0]`: from behind on V-bar)."
-    ),
-    key!(
-        "approach",
-        "string",
-        "-",
-        "\"hold\" or \"glide\"",
-        "Reference profile: hold the docking point, or a minimum-jerk glide to it."
-    ),
-    key!(
-        "glide_duration_s",
-        FLOAT,
-        "s",
-        "> 0",
-        DefaultDoc::Computed("required for `approach = \"glide\"`"),
-        "Duration of the glide."
-    ),
-    key!(
-        "glide_start_lvlh_m",
-        V3,
-        "m",
-        "finite",
-        DefaultDoc::Computed("`chaser.offset_lvlh_m`"),
-        "Start point of the glide, target LVLH."
-    ),
-];
-
-const CONTROLLER_KEYS: &[KeyDoc] = &[key!(
-    "kind",
-    "string",
-    "-",
-    "\"ptsmc\" or \"lyapunov\"",
-    "Control law; only its table (`[controller.ptsmc]` or `[controller.lyapunov]`) is used."
-)];
-
-const PTSMC_KEYS: &[KeyDoc] = &[
-    key!(
-        "t1_s",
-        FLOAT,
-        "s",
-        "> 0",
-        "Predefined time of the sliding phase `T1`."
-    ),
-    key!(
-        "t2_s",
-        FLOAT,
-        "s",
-        "> 0",
-        "Predefined time of the reaching phase `T2`."
-    ),
-    key!("m1", FLOAT, "-", ">= 1", "Exponent `m1` of `Phi_1`."),
-    key!(
-        "q1",
-        FLOAT,
-        "-",
-        "(0, 1/m1]; m1 q1 <= 1/2 keeps the control bounded",
-        "Exponent `q1` of `Phi_1`."
-    ),
-    key!("m2", FLOAT, "-", ">= 1", "Exponent `m2` of `Phi_2`."),
-    key!("q2", FLOAT, "-", "(0, 1/m2]", "Exponent `q2` of `Phi_2`."),
-    key!(
-        "length_scale_m",
-        FLOAT,
-        "m",
-        "> 0",
-        DefaultDoc::Computed("initial distance to the docking point"),
-        "Length scale `L`: position errors are divided by it before `Phi_1`."
-    ),
-    key!(
-        "time_scale_s",
-        FLOAT,
-        "s",
-        "> 0",
-        DefaultDoc::Computed("`m1 q1 T1 / e`"),
-        "Time scale `tau`: `Phi_2` acts on `z = tau sigma`."
-    ),
-    key!(
-        "gamma_mps2",
-        FLOAT,
-        "m/s^2",
-        ">= 0",
-        "Switching gain `gamma`: the bound on the matched disturbance."
-    ),
-    key!(
-        "boundary_layer",
-        FLOAT,
-        "-",
-        ">= 0",
-        "Boundary layer `eps_b` of the switching term, in `z` (0 = pure sign)."
-    ),
-    key!(
-        "phi_radius",
-        FLOAT,
-        "-",
-        ">= 0",
-        "Radius (scaled) of the ball in which `Phi` is linear (regularisation)."
-    ),
-    key!(
-        "mu_m3_s2",
-        FLOAT,
-        "m^3/s^2",
-        "> 0",
-        DefaultDoc::Computed("`orbit.mu_m3_s2`"),
-        "Gravitational parameter of the controller's model."
-    ),
-];
-
-const LYAPUNOV_KEYS: &[KeyDoc] = &[
-    key!(
-        "time_constant_s",
-        FLOAT,
-        "s",
-        "> 0",
-        DefaultDoc::Computed("2000.0 when `gains_per_s` is absent"),
-        "One time constant for all six elements: `P^-1 = I / time_constant_s`. Give this or `gains_per_s`."
-    ),
-    key!(
-        "gains_per_s",
-        "array of 6 floats",
-        "1/s",
-        "each > 0",
-        DefaultDoc::Computed("from `time_constant_s`"),
-        "Diagonal of `P^-1` for `(p, f, g, h, k, L)`."
-    ),
-    key!(
-        "mu_m3_s2",
-        FLOAT,
-        "m^3/s^2",
-        "> 0",
-        DefaultDoc::Computed("`orbit.mu_m3_s2`"),
-        "Gravitational parameter of the controller's model."
-    ),
-];
-
-const ACTUATOR_KEYS: &[KeyDoc] = &[
-    key!(
-        "limit",
-        "string",
-        "-",
-        "\"none\", \"force\", \"thrusters\" or \"allocated\"",
-        "Ideal actuator without limit, ideal actuator with the per-axis limit `force_max_n`, the limit derived from `[actuator.thrusters]` (a clipped command is reported as saturation), or allocated actuation: the `[allocation]` allocator turns the demand into potentials and the currents of every emitter of `[actuator.thrusters]`, and the chaser feels the allocated Coulomb force and thrust (a demand beyond its reach is reported as saturation)."
-    ),
-    key!(
-        "force_max_n",
-        V3,
-        "N",
-        "each > 0",
-        DefaultDoc::Computed("required for `limit = \"force\"`"),
-        "Per-axis force limit, chaser RTN."
-    ),
-];
-
-const THRUSTERS_KEYS: &[KeyDoc] = &[
-    key!(
-        "current_max_a",
-        FLOAT,
-        "A",
-        "> 0",
-        "Maximum current of one emitter `I_max`."
-    ),
-    key!("v_th_v", FLOAT, "V", "> 0", "Extraction voltage `V_th`."),
-    key!(
-        "q_over_m_c_per_kg",
-        FLOAT,
-        "C/kg",
-        "> 0",
-        "Specific charge `q/m` of the propellant ions."
-    ),
-    key!(
-        "chaser_voltage_v",
-        FLOAT,
-        "V",
-        "finite",
-        "Chaser potential `V_c` at which the per-axis authority (one emitter at `I_max`, boosted polarity) is evaluated; 0 = thrusters only. Not used by allocated runs (the allocator chooses `V_c`)."
-    ),
-    key!(
-        "directions_body",
-        "array of arrays of 3 floats",
-        "-",
-        "1 to 12 unit vectors",
-        DefaultDoc::Computed("six-axis: +R, -R, +T, -T, +N, -N"),
-        "Thrust direction of each emitter, chaser body frame (= chaser RTN); all share `v_th_v` and `q_over_m_c_per_kg`. Used by allocated runs (the per-axis limit assumes the six-axis layout)."
-    ),
-    key!(
-        "currents_max_a",
-        "array of floats",
-        "A",
-        "each > 0; one per emitter",
-        DefaultDoc::Computed("`current_max_a` for every emitter"),
-        "Maximum current `I_max` of each emitter, in layout order (allocated runs)."
-    ),
-];
-
-const STAGING_KEYS: &[KeyDoc] = &[
-    key!(
-        "separations",
-        "integer",
-        "-",
-        ">= 0 (0 = unstaged)",
-        "Number of stage separations `N`."
-    ),
-    key!(
-        "stage_mass_kg",
-        FLOAT,
-        "kg",
-        "> 0; m_0 - N m_s > 0",
-        "Mass of one stage `m_s`."
-    ),
-    key!(
-        "interval_s",
-        FLOAT,
-        "s",
-        "> 0",
-        DefaultDoc::Computed("9000.0, or from `mission_duration_s`"),
-        "Interval between separations `t_s` (separation n at `n t_s`). Give this or `mission_duration_s`."
-    ),
-    key!(
-        "mission_duration_s",
-        FLOAT,
-        "s",
-        "> 0",
-        DefaultDoc::Computed("none"),
-        "Mission duration: `t_s = duration / (N + 1)`."
-    ),
-    key!(
-        "v_sep_mps",
-        FLOAT,
-        "m/s",
-        ">= 0",
-        "Ejection speed of a stage relative to the chaser; the chaser gets `(m_s / m_after) v_sep`."
-    ),
-    key!(
-        "direction",
-        "string",
-        "-",
-        "\"away_from_target\" or \"fixed\"",
-        "Ejection direction rule."
-    ),
-    key!(
-        "direction_rtn",
-        V3,
-        "-",
-        "unit norm (within 1e-9)",
-        DefaultDoc::Computed("required for `direction = \"fixed\"`"),
-        "Fixed ejection direction of the stage, chaser RTN (the chaser is pushed the other way)."
-    ),
-    key!(
-        "propellant_budget_kg",
-        FLOAT,
-        "kg",
-        ">= 0; m_0 - N m_s - budget > 0",
-        DefaultDoc::Computed("none"),
-        "Propellant budget checked against the final mass (the run does not yet deplete propellant)."
-    ),
-];
-
-const J2_KEYS: &[KeyDoc] = &[
-    key!("enabled", "boolean", "-", "true or false", "Switch J2 on."),
-    key!("j2", FLOAT, "-", "finite", "Second zonal harmonic."),
-    key!(
-        "r_eq_m",
-        FLOAT,
-        "m",
-        "> 0",
-        "Equatorial radius of the central body."
-    ),
-    key!(
-        "mu_m3_s2",
-        FLOAT,
-        "m^3/s^2",
-        "> 0",
-        DefaultDoc::Computed("`orbit.mu_m3_s2`"),
-        "Gravitational parameter in the J2 term."
-    ),
-];
-
-const DRAG_KEYS: &[KeyDoc] = &[
-    key!(
-        "enabled",
-        "boolean",
-        "-",
-        "true or false",
-        "Switch drag on."
-    ),
-    key!(
-        "drag_coefficient",
-        FLOAT,
-        "-",
-        "> 0",
-        "Drag coefficient `C_D`."
-    ),
-    key!(
-        "area_m2",
-        FLOAT,
-        "m^2",
-        "> 0",
-        DefaultDoc::Computed("`pi R^2` of the craft's sphere"),
-        "Cross-section facing the flow."
-    ),
-    key!(
-        "atmosphere",
-        "string",
-        "-",
-        "\"vallado\" or \"single_layer\"",
-        "Density model: Vallado's exponential table, or one layer from the `layer_*` keys."
-    ),
-    key!(
-        "layer_base_altitude_m",
-        FLOAT,
-        "m",
-        "finite",
-        DefaultDoc::Computed("required for `atmosphere = \"single_layer\"`"),
-        "Single layer: base altitude `h0`."
-    ),
-    key!(
-        "layer_density_kg_m3",
-        FLOAT,
-        "kg/m^3",
-        "> 0",
-        DefaultDoc::Computed("required for `atmosphere = \"single_layer\"`"),
-        "Single layer: density at the base `rho0`."
-    ),
-    key!(
-        "layer_scale_height_m",
-        FLOAT,
-        "m",
-        "> 0",
-        DefaultDoc::Computed("required for `atmosphere = \"single_layer\"`"),
-        "Single layer: scale height `H`."
-    ),
-    key!(
-        "earth_rate_rad_s",
-        FLOAT,
-        "rad/s",
-        "finite",
-        "Rotation rate of the atmosphere about ECI z."
-    ),
-];
-
-const SRP_KEYS: &[KeyDoc] = &[
-    key!("enabled", "boolean", "-", "true or false", "Switch SRP on."),
-    key!(
-        "reflectivity",
-        FLOAT,
-        "-",
-        "[1, 2]",
-        "Reflectivity coefficient `C_R` (1 absorbing, 2 mirror)."
-    ),
-    key!(
-        "area_m2",
-        FLOAT,
-        "m^2",
-        "> 0",
-        DefaultDoc::Computed("`pi R^2` of the craft's sphere"),
-        "Cross-section facing the Sun."
-    ),
-    key!(
-        "pressure_n_m2",
-        FLOAT,
-        "N/m^2",
-        "> 0",
-        "Radiation pressure at the craft (default: at 1 AU)."
-    ),
-    key!(
-        "sun_direction_eci",
-        V3,
-        "-",
-        "unit norm (within 1e-6)",
-        "Unit vector toward the Sun, ECI."
-    ),
-    key!(
-        "cylindrical_shadow",
-        "boolean",
-        "-",
-        "true or false",
-        "Switch the cylindrical Earth shadow on."
-    ),
-];
-
-const DISTURBANCE_KEYS: &[KeyDoc] = &[
-    key!(
-        "enabled",
-        "boolean",
-        "-",
-        "true or false",
-        "Switch the bounded test disturbance on."
-    ),
-    key!(
-        "seed",
-        "integer",
-        "-",
-        "[0, 2^63)",
-        "Seed of the generator (same seed, same disturbance)."
-    ),
-    key!(
-        "bound_mps2",
-        FLOAT,
-        "m/s^2",
-        "> 0",
-        "Bound on the disturbance's norm."
-    ),
-    key!("f_min_hz", FLOAT, "Hz", "> 0", "Lowest frequency."),
-    key!(
-        "f_max_hz",
-        FLOAT,
-        "Hz",
-        ">= f_min_hz, finite",
-        "Highest frequency."
-    ),
-];
-
-const SIMULATION_KEYS: &[KeyDoc] = &[
-    key!(
-        "control_period_s",
-        FLOAT,
-        "s",
-        "> 0",
-        "Control period (zero-order hold)."
-    ),
-    key!(
-        "duration_s",
-        FLOAT,
-        "s",
-        "> 0",
-        DefaultDoc::Computed("`T1 + T2` (PTSMC), 72000.0 (Lyapunov)"),
-        "Run length before a timeout."
-    ),
-    key!(
-        "position_tolerance_m",
-        FLOAT,
-        "m",
-        "> 0",
-        "Docked when the distance to the docking point is below this..."
-    ),
-    key!(
-        "velocity_tolerance_mps",
-        FLOAT,
-        "m/s",
-        "> 0",
-        "...and the relative speed below this; a contact faster than this is a collision."
-    ),
-    key!(
-        "record_every",
-        "integer",
-        "control steps",
-        ">= 1",
-        "Record every this many control steps (the first and last instants always)."
-    ),
-];
-
-const INTEGRATOR_KEYS: &[KeyDoc] = &[
-    key!("rtol", FLOAT, "-", "(0, 1)", "Relative tolerance."),
-    key!(
-        "atol_p_m",
-        FLOAT,
-        "m",
-        "> 0",
-        "Absolute tolerance on `p` of both craft."
-    ),
-    key!(
-        "atol_elements",
-        FLOAT,
-        "- (rad for L)",
-        "> 0",
-        "Absolute tolerance on `f, g, h, k, L` of both craft."
-    ),
-    key!(
-        "atol_delta_v_mps",
-        FLOAT,
-        "m/s",
-        "> 0",
-        "Absolute tolerance on the accumulated control delta-v."
-    ),
-    key!(
-        "h_initial_s",
-        FLOAT,
-        "s",
-        ">= 0 (0 = automatic)",
-        "First step."
-    ),
-    key!("h_min_s", FLOAT, "s", ">= 0", "Smallest step."),
-    key!(
-        "h_max_s",
-        FLOAT,
-        "s",
-        "> 0, >= h_min_s (inf = no limit)",
-        "Largest step."
-    ),
-    key!(
-        "max_steps",
-        "integer",
-        "-",
-        ">= 1",
-        "Step attempts (accepted + rejected) allowed per integrator call; the run calls it once per step, so this bounds the rejections of one step."
-    ),
-    key!("safety", FLOAT, "-", "(0, 1)", "Step-size safety factor."),
-    key!(
-        "factor_min",
-        FLOAT,
-        "-",
-        "(0, 1)",
-        "Smallest ratio new step / old step."
-    ),
-    key!(
-        "factor_max",
-        FLOAT,
-        "-",
-        "> 1, finite",
-        "Largest ratio new step / old step."
-    ),
-    key!(
-        "beta",
-        FLOAT,
-        "-",
-        "[0, 0.2]",
-        "Lund stabilisation exponent of the PI step control."
-    ),
-];
-
-const ALLOCATION_KEYS: &[KeyDoc] = &[
-    key!(
-        "allocator",
-        "string",
-        "-",
-        "\"active_set\", \"clarabel\" or \"simplified\"",
-        "The no_std active-set solver (flight software), the clarabel conic solver (reference), or the paper's per-axis closed form (eq 71; no charge balance: its runs warn with their largest charge-balance residual, in summary.json and on stderr)."
-    ),
-    key!(
-        "objective",
-        "string",
-        "-",
-        "\"sum_of_squares\" or \"total_current\"",
-        "Minimise `sum (I+^2 + I-^2) + w_g I_g^2` (spreads the current; eq 72 squared) or `sum (I+ + I-) + w_g I_g` (propellant)."
-    ),
-    key!(
-        "chaser_voltage_max_v",
-        FLOAT,
-        "V",
-        ">= 0 (0 = no Coulomb force)",
-        "Chaser potential limit `V_c,max`: `|V_c| <= V_c,max` (and `<= min V_th` without a gun)."
-    ),
-    key!(
-        "target_voltage_max_v",
-        FLOAT,
-        "V",
-        ">= 0",
-        "Target potential limit `V_t,max`: `|V_t| <= V_t,max`."
-    ),
-    key!(
-        "gun_weight",
-        FLOAT,
-        "-",
-        "> 0",
-        "Weight `w_g` of the gun current in the objective."
-    ),
-    key!(
-        "coulomb_model",
-        "string",
-        "-",
-        "\"point\", \"debye\" or \"two_sphere\"",
-        "Coulomb model the allocator plans with: point charges in vacuum, Debye-shielded, or two-sphere elastance (MODEL.md section 3)."
-    ),
-    key!(
-        "debye_length_m",
-        FLOAT,
-        "m",
-        "> 0",
-        "Debye length `lambda_D` of the plan's model (used by `debye`; ~200 m at GEO)."
-    ),
-    key!(
-        "truth_coulomb_model",
-        "string",
-        "-",
-        "as `coulomb_model`",
-        DefaultDoc::Computed("`coulomb_model`"),
-        "Coulomb model of the truth dynamics: the force the chaser really feels at the allocated potentials."
-    ),
-    key!(
-        "truth_debye_length_m",
-        FLOAT,
-        "m",
-        "> 0",
-        DefaultDoc::Computed("`debye_length_m`"),
-        "Debye length of the truth model."
-    ),
-    key!(
-        "final_distance_m",
-        FLOAT,
-        "m",
-        ">= 0",
-        "Centre distance inside which `|V_t - V_c|` is brought within `safe_potential_difference_v` before contact (MODEL.md section 11)."
-    ),
-    key!(
-        "safe_potential_difference_v",
-        FLOAT,
-        "V",
-        ">= 0",
-        "Largest `|V_t - V_c|` inside `final_distance_m`."
-    ),
-    key!(
-        "final_potentials",
-        "string",
-        "-",
-        "\"zero\" or \"equal\"",
-        "Inside `final_distance_m`: both potentials to zero (`V_c = 0`, `|V_t|` within the safe difference; MODEL.md section 11's default), or together at a common potential the allocator chooses (the Coulomb force stays available to the end)."
-    ),
-    key!(
-        "arcing_limit_v",
-        FLOAT,
-        "V",
-        ">= 0",
-        "Docking or contact with `|V_t - V_c|` above this is an arcing failure."
-    ),
-    key!(
-        "environment_current_a",
-        FLOAT,
-        "A",
-        "finite",
-        "Net positive current `I_env` the chaser collects from the plasma; the allocation balances it."
-    ),
-];
-
-const GUN_KEYS: &[KeyDoc] = &[
-    key!(
-        "kind",
-        "string",
-        "-",
-        "\"electron\", \"ion\" or \"none\"",
-        "The chaser's charge-control gun (electrons raise the craft's charge, ions lower it)."
-    ),
-    key!(
-        "beam_energy_ev",
-        FLOAT,
-        "eV",
-        "> 0",
-        "Beam energy `E_g` (the beam's accelerating voltage): the gun cannot emit against a potential beyond it."
-    ),
-    key!(
-        "current_max_a",
-        FLOAT,
-        "A",
-        "> 0",
-        "Maximum gun current `I_g,max`."
-    ),
-];
-
-const SEARCH_KEYS: &[KeyDoc] = &[
-    key!(
-        "grid_points",
-        "integer",
-        "-",
-        "3 to 64",
-        "Uniform grid points over `[-V_c,lim, V_c,lim]` of the eq 71 (`simplified`) allocator's grid search, used when a potential-difference limit applies; the certified search of the other allocators needs no grid."
-    ),
-    key!(
-        "tolerance_v",
-        FLOAT,
-        "V",
-        "> 0",
-        "Width below which the search stops splitting an interval of `V_c` (and its valley refinement stops)."
-    ),
-];
-
-const ALLOCATION_DOC: &str = "Allocation of the demanded force to the chaser and target potentials, the gun and the thruster currents with least current (MODEL.md section 10), and the potential rules before contact (section 11). Used when `actuator.limit = \"allocated\"`; the defaults are the hybrid demo (`cdock_core::demo::demo_actuation(20e3)`).";
-
-fn serialized<T: Serialize>(value: &T) -> toml::Table {
-    // Every spec type serialises to a table; an empty one is a safe fallback.
-    toml::Table::try_from(value).unwrap_or_default()
-}
-
-/// Every table of the scenario file, parents before children.
+/// Every table of the scenario file, parents before children, walked from [`Scenario`].
 #[must_use]
-pub fn tables() -> Vec<TableDoc> {
-    let craft = |path: &'static str, doc: &'static str| TableDoc {
-        path,
-        doc,
-        keys: &[],
-        tables: &["j2", "drag", "srp", "disturbance"],
-        defaults: toml::Table::new(),
-    };
-    let mut out = vec![
-        TableDoc {
-            path: "",
-            doc: "Top level.",
-            keys: ROOT_KEYS,
-            tables: &[
-                "orbit",
-                "target",
-                "chaser",
-                "geometry",
-                "controller",
-                "actuator",
-                "staging",
-                "perturbations",
-                "simulation",
-                "allocation",
-            ],
-            defaults: toml::Table::new(),
-        },
-        TableDoc {
-            path: "orbit",
-            doc: "The target's initial orbit: give `[orbit.classical]` or `[orbit.mee]` (neither: the demo's classical elements).",
-            keys: ORBIT_KEYS,
-            tables: &["classical", "mee"],
-            defaults: serialized(&OrbitSpec::default()),
-        },
-        TableDoc {
-            path: "orbit.classical",
-            doc: "Classical elements of the target, angles in degrees.",
-            keys: CLASSICAL_KEYS,
-            tables: &[],
-            defaults: serialized(&ClassicalSpec::default()),
-        },
-        TableDoc {
-            path: "orbit.mee",
-            doc: "Modified equinoctial elements of the target (all keys required).",
-            keys: MEE_KEYS,
-            tables: &[],
-            defaults: toml::Table::new(),
-        },
-        TableDoc {
-            path: "target",
-            doc: "The target (uncontrolled; it stays on its natural orbit, MODEL.md section 2).",
-            keys: TARGET_KEYS,
-            tables: &[],
-            defaults: serialized(&TargetSpec::default()),
-        },
-        TableDoc {
-            path: "chaser",
-            doc: "The chaser's initial state relative to the target and its mass.",
-            keys: CHASER_KEYS,
-            tables: &[],
-            defaults: serialized(&ChaserSpec::default()),
-        },
-        TableDoc {
-            path: "geometry",
-            doc: "Spheres, docking point and the reference's approach profile (MODEL.md sections 9, 11).",
-            keys: GEOMETRY_KEYS,
-            tables: &[],
-            defaults: serialized(&GeometrySpec::default()),
-        },
-        TableDoc {
-            path: "controller",
-            doc: "The control law.",
-            keys: CONTROLLER_KEYS,
-            tables: &["ptsmc", "lyapunov"],
-            defaults: serialized(&ControllerSpec::default()),
-        },
-        TableDoc {
-            path: "controller.ptsmc",
-            doc: "Predefined-time sliding mode controller (MODEL.md sections 8, 9; defaults of section 12).",
-            keys: PTSMC_KEYS,
-            tables: &[],
-            defaults: serialized(&PtsmcSpec::default()),
-        },
-        TableDoc {
-            path: "controller.lyapunov",
-            doc: "Lyapunov MEE controller with the right pseudo-inverse of A (MODEL.md section 7).",
-            keys: LYAPUNOV_KEYS,
-            tables: &[],
-            defaults: serialized(&LyapunovSpec::default()),
-        },
-        TableDoc {
-            path: "actuator",
-            doc: "The chaser's actuator authority, per axis of the chaser RTN frame.",
-            keys: ACTUATOR_KEYS,
-            tables: &["thrusters"],
-            defaults: serialized(&ActuatorSpec::default()),
-        },
-        TableDoc {
-            path: "actuator.thrusters",
-            doc: "Six-axis bipolar electrospray layout (+-R, +-T, +-N; MODEL.md section 4).",
-            keys: THRUSTERS_KEYS,
-            tables: &[],
-            defaults: serialized(&ThrustersSpec::default()),
-        },
-        TableDoc {
-            path: "staging",
-            doc: "Stage separations (eq 30, MODEL.md section 5).",
-            keys: STAGING_KEYS,
-            tables: &[],
-            defaults: serialized(&StagingSpec::default()),
-        },
-        TableDoc {
-            path: "perturbations",
-            doc: "Perturbations on each craft (RTN accelerations in the Gauss equations, MODEL.md section 2).",
-            keys: &[],
-            tables: &["target", "chaser"],
-            defaults: toml::Table::new(),
-        },
-    ];
-    for (craft_path, j2, drag, srp, dist) in [
-        (
-            "perturbations.target",
-            "perturbations.target.j2",
-            "perturbations.target.drag",
-            "perturbations.target.srp",
-            "perturbations.target.disturbance",
-        ),
-        (
-            "perturbations.chaser",
-            "perturbations.chaser.j2",
-            "perturbations.chaser.drag",
-            "perturbations.chaser.srp",
-            "perturbations.chaser.disturbance",
-        ),
-    ] {
-        out.push(craft(craft_path, "The models acting on this craft."));
-        out.push(TableDoc {
-            path: j2,
-            doc: "Earth oblateness (J2).",
-            keys: J2_KEYS,
-            tables: &[],
-            defaults: serialized(&J2Spec::default()),
-        });
-        out.push(TableDoc {
-            path: drag,
-            doc: "Drag in an exponential atmosphere rotating with the Earth.",
-            keys: DRAG_KEYS,
-            tables: &[],
-            defaults: serialized(&DragSpec::default()),
-        });
-        out.push(TableDoc {
-            path: srp,
-            doc: "Cannonball solar radiation pressure, the Sun at infinity.",
-            keys: SRP_KEYS,
-            tables: &[],
-            defaults: serialized(&SrpSpec::default()),
-        });
-        out.push(TableDoc {
-            path: dist,
-            doc: "Seeded, smooth test disturbance in RTN with a guaranteed norm bound.",
-            keys: DISTURBANCE_KEYS,
-            tables: &[],
-            defaults: serialized(&DisturbanceSpec::default()),
-        });
-    }
-    out.push(TableDoc {
-        path: "simulation",
-        doc: "Run settings and docking tolerances (MODEL.md section 11).",
-        keys: SIMULATION_KEYS,
-        tables: &["integrator"],
-        defaults: serialized(&SimulationSpec::default()),
-    });
-    out.push(TableDoc {
-        path: "simulation.integrator",
-        doc: "Adaptive DOPRI5 settings for the 13-element state (both MEE sets and the delta-v).",
-        keys: INTEGRATOR_KEYS,
-        tables: &[],
-        defaults: serialized(&IntegratorSpec::default()),
-    });
-    out.push(TableDoc {
-        path: "allocation",
-        doc: ALLOCATION_DOC,
-        keys: ALLOCATION_KEYS,
-        tables: &["gun", "search"],
-        defaults: serialized(&AllocationSpec::default()),
-    });
-    out.push(TableDoc {
-        path: "allocation.gun",
-        doc: "The chaser's charge-control gun (MODEL.md section 6).",
-        keys: GUN_KEYS,
-        tables: &[],
-        defaults: serialized(&GunSpec::default()),
-    });
-    out.push(TableDoc {
-        path: "allocation.search",
-        doc: "The outer search over the chaser potential `V_c`: a branch and bound over the segments between breakpoints, proved optimal within 1e-7 relative by lower bounds from each solve's multipliers (warm-started from the previous control step).",
-        keys: SEARCH_KEYS,
-        tables: &[],
-        defaults: serialized(&SearchSpec::default()),
-    });
+pub fn tables() -> Vec<TableInfo> {
+    let mut out = Vec::new();
+    <Scenario as Table>::walk("", &mut out);
     out
 }
 
 /// The table at `path`, if it exists.
 #[must_use]
-pub fn table(path: &str) -> Option<TableDoc> {
+pub fn table(path: &str) -> Option<TableInfo> {
     tables().into_iter().find(|t| t.path == path)
 }
 
 /// The documentation of the key at dotted `path` (e.g. `orbit.classical.e`), if it is one.
 #[must_use]
-pub fn key(path: &str) -> Option<(TableDoc, &'static KeyDoc)> {
+pub fn key(path: &str) -> Option<(TableInfo, &'static Field)> {
     let (parent, name) = path.rsplit_once('.').unwrap_or(("", path));
     let t = table(parent)?;
     let k = t.key(name)?;
@@ -2040,9 +784,9 @@ pub fn key(path: &str) -> Option<(TableDoc, &'static KeyDoc)> {
 pub fn expected_text(path: &str) -> Option<String> {
     key(path).map(|(_, k)| {
         if k.unit == "-" {
-            format!("{}, {}", k.ty, k.range)
+            format!("{}, {}", k.ty, k.range.text)
         } else {
-            format!("{} in {}, {}", k.ty, k.unit, k.range)
+            format!("{} in {}, {}", k.ty, k.unit, k.range.text)
         }
     })
 }
@@ -2063,28 +807,22 @@ pub fn reference_markdown() -> String {
             let subs: Vec<String> = t
                 .tables
                 .iter()
-                .map(|n| {
-                    if t.path.is_empty() {
-                        format!("`[{n}]`")
-                    } else {
-                        format!("`[{}.{n}]`", t.path)
-                    }
-                })
+                .map(|n| format!("`[{}]`", crate::param::join(&t.path, n)))
                 .collect();
             s.push_str(&format!("Sub-tables: {}.\n\n", subs.join(", ")));
         }
-        if !t.keys.is_empty() {
+        if !t.fields.is_empty() {
             s.push_str("| key | type | unit | default | allowed | meaning |\n");
             s.push_str("|---|---|---|---|---|---|\n");
-            for k in t.keys {
+            for k in t.fields {
                 s.push_str(&format!(
                     "| `{}` | {} | {} | {} | {} | {} |\n",
-                    k.name,
+                    k.key,
                     k.ty,
                     k.unit,
                     escape_cell(&t.default_text(k)),
-                    escape_cell(k.range),
-                    escape_cell(k.doc)
+                    escape_cell(k.range.text),
+                    escape_cell(&crate::param::doc_text(k.doc))
                 ));
             }
             s.push('\n');
@@ -2094,7 +832,7 @@ pub fn reference_markdown() -> String {
 }
 
 fn escape_cell(text: &str) -> String {
-    text.replace('|', "\\|")
+    text.replace('|', "\\|").replace('\n', " ")
 }
 
 #[cfg(test)]
@@ -2149,86 +887,39 @@ mod tests {
         v
     }
 
-    fn documented(path: &str) -> Vec<&'static str> {
-        let t = table(path).unwrap();
-        let mut v: Vec<&str> = t
-            .keys
+    fn documented<T: Settings>() -> Vec<&'static str> {
+        let mut v: Vec<&str> = T::FIELDS
             .iter()
-            .map(|k| k.name)
-            .chain(t.tables.iter().copied())
+            .map(|k| k.key)
+            .chain(T::TABLES.iter().copied())
             .collect();
         v.sort_unstable();
         v
     }
 
+    /// The hand-written table (`[orbit.mee]`) lists exactly its serde fields; the
+    /// declared ones do by construction, checked here for two of them.
     #[test]
     fn documented_keys_are_exactly_the_serde_fields() {
-        let cases: Vec<(&str, Vec<&str>)> = vec![
-            ("", fields::<Scenario>()),
-            ("orbit", fields::<OrbitSpec>()),
-            ("orbit.classical", fields::<ClassicalSpec>()),
-            ("orbit.mee", fields::<MeeSpec>()),
-            ("target", fields::<TargetSpec>()),
-            ("chaser", fields::<ChaserSpec>()),
-            ("geometry", fields::<GeometrySpec>()),
-            ("controller", fields::<ControllerSpec>()),
-            ("controller.ptsmc", fields::<PtsmcSpec>()),
-            ("controller.lyapunov", fields::<LyapunovSpec>()),
-            ("actuator", fields::<ActuatorSpec>()),
-            ("actuator.thrusters", fields::<ThrustersSpec>()),
-            ("staging", fields::<StagingSpec>()),
-            ("perturbations", fields::<PerturbationsSpec>()),
-            ("perturbations.target", fields::<CraftPerturbationsSpec>()),
-            ("perturbations.chaser", fields::<CraftPerturbationsSpec>()),
-            ("perturbations.target.j2", fields::<J2Spec>()),
-            ("perturbations.chaser.j2", fields::<J2Spec>()),
-            ("perturbations.target.drag", fields::<DragSpec>()),
-            ("perturbations.chaser.drag", fields::<DragSpec>()),
-            ("perturbations.target.srp", fields::<SrpSpec>()),
-            ("perturbations.chaser.srp", fields::<SrpSpec>()),
-            (
-                "perturbations.target.disturbance",
-                fields::<DisturbanceSpec>(),
-            ),
-            (
-                "perturbations.chaser.disturbance",
-                fields::<DisturbanceSpec>(),
-            ),
-            ("simulation", fields::<SimulationSpec>()),
-            ("simulation.integrator", fields::<IntegratorSpec>()),
-            ("allocation", fields::<AllocationSpec>()),
-            ("allocation.gun", fields::<GunSpec>()),
-            ("allocation.search", fields::<SearchSpec>()),
-        ];
-        for (path, serde_fields) in &cases {
-            assert_eq!(&documented(path), serde_fields, "table [{path}]");
-        }
-        // Every documented table is covered above (plus the reserved allocation table).
-        let covered: Vec<&str> = cases
-            .iter()
-            .map(|(p, _)| *p)
-            .chain(["allocation"])
-            .collect();
-        for t in tables() {
-            assert!(
-                covered.contains(&t.path),
-                "table [{}] is not checked",
-                t.path
-            );
-        }
+        assert_eq!(documented::<MeeSpec>(), fields::<MeeSpec>());
+        assert_eq!(documented::<Scenario>(), fields::<Scenario>());
+        assert_eq!(documented::<AllocationSpec>(), fields::<AllocationSpec>());
+        let paths: Vec<String> = tables().into_iter().map(|t| t.path).collect();
+        assert_eq!(paths.len(), 29, "{paths:?}");
+        assert!(paths.contains(&"perturbations.chaser.disturbance".to_owned()));
     }
 
     #[test]
     fn every_value_default_is_present_and_of_the_documented_type() {
         for t in tables() {
-            for k in t.keys {
-                if k.default != DefaultDoc::Value {
+            for k in t.fields {
+                if k.default != Value {
                     continue;
                 }
                 let v = t
                     .defaults
-                    .get(k.name)
-                    .unwrap_or_else(|| panic!("[{}] {} has no default", t.path, k.name));
+                    .get(k.key)
+                    .unwrap_or_else(|| panic!("[{}] {} has no default", t.path, k.key));
                 let ty = match v {
                     toml::Value::Float(_) => "float".to_owned(),
                     toml::Value::Integer(_) => "integer".to_owned(),
@@ -2237,9 +928,15 @@ mod tests {
                     toml::Value::Array(a) => format!("array of {} floats", a.len()),
                     other => other.type_str().to_owned(),
                 };
-                assert_eq!(ty, k.ty, "[{}] {}", t.path, k.name);
+                assert_eq!(ty, k.ty, "[{}] {}", t.path, k.key);
             }
         }
+    }
+
+    /// Every default lies in its own documented range.
+    #[test]
+    fn the_defaults_are_valid() {
+        assert_eq!(Scenario::default().first_invalid(""), None);
     }
 
     #[test]
