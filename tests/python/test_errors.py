@@ -119,7 +119,7 @@ def test_negative_mass_and_physics_limits() -> None:
 
 
 def test_controller_parameter_errors() -> None:
-    with pytest.raises(cdock.ControlError, match=r"T1 = -1 s must be > 0"):
+    with pytest.raises(cdock.ControlError, match=r"t1_s = -1 s must be > 0"):
         cdock.Ptsmc(-1.0, 10.0, 1.0)
     with pytest.raises(cdock.ControlError, match=r"q = 2 must lie in \(0, 1/m\]"):
         cdock.Ptsmc(10.0, 10.0, 1.0, q1=2.0)

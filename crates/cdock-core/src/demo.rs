@@ -47,7 +47,7 @@ use crate::thruster::{ChargeGun, Electrospray, GunKind};
 /// Initial chaser offset from the target, m, target LVLH (50 m behind on V-bar).
 pub const DEMO_OFFSET_LVLH_M: [f64; 3] = [0.0, -50.0, 0.0];
 /// `T1 = T2` of the demo, s (10 h).
-pub const DEMO_T_S: f64 = 36_000.0;
+pub const DEMO_T_S: f64 = crate::control::ptsmc::DEFAULT_PREDEFINED_TIME_S;
 /// Chaser sphere potential at which the demo's actuator authority is computed, V.
 pub const DEMO_CHASER_VOLTAGE_V: f64 = 20_000.0;
 /// Limit of both potentials in the hybrid demo, `V_c,max = V_t,max`, V.
@@ -77,9 +77,9 @@ pub const DEMO_ARCING_LIMIT_V: f64 = 100.0;
 /// Debye length of the demo's plasma (GEO), m.
 pub const DEMO_DEBYE_LENGTH_M: f64 = 200.0;
 /// Beam energy of the demo's electron gun, eV.
-pub const DEMO_GUN_BEAM_ENERGY_EV: f64 = 30e3;
+pub const DEMO_GUN_BEAM_ENERGY_EV: f64 = crate::thruster::DEFAULT_GUN_BEAM_ENERGY_EV;
 /// Maximum current of the demo's electron gun, A.
-pub const DEMO_GUN_CURRENT_MAX_A: f64 = 3e-3;
+pub const DEMO_GUN_CURRENT_MAX_A: f64 = crate::thruster::DEFAULT_GUN_CURRENT_MAX_A;
 
 /// The allocator configuration of MODEL.md section 12: six bipolar thrusters (+-R, +-T,
 /// +-N, `I_max = 0.5 mA`, `V_th = 1.5 kV`, `q/m = 5e5 C/kg`), both potentials limited to

@@ -14,6 +14,10 @@ use nalgebra::{Unit, Vector3};
 
 use crate::error::{NonFinite, finite};
 use crate::math;
+use crate::param::{
+    DefaultKind::{Computed, Value},
+    Range,
+};
 
 /// Errors of the staging model. Each names the value with its unit and the allowed range.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -442,3 +446,47 @@ impl SeparationDirection {
         }
     }
 }
+
+/// Which way stages are ejected.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum DirectionKind {
+    /// Thrown away from the target (the chaser is pushed toward it).
+    #[default]
+    AwayFromTarget,
+    /// Ejected along `direction_rtn` (chaser RTN).
+    Fixed,
+}
+
+/// Default stage interval when neither `interval_s` nor `mission_duration_s` is given, s
+/// (2.5 h, MODEL.md section 12).
+pub const DEFAULT_STAGE_INTERVAL_S: f64 = 9_000.0;
+
+crate::param::settings! {
+    /// Stage separations (eq 30, MODEL.md section 5).
+    #[derive(Copy)]
+    pub struct StagingSettings {
+        /// Number of stage separations `N`.
+        separations: u32 = 3; "-", Range::choice(">= 0 (0 = unstaged)"), Value,
+        /// Mass of one stage `m_s`.
+        stage_mass_kg: f64 = 10.0; "kg", Range::POSITIVE.described("> 0; m_0 - N m_s > 0"), Value,
+        /// Interval between separations `t_s` (separation n at `n t_s`). Give this or `mission_duration_s`.
+        interval_s: Option<f64> = None; "s", Range::POSITIVE, Computed("9000.0, or from `mission_duration_s`"),
+        /// Mission duration: `t_s = duration / (N + 1)`.
+        mission_duration_s: Option<f64> = None; "s", Range::POSITIVE, Computed("none"),
+        /// Ejection speed of a stage relative to the chaser; the chaser gets `(m_s / m_after) v_sep`.
+        v_sep_mps: f64 = 1e-3; "m/s", Range::NON_NEGATIVE, Value,
+        /// Ejection direction rule.
+        direction: DirectionKind = DirectionKind::AwayFromTarget; "-", Range::choice("\"away_from_target\" or \"fixed\""), Value,
+        /// Fixed ejection direction of the stage, chaser RTN (the chaser is pushed the other way).
+        direction_rtn: Option<[f64; 3]> = None; "-", Range::FINITE.described("unit norm (within 1e-9)"), Computed("required for `direction = \"fixed\"`"),
+        /// Propellant budget checked against the final mass (the run does not yet deplete propellant).
+        propellant_budget_kg: Option<f64> = None; "kg", Range::NON_NEGATIVE.described(">= 0; m_0 - N m_s - budget > 0"), Computed("none"),
+    }
+}
+
+crate::param::choice!(DirectionKind);

@@ -27,6 +27,7 @@ use nalgebra::{Unit, Vector3};
 
 use crate::error::{NonFinite, finite};
 use crate::math;
+use crate::param::{DefaultKind::Value, Range};
 
 /// Errors of the thruster, gun and charge-balance models. Each names the value with its
 /// unit and the allowed range.
@@ -588,3 +589,40 @@ pub fn potential_settling_time_s(
     }
     Ok(capacitance_f * delta_v_v.abs() / current_a)
 }
+
+/// The chaser's charge-control gun.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum GunChoice {
+    /// No gun: the thrusters alone balance the charge, and `|V_c| <= min V_th`.
+    None,
+    /// An electron gun (emitting raises the craft's charge).
+    #[default]
+    Electron,
+    /// An ion gun (emitting lowers the craft's charge).
+    Ion,
+}
+
+/// Default beam energy of the charge-control gun, eV (the demo's, MODEL.md section 12).
+pub const DEFAULT_GUN_BEAM_ENERGY_EV: f64 = 30e3;
+/// Default maximum current of the charge-control gun, A (the demo's).
+pub const DEFAULT_GUN_CURRENT_MAX_A: f64 = 3e-3;
+
+crate::param::settings! {
+    /// The chaser's charge-control gun (MODEL.md section 6).
+    #[derive(Copy)]
+    pub struct GunSettings {
+        /// The chaser's charge-control gun (electrons raise the craft's charge, ions lower it).
+        kind: GunChoice = GunChoice::Electron; "-", Range::choice("\"electron\", \"ion\" or \"none\""), Value,
+        /// Beam energy `E_g` (the beam's accelerating voltage): the gun cannot emit against a potential beyond it.
+        beam_energy_ev: f64 = DEFAULT_GUN_BEAM_ENERGY_EV; "eV", Range::POSITIVE, Value,
+        /// Maximum gun current `I_g,max`.
+        current_max_a: f64 = DEFAULT_GUN_CURRENT_MAX_A; "A", Range::POSITIVE, Value,
+    }
+}
+
+crate::param::choice!(GunChoice);

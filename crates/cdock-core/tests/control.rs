@@ -286,7 +286,7 @@ fn bad_ptsmc_parameters_are_typed_errors() {
     }
     let err =
         Ptsmc::try_new(PtsmcParams { t1_s: 0.0, ..base }, demo_reference(), None).unwrap_err();
-    assert!(err.to_string().contains("T1 = 0 s must be > 0"), "{err}");
+    assert!(err.to_string().contains("t1_s = 0 s must be > 0"), "{err}");
 }
 
 /// Lemma 2: `x_dot = -Phi_{m,q}(x)/T_c` reaches 0 at `T_c (1 - exp(-|x0|^{mq}))`, never

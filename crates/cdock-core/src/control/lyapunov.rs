@@ -25,6 +25,7 @@ use crate::orbit::frames::{RelativeState, chaser_from_lvlh, rtn_angular_velocity
 use crate::orbit::gauss::{gauss_matrix, kepler_drift, relative_mee};
 use crate::orbit::relative::two_body_acceleration;
 use crate::orbit::{CartesianState, Mee};
+use crate::param::{DefaultKind::Computed, Range};
 
 /// Parameters of the Lyapunov law.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -167,5 +168,21 @@ impl Controller for Lyapunov {
 
     fn reference(&self) -> &Reference {
         &self.reference
+    }
+}
+
+/// Default time constant of the Lyapunov law when no gains are given, s.
+pub const LYAPUNOV_DEFAULT_TIME_CONSTANT_S: f64 = 2_000.0;
+
+crate::param::settings! {
+    /// Lyapunov MEE controller with the right pseudo-inverse of A (MODEL.md section 7).
+    #[derive(Copy)]
+    pub struct LyapunovSettings {
+        /// One time constant for all six elements: `P^-1 = I / time_constant_s`. Give this or `gains_per_s`.
+        time_constant_s: Option<f64> = None; "s", Range::POSITIVE, Computed("2000.0 when `gains_per_s` is absent"),
+        /// Diagonal of `P^-1` for `(p, f, g, h, k, L)`.
+        gains_per_s: Option<[f64; 6]> = None; "1/s", Range::POSITIVE.described("each > 0"), Computed("from `time_constant_s`"),
+        /// Gravitational parameter of the controller's model.
+        mu_m3_s2: Option<f64> = None; "m^3/s^2", Range::POSITIVE, Computed("`orbit.mu_m3_s2`"),
     }
 }

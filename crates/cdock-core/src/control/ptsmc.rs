@@ -35,6 +35,10 @@ use super::{
 use crate::error::check_param;
 use crate::orbit::relative::{RelativeKinematics, relative_kinematics};
 use crate::orbit::{CartesianState, Mee};
+use crate::param::{
+    DefaultKind::{Computed, Value},
+    Range,
+};
 
 /// Parameters of the PTSMC law. [`PtsmcParams::new`] fills the documented defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,25 +71,17 @@ pub struct PtsmcParams {
 }
 
 impl PtsmcParams {
-    /// Parameters with the defaults of MODEL.md section 12: `m1 q1 = 0.45` (`m1 = 1`),
-    /// `m2 q2 = 0.8` (`m2 = 1`), `tau = m1 q1 T1 / e`, `gamma = 1e-8 m/s^2`, boundary layer
-    /// 0.01, `Phi` linear inside `|x| < 1e-4`, Earth's `mu`.
+    /// Parameters with the defaults of [`PtsmcSettings`] (MODEL.md section 12: `m1 q1 =
+    /// 0.45`, `m2 q2 = 0.8`, `tau = m1 q1 T1 / e`, `gamma = 1e-8 m/s^2`, boundary layer
+    /// 0.01, `Phi` linear inside `|x| < 1e-4`) and Earth's `mu`.
     #[must_use]
     pub fn new(t1_s: f64, t2_s: f64, length_scale_m: f64) -> Self {
-        Self {
+        PtsmcSettings {
             t1_s,
             t2_s,
-            m1: 1.0,
-            q1: 0.45,
-            m2: 1.0,
-            q2: 0.8,
-            length_scale_m,
-            time_scale_s: 0.45 * t1_s / E,
-            gamma_mps2: 1e-8,
-            boundary_layer: 0.01,
-            phi_radius: 1e-4,
-            mu_m3_s2: crate::constants::MU_EARTH_M3_S2,
+            ..PtsmcSettings::default()
         }
+        .params(length_scale_m, crate::constants::MU_EARTH_M3_S2)
     }
 
     /// The default time scale `tau = m1 q1 T1 / e`, s, for the current `m1, q1, T1`: it
@@ -130,19 +126,19 @@ impl Ptsmc {
     ) -> Result<Self, ControlError> {
         let pos = |x: f64| x > 0.0;
         let nonneg = |x: f64| x >= 0.0;
-        check_param("T1", params.t1_s, "s", "> 0", pos)?;
-        check_param("T2", params.t2_s, "s", "> 0", pos)?;
-        check_param("length scale", params.length_scale_m, "m", "> 0", pos)?;
-        check_param("time scale tau", params.time_scale_s, "s", "> 0", pos)?;
-        check_param("gamma", params.gamma_mps2, "m/s^2", ">= 0", nonneg)?;
+        check_param("t1_s", params.t1_s, "s", "> 0", pos)?;
+        check_param("t2_s", params.t2_s, "s", "> 0", pos)?;
+        check_param("length_scale_m", params.length_scale_m, "m", "> 0", pos)?;
+        check_param("time_scale_s", params.time_scale_s, "s", "> 0", pos)?;
+        check_param("gamma_mps2", params.gamma_mps2, "m/s^2", ">= 0", nonneg)?;
         check_param(
-            "boundary layer",
+            "boundary_layer",
             params.boundary_layer,
             "(dimensionless)",
             ">= 0",
             nonneg,
         )?;
-        check_param("mu", params.mu_m3_s2, "m^3/s^2", "> 0", pos)?;
+        check_param("mu_m3_s2", params.mu_m3_s2, "m^3/s^2", "> 0", pos)?;
         let phi1 = PhiParams::try_new(params.m1, params.q1, params.phi_radius)?;
         let phi2 = PhiParams::try_new(params.m2, params.q2, params.phi_radius)?;
         Ok(Self {
@@ -290,4 +286,62 @@ pub fn sigma_of_mee(
     let mu = controller.params.mu_m3_s2;
     let rel = relative_kinematics(&target.to_cartesian(mu)?, &chaser.to_cartesian(mu)?, mu)?;
     Ok(controller.sliding_variable(&rel, t_s)?.sigma)
+}
+
+/// Default predefined times `T1 = T2`, s (10 h, MODEL.md section 12).
+pub const DEFAULT_PREDEFINED_TIME_S: f64 = 36_000.0;
+
+crate::param::settings! {
+    /// Predefined-time sliding mode controller (MODEL.md sections 8, 9; defaults of section 12).
+    #[derive(Copy)]
+    pub struct PtsmcSettings {
+        /// Predefined time of the sliding phase `T1`.
+        t1_s: f64 = DEFAULT_PREDEFINED_TIME_S; "s", Range::POSITIVE, Value,
+        /// Predefined time of the reaching phase `T2`.
+        t2_s: f64 = DEFAULT_PREDEFINED_TIME_S; "s", Range::POSITIVE, Value,
+        /// Exponent `m1` of `Phi_1`.
+        m1: f64 = 1.0; "-", Range::new(">= 1", |x| x.is_finite() && x >= 1.0), Value,
+        /// Exponent `q1` of `Phi_1`.
+        q1: f64 = 0.45; "-", Range::POSITIVE.described("(0, 1/m1]; m1 q1 <= 1/2 keeps the control bounded"), Value,
+        /// Exponent `m2` of `Phi_2`.
+        m2: f64 = 1.0; "-", Range::new(">= 1", |x| x.is_finite() && x >= 1.0), Value,
+        /// Exponent `q2` of `Phi_2`.
+        q2: f64 = 0.8; "-", Range::POSITIVE.described("(0, 1/m2]"), Value,
+        /// Length scale `L`: position errors are divided by it before `Phi_1`.
+        length_scale_m: Option<f64> = None; "m", Range::POSITIVE, Computed("initial distance to the docking point"),
+        /// Time scale `tau`: `Phi_2` acts on `z = tau sigma`.
+        time_scale_s: Option<f64> = None; "s", Range::POSITIVE, Computed("`m1 q1 T1 / e`"),
+        /// Switching gain `gamma`: the bound on the matched disturbance.
+        gamma_mps2: f64 = 1e-8; "m/s^2", Range::NON_NEGATIVE, Value,
+        /// Boundary layer `eps_b` of the switching term, in `z` (0 = pure sign).
+        boundary_layer: f64 = 0.01; "-", Range::NON_NEGATIVE, Value,
+        /// Radius (scaled) of the ball in which `Phi` is linear (regularisation).
+        phi_radius: f64 = 1e-4; "-", Range::NON_NEGATIVE, Value,
+        /// Gravitational parameter of the controller's model.
+        mu_m3_s2: Option<f64> = None; "m^3/s^2", Range::POSITIVE, Computed("`orbit.mu_m3_s2`"),
+    }
+}
+
+impl PtsmcSettings {
+    /// The law's parameters: `L` and `mu` as given, else `default_length_scale_m` (m) and
+    /// `default_mu_m3_s2` (m^3/s^2); `tau` as given, else `m1 q1 T1 / e`.
+    #[must_use]
+    pub fn params(&self, default_length_scale_m: f64, default_mu_m3_s2: f64) -> PtsmcParams {
+        let mut p = PtsmcParams {
+            t1_s: self.t1_s,
+            t2_s: self.t2_s,
+            m1: self.m1,
+            q1: self.q1,
+            m2: self.m2,
+            q2: self.q2,
+            length_scale_m: self.length_scale_m.unwrap_or(default_length_scale_m),
+            time_scale_s: 0.0,
+            gamma_mps2: self.gamma_mps2,
+            boundary_layer: self.boundary_layer,
+            phi_radius: self.phi_radius,
+            mu_m3_s2: self.mu_m3_s2.unwrap_or(default_mu_m3_s2),
+        };
+        p.time_scale_s = self.time_scale_s.unwrap_or(p.default_time_scale_s());
+        p
+    }
 }

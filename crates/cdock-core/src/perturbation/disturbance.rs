@@ -7,6 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use super::{Perturbation, PerturbationError, check_finite, check_positive, spacecraft_rtn_to_eci};
 use crate::math;
 use crate::orbit::CartesianState;
+use crate::param::{DefaultKind::Value, Range};
 
 /// Sinusoids per RTN axis in a [`BoundedDisturbance`].
 pub const DISTURBANCE_TERMS: usize = 4;
@@ -159,5 +160,22 @@ impl Perturbation for BoundedDisturbance {
         _state: &CartesianState,
     ) -> Result<Vector3<f64>, PerturbationError> {
         self.acceleration_rtn_at(t_s)
+    }
+}
+
+crate::param::settings! {
+    /// Seeded, smooth test disturbance in RTN with a guaranteed norm bound.
+    #[derive(Copy)]
+    pub struct DisturbanceSettings {
+        /// Switch the bounded test disturbance on.
+        enabled: bool = false; "-", Range::choice("true or false"), Value,
+        /// Seed of the generator (same seed, same disturbance).
+        seed: u64 = 0; "-", Range::choice("[0, 2^63)"), Value,
+        /// Bound on the disturbance's norm.
+        bound_mps2: f64 = 1e-8; "m/s^2", Range::POSITIVE, Value,
+        /// Lowest frequency.
+        f_min_hz: f64 = 1e-5; "Hz", Range::POSITIVE, Value,
+        /// Highest frequency.
+        f_max_hz: f64 = 1e-3; "Hz", Range::POSITIVE.described(">= f_min_hz, finite"), Value,
     }
 }

@@ -9,6 +9,10 @@ use super::{
 use crate::constants::{OMEGA_EARTH_RAD_S, R_EARTH_M};
 use crate::math;
 use crate::orbit::CartesianState;
+use crate::param::{
+    DefaultKind::{Computed, Value},
+    Range,
+};
 
 /// One layer of a piecewise exponential atmosphere: `rho = density exp(-(h - base) / H)`
 /// for altitudes `h` from `base_altitude_m` up to the next layer's base.
@@ -196,3 +200,43 @@ impl Perturbation for ExponentialDrag {
         check_acceleration(-v_rel * (k * v_rel.norm()))
     }
 }
+
+/// Density model of the drag.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum AtmosphereKind {
+    /// Vallado's piecewise exponential table (0-1000 km, extrapolated above).
+    #[default]
+    Vallado,
+    /// One exponential layer (`layer_*` keys).
+    SingleLayer,
+}
+
+crate::param::settings! {
+    /// Drag in an exponential atmosphere rotating with the Earth.
+    #[derive(Copy)]
+    pub struct DragSettings {
+        /// Switch drag on.
+        enabled: bool = false; "-", Range::choice("true or false"), Value,
+        /// Drag coefficient `C_D`.
+        drag_coefficient: f64 = 2.2; "-", Range::POSITIVE, Value,
+        /// Cross-section facing the flow.
+        area_m2: Option<f64> = None; "m^2", Range::POSITIVE, Computed("`pi R^2` of the craft's sphere"),
+        /// Density model: Vallado's exponential table, or one layer from the `layer_*` keys.
+        atmosphere: AtmosphereKind = AtmosphereKind::Vallado; "-", Range::choice("\"vallado\" or \"single_layer\""), Value,
+        /// Single layer: base altitude `h0`.
+        layer_base_altitude_m: Option<f64> = None; "m", Range::FINITE.described("finite"), Computed("required for `atmosphere = \"single_layer\"`"),
+        /// Single layer: density at the base `rho0`.
+        layer_density_kg_m3: Option<f64> = None; "kg/m^3", Range::POSITIVE, Computed("required for `atmosphere = \"single_layer\"`"),
+        /// Single layer: scale height `H`.
+        layer_scale_height_m: Option<f64> = None; "m", Range::POSITIVE, Computed("required for `atmosphere = \"single_layer\"`"),
+        /// Rotation rate of the atmosphere about ECI z.
+        earth_rate_rad_s: f64 = OMEGA_EARTH_RAD_S; "rad/s", Range::FINITE.described("finite"), Value,
+    }
+}
+
+crate::param::choice!(AtmosphereKind);

@@ -5,6 +5,10 @@ use nalgebra::Vector3;
 use super::{Perturbation, PerturbationError, check_acceleration, check_finite, check_positive};
 use crate::constants::{J2_EARTH, MU_EARTH_M3_S2, R_EARTH_M};
 use crate::orbit::{CartesianState, OrbitError, check_mu};
+use crate::param::{
+    DefaultKind::{Computed, Value},
+    Range,
+};
 
 /// The J2 term of the central body's gravity field, about the ECI z axis (Earth's pole;
 /// the difference between ECI z and the true pole, a fraction of a degree, is neglected).
@@ -73,5 +77,20 @@ impl Perturbation for J2Gravity {
             k * r_vec.y * (1.0 - 5.0 * zeta),
             k * r_vec.z * (3.0 - 5.0 * zeta),
         ))
+    }
+}
+
+crate::param::settings! {
+    /// Earth oblateness (J2).
+    #[derive(Copy)]
+    pub struct J2Settings {
+        /// Switch J2 on.
+        enabled: bool = true; "-", Range::choice("true or false"), Value,
+        /// Second zonal harmonic.
+        j2: f64 = J2_EARTH; "-", Range::FINITE.described("finite"), Value,
+        /// Equatorial radius of the central body.
+        r_eq_m: f64 = R_EARTH_M; "m", Range::POSITIVE, Value,
+        /// Gravitational parameter in the J2 term.
+        mu_m3_s2: Option<f64> = None; "m^3/s^2", Range::POSITIVE, Computed("`orbit.mu_m3_s2`"),
     }
 }

@@ -23,10 +23,14 @@ mod drag;
 mod j2;
 mod srp;
 
-pub use disturbance::{BoundedDisturbance, DISTURBANCE_TERMS, DisturbanceParams};
-pub use drag::{Atmosphere, AtmosphereLayer, ExponentialDrag, VALLADO_TABLE};
-pub use j2::J2Gravity;
-pub use srp::SolarRadiationPressure;
+pub use disturbance::{
+    BoundedDisturbance, DISTURBANCE_TERMS, DisturbanceParams, DisturbanceSettings,
+};
+pub use drag::{
+    Atmosphere, AtmosphereKind, AtmosphereLayer, DragSettings, ExponentialDrag, VALLADO_TABLE,
+};
+pub use j2::{J2Gravity, J2Settings};
+pub use srp::{SolarRadiationPressure, SrpSettings};
 
 use nalgebra::Vector3;
 

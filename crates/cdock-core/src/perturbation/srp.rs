@@ -8,6 +8,10 @@ use super::{
 };
 use crate::constants::{R_EARTH_M, SRP_1AU_N_M2};
 use crate::orbit::CartesianState;
+use crate::param::{
+    DefaultKind::{Computed, Value},
+    Range,
+};
 
 /// Cannonball solar radiation pressure:
 /// `a = -(P C_R A / m) s_hat` (m/s^2, ECI), with `s_hat` the unit vector from the
@@ -103,5 +107,24 @@ impl Perturbation for SolarRadiationPressure {
         }
         let magnitude = self.pressure_n_m2 * self.reflectivity * self.area_m2 / self.mass_kg;
         check_acceleration(-self.sun_direction_eci * magnitude)
+    }
+}
+
+crate::param::settings! {
+    /// Cannonball solar radiation pressure, the Sun at infinity.
+    #[derive(Copy)]
+    pub struct SrpSettings {
+        /// Switch SRP on.
+        enabled: bool = false; "-", Range::choice("true or false"), Value,
+        /// Reflectivity coefficient `C_R` (1 absorbing, 2 mirror).
+        reflectivity: f64 = 1.3; "-", Range::new("[1, 2]", |x| (1.0..=2.0).contains(&x)), Value,
+        /// Cross-section facing the Sun.
+        area_m2: Option<f64> = None; "m^2", Range::POSITIVE, Computed("`pi R^2` of the craft's sphere"),
+        /// Radiation pressure at the craft (default: at 1 AU).
+        pressure_n_m2: f64 = SRP_1AU_N_M2; "N/m^2", Range::POSITIVE, Value,
+        /// Unit vector toward the Sun, ECI.
+        sun_direction_eci: [f64; 3] = [1.0, 0.0, 0.0]; "-", Range::FINITE.described("unit norm (within 1e-6)"), Value,
+        /// Switch the cylindrical Earth shadow on.
+        cylindrical_shadow: bool = false; "-", Range::choice("true or false"), Value,
     }
 }

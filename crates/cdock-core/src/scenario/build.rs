@@ -10,10 +10,10 @@ use core::f64::consts::PI;
 use nalgebra::{SVector, Vector3, Vector6};
 
 use super::spec::{
-    ActuatorSpec, AllocationSpec, AllocatorChoice, ApproachKind, AtmosphereKind, ControllerKind,
-    CoulombChoice, CraftPerturbationsSpec, DEFAULT_STAGE_INTERVAL_S, DirectionKind,
-    FinalPotentialsChoice, GunChoice, IntegratorSpec, LYAPUNOV_DEFAULT_DURATION_S,
-    LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind, ObjectiveChoice, Scenario,
+    ActuatorSpec, AllocationSpec, AllocatorChoice, ApproachKind, ControllerKind, CoulombChoice,
+    CraftPerturbationsSpec, DEFAULT_STAGE_INTERVAL_S, DirectionKind, FinalPotentialsChoice,
+    GunChoice, IntegratorSpec, LYAPUNOV_DEFAULT_DURATION_S, LYAPUNOV_DEFAULT_TIME_CONSTANT_S,
+    LimitKind, ObjectiveChoice, Scenario,
 };
 use super::{ErrorKind, ScenarioError};
 use crate::allocation::{AllocationError, AllocatorConfig, Objective, ThrusterLayout};
@@ -26,8 +26,8 @@ use crate::integrate::{AbsTol, AdaptiveSettings, IntegrateError};
 use crate::orbit::frames::{RelativeState, chaser_from_lvlh};
 use crate::orbit::{ClassicalElements, Mee, OrbitError};
 use crate::perturbation::{
-    Atmosphere, AtmosphereLayer, BoundedDisturbance, DisturbanceParams, ExponentialDrag, J2Gravity,
-    PerturbationError, PerturbationSet, SolarRadiationPressure,
+    Atmosphere, AtmosphereKind, AtmosphereLayer, BoundedDisturbance, DisturbanceParams,
+    ExponentialDrag, J2Gravity, PerturbationError, PerturbationSet, SolarRadiationPressure,
 };
 use crate::sim::{
     Actuation, Allocated, AllocatorKind, DockingTolerance, FinalPotentials, STATE_DIM, SimConfig,
@@ -662,39 +662,15 @@ impl Scenario {
                 let rho_r0 = reference.at(0.0).position_m;
                 let initial_error_m = (offset - rho_r0).norm();
                 let dock = reference.geometry().docking_point_m();
-                let mut params = PtsmcParams {
-                    t1_s: s.t1_s,
-                    t2_s: s.t2_s,
-                    m1: s.m1,
-                    q1: s.q1,
-                    m2: s.m2,
-                    q2: s.q2,
-                    length_scale_m: s.length_scale_m.unwrap_or((offset - dock).norm()),
-                    time_scale_s: 0.0,
-                    gamma_mps2: s.gamma_mps2,
-                    boundary_layer: s.boundary_layer,
-                    phi_radius: s.phi_radius,
-                    mu_m3_s2: s.mu_m3_s2.unwrap_or(orbit_mu),
-                };
-                params.time_scale_s = s.time_scale_s.unwrap_or(params.default_time_scale_s());
+                let params = s.params((offset - dock).norm(), orbit_mu);
                 let ctrl = Ptsmc::try_new(params, *reference, limit).map_err(|e| {
                     let key = match e {
-                        ControlError::BadParameter { name, .. } => match name {
-                            "T1" => "t1_s",
-                            "T2" => "t2_s",
-                            "length scale" => "length_scale_m",
-                            "time scale tau" => {
-                                if s.time_scale_s.is_some() {
-                                    "time_scale_s"
-                                } else {
-                                    "t1_s"
-                                }
-                            }
-                            "gamma" => "gamma_mps2",
-                            "boundary layer" => "boundary_layer",
-                            "mu" => "mu_m3_s2",
-                            _ => "",
-                        },
+                        // tau computed from T1 when not given.
+                        ControlError::BadParameter {
+                            name: "time_scale_s",
+                            ..
+                        } if s.time_scale_s.is_none() => "t1_s",
+                        ControlError::BadParameter { name, .. } => name,
                         _ => "",
                     };
                     let path = if key.is_empty() {

@@ -15,10 +15,26 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::constants::{J2_EARTH, MU_EARTH_M3_S2, OMEGA_EARTH_RAD_S, R_EARTH_M, SRP_1AU_N_M2};
+use crate::constants::MU_EARTH_M3_S2;
 use crate::param::{DefaultKind, Field, Range, Settings, Table, TableInfo, choice, settings};
 
 use DefaultKind::{Computed, Required, Value};
+
+pub use crate::control::lyapunov::LYAPUNOV_DEFAULT_TIME_CONSTANT_S;
+pub use crate::control::lyapunov::LyapunovSettings as LyapunovSpec;
+/// The tables that configure one physics model are declared next to it; their scenario
+/// names stay here.
+pub use crate::control::ptsmc::PtsmcSettings as PtsmcSpec;
+pub use crate::perturbation::AtmosphereKind;
+pub use crate::perturbation::DisturbanceSettings as DisturbanceSpec;
+pub use crate::perturbation::DragSettings as DragSpec;
+pub use crate::perturbation::J2Settings as J2Spec;
+pub use crate::perturbation::SrpSettings as SrpSpec;
+pub use crate::staging::DEFAULT_STAGE_INTERVAL_S;
+pub use crate::staging::DirectionKind;
+pub use crate::staging::StagingSettings as StagingSpec;
+pub use crate::thruster::GunChoice;
+pub use crate::thruster::GunSettings as GunSpec;
 
 /// `> 0`, possibly infinite (`inf` = no limit).
 const POSITIVE_OR_INF: Range = Range::new("> 0, >= h_min_s (inf = no limit)", |x| x > 0.0);
@@ -26,8 +42,6 @@ const POSITIVE_OR_INF: Range = Range::new("> 0, >= h_min_s (inf = no limit)", |x
 const UNIT_OPEN: Range = Range::new("(0, 1)", |x| x > 0.0 && x < 1.0);
 /// `>= 1`.
 const AT_LEAST_ONE: Range = Range::new(">= 1", |x| x.is_finite() && x >= 1.0);
-/// Exponent `q` of `Phi`: positive (the `<= 1/m` part is checked with `m`).
-const Q_EXPONENT: Range = Range::POSITIVE;
 /// Not numeric: serde or the owner checks it.
 const fn choice(text: &'static str) -> Range {
     Range::choice(text)
@@ -240,53 +254,6 @@ settings! {
 }
 
 settings! {
-    /// Predefined-time sliding mode controller (MODEL.md sections 8, 9; defaults of section 12).
-    #[derive(Copy)]
-    pub struct PtsmcSpec {
-        /// Predefined time of the sliding phase `T1`.
-        t1_s: f64 = crate::demo::DEMO_T_S; "s", Range::POSITIVE, Value,
-        /// Predefined time of the reaching phase `T2`.
-        t2_s: f64 = crate::demo::DEMO_T_S; "s", Range::POSITIVE, Value,
-        /// Exponent `m1` of `Phi_1`.
-        m1: f64 = 1.0; "-", AT_LEAST_ONE, Value,
-        /// Exponent `q1` of `Phi_1`.
-        q1: f64 = 0.45; "-", Q_EXPONENT.described("(0, 1/m1]; m1 q1 <= 1/2 keeps the control bounded"), Value,
-        /// Exponent `m2` of `Phi_2`.
-        m2: f64 = 1.0; "-", AT_LEAST_ONE, Value,
-        /// Exponent `q2` of `Phi_2`.
-        q2: f64 = 0.8; "-", Q_EXPONENT.described("(0, 1/m2]"), Value,
-        /// Length scale `L`: position errors are divided by it before `Phi_1`.
-        length_scale_m: Option<f64> = None; "m", Range::POSITIVE, Computed("initial distance to the docking point"),
-        /// Time scale `tau`: `Phi_2` acts on `z = tau sigma`.
-        time_scale_s: Option<f64> = None; "s", Range::POSITIVE, Computed("`m1 q1 T1 / e`"),
-        /// Switching gain `gamma`: the bound on the matched disturbance.
-        gamma_mps2: f64 = 1e-8; "m/s^2", Range::NON_NEGATIVE, Value,
-        /// Boundary layer `eps_b` of the switching term, in `z` (0 = pure sign).
-        boundary_layer: f64 = 0.01; "-", Range::NON_NEGATIVE, Value,
-        /// Radius (scaled) of the ball in which `Phi` is linear (regularisation).
-        phi_radius: f64 = 1e-4; "-", Range::NON_NEGATIVE, Value,
-        /// Gravitational parameter of the controller's model.
-        mu_m3_s2: Option<f64> = None; "m^3/s^2", Range::POSITIVE, Computed("`orbit.mu_m3_s2`"),
-    }
-}
-
-/// Default time constant of the Lyapunov law when no gains are given, s.
-pub const LYAPUNOV_DEFAULT_TIME_CONSTANT_S: f64 = 2_000.0;
-
-settings! {
-    /// Lyapunov MEE controller with the right pseudo-inverse of A (MODEL.md section 7).
-    #[derive(Copy)]
-    pub struct LyapunovSpec {
-        /// One time constant for all six elements: `P^-1 = I / time_constant_s`. Give this or `gains_per_s`.
-        time_constant_s: Option<f64> = None; "s", Range::POSITIVE, Computed("2000.0 when `gains_per_s` is absent"),
-        /// Diagonal of `P^-1` for `(p, f, g, h, k, L)`.
-        gains_per_s: Option<[f64; 6]> = None; "1/s", Range::POSITIVE.described("each > 0"), Computed("from `time_constant_s`"),
-        /// Gravitational parameter of the controller's model.
-        mu_m3_s2: Option<f64> = None; "m^3/s^2", Range::POSITIVE, Computed("`orbit.mu_m3_s2`"),
-    }
-}
-
-settings! {
     /// The chaser's actuator authority, per axis of the chaser RTN frame.
     pub struct ActuatorSpec {
         /// Ideal actuator without limit, ideal actuator with the per-axis limit `force_max_n`, the limit derived from `[actuator.thrusters]` (a clipped command is reported as saturation), or allocated actuation: the `[allocation]` allocator turns the demand into potentials and the currents of every emitter of `[actuator.thrusters]`, and the chaser feels the allocated Coulomb force and thrust (a demand beyond its reach is reported as saturation).
@@ -360,46 +327,6 @@ settings! {
 }
 
 settings! {
-    /// The chaser's charge-control gun (MODEL.md section 6).
-    #[derive(Copy)]
-    pub struct GunSpec {
-        /// The chaser's charge-control gun (electrons raise the craft's charge, ions lower it).
-        kind: GunChoice = GunChoice::Electron; "-", choice("\"electron\", \"ion\" or \"none\""), Value,
-        /// Beam energy `E_g` (the beam's accelerating voltage): the gun cannot emit against a potential beyond it.
-        beam_energy_ev: f64 = crate::demo::DEMO_GUN_BEAM_ENERGY_EV; "eV", Range::POSITIVE, Value,
-        /// Maximum gun current `I_g,max`.
-        current_max_a: f64 = crate::demo::DEMO_GUN_CURRENT_MAX_A; "A", Range::POSITIVE, Value,
-    }
-}
-
-/// Default stage interval when neither `interval_s` nor `mission_duration_s` is given, s
-/// (2.5 h, MODEL.md section 12).
-pub const DEFAULT_STAGE_INTERVAL_S: f64 = 9_000.0;
-
-settings! {
-    /// Stage separations (eq 30, MODEL.md section 5).
-    #[derive(Copy)]
-    pub struct StagingSpec {
-        /// Number of stage separations `N`.
-        separations: u32 = 3; "-", choice(">= 0 (0 = unstaged)"), Value,
-        /// Mass of one stage `m_s`.
-        stage_mass_kg: f64 = 10.0; "kg", Range::POSITIVE.described("> 0; m_0 - N m_s > 0"), Value,
-        /// Interval between separations `t_s` (separation n at `n t_s`). Give this or `mission_duration_s`.
-        interval_s: Option<f64> = None; "s", Range::POSITIVE, Computed("9000.0, or from `mission_duration_s`"),
-        /// Mission duration: `t_s = duration / (N + 1)`.
-        mission_duration_s: Option<f64> = None; "s", Range::POSITIVE, Computed("none"),
-        /// Ejection speed of a stage relative to the chaser; the chaser gets `(m_s / m_after) v_sep`.
-        v_sep_mps: f64 = 1e-3; "m/s", Range::NON_NEGATIVE, Value,
-        /// Ejection direction rule.
-        direction: DirectionKind = DirectionKind::AwayFromTarget; "-", choice("\"away_from_target\" or \"fixed\""), Value,
-        /// Fixed ejection direction of the stage, chaser RTN (the chaser is pushed the other way).
-        direction_rtn: Option<[f64; 3]> = None; "-", Range::FINITE.described("unit norm (within 1e-9)"), Computed("required for `direction = \"fixed\"`"),
-        /// Propellant budget checked against the final mass (the run does not yet deplete propellant).
-        propellant_budget_kg: Option<f64> = None; "kg", Range::NON_NEGATIVE.described(">= 0; m_0 - N m_s - budget > 0"), Computed("none"),
-    }
-}
-
-settings! {
     /// Perturbations on each craft (RTN accelerations in the Gauss equations, MODEL.md section 2).
     #[derive(Copy)]
     pub struct PerturbationsSpec {}
@@ -424,80 +351,6 @@ settings! {
         srp: SrpSpec,
         /// Bounded test disturbance.
         disturbance: DisturbanceSpec,
-    }
-}
-
-settings! {
-    /// Earth oblateness (J2).
-    #[derive(Copy)]
-    pub struct J2Spec {
-        /// Switch J2 on.
-        enabled: bool = true; "-", choice("true or false"), Value,
-        /// Second zonal harmonic.
-        j2: f64 = J2_EARTH; "-", Range::FINITE.described("finite"), Value,
-        /// Equatorial radius of the central body.
-        r_eq_m: f64 = R_EARTH_M; "m", Range::POSITIVE, Value,
-        /// Gravitational parameter in the J2 term.
-        mu_m3_s2: Option<f64> = None; "m^3/s^2", Range::POSITIVE, Computed("`orbit.mu_m3_s2`"),
-    }
-}
-
-settings! {
-    /// Drag in an exponential atmosphere rotating with the Earth.
-    #[derive(Copy)]
-    pub struct DragSpec {
-        /// Switch drag on.
-        enabled: bool = false; "-", choice("true or false"), Value,
-        /// Drag coefficient `C_D`.
-        drag_coefficient: f64 = 2.2; "-", Range::POSITIVE, Value,
-        /// Cross-section facing the flow.
-        area_m2: Option<f64> = None; "m^2", Range::POSITIVE, Computed("`pi R^2` of the craft's sphere"),
-        /// Density model: Vallado's exponential table, or one layer from the `layer_*` keys.
-        atmosphere: AtmosphereKind = AtmosphereKind::Vallado; "-", choice("\"vallado\" or \"single_layer\""), Value,
-        /// Single layer: base altitude `h0`.
-        layer_base_altitude_m: Option<f64> = None; "m", Range::FINITE.described("finite"), Computed("required for `atmosphere = \"single_layer\"`"),
-        /// Single layer: density at the base `rho0`.
-        layer_density_kg_m3: Option<f64> = None; "kg/m^3", Range::POSITIVE, Computed("required for `atmosphere = \"single_layer\"`"),
-        /// Single layer: scale height `H`.
-        layer_scale_height_m: Option<f64> = None; "m", Range::POSITIVE, Computed("required for `atmosphere = \"single_layer\"`"),
-        /// Rotation rate of the atmosphere about ECI z.
-        earth_rate_rad_s: f64 = OMEGA_EARTH_RAD_S; "rad/s", Range::FINITE.described("finite"), Value,
-    }
-}
-
-settings! {
-    /// Cannonball solar radiation pressure, the Sun at infinity.
-    #[derive(Copy)]
-    pub struct SrpSpec {
-        /// Switch SRP on.
-        enabled: bool = false; "-", choice("true or false"), Value,
-        /// Reflectivity coefficient `C_R` (1 absorbing, 2 mirror).
-        reflectivity: f64 = 1.3; "-", Range::new("[1, 2]", |x| (1.0..=2.0).contains(&x)), Value,
-        /// Cross-section facing the Sun.
-        area_m2: Option<f64> = None; "m^2", Range::POSITIVE, Computed("`pi R^2` of the craft's sphere"),
-        /// Radiation pressure at the craft (default: at 1 AU).
-        pressure_n_m2: f64 = SRP_1AU_N_M2; "N/m^2", Range::POSITIVE, Value,
-        /// Unit vector toward the Sun, ECI.
-        sun_direction_eci: [f64; 3] = [1.0, 0.0, 0.0]; "-", Range::FINITE.described("unit norm (within 1e-6)"), Value,
-        /// Switch the cylindrical Earth shadow on.
-        cylindrical_shadow: bool = false; "-", choice("true or false"), Value,
-    }
-}
-
-settings! {
-    /// Seeded, smooth test disturbance in RTN with a guaranteed norm bound.
-    #[derive(Copy)]
-    pub struct DisturbanceSpec {
-        /// Switch the bounded test disturbance on.
-        enabled: bool = false; "-", choice("true or false"), Value,
-        /// Seed of the generator (same seed, same disturbance).
-        seed: u64 = 0; "-", choice("[0, 2^63)"), Value,
-        /// Bound on the disturbance's norm.
-        bound_mps2: f64 = 1e-8; "m/s^2", Range::POSITIVE, Value,
-        /// Lowest frequency.
-        f_min_hz: f64 = 1e-5; "Hz", Range::POSITIVE, Value,
-        /// Highest frequency.
-        f_max_hz: f64 = 1e-3; "Hz", Range::POSITIVE.described(">= f_min_hz, finite"), Value,
     }
 }
 
@@ -646,41 +499,6 @@ pub enum FinalPotentialsChoice {
     Equal,
 }
 
-/// The chaser's charge-control gun.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum GunChoice {
-    /// No gun: the thrusters alone balance the charge, and `|V_c| <= min V_th`.
-    None,
-    /// An electron gun (emitting raises the craft's charge).
-    #[default]
-    Electron,
-    /// An ion gun (emitting lowers the craft's charge).
-    Ion,
-}
-
-/// Which way stages are ejected.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum DirectionKind {
-    /// Thrown away from the target (the chaser is pushed toward it).
-    #[default]
-    AwayFromTarget,
-    /// Ejected along `direction_rtn` (chaser RTN).
-    Fixed,
-}
-
-/// Density model of the drag.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum AtmosphereKind {
-    /// Vallado's piecewise exponential table (0-1000 km, extrapolated above).
-    #[default]
-    Vallado,
-    /// One exponential layer (`layer_*` keys).
-    SingleLayer,
-}
-
 choice!(
     ApproachKind,
     ControllerKind,
@@ -689,9 +507,6 @@ choice!(
     ObjectiveChoice,
     CoulombChoice,
     FinalPotentialsChoice,
-    GunChoice,
-    DirectionKind,
-    AtmosphereKind,
 );
 
 // ---------------------------------------------------------------------------------------
