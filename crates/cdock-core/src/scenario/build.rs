@@ -19,7 +19,7 @@ use super::{ErrorKind, ScenarioError};
 use crate::allocation::{AllocationError, AllocatorConfig, Objective, ThrusterLayout};
 use crate::control::{
     ActuatorLimit, AnyController, Approach, ControlError, Controller, DockingGeometry, Lyapunov,
-    LyapunovParams, PhiError, PhiParams, Ptsmc, PtsmcParams, Reference, ReferenceError,
+    LyapunovParams, PhiError, PhiParams, Ptsmc, Reference, ReferenceError,
 };
 use crate::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
 use crate::integrate::{AbsTol, AdaptiveSettings, IntegrateError};
