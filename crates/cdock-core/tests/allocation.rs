@@ -1181,12 +1181,15 @@ fn bad_configuration_and_demands_are_typed_errors() {
     for (edit, name) in [
         (
             (|c| c.chaser_voltage_max_v = -1.0) as fn(&mut AllocatorConfig),
-            "V_c,max",
+            "chaser_voltage_max_v",
         ),
-        (|c| c.target_voltage_max_v = f64::NAN, "V_t,max"),
-        (|c| c.gun_weight = 0.0, "gun weight w_g"),
-        (|c| c.search.grid_points = 2, "search grid points"),
-        (|c| c.search.tolerance_v = 0.0, "search tolerance"),
+        (
+            |c| c.target_voltage_max_v = f64::NAN,
+            "target_voltage_max_v",
+        ),
+        (|c| c.gun_weight = 0.0, "gun_weight"),
+        (|c| c.search.grid_points = 2, "grid_points"),
+        (|c| c.search.tolerance_v = 0.0, "tolerance_v"),
     ] {
         match bad(edit) {
             Some(AllocationError::BadParameter { name: got, .. }) => assert_eq!(got, name),

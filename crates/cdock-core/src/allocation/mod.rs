@@ -283,21 +283,21 @@ impl AllocatorConfig {
     pub fn validate(&self) -> Result<(), AllocationError> {
         let non_negative = |x: f64| x >= 0.0;
         check_param(
-            "V_c,max",
+            "chaser_voltage_max_v",
             self.chaser_voltage_max_v,
             "V",
             ">= 0",
             non_negative,
         )?;
         check_param(
-            "V_t,max",
+            "target_voltage_max_v",
             self.target_voltage_max_v,
             "V",
             ">= 0",
             non_negative,
         )?;
         check_param(
-            "gun weight w_g",
+            "gun_weight",
             self.gun_weight,
             "(dimensionless)",
             "> 0",

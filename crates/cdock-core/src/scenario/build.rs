@@ -607,27 +607,17 @@ impl Scenario {
             environment_current_a: a.environment_current_a,
         };
         allocated.validate().map_err(|e| {
+            // Parameters are named by their key (the search's live in their sub-table).
             let path = match &e {
                 AllocationError::BadParameter { name, .. } => match *name {
-                    "V_c,max" => "allocation.chaser_voltage_max_v",
-                    "V_t,max" => "allocation.target_voltage_max_v",
-                    "gun weight w_g" => "allocation.gun_weight",
-                    "search tolerance" => "allocation.search.tolerance_v",
-                    "search grid points" => "allocation.search.grid_points",
-                    "final distance" => "allocation.final_distance_m",
-                    "safe potential difference" => "allocation.safe_potential_difference_v",
-                    "arcing limit" => "allocation.arcing_limit_v",
-                    "environment current I_env" => "allocation.environment_current_a",
-                    _ => "allocation",
+                    "grid_points" | "tolerance_v" => format!("allocation.search.{name}"),
+                    name => format!("allocation.{name}"),
                 },
-                AllocationError::NonFinite(n) => match n.name {
-                    "V_c,max" => "allocation.chaser_voltage_max_v",
-                    "V_t,max" => "allocation.target_voltage_max_v",
-                    _ => "allocation",
-                },
-                AllocationError::NotSixAxis { .. } => "allocation.allocator",
-                AllocationError::ThrusterCount { .. } => "actuator.thrusters.directions_body",
-                _ => "allocation",
+                AllocationError::NotSixAxis { .. } => "allocation.allocator".to_owned(),
+                AllocationError::ThrusterCount { .. } => {
+                    "actuator.thrusters.directions_body".to_owned()
+                }
+                _ => "allocation".to_owned(),
             };
             ScenarioError::out_of_range(path, e)
         })?;

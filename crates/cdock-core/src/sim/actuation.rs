@@ -84,28 +84,28 @@ impl Allocated {
     pub fn allocator(&self) -> Result<AnyAllocator, AllocationError> {
         let non_negative = |x: f64| x >= 0.0;
         check_param(
-            "final distance",
+            "final_distance_m",
             self.final_distance_m,
             "m",
             ">= 0",
             non_negative,
         )?;
         check_param(
-            "safe potential difference",
+            "safe_potential_difference_v",
             self.safe_potential_difference_v,
             "V",
             ">= 0",
             non_negative,
         )?;
         check_param(
-            "arcing limit",
+            "arcing_limit_v",
             self.arcing_limit_v,
             "V",
             ">= 0",
             non_negative,
         )?;
         check_param(
-            "environment current I_env",
+            "environment_current_a",
             self.environment_current_a,
             "A",
             "finite",
