@@ -64,6 +64,7 @@ extern crate alloc;
 
 pub mod allocation;
 pub mod charging;
+pub mod check;
 pub mod constants;
 pub mod control;
 pub mod coulomb;

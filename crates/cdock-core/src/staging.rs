@@ -12,7 +12,7 @@
 
 use nalgebra::{Unit, Vector3};
 
-use crate::error::{NonFinite, finite};
+use crate::check::{NonFinite, finite};
 use crate::math;
 
 /// Errors of the staging model. Each names the value with its unit and the allowed range.

@@ -25,7 +25,7 @@
 
 use nalgebra::{Unit, Vector3};
 
-use crate::error::{NonFinite, finite};
+use crate::check::{NonFinite, finite};
 use crate::math;
 
 /// Errors of the thruster, gun and charge-balance models. Each names the value with its

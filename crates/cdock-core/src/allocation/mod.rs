@@ -78,7 +78,7 @@ mod simplified;
 use nalgebra::Vector3;
 
 use crate::coulomb::{CoulombError, CoulombInteraction};
-use crate::error::{NonFinite, check_param, finite};
+use crate::check::{NonFinite, check_param, finite};
 use crate::thruster::{ChargeGun, Electrospray, ThrusterError};
 
 #[cfg(feature = "clarabel")]
@@ -151,6 +151,8 @@ pub enum AllocationError {
         reason: &'static str,
     },
 }
+
+crate::check::from_bad_parameter!(AllocationError);
 
 /// The chaser's electrospray thrusters: 1 to [`MAX_THRUSTERS`] of them in a fixed-capacity
 /// array (no heap). Directions in the chaser body frame (= chaser RTN).

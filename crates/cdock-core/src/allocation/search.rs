@@ -802,7 +802,7 @@ pub(crate) fn at_potential(
     solve: &mut Solve<'_>,
 ) -> Result<Allocation, AllocationError> {
     let limit = setup.vc_limit_v;
-    crate::error::check_param(
+    crate::check::check_param(
         "commanded V_c",
         vc,
         "V",

@@ -204,7 +204,7 @@ impl Allocator for SimplifiedAllocator {
         let setup = Setup::new(&self.config, demand)?;
         let beta = self.beta(demand)?;
         let limit = setup.vc_limit_v;
-        crate::error::check_param(
+        crate::check::check_param(
             "commanded V_c",
             vc,
             "V",

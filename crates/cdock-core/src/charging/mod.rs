@@ -43,7 +43,7 @@ pub use spectrum::{
 
 use nalgebra::Vector3;
 
-use crate::error::{BadParameter, check_param};
+use crate::check::{BadParameter, check_param};
 use crate::perturbation::SolarRadiationPressure;
 
 /// Errors of the charging models. Each names the parameter, its value, unit and allowed
@@ -144,6 +144,8 @@ pub enum ChargingError {
     #[error("dI/dphi = 0 A/V: the charging time constant C/|dI/dphi| is infinite")]
     ZeroSlope,
 }
+
+crate::check::from_bad_parameter!(ChargingError);
 
 /// Checks a parameter (finite and accepted by `ok`), naming it in the error.
 pub(crate) fn param(

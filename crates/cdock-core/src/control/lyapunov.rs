@@ -19,7 +19,7 @@ use super::reference::{Reference, ReferencePoint};
 use super::{
     ActuatorLimit, ControlError, ControlInput, ControlOutput, Controller, apply_limit, check_mass,
 };
-use crate::error::check_param;
+use crate::check::check_param;
 use crate::math::wrap_pi;
 use crate::orbit::frames::{RelativeState, chaser_from_lvlh, rtn_angular_velocity, rtn_axes};
 use crate::orbit::gauss::{gauss_matrix, kepler_drift, relative_mee};

@@ -12,7 +12,7 @@ pub mod reference;
 
 use nalgebra::{Vector3, Vector6};
 
-use crate::error::check_param;
+use crate::check::check_param;
 use crate::orbit::{Mee, OrbitError};
 pub use lyapunov::{Lyapunov, LyapunovParams};
 pub use phi::{PhiError, PhiParams};
@@ -51,6 +51,8 @@ pub enum ControlError {
         mass_kg: f64,
     },
 }
+
+crate::check::from_bad_parameter!(ControlError);
 
 /// What a controller measures at one control instant.
 #[derive(Debug, Clone, Copy, PartialEq)]

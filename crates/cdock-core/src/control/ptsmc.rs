@@ -32,7 +32,7 @@ use super::reference::Reference;
 use super::{
     ActuatorLimit, ControlError, ControlInput, ControlOutput, Controller, apply_limit, check_mass,
 };
-use crate::error::check_param;
+use crate::check::check_param;
 use crate::orbit::relative::{RelativeKinematics, relative_kinematics};
 use crate::orbit::{CartesianState, Mee};
 

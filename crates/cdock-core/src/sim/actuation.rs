@@ -10,7 +10,7 @@ use crate::allocation::{
     SimplifiedAllocator,
 };
 use crate::coulomb::CoulombInteraction;
-use crate::error::check_param;
+use crate::check::check_param;
 pub use crate::onboard::FinalPotentials;
 use crate::onboard::PotentialRules;
 use alloc::boxed::Box;
