@@ -22,8 +22,8 @@
 
 use nalgebra::Vector3;
 
-use crate::constants::K_COULOMB_N_M2_C2;
 use crate::check::{NonFinite, finite};
+use crate::constants::K_COULOMB_N_M2_C2;
 use crate::math;
 use crate::orbit::frames::{eci_to_rtn, rtn_axes};
 use crate::orbit::{CartesianState, OrbitError};

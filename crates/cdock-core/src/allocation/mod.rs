@@ -77,8 +77,8 @@ mod simplified;
 
 use nalgebra::Vector3;
 
-use crate::coulomb::{CoulombError, CoulombInteraction};
 use crate::check::{NonFinite, check_param, finite};
+use crate::coulomb::{CoulombError, CoulombInteraction};
 use crate::thruster::{ChargeGun, Electrospray, ThrusterError};
 
 #[cfg(feature = "clarabel")]

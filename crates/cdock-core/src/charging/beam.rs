@@ -13,7 +13,8 @@
 //!
 //! and all are zero otherwise (the beam is turned back).
 
-use super::{ChargingError, CraftCurrents, check_potential, param};
+use super::{ChargingError, CraftCurrents};
+use crate::check::check_param;
 use crate::math;
 
 /// Basilisk's beam turn-on energy `T_EB`, eV (hard-coded in `spacecraftChargingDynamics`,
@@ -66,9 +67,9 @@ impl ElectronBeam {
     /// [`ChargingError::BadParameter`] naming the parameter.
     pub fn try_new(energy_ev: f64, current_a: f64, alpha: f64) -> Result<Self, ChargingError> {
         Ok(Self {
-            energy_ev: param("beam energy E_EB", energy_ev, "eV", ">= 0", |x| x >= 0.0)?,
-            current_a: param("beam current I_EB", current_a, "A", ">= 0", |x| x >= 0.0)?,
-            alpha: param(
+            energy_ev: check_param("beam energy E_EB", energy_ev, "eV", ">= 0", |x| x >= 0.0)?,
+            current_a: check_param("beam current I_EB", current_a, "A", ">= 0", |x| x >= 0.0)?,
+            alpha: check_param(
                 "beam landing fraction alpha",
                 alpha,
                 "-",
@@ -85,7 +86,7 @@ impl ElectronBeam {
     /// [`ChargingError::BadParameter`] for a bad energy.
     pub fn with_turn_on_energy(self, turn_on_ev: f64) -> Result<Self, ChargingError> {
         Ok(Self {
-            turn_on_ev: param("beam turn-on energy T_EB", turn_on_ev, "eV", "> 0", |x| {
+            turn_on_ev: check_param("beam turn-on energy T_EB", turn_on_ev, "eV", "> 0", |x| {
                 x > 0.0
             })?,
             ..self
@@ -133,8 +134,20 @@ impl ElectronBeam {
         phi_servicer_v: f64,
         phi_target_v: f64,
     ) -> Result<BeamCurrents, ChargingError> {
-        let phi_s = check_potential("servicer potential phi_S", phi_servicer_v)?;
-        let phi_t = check_potential("target potential phi_T", phi_target_v)?;
+        let phi_s = check_param(
+            "servicer potential phi_S",
+            phi_servicer_v,
+            "V",
+            "finite",
+            |_| true,
+        )?;
+        let phi_t = check_param(
+            "target potential phi_T",
+            phi_target_v,
+            "V",
+            "finite",
+            |_| true,
+        )?;
         let e_eff = self.landing_energy_ev(phi_s, phi_t);
         if !(self.energy_ev > phi_s - phi_t) {
             return Ok(BeamCurrents::default());

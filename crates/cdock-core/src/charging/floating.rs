@@ -6,8 +6,9 @@
 //! `tau = C / |dI/dphi|`. With an electron beam between two craft the currents couple
 //! the two potentials: [`pair_floating_potentials`] solves the pair.
 
-use super::{ChargingError, CraftCurrents, ElectronBeam, check_potential, param};
+use super::{ChargingError, CraftCurrents, ElectronBeam};
 use crate::Error;
+use crate::check::check_param;
 use crate::integrate::{EventSettings, brent};
 
 /// Bracket and tolerance of the floating-potential root. Default: Basilisk's bracket
@@ -42,17 +43,17 @@ impl RootSettings {
     /// # Errors
     /// [`ChargingError::BadParameter`] naming the field.
     pub fn validate(&self) -> Result<(), ChargingError> {
-        param("bracket lower end lo_v", self.lo_v, "V", "finite", |_| true)?;
+        check_param("bracket lower end lo_v", self.lo_v, "V", "finite", |_| true)?;
         let lo = self.lo_v;
-        param(
+        check_param(
             "bracket upper end hi_v",
             self.hi_v,
             "V",
             "finite and > lo_v",
             |x| x > lo,
         )?;
-        param("root tolerance tol_v", self.tol_v, "V", "> 0", |x| x > 0.0)?;
-        param(
+        check_param("root tolerance tol_v", self.tol_v, "V", "> 0", |x| x > 0.0)?;
+        check_param(
             "root iteration limit",
             f64::from(self.max_iterations),
             "-",
@@ -67,7 +68,13 @@ fn current_at<F>(f: &mut F, phi_v: f64) -> Result<f64, ChargingError>
 where
     F: FnMut(f64) -> Result<f64, ChargingError>,
 {
-    param("total current", f(phi_v)?, "A", "finite", |_| true)
+    Ok(check_param(
+        "total current",
+        f(phi_v)?,
+        "A",
+        "finite",
+        |_| true,
+    )?)
 }
 
 /// The root of `current(phi)` (A, a function of the potential in V) inside
@@ -136,8 +143,8 @@ pub fn floating_potential_v<C: CraftCurrents + ?Sized>(
 /// [`ChargingError::BadParameter`] for a bad capacitance or a non-finite slope,
 /// [`ChargingError::ZeroSlope`] when the slope is zero.
 pub fn time_constant_s(capacitance_f: f64, slope_a_per_v: f64) -> Result<f64, ChargingError> {
-    let c = param("capacitance C", capacitance_f, "F", "> 0", |x| x > 0.0)?;
-    let s = param(
+    let c = check_param("capacitance C", capacitance_f, "F", "> 0", |x| x > 0.0)?;
+    let s = check_param(
         "current slope dI/dphi",
         slope_a_per_v,
         "A/V",
@@ -184,7 +191,13 @@ where
 {
     let own = servicer.evaluate(phi_servicer_v)?;
     let (mut total, mut slope) = (own.currents.total_a(), own.slopes.total_a());
-    check_potential("target potential phi_T", phi_target_v)?;
+    check_param(
+        "target potential phi_T",
+        phi_target_v,
+        "V",
+        "finite",
+        |_| true,
+    )?;
     if let Some(b) = beam {
         let c = b.currents(target, phi_servicer_v, phi_target_v)?;
         total += c.servicer_a;
@@ -206,7 +219,13 @@ pub fn target_current<T: CraftCurrents + ?Sized>(
 ) -> Result<(f64, f64), ChargingError> {
     let own = target.evaluate(phi_target_v)?;
     let (mut total, mut slope) = (own.currents.total_a(), own.slopes.total_a());
-    check_potential("servicer potential phi_S", phi_servicer_v)?;
+    check_param(
+        "servicer potential phi_S",
+        phi_servicer_v,
+        "V",
+        "finite",
+        |_| true,
+    )?;
     if let Some(b) = beam {
         let c = b.currents(target, phi_servicer_v, phi_target_v)?;
         total += c.target_total_a();

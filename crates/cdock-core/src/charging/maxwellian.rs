@@ -16,10 +16,8 @@
 //! above `phi = m_i v_rel^2 / (2 q)` is not modelled). Basilisk puts the sunlit area in
 //! place of `A_ram`; [`RamArea::Sunlit`] reproduces it.
 
-use super::{
-    ChargingError, CraftCurrents, Currents, Evaluation, Photoemission, Surface, check_potential,
-    param,
-};
+use super::{ChargingError, CraftCurrents, Currents, Evaluation, Photoemission, Surface};
+use crate::check::check_param;
 use crate::constants::{ELECTRON_MASS_KG, ELEMENTARY_CHARGE_C, PROTON_MASS_KG};
 use crate::math;
 
@@ -62,28 +60,28 @@ impl MaxwellianPlasma {
         let positive = |x: f64| x > 0.0;
         let non_negative = |x: f64| x >= 0.0;
         Ok(Self {
-            electron_density_m3: param(
+            electron_density_m3: check_param(
                 "electron density n_e",
                 electron_density_m3,
                 "m^-3",
                 ">= 0",
                 non_negative,
             )?,
-            electron_temperature_ev: param(
+            electron_temperature_ev: check_param(
                 "electron temperature T_e",
                 electron_temperature_ev,
                 "eV",
                 "> 0",
                 positive,
             )?,
-            ion_density_m3: param(
+            ion_density_m3: check_param(
                 "ion density n_i",
                 ion_density_m3,
                 "m^-3",
                 ">= 0",
                 non_negative,
             )?,
-            ion_temperature_ev: param(
+            ion_temperature_ev: check_param(
                 "ion temperature T_i",
                 ion_temperature_ev,
                 "eV",
@@ -101,7 +99,7 @@ impl MaxwellianPlasma {
     /// [`ChargingError::BadParameter`] for a bad mass.
     pub fn with_ion_mass(self, ion_mass_kg: f64) -> Result<Self, ChargingError> {
         Ok(Self {
-            ion_mass_kg: param("ion mass m_i", ion_mass_kg, "kg", "> 0", |x| x > 0.0)?,
+            ion_mass_kg: check_param("ion mass m_i", ion_mass_kg, "kg", "> 0", |x| x > 0.0)?,
             ..self
         })
     }
@@ -191,7 +189,7 @@ impl MaxwellianCraft {
             plasma,
             photoemission,
             surface,
-            ion_flow_speed_m_s: param(
+            ion_flow_speed_m_s: check_param(
                 "ion flow speed relative to the craft",
                 ion_flow_speed_m_s,
                 "m/s",
@@ -271,7 +269,7 @@ impl MaxwellianCraft {
 
 impl CraftCurrents for MaxwellianCraft {
     fn evaluate(&self, phi_v: f64) -> Result<Evaluation, ChargingError> {
-        let phi_v = check_potential("craft potential phi", phi_v)?;
+        let phi_v = check_param("craft potential phi", phi_v, "V", "finite", |_| true)?;
         let (e, de) = self.electron(phi_v);
         let (i, di) = self.ion(phi_v);
         let (ph, dph) = self

@@ -43,7 +43,7 @@ pub use spectrum::{
 
 use nalgebra::Vector3;
 
-use crate::check::{BadParameter, check_param};
+use crate::check::check_param;
 use crate::perturbation::SolarRadiationPressure;
 
 /// Errors of the charging models. Each names the parameter, its value, unit and allowed
@@ -147,22 +147,6 @@ pub enum ChargingError {
 
 crate::check::from_bad_parameter!(ChargingError);
 
-/// Checks a parameter (finite and accepted by `ok`), naming it in the error.
-pub(crate) fn param(
-    name: &'static str,
-    value: f64,
-    unit: &'static str,
-    range: &'static str,
-    ok: impl Fn(f64) -> bool,
-) -> Result<f64, ChargingError> {
-    check_param(name, value, unit, range, ok).map_err(|e: BadParameter| e.into())
-}
-
-/// Checks a craft potential (finite), V.
-pub(crate) fn check_potential(name: &'static str, phi_v: f64) -> Result<f64, ChargingError> {
-    param(name, phi_v, "V", "finite", |_| true)
-}
-
 /// The current components of one craft at one potential, A (positive: raises the
 /// potential). Components a model does not have are zero. Also used for their
 /// derivatives with respect to the craft's own potential, A/V.
@@ -236,7 +220,7 @@ pub trait CraftCurrents {
     /// # Errors
     /// [`ChargingError::BadParameter`] when `energy_ev` is not finite.
     fn beam_yields(&self, energy_ev: f64) -> Result<BeamYields, ChargingError> {
-        param("landing energy", energy_ev, "eV", "finite", |_| true)?;
+        check_param("landing energy", energy_ev, "eV", "finite", |_| true)?;
         Ok(BeamYields::default())
     }
 
@@ -283,14 +267,14 @@ impl Photoemission {
     /// [`ChargingError::BadParameter`] naming the parameter.
     pub fn try_new(current_density_a_m2: f64, temperature_ev: f64) -> Result<Self, ChargingError> {
         Ok(Self {
-            current_density_a_m2: param(
+            current_density_a_m2: check_param(
                 "photoelectron current density j_ph",
                 current_density_a_m2,
                 "A/m^2",
                 ">= 0",
                 |x| x >= 0.0,
             )?,
-            temperature_ev: param(
+            temperature_ev: check_param(
                 "photoelectron temperature T_ph",
                 temperature_ev,
                 "eV",
@@ -349,17 +333,17 @@ impl Surface {
         sunlit_area_m2: f64,
         ram_area_m2: f64,
     ) -> Result<Self, ChargingError> {
-        let area_m2 = param("surface area A", area_m2, "m^2", "> 0", |x| x > 0.0)?;
+        let area_m2 = check_param("surface area A", area_m2, "m^2", "> 0", |x| x > 0.0)?;
         Ok(Self {
             area_m2,
-            sunlit_area_m2: param(
+            sunlit_area_m2: check_param(
                 "sunlit area A_sun",
                 sunlit_area_m2,
                 "m^2",
                 "in [0, A] (the total surface area)",
                 |x| (0.0..=area_m2).contains(&x),
             )?,
-            ram_area_m2: param(
+            ram_area_m2: check_param(
                 "ram area A_ram",
                 ram_area_m2,
                 "m^2",
@@ -374,7 +358,7 @@ impl Surface {
     /// # Errors
     /// [`ChargingError::BadParameter`] for a bad radius.
     pub fn sphere(radius_m: f64) -> Result<Self, ChargingError> {
-        let r = param("sphere radius R", radius_m, "m", "> 0", |x| x > 0.0)?;
+        let r = check_param("sphere radius R", radius_m, "m", "> 0", |x| x > 0.0)?;
         let disc = core::f64::consts::PI * r * r;
         Self::try_new(4.0 * disc, disc, disc)
     }
@@ -385,7 +369,7 @@ impl Surface {
     /// # Errors
     /// [`ChargingError::BadParameter`] for a fraction outside `[0, 1]`.
     pub fn lit(self, sunlit_fraction: f64) -> Result<Self, ChargingError> {
-        let f = param("sunlit fraction", sunlit_fraction, "-", "in [0, 1]", |x| {
+        let f = check_param("sunlit fraction", sunlit_fraction, "-", "in [0, 1]", |x| {
             (0.0..=1.0).contains(&x)
         })?;
         Ok(Self {
@@ -427,7 +411,7 @@ pub fn sunlit_fraction(
     sun_direction_eci: &Vector3<f64>,
 ) -> Result<f64, ChargingError> {
     for x in r_eci_m.iter() {
-        param("position component (ECI)", *x, "m", "finite", |_| true)?;
+        check_param("position component (ECI)", *x, "m", "finite", |_| true)?;
     }
     let sun = crate::math::unit_direction(sun_direction_eci).map_err(|norm| {
         ChargingError::BadParameter {

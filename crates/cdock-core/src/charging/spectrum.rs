@@ -22,8 +22,8 @@
 
 use super::{
     BeamYields, ChargingError, CraftCurrents, Currents, Evaluation, Photoemission, Surface,
-    check_potential, param,
 };
+use crate::check::check_param;
 use crate::constants::ELEMENTARY_CHARGE_C;
 use crate::math;
 
@@ -247,35 +247,35 @@ impl SpectrumSettings {
     /// [`ChargingError::BadParameter`] naming the field.
     pub fn validate(&self) -> Result<(), ChargingError> {
         let settings = self;
-        param(
+        check_param(
             "secondary electron temperature T_SEE",
             settings.see_temperature_ev,
             "eV",
             "> 0",
             |x| x > 0.0,
         )?;
-        param(
+        check_param(
             "backscatter electron temperature T_BS",
             settings.backscatter_temperature_ev,
             "eV",
             "> 0",
             |x| x > 0.0,
         )?;
-        param(
+        check_param(
             "elementary charge q",
             settings.elementary_charge_c,
             "C",
             "within 1e-6 relative of 1.602176634e-19 (a rounding of e)",
             |x| ((x - ELEMENTARY_CHARGE_C) / ELEMENTARY_CHARGE_C).abs() <= 1e-6,
         )?;
-        param(
+        check_param(
             "minimum integration energy E_min",
             settings.min_energy_ev,
             "eV",
             "> 0",
             |x| x > 0.0,
         )?;
-        param(
+        check_param(
             "number of trapezoids",
             f64::from(settings.trapezoids),
             "-",
@@ -338,7 +338,7 @@ impl<'a> SpectrumCraft<'a> {
     ) -> Result<Self, ChargingError> {
         settings.validate()?;
         let top = spectrum.max_energy_ev();
-        param(
+        check_param(
             "minimum integration energy E_min",
             settings.min_energy_ev,
             "eV",
@@ -446,7 +446,7 @@ fn escaping(s: f64, ds: f64, phi_v: f64, t_ev: f64) -> (f64, f64) {
 
 impl CraftCurrents for SpectrumCraft<'_> {
     fn evaluate(&self, phi_v: f64) -> Result<Evaluation, ChargingError> {
-        let phi_v = check_potential("craft potential phi", phi_v)?;
+        let phi_v = check_param("craft potential phi", phi_v, "V", "finite", |_| true)?;
         let qa = self.settings.elementary_charge_c * self.surface.area_m2();
         let e = self.sums(phi_v, -1.0);
         let i = self.sums(phi_v, 1.0);
@@ -479,7 +479,7 @@ impl CraftCurrents for SpectrumCraft<'_> {
     }
 
     fn beam_yields(&self, energy_ev: f64) -> Result<BeamYields, ChargingError> {
-        let energy_ev = param("landing energy", energy_ev, "eV", "finite", |_| true)?;
+        let energy_ev = check_param("landing energy", energy_ev, "eV", "finite", |_| true)?;
         Ok(match &self.yields {
             Some(y) => {
                 let (see, d_see_per_ev) = y.see_electron(energy_ev);

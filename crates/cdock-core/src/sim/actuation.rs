@@ -9,8 +9,8 @@ use crate::allocation::{
     ActiveSetAllocator, Allocation, AllocationError, Allocator, AllocatorConfig, Demand,
     SimplifiedAllocator,
 };
-use crate::coulomb::CoulombInteraction;
 use crate::check::check_param;
+use crate::coulomb::CoulombInteraction;
 pub use crate::onboard::FinalPotentials;
 use crate::onboard::PotentialRules;
 use alloc::boxed::Box;
