@@ -595,6 +595,11 @@ fn invalid_parameters_give_typed_errors() {
     let s = state([7000e3, 0.0, 0.0], [0.0, 7500.0, 0.0]);
     assert!(matches!(
         set.acceleration_rtn(0.0, &s),
+        Err(E::NonFinite { .. })
+    ));
+    // The set returns its own error, which converts into the crate error with `?`.
+    assert!(matches!(
+        set.acceleration_rtn(0.0, &s).map_err(Error::from),
         Err(Error::Perturbation(E::NonFinite { .. }))
     ));
 

@@ -2,7 +2,8 @@
 
 use nalgebra::Vector3;
 
-use super::{OrbitError, check_finite};
+use super::OrbitError;
+use crate::check::finite;
 
 /// Position and velocity of a spacecraft in the Earth-centred inertial frame (ECI).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,7 +30,7 @@ impl CartesianState {
             ("vy (m/s)", v_mps.y),
             ("vz (m/s)", v_mps.z),
         ] {
-            check_finite(name, x)?;
+            finite(name, x)?;
         }
         let r = r_m.norm();
         if r > 0.0 {

@@ -2,7 +2,8 @@
 
 use core::f64::consts::PI;
 
-use super::{CartesianState, Mee, OrbitError, check_finite};
+use super::{CartesianState, Mee, OrbitError};
+use crate::check::finite;
 use crate::math;
 
 /// Classical elements of a closed, non-retrograde-equatorial orbit.
@@ -41,12 +42,12 @@ impl ClassicalElements {
         argp_rad: f64,
         nu_rad: f64,
     ) -> Result<Self, OrbitError> {
-        check_finite("a (m)", a_m)?;
-        check_finite("e", e)?;
-        check_finite("i (rad)", i_rad)?;
-        check_finite("RAAN (rad)", raan_rad)?;
-        check_finite("argp (rad)", argp_rad)?;
-        check_finite("nu (rad)", nu_rad)?;
+        finite("a (m)", a_m)?;
+        finite("e", e)?;
+        finite("i (rad)", i_rad)?;
+        finite("RAAN (rad)", raan_rad)?;
+        finite("argp (rad)", argp_rad)?;
+        finite("nu (rad)", nu_rad)?;
         if !(a_m > 0.0) {
             return Err(OrbitError::NonPositiveSemiMajorAxis { a_m });
         }

@@ -7,7 +7,8 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::{CartesianState, OrbitError, check_finite, check_mu};
+use super::{CartesianState, OrbitError, check_mu};
+use crate::check::finite;
 use crate::math;
 
 /// A set of modified equinoctial elements that describes a closed orbit: all finite,
@@ -61,12 +62,12 @@ impl Mee {
         k: f64,
         l_rad: f64,
     ) -> Result<Self, OrbitError> {
-        check_finite("p (m)", p_m)?;
-        check_finite("f", f)?;
-        check_finite("g", g)?;
-        check_finite("h", h)?;
-        check_finite("k", k)?;
-        check_finite("L (rad)", l_rad)?;
+        finite("p (m)", p_m)?;
+        finite("f", f)?;
+        finite("g", g)?;
+        finite("h", h)?;
+        finite("k", k)?;
+        finite("L (rad)", l_rad)?;
         if !(p_m > 0.0) {
             return Err(OrbitError::NonPositiveSemiLatusRectum { p_m });
         }
@@ -139,7 +140,7 @@ impl Mee {
     /// # Errors
     /// [`OrbitError::NonFinite`] if `l_rad` is not finite.
     pub fn with_true_longitude(&self, l_rad: f64) -> Result<Self, OrbitError> {
-        check_finite("L (rad)", l_rad)?;
+        finite("L (rad)", l_rad)?;
         Ok(Self { l_rad, ..*self })
     }
 

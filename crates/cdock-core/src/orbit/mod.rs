@@ -13,18 +13,15 @@ pub use classical::ClassicalElements;
 pub use frames::RelativeState;
 pub use mee::{Mee, MeeAux};
 
+use crate::check::{NonFinite, finite};
+
 /// Errors of orbital states and frames. Each names the value and the allowed range.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum OrbitError {
     /// A number that must be finite was NaN or infinite.
-    #[error("{name} must be finite, got {value}")]
-    NonFinite {
-        /// Quantity with its unit.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-    },
+    #[error(transparent)]
+    NonFinite(#[from] NonFinite),
     /// The gravitational parameter must be positive.
     #[error("gravitational parameter mu = {mu_m3_s2} m^3/s^2 must be > 0")]
     NonPositiveMu {
@@ -69,18 +66,9 @@ pub enum OrbitError {
     },
 }
 
-/// Returns `Err(NonFinite)` if `value` is not finite.
-pub(crate) fn check_finite(name: &'static str, value: f64) -> Result<f64, OrbitError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(OrbitError::NonFinite { name, value })
-    }
-}
-
 /// Validates a gravitational parameter, m^3/s^2.
 pub(crate) fn check_mu(mu_m3_s2: f64) -> Result<f64, OrbitError> {
-    check_finite("mu (m^3/s^2)", mu_m3_s2)?;
+    finite("mu (m^3/s^2)", mu_m3_s2)?;
     if mu_m3_s2 > 0.0 {
         Ok(mu_m3_s2)
     } else {

@@ -4,7 +4,8 @@ use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::{Perturbation, PerturbationError, check_finite, check_positive, spacecraft_rtn_to_eci};
+use super::{Perturbation, PerturbationError, check_positive, spacecraft_rtn_to_eci};
+use crate::check::finite;
 use crate::math;
 use crate::orbit::CartesianState;
 
@@ -120,7 +121,7 @@ impl BoundedDisturbance {
     /// # Errors
     /// [`PerturbationError::NonFinite`] for a NaN/infinite time.
     pub fn acceleration_rtn_at(&self, t_s: f64) -> Result<Vector3<f64>, PerturbationError> {
-        check_finite("time (s)", t_s)?;
+        finite("time (s)", t_s)?;
         let mut a = Vector3::zeros();
         for (((ai, amps), omegas), phases) in a
             .iter_mut()

@@ -3,9 +3,9 @@
 use nalgebra::Vector3;
 
 use super::{
-    Perturbation, PerturbationError, check_acceleration, check_area, check_finite, check_mass,
-    check_positive,
+    Perturbation, PerturbationError, check_acceleration, check_area, check_mass, check_positive,
 };
+use crate::check::finite;
 use crate::constants::{OMEGA_EARTH_RAD_S, R_EARTH_M};
 use crate::math;
 use crate::orbit::CartesianState;
@@ -86,7 +86,7 @@ impl Atmosphere {
     /// [`PerturbationError::NonPositive`] or [`PerturbationError::NonFinite`].
     pub fn validate(&self) -> Result<(), PerturbationError> {
         if let Self::SingleLayer(l) = self {
-            check_finite("base altitude h0 (m)", l.base_altitude_m)?;
+            finite("base altitude h0 (m)", l.base_altitude_m)?;
             check_positive("base density rho0 (kg/m^3)", l.density_kg_m3)?;
             check_positive("scale height H (m)", l.scale_height_m)?;
         }
@@ -99,7 +99,7 @@ impl Atmosphere {
     /// [`PerturbationError::BelowSurface`] for a negative altitude,
     /// [`PerturbationError::NonFinite`] for a NaN/infinite one.
     pub fn density_kg_m3(&self, altitude_m: f64) -> Result<f64, PerturbationError> {
-        check_finite("altitude (m)", altitude_m)?;
+        finite("altitude (m)", altitude_m)?;
         if altitude_m < 0.0 {
             return Err(PerturbationError::BelowSurface { altitude_m });
         }
@@ -165,7 +165,7 @@ impl ExponentialDrag {
         }
         check_area(self.area_m2)?;
         check_mass(self.mass_kg)?;
-        check_finite("Earth rotation rate (rad/s)", self.earth_rate_rad_s)?;
+        finite("Earth rotation rate (rad/s)", self.earth_rate_rad_s)?;
         self.atmosphere.validate()
     }
 

@@ -2,7 +2,8 @@
 
 use nalgebra::Vector3;
 
-use super::{Perturbation, PerturbationError, check_acceleration, check_finite, check_positive};
+use super::{Perturbation, PerturbationError, check_acceleration, check_positive};
+use crate::check::finite;
 use crate::constants::{J2_EARTH, MU_EARTH_M3_S2, R_EARTH_M};
 use crate::orbit::{CartesianState, OrbitError, check_mu};
 
@@ -44,7 +45,7 @@ impl J2Gravity {
     /// [`PerturbationError::NonFinite`] for the others.
     pub fn validate(&self) -> Result<(), PerturbationError> {
         check_mu(self.mu_m3_s2)?;
-        check_finite("J2 (dimensionless)", self.j2)?;
+        finite("J2 (dimensionless)", self.j2)?;
         check_positive("equatorial radius (m)", self.r_eq_m)?;
         Ok(())
     }

@@ -30,7 +30,7 @@ pub use srp::SolarRadiationPressure;
 
 use nalgebra::Vector3;
 
-use crate::Error;
+use crate::check::{NonFinite, finite};
 use crate::orbit::frames::{eci_to_rtn, rtn_axes, rtn_to_eci};
 use crate::orbit::{CartesianState, OrbitError};
 
@@ -40,13 +40,8 @@ use crate::orbit::{CartesianState, OrbitError};
 #[non_exhaustive]
 pub enum PerturbationError {
     /// A number that must be finite was NaN or infinite.
-    #[error("{name} must be finite, got {value}")]
-    NonFinite {
-        /// Quantity with its unit.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-    },
+    #[error(transparent)]
+    NonFinite(#[from] NonFinite),
     /// A model constant that must be positive was not.
     #[error("{name} = {value} must be > 0")]
     NonPositive {
@@ -106,18 +101,9 @@ pub enum PerturbationError {
     Orbit(#[from] OrbitError),
 }
 
-/// Returns `value` if it is finite.
-fn check_finite(name: &'static str, value: f64) -> Result<f64, PerturbationError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(PerturbationError::NonFinite { name, value })
-    }
-}
-
 /// Returns `value` if it is finite and > 0.
 fn check_positive(name: &'static str, value: f64) -> Result<f64, PerturbationError> {
-    check_finite(name, value)?;
+    finite(name, value)?;
     if value > 0.0 {
         Ok(value)
     } else {
@@ -146,7 +132,7 @@ fn check_mass(mass_kg: f64) -> Result<f64, PerturbationError> {
 /// Returns the acceleration if all its components are finite.
 fn check_acceleration(a_m_s2: Vector3<f64>) -> Result<Vector3<f64>, PerturbationError> {
     for x in a_m_s2.iter() {
-        check_finite("acceleration (m/s^2)", *x)?;
+        finite("acceleration (m/s^2)", *x)?;
     }
     Ok(a_m_s2)
 }
@@ -248,7 +234,7 @@ impl PerturbationSet {
     }
 
     /// Sum of the ECI-native models (J2, drag, SRP), m/s^2, ECI.
-    fn sum_eci(&self, t_s: f64, state: &CartesianState) -> Result<Vector3<f64>, Error> {
+    fn sum_eci(&self, t_s: f64, state: &CartesianState) -> Result<Vector3<f64>, PerturbationError> {
         let mut a = Vector3::zeros();
         if let Some(j2) = &self.j2 {
             a += j2.acceleration_eci(t_s, state)?;
@@ -265,12 +251,12 @@ impl PerturbationSet {
     /// Total perturbing acceleration at `t_s` (s), m/s^2, ECI.
     ///
     /// # Errors
-    /// Any selected model's error (as [`Error::Perturbation`]).
+    /// Any selected model's [`PerturbationError`].
     pub fn acceleration_eci(
         &self,
         t_s: f64,
         state: &CartesianState,
-    ) -> Result<Vector3<f64>, Error> {
+    ) -> Result<Vector3<f64>, PerturbationError> {
         let mut a = self.sum_eci(t_s, state)?;
         if let Some(d) = &self.disturbance {
             a += d.acceleration_eci(t_s, state)?;
@@ -282,12 +268,13 @@ impl PerturbationSet {
     /// what the Gauss equations take. The RTN axes are computed once.
     ///
     /// # Errors
-    /// Any selected model's error, or the frame error of a state without an RTN frame.
+    /// Any selected model's error, or the frame error of a state without an RTN frame (as
+    /// [`PerturbationError::Orbit`]).
     pub fn acceleration_rtn(
         &self,
         t_s: f64,
         state: &CartesianState,
-    ) -> Result<Vector3<f64>, Error> {
+    ) -> Result<Vector3<f64>, PerturbationError> {
         let axes = rtn_axes(state)?;
         let mut a = eci_to_rtn(&axes, &self.sum_eci(t_s, state)?);
         if let Some(d) = &self.disturbance {

@@ -3,9 +3,9 @@
 use nalgebra::Vector3;
 
 use super::{
-    Perturbation, PerturbationError, check_acceleration, check_area, check_finite, check_mass,
-    check_positive,
+    Perturbation, PerturbationError, check_acceleration, check_area, check_mass, check_positive,
 };
+use crate::check::finite;
 use crate::constants::{R_EARTH_M, SRP_1AU_N_M2};
 use crate::orbit::CartesianState;
 
@@ -71,7 +71,7 @@ impl SolarRadiationPressure {
         check_mass(self.mass_kg)?;
         check_positive("radiation pressure (N/m^2)", self.pressure_n_m2)?;
         for x in self.sun_direction_eci.iter() {
-            check_finite("Sun direction component (ECI, dimensionless)", *x)?;
+            finite("Sun direction component (ECI, dimensionless)", *x)?;
         }
         let norm = self.sun_direction_eci.norm();
         if (norm - 1.0).abs() > 1e-6 {

@@ -19,6 +19,7 @@ use super::{ErrorKind, ScenarioError};
 use crate::allocation::{
     AllocationError, AllocatorConfig, Objective, SearchSettings, ThrusterLayout,
 };
+use crate::check::NonFinite;
 use crate::control::{
     ActuatorLimit, AnyController, Approach, ControlError, Controller, DockingGeometry, Lyapunov,
     LyapunovParams, PhiError, PhiParams, Ptsmc, PtsmcParams, Reference, ReferenceError,
@@ -86,7 +87,7 @@ fn finite3(path: &str, name: &'static str, v: &[f64; 3]) -> Result<Vector3<f64>,
         if !x.is_finite() {
             return Err(ScenarioError::out_of_range(
                 path,
-                OrbitError::NonFinite { name, value: *x },
+                OrbitError::NonFinite(NonFinite { name, value: *x }),
             ));
         }
     }
@@ -297,7 +298,7 @@ impl Scenario {
                     OrbitError::NonPositiveSemiMajorAxis { .. } => "a_m",
                     OrbitError::NotClosed { .. } => "e",
                     OrbitError::InclinationOutOfRange { .. } => "inclination_deg",
-                    OrbitError::NonFinite { name, .. } => match *name {
+                    OrbitError::NonFinite(NonFinite { name, .. }) => match *name {
                         "a (m)" => "a_m",
                         "e" => "e",
                         "i (rad)" => "inclination_deg",
@@ -328,7 +329,7 @@ impl Scenario {
                             "g"
                         }
                     }
-                    OrbitError::NonFinite { name, .. } => match *name {
+                    OrbitError::NonFinite(NonFinite { name, .. }) => match *name {
                         "p (m)" => "p_m",
                         "f" => "f",
                         "g" => "g",
@@ -806,7 +807,9 @@ fn craft_perturbations(
         j2.validate().map_err(|e| {
             let key = match &e {
                 PerturbationError::Orbit(_) => "j2.mu_m3_s2",
-                PerturbationError::NonFinite { name, .. } if name.starts_with("J2") => "j2.j2",
+                PerturbationError::NonFinite(NonFinite { name, .. }) if name.starts_with("J2") => {
+                    "j2.j2"
+                }
                 _ => "j2.r_eq_m",
             };
             at(key, e)
@@ -846,7 +849,7 @@ fn craft_perturbations(
                 PerturbationError::NonPositiveDragCoefficient { .. } => "drag.drag_coefficient",
                 PerturbationError::NonPositiveArea { .. } => "drag.area_m2",
                 PerturbationError::NonPositiveMass { .. } => mass_key,
-                PerturbationError::NonFinite { name, .. }
+                PerturbationError::NonFinite(NonFinite { name, .. })
                 | PerturbationError::NonPositive { name, .. } => match *name {
                     "base altitude h0 (m)" => "drag.layer_base_altitude_m",
                     "base density rho0 (kg/m^3)" => "drag.layer_density_kg_m3",
@@ -875,7 +878,9 @@ fn craft_perturbations(
                 PerturbationError::NonPositiveArea { .. } => "srp.area_m2",
                 PerturbationError::NonPositiveMass { .. } => mass_key,
                 PerturbationError::NonPositive { .. } => "srp.pressure_n_m2",
-                PerturbationError::NonFinite { name, .. } if name.starts_with("radiation") => {
+                PerturbationError::NonFinite(NonFinite { name, .. })
+                    if name.starts_with("radiation") =>
+                {
                     "srp.pressure_n_m2"
                 }
                 _ => "srp.sun_direction_eci",
