@@ -341,7 +341,9 @@ fn lemma_2_settling_time_over_1000_random_initial_conditions() {
                     let dense = stepper.step(&mut f, 2.0 * t_c).unwrap();
                     if let Some(e) = find_event(
                         &dense,
-                        &mut |_, x: &SVector<f64, N>| Ok(x.norm().ln() - eps.ln()),
+                        &mut |_, x: &SVector<f64, N>| {
+                            Ok::<_, cdock_core::Error>(x.norm().ln() - eps.ln())
+                        },
                         &events,
                     )
                     .unwrap()

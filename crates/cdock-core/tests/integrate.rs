@@ -814,7 +814,7 @@ fn event_search_reports_none_and_rejects_bad_settings() {
     let dense = stepper.step(&mut oscillator, 1.0).unwrap();
     assert_eq!(dense.t_end_s(), 0.1);
     // x = cos(2t) stays near 1 on [0, 0.1]: no zero of x; a zero of x - 0.99 exists.
-    let mut x = |_t: f64, y: &Vector2<f64>| Ok(y.x);
+    let mut x = |_t: f64, y: &Vector2<f64>| Ok::<f64, Error>(y.x);
     assert_eq!(
         find_event(&dense, &mut x, &EventSettings::default()),
         Ok(None)
@@ -884,4 +884,94 @@ fn rhs_can_be_a_plain_function_pointer() {
     )
     .unwrap();
     assert!((y.x - (-1.0f64).exp()).abs() < 1e-8);
+}
+
+/// A caller's own error type: the integrators are generic over it.
+#[derive(Debug, Clone, PartialEq)]
+enum CallerError {
+    Integrate(IntegrateError),
+    Rejected { t_s: f64 },
+}
+
+impl From<IntegrateError> for CallerError {
+    fn from(e: IntegrateError) -> Self {
+        Self::Integrate(e)
+    }
+}
+
+#[test]
+fn integrators_take_the_callers_error_type() {
+    let y0 = Vector2::new(1.0, 0.0);
+    // The same right-hand side with three error types gives the same bits.
+    let mut with_crate_error = oscillator;
+    let mut with_caller_error = |_t: f64, y: &Vector2<f64>| -> Result<Vector2<f64>, CallerError> {
+        Ok(Vector2::new(y.y, -W * W * y.x))
+    };
+    let mut with_integrate_error =
+        |_t: f64, y: &Vector2<f64>| -> Result<Vector2<f64>, IntegrateError> {
+            Ok(Vector2::new(y.y, -W * W * y.x))
+        };
+    let settings = AdaptiveSettings::<2>::default();
+    let (a, stats_a) = integrate_adaptive(&mut with_crate_error, 0.0, &y0, 3.0, &settings).unwrap();
+    let (b, stats_b) =
+        integrate_adaptive(&mut with_caller_error, 0.0, &y0, 3.0, &settings).unwrap();
+    let (c, stats_c) =
+        integrate_adaptive(&mut with_integrate_error, 0.0, &y0, 3.0, &settings).unwrap();
+    assert_eq!((a, stats_a), (b, stats_b));
+    assert_eq!((a, stats_a), (c, stats_c));
+    // And an independent check that this is the oscillator's solution.
+    assert!((a - oscillator_exact(0.0, &y0, 3.0)).norm() < 1e-5);
+    let rk_a = rk4_integrate(&mut with_crate_error, 0.0, &y0, 3.0, 300).unwrap();
+    let rk_b = rk4_integrate(&mut with_caller_error, 0.0, &y0, 3.0, 300).unwrap();
+    assert_eq!(rk_a, rk_b);
+
+    // The integrators' own errors arrive converted into the caller's type ...
+    assert_eq!(
+        rk4_integrate(&mut with_caller_error, 0.0, &y0, f64::NAN, 4)
+            .map_err(|e| matches!(e, CallerError::Integrate(IntegrateError::NonFiniteTime(_)))),
+        Err(true)
+    );
+    assert_eq!(
+        rk4_integrate(&mut with_caller_error, 0.0, &y0, 1.0, 0),
+        Err(CallerError::Integrate(IntegrateError::ZeroSteps))
+    );
+    // ... and the right-hand side's own error passes through unchanged.
+    let mut failing = |t: f64, _y: &Vector2<f64>| -> Result<Vector2<f64>, CallerError> {
+        Err(CallerError::Rejected { t_s: t })
+    };
+    assert_eq!(
+        rk4_step(&mut failing, 0.25, &y0, 0.1),
+        Err(CallerError::Rejected { t_s: 0.25 })
+    );
+    assert_eq!(
+        Dopri5::new(&mut failing, 0.5, &y0, settings).map(|s| s.t_s()),
+        Err(CallerError::Rejected { t_s: 0.5 })
+    );
+
+    // Event location: the same event with either error type, and its errors converted.
+    // One step of 1 s (loose tolerances accept it at h_initial) holds the zero of
+    // x = cos(2t) at t = pi/4.
+    let one_step = AdaptiveSettings {
+        rtol: 0.5,
+        atol: AbsTol::Scalar(10.0),
+        h_initial_s: 1.0,
+        ..AdaptiveSettings::default()
+    };
+    let mut stepper = Dopri5::new(&mut with_caller_error, 0.0, &y0, one_step).unwrap();
+    let dense = stepper.step(&mut with_caller_error, 3.0).unwrap();
+    assert_eq!(dense.t_end_s(), 1.0);
+    let mut x_caller = |_t: f64, y: &Vector2<f64>| -> Result<f64, CallerError> { Ok(y.x) };
+    let mut x_crate = |_t: f64, y: &Vector2<f64>| -> Result<f64, Error> { Ok(y.x) };
+    let events = EventSettings::default();
+    let e_caller = find_event(&dense, &mut x_caller, &events).unwrap();
+    let e_crate = find_event(&dense, &mut x_crate, &events).unwrap();
+    assert_eq!(e_caller, e_crate);
+    assert!(e_caller.is_some_and(|e| (e.t_s - PI / 4.0).abs() < 0.05));
+    let mut nan_event = |_t: f64, _y: &Vector2<f64>| -> Result<f64, CallerError> { Ok(f64::NAN) };
+    assert!(matches!(
+        find_event(&dense, &mut nan_event, &events),
+        Err(CallerError::Integrate(
+            IntegrateError::NonFiniteEventFunction { .. }
+        ))
+    ));
 }

@@ -7,9 +7,9 @@
 //! the two potentials: [`pair_floating_potentials`] solves the pair.
 
 use super::{ChargingError, CraftCurrents, ElectronBeam};
-use crate::Error;
+
 use crate::check::check_param;
-use crate::integrate::{EventSettings, brent};
+use crate::integrate::{EventSettings, IntegrateError, brent};
 
 /// Bracket and tolerance of the floating-potential root. Default: Basilisk's bracket
 /// `[-4e5, 4e5]` V, tolerance 1e-9 V, 200 iterations.
@@ -64,6 +64,19 @@ impl RootSettings {
     }
 }
 
+/// The error of the root finder's function: the current's own error, or Brent's (whose
+/// only error on a valid bracket is [`IntegrateError::EventNotConverged`]).
+enum RootError {
+    Charging(ChargingError),
+    Brent,
+}
+
+impl From<IntegrateError> for RootError {
+    fn from(_: IntegrateError) -> Self {
+        Self::Brent
+    }
+}
+
 fn current_at<F>(f: &mut F, phi_v: f64) -> Result<f64, ChargingError>
 where
     F: FnMut(f64) -> Result<f64, ChargingError>,
@@ -108,13 +121,13 @@ where
         max_iterations: settings.max_iterations,
         ..EventSettings::default()
     };
-    let mut g = |phi_v: f64| current_at(&mut current, phi_v).map_err(Error::from);
+    let mut g = |phi_v: f64| current_at(&mut current, phi_v).map_err(RootError::Charging);
     match brent(&mut g, lo, f_lo, hi, f_hi, &brent_settings) {
         Ok((phi_v, _)) => Ok(phi_v),
         // The current's own error, passed through.
-        Err(Error::Charging(e)) => Err(e),
+        Err(RootError::Charging(e)) => Err(e),
         // Brent's only other error: IntegrateError::EventNotConverged.
-        Err(_) => Err(ChargingError::RootNotConverged {
+        Err(RootError::Brent) => Err(ChargingError::RootNotConverged {
             lo_v: lo,
             hi_v: hi,
             tol_v: settings.tol_v,

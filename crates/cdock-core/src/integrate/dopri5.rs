@@ -5,8 +5,9 @@
 
 use nalgebra::SVector;
 
-use super::{IntegrateError, check_state, check_time, eval_rhs};
-use crate::{Error, math};
+use super::{IntegrateError, check_state, eval_rhs};
+use crate::check::finite;
+use crate::math;
 
 // Nodes c_i, coupling coefficients a_ij, and the 5th-order weights (row 7 of a: FSAL).
 const C2: f64 = 1.0 / 5.0;
@@ -303,14 +304,15 @@ impl<const N: usize> Dopri5<N> {
     /// # Errors
     /// The settings' [`AdaptiveSettings::validate`] error, [`IntegrateError::NonFiniteTime`],
     /// [`IntegrateError::NonFiniteState`], or the right-hand side's error.
-    pub fn new<F>(
+    pub fn new<F, E>(
         f: &mut F,
         t0_s: f64,
         y0: &SVector<f64, N>,
         settings: AdaptiveSettings<N>,
-    ) -> Result<Self, Error>
+    ) -> Result<Self, E>
     where
-        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+        E: From<IntegrateError>,
     {
         settings.validate()?;
         let mut stepper = Self {
@@ -335,11 +337,12 @@ impl<const N: usize> Dopri5<N> {
     /// # Errors
     /// [`IntegrateError::NonFiniteTime`], [`IntegrateError::NonFiniteState`], or the
     /// right-hand side's error.
-    pub fn reset<F>(&mut self, f: &mut F, t_s: f64, y: &SVector<f64, N>) -> Result<(), Error>
+    pub fn reset<F, E>(&mut self, f: &mut F, t_s: f64, y: &SVector<f64, N>) -> Result<(), E>
     where
-        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+        E: From<IntegrateError>,
     {
-        check_time("t (s)", t_s)?;
+        finite("t (s)", t_s).map_err(IntegrateError::from)?;
         check_state(t_s, y)?;
         let k1 = eval_rhs(f, t_s, y)?;
         self.stats.rhs_evaluations += 1;
@@ -395,9 +398,10 @@ impl<const N: usize> Dopri5<N> {
     /// [`IntegrateError::NonFiniteState`], [`IntegrateError::NonFiniteDerivative`], or the
     /// right-hand side's error. After an error the stepper stays at its last accepted
     /// point.
-    pub fn step<F>(&mut self, f: &mut F, t_end_s: f64) -> Result<DenseOutput<N>, Error>
+    pub fn step<F, E>(&mut self, f: &mut F, t_end_s: f64) -> Result<DenseOutput<N>, E>
     where
-        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+        E: From<IntegrateError>,
     {
         let mut budget = self.settings.max_steps;
         self.step_with_budget(f, t_end_s, &mut budget)
@@ -408,11 +412,12 @@ impl<const N: usize> Dopri5<N> {
     ///
     /// # Errors
     /// As [`Dopri5::step`], with the budget counted over the whole call.
-    pub fn advance_to<F>(&mut self, f: &mut F, t_end_s: f64) -> Result<(), Error>
+    pub fn advance_to<F, E>(&mut self, f: &mut F, t_end_s: f64) -> Result<(), E>
     where
-        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+        E: From<IntegrateError>,
     {
-        check_time("t_end (s)", t_end_s)?;
+        finite("t_end (s)", t_end_s).map_err(IntegrateError::from)?;
         let mut budget = self.settings.max_steps;
         while self.t_s != t_end_s {
             self.step_with_budget(f, t_end_s, &mut budget)?;
@@ -420,16 +425,17 @@ impl<const N: usize> Dopri5<N> {
         Ok(())
     }
 
-    fn step_with_budget<F>(
+    fn step_with_budget<F, E>(
         &mut self,
         f: &mut F,
         t_end_s: f64,
         budget: &mut u64,
-    ) -> Result<DenseOutput<N>, Error>
+    ) -> Result<DenseOutput<N>, E>
     where
-        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+        E: From<IntegrateError>,
     {
-        check_time("t_end (s)", t_end_s)?;
+        finite("t_end (s)", t_end_s).map_err(IntegrateError::from)?;
         let span = t_end_s - self.t_s;
         if span == 0.0 {
             return Err(IntegrateError::EmptyInterval { t_s: self.t_s }.into());
@@ -500,9 +506,10 @@ impl<const N: usize> Dopri5<N> {
 
     /// The six new stages of one step of signed size `h` ending at `t_new`, and the error
     /// norm.
-    fn attempt<F>(&mut self, f: &mut F, h: f64, t_new: f64) -> Result<Trial<N>, Error>
+    fn attempt<F, E>(&mut self, f: &mut F, h: f64, t_new: f64) -> Result<Trial<N>, E>
     where
-        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+        E: From<IntegrateError>,
     {
         let (t, y, k1) = (self.t_s, self.y, self.k1);
         self.stats.rhs_evaluations += 6;
@@ -574,9 +581,10 @@ impl<const N: usize> Dopri5<N> {
 
     /// Hairer's initial step heuristic (`HINIT`), limited to the interval length, `h_max`
     /// and at least `h_min`. Returns a magnitude, s.
-    fn initial_step<F>(&mut self, f: &mut F, dir: f64, span_s: f64) -> Result<f64, Error>
+    fn initial_step<F, E>(&mut self, f: &mut F, dir: f64, span_s: f64) -> Result<f64, E>
     where
-        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+        E: From<IntegrateError>,
     {
         let s = self.settings;
         let h_cap = s.h_max_s.min(span_s);
@@ -620,17 +628,18 @@ fn dim_f64<const N: usize>() -> f64 {
 /// # Errors
 /// As [`Dopri5::new`] and [`Dopri5::advance_to`]; [`IntegrateError::NonFiniteTime`] for a
 /// NaN/infinite `t0_s` or `t1_s`.
-pub fn integrate_adaptive<F, const N: usize>(
+pub fn integrate_adaptive<F, E, const N: usize>(
     f: &mut F,
     t0_s: f64,
     y0: &SVector<f64, N>,
     t1_s: f64,
     settings: &AdaptiveSettings<N>,
-) -> Result<(SVector<f64, N>, Stats), Error>
+) -> Result<(SVector<f64, N>, Stats), E>
 where
-    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    E: From<IntegrateError>,
 {
-    check_time("t1 (s)", t1_s)?;
+    finite("t1 (s)", t1_s).map_err(IntegrateError::from)?;
     let mut stepper = Dopri5::new(f, t0_s, y0, *settings)?;
     stepper.advance_to(f, t1_s)?;
     Ok((stepper.y, stepper.stats))

@@ -4,7 +4,6 @@
 use nalgebra::SVector;
 
 use super::{DenseOutput, IntegrateError};
-use crate::Error;
 
 /// Which sign changes of the event function count.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -94,15 +93,16 @@ pub struct Event<const N: usize> {
 /// # Errors
 /// [`EventSettings::validate`] errors, [`IntegrateError::NonFiniteEventFunction`],
 /// [`IntegrateError::EventNotConverged`], or the event function's own error.
-pub fn find_event<G, const N: usize>(
+pub fn find_event<G, E, const N: usize>(
     dense: &DenseOutput<N>,
     g: &mut G,
     settings: &EventSettings,
-) -> Result<Option<Event<N>>, Error>
+) -> Result<Option<Event<N>>, E>
 where
-    G: FnMut(f64, &SVector<f64, N>) -> Result<f64, Error>,
+    G: FnMut(f64, &SVector<f64, N>) -> Result<f64, E>,
+    E: From<IntegrateError>,
 {
-    let mut g_one = |t_s: f64, y: &SVector<f64, N>| -> Result<[f64; 1], Error> { Ok([g(t_s, y)?]) };
+    let mut g_one = |t_s: f64, y: &SVector<f64, N>| -> Result<[f64; 1], E> { Ok([g(t_s, y)?]) };
     let [first] = find_events(dense, &mut g_one, None, settings)?.first;
     Ok(first)
 }
@@ -133,19 +133,20 @@ pub struct Events<const N: usize, const M: usize> {
 /// # Errors
 /// As [`find_event`]; a non-finite value of a function is an error only while that
 /// function is still searched for.
-pub fn find_events<G, const N: usize, const M: usize>(
+pub fn find_events<G, E, const N: usize, const M: usize>(
     dense: &DenseOutput<N>,
     g: &mut G,
     g_start: Option<[f64; M]>,
     settings: &EventSettings,
-) -> Result<Events<N, M>, Error>
+) -> Result<Events<N, M>, E>
 where
-    G: FnMut(f64, &SVector<f64, N>) -> Result<[f64; M], Error>,
+    G: FnMut(f64, &SVector<f64, N>) -> Result<[f64; M], E>,
+    E: From<IntegrateError>,
 {
     settings.validate()?;
     let (t_a, t_b) = (dense.t_start_s(), dense.t_end_s());
     // The values at `t_s`; those of the functions still searched for must be finite.
-    let mut eval_g = |t_s: f64, searching: &[bool; M]| -> Result<[f64; M], Error> {
+    let mut eval_g = |t_s: f64, searching: &[bool; M]| -> Result<[f64; M], E> {
         let values = g(t_s, &dense.eval(t_s)?)?;
         check_event_values(t_s, &values, searching)?;
         Ok(values)
@@ -190,7 +191,7 @@ where
                 for (j, o) in only.iter_mut().enumerate() {
                     *o = j == index;
                 }
-                let mut eval_one = |t_s: f64| -> Result<f64, Error> {
+                let mut eval_one = |t_s: f64| -> Result<f64, E> {
                     let values = eval_g(t_s, &only)?;
                     Ok(values.get(index).copied().unwrap_or(f64::NAN))
                 };
@@ -236,16 +237,17 @@ fn check_event_values<const M: usize>(
 
 /// Brent's method on a bracket `[a, b]` with `g(a) g(b) <= 0`, `g(a) != 0`. Returns the
 /// time and the function value there.
-pub(crate) fn brent<G>(
+pub(crate) fn brent<G, E>(
     g: &mut G,
     a0: f64,
     fa0: f64,
     b0: f64,
     fb0: f64,
     settings: &EventSettings,
-) -> Result<(f64, f64), Error>
+) -> Result<(f64, f64), E>
 where
-    G: FnMut(f64) -> Result<f64, Error>,
+    G: FnMut(f64) -> Result<f64, E>,
+    E: From<IntegrateError>,
 {
     let (mut a, mut fa, mut b, mut fb) = (a0, fa0, b0, fb0);
     if fb == 0.0 {

@@ -15,9 +15,10 @@
 //! absolute tolerances are in those units).
 //!
 //! The right-hand side is any closure or function
-//! `FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, crate::Error>` taking the time
-//! in s and the state. It may reject a state (an orbit that became hyperbolic, say): its
-//! error is returned unchanged. A derivative with a NaN or infinite component is turned
+//! `FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>` taking the time in s and
+//! the state, for any error type `E` of the caller's with `E: From<IntegrateError>` (the
+//! integrators' own errors are converted into it). It may reject a state (an orbit that
+//! became hyperbolic, say): its error is returned unchanged. A derivative with a NaN or infinite component is turned
 //! into [`IntegrateError::NonFiniteDerivative`], so no NaN ever escapes.
 //!
 //! Integration runs forward or backward in time: `t1 < t0` is supported by all
@@ -34,7 +35,7 @@ pub use rk4::{rk4_integrate, rk4_step};
 
 use nalgebra::SVector;
 
-use crate::Error;
+use crate::check::NonFinite;
 
 /// Errors of the integrators and of event location. Each names the value, with its unit,
 /// and the allowed range.
@@ -42,13 +43,8 @@ use crate::Error;
 #[non_exhaustive]
 pub enum IntegrateError {
     /// A time (start, end or step) was NaN or infinite.
-    #[error("{name} must be finite, got {value}")]
-    NonFiniteTime {
-        /// Quantity with its unit.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-    },
+    #[error(transparent)]
+    NonFiniteTime(#[from] NonFinite),
     /// A state component was NaN or infinite (initial state, or a step that overflowed).
     #[error("state component {index} = {value} is not finite at t = {t_s} s")]
     NonFiniteState {
@@ -201,15 +197,6 @@ pub enum IntegrateError {
     },
 }
 
-/// Returns `t` if it is finite.
-fn check_time(name: &'static str, value: f64) -> Result<f64, IntegrateError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(IntegrateError::NonFiniteTime { name, value })
-    }
-}
-
 /// Index and value of the first non-finite component of `y`, if any.
 fn first_non_finite<const N: usize>(y: &SVector<f64, N>) -> Option<(usize, f64)> {
     y.as_slice()
@@ -229,13 +216,14 @@ fn check_state<const N: usize>(t_s: f64, y: &SVector<f64, N>) -> Result<(), Inte
 
 /// Evaluates the right-hand side, passing its error through and rejecting a non-finite
 /// derivative.
-fn eval_rhs<F, const N: usize>(
+fn eval_rhs<F, E, const N: usize>(
     f: &mut F,
     t_s: f64,
     y: &SVector<f64, N>,
-) -> Result<SVector<f64, N>, Error>
+) -> Result<SVector<f64, N>, E>
 where
-    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    E: From<IntegrateError>,
 {
     let dy = f(t_s, y)?;
     match first_non_finite(&dy) {

@@ -2,8 +2,8 @@
 
 use nalgebra::SVector;
 
-use super::{IntegrateError, check_state, check_time, eval_rhs};
-use crate::Error;
+use super::{IntegrateError, check_state, eval_rhs};
+use crate::check::finite;
 
 /// One classical RK4 step of size `h_s` (s, negative to go backward) from state `y` at
 /// time `t_s` (s). Returns the state at `t_s + h_s`.
@@ -12,17 +12,18 @@ use crate::Error;
 /// [`IntegrateError::NonFiniteTime`] for a NaN/infinite `t_s` or `h_s`,
 /// [`IntegrateError::NonFiniteState`] for a non-finite `y` or result,
 /// [`IntegrateError::NonFiniteDerivative`], or the right-hand side's own error.
-pub fn rk4_step<F, const N: usize>(
+pub fn rk4_step<F, E, const N: usize>(
     f: &mut F,
     t_s: f64,
     y: &SVector<f64, N>,
     h_s: f64,
-) -> Result<SVector<f64, N>, Error>
+) -> Result<SVector<f64, N>, E>
 where
-    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    E: From<IntegrateError>,
 {
-    check_time("t (s)", t_s)?;
-    check_time("step h (s)", h_s)?;
+    finite("t (s)", t_s).map_err(IntegrateError::from)?;
+    finite("step h (s)", h_s).map_err(IntegrateError::from)?;
     check_state(t_s, y)?;
     let half = 0.5 * h_s;
     let k1 = eval_rhs(f, t_s, y)?;
@@ -41,18 +42,19 @@ where
 /// # Errors
 /// [`IntegrateError::ZeroSteps`] for `steps = 0`, [`IntegrateError::NonFiniteTime`] for a
 /// NaN/infinite `t0_s` or `t1_s`, and the errors of [`rk4_step`].
-pub fn rk4_integrate<F, const N: usize>(
+pub fn rk4_integrate<F, E, const N: usize>(
     f: &mut F,
     t0_s: f64,
     y0: &SVector<f64, N>,
     t1_s: f64,
     steps: u32,
-) -> Result<SVector<f64, N>, Error>
+) -> Result<SVector<f64, N>, E>
 where
-    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, Error>,
+    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    E: From<IntegrateError>,
 {
-    check_time("t0 (s)", t0_s)?;
-    check_time("t1 (s)", t1_s)?;
+    finite("t0 (s)", t0_s).map_err(IntegrateError::from)?;
+    finite("t1 (s)", t1_s).map_err(IntegrateError::from)?;
     if steps == 0 {
         return Err(IntegrateError::ZeroSteps.into());
     }
