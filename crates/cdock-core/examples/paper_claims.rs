@@ -23,7 +23,7 @@ fn main() -> Result<(), cdock_core::Error> {
         ("thrusters only, unstaged", 0.0, false),
     ] {
         let variant = base.allocated(voltage_v)?;
-        let run = |t: f64| {
+        let run = |t: f64| -> Result<_, cdock_core::Error> {
             let mut d = variant.clone();
             d.ptsmc = PtsmcParams::new(t, t, base.ptsmc.length_scale_m);
             d.config.duration_s = 2.0 * t;

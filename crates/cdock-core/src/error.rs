@@ -55,3 +55,33 @@ pub enum Error {
     #[error(transparent)]
     Horizon(#[from] crate::sim::horizon::HorizonError),
 }
+
+/// A run's error becomes the crate-wide variant of the same name.
+#[cfg(feature = "alloc")]
+impl From<crate::sim::SimulateError> for Error {
+    fn from(e: crate::sim::SimulateError) -> Self {
+        use crate::sim::SimulateError;
+        match e {
+            SimulateError::Orbit(e) => Self::Orbit(e),
+            SimulateError::Control(e) => Self::Control(e),
+            SimulateError::Coulomb(e) => Self::Coulomb(e),
+            SimulateError::Thruster(e) => Self::Thruster(e),
+            SimulateError::Staging(e) => Self::Staging(e),
+            SimulateError::Integrate(e) => Self::Integrate(e),
+            SimulateError::Perturbation(e) => Self::Perturbation(e),
+            SimulateError::Allocation(e) => Self::Allocation(e),
+            SimulateError::Sim(e) => Self::Sim(e),
+        }
+    }
+}
+
+/// An on-board step's error becomes the crate-wide variant of the same name.
+impl From<crate::onboard::OnboardError> for Error {
+    fn from(e: crate::onboard::OnboardError) -> Self {
+        use crate::onboard::OnboardError;
+        match e {
+            OnboardError::Orbit(e) => Self::Orbit(e),
+            OnboardError::Allocation(e) => Self::Allocation(e),
+        }
+    }
+}

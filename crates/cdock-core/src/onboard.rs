@@ -11,7 +11,6 @@
 
 use nalgebra::Vector3;
 
-use crate::Error;
 use crate::allocation::{Allocation, AllocationError, Allocator, Demand};
 use crate::control::{ControlInput, ControlOutput};
 use crate::orbit::frames::rtn_axes;
@@ -116,21 +115,35 @@ impl PotentialRules {
     }
 }
 
+/// An error of [`allocate_command`]: a measured state that is not an orbit, or the
+/// allocator's error. Converts into the crate-wide [`crate::Error`] variant of the same
+/// name.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum OnboardError {
+    /// Invalid orbit, state or frame geometry.
+    #[error(transparent)]
+    Orbit(#[from] OrbitError),
+    /// Invalid allocator configuration or demand, or an allocation that failed.
+    #[error(transparent)]
+    Allocation(#[from] AllocationError),
+}
+
 /// The allocation of one controller command, from what the controller measured: the ECI
 /// states from `input`'s MEE (gravitational parameter `mu_m3_s2`, m^3/s^2), the demanded
 /// force `m U` from `command`'s acceleration and `input`'s mass, then
 /// [`PotentialRules::allocate`]. This is the simulation's per-step sequence.
 ///
 /// # Errors
-/// [`Error::Orbit`] for states that are not orbits, [`Error::Allocation`] for the
-/// allocator's errors.
+/// [`OnboardError::Orbit`] for states that are not orbits, [`OnboardError::Allocation`]
+/// for the allocator's errors.
 pub fn allocate_command<A: Allocator + ?Sized>(
     allocator: &mut A,
     rules: &PotentialRules,
     mu_m3_s2: f64,
     input: &ControlInput,
     command: &ControlOutput,
-) -> Result<Allocation, Error> {
+) -> Result<Allocation, OnboardError> {
     let target = input.target.to_cartesian(mu_m3_s2)?;
     let chaser = input.chaser.to_cartesian(mu_m3_s2)?;
     let d = target_from_chaser_rtn_m(&target, &chaser)?;

@@ -114,7 +114,7 @@ fn bisection_finds_the_horizon_the_closed_form_predicts() {
     let p = base.ptsmc;
     let t_star =
         (p.length_scale_m * E * E / (p.m1 * p.q1 * p.m2 * p.q2 * (a_max - p.gamma_mps2))).sqrt();
-    let run = |t: f64| {
+    let run = |t: f64| -> Result<_, cdock_core::Error> {
         let mut d = base.clone();
         d.ptsmc = PtsmcParams::new(t, t, p.length_scale_m);
         d.config.duration_s = 2.0 * t;

@@ -42,7 +42,7 @@ fn run() -> Result<(), String> {
         let input = frame.input().map_err(|e| e.to_string())?;
         let command = controller.step(&input).map_err(|e| e.to_string())?;
         let allocation = allocate_command(&mut allocator, &rules, MU_EARTH_M3_S2, &input, &command)
-            .map_err(core)?;
+            .map_err(|e| core(e.into()))?;
         let report = StepReport {
             window: frame.window,
             step: frame.step,

@@ -256,7 +256,7 @@ fn run() -> Result<(), Failure> {
             black_box(&input),
             black_box(&command),
         );
-        let allocation = black_box(allocation)?;
+        let allocation = black_box(allocation).map_err(cdock_core::Error::from)?;
         let t2 = SYST::get_current();
 
         let (used, overflow) = stack_used();

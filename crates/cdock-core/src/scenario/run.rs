@@ -55,7 +55,8 @@ impl Scenario {
     pub fn run(&self) -> Result<Run, RunError> {
         let built = self.build().map_err(RunError::Scenario)?;
         let mut controller = built.controller.clone();
-        let result = simulate(&built.config, &mut controller).map_err(RunError::Simulation)?;
+        let result =
+            simulate(&built.config, &mut controller).map_err(|e| RunError::Simulation(e.into()))?;
         Ok(Run { built, result })
     }
 }

@@ -6,8 +6,7 @@ use nalgebra::{SVector, Vector3, Vector6};
 
 use super::actuation::Actuation;
 use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
-use super::{STATE_DIM, SimConfig, SimError};
-use crate::Error;
+use super::{STATE_DIM, SimConfig, SimError, SimulateError as Error};
 use crate::allocation::{Allocation, AllocationStatus, MAX_THRUSTERS};
 use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::coulomb::CoulombInteraction;

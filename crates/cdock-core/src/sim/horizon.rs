@@ -4,7 +4,6 @@
 //! caller makes of it) that any user can call with their own run.
 
 use super::record::{Outcome, Summary};
-use crate::Error;
 
 /// Whether a run counts as feasible: docked, never saturated.
 #[must_use]
@@ -56,14 +55,15 @@ pub enum HorizonError {
 /// # Errors
 /// [`HorizonError`] for a bad bracket or an upper end that is not feasible; the run's own
 /// errors.
-pub fn shortest_feasible_horizon<F>(
+pub fn shortest_feasible_horizon<F, E>(
     mut run: F,
     lo_s: f64,
     hi_s: f64,
     rel_tol: f64,
-) -> Result<Horizon, Error>
+) -> Result<Horizon, E>
 where
-    F: FnMut(f64) -> Result<Summary, Error>,
+    F: FnMut(f64) -> Result<Summary, E>,
+    E: From<HorizonError>,
 {
     if !(lo_s > 0.0 && hi_s > lo_s && hi_s.is_finite() && rel_tol > 0.0 && rel_tol < 1.0) {
         return Err(HorizonError::BadBracket {

@@ -17,13 +17,55 @@ pub use record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResu
 
 use crate::allocation::AllocationError;
 use crate::control::ControlError;
+use crate::coulomb::CoulombError;
 use crate::integrate::AdaptiveSettings;
+use crate::integrate::IntegrateError;
 use crate::orbit::{Mee, OrbitError};
+use crate::perturbation::PerturbationError;
 use crate::perturbation::PerturbationSet;
+use crate::staging::StagingError;
 use crate::staging::{SeparationDirection, StageSchedule};
+use crate::thruster::ThrusterError;
 
 /// Size of the integrated state: target MEE (6), chaser MEE (6), control delta-v (1).
 pub const STATE_DIM: usize = 13;
+
+/// Any error of a closed-loop run ([`simulate`], [`Dynamics`]): the module errors it can
+/// meet, each converting with `?`. It converts into the crate-wide [`crate::Error`]
+/// variant of the same name (so `?` from a run into `crate::Error` gives the same
+/// variants as the module errors would), which is why `sim` needs no import of the
+/// crate-wide error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimulateError {
+    /// Invalid orbit, state or frame geometry.
+    #[error(transparent)]
+    Orbit(#[from] OrbitError),
+    /// Invalid controller parameters or a controller failure.
+    #[error(transparent)]
+    Control(#[from] ControlError),
+    /// Invalid sphere, Coulomb model or geometry (intersecting spheres).
+    #[error(transparent)]
+    Coulomb(#[from] CoulombError),
+    /// Invalid thruster, gun, current or charge-balance input.
+    #[error(transparent)]
+    Thruster(#[from] ThrusterError),
+    /// Invalid stage schedule, separation or mass.
+    #[error(transparent)]
+    Staging(#[from] StagingError),
+    /// Invalid integrator settings, or an integration that could not proceed.
+    #[error(transparent)]
+    Integrate(#[from] IntegrateError),
+    /// Invalid perturbation parameters, or a state a perturbation model rejects.
+    #[error(transparent)]
+    Perturbation(#[from] PerturbationError),
+    /// Invalid allocator configuration or demand, or an allocation that failed.
+    #[error(transparent)]
+    Allocation(#[from] AllocationError),
+    /// Invalid simulation settings or a failed run.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}
 
 /// Errors of a simulation set-up.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
