@@ -1,4 +1,7 @@
 //! The crate-wide error type: one variant per module error, each converting with `?`.
+//!
+//! It sits above every module (it imports their errors); no module below `sim` imports
+//! it. The leaf checks that every module shares live in [`crate::check`].
 
 use crate::allocation::AllocationError;
 use crate::charging::ChargingError;
@@ -49,90 +52,39 @@ pub enum Error {
     Sim(#[from] SimError),
     /// A settings field outside its documented range ([`crate::param::Settings::validate`]).
     #[error(transparent)]
-    Parameter(#[from] BadParameter),
+    Parameter(#[from] crate::check::BadParameter),
     /// Bad bracket of the horizon bisection, or no feasible horizon in it.
     #[cfg(feature = "alloc")]
     #[error(transparent)]
     Horizon(#[from] crate::sim::horizon::HorizonError),
 }
 
-/// Checks that `value` is finite; `name` is used in the error message.
-///
-/// # Errors
-/// [`NonFinite`] when `value` is NaN or infinite.
-pub fn finite(name: &'static str, value: f64) -> Result<f64, NonFinite> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(NonFinite { name, value })
+/// A run's error becomes the crate-wide variant of the same name.
+#[cfg(feature = "alloc")]
+impl From<crate::sim::SimulateError> for Error {
+    fn from(e: crate::sim::SimulateError) -> Self {
+        use crate::sim::SimulateError;
+        match e {
+            SimulateError::Orbit(e) => Self::Orbit(e),
+            SimulateError::Control(e) => Self::Control(e),
+            SimulateError::Coulomb(e) => Self::Coulomb(e),
+            SimulateError::Thruster(e) => Self::Thruster(e),
+            SimulateError::Staging(e) => Self::Staging(e),
+            SimulateError::Integrate(e) => Self::Integrate(e),
+            SimulateError::Perturbation(e) => Self::Perturbation(e),
+            SimulateError::Allocation(e) => Self::Allocation(e),
+            SimulateError::Sim(e) => Self::Sim(e),
+        }
     }
 }
 
-/// A number that had to be finite was NaN or infinite.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("{name} must be finite, got {value}")]
-pub struct NonFinite {
-    /// Name of the quantity (with its unit).
-    pub name: &'static str,
-    /// The offending value.
-    pub value: f64,
-}
-
-/// A parameter outside its allowed range, with the four fields that the `BadParameter`
-/// variants of [`crate::allocation::AllocationError`], [`crate::control::ControlError`] and
-/// [`crate::charging::ChargingError`] carry; each module error converts it into its own variant with `?`.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("{name} = {value} {unit} must be {range}")]
-pub struct BadParameter {
-    /// Parameter name.
-    pub name: &'static str,
-    /// The value given.
-    pub value: f64,
-    /// Its unit.
-    pub unit: &'static str,
-    /// The allowed range, in words.
-    pub range: &'static str,
-}
-
-/// `From<BadParameter>` for each module error with a `BadParameter { name, value, unit,
-/// range }` variant, so that [`check_param`] serves them all with `?`.
-macro_rules! from_bad_parameter {
-    ($($error:ty),+ $(,)?) => {$(
-        impl From<BadParameter> for $error {
-            fn from(e: BadParameter) -> Self {
-                Self::BadParameter {
-                    name: e.name,
-                    value: e.value,
-                    unit: e.unit,
-                    range: e.range,
-                }
-            }
+/// An on-board step's error becomes the crate-wide variant of the same name.
+impl From<crate::onboard::OnboardError> for Error {
+    fn from(e: crate::onboard::OnboardError) -> Self {
+        use crate::onboard::OnboardError;
+        match e {
+            OnboardError::Orbit(e) => Self::Orbit(e),
+            OnboardError::Allocation(e) => Self::Allocation(e),
         }
-    )+};
-}
-
-from_bad_parameter!(AllocationError, ControlError, ChargingError);
-
-/// Checks a parameter: finite and accepted by the predicate `ok`, else the error naming
-/// it with its unit and allowed range.
-///
-/// # Errors
-/// [`BadParameter`] when `value` is NaN, infinite or refused by `ok`.
-pub(crate) fn check_param(
-    name: &'static str,
-    value: f64,
-    unit: &'static str,
-    range: &'static str,
-    ok: impl Fn(f64) -> bool,
-) -> Result<f64, BadParameter> {
-    if value.is_finite() && ok(value) {
-        Ok(value)
-    } else {
-        Err(BadParameter {
-            name,
-            value,
-            unit,
-            range,
-        })
     }
 }

@@ -10,7 +10,7 @@
 //!
 //! This module is a leaf: it imports nothing of the crate but the leaf of checks.
 
-use crate::error::BadParameter;
+use crate::check::BadParameter;
 
 /// What values a field accepts: the text the documentation shows and the per-value part of
 /// it as a predicate (a NaN fails every predicate but [`Range::ANY`]'s complement; checks
@@ -331,7 +331,7 @@ macro_rules! choice {
             fn check(
                 &self,
                 _field: &$crate::param::Field,
-            ) -> Result<(), $crate::error::BadParameter> {
+            ) -> Result<(), $crate::check::BadParameter> {
                 Ok(())
             }
         }
@@ -420,7 +420,7 @@ macro_rules! settings {
             const TABLES: &'static [&'static str] = &[$($(stringify!($tfield)),*)?];
 
             #[allow(unused_variables, unused_mut)]
-            fn validate(&self) -> Result<(), $crate::error::BadParameter> {
+            fn validate(&self) -> Result<(), $crate::check::BadParameter> {
                 let mut fields = Self::FIELDS.iter();
                 $(
                     if let Some(f) = fields.next() {
@@ -443,7 +443,7 @@ macro_rules! settings {
                 )*)?
             }
 
-            fn first_invalid(&self, path: &str) -> Option<(String, $crate::error::BadParameter)> {
+            fn first_invalid(&self, path: &str) -> Option<(String, $crate::check::BadParameter)> {
                 if let Err(e) = $crate::param::Settings::validate(self) {
                     return Some(($crate::param::join(path, e.name), e));
                 }

@@ -12,7 +12,7 @@
 
 use nalgebra::{Unit, Vector3};
 
-use crate::error::{NonFinite, finite};
+use crate::check::{NonFinite, finite};
 use crate::math;
 use crate::param::{
     DefaultKind::{Computed, Value},

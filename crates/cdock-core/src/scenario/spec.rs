@@ -173,7 +173,7 @@ impl Settings for MeeSpec {
     const FIELDS: &'static [Field] = MEE_FIELDS;
     const TABLES: &'static [&'static str] = &[];
 
-    fn validate(&self) -> Result<(), crate::error::BadParameter> {
+    fn validate(&self) -> Result<(), crate::check::BadParameter> {
         let values = [self.p_m, self.f, self.g, self.h, self.k, self.l_deg];
         MEE_FIELDS
             .iter()
@@ -188,7 +188,7 @@ impl Table for MeeSpec {
         t.defaults = toml::Table::new();
         out.push(t);
     }
-    fn first_invalid(&self, path: &str) -> Option<(String, crate::error::BadParameter)> {
+    fn first_invalid(&self, path: &str) -> Option<(String, crate::check::BadParameter)> {
         self.validate()
             .err()
             .map(|e| (crate::param::join(path, e.name), e))
