@@ -36,7 +36,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// The physics modules (rule 1).
-const PHYSICS: [&str; 10] = [
+const PHYSICS: [&str; 11] = [
     "orbit",
     "perturbation",
     "coulomb",
@@ -45,6 +45,7 @@ const PHYSICS: [&str; 10] = [
     "integrate",
     "charging",
     "check",
+    "param",
     "math",
     "constants",
 ];
