@@ -275,6 +275,7 @@ class Ptsmc:
         t2_s: float,
         length_scale_m: float,
         *,
+        # BEGIN GENERATED: controller.ptsmc
         m1: float = 1.0,
         q1: float = 0.45,
         m2: float = 1.0,
@@ -283,10 +284,13 @@ class Ptsmc:
         gamma_mps2: float = 1e-8,
         boundary_layer: float = 0.01,
         phi_radius: float = 1e-4,
+        # END GENERATED: controller.ptsmc
         mu: float = ...,
+        # BEGIN GENERATED: geometry
         radius_target_m: float = 1.0,
         radius_chaser_m: float = 1.0,
         margin_m: float = 0.5,
+        # END GENERATED: geometry
         docking_axis_lvlh: npt.ArrayLike | None = None,
         glide_start_lvlh_m: npt.ArrayLike | None = None,
         glide_duration_s: float | None = None,
@@ -318,9 +322,11 @@ class Lyapunov:
         gain_inv_s: npt.ArrayLike,
         *,
         mu: float = ...,
+        # BEGIN GENERATED: geometry
         radius_target_m: float = 1.0,
         radius_chaser_m: float = 1.0,
         margin_m: float = 0.5,
+        # END GENERATED: geometry
         docking_axis_lvlh: npt.ArrayLike | None = None,
         glide_start_lvlh_m: npt.ArrayLike | None = None,
         glide_duration_s: float | None = None,

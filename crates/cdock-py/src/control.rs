@@ -364,11 +364,28 @@ impl PyPtsmc {
     // `mu` is written as a literal so that Python's signature shows it; tests/python check
     // it against cdock.MU_EARTH_M3_S2.
     #[new]
+    // The defaults between the GENERATED markers come from the settings declarations
+    // (`PtsmcSettings`, `GeometrySpec`); `cargo test -p cdock-cli --test generated` fails
+    // when they are stale and rewrites them with `CDOCK_BLESS=1`.
     #[pyo3(signature = (
-        t1_s, t2_s, length_scale_m, *, m1 = 1.0, q1 = 0.45, m2 = 1.0, q2 = 0.8,
-        time_scale_s = None, gamma_mps2 = 1e-8, boundary_layer = 0.01, phi_radius = 1e-4,
-        mu = 3.986004418e14, radius_target_m = 1.0,
-        radius_chaser_m = 1.0, margin_m = 0.5, docking_axis_lvlh = None,
+        t1_s, t2_s, length_scale_m, *,
+        // BEGIN GENERATED: controller.ptsmc
+        m1 = 1.0,
+        q1 = 0.45,
+        m2 = 1.0,
+        q2 = 0.8,
+        time_scale_s = None,
+        gamma_mps2 = 1e-8,
+        boundary_layer = 0.01,
+        phi_radius = 1e-4,
+        // END GENERATED: controller.ptsmc
+        mu = 3.986004418e14,
+        // BEGIN GENERATED: geometry
+        radius_target_m = 1.0,
+        radius_chaser_m = 1.0,
+        margin_m = 0.5,
+        // END GENERATED: geometry
+        docking_axis_lvlh = None,
         glide_start_lvlh_m = None, glide_duration_s = None, force_max_n = None
     ))]
     #[allow(clippy::too_many_arguments)]
@@ -587,8 +604,13 @@ pub struct PyLyapunov {
 impl PyLyapunov {
     #[new]
     #[pyo3(signature = (
-        gain_inv_s, *, mu = 3.986004418e14, radius_target_m = 1.0,
-        radius_chaser_m = 1.0, margin_m = 0.5, docking_axis_lvlh = None,
+        gain_inv_s, *, mu = 3.986004418e14,
+        // BEGIN GENERATED: geometry
+        radius_target_m = 1.0,
+        radius_chaser_m = 1.0,
+        margin_m = 0.5,
+        // END GENERATED: geometry
+        docking_axis_lvlh = None,
         glide_start_lvlh_m = None, glide_duration_s = None, force_max_n = None
     ))]
     #[allow(clippy::too_many_arguments)]
