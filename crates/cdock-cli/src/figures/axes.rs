@@ -1,0 +1,273 @@
+//! The chart toolkit of the figures: time units, SI prefixes, ranges, tick labels, the
+//! mesh and legend styles, equal-aspect ranges, and the legend strip of the allocation
+//! figures.
+
+use plotters::chart::MeshStyle;
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use cdock_core::scenario::RunReport;
+
+use super::data::RunData;
+use super::{DrawResult, FONT, LABEL, TICK};
+
+/// Time axis unit for a run of `t_max_s`: (seconds per unit, label).
+pub(super) fn time_unit(t_max_s: f64) -> (f64, &'static str) {
+    if t_max_s > 3.0 * 3600.0 {
+        (3600.0, "h")
+    } else if t_max_s > 180.0 {
+        (60.0, "min")
+    } else {
+        (1.0, "s")
+    }
+}
+
+/// An SI prefix for values up to `max_abs`: (factor, prefix).
+pub(super) fn si_prefix(max_abs: f64) -> (f64, &'static str) {
+    for (f, p) in [(1.0, ""), (1e3, "m"), (1e6, "µ"), (1e9, "n"), (1e12, "p")] {
+        if max_abs * f >= 1.0 {
+            return (f, p);
+        }
+    }
+    (1e12, "p")
+}
+
+pub(super) fn span(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
+    values
+        .into_iter()
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        })
+}
+
+pub(super) fn padded((lo, hi): (f64, f64), frac: f64) -> std::ops::Range<f64> {
+    let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) };
+    let pad = ((hi - lo) * frac).max(1e-9);
+    (lo - pad)..(hi + pad)
+}
+
+/// Tick label for a linear axis: at most 4 decimals, trailing zeros and `-0` removed.
+pub(super) fn lin_tick(v: f64) -> String {
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s.to_owned()
+    }
+}
+
+/// Tick label for a log axis: plain for 1e-3..1e4, else scientific.
+pub(super) fn log_tick(v: f64) -> String {
+    if (1e-3..1e4).contains(&v) {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        format!("{v:.0e}")
+    }
+}
+
+pub(super) fn lin_label(v: &f64) -> String {
+    lin_tick(*v)
+}
+
+pub(super) fn log_label(v: &f64) -> String {
+    log_tick(*v)
+}
+
+/// The mesh of every chart: axis descriptions at `desc_size`, ticks at [`TICK`], linear x
+/// tick labels, linear or (`log_y`) logarithmic y tick labels. Callers add the
+/// descriptions and draw.
+pub(super) fn styled_mesh<'a, 'b, DB, X, Y>(
+    chart: &'b mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    desc_size: u32,
+    log_y: bool,
+) -> MeshStyle<'a, 'b, X, Y, DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let mut mesh = chart.configure_mesh();
+    mesh.axis_desc_style((FONT, desc_size))
+        .label_style((FONT, TICK))
+        .x_label_formatter(&lin_label)
+        .y_label_formatter(if log_y { &log_label } else { &lin_label });
+    mesh
+}
+
+pub(super) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> DrawResult<DB> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font((FONT, TICK))
+        .position(position)
+        .legend_area_size(45)
+        .draw()
+}
+
+/// The predefined-time guarantee in words, for the legend.
+pub(super) fn guarantee_text(s: &RunReport) -> String {
+    use cdock_core::sim::Guarantee;
+    match s.summary.guarantee {
+        Guarantee::Held => "guarantee held".to_owned(),
+        Guarantee::Missed => "guarantee missed".to_owned(),
+        Guarantee::VoidSaturated => format!(
+            "guarantee void: saturated {:.1} % of steps",
+            100.0 * s.summary.saturated_fraction
+        ),
+        Guarantee::NotApplicable => "no guarantee".to_owned(),
+        Guarantee::Undecided => "guarantee undecided (run ended before T1 + T2)".to_owned(),
+    }
+}
+
+pub(super) fn title(d: &RunData, what: &str) -> String {
+    format!("{}: {what}", d.summary.scenario.name)
+}
+
+pub(super) const TRAJ_MARGIN: u32 = 20;
+pub(super) const TRAJ_X_LABELS: u32 = 60;
+pub(super) const TRAJ_Y_LABELS: u32 = 90;
+
+/// Ranges that contain `xs` and `ys` (padded) with the same metres per pixel on both axes
+/// of the plotting area of `panel`, so that the geometry is not distorted.
+pub(super) fn equal_aspect<DB: DrawingBackend>(
+    panel: &DrawingArea<DB, Shift>,
+    xs: (f64, f64),
+    ys: (f64, f64),
+) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+    let (w, h) = panel.dim_in_pixel();
+    // Plotting area: the panel less the margins, the label areas and the caption.
+    let pw = f64::from(w.saturating_sub(2 * TRAJ_MARGIN + TRAJ_Y_LABELS).max(1));
+    let ph = f64::from(
+        h.saturating_sub(2 * TRAJ_MARGIN + TRAJ_X_LABELS + LABEL + 10)
+            .max(1),
+    );
+    let (x, y) = (padded(xs, 0.05), padded(ys, 0.05));
+    let scale = ((x.end - x.start) / pw).max((y.end - y.start) / ph);
+    let grow = |r: std::ops::Range<f64>, px: f64| {
+        let c = 0.5 * (r.start + r.end);
+        let half = 0.5 * scale * px;
+        (c - half)..(c + half)
+    };
+    (grow(x, pw), grow(y, ph))
+}
+
+/// Width of the legend strip to the right of the panels of the allocation figures, px.
+pub(super) const KEY_W: i32 = 330;
+/// Line height of the legend text, px.
+pub(super) const KEY_LINE: i32 = 22;
+pub(super) const ORANGE: RGBColor = RGBColor(230, 120, 0);
+pub(super) const GREEN: RGBColor = RGBColor(0, 140, 0);
+pub(super) const PURPLE: RGBColor = RGBColor(130, 40, 170);
+
+/// How a series is drawn, and its sample in the legend.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Stroke {
+    /// Solid line: colour, width.
+    Solid(RGBColor, u32),
+    /// Dashed line: colour, width, dash and gap lengths (px).
+    Dashed(RGBColor, u32, u32, u32),
+    /// No line: a legend entry of text only.
+    Text,
+}
+
+/// A legend entry: its sample and its text (lines split at `\n`).
+pub(super) struct Key {
+    stroke: Stroke,
+    label: String,
+}
+
+pub(super) fn key(stroke: Stroke, label: impl Into<String>) -> Key {
+    Key {
+        stroke,
+        label: label.into(),
+    }
+}
+
+/// Draws a line through `points` in `stroke` (nothing for [`Stroke::Text`]).
+pub(super) fn line<DB: DrawingBackend, CT: CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'_, DB, CT>,
+    points: Vec<(f64, f64)>,
+    stroke: Stroke,
+) -> DrawResult<DB> {
+    match stroke {
+        Stroke::Solid(c, w) => {
+            chart.draw_series(LineSeries::new(points, c.stroke_width(w)))?;
+        }
+        Stroke::Dashed(c, w, dash, gap) => {
+            chart.draw_series(DashedLineSeries::new(points, dash, gap, c.stroke_width(w)))?;
+        }
+        Stroke::Text => {}
+    }
+    Ok(())
+}
+
+/// Splits `panel` into its chart area and the legend strip to its right.
+pub(super) fn beside_key<DB: DrawingBackend>(
+    panel: &DrawingArea<DB, Shift>,
+) -> (DrawingArea<DB, Shift>, DrawingArea<DB, Shift>) {
+    let w = i32::try_from(panel.dim_in_pixel().0).unwrap_or(i32::MAX);
+    panel.split_horizontally((w - KEY_W).max(1))
+}
+
+/// Draws `keys` top-down in a legend strip, from `top` px.
+pub(super) fn side_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    keys: &[Key],
+    top: i32,
+) -> DrawResult<DB> {
+    let style = TextStyle::from((FONT, TICK).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    let (x0, x1) = (14, 58);
+    let mut y = top;
+    for k in keys {
+        let sample = vec![(x0, y), (x1, y)];
+        match k.stroke {
+            Stroke::Solid(c, w) => area.draw(&PathElement::new(sample, c.stroke_width(w)))?,
+            Stroke::Dashed(c, w, dash, gap) => area.draw(&DashedPathElement::new(
+                sample,
+                dash.min(12),
+                gap.min(8),
+                c.stroke_width(w),
+            ))?,
+            Stroke::Text => {}
+        }
+        let x_text = if matches!(k.stroke, Stroke::Text) {
+            x0
+        } else {
+            x1 + 10
+        };
+        let mut lines = 0;
+        for (i, text) in k.label.lines().enumerate() {
+            let dy = KEY_LINE * i32::try_from(i).unwrap_or(0);
+            area.draw(&Text::new(text.to_owned(), (x_text, y + dy), style.clone()))?;
+            lines += 1;
+        }
+        y += KEY_LINE * lines.max(1) + 10;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn prefixes_and_ticks() {
+        assert_eq!(si_prefix(3e-7), (1e9, "n"));
+        assert_eq!(si_prefix(2e-4), (1e6, "µ"));
+        assert_eq!(si_prefix(2e-3), (1e3, "m"));
+        assert_eq!(log_tick(0.1), "0.1");
+        assert_eq!(log_tick(10.0), "10");
+        assert_eq!(log_tick(1e-5), "1e-5");
+        assert_eq!(time_unit(72_000.0).1, "h");
+    }
+}
