@@ -1,8 +1,8 @@
 //! Allocation (`cdock_core::allocation`): the demanded force to potentials, gun and emitter
 //! currents, one demand or a batch.
 
-use cdock_core::allocation::{Allocation, AllocationStatus, Allocator, Demand};
-use cdock_core::sim::{Actuation, AnyAllocator};
+use cdock_core::allocation::{Allocation, AllocationStatus, Allocator, AnyAllocator, Demand};
+use cdock_core::sim::Actuation;
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

@@ -64,6 +64,8 @@
 //! [`AllocationStatus::Infeasible`] with the residual.
 
 mod active_set;
+#[cfg(feature = "alloc")]
+mod any;
 mod bound;
 #[cfg(feature = "clarabel")]
 mod clarabel;
@@ -84,6 +86,8 @@ use crate::thruster::{ChargeGun, Electrospray, ThrusterError};
 #[cfg(feature = "clarabel")]
 pub use self::clarabel::ClarabelAllocator;
 pub use active_set::ActiveSetAllocator;
+#[cfg(feature = "alloc")]
+pub use any::{AllocatorKind, AnyAllocator};
 pub use search::OPEN_LIMIT_MARGIN_V;
 pub use simplified::SimplifiedAllocator;
 
