@@ -4,12 +4,12 @@ use alloc::vec::Vec;
 
 use nalgebra::{SVector, Vector3, Vector6};
 
-use super::actuation::Actuation;
+use super::actuation::{Actuation, Allocated};
 use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
-use super::{STATE_DIM, SimConfig, SimError};
+use super::{DockingTolerance, STATE_DIM, SimConfig, SimError, Staging};
 use crate::Error;
-use crate::allocation::{Allocation, AllocationStatus, MAX_THRUSTERS};
-use crate::control::{ControlInput, ControlOutput, Controller};
+use crate::allocation::{Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS};
+use crate::control::{ControlInput, ControlOutput, Controller, DockingGeometry};
 use crate::coulomb::CoulombInteraction;
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
 use crate::math::{self, wrap_pi};
@@ -152,100 +152,208 @@ fn to_array<const N: usize>(v: &SVector<f64, N>) -> [f64; N] {
 /// run returns no partial result.
 pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result<SimResult, Error> {
     config.validate()?;
-    let mu = config.mu_m3_s2;
     let geometry = *controller.reference().geometry();
-    let dock_point = geometry.docking_point_m();
-    let contact_m = geometry.contact_distance_m();
-    let tol = config.docking;
-    let dt = config.control_period_s;
-    let arcing_limit_v = match &config.actuation {
-        Actuation::Allocated(a) => a.arcing_limit_v,
-        Actuation::Ideal => f64::INFINITY,
+    let mut run = Run::start(config, &geometry)?;
+    let mut stepper = {
+        let mut f = |t: f64, y: &State| run.dynamics.rate(t, y);
+        Dopri5::new(&mut f, 0.0, &run.y, config.integrator)?
     };
+    let (outcome, t_end, y_end, last_step) = loop {
+        let step = run.control_step(controller)?;
+        run.note_step(&step);
+        if config.stop_on_saturation && step.saturated {
+            break (Outcome::StoppedSaturated, run.t, run.y, step);
+        }
+        if let Some((outcome, t_event, y_event)) = run.integrate_segment(&mut stepper, &step)? {
+            break (outcome, t_event, y_event, step);
+        }
+        run.end_segment()?;
+        if run.t >= config.duration_s {
+            break (Outcome::Timeout, run.t, run.y, step);
+        }
+    };
+    run.finish(
+        outcome,
+        t_end,
+        &y_end,
+        &last_step,
+        controller.guarantee_time_s(),
+    )
+}
 
+/// Propellant used by `t_s`, kg: `base` at `start` plus the held flow since.
+fn propellant_at(t_s: f64, base: f64, flow: f64, start: f64) -> f64 {
+    base + flow * (t_s - start)
+}
+
+/// One run between control instants: the settings it reads and the state it carries.
+struct Run<'c> {
+    config: &'c SimConfig,
+    mu: f64,
+    /// Docking point, m, target LVLH.
+    dock_point: Vector3<f64>,
+    /// Centre distance at contact of the spheres, m.
+    contact_m: f64,
+    /// Largest `|V_t - V_c|` at docking or contact, V (infinite for ideal actuation).
+    arcing_limit_v: f64,
     // Chaser mass = stage mass (eq 30) - propellant used; propellant flows at the held
     // allocation's rate, so it is exact under zero-order hold.
-    let mut stage_mass = match &config.staging {
-        Some(s) => s.schedule.mass_kg(0.0, 0.0)?,
-        None => config.chaser_mass_kg,
-    };
-    let mut propellant_kg = 0.0_f64;
-    let mut mass_flow: f64;
-    let mut hold_start: f64;
-    let propellant_at = |t_s: f64, base: f64, flow: f64, start: f64| base + flow * (t_s - start);
-    let mut mass = stage_mass;
-    let mut dynamics = Dynamics {
-        mu,
-        target: config.target_perturbations,
-        chaser: config.chaser_perturbations,
-        command: HeldCommand::Acceleration(Vector3::zeros()),
-    };
-    dynamics.target.validate()?;
-    dynamics.chaser.validate()?;
-    dynamics.chaser.set_mass_kg(mass)?;
-    let mut allocator = match &config.actuation {
-        Actuation::Ideal => None,
-        Actuation::Allocated(a) => Some(a.allocator()?),
-    };
+    stage_mass: f64,
+    propellant_kg: f64,
+    /// Propellant flow of the held command, kg/s.
+    mass_flow: f64,
+    /// Start of the held command (or of its part after a separation), s.
+    hold_start: f64,
+    mass: f64,
+    dynamics: Dynamics,
+    allocator: Option<AnyAllocator>,
+    /// The stepper's current state.
+    y: State,
+    /// The relative state at the stepper's current point, kept from the step that ended
+    /// there (the dense output's end state is the stepper's new state, to the bit).
+    rel_y: RelativeState,
+    next_separation: u32,
+    separations: Vec<Separation>,
+    quiet: QuietStep,
+    records: Vec<Record>,
+    totals: Totals,
+    min_distance: f64,
+    /// Current control instant, s.
+    t: f64,
+    /// Index of the current control step.
+    k: u64,
+}
 
-    let mut y = State::zeros();
-    y.fixed_rows_mut::<6>(0)
-        .copy_from(&config.target.to_vector());
-    y.fixed_rows_mut::<6>(6)
-        .copy_from(&config.chaser.to_vector());
-    let rel0 = relative(&y, mu)?;
-    if rel0.position_m.norm() <= contact_m {
-        return Err(SimError::BadSetting {
-            name: "initial centre distance",
-            value: rel0.position_m.norm(),
-            unit: "m",
-            range: "> R_t + R_c (spheres may not intersect)",
+impl<'c> Run<'c> {
+    /// The initial state: stage mass, perturbations, allocator and both craft, with the
+    /// check that the spheres do not intersect at the start.
+    fn start(config: &'c SimConfig, geometry: &DockingGeometry) -> Result<Self, Error> {
+        let mu = config.mu_m3_s2;
+        let dock_point = geometry.docking_point_m();
+        let contact_m = geometry.contact_distance_m();
+        let arcing_limit_v = match &config.actuation {
+            Actuation::Allocated(a) => a.arcing_limit_v,
+            Actuation::Ideal => f64::INFINITY,
+        };
+        let stage_mass = match &config.staging {
+            Some(s) => s.schedule.mass_kg(0.0, 0.0)?,
+            None => config.chaser_mass_kg,
+        };
+        let mass = stage_mass;
+        let mut dynamics = Dynamics {
+            mu,
+            target: config.target_perturbations,
+            chaser: config.chaser_perturbations,
+            command: HeldCommand::Acceleration(Vector3::zeros()),
+        };
+        dynamics.target.validate()?;
+        dynamics.chaser.validate()?;
+        dynamics.chaser.set_mass_kg(mass)?;
+        let allocator = match &config.actuation {
+            Actuation::Ideal => None,
+            Actuation::Allocated(a) => Some(a.allocator()?),
+        };
+
+        let mut y = State::zeros();
+        y.fixed_rows_mut::<6>(0)
+            .copy_from(&config.target.to_vector());
+        y.fixed_rows_mut::<6>(6)
+            .copy_from(&config.chaser.to_vector());
+        let rel0 = relative(&y, mu)?;
+        if rel0.position_m.norm() <= contact_m {
+            return Err(SimError::BadSetting {
+                name: "initial centre distance",
+                value: rel0.position_m.norm(),
+                unit: "m",
+                range: "> R_t + R_c (spheres may not intersect)",
+            }
+            .into());
         }
-        .into());
+        Ok(Self {
+            config,
+            mu,
+            dock_point,
+            contact_m,
+            arcing_limit_v,
+            stage_mass,
+            propellant_kg: 0.0,
+            // Both set by the first control step, before they are read.
+            mass_flow: 0.0,
+            hold_start: 0.0,
+            mass,
+            dynamics,
+            allocator,
+            y,
+            rel_y: rel0,
+            next_separation: 1,
+            separations: Vec::new(),
+            quiet: QuietStep::new(config, dock_point, contact_m),
+            records: Vec::new(),
+            totals: Totals::default(),
+            min_distance: f64::INFINITY,
+            t: 0.0,
+            k: 0,
+        })
     }
 
-    let separation_time = |n: u32| -> Option<f64> {
-        let s = config.staging?;
-        s.schedule.separation_time_s(n).ok()
-    };
-    let mut next_separation = 1_u32;
-    let mut separations = Vec::new();
+    /// The control step at the current instant: the controller's command, then the held
+    /// command of the dynamics (the command itself, or its allocation).
+    fn control_step<C: Controller>(&mut self, controller: &mut C) -> Result<Step, Error> {
+        let t = self.t;
+        let (target, chaser) = split(&self.y)?;
+        let out = controller
+            .step(&ControlInput {
+                t_s: t,
+                target,
+                chaser,
+                mass_kg: self.mass,
+            })
+            .map_err(|source| SimError::Controller { t_s: t, source })?;
+        let step = match (&self.config.actuation, self.allocator.as_mut()) {
+            (Actuation::Allocated(a), Some(alloc)) => {
+                let (step, flow) = allocation_step(
+                    &mut self.dynamics,
+                    a,
+                    alloc,
+                    out,
+                    &target,
+                    &chaser,
+                    t,
+                    self.mass,
+                )?;
+                self.mass_flow = flow;
+                step
+            }
+            _ => {
+                self.mass_flow = 0.0;
+                self.dynamics.command = HeldCommand::Acceleration(out.accel_rtn_mps2);
+                Step::ideal(out)
+            }
+        };
+        self.hold_start = t;
+        Ok(step)
+    }
 
-    let event_settings = EventSettings {
-        direction: EventDirection::Falling,
-        ..EventSettings::default()
-    };
-    // The event functions, docking then contact, from the relative state: one conversion
-    // serves both.
-    let event_values = |rel: &RelativeState| -> [f64; 2] {
-        let pos = (rel.position_m - dock_point).norm() / tol.position_m;
-        let vel = rel.velocity_mps.norm() / tol.velocity_mps;
-        [pos.max(vel) - 1.0, rel.position_m.norm() - contact_m]
-    };
-    let mut events_g =
-        |_: f64, y: &State| -> Result<[f64; 2], Error> { Ok(event_values(&relative(y, mu)?)) };
-    let quiet = QuietStep::new(config, dock_point, contact_m);
-    // The relative state at the stepper's current point, kept from the step that ended
-    // there (the dense output's end state is the stepper's new state, to the bit).
-    let mut rel_y = rel0;
+    /// The step's totals, the closest approach so far, and the record of every
+    /// `record_every`-th step.
+    fn note_step(&mut self, step: &Step) {
+        self.totals.add_step(step, self.mass);
+        self.min_distance = self.min_distance.min(self.rel_y.position_m.norm());
+        if self.k % u64::from(self.config.record_every) == 0 {
+            let record = self.record(self.t, &self.y, &self.rel_y, step, self.mass);
+            self.records.push(record);
+        }
+    }
 
-    let mut stepper = {
-        let mut f = |t: f64, y: &State| dynamics.rate(t, y);
-        Dopri5::new(&mut f, 0.0, &y, config.integrator)?
-    };
-    let mut records = Vec::new();
-    let mut totals = Totals::default();
-    let mut min_distance = f64::INFINITY;
-    let mut t = 0.0_f64;
-    let mut k = 0_u64;
-
-    let record = |t_s: f64,
-                  y: &State,
-                  rel: &RelativeState,
-                  step: &Step,
-                  mass_kg: f64,
-                  stage: u32|
-     -> Record {
+    /// The record of the state `y` (relative state `rel`) at `t_s` with `step` held.
+    fn record(
+        &self,
+        t_s: f64,
+        y: &State,
+        rel: &RelativeState,
+        step: &Step,
+        mass_kg: f64,
+    ) -> Record {
         let out = &step.control;
         Record {
             t_s,
@@ -253,89 +361,61 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
             chaser_mee: to_array(&y.fixed_rows::<6>(6).into_owned()),
             rho_m: to_array(&rel.position_m),
             rho_dot_mps: to_array(&rel.velocity_mps),
-            dock_error_m: (rel.position_m - dock_point).norm(),
+            dock_error_m: (rel.position_m - self.dock_point).norm(),
             xi: to_array(&out.xi),
             sigma: to_array(&out.sigma),
             u_rtn_mps2: to_array(&step.applied_rtn_mps2),
             demand_rtn_mps2: to_array(&out.demand_rtn_mps2),
             saturated: step.saturated,
             mass_kg,
-            stage,
+            stage: self.next_separation - 1,
             actuator: step.actuator,
         }
-    };
+    }
 
-    let (outcome, t_end, y_end, last_step) = 'run: loop {
-        let (target, chaser) = split(&y)?;
-        let out = controller
-            .step(&ControlInput {
-                t_s: t,
-                target,
-                chaser,
-                mass_kg: mass,
-            })
-            .map_err(|source| SimError::Controller { t_s: t, source })?;
-        let step = match (&config.actuation, allocator.as_mut()) {
-            (Actuation::Allocated(a), Some(alloc)) => {
-                let ts = target.to_cartesian(mu)?;
-                let cs = chaser.to_cartesian(mu)?;
-                // The on-board step (crate::onboard), shared with the firmware.
-                let allocation = a
-                    .potential_rules()
-                    .allocate(
-                        alloc,
-                        &(out.accel_rtn_mps2 * mass),
-                        &target_from_chaser_rtn_m(&ts, &cs)?,
-                    )
-                    .map_err(|source| SimError::Allocation { t_s: t, source })?;
-                mass_flow = allocation.mass_flow_kg_s;
-                dynamics.command = HeldCommand::Forces {
-                    thrust_rtn_n: allocation.thrust_force_rtn_n,
-                    target_potential_v: allocation.target_potential_v,
-                    chaser_potential_v: allocation.chaser_potential_v,
-                    coulomb: a.truth_coulomb,
-                    mass_kg: mass,
-                    mass_flow_kg_s: mass_flow,
-                    t_start_s: t,
-                };
-                let (u, coulomb) = dynamics.control_acceleration(t, &ts, &cs)?;
-                Step::allocated(out, u, coulomb, &allocation)
-            }
-            _ => {
-                mass_flow = 0.0;
-                dynamics.command = HeldCommand::Acceleration(out.accel_rtn_mps2);
-                Step::ideal(out)
-            }
+    /// Integrates to the next control instant (or the end of the run), stopping at the
+    /// stage separations on the way; returns the outcome, time and state of the first
+    /// docking or contact, if one comes first.
+    fn integrate_segment(
+        &mut self,
+        stepper: &mut Dopri5<STATE_DIM>,
+        step: &Step,
+    ) -> Result<Option<(Outcome, f64, State)>, Error> {
+        let config = self.config;
+        let mu = self.mu;
+        let event_settings = EventSettings {
+            direction: EventDirection::Falling,
+            ..EventSettings::default()
         };
-        hold_start = t;
-        totals.add_step(&step, mass);
-        min_distance = min_distance.min(rel_y.position_m.norm());
-        if k % u64::from(config.record_every) == 0 {
-            records.push(record(t, &y, &rel_y, &step, mass, next_separation - 1));
-        }
-        if config.stop_on_saturation && step.saturated {
-            break 'run (Outcome::StoppedSaturated, t, y, step);
-        }
-
+        let (dock_point, tol, contact_m) = (self.dock_point, config.docking, self.contact_m);
+        let mut events_g = |_: f64, y: &State| -> Result<[f64; 2], Error> {
+            Ok(event_values(&relative(y, mu)?, dock_point, &tol, contact_m))
+        };
         // Control instants are k dt exactly (no accumulated round-off).
-        let segment_end = ((k + 1) as f64 * dt).min(config.duration_s);
+        let segment_end = ((self.k + 1) as f64 * config.control_period_s).min(config.duration_s);
         while stepper.t_s() < segment_end {
-            let sep_t = separation_time(next_separation).filter(|&ts| ts > stepper.t_s());
+            let sep_t = self
+                .separation_time(self.next_separation)
+                .filter(|&ts| ts > stepper.t_s());
             let stop = sep_t.map_or(segment_end, |ts| ts.min(segment_end));
             let t_before = stepper.t_s();
             let dense = {
-                let mut f = |t: f64, y: &State| dynamics.rate(t, y);
+                let mut f = |t: f64, y: &State| self.dynamics.rate(t, y);
                 stepper.step(&mut f, stop)?
             };
             // Cannot fail where the step's last derivative evaluation succeeded.
             let rel_end = relative(&dense.y_end(), mu)?;
-            let [dock, touch] =
-                if quiet.no_event_possible(&y, &rel_y, &rel_end, dense.t_end_s() - t_before) {
-                    [None, None]
-                } else {
-                    let g_start = Some(event_values(&rel_y));
-                    find_events(&dense, &mut events_g, g_start, &event_settings)?.first
-                };
+            let [dock, touch] = if self.quiet.no_event_possible(
+                &self.y,
+                &self.rel_y,
+                &rel_end,
+                dense.t_end_s() - t_before,
+            ) {
+                [None, None]
+            } else {
+                let g_start = Some(event_values(&self.rel_y, dock_point, &tol, contact_m));
+                find_events(&dense, &mut events_g, g_start, &event_settings)?.first
+            };
             let first = match (dock, touch) {
                 (Some(d), Some(c)) if c.t_s < d.t_s => Some((c, true)),
                 (Some(d), _) => Some((d, false)),
@@ -344,7 +424,7 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
             };
             if let Some((event, is_contact)) = first {
                 let arcing = step.actuator.is_some_and(|r| {
-                    (r.target_potential_v - r.chaser_potential_v).abs() > arcing_limit_v
+                    (r.target_potential_v - r.chaser_potential_v).abs() > self.arcing_limit_v
                 });
                 let outcome = if arcing {
                     Outcome::Arcing
@@ -355,122 +435,208 @@ pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result
                 } else {
                     Outcome::SoftContact
                 };
-                totals.add_time(&step, event.t_s - t_before);
-                break 'run (outcome, event.t_s, event.y, step);
+                self.totals.add_time(step, event.t_s - t_before);
+                return Ok(Some((outcome, event.t_s, event.y)));
             }
-            totals.add_time(&step, stepper.t_s() - t_before);
-            y = stepper.y();
-            rel_y = rel_end;
+            self.totals.add_time(step, stepper.t_s() - t_before);
+            self.y = stepper.y();
+            self.rel_y = rel_end;
             if sep_t == Some(stepper.t_s()) {
                 let Some(staging) = config.staging else { break };
-                let t_sep = stepper.t_s();
-                // Mass drop and separation impulse (MODEL.md section 5).
-                let used = propellant_at(t_sep, propellant_kg, mass_flow, hold_start);
-                mass = staging
-                    .schedule
-                    .mass_after_separation_kg(next_separation, used)?;
-                stage_mass = mass + used;
-                dynamics.chaser.set_mass_kg(mass)?;
-                if let HeldCommand::Forces {
-                    mass_kg, t_start_s, ..
-                } = &mut dynamics.command
-                {
-                    *mass_kg = mass;
-                    *t_start_s = t_sep;
-                }
-                propellant_kg = used;
-                hold_start = t_sep;
-                let (target, chaser) = split(&y)?;
-                let ts = target.to_cartesian(mu)?;
-                let cs = chaser.to_cartesian(mu)?;
-                let axes = rtn_axes(&cs)?;
-                let toward_target_rtn = axes.tr_mul(&(ts.r_m - cs.r_m));
-                let dv_rtn = staging.schedule.separation_dv_vector_mps(
-                    next_separation,
-                    staging.v_sep_mps,
-                    used,
-                    &staging.direction,
-                    &toward_target_rtn,
-                )?;
-                let kicked = CartesianState::try_new(cs.r_m, cs.v_mps + axes * dv_rtn)?;
-                let new = Mee::from_cartesian(&kicked, mu)?;
-                // Keep L continuous (from_cartesian returns it in (-pi, pi]).
-                let l = chaser.l_rad() + wrap_pi(new.l_rad() - chaser.l_rad());
-                let new = new.with_true_longitude(l)?;
-                y.fixed_rows_mut::<6>(6).copy_from(&new.to_vector());
-                let mut f = |t: f64, y: &State| dynamics.rate(t, y);
-                stepper.reset(&mut f, t_sep, &y)?;
-                rel_y = relative(&y, mu)?;
-                separations.push(Separation {
-                    n: next_separation,
-                    t_s: t_sep,
-                    mass_after_kg: mass,
-                    dv_rtn_mps: to_array(&dv_rtn),
-                });
-                next_separation += 1;
+                self.separate(stepper, &staging)?;
             }
         }
-        t = segment_end;
-        k += 1;
-        propellant_kg = propellant_at(t, propellant_kg, mass_flow, hold_start);
-        hold_start = t;
-        mass = stage_mass - propellant_kg;
-        if !(mass > 0.0) {
+        self.t = segment_end;
+        Ok(None)
+    }
+
+    /// Time of separation `n`, s, if the run has stages and that one.
+    fn separation_time(&self, n: u32) -> Option<f64> {
+        let s = self.config.staging?;
+        s.schedule.separation_time_s(n).ok()
+    }
+
+    /// The stage separation at the stepper's current time: mass drop and separation
+    /// impulse (MODEL.md section 5), the stepper restarted from the kicked state.
+    fn separate(
+        &mut self,
+        stepper: &mut Dopri5<STATE_DIM>,
+        staging: &Staging,
+    ) -> Result<(), Error> {
+        let mu = self.mu;
+        let t_sep = stepper.t_s();
+        let n = self.next_separation;
+        let used = propellant_at(t_sep, self.propellant_kg, self.mass_flow, self.hold_start);
+        self.mass = staging.schedule.mass_after_separation_kg(n, used)?;
+        self.stage_mass = self.mass + used;
+        self.dynamics.chaser.set_mass_kg(self.mass)?;
+        if let HeldCommand::Forces {
+            mass_kg, t_start_s, ..
+        } = &mut self.dynamics.command
+        {
+            *mass_kg = self.mass;
+            *t_start_s = t_sep;
+        }
+        self.propellant_kg = used;
+        self.hold_start = t_sep;
+        let (target, chaser) = split(&self.y)?;
+        let ts = target.to_cartesian(mu)?;
+        let cs = chaser.to_cartesian(mu)?;
+        let axes = rtn_axes(&cs)?;
+        let toward_target_rtn = axes.tr_mul(&(ts.r_m - cs.r_m));
+        let dv_rtn = staging.schedule.separation_dv_vector_mps(
+            n,
+            staging.v_sep_mps,
+            used,
+            &staging.direction,
+            &toward_target_rtn,
+        )?;
+        let kicked = CartesianState::try_new(cs.r_m, cs.v_mps + axes * dv_rtn)?;
+        let new = Mee::from_cartesian(&kicked, mu)?;
+        // Keep L continuous (from_cartesian returns it in (-pi, pi]).
+        let l = chaser.l_rad() + wrap_pi(new.l_rad() - chaser.l_rad());
+        let new = new.with_true_longitude(l)?;
+        self.y.fixed_rows_mut::<6>(6).copy_from(&new.to_vector());
+        let mut f = |t: f64, y: &State| self.dynamics.rate(t, y);
+        stepper.reset(&mut f, t_sep, &self.y)?;
+        self.rel_y = relative(&self.y, mu)?;
+        self.separations.push(Separation {
+            n,
+            t_s: t_sep,
+            mass_after_kg: self.mass,
+            dv_rtn_mps: to_array(&dv_rtn),
+        });
+        self.next_separation += 1;
+        Ok(())
+    }
+
+    /// The next control instant: the propellant used over the segment and the mass it
+    /// leaves.
+    ///
+    /// # Errors
+    /// [`SimError::MassExhausted`] when the mass is no longer positive.
+    fn end_segment(&mut self) -> Result<(), Error> {
+        self.k += 1;
+        self.propellant_kg =
+            propellant_at(self.t, self.propellant_kg, self.mass_flow, self.hold_start);
+        self.hold_start = self.t;
+        self.mass = self.stage_mass - self.propellant_kg;
+        if !(self.mass > 0.0) {
             return Err(SimError::MassExhausted {
-                t_s: t,
-                mass_kg: mass,
+                t_s: self.t,
+                mass_kg: self.mass,
             }
             .into());
         }
-        if t >= config.duration_s {
-            break 'run (Outcome::Timeout, t, y, step);
-        }
-    };
+        Ok(())
+    }
 
-    let propellant_end = propellant_at(t_end, propellant_kg, mass_flow, hold_start);
-    let mass_end = stage_mass - propellant_end;
-    let rel = relative(&y_end, mu)?;
-    records.push(record(
-        t_end,
-        &y_end,
-        &rel,
-        &last_step,
-        mass_end,
-        next_separation - 1,
-    ));
-    min_distance = min_distance.min(rel.position_m.norm());
-    let saturated_steps = totals.saturated_steps;
-    let control_steps = totals.control_steps;
-    let guarantee_time_s = controller.guarantee_time_s();
-    let guarantee = match guarantee_time_s {
-        None => Guarantee::NotApplicable,
-        Some(_) if saturated_steps > 0 => Guarantee::VoidSaturated,
-        Some(limit) if outcome == Outcome::Docked && t_end <= limit => Guarantee::Held,
-        Some(limit) if outcome == Outcome::Timeout && t_end < limit => Guarantee::Undecided,
-        Some(_) => Guarantee::Missed,
+    /// The outcome: the last record (at `t_end`, state `y_end`, `last_step` held), the
+    /// guarantee's verdict and the summary.
+    fn finish(
+        mut self,
+        outcome: Outcome,
+        t_end: f64,
+        y_end: &State,
+        last_step: &Step,
+        guarantee_time_s: Option<f64>,
+    ) -> Result<SimResult, Error> {
+        let propellant_end =
+            propellant_at(t_end, self.propellant_kg, self.mass_flow, self.hold_start);
+        let mass_end = self.stage_mass - propellant_end;
+        let rel = relative(y_end, self.mu)?;
+        let record = self.record(t_end, y_end, &rel, last_step, mass_end);
+        self.records.push(record);
+        let min_distance = self.min_distance.min(rel.position_m.norm());
+        let totals = &self.totals;
+        let saturated_steps = totals.saturated_steps;
+        let control_steps = totals.control_steps;
+        let guarantee = match guarantee_time_s {
+            None => Guarantee::NotApplicable,
+            Some(_) if saturated_steps > 0 => Guarantee::VoidSaturated,
+            Some(limit) if outcome == Outcome::Docked && t_end <= limit => Guarantee::Held,
+            Some(limit) if outcome == Outcome::Timeout && t_end < limit => Guarantee::Undecided,
+            Some(_) => Guarantee::Missed,
+        };
+        let summary = Summary {
+            outcome,
+            end_time_s: t_end,
+            final_position_error_m: (rel.position_m - self.dock_point).norm(),
+            final_velocity_error_mps: rel.velocity_mps.norm(),
+            min_distance_m: min_distance,
+            delta_v_mps: y_end.fixed_rows::<1>(12).x,
+            control_steps,
+            saturated_steps,
+            saturated_fraction: saturated_steps as f64 / control_steps as f64,
+            peak_demand_mps2: totals.peak_demand_mps2,
+            propellant_kg: propellant_end,
+            thruster_delta_v_mps: totals.thruster_delta_v_mps,
+            coulomb_impulse_ns: totals.coulomb_impulse_ns,
+            peak_current_a: totals.peak_current_a,
+            max_charge_residual_a: totals.max_charge_residual_a,
+            guarantee_time_s,
+            guarantee,
+            separations: self.separations,
+            final_mass_kg: mass_end,
+        };
+        Ok(SimResult {
+            records: self.records,
+            summary,
+        })
+    }
+}
+
+/// The event functions at `rel`, docking then contact (one conversion to the relative
+/// state serves both): docking (position and speed within `tol` of the docking
+/// point `dock_point`, dimensionless) and contact (centre distance less `contact_m`, m).
+fn event_values(
+    rel: &RelativeState,
+    dock_point: Vector3<f64>,
+    tol: &DockingTolerance,
+    contact_m: f64,
+) -> [f64; 2] {
+    let pos = (rel.position_m - dock_point).norm() / tol.position_m;
+    let vel = rel.velocity_mps.norm() / tol.velocity_mps;
+    [pos.max(vel) - 1.0, rel.position_m.norm() - contact_m]
+}
+
+/// The allocation step (the on-board step of `crate::onboard`, shared with the firmware):
+/// the demand `m U` allocated, held as the dynamics' command from `t_s`; returns the step
+/// and its propellant flow, kg/s.
+#[allow(clippy::too_many_arguments)]
+fn allocation_step(
+    dynamics: &mut Dynamics,
+    a: &Allocated,
+    alloc: &mut AnyAllocator,
+    out: ControlOutput,
+    target: &Mee,
+    chaser: &Mee,
+    t_s: f64,
+    mass_kg: f64,
+) -> Result<(Step, f64), Error> {
+    let mu = dynamics.mu;
+    let ts = target.to_cartesian(mu)?;
+    let cs = chaser.to_cartesian(mu)?;
+    let allocation = a
+        .potential_rules()
+        .allocate(
+            alloc,
+            &(out.accel_rtn_mps2 * mass_kg),
+            &target_from_chaser_rtn_m(&ts, &cs)?,
+        )
+        .map_err(|source| SimError::Allocation { t_s, source })?;
+    let mass_flow = allocation.mass_flow_kg_s;
+    dynamics.command = HeldCommand::Forces {
+        thrust_rtn_n: allocation.thrust_force_rtn_n,
+        target_potential_v: allocation.target_potential_v,
+        chaser_potential_v: allocation.chaser_potential_v,
+        coulomb: a.truth_coulomb,
+        mass_kg,
+        mass_flow_kg_s: mass_flow,
+        t_start_s: t_s,
     };
-    let summary = Summary {
-        outcome,
-        end_time_s: t_end,
-        final_position_error_m: (rel.position_m - dock_point).norm(),
-        final_velocity_error_mps: rel.velocity_mps.norm(),
-        min_distance_m: min_distance,
-        delta_v_mps: y_end.fixed_rows::<1>(12).x,
-        control_steps,
-        saturated_steps,
-        saturated_fraction: saturated_steps as f64 / control_steps as f64,
-        peak_demand_mps2: totals.peak_demand_mps2,
-        propellant_kg: propellant_end,
-        thruster_delta_v_mps: totals.thruster_delta_v_mps,
-        coulomb_impulse_ns: totals.coulomb_impulse_ns,
-        peak_current_a: totals.peak_current_a,
-        max_charge_residual_a: totals.max_charge_residual_a,
-        guarantee_time_s,
-        guarantee,
-        separations,
-        final_mass_kg: mass_end,
-    };
-    Ok(SimResult { records, summary })
+    let (u, coulomb) = dynamics.control_acceleration(t_s, &ts, &cs)?;
+    Ok((Step::allocated(out, u, coulomb, &allocation), mass_flow))
 }
 
 /// The test that lets a step skip the sampling of its event functions: it is done only
