@@ -294,6 +294,7 @@ pub fn demo() -> Result<Demo, Error> {
         control_period_s: 1.0,
         duration_s: 2.0 * DEMO_T_S,
         docking: DockingTolerance::default(),
+        geometry: *reference.geometry(),
         integrator: AdaptiveSettings {
             rtol: 1e-13,
             atol,

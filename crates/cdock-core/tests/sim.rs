@@ -285,3 +285,75 @@ fn ptsmc_tracking_a_glide_reference_docks() {
         s.end_time_s, s.delta_v_mps
     );
 }
+
+/// The run measures docking against its own truth geometry, not the controller's
+/// reference: with the truth docking point moved 0.3 m farther out along the axis, every
+/// record's docking error is the distance from its `rho` to the moved point (computed here
+/// from the record), which differs from the distance to the controller's point.
+#[test]
+fn records_measure_the_truth_geometry_not_the_controllers() {
+    use cdock_core::control::DockingGeometry;
+    let d = demo().unwrap();
+    let g = *d.reference.geometry();
+    let truth = DockingGeometry::try_new(
+        g.radius_target_m(),
+        g.radius_chaser_m(),
+        g.margin_m() + 0.3,
+        g.axis_lvlh(),
+    )
+    .unwrap();
+    let config = SimConfig {
+        geometry: truth,
+        duration_s: 600.0,
+        ..d.config
+    };
+    let r = simulate(&config, &mut d.controller(false).unwrap()).unwrap();
+    let (p_truth, p_ctrl) = (truth.docking_point_m(), g.docking_point_m());
+    assert!((p_truth - p_ctrl).norm() > 0.29);
+    for rec in &r.records {
+        let rho = Vector3::from(rec.rho_m);
+        let to_truth = (rho - p_truth).norm();
+        assert!((rec.dock_error_m - to_truth).abs() <= 1e-12 * to_truth.max(1.0));
+        assert!((rec.dock_error_m - (rho - p_ctrl).norm()).abs() > 1e-3);
+    }
+    let last = r.records.last().unwrap();
+    let rho_end = Vector3::from(last.rho_m);
+    assert_eq!(r.summary.final_position_error_m, (rho_end - p_truth).norm());
+}
+
+/// Allocated actuation: the truth Coulomb model's spheres must be the truth geometry's;
+/// a chaser radius that differs is rejected by name, the demo's own passes.
+#[test]
+fn truth_coulomb_spheres_must_match_the_geometry() {
+    use cdock_core::control::DockingGeometry;
+    use cdock_core::sim::SimError;
+    let h = cdock_core::demo::hybrid().unwrap();
+    h.config.validate().unwrap();
+    let g = h.config.geometry;
+    let other = DockingGeometry::try_new(
+        g.radius_target_m(),
+        1.5 * g.radius_chaser_m(),
+        g.margin_m(),
+        g.axis_lvlh(),
+    )
+    .unwrap();
+    let bad = SimConfig {
+        geometry: other,
+        ..h.config
+    };
+    match bad.validate() {
+        Err(SimError::BadSetting { name, value, .. }) => {
+            assert_eq!(name, "truth Coulomb chaser radius");
+            assert_eq!(value, g.radius_chaser_m());
+        }
+        other => panic!("expected a radius mismatch, got {other:?}"),
+    }
+    // Ideal actuation has no Coulomb model to disagree with.
+    let d = demo().unwrap();
+    SimConfig {
+        geometry: other,
+        ..d.config
+    }
+    .validate()
+    .unwrap();
+}

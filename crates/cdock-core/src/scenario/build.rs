@@ -236,6 +236,7 @@ impl Scenario {
                 position_m: sim.position_tolerance_m,
                 velocity_mps: sim.velocity_tolerance_mps,
             },
+            geometry,
             integrator: integrator(&sim.integrator)?,
             record_every: sim.record_every,
             actuation: self.actuation(&geometry)?,

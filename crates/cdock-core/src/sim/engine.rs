@@ -9,7 +9,7 @@ use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimR
 use super::{DockingTolerance, STATE_DIM, SimConfig, SimError, Staging};
 use crate::Error;
 use crate::allocation::{Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS};
-use crate::control::{ControlInput, ControlOutput, Controller, DockingGeometry};
+use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::coulomb::CoulombInteraction;
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
 use crate::math::{self, wrap_pi};
@@ -152,8 +152,7 @@ fn to_array<const N: usize>(v: &SVector<f64, N>) -> [f64; N] {
 /// run returns no partial result.
 pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result<SimResult, Error> {
     config.validate()?;
-    let geometry = *controller.reference().geometry();
-    let mut run = Run::start(config, &geometry)?;
+    let mut run = Run::start(config)?;
     let mut stepper = {
         let mut f = |t: f64, y: &State| run.dynamics.rate(t, y);
         Dopri5::new(&mut f, 0.0, &run.y, config.integrator)?
@@ -227,10 +226,10 @@ struct Run<'c> {
 impl<'c> Run<'c> {
     /// The initial state: stage mass, perturbations, allocator and both craft, with the
     /// check that the spheres do not intersect at the start.
-    fn start(config: &'c SimConfig, geometry: &DockingGeometry) -> Result<Self, Error> {
+    fn start(config: &'c SimConfig) -> Result<Self, Error> {
         let mu = config.mu_m3_s2;
-        let dock_point = geometry.docking_point_m();
-        let contact_m = geometry.contact_distance_m();
+        let dock_point = config.geometry.docking_point_m();
+        let contact_m = config.geometry.contact_distance_m();
         let arcing_limit_v = match &config.actuation {
             Actuation::Allocated(a) => a.arcing_limit_v,
             Actuation::Ideal => f64::INFINITY,
@@ -819,7 +818,7 @@ mod tests {
         let d = demo().unwrap();
         let config = d.config;
         let mu = config.mu_m3_s2;
-        let geometry = *d.reference.geometry();
+        let geometry = config.geometry;
         let dock_point = geometry.docking_point_m();
         let contact_m = geometry.contact_distance_m();
         let tol = config.docking;

@@ -16,7 +16,7 @@ pub use engine::{Dynamics, HeldCommand, simulate};
 pub use record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 
 use crate::allocation::AllocationError;
-use crate::control::ControlError;
+use crate::control::{ControlError, DockingGeometry};
 use crate::integrate::AdaptiveSettings;
 use crate::orbit::{Mee, OrbitError};
 use crate::perturbation::PerturbationSet;
@@ -125,6 +125,11 @@ pub struct SimConfig {
     pub duration_s: f64,
     /// Docking and collision thresholds.
     pub docking: DockingTolerance,
+    /// The truth geometry: the two spheres (contact when the centres are `R_t + R_c`
+    /// apart) and the docking point, target LVLH, that the run's docking and contact
+    /// events, records and summary use. It is the truth's own, not read from the
+    /// controller's reference (which a controller may get wrong).
+    pub geometry: DockingGeometry,
     /// Integrator settings for the 13-element state.
     pub integrator: AdaptiveSettings<STATE_DIM>,
     /// Record every this many control steps (>= 1); the first and last instants are always
@@ -138,10 +143,15 @@ pub struct SimConfig {
 }
 
 impl SimConfig {
-    /// Checks the settings that the types do not already guarantee.
+    /// Checks the settings that the types do not already guarantee, and that the truth
+    /// geometry agrees with the truth Coulomb model of allocated actuation: its sphere
+    /// radii must equal [`SimConfig::geometry`]'s (else the force would be computed for
+    /// spheres other than those whose contact ends the run). The geometry itself is
+    /// valid by construction ([`DockingGeometry::try_new`]).
     ///
     /// # Errors
-    /// [`SimError::BadSetting`] naming the first bad value.
+    /// [`SimError::BadSetting`] naming the first bad value (for a radius mismatch, the
+    /// truth Coulomb model's radius).
     pub fn validate(&self) -> Result<(), SimError> {
         let check = |name, value: f64, unit, range, ok: bool| {
             if value.is_finite() && ok {
@@ -195,6 +205,24 @@ impl SimConfig {
             ">= 1",
             self.record_every >= 1,
         )?;
+        if let Actuation::Allocated(a) = &self.actuation {
+            let spheres = a.truth_coulomb.spheres();
+            let (r_t, r_c) = (spheres.radius_target_m(), spheres.radius_chaser_m());
+            check(
+                "truth Coulomb target radius",
+                r_t,
+                "m",
+                "equal to the geometry's target radius R_t",
+                r_t == self.geometry.radius_target_m(),
+            )?;
+            check(
+                "truth Coulomb chaser radius",
+                r_c,
+                "m",
+                "equal to the geometry's chaser radius R_c",
+                r_c == self.geometry.radius_chaser_m(),
+            )?;
+        }
         if let Some(s) = &self.staging {
             check(
                 "separation speed",
