@@ -1,4 +1,5 @@
-//! Both allocators against brute-force grids: feasible, gun-less (the open limit) and infeasible demands.
+//! Both allocators against brute-force grids: feasible, gun-less (the open limit) and
+//! infeasible demands.
 
 use crate::common::*;
 

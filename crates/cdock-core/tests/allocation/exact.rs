@@ -1,4 +1,5 @@
-//! Cases with an exact answer: the radial residual, eq 71 by hand, the thrusters-only limit, the two-sphere model, and typed errors.
+//! Cases with an exact answer: the radial residual, eq 71 by hand, the thrusters-only
+//! limit, the two-sphere model, and typed errors.
 
 use crate::common::*;
 

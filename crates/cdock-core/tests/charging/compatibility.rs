@@ -1,4 +1,5 @@
-//! The compatibility options: the ram current's area, Basilisk's sunlit option, the beam-coupling quirk.
+//! The compatibility options: the ram current's area, Basilisk's sunlit option, the beam-
+//! coupling quirk.
 
 use crate::common::*;
 

@@ -1,4 +1,5 @@
-//! The time constant against finite differences, the floating potential against an independent bisection, no root as an error, and the sunlit fraction along an orbit.
+//! The time constant against finite differences, the floating potential against an
+//! independent bisection, no root as an error, and the sunlit fraction along an orbit.
 
 use crate::common::*;
 

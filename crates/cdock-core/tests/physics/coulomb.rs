@@ -1,4 +1,5 @@
-//! The Coulomb models against hand calculations and MODEL.md's claims, and their typed errors.
+//! The Coulomb models against hand calculations and MODEL.md's claims, and their typed
+//! errors.
 
 use crate::common::*;
 

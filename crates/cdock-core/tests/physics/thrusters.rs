@@ -1,4 +1,5 @@
-//! Electrospray thrusters: thrust, flow and current by hand, polarities, eq 29, typed errors.
+//! Electrospray thrusters: thrust, flow and current by hand, polarities, eq 29, typed
+//! errors.
 
 use crate::common::*;
 

@@ -1,0 +1,94 @@
+//! Shared helpers, limits and imports of the cli tests.
+
+pub use std::path::{Path, PathBuf};
+pub use std::process::{Command, Stdio};
+pub use std::time::{Duration, Instant};
+
+pub use crate::shared::{BIN, cdock, repo, text};
+
+pub fn summary(dir: &Path) -> serde_json::Value {
+    let s = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    serde_json::from_str(&s).unwrap()
+}
+
+/// Every line of a CSV has the header's number of fields and the file ends with a newline.
+pub fn assert_complete_csv(path: &Path) -> usize {
+    let s = std::fs::read_to_string(path).unwrap();
+    assert!(
+        s.ends_with('\n'),
+        "{} does not end with a newline",
+        path.display()
+    );
+    let mut lines = s.lines();
+    let n = lines.next().unwrap().split(',').count();
+    let mut rows = 0;
+    for l in lines {
+        assert_eq!(l.split(',').count(), n, "{}: short row {l}", path.display());
+        rows += 1;
+    }
+    rows
+}
+
+/// A PNG of at least `min_bytes` and an SVG with text.
+pub fn assert_figure(dir: &Path, fig: &str, min_bytes: usize) {
+    let png =
+        std::fs::read(dir.join(format!("{fig}.png"))).unwrap_or_else(|e| panic!("{fig}.png: {e}"));
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{fig}.png");
+    assert!(png.len() > min_bytes, "{fig}.png is suspiciously small");
+    let svg = std::fs::read_to_string(dir.join(format!("{fig}.svg"))).unwrap();
+    assert!(
+        svg.contains("<svg") && svg.contains("<text"),
+        "{fig}.svg has no text"
+    );
+}
+
+/// No temporary file is left behind in `dir`.
+pub fn assert_no_stray_temp(dir: &Path) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!name.starts_with(".cdock-tmp-"), "stray {name}");
+    }
+}
+
+/// The CSV columns of an allocated six-thruster run after the base ones, as docs/cli.md
+/// lists them (written out here, not taken from the code under test).
+pub fn allocated_columns() -> Vec<String> {
+    let mut c: Vec<String> = ["chaser_potential_v", "target_potential_v", "gun_current_a"]
+        .map(String::from)
+        .to_vec();
+    for k in 1..=6 {
+        c.push(format!("i_plus_{k}_a"));
+        c.push(format!("i_minus_{k}_a"));
+    }
+    for name in [
+        "coulomb_r_n",
+        "coulomb_t_n",
+        "coulomb_n_n",
+        "thrust_r_n",
+        "thrust_t_n",
+        "thrust_n_n",
+        "charge_residual_a",
+        "force_residual_n",
+        "mass_flow_kg_s",
+    ] {
+        c.push(name.to_owned());
+    }
+    c
+}
+
+/// The values of column `name` of `dir/timeseries.csv`.
+pub fn column(dir: &Path, name: &str) -> Vec<f64> {
+    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let k = header
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("no column {name}"));
+    lines
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect()
+}
+
+pub const BASIC_FIGURES: [&str; 4] = ["trajectory", "error", "mass", "acceleration"];
+pub const ALLOCATION_FIGURES: [&str; 3] = ["voltages", "currents", "forces"];

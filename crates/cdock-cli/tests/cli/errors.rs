@@ -1,0 +1,209 @@
+//! Invalid scenarios and internal failures (exit codes 2 and 1), the help text, and
+//! docs/scenario.md against the generated key reference.
+
+use crate::common::*;
+
+/// Writes `body` to `dir/name` and runs `cdock check` and `cdock run` on it: both must
+/// exit 2 with a message on stderr, which is returned.
+fn invalid(dir: &Path, name: &str, body: &str) -> String {
+    std::fs::write(dir.join(name), body).unwrap();
+    let check = cdock(&["check", name], dir);
+    assert_eq!(
+        check.status.code(),
+        Some(2),
+        "check {name}: {}",
+        text(&check.stdout)
+    );
+    let run = cdock(&["run", name, "--out", "out"], dir);
+    assert_eq!(run.status.code(), Some(2), "run {name}");
+    assert!(!dir.join("out/timeseries.csv").exists());
+    let msg = text(&check.stderr);
+    assert_eq!(
+        msg,
+        text(&run.stderr),
+        "check and run report the same error"
+    );
+    msg
+}
+
+#[test]
+fn invalid_scenarios_exit_2_naming_file_line_column_and_key() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+
+    let m = invalid(d, "malformed.toml", "[orbit.classical\na_m = 1.0\n");
+    assert!(m.starts_with("malformed.toml:1:"), "{m}");
+    assert!(m.contains("error:"), "{m}");
+
+    let m = invalid(
+        d,
+        "type.toml",
+        "[staging]\nseparations = 3\nstage_mass_kg = \"ten\"\n",
+    );
+    assert!(
+        m.starts_with("type.toml:3:17: error: key `staging.stage_mass_kg`"),
+        "{m}"
+    );
+    assert!(m.contains("expected float in kg"), "{m}");
+
+    let m = invalid(
+        d,
+        "range.toml",
+        "[orbit.classical]\na_m = 42164e3\ne = 1.2\n",
+    );
+    assert!(
+        m.starts_with("range.toml:3:5: error: key `orbit.classical.e`"),
+        "{m}"
+    );
+    assert!(m.contains("[0, 1)"), "{m}");
+
+    let m = invalid(d, "mass.toml", "[chaser]\nmass_kg = -150.0\n");
+    assert!(
+        m.starts_with("mass.toml:2:11: error: key `chaser.mass_kg`"),
+        "{m}"
+    );
+    assert!(m.contains("> 0"), "{m}");
+
+    let m = invalid(d, "t1.toml", "[controller.ptsmc]\nt1_s = 0.0\n");
+    assert!(
+        m.starts_with("t1.toml:2:8: error: key `controller.ptsmc.t1_s`"),
+        "{m}"
+    );
+
+    let m = invalid(
+        d,
+        "incl.toml",
+        "[orbit.classical]\ninclination_deg = 180.0\n",
+    );
+    assert!(
+        m.contains("incl.toml:2:19: error: key `orbit.classical.inclination_deg`"),
+        "{m}"
+    );
+    assert!(m.contains("[0, 180)"), "{m}");
+
+    let m = invalid(d, "unknown.toml", "name = \"x\"\n[orbit]\nwobble = 1.0\n");
+    assert!(
+        m.starts_with("unknown.toml:3:1: error: key `orbit.wobble`"),
+        "{m}"
+    );
+    assert!(m.contains("unknown key"), "{m}");
+
+    let m = invalid(
+        d,
+        "typo.toml",
+        "[orbit.classical]\na_m = 42164e3\ninclinaton_deg = 5.0\n",
+    );
+    assert!(
+        m.starts_with("typo.toml:3:1: error: key `orbit.classical.inclinaton_deg`"),
+        "{m}"
+    );
+    assert!(m.contains("did you mean `inclination_deg`?"), "{m}");
+
+    let m = invalid(d, "table.toml", "[simulaton]\nduration_s = 10.0\n");
+    assert!(m.contains("did you mean `simulation`?"), "{m}");
+
+    let m = invalid(d, "choice.toml", "[controller]\nkind = \"ptsm\"\n");
+    assert!(
+        m.starts_with("choice.toml:2:8: error: key `controller.kind`"),
+        "{m}"
+    );
+    assert!(m.contains("did you mean `ptsmc`?"), "{m}");
+
+    // A misspelt allocation key: named, with the nearest valid one.
+    let m = invalid(
+        d,
+        "allocation.toml",
+        "[actuator]\nlimit = \"allocated\"\n[allocation]\nchaser_voltage_max = 2e4\n",
+    );
+    assert!(
+        m.starts_with("allocation.toml:4:1: error: key `allocation.chaser_voltage_max`"),
+        "{m}"
+    );
+    assert!(m.contains("did you mean `chaser_voltage_max_v`?"), "{m}");
+    // An out-of-range allocation value: the key, its unit and range.
+    let m = invalid(
+        d,
+        "voltage.toml",
+        "[actuator]\nlimit = \"allocated\"\n[allocation]\nchaser_voltage_max_v = -2e4\n",
+    );
+    assert!(
+        m.starts_with("voltage.toml:4:") && m.contains("key `allocation.chaser_voltage_max_v`"),
+        "{m}"
+    );
+    assert!(m.contains(">= 0"), "{m}");
+
+    // A missing file.
+    let o = cdock(&["check", "nowhere.toml"], d);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("nowhere.toml"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = cdock(&["run", "nowhere.toml"], d);
+    assert_eq!(o.status.code(), Some(2));
+
+    // Bad arguments.
+    let o = cdock(&["run", "--bogus"], d);
+    assert_eq!(o.status.code(), Some(2));
+    let o = cdock(&["sweep", "x.toml", "--threads", "0"], d);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn internal_failures_exit_1() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    // A separation impulse above escape speed drives the orbit open at t = 10 s: the
+    // simulation fails (the scenario itself is valid).
+    std::fs::write(
+        d.join("steps.toml"),
+        "[staging]\ninterval_s = 10.0\nv_sep_mps = 1e5\n",
+    )
+    .unwrap();
+    let o = cdock(&["run", "steps.toml", "--out", "o"], d);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("the simulation failed"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(!d.join("o/summary.json").exists());
+    // A results folder that cannot be created (a file is in the way).
+    std::fs::write(d.join("file"), "").unwrap();
+    let o = cdock(&["run", "--out", "file/sub"], d);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+}
+
+#[test]
+fn help_documents_the_exit_codes() {
+    let tmp = tempfile::tempdir().unwrap();
+    for args in [&["--help"][..], &["run", "--help"][..]] {
+        let o = cdock(args, tmp.path());
+        assert!(o.status.success());
+        let s = text(&o.stdout);
+        assert!(
+            s.contains("Exit codes:") && s.contains("2  invalid input"),
+            "{s}"
+        );
+    }
+}
+
+#[test]
+fn docs_scenario_md_matches_the_generated_key_reference() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = cdock(&["keys"], tmp.path());
+    assert!(o.status.success());
+    let generated = text(&o.stdout);
+    let page = std::fs::read_to_string(repo().join("docs/scenario.md")).unwrap();
+    let begin = "<!-- BEGIN GENERATED: cdock keys -->\n";
+    let end = "<!-- END GENERATED: cdock keys -->";
+    let start = page.find(begin).expect("begin marker") + begin.len();
+    let stop = page.find(end).expect("end marker");
+    assert!(
+        page[start..stop] == generated,
+        "docs/scenario.md is out of date: regenerate the part between the markers with `cdock keys`"
+    );
+    // Every documented key appears in the demo's reference.
+    assert!(generated.contains("| `inclination_deg` | float | deg | 0.05 | [0, 180) |"));
+}

@@ -1,0 +1,12 @@
+//! End-to-end tests of the `cdock` binary: results files, example scenarios, error
+//! messages and exit codes, sweep determinism across thread counts, atomic writes under
+//! SIGKILL/SIGTERM, and the generated key reference in docs/scenario.md.
+
+#[path = "../common/mod.rs"]
+mod shared;
+
+mod common;
+mod errors;
+mod runs;
+mod signals;
+mod sweep;
