@@ -17,13 +17,12 @@ use super::spec::{
 };
 use super::{ErrorKind, ScenarioError};
 use crate::allocation::{AllocationError, AllocatorConfig, Objective, ThrusterLayout};
-use crate::check::NonFinite;
 use crate::control::{
     ActuatorLimit, AnyController, Approach, ControlError, Controller, DockingGeometry, Lyapunov,
     LyapunovParams, PhiError, PhiParams, Ptsmc, Reference, ReferenceError,
 };
 use crate::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
-use crate::integrate::{AbsTol, AdaptiveSettings, IntegrateError};
+use crate::integrate::{AbsTol, AdaptiveSettings};
 use crate::orbit::frames::{RelativeState, chaser_from_lvlh};
 use crate::orbit::{ClassicalElements, Mee, OrbitError};
 use crate::perturbation::{
@@ -80,18 +79,6 @@ fn oor(path: &str) -> impl Fn(crate::Error) -> ScenarioError + '_ {
     move |e| ScenarioError::out_of_range(path, e)
 }
 
-fn finite3(path: &str, name: &'static str, v: &[f64; 3]) -> Result<Vector3<f64>, ScenarioError> {
-    for x in v {
-        if !x.is_finite() {
-            return Err(ScenarioError::out_of_range(
-                path,
-                OrbitError::NonFinite(NonFinite { name, value: *x }),
-            ));
-        }
-    }
-    Ok(Vector3::from(*v))
-}
-
 fn missing(path: &str, why: &str) -> ScenarioError {
     ScenarioError::new(ErrorKind::MissingKey, path, format!("missing: {why}"))
 }
@@ -104,22 +91,14 @@ fn oor_alloc(path: &str) -> impl Fn(AllocationError) -> ScenarioError + '_ {
     move |e| ScenarioError::out_of_range(path, e)
 }
 
-/// A thruster error at the `[actuator.thrusters]` key that holds the value.
+/// A thruster error at `[actuator.thrusters]`: each key was checked against its range, so
+/// what is left is a direction of the layout that is not a unit vector.
 fn thruster_error(e: ThrusterError) -> ScenarioError {
     let key = match &e {
-        ThrusterError::NonPositiveMaxCurrent { .. } => "current_max_a",
-        ThrusterError::NonPositiveExtractionVoltage { .. } => "v_th_v",
-        ThrusterError::NonPositiveSpecificCharge { .. } => "q_over_m_c_per_kg",
-        ThrusterError::DirectionNotUnit { .. } => "directions_body",
-        ThrusterError::NonFinite(n) => match n.name {
-            "I_max (A)" => "current_max_a",
-            "V_th (V)" => "v_th_v",
-            "q/m (C/kg)" => "q_over_m_c_per_kg",
-            _ => "chaser_voltage_v",
-        },
-        _ => "chaser_voltage_v",
+        ThrusterError::DirectionNotUnit { .. } => "actuator.thrusters.directions_body",
+        _ => "actuator.thrusters",
     };
-    ScenarioError::out_of_range(format!("actuator.thrusters.{key}"), e)
+    ScenarioError::out_of_range(key, e)
 }
 
 fn deg(x: f64) -> f64 {
@@ -154,16 +133,9 @@ impl Scenario {
         let target = self.target_mee()?;
 
         // Chaser initial state, from its offset in target LVLH.
-        let offset = finite3(
-            "chaser.offset_lvlh_m",
-            "chaser offset (m, target LVLH)",
-            &self.chaser.offset_lvlh_m,
-        )?;
-        let velocity = finite3(
-            "chaser.velocity_lvlh_mps",
-            "chaser velocity (m/s, target LVLH)",
-            &self.chaser.velocity_lvlh_mps,
-        )?;
+        // Finite: checked with every key above.
+        let offset = Vector3::from(self.chaser.offset_lvlh_m);
+        let velocity = Vector3::from(self.chaser.velocity_lvlh_mps);
         let rel = RelativeState {
             position_m: offset,
             velocity_mps: velocity,
@@ -239,23 +211,11 @@ impl Scenario {
             actuation: self.actuation(&geometry)?,
             stop_on_saturation: false,
         };
-        config.validate().map_err(|e| {
-            let path = match e {
-                SimError::BadSetting { name, .. } => match name {
-                    "mu" => "orbit.mu_m3_s2",
-                    "chaser mass" => "chaser.mass_kg",
-                    "control period" => "simulation.control_period_s",
-                    "duration" => "simulation.duration_s",
-                    "docking position tolerance" => "simulation.position_tolerance_m",
-                    "docking velocity tolerance" => "simulation.velocity_tolerance_mps",
-                    "record_every" => "simulation.record_every",
-                    "separation speed" => "staging.v_sep_mps",
-                    _ => "simulation",
-                },
-                _ => "simulation",
-            };
-            ScenarioError::out_of_range(path, e)
-        })?;
+        // Each key was checked against its range and the rest is built consistently, so a
+        // failure here is the scenario as a whole.
+        config
+            .validate()
+            .map_err(|e| ScenarioError::out_of_range("simulation", e))?;
         if self.actuator.limit != LimitKind::Allocated
             && self.allocation != AllocationSpec::default()
         {
@@ -295,14 +255,6 @@ impl Scenario {
                     OrbitError::NonPositiveSemiMajorAxis { .. } => "a_m",
                     OrbitError::NotClosed { .. } => "e",
                     OrbitError::InclinationOutOfRange { .. } => "inclination_deg",
-                    OrbitError::NonFinite(NonFinite { name, .. }) => match *name {
-                        "a (m)" => "a_m",
-                        "e" => "e",
-                        "i (rad)" => "inclination_deg",
-                        "RAAN (rad)" => "raan_deg",
-                        "argp (rad)" => "argp_deg",
-                        _ => "true_anomaly_deg",
-                    },
                     _ => "a_m",
                 };
                 ClassicalElements::try_new(
@@ -326,14 +278,6 @@ impl Scenario {
                             "g"
                         }
                     }
-                    OrbitError::NonFinite(NonFinite { name, .. }) => match *name {
-                        "p (m)" => "p_m",
-                        "f" => "f",
-                        "g" => "g",
-                        "h" => "h",
-                        "k" => "k",
-                        _ => "l_deg",
-                    },
                     _ => "p_m",
                 };
                 Mee::try_new(m.p_m, m.f, m.g, m.h, m.k, deg(m.l_deg))
@@ -564,16 +508,9 @@ impl Scenario {
         };
         config.gun = kind
             .map(|k| {
-                ChargeGun::try_new(k, g.beam_energy_ev, g.current_max_a).map_err(|e| {
-                    let key = match e {
-                        ThrusterError::NonPositiveBeamEnergy { .. } => "beam_energy_ev",
-                        ThrusterError::NonFinite(n) if n.name.starts_with("E_g") => {
-                            "beam_energy_ev"
-                        }
-                        _ => "current_max_a",
-                    };
-                    ScenarioError::out_of_range(format!("allocation.gun.{key}"), e)
-                })
+                // Both keys were checked against their ranges.
+                ChargeGun::try_new(k, g.beam_energy_ev, g.current_max_a)
+                    .map_err(|e| ScenarioError::out_of_range("allocation.gun", e))
             })
             .transpose()?;
         config.objective = match a.objective {
@@ -764,16 +701,8 @@ fn craft_perturbations(
             j2: j.j2,
             r_eq_m: j.r_eq_m,
         };
-        j2.validate().map_err(|e| {
-            let key = match &e {
-                PerturbationError::Orbit(_) => "j2.mu_m3_s2",
-                PerturbationError::NonFinite(NonFinite { name, .. }) if name.starts_with("J2") => {
-                    "j2.j2"
-                }
-                _ => "j2.r_eq_m",
-            };
-            at(key, e)
-        })?;
+        // Each key was checked against its range; what is left is the model's own check.
+        j2.validate().map_err(|e| at("j2", e))?;
         set.j2 = Some(j2);
     }
     let area = |a: Option<f64>| a.unwrap_or(PI * radius_m * radius_m);
@@ -804,22 +733,7 @@ fn craft_perturbations(
             atmosphere,
             earth_rate_rad_s: d.earth_rate_rad_s,
         };
-        drag.validate().map_err(|e| {
-            let key = match &e {
-                PerturbationError::NonPositiveDragCoefficient { .. } => "drag.drag_coefficient",
-                PerturbationError::NonPositiveArea { .. } => "drag.area_m2",
-                PerturbationError::NonPositiveMass { .. } => mass_key,
-                PerturbationError::NonFinite(NonFinite { name, .. })
-                | PerturbationError::NonPositive { name, .. } => match *name {
-                    "base altitude h0 (m)" => "drag.layer_base_altitude_m",
-                    "base density rho0 (kg/m^3)" => "drag.layer_density_kg_m3",
-                    "scale height H (m)" => "drag.layer_scale_height_m",
-                    _ => "drag.earth_rate_rad_s",
-                },
-                _ => "drag",
-            };
-            at(key, e)
-        })?;
+        drag.validate().map_err(|e| at("drag", e))?;
         set.drag = Some(drag);
     }
     let s = &spec.srp;
@@ -832,21 +746,8 @@ fn craft_perturbations(
             sun_direction_eci: Vector3::from(s.sun_direction_eci),
             cylindrical_shadow: s.cylindrical_shadow,
         };
-        srp.validate().map_err(|e| {
-            let key = match &e {
-                PerturbationError::ReflectivityOutOfRange { .. } => "srp.reflectivity",
-                PerturbationError::NonPositiveArea { .. } => "srp.area_m2",
-                PerturbationError::NonPositiveMass { .. } => mass_key,
-                PerturbationError::NonPositive { .. } => "srp.pressure_n_m2",
-                PerturbationError::NonFinite(NonFinite { name, .. })
-                    if name.starts_with("radiation") =>
-                {
-                    "srp.pressure_n_m2"
-                }
-                _ => "srp.sun_direction_eci",
-            };
-            at(key, e)
-        })?;
+        // The one check across keys: the Sun direction has unit norm.
+        srp.validate().map_err(|e| at("srp.sun_direction_eci", e))?;
         set.srp = Some(srp);
     }
     let w = &spec.disturbance;
@@ -857,19 +758,9 @@ fn craft_perturbations(
             f_min_hz: w.f_min_hz,
             f_max_hz: w.f_max_hz,
         };
-        let dist = BoundedDisturbance::try_new(&params).map_err(|e| {
-            let key = match &e {
-                PerturbationError::InvalidBand { f_min_hz, .. } => {
-                    if f_min_hz.is_finite() && *f_min_hz > 0.0 {
-                        "disturbance.f_max_hz"
-                    } else {
-                        "disturbance.f_min_hz"
-                    }
-                }
-                _ => "disturbance.bound_mps2",
-            };
-            at(key, e)
-        })?;
+        // The one check across keys: `f_min <= f_max`.
+        let dist =
+            BoundedDisturbance::try_new(&params).map_err(|e| at("disturbance.f_max_hz", e))?;
         set.disturbance = Some(dist);
     }
     Ok(set)
@@ -892,34 +783,9 @@ fn integrator(s: &IntegratorSpec) -> Result<AdaptiveSettings<STATE_DIM>, Scenari
         factor_max: s.factor_max,
         beta: s.beta,
     };
-    settings.validate().map_err(|err| {
-        let key = match err {
-            IntegrateError::InvalidRelTol { .. } => "rtol",
-            IntegrateError::InvalidAbsTol { index, .. } => match index {
-                0 | 6 => "atol_p_m",
-                12 => "atol_delta_v_mps",
-                _ => "atol_elements",
-            },
-            IntegrateError::InvalidInitialStep { .. } => "h_initial_s",
-            IntegrateError::InvalidStepBounds { h_min_s, .. } => {
-                if h_min_s.is_finite() && h_min_s >= 0.0 {
-                    "h_max_s"
-                } else {
-                    "h_min_s"
-                }
-            }
-            IntegrateError::ZeroMaxSteps => "max_steps",
-            IntegrateError::InvalidSafety { .. } => "safety",
-            IntegrateError::InvalidStepFactors { factor_min, .. } => {
-                if factor_min > 0.0 && factor_min < 1.0 {
-                    "factor_max"
-                } else {
-                    "factor_min"
-                }
-            }
-            _ => "beta",
-        };
-        ScenarioError::out_of_range(format!("simulation.integrator.{key}"), err)
-    })?;
+    // Each key was checked against its range; what is left crosses keys: `h_min <= h_max`.
+    settings
+        .validate()
+        .map_err(|err| ScenarioError::out_of_range("simulation.integrator.h_max_s", err))?;
     Ok(settings)
 }
