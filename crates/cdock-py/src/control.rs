@@ -3,65 +3,16 @@
 
 use cdock_core::control::{
     ActuatorLimit, Approach, ControlInput, ControlOutput, Controller, DockingGeometry, Lyapunov,
-    LyapunovParams, PhiParams, Ptsmc, PtsmcParams, Reference,
+    LyapunovParams, Ptsmc, PtsmcParams, Reference,
 };
 use cdock_core::orbit::Mee;
-use nalgebra::{SVector, Vector3, Vector6};
+use nalgebra::{Vector3, Vector6};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{Batch, finite, float_array, number_or_vector, to_numpy, vector};
+use crate::convert::{finite, number_or_vector, to_numpy, vector};
 use crate::errors::{BindError, BindResult};
 use crate::orbit::cartesian;
-
-/// `Phi_{m,q}` of each row of `d` numbers (`flat` is row-major, `d` in 1..=6).
-///
-/// # Errors
-/// [`BindError::Shape`] for another `d`; NaN (`ModelError`) or an `exp()` overflow
-/// (`ControlError`) in a row, named by its index when `batched`.
-pub fn phi_rows(params: &PhiParams, d: usize, flat: &[f64], batched: bool) -> BindResult<Vec<f64>> {
-    fn eval<const N: usize>(p: &PhiParams, flat: &[f64], batched: bool) -> BindResult<Vec<f64>> {
-        let mut out = Vec::with_capacity(flat.len());
-        for (i, chunk) in flat.chunks_exact(N).enumerate() {
-            let x = SVector::<f64, N>::from_column_slice(chunk);
-            let y = p.eval(&x).map_err(|e| {
-                let e = BindError::from(e);
-                if batched { e.at_row(i) } else { e }
-            })?;
-            out.extend_from_slice(y.as_slice());
-        }
-        Ok(out)
-    }
-    match d {
-        1 => eval::<1>(params, flat, batched),
-        2 => eval::<2>(params, flat, batched),
-        3 => eval::<3>(params, flat, batched),
-        4 => eval::<4>(params, flat, batched),
-        5 => eval::<5>(params, flat, batched),
-        6 => eval::<6>(params, flat, batched),
-        _ => Err(BindError::Shape(format!(
-            "x must have 1 to 6 components (its last axis), got {d}"
-        ))),
-    }
-}
-
-/// Lemma 2's settling time `T_c (1 - exp(-|x0|^{mq}))`, s, after checking the inputs.
-///
-/// # Errors
-/// `ControlError` for bad exponents or `T_c`, `ModelError` for a NaN or negative norm.
-pub fn settling_time(params: &PhiParams, norm_x0: f64, t_c_s: f64) -> BindResult<f64> {
-    if !(norm_x0.is_finite() && norm_x0 >= 0.0) {
-        return Err(BindError::Model(format!(
-            "norm_x0 = {norm_x0} (dimensionless) must be finite and >= 0"
-        )));
-    }
-    if !(t_c_s.is_finite() && t_c_s > 0.0) {
-        return Err(BindError::Control(format!(
-            "t_c_s = {t_c_s} s must be finite and > 0"
-        )));
-    }
-    Ok(params.settling_time_s(norm_x0, t_c_s))
-}
 
 /// Docking geometry and approach of a controller's reference.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -699,141 +650,5 @@ impl PyLyapunov {
             "Lyapunov(gain_inv_s={:?}, ...)",
             self.params.gain_inv_s.as_slice()
         )
-    }
-}
-
-/// Python wrappers of the predefined-time functions (registered by `lib.rs`).
-pub mod py {
-    use super::*;
-
-    /// The predefined-time function ``Phi_{m,q}(x) = (1/(mq)) exp(|x|^{mq}) x / |x|^{mq}``
-    /// (paper eqs 41-46, MODEL.md section 8), on a dimensionless vector ``x``.
-    ///
-    /// Parameters
-    /// ----------
-    /// x : float or array_like, shape (d,) or (N, d), 1 <= d <= 6
-    ///     Dimensionless argument(s); a batch applies ``Phi`` to each row.
-    /// m, q : float
-    ///     Exponents, ``m >= 1``, ``0 < q <= 1/m``.
-    /// radius : float, optional
-    ///     Inside ``|x| < radius`` ``Phi`` is the linear map matching it on the sphere
-    ///     (default 0: no regularisation; ``Phi(0) = 0`` still).
-    ///
-    /// Returns
-    /// -------
-    /// numpy.ndarray
-    ///     ``Phi(x)``, the shape of ``x``.
-    ///
-    /// Raises
-    /// ------
-    /// ControlError
-    ///     Bad exponents or radius, or ``|x|^{mq} > 700`` (``exp`` would overflow).
-    /// ModelError
-    ///     NaN in ``x``.
-    /// ShapeError
-    ///     ``x`` of more than 2 dimensions or with more than 6 components.
-    #[pyfunction]
-    #[pyo3(signature = (x, m, q, *, radius = 0.0))]
-    pub fn phi<'py>(
-        py: Python<'py>,
-        x: &Bound<'py, PyAny>,
-        m: f64,
-        q: f64,
-        radius: f64,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let params = PhiParams::try_new(m, q, radius).map_err(BindError::from)?;
-        let array = float_array("x", x)?;
-        let view = array.as_array();
-        let shape = view.shape().to_vec();
-        let (d, batched) = match shape.as_slice() {
-            [] => (1, false),
-            [d] => (*d, false),
-            [_, d] => (*d, true),
-            other => {
-                return Err(BindError::Shape(format!(
-                    "x must have shape (d,) or (N, d), got {}",
-                    crate::convert::fmt_shape(other)
-                ))
-                .into());
-            }
-        };
-        let flat: Vec<f64> = view.iter().copied().collect();
-        let out = py.detach(|| phi_rows(&params, d, &flat, batched))?;
-        Ok(to_numpy(py, &shape, out)?)
-    }
-
-    /// Lemma 2's settling time of ``x_dot = -Phi_{m,q}(x)/T_c`` from ``|x0|``:
-    /// ``T_c (1 - exp(-|x0|^{mq}))``, s, always below ``T_c``.
-    ///
-    /// Parameters
-    /// ----------
-    /// norm_x0 : float or array_like
-    ///     Initial norm ``|x0|`` (dimensionless, >= 0); any shape.
-    /// t_c_s : float
-    ///     Predefined time ``T_c``, s (> 0).
-    /// m, q : float
-    ///     Exponents, ``m >= 1``, ``0 < q <= 1/m``.
-    ///
-    /// Returns
-    /// -------
-    /// float or numpy.ndarray
-    ///     Settling time, s: a float for a number, else an array of the shape of
-    ///     ``norm_x0``.
-    ///
-    /// Raises
-    /// ------
-    /// ControlError
-    ///     Bad exponents or ``t_c_s``.
-    /// ModelError
-    ///     A negative or NaN norm.
-    #[pyfunction]
-    pub fn settling_time<'py>(
-        py: Python<'py>,
-        norm_x0: &Bound<'py, PyAny>,
-        t_c_s: f64,
-        m: f64,
-        q: f64,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let params = PhiParams::try_new(m, q, 0.0).map_err(BindError::from)?;
-        let array = float_array("norm_x0", norm_x0)?;
-        let view = array.as_array();
-        let shape = view.shape().to_vec();
-        let input = Batch {
-            items: view.iter().copied().collect(),
-            batched: !shape.is_empty(),
-        };
-        let out = input.map(|x| super::settling_time(&params, *x, t_c_s))?;
-        if shape.is_empty() {
-            let t = out.items.first().copied().unwrap_or(f64::NAN);
-            return Ok(t.into_pyobject(py)?.into_any());
-        }
-        Ok(to_numpy(py, &shape, out.items)?)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn phi_dispatches_on_dimension() {
-        let p = PhiParams::try_new(1.0, 0.5, 0.0).unwrap_or_else(|_| unreachable!());
-        let out = phi_rows(&p, 2, &[3.0, 4.0, 0.0, 0.0], true).unwrap_or_default();
-        // |x| = 5: Phi = exp(sqrt 5)/(0.5 sqrt 5) x.
-        let c = 5f64.sqrt().exp() / (0.5 * 5f64.sqrt());
-        assert!((out[0] - 3.0 * c).abs() < 1e-12 && (out[1] - 4.0 * c).abs() < 1e-12);
-        assert_eq!(&out[2..], &[0.0, 0.0]);
-        assert!(phi_rows(&p, 7, &[0.0; 7], false).is_err());
-        let overflow = phi_rows(&p, 1, &[0.0, 1e7], true);
-        assert!(overflow.is_err_and(|e| e.to_string().starts_with("row 1: ")));
-    }
-
-    #[test]
-    fn settling_time_checks_inputs() {
-        let p = PhiParams::try_new(1.0, 0.45, 0.0).unwrap_or_else(|_| unreachable!());
-        let t = settling_time(&p, 1.0, 100.0).unwrap_or(f64::NAN);
-        assert!((t - 100.0 * (1.0 - (-1.0f64).exp())).abs() < 1e-12);
-        assert!(settling_time(&p, -1.0, 100.0).is_err());
-        assert!(settling_time(&p, 1.0, 0.0).is_err());
     }
 }

@@ -40,6 +40,7 @@ pub mod control;
 pub mod convert;
 pub mod errors;
 pub mod orbit;
+pub mod phi;
 pub mod physics;
 pub mod scenario;
 pub mod sim;
@@ -59,14 +60,14 @@ mod _cdock {
     #[pymodule_export]
     use crate::charging::{PyChargingCurrents, PyFloatingPotential};
     #[pymodule_export]
-    use crate::control::py::{phi, settling_time};
-    #[pymodule_export]
     use crate::control::{PyControlOutput, PyLyapunov, PyPtsmc};
     #[pymodule_export]
     use crate::orbit::py::{
         cartesian_from_mee, chaser_from_lvlh, classical_from_mee, gauss_matrix, mee_from_cartesian,
         mee_from_classical, mee_rate, relative_lvlh,
     };
+    #[pymodule_export]
+    use crate::phi::py::{phi, settling_time};
     #[pymodule_export]
     use crate::physics::py::{coulomb_force, electrospray_thrust};
     #[pymodule_export]

@@ -34,11 +34,9 @@ use nalgebra::{SMatrix, SVector, Vector3};
 use super::bound::{Cut, CutKind};
 use super::dense::At;
 use super::hot_start::WorkingSet;
-use super::problem::{NX, Setup, VcProblem};
+use super::problem::{NX, Setup, VcProblem, at_potential};
 use super::qp::{Dual, NV, Qp};
-use super::search::{
-    Candidate, Certificate, LEAST_RESIDUAL_WEIGHT, Solve, at_potential, search, warm,
-};
+use super::search::{Candidate, Certificate, LEAST_RESIDUAL_WEIGHT, Solve, search, warm};
 use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
 
 /// Proximal weight `rho` of the LP iterations (scaled units).

@@ -37,8 +37,9 @@ use nalgebra::{SVector, Vector3};
 
 use super::bound::{Cut, CutKind};
 use super::dense::At;
+use super::problem::at_potential;
 use super::problem::{NX, Setup, VcProblem};
-use super::search::{Candidate, Certificate, Solve, at_potential, search};
+use super::search::{Candidate, Certificate, Solve, search};
 use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
 
 /// Weight `lambda` of the residual norm in the refinement step (scaled units).

@@ -82,6 +82,21 @@ pub(crate) struct Setup<'a> {
 }
 
 impl<'a> Setup<'a> {
+    /// Checks a commanded chaser potential `vc`, V, against `[-V_c,lim, V_c,lim]`.
+    ///
+    /// # Errors
+    /// [`AllocationError::BadParameter`] for `vc` outside the limit (or not finite).
+    pub(crate) fn check_commanded(&self, vc: f64) -> Result<f64, AllocationError> {
+        let limit = self.vc_limit_v;
+        Ok(crate::check::check_param(
+            "commanded V_c",
+            vc,
+            "V",
+            "within [-V_c,lim, V_c,lim]",
+            |v| v.abs() <= limit,
+        )?)
+    }
+
     /// Validates the demand and computes the per-demand quantities.
     pub fn new(config: &'a AllocatorConfig, demand: &'a Demand) -> Result<Self, AllocationError> {
         demand.validate()?;
@@ -700,4 +715,26 @@ impl VcProblem {
         let vt = setup.target_potential_v(f_c, self.vc_v);
         setup.allocation(self.vc_v, vt, &currents, gun, met)
     }
+}
+
+/// The allocation at a commanded chaser potential `vc` (V): no search, one fixed-`V_c`
+/// solve.
+///
+/// # Errors
+/// [`AllocationError::BadParameter`] for `vc` outside `[-V_c,lim, V_c,lim]`;
+/// [`AllocationError::ChargeBalanceInfeasible`] where the charge cannot be balanced at
+/// `vc`; errors of `solve`.
+pub(crate) fn at_potential(
+    setup: &Setup<'_>,
+    vc: f64,
+    solve: &mut super::search::Solve<'_>,
+) -> Result<Allocation, AllocationError> {
+    setup.check_commanded(vc)?;
+    let p = VcProblem::new(setup, vc)?;
+    let candidate = if p.charge_feasible { solve(&p)? } else { None };
+    candidate
+        .map(|c| c.allocation)
+        .ok_or(AllocationError::ChargeBalanceInfeasible {
+            environment_current_a: setup.demand.environment_current_a,
+        })
 }

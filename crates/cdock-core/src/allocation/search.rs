@@ -788,32 +788,3 @@ pub(crate) fn warm(
     }
     Ok(Some(candidate.allocation))
 }
-
-/// The allocation at a commanded chaser potential `vc` (V): no search, one fixed-`V_c`
-/// solve.
-///
-/// # Errors
-/// [`AllocationError::BadParameter`] for `vc` outside `[-V_c,lim, V_c,lim]`;
-/// [`AllocationError::ChargeBalanceInfeasible`] where the charge cannot be balanced at
-/// `vc`; errors of `solve`.
-pub(crate) fn at_potential(
-    setup: &Setup<'_>,
-    vc: f64,
-    solve: &mut Solve<'_>,
-) -> Result<Allocation, AllocationError> {
-    let limit = setup.vc_limit_v;
-    crate::check::check_param(
-        "commanded V_c",
-        vc,
-        "V",
-        "within [-V_c,lim, V_c,lim]",
-        |v| v.abs() <= limit,
-    )?;
-    let p = VcProblem::new(setup, vc)?;
-    let candidate = if p.charge_feasible { solve(&p)? } else { None };
-    candidate
-        .map(|c| c.allocation)
-        .ok_or(AllocationError::ChargeBalanceInfeasible {
-            environment_current_a: setup.demand.environment_current_a,
-        })
-}

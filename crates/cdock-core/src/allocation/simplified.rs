@@ -203,14 +203,7 @@ impl Allocator for SimplifiedAllocator {
     fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
         let setup = Setup::new(&self.config, demand)?;
         let beta = self.beta(demand)?;
-        let limit = setup.vc_limit_v;
-        crate::check::check_param(
-            "commanded V_c",
-            vc,
-            "V",
-            "within [-V_c,lim, V_c,lim]",
-            |v| v.abs() <= limit,
-        )?;
+        setup.check_commanded(vc)?;
         self.solve_at(&setup, beta, vc)
     }
 
