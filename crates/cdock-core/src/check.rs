@@ -33,7 +33,7 @@ pub struct NonFinite {
 /// variants of the module errors (allocation, control, charging) carry; each module error
 /// converts it into its own variant with `?` (see `from_bad_parameter!`).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("{name} = {value} {unit} must be {range}")]
+#[error("{name} = {value}{} must be {range}", Unit(unit))]
 pub struct BadParameter {
     /// Parameter name.
     pub name: &'static str,
@@ -43,6 +43,19 @@ pub struct BadParameter {
     pub unit: &'static str,
     /// The allowed range, in words.
     pub range: &'static str,
+}
+
+/// A unit in a message: ` unit`, or nothing for a dimensionless value (`-`).
+struct Unit<'a>(&'a str);
+
+impl core::fmt::Display for Unit<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        if self.0 == "-" {
+            Ok(())
+        } else {
+            write!(f, " {}", self.0)
+        }
+    }
 }
 
 /// `From<BadParameter>` for each module error with a `BadParameter { name, value, unit,
