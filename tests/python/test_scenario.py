@@ -105,7 +105,7 @@ def test_a_run_of_an_overridden_scenario_uses_the_overrides() -> None:
             {"chaser.mass_kg": -1.0},
             "chaser.mass_kg",
             "out_of_range",
-            r"initial mass m_0 = -1 kg must be > 0",
+            r"mass_kg = -1 kg must be > 0",
         ),
         ({"chaser.mass_kg": math.nan}, "chaser.mass_kg", "out_of_range", "NaN"),
         (
