@@ -1,43 +1,11 @@
-//! Reading scenario files (the core does no file I/O).
+//! Reading scenario files (the core does no file I/O): a scenario is loaded (parsed,
+//! validated and built once) by the core's [`Loaded`].
 
 use std::path::Path;
 
-use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Built, Scenario, ScenarioError};
+use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Loaded};
 
 use crate::error::CliError;
-
-/// A parsed and validated scenario with where it came from.
-#[derive(Debug, Clone)]
-pub struct Loaded {
-    /// The scenario.
-    pub scenario: Scenario,
-    /// The TOML text it was read from.
-    pub text: String,
-    /// How to name it in messages: the path as given, or `<built-in demo>`.
-    pub label: String,
-    /// Its name: `name` in the file, else the file's stem (`hybrid` for the built-in,
-    /// which is `scenarios/hybrid.toml` and names itself so).
-    pub name: String,
-}
-
-impl Loaded {
-    /// A scenario error of this scenario, located in its text (`label:line:column`).
-    pub fn error(&self, e: ScenarioError) -> CliError {
-        CliError::scenario(&self.label, &e.located_in(&self.text))
-    }
-
-    /// Builds the scenario and prints its warnings on stderr (`label: warning: ...`).
-    ///
-    /// # Errors
-    /// The build's error, as [`Loaded::error`].
-    pub fn build(&self) -> Result<Built, CliError> {
-        let built = self.scenario.build().map_err(|e| self.error(e))?;
-        for w in &built.warnings {
-            eprintln!("{}: warning: {w}", self.label);
-        }
-        Ok(built)
-    }
-}
 
 /// Reads a file's text; a missing or unreadable file is bad input (exit 2).
 pub fn read_text(path: &Path) -> Result<String, CliError> {
@@ -46,7 +14,10 @@ pub fn read_text(path: &Path) -> Result<String, CliError> {
 }
 
 /// Loads the scenario at `path`, or for `None` the built-in demo: the hybrid docking,
-/// `scenarios/hybrid.toml` embedded in the binary.
+/// `scenarios/hybrid.toml` embedded in the binary. Its label is the path as given (or
+/// `<built-in demo>`), its default name the file's stem (`hybrid` for the built-in, which
+/// is `scenarios/hybrid.toml` and names itself so). Prints the build's warnings on stderr
+/// (`label: warning: ...`).
 pub fn load(path: Option<&Path>) -> Result<Loaded, CliError> {
     let (text, label, stem) = match path {
         Some(p) => (
@@ -63,12 +34,10 @@ pub fn load(path: Option<&Path>) -> Result<Loaded, CliError> {
             "hybrid".to_owned(),
         ),
     };
-    let scenario = Scenario::from_toml_str(&text).map_err(|e| CliError::scenario(&label, &e))?;
-    let name = scenario.name.clone().unwrap_or(stem);
-    Ok(Loaded {
-        scenario,
-        text,
-        label,
-        name,
-    })
+    let loaded = Loaded::from_text(&text, label.as_str(), stem)
+        .map_err(|e| CliError::scenario(&label, &e))?;
+    for w in &loaded.built.warnings {
+        eprintln!("{label}: warning: {w}");
+    }
+    Ok(loaded)
 }

@@ -58,25 +58,19 @@ pub fn allocate_rows(
 pub fn allocator_of(scenario: Option<&PyScenario>) -> BindResult<AnyAllocator> {
     let allocated = match scenario {
         None => cdock_core::demo::demo_actuation(20e3)?,
-        Some(s) => {
-            let built = s.data.spec.build().map_err(|error| BindError::Scenario {
-                label: s.data.source.clone(),
-                error,
-            })?;
-            match built.config.actuation {
-                Actuation::Allocated(a) => a,
-                Actuation::Ideal => {
-                    return Err(BindError::Scenario {
-                        label: s.data.source.clone(),
-                        error: cdock_core::scenario::ScenarioError::new(
-                            cdock_core::scenario::ErrorKind::Conflict,
-                            "actuator.limit",
-                            "an allocator needs actuator.limit = \"allocated\" (its [allocation] table and [actuator.thrusters])",
-                        ),
-                    });
-                }
+        Some(s) => match &s.data.built.config.actuation {
+            Actuation::Allocated(a) => a.clone(),
+            Actuation::Ideal => {
+                return Err(BindError::Scenario {
+                    label: s.data.label.clone(),
+                    error: cdock_core::scenario::ScenarioError::new(
+                        cdock_core::scenario::ErrorKind::Conflict,
+                        "actuator.limit",
+                        "an allocator needs actuator.limit = \"allocated\" (its [allocation] table and [actuator.thrusters])",
+                    ),
+                });
             }
-        }
+        },
     };
     Ok(allocated.allocator()?)
 }

@@ -2,14 +2,14 @@
 //! the CLI's schema and error messages; parameter overrides by path; `SweepPlan`, the
 //! cases of a sweep file as the CLI's `cdock sweep` makes them.
 //!
-//! The pure-Rust half is [`ScenarioData`] (a validated spec with its name and source) and
-//! the TOML <-> Python value conversions; the Python classes wrap them.
+//! The pure-Rust half is the core's [`Loaded`] (a scenario parsed, validated and built
+//! once, with its name and source), a few helpers on it and the TOML <-> Python value
+//! conversions; the Python classes wrap them.
 
 use std::path::{Path, PathBuf};
 
-use cdock_core::control::Controller;
 use cdock_core::scenario::paths::{check_path, lookup};
-use cdock_core::scenario::{AuthorityCheck, ErrorKind, Scenario, ScenarioError, Sweep};
+use cdock_core::scenario::{ErrorKind, Loaded, ScenarioError, Sweep};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
@@ -17,107 +17,62 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use crate::convert::type_name;
 use crate::errors::{BindError, BindResult};
 
-/// A validated scenario with where it came from.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ScenarioData {
-    /// The spec (validated: it builds).
-    pub spec: Scenario,
-    /// Name when the spec has no `name` (the file's stem, `scenario`, ...).
-    pub default_name: String,
-    /// Where it came from, for messages and the run report.
-    pub source: String,
-    /// `ptsmc` or `lyapunov`.
-    pub controller: &'static str,
-    /// The build's warnings (e.g. an initial demand above the authority).
-    pub warnings: Vec<String>,
-    /// `T1 + T2`, s (PTSMC).
-    pub guarantee_time_s: Option<f64>,
-    /// Run length, s.
-    pub duration_s: f64,
-    /// The pre-flight check (PTSMC).
-    pub preflight: Option<AuthorityCheck>,
+/// Loads TOML text (parsed, validated and built once); errors as the CLI reports them for
+/// `source`.
+///
+/// # Errors
+/// [`BindError::Scenario`] with the line and column.
+pub fn load_text(text: &str, default_name: &str, source: &str) -> BindResult<Loaded> {
+    Loaded::from_text(text, source, default_name).map_err(BindError::invalid_scenario(source))
 }
 
-impl ScenarioData {
-    /// Wraps a spec that [`Scenario::from_toml_str`] or [`Scenario::from_toml_table`]
-    /// accepted.
-    ///
-    /// # Errors
-    /// [`BindError::Scenario`] if it does not build (not expected after validation).
-    pub fn new(spec: Scenario, default_name: &str, source: &str) -> BindResult<Self> {
-        let built = spec.build().map_err(BindError::invalid_scenario(source))?;
-        Ok(Self {
-            controller: built.controller.kind(),
-            warnings: built.warnings.clone(),
-            guarantee_time_s: built.controller.guarantee_time_s(),
-            duration_s: built.config.duration_s,
-            preflight: built.authority,
-            spec,
-            default_name: default_name.to_owned(),
-            source: source.to_owned(),
-        })
-    }
+/// Loads a table (a Python dict); errors carry the key path but no location.
+///
+/// # Errors
+/// [`BindError::Scenario`].
+pub fn load_table(table: toml::Table, default_name: &str, source: &str) -> BindResult<Loaded> {
+    Loaded::from_table(table, source, default_name).map_err(BindError::invalid_scenario(source))
+}
 
-    /// Its name: `name` in the spec, else the default.
-    #[must_use]
-    pub fn name(&self) -> &str {
-        self.spec.name.as_deref().unwrap_or(&self.default_name)
-    }
+/// A copy with parameters set by path (`None` removes a key: its default applies), built
+/// once; its source gets ` with overrides` appended (once).
+///
+/// # Errors
+/// [`BindError::Scenario`] naming the path.
+pub fn with_overrides(
+    data: &Loaded,
+    overrides: &[(String, Option<toml::Value>)],
+) -> BindResult<Loaded> {
+    let source = if data.label.ends_with(OVERRIDDEN) {
+        data.label.clone()
+    } else {
+        format!("{}{OVERRIDDEN}", data.label)
+    };
+    let mut out = data
+        .with_overrides(overrides.iter().map(|(p, v)| (p.as_str(), v.clone())))
+        .map_err(BindError::invalid_scenario(&source))?;
+    out.label = source;
+    Ok(out)
+}
 
-    /// Parses and validates TOML text; errors as the CLI reports them for `source`.
-    ///
-    /// # Errors
-    /// [`BindError::Scenario`] with the line and column.
-    pub fn from_text(text: &str, default_name: &str, source: &str) -> BindResult<Self> {
-        let spec = Scenario::from_toml_str(text).map_err(BindError::invalid_scenario(source))?;
-        Self::new(spec, default_name, source)
-    }
+/// The spec as a TOML table (defaults included).
+///
+/// # Errors
+/// [`BindError::Scenario`] if the spec cannot be written (not expected).
+pub fn to_table(data: &Loaded) -> BindResult<toml::Table> {
+    data.scenario
+        .to_table()
+        .map_err(BindError::invalid_scenario(&data.label))
+}
 
-    /// Validates a table (a Python dict); errors carry the key path but no location.
-    ///
-    /// # Errors
-    /// [`BindError::Scenario`].
-    pub fn from_table(table: &toml::Table, default_name: &str, source: &str) -> BindResult<Self> {
-        let spec = Scenario::from_toml_table(table).map_err(BindError::invalid_scenario(source))?;
-        Self::new(spec, default_name, source)
-    }
-
-    /// A copy with parameters set by path (`None` removes a key: its default applies).
-    ///
-    /// # Errors
-    /// [`BindError::Scenario`] naming the path.
-    pub fn with_overrides(&self, overrides: &[(String, Option<toml::Value>)]) -> BindResult<Self> {
-        let source = if self.source.ends_with(OVERRIDDEN) {
-            self.source.clone()
-        } else {
-            format!("{}{OVERRIDDEN}", self.source)
-        };
-        let spec = self
-            .spec
-            .with_overrides(overrides.iter().map(|(p, v)| (p.as_str(), v.clone())))
-            .map_err(BindError::invalid_scenario(&source))?;
-        Self::new(spec, &self.default_name, &source)
-    }
-
-    /// The spec as a TOML table (the structure of [`Self::to_toml`]).
-    ///
-    /// # Errors
-    /// [`BindError::Scenario`] if the spec cannot be written (not expected).
-    pub fn to_table(&self) -> BindResult<toml::Table> {
-        self.spec
-            .to_table()
-            .map_err(BindError::invalid_scenario(&self.source))
-    }
-
-    /// The canonical TOML text (every key, defaults included).
-    ///
-    /// # Errors
-    /// [`BindError::Scenario`] if the spec cannot be written (not expected).
-    pub fn to_toml(&self) -> BindResult<String> {
-        self.spec
-            .to_toml_string()
-            .map_err(BindError::invalid_scenario(&self.source))
-    }
+/// The canonical TOML text (every key, defaults included).
+///
+/// # Errors
+/// [`BindError::Scenario`] if the spec cannot be written (not expected).
+pub fn to_toml_text(data: &Loaded) -> BindResult<String> {
+    data.scenario
+        .to_toml_string()
+        .map_err(BindError::invalid_scenario(&data.label))
 }
 
 /// What `with_overrides` appends to the source.
@@ -337,22 +292,21 @@ fn stem(path: &Path, default: &str) -> String {
 #[pyclass(frozen, eq, module = "cdock._cdock", name = "Scenario")]
 #[derive(Debug, Clone)]
 pub struct PyScenario {
-    /// The validated scenario.
-    pub data: ScenarioData,
+    /// The loaded scenario.
+    pub data: Loaded,
 }
 
 /// Equal content and name (the source is provenance, not content).
 impl PartialEq for PyScenario {
     fn eq(&self, other: &Self) -> bool {
-        self.data.spec == other.data.spec && self.data.name() == other.data.name()
+        self.data.scenario == other.data.scenario && self.data.name() == other.data.name()
     }
 }
 
 impl PyScenario {
     fn file(path: &Path) -> PyResult<Self> {
         let text = read_text(path)?;
-        let data =
-            ScenarioData::from_text(&text, &stem(path, "scenario"), &path.display().to_string())?;
+        let data = load_text(&text, &stem(path, "scenario"), &path.display().to_string())?;
         Ok(Self { data })
     }
 }
@@ -408,7 +362,7 @@ impl PyScenario {
     #[pyo3(signature = (text, *, source = "<string>"))]
     fn from_toml(text: &str, source: &str) -> PyResult<Self> {
         Ok(Self {
-            data: ScenarioData::from_text(text, "scenario", source)?,
+            data: load_text(text, "scenario", source)?,
         })
     }
 
@@ -442,7 +396,7 @@ impl PyScenario {
             .map_err(|_| PyTypeError::new_err(format!("d must be a dict, got {}", type_name(d))))?;
         let table = dict_to_table(d, "").map_err(BindError::invalid_scenario(source))?;
         Ok(Self {
-            data: ScenarioData::from_table(&table, "scenario", source)?,
+            data: load_table(table, "scenario", source)?,
         })
     }
 
@@ -478,7 +432,7 @@ impl PyScenario {
         })?;
         let label = format!(
             "{}{OVERRIDDEN}",
-            self.data.source.trim_end_matches(OVERRIDDEN)
+            self.data.label.trim_end_matches(OVERRIDDEN)
         );
         let mut list = Vec::new();
         for (k, v) in d.iter() {
@@ -496,7 +450,7 @@ impl PyScenario {
             list.push((path, value));
         }
         Ok(Self {
-            data: self.data.with_overrides(&list)?,
+            data: with_overrides(&self.data, &list)?,
         })
     }
 
@@ -508,8 +462,8 @@ impl PyScenario {
     /// ScenarioError
     ///     Not a scenario key (with a suggestion).
     fn get<'py>(&self, py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyAny>> {
-        let table = self.data.to_table()?;
-        check_path(path, &table).map_err(BindError::invalid_scenario(&self.data.source))?;
+        let table = to_table(&self.data)?;
+        check_path(path, &table).map_err(BindError::invalid_scenario(&self.data.label))?;
         match lookup(&table, path) {
             Some(v) => from_toml(py, v),
             None => Ok(py.None().into_bound(py)),
@@ -520,12 +474,12 @@ impl PyScenario {
     /// is computed only if given). ``Scenario.from_toml`` reads it back to an equal
     /// scenario.
     fn to_toml(&self) -> PyResult<String> {
-        Ok(self.data.to_toml()?)
+        Ok(to_toml_text(&self.data)?)
     }
 
     /// The scenario as a dict (the structure of :meth:`to_toml`).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let table = self.data.to_table()?;
+        let table = to_table(&self.data)?;
         table_to_dict(py, &table)
     }
 
@@ -539,32 +493,32 @@ impl PyScenario {
     /// `` with overrides``).
     #[getter]
     fn source(&self) -> &str {
-        &self.data.source
+        &self.data.label
     }
 
     /// ``"ptsmc"`` or ``"lyapunov"``.
     #[getter]
     fn controller(&self) -> &str {
-        self.data.controller
+        self.data.built.controller_kind()
     }
 
     /// ``T1 + T2`` of the PTSMC, s (``None`` for the Lyapunov law).
     #[getter]
     fn guarantee_time_s(&self) -> Option<f64> {
-        self.data.guarantee_time_s
+        self.data.built.guarantee_time_s()
     }
 
     /// Run length, s (``simulation.duration_s`` or its computed default).
     #[getter]
     fn duration_s(&self) -> f64 {
-        self.data.duration_s
+        self.data.built.config.duration_s
     }
 
     /// What the CLI warns about before a run (e.g. an initial demand above the actuator
     /// authority, which voids the ``T1 + T2`` guarantee).
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.data.warnings.clone()
+        self.data.built.warnings.clone()
     }
 
     /// The pre-flight check (PTSMC): ``initial_demand_mps2`` (m/s^2), ``authority_mps2``
@@ -572,7 +526,8 @@ impl PyScenario {
     #[getter]
     fn preflight<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         self.data
-            .preflight
+            .built
+            .authority
             .map(|a| {
                 let d = PyDict::new(py);
                 d.set_item("initial_demand_mps2", a.initial_demand_mps2)?;
@@ -592,9 +547,9 @@ impl PyScenario {
         Ok((
             restore,
             (
-                me.data.to_toml()?,
+                to_toml_text(&me.data)?,
                 me.data.default_name.clone(),
-                me.data.source.clone(),
+                me.data.label.clone(),
             ),
         ))
     }
@@ -603,7 +558,7 @@ impl PyScenario {
     #[staticmethod]
     fn _restore(text: &str, default_name: &str, source: &str) -> PyResult<Self> {
         Ok(Self {
-            data: ScenarioData::from_text(text, default_name, source)?,
+            data: load_text(text, default_name, source)?,
         })
     }
 
@@ -611,8 +566,8 @@ impl PyScenario {
         format!(
             "Scenario(name={:?}, source={:?}, controller={:?})",
             self.data.name(),
-            self.data.source,
-            self.data.controller
+            self.data.label,
+            self.data.built.controller_kind()
         )
     }
 }
@@ -667,20 +622,18 @@ impl PySweepPlan {
         )
     }
 
-    fn case_data(&self, index: usize) -> BindResult<ScenarioData> {
+    fn case_data(&self, index: usize) -> BindResult<Loaded> {
         let case = self.sweep.case(index);
         let source = format!("{} case {index}", self.source);
-        let spec = self
-            .sweep
-            .case_scenario(&case)
+        self.sweep
+            .case_loaded(&case, &source)
             .map_err(|error| BindError::Case {
                 index,
                 error: Box::new(BindError::Scenario {
                     label: source.clone(),
                     error,
                 }),
-            })?;
-        ScenarioData::new(spec, &self.sweep.name, &source)
+            })
     }
 
     fn checked(&self, index: i64) -> PyResult<usize> {
@@ -830,23 +783,25 @@ mod tests {
 
     #[test]
     fn overrides_mark_the_source_once() {
-        let d = ScenarioData::from_text(PER_AXIS_TOML, "per_axis", "per_axis.toml").unwrap();
-        let o = d
-            .with_overrides(&[(
+        let d = load_text(PER_AXIS_TOML, "per_axis", "per_axis.toml").unwrap();
+        let o = with_overrides(
+            &d,
+            &[(
                 "staging.separations".to_owned(),
                 Some(toml::Value::Integer(0)),
-            )])
-            .unwrap();
-        assert_eq!(o.source, "per_axis.toml with overrides");
-        assert_eq!(o.spec.staging.separations, 0);
-        let oo = o.with_overrides(&[]).unwrap();
-        assert_eq!(oo.source, "per_axis.toml with overrides");
+            )],
+        )
+        .unwrap();
+        assert_eq!(o.label, "per_axis.toml with overrides");
+        assert_eq!(o.scenario.staging.separations, 0);
+        let oo = with_overrides(&o, &[]).unwrap();
+        assert_eq!(oo.label, "per_axis.toml with overrides");
         assert_eq!(oo.name(), "per_axis");
     }
 
     #[test]
     fn scenario_errors_read_like_the_cli() {
-        let e = ScenarioData::from_text("[chaser]\nmass_kg = -1.0\n", "x", "x.toml").unwrap_err();
+        let e = load_text("[chaser]\nmass_kg = -1.0\n", "x", "x.toml").unwrap_err();
         let m = e.to_string();
         assert!(
             m.starts_with("x.toml:2:11: error: key `chaser.mass_kg`:"),

@@ -1,23 +1,24 @@
-//! Closed-loop runs: `run` (one scenario), `sweep` (many, in parallel on a local rayon
-//! pool) and `run_demo`, all through [`cdock_core::scenario::Scenario::run`], the function
-//! the CLI runs too.
+//! Closed-loop runs: `run` (one scenario), `sweep` (many, in parallel on the core's
+//! [`Runner`], the CLI's sweep runner) and `run_demo`, all through
+//! [`cdock_core::scenario::Loaded::run`] (the scenario's kept build), the function the CLI
+//! runs too.
 //!
 //! A run becomes a [`PySimResult`]: `series`, a dict of numpy arrays built from the core's
 //! column table ([`cdock_core::sim::COLUMNS`]: a column added there appears here, in
 //! `timeseries.csv` and in `to_pandas()` without further changes), and `summary`, a dict
 //! of plain Python values converted from the run report (`summary.json`) by serde.
 
-use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, RunError, RunReport};
+use cdock_core::scenario::paths::apply_overrides;
+use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Hooks, Loaded, RunReport, Runner};
 use cdock_core::sim::{
     ACTUATOR_COLUMNS, COLUMNS, ColumnType, Guarantee, Outcome, Record, SimResult, columns_for,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use rayon::prelude::*;
 
 use crate::convert::{to_numpy, type_name};
 use crate::errors::{BindError, BindResult};
-use crate::scenario::{PyScenario, ScenarioData};
+use crate::scenario::{PyScenario, load_table, load_text};
 
 /// Python name of an outcome (the core's [`Outcome::name`]).
 #[must_use]
@@ -40,27 +41,17 @@ pub struct Finished {
     pub report: RunReport,
 }
 
-/// Runs one scenario.
+/// Runs one scenario (its kept build).
 ///
 /// # Errors
-/// [`BindError::Scenario`] if it does not build, [`BindError::Run`] if the simulation fails.
-pub fn run_data(data: &ScenarioData) -> BindResult<Finished> {
-    let run = data.spec.run().map_err(|e| match e {
-        RunError::Scenario(error) => BindError::Scenario {
-            label: data.source.clone(),
-            error,
-        },
-        RunError::Simulation(error) => BindError::Run {
-            label: data.source.clone(),
-            error,
-        },
-        other => BindError::Other(other.to_string()),
+/// [`BindError::Run`] if the simulation fails.
+pub fn run_data(data: &Loaded) -> BindResult<Finished> {
+    let result = data.run().map_err(|error| BindError::Run {
+        label: data.label.clone(),
+        error,
     })?;
-    let report = run.report(data.name(), &data.source);
-    Ok(Finished {
-        result: run.result,
-        report,
-    })
+    let report = data.report(&result);
+    Ok(Finished { result, report })
 }
 
 /// Runs every scenario on a local pool of `workers` threads (rayon's default, one per
@@ -71,45 +62,44 @@ pub fn run_data(data: &ScenarioData) -> BindResult<Finished> {
 /// # Errors
 /// [`BindError::Value`] for `workers < 1`, [`BindError::Other`] if the pool cannot start.
 pub fn run_many(
-    items: &[ScenarioData],
+    items: &[Loaded],
     workers: Option<i64>,
     keep_series: bool,
 ) -> BindResult<Vec<BindResult<Finished>>> {
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(w) = workers {
-        let n = usize::try_from(w)
-            .ok()
-            .filter(|n| *n >= 1)
-            .ok_or_else(|| BindError::Value(format!("workers must be >= 1, got {w}")))?;
-        // No thread without a case to run (results do not depend on the count).
-        pool = pool.num_threads(n.min(items.len().max(1)));
-    }
-    let pool = pool
-        .build()
-        .map_err(|e| BindError::Other(format!("cannot start worker threads: {e}")))?;
-    Ok(pool.install(|| {
-        items
-            .par_iter()
-            .enumerate()
-            .map(|(i, d)| {
-                run_data(d)
-                    .map(|mut f| {
-                        if !keep_series {
-                            f.result.records = Vec::new();
-                        }
-                        f
-                    })
-                    .map_err(|e| BindError::Case {
-                        index: i,
-                        error: Box::new(e),
-                    })
+    let threads = workers
+        .map(|w| {
+            usize::try_from(w)
+                .ok()
+                .filter(|n| *n >= 1)
+                // No thread without a case to run (results do not depend on the count).
+                .map(|n| n.min(items.len().max(1)))
+                .ok_or_else(|| BindError::Value(format!("workers must be >= 1, got {w}")))
+        })
+        .transpose()?;
+    let runner = Runner::new(threads).map_err(|e| BindError::Other(e.to_string()))?;
+    let run = |i: usize, d: &Loaded| {
+        run_data(d)
+            .map(|mut f| {
+                if !keep_series {
+                    f.result.records = Vec::new();
+                }
+                f
             })
-            .collect()
-    }))
+            .map_err(|e| BindError::Case {
+                index: i,
+                error: Box::new(e),
+            })
+    };
+    Ok(runner
+        .map(items, run, Hooks::default())
+        .into_iter()
+        .map(|r| r.unwrap_or_else(|| Err(BindError::Other("cancelled".to_owned()))))
+        .collect())
 }
 
 /// The built-in demo (the CLI's built-in scenario, `scenarios/hybrid.toml`: the hybrid
-/// docking), optionally with ideal actuators, another decimation and another run length.
+/// docking), optionally with ideal actuators, another decimation and another run length;
+/// built once (the overrides are set in the demo's table).
 ///
 /// # Errors
 /// [`BindError::Scenario`] for a bad `record_every` or `duration_s`.
@@ -117,36 +107,34 @@ pub fn demo_data(
     limited: bool,
     record_every: Option<i64>,
     duration_s: Option<f64>,
-) -> BindResult<ScenarioData> {
+) -> BindResult<Loaded> {
     let source = BUILTIN_LABEL;
-    let demo = ScenarioData::from_text(BUILTIN_TOML, "hybrid", source)?;
     let mut overrides = Vec::new();
     if !limited {
         overrides.push((
-            "actuator.limit".to_owned(),
+            "actuator.limit",
             Some(toml::Value::String("none".to_owned())),
         ));
     }
     if let Some(n) = record_every {
-        overrides.push((
-            "simulation.record_every".to_owned(),
-            Some(toml::Value::Integer(n)),
-        ));
+        overrides.push(("simulation.record_every", Some(toml::Value::Integer(n))));
     }
     if let Some(d) = duration_s {
-        overrides.push((
-            "simulation.duration_s".to_owned(),
-            Some(toml::Value::Float(d)),
-        ));
+        overrides.push(("simulation.duration_s", Some(toml::Value::Float(d))));
     }
     if overrides.is_empty() {
-        return Ok(demo);
+        return load_text(BUILTIN_TOML, "hybrid", source);
     }
-    let spec = demo
-        .spec
-        .with_overrides(overrides.iter().map(|(p, v)| (p.as_str(), v.clone())))
-        .map_err(BindError::invalid_scenario(source))?;
-    ScenarioData::new(spec, "hybrid", source)
+    let invalid = BindError::invalid_scenario(source);
+    let mut table: toml::Table = toml::from_str(BUILTIN_TOML).map_err(|e| {
+        invalid(cdock_core::scenario::ScenarioError::new(
+            cdock_core::scenario::ErrorKind::Syntax,
+            "",
+            e.message(),
+        ))
+    })?;
+    apply_overrides(&mut table, overrides).map_err(&invalid)?;
+    load_table(table, "hybrid", source)
 }
 
 /// The demo run: the hybrid docking (MODEL.md sections 10-12) with the PTSMC and allocated
@@ -668,7 +656,7 @@ mod tests {
     #[test]
     fn many_runs_equal_single_runs_for_any_worker_count() {
         let base = demo_data(false, Some(600), None).unwrap();
-        let items: Vec<ScenarioData> = [3_600.0, 5_400.0, 7_200.0]
+        let items: Vec<Loaded> = [3_600.0, 5_400.0, 7_200.0]
             .iter()
             .map(|t| {
                 let o = [
@@ -682,7 +670,7 @@ mod tests {
                     ),
                     ("simulation.duration_s".to_owned(), None),
                 ];
-                base.with_overrides(&o).unwrap()
+                crate::scenario::with_overrides(&base, &o).unwrap()
             })
             .collect();
         let singles: Vec<Finished> = items.iter().map(|d| run_data(d).unwrap()).collect();

@@ -1,7 +1,5 @@
 //! `cdock check`: validate a scenario without running it.
 
-use cdock_core::control::Controller;
-
 use crate::args::CheckArgs;
 use crate::error::CliError;
 use crate::load::load;
@@ -10,19 +8,18 @@ use crate::load::load;
 /// (`file:line:column: error: ...`, exit code 2).
 pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     let loaded = load(Some(&args.scenario))?;
-    let built = loaded.build()?;
+    let built = &loaded.built;
     let c = &built.config;
     let stages = c.staging.map_or(0, |s| s.schedule.separations());
     println!(
         "{}: ok: scenario `{}`, {} controller, {} separation(s), {:.0} s run, control every {} s{}",
         loaded.label,
-        loaded.name,
-        built.controller.kind(),
+        loaded.name(),
+        built.controller_kind(),
         stages,
         c.duration_s,
         c.control_period_s,
         built
-            .controller
             .guarantee_time_s()
             .map_or_else(String::new, |t| format!(", T1 + T2 = {t:.0} s"))
     );

@@ -16,14 +16,13 @@ use crate::output::{ResultsDir, prepare_dir, write_atomic};
 /// summary. Warnings go to stderr: the pre-flight ones before the run, those of the
 /// finished run (the eq 71 mode's charge balance) after it.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
-    let loaded = load(args.scenario.as_deref())?;
     // Fail (and warn) before touching the results folder.
-    loaded.build()?;
+    let loaded = load(args.scenario.as_deref())?;
     let out = ResultsDir {
         dir: args
             .out
             .clone()
-            .unwrap_or_else(|| PathBuf::from("results").join(&loaded.name)),
+            .unwrap_or_else(|| PathBuf::from("results").join(loaded.name())),
     };
     // Never delete or overwrite the input itself (`cdock run scenario.toml --out .`).
     let copy_is_input = args.scenario.as_ref().is_some_and(|p| {
@@ -42,19 +41,23 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     stale.extend(figures::file_names());
     prepare_dir(&out.dir, &stale)?;
 
-    let run = loaded.scenario.run().map_err(|e| match e {
-        RunError::Scenario(e) => loaded.error(e),
-        other => CliError::Internal(format!("{}: error: {other}", loaded.label)),
+    let result = loaded.run().map_err(|e| {
+        CliError::Internal(format!(
+            "{}: error: {}",
+            loaded.label,
+            RunError::Simulation(e)
+        ))
     })?;
 
-    for w in run_warnings(&run.built.config.actuation, &run.result.summary) {
+    for w in run_warnings(&loaded.built.config.actuation, &result.summary) {
         eprintln!("{}: warning: {w}", loaded.label);
     }
-    let summary = run.report(&loaded.name, &loaded.label);
-    let csv = timeseries_csv(&run.result.records, &summary.scenario.controller);
+    let summary = loaded.report(&result);
+    let csv = timeseries_csv(&result.records, &summary.scenario.controller);
     write_atomic(&out.file(ResultsDir::TIMESERIES), csv.as_bytes())?;
     if !copy_is_input {
-        write_atomic(&out.file(ResultsDir::SCENARIO), loaded.text.as_bytes())?;
+        let text = loaded.text().unwrap_or_default();
+        write_atomic(&out.file(ResultsDir::SCENARIO), text.as_bytes())?;
     }
     let json = summary
         .to_json()

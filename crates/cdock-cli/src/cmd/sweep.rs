@@ -1,18 +1,17 @@
 //! `cdock sweep`: run every case of a sweep in parallel and write cases.csv and
 //! stats.json.
 //!
-//! Cases run on a rayon pool of `--threads` workers; each case's scenario and random
-//! values depend only on its index (see [`cdock_core::scenario::sweep`], which the
-//! Python package's `SweepPlan` uses too), every case runs through
-//! [`cdock_core::scenario::Scenario::run`], and results are collected in index order, so
-//! both files are byte-identical for any thread count.
+//! Cases run on the core's [`Runner`] with `--threads` workers; each case's scenario and
+//! random values depend only on its index (see [`cdock_core::scenario::sweep`], which the
+//! Python package's `SweepPlan` uses too), every case is built once and run by
+//! [`Sweep::run`], and results are collected in index order, so both files are
+//! byte-identical for any thread count.
 
 use std::path::{Path, PathBuf};
 
-use cdock_core::scenario::sweep::Case;
-use cdock_core::scenario::{RunError, Sweep, fmt_f64};
-use cdock_core::sim::{Guarantee, Outcome, Summary};
-use rayon::prelude::*;
+use cdock_core::scenario::sweep::CaseRun;
+use cdock_core::scenario::{CaseOutcome, Hooks, Runner, Sweep, fmt_f64};
+use cdock_core::sim::{Guarantee, Outcome};
 use serde::Serialize;
 
 use crate::args::SweepArgs;
@@ -25,30 +24,6 @@ use crate::progress::Progress;
 pub const CASES: &str = "cases.csv";
 /// stats.json.
 pub const STATS: &str = "stats.json";
-
-/// What became of one case.
-#[derive(Debug, Clone)]
-enum CaseResult {
-    /// The run completed.
-    Ran(Box<Summary>),
-    /// The case's scenario is invalid (e.g. a dispersed mass below zero).
-    Invalid(String),
-    /// The simulation failed.
-    Failed(String),
-}
-
-fn run_case(sweep: &Sweep, case: &Case) -> CaseResult {
-    let scenario = match sweep.case_scenario(case) {
-        Ok(s) => s,
-        Err(e) => return CaseResult::Invalid(e.describe()),
-    };
-    match scenario.run() {
-        Ok(r) => CaseResult::Ran(Box::new(r.result.summary)),
-        Err(RunError::Scenario(e)) => CaseResult::Invalid(e.describe()),
-        Err(RunError::Simulation(e)) => CaseResult::Failed(e.to_string()),
-        Err(e) => CaseResult::Failed(e.to_string()),
-    }
-}
 
 /// Runs the sweep and writes its folder.
 pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
@@ -74,37 +49,26 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         .unwrap_or_else(|| PathBuf::from("results").join(&sweep.name));
     prepare_dir(&out, &[CASES, STATS])?;
 
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
-        pool = pool.num_threads(t as usize);
-    }
-    let pool = pool
-        .build()
-        .map_err(|e| CliError::Internal(format!("error: cannot start worker threads: {e}")))?;
+    let runner = Runner::new(args.threads.map(|t| t as usize))
+        .map_err(|e| CliError::Internal(format!("error: {e}")))?;
     eprintln!(
         "sweep `{}`: {n} case(s) on {} thread(s), base {}",
         sweep.name,
-        pool.current_num_threads(),
+        runner.threads(),
         sweep.base_label
     );
     let progress = Progress::new(n as u64, "cases");
-    let cases: Vec<Case> = (0..n).map(|i| sweep.case(i)).collect();
-    let results: Vec<CaseResult> = pool.install(|| {
-        cases
-            .par_iter()
-            .map(|c| {
-                let r = run_case(&sweep, c);
-                progress.inc();
-                r
-            })
-            .collect()
-    });
+    let tick = || progress.inc();
+    let hooks = Hooks {
+        progress: &tick,
+        cancel: None,
+    };
+    let runs = sweep.run(&runner, hooks);
     progress.finish();
 
-    let csv =
-        cases_csv(&sweep, &cases, &results).map_err(|e| CliError::write(&out.join(CASES), e))?;
+    let csv = cases_csv(&sweep, &runs).map_err(|e| CliError::write(&out.join(CASES), e))?;
     write_atomic(&out.join(CASES), &csv)?;
-    let stats = stats(&sweep, &results);
+    let stats = stats(&sweep, &runs);
     write_json(&out.join(STATS), &stats)?;
     println!(
         "sweep `{}`: {} of {} case(s) docked ({:.1} %), {} invalid, {} failed",
@@ -161,54 +125,58 @@ fn value_cell(v: &toml::Value) -> String {
     }
 }
 
-fn cases_csv(sweep: &Sweep, cases: &[Case], results: &[CaseResult]) -> Result<Vec<u8>, csv::Error> {
+/// The outcome's name and message, for a case that did not complete.
+fn not_ran(outcome: &CaseOutcome) -> Option<(&'static str, String)> {
+    match outcome {
+        CaseOutcome::Ran(_) => None,
+        CaseOutcome::Invalid(e) => Some(("invalid", e.describe())),
+        CaseOutcome::Failed(e) => Some(("failed", e.to_string())),
+        CaseOutcome::Cancelled => Some(("cancelled", String::new())),
+        _ => Some(("failed", format!("{outcome:?}"))),
+    }
+}
+
+fn cases_csv(sweep: &Sweep, runs: &[CaseRun]) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["case".to_owned()];
     header.extend(sweep.parameter_columns());
     header.extend(OUTCOME_COLUMNS.iter().map(|s| (*s).to_owned()));
     w.write_record(&header)?;
-    for (case, result) in cases.iter().zip(results) {
+    for run in runs {
+        let case = &run.case;
         let mut row = vec![case.index.to_string()];
         row.extend(sweep.case_cells(case).iter().map(value_cell));
-        match result {
-            CaseResult::Ran(s) => {
-                let docked = s.outcome == Outcome::Docked;
-                row.extend([
-                    s.outcome.name().to_owned(),
-                    u8::from(docked).to_string(),
-                    fmt_f64(s.end_time_s),
-                    if docked {
-                        fmt_f64(s.end_time_s)
-                    } else {
-                        String::new()
-                    },
-                    fmt_f64(s.delta_v_mps),
-                    fmt_f64(s.saturated_fraction),
-                    s.guarantee.name().to_owned(),
-                    fmt_f64(s.final_position_error_m),
-                    fmt_f64(s.min_distance_m),
-                    fmt_f64(s.peak_demand_mps2),
-                    fmt_f64(s.final_mass_kg),
-                    fmt_f64(s.propellant_kg),
-                    fmt_f64(s.coulomb_impulse_ns),
-                    fmt_f64(s.peak_current_a),
-                    String::new(),
-                ]);
-            }
-            CaseResult::Invalid(m) | CaseResult::Failed(m) => {
-                let name = if matches!(result, CaseResult::Invalid(_)) {
-                    "invalid"
+        if let CaseOutcome::Ran(s) = &run.outcome {
+            let docked = s.outcome == Outcome::Docked;
+            row.extend([
+                s.outcome.name().to_owned(),
+                u8::from(docked).to_string(),
+                fmt_f64(s.end_time_s),
+                if docked {
+                    fmt_f64(s.end_time_s)
                 } else {
-                    "failed"
-                };
-                row.push(name.to_owned());
-                row.push("0".to_owned());
-                row.extend(std::iter::repeat_n(
-                    String::new(),
-                    OUTCOME_COLUMNS.len() - 3,
-                ));
-                row.push(m.clone());
-            }
+                    String::new()
+                },
+                fmt_f64(s.delta_v_mps),
+                fmt_f64(s.saturated_fraction),
+                s.guarantee.name().to_owned(),
+                fmt_f64(s.final_position_error_m),
+                fmt_f64(s.min_distance_m),
+                fmt_f64(s.peak_demand_mps2),
+                fmt_f64(s.final_mass_kg),
+                fmt_f64(s.propellant_kg),
+                fmt_f64(s.coulomb_impulse_ns),
+                fmt_f64(s.peak_current_a),
+                String::new(),
+            ]);
+        } else if let Some((name, message)) = not_ran(&run.outcome) {
+            row.push(name.to_owned());
+            row.push("0".to_owned());
+            row.extend(std::iter::repeat_n(
+                String::new(),
+                OUTCOME_COLUMNS.len() - 3,
+            ));
+            row.push(message);
         }
         w.write_record(&row)?;
     }
@@ -295,14 +263,14 @@ fn percentiles(mut v: Vec<f64>) -> Option<Percentiles> {
     })
 }
 
-fn stats(sweep: &Sweep, results: &[CaseResult]) -> Stats {
+fn stats(sweep: &Sweep, runs: &[CaseRun]) -> Stats {
     let mut o = Outcomes::default();
     let (mut times, mut dvs, mut sats, mut props) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut held = 0;
-    for r in results {
-        match r {
-            CaseResult::Ran(s) => {
+    for r in runs {
+        match &r.outcome {
+            CaseOutcome::Ran(s) => {
                 sats.push(s.saturated_fraction);
                 held += usize::from(s.guarantee == Guarantee::Held);
                 match s.outcome {
@@ -319,16 +287,16 @@ fn stats(sweep: &Sweep, results: &[CaseResult]) -> Stats {
                     Outcome::StoppedSaturated => o.stopped_saturated += 1,
                 }
             }
-            CaseResult::Invalid(_) => o.invalid += 1,
-            CaseResult::Failed(_) => o.failed += 1,
+            CaseOutcome::Invalid(_) => o.invalid += 1,
+            _ => o.failed += 1,
         }
     }
-    let n = results.len().max(1) as f64;
+    let n = runs.len().max(1) as f64;
     Stats {
         name: sweep.name.clone(),
         base: sweep.base_label.clone(),
         seed: sweep.seed,
-        cases: results.len(),
+        cases: runs.len(),
         success_rate: o.docked as f64 / n,
         guarantee_held_rate: held as f64 / n,
         outcomes: o,

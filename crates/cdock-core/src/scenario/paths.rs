@@ -2,9 +2,9 @@
 //!
 //! A path is any documented key (`controller.ptsmc.t1_s`), one element of an array key
 //! (`chaser.offset_lvlh_m[1]`), or a whole documented table (`orbit.mee`). The sweep file's
-//! parameters ([`super::sweep`]) and [`Scenario::with_overrides`] (the Python package's
-//! `Scenario.with_overrides`) set values through the same functions, so a path means the
-//! same thing everywhere.
+//! parameters ([`super::sweep`]) and the overrides ([`apply_overrides`]: the Python
+//! package's `Scenario.with_overrides`) set values through the same functions, so a path
+//! means the same thing everywhere.
 
 use super::spec::{self, DefaultDoc};
 use super::{ErrorKind, Scenario, ScenarioError, nearest_key_path};
@@ -232,32 +232,54 @@ pub fn check_path(path: &str, base: &toml::Table) -> Result<PathTarget, Scenario
     Ok(PathTarget::Key { ty, index })
 }
 
+/// Sets `overrides` (path, value) in `table`, in order: a `None` value removes the key
+/// (it takes its default, or its computed default, again); integers are accepted for
+/// floats. A value of the wrong type is set as it is, for the schema to report with the
+/// message a file gets.
+///
+/// # Errors
+/// [`ScenarioError`] naming the path: an unknown path (with a suggestion), an element
+/// index past the end, one element of an array removed, or a table given a non-table.
+pub fn apply_overrides<'a, I>(table: &mut toml::Table, overrides: I) -> Result<(), ScenarioError>
+where
+    I: IntoIterator<Item = (&'a str, Option<toml::Value>)>,
+{
+    for (path, value) in overrides {
+        let target = check_path(path, table)?;
+        match value {
+            None => {
+                if matches!(target, PathTarget::Key { index: Some(_), .. }) {
+                    return Err(ScenarioError::new(
+                        ErrorKind::WrongType,
+                        path,
+                        "one element of an array cannot be removed",
+                    ));
+                }
+                remove_path(table, path);
+            }
+            Some(v) => {
+                let v = match &target {
+                    PathTarget::Key { ty, .. } => coerce(&v, ty).unwrap_or(v),
+                    PathTarget::Table if !v.is_table() => {
+                        return Err(ScenarioError::new(
+                            ErrorKind::WrongType,
+                            path,
+                            format!("`{path}` is a table: give a table of its keys"),
+                        ));
+                    }
+                    PathTarget::Table => v,
+                };
+                set_path(table, path, v);
+            }
+        }
+    }
+    Ok(())
+}
+
 impl Scenario {
-    /// The scenario as a TOML table with every key the spec holds (defaults included;
-    /// keys whose default is computed are absent unless given).
-    ///
-    /// # Errors
-    /// [`ScenarioError`] if the spec cannot be written as TOML (not expected).
-    pub fn to_table(&self) -> Result<toml::Table, ScenarioError> {
-        toml::Table::try_from(self).map_err(|e| {
-            ScenarioError::new(ErrorKind::WrongType, "", format!("not a TOML table: {e}"))
-        })
-    }
-
-    /// The scenario as TOML text ([`Scenario::to_table`]); [`Scenario::from_toml_str`] reads
-    /// it back to an equal scenario.
-    ///
-    /// # Errors
-    /// As [`Scenario::to_table`].
-    pub fn to_toml_string(&self) -> Result<String, ScenarioError> {
-        toml::to_string(&self.to_table()?).map_err(|e| {
-            ScenarioError::new(ErrorKind::WrongType, "", format!("not a TOML table: {e}"))
-        })
-    }
-
-    /// A copy with parameters set by path (see the module docs); a `None` value removes
-    /// the key, so that it takes its default (or its computed default) again. Integers are
-    /// accepted for floats. The result is validated like a file.
+    /// A copy with parameters set by path ([`apply_overrides`] on the spec's table, which
+    /// is then deserialised and validated like a file: [`super::Loaded::with_overrides`]
+    /// keeping only the spec).
     ///
     /// # Errors
     /// [`ScenarioError`] naming the path: an unknown path (with a suggestion), a value of
@@ -266,39 +288,9 @@ impl Scenario {
     where
         I: IntoIterator<Item = (&'a str, Option<toml::Value>)>,
     {
-        let mut t = self.to_table()?;
-        for (path, value) in overrides {
-            let target = check_path(path, &t)?;
-            match value {
-                None => {
-                    if matches!(target, PathTarget::Key { index: Some(_), .. }) {
-                        return Err(ScenarioError::new(
-                            ErrorKind::WrongType,
-                            path,
-                            "one element of an array cannot be removed",
-                        ));
-                    }
-                    remove_path(&mut t, path);
-                }
-                Some(v) => {
-                    let v = match &target {
-                        // A value of the wrong type is left for the schema to report, with
-                        // the same message a file gets.
-                        PathTarget::Key { ty, .. } => coerce(&v, ty).unwrap_or(v),
-                        PathTarget::Table if !v.is_table() => {
-                            return Err(ScenarioError::new(
-                                ErrorKind::WrongType,
-                                path,
-                                format!("`{path}` is a table: give a table of its keys"),
-                            ));
-                        }
-                        PathTarget::Table => v,
-                    };
-                    set_path(&mut t, path, v);
-                }
-            }
-        }
-        Self::from_toml_table(&t)
+        let mut table = self.to_table()?;
+        apply_overrides(&mut table, overrides)?;
+        Self::from_toml_table(&table)
     }
 }
 

@@ -1,11 +1,12 @@
-//! Running a scenario: build it, simulate it, report it. The CLI's `run` and `sweep` and
-//! the Python package's `run` and `sweep` all run a case through [`Scenario::run`].
+//! Running a scenario in one call: build it, simulate it ([`Built::simulate`]), keep both
+//! for the report. The CLI and the Python package hold a [`super::Loaded`] instead, which
+//! runs its kept build ([`super::Loaded::run`]): the same simulation, bit for bit.
 
 use core::fmt;
 
 use super::output::RunReport;
 use super::{Built, Scenario, ScenarioError};
-use crate::sim::{SimResult, simulate};
+use crate::sim::SimResult;
 
 /// Why a scenario produced no run.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,8 +55,7 @@ impl Scenario {
     /// fails (for instance a controller overflow or an orbit driven open).
     pub fn run(&self) -> Result<Run, RunError> {
         let built = self.build().map_err(RunError::Scenario)?;
-        let mut controller = built.controller.clone();
-        let result = simulate(&built.config, &mut controller).map_err(RunError::Simulation)?;
+        let result = built.simulate().map_err(RunError::Simulation)?;
         Ok(Run { built, result })
     }
 }

@@ -28,6 +28,7 @@
 //! the same whatever the number of threads or the order in which cases run. Parameter
 //! paths mean what they mean everywhere ([`super::paths`]).
 //!
+//! [`Sweep::run`] runs every case on a [`Runner`] (each case built once, from its table).
 //! No file I/O happens here: [`Sweep::parse`] takes a callback that reads a `base` file.
 
 use core::fmt;
@@ -37,7 +38,9 @@ use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
 use super::paths::{PathTarget, array_len, check_path, coerce, floats, numbers, set_path};
-use super::{BUILTIN_LABEL, BUILTIN_TOML, Location, Scenario, ScenarioError};
+use super::runner::{Hooks, Runner};
+use super::{BUILTIN_LABEL, BUILTIN_TOML, Loaded, Location, Scenario, ScenarioError};
+use crate::sim::Summary;
 
 /// Why a sweep file was refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -214,12 +217,35 @@ pub struct Sweep {
 }
 
 /// One case: its index and the value of every parameter.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Case {
     /// Case index, from 0.
     pub index: usize,
     /// One value per parameter.
     pub values: Vec<toml::Value>,
+}
+
+/// What became of one case of a sweep run.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum CaseOutcome {
+    /// The run completed: its summary (the time series is not kept).
+    Ran(Box<Summary>),
+    /// The case's scenario is invalid (e.g. a dispersed mass below zero).
+    Invalid(ScenarioError),
+    /// The simulation failed.
+    Failed(crate::Error),
+    /// Not run: the sweep was cancelled first.
+    Cancelled,
+}
+
+/// A case and its outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseRun {
+    /// The case.
+    pub case: Case,
+    /// What became of it.
+    pub outcome: CaseOutcome,
 }
 
 fn bad(text: &str, span: Option<core::ops::Range<usize>>, msg: &str) -> SweepError {
@@ -577,7 +603,48 @@ impl Sweep {
     /// [`ScenarioError`] if the case's values make an invalid scenario (for instance a
     /// dispersed mass below zero): the sweep's `invalid` outcome.
     pub fn case_scenario(&self, case: &Case) -> Result<Scenario, ScenarioError> {
-        Scenario::from_toml_table(&self.case_table(case))
+        self.case_loaded(case, "").map(|l| l.scenario)
+    }
+
+    /// The loaded (validated and built) scenario of a case, named `label` in messages; its
+    /// default name is the sweep's.
+    ///
+    /// # Errors
+    /// As [`Sweep::case_scenario`].
+    pub fn case_loaded(&self, case: &Case, label: &str) -> Result<Loaded, ScenarioError> {
+        Loaded::from_table(self.case_table(case), label, self.name.as_str())
+    }
+
+    /// Runs one case: builds its scenario once and simulates it.
+    #[must_use]
+    pub fn run_case(&self, case: &Case) -> CaseOutcome {
+        let loaded = match self.case_loaded(case, "") {
+            Ok(l) => l,
+            Err(e) => return CaseOutcome::Invalid(e),
+        };
+        match loaded.run() {
+            Ok(r) => CaseOutcome::Ran(Box::new(r.summary)),
+            Err(e) => CaseOutcome::Failed(e),
+        }
+    }
+
+    /// Runs every case on `runner` (see the module docs: the outcomes, in case order, are
+    /// the same for any number of threads); a case skipped after a cancellation is
+    /// [`CaseOutcome::Cancelled`].
+    #[must_use]
+    pub fn run(&self, runner: &Runner, hooks: Hooks<'_>) -> Vec<CaseRun> {
+        let cases: Vec<Case> = (0..self.case_count().unwrap_or(0))
+            .map(|i| self.case(i))
+            .collect();
+        let outcomes = runner.map(&cases, |_, c| self.run_case(c), hooks);
+        cases
+            .into_iter()
+            .zip(outcomes)
+            .map(|(case, outcome)| CaseRun {
+                case,
+                outcome: outcome.unwrap_or(CaseOutcome::Cancelled),
+            })
+            .collect()
     }
 
     /// The parameter values of a case, one per column of [`Sweep::parameter_columns`]

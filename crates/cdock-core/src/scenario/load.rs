@@ -1,0 +1,260 @@
+//! A loaded scenario: parsed once, validated and built once, kept with where it came
+//! from. The CLI's `run`, `check` and `sweep` and the Python package's `Scenario` all hold
+//! a [`Loaded`]; running it uses the kept [`Built`], so a scenario is built once per run.
+
+use serde::Deserialize;
+
+use super::error::Positions;
+use super::output::RunReport;
+use super::paths::apply_overrides;
+use super::{Built, ErrorKind, Scenario, ScenarioError};
+use crate::control::Controller;
+use crate::sim::{SimResult, simulate};
+
+/// A validated scenario, its runtime objects, and its provenance.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub struct Loaded {
+    /// The spec.
+    pub scenario: Scenario,
+    /// What it built (the controller as it is before a run).
+    pub built: Built,
+    /// How messages and the run report name its source: a path as given,
+    /// `<built-in demo>`, `<string>`, ...
+    pub label: String,
+    /// The name when the spec has no `name` key (a file's stem, `scenario`, ...).
+    pub default_name: String,
+    /// The text and key positions, when it was read from TOML text.
+    pub positions: Option<Positions>,
+}
+
+impl Loaded {
+    /// Parses TOML `text` (once), validates and builds it. Every error carries the line
+    /// and column in `text`.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] for the first problem found: syntax, type, unknown key, or the
+    /// range errors of [`Scenario::build`].
+    pub fn from_text(
+        text: &str,
+        label: impl Into<String>,
+        default_name: impl Into<String>,
+    ) -> Result<Self, ScenarioError> {
+        let doc = toml::de::DeTable::parse(text).map_err(|e| ScenarioError::syntax(text, &e))?;
+        let positions = Positions::new(text, doc.get_ref());
+        let scenario = Scenario::deserialize(toml::de::Deserializer::from(doc))
+            .map_err(|e| ScenarioError::from_document(&positions, &e))?;
+        let built = scenario.build().map_err(|e| e.located(&positions))?;
+        Ok(Self {
+            scenario,
+            built,
+            label: label.into(),
+            default_name: default_name.into(),
+            positions: Some(positions),
+        })
+    }
+
+    /// Validates and builds a scenario given as a TOML table (programmatic edits, sweep
+    /// cases, Python dicts), deserialised from the table itself; errors carry the key path
+    /// but no location.
+    ///
+    /// # Errors
+    /// As [`Loaded::from_text`].
+    pub fn from_table(
+        table: toml::Table,
+        label: impl Into<String>,
+        default_name: impl Into<String>,
+    ) -> Result<Self, ScenarioError> {
+        let scenario: Scenario = serde_path_to_error::deserialize(toml::Value::Table(table))
+            .map_err(|e| ScenarioError::from_table(&e))?;
+        let built = scenario.build()?;
+        Ok(Self {
+            scenario,
+            built,
+            label: label.into(),
+            default_name: default_name.into(),
+            positions: None,
+        })
+    }
+
+    /// A copy with parameters set by path ([`super::paths`]): the overrides are set in
+    /// the spec's table ([`Scenario::to_table`]), which is deserialised and built again;
+    /// a `None` value removes the key, so that it takes its default again. The label and
+    /// default name are kept; the copy has no text.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] naming the path: an unknown path (with a suggestion), a value of
+    /// the wrong type, or a value the scenario's validation refuses.
+    pub fn with_overrides<'a, I>(&self, overrides: I) -> Result<Self, ScenarioError>
+    where
+        I: IntoIterator<Item = (&'a str, Option<toml::Value>)>,
+    {
+        let mut table = self.scenario.to_table()?;
+        apply_overrides(&mut table, overrides)?;
+        Self::from_table(table, self.label.clone(), self.default_name.clone())
+    }
+
+    /// Its name: the `name` key, else the default name.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        self.scenario.name.as_deref().unwrap_or(&self.default_name)
+    }
+
+    /// The TOML text it was read from, if any.
+    #[must_use]
+    pub fn text(&self) -> Option<&str> {
+        self.positions.as_ref().map(Positions::text)
+    }
+
+    /// Simulates the kept build (a clone of its controller runs). The same scenario always
+    /// gives the same run, bit for bit (no global state, no randomness outside the seeded
+    /// disturbances).
+    ///
+    /// # Errors
+    /// The simulation's error (for instance a controller overflow or an orbit driven
+    /// open).
+    pub fn run(&self) -> Result<SimResult, crate::Error> {
+        self.built.simulate()
+    }
+
+    /// The run report (`summary.json`) of a run of this scenario.
+    #[must_use]
+    pub fn report(&self, result: &SimResult) -> RunReport {
+        RunReport::new(self.name(), &self.label, &self.built, result)
+    }
+}
+
+impl Built {
+    /// Simulates these runtime objects with a clone of the controller (so the same
+    /// `Built` always gives the same run).
+    ///
+    /// # Errors
+    /// The simulation's error.
+    pub fn simulate(&self) -> Result<SimResult, crate::Error> {
+        let mut controller = self.controller.clone();
+        simulate(&self.config, &mut controller)
+    }
+
+    /// The controller's name: `ptsmc` or `lyapunov`.
+    #[must_use]
+    pub fn controller_kind(&self) -> &'static str {
+        self.controller.kind()
+    }
+
+    /// The PTSMC's predefined time `T1 + T2`, s (`None` for the Lyapunov law).
+    #[must_use]
+    pub fn guarantee_time_s(&self) -> Option<f64> {
+        self.controller.guarantee_time_s()
+    }
+}
+
+impl Scenario {
+    /// Parses and validates a scenario ([`Loaded::from_text`], keeping only the spec).
+    /// Syntax, type and unknown-key errors, and the range errors found by building it
+    /// ([`Scenario::build`]), come with their line and column in `text`.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] for the first problem found.
+    pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
+        Loaded::from_text(text, "", "").map(|l| l.scenario)
+    }
+
+    /// Validates a scenario given as a TOML table ([`Loaded::from_table`], keeping only
+    /// the spec); errors carry the key path but no location.
+    ///
+    /// # Errors
+    /// As [`Scenario::from_toml_str`].
+    pub fn from_toml_table(table: &toml::Table) -> Result<Self, ScenarioError> {
+        Loaded::from_table(table.clone(), "", "").map(|l| l.scenario)
+    }
+
+    /// The scenario as a TOML table with every key the spec holds (defaults included;
+    /// keys whose default is computed are absent unless given).
+    ///
+    /// # Errors
+    /// [`ScenarioError`] if the spec cannot be written as TOML (not expected).
+    pub fn to_table(&self) -> Result<toml::Table, ScenarioError> {
+        toml::Table::try_from(self).map_err(|e| {
+            ScenarioError::new(ErrorKind::WrongType, "", format!("not a TOML table: {e}"))
+        })
+    }
+
+    /// The scenario as TOML text ([`Scenario::to_table`]); [`Scenario::from_toml_str`] reads
+    /// it back to an equal scenario.
+    ///
+    /// # Errors
+    /// As [`Scenario::to_table`].
+    pub fn to_toml_string(&self) -> Result<String, ScenarioError> {
+        toml::to_string(&self.to_table()?).map_err(|e| {
+            ScenarioError::new(ErrorKind::WrongType, "", format!("not a TOML table: {e}"))
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{BUILTIN_TOML, PER_AXIS_TOML};
+
+    #[test]
+    fn a_loaded_scenario_runs_its_kept_build_like_a_fresh_one() {
+        // The per-axis demo (every key at its default), cut to 10 min.
+        let text = "[simulation]\nduration_s = 600.0\n".to_owned();
+        let loaded = Loaded::from_text(&text, "x.toml", "x").unwrap();
+        assert_eq!(loaded.built, loaded.scenario.build().unwrap());
+        let fresh = loaded.scenario.run().unwrap();
+        assert_eq!(loaded.run().unwrap(), fresh.result);
+        assert_eq!(loaded.report(&fresh.result), fresh.report("x", "x.toml"));
+        assert_eq!(loaded.text(), Some(text.as_str()));
+    }
+
+    #[test]
+    fn build_errors_are_located_from_the_one_parse() {
+        let text = "[chaser]\nmass_kg = -1.0\n";
+        let e = Loaded::from_text(text, "x.toml", "x").unwrap_err();
+        assert_eq!(e.kind, ErrorKind::OutOfRange);
+        assert_eq!(
+            e.display_in("x.toml").get(..28),
+            Some("x.toml:2:11: error: key `cha")
+        );
+    }
+
+    #[test]
+    fn a_table_loads_as_its_text_does() {
+        for text in [BUILTIN_TOML, PER_AXIS_TOML, "[chaser]\nmass_kg = 120\n"] {
+            let table: toml::Table = toml::from_str(text).unwrap();
+            let a = Loaded::from_text(text, "t", "t").unwrap();
+            let b = Loaded::from_table(table, "t", "t").unwrap();
+            assert_eq!((a.scenario, a.built), (b.scenario, b.built));
+        }
+        // Type errors in a table name the key, as in a document.
+        let mut bad: toml::Table =
+            toml::from_str("[chaser]\noffset_lvlh_m = [0.0, 1.0]\n").unwrap();
+        let e = Loaded::from_table(bad.clone(), "t", "t").unwrap_err();
+        assert_eq!(
+            (e.kind, e.path.as_str()),
+            (ErrorKind::WrongType, "chaser.offset_lvlh_m")
+        );
+        bad.insert("chaser".into(), toml::Value::Integer(5));
+        let e = Loaded::from_table(bad, "t", "t").unwrap_err();
+        assert_eq!(e.path, "chaser");
+        let e = Loaded::from_text("[chaser]\nmas_kg = 1.0\n", "t", "t").unwrap_err();
+        let t: toml::Table = toml::from_str("[chaser]\nmas_kg = 1.0\n").unwrap();
+        assert_eq!(
+            Loaded::from_table(t, "t", "t").unwrap_err().describe(),
+            e.describe()
+        );
+    }
+
+    #[test]
+    fn overrides_rebuild_once_and_keep_the_provenance() {
+        let loaded = Loaded::from_text(PER_AXIS_TOML, "per_axis.toml", "per_axis").unwrap();
+        let o = loaded
+            .with_overrides([("controller.ptsmc.t1_s", Some(toml::Value::Float(7200.0)))])
+            .unwrap();
+        assert_eq!(o.built, o.scenario.build().unwrap());
+        assert_eq!(o.built.guarantee_time_s(), Some(7200.0 + 36_000.0));
+        assert_eq!((o.label.as_str(), o.name()), ("per_axis.toml", "per_axis"));
+        assert_eq!(o.text(), None);
+    }
+}
