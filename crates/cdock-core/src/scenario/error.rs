@@ -334,58 +334,59 @@ pub fn nearest_key_path(path: &str) -> Option<String> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Positions {
     text: String,
-    root: SpanTable,
-}
-
-/// The keys of one table, in the parser's order.
-#[derive(Debug, Clone, PartialEq, Default)]
-struct SpanTable(Vec<SpanEntry>);
-
-#[derive(Debug, Clone, PartialEq)]
-struct SpanEntry {
-    key: String,
-    key_span: Range<usize>,
-    value_span: Range<usize>,
-    value: SpanValue,
+    /// Every key (and every table of an array of tables), children before their parent,
+    /// in the parser's order.
+    entries: Vec<Entry>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
-enum SpanValue {
-    Leaf,
-    Table(SpanTable),
-    /// Each item's span, and its keys if it is a table.
-    Array(Vec<(Range<usize>, Option<SpanTable>)>),
+struct Entry {
+    /// Dotted path; `key[i]` for a table of an array of tables.
+    path: String,
+    key: Range<usize>,
+    value: Range<usize>,
+    /// A table (located by its key or header).
+    table: bool,
+    /// A table of an array of tables (found by its span only).
+    item: bool,
 }
 
-impl SpanTable {
-    fn of(table: &toml::de::DeTable<'_>) -> Self {
-        Self(
-            table
-                .iter()
-                .map(|(k, v)| SpanEntry {
-                    key: k.get_ref().to_string(),
-                    key_span: k.span(),
-                    value_span: v.span(),
-                    value: SpanValue::of(v.get_ref()),
-                })
-                .collect(),
-        )
+impl Entry {
+    fn contains(&self, offset: usize) -> bool {
+        if self.item {
+            return self.key.contains(&offset);
+        }
+        let v = &self.value;
+        self.key.contains(&offset) || v.contains(&offset) || (v.end == offset && v.start < v.end)
     }
 }
 
-impl SpanValue {
-    fn of(v: &toml::de::DeValue<'_>) -> Self {
-        if let Some(t) = v.as_table() {
-            Self::Table(SpanTable::of(t))
-        } else if let Some(a) = v.as_array() {
-            Self::Array(
-                a.iter()
-                    .map(|item| (item.span(), item.get_ref().as_table().map(SpanTable::of)))
-                    .collect(),
-            )
-        } else {
-            Self::Leaf
+fn collect(table: &toml::de::DeTable<'_>, prefix: &str, out: &mut Vec<Entry>) {
+    for (k, v) in table.iter() {
+        let path = join(prefix, k.get_ref());
+        if let Some(t) = v.get_ref().as_table() {
+            collect(t, &path, out);
         }
+        for (i, item) in v.get_ref().as_array().into_iter().flatten().enumerate() {
+            if let Some(t) = item.get_ref().as_table() {
+                let item_path = format!("{path}[{i}]");
+                collect(t, &item_path, out);
+                out.push(Entry {
+                    path: item_path,
+                    key: item.span(),
+                    value: item.span(),
+                    table: true,
+                    item: true,
+                });
+            }
+        }
+        out.push(Entry {
+            path,
+            key: k.span(),
+            value: v.span(),
+            table: v.get_ref().is_table(),
+            item: false,
+        });
     }
 }
 
@@ -393,9 +394,11 @@ impl Positions {
     /// The positions of `doc`, parsed from `text`.
     #[must_use]
     pub fn new(text: &str, doc: &toml::de::DeTable<'_>) -> Self {
+        let mut entries = Vec::new();
+        collect(doc, "", &mut entries);
         Self {
             text: text.to_owned(),
-            root: SpanTable::of(doc),
+            entries,
         }
     }
 
@@ -409,68 +412,34 @@ impl Positions {
     /// (its key, or its table's header).
     #[must_use]
     pub fn locate(&self, path: &str) -> Option<Location> {
-        let mut table = &self.root;
         let mut best = None;
+        let mut prefix = String::new();
         for part in path.split('.').filter(|p| !p.is_empty()) {
-            let Some(e) = table.0.iter().find(|e| e.key == part) else {
+            prefix = join(&prefix, part);
+            let Some(e) = self.entries.iter().find(|e| !e.item && e.path == prefix) else {
                 break;
             };
-            match &e.value {
-                SpanValue::Table(t) => {
-                    best = Some(e.key_span.clone());
-                    table = t;
-                }
-                _ => {
-                    best = Some(e.value_span.clone());
-                    break;
-                }
+            if e.table {
+                best = Some(e.key.clone());
+            } else {
+                best = Some(e.value.clone());
+                break;
             }
         }
         best.map(|s| Location::in_text(&self.text, s))
     }
 
     /// The dotted key path of the innermost key whose key or value contains byte `offset`
-    /// (tables defined by a `[header]` have only the header as their span, so every table
-    /// is searched, children first).
+    /// (tables defined by a `[header]` have only the header as their span, so children
+    /// are searched before their table).
     #[must_use]
     pub fn path_at(&self, offset: usize) -> String {
-        find_path(&self.root, offset, "").unwrap_or_default()
+        self.entries
+            .iter()
+            .find(|e| e.contains(offset))
+            .map(|e| e.path.clone())
+            .unwrap_or_default()
     }
-}
-
-fn find_path(table: &SpanTable, offset: usize, prefix: &str) -> Option<String> {
-    for e in &table.0 {
-        let path = join(prefix, &e.key);
-        match &e.value {
-            SpanValue::Table(t) => {
-                if let Some(p) = find_path(t, offset, &path) {
-                    return Some(p);
-                }
-            }
-            SpanValue::Array(items) => {
-                for (i, (span, item)) in items.iter().enumerate() {
-                    if let Some(t) = item {
-                        let item_path = format!("{path}[{i}]");
-                        if let Some(p) = find_path(t, offset, &item_path) {
-                            return Some(p);
-                        }
-                        if span.contains(&offset) {
-                            return Some(item_path);
-                        }
-                    }
-                }
-            }
-            SpanValue::Leaf => {}
-        }
-        let vs = &e.value_span;
-        if e.key_span.contains(&offset)
-            || vs.contains(&offset)
-            || (vs.end == offset && vs.start < vs.end)
-        {
-            return Some(path);
-        }
-    }
-    None
 }
 
 #[cfg(test)]
@@ -495,5 +464,24 @@ mod tests {
         );
         assert_eq!(nearest("incl", c.iter().copied()), Some("inclination_deg"));
         assert_eq!(nearest("zzzzzz", c.iter().copied()), None);
+    }
+
+    #[test]
+    fn positions_name_the_innermost_key_and_locate_the_deepest_part_of_a_path() {
+        let text = "[a]\nx = 1\n[a.b]\ny = [1, 2]\n[[c]]\nz = 3\n";
+        let doc = toml::de::DeTable::parse(text).unwrap();
+        let p = Positions::new(text, doc.get_ref());
+        let at = |needle: &str| text.find(needle).unwrap();
+        assert_eq!(p.path_at(at("x")), "a.x");
+        assert_eq!(p.path_at(at("y")), "a.b.y");
+        assert_eq!(p.path_at(at("2]")), "a.b.y");
+        assert_eq!(p.path_at(at("z")), "c[0].z");
+        let line_col = |path: &str| p.locate(path).map(|l| (l.line, l.column));
+        // A value: where the value starts.
+        assert_eq!(line_col("a.b.y"), Some((4, 5)));
+        // A missing key: its table's header; a missing table: nothing.
+        assert_eq!(line_col("a.b.nope").map(|(l, _)| l), Some(3));
+        assert_eq!(line_col("a.q").map(|(l, _)| l), Some(1));
+        assert_eq!(line_col("nope"), None);
     }
 }
