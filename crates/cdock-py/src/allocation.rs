@@ -59,7 +59,7 @@ pub fn allocator_of(scenario: Option<&PyScenario>) -> BindResult<AnyAllocator> {
     let allocated = match scenario {
         None => cdock_core::demo::demo_actuation(20e3)?,
         Some(s) => match &s.data.built.config.actuation {
-            Actuation::Allocated(a) => a.clone(),
+            Actuation::Allocated(a) => *a,
             Actuation::Ideal => {
                 return Err(BindError::Scenario {
                     label: s.data.label.clone(),
