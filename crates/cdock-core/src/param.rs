@@ -207,6 +207,121 @@ impl<T: Table> Table for Option<T> {
     }
 }
 
+impl Field {
+    /// The type, unit and range as an "expected" text (`float in m, > 0`).
+    #[cfg(feature = "alloc")]
+    #[must_use]
+    pub fn expected(&self) -> alloc::string::String {
+        if self.unit == "-" {
+            alloc::format!("{}, {}", self.ty, self.range.text)
+        } else {
+            alloc::format!("{} in {}, {}", self.ty, self.unit, self.range.text)
+        }
+    }
+}
+
+#[cfg(feature = "scenario")]
+impl TableInfo {
+    /// The documented default of `key` as text (`toml` syntax for values).
+    #[must_use]
+    pub fn default_text(&self, key: &Field) -> String {
+        match key.default {
+            DefaultKind::Value => self
+                .defaults
+                .get(key.key)
+                .map_or_else(|| "(none)".to_owned(), format_value),
+            DefaultKind::Computed(text) => text.to_owned(),
+            DefaultKind::Required => "required".to_owned(),
+        }
+    }
+
+    /// The key named `name`, if any.
+    #[must_use]
+    pub fn key(&self, name: &str) -> Option<&'static Field> {
+        self.fields.iter().find(|k| k.key == name)
+    }
+}
+
+/// A TOML value as it would be written in a file.
+#[cfg(feature = "scenario")]
+fn format_value(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Float(x) => format_float(*x),
+        toml::Value::Array(a) => {
+            let items: Vec<String> = a.iter().map(format_value).collect();
+            format!("[{}]", items.join(", "))
+        }
+        other => other.to_string(),
+    }
+}
+
+/// A float in the shortest form that reads back exactly, with a decimal point or exponent
+/// (TOML needs one to read it as a float).
+#[cfg(feature = "scenario")]
+#[must_use]
+pub fn format_float(x: f64) -> String {
+    if x.is_infinite() {
+        return if x > 0.0 { "inf" } else { "-inf" }.to_owned();
+    }
+    if x.is_nan() {
+        return "nan".to_owned();
+    }
+    let plain = format!("{x}");
+    let sci = format!("{x:e}");
+    let best = if sci.len() < plain.len() { sci } else { plain };
+    if best.contains(['.', 'e', 'E']) {
+        best
+    } else {
+        format!("{best}.0")
+    }
+}
+
+/// Markdown reference of every key of `tables`, as `docs/scenario.md` includes it between
+/// its markers (`cdock keys` prints it).
+#[cfg(feature = "scenario")]
+#[must_use]
+pub fn markdown(tables: &[TableInfo]) -> String {
+    let mut s = String::new();
+    for t in tables {
+        let header = if t.path.is_empty() {
+            "Top level".to_owned()
+        } else {
+            format!("`[{}]`", t.path)
+        };
+        s.push_str(&format!("### {header}\n\n{}\n\n", t.doc));
+        if !t.tables.is_empty() {
+            let subs: Vec<String> = t
+                .tables
+                .iter()
+                .map(|n| format!("`[{}]`", join(&t.path, n)))
+                .collect();
+            s.push_str(&format!("Sub-tables: {}.\n\n", subs.join(", ")));
+        }
+        if !t.fields.is_empty() {
+            s.push_str("| key | type | unit | default | allowed | meaning |\n");
+            s.push_str("|---|---|---|---|---|---|\n");
+            for k in t.fields {
+                s.push_str(&format!(
+                    "| `{}` | {} | {} | {} | {} | {} |\n",
+                    k.key,
+                    k.ty,
+                    k.unit,
+                    escape_cell(&t.default_text(k)),
+                    escape_cell(k.range.text),
+                    escape_cell(&doc_text(k.doc))
+                ));
+            }
+            s.push('\n');
+        }
+    }
+    s
+}
+
+#[cfg(feature = "scenario")]
+fn escape_cell(text: &str) -> String {
+    text.replace('|', "\\|").replace('\n', " ")
+}
+
 /// The TOML type of a settings field, for the documentation.
 pub trait KeyType {
     /// `float`, `integer`, `boolean`, `string`, `array of 3 floats`, ...

@@ -16,6 +16,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::constants::MU_EARTH_M3_S2;
+pub use crate::param::format_float;
 use crate::param::{DefaultKind, Field, Range, Settings, Table, TableInfo, choice, settings};
 
 use DefaultKind::{Computed, Required, Value};
@@ -519,58 +520,6 @@ pub type KeyDoc = Field;
 /// Where a key's default comes from (see [`DefaultKind`]).
 pub type DefaultDoc = DefaultKind;
 
-impl TableInfo {
-    /// The documented default of `key` as text (`toml` syntax for values).
-    #[must_use]
-    pub fn default_text(&self, key: &Field) -> String {
-        match key.default {
-            Value => self
-                .defaults
-                .get(key.key)
-                .map_or_else(|| "(none)".to_owned(), format_value),
-            Computed(text) => text.to_owned(),
-            Required => "required".to_owned(),
-        }
-    }
-
-    /// The key named `name`, if any.
-    #[must_use]
-    pub fn key(&self, name: &str) -> Option<&'static Field> {
-        self.fields.iter().find(|k| k.key == name)
-    }
-}
-
-/// A TOML value as it would be written in a file.
-fn format_value(v: &toml::Value) -> String {
-    match v {
-        toml::Value::Float(x) => format_float(*x),
-        toml::Value::Array(a) => {
-            let items: Vec<String> = a.iter().map(format_value).collect();
-            format!("[{}]", items.join(", "))
-        }
-        other => other.to_string(),
-    }
-}
-
-/// A float in the shortest form that reads back exactly, with a decimal point or exponent
-/// (TOML needs one to read it as a float).
-fn format_float(x: f64) -> String {
-    if x.is_infinite() {
-        return if x > 0.0 { "inf" } else { "-inf" }.to_owned();
-    }
-    if x.is_nan() {
-        return "nan".to_owned();
-    }
-    let plain = format!("{x}");
-    let sci = format!("{x:e}");
-    let best = if sci.len() < plain.len() { sci } else { plain };
-    if best.contains(['.', 'e', 'E']) {
-        best
-    } else {
-        format!("{best}.0")
-    }
-}
-
 /// Every table of the scenario file, parents before children, walked from [`Scenario`].
 #[must_use]
 pub fn tables() -> Vec<TableInfo> {
@@ -597,178 +546,12 @@ pub fn key(path: &str) -> Option<(TableInfo, &'static Field)> {
 /// The type, unit and range of the key at `path`, as an "expected" text.
 #[must_use]
 pub fn expected_text(path: &str) -> Option<String> {
-    key(path).map(|(_, k)| {
-        if k.unit == "-" {
-            format!("{}, {}", k.ty, k.range.text)
-        } else {
-            format!("{} in {}, {}", k.ty, k.unit, k.range.text)
-        }
-    })
+    key(path).map(|(_, k)| k.expected())
 }
 
 /// Markdown reference of every key, as `docs/scenario.md` includes it between its
 /// markers.
 #[must_use]
 pub fn reference_markdown() -> String {
-    let mut s = String::new();
-    for t in tables() {
-        let header = if t.path.is_empty() {
-            "Top level".to_owned()
-        } else {
-            format!("`[{}]`", t.path)
-        };
-        s.push_str(&format!("### {header}\n\n{}\n\n", t.doc));
-        if !t.tables.is_empty() {
-            let subs: Vec<String> = t
-                .tables
-                .iter()
-                .map(|n| format!("`[{}]`", crate::param::join(&t.path, n)))
-                .collect();
-            s.push_str(&format!("Sub-tables: {}.\n\n", subs.join(", ")));
-        }
-        if !t.fields.is_empty() {
-            s.push_str("| key | type | unit | default | allowed | meaning |\n");
-            s.push_str("|---|---|---|---|---|---|\n");
-            for k in t.fields {
-                s.push_str(&format!(
-                    "| `{}` | {} | {} | {} | {} | {} |\n",
-                    k.key,
-                    k.ty,
-                    k.unit,
-                    escape_cell(&t.default_text(k)),
-                    escape_cell(k.range.text),
-                    escape_cell(&crate::param::doc_text(k.doc))
-                ));
-            }
-            s.push('\n');
-        }
-    }
-    s
-}
-
-fn escape_cell(text: &str) -> String {
-    text.replace('|', "\\|").replace('\n', " ")
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use serde::de::{self, Deserializer, Visitor};
-
-    /// A deserializer that records the field names serde asks for and then fails: the
-    /// serde side of each table's key list.
-    struct Fields(Vec<&'static str>);
-
-    #[derive(Debug)]
-    struct Stop;
-    impl core::fmt::Display for Stop {
-        fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-            f.write_str("stop")
-        }
-    }
-    impl std::error::Error for Stop {}
-    impl de::Error for Stop {
-        fn custom<T: core::fmt::Display>(_: T) -> Self {
-            Stop
-        }
-    }
-
-    impl<'de> Deserializer<'de> for &mut Fields {
-        type Error = Stop;
-        fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Stop> {
-            Err(Stop)
-        }
-        fn deserialize_struct<V: Visitor<'de>>(
-            self,
-            _: &'static str,
-            fields: &'static [&'static str],
-            _: V,
-        ) -> Result<V::Value, Stop> {
-            self.0 = fields.to_vec();
-            Err(Stop)
-        }
-        serde::forward_to_deserialize_any! {
-            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
-            byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map enum
-            identifier ignored_any
-        }
-    }
-
-    fn fields<T: for<'de> Deserialize<'de>>() -> Vec<&'static str> {
-        let mut f = Fields(Vec::new());
-        let _ = T::deserialize(&mut f);
-        let mut v = f.0;
-        v.sort_unstable();
-        v
-    }
-
-    fn documented<T: Settings>() -> Vec<&'static str> {
-        let mut v: Vec<&str> = T::FIELDS
-            .iter()
-            .map(|k| k.key)
-            .chain(T::TABLES.iter().copied())
-            .collect();
-        v.sort_unstable();
-        v
-    }
-
-    /// The hand-written table (`[orbit.mee]`) lists exactly its serde fields; the
-    /// declared ones do by construction, checked here for two of them.
-    #[test]
-    fn documented_keys_are_exactly_the_serde_fields() {
-        assert_eq!(documented::<MeeSpec>(), fields::<MeeSpec>());
-        assert_eq!(documented::<Scenario>(), fields::<Scenario>());
-        assert_eq!(documented::<AllocationSpec>(), fields::<AllocationSpec>());
-        let paths: Vec<String> = tables().into_iter().map(|t| t.path).collect();
-        assert_eq!(paths.len(), 29, "{paths:?}");
-        assert!(paths.contains(&"perturbations.chaser.disturbance".to_owned()));
-    }
-
-    #[test]
-    fn every_value_default_is_present_and_of_the_documented_type() {
-        for t in tables() {
-            for k in t.fields {
-                if k.default != Value {
-                    continue;
-                }
-                let v = t
-                    .defaults
-                    .get(k.key)
-                    .unwrap_or_else(|| panic!("[{}] {} has no default", t.path, k.key));
-                let ty = match v {
-                    toml::Value::Float(_) => "float".to_owned(),
-                    toml::Value::Integer(_) => "integer".to_owned(),
-                    toml::Value::Boolean(_) => "boolean".to_owned(),
-                    toml::Value::String(_) => "string".to_owned(),
-                    toml::Value::Array(a) => format!("array of {} floats", a.len()),
-                    other => other.type_str().to_owned(),
-                };
-                assert_eq!(ty, k.ty, "[{}] {}", t.path, k.key);
-            }
-        }
-    }
-
-    /// Every default lies in its own documented range.
-    #[test]
-    fn the_defaults_are_valid() {
-        assert_eq!(Scenario::default().first_invalid(""), None);
-    }
-
-    #[test]
-    fn floats_are_written_so_that_toml_reads_them_back_as_floats() {
-        for x in [
-            0.0,
-            1.0,
-            36_000.0,
-            42_164e3,
-            1e-13,
-            0.45,
-            3.986_004_418e14,
-            f64::INFINITY,
-        ] {
-            let s = format_float(x);
-            let v: toml::Table = toml::from_str(&format!("x = {s}")).unwrap();
-            assert_eq!(v["x"].as_float(), Some(x), "{s}");
-        }
-    }
+    crate::param::markdown(&tables())
 }

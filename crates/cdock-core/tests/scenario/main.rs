@@ -1,0 +1,11 @@
+//! The scenario layer (`cdock_core::scenario`, feature `scenario`): the key docs, the
+//! diagnostics, loading and overrides, results files, the runner and sweeps.
+#![cfg(feature = "scenario")]
+
+mod error;
+mod load;
+mod output;
+mod paths;
+mod runner;
+mod spec;
+mod sweep;
