@@ -5,7 +5,7 @@
 use std::path::Path;
 
 mod common;
-use common::{cdock, text};
+use common::{cdock, column, text};
 
 const ALLOCATION_FIGURES: [&str; 3] = ["voltages", "currents", "forces"];
 const BASIC_FIGURES: [&str; 4] = ["trajectory", "error", "mass", "acceleration"];
@@ -34,20 +34,6 @@ fn assert_figure(dir: &Path, fig: &str, min_bytes: usize) -> String {
     let svg = std::fs::read_to_string(dir.join(format!("{fig}.svg"))).unwrap();
     assert!(svg.contains("<svg") && svg.contains("<text"), "{fig}.svg");
     svg
-}
-
-/// The columns of `dir/timeseries.csv` by name.
-fn column(dir: &Path, name: &str) -> Vec<f64> {
-    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let k = header
-        .iter()
-        .position(|h| *h == name)
-        .unwrap_or_else(|| panic!("no column {name}"));
-    lines
-        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
-        .collect()
 }
 
 /// The six-axis hybrid demo with allocation, short, and a final distance (49.5 m) that

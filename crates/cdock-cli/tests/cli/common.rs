@@ -4,7 +4,7 @@ pub use std::path::{Path, PathBuf};
 pub use std::process::{Command, Stdio};
 pub use std::time::{Duration, Instant};
 
-pub use crate::shared::{BIN, cdock, repo, text};
+pub use crate::shared::{BIN, cdock, column, repo, text};
 
 pub fn summary(dir: &Path) -> serde_json::Value {
     let s = std::fs::read_to_string(dir.join("summary.json")).unwrap();
@@ -74,20 +74,6 @@ pub fn allocated_columns() -> Vec<String> {
         c.push(name.to_owned());
     }
     c
-}
-
-/// The values of column `name` of `dir/timeseries.csv`.
-pub fn column(dir: &Path, name: &str) -> Vec<f64> {
-    let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let k = header
-        .iter()
-        .position(|h| *h == name)
-        .unwrap_or_else(|| panic!("no column {name}"));
-    lines
-        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
-        .collect()
 }
 
 pub const BASIC_FIGURES: [&str; 4] = ["trajectory", "error", "mass", "acceleration"];
