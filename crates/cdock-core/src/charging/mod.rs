@@ -16,6 +16,7 @@
 //! | electron beam between two craft | `I_EB (1 - exp(-(E_EB - phi_S + phi_T)/T_EB))` on the emitter, `-alpha` times it on the collector, when `E_EB > phi_S - phi_T` | [`beam`] |
 //! | floating potential, time constant | root of the total current (Brent, bracketed); `tau = C / |dI/dphi|` | [`floating`] |
 //! | eclipse | sunlit area zero in the cylindrical Earth shadow | [`sunlit_fraction`] |
+//! | the scenario's plasma | `[environment.plasma]`: presets, overrides, each craft's areas and capacitance | [`environment`] |
 //!
 //! Every model implements [`CraftCurrents`]: the current components at a potential and
 //! their analytic derivatives `dI/dphi` (A/V). Basilisk's quirks are reproduced only
@@ -27,11 +28,15 @@
 //! [`crate::constants`] (CODATA 2018 / SI 2019).
 
 pub mod beam;
+pub mod environment;
 pub mod floating;
 pub mod maxwellian;
 pub mod spectrum;
 
 pub use beam::{BASILISK_BEAM_TURN_ON_EV, BeamCurrents, ElectronBeam};
+pub use environment::{
+    CraftPlasmaSettings, PlasmaEnvironment, PlasmaParameters, PlasmaPreset, PlasmaSettings,
+};
 pub use floating::{
     BeamCoupling, PairPotentials, RootSettings, floating_potential_v, pair_floating_potentials,
     servicer_current, target_current, time_constant_s,
@@ -139,6 +144,12 @@ pub enum ChargingError {
         tol_v: f64,
         /// Iteration limit.
         max_iterations: u32,
+    },
+    /// A plasma parameter is set while `preset = "none"` (no plasma to override).
+    #[error("{key} is set but preset = \"none\" (no plasma): choose a preset to override")]
+    OverrideWithoutPreset {
+        /// The key set.
+        key: &'static str,
     },
     /// `dI/dphi = 0`: the potential does not relax, the time constant is infinite.
     #[error("dI/dphi = 0 A/V: the charging time constant C/|dI/dphi| is infinite")]

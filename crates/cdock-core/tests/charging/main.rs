@@ -5,6 +5,7 @@
 
 mod common;
 mod compatibility;
+mod environment;
 mod errors;
 mod reference;
 mod roots;

@@ -1,0 +1,404 @@
+//! The plasma environment of a run, as the scenario declares it (`[environment.plasma]`):
+//! a preset Maxwellian plasma with every parameter as an optional override, and each
+//! craft's charging surface and capacitance (`[environment.plasma.chaser]`,
+//! `[environment.plasma.target]`), defaulting to its sphere.
+//!
+//! [`PlasmaSettings::resolve`] checks the table and gives the [`PlasmaEnvironment`] (none
+//! for `preset = "none"`, today's runs); [`PlasmaEnvironment::craft`] turns it, a craft's
+//! settings, sphere radius, speed and sunlit fraction into the [`MaxwellianCraft`] whose
+//! currents the floating-potential solver balances.
+//!
+//! | preset | `n_e` (m^-3) | `T_e` (eV) | `n_i` (m^-3) | `T_i` (eV) | ions | bulk speed (m/s) | `j_ph` (A/m^2) | `T_ph` (eV) |
+//! |---|---|---|---|---|---|---|---|---|
+//! | `geo_moderate` | 1e6 | 2000 | 1e6 | 2000 | protons | 0 | 2e-5 | 2 |
+//! | `geo_worst_case` (NASA-TP-2361 single Maxwellian) | 1.12e6 | 12000 | 2.36e5 | 29500 | protons | 0 | 2e-5 | 2 |
+//! | `basilisk_default` (`spacecraftChargingDynamics` defaults) | 9.5e5 | 2 | 9.5e5 | 2 | Basilisk's proton mass | 4e5 | 1e-6 | 2 |
+//!
+//! An isolated sphere in eclipse floats near -5.0 kV in `geo_moderate` and near -47 kV in
+//! `geo_worst_case`.
+
+use nalgebra::Vector3;
+
+use super::{ChargingError, MaxwellianCraft, MaxwellianPlasma, Photoemission, Surface};
+use crate::check::check_param;
+use crate::constants::{K_COULOMB_N_M2_C2, PROTON_MASS_KG};
+use crate::param::DefaultKind::{Computed, Value};
+use crate::param::{Range, Settings, settings};
+
+use super::BASILISK_PROTON_MASS_KG;
+
+/// Which plasma surrounds both craft.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum PlasmaPreset {
+    /// No plasma: the potentials are what the allocator commands (the charge balance uses
+    /// `allocation.environment_current_a` only).
+    #[default]
+    None,
+    /// Moderate GEO plasma: `n = 1e6 m^-3`, `T_e = T_i = 2 keV`.
+    GeoModerate,
+    /// NASA-TP-2361 worst-case GEO single Maxwellian: `n_e = 1.12e6 m^-3`,
+    /// `T_e = 12 keV`, `n_i = 2.36e5 m^-3`, `T_i = 29.5 keV`.
+    GeoWorstCase,
+    /// Basilisk 2.12.1 `spacecraftChargingDynamics` defaults: `n = 9.5e5 m^-3`,
+    /// `T = 2 eV`, `j_ph = 1e-6 A/m^2`, ion bulk speed `4e5 m/s`.
+    BasiliskDefault,
+}
+
+crate::param::choice!(PlasmaPreset);
+
+/// The parameters of a Maxwellian plasma and its photoemission, SI with temperatures in
+/// eV.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlasmaParameters {
+    /// Electron density `n_e`, m^-3.
+    pub electron_density_m3: f64,
+    /// Electron temperature `T_e`, eV.
+    pub electron_temperature_ev: f64,
+    /// Ion density `n_i`, m^-3.
+    pub ion_density_m3: f64,
+    /// Ion temperature `T_i`, eV.
+    pub ion_temperature_ev: f64,
+    /// Ion mass `m_i`, kg.
+    pub ion_mass_kg: f64,
+    /// Speed of the ion bulk flow, m/s (the flow relative to a craft is
+    /// `| |v_craft| - v_bulk |`, as Basilisk takes it).
+    pub ion_bulk_speed_m_s: f64,
+    /// Saturated photoelectron current density `j_ph`, A/m^2 of sunlit area.
+    pub photoelectron_current_density_a_m2: f64,
+    /// Photoelectron temperature `T_ph`, eV.
+    pub photoelectron_temperature_ev: f64,
+}
+
+impl PlasmaPreset {
+    /// The preset's parameters; `None` for [`PlasmaPreset::None`].
+    #[must_use]
+    pub fn parameters(self) -> Option<PlasmaParameters> {
+        let geo = |n_e, t_e, n_i, t_i| PlasmaParameters {
+            electron_density_m3: n_e,
+            electron_temperature_ev: t_e,
+            ion_density_m3: n_i,
+            ion_temperature_ev: t_i,
+            ion_mass_kg: PROTON_MASS_KG,
+            ion_bulk_speed_m_s: 0.0,
+            photoelectron_current_density_a_m2: 2e-5,
+            photoelectron_temperature_ev: 2.0,
+        };
+        match self {
+            Self::None => None,
+            Self::GeoModerate => Some(geo(1e6, 2_000.0, 1e6, 2_000.0)),
+            Self::GeoWorstCase => Some(geo(1.12e6, 12_000.0, 2.36e5, 29_500.0)),
+            Self::BasiliskDefault => Some(PlasmaParameters {
+                electron_density_m3: 9.5e5,
+                electron_temperature_ev: 2.0,
+                ion_density_m3: 9.5e5,
+                ion_temperature_ev: 2.0,
+                ion_mass_kg: BASILISK_PROTON_MASS_KG,
+                ion_bulk_speed_m_s: 4e5,
+                photoelectron_current_density_a_m2: 1e-6,
+                photoelectron_temperature_ev: 2.0,
+            }),
+        }
+    }
+}
+
+const FROM_PRESET: crate::param::DefaultKind = Computed("the preset's (module docs)");
+
+settings! {
+    /// The plasma around both craft (Maxwellian, orbit-motion limited currents and photoemission; issue 13). `preset = "none"` (the default) is no plasma: the potentials are the commanded ones. Every other key overrides the preset's value.
+    #[derive(Copy)]
+    pub struct PlasmaSettings {
+        /// The plasma: none, moderate GEO (`n = 1e6 m^-3`, `T = 2 keV`), the NASA-TP-2361 worst-case GEO single Maxwellian, or Basilisk's `spacecraftChargingDynamics` defaults.
+        preset: PlasmaPreset = PlasmaPreset::None; "-", Range::choice("\"none\", \"geo_moderate\", \"geo_worst_case\" or \"basilisk_default\""), Value,
+        /// Electron density `n_e`.
+        electron_density_m3: Option<f64> = None; "m^-3", Range::NON_NEGATIVE, FROM_PRESET,
+        /// Electron temperature `T_e`.
+        electron_temperature_ev: Option<f64> = None; "eV", Range::POSITIVE, FROM_PRESET,
+        /// Ion density `n_i` (singly charged ions).
+        ion_density_m3: Option<f64> = None; "m^-3", Range::NON_NEGATIVE, FROM_PRESET,
+        /// Ion temperature `T_i`.
+        ion_temperature_ev: Option<f64> = None; "eV", Range::POSITIVE, FROM_PRESET,
+        /// Ion mass `m_i`.
+        ion_mass_kg: Option<f64> = None; "kg", Range::POSITIVE, FROM_PRESET,
+        /// Speed of the ion bulk flow; the flow past a craft is `| |v_craft| - v_bulk |` (ECI speeds), the ram ion current applies when it exceeds the ion thermal speed.
+        ion_bulk_speed_m_s: Option<f64> = None; "m/s", Range::NON_NEGATIVE, FROM_PRESET,
+        /// Saturated photoelectron current density `j_ph` of the sunlit area.
+        photoelectron_current_density_a_m2: Option<f64> = None; "A/m^2", Range::NON_NEGATIVE, FROM_PRESET,
+        /// Photoelectron temperature `T_ph`.
+        photoelectron_temperature_ev: Option<f64> = None; "eV", Range::POSITIVE, FROM_PRESET,
+        /// Switch the cylindrical Earth shadow on: in it the sunlit area and photoemission are zero.
+        eclipse: bool = true; "-", Range::choice("true or false"), Value,
+        /// Unit vector toward the Sun, ECI (the shadow's axis).
+        sun_direction_eci: [f64; 3] = [1.0, 0.0, 0.0]; "-", Range::FINITE.described("unit norm (within 1e-9)"), Value,
+    }
+    tables {
+        /// The chaser's charging surface and capacitance.
+        chaser: CraftPlasmaSettings,
+        /// The target's charging surface and capacitance.
+        target: CraftPlasmaSettings,
+    }
+}
+
+settings! {
+    /// One craft's charging surface and capacitance (defaults: its sphere of radius `R`).
+    #[derive(Copy)]
+    pub struct CraftPlasmaSettings {
+        /// Total surface area `A` collecting the plasma.
+        area_m2: Option<f64> = None; "m^2", Range::POSITIVE, Computed("`4 pi R^2` of the craft's sphere"),
+        /// Sunlit area `A_sun` in full sunlight (photoemission).
+        sunlit_area_m2: Option<f64> = None; "m^2", Range::NON_NEGATIVE.described(">= 0, <= area_m2"), Computed("`pi R^2` of the craft's sphere"),
+        /// Cross-section facing the ion flow `A_ram` (ram ion current).
+        ram_area_m2: Option<f64> = None; "m^2", Range::NON_NEGATIVE.described(">= 0, <= area_m2"), Computed("`pi R^2` of the craft's sphere"),
+        /// Capacitance `C` to the plasma far away (the charging time constant `C / |dI/dphi|`).
+        capacitance_f: Option<f64> = None; "F", Range::POSITIVE, Computed("`R / k_c` of the craft's sphere"),
+    }
+}
+
+/// The plasma of a run, resolved from [`PlasmaSettings`]: the Maxwellian plasma, its
+/// photoemission, the ion bulk speed and the eclipse model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlasmaEnvironment {
+    plasma: MaxwellianPlasma,
+    photoemission: Photoemission,
+    ion_bulk_speed_m_s: f64,
+    eclipse: bool,
+    sun_direction_eci: Vector3<f64>,
+}
+
+impl PlasmaSettings {
+    /// The parameters after the overrides; `None` for `preset = "none"`.
+    ///
+    /// # Errors
+    /// [`ChargingError::OverrideWithoutPreset`] naming the first key set with
+    /// `preset = "none"`.
+    pub fn parameters(&self) -> Result<Option<PlasmaParameters>, ChargingError> {
+        let overrides = [
+            ("electron_density_m3", self.electron_density_m3),
+            ("electron_temperature_ev", self.electron_temperature_ev),
+            ("ion_density_m3", self.ion_density_m3),
+            ("ion_temperature_ev", self.ion_temperature_ev),
+            ("ion_mass_kg", self.ion_mass_kg),
+            ("ion_bulk_speed_m_s", self.ion_bulk_speed_m_s),
+            (
+                "photoelectron_current_density_a_m2",
+                self.photoelectron_current_density_a_m2,
+            ),
+            (
+                "photoelectron_temperature_ev",
+                self.photoelectron_temperature_ev,
+            ),
+        ];
+        let Some(p) = self.preset.parameters() else {
+            return match overrides.iter().find(|(_, v)| v.is_some()) {
+                Some((key, _)) => Err(ChargingError::OverrideWithoutPreset { key }),
+                None => Ok(None),
+            };
+        };
+        Ok(Some(PlasmaParameters {
+            electron_density_m3: self.electron_density_m3.unwrap_or(p.electron_density_m3),
+            electron_temperature_ev: self
+                .electron_temperature_ev
+                .unwrap_or(p.electron_temperature_ev),
+            ion_density_m3: self.ion_density_m3.unwrap_or(p.ion_density_m3),
+            ion_temperature_ev: self.ion_temperature_ev.unwrap_or(p.ion_temperature_ev),
+            ion_mass_kg: self.ion_mass_kg.unwrap_or(p.ion_mass_kg),
+            ion_bulk_speed_m_s: self.ion_bulk_speed_m_s.unwrap_or(p.ion_bulk_speed_m_s),
+            photoelectron_current_density_a_m2: self
+                .photoelectron_current_density_a_m2
+                .unwrap_or(p.photoelectron_current_density_a_m2),
+            photoelectron_temperature_ev: self
+                .photoelectron_temperature_ev
+                .unwrap_or(p.photoelectron_temperature_ev),
+        }))
+    }
+
+    /// Checks every key (each against its range, named by its key; then the Sun
+    /// direction's norm and the areas of each craft table against each other) and builds
+    /// the environment; `None` for `preset = "none"`.
+    ///
+    /// # Errors
+    /// [`ChargingError::BadParameter`] naming the key (`electron_density_m3`,
+    /// `chaser.sunlit_area_m2`, ...), [`ChargingError::OverrideWithoutPreset`].
+    pub fn resolve(&self) -> Result<Option<PlasmaEnvironment>, ChargingError> {
+        self.validate()?;
+        for (table, craft) in [("chaser", &self.chaser), ("target", &self.target)] {
+            craft.validate().map_err(|e| ChargingError::BadParameter {
+                name: prefixed(table, e.name),
+                value: e.value,
+                unit: e.unit,
+                range: e.range,
+            })?;
+            craft.check_areas(table)?;
+        }
+        let sun = crate::math::unit_direction(&Vector3::from(self.sun_direction_eci)).map_err(
+            |norm| ChargingError::BadParameter {
+                name: "sun_direction_eci",
+                value: norm,
+                unit: "-",
+                range: "unit norm (within 1e-9)",
+            },
+        )?;
+        let Some(p) = self.parameters()? else {
+            return Ok(None);
+        };
+        let plasma = MaxwellianPlasma::try_new(
+            p.electron_density_m3,
+            p.electron_temperature_ev,
+            p.ion_density_m3,
+            p.ion_temperature_ev,
+        )?
+        .with_ion_mass(p.ion_mass_kg)?;
+        let photoemission = Photoemission::try_new(
+            p.photoelectron_current_density_a_m2,
+            p.photoelectron_temperature_ev,
+        )?;
+        Ok(Some(PlasmaEnvironment {
+            plasma,
+            photoemission,
+            ion_bulk_speed_m_s: p.ion_bulk_speed_m_s,
+            eclipse: self.eclipse,
+            sun_direction_eci: sun.into_inner(),
+        }))
+    }
+}
+
+/// `table.key` for the keys of the two craft tables (static names for the errors).
+fn prefixed(table: &str, key: &'static str) -> &'static str {
+    let chaser = table == "chaser";
+    match key {
+        "area_m2" if chaser => "chaser.area_m2",
+        "area_m2" => "target.area_m2",
+        "sunlit_area_m2" if chaser => "chaser.sunlit_area_m2",
+        "sunlit_area_m2" => "target.sunlit_area_m2",
+        "ram_area_m2" if chaser => "chaser.ram_area_m2",
+        "ram_area_m2" => "target.ram_area_m2",
+        "capacitance_f" if chaser => "chaser.capacitance_f",
+        "capacitance_f" => "target.capacitance_f",
+        other => other,
+    }
+}
+
+impl CraftPlasmaSettings {
+    /// The sunlit and ram areas given are at most the total area given (the defaults are
+    /// checked with the radius in [`Self::surface`]).
+    fn check_areas(&self, table: &str) -> Result<(), ChargingError> {
+        let Some(area) = self.area_m2 else {
+            return Ok(());
+        };
+        for (key, value) in [
+            ("sunlit_area_m2", self.sunlit_area_m2),
+            ("ram_area_m2", self.ram_area_m2),
+        ] {
+            if let Some(v) = value {
+                check_param(prefixed(table, key), v, "m^2", "<= area_m2", |x| x <= area)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The craft's surface in full sunlight: the keys given, the rest from its sphere of
+    /// radius `radius_m` (m, > 0): `A = 4 pi R^2`, `A_sun = A_ram = pi R^2`.
+    ///
+    /// # Errors
+    /// [`ChargingError::BadParameter`] for a bad radius or areas (the sunlit or ram area
+    /// above the total, e.g. a default `pi R^2` above a given `area_m2`).
+    pub fn surface(&self, radius_m: f64) -> Result<Surface, ChargingError> {
+        let r = check_param("sphere radius R", radius_m, "m", "> 0", |x| x > 0.0)?;
+        let disc = core::f64::consts::PI * r * r;
+        let area = check_param(
+            "area_m2",
+            self.area_m2.unwrap_or(4.0 * disc),
+            "m^2",
+            "> 0",
+            |x| x > 0.0,
+        )?;
+        let within = |key, x: f64| {
+            check_param(key, x, "m^2", ">= 0, <= area_m2", |v| {
+                (0.0..=area).contains(&v)
+            })
+        };
+        let sunlit = within("sunlit_area_m2", self.sunlit_area_m2.unwrap_or(disc))?;
+        let ram = within("ram_area_m2", self.ram_area_m2.unwrap_or(disc))?;
+        Surface::try_new(area, sunlit, ram)
+    }
+
+    /// The craft's capacitance, F: `capacitance_f`, or `R / k_c` of its sphere of radius
+    /// `radius_m` (m, > 0).
+    ///
+    /// # Errors
+    /// [`ChargingError::BadParameter`] for a bad radius or capacitance.
+    pub fn capacitance_f(&self, radius_m: f64) -> Result<f64, ChargingError> {
+        let r = check_param("sphere radius R", radius_m, "m", "> 0", |x| x > 0.0)?;
+        Ok(check_param(
+            "capacitance_f",
+            self.capacitance_f.unwrap_or(r / K_COULOMB_N_M2_C2),
+            "F",
+            "> 0",
+            |x| x > 0.0,
+        )?)
+    }
+}
+
+impl PlasmaEnvironment {
+    /// The plasma.
+    #[must_use]
+    pub fn plasma(&self) -> &MaxwellianPlasma {
+        &self.plasma
+    }
+
+    /// The photoemission.
+    #[must_use]
+    pub fn photoemission(&self) -> &Photoemission {
+        &self.photoemission
+    }
+
+    /// The ion bulk speed, m/s.
+    #[must_use]
+    pub fn ion_bulk_speed_m_s(&self) -> f64 {
+        self.ion_bulk_speed_m_s
+    }
+
+    /// The fraction of full sunlight at ECI position `r_eci_m` (m): 0 in the cylindrical
+    /// Earth shadow when `eclipse` is on, else 1 ([`super::sunlit_fraction`]).
+    ///
+    /// # Errors
+    /// [`ChargingError::BadParameter`] for a non-finite position.
+    pub fn sunlit_fraction(&self, r_eci_m: &Vector3<f64>) -> Result<f64, ChargingError> {
+        if self.eclipse {
+            super::sunlit_fraction(r_eci_m, &self.sun_direction_eci)
+        } else {
+            for x in r_eci_m.iter() {
+                check_param("position component (ECI)", *x, "m", "finite", |_| true)?;
+            }
+            Ok(1.0)
+        }
+    }
+
+    /// One craft in this plasma: its surface from `craft` and its sphere radius
+    /// `radius_m` (m), lit by `sunlit_fraction` (in `[0, 1]`, e.g. from
+    /// [`Self::sunlit_fraction`]), moving at the ECI speed `speed_m_s` (m/s, >= 0): the
+    /// ion flow past it is `|speed - v_bulk|`.
+    ///
+    /// # Errors
+    /// [`ChargingError::BadParameter`] for a bad radius, area, fraction or speed.
+    pub fn craft(
+        &self,
+        craft: &CraftPlasmaSettings,
+        radius_m: f64,
+        speed_m_s: f64,
+        sunlit_fraction: f64,
+    ) -> Result<MaxwellianCraft, ChargingError> {
+        let speed = check_param("craft speed", speed_m_s, "m/s", ">= 0", |x| x >= 0.0)?;
+        let surface = craft.surface(radius_m)?.lit(sunlit_fraction)?;
+        MaxwellianCraft::try_new(
+            self.plasma,
+            self.photoemission,
+            surface,
+            (speed - self.ion_bulk_speed_m_s).abs(),
+        )
+    }
+}
