@@ -106,8 +106,6 @@ impl PlasmaPreset {
     }
 }
 
-const FROM_PRESET: crate::param::DefaultKind = Computed("the preset's (module docs)");
-
 settings! {
     /// The plasma around both craft (Maxwellian, orbit-motion limited currents and photoemission; issue 13). `preset = "none"` (the default) is no plasma: the potentials are the commanded ones. Every other key overrides the preset's value.
     #[derive(Copy)]
@@ -115,21 +113,21 @@ settings! {
         /// The plasma: none, moderate GEO (`n = 1e6 m^-3`, `T = 2 keV`), the NASA-TP-2361 worst-case GEO single Maxwellian, or Basilisk's `spacecraftChargingDynamics` defaults.
         preset: PlasmaPreset = PlasmaPreset::None; "-", Range::choice("\"none\", \"geo_moderate\", \"geo_worst_case\" or \"basilisk_default\""), Value,
         /// Electron density `n_e`.
-        electron_density_m3: Option<f64> = None; "m^-3", Range::NON_NEGATIVE, FROM_PRESET,
+        electron_density_m3: Option<f64> = None; "m^-3", Range::NON_NEGATIVE, Computed("geo_moderate 1e6, geo_worst_case 1.12e6, basilisk_default 9.5e5"),
         /// Electron temperature `T_e`.
-        electron_temperature_ev: Option<f64> = None; "eV", Range::POSITIVE, FROM_PRESET,
+        electron_temperature_ev: Option<f64> = None; "eV", Range::POSITIVE, Computed("geo_moderate 2000, geo_worst_case 12000, basilisk_default 2"),
         /// Ion density `n_i` (singly charged ions).
-        ion_density_m3: Option<f64> = None; "m^-3", Range::NON_NEGATIVE, FROM_PRESET,
+        ion_density_m3: Option<f64> = None; "m^-3", Range::NON_NEGATIVE, Computed("geo_moderate 1e6, geo_worst_case 2.36e5, basilisk_default 9.5e5"),
         /// Ion temperature `T_i`.
-        ion_temperature_ev: Option<f64> = None; "eV", Range::POSITIVE, FROM_PRESET,
+        ion_temperature_ev: Option<f64> = None; "eV", Range::POSITIVE, Computed("geo_moderate 2000, geo_worst_case 29500, basilisk_default 2"),
         /// Ion mass `m_i`.
-        ion_mass_kg: Option<f64> = None; "kg", Range::POSITIVE, FROM_PRESET,
+        ion_mass_kg: Option<f64> = None; "kg", Range::POSITIVE, Computed("geo_moderate 1.67262192369e-27 (proton), geo_worst_case 1.67262192369e-27, basilisk_default 1.6726219e-27 (Basilisk)"),
         /// Speed of the ion bulk flow; the flow past a craft is `| |v_craft| - v_bulk |` (ECI speeds), the ram ion current applies when it exceeds the ion thermal speed.
-        ion_bulk_speed_m_s: Option<f64> = None; "m/s", Range::NON_NEGATIVE, FROM_PRESET,
+        ion_bulk_speed_m_s: Option<f64> = None; "m/s", Range::NON_NEGATIVE, Computed("geo_moderate 0, geo_worst_case 0, basilisk_default 4e5"),
         /// Saturated photoelectron current density `j_ph` of the sunlit area.
-        photoelectron_current_density_a_m2: Option<f64> = None; "A/m^2", Range::NON_NEGATIVE, FROM_PRESET,
+        photoelectron_current_density_a_m2: Option<f64> = None; "A/m^2", Range::NON_NEGATIVE, Computed("geo_moderate 2e-5, geo_worst_case 2e-5, basilisk_default 1e-6"),
         /// Photoelectron temperature `T_ph`.
-        photoelectron_temperature_ev: Option<f64> = None; "eV", Range::POSITIVE, FROM_PRESET,
+        photoelectron_temperature_ev: Option<f64> = None; "eV", Range::POSITIVE, Computed("geo_moderate 2, geo_worst_case 2, basilisk_default 2"),
         /// Switch the cylindrical Earth shadow on: in it the sunlit area and photoemission are zero.
         eclipse: bool = true; "-", Range::choice("true or false"), Value,
         /// Unit vector toward the Sun, ECI (the shadow's axis).
@@ -400,5 +398,70 @@ impl PlasmaEnvironment {
             surface,
             (speed - self.ion_bulk_speed_m_s).abs(),
         )
+    }
+}
+
+/// Both craft of a run in the plasma: what the truth dynamics needs to find each craft's
+/// potential (the root of its total current) every control step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlasmaPair {
+    /// The plasma.
+    pub environment: PlasmaEnvironment,
+    /// The chaser's surface and capacitance settings.
+    pub chaser: CraftPlasmaSettings,
+    /// The target's surface and capacitance settings.
+    pub target: CraftPlasmaSettings,
+    /// Chaser sphere radius, m (the surface defaults).
+    pub radius_chaser_m: f64,
+    /// Target sphere radius, m.
+    pub radius_target_m: f64,
+    /// Bracket and tolerance of the potential roots.
+    pub root: super::RootSettings,
+}
+
+impl PlasmaPair {
+    /// Checks that both craft's surfaces and capacitances build with their radii (m).
+    ///
+    /// # Errors
+    /// [`ChargingError::BadParameter`] naming the key, prefixed `chaser.` or `target.`
+    /// for the craft tables.
+    pub fn try_new(
+        environment: PlasmaEnvironment,
+        chaser: CraftPlasmaSettings,
+        target: CraftPlasmaSettings,
+        radius_chaser_m: f64,
+        radius_target_m: f64,
+        root: super::RootSettings,
+    ) -> Result<Self, ChargingError> {
+        for (table, craft, r) in [
+            ("chaser", &chaser, radius_chaser_m),
+            ("target", &target, radius_target_m),
+        ] {
+            let named = |e: ChargingError| match e {
+                ChargingError::BadParameter {
+                    name,
+                    value,
+                    unit,
+                    range,
+                } => ChargingError::BadParameter {
+                    name: prefixed(table, name),
+                    value,
+                    unit,
+                    range,
+                },
+                other => other,
+            };
+            craft.surface(r).map_err(named)?;
+            craft.capacitance_f(r).map_err(named)?;
+        }
+        root.validate()?;
+        Ok(Self {
+            environment,
+            chaser,
+            target,
+            radius_chaser_m,
+            radius_target_m,
+            root,
+        })
     }
 }

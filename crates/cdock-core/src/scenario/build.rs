@@ -16,6 +16,7 @@ use super::spec::{
 };
 use super::{ErrorKind, ScenarioError};
 use crate::allocation::{AllocationError, AllocatorConfig, ThrusterLayout};
+use crate::charging::{ChargingError, PlasmaPair, RootSettings};
 use crate::control::{
     ActuatorLimit, AnyController, Approach, ControlError, Controller, DockingGeometry, Lyapunov,
     LyapunovParams, PhiError, PhiParams, Ptsmc, Reference,
@@ -205,6 +206,15 @@ impl Scenario {
         config
             .validate()
             .map_err(|e| ScenarioError::out_of_range("simulation", e))?;
+        if self.actuator.limit != LimitKind::Allocated {
+            // Checked all the same, so that a bad table is never silently accepted.
+            if self.plasma(&geometry)?.is_some() {
+                warnings.push(
+                    "the [environment.plasma] table sets a plasma but actuator.limit is not \"allocated\": no potentials are commanded, it is not used"
+                        .to_owned(),
+                );
+            }
+        }
         if self.actuator.limit != LimitKind::Allocated
             && self.allocation != AllocationSpec::default()
         {
@@ -467,6 +477,36 @@ impl Scenario {
 
     /// The actuation: ideal, or the `[allocation]` allocator over the thrusters of
     /// `[actuator.thrusters]` for `actuator.limit = "allocated"`.
+    /// `[environment.plasma]`: the keys across each other (each was checked against its
+    /// range), then both craft's surfaces with their sphere radii; `None` for
+    /// `preset = "none"`.
+    fn plasma(&self, geometry: &DockingGeometry) -> Result<Option<PlasmaPair>, ScenarioError> {
+        let table = "environment.plasma";
+        let error = |e: ChargingError| match e {
+            ChargingError::BadParameter { name, .. } => {
+                ScenarioError::out_of_range(format!("{table}.{name}"), e)
+            }
+            ChargingError::OverrideWithoutPreset { key } => {
+                ScenarioError::new(ErrorKind::Conflict, format!("{table}.{key}"), e.to_string())
+            }
+            other => ScenarioError::out_of_range(table, other),
+        };
+        let p = &self.environment.plasma;
+        let Some(environment) = p.resolve().map_err(error)? else {
+            return Ok(None);
+        };
+        PlasmaPair::try_new(
+            environment,
+            p.chaser,
+            p.target,
+            geometry.radius_chaser_m(),
+            geometry.radius_target_m(),
+            RootSettings::default(),
+        )
+        .map(Some)
+        .map_err(error)
+    }
+
     fn actuation(&self, geometry: &DockingGeometry) -> Result<Actuation, ScenarioError> {
         if self.actuator.limit != LimitKind::Allocated {
             return Ok(Actuation::Ideal);
@@ -569,6 +609,7 @@ impl Scenario {
             final_potentials: a.final_potentials,
             arcing_limit_v: a.arcing_limit_v,
             environment_current_a: a.environment_current_a,
+            plasma: self.plasma(geometry)?,
         };
         allocated.validate().map_err(|e| {
             // Parameters are named by their key (the search's live in their sub-table).

@@ -21,6 +21,9 @@ use crate::param::{DefaultKind, Field, Range, Table, TableInfo, choice, settings
 
 use DefaultKind::{Computed, Required, Value};
 
+pub use crate::charging::{
+    CraftPlasmaSettings as CraftPlasmaSpec, PlasmaPreset, PlasmaSettings as PlasmaSpec,
+};
 pub use crate::control::lyapunov::LYAPUNOV_DEFAULT_TIME_CONSTANT_S;
 pub use crate::control::lyapunov::LyapunovSettings as LyapunovSpec;
 /// The tables that configure one physics model are declared next to it; their scenario
@@ -76,6 +79,8 @@ settings! {
         /// Allocation of the demand to voltages and currents (used with
         /// `actuator.limit = "allocated"`).
         allocation: AllocationSpec,
+        /// The space environment of both craft.
+        environment: EnvironmentSpec,
     }
 }
 
@@ -260,6 +265,16 @@ settings! {
         gun: GunSpec,
         /// The outer search over `V_c`.
         search: crate::allocation::SearchSettings,
+    }
+}
+
+settings! {
+    /// The space environment of both craft (issue 13).
+    #[derive(Copy)]
+    pub struct EnvironmentSpec {}
+    tables {
+        /// The plasma: its currents set each craft's potential.
+        plasma: PlasmaSpec,
     }
 }
 

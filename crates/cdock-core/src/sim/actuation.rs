@@ -30,8 +30,11 @@ pub struct Allocated {
     pub final_potentials: FinalPotentials,
     /// A docking (or contact) with `|V_t - V_c|` above this, V, is an arcing failure.
     pub arcing_limit_v: f64,
-    /// Net positive current the chaser collects from the plasma, A.
+    /// Net positive current the chaser collects from the plasma, A (the plan's model of
+    /// the environment).
     pub environment_current_a: f64,
+    /// The truth plasma (`None`: no plasma, the potentials are the commanded ones).
+    pub plasma: Option<crate::charging::PlasmaPair>,
 }
 
 impl Allocated {

@@ -8,6 +8,7 @@ mod load;
 mod names;
 mod output;
 mod paths;
+mod plasma;
 mod runner;
 mod spec;
 mod sweep;
