@@ -465,3 +465,105 @@ impl PlasmaPair {
         })
     }
 }
+
+/// The potentials both craft settle at in the plasma with the currents their devices
+/// drive, and the environment currents there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct SettledPotentials {
+    /// Chaser potential, V.
+    pub chaser_v: f64,
+    /// Target potential, V.
+    pub target_v: f64,
+    /// Total environment current on the chaser at `chaser_v`, A (positive: raises it).
+    pub chaser_environment_a: f64,
+    /// Total environment current on the target at `target_v`, A.
+    pub target_environment_a: f64,
+}
+
+/// Where a craft is and how it moves, for its charging: ECI position (m) and ECI speed
+/// (m/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CraftPlace {
+    /// ECI position, m (the eclipse test).
+    pub r_eci_m: Vector3<f64>,
+    /// ECI speed, m/s (the ion flow past it).
+    pub speed_m_s: f64,
+}
+
+impl PlasmaPair {
+    /// The chaser and the target in the plasma at `chaser` and `target` (their sunlit
+    /// fractions from the eclipse model).
+    ///
+    /// # Errors
+    /// [`ChargingError::BadParameter`] for a non-finite position or speed.
+    pub fn crafts(
+        &self,
+        chaser: &CraftPlace,
+        target: &CraftPlace,
+    ) -> Result<(MaxwellianCraft, MaxwellianCraft), ChargingError> {
+        let env = &self.environment;
+        let c = env.craft(
+            &self.chaser,
+            self.radius_chaser_m,
+            chaser.speed_m_s,
+            env.sunlit_fraction(&chaser.r_eci_m)?,
+        )?;
+        let t = env.craft(
+            &self.target,
+            self.radius_target_m,
+            target.speed_m_s,
+            env.sunlit_fraction(&target.r_eci_m)?,
+        )?;
+        Ok((c, t))
+    }
+
+    /// The potentials the craft settle at (each the root of its total current: the
+    /// environment's plus `chaser_device_a` / `target_device_a`, A, the currents its
+    /// emitters and gun drive into it, positive when they raise its potential, e.g.
+    /// `-(sum_j (I_j+ - I_j-) + s_g I_g)` on the chaser). Each settles in milliseconds
+    /// (`C / |dI/dphi|`), so within a control period it is at the root. The environment
+    /// current falls with the potential, so the root is unique.
+    ///
+    /// # Errors
+    /// [`ChargingError::NoSignChange`] when a device current exceeds what the
+    /// environment can return inside the bracket, or as [`Self::crafts`].
+    pub fn settle(
+        &self,
+        chaser: &CraftPlace,
+        target: &CraftPlace,
+        chaser_device_a: f64,
+        target_device_a: f64,
+    ) -> Result<SettledPotentials, ChargingError> {
+        use super::CraftCurrents;
+        let (c, t) = self.crafts(chaser, target)?;
+        let chaser_device_a = check_param(
+            "chaser device current",
+            chaser_device_a,
+            "A",
+            "finite",
+            |_| true,
+        )?;
+        let target_device_a = check_param(
+            "target device current",
+            target_device_a,
+            "A",
+            "finite",
+            |_| true,
+        )?;
+        let chaser_v = super::floating::root_v(
+            |phi| Ok(c.total_current_a(phi)? + chaser_device_a),
+            &self.root,
+        )?;
+        let target_v = super::floating::root_v(
+            |phi| Ok(t.total_current_a(phi)? + target_device_a),
+            &self.root,
+        )?;
+        Ok(SettledPotentials {
+            chaser_v,
+            target_v,
+            chaser_environment_a: c.total_current_a(chaser_v)?,
+            target_environment_a: t.total_current_a(target_v)?,
+        })
+    }
+}

@@ -3,7 +3,9 @@
 //! eclipse against an independent bisection of the OML current balance, and bad keys
 //! refused naming the key.
 
-use cdock_core::charging::{CraftPlasmaSettings, PlasmaParameters, PlasmaPreset, PlasmaSettings};
+use cdock_core::charging::{
+    CraftPlace, CraftPlasmaSettings, PlasmaPair, PlasmaParameters, PlasmaPreset, PlasmaSettings,
+};
 
 use super::common::*;
 
@@ -339,4 +341,93 @@ fn bad_keys_are_refused_naming_the_key() {
     );
     assert!(env.craft(&c, 1.0, 3e3, 1.5).is_err());
     assert!(env.craft(&c, f64::NAN, 3e3, 1.0).is_err());
+}
+
+/// The OML eclipse current (no photoemission) of a sphere of radius `r` at any potential,
+/// thermal ions, written from the equations.
+fn eclipse_current(p: &PlasmaParameters, r: f64, phi: f64) -> f64 {
+    let area = 4.0 * std::f64::consts::PI * r * r;
+    let flux = |n: f64, t: f64, m: f64| {
+        0.25 * area * Q_C * n * (8.0 * Q_C * t / (std::f64::consts::PI * m)).sqrt()
+    };
+    let ie0 = flux(p.electron_density_m3, p.electron_temperature_ev, M_E_KG);
+    let ii0 = flux(p.ion_density_m3, p.ion_temperature_ev, p.ion_mass_kg);
+    let (te, ti) = (p.electron_temperature_ev, p.ion_temperature_ev);
+    if phi <= 0.0 {
+        -ie0 * (phi / te).exp() + ii0 * (1.0 - phi / ti)
+    } else {
+        -ie0 * (1.0 + phi / te) + ii0 * (-phi / ti).exp()
+    }
+}
+
+#[test]
+fn settled_potentials_hold_the_plan_only_when_the_plan_knows_the_plasma() {
+    let preset = PlasmaPreset::GeoWorstCase;
+    let p = preset.parameters().unwrap();
+    let env = settings(preset).resolve().unwrap().unwrap();
+    let (r_c, r_t) = (1.0, 1.5);
+    let root = RootSettings::default();
+    let pair = PlasmaPair::try_new(
+        env,
+        CraftPlasmaSettings::default(),
+        CraftPlasmaSettings::default(),
+        r_c,
+        r_t,
+        root,
+    )
+    .unwrap();
+    // Both in the Earth's shadow (Sun along +x), at GEO speed.
+    let chaser = CraftPlace {
+        r_eci_m: Vector3::new(-42_164e3, 30.0, 0.0),
+        speed_m_s: 3074.66,
+    };
+    let target = CraftPlace {
+        r_eci_m: Vector3::new(-42_164e3, 0.0, 0.0),
+        speed_m_s: 3074.66,
+    };
+    for (cmd_c, cmd_t) in [(20e3, -20e3), (-15e3, 5e3), (0.0, 0.0)] {
+        // Plan = truth: the devices drive exactly what the plasma returns at the
+        // commanded potentials.
+        let plan = pair
+            .settle(
+                &chaser,
+                &target,
+                -eclipse_current(&p, r_c, cmd_c),
+                -eclipse_current(&p, r_t, cmd_t),
+            )
+            .unwrap();
+        assert_abs("chaser holds", plan.chaser_v, cmd_c, root.tol_v);
+        assert_abs("target holds", plan.target_v, cmd_t, root.tol_v);
+        assert_rel(
+            "chaser environment current",
+            plan.chaser_environment_a,
+            eclipse_current(&p, r_c, cmd_c),
+            1e-9,
+        );
+        // A plan that ignores the plasma (I_env = 0, balanced devices): both float at
+        // the plasma's own potential, far from the commanded ones.
+        let ignore = pair.settle(&chaser, &target, 0.0, 0.0).unwrap();
+        let float_c = bisect_eclipse_sphere(&p, r_c, -4e5, 0.0);
+        let float_t = bisect_eclipse_sphere(&p, r_t, -4e5, 0.0);
+        assert_abs("chaser floats", ignore.chaser_v, float_c, MAX_PHI_TOL_V);
+        assert_abs("target floats", ignore.target_v, float_t, MAX_PHI_TOL_V);
+        assert!((ignore.chaser_v - cmd_c).abs() > 25e3);
+        assert!(ignore.chaser_environment_a.abs() < 1e-15);
+    }
+    // In sunlight the photoelectrons lift the floating potential to a few volts.
+    let lit = CraftPlace {
+        r_eci_m: Vector3::new(0.0, 42_164e3, 0.0),
+        speed_m_s: 3074.66,
+    };
+    let sunlit = pair.settle(&lit, &lit, 0.0, 0.0).unwrap();
+    assert!(
+        sunlit.chaser_v > 0.0 && sunlit.chaser_v < 50.0,
+        "{sunlit:?}"
+    );
+    // A device current beyond what the plasma can return in the bracket: a clear error.
+    assert!(matches!(
+        pair.settle(&chaser, &target, 1.0, 0.0),
+        Err(ChargingError::NoSignChange { .. })
+    ));
+    assert!(pair.settle(&chaser, &target, f64::NAN, 0.0).is_err());
 }
