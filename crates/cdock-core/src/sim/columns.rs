@@ -353,6 +353,41 @@ pub const ACTUATOR_COLUMNS: &[Column] = &[
     },
 ];
 
+/// A plasma record's value, or NaN for a record without one (never written: see
+/// [`columns_for`]).
+fn plasma<const K: usize>(
+    r: &Record,
+    v: &mut Vec<f64>,
+    f: fn(&crate::charging::SettledPotentials) -> [f64; K],
+) {
+    v.extend(r.plasma.as_ref().map_or([f64::NAN; K], f));
+}
+
+/// The columns of allocated runs in a plasma only (from [`Record::plasma`]), in CSV
+/// order after [`ACTUATOR_COLUMNS`].
+pub const PLASMA_COLUMNS: &[Column] = &[
+    Column {
+        key: "actual_potentials_v",
+        ty: ColumnType::Float,
+        components: &["actual_chaser_potential_v", "actual_target_potential_v"],
+        lyapunov_components: None,
+        unit: "V",
+        doc: "potentials the chaser and target settle at in the plasma with the commanded currents (root of each craft's total current)",
+        per_thruster: false,
+        values: |r, v| plasma(r, v, |p| [p.chaser_v, p.target_v]),
+    },
+    Column {
+        key: "environment_currents_a",
+        ty: ColumnType::Float,
+        components: &["chaser_environment_a", "target_environment_a"],
+        lyapunov_components: None,
+        unit: "A",
+        doc: "total plasma and photoelectron current on the chaser and the target at their actual potentials (positive raises the potential)",
+        per_thruster: false,
+        values: |r, v| plasma(r, v, |p| [p.chaser_environment_a, p.target_environment_a]),
+    },
+];
+
 /// One column of a particular run: the column and how many values it has per record.
 #[derive(Debug, Clone, Copy)]
 pub struct RunColumn {
@@ -413,6 +448,9 @@ pub fn columns_for(records: &[Record]) -> Vec<RunColumn> {
             column.width()
         },
     }));
+    if !records.is_empty() && records.iter().all(|r| r.plasma.is_some()) {
+        out.extend(PLASMA_COLUMNS.iter().map(fixed));
+    }
     out
 }
 
@@ -422,6 +460,7 @@ pub fn column(key: &str) -> Option<&'static Column> {
     COLUMNS
         .iter()
         .chain(ACTUATOR_COLUMNS)
+        .chain(PLASMA_COLUMNS)
         .find(|c| c.key == key)
 }
 
@@ -455,6 +494,7 @@ mod tests {
             mass_kg: 11.0,
             stage: 12,
             actuator: None,
+            plasma: None,
         }
     }
 

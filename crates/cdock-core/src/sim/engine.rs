@@ -9,6 +9,7 @@ use super::actuation::{Actuation, Allocated};
 use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 use super::{DockingTolerance, STATE_DIM, SimConfig, SimError, SimulateError as Error, Staging};
 use crate::allocation::{Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS};
+use crate::charging::{CraftPlace, SettledPotentials};
 use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::coulomb::CoulombInteraction;
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
@@ -389,8 +390,12 @@ impl<'c> Run<'c> {
         })
     }
 
-    /// Whether the held potentials of `step` differ by more than the arcing limit.
+    /// Whether the held potentials of `step` (the actual ones in a plasma) differ by more
+    /// than the arcing limit.
     fn arcing(&self, step: &Step) -> bool {
+        if let Some(p) = &step.plasma {
+            return (p.target_v - p.chaser_v).abs() > self.arcing_limit_v;
+        }
         step.actuator.is_some_and(|r| {
             (r.target_potential_v - r.chaser_potential_v).abs() > self.arcing_limit_v
         })
@@ -432,6 +437,7 @@ impl<'c> Run<'c> {
             mass_kg,
             stage: self.next_separation - 1,
             actuator: step.actuator,
+            plasma: step.plasma,
         }
     }
 
@@ -637,6 +643,7 @@ impl<'c> Run<'c> {
             guarantee,
             separations: self.separations,
             final_mass_kg: mass_end,
+            max_potential_error_v: totals.max_potential_error_v,
         };
         Ok(SimResult {
             records: self.records,
@@ -685,17 +692,41 @@ fn allocation_step(
         )
         .map_err(|source| SimError::Allocation { t_s, source })?;
     let mass_flow = allocation.mass_flow_kg_s;
+    // In a plasma the craft settle at the roots of their total currents with the
+    // commanded currents: on the chaser the emitters and gun drive out the net current
+    // `sum_j (I_j+ - I_j-) + s_g I_g` (= the residual + the plan's I_env); the target's
+    // gun drives nothing yet (the plan has no model of the target's environment).
+    let settled = match &a.plasma {
+        None => None,
+        Some(pair) => {
+            let net_emitted_a = allocation.charge_balance_residual_a + a.environment_current_a;
+            let place = |s: &CartesianState| CraftPlace {
+                r_eci_m: s.r_m,
+                speed_m_s: s.v_mps.norm(),
+            };
+            Some(
+                pair.settle(&place(&cs), &place(&ts), -net_emitted_a, 0.0)
+                    .map_err(|source| SimError::Plasma { t_s, source })?,
+            )
+        }
+    };
+    let (target_potential_v, chaser_potential_v) = settled.map_or(
+        (allocation.target_potential_v, allocation.chaser_potential_v),
+        |p| (p.target_v, p.chaser_v),
+    );
     dynamics.command = HeldCommand::Forces {
         thrust_rtn_n: allocation.thrust_force_rtn_n,
-        target_potential_v: allocation.target_potential_v,
-        chaser_potential_v: allocation.chaser_potential_v,
+        target_potential_v,
+        chaser_potential_v,
         coulomb: a.truth_coulomb,
         mass_kg,
         mass_flow_kg_s: mass_flow,
         t_start_s: t_s,
     };
     let (u, coulomb) = dynamics.control_acceleration(t_s, &ts, &cs)?;
-    Ok((Step::allocated(out, u, coulomb, &allocation), mass_flow))
+    let mut step = Step::allocated(out, u, coulomb, &allocation);
+    step.plasma = settled;
+    Ok((step, mass_flow))
 }
 
 /// What one control step commanded: the controller's output, the acceleration actually
@@ -706,6 +737,7 @@ struct Step {
     applied_rtn_mps2: Vector3<f64>,
     saturated: bool,
     actuator: Option<ActuatorRecord>,
+    plasma: Option<SettledPotentials>,
 }
 
 impl Step {
@@ -715,6 +747,7 @@ impl Step {
             applied_rtn_mps2: control.accel_rtn_mps2,
             saturated: control.saturated,
             actuator: None,
+            plasma: None,
         }
     }
 
@@ -746,6 +779,7 @@ impl Step {
                 force_residual_n: a.residual_n(),
                 mass_flow_kg_s: a.mass_flow_kg_s,
             }),
+            plasma: None,
         }
     }
 }
@@ -760,6 +794,7 @@ struct Totals {
     coulomb_impulse_ns: f64,
     peak_current_a: f64,
     max_charge_residual_a: f64,
+    max_potential_error_v: Option<f64>,
     mass_kg: f64,
 }
 
@@ -775,6 +810,13 @@ impl Totals {
             let total: f64 = a.thruster_currents_a.iter().map(|[p, n]| p + n).sum();
             self.peak_current_a = self.peak_current_a.max(total);
             self.max_charge_residual_a = self.max_charge_residual_a.max(a.charge_residual_a.abs());
+            if let Some(p) = &step.plasma {
+                let error = (p.chaser_v - a.chaser_potential_v)
+                    .abs()
+                    .max((p.target_v - a.target_potential_v).abs());
+                self.max_potential_error_v =
+                    Some(self.max_potential_error_v.map_or(error, |m| m.max(error)));
+            }
         }
     }
 

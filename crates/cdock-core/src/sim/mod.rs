@@ -12,7 +12,9 @@ mod record;
 mod settings;
 
 pub use actuation::{Actuation, Allocated, AllocatorKind, AnyAllocator, FinalPotentials};
-pub use columns::{ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, RunColumn, columns_for};
+pub use columns::{
+    ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, PLASMA_COLUMNS, RunColumn, columns_for,
+};
 pub use engine::{Dynamics, HeldCommand, first_step, simulate, simulate_cancellable};
 pub use record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 pub use settings::{IntegratorSettings, LYAPUNOV_DEFAULT_DURATION_S, SimulationSettings};
@@ -103,6 +105,15 @@ pub enum SimError {
         t_s: f64,
         /// What failed.
         source: AllocationError,
+    },
+    /// No potential balances a craft's currents in the plasma at a control instant (a
+    /// commanded current beyond what the plasma returns inside the bracket).
+    #[error("the plasma potentials failed at t = {t_s} s: {source}")]
+    Plasma {
+        /// Time of the failure, s.
+        t_s: f64,
+        /// What failed.
+        source: crate::charging::ChargingError,
     },
     /// The run was stopped through its cancellation flag
     /// ([`simulate_cancellable`]: Ctrl-C, SIGTERM) before it ended; it has no result.

@@ -35,6 +35,14 @@ pub struct Record {
     pub stage: u32,
     /// The allocation in force (allocated actuation only).
     pub actuator: Option<ActuatorRecord>,
+    /// The potentials the craft settled at in the plasma and the environment currents
+    /// there (allocated runs with `[environment.plasma]` only; the commanded potentials
+    /// are in [`Record::actuator`]).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub plasma: Option<crate::charging::SettledPotentials>,
 }
 
 /// The allocated voltages and currents at a control instant.
@@ -206,6 +214,13 @@ pub struct Summary {
     pub max_charge_residual_a: f64,
     /// Chaser mass at the end, kg.
     pub final_mass_kg: f64,
+    /// Largest `|actual - commanded|` potential of either craft over the control steps,
+    /// V (runs with `[environment.plasma]` only).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub max_potential_error_v: Option<f64>,
 }
 
 /// A complete run: time series and summary.

@@ -55,6 +55,7 @@ fn header_and_rows_agree() {
         mass_kg: 150.0,
         stage: 2,
         actuator: None,
+        plasma: None,
     };
     let csv = timeseries_csv(&[r, r], "ptsmc");
     let lines: Vec<&str> = csv.lines().collect();
@@ -65,8 +66,9 @@ fn header_and_rows_agree() {
     assert!(lines[1].contains(",1,150,2,"), "{}", lines[1]);
     assert_eq!(lines[1].split(',').count(), n);
     assert_eq!(timeseries_header(&[r], "lyapunov").len(), n);
-    // 38 + 6 Lyapunov names + 2 + 1 + 2 current patterns + 6 + 3 actuator names.
-    assert_eq!(all_timeseries_names().len(), n + 6 + 14);
+    // 38 + 6 Lyapunov names + 2 + 1 + 2 current patterns + 6 + 3 actuator names + 4
+    // plasma names.
+    assert_eq!(all_timeseries_names().len(), n + 6 + 14 + 4);
 }
 
 /// A short run of `actuator.limit = "allocated"` with `allocator = ALLOCATOR`, every

@@ -125,3 +125,92 @@ fn preset_none_builds_exactly_todays_run() {
     };
     assert_eq!(alloc.plasma, None);
 }
+
+/// The hybrid run (`limit = "allocated"` alone is the built-in scenario) for 120 s, in
+/// the Earth's shadow with a Sun along -x (the GEO target starts at +x), plus `extra`.
+fn eclipse_run(extra: &str) -> cdock_core::sim::SimResult {
+    let text = format!("{ALLOCATED}\n[simulation]\nduration_s = 120.0\nrecord_every = 1\n{extra}");
+    Loaded::from_text(&text, "t.toml", "t")
+        .unwrap()
+        .run()
+        .unwrap()
+}
+
+const WORST_ECLIPSE: &str =
+    "[environment.plasma]\npreset = \"geo_worst_case\"\nsun_direction_eci = [-1.0, 0.0, 0.0]\n";
+
+#[test]
+fn a_plan_that_ignores_the_plasma_shows_the_potential_error() {
+    let r = eclipse_run(WORST_ECLIPSE);
+    let error = r
+        .summary
+        .max_potential_error_v
+        .expect("a plasma run reports it");
+    // I_env = 0: the emitters balance only each other, both craft float near -47 kV.
+    assert!(error > 20e3, "largest potential error {error} V");
+    for rec in &r.records {
+        let p = rec.plasma.expect("every record of a plasma run");
+        let a = rec.actuator.expect("allocated");
+        assert!(p.chaser_v < -40e3 && p.target_v < -40e3, "{p:?}");
+        let e = (p.chaser_v - a.chaser_potential_v)
+            .abs()
+            .max((p.target_v - a.target_potential_v).abs());
+        assert!(e <= error);
+        // At the roots the environment returns what the devices drive: the chaser's
+        // net emitted current (its charge residual with I_env = 0), nothing on the target.
+        assert!((p.chaser_environment_a - a.charge_residual_a).abs() < 1e-12);
+        assert!(p.target_environment_a.abs() < 1e-12);
+    }
+    let names: Vec<&str> = cdock_core::sim::columns_for(&r.records)
+        .iter()
+        .map(|c| c.column.key)
+        .collect();
+    assert!(
+        names.ends_with(&["actual_potentials_v", "environment_currents_a"]),
+        "{names:?}"
+    );
+}
+
+#[test]
+fn a_plan_that_knows_the_plasma_holds_the_chaser_potential() {
+    // With V_c held at 0 (no Coulomb force), the truth current at the commanded
+    // potential is a constant: the plan's I_env = the OML eclipse current of the 1 m
+    // sphere at 0 V, -I_e0 + I_i0, written here from the equations.
+    let (q, m_e, m_p) = (1.602_176_634e-19, 9.109_383_701_5e-31, 1.672_621_923_69e-27);
+    let area = 4.0 * std::f64::consts::PI;
+    let flux = |n: f64, t: f64, m: f64| {
+        0.25 * area * q * n * (8.0 * q * t / (std::f64::consts::PI * m)).sqrt()
+    };
+    let i_env = -flux(1.12e6, 12e3, m_e) + flux(2.36e5, 29.5e3, m_p);
+    let plan = format!(
+        "[allocation]\nchaser_voltage_max_v = 0.0\nenvironment_current_a = {i_env:e}\n{WORST_ECLIPSE}"
+    );
+    let r = eclipse_run(&plan);
+    let mut worst = 0.0_f64;
+    for rec in &r.records {
+        let (p, a) = (rec.plasma.unwrap(), rec.actuator.unwrap());
+        assert_eq!(a.chaser_potential_v, 0.0);
+        worst = worst.max((p.chaser_v - a.chaser_potential_v).abs());
+    }
+    println!(
+        "plan = truth: largest chaser potential error {worst:e} V over {} records",
+        r.records.len()
+    );
+    assert!(worst <= 1e-9, "{worst:e} V");
+    // The target has no plan of its plasma yet (its gun drives nothing): it floats.
+    assert!(r.summary.max_potential_error_v.unwrap() > 40e3);
+}
+
+#[test]
+fn runs_without_a_plasma_have_no_plasma_columns_or_summary() {
+    let r = eclipse_run("");
+    assert_eq!(r.summary.max_potential_error_v, None);
+    assert!(r.records.iter().all(|rec| rec.plasma.is_none()));
+    let names: Vec<&str> = cdock_core::sim::columns_for(&r.records)
+        .iter()
+        .map(|c| c.column.key)
+        .collect();
+    assert!(!names.contains(&"actual_potentials_v"));
+    let json = serde_json::to_string(&r.summary).unwrap();
+    assert!(!json.contains("potential_error"), "{json}");
+}
