@@ -11,7 +11,7 @@
 
 use nalgebra::Vector3;
 
-use crate::allocation::{Allocation, AllocationError, Allocator, Demand};
+use crate::allocation::{Allocation, AllocationError, AllocationStatus, Allocator, Demand};
 use crate::control::{ControlInput, ControlOutput};
 use crate::orbit::frames::rtn_axes;
 use crate::orbit::{CartesianState, OrbitError};
@@ -118,6 +118,123 @@ impl PotentialRules {
             None => allocator.allocate(&demand),
         }
     }
+}
+
+/// Most allocations [`PotentialRules::allocate_in_environment`] makes per control step
+/// before its final fixed-`V_c` solve (dimensionless).
+pub const MAX_ENVIRONMENT_ITERATIONS: u32 = 8;
+
+/// An error of [`PotentialRules::allocate_in_environment`]: the allocator's, or the
+/// environment model's at a planned potential.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EnvironmentPlanError<E> {
+    /// The allocator failed.
+    Allocation(AllocationError),
+    /// The environment current could not be evaluated.
+    Environment(E),
+}
+
+impl PotentialRules {
+    /// [`PotentialRules::allocate`] with the environment current a function of the
+    /// chaser potential, `environment_current_a(V_c)` (A, positive raises `V_c`), in place
+    /// of the constant [`PotentialRules::environment_current_a`]. Returns the allocation
+    /// and the `I_env` of its charge balance, A.
+    ///
+    /// The allocators plan with one `I_env` per demand, so the search over `V_c` is
+    /// wrapped in a fixed-point iteration: starting at `V_c = 0`, allocate with
+    /// `I_env(V_c)`, take the `V_c` found, and repeat until it moves by less than the
+    /// search tolerance ([`crate::allocation::SearchSettings::tolerance_v`]) or after
+    /// [`MAX_ENVIRONMENT_ITERATIONS`] allocations. The last `V_c` is then solved once more
+    /// at fixed potential ([`Allocator::allocate_at`]) with `I_env` evaluated there. If the
+    /// iteration did not converge, or the charge cannot be balanced at that `V_c`, a
+    /// uniform grid of [`crate::allocation::SearchSettings::grid_points`] potentials over
+    /// `[-V_c,lim, V_c,lim]` is solved the same way, each with its own `I_env(V_c)`, and
+    /// the best candidate kept (least charge residual, then least force residual, then
+    /// least objective). Every candidate is solved at its own potential with its own
+    /// environment current, so the commanded currents balance the environment current
+    /// at the commanded potential itself (to the charge-balance rounding, or the
+    /// [`AllocationStatus::ChargeUnbalanced`] residual where no allowed potential can),
+    /// and a truth model equal to the plan settles exactly at the command. A converged
+    /// iteration is a fixed point of the certified search; the grid fallback is not
+    /// certified optimal, only the best of its candidates. Inside the final distance with
+    /// [`FinalPotentials::Zero`] it is the held solve at `V_c = 0` with `I_env(0)`.
+    ///
+    /// # Errors
+    /// [`EnvironmentPlanError::Allocation`] for the allocator's errors,
+    /// [`EnvironmentPlanError::Environment`] for `environment_current_a`'s.
+    pub fn allocate_in_environment<A, E, F>(
+        &self,
+        allocator: &mut A,
+        force_rtn_n: &Vector3<f64>,
+        target_from_chaser_rtn_m: &Vector3<f64>,
+        mut environment_current_a: F,
+    ) -> Result<(Allocation, f64), EnvironmentPlanError<E>>
+    where
+        A: Allocator + ?Sized,
+        F: FnMut(f64) -> Result<f64, E>,
+    {
+        let mut demand = self.demand(force_rtn_n, target_from_chaser_rtn_m);
+        let mut at = |demand: &mut Demand, v: f64| {
+            demand.environment_current_a =
+                environment_current_a(v).map_err(EnvironmentPlanError::Environment)?;
+            Ok::<_, EnvironmentPlanError<E>>(demand.environment_current_a)
+        };
+        let alloc_err = EnvironmentPlanError::Allocation;
+        if let Some(v) = self.held_chaser_potential_v(target_from_chaser_rtn_m) {
+            let i_env = at(&mut demand, v)?;
+            let allocation = allocator.allocate_at(&demand, v).map_err(alloc_err)?;
+            return Ok((allocation, i_env));
+        }
+        let config = *allocator.config();
+        let mut v = 0.0;
+        let mut converged = false;
+        for _ in 0..MAX_ENVIRONMENT_ITERATIONS {
+            at(&mut demand, v)?;
+            let next = allocator
+                .allocate(&demand)
+                .map_err(alloc_err)?
+                .chaser_potential_v;
+            let moved = (next - v).abs();
+            v = next;
+            if moved <= config.search.tolerance_v {
+                converged = true;
+                break;
+            }
+        }
+        let i_env = at(&mut demand, v)?;
+        let mut best = (allocator.allocate_at(&demand, v).map_err(alloc_err)?, i_env);
+        if converged && !matches!(best.0.status, AllocationStatus::ChargeUnbalanced { .. }) {
+            return Ok(best);
+        }
+        // The fixed point oscillates (e.g. I_env changes sign across the allowed V_c and
+        // each search jumps to the other side) or lands where the charge cannot be
+        // balanced: scan a uniform grid of V_c, each point solved with its own I_env(V_c),
+        // and keep the best by rank.
+        let limit_v = config.chaser_voltage_limit_v();
+        let points = config.search.grid_points.max(3);
+        for k in 0..points {
+            let v = (-limit_v + 2.0 * limit_v * f64::from(k) / f64::from(points - 1)).min(limit_v);
+            let i_env = at(&mut demand, v)?;
+            let candidate = allocator.allocate_at(&demand, v).map_err(alloc_err)?;
+            if rank(&candidate) < rank(&best.0) {
+                best = (candidate, i_env);
+            }
+        }
+        Ok(best)
+    }
+}
+
+/// The order of [`PotentialRules::allocate_in_environment`]'s candidates (smaller is
+/// better, compared lexicographically): the charge-balance residual (A, zero unless
+/// [`AllocationStatus::ChargeUnbalanced`]), the force residual (N), the objective.
+fn rank(a: &Allocation) -> (f64, f64, f64) {
+    let charge_a = match a.status {
+        AllocationStatus::ChargeUnbalanced {
+            charge_residual_a, ..
+        } => charge_residual_a.abs(),
+        _ => 0.0,
+    };
+    (charge_a, a.residual_n(), a.objective)
 }
 
 /// An error of [`allocate_command`]: a measured state that is not an orbit, or the

@@ -51,6 +51,26 @@ pub enum PlasmaPreset {
 
 crate::param::choice!(PlasmaPreset);
 
+/// The environment current the allocation plans the chaser's charge balance with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum PlasmaPlan {
+    /// The constant `allocation.environment_current_a` (today's `I_env`), whatever the
+    /// planned potential.
+    #[default]
+    Constant,
+    /// The plasma model's own current on the chaser at the planned potential,
+    /// `I_env(V_c)` (the plan knows the truth plasma: `crate::onboard`'s
+    /// `PotentialRules::allocate_in_environment`).
+    Truth,
+}
+
+crate::param::choice!(PlasmaPlan);
+
 /// The parameters of a Maxwellian plasma and its photoemission, SI with temperatures in
 /// eV.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -128,6 +148,8 @@ settings! {
         photoelectron_current_density_a_m2: Option<f64> = None; "A/m^2", Range::NON_NEGATIVE, Computed("geo_moderate 2e-5, geo_worst_case 2e-5, basilisk_default 1e-6"),
         /// Photoelectron temperature `T_ph`.
         photoelectron_temperature_ev: Option<f64> = None; "eV", Range::POSITIVE, Computed("geo_moderate 2, geo_worst_case 2, basilisk_default 2"),
+        /// The environment current the allocation plans the chaser's charge balance with: `constant` (`allocation.environment_current_a`, whatever `V_c`) or `truth` (this plasma's current on the chaser at the planned `V_c`, so the commanded potential is the one it settles at).
+        plan: PlasmaPlan = PlasmaPlan::Constant; "-", Range::choice("\"constant\" or \"truth\""), Value,
         /// Switch the cylindrical Earth shadow on: in it the sunlit area and photoemission are zero.
         eclipse: bool = true; "-", Range::choice("true or false"), Value,
         /// Unit vector toward the Sun, ECI (the shadow's axis).
@@ -160,6 +182,7 @@ settings! {
 /// photoemission, the ion bulk speed and the eclipse model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlasmaEnvironment {
+    plan: PlasmaPlan,
     plasma: MaxwellianPlasma,
     photoemission: Photoemission,
     ion_bulk_speed_m_s: f64,
@@ -193,6 +216,9 @@ impl PlasmaSettings {
         let Some(p) = self.preset.parameters() else {
             return match overrides.iter().find(|(_, v)| v.is_some()) {
                 Some((key, _)) => Err(ChargingError::OverrideWithoutPreset { key }),
+                None if self.plan != PlasmaPlan::Constant => {
+                    Err(ChargingError::OverrideWithoutPreset { key: "plan" })
+                }
                 None => Ok(None),
             };
         };
@@ -255,6 +281,7 @@ impl PlasmaSettings {
             p.photoelectron_temperature_ev,
         )?;
         Ok(Some(PlasmaEnvironment {
+            plan: self.plan,
             plasma,
             photoemission,
             ion_bulk_speed_m_s: p.ion_bulk_speed_m_s,
@@ -342,6 +369,12 @@ impl CraftPlasmaSettings {
 }
 
 impl PlasmaEnvironment {
+    /// The environment current the allocation plans with.
+    #[must_use]
+    pub fn plan(&self) -> PlasmaPlan {
+        self.plan
+    }
+
     /// The plasma.
     #[must_use]
     pub fn plasma(&self) -> &MaxwellianPlasma {

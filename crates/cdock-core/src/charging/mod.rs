@@ -35,8 +35,8 @@ pub mod spectrum;
 
 pub use beam::{BASILISK_BEAM_TURN_ON_EV, BeamCurrents, ElectronBeam};
 pub use environment::{
-    CraftPlace, CraftPlasmaSettings, PlasmaEnvironment, PlasmaPair, PlasmaParameters, PlasmaPreset,
-    PlasmaSettings, SettledPotentials,
+    CraftPlace, CraftPlasmaSettings, PlasmaEnvironment, PlasmaPair, PlasmaParameters, PlasmaPlan,
+    PlasmaPreset, PlasmaSettings, SettledPotentials,
 };
 pub use floating::{
     BeamCoupling, PairPotentials, RootSettings, floating_potential_v, pair_floating_potentials,

@@ -16,7 +16,7 @@ use super::spec::{
 };
 use super::{ErrorKind, ScenarioError};
 use crate::allocation::{AllocationError, AllocatorConfig, ThrusterLayout};
-use crate::charging::{ChargingError, PlasmaPair, RootSettings};
+use crate::charging::{ChargingError, PlasmaPair, PlasmaPlan, RootSettings};
 use crate::control::{
     ActuatorLimit, AnyController, Approach, ControlError, Controller, DockingGeometry, Lyapunov,
     LyapunovParams, PhiError, PhiParams, Ptsmc, Reference,
@@ -600,6 +600,15 @@ impl Scenario {
             }
             AllocatorChoice::Simplified => AllocatorKind::Simplified,
         };
+        let plasma = self.plasma(geometry)?;
+        if a.environment_current_a != 0.0
+            && plasma.is_some_and(|p| p.environment.plan() == PlasmaPlan::Truth)
+        {
+            return Err(conflict(
+                "allocation.environment_current_a",
+                "is the constant plan's I_env: with environment.plasma.plan = \"truth\" the allocation takes the plasma's current on the chaser at the planned V_c instead (remove the key)",
+            ));
+        }
         let allocated = Allocated {
             kind,
             config,
@@ -609,7 +618,7 @@ impl Scenario {
             final_potentials: a.final_potentials,
             arcing_limit_v: a.arcing_limit_v,
             environment_current_a: a.environment_current_a,
-            plasma: self.plasma(geometry)?,
+            plasma,
         };
         allocated.validate().map_err(|e| {
             // Parameters are named by their key (the search's live in their sub-table).

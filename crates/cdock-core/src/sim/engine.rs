@@ -9,12 +9,12 @@ use super::actuation::{Actuation, Allocated};
 use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
 use super::{DockingTolerance, STATE_DIM, SimConfig, SimError, SimulateError as Error, Staging};
 use crate::allocation::{Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS};
-use crate::charging::{CraftPlace, SettledPotentials};
+use crate::charging::{CraftCurrents, CraftPlace, PlasmaPlan, SettledPotentials};
 use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::coulomb::CoulombInteraction;
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
 use crate::math::wrap_pi;
-use crate::onboard::target_from_chaser_rtn_m;
+use crate::onboard::{EnvironmentPlanError, target_from_chaser_rtn_m};
 use crate::orbit::frames::{RelativeState, relative_lvlh, rtn_axes};
 use crate::orbit::gauss::mee_rate_with;
 use crate::orbit::{CartesianState, Mee};
@@ -683,14 +683,38 @@ fn allocation_step(
     let mu = dynamics.mu;
     let ts = target.to_cartesian(mu)?;
     let cs = chaser.to_cartesian(mu)?;
-    let allocation = a
-        .potential_rules()
-        .allocate(
-            alloc,
-            &(out.accel_rtn_mps2 * mass_kg),
-            &target_from_chaser_rtn_m(&ts, &cs)?,
-        )
-        .map_err(|source| SimError::Allocation { t_s, source })?;
+    let place = |s: &CartesianState| CraftPlace {
+        r_eci_m: s.r_m,
+        speed_m_s: s.v_mps.norm(),
+    };
+    let force_rtn_n = out.accel_rtn_mps2 * mass_kg;
+    let d = target_from_chaser_rtn_m(&ts, &cs)?;
+    let plasma_error = |source| SimError::Plasma { t_s, source };
+    // The plan's environment current: the constant I_env, or the plasma's current on the
+    // chaser at each planned V_c (`plan = "truth"`).
+    let (allocation, i_env_a) = match &a.plasma {
+        Some(pair) if pair.environment.plan() == PlasmaPlan::Truth => {
+            let (chaser_craft, _) = pair
+                .crafts(&place(&cs), &place(&ts))
+                .map_err(plasma_error)?;
+            a.potential_rules()
+                .allocate_in_environment(alloc, &force_rtn_n, &d, |v| {
+                    chaser_craft.total_current_a(v)
+                })
+                .map_err(|e| match e {
+                    EnvironmentPlanError::Allocation(source) => {
+                        SimError::Allocation { t_s, source }
+                    }
+                    EnvironmentPlanError::Environment(source) => plasma_error(source),
+                })?
+        }
+        _ => (
+            a.potential_rules()
+                .allocate(alloc, &force_rtn_n, &d)
+                .map_err(|source| SimError::Allocation { t_s, source })?,
+            a.environment_current_a,
+        ),
+    };
     let mass_flow = allocation.mass_flow_kg_s;
     // In a plasma the craft settle at the roots of their total currents with the
     // commanded currents: on the chaser the emitters and gun drive out the net current
@@ -699,14 +723,10 @@ fn allocation_step(
     let settled = match &a.plasma {
         None => None,
         Some(pair) => {
-            let net_emitted_a = allocation.charge_balance_residual_a + a.environment_current_a;
-            let place = |s: &CartesianState| CraftPlace {
-                r_eci_m: s.r_m,
-                speed_m_s: s.v_mps.norm(),
-            };
+            let net_emitted_a = allocation.charge_balance_residual_a + i_env_a;
             Some(
                 pair.settle(&place(&cs), &place(&ts), -net_emitted_a, 0.0)
-                    .map_err(|source| SimError::Plasma { t_s, source })?,
+                    .map_err(plasma_error)?,
             )
         }
     };

@@ -214,3 +214,96 @@ fn runs_without_a_plasma_have_no_plasma_columns_or_summary() {
     let json = serde_json::to_string(&r.summary).unwrap();
     assert!(!json.contains("potential_error"), "{json}");
 }
+
+/// The OML eclipse current (A) on a 1 m sphere at `phi` (V) in the worst-case GEO
+/// Maxwellian, written here from the equations: electrons attracted (linear) above 0 V,
+/// repelled (exponential) below; ions the mirror image.
+fn worst_case_eclipse_current_a(phi: f64) -> f64 {
+    let (q, m_e, m_p) = (1.602_176_634e-19, 9.109_383_701_5e-31, 1.672_621_923_69e-27);
+    let area = 4.0 * std::f64::consts::PI;
+    let flux = |n: f64, t: f64, m: f64| {
+        0.25 * area * q * n * (8.0 * q * t / (std::f64::consts::PI * m)).sqrt()
+    };
+    let (t_e, t_i) = (12e3, 29.5e3);
+    let (i_e0, i_i0) = (flux(1.12e6, t_e, m_e), flux(2.36e5, t_i, m_p));
+    if phi > 0.0 {
+        -i_e0 * (1.0 + phi / t_e) + i_i0 * (-phi / t_i).exp()
+    } else {
+        -i_e0 * (phi / t_e).exp() + i_i0 * (1.0 - phi / t_i)
+    }
+}
+
+#[test]
+fn a_truth_plan_holds_the_varying_chaser_potential_to_the_root_tolerance() {
+    // The allocator puts V_c at different places with different environment currents:
+    // at the gun's +20 kV limit (the demo), at the -1499 V open limit without a gun, at
+    // 5 kV, and with a 60 kV limit (beyond the -47 kV floating potential, where I_env
+    // changes sign across the allowed V_c, the fixed point oscillates and the grid
+    // fallback decides).
+    let (mut worst, mut commanded) = (0.0_f64, Vec::new());
+    for allocation in [
+        "",
+        "[allocation.gun]\nkind = \"none\"\n",
+        "[allocation]\nchaser_voltage_max_v = 5e3\n",
+        "[allocation]\nchaser_voltage_max_v = 60e3\n",
+    ] {
+        let r = eclipse_run(&format!("{allocation}{WORST_ECLIPSE}plan = \"truth\"\n"));
+        for rec in &r.records {
+            let (p, a) = (rec.plasma.unwrap(), rec.actuator.unwrap());
+            let v_c = a.chaser_potential_v;
+            if !commanded.contains(&v_c) {
+                commanded.push(v_c);
+            }
+            worst = worst.max((p.chaser_v - v_c).abs());
+            // The plan balanced the environment current at the commanded potential.
+            assert!(a.charge_residual_a.abs() < 1e-15, "{allocation}: {a:?}");
+            let expected = worst_case_eclipse_current_a(v_c);
+            assert!(
+                (p.chaser_environment_a - expected).abs() <= 1e-9 * expected.abs(),
+                "{allocation}: I_env({v_c} V) = {} A, expected {expected} A",
+                p.chaser_environment_a
+            );
+        }
+    }
+    commanded.sort_by(f64::total_cmp);
+    println!(
+        "plan = truth, worst-case eclipse: commanded V_c {commanded:?} V, largest chaser potential error {worst:e} V"
+    );
+    assert!(commanded.len() >= 4, "{commanded:?}");
+    assert!(worst <= 1e-9, "{worst:e} V");
+
+    // The same run planned with I_env = 0 floats far from its command.
+    let ignored = eclipse_run(WORST_ECLIPSE);
+    let chaser_error = ignored
+        .records
+        .iter()
+        .map(|rec| (rec.plasma.unwrap().chaser_v - rec.actuator.unwrap().chaser_potential_v).abs())
+        .fold(0.0, f64::max);
+    println!("plan = constant (I_env = 0): largest chaser potential error {chaser_error:.1} V");
+    assert!(chaser_error > 20e3, "{chaser_error} V");
+}
+
+#[test]
+fn a_truth_plan_needs_a_plasma_and_no_constant_current() {
+    let (k, p, _) = err_of("[environment.plasma]\nplan = \"truth\"\n");
+    assert_eq!(
+        (k, p.as_str()),
+        (ErrorKind::Conflict, "environment.plasma.plan")
+    );
+    let (k, p, line) = err_of(&format!(
+        "{ALLOCATED}[allocation]\nenvironment_current_a = 1e-6\n[environment.plasma]\npreset = \"geo_moderate\"\nplan = \"truth\"\n"
+    ));
+    assert_eq!(
+        (k, p.as_str(), line),
+        (
+            ErrorKind::Conflict,
+            "allocation.environment_current_a",
+            Some(4)
+        )
+    );
+    let (k, p, _) = err_of("[environment.plasma]\npreset = \"geo_moderate\"\nplan = \"exact\"\n");
+    assert_eq!(
+        (k, p.as_str()),
+        (ErrorKind::WrongType, "environment.plasma.plan")
+    );
+}
