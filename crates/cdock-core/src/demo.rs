@@ -149,6 +149,7 @@ pub fn demo_actuation(voltage_max_v: f64) -> Result<Allocated, Error> {
         arcing_limit_v: DEMO_ARCING_LIMIT_V,
         environment_current_a: rules.environment_current_a,
         plasma: None,
+        target_reaction_mass_kg: None,
     })
 }
 

@@ -13,6 +13,7 @@ use super::spec::{
     ActuatorSpec, AllocationSpec, AllocatorChoice, ApproachKind, ControllerKind, CoulombChoice,
     CraftPerturbationsSpec, DEFAULT_STAGE_INTERVAL_S, DirectionKind, GunChoice,
     LYAPUNOV_DEFAULT_DURATION_S, LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind, Scenario,
+    TargetReaction,
 };
 use super::{ErrorKind, ScenarioError};
 use crate::allocation::{AllocationError, AllocatorConfig, ThrusterLayout};
@@ -206,6 +207,13 @@ impl Scenario {
         config
             .validate()
             .map_err(|e| ScenarioError::out_of_range("simulation", e))?;
+        if self.actuator.limit != LimitKind::Allocated
+            && self.target.reaction == TargetReaction::Free
+        {
+            warnings.push(
+                "target.reaction = \"free\" but actuator.limit is not \"allocated\": there is no Coulomb force, the target keeps its natural orbit".to_owned(),
+            );
+        }
         if self.actuator.limit != LimitKind::Allocated {
             // Checked all the same, so that a bad table is never silently accepted.
             if self.plasma(&geometry)?.is_some() {
@@ -619,6 +627,8 @@ impl Scenario {
             arcing_limit_v: a.arcing_limit_v,
             environment_current_a: a.environment_current_a,
             plasma,
+            target_reaction_mass_kg: (self.target.reaction == TargetReaction::Free)
+                .then_some(self.target.mass_kg),
         };
         allocated.validate().map_err(|e| {
             // Parameters are named by their key (the search's live in their sub-table).

@@ -34,6 +34,7 @@ pub use crate::perturbation::DisturbanceSettings as DisturbanceSpec;
 pub use crate::perturbation::DragSettings as DragSpec;
 pub use crate::perturbation::J2Settings as J2Spec;
 pub use crate::perturbation::SrpSettings as SrpSpec;
+pub use crate::sim::TargetReaction;
 pub use crate::sim::{
     IntegratorSettings as IntegratorSpec, LYAPUNOV_DEFAULT_DURATION_S,
     SimulationSettings as SimulationSpec,
@@ -138,11 +139,13 @@ settings! {
 }
 
 settings! {
-    /// The target (uncontrolled; it stays on its natural orbit, MODEL.md section 2).
+    /// The target (uncontrolled: it stays on its natural orbit, or with `reaction = "free"` feels the Coulomb reaction, MODEL.md section 2).
     #[derive(Copy)]
     pub struct TargetSpec {
-        /// Target mass (used only by the target's drag and SRP).
+        /// Target mass (the target's drag and SRP, and the Coulomb reaction with `reaction = "free"`); always checked.
         mass_kg: f64 = 150.0; "kg", Range::POSITIVE, Value,
+        /// The Coulomb reaction on the target (allocated actuation): `cancelled` (the paper's assumption: the target cancels it and keeps its natural orbit) or `free` (it feels `-F` with its mass, so the relative Coulomb acceleration is `F (1/m_c + 1/m_t)`).
+        reaction: TargetReaction = TargetReaction::Cancelled; "-", choice("\"cancelled\" or \"free\""), Value,
     }
 }
 

@@ -35,7 +35,28 @@ pub struct Allocated {
     pub environment_current_a: f64,
     /// The truth plasma (`None`: no plasma, the potentials are the commanded ones).
     pub plasma: Option<crate::charging::PlasmaPair>,
+    /// The target's side of the Coulomb force: `None`, the target cancels the reaction on
+    /// itself and stays on its natural orbit (the paper's assumption, MODEL.md section 2);
+    /// `Some(m_t)`, a free target of mass `m_t` (kg, > 0) that feels `-F`, so the relative
+    /// Coulomb acceleration is `F (1/m_c + 1/m_t)`.
+    pub target_reaction_mass_kg: Option<f64>,
 }
+
+/// What the target does with the Coulomb reaction on itself (`target.reaction`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum TargetReaction {
+    /// The target cancels it and stays on its natural orbit (the paper's assumption).
+    #[default]
+    Cancelled,
+    /// The target feels `-F` with its own mass `target.mass_kg`.
+    Free,
+}
+crate::param::choice!(TargetReaction);
 
 impl Allocated {
     /// Checks the potential rules and the environment current, builds the allocator
@@ -121,6 +142,9 @@ impl Allocated {
             "finite",
             |_| true,
         )?;
+        if let Some(m) = self.target_reaction_mass_kg {
+            check_param("target_mass_kg", m, "kg", "> 0", |x| x > 0.0)?;
+        }
         AnyAllocator::try_new(self.kind, self.config)
     }
 }

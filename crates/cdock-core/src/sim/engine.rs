@@ -15,7 +15,7 @@ use crate::coulomb::CoulombInteraction;
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
 use crate::math::wrap_pi;
 use crate::onboard::{EnvironmentPlanError, target_from_chaser_rtn_m};
-use crate::orbit::frames::{RelativeState, relative_lvlh, rtn_axes};
+use crate::orbit::frames::{RelativeState, eci_to_rtn, relative_lvlh, rtn_axes};
 use crate::orbit::gauss::mee_rate_with;
 use crate::orbit::{CartesianState, Mee};
 use crate::perturbation::PerturbationSet;
@@ -51,6 +51,9 @@ pub enum HeldCommand {
         mass_flow_kg_s: f64,
         /// Start of the hold, s.
         t_start_s: f64,
+        /// Target mass, kg, when the target feels the Coulomb reaction `-F` (a free
+        /// target); `None` when it cancels it.
+        target_reaction_mass_kg: Option<f64>,
     },
 }
 
@@ -81,8 +84,25 @@ impl Dynamics {
         target: &CartesianState,
         chaser: &CartesianState,
     ) -> Result<(Vector3<f64>, Vector3<f64>), Error> {
+        let held = self.held_forces(t_s, target, chaser)?;
+        Ok((held.control_rtn_mps2, held.coulomb_rtn_n))
+    }
+
+    /// [`Dynamics::control_acceleration`] and the Coulomb reaction acceleration of a
+    /// free target, m/s^2, target RTN (`None` for ideal actuation or a target that
+    /// cancels the reaction): `-F / m_t`.
+    fn held_forces(
+        &self,
+        t_s: f64,
+        target: &CartesianState,
+        chaser: &CartesianState,
+    ) -> Result<HeldForces, Error> {
         match self.command {
-            HeldCommand::Acceleration(u) => Ok((u, Vector3::zeros())),
+            HeldCommand::Acceleration(u) => Ok(HeldForces {
+                control_rtn_mps2: u,
+                coulomb_rtn_n: Vector3::zeros(),
+                target_reaction_rtn_mps2: None,
+            }),
             HeldCommand::Forces {
                 thrust_rtn_n,
                 target_potential_v,
@@ -91,6 +111,7 @@ impl Dynamics {
                 mass_kg,
                 mass_flow_kg_s,
                 t_start_s,
+                target_reaction_mass_kg,
             } => {
                 let f = coulomb.force(
                     &target.r_m,
@@ -103,7 +124,15 @@ impl Dynamics {
                 if !(m > 0.0) {
                     return Err(SimError::MassExhausted { t_s, mass_kg: m }.into());
                 }
-                Ok(((f_rtn + thrust_rtn_n) / m, f_rtn))
+                let reaction = match target_reaction_mass_kg {
+                    Some(m_t) => Some(eci_to_rtn(&rtn_axes(target)?, &f.on_target_eci_n()) / m_t),
+                    None => None,
+                };
+                Ok(HeldForces {
+                    control_rtn_mps2: (f_rtn + thrust_rtn_n) / m,
+                    coulomb_rtn_n: f_rtn,
+                    target_reaction_rtn_mps2: reaction,
+                })
             }
         }
     }
@@ -119,8 +148,12 @@ impl Dynamics {
         let (aux_t, aux_c) = (target.aux(), chaser.aux());
         let ts = target.cartesian_with_aux(&aux_t, self.mu)?;
         let cs = chaser.cartesian_with_aux(&aux_c, self.mu)?;
-        let (u, _) = self.control_acceleration(t_s, &ts, &cs)?;
-        let a_t = self.target.acceleration_rtn(t_s, &ts)?;
+        let held = self.held_forces(t_s, &ts, &cs)?;
+        let u = held.control_rtn_mps2;
+        let mut a_t = self.target.acceleration_rtn(t_s, &ts)?;
+        if let Some(r) = held.target_reaction_rtn_mps2 {
+            a_t += r;
+        }
         let a_c = self.chaser.acceleration_rtn(t_s, &cs)? + u;
         let dt = mee_rate_with(&target, &aux_t, self.mu, &a_t)?;
         let dc = mee_rate_with(&chaser, &aux_c, self.mu, &a_c)?;
@@ -130,6 +163,16 @@ impl Dynamics {
         out.fixed_rows_mut::<1>(12).fill(u.norm());
         Ok(out)
     }
+}
+
+/// What the held command does at one instant ([`Dynamics::held_forces`]).
+struct HeldForces {
+    /// Control acceleration of the chaser, m/s^2, chaser RTN.
+    control_rtn_mps2: Vector3<f64>,
+    /// Coulomb force on the chaser, N, chaser RTN (zero for ideal actuation).
+    coulomb_rtn_n: Vector3<f64>,
+    /// `-F / m_t` on a free target, m/s^2, target RTN.
+    target_reaction_rtn_mps2: Option<Vector3<f64>>,
 }
 
 /// Target and chaser MEE from the integrated state.
@@ -742,6 +785,7 @@ fn allocation_step(
         mass_kg,
         mass_flow_kg_s: mass_flow,
         t_start_s: t_s,
+        target_reaction_mass_kg: a.target_reaction_mass_kg,
     };
     let (u, coulomb) = dynamics.control_acceleration(t_s, &ts, &cs)?;
     let mut step = Step::allocated(out, u, coulomb, &allocation);

@@ -11,7 +11,9 @@ pub mod horizon;
 mod record;
 mod settings;
 
-pub use actuation::{Actuation, Allocated, AllocatorKind, AnyAllocator, FinalPotentials};
+pub use actuation::{
+    Actuation, Allocated, AllocatorKind, AnyAllocator, FinalPotentials, TargetReaction,
+};
 pub use columns::{
     ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, PLASMA_COLUMNS, RunColumn, columns_for,
 };

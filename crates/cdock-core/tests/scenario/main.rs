@@ -9,6 +9,7 @@ mod names;
 mod output;
 mod paths;
 mod plasma;
+mod reaction;
 mod runner;
 mod spec;
 mod sweep;
