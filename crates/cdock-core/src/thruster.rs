@@ -613,10 +613,10 @@ pub const DEFAULT_GUN_BEAM_ENERGY_EV: f64 = 30e3;
 pub const DEFAULT_GUN_CURRENT_MAX_A: f64 = 3e-3;
 
 crate::param::settings! {
-    /// The chaser's charge-control gun (MODEL.md section 6).
+    /// A craft's charge-control gun (MODEL.md section 6).
     #[derive(Copy)]
     pub struct GunSettings {
-        /// The chaser's charge-control gun (electrons raise the craft's charge, ions lower it).
+        /// The craft's charge-control gun (electrons raise the craft's charge, ions lower it).
         kind: GunChoice = GunChoice::Electron; "-", Range::choice("\"electron\", \"ion\" or \"none\""), Value,
         /// Beam energy `E_g` (the beam's accelerating voltage): the gun cannot emit against a potential beyond it.
         beam_energy_ev: f64 = DEFAULT_GUN_BEAM_ENERGY_EV; "eV", Range::POSITIVE, Value,
@@ -626,3 +626,18 @@ crate::param::settings! {
 }
 
 crate::param::choice!(GunChoice);
+
+impl GunSettings {
+    /// The gun these settings describe (`None` for `kind = "none"`).
+    ///
+    /// # Errors
+    /// As [`ChargeGun::try_new`] (a beam energy or maximum current out of range).
+    pub fn gun(&self) -> Result<Option<ChargeGun>, ThrusterError> {
+        let kind = match self.kind {
+            GunChoice::None => return Ok(None),
+            GunChoice::Electron => GunKind::Electron,
+            GunChoice::Ion => GunKind::Ion,
+        };
+        ChargeGun::try_new(kind, self.beam_energy_ev, self.current_max_a).map(Some)
+    }
+}

@@ -13,7 +13,7 @@ use cdock_core::check::names::check_folder_name;
 use cdock_core::results::fmt_f64;
 use cdock_core::scenario::sweep::CaseRun;
 use cdock_core::scenario::{CaseOutcome, Hooks, Location, Runner, Sweep};
-use cdock_core::sim::{Guarantee, Outcome};
+use cdock_core::sim::{Guarantee, Outcome, PlasmaSummary};
 use serde::Serialize;
 
 use crate::args::SweepArgs;
@@ -150,6 +150,33 @@ const OUTCOME_COLUMNS: &[&str] = &[
     "message",
 ];
 
+/// Columns after `message` when some case ran in a plasma (`[environment.plasma]`), from
+/// its summary; empty for a case without one.
+const PLASMA_COLUMNS: &[&str] = &[
+    "max_potential_error_v",
+    "peak_gun_current_a",
+    "gun_energy_j",
+    "peak_target_gun_required_a",
+    "target_gun_energy_j",
+    "target_gun_short_steps",
+];
+
+fn plasma_cells(p: Option<&PlasmaSummary>) -> Vec<String> {
+    p.map_or_else(
+        || vec![String::new(); PLASMA_COLUMNS.len()],
+        |p| {
+            vec![
+                fmt_f64(p.max_potential_error_v),
+                fmt_f64(p.peak_gun_current_a),
+                fmt_f64(p.gun_energy_j),
+                fmt_f64(p.peak_target_gun_required_a),
+                fmt_f64(p.target_gun_energy_j),
+                p.target_gun_short_steps.to_string(),
+            ]
+        },
+    )
+}
+
 fn value_cell(v: &toml::Value) -> String {
     match v {
         toml::Value::Float(x) => fmt_f64(*x),
@@ -175,6 +202,12 @@ fn cases_csv(sweep: &Sweep, runs: &[CaseRun]) -> Result<Vec<u8>, csv::Error> {
     let mut header = vec!["case".to_owned()];
     header.extend(sweep.parameter_columns());
     header.extend(OUTCOME_COLUMNS.iter().map(|s| (*s).to_owned()));
+    let plasma = runs
+        .iter()
+        .any(|r| matches!(&r.outcome, CaseOutcome::Ran(s) if s.plasma.is_some()));
+    if plasma {
+        header.extend(PLASMA_COLUMNS.iter().map(|s| (*s).to_owned()));
+    }
     w.write_record(&header)?;
     for run in runs {
         let case = &run.case;
@@ -203,6 +236,9 @@ fn cases_csv(sweep: &Sweep, runs: &[CaseRun]) -> Result<Vec<u8>, csv::Error> {
                 fmt_f64(s.peak_current_a),
                 String::new(),
             ]);
+            if plasma {
+                row.extend(plasma_cells(s.plasma.as_ref()));
+            }
         } else if let Some((name, message)) = not_ran(&run.outcome) {
             row.push(name.to_owned());
             row.push("0".to_owned());
@@ -211,6 +247,9 @@ fn cases_csv(sweep: &Sweep, runs: &[CaseRun]) -> Result<Vec<u8>, csv::Error> {
                 OUTCOME_COLUMNS.len() - 3,
             ));
             row.push(message);
+            if plasma {
+                row.extend(plasma_cells(None));
+            }
         }
         w.write_record(&row)?;
     }

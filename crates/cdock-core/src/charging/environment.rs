@@ -24,6 +24,7 @@ use crate::check::check_param;
 use crate::constants::{K_COULOMB_N_M2_C2, PROTON_MASS_KG};
 use crate::param::DefaultKind::{Computed, Value};
 use crate::param::{Range, Settings, settings};
+use crate::thruster::ChargeGun;
 
 use super::BASILISK_PROTON_MASS_KG;
 
@@ -70,6 +71,26 @@ pub enum PlasmaPlan {
 }
 
 crate::param::choice!(PlasmaPlan);
+
+/// How the Sun lights both craft (their sunlit areas and photoemission).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
+pub enum Illumination {
+    /// The cylindrical Earth shadow along `sun_direction_eci`: dark inside it, lit outside
+    /// ([`super::sunlit_fraction`]).
+    #[default]
+    Shadow,
+    /// Always in full sunlight (no shadow).
+    Sunlit,
+    /// Always in eclipse: no photoemission all run long (the charging worst case).
+    Eclipse,
+}
+
+crate::param::choice!(Illumination);
 
 /// The parameters of a Maxwellian plasma and its photoemission, SI with temperatures in
 /// eV.
@@ -150,8 +171,8 @@ settings! {
         photoelectron_temperature_ev: Option<f64> = None; "eV", Range::POSITIVE, Computed("geo_moderate 2, geo_worst_case 2, basilisk_default 2"),
         /// The environment current the allocation plans the chaser's charge balance with: `constant` (`allocation.environment_current_a`, whatever `V_c`) or `truth` (this plasma's current on the chaser at the planned `V_c`, so the commanded potential is the one it settles at).
         plan: PlasmaPlan = PlasmaPlan::Constant; "-", Range::choice("\"constant\" or \"truth\""), Value,
-        /// Switch the cylindrical Earth shadow on: in it the sunlit area and photoemission are zero.
-        eclipse: bool = true; "-", Range::choice("true or false"), Value,
+        /// How the Sun lights the craft: `shadow` (the cylindrical Earth shadow along `sun_direction_eci`: in it the sunlit area and photoemission are zero), `sunlit` (always lit) or `eclipse` (always dark).
+        illumination: Illumination = Illumination::Shadow; "-", Range::choice("\"shadow\", \"sunlit\" or \"eclipse\""), Value,
         /// Unit vector toward the Sun, ECI (the shadow's axis).
         sun_direction_eci: [f64; 3] = [1.0, 0.0, 0.0]; "-", Range::FINITE.described("unit norm (within 1e-9)"), Value,
     }
@@ -186,7 +207,7 @@ pub struct PlasmaEnvironment {
     plasma: MaxwellianPlasma,
     photoemission: Photoemission,
     ion_bulk_speed_m_s: f64,
-    eclipse: bool,
+    illumination: Illumination,
     sun_direction_eci: Vector3<f64>,
 }
 
@@ -285,7 +306,7 @@ impl PlasmaSettings {
             plasma,
             photoemission,
             ion_bulk_speed_m_s: p.ion_bulk_speed_m_s,
-            eclipse: self.eclipse,
+            illumination: self.illumination,
             sun_direction_eci: sun.into_inner(),
         }))
     }
@@ -393,19 +414,25 @@ impl PlasmaEnvironment {
         self.ion_bulk_speed_m_s
     }
 
-    /// The fraction of full sunlight at ECI position `r_eci_m` (m): 0 in the cylindrical
-    /// Earth shadow when `eclipse` is on, else 1 ([`super::sunlit_fraction`]).
+    /// The fraction of full sunlight at ECI position `r_eci_m` (m): with
+    /// [`Illumination::Shadow`] 0 in the cylindrical Earth shadow and 1 outside it
+    /// ([`super::sunlit_fraction`]); always 1 when `sunlit`, always 0 in `eclipse`.
     ///
     /// # Errors
     /// [`ChargingError::BadParameter`] for a non-finite position.
     pub fn sunlit_fraction(&self, r_eci_m: &Vector3<f64>) -> Result<f64, ChargingError> {
-        if self.eclipse {
-            super::sunlit_fraction(r_eci_m, &self.sun_direction_eci)
-        } else {
-            for x in r_eci_m.iter() {
-                check_param("position component (ECI)", *x, "m", "finite", |_| true)?;
+        match self.illumination {
+            Illumination::Shadow => super::sunlit_fraction(r_eci_m, &self.sun_direction_eci),
+            fixed => {
+                for x in r_eci_m.iter() {
+                    check_param("position component (ECI)", *x, "m", "finite", |_| true)?;
+                }
+                Ok(if fixed == Illumination::Sunlit {
+                    1.0
+                } else {
+                    0.0
+                })
             }
-            Ok(1.0)
         }
     }
 
@@ -450,6 +477,9 @@ pub struct PlasmaPair {
     pub radius_target_m: f64,
     /// Bracket and tolerance of the potential roots.
     pub root: super::RootSettings,
+    /// The target's charge-control gun, which holds its commanded potential where it can
+    /// ([`super::hold`]); `None`: the target floats.
+    pub target_gun: Option<ChargeGun>,
 }
 
 impl PlasmaPair {
@@ -495,7 +525,36 @@ impl PlasmaPair {
             radius_chaser_m,
             radius_target_m,
             root,
+            target_gun: None,
         })
+    }
+
+    /// The same pair with the target's gun `target_gun`.
+    #[must_use]
+    pub fn with_target_gun(self, target_gun: Option<ChargeGun>) -> Self {
+        Self { target_gun, ..self }
+    }
+
+    /// What the target's gun does to hold the commanded `commanded_v` (V) at `target`:
+    /// [`super::hold`] against the plasma's current on the target there.
+    ///
+    /// # Errors
+    /// As [`Self::crafts`], or a non-finite potential.
+    pub fn hold_target(
+        &self,
+        target: &CraftPlace,
+        commanded_v: f64,
+    ) -> Result<super::GunHold, ChargingError> {
+        use super::CraftCurrents;
+        let env = &self.environment;
+        let t = env.craft(
+            &self.target,
+            self.radius_target_m,
+            target.speed_m_s,
+            env.sunlit_fraction(&target.r_eci_m)?,
+        )?;
+        let environment_a = t.total_current_a(commanded_v)?;
+        super::hold(self.target_gun.as_ref(), commanded_v, environment_a)
     }
 }
 

@@ -16,6 +16,7 @@
 //! | electron beam between two craft | `I_EB (1 - exp(-(E_EB - phi_S + phi_T)/T_EB))` on the emitter, `-alpha` times it on the collector, when `E_EB > phi_S - phi_T` | [`beam`] |
 //! | floating potential, time constant | root of the total current (Brent, bracketed); `tau = C / |dI/dphi|` | [`floating`] |
 //! | eclipse | sunlit area zero in the cylindrical Earth shadow | [`sunlit_fraction`] |
+//! | a gun holding a commanded potential | `I_g = -I_env(V) / (-s_g)` within `[0, I_g,max]` where the beam escapes, else the craft floats | [`hold`] |
 //! | the scenario's plasma | `[environment.plasma]`: presets, overrides, each craft's areas and capacitance | [`environment`] |
 //!
 //! Every model implements [`CraftCurrents`]: the current components at a potential and
@@ -30,18 +31,20 @@
 pub mod beam;
 pub mod environment;
 pub mod floating;
+pub mod hold;
 pub mod maxwellian;
 pub mod spectrum;
 
 pub use beam::{BASILISK_BEAM_TURN_ON_EV, BeamCurrents, ElectronBeam};
 pub use environment::{
-    CraftPlace, CraftPlasmaSettings, PlasmaEnvironment, PlasmaPair, PlasmaParameters, PlasmaPlan,
-    PlasmaPreset, PlasmaSettings, SettledPotentials,
+    CraftPlace, CraftPlasmaSettings, Illumination, PlasmaEnvironment, PlasmaPair, PlasmaParameters,
+    PlasmaPlan, PlasmaPreset, PlasmaSettings, SettledPotentials,
 };
 pub use floating::{
     BeamCoupling, PairPotentials, RootSettings, floating_potential_v, pair_floating_potentials,
     servicer_current, target_current, time_constant_s,
 };
+pub use hold::{GunHold, hold};
 pub use maxwellian::{BASILISK_PROTON_MASS_KG, MaxwellianCraft, MaxwellianPlasma, RamArea};
 pub use spectrum::{
     BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C, Spectrum, SpectrumCraft, SpectrumSettings, Yields,

@@ -11,9 +11,8 @@ use nalgebra::{Vector3, Vector6};
 
 use super::spec::{
     ActuatorSpec, AllocationSpec, AllocatorChoice, ApproachKind, ControllerKind, CoulombChoice,
-    CraftPerturbationsSpec, DEFAULT_STAGE_INTERVAL_S, DirectionKind, GunChoice,
-    LYAPUNOV_DEFAULT_DURATION_S, LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind, Scenario,
-    TargetReaction,
+    CraftPerturbationsSpec, DEFAULT_STAGE_INTERVAL_S, DirectionKind, LYAPUNOV_DEFAULT_DURATION_S,
+    LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind, Scenario, TargetReaction,
 };
 use super::{ErrorKind, ScenarioError};
 use crate::allocation::{AllocationError, AllocatorConfig, ThrusterLayout};
@@ -33,7 +32,7 @@ use crate::sim::{
     Actuation, Allocated, AllocatorKind, DockingTolerance, SimConfig, SimError, Staging,
 };
 use crate::staging::{SeparationDirection, StageSchedule, interval_from_mission_duration};
-use crate::thruster::{ChargeGun, Electrospray, GunKind, Polarity, ThrusterError};
+use crate::thruster::{Electrospray, Polarity, ThrusterError};
 
 /// The closed-form demand at `t = 0` against the actuator authority (MODEL.md section 9).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -483,11 +482,9 @@ impl Scenario {
         }
     }
 
-    /// The actuation: ideal, or the `[allocation]` allocator over the thrusters of
-    /// `[actuator.thrusters]` for `actuator.limit = "allocated"`.
     /// `[environment.plasma]`: the keys across each other (each was checked against its
-    /// range), then both craft's surfaces with their sphere radii; `None` for
-    /// `preset = "none"`.
+    /// range), then both craft's surfaces with their sphere radii, and the target's gun
+    /// (`[target.gun]`) that holds its commanded potential; `None` for `preset = "none"`.
     fn plasma(&self, geometry: &DockingGeometry) -> Result<Option<PlasmaPair>, ScenarioError> {
         let table = "environment.plasma";
         let error = |e: ChargingError| match e {
@@ -503,7 +500,7 @@ impl Scenario {
         let Some(environment) = p.resolve().map_err(error)? else {
             return Ok(None);
         };
-        PlasmaPair::try_new(
+        let pair = PlasmaPair::try_new(
             environment,
             p.chaser,
             p.target,
@@ -511,10 +508,17 @@ impl Scenario {
             geometry.radius_target_m(),
             RootSettings::default(),
         )
-        .map(Some)
-        .map_err(error)
+        .map_err(error)?;
+        let target_gun = self
+            .target
+            .gun
+            .gun()
+            .map_err(|e| ScenarioError::out_of_range("target.gun", e))?;
+        Ok(Some(pair.with_target_gun(target_gun)))
     }
 
+    /// The actuation: ideal, or the `[allocation]` allocator over the thrusters of
+    /// `[actuator.thrusters]` for `actuator.limit = "allocated"`.
     fn actuation(&self, geometry: &DockingGeometry) -> Result<Actuation, ScenarioError> {
         if self.actuator.limit != LimitKind::Allocated {
             return Ok(Actuation::Ideal);
@@ -579,19 +583,11 @@ impl Scenario {
 
         let mut config =
             AllocatorConfig::new(layout, plan, a.chaser_voltage_max_v, a.target_voltage_max_v);
-        let g = &a.gun;
-        let kind = match g.kind {
-            GunChoice::None => None,
-            GunChoice::Electron => Some(GunKind::Electron),
-            GunChoice::Ion => Some(GunKind::Ion),
-        };
-        config.gun = kind
-            .map(|k| {
-                // Both keys were checked against their ranges.
-                ChargeGun::try_new(k, g.beam_energy_ev, g.current_max_a)
-                    .map_err(|e| ScenarioError::out_of_range("allocation.gun", e))
-            })
-            .transpose()?;
+        // Both keys were checked against their ranges.
+        config.gun = a
+            .gun
+            .gun()
+            .map_err(|e| ScenarioError::out_of_range("allocation.gun", e))?;
         config.objective = a.objective;
         config.gun_weight = a.gun_weight;
         config.search = a.search;

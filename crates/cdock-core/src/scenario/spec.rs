@@ -147,6 +147,10 @@ settings! {
         /// The Coulomb reaction on the target (allocated actuation): `cancelled` (the paper's assumption: the target cancels it and keeps its natural orbit) or `free` (it feels `-F` with its mass, so the relative Coulomb acceleration is `F (1/m_c + 1/m_t)`).
         reaction: TargetReaction = TargetReaction::Cancelled; "-", choice("\"cancelled\" or \"free\""), Value,
     }
+    tables {
+        /// The target's charge-control gun: in a plasma (`[environment.plasma]`) it drives the current that holds the commanded `V_t` against the plasma's, within its limit; where it cannot, the target floats off the command. Without a plasma `V_t` is the commanded one and the gun is not used.
+        gun: crate::thruster::GunSettings,
+    }
 }
 
 settings! {

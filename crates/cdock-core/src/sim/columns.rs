@@ -358,7 +358,7 @@ pub const ACTUATOR_COLUMNS: &[Column] = &[
 fn plasma<const K: usize>(
     r: &Record,
     v: &mut Vec<f64>,
-    f: fn(&crate::charging::SettledPotentials) -> [f64; K],
+    f: fn(&super::record::PlasmaRecord) -> [f64; K],
 ) {
     v.extend(r.plasma.as_ref().map_or([f64::NAN; K], f));
 }
@@ -374,7 +374,7 @@ pub const PLASMA_COLUMNS: &[Column] = &[
         unit: "V",
         doc: "potentials the chaser and target settle at in the plasma with the commanded currents (root of each craft's total current)",
         per_thruster: false,
-        values: |r, v| plasma(r, v, |p| [p.chaser_v, p.target_v]),
+        values: |r, v| plasma(r, v, |p| [p.settled.chaser_v, p.settled.target_v]),
     },
     Column {
         key: "environment_currents_a",
@@ -384,7 +384,34 @@ pub const PLASMA_COLUMNS: &[Column] = &[
         unit: "A",
         doc: "total plasma and photoelectron current on the chaser and the target at their actual potentials (positive raises the potential)",
         per_thruster: false,
-        values: |r, v| plasma(r, v, |p| [p.chaser_environment_a, p.target_environment_a]),
+        values: |r, v| {
+            plasma(r, v, |p| {
+                [
+                    p.settled.chaser_environment_a,
+                    p.settled.target_environment_a,
+                ]
+            })
+        },
+    },
+    Column {
+        key: "target_gun_currents_a",
+        ty: ColumnType::Float,
+        components: &["target_gun_required_a", "target_gun_current_a"],
+        lyapunov_components: None,
+        unit: "A",
+        doc: "current into the target that holds the commanded V_t against the plasma's, -I_env(V_t) (positive: electrons must leave), and the current its gun emits",
+        per_thruster: false,
+        values: |r, v| plasma(r, v, |p| [p.target_gun.required_a, p.target_gun.emitted_a]),
+    },
+    Column {
+        key: "gun_powers_w",
+        ty: ColumnType::Float,
+        components: &["gun_power_w", "target_gun_power_w"],
+        lyapunov_components: None,
+        unit: "W",
+        doc: "beam power I_g E_g of the chaser's and the target's guns",
+        per_thruster: false,
+        values: |r, v| plasma(r, v, |p| [p.gun_power_w, p.target_gun_power_w]),
     },
 ];
 

@@ -6,10 +6,13 @@ use core::sync::atomic::{AtomicBool, Ordering};
 use nalgebra::{SVector, Vector3, Vector6};
 
 use super::actuation::{Actuation, Allocated};
-use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
+use super::record::{
+    ActuatorRecord, Guarantee, Outcome, PlasmaRecord, PlasmaSummary, Record, Separation, SimResult,
+    Summary,
+};
 use super::{DockingTolerance, STATE_DIM, SimConfig, SimError, SimulateError as Error, Staging};
 use crate::allocation::{Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS};
-use crate::charging::{CraftCurrents, CraftPlace, PlasmaPlan, SettledPotentials};
+use crate::charging::{CraftCurrents, CraftPlace, PlasmaPlan};
 use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::coulomb::CoulombInteraction;
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
@@ -19,6 +22,7 @@ use crate::orbit::frames::{RelativeState, eci_to_rtn, relative_lvlh, rtn_axes};
 use crate::orbit::gauss::mee_rate_with;
 use crate::orbit::{CartesianState, Mee};
 use crate::perturbation::PerturbationSet;
+use crate::thruster::ChargeGun;
 
 mod first_step;
 mod quiet;
@@ -113,9 +117,13 @@ impl Dynamics {
                 t_start_s,
                 target_reaction_mass_kg,
             } => {
+                // The force depends on the separation only (target at the origin).
                 let f = coulomb.force(
-                    &target.r_m,
-                    &chaser.r_m,
+                    &Vector3::zeros(),
+                    &outside_contact(
+                        chaser.r_m - target.r_m,
+                        coulomb.spheres().contact_distance_m(),
+                    ),
                     target_potential_v,
                     chaser_potential_v,
                 )?;
@@ -437,7 +445,7 @@ impl<'c> Run<'c> {
     /// than the arcing limit.
     fn arcing(&self, step: &Step) -> bool {
         if let Some(p) = &step.plasma {
-            return (p.target_v - p.chaser_v).abs() > self.arcing_limit_v;
+            return (p.settled.target_v - p.settled.chaser_v).abs() > self.arcing_limit_v;
         }
         step.actuator.is_some_and(|r| {
             (r.target_potential_v - r.chaser_potential_v).abs() > self.arcing_limit_v
@@ -686,13 +694,34 @@ impl<'c> Run<'c> {
             guarantee,
             separations: self.separations,
             final_mass_kg: mass_end,
-            max_potential_error_v: totals.max_potential_error_v,
+            plasma: totals.plasma,
         };
         Ok(SimResult {
             records: self.records,
             summary,
         })
     }
+}
+
+/// A centre separation (m, any frame) as the force models and the allocator take it:
+/// `separation` itself, or, where the spheres would overlap (`|separation| < R_t + R_c =
+/// contact_m`), the separation at contact along the same line. The contact event ends a
+/// run at the crossing (located on the dense output, on the LVLH distance), so only two
+/// states can be there: a trial stage of the step that crosses contact, and a state within
+/// round-off of contact (the ECI difference of two GEO positions carries ~1e-8 m of
+/// round-off). This continuous extension lets both go on instead of failing; it never
+/// moves an accepted state by more than that round-off.
+fn outside_contact(separation: Vector3<f64>, contact_m: f64) -> Vector3<f64> {
+    let d = separation.norm();
+    if !(d < contact_m && d > 0.0) {
+        return separation;
+    }
+    let mut at_contact = separation * (contact_m / d);
+    // The scaled norm may round below contact_m; a few ulps out settles it.
+    while at_contact.norm() < contact_m {
+        at_contact *= 1.0 + f64::EPSILON;
+    }
+    at_contact
 }
 
 /// The event functions at `rel`, docking then contact (one conversion to the relative
@@ -731,7 +760,10 @@ fn allocation_step(
         speed_m_s: s.v_mps.norm(),
     };
     let force_rtn_n = out.accel_rtn_mps2 * mass_kg;
-    let d = target_from_chaser_rtn_m(&ts, &cs)?;
+    let d = outside_contact(
+        target_from_chaser_rtn_m(&ts, &cs)?,
+        a.truth_coulomb.spheres().contact_distance_m(),
+    );
     let plasma_error = |source| SimError::Plasma { t_s, source };
     // The plan's environment current: the constant I_env, or the plasma's current on the
     // chaser at each planned V_c (`plan = "truth"`).
@@ -762,20 +794,36 @@ fn allocation_step(
     // In a plasma the craft settle at the roots of their total currents with the
     // commanded currents: on the chaser the emitters and gun drive out the net current
     // `sum_j (I_j+ - I_j-) + s_g I_g` (= the residual + the plan's I_env); the target's
-    // gun drives nothing yet (the plan has no model of the target's environment).
+    // gun drives what holds the commanded V_t, within its limit (`charging::hold`).
     let settled = match &a.plasma {
         None => None,
         Some(pair) => {
             let net_emitted_a = allocation.charge_balance_residual_a + i_env_a;
-            Some(
-                pair.settle(&place(&cs), &place(&ts), -net_emitted_a, 0.0)
-                    .map_err(plasma_error)?,
-            )
+            let target_gun = pair
+                .hold_target(&place(&ts), allocation.target_potential_v)
+                .map_err(plasma_error)?;
+            let settled = pair
+                .settle(
+                    &place(&cs),
+                    &place(&ts),
+                    -net_emitted_a,
+                    target_gun.into_craft_a,
+                )
+                .map_err(plasma_error)?;
+            let beam_power = |gun: Option<&ChargeGun>, current_a: f64| {
+                gun.map_or(0.0, |g| current_a * g.beam_energy_ev())
+            };
+            Some(PlasmaRecord {
+                settled,
+                target_gun,
+                gun_power_w: beam_power(a.config.gun.as_ref(), allocation.gun_current_a),
+                target_gun_power_w: beam_power(pair.target_gun.as_ref(), target_gun.emitted_a),
+            })
         }
     };
     let (target_potential_v, chaser_potential_v) = settled.map_or(
         (allocation.target_potential_v, allocation.chaser_potential_v),
-        |p| (p.target_v, p.chaser_v),
+        |p| (p.settled.target_v, p.settled.chaser_v),
     );
     dynamics.command = HeldCommand::Forces {
         thrust_rtn_n: allocation.thrust_force_rtn_n,
@@ -801,7 +849,7 @@ struct Step {
     applied_rtn_mps2: Vector3<f64>,
     saturated: bool,
     actuator: Option<ActuatorRecord>,
-    plasma: Option<SettledPotentials>,
+    plasma: Option<PlasmaRecord>,
 }
 
 impl Step {
@@ -858,7 +906,7 @@ struct Totals {
     coulomb_impulse_ns: f64,
     peak_current_a: f64,
     max_charge_residual_a: f64,
-    max_potential_error_v: Option<f64>,
+    plasma: Option<PlasmaSummary>,
     mass_kg: f64,
 }
 
@@ -875,11 +923,18 @@ impl Totals {
             self.peak_current_a = self.peak_current_a.max(total);
             self.max_charge_residual_a = self.max_charge_residual_a.max(a.charge_residual_a.abs());
             if let Some(p) = &step.plasma {
-                let error = (p.chaser_v - a.chaser_potential_v)
+                let error = (p.settled.chaser_v - a.chaser_potential_v)
                     .abs()
-                    .max((p.target_v - a.target_potential_v).abs());
-                self.max_potential_error_v =
-                    Some(self.max_potential_error_v.map_or(error, |m| m.max(error)));
+                    .max((p.settled.target_v - a.target_potential_v).abs());
+                let s = self.plasma.get_or_insert_with(PlasmaSummary::default);
+                s.max_potential_error_v = s.max_potential_error_v.max(error);
+                s.peak_gun_current_a = s.peak_gun_current_a.max(a.gun_current_a);
+                s.peak_target_gun_required_a = s
+                    .peak_target_gun_required_a
+                    .max(p.target_gun.required_a.abs());
+                s.peak_target_gun_current_a =
+                    s.peak_target_gun_current_a.max(p.target_gun.emitted_a);
+                s.target_gun_short_steps += u64::from(p.target_gun.short);
             }
         }
     }
@@ -891,6 +946,10 @@ impl Totals {
             self.thruster_delta_v_mps +=
                 Vector3::from(a.thrust_force_rtn_n).norm() / self.mass_kg * dt_s;
             self.coulomb_impulse_ns += Vector3::from(a.coulomb_force_rtn_n).norm() * dt_s;
+        }
+        if let (Some(p), Some(s)) = (&step.plasma, &mut self.plasma) {
+            s.gun_energy_j += p.gun_power_w * dt_s;
+            s.target_gun_energy_j += p.target_gun_power_w * dt_s;
         }
     }
 }

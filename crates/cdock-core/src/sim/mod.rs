@@ -18,7 +18,10 @@ pub use columns::{
     ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, PLASMA_COLUMNS, RunColumn, columns_for,
 };
 pub use engine::{Dynamics, HeldCommand, first_step, simulate, simulate_cancellable};
-pub use record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
+pub use record::{
+    ActuatorRecord, Guarantee, Outcome, PlasmaRecord, PlasmaSummary, Record, Separation, SimResult,
+    Summary,
+};
 pub use settings::{IntegratorSettings, LYAPUNOV_DEFAULT_DURATION_S, SimulationSettings};
 
 use crate::allocation::AllocationError;

@@ -35,14 +35,52 @@ pub struct Record {
     pub stage: u32,
     /// The allocation in force (allocated actuation only).
     pub actuator: Option<ActuatorRecord>,
-    /// The potentials the craft settled at in the plasma and the environment currents
-    /// there (allocated runs with `[environment.plasma]` only; the commanded potentials
-    /// are in [`Record::actuator`]).
+    /// The potentials the craft settled at in the plasma, the environment currents there
+    /// and the guns' work (allocated runs with `[environment.plasma]` only; the commanded
+    /// potentials are in [`Record::actuator`]).
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    pub plasma: Option<crate::charging::SettledPotentials>,
+    pub plasma: Option<PlasmaRecord>,
+}
+
+/// A control instant in the plasma: where both craft settled with the commanded
+/// currents, and what the guns did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PlasmaRecord {
+    /// The actual potentials (V) and the environment currents there (A).
+    pub settled: crate::charging::SettledPotentials,
+    /// The target's gun holding the commanded `V_t`: the current it needs, what it
+    /// emits, whether it falls short.
+    pub target_gun: crate::charging::GunHold,
+    /// Beam power of the chaser's gun, `I_g E_g`, W (0 without a gun).
+    pub gun_power_w: f64,
+    /// Beam power of the target's gun, W.
+    pub target_gun_power_w: f64,
+}
+
+/// What the plasma did over a run (allocated runs with `[environment.plasma]` only).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PlasmaSummary {
+    /// Largest `|actual - commanded|` potential of either craft over the control steps,
+    /// V.
+    pub max_potential_error_v: f64,
+    /// Largest chaser gun current, A.
+    pub peak_gun_current_a: f64,
+    /// Beam energy of the chaser's gun, integral of `I_g E_g dt`, J.
+    pub gun_energy_j: f64,
+    /// Largest current the target's gun needed to hold `V_t`, `|-I_env(V_t)|`, A.
+    pub peak_target_gun_required_a: f64,
+    /// Largest current the target's gun emitted, A.
+    pub peak_target_gun_current_a: f64,
+    /// Beam energy of the target's gun, J.
+    pub target_gun_energy_j: f64,
+    /// Control steps in which the target's gun could not hold `V_t` (its limit, its kind
+    /// or a trapped beam): the target floated off the command.
+    pub target_gun_short_steps: u64,
 }
 
 /// The allocated voltages and currents at a control instant.
@@ -214,13 +252,11 @@ pub struct Summary {
     pub max_charge_residual_a: f64,
     /// Chaser mass at the end, kg.
     pub final_mass_kg: f64,
-    /// Largest `|actual - commanded|` potential of either craft over the control steps,
-    /// V (runs with `[environment.plasma]` only).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub max_potential_error_v: Option<f64>,
+    /// What the plasma did: the largest potential error, the guns' currents and energy
+    /// (allocated runs with `[environment.plasma]` only; its fields sit in the summary
+    /// itself when serialised).
+    #[cfg_attr(feature = "serde", serde(flatten, default))]
+    pub plasma: Option<PlasmaSummary>,
 }
 
 /// A complete run: time series and summary.

@@ -4,7 +4,8 @@
 //! refused naming the key.
 
 use cdock_core::charging::{
-    CraftPlace, CraftPlasmaSettings, PlasmaPair, PlasmaParameters, PlasmaPreset, PlasmaSettings,
+    CraftPlace, CraftPlasmaSettings, Illumination, PlasmaPair, PlasmaParameters, PlasmaPreset,
+    PlasmaSettings,
 };
 
 use super::common::*;
@@ -186,9 +187,18 @@ fn eclipse_switches_the_sunlit_area() {
     let craft = env.craft(&c, 1.0, 3074.0, f).unwrap();
     assert_eq!(craft.surface().sunlit_area_m2(), 0.0);
     assert_eq!(craft.currents(-10.0).unwrap().photoelectron_a, 0.0);
-    // Eclipse off: always lit.
+    // Always eclipse: dark where the shadow model would light it.
+    let dark = PlasmaSettings {
+        illumination: Illumination::Eclipse,
+        ..settings(PlasmaPreset::GeoModerate)
+    }
+    .resolve()
+    .unwrap()
+    .unwrap();
+    assert_eq!(dark.sunlit_fraction(&lit).unwrap(), 0.0);
+    // Always sunlit: lit where the shadow model would darken it.
     let no_shadow = PlasmaSettings {
-        eclipse: false,
+        illumination: Illumination::Sunlit,
         ..settings(PlasmaPreset::GeoModerate)
     }
     .resolve()

@@ -7,5 +7,6 @@ mod common;
 mod compatibility;
 mod environment;
 mod errors;
+mod hold;
 mod reference;
 mod roots;

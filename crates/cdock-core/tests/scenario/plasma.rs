@@ -142,33 +142,115 @@ const WORST_ECLIPSE: &str =
 #[test]
 fn a_plan_that_ignores_the_plasma_shows_the_potential_error() {
     let r = eclipse_run(WORST_ECLIPSE);
-    let error = r
-        .summary
-        .max_potential_error_v
-        .expect("a plasma run reports it");
-    // I_env = 0: the emitters balance only each other, both craft float near -47 kV.
+    let summary = r.summary.plasma.expect("a plasma run reports it");
+    let error = summary.max_potential_error_v;
+    // I_env = 0: the emitters balance only each other, the chaser floats near -47 kV; the
+    // target's gun (the default electron gun, 3 mA) holds the commanded V_t.
     assert!(error > 20e3, "largest potential error {error} V");
+    assert_eq!(summary.target_gun_short_steps, 0);
     for rec in &r.records {
         let p = rec.plasma.expect("every record of a plasma run");
-        let a = rec.actuator.expect("allocated");
-        assert!(p.chaser_v < -40e3 && p.target_v < -40e3, "{p:?}");
-        let e = (p.chaser_v - a.chaser_potential_v)
+        let (s, a) = (p.settled, rec.actuator.expect("allocated"));
+        assert!(s.chaser_v < -40e3, "{p:?}");
+        assert!((s.target_v - a.target_potential_v).abs() <= 1e-9, "{p:?}");
+        let e = (s.chaser_v - a.chaser_potential_v)
             .abs()
-            .max((p.target_v - a.target_potential_v).abs());
+            .max((s.target_v - a.target_potential_v).abs());
         assert!(e <= error);
         // At the roots the environment returns what the devices drive: the chaser's
-        // net emitted current (its charge residual with I_env = 0), nothing on the target.
-        assert!((p.chaser_environment_a - a.charge_residual_a).abs() < 1e-12);
-        assert!(p.target_environment_a.abs() < 1e-12);
+        // net emitted current (its charge residual with I_env = 0); on the target what
+        // its gun drives in, which is what holding V_t requires.
+        assert!((s.chaser_environment_a - a.charge_residual_a).abs() < 1e-12);
+        let expected = worst_case_eclipse_current_a(a.target_potential_v);
+        assert!((p.target_gun.required_a + expected).abs() <= 1e-12 * expected.abs());
+        assert!((p.target_gun.emitted_a - p.target_gun.required_a).abs() <= 1e-18);
+        assert!((s.target_environment_a + p.target_gun.emitted_a).abs() <= 1e-15);
     }
     let names: Vec<&str> = cdock_core::sim::columns_for(&r.records)
         .iter()
         .map(|c| c.column.key)
         .collect();
     assert!(
-        names.ends_with(&["actual_potentials_v", "environment_currents_a"]),
+        names.ends_with(&[
+            "actual_potentials_v",
+            "environment_currents_a",
+            "target_gun_currents_a",
+            "gun_powers_w"
+        ]),
         "{names:?}"
     );
+}
+
+#[test]
+fn a_target_whose_gun_falls_short_floats_and_the_run_says_so() {
+    // Without a gun the target floats at its own root (near -47 kV in the worst-case
+    // eclipse); with a gun limited below what holding V_t needs, it runs at its limit
+    // and floats between; an ion gun cannot raise it at all.
+    for (gun, floats_below_v) in [
+        ("kind = \"none\"", -40e3),
+        ("current_max_a = 1e-6", -20e3),
+        ("kind = \"ion\"", -40e3),
+    ] {
+        let r = eclipse_run(&format!("[target.gun]\n{gun}\n{WORST_ECLIPSE}"));
+        let summary = r.summary.plasma.unwrap();
+        assert_eq!(
+            summary.target_gun_short_steps, r.summary.control_steps,
+            "{gun}"
+        );
+        assert!(summary.max_potential_error_v > 1e3, "{gun}: {summary:?}");
+        for rec in &r.records {
+            let p = rec.plasma.unwrap();
+            assert!(p.target_gun.short, "{gun}: {p:?}");
+            assert!(p.settled.target_v < floats_below_v, "{gun}: {p:?}");
+            // The target floats at the root of its environment current plus what the
+            // gun gives (its limit, or nothing).
+            let i = worst_case_eclipse_current_a(p.settled.target_v) + p.target_gun.into_craft_a;
+            let slope = (worst_case_eclipse_current_a(p.settled.target_v + 1e-3)
+                - worst_case_eclipse_current_a(p.settled.target_v - 1e-3))
+                / 2e-3;
+            assert!((i / slope).abs() <= 1e-8, "{gun}: residual {i} A");
+        }
+        // The gun runs at its limit, or emits nothing.
+        let limit = if gun.starts_with("current") {
+            1e-6
+        } else {
+            0.0
+        };
+        for rec in &r.records {
+            assert_eq!(rec.plasma.unwrap().target_gun.emitted_a, limit, "{gun}");
+        }
+    }
+}
+
+#[test]
+fn the_gun_energies_are_the_beam_powers_over_time() {
+    let r = eclipse_run(&format!("{WORST_ECLIPSE}plan = \"truth\"\n"));
+    let s = r.summary.plasma.unwrap();
+    // record_every = 1: every control step is recorded, each held for 1 s until the
+    // end at 120 s (the last record is the end state, held for no time).
+    let held = &r.records[..r.records.len() - 1];
+    assert_eq!(held.len(), 120);
+    let (mut gun, mut target) = (0.0, 0.0);
+    for rec in held {
+        let (p, a) = (rec.plasma.unwrap(), rec.actuator.unwrap());
+        // The default guns: 30 keV beams.
+        assert!((p.gun_power_w - a.gun_current_a * 30e3).abs() <= 1e-12 * p.gun_power_w);
+        assert!((p.target_gun_power_w - p.target_gun.emitted_a * 30e3).abs() <= 1e-15);
+        gun += p.gun_power_w;
+        target += p.target_gun_power_w;
+    }
+    assert!(gun > 0.0 && target > 0.0, "{s:?}");
+    assert!(
+        (s.gun_energy_j - gun).abs() <= 1e-12 * gun,
+        "{} vs {gun}",
+        s.gun_energy_j
+    );
+    assert!((s.target_gun_energy_j - target).abs() <= 1e-12 * target);
+    let peak = held
+        .iter()
+        .map(|rec| rec.actuator.unwrap().gun_current_a)
+        .fold(0.0, f64::max);
+    assert_eq!(s.peak_gun_current_a, peak);
 }
 
 #[test]
@@ -188,7 +270,7 @@ fn a_plan_that_knows_the_plasma_holds_the_chaser_potential() {
     let r = eclipse_run(&plan);
     let mut worst = 0.0_f64;
     for rec in &r.records {
-        let (p, a) = (rec.plasma.unwrap(), rec.actuator.unwrap());
+        let (p, a) = (rec.plasma.unwrap().settled, rec.actuator.unwrap());
         assert_eq!(a.chaser_potential_v, 0.0);
         worst = worst.max((p.chaser_v - a.chaser_potential_v).abs());
     }
@@ -197,14 +279,16 @@ fn a_plan_that_knows_the_plasma_holds_the_chaser_potential() {
         r.records.len()
     );
     assert!(worst <= 1e-9, "{worst:e} V");
-    // The target has no plan of its plasma yet (its gun drives nothing): it floats.
-    assert!(r.summary.max_potential_error_v.unwrap() > 40e3);
+    // The target's gun holds V_t too: both craft are where they were commanded.
+    let s = r.summary.plasma.unwrap();
+    assert!(s.max_potential_error_v <= 1e-9, "{s:?}");
+    assert_eq!(s.target_gun_short_steps, 0);
 }
 
 #[test]
 fn runs_without_a_plasma_have_no_plasma_columns_or_summary() {
     let r = eclipse_run("");
-    assert_eq!(r.summary.max_potential_error_v, None);
+    assert_eq!(r.summary.plasma, None);
     assert!(r.records.iter().all(|rec| rec.plasma.is_none()));
     let names: Vec<&str> = cdock_core::sim::columns_for(&r.records)
         .iter()
@@ -212,7 +296,9 @@ fn runs_without_a_plasma_have_no_plasma_columns_or_summary() {
         .collect();
     assert!(!names.contains(&"actual_potentials_v"));
     let json = serde_json::to_string(&r.summary).unwrap();
-    assert!(!json.contains("potential_error"), "{json}");
+    for key in ["potential_error", "gun_energy", "target_gun"] {
+        assert!(!json.contains(key), "{json}");
+    }
 }
 
 /// The OML eclipse current (A) on a 1 m sphere at `phi` (V) in the worst-case GEO
@@ -249,7 +335,7 @@ fn a_truth_plan_holds_the_varying_chaser_potential_to_the_root_tolerance() {
     ] {
         let r = eclipse_run(&format!("{allocation}{WORST_ECLIPSE}plan = \"truth\"\n"));
         for rec in &r.records {
-            let (p, a) = (rec.plasma.unwrap(), rec.actuator.unwrap());
+            let (p, a) = (rec.plasma.unwrap().settled, rec.actuator.unwrap());
             let v_c = a.chaser_potential_v;
             if !commanded.contains(&v_c) {
                 commanded.push(v_c);
@@ -277,7 +363,9 @@ fn a_truth_plan_holds_the_varying_chaser_potential_to_the_root_tolerance() {
     let chaser_error = ignored
         .records
         .iter()
-        .map(|rec| (rec.plasma.unwrap().chaser_v - rec.actuator.unwrap().chaser_potential_v).abs())
+        .map(|rec| {
+            (rec.plasma.unwrap().settled.chaser_v - rec.actuator.unwrap().chaser_potential_v).abs()
+        })
         .fold(0.0, f64::max);
     println!("plan = constant (I_env = 0): largest chaser potential error {chaser_error:.1} V");
     assert!(chaser_error > 20e3, "{chaser_error} V");
