@@ -21,6 +21,9 @@ function           shows
                    panel each, titled with its direction), and the gun current with its maximum
 :func:`forces`     allocated runs: Coulomb force against thrust per chaser RTN axis, and their
                    norms with the Coulomb share of ``∫|F| dt``
+:func:`plasma`     runs in a plasma: commanded against actual potentials (kV), the plasma
+                   current on each craft, and the target gun's needed and emitted current
+                   with the chaser's gun current
 :func:`time_series`  any series column against time, one panel per component (residuals,
                    mass flow, ...)
 =================  ==========================================================================
@@ -67,6 +70,7 @@ from cdock._plot_allocation import (
     forces,
     voltages,
 )
+from cdock._plot_plasma import plasma
 from cdock._plot_base import (
     _AXES_RTN,
     _BLUE,
@@ -93,6 +97,7 @@ __all__ = [
     "error",
     "forces",
     "mass",
+    "plasma",
     "save_all",
     "time_series",
     "trajectory",
@@ -390,7 +395,8 @@ class FigureSpec(NamedTuple):
 
 #: Every figure of ``cdock plot`` by file stem, with the columns it needs (a figure whose
 #: columns a result lacks is skipped by :func:`all_figures`: the allocation figures
-#: ``voltages``, ``currents`` and ``forces`` need the actuator columns of an allocated run).
+#: ``voltages``, ``currents`` and ``forces`` need the actuator columns of an allocated run,
+#: ``plasma`` those of a run in a plasma).
 FIGURES: dict[str, FigureSpec] = {
     "trajectory": FigureSpec(trajectory, ("rho_m",)),
     "error": FigureSpec(error, ("t_s", "dock_error_m")),
@@ -399,6 +405,17 @@ FIGURES: dict[str, FigureSpec] = {
     "voltages": FigureSpec(voltages, ("t_s", "rho_m", "potentials_v")),
     "currents": FigureSpec(currents, ("t_s", "thruster_currents_a", "gun_current_a")),
     "forces": FigureSpec(forces, ("t_s", "coulomb_force_rtn_n", "thrust_force_rtn_n")),
+    "plasma": FigureSpec(
+        plasma,
+        (
+            "t_s",
+            "potentials_v",
+            "actual_potentials_v",
+            "environment_currents_a",
+            "target_gun_currents_a",
+            "gun_current_a",
+        ),
+    ),
 }
 
 

@@ -129,9 +129,10 @@ def series_from_csv(header: list[str], rows: list[list[str]]) -> dict[str, np.nd
     """The CSV columns regrouped into the Python series' arrays (cdock.series_columns)."""
     controller = "lyapunov" if "xi_p_m" in header else "ptsmc"
     thrusters = sum(name.startswith("i_plus_") for name in header) or None
+    plasma = "actual_chaser_potential_v" in header
     index = {name: j for j, name in enumerate(header)}
     out: dict[str, np.ndarray[Any, Any]] = {}
-    for col in cdock.series_columns(controller, thrusters):
+    for col in cdock.series_columns(controller, thrusters, plasma=plasma):
         cells = [[row[index[name]] for name in col["csv"]] for row in rows]
         if col["dtype"] == "float64":
             values = np.array([[assert_shortest(c) for c in r] for r in cells], dtype=np.float64)

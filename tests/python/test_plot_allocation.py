@@ -229,9 +229,11 @@ def test_all_figures_and_save_all_include_them_for_allocated_runs_only(
     alloc: cdock.SimResult, ideal: cdock.SimResult, tmp_path: Path
 ) -> None:
     basic = ["trajectory", "error", "mass", "acceleration"]
-    assert list(cdock.plot.FIGURES) == [*basic, "voltages", "currents", "forces"]
+    allocation = ["voltages", "currents", "forces"]
+    assert list(cdock.plot.FIGURES) == [*basic, *allocation, "plasma"]
     assert list(cdock.plot.all_figures(ideal)) == basic
-    assert list(cdock.plot.all_figures(alloc)) == list(cdock.plot.FIGURES)
+    # The plasma figure needs a run in a plasma (tests/python/test_plasma.py).
+    assert list(cdock.plot.all_figures(alloc)) == [*basic, *allocation]
     for name in ("voltages", "currents", "forces"):
         assert name in cdock.plot.__all__
         assert set(cdock.plot.FIGURES[name].needs) <= set(alloc.series)

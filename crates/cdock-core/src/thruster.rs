@@ -613,10 +613,10 @@ pub const DEFAULT_GUN_BEAM_ENERGY_EV: f64 = 30e3;
 pub const DEFAULT_GUN_CURRENT_MAX_A: f64 = 3e-3;
 
 crate::param::settings! {
-    /// A craft's charge-control gun (MODEL.md section 6).
+    /// The chaser's charge-control gun (MODEL.md section 6).
     #[derive(Copy)]
     pub struct GunSettings {
-        /// The craft's charge-control gun (electrons raise the craft's charge, ions lower it).
+        /// The chaser's charge-control gun (electrons raise the craft's charge, ions lower it).
         kind: GunChoice = GunChoice::Electron; "-", Range::choice("\"electron\", \"ion\" or \"none\""), Value,
         /// Beam energy `E_g` (the beam's accelerating voltage): the gun cannot emit against a potential beyond it.
         beam_energy_ev: f64 = DEFAULT_GUN_BEAM_ENERGY_EV; "eV", Range::POSITIVE, Value,

@@ -12,7 +12,8 @@ use cdock_core::results::RunReport;
 use cdock_core::scenario::paths::apply_overrides;
 use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Hooks, Loaded, Runner};
 use cdock_core::sim::{
-    ACTUATOR_COLUMNS, COLUMNS, ColumnType, Guarantee, Outcome, Record, SimResult, columns_for,
+    ACTUATOR_COLUMNS, COLUMNS, ColumnType, Guarantee, Outcome, PLASMA_COLUMNS, Record, SimResult,
+    columns_for,
 };
 use std::sync::atomic::AtomicBool;
 
@@ -589,6 +590,9 @@ pub mod py {
     ///     ``None`` (default): the columns of a run with ideal actuation. The number of
     ///     thrusters of an allocated run (``actuator.limit = "allocated"``): its columns,
     ///     with the actuator columns after the others.
+    /// plasma : bool, optional
+    ///     ``True``: an allocated run in a plasma (``[environment.plasma]``), with the
+    ///     plasma columns after the actuator columns (needs ``thrusters``).
     ///
     /// Returns
     /// -------
@@ -596,18 +600,21 @@ pub mod py {
     ///     ``key`` (the series key), ``csv`` (the CSV column of each component),
     ///     ``shape`` (per row: ``()``, ``(k,)``, or ``(thrusters, 2)`` for the currents),
     ///     ``dtype`` (``"float64"``, ``"bool"``, ``"int64"``), ``unit`` (unit and frame),
-    ///     ``doc`` and ``allocated_only`` (whether only allocated runs have it).
+    ///     ``doc``, ``allocated_only`` (whether only allocated runs have it) and
+    ///     ``plasma_only`` (whether only runs in a plasma have it).
     ///
     /// Raises
     /// ------
     /// ValueError
-    ///     An unknown controller name, or ``thrusters`` outside 1..=12.
+    ///     An unknown controller name, ``thrusters`` outside 1..=12, or ``plasma``
+    ///     without ``thrusters``.
     #[pyfunction]
-    #[pyo3(signature = (controller = "ptsmc", thrusters = None))]
+    #[pyo3(signature = (controller = "ptsmc", thrusters = None, *, plasma = false))]
     pub fn series_columns<'py>(
         py: Python<'py>,
         controller: &str,
         thrusters: Option<&Bound<'py, PyAny>>,
+        plasma: bool,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let thrusters = opt_int_arg("thrusters", thrusters)?;
         if !matches!(controller, "ptsmc" | "lyapunov") {
@@ -627,16 +634,25 @@ pub mod py {
                     })
             })
             .transpose()?;
+        if plasma && thrusters.is_none() {
+            return Err(BindError::Value(
+                "plasma = True needs thrusters: only allocated runs have the plasma columns"
+                    .to_owned(),
+            )
+            .into());
+        }
         let actuator: &[cdock_core::sim::Column] = if thrusters.is_some() {
             ACTUATOR_COLUMNS
         } else {
             &[]
         };
+        let plasma_columns: &[cdock_core::sim::Column] = if plasma { PLASMA_COLUMNS } else { &[] };
         COLUMNS
             .iter()
-            .map(|c| (c, false))
-            .chain(actuator.iter().map(|c| (c, true)))
-            .map(|(c, allocated_only)| {
+            .map(|c| (c, false, false))
+            .chain(actuator.iter().map(|c| (c, true, false)))
+            .chain(plasma_columns.iter().map(|c| (c, true, true)))
+            .map(|(c, allocated_only, plasma_only)| {
                 let d = PyDict::new(py);
                 let width = match thrusters {
                     Some(n) if c.per_thruster => 2 * n,
@@ -651,6 +667,7 @@ pub mod py {
                     pyo3::types::PyTuple::new(py, shape.get(1..).unwrap_or(&[]))?,
                 )?;
                 d.set_item("allocated_only", allocated_only)?;
+                d.set_item("plasma_only", plasma_only)?;
                 d.set_item(
                     "dtype",
                     match c.ty {

@@ -19,12 +19,13 @@
 
 use nalgebra::Vector3;
 
-use super::{ChargingError, MaxwellianCraft, MaxwellianPlasma, Photoemission, Surface};
+use super::{
+    ChargingError, HoldingGuns, MaxwellianCraft, MaxwellianPlasma, Photoemission, Surface,
+};
 use crate::check::check_param;
 use crate::constants::{K_COULOMB_N_M2_C2, PROTON_MASS_KG};
 use crate::param::DefaultKind::{Computed, Value};
 use crate::param::{Range, Settings, settings};
-use crate::thruster::ChargeGun;
 
 use super::BASILISK_PROTON_MASS_KG;
 
@@ -477,9 +478,9 @@ pub struct PlasmaPair {
     pub radius_target_m: f64,
     /// Bracket and tolerance of the potential roots.
     pub root: super::RootSettings,
-    /// The target's charge-control gun, which holds its commanded potential where it can
-    /// ([`super::hold`]); `None`: the target floats.
-    pub target_gun: Option<ChargeGun>,
+    /// The target's charge-control guns, which hold its commanded potential where they
+    /// can ([`super::hold`]); none: the target floats.
+    pub target_guns: HoldingGuns,
 }
 
 impl PlasmaPair {
@@ -525,17 +526,20 @@ impl PlasmaPair {
             radius_chaser_m,
             radius_target_m,
             root,
-            target_gun: None,
+            target_guns: HoldingGuns::default(),
         })
     }
 
-    /// The same pair with the target's gun `target_gun`.
+    /// The same pair with the target's guns `target_guns`.
     #[must_use]
-    pub fn with_target_gun(self, target_gun: Option<ChargeGun>) -> Self {
-        Self { target_gun, ..self }
+    pub fn with_target_guns(self, target_guns: HoldingGuns) -> Self {
+        Self {
+            target_guns,
+            ..self
+        }
     }
 
-    /// What the target's gun does to hold the commanded `commanded_v` (V) at `target`:
+    /// What the target's guns do to hold the commanded `commanded_v` (V) at `target`:
     /// [`super::hold`] against the plasma's current on the target there.
     ///
     /// # Errors
@@ -554,7 +558,7 @@ impl PlasmaPair {
             env.sunlit_fraction(&target.r_eci_m)?,
         )?;
         let environment_a = t.total_current_a(commanded_v)?;
-        super::hold(self.target_gun.as_ref(), commanded_v, environment_a)
+        super::hold(&self.target_guns, commanded_v, environment_a)
     }
 }
 

@@ -16,7 +16,7 @@
 //! | electron beam between two craft | `I_EB (1 - exp(-(E_EB - phi_S + phi_T)/T_EB))` on the emitter, `-alpha` times it on the collector, when `E_EB > phi_S - phi_T` | [`beam`] |
 //! | floating potential, time constant | root of the total current (Brent, bracketed); `tau = C / |dI/dphi|` | [`floating`] |
 //! | eclipse | sunlit area zero in the cylindrical Earth shadow | [`sunlit_fraction`] |
-//! | a gun holding a commanded potential | `I_g = -I_env(V) / (-s_g)` within `[0, I_g,max]` where the beam escapes, else the craft floats | [`hold`] |
+//! | guns holding a commanded potential | the electron gun (to raise) or the ion gun (to lower) at `I_g = -I_env(V) / (-s_g)` within `[0, I_g,max]` where the beam escapes, else the craft floats | [`hold`] |
 //! | the scenario's plasma | `[environment.plasma]`: presets, overrides, each craft's areas and capacitance | [`environment`] |
 //!
 //! Every model implements [`CraftCurrents`]: the current components at a potential and
@@ -44,7 +44,7 @@ pub use floating::{
     BeamCoupling, PairPotentials, RootSettings, floating_potential_v, pair_floating_potentials,
     servicer_current, target_current, time_constant_s,
 };
-pub use hold::{GunHold, hold};
+pub use hold::{GunHold, HoldingGunChoice, HoldingGunSettings, HoldingGuns, hold};
 pub use maxwellian::{BASILISK_PROTON_MASS_KG, MaxwellianCraft, MaxwellianPlasma, RamArea};
 pub use spectrum::{
     BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C, Spectrum, SpectrumCraft, SpectrumSettings, Yields,

@@ -483,8 +483,8 @@ impl Scenario {
     }
 
     /// `[environment.plasma]`: the keys across each other (each was checked against its
-    /// range), then both craft's surfaces with their sphere radii, and the target's gun
-    /// (`[target.gun]`) that holds its commanded potential; `None` for `preset = "none"`.
+    /// range), then both craft's surfaces with their sphere radii, and the target's guns
+    /// (`[target.gun]`) that hold its commanded potential; `None` for `preset = "none"`.
     fn plasma(&self, geometry: &DockingGeometry) -> Result<Option<PlasmaPair>, ScenarioError> {
         let table = "environment.plasma";
         let error = |e: ChargingError| match e {
@@ -509,12 +509,12 @@ impl Scenario {
             RootSettings::default(),
         )
         .map_err(error)?;
-        let target_gun = self
+        let target_guns = self
             .target
             .gun
-            .gun()
+            .guns()
             .map_err(|e| ScenarioError::out_of_range("target.gun", e))?;
-        Ok(Some(pair.with_target_gun(target_gun)))
+        Ok(Some(pair.with_target_guns(target_guns)))
     }
 
     /// The actuation: ideal, or the `[allocation]` allocator over the thrusters of

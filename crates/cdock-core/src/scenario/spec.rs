@@ -148,8 +148,8 @@ settings! {
         reaction: TargetReaction = TargetReaction::Cancelled; "-", choice("\"cancelled\" or \"free\""), Value,
     }
     tables {
-        /// The target's charge-control gun: in a plasma (`[environment.plasma]`) it drives the current that holds the commanded `V_t` against the plasma's, within its limit; where it cannot, the target floats off the command. Without a plasma `V_t` is the commanded one and the gun is not used.
-        gun: crate::thruster::GunSettings,
+        /// The target's charge-control guns: in a plasma (`[environment.plasma]`) they drive the current that holds the commanded `V_t` against the plasma's, within their limit; where they cannot, the target floats off the command. Without a plasma `V_t` is the commanded one and the guns are not used.
+        gun: crate::charging::HoldingGunSettings,
     }
 }
 

@@ -399,7 +399,7 @@ pub const PLASMA_COLUMNS: &[Column] = &[
         components: &["target_gun_required_a", "target_gun_current_a"],
         lyapunov_components: None,
         unit: "A",
-        doc: "current into the target that holds the commanded V_t against the plasma's, -I_env(V_t) (positive: electrons must leave), and the current its gun emits",
+        doc: "current into the target that holds the commanded V_t against the plasma's, -I_env(V_t) (positive: electrons must leave), and the current its guns emit",
         per_thruster: false,
         values: |r, v| plasma(r, v, |p| [p.target_gun.required_a, p.target_gun.emitted_a]),
     },
@@ -409,9 +409,9 @@ pub const PLASMA_COLUMNS: &[Column] = &[
         components: &["gun_power_w", "target_gun_power_w"],
         lyapunov_components: None,
         unit: "W",
-        doc: "beam power I_g E_g of the chaser's and the target's guns",
+        doc: "beam power I_g E_g of the chaser's gun and of the target's guns",
         per_thruster: false,
-        values: |r, v| plasma(r, v, |p| [p.gun_power_w, p.target_gun_power_w]),
+        values: |r, v| plasma(r, v, |p| [p.gun_power_w, p.target_gun.power_w]),
     },
 ];
 

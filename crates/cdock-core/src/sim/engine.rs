@@ -22,7 +22,6 @@ use crate::orbit::frames::{RelativeState, eci_to_rtn, relative_lvlh, rtn_axes};
 use crate::orbit::gauss::mee_rate_with;
 use crate::orbit::{CartesianState, Mee};
 use crate::perturbation::PerturbationSet;
-use crate::thruster::ChargeGun;
 
 mod first_step;
 mod quiet;
@@ -810,14 +809,13 @@ fn allocation_step(
                     target_gun.into_craft_a,
                 )
                 .map_err(plasma_error)?;
-            let beam_power = |gun: Option<&ChargeGun>, current_a: f64| {
-                gun.map_or(0.0, |g| current_a * g.beam_energy_ev())
-            };
             Some(PlasmaRecord {
                 settled,
                 target_gun,
-                gun_power_w: beam_power(a.config.gun.as_ref(), allocation.gun_current_a),
-                target_gun_power_w: beam_power(pair.target_gun.as_ref(), target_gun.emitted_a),
+                gun_power_w: a
+                    .config
+                    .gun
+                    .map_or(0.0, |g| allocation.gun_current_a * g.beam_energy_ev()),
             })
         }
     };
@@ -949,7 +947,7 @@ impl Totals {
         }
         if let (Some(p), Some(s)) = (&step.plasma, &mut self.plasma) {
             s.gun_energy_j += p.gun_power_w * dt_s;
-            s.target_gun_energy_j += p.target_gun_power_w * dt_s;
+            s.target_gun_energy_j += p.target_gun.power_w * dt_s;
         }
     }
 }

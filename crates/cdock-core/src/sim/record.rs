@@ -52,13 +52,11 @@ pub struct Record {
 pub struct PlasmaRecord {
     /// The actual potentials (V) and the environment currents there (A).
     pub settled: crate::charging::SettledPotentials,
-    /// The target's gun holding the commanded `V_t`: the current it needs, what it
-    /// emits, whether it falls short.
+    /// The target's guns holding the commanded `V_t`: the current it needs, what they
+    /// emit, their beam power, whether they fall short.
     pub target_gun: crate::charging::GunHold,
     /// Beam power of the chaser's gun, `I_g E_g`, W (0 without a gun).
     pub gun_power_w: f64,
-    /// Beam power of the target's gun, W.
-    pub target_gun_power_w: f64,
 }
 
 /// What the plasma did over a run (allocated runs with `[environment.plasma]` only).
@@ -72,14 +70,14 @@ pub struct PlasmaSummary {
     pub peak_gun_current_a: f64,
     /// Beam energy of the chaser's gun, integral of `I_g E_g dt`, J.
     pub gun_energy_j: f64,
-    /// Largest current the target's gun needed to hold `V_t`, `|-I_env(V_t)|`, A.
+    /// Largest current the target's guns needed to hold `V_t`, `|-I_env(V_t)|`, A.
     pub peak_target_gun_required_a: f64,
-    /// Largest current the target's gun emitted, A.
+    /// Largest current the target's guns emitted, A.
     pub peak_target_gun_current_a: f64,
-    /// Beam energy of the target's gun, J.
+    /// Beam energy of the target's guns, J.
     pub target_gun_energy_j: f64,
-    /// Control steps in which the target's gun could not hold `V_t` (its limit, its kind
-    /// or a trapped beam): the target floated off the command.
+    /// Control steps in which the target's guns could not hold `V_t` (no gun of the
+    /// needed kind, its limit, or a trapped beam): the target floated off the command.
     pub target_gun_short_steps: u64,
 }
 

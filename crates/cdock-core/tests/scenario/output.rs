@@ -66,9 +66,9 @@ fn header_and_rows_agree() {
     assert!(lines[1].contains(",1,150,2,"), "{}", lines[1]);
     assert_eq!(lines[1].split(',').count(), n);
     assert_eq!(timeseries_header(&[r], "lyapunov").len(), n);
-    // 38 + 6 Lyapunov names + 2 + 1 + 2 current patterns + 6 + 3 actuator names + 4
-    // plasma names.
-    assert_eq!(all_timeseries_names().len(), n + 6 + 14 + 4);
+    // 38 + 6 Lyapunov names + 2 + 1 + 2 current patterns + 6 + 3 actuator names + 8
+    // plasma names (actual potentials, environment currents, target gun, gun powers).
+    assert_eq!(all_timeseries_names().len(), n + 6 + 14 + 8);
 }
 
 /// A short run of `actuator.limit = "allocated"` with `allocator = ALLOCATOR`, every

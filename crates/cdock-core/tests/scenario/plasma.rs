@@ -145,7 +145,7 @@ fn a_plan_that_ignores_the_plasma_shows_the_potential_error() {
     let summary = r.summary.plasma.expect("a plasma run reports it");
     let error = summary.max_potential_error_v;
     // I_env = 0: the emitters balance only each other, the chaser floats near -47 kV; the
-    // target's gun (the default electron gun, 3 mA) holds the commanded V_t.
+    // target's guns (the default: bipolar, 3 mA) hold the commanded V_t.
     assert!(error > 20e3, "largest potential error {error} V");
     assert_eq!(summary.target_gun_short_steps, 0);
     for rec in &r.records {
@@ -159,12 +159,12 @@ fn a_plan_that_ignores_the_plasma_shows_the_potential_error() {
         assert!(e <= error);
         // At the roots the environment returns what the devices drive: the chaser's
         // net emitted current (its charge residual with I_env = 0); on the target what
-        // its gun drives in, which is what holding V_t requires.
+        // its guns drive in, which is what holding V_t requires.
         assert!((s.chaser_environment_a - a.charge_residual_a).abs() < 1e-12);
         let expected = worst_case_eclipse_current_a(a.target_potential_v);
         assert!((p.target_gun.required_a + expected).abs() <= 1e-12 * expected.abs());
-        assert!((p.target_gun.emitted_a - p.target_gun.required_a).abs() <= 1e-18);
-        assert!((s.target_environment_a + p.target_gun.emitted_a).abs() <= 1e-15);
+        assert_eq!(p.target_gun.into_craft_a, p.target_gun.required_a);
+        assert!((s.target_environment_a + p.target_gun.into_craft_a).abs() <= 1e-15);
     }
     let names: Vec<&str> = cdock_core::sim::columns_for(&r.records)
         .iter()
@@ -184,8 +184,8 @@ fn a_plan_that_ignores_the_plasma_shows_the_potential_error() {
 #[test]
 fn a_target_whose_gun_falls_short_floats_and_the_run_says_so() {
     // Without a gun the target floats at its own root (near -47 kV in the worst-case
-    // eclipse); with a gun limited below what holding V_t needs, it runs at its limit
-    // and floats between; an ion gun cannot raise it at all.
+    // eclipse); with guns limited below what holding V_t needs, the electron gun runs at
+    // its limit and it floats between; an ion gun alone cannot raise it at all.
     for (gun, floats_below_v) in [
         ("kind = \"none\"", -40e3),
         ("current_max_a = 1e-6", -20e3),
@@ -235,9 +235,9 @@ fn the_gun_energies_are_the_beam_powers_over_time() {
         let (p, a) = (rec.plasma.unwrap(), rec.actuator.unwrap());
         // The default guns: 30 keV beams.
         assert!((p.gun_power_w - a.gun_current_a * 30e3).abs() <= 1e-12 * p.gun_power_w);
-        assert!((p.target_gun_power_w - p.target_gun.emitted_a * 30e3).abs() <= 1e-15);
+        assert!((p.target_gun.power_w - p.target_gun.emitted_a * 30e3).abs() <= 1e-15);
         gun += p.gun_power_w;
-        target += p.target_gun_power_w;
+        target += p.target_gun.power_w;
     }
     assert!(gun > 0.0 && target > 0.0, "{s:?}");
     assert!(
