@@ -83,7 +83,9 @@ def plasma(result: SimResult, ax: _AxLike = None) -> Figure:
 
     factor, prefix = _scaled(target_gun, gun)
     bottom.plot(x, target_gun[:, 0] * factor, color=_RED, lw=2, label="target gun: needed")
-    bottom.plot(x, target_gun[:, 1] * factor, color=_ORANGE, ls="--", lw=1.5, label="target gun: emitted")
+    bottom.plot(
+        x, target_gun[:, 1] * factor, color=_ORANGE, ls="--", lw=1.5, label="target gun: emitted"
+    )
     bottom.plot(x, gun * factor, color=_GREEN, lw=1.5, label="chaser gun")
     bottom.axhline(0.0, color="black", lw=0.8)
     bottom.set_ylabel(f"gun current ({prefix}A)")

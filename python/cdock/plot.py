@@ -70,7 +70,6 @@ from cdock._plot_allocation import (
     forces,
     voltages,
 )
-from cdock._plot_plasma import plasma
 from cdock._plot_base import (
     _AXES_RTN,
     _BLUE,
@@ -87,6 +86,7 @@ from cdock._plot_base import (
     _time,
     _title,
 )
+from cdock._plot_plasma import plasma
 
 __all__ = [
     "FIGURES",

@@ -15,9 +15,10 @@ import pytest
 
 matplotlib.use("Agg")
 
+from test_cli_parity import cli, read_csv, same_bits, series_from_csv
+
 import cdock
 import cdock.plot
-from test_cli_parity import cli, read_csv, same_bits, series_from_csv
 
 #: The hybrid demo for 120 s, every control step recorded, always in eclipse in the
 #: NASA worst-case GEO plasma.
@@ -66,8 +67,14 @@ def test_the_environment_is_part_of_the_scenario() -> None:
 @pytest.mark.parametrize(
     ("overrides", "key"),
     [
-        ({"environment.plasma.electron_density_m3": -1.0}, "environment.plasma.electron_density_m3"),
-        ({"environment.plasma.ion_temperature_ev": float("nan")}, "environment.plasma.ion_temperature_ev"),
+        (
+            {"environment.plasma.electron_density_m3": -1.0},
+            "environment.plasma.electron_density_m3",
+        ),
+        (
+            {"environment.plasma.ion_temperature_ev": float("nan")},
+            "environment.plasma.ion_temperature_ev",
+        ),
         ({"environment.plasma.chaser.area_m2": 0.0}, "environment.plasma.chaser.area_m2"),
         ({"environment.plasma.illumination": "dusk"}, "environment.plasma.illumination"),
         ({"target.gun.current_max_a": -1e-3}, "target.gun.current_max_a"),
@@ -86,7 +93,7 @@ def test_a_truth_plan_holds_both_commanded_potentials(truth: cdock.SimResult) ->
     assert commanded.shape == actual.shape == (121, 2)
     error = np.abs(actual - commanded).max()
     assert error <= 1e-9, error
-    assert SUMMARY_KEYS <= set(truth.summary)
+    assert set(truth.summary) >= SUMMARY_KEYS
     assert truth.summary["max_potential_error_v"] == error
     assert truth.summary["target_gun_short_steps"] == 0
     # The target's gun emits what holding V_t needs: the plasma's current there, reversed.
@@ -97,22 +104,19 @@ def test_a_truth_plan_holds_both_commanded_potentials(truth: cdock.SimResult) ->
 
 def test_the_loop_uses_the_plasma_of_the_charging_functions(truth: cdock.SimResult) -> None:
     # The worst-case Maxwellian on the 1 m spheres (4 pi m^2), no sunlight, at rest.
-    env = {
-        "n_e": 1.12e6,
-        "t_e": 12e3,
-        "n_i": 2.36e5,
-        "t_i": 29.5e3,
-        "area_m2": 4 * np.pi,
-        "ion_mass_kg": 1.67262192369e-27,
-    }
+    n_e, t_e, n_i, t_i, m_p = 1.12e6, 12e3, 2.36e5, 29.5e3, 1.67262192369e-27
     actual = truth.series["actual_potentials_v"]
     for craft in (0, 1):
-        expected = cdock.maxwellian_currents(actual[:, craft], **env).total_a
+        expected = cdock.maxwellian_currents(
+            actual[:, craft], n_e=n_e, t_e=t_e, n_i=n_i, t_i=t_i, area_m2=4 * np.pi, ion_mass_kg=m_p
+        ).total_a
         np.testing.assert_allclose(
             truth.series["environment_currents_a"][:, craft], expected, rtol=1e-12
         )
     # Uncontrolled, a sphere floats near -47 kV there.
-    floating = cdock.maxwellian_floating_potential(**env).phi_v
+    floating = cdock.maxwellian_floating_potential(
+        n_e=n_e, t_e=t_e, n_i=n_i, t_i=t_i, area_m2=4 * np.pi, ion_mass_kg=m_p
+    ).phi_v
     assert -48e3 < float(floating) < -46e3
 
 
@@ -127,7 +131,13 @@ def test_a_plan_that_ignores_the_plasma_reports_its_error(ignored: cdock.SimResu
 
 
 def test_runs_without_a_plasma_have_no_plasma_series_or_summary() -> None:
-    r = cdock.run(cdock.Scenario.from_toml(WORST_ECLIPSE.replace("geo_worst_case", "none").replace('illumination = "eclipse"\n', "")))
+    r = cdock.run(
+        cdock.Scenario.from_toml(
+            WORST_ECLIPSE.replace("geo_worst_case", "none").replace(
+                'illumination = "eclipse"\n', ""
+            )
+        )
+    )
     assert not set(PLASMA_KEYS) & set(r.series)
     assert not SUMMARY_KEYS & set(r.summary)
 
@@ -173,12 +183,15 @@ def test_a_plasma_run_equals_the_cli_bit_for_bit(
 def test_the_plasma_figure_draws_the_series(truth: cdock.SimResult) -> None:
     fig = cdock.plot.plasma(truth)
     top, middle, bottom = fig.axes[:3]
-    hours = truth.series["t_s"]  # 120 s: the axis is in s
+    seconds = truth.series["t_s"]  # 120 s: the axis is in s
     lines = {line.get_label(): line for line in top.get_lines()}
     np.testing.assert_allclose(
-        lines["V_c chaser, actual"].get_ydata(), truth.series["actual_potentials_v"][:, 0] / 1e3
+        np.asarray(lines["V_c chaser, actual"].get_ydata(), dtype=np.float64),
+        truth.series["actual_potentials_v"][:, 0] / 1e3,
     )
-    np.testing.assert_allclose(lines["V_t target, commanded"].get_xdata(), hours)
+    np.testing.assert_allclose(
+        np.asarray(lines["V_t target, commanded"].get_xdata(), dtype=np.float64), seconds
+    )
     assert middle.get_ylabel().startswith("environment current (")
     assert bottom.get_ylabel().startswith("gun current (")
     labels = [line.get_label() for line in bottom.get_lines()]
@@ -187,7 +200,11 @@ def test_the_plasma_figure_draws_the_series(truth: cdock.SimResult) -> None:
 
 
 def test_the_plasma_figure_needs_a_run_in_a_plasma() -> None:
-    r = cdock.run(cdock.Scenario.from_toml('[actuator]\nlimit = "allocated"\n[simulation]\nduration_s = 5.0\n'))
+    r = cdock.run(
+        cdock.Scenario.from_toml(
+            '[actuator]\nlimit = "allocated"\n[simulation]\nduration_s = 5.0\n'
+        )
+    )
     assert "plasma" not in cdock.plot.all_figures(r)
     with pytest.raises(ValueError, match="no 'actual_potentials_v' series"):
         cdock.plot.plasma(r)
