@@ -626,3 +626,18 @@ crate::param::settings! {
 }
 
 crate::param::choice!(GunChoice);
+
+impl GunSettings {
+    /// The gun these settings describe (`None` for `kind = "none"`).
+    ///
+    /// # Errors
+    /// As [`ChargeGun::try_new`] (a beam energy or maximum current out of range).
+    pub fn gun(&self) -> Result<Option<ChargeGun>, ThrusterError> {
+        let kind = match self.kind {
+            GunChoice::None => return Ok(None),
+            GunChoice::Electron => GunKind::Electron,
+            GunChoice::Ion => GunKind::Ion,
+        };
+        ChargeGun::try_new(kind, self.beam_energy_ev, self.current_max_a).map(Some)
+    }
+}

@@ -11,11 +11,12 @@ use nalgebra::{Vector3, Vector6};
 
 use super::spec::{
     ActuatorSpec, AllocationSpec, AllocatorChoice, ApproachKind, ControllerKind, CoulombChoice,
-    CraftPerturbationsSpec, DEFAULT_STAGE_INTERVAL_S, DirectionKind, GunChoice,
-    LYAPUNOV_DEFAULT_DURATION_S, LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind, Scenario,
+    CraftPerturbationsSpec, DEFAULT_STAGE_INTERVAL_S, DirectionKind, LYAPUNOV_DEFAULT_DURATION_S,
+    LYAPUNOV_DEFAULT_TIME_CONSTANT_S, LimitKind, Scenario, TargetReaction,
 };
 use super::{ErrorKind, ScenarioError};
 use crate::allocation::{AllocationError, AllocatorConfig, ThrusterLayout};
+use crate::charging::{ChargingError, PlasmaPair, PlasmaPlan, RootSettings};
 use crate::control::{
     ActuatorLimit, AnyController, Approach, ControlError, Controller, DockingGeometry, Lyapunov,
     LyapunovParams, PhiError, PhiParams, Ptsmc, Reference,
@@ -31,7 +32,7 @@ use crate::sim::{
     Actuation, Allocated, AllocatorKind, DockingTolerance, SimConfig, SimError, Staging,
 };
 use crate::staging::{SeparationDirection, StageSchedule, interval_from_mission_duration};
-use crate::thruster::{ChargeGun, Electrospray, GunKind, Polarity, ThrusterError};
+use crate::thruster::{Electrospray, Polarity, ThrusterError};
 
 /// The closed-form demand at `t = 0` against the actuator authority (MODEL.md section 9).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -205,6 +206,22 @@ impl Scenario {
         config
             .validate()
             .map_err(|e| ScenarioError::out_of_range("simulation", e))?;
+        if self.actuator.limit != LimitKind::Allocated
+            && self.target.reaction == TargetReaction::Free
+        {
+            warnings.push(
+                "target.reaction = \"free\" but actuator.limit is not \"allocated\": there is no Coulomb force, the target keeps its natural orbit".to_owned(),
+            );
+        }
+        if self.actuator.limit != LimitKind::Allocated {
+            // Checked all the same, so that a bad table is never silently accepted.
+            if self.plasma(&geometry)?.is_some() {
+                warnings.push(
+                    "the [environment.plasma] table sets a plasma but actuator.limit is not \"allocated\": no potentials are commanded, it is not used"
+                        .to_owned(),
+                );
+            }
+        }
         if self.actuator.limit != LimitKind::Allocated
             && self.allocation != AllocationSpec::default()
         {
@@ -465,6 +482,41 @@ impl Scenario {
         }
     }
 
+    /// `[environment.plasma]`: the keys across each other (each was checked against its
+    /// range), then both craft's surfaces with their sphere radii, and the target's guns
+    /// (`[target.gun]`) that hold its commanded potential; `None` for `preset = "none"`.
+    fn plasma(&self, geometry: &DockingGeometry) -> Result<Option<PlasmaPair>, ScenarioError> {
+        let table = "environment.plasma";
+        let error = |e: ChargingError| match e {
+            ChargingError::BadParameter { name, .. } => {
+                ScenarioError::out_of_range(format!("{table}.{name}"), e)
+            }
+            ChargingError::OverrideWithoutPreset { key } => {
+                ScenarioError::new(ErrorKind::Conflict, format!("{table}.{key}"), e.to_string())
+            }
+            other => ScenarioError::out_of_range(table, other),
+        };
+        let p = &self.environment.plasma;
+        let Some(environment) = p.resolve().map_err(error)? else {
+            return Ok(None);
+        };
+        let pair = PlasmaPair::try_new(
+            environment,
+            p.chaser,
+            p.target,
+            geometry.radius_chaser_m(),
+            geometry.radius_target_m(),
+            RootSettings::default(),
+        )
+        .map_err(error)?;
+        let target_guns = self
+            .target
+            .gun
+            .guns()
+            .map_err(|e| ScenarioError::out_of_range("target.gun", e))?;
+        Ok(Some(pair.with_target_guns(target_guns)))
+    }
+
     /// The actuation: ideal, or the `[allocation]` allocator over the thrusters of
     /// `[actuator.thrusters]` for `actuator.limit = "allocated"`.
     fn actuation(&self, geometry: &DockingGeometry) -> Result<Actuation, ScenarioError> {
@@ -531,19 +583,11 @@ impl Scenario {
 
         let mut config =
             AllocatorConfig::new(layout, plan, a.chaser_voltage_max_v, a.target_voltage_max_v);
-        let g = &a.gun;
-        let kind = match g.kind {
-            GunChoice::None => None,
-            GunChoice::Electron => Some(GunKind::Electron),
-            GunChoice::Ion => Some(GunKind::Ion),
-        };
-        config.gun = kind
-            .map(|k| {
-                // Both keys were checked against their ranges.
-                ChargeGun::try_new(k, g.beam_energy_ev, g.current_max_a)
-                    .map_err(|e| ScenarioError::out_of_range("allocation.gun", e))
-            })
-            .transpose()?;
+        // Both keys were checked against their ranges.
+        config.gun = a
+            .gun
+            .gun()
+            .map_err(|e| ScenarioError::out_of_range("allocation.gun", e))?;
         config.objective = a.objective;
         config.gun_weight = a.gun_weight;
         config.search = a.search;
@@ -560,6 +604,15 @@ impl Scenario {
             }
             AllocatorChoice::Simplified => AllocatorKind::Simplified,
         };
+        let plasma = self.plasma(geometry)?;
+        if a.environment_current_a != 0.0
+            && plasma.is_some_and(|p| p.environment.plan() == PlasmaPlan::Truth)
+        {
+            return Err(conflict(
+                "allocation.environment_current_a",
+                "is the constant plan's I_env: with environment.plasma.plan = \"truth\" the allocation takes the plasma's current on the chaser at the planned V_c instead (remove the key)",
+            ));
+        }
         let allocated = Allocated {
             kind,
             config,
@@ -569,6 +622,9 @@ impl Scenario {
             final_potentials: a.final_potentials,
             arcing_limit_v: a.arcing_limit_v,
             environment_current_a: a.environment_current_a,
+            plasma,
+            target_reaction_mass_kg: (self.target.reaction == TargetReaction::Free)
+                .then_some(self.target.mass_kg),
         };
         allocated.validate().map_err(|e| {
             // Parameters are named by their key (the search's live in their sub-table).

@@ -21,6 +21,9 @@ use crate::param::{DefaultKind, Field, Range, Table, TableInfo, choice, settings
 
 use DefaultKind::{Computed, Required, Value};
 
+pub use crate::charging::{
+    CraftPlasmaSettings as CraftPlasmaSpec, PlasmaPreset, PlasmaSettings as PlasmaSpec,
+};
 pub use crate::control::lyapunov::LYAPUNOV_DEFAULT_TIME_CONSTANT_S;
 pub use crate::control::lyapunov::LyapunovSettings as LyapunovSpec;
 /// The tables that configure one physics model are declared next to it; their scenario
@@ -31,6 +34,7 @@ pub use crate::perturbation::DisturbanceSettings as DisturbanceSpec;
 pub use crate::perturbation::DragSettings as DragSpec;
 pub use crate::perturbation::J2Settings as J2Spec;
 pub use crate::perturbation::SrpSettings as SrpSpec;
+pub use crate::sim::TargetReaction;
 pub use crate::sim::{
     IntegratorSettings as IntegratorSpec, LYAPUNOV_DEFAULT_DURATION_S,
     SimulationSettings as SimulationSpec,
@@ -76,6 +80,8 @@ settings! {
         /// Allocation of the demand to voltages and currents (used with
         /// `actuator.limit = "allocated"`).
         allocation: AllocationSpec,
+        /// The space environment of both craft.
+        environment: EnvironmentSpec,
     }
 }
 
@@ -133,11 +139,17 @@ settings! {
 }
 
 settings! {
-    /// The target (uncontrolled; it stays on its natural orbit, MODEL.md section 2).
+    /// The target (uncontrolled: it stays on its natural orbit, or with `reaction = "free"` feels the Coulomb reaction, MODEL.md section 2).
     #[derive(Copy)]
     pub struct TargetSpec {
-        /// Target mass (used only by the target's drag and SRP).
+        /// Target mass (the target's drag and SRP, and the Coulomb reaction with `reaction = "free"`); always checked.
         mass_kg: f64 = 150.0; "kg", Range::POSITIVE, Value,
+        /// The Coulomb reaction on the target (allocated actuation): `cancelled` (the paper's assumption: the target cancels it and keeps its natural orbit) or `free` (it feels `-F` with its mass, so the relative Coulomb acceleration is `F (1/m_c + 1/m_t)`).
+        reaction: TargetReaction = TargetReaction::Cancelled; "-", choice("\"cancelled\" or \"free\""), Value,
+    }
+    tables {
+        /// The target's charge-control guns: in a plasma (`[environment.plasma]`) they drive the current that holds the commanded `V_t` against the plasma's, within their limit; where they cannot, the target floats off the command. Without a plasma `V_t` is the commanded one and the guns are not used.
+        gun: crate::charging::HoldingGunSettings,
     }
 }
 
@@ -260,6 +272,16 @@ settings! {
         gun: GunSpec,
         /// The outer search over `V_c`.
         search: crate::allocation::SearchSettings,
+    }
+}
+
+settings! {
+    /// The space environment of both craft (issue 13).
+    #[derive(Copy)]
+    pub struct EnvironmentSpec {}
+    tables {
+        /// The plasma: its currents set each craft's potential.
+        plasma: PlasmaSpec,
     }
 }
 

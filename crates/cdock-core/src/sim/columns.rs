@@ -353,6 +353,68 @@ pub const ACTUATOR_COLUMNS: &[Column] = &[
     },
 ];
 
+/// A plasma record's value, or NaN for a record without one (never written: see
+/// [`columns_for`]).
+fn plasma<const K: usize>(
+    r: &Record,
+    v: &mut Vec<f64>,
+    f: fn(&super::record::PlasmaRecord) -> [f64; K],
+) {
+    v.extend(r.plasma.as_ref().map_or([f64::NAN; K], f));
+}
+
+/// The columns of allocated runs in a plasma only (from [`Record::plasma`]), in CSV
+/// order after [`ACTUATOR_COLUMNS`].
+pub const PLASMA_COLUMNS: &[Column] = &[
+    Column {
+        key: "actual_potentials_v",
+        ty: ColumnType::Float,
+        components: &["actual_chaser_potential_v", "actual_target_potential_v"],
+        lyapunov_components: None,
+        unit: "V",
+        doc: "potentials the chaser and target settle at in the plasma with the commanded currents (root of each craft's total current)",
+        per_thruster: false,
+        values: |r, v| plasma(r, v, |p| [p.settled.chaser_v, p.settled.target_v]),
+    },
+    Column {
+        key: "environment_currents_a",
+        ty: ColumnType::Float,
+        components: &["chaser_environment_a", "target_environment_a"],
+        lyapunov_components: None,
+        unit: "A",
+        doc: "total plasma and photoelectron current on the chaser and the target at their actual potentials (positive raises the potential)",
+        per_thruster: false,
+        values: |r, v| {
+            plasma(r, v, |p| {
+                [
+                    p.settled.chaser_environment_a,
+                    p.settled.target_environment_a,
+                ]
+            })
+        },
+    },
+    Column {
+        key: "target_gun_currents_a",
+        ty: ColumnType::Float,
+        components: &["target_gun_required_a", "target_gun_current_a"],
+        lyapunov_components: None,
+        unit: "A",
+        doc: "current into the target that holds the commanded V_t against the plasma's, -I_env(V_t) (positive: electrons must leave), and the current its guns emit",
+        per_thruster: false,
+        values: |r, v| plasma(r, v, |p| [p.target_gun.required_a, p.target_gun.emitted_a]),
+    },
+    Column {
+        key: "gun_powers_w",
+        ty: ColumnType::Float,
+        components: &["gun_power_w", "target_gun_power_w"],
+        lyapunov_components: None,
+        unit: "W",
+        doc: "beam power I_g E_g of the chaser's gun and of the target's guns",
+        per_thruster: false,
+        values: |r, v| plasma(r, v, |p| [p.gun_power_w, p.target_gun.power_w]),
+    },
+];
+
 /// One column of a particular run: the column and how many values it has per record.
 #[derive(Debug, Clone, Copy)]
 pub struct RunColumn {
@@ -413,6 +475,9 @@ pub fn columns_for(records: &[Record]) -> Vec<RunColumn> {
             column.width()
         },
     }));
+    if !records.is_empty() && records.iter().all(|r| r.plasma.is_some()) {
+        out.extend(PLASMA_COLUMNS.iter().map(fixed));
+    }
     out
 }
 
@@ -422,6 +487,7 @@ pub fn column(key: &str) -> Option<&'static Column> {
     COLUMNS
         .iter()
         .chain(ACTUATOR_COLUMNS)
+        .chain(PLASMA_COLUMNS)
         .find(|c| c.key == key)
 }
 
@@ -455,6 +521,7 @@ mod tests {
             mass_kg: 11.0,
             stage: 12,
             actuator: None,
+            plasma: None,
         }
     }
 

@@ -6,15 +6,19 @@ use core::sync::atomic::{AtomicBool, Ordering};
 use nalgebra::{SVector, Vector3, Vector6};
 
 use super::actuation::{Actuation, Allocated};
-use super::record::{ActuatorRecord, Guarantee, Outcome, Record, Separation, SimResult, Summary};
+use super::record::{
+    ActuatorRecord, Guarantee, Outcome, PlasmaRecord, PlasmaSummary, Record, Separation, SimResult,
+    Summary,
+};
 use super::{DockingTolerance, STATE_DIM, SimConfig, SimError, SimulateError as Error, Staging};
 use crate::allocation::{Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS};
+use crate::charging::{CraftCurrents, CraftPlace, PlasmaPlan};
 use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::coulomb::CoulombInteraction;
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
 use crate::math::wrap_pi;
-use crate::onboard::target_from_chaser_rtn_m;
-use crate::orbit::frames::{RelativeState, relative_lvlh, rtn_axes};
+use crate::onboard::{EnvironmentPlanError, target_from_chaser_rtn_m};
+use crate::orbit::frames::{RelativeState, eci_to_rtn, relative_lvlh, rtn_axes};
 use crate::orbit::gauss::mee_rate_with;
 use crate::orbit::{CartesianState, Mee};
 use crate::perturbation::PerturbationSet;
@@ -50,6 +54,9 @@ pub enum HeldCommand {
         mass_flow_kg_s: f64,
         /// Start of the hold, s.
         t_start_s: f64,
+        /// Target mass, kg, when the target feels the Coulomb reaction `-F` (a free
+        /// target); `None` when it cancels it.
+        target_reaction_mass_kg: Option<f64>,
     },
 }
 
@@ -80,8 +87,25 @@ impl Dynamics {
         target: &CartesianState,
         chaser: &CartesianState,
     ) -> Result<(Vector3<f64>, Vector3<f64>), Error> {
+        let held = self.held_forces(t_s, target, chaser)?;
+        Ok((held.control_rtn_mps2, held.coulomb_rtn_n))
+    }
+
+    /// [`Dynamics::control_acceleration`] and the Coulomb reaction acceleration of a
+    /// free target, m/s^2, target RTN (`None` for ideal actuation or a target that
+    /// cancels the reaction): `-F / m_t`.
+    fn held_forces(
+        &self,
+        t_s: f64,
+        target: &CartesianState,
+        chaser: &CartesianState,
+    ) -> Result<HeldForces, Error> {
         match self.command {
-            HeldCommand::Acceleration(u) => Ok((u, Vector3::zeros())),
+            HeldCommand::Acceleration(u) => Ok(HeldForces {
+                control_rtn_mps2: u,
+                coulomb_rtn_n: Vector3::zeros(),
+                target_reaction_rtn_mps2: None,
+            }),
             HeldCommand::Forces {
                 thrust_rtn_n,
                 target_potential_v,
@@ -90,10 +114,15 @@ impl Dynamics {
                 mass_kg,
                 mass_flow_kg_s,
                 t_start_s,
+                target_reaction_mass_kg,
             } => {
+                // The force depends on the separation only (target at the origin).
                 let f = coulomb.force(
-                    &target.r_m,
-                    &chaser.r_m,
+                    &Vector3::zeros(),
+                    &outside_contact(
+                        chaser.r_m - target.r_m,
+                        coulomb.spheres().contact_distance_m(),
+                    ),
                     target_potential_v,
                     chaser_potential_v,
                 )?;
@@ -102,7 +131,15 @@ impl Dynamics {
                 if !(m > 0.0) {
                     return Err(SimError::MassExhausted { t_s, mass_kg: m }.into());
                 }
-                Ok(((f_rtn + thrust_rtn_n) / m, f_rtn))
+                let reaction = match target_reaction_mass_kg {
+                    Some(m_t) => Some(eci_to_rtn(&rtn_axes(target)?, &f.on_target_eci_n()) / m_t),
+                    None => None,
+                };
+                Ok(HeldForces {
+                    control_rtn_mps2: (f_rtn + thrust_rtn_n) / m,
+                    coulomb_rtn_n: f_rtn,
+                    target_reaction_rtn_mps2: reaction,
+                })
             }
         }
     }
@@ -118,8 +155,12 @@ impl Dynamics {
         let (aux_t, aux_c) = (target.aux(), chaser.aux());
         let ts = target.cartesian_with_aux(&aux_t, self.mu)?;
         let cs = chaser.cartesian_with_aux(&aux_c, self.mu)?;
-        let (u, _) = self.control_acceleration(t_s, &ts, &cs)?;
-        let a_t = self.target.acceleration_rtn(t_s, &ts)?;
+        let held = self.held_forces(t_s, &ts, &cs)?;
+        let u = held.control_rtn_mps2;
+        let mut a_t = self.target.acceleration_rtn(t_s, &ts)?;
+        if let Some(r) = held.target_reaction_rtn_mps2 {
+            a_t += r;
+        }
         let a_c = self.chaser.acceleration_rtn(t_s, &cs)? + u;
         let dt = mee_rate_with(&target, &aux_t, self.mu, &a_t)?;
         let dc = mee_rate_with(&chaser, &aux_c, self.mu, &a_c)?;
@@ -129,6 +170,16 @@ impl Dynamics {
         out.fixed_rows_mut::<1>(12).fill(u.norm());
         Ok(out)
     }
+}
+
+/// What the held command does at one instant ([`Dynamics::held_forces`]).
+struct HeldForces {
+    /// Control acceleration of the chaser, m/s^2, chaser RTN.
+    control_rtn_mps2: Vector3<f64>,
+    /// Coulomb force on the chaser, N, chaser RTN (zero for ideal actuation).
+    coulomb_rtn_n: Vector3<f64>,
+    /// `-F / m_t` on a free target, m/s^2, target RTN.
+    target_reaction_rtn_mps2: Option<Vector3<f64>>,
 }
 
 /// Target and chaser MEE from the integrated state.
@@ -389,8 +440,12 @@ impl<'c> Run<'c> {
         })
     }
 
-    /// Whether the held potentials of `step` differ by more than the arcing limit.
+    /// Whether the held potentials of `step` (the actual ones in a plasma) differ by more
+    /// than the arcing limit.
     fn arcing(&self, step: &Step) -> bool {
+        if let Some(p) = &step.plasma {
+            return (p.settled.target_v - p.settled.chaser_v).abs() > self.arcing_limit_v;
+        }
         step.actuator.is_some_and(|r| {
             (r.target_potential_v - r.chaser_potential_v).abs() > self.arcing_limit_v
         })
@@ -432,6 +487,7 @@ impl<'c> Run<'c> {
             mass_kg,
             stage: self.next_separation - 1,
             actuator: step.actuator,
+            plasma: step.plasma,
         }
     }
 
@@ -637,12 +693,34 @@ impl<'c> Run<'c> {
             guarantee,
             separations: self.separations,
             final_mass_kg: mass_end,
+            plasma: totals.plasma,
         };
         Ok(SimResult {
             records: self.records,
             summary,
         })
     }
+}
+
+/// A centre separation (m, any frame) as the force models and the allocator take it:
+/// `separation` itself, or, where the spheres would overlap (`|separation| < R_t + R_c =
+/// contact_m`), the separation at contact along the same line. The contact event ends a
+/// run at the crossing (located on the dense output, on the LVLH distance), so only two
+/// states can be there: a trial stage of the step that crosses contact, and a state within
+/// round-off of contact (the ECI difference of two GEO positions carries ~1e-8 m of
+/// round-off). This continuous extension lets both go on instead of failing; it never
+/// moves an accepted state by more than that round-off.
+fn outside_contact(separation: Vector3<f64>, contact_m: f64) -> Vector3<f64> {
+    let d = separation.norm();
+    if !(d < contact_m && d > 0.0) {
+        return separation;
+    }
+    let mut at_contact = separation * (contact_m / d);
+    // The scaled norm may round below contact_m; a few ulps out settles it.
+    while at_contact.norm() < contact_m {
+        at_contact *= 1.0 + f64::EPSILON;
+    }
+    at_contact
 }
 
 /// The event functions at `rel`, docking then contact (one conversion to the relative
@@ -676,26 +754,89 @@ fn allocation_step(
     let mu = dynamics.mu;
     let ts = target.to_cartesian(mu)?;
     let cs = chaser.to_cartesian(mu)?;
-    let allocation = a
-        .potential_rules()
-        .allocate(
-            alloc,
-            &(out.accel_rtn_mps2 * mass_kg),
-            &target_from_chaser_rtn_m(&ts, &cs)?,
-        )
-        .map_err(|source| SimError::Allocation { t_s, source })?;
+    let place = |s: &CartesianState| CraftPlace {
+        r_eci_m: s.r_m,
+        speed_m_s: s.v_mps.norm(),
+    };
+    let force_rtn_n = out.accel_rtn_mps2 * mass_kg;
+    let d = outside_contact(
+        target_from_chaser_rtn_m(&ts, &cs)?,
+        a.truth_coulomb.spheres().contact_distance_m(),
+    );
+    let plasma_error = |source| SimError::Plasma { t_s, source };
+    // The plan's environment current: the constant I_env, or the plasma's current on the
+    // chaser at each planned V_c (`plan = "truth"`).
+    let (allocation, i_env_a) = match &a.plasma {
+        Some(pair) if pair.environment.plan() == PlasmaPlan::Truth => {
+            let (chaser_craft, _) = pair
+                .crafts(&place(&cs), &place(&ts))
+                .map_err(plasma_error)?;
+            a.potential_rules()
+                .allocate_in_environment(alloc, &force_rtn_n, &d, |v| {
+                    chaser_craft.total_current_a(v)
+                })
+                .map_err(|e| match e {
+                    EnvironmentPlanError::Allocation(source) => {
+                        SimError::Allocation { t_s, source }
+                    }
+                    EnvironmentPlanError::Environment(source) => plasma_error(source),
+                })?
+        }
+        _ => (
+            a.potential_rules()
+                .allocate(alloc, &force_rtn_n, &d)
+                .map_err(|source| SimError::Allocation { t_s, source })?,
+            a.environment_current_a,
+        ),
+    };
     let mass_flow = allocation.mass_flow_kg_s;
+    // In a plasma the craft settle at the roots of their total currents with the
+    // commanded currents: on the chaser the emitters and gun drive out the net current
+    // `sum_j (I_j+ - I_j-) + s_g I_g` (= the residual + the plan's I_env); the target's
+    // gun drives what holds the commanded V_t, within its limit (`charging::hold`).
+    let settled = match &a.plasma {
+        None => None,
+        Some(pair) => {
+            let net_emitted_a = allocation.charge_balance_residual_a + i_env_a;
+            let target_gun = pair
+                .hold_target(&place(&ts), allocation.target_potential_v)
+                .map_err(plasma_error)?;
+            let settled = pair
+                .settle(
+                    &place(&cs),
+                    &place(&ts),
+                    -net_emitted_a,
+                    target_gun.into_craft_a,
+                )
+                .map_err(plasma_error)?;
+            Some(PlasmaRecord {
+                settled,
+                target_gun,
+                gun_power_w: a
+                    .config
+                    .gun
+                    .map_or(0.0, |g| allocation.gun_current_a * g.beam_energy_ev()),
+            })
+        }
+    };
+    let (target_potential_v, chaser_potential_v) = settled.map_or(
+        (allocation.target_potential_v, allocation.chaser_potential_v),
+        |p| (p.settled.target_v, p.settled.chaser_v),
+    );
     dynamics.command = HeldCommand::Forces {
         thrust_rtn_n: allocation.thrust_force_rtn_n,
-        target_potential_v: allocation.target_potential_v,
-        chaser_potential_v: allocation.chaser_potential_v,
+        target_potential_v,
+        chaser_potential_v,
         coulomb: a.truth_coulomb,
         mass_kg,
         mass_flow_kg_s: mass_flow,
         t_start_s: t_s,
+        target_reaction_mass_kg: a.target_reaction_mass_kg,
     };
     let (u, coulomb) = dynamics.control_acceleration(t_s, &ts, &cs)?;
-    Ok((Step::allocated(out, u, coulomb, &allocation), mass_flow))
+    let mut step = Step::allocated(out, u, coulomb, &allocation);
+    step.plasma = settled;
+    Ok((step, mass_flow))
 }
 
 /// What one control step commanded: the controller's output, the acceleration actually
@@ -706,6 +847,7 @@ struct Step {
     applied_rtn_mps2: Vector3<f64>,
     saturated: bool,
     actuator: Option<ActuatorRecord>,
+    plasma: Option<PlasmaRecord>,
 }
 
 impl Step {
@@ -715,6 +857,7 @@ impl Step {
             applied_rtn_mps2: control.accel_rtn_mps2,
             saturated: control.saturated,
             actuator: None,
+            plasma: None,
         }
     }
 
@@ -746,6 +889,7 @@ impl Step {
                 force_residual_n: a.residual_n(),
                 mass_flow_kg_s: a.mass_flow_kg_s,
             }),
+            plasma: None,
         }
     }
 }
@@ -760,6 +904,7 @@ struct Totals {
     coulomb_impulse_ns: f64,
     peak_current_a: f64,
     max_charge_residual_a: f64,
+    plasma: Option<PlasmaSummary>,
     mass_kg: f64,
 }
 
@@ -775,6 +920,20 @@ impl Totals {
             let total: f64 = a.thruster_currents_a.iter().map(|[p, n]| p + n).sum();
             self.peak_current_a = self.peak_current_a.max(total);
             self.max_charge_residual_a = self.max_charge_residual_a.max(a.charge_residual_a.abs());
+            if let Some(p) = &step.plasma {
+                let error = (p.settled.chaser_v - a.chaser_potential_v)
+                    .abs()
+                    .max((p.settled.target_v - a.target_potential_v).abs());
+                let s = self.plasma.get_or_insert_with(PlasmaSummary::default);
+                s.max_potential_error_v = s.max_potential_error_v.max(error);
+                s.peak_gun_current_a = s.peak_gun_current_a.max(a.gun_current_a);
+                s.peak_target_gun_required_a = s
+                    .peak_target_gun_required_a
+                    .max(p.target_gun.required_a.abs());
+                s.peak_target_gun_current_a =
+                    s.peak_target_gun_current_a.max(p.target_gun.emitted_a);
+                s.target_gun_short_steps += u64::from(p.target_gun.short);
+            }
         }
     }
 
@@ -785,6 +944,10 @@ impl Totals {
             self.thruster_delta_v_mps +=
                 Vector3::from(a.thrust_force_rtn_n).norm() / self.mass_kg * dt_s;
             self.coulomb_impulse_ns += Vector3::from(a.coulomb_force_rtn_n).norm() * dt_s;
+        }
+        if let (Some(p), Some(s)) = (&step.plasma, &mut self.plasma) {
+            s.gun_energy_j += p.gun_power_w * dt_s;
+            s.target_gun_energy_j += p.target_gun.power_w * dt_s;
         }
     }
 }

@@ -5,6 +5,8 @@
 
 mod common;
 mod compatibility;
+mod environment;
 mod errors;
+mod hold;
 mod reference;
 mod roots;

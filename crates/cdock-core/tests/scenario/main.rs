@@ -8,6 +8,8 @@ mod load;
 mod names;
 mod output;
 mod paths;
+mod plasma;
+mod reaction;
 mod runner;
 mod spec;
 mod sweep;
