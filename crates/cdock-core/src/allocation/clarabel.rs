@@ -254,7 +254,15 @@ impl ClarabelAllocator {
         // rows; the charge multiplier of `min |r|^2 / 2` is `|r|` times that of `min |r|`
         // (step 2a, clarabel's dual of the charge row with its sign turned, as above).
         // Any multipliers give a valid bound; these make it tight.
-        let residual = allocation.force_residual_rtn_n / setup.force_scale_n;
+        // Against the demand the problem was posed with: a demand far beyond any reach is
+        // capped (`Setup::scaled_demand`), and its own residual would swamp the values
+        // the search compares.
+        let f_s = setup.force_scale_n;
+        let residual = if p.force == setup.demand.force_rtn_n / f_s {
+            allocation.force_residual_rtn_n / f_s
+        } else {
+            p.force - (allocation.thrust_force_rtn_n + allocation.coulomb_force_rtn_n) / f_s
+        };
         let nu = -residual.norm() * least_duals.first().copied().unwrap_or(0.0);
         let cost = allocation.objective
             / match self.config.objective {

@@ -61,6 +61,13 @@ pub(crate) struct Group {
     pub second: Option<usize>,
 }
 
+/// How far beyond the reach a demanded force goes into the fixed-`V_c` problems
+/// ([`Setup::scaled_demand`]): up to this many times the most an allocation reaches. The
+/// active-set QP fails from about 1e12 times the reach on and strays from the
+/// least-residual corner by 0.5 % at 1e8 times; at 1e3 both solvers meet it to 1e-8
+/// (`tests/allocation/extreme_demand.rs`).
+pub(crate) const MAX_SCALED_DEMAND: f64 = 1e3;
+
 /// Geometry, Coulomb form and scales of one demand, computed once per allocation.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Setup<'a> {
@@ -95,6 +102,57 @@ impl<'a> Setup<'a> {
             "within [-V_c,lim, V_c,lim]",
             |v| v.abs() <= limit,
         )?)
+    }
+
+    /// The demanded force in units of `F_s`, its length capped at [`MAX_SCALED_DEMAND`]
+    /// times the most any allocation could reach ([`Setup::reach_scaled`], at least 1). A
+    /// demand beyond any reach (a controller far from its reference asks for up to 1e10 N
+    /// of a 1e-4 N actuator) keeps its direction but no longer swamps the least-residual
+    /// QP, whose solver fails at squared residuals of 1e28. The least-residual allocation (the point of the
+    /// reachable set nearest the demand) then moves by at most about 1e-3 of the reach
+    /// (none where the demand's direction meets a corner of the set); the reported
+    /// residual is against the demand as given. Demands within the cap are untouched, bit
+    /// for bit.
+    pub(crate) fn scaled_demand(&self) -> Vector3<f64> {
+        let f = self.demand.force_rtn_n / self.force_scale_n;
+        // The largest component first: the norm of a 1e200 vector would overflow.
+        let largest = f.amax();
+        if largest <= MAX_SCALED_DEMAND {
+            return f;
+        }
+        let direction = f / largest;
+        let norm = direction.norm() * largest;
+        let cap = MAX_SCALED_DEMAND * self.reach_scaled().max(1.0);
+        if norm > cap {
+            direction * (cap / direction.norm())
+        } else {
+            f
+        }
+    }
+
+    /// An upper bound of the force any allocation reaches, in units of `F_s`: every
+    /// emitter at its largest thrust over the polarities and `V_c = +-V_c,lim`, plus the
+    /// largest Coulomb force over `V_c in {-V_c,lim, 0, V_c,lim}` (the force is quadratic
+    /// in the potentials, so this is its order of magnitude, which is all the cap needs).
+    fn reach_scaled(&self) -> f64 {
+        let lim = self.vc_limit_v;
+        let mut thrust = 0.0;
+        for t in self.config.thrusters.as_slice() {
+            let mut best: f64 = 0.0;
+            for polarity in [Polarity::Positive, Polarity::Negative] {
+                for vc in [-lim, 0.0, lim] {
+                    let c = t.thrust_coefficient_n_per_a(polarity, vc).unwrap_or(0.0);
+                    best = best.max(c);
+                }
+            }
+            thrust += best * t.current_max_a();
+        }
+        let mut coulomb: f64 = 0.0;
+        for vc in [-lim, 0.0, lim] {
+            let (lo, hi) = self.coulomb_range_n(vc);
+            coulomb = coulomb.max(lo.abs()).max(hi.abs());
+        }
+        (thrust + coulomb) / self.force_scale_n
     }
 
     /// Validates the demand and computes the per-demand quantities.
@@ -419,7 +477,7 @@ impl VcProblem {
             u: setup.u,
             coulomb_lo: 0.0,
             coulomb_hi: 0.0,
-            force: setup.demand.force_rtn_n / f_s,
+            force: setup.scaled_demand(),
             charge_target: setup.demand.environment_current_a / i_s,
             charge_feasible: false,
         };
@@ -533,7 +591,7 @@ impl VcProblem {
             return false;
         }
         self.charge_target = charge_target;
-        self.force = setup.demand.force_rtn_n / f_s;
+        self.force = setup.scaled_demand();
         self.u = setup.u;
         let (f_lo, f_hi) = setup.coulomb_range_n(self.vc_v);
         self.coulomb_lo = f_lo / f_s;

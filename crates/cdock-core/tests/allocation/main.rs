@@ -10,4 +10,5 @@ mod brute_force;
 mod common;
 mod degrade;
 mod exact;
+mod extreme_demand;
 mod property;
