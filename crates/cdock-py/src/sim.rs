@@ -291,8 +291,12 @@ pub fn summary_dict<'py>(py: Python<'py>, report: &RunReport) -> PyResult<Bound<
 ///     separations so far; ``sigma`` (N, 3) 1/s, target LVLH; ``xi`` (N, 6) tracking error
 ///     (PTSMC: LVLH position error / length scale and its rate, 1/s; Lyapunov: MEE error
 ///     ``p [m], f, g, h, k, L [rad]``); ``target_mee``, ``chaser_mee`` (N, 6) ``p [m], f,
-///     g, h, k, L [rad]``. Empty (``{}``) for a :func:`cdock.sweep` result without
-///     ``keep_series``.
+///     g, h, k, L [rad]``. Allocated runs add the actuator columns (``potentials_v``,
+///     ``gun_current_a``, ``thruster_currents_a``, ...), and runs in a plasma
+///     (``[environment.plasma]``) the plasma columns after them: ``actual_potentials_v``
+///     (N, 2) V, ``environment_currents_a`` (N, 2) A, ``target_gun_currents_a`` (N, 2) A
+///     (needed, emitted), ``gun_powers_w`` (N, 2) W (chaser, target). Empty (``{}``)
+///     for a :func:`cdock.sweep` result without ``keep_series``.
 /// summary : dict[str, object]
 ///     Plain Python values (``summary.json`` flattened): the core's summary, ``outcome``
 ///     ("docked", "collision", "soft_contact", "timeout"), ``end_time_s`` (s),
@@ -304,7 +308,10 @@ pub fn summary_dict<'py>(py: Python<'py>, report: &RunReport) -> PyResult<Bound<
 ///     ``separations`` (list of dicts ``n, t_s, mass_after_kg, dv_rtn_mps``),
 ///     ``propellant_kg``, ``thruster_delta_v_mps``, ``coulomb_impulse_ns``,
 ///     ``peak_current_a``, ``max_charge_residual_a`` (zero for ideal actuation),
-///     ``final_mass_kg``; and the run report:
+///     ``final_mass_kg``; in a plasma only, ``max_potential_error_v`` (V),
+///     ``peak_gun_current_a``, ``gun_energy_j``, ``peak_target_gun_required_a``,
+///     ``peak_target_gun_current_a``, ``target_gun_energy_j``, ``target_gun_short_steps``;
+///     and the run report:
 ///     ``cdock_version``, ``scenario`` (``name``, ``source``, ``controller``), ``docked``,
 ///     ``docking_time_s`` (or None), ``docking_point_lvlh_m`` (m, target LVLH),
 ///     ``radius_target_m``, ``radius_chaser_m``, ``position_tolerance_m``, ``force_max_n``

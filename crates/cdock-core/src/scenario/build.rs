@@ -316,6 +316,8 @@ impl Scenario {
             E::Sim(SimError::Controller { .. }) | E::Control(_) => controller,
             E::Sim(SimError::Allocation { .. }) | E::Allocation(_) | E::Thruster(_) => "allocation",
             E::Sim(SimError::MassExhausted { .. }) | E::Staging(_) => "staging",
+            // The plasma cannot return the currents the devices drive (no root).
+            E::Sim(SimError::Plasma { .. }) => "environment.plasma",
             E::Perturbation(_) => "perturbations",
             E::Coulomb(_) => "geometry",
             E::Integrate(_) => "simulation.integrator",
