@@ -141,7 +141,10 @@ impl PotentialRules {
     /// and the `I_env` of its charge balance, A.
     ///
     /// The allocators plan with one `I_env` per demand, so the search over `V_c` is
-    /// wrapped in a fixed-point iteration: starting at `V_c = 0`, allocate with
+    /// wrapped in a fixed-point iteration: starting at `start_v` (V, clamped to the
+    /// allowed `V_c`; the previous control step's commanded `V_c` in a run, so that the
+    /// first search is already at the fixed point and the allocator's warm start holds,
+    /// or 0), allocate with
     /// `I_env(V_c)`, take the `V_c` found, and repeat until it moves by less than the
     /// search tolerance ([`crate::allocation::SearchSettings::tolerance_v`]) or after
     /// [`MAX_ENVIRONMENT_ITERATIONS`] allocations. The last `V_c` is then solved once more
@@ -167,6 +170,7 @@ impl PotentialRules {
         allocator: &mut A,
         force_rtn_n: &Vector3<f64>,
         target_from_chaser_rtn_m: &Vector3<f64>,
+        start_v: f64,
         mut environment_current_a: F,
     ) -> Result<(Allocation, f64), EnvironmentPlanError<E>>
     where
@@ -186,7 +190,13 @@ impl PotentialRules {
             return Ok((allocation, i_env));
         }
         let config = *allocator.config();
-        let mut v = 0.0;
+        let limit_v = config.chaser_voltage_limit_v();
+        // NaN (no previous command) starts at 0.
+        let mut v = if start_v.is_finite() {
+            start_v.clamp(-limit_v, limit_v)
+        } else {
+            0.0
+        };
         let mut converged = false;
         for _ in 0..MAX_ENVIRONMENT_ITERATIONS {
             at(&mut demand, v)?;
@@ -210,7 +220,6 @@ impl PotentialRules {
         // each search jumps to the other side) or lands where the charge cannot be
         // balanced: scan a uniform grid of V_c, each point solved with its own I_env(V_c),
         // and keep the best by rank.
-        let limit_v = config.chaser_voltage_limit_v();
         let points = config.search.grid_points.max(3);
         for k in 0..points {
             let v = (-limit_v + 2.0 * limit_v * f64::from(k) / f64::from(points - 1)).min(limit_v);

@@ -295,6 +295,9 @@ struct Run<'c> {
     mass: f64,
     dynamics: Dynamics,
     allocator: Option<AnyAllocator>,
+    /// The chaser potential the last allocation commanded, V (0 before the first): where
+    /// the next plan in a plasma starts its fixed point.
+    planned_chaser_v: f64,
     /// The stepper's current state.
     y: State,
     /// The relative state at the stepper's current point, kept from the step that ended
@@ -371,6 +374,7 @@ impl<'c> Run<'c> {
             mass,
             dynamics,
             allocator,
+            planned_chaser_v: 0.0,
             y,
             rel_y: rel0,
             next_separation: 1,
@@ -408,8 +412,12 @@ impl<'c> Run<'c> {
                     &chaser,
                     t,
                     self.mass,
+                    self.planned_chaser_v,
                 )?;
                 self.mass_flow = flow;
+                if let Some(r) = &step.actuator {
+                    self.planned_chaser_v = r.chaser_potential_v;
+                }
                 step
             }
             _ => {
@@ -750,6 +758,7 @@ fn allocation_step(
     chaser: &Mee,
     t_s: f64,
     mass_kg: f64,
+    previous_chaser_v: f64,
 ) -> Result<(Step, f64), Error> {
     let mu = dynamics.mu;
     let ts = target.to_cartesian(mu)?;
@@ -772,7 +781,7 @@ fn allocation_step(
                 .crafts(&place(&cs), &place(&ts))
                 .map_err(plasma_error)?;
             a.potential_rules()
-                .allocate_in_environment(alloc, &force_rtn_n, &d, |v| {
+                .allocate_in_environment(alloc, &force_rtn_n, &d, previous_chaser_v, |v| {
                     chaser_craft.total_current_a(v)
                 })
                 .map_err(|e| match e {
