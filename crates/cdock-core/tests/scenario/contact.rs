@@ -8,8 +8,6 @@
 //! reference, demands 1e10 N and the least-residual QP broke down (now capped,
 //! `allocation::problem::Setup::scaled_demand`, `tests/allocation/extreme_demand.rs`);
 //! `"equal"` with "the spheres intersect" inside the step that reaches contact.
-#![cfg(feature = "scenario")]
-
 use cdock_core::scenario::Loaded;
 use cdock_core::sim::Outcome;
 
