@@ -272,12 +272,7 @@ impl PlasmaSettings {
     pub fn resolve(&self) -> Result<Option<PlasmaEnvironment>, ChargingError> {
         self.validate()?;
         for (table, craft) in [("chaser", &self.chaser), ("target", &self.target)] {
-            craft.validate().map_err(|e| ChargingError::BadParameter {
-                name: prefixed(table, e.name),
-                value: e.value,
-                unit: e.unit,
-                range: e.range,
-            })?;
+            craft.validate().map_err(|e| in_table(table, e.into()))?;
             craft.check_areas(table)?;
         }
         let sun = crate::math::unit_direction(&Vector3::from(self.sun_direction_eci)).map_err(
@@ -310,6 +305,24 @@ impl PlasmaSettings {
             illumination: self.illumination,
             sun_direction_eci: sun.into_inner(),
         }))
+    }
+}
+
+/// `e` with its key named in the craft table `table` (`chaser.` or `target.`).
+fn in_table(table: &str, e: ChargingError) -> ChargingError {
+    match e {
+        ChargingError::BadParameter {
+            name,
+            value,
+            unit,
+            range,
+        } => ChargingError::BadParameter {
+            name: prefixed(table, name),
+            value,
+            unit,
+            range,
+        },
+        other => other,
     }
 }
 
@@ -501,20 +514,7 @@ impl PlasmaPair {
             ("chaser", &chaser, radius_chaser_m),
             ("target", &target, radius_target_m),
         ] {
-            let named = |e: ChargingError| match e {
-                ChargingError::BadParameter {
-                    name,
-                    value,
-                    unit,
-                    range,
-                } => ChargingError::BadParameter {
-                    name: prefixed(table, name),
-                    value,
-                    unit,
-                    range,
-                },
-                other => other,
-            };
+            let named = |e| in_table(table, e);
             craft.surface(r).map_err(named)?;
             craft.capacitance_f(r).map_err(named)?;
         }

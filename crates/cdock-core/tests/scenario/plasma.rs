@@ -258,12 +258,7 @@ fn a_plan_that_knows_the_plasma_holds_the_chaser_potential() {
     // With V_c held at 0 (no Coulomb force), the truth current at the commanded
     // potential is a constant: the plan's I_env = the OML eclipse current of the 1 m
     // sphere at 0 V, -I_e0 + I_i0, written here from the equations.
-    let (q, m_e, m_p) = (1.602_176_634e-19, 9.109_383_701_5e-31, 1.672_621_923_69e-27);
-    let area = 4.0 * std::f64::consts::PI;
-    let flux = |n: f64, t: f64, m: f64| {
-        0.25 * area * q * n * (8.0 * q * t / (std::f64::consts::PI * m)).sqrt()
-    };
-    let i_env = -flux(1.12e6, 12e3, m_e) + flux(2.36e5, 29.5e3, m_p);
+    let i_env = worst_case_eclipse_current_a(0.0);
     let plan = format!(
         "[allocation]\nchaser_voltage_max_v = 0.0\nenvironment_current_a = {i_env:e}\n{WORST_ECLIPSE}"
     );
