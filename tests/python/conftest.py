@@ -6,8 +6,8 @@ import csv
 import os
 import shutil
 import subprocess
+import sys
 import threading
-import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -62,25 +62,46 @@ def wrap_pi(x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     return np.asarray(np.pi - np.mod(np.pi - x, 2 * np.pi))
 
 
-def ticks_during(work: Callable[[], object]) -> tuple[int, float]:
-    """Runs ``work`` in another thread while this one spins on ``time.perf_counter()``:
-    how many ticks this thread got inside the work's window, and the window's length, s.
-    A call that held the GIL throughout would leave (almost) no ticks inside it."""
-    window: dict[str, float] = {}
+def long_hybrid() -> cdock.Scenario:
+    """The hybrid docking with a 20 ms control period (seconds of work per run)."""
+    return cdock.Scenario(str(SCENARIOS / "hybrid.toml")).with_overrides(
+        {"simulation.control_period_s": 0.02}
+    )
+
+
+def stopped_by_another_thread(call: Callable[[], object]) -> bool:
+    """Runs ``call`` (an interruptible ``cdock`` call that works for seconds) in a worker
+    thread while this thread, whenever it holds the GIL, stops every running ``cdock``
+    call (``cdock._cancel_running``). Python switches threads here only when the running
+    one blocks (the switch interval is set to 1000 s meanwhile), so this thread runs
+    while the call works only if the call released the GIL; then the call raises
+    ``KeyboardInterrupt``, and this returns ``True``. A call that held the GIL would run
+    to its end and return: ``False``. No clock is read: the outcome is the event."""
+    outcome: dict[str, bool] = {}
+    failed: list[BaseException] = []
 
     def worker() -> None:
-        window["start"] = time.perf_counter()
-        work()
-        window["end"] = time.perf_counter()
+        try:
+            call()
+            outcome["stopped"] = False
+        except KeyboardInterrupt:
+            outcome["stopped"] = True
+        except BaseException as e:  # raised again in the calling thread
+            failed.append(e)
 
-    thread = threading.Thread(target=worker)
-    ticks: list[float] = []
-    thread.start()
-    while thread.is_alive():
-        ticks.append(time.perf_counter())
-    thread.join()
-    inside = [t for t in ticks if window["start"] < t < window["end"]]
-    return len(inside), window["end"] - window["start"]
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    try:
+        thread = threading.Thread(target=worker)
+        thread.start()
+        while thread.is_alive():
+            cdock._cancel_running()
+            thread.join(0.005)
+    finally:
+        sys.setswitchinterval(interval)
+    if failed:
+        raise failed[0]
+    return outcome["stopped"]
 
 
 @pytest.fixture

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import cdock
-from conftest import SCENARIOS, ticks_during
+from conftest import SCENARIOS, long_hybrid, stopped_by_another_thread
 
 #: Column -> per-row shape of SimResult.series (documented in its docstring).
 SERIES_SHAPES = {
@@ -179,7 +179,7 @@ def test_run_demo_is_hybrid_toml() -> None:
 
 
 def test_run_releases_the_gil() -> None:
-    """While a run computes in another thread, this thread keeps running Python."""
-    inside, seconds = ticks_during(lambda: cdock.run_demo(limited=False, record_every=10_000))
-    # Holding the GIL for the ~0.1-2 s run would leave (almost) no ticks inside it.
-    assert inside > 1_000, (inside, seconds)
+    """While a run computes in another thread, this thread keeps running Python: it stops
+    the run (``run_demo`` and ``run`` share the same interruptible call)."""
+    long = long_hybrid()
+    assert stopped_by_another_thread(lambda: cdock.run(long))

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 import cdock
-from conftest import SCENARIOS, assert_same, ticks_during
+from conftest import SCENARIOS, assert_same, long_hybrid, stopped_by_another_thread
 
 
 def test_the_cases_differ_and_mostly_dock(singles: list[cdock.SimResult]) -> None:
@@ -63,6 +63,8 @@ def test_bad_arguments(cases: list[cdock.Scenario]) -> None:
         cdock.sweep(cases[:1], workers=1.5)  # type: ignore[call-overload]
 
 
-def test_sweep_releases_the_gil(cases: list[cdock.Scenario]) -> None:
-    inside, seconds = ticks_during(lambda: cdock.sweep(cases[:16], workers=1))
-    assert inside > 1_000, (inside, seconds)
+def test_sweep_releases_the_gil() -> None:
+    """While a sweep computes in another thread, this thread keeps running Python: it
+    stops the sweep."""
+    long = long_hybrid()
+    assert stopped_by_another_thread(lambda: cdock.sweep([long, long], workers=1))

@@ -26,6 +26,11 @@ static SIGNAL: AtomicI32 = AtomicI32::new(0);
 /// The watcher, installed once per process.
 static WATCHER: OnceLock<Result<(), String>> = OnceLock::new();
 
+/// Test hook (not for users): a file that `cdock` creates once the watcher is armed,
+/// just before the simulations start, so that a test signals a running simulation and
+/// never one still starting (a signal before that ends the process at once).
+pub const TEST_ARMED_FILE_ENV: &str = "CDOCK_TEST_ARMED_FILE";
+
 fn name(signal: i32) -> &'static str {
     match signal {
         SIGINT => "SIGINT (Ctrl-C)",
@@ -73,6 +78,11 @@ fn install() -> Result<(), CliError> {
 pub fn armed<R>(untouched: &str, work: impl FnOnce(&AtomicBool) -> R) -> Result<R, CliError> {
     install()?;
     ARMED.store(true, Ordering::SeqCst);
+    if let Some(path) = std::env::var_os(TEST_ARMED_FILE_ENV) {
+        // Best effort: a test that set the hook waits for the file and fails if it is
+        // never made.
+        let _ = std::fs::write(path, b"armed\n");
+    }
     let r = work(&CANCEL);
     ARMED.store(false, Ordering::SeqCst);
     match SIGNAL.load(Ordering::SeqCst) {

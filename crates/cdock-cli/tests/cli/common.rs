@@ -106,3 +106,49 @@ pub fn refused_by_check_and_run(dir: &Path, name: &str, body: &str) -> String {
     );
     msg
 }
+
+/// How long a test waits for a state of a command it watches (armed, a file written) or
+/// for its exit after a signal, before it fails: a guard against a hang, not a measure.
+/// The command needs milliseconds for each on the 2-core development machine.
+pub const PATIENCE: Duration = Duration::from_secs(60);
+
+/// Polls `ready` every 5 ms until it holds. Panics naming `what` if `child` ends first or
+/// after [`PATIENCE`] (killing the child).
+pub fn wait_for(child: &mut std::process::Child, what: &str, ready: impl Fn() -> bool) {
+    let start = Instant::now();
+    while !ready() {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("the command ended ({status}) before {what}");
+        }
+        if start.elapsed() > PATIENCE {
+            let _ = child.kill();
+            panic!("{what}: not within {PATIENCE:?}");
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// Waits for `child` to exit, at most [`PATIENCE`] (then kills it and panics naming
+/// `what`); returns its output and how long it took to exit.
+pub fn exit_within(child: std::process::Child, what: &str) -> (std::process::Output, Duration) {
+    let start = Instant::now();
+    let mut child = child;
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > PATIENCE {
+            let _ = child.kill();
+            panic!("{what}: still running {PATIENCE:?} after the signal");
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let took = start.elapsed();
+    (child.wait_with_output().unwrap(), took)
+}
+
+/// Sends `sig` (`-KILL`, `-TERM`, `-INT`) to `child`.
+pub fn signal(child: &std::process::Child, sig: &str) {
+    let s = Command::new("kill")
+        .args([sig, &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(s.success(), "kill {sig}");
+}

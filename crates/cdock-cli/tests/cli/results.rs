@@ -32,14 +32,6 @@ fn spawn(args: &[&str], cwd: &Path, delay_ms: u64) -> std::process::Child {
         .unwrap()
 }
 
-fn signal(child: &std::process::Child, sig: &str) {
-    let s = Command::new("kill")
-        .args([sig, &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(s.success());
-}
-
 /// The complete run in `out`: its name, after checking that summary.json parses,
 /// timeseries.csv has every row and ends at the summary's end time, and scenario.toml is
 /// that run's scenario (`texts`: name -> scenario text).
@@ -75,6 +67,22 @@ fn siblings(out: &Path) -> Vec<String> {
         .collect()
 }
 
+/// Whether the staging folder of `dir/name` holds a temporary file (a results file
+/// written and waiting for its rename).
+fn staged_temp_file(dir: &Path, name: &str) -> bool {
+    let staging = format!(".{name}.cdock-new-");
+    std::fs::read_dir(dir).is_ok_and(|entries| {
+        entries.flatten().any(|e| {
+            e.file_name().to_string_lossy().starts_with(&staging)
+                && std::fs::read_dir(e.path()).is_ok_and(|files| {
+                    files
+                        .flatten()
+                        .any(|f| f.file_name().to_string_lossy().starts_with(".cdock-tmp-"))
+                })
+        })
+    })
+}
+
 /// splitmix64: the seeded moments of the kill loop.
 fn splitmix(state: &mut u64) -> u64 {
     *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -90,6 +98,12 @@ fn splitmix(state: &mut u64) -> u64 {
 /// series and scenario copy from the same run. Every fourth run completes. The next run
 /// removes what killed runs left beside the folder.
 ///
+/// The moments are drawn over the length of the runs as timed in this test (the last
+/// complete run, re-timed every fourth attempt), so the kills spread over a run's phases
+/// on a fast machine, a slow one or a loaded one alike; what is asserted after a kill
+/// holds whenever it lands. A kill drawn after its run ended is not counted, and 24 must
+/// land within 200 attempts (with the moments drawn this way, more than half do).
+///
 /// On main (a23fc64) the first kill left a folder without summary.json (a run deleted the
 /// previous results when it started).
 #[test]
@@ -102,11 +116,14 @@ fn runs_killed_at_random_moments_leave_a_complete_run() {
     let texts = [("a", a.as_str()), ("b", b.as_str())];
     let out = d.join("out");
     const DELAY_MS: u64 = 40;
-    // One complete run, timed: the kills fall in [0, 1.2 x its duration].
-    let start = Instant::now();
-    let mut c = spawn(&["run", "a.toml", "--out", "out"], d, DELAY_MS);
-    assert!(c.wait().unwrap().success());
-    let full_us = start.elapsed().as_micros() as u64;
+    // A complete run, timed: the kills fall in [0, 1.2 x the last such time].
+    let timed = |file: &str| {
+        let start = Instant::now();
+        let mut c = spawn(&["run", file, "--out", "out"], d, DELAY_MS);
+        assert!(c.wait().unwrap().success());
+        start.elapsed().as_micros() as u64
+    };
+    let mut full_us = timed("a.toml");
     assert_eq!(complete_run(&out, &texts), "a");
 
     let mut rng = 0x5EED_0014_u64;
@@ -115,10 +132,10 @@ fn runs_killed_at_random_moments_leave_a_complete_run() {
         attempt += 1;
         assert!(attempt < 200, "too few kills landed during a run");
         let file = if attempt % 2 == 0 { "a.toml" } else { "b.toml" };
-        let mut c = spawn(&["run", file, "--out", "out"], d, DELAY_MS);
         if attempt % 4 == 0 {
-            assert!(c.wait().unwrap().success());
+            full_us = timed(file);
         } else {
+            let mut c = spawn(&["run", file, "--out", "out"], d, DELAY_MS);
             let at = splitmix(&mut rng) % (full_us * 6 / 5);
             std::thread::sleep(Duration::from_micros(at));
             if c.try_wait().unwrap().is_none() {
@@ -171,12 +188,14 @@ fn killed_or_failing_commands_keep_the_previous_results() {
         }
     };
     for sig in ["-KILL", "-TERM"] {
-        let mut c = spawn(&["run", "b.toml", "--out", "out"], d, 400);
-        // Killed while its first file waits for its rename.
-        std::thread::sleep(Duration::from_millis(250));
-        assert!(c.try_wait().unwrap().is_none(), "the run ended too early");
+        // Killed while its first file waits for its rename (the delay is the window in
+        // which that is seen, not a guess at a moment).
+        let mut c = spawn(&["run", "b.toml", "--out", "out"], d, 10_000);
+        wait_for(&mut c, "the first file was written", || {
+            staged_temp_file(d, "out")
+        });
         signal(&c, sig);
-        assert!(!c.wait().unwrap().success());
+        assert!(!exit_within(c, sig).0.status.success());
         unchanged(sig);
     }
     // Fails at t = 0 (the controller's exponential overflows) or is refused by the checks.
@@ -197,11 +216,12 @@ fn killed_or_failing_commands_keep_the_previous_results() {
     assert!(o.status.success(), "{}", text(&o.stderr));
     let stats = std::fs::read(d.join("sw/stats.json")).unwrap();
     let cases = std::fs::read(d.join("sw/cases.csv")).unwrap();
-    let mut c = spawn(&["sweep", "s.toml", "--out", "sw"], d, 400);
-    std::thread::sleep(Duration::from_millis(250));
-    assert!(c.try_wait().unwrap().is_none(), "the sweep ended too early");
+    let mut c = spawn(&["sweep", "s.toml", "--out", "sw"], d, 10_000);
+    wait_for(&mut c, "the sweep's first file was written", || {
+        staged_temp_file(d, "sw")
+    });
     signal(&c, "-KILL");
-    let _ = c.wait();
+    let _ = exit_within(c, "-KILL");
     assert!(std::fs::read(d.join("sw/stats.json")).unwrap() == stats);
     assert!(std::fs::read(d.join("sw/cases.csv")).unwrap() == cases);
     // The next sweep clears the killed one's staging folder.

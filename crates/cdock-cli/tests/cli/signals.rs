@@ -5,8 +5,9 @@
 use crate::common::*;
 
 /// Spawns `cdock run` with the test delay between each file's write and its rename,
-/// waits until `ready` holds for the results folder, then sends `signal`.
-fn kill_during_writes(signal: &str, ready: impl Fn(&Path) -> bool) -> PathBuf {
+/// waits until `ready` holds for the results folder, then sends `signal`. The delay (3 s)
+/// is the window in which `ready` is seen (polled every 5 ms), not a guess at a moment.
+fn kill_during_writes(signal_name: &str, ready: impl Fn(&Path) -> bool) -> PathBuf {
     let tmp = tempfile::tempdir().unwrap().keep();
     let out = tmp.join("out");
     let scenario = repo().join("scenarios/per_axis.toml");
@@ -18,30 +19,15 @@ fn kill_during_writes(signal: &str, ready: impl Fn(&Path) -> bool) -> PathBuf {
             out.to_str().unwrap(),
         ])
         .current_dir(&tmp)
-        .env("CDOCK_TEST_DELAY_BEFORE_RENAME_MS", "1500")
+        .env("CDOCK_TEST_DELAY_BEFORE_RENAME_MS", "3000")
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    let start = Instant::now();
-    while !ready(&out) {
-        assert!(
-            start.elapsed() < Duration::from_secs(60),
-            "the run never got there"
-        );
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the run ended before the kill"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    let status = Command::new("kill")
-        .args([signal, &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let exit = child.wait().unwrap();
-    assert!(!exit.success(), "killed with {signal}");
+    wait_for(&mut child, "the kill", || ready(&out));
+    signal(&child, signal_name);
+    let (exit, _) = exit_within(child, signal_name);
+    assert!(!exit.status.success(), "killed with {signal_name}");
     out
 }
 
@@ -115,9 +101,6 @@ fn a_run_killed_while_writing_leaves_no_partial_results_file() {
     let _ = std::fs::remove_dir_all(out.parent().unwrap());
 }
 
-/// Writes `long.toml`, the hybrid docking with a 20 ms control period (tens of seconds in a
-/// test build; the shipped scenarios take under a second in release, too short to
-/// interrupt reliably), into `dir` and returns its path.
 /// A results folder `out` holding a previous run's `summary.json` (its bytes returned).
 fn previous_results(out: &Path) -> Vec<u8> {
     std::fs::create_dir(out).unwrap();
@@ -126,6 +109,9 @@ fn previous_results(out: &Path) -> Vec<u8> {
     bytes
 }
 
+/// Writes `long.toml`, the hybrid docking with a 20 ms control period (1.6 million
+/// control steps to docking: seconds of work even in release, against the milliseconds
+/// between the simulation's start and the signal), into `dir` and returns its path.
 fn long_scenario(dir: &Path) -> PathBuf {
     let text = std::fs::read_to_string(repo().join("scenarios/hybrid.toml")).unwrap();
     let path = dir.join("long.toml");
@@ -137,41 +123,34 @@ fn long_scenario(dir: &Path) -> PathBuf {
     path
 }
 
-/// Starts `cdock ARGS` in `cwd`, waits until its simulation runs (`started` holds, plus a
-/// little), sends `signal` and returns the exit status, stderr and the time from the
-/// signal to the exit.
-fn interrupt(
-    args: &[&str],
-    cwd: &Path,
-    signal: &str,
-    started: impl Fn() -> bool,
-) -> (Option<i32>, String, Duration) {
+/// Starts `cdock ARGS` in `cwd`, waits until its simulation runs (the CLI's test hook
+/// `CDOCK_TEST_ARMED_FILE` makes a file once SIGINT and SIGTERM stop the simulation, just
+/// before it starts), sends `signal` and returns the exit status, stderr and the time from
+/// the signal to the exit. Nothing sleeps and hopes: the signal always reaches a running
+/// simulation, and a command that ignored it would fail the test after [`PATIENCE`].
+fn interrupt(args: &[&str], cwd: &Path, signal_name: &str) -> (Option<i32>, String, Duration) {
+    let armed = cwd.join("armed");
+    let _ = std::fs::remove_file(&armed);
     let mut child = Command::new(BIN)
         .args(args)
         .current_dir(cwd)
         .env_remove("CDOCK_TEST_DELAY_BEFORE_RENAME_MS")
+        .env("CDOCK_TEST_ARMED_FILE", &armed)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let start = Instant::now();
-    while !started() && start.elapsed() < Duration::from_secs(5) {
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    std::thread::sleep(Duration::from_millis(300));
-    assert!(
-        child.try_wait().unwrap().is_none(),
-        "the command ended before the signal"
-    );
-    let sent = Instant::now();
-    let status = Command::new("kill")
-        .args([signal, &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let out = child.wait_with_output().unwrap();
-    (out.status.code(), text(&out.stderr), sent.elapsed())
+    wait_for(&mut child, "the simulation started", || armed.exists());
+    signal(&child, signal_name);
+    let (out, took) = exit_within(child, signal_name);
+    (out.status.code(), text(&out.stderr), took)
 }
+
+/// The most a command may take from SIGINT or SIGTERM to its exit. It needs one control
+/// step of work (microseconds) and its exit, a few milliseconds here; 3 s allows a
+/// machine two orders of magnitude slower, or loaded, and is still "within about a
+/// second" of what a user waits for.
+const STOP_WITHIN: Duration = Duration::from_secs(3);
 
 /// Issue 14: SIGINT (Ctrl-C) and SIGTERM stop a long `cdock run` within a control step, with a message, exit code 130 / 143 and
 /// no results files. On main both signals killed the process outright (no exit code, no
@@ -192,13 +171,9 @@ fn a_run_stops_cleanly_on_sigint_and_sigterm() {
             ],
             tmp.path(),
             signal,
-            || staging(&out).is_some(),
         );
         assert_eq!(status, Some(code), "{signal}: {stderr}");
-        assert!(
-            took < Duration::from_secs(3),
-            "{signal}: stopped after {took:?}"
-        );
+        assert!(took < STOP_WITHIN, "{signal}: stopped after {took:?}");
         assert!(
             stderr.contains(&format!("interrupted by {name}")) && stderr.contains("are unchanged"),
             "{signal}: {stderr}"
@@ -242,10 +217,9 @@ fn a_sweep_stops_cleanly_on_sigint() {
         ],
         tmp.path(),
         "-INT",
-        || staging(&out).is_some(),
     );
     assert_eq!(status, Some(130), "{stderr}");
-    assert!(took < Duration::from_secs(3), "stopped after {took:?}");
+    assert!(took < STOP_WITHIN, "stopped after {took:?}");
     assert!(
         stderr.contains("interrupted by SIGINT") && stderr.contains("are unchanged"),
         "{stderr}"

@@ -5,10 +5,12 @@
 //! no panic, no hang, and that every error names a key or a position.
 //!
 //! Mutant `i` of a run comes from a ChaCha8 generator seeded with `SEED` on stream `i`, so
-//! a failure names the mutant by its index and replays exactly. The run is bounded by
-//! time (`CDOCK_FUZZ_SECONDS`, default 12 s, with at least `MIN_MUTANTS`), and a watchdog
-//! fails the test if one mutant takes longer than `HANG_S`. A failing mutant is written
-//! to the temporary folder; copy it into the corpus once it is fixed.
+//! a failure names the mutant by its index and replays exactly. The test command tries
+//! the same `MUTANTS` mutants on every machine, fast or slow (`CDOCK_FUZZ_MUTANTS=N` for
+//! another count); `CDOCK_FUZZ_SECONDS=N` keeps trying new ones for N seconds (at least
+//! the count), for long runs. Time is only a guard: a watchdog fails the test if one
+//! mutant takes longer than `HANG_S`. A failing mutant is written to the temporary
+//! folder; copy it into the corpus once it is fixed.
 #![cfg(feature = "scenario")]
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -23,8 +25,10 @@ use rand_chacha::ChaCha8Rng;
 
 /// Master seed of the mutants.
 const SEED: u64 = 14;
-/// Mutants tried even on a slow machine.
-const MIN_MUTANTS: usize = 200;
+/// Mutants tried by the test command, the same ones on every machine (mutants 0 to
+/// `MUTANTS - 1`; about 10 s in the test profile on the 2-core development machine,
+/// where 12 s of the former timed run tried 119 386).
+const MUTANTS: usize = 100_000;
 /// One mutant taking longer than this is a hang, s.
 const HANG_S: u64 = 60;
 /// One passing mutant in this many is also run for a short while.
@@ -527,10 +531,9 @@ fn the_corpus_and_the_seeds_pass_every_check() {
 
 #[test]
 fn mutants_never_panic_hang_or_name_nothing() {
-    let seconds: u64 = std::env::var("CDOCK_FUZZ_SECONDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(12);
+    let env = |name: &str| std::env::var(name).ok().and_then(|s| s.parse::<u64>().ok());
+    let count = env("CDOCK_FUZZ_MUTANTS").map_or(MUTANTS, |n| n as usize);
+    let seconds = env("CDOCK_FUZZ_SECONDS").unwrap_or(0);
     let seeds = seeds();
     assert!(!seeds.is_empty());
     let current = Arc::new(AtomicUsize::new(0));
@@ -542,7 +545,7 @@ fn mutants_never_panic_hang_or_name_nothing() {
             let mut tally = Tally::default();
             let mut failures = Vec::new();
             let mut i = 0;
-            while i < MIN_MUTANTS || start.elapsed() < Duration::from_secs(seconds) {
+            while i < count || start.elapsed() < Duration::from_secs(seconds) {
                 current.store(i, Ordering::SeqCst);
                 let (seed, text) = mutant(&seeds, i);
                 if let Err(e) = guarded(&seed, &text, i, &mut tally) {

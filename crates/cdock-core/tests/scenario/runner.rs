@@ -83,22 +83,44 @@ fn a_cancelled_sweep_stops_its_running_cases() {
 }
 
 /// A running case sees the flag: set from another thread while the case runs, the case
-/// stops long before its 72 000 s of simulated time.
+/// stops long before its end.
+///
+/// The case is the hybrid docking with a 20 ms control period: 1.6 million control steps
+/// of simulated time to docking, seconds of work even in release, against the
+/// microseconds between the two threads' meeting and the flag. So the run cannot end
+/// before the flag is set on any machine within orders of magnitude of this one, and
+/// nothing here sleeps. If the flag were never read the run would dock, and the test
+/// fails (bounded by that run's length, never a hang). The control step at which a set
+/// flag stops a run is pinned exactly in `tests/sim.rs`.
+///
+/// Until issue 20 this test slept 100 ms before the flag on the 1 s demo, which docks in
+/// under 100 ms: it failed on a quiet machine.
 #[test]
 fn a_flag_set_during_a_case_stops_it() {
-    let loaded = Loaded::from_text(BUILTIN_TOML, "<built-in demo>", "hybrid").unwrap();
+    let text = format!("{BUILTIN_TOML}\n[simulation]\ncontrol_period_s = 0.02\n");
+    let loaded = Loaded::from_text(&text, "<long hybrid>", "long").unwrap();
     let cancel = AtomicBool::new(false);
-    let err = std::thread::scope(|s| {
-        let run = s.spawn(|| loaded.run_cancellable(&cancel));
-        std::thread::sleep(std::time::Duration::from_millis(100));
+    let meet = std::sync::Barrier::new(2);
+    let result = std::thread::scope(|s| {
+        let run = s.spawn(|| {
+            meet.wait();
+            loaded.run_cancellable(&cancel)
+        });
+        meet.wait();
         cancel.store(true, Ordering::Relaxed);
         run.join().unwrap()
-    })
-    .unwrap_err();
-    match err {
-        cdock_core::Error::Sim(cdock_core::sim::SimError::Cancelled { t_s }) => {
-            assert!(t_s < 72_000.0, "{t_s}");
+    });
+    match result {
+        Err(cdock_core::Error::Sim(cdock_core::sim::SimError::Cancelled { t_s })) => {
+            // Cancelled at all means the running case read the flag (unread, it docks at
+            // about 31 800 s and returns Ok). No bound on how soon: a loaded machine may
+            // hold this thread for a while after the meeting.
+            assert!(t_s < 31_000.0, "stopped at t = {t_s} s");
         }
-        other => panic!("not cancelled: {other:?}"),
+        Ok(r) => panic!(
+            "the flag was not read: the run ended, {:?} at {} s",
+            r.summary.outcome, r.summary.end_time_s
+        ),
+        Err(other) => panic!("not cancelled: {other:?}"),
     }
 }
