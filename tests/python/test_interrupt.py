@@ -77,6 +77,10 @@ import time
 import numpy as np
 import cdock
 
+# Ctrl-C's default: a shell without job control (a CI runner, `cmd &` in a script) starts
+# its background commands with SIGINT ignored, and Python then leaves it ignored.
+signal.signal(signal.SIGINT, signal.default_int_handler)
+
 
 def ready() -> bool:
     return True
