@@ -6,11 +6,15 @@
 //! SIGTERM). A second signal ends the process at once, with the same code.
 //!
 //! The flag is only armed while simulations run ([`armed`]); a signal at any other time
-//! ends the process at once with `128 + signal`, as the signal's default action would
-//! (the results files are written atomically, so a write is whole or absent).
+//! (writing the results, say) ends the process at once with `128 + signal`, as the
+//! signal's default action would, after removing what this process made beside the
+//! results folder ([`remove_on_signal`]: its staging folder and lock file). A signal
+//! during the swap of the results folder ([`uninterrupted`]) waits for the swap to end,
+//! so the folder holds either the previous results or the new ones.
 
-use std::sync::OnceLock;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
+use std::sync::{Mutex, MutexGuard, OnceLock, PoisonError};
 
 use signal_hook::consts::{SIGINT, SIGTERM};
 use signal_hook::iterator::Signals;
@@ -26,6 +30,48 @@ static SIGNAL: AtomicI32 = AtomicI32::new(0);
 /// The watcher, installed once per process.
 static WATCHER: OnceLock<Result<(), String>> = OnceLock::new();
 
+/// What a signal that ends the process removes first: this process's staging folders and
+/// lock files. Held by [`uninterrupted`] while a results folder is swapped.
+static REMOVE_ON_SIGNAL: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn removals() -> MutexGuard<'static, Vec<PathBuf>> {
+    REMOVE_ON_SIGNAL
+        .lock()
+        .unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Removes `path` (a folder with its contents, or a file) if a signal ends the process.
+pub fn remove_on_signal(path: &Path) {
+    removals().push(path.to_path_buf());
+}
+
+/// No longer removes `path` on a signal (the command removed it, or it is kept).
+pub fn keep_on_signal(path: &Path) {
+    removals().retain(|p| p != path);
+}
+
+/// Runs `work` with an ending signal held off until it returns (the swap of a results
+/// folder: a few renames).
+pub fn uninterrupted<R>(work: impl FnOnce() -> R) -> R {
+    let _held = removals();
+    work()
+}
+
+/// Ends the process as `signal`'s default action would (exit `128 + signal`, with a
+/// message), after removing what [`remove_on_signal`] named.
+fn exit_on(signal: i32) -> ! {
+    let paths = removals();
+    for p in paths.iter() {
+        let _ = if p.is_dir() {
+            std::fs::remove_dir_all(p)
+        } else {
+            std::fs::remove_file(p)
+        };
+    }
+    eprintln!("interrupted by {}", name(signal));
+    std::process::exit(128 + signal);
+}
+
 /// Test hook (not for users): a file that `cdock` creates once the watcher is armed,
 /// just before the simulations start, so that a test signals a running simulation and
 /// never one still starting (a signal before that ends the process at once).
@@ -39,8 +85,12 @@ fn name(signal: i32) -> &'static str {
     }
 }
 
-/// Installs the watcher thread of SIGINT and SIGTERM (once per process).
-fn install() -> Result<(), CliError> {
+/// Installs the watcher thread of SIGINT and SIGTERM (once per process): from then on a
+/// signal stops a running simulation ([`armed`]) or ends the process cleanly.
+///
+/// # Errors
+/// [`CliError::Internal`] if the signals cannot be watched.
+pub fn install() -> Result<(), CliError> {
     WATCHER
         .get_or_init(|| {
             let mut signals = Signals::new([SIGINT, SIGTERM]).map_err(|e| e.to_string())?;
@@ -55,9 +105,9 @@ fn install() -> Result<(), CliError> {
                             CANCEL.store(true, Ordering::SeqCst);
                         } else {
                             // Not running (writing results, say), or a second signal: end
-                            // now, as the signal's default action would.
-                            eprintln!("interrupted by {}", name(sig));
-                            std::process::exit(128 + sig);
+                            // now, as the signal's default action would, leaving nothing
+                            // of this process beside the results folder.
+                            exit_on(sig);
                         }
                     }
                 })

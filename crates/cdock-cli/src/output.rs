@@ -18,9 +18,18 @@
 //! files are moved into it, its marker file (`summary.json`, `stats.json`) removed first
 //! and put in last, so that the marker's presence still means a complete set.
 //!
+//! Every results folder lists the files cdock wrote into it in [`MANIFEST`]
+//! (`.cdock-files`, one name a line). Only a file listed there is ever removed or
+//! replaced by a later command (a figure the new run does not draw, say); a file of the
+//! same name that is not listed is the user's: it stays, and a command that would write
+//! over it is refused with exit 2 before anything is written. A folder written by a cdock
+//! without the list counts as listing the command's own result files (`timeseries.csv`,
+//! `summary.json`, `scenario.toml`; `cases.csv`, `stats.json`), never its figures.
+//!
 //! Within the staging folder every file is written to a temporary file (`.cdock-tmp-*`),
 //! synced and renamed into place, so that no file is ever seen truncated.
 
+use std::collections::BTreeSet;
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -120,6 +129,121 @@ impl ResultsDir {
     }
 }
 
+/// The list, inside a results folder, of the files cdock wrote there: one name a line.
+pub const MANIFEST: &str = ".cdock-files";
+
+/// The names listed in `dir`'s [`MANIFEST`], or `None` where there is none (a folder of
+/// an older cdock, or none of cdock's).
+///
+/// # Errors
+/// [`CliError::Internal`] if the list exists but cannot be read.
+pub fn read_manifest(dir: &Path) -> Result<Option<BTreeSet<String>>, CliError> {
+    let path = dir.join(MANIFEST);
+    match std::fs::read(&path) {
+        // cdock's names are UTF-8: a line that is not (a hand edit) lists none of them.
+        Ok(bytes) => Ok(Some(
+            String::from_utf8_lossy(&bytes)
+                .lines()
+                .filter(|l| !l.is_empty())
+                .map(str::to_owned)
+                .collect(),
+        )),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(CliError::write(&path, e)),
+    }
+}
+
+/// Writes `names` as `dir`'s [`MANIFEST`] (atomically).
+///
+/// # Errors
+/// [`CliError::Internal`] if it cannot be written.
+pub fn write_manifest(dir: &Path, names: &BTreeSet<String>) -> Result<(), CliError> {
+    let text: String = names.iter().map(|n| format!("{n}\n")).collect();
+    write_atomic(&dir.join(MANIFEST), text.as_bytes())
+}
+
+/// The files a command writes into its results folder.
+#[derive(Debug, Clone, Default)]
+pub struct Files {
+    /// Written by every such command (`timeseries.csv`, `summary.json`, ...): the folder's
+    /// own result files, also in a folder of an older cdock without a [`MANIFEST`].
+    pub always: Vec<String>,
+    /// Written only with an option (the figures of `--plot`): this command's when it
+    /// writes them, and otherwise removed only where the manifest lists them.
+    pub optional: Vec<String>,
+    /// Whether this command writes `optional` too.
+    pub with_optional: bool,
+    /// Of `always`: the one written last (its presence means the set is complete).
+    pub marker: String,
+}
+
+impl Files {
+    /// `always` files with `marker` written last, nothing optional.
+    #[must_use]
+    pub fn new(always: &[&str], marker: &str) -> Self {
+        Self {
+            always: always.iter().map(|s| (*s).to_owned()).collect(),
+            marker: marker.to_owned(),
+            ..Self::default()
+        }
+    }
+
+    /// With the optional files `names`, written by this command if `written`.
+    #[must_use]
+    pub fn with_optional(mut self, names: &[&str], written: bool) -> Self {
+        self.optional = names.iter().map(|s| (*s).to_owned()).collect();
+        self.with_optional = written;
+        self
+    }
+
+    /// Every name this kind of command writes.
+    fn names(&self) -> impl Iterator<Item = &String> {
+        self.always.iter().chain(&self.optional)
+    }
+
+    /// The names this command writes.
+    fn written(&self) -> impl Iterator<Item = &String> {
+        let optional = if self.with_optional {
+            &self.optional[..]
+        } else {
+            &[]
+        };
+        self.always.iter().chain(optional)
+    }
+
+    /// Whether cdock wrote the file `name` found in a folder with the list `manifest`.
+    fn by_cdock(&self, manifest: Option<&BTreeSet<String>>, name: &str) -> bool {
+        match manifest {
+            Some(m) => m.contains(name),
+            None => self.always.iter().any(|a| a == name),
+        }
+    }
+
+    /// The first file of `dir` that this command would write over although cdock did not
+    /// write it there.
+    ///
+    /// # Errors
+    /// [`CliError::Internal`] if the folder's list cannot be read.
+    pub fn foreign_in(&self, dir: &Path) -> Result<Option<String>, CliError> {
+        let manifest = read_manifest(dir)?;
+        Ok(self
+            .written()
+            .find(|n| dir.join(n).exists() && !self.by_cdock(manifest.as_ref(), n))
+            .cloned())
+    }
+}
+
+/// The refusal (exit 2) of a command that would write over `name` in the results folder
+/// `dir`, a file cdock did not write there.
+pub fn foreign_file(dir: &Path, name: &str) -> CliError {
+    CliError::Input(format!(
+        "{}: error: the results folder holds {name}, which cdock did not write there (it is \
+         not listed in {MANIFEST}); cdock never writes over a file it did not write: move it \
+         away, or choose another results folder",
+        dir.display()
+    ))
+}
+
 /// Where a command writes its results: a staging folder swapped in at the end (see the
 /// module docs), under a lock held until it is dropped.
 #[derive(Debug)]
@@ -131,11 +255,9 @@ pub struct NewResults {
     /// `.<name>`: the prefix of the lock, staging and old folders.
     hidden: String,
     /// The files this command writes into `out`.
-    owned: Vec<String>,
-    /// Of `owned`: the one written last (its presence means the set is complete).
-    marker: String,
+    files: Files,
     /// Held until drop; the OS releases it if the process dies.
-    _lock: File,
+    _lock: Lock,
     committed: bool,
 }
 
@@ -144,9 +266,18 @@ const OLD_TAG: &str = ".cdock-old-";
 const LOCK_TAG: &str = ".cdock-lock";
 
 /// `out` made absolute with its parent's links resolved: (parent, name). The parent is
-/// created if missing.
+/// created if missing. The name must be valid UTF-8: converted, two names that differ in
+/// their invalid bytes would be one folder (`a\xfe` and `a\xff` both `a\u{FFFD}`), so
+/// such a name is refused before anything is written.
 fn resolve(out: &Path) -> Result<(PathBuf, String), CliError> {
     let bad = |why: &str| CliError::Input(format!("{}: error: --out {why}", out.display()));
+    let utf8 = |name: &std::ffi::OsStr| {
+        name.to_str().map(str::to_owned).ok_or_else(|| {
+            bad(&format!(
+                "names the folder {name:?}, which is not valid UTF-8; cdock writes results                  folders with UTF-8 names only (rename it, or choose another --out)"
+            ))
+        })
+    };
     if out.exists() {
         if !out.is_dir() {
             return Err(bad("exists and is not a folder"));
@@ -155,16 +286,27 @@ fn resolve(out: &Path) -> Result<(PathBuf, String), CliError> {
         let (Some(parent), Some(name)) = (full.parent(), full.file_name()) else {
             return Err(bad("is the root folder; give a folder inside it"));
         };
-        return Ok((parent.to_path_buf(), name.to_string_lossy().into_owned()));
+        return Ok((parent.to_path_buf(), utf8(name)?));
     }
     let name = match out.file_name() {
-        Some(n) => n.to_string_lossy().into_owned(),
+        Some(n) => utf8(n)?,
         None => return Err(bad("does not name a folder (it ends in `..`)")),
     };
     let parent = out
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
+    // A file where a folder of the path should be is a bad argument, not a failed write.
+    if let Some(file) = parent
+        .ancestors()
+        .find(|a| a.exists())
+        .filter(|a| !a.is_dir())
+    {
+        return Err(bad(&format!(
+            "cannot be made: {} is a file, not a folder",
+            file.display()
+        )));
+    }
     std::fs::create_dir_all(parent).map_err(|e| CliError::write(parent, e))?;
     let parent = parent
         .canonicalize()
@@ -172,37 +314,92 @@ fn resolve(out: &Path) -> Result<(PathBuf, String), CliError> {
     Ok((parent, name))
 }
 
-/// Takes the lock `parent/<hidden>.cdock-lock` of the results folder `out` without
-/// waiting: held until the returned file is dropped (or the process dies).
-fn lock(parent: &Path, hidden: &str, out: &Path) -> Result<File, CliError> {
-    let lock_path = parent.join(format!("{hidden}{LOCK_TAG}"));
-    let lock = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(&lock_path)
-        .map_err(|e| CliError::write(&lock_path, e))?;
-    match fs4::FileExt::try_lock(&lock) {
-        Ok(()) => Ok(lock),
-        Err(fs4::TryLockError::WouldBlock) => Err(CliError::Input(format!(
-            "{}: error: another cdock command is writing this results folder (it holds the \
-             lock {}); wait for it to finish or choose another --out",
-            out.display(),
-            lock_path.display()
-        ))),
-        Err(fs4::TryLockError::Error(e)) => Err(CliError::write(&lock_path, e)),
+/// The lock of a results folder: an advisory lock on the file `.<name>.cdock-lock` beside
+/// it, held while this value lives (the OS releases it if the process dies). Dropped, it
+/// removes its file (on Unix), so no lock file outlives the command; a signal that ends
+/// the process removes it too.
+#[derive(Debug)]
+pub struct Lock {
+    file: File,
+    path: PathBuf,
+}
+
+impl Lock {
+    /// Takes the lock `parent/<hidden>.cdock-lock` of the results folder `out` without
+    /// waiting. A lock file that its holder removed between this command's open and its
+    /// lock is not the folder's lock any more: the command then tries again with the file
+    /// now at that path (on Unix, by comparing the locked file with the path's).
+    fn take(parent: &Path, hidden: &str, out: &Path) -> Result<Self, CliError> {
+        let path = parent.join(format!("{hidden}{LOCK_TAG}"));
+        for _ in 0..100 {
+            let file = std::fs::OpenOptions::new()
+                .create(true)
+                .truncate(false)
+                .write(true)
+                .open(&path)
+                .map_err(|e| CliError::write(&path, e))?;
+            match fs4::FileExt::try_lock(&file) {
+                Ok(()) => {}
+                Err(fs4::TryLockError::WouldBlock) => {
+                    return Err(CliError::Input(format!(
+                        "{}: error: another cdock command is writing this results folder (it \
+                         holds the lock {}); wait for it to finish or choose another --out",
+                        out.display(),
+                        path.display()
+                    )));
+                }
+                Err(fs4::TryLockError::Error(e)) => return Err(CliError::write(&path, e)),
+            }
+            if Self::still_at(&file, &path) {
+                crate::interrupt::remove_on_signal(&path);
+                return Ok(Self { file, path });
+            }
+        }
+        Err(CliError::Internal(format!(
+            "error: cannot take the lock {}: it is removed and made again by other \
+             commands all the time",
+            path.display()
+        )))
+    }
+
+    /// Whether `path` is still the file `file` (not removed by the lock's last holder).
+    #[cfg(unix)]
+    fn still_at(file: &File, path: &Path) -> bool {
+        use std::os::unix::fs::MetadataExt;
+        match (file.metadata(), std::fs::metadata(path)) {
+            (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+            _ => false,
+        }
+    }
+
+    #[cfg(not(unix))]
+    fn still_at(_file: &File, _path: &Path) -> bool {
+        true
+    }
+}
+
+impl Drop for Lock {
+    /// Removes the lock file while still holding the lock (on Unix; elsewhere an open
+    /// file cannot be removed and the file stays), then releases it.
+    fn drop(&mut self) {
+        crate::interrupt::keep_on_signal(&self.path);
+        if cfg!(unix) {
+            let _ = std::fs::remove_file(&self.path);
+        }
+        let _ = fs4::FileExt::unlock(&self.file);
     }
 }
 
 /// Locks the existing results folder `dir` for a command that adds files to it in place
 /// (`cdock plot`), so that no run swaps it meanwhile; the lock is held until the returned
-/// file is dropped.
+/// value is dropped.
 ///
 /// # Errors
 /// As [`NewResults::begin`].
-pub fn lock_existing(dir: &Path) -> Result<File, CliError> {
+pub fn lock_existing(dir: &Path) -> Result<Lock, CliError> {
+    crate::interrupt::install()?;
     let (parent, name) = resolve(dir)?;
-    lock(&parent, &format!(".{name}"), dir)
+    Lock::take(&parent, &format!(".{name}"), dir)
 }
 
 /// Whether `rest` (after `.<name>.cdock-new-`) is a process id: nothing else is ours.
@@ -212,28 +409,32 @@ fn is_pid(rest: &str) -> bool {
 
 impl NewResults {
     /// Locks the results folder `out` (refused with exit 2 if another command holds it),
-    /// cleans what killed commands left beside it, and makes the staging folder. `owned`
-    /// are the file names the command writes, `marker` the one written last.
+    /// cleans what killed commands left beside it, and makes the staging folder. `files`
+    /// are the files the command writes.
     ///
     /// # Errors
-    /// [`CliError::Input`] if `out` is not a folder name or another command is writing
-    /// it; [`CliError::Internal`] if the lock or the staging folder cannot be made.
-    pub fn begin(out: &Path, owned: &[&str], marker: &str) -> Result<Self, CliError> {
+    /// [`CliError::Input`] if `out` is not a folder name, another command is writing
+    /// it, or it holds a file of a name the command writes that cdock did not write
+    /// there; [`CliError::Internal`] if the lock or the staging folder cannot be made.
+    pub fn begin(out: &Path, files: &Files) -> Result<Self, CliError> {
         let (parent, name) = resolve(out)?;
         cdock_core::check::names::check_folder_name(&name)
             .map_err(|e| CliError::Input(format!("{}: error: --out: {e}", out.display())))?;
         let hidden = format!(".{name}");
-        let lock = lock(&parent, &hidden, out)?;
+        // From here on a signal that ends the process removes what it made beside `out`.
+        crate::interrupt::install()?;
+        let lock = Lock::take(&parent, &hidden, out)?;
         let results = Self {
             out: parent.join(&name),
             staging: parent.join(format!("{hidden}{NEW_TAG}{}", std::process::id())),
             hidden,
-            owned: owned.iter().map(|s| (*s).to_owned()).collect(),
-            marker: marker.to_owned(),
+            files: files.clone(),
             _lock: lock,
             committed: false,
         };
         results.recover(&parent)?;
+        results.refuse_foreign()?;
+        crate::interrupt::remove_on_signal(&results.staging);
         std::fs::create_dir(&results.staging).map_err(|e| CliError::write(&results.staging, e))?;
         Ok(results)
     }
@@ -245,7 +446,10 @@ impl NewResults {
         let entries = std::fs::read_dir(parent).map_err(|e| CliError::write(parent, e))?;
         let mut strays = Vec::new();
         for entry in entries.flatten() {
-            let file = entry.file_name().to_string_lossy().into_owned();
+            // A name that is not UTF-8 is never one of ours (ours are UTF-8).
+            let Ok(file) = entry.file_name().into_string() else {
+                continue;
+            };
             let Some(rest) = file.strip_prefix(self.hidden.as_str()) else {
                 continue;
             };
@@ -264,6 +468,18 @@ impl NewResults {
         Ok(())
     }
 
+    /// Refuses a folder holding a file that this command would write over although cdock
+    /// did not write it there.
+    fn refuse_foreign(&self) -> Result<(), CliError> {
+        if !self.out.is_dir() {
+            return Ok(());
+        }
+        match self.files.foreign_in(&self.out)? {
+            Some(name) => Err(foreign_file(&self.out, &name)),
+            None => Ok(()),
+        }
+    }
+
     /// The folder to write the new results into.
     pub fn dir(&self) -> &Path {
         &self.staging
@@ -274,9 +490,9 @@ impl NewResults {
         self.staging.join(name)
     }
 
-    /// Whether the results folder can be replaced whole: it holds only this command's
-    /// files (and stray temporary files), and it is not the current folder or above it
-    /// (a shell there would be left in a removed folder).
+    /// Whether the results folder can be replaced whole: it holds only files of this
+    /// command that cdock wrote (and stray temporary files, and its list), and it is not
+    /// the current folder or above it (a shell there would be left in a removed folder).
     fn replaceable(&self) -> Result<bool, CliError> {
         if std::env::current_dir()
             .and_then(|d| d.canonicalize())
@@ -284,12 +500,19 @@ impl NewResults {
         {
             return Ok(false);
         }
+        let manifest = read_manifest(&self.out)?;
         let entries = std::fs::read_dir(&self.out).map_err(|e| CliError::write(&self.out, e))?;
         for entry in entries {
             let entry = entry.map_err(|e| CliError::write(&self.out, e))?;
-            let name = entry.file_name().to_string_lossy().into_owned();
+            let Ok(name) = entry.file_name().into_string() else {
+                return Ok(false); // not UTF-8: not a name cdock writes
+            };
             let file = entry.file_type().is_ok_and(|t| t.is_file());
-            if !(file && (name.starts_with(TEMP_PREFIX) || self.owned.contains(&name))) {
+            let ours = name.starts_with(TEMP_PREFIX)
+                || name == MANIFEST
+                || (self.files.names().any(|n| *n == name)
+                    && self.files.by_cdock(manifest.as_ref(), &name));
+            if !(file && ours) {
                 return Ok(false);
             }
         }
@@ -306,10 +529,23 @@ impl NewResults {
     /// folder that cannot be removed after the swap is only a warning (the next command
     /// into the folder removes it).
     pub fn commit(mut self) -> Result<(), CliError> {
+        // A file the user put there while the command ran is not written over either.
+        self.refuse_foreign()?;
         // From here on the staging folder is never removed on drop: it holds the new
         // results until they are in place, then the previous ones.
         self.committed = true;
-        let leftover = self.swap_in().map_err(|e| {
+        let whole = !self.out.exists() || self.replaceable()?;
+        if whole {
+            // The new folder lists what this command wrote into it.
+            let written = self
+                .files
+                .written()
+                .filter(|n| self.staging.join(n).is_file());
+            write_manifest(&self.staging, &written.cloned().collect())?;
+        }
+        // A signal now waits for the swap: the folder holds one complete set.
+        let swapped = crate::interrupt::uninterrupted(|| self.swap_in(whole));
+        let leftover = swapped.map_err(|e| {
             if self.staging.is_dir() {
                 CliError::Internal(format!(
                     "{e}; the new results not moved in are kept in {}",
@@ -332,8 +568,9 @@ impl NewResults {
         Ok(())
     }
 
-    /// The renames of [`NewResults::commit`]; returns the folder left to remove.
-    fn swap_in(&self) -> Result<Option<PathBuf>, CliError> {
+    /// The renames of [`NewResults::commit`]: the staging folder in place of the results
+    /// folder (`whole`), or the files moved into it; returns the folder left to remove.
+    fn swap_in(&self, whole: bool) -> Result<Option<PathBuf>, CliError> {
         let w = |p: &Path| {
             let p = p.to_path_buf();
             move |e: std::io::Error| CliError::write(&p, e)
@@ -342,7 +579,7 @@ impl NewResults {
             std::fs::rename(&self.staging, &self.out).map_err(w(&self.out))?;
             return Ok(None);
         }
-        if !self.replaceable()? {
+        if !whole {
             self.move_files_in()?;
             return Ok(Some(self.staging.clone()));
         }
@@ -365,29 +602,41 @@ impl NewResults {
 
     /// Moves the command's files from the staging folder into the results folder, the
     /// marker removed first and put in last; removes stale files of this command that the
-    /// new run did not write (a figure no longer drawn) and stray temporary files.
+    /// new run did not write (a figure no longer drawn) where the folder's list says cdock
+    /// wrote them, and stray temporary files; updates the list.
     fn move_files_in(&self) -> Result<(), CliError> {
-        let old_marker = self.out.join(&self.marker);
+        let marker = &self.files.marker;
+        let manifest = read_manifest(&self.out)?;
+        let mut listed: BTreeSet<String> = manifest.clone().unwrap_or_default();
+        let old_marker = self.out.join(marker);
         if old_marker.is_file() {
             std::fs::remove_file(&old_marker).map_err(|e| CliError::write(&old_marker, e))?;
         }
         let entries = std::fs::read_dir(&self.out).map_err(|e| CliError::write(&self.out, e))?;
         for entry in entries.flatten() {
-            let name = entry.file_name().to_string_lossy().into_owned();
+            let Ok(name) = entry.file_name().into_string() else {
+                continue;
+            };
             let p = entry.path();
             if name.starts_with(TEMP_PREFIX) && p.is_file() {
                 std::fs::remove_file(&p).map_err(|e| CliError::write(&p, e))?;
             }
         }
-        let others = self.owned.iter().filter(|n| **n != self.marker);
-        for name in others.chain(std::iter::once(&self.marker)) {
+        let others = self.files.names().filter(|n| *n != marker);
+        for name in others {
             let (new, old) = (self.staging.join(name), self.out.join(name));
             if new.is_file() {
                 std::fs::rename(&new, &old).map_err(|e| CliError::write(&old, e))?;
-            } else if old.is_file() {
+                listed.insert(name.clone());
+            } else if old.is_file() && self.files.by_cdock(manifest.as_ref(), name) {
                 std::fs::remove_file(&old).map_err(|e| CliError::write(&old, e))?;
+                listed.remove(name);
             }
         }
+        listed.insert(marker.clone());
+        write_manifest(&self.out, &listed)?;
+        let new = self.staging.join(marker);
+        std::fs::rename(&new, &old_marker).map_err(|e| CliError::write(&old_marker, e))?;
         Ok(())
     }
 }
@@ -399,6 +648,7 @@ impl Drop for NewResults {
         if !self.committed {
             let _ = std::fs::remove_dir_all(&self.staging);
         }
+        crate::interrupt::keep_on_signal(&self.staging);
     }
 }
 
@@ -435,7 +685,8 @@ mod tests {
         let other = tmp.path().join(".out.cdock-new-1.cdock-new-5");
         std::fs::create_dir(&other).unwrap();
         let out = tmp.path().join("out");
-        let new = NewResults::begin(&out, &["summary.json"], "summary.json").unwrap();
+        let files = Files::new(&["summary.json"], "summary.json");
+        let new = NewResults::begin(&out, &files).unwrap();
         assert_eq!(
             std::fs::read_to_string(out.join("summary.json")).unwrap(),
             "{}"
@@ -445,7 +696,7 @@ mod tests {
         let staging = new.dir().to_path_buf();
         assert!(staging.is_dir());
         // A second command is refused while the first holds the lock.
-        let e = NewResults::begin(&out, &["summary.json"], "summary.json").unwrap_err();
+        let e = NewResults::begin(&out, &files).unwrap_err();
         assert!(matches!(e, CliError::Input(_)), "{e}");
         drop(new);
         assert!(!staging.exists(), "the failing command's staging folder");

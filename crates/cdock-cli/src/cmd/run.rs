@@ -9,7 +9,7 @@ use crate::args::RunArgs;
 use crate::error::CliError;
 use crate::figures;
 use crate::load::load;
-use crate::output::{NewResults, ResultsDir, write_atomic};
+use crate::output::{Files, NewResults, ResultsDir, write_atomic};
 
 /// Runs the scenario (or the built-in demo, the hybrid docking), writes timeseries.csv,
 /// scenario.toml and summary.json (last), the figures with `--plot`, and prints a short
@@ -34,13 +34,14 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             _ => false,
         }
     });
-    let mut owned = vec![ResultsDir::TIMESERIES, ResultsDir::SUMMARY];
+    let mut always = vec![ResultsDir::TIMESERIES, ResultsDir::SUMMARY];
     if !copy_is_input {
-        owned.push(ResultsDir::SCENARIO);
+        always.push(ResultsDir::SCENARIO);
     }
-    owned.extend(figures::file_names());
+    let files =
+        Files::new(&always, ResultsDir::SUMMARY).with_optional(&figures::file_names(), args.plot);
     // The new results go to a staging folder, swapped in when complete.
-    let new = NewResults::begin(&out.dir, &owned, ResultsDir::SUMMARY)?;
+    let new = NewResults::begin(&out.dir, &files)?;
 
     let untouched = format!("the results in {} are unchanged", out.dir.display());
     let result =

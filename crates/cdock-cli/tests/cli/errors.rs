@@ -146,10 +146,8 @@ fn internal_failures_exit_1() {
         text(&o.stderr)
     );
     assert!(!d.join("o/summary.json").exists());
-    // A results folder that cannot be created (a file is in the way).
-    std::fs::write(d.join("file"), "").unwrap();
-    let o = cdock(&["run", "--out", "file/sub"], d);
-    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    // A results folder behind a file (`--out file/sub`) is a bad argument since issue 24
+    // (exit 2: `user_files::an_out_path_through_a_file_is_a_bad_argument`).
 }
 
 #[test]

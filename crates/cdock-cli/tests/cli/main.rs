@@ -12,3 +12,4 @@ mod results;
 mod runs;
 mod signals;
 mod sweep;
+mod user_files;

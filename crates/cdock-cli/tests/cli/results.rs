@@ -56,14 +56,15 @@ fn complete_run(out: &Path, texts: &[(&str, &str)]) -> String {
     name
 }
 
-/// Staging, old and lock entries beside `out`.
+/// Staging, old and lock entries beside `out` (none once every command into it ended:
+/// a command removes its lock file when it ends, issue 24).
 fn siblings(out: &Path) -> Vec<String> {
     let name = out.file_name().unwrap().to_string_lossy().into_owned();
     std::fs::read_dir(out.parent().unwrap())
         .unwrap()
         .flatten()
         .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|f| f.starts_with(&format!(".{name}.cdock-")) && !f.ends_with(".cdock-lock"))
+        .filter(|f| f.starts_with(&format!(".{name}.cdock-")))
         .collect()
 }
 

@@ -231,3 +231,77 @@ fn a_sweep_stops_cleanly_on_sigint() {
     );
     assert!(staging(&out).is_none(), "the staging folder was left");
 }
+
+/// Issue 24 (class 3): SIGTERM or SIGINT while the results are being written ends the
+/// command (exit 143 / 130, with a message) without leaving its staging folder or its
+/// lock file beside the results folder, and the previous results stay. And no command
+/// leaves a lock file when it ends: after a run, a sweep, `cdock plot`, a failing run and
+/// a refused one, the parent folder holds only the results folders and the inputs. On
+/// main the staging folder stayed (hidden; 630-736 MB with every step recorded), and
+/// every lock file stayed for ever.
+#[test]
+fn a_signal_while_writing_or_a_finished_command_leaves_nothing_beside_the_results() {
+    let beside = |dir: &Path| -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.contains(".cdock-"))
+            .collect();
+        v.sort();
+        v
+    };
+    let scenario = repo().join("scenarios/per_axis.toml");
+    for (sig, code) in [("-TERM", 143), ("-INT", 130)] {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        let previous = previous_results(&out);
+        let mut child = Command::new(BIN)
+            .args(["run", scenario.to_str().unwrap(), "--out", "out"])
+            .current_dir(tmp.path())
+            .env("CDOCK_TEST_DELAY_BEFORE_RENAME_MS", "10000")
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        wait_for(&mut child, "a results file was written", || {
+            !staged_temp_files(&out).is_empty()
+        });
+        signal(&child, sig);
+        let (o, _) = exit_within(child, sig);
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(code), "{sig}: {err}");
+        assert!(err.contains("interrupted by"), "{sig}: {err}");
+        assert_eq!(beside(tmp.path()), Vec::<String>::new(), "{sig}");
+        assert_eq!(std::fs::read(out.join("summary.json")).unwrap(), previous);
+    }
+
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let per_axis = std::fs::read_to_string(&scenario).unwrap();
+    let short = per_axis.replace("duration_s = 72000.0", "duration_s = 600.0");
+    assert_ne!(short, per_axis, "per_axis.toml sets duration_s = 72000.0");
+    std::fs::write(d.join("a.toml"), &short).unwrap();
+    std::fs::write(
+        d.join("fail.toml"),
+        short.replace("t1_s = 36000.0", "t1_s = 1e20"),
+    )
+    .unwrap();
+    std::fs::write(d.join("bad.toml"), "[simulation]\nduration_s = -1.0\n").unwrap();
+    std::fs::write(
+        d.join("s.toml"),
+        "[sweep]\nbase = \"a.toml\"\n[[parameter]]\npath = \"simulation.duration_s\"\nvalues = [60.0, 120.0]\n",
+    )
+    .unwrap();
+    for (args, ok) in [
+        (&["run", "a.toml", "--out", "out"][..], true),
+        (&["plot", "out"][..], true),
+        (&["sweep", "s.toml", "--out", "sw"][..], true),
+        (&["run", "fail.toml", "--out", "out"][..], false),
+        (&["run", "bad.toml", "--out", "out"][..], false),
+    ] {
+        let o = cdock(args, d);
+        assert_eq!(o.status.success(), ok, "{args:?}: {}", text(&o.stderr));
+        assert_eq!(beside(d), Vec::<String>::new(), "after {args:?}");
+    }
+}
