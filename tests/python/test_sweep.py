@@ -53,7 +53,7 @@ def test_failed_cases_raise_in_order_or_come_back_in_place(
 
 def test_bad_arguments(cases: list[cdock.Scenario]) -> None:
     assert cdock.sweep([]) == []
-    with pytest.raises(ValueError, match="workers must be >= 1, got 0"):
+    with pytest.raises(ValueError, match=r"workers must be in \[1, 1024\], got 0"):
         cdock.sweep(cases[:1], workers=0)
     with pytest.raises(TypeError, match=r"scenarios\[1\] must be a cdock.Scenario, got str"):
         cdock.sweep([cases[0], "per_axis.toml"])  # type: ignore[list-item]
@@ -68,3 +68,11 @@ def test_sweep_releases_the_gil() -> None:
     stops the sweep."""
     long = long_hybrid()
     assert stopped_by_another_thread(lambda: cdock.sweep([long, long], workers=1))
+
+
+def test_worker_counts_beyond_the_bound_are_refused(cases: list[cdock.Scenario]) -> None:
+    """Issue 24 (class 6): as ``cdock sweep --threads``, at most 1024 workers."""
+    for workers in (0, 1025, 100_000):
+        with pytest.raises(ValueError, match=r"workers must be in \[1, 1024\]"):
+            cdock.sweep(cases[:1], workers=workers)
+    assert len(cdock.sweep(cases[:2], workers=1024)) == 2

@@ -10,7 +10,7 @@
 
 use cdock_core::results::RunReport;
 use cdock_core::scenario::paths::apply_overrides;
-use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Hooks, Loaded, Runner};
+use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Hooks, Loaded, MAX_THREADS, Runner};
 use cdock_core::sim::{
     ACTUATOR_COLUMNS, COLUMNS, ColumnType, Guarantee, Outcome, PLASMA_COLUMNS, Record, SimResult,
     columns_for,
@@ -77,7 +77,8 @@ pub fn run_data_cancellable(data: &Loaded, cancel: Option<&AtomicBool>) -> BindR
 /// each case's records are dropped as soon as it finishes.
 ///
 /// # Errors
-/// [`BindError::Value`] for `workers < 1`, [`BindError::Other`] if the pool cannot start.
+/// [`BindError::Value`] for `workers` outside `1..=MAX_THREADS`, [`BindError::Other`] if
+/// the pool cannot start.
 pub fn run_many(
     items: &[Loaded],
     workers: Option<i64>,
@@ -101,10 +102,12 @@ pub fn run_many_cancellable(
         .map(|w| {
             usize::try_from(w)
                 .ok()
-                .filter(|n| *n >= 1)
+                .filter(|n| (1..=MAX_THREADS).contains(n))
                 // No thread without a case to run (results do not depend on the count).
                 .map(|n| n.min(items.len().max(1)))
-                .ok_or_else(|| BindError::Value(format!("workers must be >= 1, got {w}")))
+                .ok_or_else(|| {
+                    BindError::Value(format!("workers must be in [1, {MAX_THREADS}], got {w}"))
+                })
         })
         .transpose()?;
     let runner = Runner::new(threads).map_err(|e| BindError::Other(e.to_string()))?;
@@ -516,7 +519,7 @@ pub mod py {
     /// scenarios : iterable of Scenario
     ///     The cases.
     /// workers : int, optional
-    ///     Threads (>= 1); default one per core.
+    ///     Threads, 1 to 1024 (never more than the cases); default one per core.
     /// keep_series : bool, optional
     ///     Keep each case's time series (default False: ``series`` is ``{}`` and only the
     ///     summaries are kept, so large sweeps stay small in memory).
@@ -537,7 +540,7 @@ pub mod py {
     /// TypeError
     ///     An item is not a :class:`Scenario`.
     /// ValueError
-    ///     ``workers < 1``.
+    ///     ``workers`` outside 1 to 1024.
     /// IntegerOverflowError
     ///     ``workers`` beyond 64 bits.
     /// KeyboardInterrupt

@@ -12,14 +12,14 @@ use std::path::{Path, PathBuf};
 use cdock_core::check::names::check_folder_name;
 use cdock_core::results::fmt_f64;
 use cdock_core::scenario::sweep::CaseRun;
-use cdock_core::scenario::{CaseOutcome, Hooks, Location, Runner, Sweep};
+use cdock_core::scenario::{CaseOutcome, Hooks, Location, Runner, RunnerError, Sweep};
 use cdock_core::sim::{Guarantee, Outcome, PlasmaSummary};
 use serde::Serialize;
 
 use crate::args::SweepArgs;
 use crate::error::CliError;
-use crate::load::read_text;
-use crate::output::{NewResults, write_atomic, write_json};
+use crate::load::{file_stem, non_utf8_stem, read_text};
+use crate::output::{Files, NewResults, write_atomic, write_json};
 use crate::progress::Progress;
 
 /// cases.csv.
@@ -32,16 +32,17 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     let text = read_text(&args.sweep)?;
     let label = args.sweep.display().to_string();
     let dir = args.sweep.parent().unwrap_or(Path::new("."));
-    let stem = args
-        .sweep
-        .file_stem()
-        .map_or_else(|| "sweep".to_owned(), |s| s.to_string_lossy().into_owned());
-    let sweep = Sweep::parse(&text, &label, &stem, |base| {
+    let stem = file_stem(&args.sweep, "sweep");
+    let default_name = stem.clone().unwrap_or_else(|lossy| lossy);
+    let sweep = Sweep::parse(&text, &label, &default_name, |base| {
         let p = dir.join(base);
         let t = read_text(&p).map_err(|e| e.to_string())?;
         Ok((t, p.display().to_string()))
     })
     .map_err(|e| CliError::Input(e.display_in(&label)))?;
+    if stem.is_err() && name_span(&text).is_none() {
+        return Err(non_utf8_stem(&label, "set `name` in [sweep]"));
+    }
     check_sweep_name(&text, &label, &sweep.name)?;
     let n = sweep
         .case_count()
@@ -51,10 +52,14 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&sweep.name));
     // The new results go to a staging folder, swapped in when complete.
-    let new = NewResults::begin(&out, &[CASES, STATS], STATS)?;
+    let new = NewResults::begin(&out, &Files::new(&[CASES, STATS], STATS))?;
 
-    let runner = Runner::new(args.threads.map(|t| t as usize))
-        .map_err(|e| CliError::Internal(format!("error: {e}")))?;
+    // No thread without a case to run (the results do not depend on the count).
+    let threads = args.threads.map(|t| (t as usize).min(n.max(1)));
+    let runner = Runner::new(threads).map_err(|e| match e {
+        RunnerError::Threads(_) => CliError::Input(format!("error: --threads: {e}")),
+        RunnerError::Start(_) => CliError::Internal(format!("error: {e}")),
+    })?;
     eprintln!(
         "sweep `{}`: {n} case(s) on {} thread(s), base {}",
         sweep.name,
@@ -112,11 +117,7 @@ fn check_sweep_name(text: &str, label: &str, name: &str) -> Result<(), CliError>
     let Err(e) = check_folder_name(name) else {
         return Ok(());
     };
-    let span = toml::de::DeTable::parse(text).ok().and_then(|doc| {
-        let sweep = doc.get_ref().get("sweep")?.get_ref().as_table()?;
-        Some(sweep.get("name")?.span())
-    });
-    Err(CliError::Input(match span {
+    Err(CliError::Input(match name_span(text) {
         Some(s) => {
             let at = Location::in_text(text, s);
             format!(
@@ -129,6 +130,14 @@ fn check_sweep_name(text: &str, label: &str, name: &str) -> Result<(), CliError>
              in [sweep] or rename the file"
         ),
     }))
+}
+
+/// Where the key `sweep.name` stands in the sweep file `text`, if it is set.
+fn name_span(text: &str) -> Option<std::ops::Range<usize>> {
+    toml::de::DeTable::parse(text).ok().and_then(|doc| {
+        let sweep = doc.get_ref().get("sweep")?.get_ref().as_table()?;
+        Some(sweep.get("name")?.span())
+    })
 }
 
 /// Columns after the parameters.

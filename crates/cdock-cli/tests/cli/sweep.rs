@@ -187,3 +187,33 @@ values = [150.0, -1.0]
     assert!(m.starts_with("bad.toml:3:8: error:"), "{m}");
     assert!(m.contains("did you mean `controller.ptsmc.t1_s`?"), "{m}");
 }
+
+/// Issue 24 (class 6): `--threads` above 1024 (or 0) is refused with exit 2 naming the
+/// allowed range, before anything runs or is written; on main `--threads 20000` printed
+/// nothing and never exited, and `100000` panicked or exited 143 without a word. 1024 on a
+/// two-case sweep runs (on two threads: none is started without a case).
+#[test]
+fn thread_counts_beyond_the_bound_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    std::fs::write(
+        d.join("q.toml"),
+        "[sweep]\nname = \"q\"\n[scenario.simulation]\nduration_s = 60.0\n[[parameter]]\npath = \"simulation.control_period_s\"\nvalues = [1.0, 2.0]\n",
+    )
+    .unwrap();
+    for n in ["0", "1025", "20000", "100000"] {
+        let o = cdock(&["sweep", "q.toml", "--threads", n, "--out", "out"], d);
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "--threads {n}: {err}");
+        assert!(err.contains("1..=1024"), "--threads {n}: {err}");
+        assert!(!d.join("out").exists(), "--threads {n} wrote results");
+    }
+    let o = cdock(&["sweep", "q.toml", "--threads", "1024", "--out", "out"], d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("on 2 thread(s)"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(d.join("out/cases.csv").is_file());
+}

@@ -50,7 +50,7 @@ pub use error::{
     nearest_key_path,
 };
 pub use load::Loaded;
-pub use runner::{Hooks, Runner, RunnerError};
+pub use runner::{Hooks, MAX_THREADS, Runner, RunnerError};
 pub use spec::Scenario;
 pub use sweep::{CaseOutcome, Sweep, SweepError};
 

@@ -10,10 +10,22 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
+/// The most worker threads a [`Runner`] starts (`cdock sweep --threads`, the Python
+/// package's `workers`): far more than any machine's cores, and far below what an
+/// operating system lets a process start (tens of thousands of threads exhausted the
+/// memory of the 2-core, 24 GiB development machine, and hung or panicked).
+pub const MAX_THREADS: usize = 1024;
+
 /// The worker pool could not be started.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("cannot start worker threads: {0}")]
-pub struct RunnerError(pub String);
+pub enum RunnerError {
+    /// A thread count outside `1..=MAX_THREADS`.
+    #[error("{0} worker threads asked for; allowed: 1 to {MAX_THREADS}")]
+    Threads(usize),
+    /// The operating system could not start the threads.
+    #[error("cannot start worker threads: {0}")]
+    Start(String),
+}
 
 /// What a caller watches and steers while cases run.
 #[derive(Clone, Copy)]
@@ -54,16 +66,21 @@ pub struct Runner {
 }
 
 impl Runner {
-    /// A pool of `threads` workers (`None`: rayon's default, one per core).
+    /// A pool of `threads` workers (`None`: rayon's default, one per core, at most
+    /// [`MAX_THREADS`]).
     ///
     /// # Errors
-    /// [`RunnerError`] if the threads cannot be started.
+    /// [`RunnerError::Threads`] for a count outside `1..=MAX_THREADS`,
+    /// [`RunnerError::Start`] if the threads cannot be started.
     pub fn new(threads: Option<usize>) -> Result<Self, RunnerError> {
-        let mut pool = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = threads {
-            pool = pool.num_threads(n);
+        if let Some(n) = threads.filter(|n| !(1..=MAX_THREADS).contains(n)) {
+            return Err(RunnerError::Threads(n));
         }
-        let pool = pool.build().map_err(|e| RunnerError(e.to_string()))?;
+        let n = threads.unwrap_or_else(|| rayon::current_num_threads().min(MAX_THREADS));
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| RunnerError::Start(e.to_string()))?;
         Ok(Self { pool })
     }
 
