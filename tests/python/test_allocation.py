@@ -5,6 +5,7 @@ numbers."""
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -114,6 +115,32 @@ def test_a_batch_equals_a_loop_over_rows() -> None:
     np.testing.assert_array_equal(
         fixed.chaser_potential_v[3], alloc.allocate(force[3], target[0]).chaser_potential_v
     )
+
+
+def test_one_allocator_shared_by_threads_gives_each_call_its_own_result() -> None:
+    """Issue 24 (class 7): 8 threads share one Allocator, 2,400 calls of single rows and
+    small and large (interruptible) batches; every call returns what an allocator of its
+    own returns, bit for bit, and none raises. On main 600 to 1,500 of 2,400 such calls
+    raised pyo3's ``RuntimeError: Already borrowed``."""
+    force, target = demands(64, seed=3)
+    own = cdock.Allocator()
+    expected = own.allocate(force, target).as_dict()
+    shared = cdock.Allocator()
+
+    def call(k: int) -> tuple[int, dict[str, Any]]:
+        i = k % len(force)
+        if k % 3 == 0:  # the whole batch: 64 rows, the interruptible path
+            return -1, shared.allocate(force, target).as_dict()
+        return i, shared.allocate(force[i : i + 1], target[i : i + 1]).as_dict()
+
+    with ThreadPoolExecutor(max_workers=8) as pool:
+        results = list(pool.map(call, range(2_400)))
+    assert len(results) == 2_400
+    for i, got in results:
+        for key, value in got.items():
+            want = expected[key] if i < 0 else expected[key][i : i + 1]
+            np.testing.assert_array_equal(value, want, err_msg=key)
+    assert shared.kind == own.kind and shared.thruster_count == own.thruster_count
 
 
 def test_held_potential_and_potential_difference_limit() -> None:

@@ -221,3 +221,20 @@ def test_bad_inputs_raise_the_documented_classes() -> None:
         cdock.spectrum_currents(0.0, [1.0, 2.0], [1.0], [1.0, 1.0], area_m2=1.0)
     with pytest.raises(cdock.ShapeError):
         cdock.spectrum_currents(0.0, 1.0, [1.0, 1.0], [1.0, 1.0], area_m2=1.0)
+    # Issue 24 (class 8): a documented bound on the work of one integral (on main 10^9
+    # trapezoids were accepted, and one call answered Ctrl-C after 16.9 s).
+    too_many = r"number of trapezoids.*1 to 100000"
+    with pytest.raises(cdock.ModelError, match=too_many):
+        cdock.spectrum_currents(
+            0.0, [1.0, 2.0], [1.0, 1.0], [1.0, 1.0], area_m2=1.0, trapezoids=100_001
+        )
+    with pytest.raises(cdock.ModelError, match=too_many):
+        cdock.spectrum_floating_potential(
+            [1.0, 2.0], [1.0, 1.0], [1.0, 1.0], area_m2=1.0, trapezoids=100_001
+        )
+    assert (
+        cdock.spectrum_currents(
+            0.0, [1.0, 2.0], [1.0, 1.0], [1.0, 1.0], area_m2=1.0, trapezoids=100_000
+        ).total_a.shape
+        == ()
+    )

@@ -1,6 +1,6 @@
-"""Ctrl-C during long calls (issue 14): ``run``, ``sweep``, ``cdock.distributed.sweep``
-and a big ``Allocator.allocate`` batch raise ``KeyboardInterrupt`` within about a second of SIGINT,
-and never a ``PanicException``.
+"""Ctrl-C during long calls (issue 14): ``run``, ``sweep``, ``cdock.distributed.sweep``,
+a big ``Allocator.allocate`` batch and a big ``spectrum_currents`` batch (issue 24) raise
+``KeyboardInterrupt`` within about a second of SIGINT, and never a ``PanicException``.
 
 Each call runs in a subprocess. A second thread of that process sends the SIGINT as soon
 as it gets the GIL after the call began (for the distributed sweep, once a case runs on
@@ -41,6 +41,9 @@ CALLS = {
     "sweep": "cdock.sweep([long] * 4, workers=2)",
     "distributed": "cdock.distributed.sweep([long] * 2, client)",
     "allocate": "cdock.Allocator().allocate(forces, targets)",
+    "spectrum": (
+        "cdock.spectrum_currents(phis, energies, electrons, ions, area_m2=1.0, trapezoids=100_000)"
+    ),
 }
 
 #: Set-up before the signalling thread starts: the inputs, and the distributed case's
@@ -64,6 +67,16 @@ SETUP = {
         """\
         forces = np.tile([2e-4, -1e-4, 5e-5], (500_000, 1))
         targets = np.tile([0.0, 10.0, 0.0], (500_000, 1))
+        """
+    ),
+    # A million potentials at the most trapezoids: minutes of work (issue 24: on main
+    # KeyboardInterrupt came 16.9 s after Ctrl-C for one potential at 10^9 trapezoids).
+    "spectrum": textwrap.dedent(
+        """\
+        energies = np.geomspace(1.0, 1e5, 50)
+        electrons = 1e10 * np.exp(-energies / 1e3)
+        ions = 1e8 * np.exp(-energies / 1e4)
+        phis = np.linspace(-1e3, 1e3, 1_000_000)
         """
     ),
 }

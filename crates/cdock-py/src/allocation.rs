@@ -2,8 +2,11 @@
 //! currents, one demand or a batch.
 
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
-use cdock_core::allocation::{Allocation, AllocationStatus, Allocator, AnyAllocator, Demand};
+use cdock_core::allocation::{
+    Allocation, AllocationStatus, Allocator, AllocatorConfig, AllocatorKind, AnyAllocator, Demand,
+};
 use cdock_core::sim::Actuation;
 use nalgebra::Vector3;
 use pyo3::prelude::*;
@@ -301,9 +304,24 @@ impl PyAllocation {
 /// ModelError
 ///     An allocator that does not accept the configuration (e.g. the simplified one on a
 ///     layout other than six-axis).
-#[pyclass(module = "cdock._cdock", name = "Allocator")]
+///
+/// Notes
+/// -----
+/// One ``Allocator`` may be shared by threads: their calls take turns (each waits, with
+/// the GIL released, for the one before), and every row starts cold, so each result is
+/// the same as from an allocator of its own.
+#[pyclass(frozen, module = "cdock._cdock", name = "Allocator")]
 pub struct PyAllocator {
-    inner: AnyAllocator,
+    /// The allocator: its warm start is state, so calls from several threads take turns.
+    inner: Mutex<AnyAllocator>,
+    /// Its configuration and kind, read without waiting for a running call.
+    config: AllocatorConfig,
+    kind: AllocatorKind,
+}
+
+/// The allocator of `m`, even if a call that held it panicked (every row starts cold).
+fn lock(m: &Mutex<AnyAllocator>) -> MutexGuard<'_, AnyAllocator> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
 #[pymethods]
@@ -311,27 +329,30 @@ impl PyAllocator {
     #[new]
     #[pyo3(signature = (scenario = None))]
     fn py_new(scenario: Option<PyRef<'_, PyScenario>>) -> PyResult<Self> {
+        let inner = allocator_of(scenario.as_deref())?;
         Ok(Self {
-            inner: allocator_of(scenario.as_deref())?,
+            config: *inner.config(),
+            kind: inner.kind(),
+            inner: Mutex::new(inner),
         })
     }
 
     /// ``"active_set"``, ``"clarabel"`` or ``"simplified"``.
     #[getter]
     fn kind(&self) -> &'static str {
-        self.inner.kind().name()
+        self.kind.name()
     }
 
     /// Number of emitters in the layout.
     #[getter]
     fn thruster_count(&self) -> usize {
-        self.inner.config().thrusters.as_slice().len()
+        self.config.thrusters.as_slice().len()
     }
 
     /// Thrust direction of each emitter, shape (n, 3), chaser body frame (= chaser RTN).
     #[getter]
     fn thruster_directions_body<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let t = self.inner.config().thrusters.as_slice();
+        let t = self.config.thrusters.as_slice();
         let flat: Vec<f64> = t
             .iter()
             .flat_map(|e| {
@@ -345,13 +366,13 @@ impl PyAllocator {
     /// Chaser potential limit in use, V: ``V_c,max``, or ``min V_th`` without a gun.
     #[getter]
     fn chaser_voltage_limit_v(&self) -> f64 {
-        self.inner.config().chaser_voltage_limit_v()
+        self.config.chaser_voltage_limit_v()
     }
 
     /// Target potential limit ``V_t,max``, V.
     #[getter]
     fn target_voltage_max_v(&self) -> f64 {
-        self.inner.config().target_voltage_max_v
+        self.config.target_voltage_max_v
     }
 
     /// Allocates one demand (arrays of shape (3,)) or N demands (shape (N, 3); scalars
@@ -394,7 +415,7 @@ impl PyAllocator {
         environment_current_a = None, chaser_potential_v = None
     ))]
     fn allocate(
-        &mut self,
+        &self,
         py: Python<'_>,
         force_rtn_n: &Bound<'_, PyAny>,
         target_from_chaser_rtn_m: &Bound<'_, PyAny>,
@@ -435,15 +456,16 @@ impl PyAllocator {
                 })
             })
             .collect::<BindResult<Vec<DemandRow>>>()?;
-        let inner = &mut self.inner;
+        let inner = &self.inner;
         let batched = n.is_some();
         // A big batch runs where Ctrl-C can stop it; a small one is not worth a thread.
+        // Either waits for the allocator (another thread's call) without the GIL.
         let out = if demands.len() >= INTERRUPTIBLE_ROWS {
             crate::interrupt::interruptible(py, |c| {
-                allocate_rows_cancellable(inner, &demands, batched, Some(c))
+                allocate_rows_cancellable(&mut lock(inner), &demands, batched, Some(c))
             })??
         } else {
-            py.detach(|| allocate_rows(inner, &demands, batched))?
+            py.detach(|| allocate_rows(&mut lock(inner), &demands, batched))?
         };
         Ok(PyAllocation::new(py, &out, n.is_some())?)
     }

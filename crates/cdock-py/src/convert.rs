@@ -211,9 +211,27 @@ pub fn map_broadcast<O>(
     rows: Option<usize>,
     f: impl Fn(usize) -> BindResult<O>,
 ) -> BindResult<Batch<O>> {
+    map_broadcast_cancellable(rows, None, f)
+}
+
+/// [`map_broadcast`] that stops before the next row once `cancel` is set (the work of
+/// [`crate::interrupt::interruptible`]).
+///
+/// # Errors
+/// The first error of `f`, or [`BindError::Other`] `cancelled` once `cancel` is set.
+pub fn map_broadcast_cancellable<O>(
+    rows: Option<usize>,
+    cancel: Option<&std::sync::atomic::AtomicBool>,
+    f: impl Fn(usize) -> BindResult<O>,
+) -> BindResult<Batch<O>> {
     let n = rows.unwrap_or(1);
     let items = (0..n)
-        .map(|i| f(i).map_err(|e| if rows.is_some() { e.at_row(i) } else { e }))
+        .map(|i| {
+            if cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
+                return Err(BindError::Other(format!("cancelled before row {i}")));
+            }
+            f(i).map_err(|e| if rows.is_some() { e.at_row(i) } else { e })
+        })
         .collect::<BindResult<Vec<O>>>()?;
     Ok(Batch {
         items,

@@ -47,7 +47,8 @@ pub use floating::{
 pub use hold::{GunHold, HoldingGunChoice, HoldingGunSettings, HoldingGuns, hold};
 pub use maxwellian::{BASILISK_PROTON_MASS_KG, MaxwellianCraft, MaxwellianPlasma, RamArea};
 pub use spectrum::{
-    BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C, Spectrum, SpectrumCraft, SpectrumSettings, Yields,
+    BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C, MAX_TRAPEZOIDS, Spectrum, SpectrumCraft,
+    SpectrumSettings, Yields,
 };
 
 use nalgebra::Vector3;

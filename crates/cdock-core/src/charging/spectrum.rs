@@ -218,6 +218,11 @@ impl<'a> Yields<'a> {
 /// [`SpectrumSettings::elementary_charge_c`] to it to reproduce Basilisk's numbers.
 pub const BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C: f64 = 1.602_176_63e-19;
 
+/// The most trapezoids per integral: 100 times the default, and few enough that one
+/// current evaluation takes milliseconds (so a floating-potential search stays well
+/// under a second, and a vectorised call answers Ctrl-C between rows).
+pub const MAX_TRAPEZOIDS: u32 = 100_000;
+
 /// Numerical settings and emission temperatures of [`SpectrumCraft`]. Default: Basilisk's
 /// (`T_SEE = T_BS = 5 eV`, `E_min = 0.1 eV`, 1000 trapezoids) with the exact elementary
 /// charge.
@@ -231,7 +236,7 @@ pub struct SpectrumSettings {
     pub backscatter_temperature_ev: f64,
     /// Lowest landing energy integrated, eV, in `(0, top of the grid)`.
     pub min_energy_ev: f64,
-    /// Number of trapezoids of each integral, >= 1.
+    /// Number of trapezoids of each integral, 1 to [`MAX_TRAPEZOIDS`].
     pub trapezoids: u32,
     /// Charge per particle of the plasma currents `q`, C: [`ELEMENTARY_CHARGE_C`] (the
     /// default), or [`BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C`] for Basilisk
@@ -279,8 +284,8 @@ impl SpectrumSettings {
             "number of trapezoids",
             f64::from(settings.trapezoids),
             "-",
-            ">= 1",
-            |x| x >= 1.0,
+            "1 to 100000",
+            |x| (1.0..=f64::from(MAX_TRAPEZOIDS)).contains(&x),
         )?;
         Ok(())
     }

@@ -9,7 +9,9 @@ use cdock_core::charging::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{Batch, common_rows, map_broadcast, scalars, scalars_to_numpy};
+use crate::convert::{
+    Batch, common_rows, map_broadcast, map_broadcast_cancellable, scalars, scalars_to_numpy,
+};
 use crate::errors::{BindError, BindResult};
 
 /// A Maxwellian environment and craft surface (one row).

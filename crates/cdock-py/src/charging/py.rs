@@ -374,7 +374,7 @@ fn spectrum_inputs(
 /// min_energy_ev : float, optional
 ///     Lowest landing energy integrated, eV (default 0.1).
 /// trapezoids : int, optional
-///     Trapezoids per integral (default 1000).
+///     Trapezoids per integral, 1 to 100 000 (default 1000).
 /// elementary_charge_c : float, optional
 ///     Charge of the plasma currents, C (default exact;
 ///     ``BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C`` reproduces Basilisk).
@@ -435,13 +435,14 @@ pub fn spectrum_currents<'py>(
     )?;
     let phis = scalars("phi", phi)?;
     let n = common_rows(&[("phi", phis.rows()), ("sunlit_area_m2", sunlit.rows())])?;
-    let out = py.detach(|| {
-        map_broadcast(n, |i| {
+    // Ctrl-C stops it before the next row (a row is at most 100 000 trapezoids).
+    let out = crate::interrupt::interruptible(py, |c| {
+        map_broadcast_cancellable(n, Some(c), |i| {
             with_spectrum_craft(&tables, sunlit.get(i)?, |craft| {
                 currents_row(craft, phis.get(i)?)
             })
         })
-    })?;
+    })??;
     Ok(PyChargingCurrents::from_rows(py, &out)?)
 }
 
@@ -528,13 +529,14 @@ pub fn spectrum_floating_potential<'py>(
         tol_v,
         ..RootSettings::default()
     };
-    let out = py.detach(|| {
-        map_broadcast(n, |i| {
+    // Ctrl-C stops it before the next row (a row is one root search).
+    let out = crate::interrupt::interruptible(py, |cancel| {
+        map_broadcast_cancellable(n, Some(cancel), |i| {
             let c = cap.as_ref().map(|c| c.get(i)).transpose()?;
             with_spectrum_craft(&tables, sunlit.get(i)?, |craft| {
                 floating_row(craft, &settings, c)
             })
         })
-    })?;
+    })??;
     Ok(PyFloatingPotential::from_rows(py, &out, cap.is_some())?)
 }
