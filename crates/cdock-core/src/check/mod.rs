@@ -2,6 +2,8 @@
 //! `check_param` with its error [`BadParameter`] (the error of every settings field,
 //! [`crate::param::Settings::validate`]).
 //!
+//! [`Num`] is how every message prints a float (at most 6 significant digits).
+//!
 //! [`names`] (with `alloc`) checks that a name given for a results folder is one path
 //! component.
 //!
@@ -12,6 +14,9 @@
 
 #[cfg(feature = "alloc")]
 pub mod names;
+mod num;
+
+pub use num::Num;
 
 /// Checks that `value` is finite; `name` is used in the error message.
 ///
