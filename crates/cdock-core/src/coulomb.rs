@@ -22,7 +22,7 @@
 
 use nalgebra::Vector3;
 
-use crate::check::{NonFinite, finite};
+use crate::check::{NonFinite, Num, finite};
 use crate::constants::K_COULOMB_N_M2_C2;
 use crate::math;
 use crate::orbit::frames::{eci_to_rtn, rtn_axes};
@@ -40,7 +40,7 @@ pub enum CoulombError {
     #[error(transparent)]
     NonFinite(#[from] NonFinite),
     /// A sphere radius was zero or negative.
-    #[error("sphere radius {name} = {radius_m} m must be > 0")]
+    #[error("sphere radius {name} = {radius_m} m must be > 0", radius_m = Num(*radius_m))]
     NonPositiveRadius {
         /// Which radius (`R_t` or `R_c`).
         name: &'static str,
@@ -48,13 +48,19 @@ pub enum CoulombError {
         radius_m: f64,
     },
     /// The Coulomb constant was zero or negative.
-    #[error("Coulomb constant k_c = {k_c_n_m2_c2} N m^2/C^2 must be > 0")]
+    #[error(
+        "Coulomb constant k_c = {k_c_n_m2_c2} N m^2/C^2 must be > 0",
+        k_c_n_m2_c2 = Num(*k_c_n_m2_c2)
+    )]
     NonPositiveCoulombConstant {
         /// The constant given, N m^2/C^2.
         k_c_n_m2_c2: f64,
     },
     /// The Debye length was zero or negative.
-    #[error("Debye length lambda_D = {debye_length_m} m must be > 0")]
+    #[error(
+        "Debye length lambda_D = {debye_length_m} m must be > 0",
+        debye_length_m = Num(*debye_length_m)
+    )]
     NonPositiveDebyeLength {
         /// The Debye length given, m.
         debye_length_m: f64,
@@ -62,7 +68,8 @@ pub enum CoulombError {
     /// The spheres intersect: the centre distance is below the sum of the radii.
     #[error(
         "centre distance d = {distance_m} m must be >= R_t + R_c = {contact_distance_m} m \
-         (the spheres intersect)"
+         (the spheres intersect)",
+        distance_m = Num(*distance_m), contact_distance_m = Num(*contact_distance_m)
     )]
     IntersectingSpheres {
         /// Centre distance `d`, m.
@@ -77,7 +84,10 @@ pub enum CoulombError {
     )]
     NotBilinear,
     /// A result overflowed (inputs of absurd size, e.g. a Debye length of 1e-310 m).
-    #[error("{name} = {value} is not finite: the inputs are too large or too small")]
+    #[error(
+        "{name} = {value} is not finite: the inputs are too large or too small",
+        value = Num(*value)
+    )]
     Overflow {
         /// Quantity with its unit.
         name: &'static str,

@@ -12,7 +12,7 @@
 
 use nalgebra::{Unit, Vector3};
 
-use crate::check::{NonFinite, finite};
+use crate::check::{NonFinite, Num, finite};
 use crate::math;
 use crate::param::{
     DefaultKind::{Computed, Value},
@@ -27,7 +27,7 @@ pub enum StagingError {
     #[error(transparent)]
     NonFinite(#[from] NonFinite),
     /// A mass that must be positive was not.
-    #[error("{name} = {mass_kg} kg must be > 0")]
+    #[error("{name} = {mass_kg} kg must be > 0", mass_kg = Num(*mass_kg))]
     NonPositiveMass {
         /// Which mass (`m_0` or `m_s`).
         name: &'static str,
@@ -35,25 +35,25 @@ pub enum StagingError {
         mass_kg: f64,
     },
     /// The stage interval was zero or negative.
-    #[error("stage interval t_s = {interval_s} s must be > 0")]
+    #[error("stage interval t_s = {interval_s} s must be > 0", interval_s = Num(*interval_s))]
     NonPositiveInterval {
         /// The interval given, s.
         interval_s: f64,
     },
     /// The mission duration was zero or negative.
-    #[error("mission duration = {duration_s} s must be > 0")]
+    #[error("mission duration = {duration_s} s must be > 0", duration_s = Num(*duration_s))]
     NonPositiveDuration {
         /// The duration given, s.
         duration_s: f64,
     },
     /// The separation speed was negative.
-    #[error("separation speed v_sep = {v_sep_mps} m/s must be >= 0")]
+    #[error("separation speed v_sep = {v_sep_mps} m/s must be >= 0", v_sep_mps = Num(*v_sep_mps))]
     NegativeSeparationSpeed {
         /// The speed given, m/s.
         v_sep_mps: f64,
     },
     /// A propellant mass (used, or budget) was negative.
-    #[error("{name} = {propellant_kg} kg must be >= 0")]
+    #[error("{name} = {propellant_kg} kg must be >= 0", propellant_kg = Num(*propellant_kg))]
     NegativePropellant {
         /// Which propellant mass.
         name: &'static str,
@@ -61,7 +61,10 @@ pub enum StagingError {
         propellant_kg: f64,
     },
     /// More propellant used than the schedule's budget.
-    #[error("propellant used = {propellant_kg} kg must be <= the budget of {budget_kg} kg")]
+    #[error(
+        "propellant used = {propellant_kg} kg must be <= the budget of {budget_kg} kg",
+        propellant_kg = Num(*propellant_kg), budget_kg = Num(*budget_kg)
+    )]
     PropellantOverBudget {
         /// Propellant used, kg.
         propellant_kg: f64,
@@ -71,7 +74,8 @@ pub enum StagingError {
     /// The schedule itself would take the mass to zero or below.
     #[error(
         "final mass m_0 - N m_s - propellant budget = {final_mass_kg} kg (after N = \
-         {separations} separations) must be > 0"
+         {separations} separations) must be > 0",
+        final_mass_kg = Num(*final_mass_kg)
     )]
     FinalMassNonPositive {
         /// Mass after all separations with the whole propellant budget spent, kg.
@@ -80,7 +84,7 @@ pub enum StagingError {
         separations: u32,
     },
     /// The mass at some time, with the propellant used, would be zero or below.
-    #[error("chaser mass m = {mass_kg} kg (stage {stage}) must be > 0")]
+    #[error("chaser mass m = {mass_kg} kg (stage {stage}) must be > 0", mass_kg = Num(*mass_kg))]
     MassNonPositive {
         /// The mass that would result, kg.
         mass_kg: f64,
@@ -88,7 +92,7 @@ pub enum StagingError {
         stage: u32,
     },
     /// A time before the start of the schedule.
-    #[error("time since start t = {time_s} s must be >= 0")]
+    #[error("time since start t = {time_s} s must be >= 0", time_s = Num(*time_s))]
     NegativeTime {
         /// The time given, s.
         time_s: f64,
@@ -102,14 +106,15 @@ pub enum StagingError {
         separations: u32,
     },
     /// A fixed ejection direction that is not a unit vector (within 1e-9).
-    #[error("ejection direction |d| = {norm} must be 1 within 1e-9")]
+    #[error("ejection direction |d| = {norm} must be 1 within 1e-9", norm = Num(*norm))]
     DirectionNotUnit {
         /// Norm of the vector given, dimensionless.
         norm: f64,
     },
     /// The target and chaser coincide: "away from the target" is undefined.
     #[error(
-        "target-chaser distance = {distance_m} m must be > 0 to throw a stage away from the target"
+        "target-chaser distance = {distance_m} m must be > 0 to throw a stage away from the target",
+        distance_m = Num(*distance_m)
     )]
     CoincidentCraft {
         /// The distance, m.

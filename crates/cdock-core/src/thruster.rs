@@ -25,7 +25,7 @@
 
 use nalgebra::{Unit, Vector3};
 
-use crate::check::{NonFinite, finite};
+use crate::check::{NonFinite, Num, finite};
 use crate::math;
 use crate::param::{DefaultKind::Value, Range};
 
@@ -38,13 +38,16 @@ pub enum ThrusterError {
     #[error(transparent)]
     NonFinite(#[from] NonFinite),
     /// A direction that must be a unit vector was not (within 1e-9).
-    #[error("thruster direction |d| = {norm} must be 1 within 1e-9")]
+    #[error("thruster direction |d| = {norm} must be 1 within 1e-9", norm = Num(*norm))]
     DirectionNotUnit {
         /// Norm of the vector given, dimensionless.
         norm: f64,
     },
     /// A maximum current was zero or negative.
-    #[error("maximum current {name} = {current_max_a} A must be > 0")]
+    #[error(
+        "maximum current {name} = {current_max_a} A must be > 0",
+        current_max_a = Num(*current_max_a)
+    )]
     NonPositiveMaxCurrent {
         /// Which limit (`I_max` or `I_g,max`).
         name: &'static str,
@@ -52,25 +55,34 @@ pub enum ThrusterError {
         current_max_a: f64,
     },
     /// The extraction (beam) voltage was zero or negative.
-    #[error("extraction voltage V_th = {v_th_v} V must be > 0")]
+    #[error("extraction voltage V_th = {v_th_v} V must be > 0", v_th_v = Num(*v_th_v))]
     NonPositiveExtractionVoltage {
         /// The voltage given, V.
         v_th_v: f64,
     },
     /// The propellant's specific charge was zero or negative.
-    #[error("specific charge q/m = {q_over_m_c_per_kg} C/kg must be > 0")]
+    #[error(
+        "specific charge q/m = {q_over_m_c_per_kg} C/kg must be > 0",
+        q_over_m_c_per_kg = Num(*q_over_m_c_per_kg)
+    )]
     NonPositiveSpecificCharge {
         /// The value given, C/kg.
         q_over_m_c_per_kg: f64,
     },
     /// The gun's beam energy was zero or negative.
-    #[error("gun beam energy E_g = {beam_energy_ev} eV must be > 0")]
+    #[error(
+        "gun beam energy E_g = {beam_energy_ev} eV must be > 0",
+        beam_energy_ev = Num(*beam_energy_ev)
+    )]
     NonPositiveBeamEnergy {
         /// The energy given, eV per unit charge.
         beam_energy_ev: f64,
     },
     /// A commanded current was outside `[0, I_max]`.
-    #[error("{name} = {current_a} A must lie in [0, {current_max_a}] A")]
+    #[error(
+        "{name} = {current_a} A must lie in [0, {current_max_a}] A",
+        current_a = Num(*current_a), current_max_a = Num(*current_max_a)
+    )]
     CurrentOutOfRange {
         /// Which current.
         name: &'static str,
@@ -80,7 +92,7 @@ pub enum ThrusterError {
         current_max_a: f64,
     },
     /// A current that must be positive (to make thrust, or to charge the craft) was zero.
-    #[error("{name} = {current_a} A must be > 0")]
+    #[error("{name} = {current_a} A must be > 0", current_a = Num(*current_a))]
     NonPositiveCurrent {
         /// Which current.
         name: &'static str,
@@ -88,20 +100,24 @@ pub enum ThrusterError {
         current_a: f64,
     },
     /// A desired thrust was zero or negative (zero thrust needs no particular voltage).
-    #[error("desired thrust F = {thrust_n} N must be > 0")]
+    #[error("desired thrust F = {thrust_n} N must be > 0", thrust_n = Num(*thrust_n))]
     NonPositiveThrust {
         /// The thrust given, N.
         thrust_n: f64,
     },
     /// A craft-voltage limit was zero or negative.
-    #[error("chaser voltage limit V_c,max = {v_c_max_v} V must be > 0")]
+    #[error(
+        "chaser voltage limit V_c,max = {v_c_max_v} V must be > 0",
+        v_c_max_v = Num(*v_c_max_v)
+    )]
     NonPositiveVoltageLimit {
         /// The limit given, V.
         v_c_max_v: f64,
     },
     /// The craft voltage needed for a thrust lies outside the allowed range.
     #[error(
-        "chaser voltage V_c = {v_c_v} V needed for this thrust must lie in [-{v_c_max_v}, {v_c_max_v}] V"
+        "chaser voltage V_c = {v_c_v} V needed for this thrust must lie in [-{v_c_max_v}, {v_c_max_v}] V",
+        v_c_v = Num(*v_c_v), v_c_max_v = Num(*v_c_max_v)
     )]
     VoltageOutOfRange {
         /// The voltage that would be needed, V.
@@ -110,7 +126,7 @@ pub enum ThrusterError {
         v_c_max_v: f64,
     },
     /// A capacitance was zero or negative.
-    #[error("capacitance C = {capacitance_f} F must be > 0")]
+    #[error("capacitance C = {capacitance_f} F must be > 0", capacitance_f = Num(*capacitance_f))]
     NonPositiveCapacitance {
         /// The capacitance given, F.
         capacitance_f: f64,

@@ -7,6 +7,7 @@
 //! items (`(N, K)` / `(N,)`); batched and single inputs broadcast against each other
 //! along the leading axis, as numpy would.
 
+use cdock_core::check::Num;
 use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
 use numpy::{AllowTypeChange, Element, IntoPyArray, PyArrayLikeDyn};
 use pyo3::prelude::*;
@@ -121,7 +122,8 @@ pub fn finite(name: &str, value: f64) -> BindResult<f64> {
         Ok(value)
     } else {
         Err(BindError::Model(format!(
-            "{name} must be finite, got {value}"
+            "{name} must be finite, got {}",
+            Num(value)
         )))
     }
 }
@@ -353,14 +355,19 @@ pub fn to_numpy<'py, T: Element>(
 }
 
 /// An output value that may be non-finite (floats) or not (bools, integers).
-pub trait Output: Copy + core::fmt::Debug {
+pub trait Output: Copy {
     /// Whether the value is finite (always for non-floats).
     fn is_finite_output(&self) -> bool;
+    /// The value in a message (floats as [`Num`] writes them).
+    fn shown(&self) -> String;
 }
 
 impl Output for f64 {
     fn is_finite_output(&self) -> bool {
         self.is_finite()
+    }
+    fn shown(&self) -> String {
+        Num(*self).to_string()
     }
 }
 
@@ -368,11 +375,18 @@ impl Output for bool {
     fn is_finite_output(&self) -> bool {
         true
     }
+    fn shown(&self) -> String {
+        self.to_string()
+    }
 }
 
 impl<T: Output, const K: usize> Output for [T; K] {
     fn is_finite_output(&self) -> bool {
         self.iter().all(Output::is_finite_output)
+    }
+    fn shown(&self) -> String {
+        let items: Vec<String> = self.iter().map(Output::shown).collect();
+        format!("[{}]", items.join(", "))
     }
 }
 
@@ -386,11 +400,7 @@ pub fn finite_outputs<T: Output>(batch: &Batch<T>) -> BindResult<()> {
     match batch.items.iter().position(|x| !x.is_finite_output()) {
         None => Ok(()),
         Some(i) => {
-            let value = batch
-                .items
-                .get(i)
-                .map(|x| format!("{x:?}"))
-                .unwrap_or_default();
+            let value = batch.items.get(i).map(Output::shown).unwrap_or_default();
             let row = if batch.batched {
                 format!("row {i}: ")
             } else {

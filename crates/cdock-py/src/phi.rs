@@ -1,6 +1,7 @@
 //! The predefined-time functions of `cdock_core::control::phi` (paper eqs 41-46, MODEL.md
 //! section 8) for Python: `Phi_{m,q}` on rows of numbers and Lemma 2's settling time.
 
+use cdock_core::check::Num;
 use cdock_core::control::PhiParams;
 use nalgebra::SVector;
 use pyo3::prelude::*;
@@ -46,12 +47,14 @@ pub fn phi_rows(params: &PhiParams, d: usize, flat: &[f64], batched: bool) -> Bi
 pub fn settling_time(params: &PhiParams, norm_x0: f64, t_c_s: f64) -> BindResult<f64> {
     if !(norm_x0.is_finite() && norm_x0 >= 0.0) {
         return Err(BindError::Model(format!(
-            "norm_x0 = {norm_x0} (dimensionless) must be finite and >= 0"
+            "norm_x0 = {} (dimensionless) must be finite and >= 0",
+            Num(norm_x0)
         )));
     }
     if !(t_c_s.is_finite() && t_c_s > 0.0) {
         return Err(BindError::Control(format!(
-            "t_c_s = {t_c_s} s must be finite and > 0"
+            "t_c_s = {} s must be finite and > 0",
+            Num(t_c_s)
         )));
     }
     Ok(params.settling_time_s(norm_x0, t_c_s))

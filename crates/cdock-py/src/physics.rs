@@ -1,6 +1,7 @@
 //! Coulomb force (`cdock_core::coulomb`) and electrospray thrust (`cdock_core::thruster`),
 //! vectorised over rows.
 
+use cdock_core::check::Num;
 use cdock_core::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
 use cdock_core::thruster::{Electrospray, EmitterOutput, Polarity};
 use nalgebra::Vector3;
@@ -114,7 +115,8 @@ pub fn polarity(kappa: f64) -> BindResult<Polarity> {
         Ok(Polarity::Negative)
     } else {
         Err(BindError::Model(format!(
-            "polarity must be +1 (positive ions) or -1 (negative ions), got {kappa}"
+            "polarity must be +1 (positive ions) or -1 (negative ions), got {}",
+            Num(kappa)
         )))
     }
 }

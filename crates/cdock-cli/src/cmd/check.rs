@@ -1,5 +1,7 @@
 //! `cdock check`: validate a scenario without running it.
 
+use cdock_core::check::Num;
+
 use crate::args::CheckArgs;
 use crate::error::CliError;
 use crate::load::load;
@@ -14,16 +16,16 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     let c = &built.config;
     let stages = c.staging.map_or(0, |s| s.schedule.separations());
     println!(
-        "{}: ok: scenario `{}`, {} controller, {} separation(s), {:.0} s run, control every {} s{}",
+        "{}: ok: scenario `{}`, {} controller, {} separation(s), {} s run, control every {} s{}",
         loaded.label,
         loaded.name(),
         built.controller_kind(),
         stages,
-        c.duration_s,
-        c.control_period_s,
+        Num(c.duration_s),
+        Num(c.control_period_s),
         built
             .guarantee_time_s()
-            .map_or_else(String::new, |t| format!(", T1 + T2 = {t:.0} s"))
+            .map_or_else(String::new, |t| format!(", T1 + T2 = {} s", Num(t)))
     );
     if let Some(a) = built.authority {
         println!(

@@ -3,6 +3,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+use cdock_core::check::Num;
 use cdock_core::results::RunReport;
 
 use crate::error::CliError;
@@ -57,9 +58,11 @@ impl RunData {
         let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(&sp, &e))?;
         if let Some((path, x)) = too_large(&value, String::new()) {
             return Err(CliError::Input(format!(
-                "{}: error: `{path}` = {x:e} cannot be plotted; the figures need values within \
-                 +-{PLOT_LIMIT:e}",
-                sp.display()
+                "{}: error: `{path}` = {} cannot be plotted; the figures need values within \
+                 +-{}",
+                sp.display(),
+                Num(x),
+                Num(PLOT_LIMIT)
             )));
         }
         let summary: RunReport = serde_json::from_value(value).map_err(|e| bad(&sp, &e))?;
@@ -92,10 +95,12 @@ impl RunData {
                     ""
                 };
                 return Err(CliError::Input(format!(
-                    "{}:{}: error: column `{name}`: {x:e} cannot be plotted{all_nan}; the \
-                     figures need finite values within +-{PLOT_LIMIT:e}",
+                    "{}:{}: error: column `{name}`: {} cannot be plotted{all_nan}; the \
+                     figures need finite values within +-{}",
                     self.file.display(),
-                    k + 2
+                    k + 2,
+                    Num(*x),
+                    Num(PLOT_LIMIT)
                 )));
             }
         }

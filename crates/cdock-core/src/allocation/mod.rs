@@ -83,7 +83,7 @@ mod simplified;
 
 use nalgebra::Vector3;
 
-use crate::check::{NonFinite, check_param, finite};
+use crate::check::{NonFinite, Num, check_param, finite};
 use crate::coulomb::{CoulombError, CoulombInteraction};
 use crate::thruster::{ChargeGun, Electrospray, ThrusterError};
 
@@ -106,7 +106,7 @@ pub enum AllocationError {
     #[error(transparent)]
     NonFinite(#[from] NonFinite),
     /// A configuration or demand value is outside its allowed range.
-    #[error("allocation parameter {name} = {value} {unit} must be {range}")]
+    #[error("allocation parameter {name} = {value} {unit} must be {range}", value = Num(*value))]
     BadParameter {
         /// Parameter name.
         name: &'static str,
@@ -144,7 +144,8 @@ pub enum AllocationError {
     /// current: the potential cannot be held.
     #[error(
         "the charge balance cannot be met at any allowed V_c: I_env = {environment_current_a} A \
-         is beyond what the emitters and the gun can carry"
+         is beyond what the emitters and the gun can carry",
+        environment_current_a = Num(*environment_current_a)
     )]
     ChargeBalanceInfeasible {
         /// The environment current of the demand, A.
@@ -156,7 +157,10 @@ pub enum AllocationError {
     #[error(
         "environment_current_a = {environment_current_a} A must be within \
          [{min_a}, {max_a}] A, the net current the emitters and the gun can carry: no \
-         allowed V_c can balance the charge"
+         allowed V_c can balance the charge",
+        environment_current_a = Num(*environment_current_a),
+        min_a = Num(*min_a),
+        max_a = Num(*max_a)
     )]
     EnvironmentCurrentOutOfReach {
         /// The environment current `I_env`, A.

@@ -53,7 +53,7 @@ pub use spectrum::{
 
 use nalgebra::Vector3;
 
-use crate::check::check_param;
+use crate::check::{Num, check_param};
 use crate::perturbation::SolarRadiationPressure;
 
 /// Errors of the charging models. Each names the parameter, its value, unit and allowed
@@ -62,7 +62,7 @@ use crate::perturbation::SolarRadiationPressure;
 #[non_exhaustive]
 pub enum ChargingError {
     /// A parameter was NaN, infinite or outside its range.
-    #[error("{name} = {value} {unit} is out of range: must be {range}")]
+    #[error("{name} = {value} {unit} is out of range: must be {range}", value = Num(*value))]
     BadParameter {
         /// Parameter name.
         name: &'static str,
@@ -93,7 +93,8 @@ pub enum ChargingError {
     #[error(
         "energies_ev[{index}] = {value} eV must be above energies_ev[{}] = {previous} eV: \
          the grid must be strictly increasing",
-        index - 1
+        index - 1,
+        value = Num(*value), previous = Num(*previous)
     )]
     EnergiesNotIncreasing {
         /// Index of the offending entry (>= 1).
@@ -105,7 +106,7 @@ pub enum ChargingError {
     },
     /// A table entry is NaN, infinite, negative (fluxes, yields) or non-positive
     /// (energies).
-    #[error("{name}[{index}] = {value} {unit} must be finite and {range}")]
+    #[error("{name}[{index}] = {value} {unit} must be finite and {range}", value = Num(*value))]
     BadTableEntry {
         /// Which table.
         name: &'static str,
@@ -123,7 +124,11 @@ pub enum ChargingError {
     #[error(
         "no floating potential in [{lo_v}, {hi_v}] V: the total current does not change \
          sign (I = {current_lo_a} A at {lo_v} V, {current_hi_a} A at {hi_v} V); widen the \
-         bracket or check the environment"
+         bracket or check the environment",
+        lo_v = Num(*lo_v),
+        hi_v = Num(*hi_v),
+        current_lo_a = Num(*current_lo_a),
+        current_hi_a = Num(*current_hi_a)
     )]
     NoSignChange {
         /// Lower end of the bracket, V.
@@ -138,7 +143,8 @@ pub enum ChargingError {
     /// The root finder did not reach the tolerance within its iteration limit.
     #[error(
         "floating potential not converged to {tol_v} V within {max_iterations} iterations \
-         in [{lo_v}, {hi_v}] V"
+         in [{lo_v}, {hi_v}] V",
+        tol_v = Num(*tol_v), lo_v = Num(*lo_v), hi_v = Num(*hi_v)
     )]
     RootNotConverged {
         /// Lower end of the bracket, V.

@@ -32,7 +32,7 @@ pub fn finite(name: &'static str, value: f64) -> Result<f64, NonFinite> {
 
 /// A number that had to be finite was NaN or infinite.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("{name} must be finite, got {value}")]
+#[error("{name} must be finite, got {value}", value = Num(*value))]
 pub struct NonFinite {
     /// Name of the quantity (with its unit).
     pub name: &'static str,
@@ -44,7 +44,7 @@ pub struct NonFinite {
 /// variants of the module errors (allocation, control, charging) carry; each module error
 /// converts it into its own variant with `?` (see `from_bad_parameter!`).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("{name} = {value}{} must be {range}", Unit(unit))]
+#[error("{name} = {value}{} must be {range}", Unit(unit), value = Num(*value))]
 pub struct BadParameter {
     /// Parameter name.
     pub name: &'static str,

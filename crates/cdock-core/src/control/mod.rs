@@ -12,7 +12,7 @@ pub mod reference;
 
 use nalgebra::{Vector3, Vector6};
 
-use crate::check::check_param;
+use crate::check::{Num, check_param};
 use crate::orbit::{Mee, OrbitError};
 pub use lyapunov::{Lyapunov, LyapunovParams};
 pub use phi::{PhiError, PhiParams};
@@ -24,7 +24,7 @@ pub use reference::{Approach, DockingGeometry, Reference, ReferenceError, Refere
 #[non_exhaustive]
 pub enum ControlError {
     /// A controller parameter is outside its allowed range.
-    #[error("controller parameter {name} = {value} {unit} must be {range}")]
+    #[error("controller parameter {name} = {value} {unit} must be {range}", value = Num(*value))]
     BadParameter {
         /// Parameter name.
         name: &'static str,
@@ -45,7 +45,7 @@ pub enum ControlError {
     #[error(transparent)]
     Reference(#[from] ReferenceError),
     /// The measured chaser mass must be finite and > 0.
-    #[error("chaser mass {mass_kg} kg must be finite and > 0")]
+    #[error("chaser mass {mass_kg} kg must be finite and > 0", mass_kg = Num(*mass_kg))]
     BadMass {
         /// The value given, kg.
         mass_kg: f64,

@@ -15,6 +15,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
+use crate::check::Num;
 use crate::math;
 
 /// Largest `|x|^{mq}` for which `exp` is taken: beyond it the gain would overflow f64.
@@ -25,13 +26,16 @@ pub const MAX_EXPONENT: f64 = 700.0;
 #[non_exhaustive]
 pub enum PhiError {
     /// `m` must be finite and at least 1.
-    #[error("Phi exponent m = {m} must be >= 1")]
+    #[error("Phi exponent m = {m} must be >= 1", m = Num(*m))]
     MOutOfRange {
         /// The value given.
         m: f64,
     },
     /// `q` must lie in (0, 1/m].
-    #[error("Phi exponent q = {q} must lie in (0, 1/m] = (0, {q_max}]")]
+    #[error(
+        "Phi exponent q = {q} must lie in (0, 1/m] = (0, {q_max}]",
+        q = Num(*q), q_max = Num(*q_max)
+    )]
     QOutOfRange {
         /// The value given.
         q: f64,
@@ -39,14 +43,18 @@ pub enum PhiError {
         q_max: f64,
     },
     /// The regularisation radius must be finite and >= 0.
-    #[error("Phi regularisation radius {radius} (dimensionless) must be finite and >= 0")]
+    #[error(
+        "Phi regularisation radius {radius} (dimensionless) must be finite and >= 0",
+        radius = Num(*radius)
+    )]
     BadRadius {
         /// The value given.
         radius: f64,
     },
     /// `exp(|x|^{mq})` would overflow: the argument is far outside the declared scale.
     #[error(
-        "Phi argument |x| = {norm} (dimensionless) gives |x|^(mq) = {exponent} > {MAX_EXPONENT}: exp() overflows; check the declared length/time scales"
+        "Phi argument |x| = {norm} (dimensionless) gives |x|^(mq) = {exponent} > {MAX_EXPONENT}: exp() overflows; check the declared length/time scales",
+        norm = Num(*norm), exponent = Num(*exponent)
     )]
     Overflow {
         /// `|x|`.
@@ -55,7 +63,7 @@ pub enum PhiError {
         exponent: f64,
     },
     /// The argument contains NaN or infinity.
-    #[error("Phi argument is not finite (|x| = {norm})")]
+    #[error("Phi argument is not finite (|x| = {norm})", norm = Num(*norm))]
     NonFinite {
         /// `|x|`.
         norm: f64,

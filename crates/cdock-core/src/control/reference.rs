@@ -8,12 +8,14 @@
 
 use nalgebra::Vector3;
 
+use crate::check::Num;
+
 /// Errors of the docking geometry and reference profile.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ReferenceError {
     /// A length must be finite and > 0 (radii) or >= 0 (margin).
-    #[error("{name} = {value} m must be finite and {bound}")]
+    #[error("{name} = {value} m must be finite and {bound}", value = Num(*value))]
     BadLength {
         /// Quantity.
         name: &'static str,
@@ -23,7 +25,10 @@ pub enum ReferenceError {
         bound: &'static str,
     },
     /// The docking axis must be a finite, non-zero vector.
-    #[error("docking axis ({x}, {y}, {z}) (target LVLH) must be finite and non-zero")]
+    #[error(
+        "docking axis ({x}, {y}, {z}) (target LVLH) must be finite and non-zero",
+        x = Num(*x), y = Num(*y), z = Num(*z)
+    )]
     BadAxis {
         /// Radial component.
         x: f64,
@@ -33,7 +38,7 @@ pub enum ReferenceError {
         z: f64,
     },
     /// The glide duration must be finite and > 0.
-    #[error("glide duration {duration_s} s must be finite and > 0")]
+    #[error("glide duration {duration_s} s must be finite and > 0", duration_s = Num(*duration_s))]
     BadDuration {
         /// The value given, s.
         duration_s: f64,

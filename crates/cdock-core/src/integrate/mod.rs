@@ -35,7 +35,7 @@ pub use rk4::{rk4_integrate, rk4_step};
 
 use nalgebra::SVector;
 
-use crate::check::NonFinite;
+use crate::check::{NonFinite, Num};
 
 /// Errors of the integrators and of event location. Each names the value, with its unit,
 /// and the allowed range.
@@ -46,7 +46,10 @@ pub enum IntegrateError {
     #[error(transparent)]
     NonFiniteTime(#[from] NonFinite),
     /// A state component was NaN or infinite (initial state, or a step that overflowed).
-    #[error("state component {index} = {value} is not finite at t = {t_s} s")]
+    #[error(
+        "state component {index} = {value} is not finite at t = {t_s} s",
+        value = Num(*value), t_s = Num(*t_s)
+    )]
     NonFiniteState {
         /// Time of the state, s.
         t_s: f64,
@@ -57,7 +60,8 @@ pub enum IntegrateError {
     },
     /// The right-hand side returned a NaN or infinite derivative.
     #[error(
-        "the right-hand side returned derivative component {index} = {value} (not finite) at t = {t_s} s"
+        "the right-hand side returned derivative component {index} = {value} (not finite) at t = {t_s} s",
+        value = Num(*value), t_s = Num(*t_s)
     )]
     NonFiniteDerivative {
         /// Time of the evaluation, s.
@@ -71,13 +75,19 @@ pub enum IntegrateError {
     #[error("fixed-step integration needs steps >= 1, got 0")]
     ZeroSteps,
     /// The relative tolerance is outside (0, 1).
-    #[error("relative tolerance rtol = {rtol} (dimensionless) must lie in (0, 1)")]
+    #[error(
+        "relative tolerance rtol = {rtol} (dimensionless) must lie in (0, 1)",
+        rtol = Num(*rtol)
+    )]
     InvalidRelTol {
         /// rtol given.
         rtol: f64,
     },
     /// An absolute tolerance is not finite and positive.
-    #[error("absolute tolerance atol[{index}] = {atol} (state units) must be finite and > 0")]
+    #[error(
+        "absolute tolerance atol[{index}] = {atol} (state units) must be finite and > 0",
+        atol = Num(*atol)
+    )]
     InvalidAbsTol {
         /// Component index (0 for a scalar tolerance).
         index: usize,
@@ -85,14 +95,18 @@ pub enum IntegrateError {
         atol: f64,
     },
     /// The initial step is negative or not finite.
-    #[error("initial step h_initial = {h_initial_s} s must be finite and >= 0 (0 = automatic)")]
+    #[error(
+        "initial step h_initial = {h_initial_s} s must be finite and >= 0 (0 = automatic)",
+        h_initial_s = Num(*h_initial_s)
+    )]
     InvalidInitialStep {
         /// h_initial given, s.
         h_initial_s: f64,
     },
     /// The step-size bounds are inconsistent.
     #[error(
-        "step bounds h_min = {h_min_s} s, h_max = {h_max_s} s must satisfy 0 <= h_min <= h_max, h_min finite, h_max > 0 (+inf allowed)"
+        "step bounds h_min = {h_min_s} s, h_max = {h_max_s} s must satisfy 0 <= h_min <= h_max, h_min finite, h_max > 0 (+inf allowed)",
+        h_min_s = Num(*h_min_s), h_max_s = Num(*h_max_s)
     )]
     InvalidStepBounds {
         /// h_min given, s.
@@ -104,14 +118,18 @@ pub enum IntegrateError {
     #[error("max_steps must be >= 1, got 0")]
     ZeroMaxSteps,
     /// The safety factor is outside (0, 1).
-    #[error("step-size safety factor {safety} (dimensionless) must lie in (0, 1)")]
+    #[error(
+        "step-size safety factor {safety} (dimensionless) must lie in (0, 1)",
+        safety = Num(*safety)
+    )]
     InvalidSafety {
         /// Safety factor given.
         safety: f64,
     },
     /// The step-change limits are inconsistent.
     #[error(
-        "step-change factors factor_min = {factor_min}, factor_max = {factor_max} (dimensionless) must satisfy 0 < factor_min < 1 < factor_max < inf"
+        "step-change factors factor_min = {factor_min}, factor_max = {factor_max} (dimensionless) must satisfy 0 < factor_min < 1 < factor_max < inf",
+        factor_min = Num(*factor_min), factor_max = Num(*factor_max)
     )]
     InvalidStepFactors {
         /// Smallest allowed ratio new/old step.
@@ -120,14 +138,18 @@ pub enum IntegrateError {
         factor_max: f64,
     },
     /// The step-control stabilisation exponent is outside [0, 0.2].
-    #[error("step-control stabilisation beta = {beta} (dimensionless) must lie in [0, 0.2]")]
+    #[error(
+        "step-control stabilisation beta = {beta} (dimensionless) must lie in [0, 0.2]",
+        beta = Num(*beta)
+    )]
     InvalidBeta {
         /// beta given.
         beta: f64,
     },
     /// Error control asked for a step below `h_min_s` (or below round-off of `t`).
     #[error(
-        "step size |h| = {h_s} s at t = {t_s} s fell below the minimum h_min = {h_min_s} s (or below round-off of t)"
+        "step size |h| = {h_s} s at t = {t_s} s fell below the minimum h_min = {h_min_s} s (or below round-off of t)",
+        h_s = Num(*h_s), t_s = Num(*t_s), h_min_s = Num(*h_min_s)
     )]
     StepSizeUnderflow {
         /// Time at the start of the failed step, s.
@@ -138,7 +160,10 @@ pub enum IntegrateError {
         h_min_s: f64,
     },
     /// The step budget of one call ran out before reaching the end time.
-    #[error("more than max_steps = {max_steps} step attempts; stopped at t = {t_s} s")]
+    #[error(
+        "more than max_steps = {max_steps} step attempts; stopped at t = {t_s} s",
+        t_s = Num(*t_s)
+    )]
     MaxStepsExceeded {
         /// Time reached, s.
         t_s: f64,
@@ -146,13 +171,19 @@ pub enum IntegrateError {
         max_steps: u64,
     },
     /// A single step was requested toward the current time.
-    #[error("cannot step from t = {t_s} s toward itself: t_end must differ from t")]
+    #[error(
+        "cannot step from t = {t_s} s toward itself: t_end must differ from t",
+        t_s = Num(*t_s)
+    )]
     EmptyInterval {
         /// Current time, s.
         t_s: f64,
     },
     /// Dense output was evaluated outside its step.
-    #[error("t = {t_s} s lies outside the step [{t_start_s}, {t_end_s}] s of this dense output")]
+    #[error(
+        "t = {t_s} s lies outside the step [{t_start_s}, {t_end_s}] s of this dense output",
+        t_s = Num(*t_s), t_start_s = Num(*t_start_s), t_end_s = Num(*t_end_s)
+    )]
     OutsideStep {
         /// Requested time, s.
         t_s: f64,
@@ -162,7 +193,10 @@ pub enum IntegrateError {
         t_end_s: f64,
     },
     /// The event time tolerance is not finite and positive.
-    #[error("event time tolerance {time_tol_s} s must be finite and > 0")]
+    #[error(
+        "event time tolerance {time_tol_s} s must be finite and > 0",
+        time_tol_s = Num(*time_tol_s)
+    )]
     InvalidEventTolerance {
         /// Tolerance given, s.
         time_tol_s: f64,
@@ -174,7 +208,10 @@ pub enum IntegrateError {
     #[error("event root finding needs max_iterations >= 1, got 0")]
     ZeroEventIterations,
     /// The event function returned NaN or an infinite value.
-    #[error("event function value {value} at t = {t_s} s is not finite")]
+    #[error(
+        "event function value {value} at t = {t_s} s is not finite",
+        value = Num(*value), t_s = Num(*t_s)
+    )]
     NonFiniteEventFunction {
         /// Time of the evaluation, s.
         t_s: f64,
@@ -183,7 +220,8 @@ pub enum IntegrateError {
     },
     /// Brent's method did not shrink the bracket to the tolerance in time.
     #[error(
-        "event root not located to {time_tol_s} s within {max_iterations} iterations in [{t_lo_s}, {t_hi_s}] s"
+        "event root not located to {time_tol_s} s within {max_iterations} iterations in [{t_lo_s}, {t_hi_s}] s",
+        time_tol_s = Num(*time_tol_s), t_lo_s = Num(*t_lo_s), t_hi_s = Num(*t_hi_s)
     )]
     EventNotConverged {
         /// Bracket end, s.

@@ -34,7 +34,7 @@ pub use srp::{SolarRadiationPressure, SrpSettings};
 
 use nalgebra::Vector3;
 
-use crate::check::{NonFinite, finite};
+use crate::check::{NonFinite, Num, finite};
 use crate::orbit::frames::{eci_to_rtn, rtn_axes, rtn_to_eci};
 use crate::orbit::{CartesianState, OrbitError};
 
@@ -47,7 +47,7 @@ pub enum PerturbationError {
     #[error(transparent)]
     NonFinite(#[from] NonFinite),
     /// A model constant that must be positive was not.
-    #[error("{name} = {value} must be > 0")]
+    #[error("{name} = {value} must be > 0", value = Num(*value))]
     NonPositive {
         /// Quantity with its unit.
         name: &'static str,
@@ -55,45 +55,55 @@ pub enum PerturbationError {
         value: f64,
     },
     /// The spacecraft's area must be positive.
-    #[error("area A = {area_m2} m^2 must be finite and > 0")]
+    #[error("area A = {area_m2} m^2 must be finite and > 0", area_m2 = Num(*area_m2))]
     NonPositiveArea {
         /// Area, m^2.
         area_m2: f64,
     },
     /// The spacecraft's mass must be positive.
-    #[error("mass m = {mass_kg} kg must be finite and > 0")]
+    #[error("mass m = {mass_kg} kg must be finite and > 0", mass_kg = Num(*mass_kg))]
     NonPositiveMass {
         /// Mass, kg.
         mass_kg: f64,
     },
     /// The SRP reflectivity coefficient is outside [1, 2].
     #[error(
-        "reflectivity coefficient C_R = {c_r} (dimensionless) must lie in [1, 2] (1 absorbing, 2 mirror)"
+        "reflectivity coefficient C_R = {c_r} (dimensionless) must lie in [1, 2] (1 absorbing, 2 mirror)",
+        c_r = Num(*c_r)
     )]
     ReflectivityOutOfRange {
         /// C_R given.
         c_r: f64,
     },
     /// The drag coefficient must be positive.
-    #[error("drag coefficient C_D = {c_d} (dimensionless) must be finite and > 0")]
+    #[error("drag coefficient C_D = {c_d} (dimensionless) must be finite and > 0", c_d = Num(*c_d))]
     NonPositiveDragCoefficient {
         /// C_D given.
         c_d: f64,
     },
     /// The Sun direction is not a unit vector.
-    #[error("Sun direction |s| = {norm} (ECI) must be a unit vector (|s| within 1e-6 of 1)")]
+    #[error(
+        "Sun direction |s| = {norm} (ECI) must be a unit vector (|s| within 1e-6 of 1)",
+        norm = Num(*norm)
+    )]
     SunDirectionNotUnit {
         /// Norm of the vector given.
         norm: f64,
     },
     /// The spacecraft is below the Earth's surface (drag model).
-    #[error("altitude h = {altitude_m} m must be >= 0 (spacecraft below the Earth's surface)")]
+    #[error(
+        "altitude h = {altitude_m} m must be >= 0 (spacecraft below the Earth's surface)",
+        altitude_m = Num(*altitude_m)
+    )]
     BelowSurface {
         /// Altitude above the equatorial-radius sphere, m.
         altitude_m: f64,
     },
     /// The disturbance frequency band is not `0 < f_min <= f_max < inf`.
-    #[error("disturbance band [{f_min_hz}, {f_max_hz}] Hz must satisfy 0 < f_min <= f_max < inf")]
+    #[error(
+        "disturbance band [{f_min_hz}, {f_max_hz}] Hz must satisfy 0 < f_min <= f_max < inf",
+        f_min_hz = Num(*f_min_hz), f_max_hz = Num(*f_max_hz)
+    )]
     InvalidBand {
         /// Lower edge, Hz.
         f_min_hz: f64,

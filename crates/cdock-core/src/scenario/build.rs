@@ -17,6 +17,7 @@ use super::spec::{
 use super::{ErrorKind, ScenarioError};
 use crate::allocation::{AllocationError, AllocatorConfig, ThrusterLayout};
 use crate::charging::{ChargingError, PlasmaPair, PlasmaPlan, RootSettings};
+use crate::check::Num;
 use crate::control::{
     ActuatorLimit, AnyController, Approach, ControlError, Controller, DockingGeometry, Lyapunov,
     LyapunovParams, PhiError, PhiParams, Ptsmc, Reference,
@@ -272,7 +273,9 @@ impl Scenario {
         };
         let mut err = oor(key)(e.into());
         err.message = format!(
-            "the target's orbit radius at the start, {target_radius_m} m, is not large against the chaser's offset, |chaser.offset_lvlh_m| = {offset_m} m, so the chaser's orbit is not closed ({})",
+            "the target's orbit radius at the start, {} m, is not large against the chaser's offset, |chaser.offset_lvlh_m| = {} m, so the chaser's orbit is not closed ({})",
+            Num(target_radius_m),
+            Num(offset_m),
             err.message
         );
         err
@@ -681,7 +684,9 @@ impl Scenario {
                         "chaser.offset_lvlh_m",
                         format!(
                             "the chaser starts at the docking point [{}, {}, {}] m: the default length scale controller.ptsmc.length_scale_m (the initial distance to the docking point) would be 0; start the chaser elsewhere or give length_scale_m",
-                            dock.x, dock.y, dock.z
+                            Num(dock.x),
+                            Num(dock.y),
+                            Num(dock.z)
                         ),
                     ));
                 }
@@ -706,7 +711,7 @@ impl Scenario {
                 if phi1.mq() > 0.5 + 1e-12 {
                     warnings.push(format!(
                         "controller.ptsmc: m1 q1 = {} > 1/2: the control is unbounded at the settling instant (MODEL.md section 8)",
-                        phi1.mq()
+                        Num(phi1.mq())
                     ));
                 }
                 let xi0 = initial_error_m / params.length_scale_m;

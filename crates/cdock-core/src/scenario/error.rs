@@ -9,6 +9,7 @@
 use core::ops::Range;
 
 use super::spec;
+use crate::check::Num;
 use crate::param::join;
 
 /// What kind of problem a [`ScenarioError`] is.
@@ -235,6 +236,7 @@ fn first_line(message: &str) -> String {
 /// A serde error `message` at `path` as a [`ScenarioError`] with its kind, expectations
 /// and suggestions. For an unknown field, `path` may or may not end with the field.
 fn from_serde(mut path: String, message: &str) -> ScenarioError {
+    let message = &short_floats(message);
     let mut kind = ErrorKind::WrongType;
     let mut suggestion = None;
     if let Some(name) = between(message, "unknown field `", "`") {
@@ -271,6 +273,28 @@ fn from_serde(mut path: String, message: &str) -> ScenarioError {
     }
     err.suggestion = suggestion;
     err
+}
+
+/// `message` with serde's floats (`` floating point `1000...0.0` ``, written in full,
+/// hundreds of digits for 1e300) written as [`Num`] writes them (`1e300`).
+fn short_floats(message: &str) -> String {
+    const FLOAT: &str = "floating point `";
+    let mut out = String::new();
+    let mut rest = message;
+    while let Some((head, tail)) = rest.split_once(FLOAT) {
+        out.push_str(head);
+        out.push_str(FLOAT);
+        rest = tail;
+        if let Some((number, after)) = rest.split_once('`') {
+            if let Ok(x) = number.parse::<f64>() {
+                out.push_str(&Num(x).to_string());
+                out.push('`');
+                rest = after;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The text between the first `open` and the following `close`.

@@ -43,6 +43,7 @@ use super::runner::{Hooks, Runner};
 use super::{
     BUILTIN_LABEL, BUILTIN_TOML, ErrorKind, Loaded, Location, Positions, Scenario, ScenarioError,
 };
+use crate::check::Num;
 use crate::sim::{SimError, Summary};
 
 /// Why a sweep file was refused.
@@ -524,7 +525,7 @@ impl Sweep {
                     out.push(coerce(v, &ty).ok_or_else(|| {
                         here(
                             "values",
-                            format!("value {v} does not fit the key's type ({ty})"),
+                            format!("value {} does not fit the key's type ({ty})", shown(v)),
                         )
                     })?);
                 }
@@ -776,4 +777,17 @@ fn normal(rng: &mut ChaCha8Rng) -> f64 {
     let u2: f64 = rng.random::<f64>();
     use crate::math::{cos, ln, sqrt};
     sqrt(-2.0 * ln(u1)) * cos(2.0 * core::f64::consts::PI * u2)
+}
+
+/// A TOML value in a message: floats as [`Num`] writes them (TOML's own text writes every
+/// digit of `1e300`), arrays element by element.
+fn shown(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Float(x) => Num(*x).to_string(),
+        toml::Value::Array(a) => {
+            let items: Vec<String> = a.iter().map(shown).collect();
+            format!("[{}]", items.join(", "))
+        }
+        other => other.to_string(),
+    }
 }

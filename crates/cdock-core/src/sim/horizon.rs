@@ -4,6 +4,7 @@
 //! caller makes of it) that any user can call with their own run.
 
 use super::record::{Outcome, Summary};
+use crate::check::Num;
 
 /// Whether a run counts as feasible: docked, never saturated.
 #[must_use]
@@ -30,7 +31,8 @@ pub struct Horizon {
 pub enum HorizonError {
     /// The bracket must satisfy `0 < lo < hi` and `rel_tol` in (0, 1).
     #[error(
-        "bisection bracket [{lo_s}, {hi_s}] s with relative tolerance {rel_tol} must satisfy 0 < lo < hi and 0 < tol < 1"
+        "bisection bracket [{lo_s}, {hi_s}] s with relative tolerance {rel_tol} must satisfy 0 < lo < hi and 0 < tol < 1",
+        lo_s = Num(*lo_s), hi_s = Num(*hi_s), rel_tol = Num(*rel_tol)
     )]
     BadBracket {
         /// Lower end, s.
@@ -41,7 +43,7 @@ pub enum HorizonError {
         rel_tol: f64,
     },
     /// The run is not feasible even at the upper end of the bracket.
-    #[error("not feasible even at T = {hi_s} s: widen the bracket")]
+    #[error("not feasible even at T = {hi_s} s: widen the bracket", hi_s = Num(*hi_s))]
     InfeasibleAtUpperBound {
         /// Upper end, s.
         hi_s: f64,

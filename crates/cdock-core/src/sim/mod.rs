@@ -25,6 +25,7 @@ pub use record::{
 pub use settings::{IntegratorSettings, LYAPUNOV_DEFAULT_DURATION_S, SimulationSettings};
 
 use crate::allocation::AllocationError;
+use crate::check::Num;
 use crate::control::{ControlError, DockingGeometry};
 use crate::coulomb::CoulombError;
 use crate::integrate::AdaptiveSettings;
@@ -81,7 +82,7 @@ pub enum SimulateError {
 #[non_exhaustive]
 pub enum SimError {
     /// A simulation setting is outside its allowed range.
-    #[error("simulation setting {name} = {value} {unit} must be {range}")]
+    #[error("simulation setting {name} = {value} {unit} must be {range}", value = Num(*value))]
     BadSetting {
         /// Setting name.
         name: &'static str,
@@ -93,7 +94,7 @@ pub enum SimError {
         range: &'static str,
     },
     /// The controller failed at a control instant.
-    #[error("controller failed at t = {t_s} s: {source}")]
+    #[error("controller failed at t = {t_s} s: {source}", t_s = Num(*t_s))]
     Controller {
         /// Time of the failure, s.
         t_s: f64,
@@ -104,7 +105,7 @@ pub enum SimError {
     #[error(transparent)]
     Orbit(#[from] OrbitError),
     /// The allocator failed at a control instant.
-    #[error("allocation failed at t = {t_s} s: {source}")]
+    #[error("allocation failed at t = {t_s} s: {source}", t_s = Num(*t_s))]
     Allocation {
         /// Time of the failure, s.
         t_s: f64,
@@ -113,7 +114,7 @@ pub enum SimError {
     },
     /// No potential balances a craft's currents in the plasma at a control instant (a
     /// commanded current beyond what the plasma returns inside the bracket).
-    #[error("the plasma potentials failed at t = {t_s} s: {source}")]
+    #[error("the plasma potentials failed at t = {t_s} s: {source}", t_s = Num(*t_s))]
     Plasma {
         /// Time of the failure, s.
         t_s: f64,
@@ -122,13 +123,16 @@ pub enum SimError {
     },
     /// The run was stopped through its cancellation flag
     /// ([`simulate_cancellable`]: Ctrl-C, SIGTERM) before it ended; it has no result.
-    #[error("the run was cancelled at t = {t_s} s (simulated time)")]
+    #[error("the run was cancelled at t = {t_s} s (simulated time)", t_s = Num(*t_s))]
     Cancelled {
         /// Simulated time of the control step at which the flag was seen, s.
         t_s: f64,
     },
     /// The propellant ran out: the chaser mass reached zero.
-    #[error("chaser mass {mass_kg} kg at t = {t_s} s must stay > 0 (propellant exhausted)")]
+    #[error(
+        "chaser mass {mass_kg} kg at t = {t_s} s must stay > 0 (propellant exhausted)",
+        mass_kg = Num(*mass_kg), t_s = Num(*t_s)
+    )]
     MassExhausted {
         /// Time, s.
         t_s: f64,
