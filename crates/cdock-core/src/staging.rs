@@ -19,6 +19,13 @@ use crate::param::{
     Range,
 };
 
+/// Most stage separations a schedule may have. The paper drops 3 stages; each separation
+/// is a line of `summary.json` (its time, mass and impulse) and a marked line with a label
+/// in the mass figure, so their number is bounded far beyond any staged chaser: 60 000
+/// separations made a 7 MB `summary.json` and a 153 MB `mass.svg`. `cdock plot` refuses a
+/// `summary.json` that lists more.
+pub const MAX_SEPARATIONS: u32 = 100;
+
 /// Errors of the staging model. Each names the value with its unit and the allowed range.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -97,6 +104,12 @@ pub enum StagingError {
         /// The time given, s.
         time_s: f64,
     },
+    /// More separations than [`MAX_SEPARATIONS`].
+    #[error("N = {separations} separations; a schedule may have at most {MAX_SEPARATIONS}")]
+    TooManySeparations {
+        /// Number of separations `N` given.
+        separations: u32,
+    },
     /// A separation index outside `1..=N`.
     #[error("separation index n = {n} must lie in 1..={separations}")]
     SeparationOutOfRange {
@@ -134,12 +147,13 @@ pub struct StageSchedule {
 
 impl StageSchedule {
     /// Initial mass `m_0` (kg, > 0), stage mass `m_s` (kg, > 0), interval `t_s` (s, > 0)
-    /// and number of separations `N`; requires `m_0 - N m_s > 0`. No propellant budget
-    /// (add one with [`StageSchedule::with_propellant_budget`]).
+    /// and number of separations `N` (at most [`MAX_SEPARATIONS`]); requires `m_0 - N m_s >
+    /// 0`. No propellant budget (add one with [`StageSchedule::with_propellant_budget`]).
     ///
     /// # Errors
     /// [`StagingError::NonFinite`], [`StagingError::NonPositiveMass`],
-    /// [`StagingError::NonPositiveInterval`], [`StagingError::FinalMassNonPositive`].
+    /// [`StagingError::NonPositiveInterval`], [`StagingError::TooManySeparations`],
+    /// [`StagingError::FinalMassNonPositive`].
     pub fn try_new(
         initial_mass_kg: f64,
         stage_mass_kg: f64,
@@ -151,6 +165,9 @@ impl StageSchedule {
         finite("stage interval t_s (s)", interval_s)?;
         if interval_s <= 0.0 {
             return Err(StagingError::NonPositiveInterval { interval_s });
+        }
+        if separations > MAX_SEPARATIONS {
+            return Err(StagingError::TooManySeparations { separations });
         }
         let schedule = Self {
             initial_mass_kg,
@@ -471,12 +488,17 @@ pub enum DirectionKind {
 /// (2.5 h, MODEL.md section 12).
 pub const DEFAULT_STAGE_INTERVAL_S: f64 = 9_000.0;
 
+/// `0..=MAX_SEPARATIONS`.
+const SEPARATIONS: Range = Range::new("0 to 100 (0 = unstaged)", |x| {
+    (0.0..=f64::from(MAX_SEPARATIONS)).contains(&x)
+});
+
 crate::param::settings! {
     /// Stage separations (eq 30, MODEL.md section 5).
     #[derive(Copy)]
     pub struct StagingSettings {
         /// Number of stage separations `N`.
-        separations: u32 = 3; "-", Range::choice(">= 0 (0 = unstaged)"), Value,
+        separations: u32 = 3; "-", SEPARATIONS, Value,
         /// Mass of one stage `m_s`.
         stage_mass_kg: f64 = 10.0; "kg", Range::POSITIVE.described("> 0; m_0 - N m_s > 0"), Value,
         /// Interval between separations `t_s` (separation n at `n t_s`). Give this or `mission_duration_s`.

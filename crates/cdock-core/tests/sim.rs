@@ -260,6 +260,35 @@ fn bad_simulation_settings_are_typed_errors() {
     }
 }
 
+/// A run records at most `MAX_RECORDS` instants: `simulate` refuses a configuration that
+/// would record more before its first step (f0c9851 ran it, holding every record in
+/// memory), and takes one at the limit.
+#[test]
+fn runs_that_would_record_more_than_max_records_are_refused() {
+    use cdock_core::sim::{MAX_RECORDS, SimError, check_records, record_bound};
+    let demo = demo().unwrap();
+    let mut c = demo.config;
+    c.record_every = 1;
+    c.duration_s = 1e6;
+    assert_eq!(record_bound(c.duration_s, c.control_period_s, 1), 1e6 + 2.0);
+    let err = simulate(&c, &mut demo.controller(true).unwrap()).unwrap_err();
+    assert_eq!(
+        err,
+        SimError::TooManyRecords {
+            records: 1e6 + 2.0,
+            duration_s: 1e6,
+            control_period_s: 1.0,
+            record_every: 1,
+        }
+        .into()
+    );
+    assert_eq!(MAX_RECORDS, 1_000_000);
+    assert!(check_records(999_998.0, 1.0, 1).is_ok());
+    assert!(check_records(999_999.0, 1.0, 1).is_err());
+    assert!(check_records(59_999_880.0, 1.0, 60).is_ok());
+    assert!(check_records(72_000.0, 1e-300, u32::MAX).is_err());
+}
+
 /// PTSMC tracking a glide reference (rather than holding the docking point) docks too,
 /// before T1 + T2 plus the glide.
 #[test]

@@ -72,3 +72,79 @@ fn numbers_in_messages_have_at_most_six_significant_digits() {
     );
     assert!(longest_digit_run(&m) <= 6, "{m}");
 }
+
+/// f0c9851's `check` said ok to 60 000 separations (and `run --plot` wrote a 153 MB
+/// `mass.svg` and a 7 MB `summary.json`). At most 100 (`staging::MAX_SEPARATIONS`):
+/// `check` and `run` refuse 101 and 60 000 naming the key and the range, and a run with
+/// 100 writes them all with a figure of bounded size (0.5 MB).
+#[test]
+fn separations_beyond_the_limit_are_refused_by_check_and_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    for n in [101, 60_000] {
+        let m = refused_by_check_and_run(
+            d,
+            "many.toml",
+            &format!(
+                "[staging]\nseparations = {n}\nstage_mass_kg = 0.001\ninterval_s = 1.0\n\
+                 [simulation]\nduration_s = 70000.0\n"
+            ),
+        );
+        assert!(
+            m.starts_with(&format!(
+                "many.toml:2:15: error: key `staging.separations`: separations = {n} must be \
+                 0 to 100 (0 = unstaged) (expected integer, 0 to 100 (0 = unstaged))"
+            )),
+            "{m}"
+        );
+    }
+    // The most: every separation in summary.json and marked in the mass figure.
+    std::fs::write(
+        d.join("most.toml"),
+        "[staging]\nseparations = 100\nstage_mass_kg = 0.5\ninterval_s = 10.0\n\
+         [simulation]\nduration_s = 1200.0\n",
+    )
+    .unwrap();
+    let o = cdock(&["run", "most.toml", "--out", "most", "--plot"], d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let s = summary(&d.join("most"));
+    assert_eq!(s["summary"]["separations"].as_array().unwrap().len(), 100);
+    let svg = std::fs::metadata(d.join("most/mass.svg")).unwrap().len();
+    assert!(svg < 1_000_000, "mass.svg: {svg} bytes");
+}
+
+/// f0c9851 took any number of records: `control_period_s = 1e-300` passed `check`
+/// (a run of 7.2e304 control steps, every 60th recorded). A run records at most 1 000 000
+/// instants (`sim::MAX_RECORDS`, `duration_s / control_period_s / record_every + 2`):
+/// `check` and `run` refuse more naming `simulation.record_every` with the count.
+#[test]
+fn records_beyond_the_limit_are_refused_by_check_and_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let m = refused_by_check_and_run(d, "fine.toml", "[simulation]\ncontrol_period_s = 1e-300\n");
+    assert!(
+        m.contains(
+            "error: key `simulation.record_every`: the run would record up to 1.2e303 \
+             instants (duration 72000 s / control period 1e-300 s / record_every 60, + 2); a \
+             run records at most 1000000"
+        ),
+        "{m}"
+    );
+    // One more than the limit, and the limit itself (checked only: a run of 1e6 steps).
+    let m = refused_by_check_and_run(
+        d,
+        "every.toml",
+        "[simulation]\nduration_s = 999999.0\nrecord_every = 1\n",
+    );
+    assert!(
+        m.starts_with("every.toml:3:16: error: key `simulation.record_every`: the run would record up to 1000001 instants"),
+        "{m}"
+    );
+    std::fs::write(
+        d.join("edge.toml"),
+        "[simulation]\nduration_s = 999998.0\nrecord_every = 1\n",
+    )
+    .unwrap();
+    let o = cdock(&["check", "edge.toml"], d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+}

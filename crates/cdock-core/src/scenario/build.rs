@@ -251,6 +251,11 @@ impl Scenario {
         // allocation, the rates), so that a scenario that builds does not fail there.
         crate::sim::first_step(&built.config, &mut built.controller.clone())
             .map_err(|e| self.first_step_error(e, &built))?;
+        // The records (rows of timeseries.csv) that the run length, the period and the
+        // decimation make: at most sim::MAX_RECORDS.
+        let c = &built.config;
+        crate::sim::check_records(c.duration_s, c.control_period_s, c.record_every)
+            .map_err(|e| ScenarioError::out_of_range("simulation.record_every", e))?;
         Ok(built)
     }
 

@@ -235,6 +235,11 @@ fn run_loop<C: Controller>(
     cancel: Option<&AtomicBool>,
 ) -> Result<SimResult, Error> {
     config.validate()?;
+    super::check_records(
+        config.duration_s,
+        config.control_period_s,
+        config.record_every,
+    )?;
     let mut run = Run::start(config)?;
     let mut stepper = {
         let mut f = |t: f64, y: &State| run.dynamics.rate(t, y);

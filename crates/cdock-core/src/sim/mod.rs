@@ -30,6 +30,7 @@ use crate::control::{ControlError, DockingGeometry};
 use crate::coulomb::CoulombError;
 use crate::integrate::AdaptiveSettings;
 use crate::integrate::IntegrateError;
+use crate::math;
 use crate::orbit::{Mee, OrbitError};
 use crate::perturbation::PerturbationError;
 use crate::perturbation::PerturbationSet;
@@ -75,6 +76,57 @@ pub enum SimulateError {
     /// Invalid simulation settings or a failed run.
     #[error(transparent)]
     Sim(#[from] SimError),
+}
+
+/// Most instants a run may record (rows of `timeseries.csv`): every control step of more
+/// than 11 days at the default 1 s period, or 1.9 years at the default `record_every =
+/// 60`, far beyond a docking (the paper's takes 20 h: 1200 records by default). A record
+/// is kept in memory until the run ends and becomes a CSV row of up to about 2 kB, so the
+/// bound keeps a run's memory and files finite. `cdock plot` refuses a `timeseries.csv`
+/// with more rows.
+pub const MAX_RECORDS: u64 = 1_000_000;
+
+/// The most instants a run records: every `record_every`-th of the `duration_s /
+/// control_period_s` control steps from the first, and the last instant,
+/// `floor(duration_s / control_period_s / record_every) + 2`.
+#[must_use]
+pub fn record_bound(duration_s: f64, control_period_s: f64, record_every: u32) -> f64 {
+    math::floor(duration_s / control_period_s / f64::from(record_every.max(1))) + 2.0
+}
+
+/// Checks that a run records at most [`MAX_RECORDS`] instants ([`record_bound`]).
+///
+/// # Errors
+/// [`SimError::TooManyRecords`] with the count and the settings that make it.
+pub fn check_records(
+    duration_s: f64,
+    control_period_s: f64,
+    record_every: u32,
+) -> Result<(), SimError> {
+    let records = record_bound(duration_s, control_period_s, record_every);
+    if records <= MAX_RECORDS as f64 {
+        Ok(())
+    } else {
+        Err(SimError::TooManyRecords {
+            records,
+            duration_s,
+            control_period_s,
+            record_every,
+        })
+    }
+}
+
+/// A count held as a float in a message: every digit below 1e15 (exact), else as [`Num`].
+struct Count(f64);
+
+impl core::fmt::Display for Count {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        if self.0.abs() < 1e15 {
+            write!(f, "{:.0}", self.0)
+        } else {
+            write!(f, "{}", Num(self.0))
+        }
+    }
 }
 
 /// Errors of a simulation set-up.
@@ -127,6 +179,25 @@ pub enum SimError {
     Cancelled {
         /// Simulated time of the control step at which the flag was seen, s.
         t_s: f64,
+    },
+    /// The run would record more than [`MAX_RECORDS`] instants.
+    #[error(
+        "the run would record up to {records} instants (duration {duration_s} s / control \
+         period {control_period_s} s / record_every {record_every}, + 2); a run records at \
+         most {MAX_RECORDS}: raise record_every, lengthen the control period or shorten \
+         the run",
+        records = Count(*records), duration_s = Num(*duration_s),
+        control_period_s = Num(*control_period_s)
+    )]
+    TooManyRecords {
+        /// The instants it would record ([`record_bound`]).
+        records: f64,
+        /// Run length, s.
+        duration_s: f64,
+        /// Control period, s.
+        control_period_s: f64,
+        /// Record every this many control steps.
+        record_every: u32,
     },
     /// The propellant ran out: the chaser mass reached zero.
     #[error(
@@ -222,7 +293,8 @@ impl SimConfig {
     ///
     /// # Errors
     /// [`SimError::BadSetting`] naming the first bad value (for a radius mismatch, the
-    /// truth Coulomb model's radius).
+    /// truth Coulomb model's radius). The number of records is checked by [`simulate`]
+    /// ([`check_records`]).
     pub fn validate(&self) -> Result<(), SimError> {
         let check = |name, value: f64, unit, range, ok: bool| {
             if value.is_finite() && ok {

@@ -15,6 +15,10 @@ const UNIT_OPEN: Range = Range::new("(0, 1)", |x| x > 0.0 && x < 1.0);
 /// `>= 1`.
 const AT_LEAST_ONE: Range = Range::new(">= 1", |x| x.is_finite() && x >= 1.0);
 
+/// `>= 1`, and at most [`super::MAX_RECORDS`] records (checked with the run length).
+const RECORD_EVERY: Range = AT_LEAST_ONE
+    .described(">= 1; at most 1000000 records: duration_s / control_period_s / record_every + 2");
+
 /// Default run length of the Lyapunov law (which has no predefined time), s.
 pub const LYAPUNOV_DEFAULT_DURATION_S: f64 = 72_000.0;
 
@@ -31,7 +35,7 @@ settings! {
         /// ...and the relative speed below this; a contact faster than this is a collision.
         velocity_tolerance_mps: f64 = 1e-3; "m/s", Range::POSITIVE, Value,
         /// Record every this many control steps (the first and last instants always).
-        record_every: u32 = 60; "control steps", AT_LEAST_ONE, Value,
+        record_every: u32 = 60; "control steps", RECORD_EVERY, Value,
     }
     tables {
         /// Integrator settings.

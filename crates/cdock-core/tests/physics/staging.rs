@@ -123,6 +123,37 @@ fn schedules_that_empty_the_chaser_are_errors() {
     assert_eq!(unstaged.mass_kg(1e6, 0.0).expect("valid"), 150.0);
 }
 
+/// At most `MAX_SEPARATIONS` (100) separations: the 101st is refused (f0c9851 took
+/// 60 000), and the scenario key's documented range says the same number.
+#[test]
+fn schedules_have_at_most_max_separations() {
+    use cdock_core::param::Settings;
+    use cdock_core::staging::{MAX_SEPARATIONS, StagingSettings};
+    assert_eq!(MAX_SEPARATIONS, 100);
+    let most = StageSchedule::try_new(150.0, 1.0, 60.0, MAX_SEPARATIONS).expect("valid");
+    assert_eq!(most.separations(), 100);
+    for n in [MAX_SEPARATIONS + 1, 60_000, u32::MAX] {
+        assert_eq!(
+            StageSchedule::try_new(150.0, 1e-9, 60.0, n),
+            Err(StagingError::TooManySeparations { separations: n })
+        );
+    }
+    let e = StageSchedule::try_new(150.0, 1e-9, 60.0, 60_000).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "N = 60000 separations; a schedule may have at most 100"
+    );
+    let key = StagingSettings::field("separations").expect("a key");
+    assert_eq!(key.range.text, "0 to 100 (0 = unstaged)");
+    assert!((key.range.ok)(100.0) && (key.range.ok)(0.0) && !(key.range.ok)(101.0));
+    let bad = StagingSettings {
+        separations: 60_000,
+        ..StagingSettings::default()
+    };
+    let e = bad.validate().unwrap_err();
+    assert_eq!((e.name, e.value), ("separations", 60_000.0));
+}
+
 #[test]
 fn interval_from_mission_duration_splits_into_n_plus_one_stages() {
     assert_eq!(
