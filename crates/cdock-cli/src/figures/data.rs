@@ -1,11 +1,17 @@
 //! A results folder read back: its time series (the CSV file) by column and its summary.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
+use std::io::Read;
 use std::path::Path;
 
+use cdock_core::allocation::MAX_THRUSTERS;
 use cdock_core::check::Num;
+use cdock_core::check::names::MAX_NAME_BYTES;
 use cdock_core::results::RunReport;
+use cdock_core::sim::MAX_RECORDS;
+use cdock_core::staging::MAX_SEPARATIONS;
 
+use super::Figure;
 use crate::error::CliError;
 use crate::output::ResultsDir;
 
@@ -15,16 +21,40 @@ use crate::output::ResultsDir;
 /// below it.
 pub const PLOT_LIMIT: f64 = 1e100;
 
+/// Most bytes of a `summary.json` that `cdock plot` reads. A run writes a few kB (about
+/// 4 kB for the hybrid docking; with [`MAX_SEPARATIONS`] separations, 12 thrusters and
+/// its warnings under 40 kB); a larger file was not written by cdock and is refused before
+/// it is parsed.
+pub const MAX_SUMMARY_BYTES: u64 = 1 << 20;
+
 /// A results folder read back: the time series by column and the summary.
 pub struct RunData {
     /// `timeseries.csv`, for messages.
     file: std::path::PathBuf,
+    /// The columns a figure draws (the others are checked and dropped).
     cols: HashMap<String, Vec<f64>>,
     pub(super) summary: RunReport,
 }
 
+/// The columns some figure draws: those of [`Figure::needs`] and the emitter currents of
+/// up to [`MAX_THRUSTERS`] thrusters.
+fn plotted_columns() -> HashSet<String> {
+    let mut names: HashSet<String> = Figure::ALL
+        .iter()
+        .flat_map(|f| f.needs().iter().map(|n| (*n).to_owned()))
+        .collect();
+    for k in 1..=MAX_THRUSTERS {
+        names.insert(format!("i_plus_{k}_a"));
+        names.insert(format!("i_minus_{k}_a"));
+    }
+    names
+}
+
 impl RunData {
-    /// Reads `dir/timeseries.csv` and `dir/summary.json`.
+    /// Reads `dir/timeseries.csv` and `dir/summary.json`, refusing what no run writes:
+    /// more than [`MAX_RECORDS`] rows, a summary above [`MAX_SUMMARY_BYTES`], more than
+    /// [`MAX_SEPARATIONS`] separations or [`MAX_THRUSTERS`] thrusters, a name longer than
+    /// [`MAX_NAME_BYTES`]; the work of the figures is bounded by these.
     pub fn read(dir: &Path) -> Result<Self, CliError> {
         let bad = |p: &Path, e: &dyn std::fmt::Display| {
             CliError::Input(format!("{}: error: {e}", p.display()))
@@ -37,24 +67,47 @@ impl RunData {
             .iter()
             .map(str::to_owned)
             .collect();
-        let mut cols: HashMap<String, Vec<f64>> =
-            header.iter().map(|h| (h.clone(), Vec::new())).collect();
-        for rec in rdr.records() {
-            let rec = rec.map_err(|e| bad(&ts, &e))?;
-            for (h, v) in header.iter().zip(rec.iter()) {
+        let plotted = plotted_columns();
+        let mut values: Vec<Option<Vec<f64>>> = header
+            .iter()
+            .map(|h| plotted.contains(h).then(Vec::new))
+            .collect();
+        let mut rows: u64 = 0;
+        let mut rec = csv::StringRecord::new();
+        while rdr.read_record(&mut rec).map_err(|e| bad(&ts, &e))? {
+            if rows == MAX_RECORDS {
+                let line = rec.position().map_or(0, csv::Position::line);
+                return Err(CliError::Input(format!(
+                    "{}:{line}: error: more than {MAX_RECORDS} rows after the header; a run \
+                     records at most {MAX_RECORDS} instants (cdock_core::sim::MAX_RECORDS), \
+                     so this file was not written by cdock run",
+                    ts.display()
+                )));
+            }
+            rows += 1;
+            for (v, slot) in rec.iter().zip(values.iter_mut()) {
                 let x: f64 = v.parse().map_err(|e| bad(&ts, &e))?;
-                cols.entry(h.clone()).or_default().push(x);
+                if let Some(col) = slot {
+                    col.push(x);
+                }
             }
         }
-        if cols.values().all(Vec::is_empty) {
+        if rows == 0 {
             return Err(CliError::Input(format!(
                 "{}: error: no rows after the header: nothing to plot (was the run stopped \
                  before its first record?)",
                 ts.display()
             )));
         }
+        let mut cols = HashMap::new();
+        for (h, v) in header.into_iter().zip(values) {
+            if let Some(v) = v {
+                // A name given twice: the first column counts.
+                cols.entry(h).or_insert(v);
+            }
+        }
         let sp = dir.join(ResultsDir::SUMMARY);
-        let text = std::fs::read_to_string(&sp).map_err(|e| bad(&sp, &e))?;
+        let text = read_bounded(&sp, MAX_SUMMARY_BYTES)?;
         let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(&sp, &e))?;
         if let Some((path, x)) = too_large(&value, String::new()) {
             return Err(CliError::Input(format!(
@@ -66,6 +119,7 @@ impl RunData {
             )));
         }
         let summary: RunReport = serde_json::from_value(value).map_err(|e| bad(&sp, &e))?;
+        check_sizes(&sp, &summary)?;
         Ok(Self {
             file: ts,
             cols,
@@ -116,6 +170,58 @@ impl RunData {
             .iter()
             .all(|n| self.cols.get(*n).is_some_and(|v| !v.is_empty()))
     }
+}
+
+/// The text of `path`, refused (exit 2, naming the file and the limit) when it has more
+/// than `max` bytes: what is read stops there.
+fn read_bounded(path: &Path, max: u64) -> Result<String, CliError> {
+    let bad =
+        |e: &dyn std::fmt::Display| CliError::Input(format!("{}: error: {e}", path.display()));
+    let file = std::fs::File::open(path).map_err(|e| bad(&e))?;
+    let mut text = String::new();
+    file.take(max + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| bad(&e))?;
+    if text.len() as u64 > max {
+        return Err(bad(&format_args!(
+            "more than {max} bytes; a run writes a summary of a few kB and cdock plot reads \
+             at most {max} bytes, so this file was not written by cdock run"
+        )));
+    }
+    Ok(text)
+}
+
+/// Refuses a summary with more separations, thrusters or name bytes than a run writes
+/// (each is drawn: a marked line and label, a panel, every title).
+fn check_sizes(path: &Path, s: &RunReport) -> Result<(), CliError> {
+    let refuse = |what: String| {
+        Err(CliError::Input(format!(
+            "{}: error: {what}, so this file was not written by cdock run",
+            path.display()
+        )))
+    };
+    let seps = s.summary.separations.len();
+    if seps > MAX_SEPARATIONS as usize {
+        return refuse(format!(
+            "`summary.separations` lists {seps} separations; a run makes at most \
+             {MAX_SEPARATIONS} (staging.separations)"
+        ));
+    }
+    if let Some(a) = &s.actuation {
+        let n = a.thruster_count.max(a.thruster_directions_body.len());
+        if n > MAX_THRUSTERS {
+            return refuse(format!(
+                "`actuation` has {n} thrusters; a layout has at most {MAX_THRUSTERS}"
+            ));
+        }
+    }
+    let name = s.scenario.name.len();
+    if name > MAX_NAME_BYTES {
+        return refuse(format!(
+            "`scenario.name` has {name} bytes; a scenario name has at most {MAX_NAME_BYTES}"
+        ));
+    }
+    Ok(())
 }
 
 /// The first number of `v` beyond +-[`PLOT_LIMIT`], with its path (`summary.end_time_s`,

@@ -107,6 +107,26 @@ pub fn refused_by_check_and_run(dir: &Path, name: &str, body: &str) -> String {
     msg
 }
 
+/// `cdock plot` with a deadline: (exit code, stderr); a run past 60 s is a hang.
+pub fn plot_within_deadline(dir: &Path) -> (Option<i32>, String) {
+    let mut c = Command::new(BIN)
+        .args(["plot", dir.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while c.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(60) {
+            let _ = c.kill();
+            panic!("cdock plot {} hangs", dir.display());
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let o = c.wait_with_output().unwrap();
+    (o.status.code(), text(&o.stderr))
+}
+
 /// How long a test waits for a state of a command it watches (armed, a file written) or
 /// for its exit after a signal, before it fails: a guard against a hang, not a measure.
 /// The command needs milliseconds for each on the 2-core development machine.

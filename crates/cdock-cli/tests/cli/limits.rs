@@ -148,3 +148,151 @@ fn records_beyond_the_limit_are_refused_by_check_and_run() {
     let o = cdock(&["check", "edge.toml"], d);
     assert!(o.status.success(), "{}", text(&o.stderr));
 }
+
+/// A results folder `d/name` with the summary of `good` (edited by `edit`) and
+/// `timeseries.csv` = `csv`.
+fn hand_edited(
+    d: &Path,
+    good: &Path,
+    name: &str,
+    edit: impl Fn(&mut serde_json::Value),
+    csv: &str,
+) -> PathBuf {
+    let dir = d.join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut s = summary(good);
+    edit(&mut s);
+    std::fs::write(dir.join("summary.json"), s.to_string()).unwrap();
+    std::fs::write(dir.join("timeseries.csv"), csv).unwrap();
+    dir
+}
+
+/// A short run's folder (its summary for the hand-edited ones).
+fn short_run(d: &Path) -> PathBuf {
+    std::fs::write(
+        d.join("a.toml"),
+        "name = \"a\"\n[simulation]\nduration_s = 600.0\n",
+    )
+    .unwrap();
+    let o = cdock(&["run", "a.toml", "--out", "good"], d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    d.join("good")
+}
+
+/// A time series of `rows` rows of the error figure's two columns.
+fn error_series(rows: usize) -> String {
+    let mut csv = String::from("t_s,dock_error_m\n");
+    for k in 0..rows {
+        csv.push_str(&format!("{k},{}\n", 50.0 - (k % 1000) as f64 * 0.01));
+    }
+    csv
+}
+
+/// f0c9851's `cdock plot` on a summary.json with 300 000 separations ran 26 s and wrote
+/// 1.4 GB of SVG (a marked line and a label each). A summary is refused with exit 2,
+/// naming the file and the limit, before any figure: above 1 MiB (it is not read past
+/// that), or with more separations (100), thrusters (12) or name bytes (200) than a run
+/// writes (f0c9851 drew a panel per thruster and the name in every title).
+#[test]
+fn plot_refuses_a_summary_beyond_what_a_run_writes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let good = short_run(d);
+    let csv = std::fs::read_to_string(good.join("timeseries.csv")).unwrap();
+    let seps = |n: usize| {
+        move |s: &mut serde_json::Value| {
+            let one = serde_json::json!({
+                "n": 1, "t_s": 10.0, "mass_after_kg": 140.0, "dv_rtn_mps": [0.0, 1e-4, 0.0]
+            });
+            s["summary"]["separations"] = serde_json::Value::Array(vec![one; n]);
+        }
+    };
+    let cases: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>, &str)> = vec![
+        (
+            "huge",
+            Box::new(seps(300_000)),
+            "summary.json: error: more than 1048576 bytes; a run writes a summary of a few \
+             kB and cdock plot reads at most 1048576 bytes",
+        ),
+        (
+            "seps",
+            Box::new(seps(101)),
+            "summary.json: error: `summary.separations` lists 101 separations; a run makes \
+             at most 100 (staging.separations), so this file was not written by cdock run",
+        ),
+        (
+            "name",
+            Box::new(|s: &mut serde_json::Value| {
+                s["scenario"]["name"] = serde_json::json!("n".repeat(201));
+            }),
+            "summary.json: error: `scenario.name` has 201 bytes; a scenario name has at most \
+             200",
+        ),
+    ];
+    for (name, edit, needle) in cases {
+        let dir = hand_edited(d, &good, name, edit, &csv);
+        let start = Instant::now();
+        let (code, e) = plot_within_deadline(&dir);
+        assert_eq!(code, Some(2), "{name}: {e}");
+        assert!(e.contains(needle), "{name}: {e}");
+        assert!(start.elapsed() < Duration::from_secs(10), "{name}: slow");
+        assert!(
+            !dir.join("mass.svg").exists(),
+            "{name}: a figure was written"
+        );
+    }
+    // An allocated run's layout with a 13th thruster.
+    std::fs::write(
+        d.join("b.toml"),
+        "name = \"b\"\n[actuator]\nlimit = \"allocated\"\n[simulation]\nduration_s = 300.0\n",
+    )
+    .unwrap();
+    let o = cdock(&["run", "b.toml", "--out", "alloc"], d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let alloc = d.join("alloc");
+    let alloc_csv = std::fs::read_to_string(alloc.join("timeseries.csv")).unwrap();
+    let dir = hand_edited(
+        d,
+        &alloc,
+        "thrusters",
+        |s| {
+            let a = &mut s["actuation"];
+            a["thruster_count"] = serde_json::json!(13);
+            let dirs = a["thruster_directions_body"].as_array_mut().unwrap();
+            dirs.extend(dirs.clone().into_iter().take(7));
+        },
+        &alloc_csv,
+    );
+    let (code, e) = plot_within_deadline(&dir);
+    assert_eq!(code, Some(2), "{e}");
+    assert!(
+        e.contains("summary.json: error: `actuation` has 13 thrusters; a layout has at most 12"),
+        "{e}"
+    );
+    // The most a run writes plots.
+    let dir = hand_edited(d, &good, "most", seps(100), &csv);
+    let (code, e) = plot_within_deadline(&dir);
+    assert_eq!(code, Some(0), "{e}");
+    assert!(std::fs::metadata(dir.join("mass.svg")).unwrap().len() < 1_000_000);
+}
+
+/// f0c9851 read a time series of any length into memory and drew every row. A
+/// `timeseries.csv` with more rows than a run records (1 000 000) is refused with exit 2,
+/// naming the file, the line where the limit is passed and the limit.
+#[test]
+fn plot_refuses_a_time_series_longer_than_a_run_writes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let good = short_run(d);
+    let dir = hand_edited(d, &good, "long", |_| {}, &error_series(1_000_001));
+    let (code, e) = plot_within_deadline(&dir);
+    assert_eq!(code, Some(2), "{e}");
+    assert!(
+        e.contains(
+            "timeseries.csv:1000002: error: more than 1000000 rows after the header; a run \
+             records at most 1000000 instants"
+        ),
+        "{e}"
+    );
+    assert!(!dir.join("error.svg").exists());
+}

@@ -451,26 +451,6 @@ fn damaged(d: &Path, good: &Path, name: &str, edit: impl Fn(&mut Vec<Vec<String>
     dir
 }
 
-/// `cdock plot` with a deadline: (exit code, stderr); a run past 60 s is a hang.
-fn plot_within_deadline(dir: &Path) -> (Option<i32>, String) {
-    let mut c = Command::new(BIN)
-        .args(["plot", dir.to_str().unwrap()])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    while c.try_wait().unwrap().is_none() {
-        if start.elapsed() > Duration::from_secs(60) {
-            let _ = c.kill();
-            panic!("cdock plot {} hangs", dir.display());
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let o = c.wait_with_output().unwrap();
-    (o.status.code(), text(&o.stderr))
-}
-
 /// `cdock plot` on damaged results ends, with exit 2 and a message naming the column (or
 /// summary key), the line and the value, and writes no figure: one `dock_error_m` of
 /// 1e307, one of -1e307 in `rho_t_m`, an all-NaN `dock_error_m` and `mass_kg`, an `inf`
