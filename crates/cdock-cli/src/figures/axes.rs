@@ -202,6 +202,56 @@ pub(super) fn equal_aspect<DB: DrawingBackend>(
     (grow(x, pw), grow(y, ph))
 }
 
+/// Samples up to which a line is drawn through every one of them ([`thin`]).
+pub(super) const LINE_SAMPLES: usize = 4000;
+/// Runs of consecutive samples a longer line is drawn from: more than the pixel columns
+/// of any panel (the figures are 1400 px wide).
+const LINE_RUNS: usize = 1500;
+
+/// The points a line through `points` (in their order) is drawn through: every one up to
+/// [`LINE_SAMPLES`]; beyond, the samples are cut into [`LINE_RUNS`] runs of consecutive
+/// samples, each giving its first and last point and those of its smallest and largest x
+/// and y, in their order. Along a time axis a run spans less than a pixel column, so the
+/// line still reaches every extreme of every column (the M4 aggregation of line charts)
+/// and looks as it would through all samples; a trajectory keeps each run's bounding box.
+/// A figure then holds at most 6 points per run whatever the number of records.
+pub(super) fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    let n = points.len();
+    if n <= LINE_SAMPLES {
+        return points;
+    }
+    let mut out = Vec::with_capacity(6 * LINE_RUNS);
+    for r in 0..LINE_RUNS {
+        let Some(run) = points.get(r * n / LINE_RUNS..(r + 1) * n / LINE_RUNS) else {
+            continue;
+        };
+        let extreme = |key: fn(&(f64, f64)) -> f64, largest: bool| {
+            let pick = run.iter().enumerate().map(|(i, p)| (i, key(p)));
+            if largest {
+                pick.max_by(|a, b| a.1.total_cmp(&b.1)).map(|(i, _)| i)
+            } else {
+                pick.min_by(|a, b| a.1.total_cmp(&b.1)).map(|(i, _)| i)
+            }
+        };
+        let (x, y): (fn(&(f64, f64)) -> f64, fn(&(f64, f64)) -> f64) = (|p| p.0, |p| p.1);
+        let mut keep: Vec<usize> = [
+            Some(0),
+            run.len().checked_sub(1),
+            extreme(x, false),
+            extreme(x, true),
+            extreme(y, false),
+            extreme(y, true),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        keep.sort_unstable();
+        keep.dedup();
+        out.extend(keep.into_iter().filter_map(|i| run.get(i).copied()));
+    }
+    out
+}
+
 /// Width of the legend strip to the right of the panels of the allocation figures, px.
 pub(super) const KEY_W: i32 = 330;
 /// Line height of the legend text, px.
@@ -234,12 +284,13 @@ pub(super) fn key(stroke: Stroke, label: impl Into<String>) -> Key {
     }
 }
 
-/// Draws a line through `points` in `stroke` (nothing for [`Stroke::Text`]).
+/// Draws a line through `points` in `stroke` (nothing for [`Stroke::Text`]), [`thin`]ned.
 pub(super) fn line<DB: DrawingBackend, CT: CoordTranslate<From = (f64, f64)>>(
     chart: &mut ChartContext<'_, DB, CT>,
     points: Vec<(f64, f64)>,
     stroke: Stroke,
 ) -> DrawResult<DB> {
+    let points = thin(points);
     match stroke {
         Stroke::Solid(c, w) => {
             chart.draw_series(LineSeries::new(points, c.stroke_width(w)))?;
@@ -310,6 +361,56 @@ mod tests {
         assert_eq!(log_tick(10.0), "10");
         assert_eq!(log_tick(1e-5), "1e-5");
         assert_eq!(time_unit(72_000.0).1, "h");
+    }
+
+    /// A line of up to LINE_SAMPLES samples is drawn through all of them; a longer one
+    /// through at most 6 points a run, in order, with every run's first and last point
+    /// and its extremes: a spike of one sample among a million is kept, and so are the
+    /// ends and the range of the line.
+    #[test]
+    fn long_lines_are_thinned_to_their_extremes() {
+        let short: Vec<(f64, f64)> = (0..LINE_SAMPLES).map(|k| (k as f64, 1.0)).collect();
+        assert_eq!(thin(short.clone()), short);
+        let n = 1_000_000;
+        let mut long: Vec<(f64, f64)> = (0..n)
+            .map(|k| (k as f64, (k as f64 * 0.01).sin()))
+            .collect();
+        long[123_457].1 = 7.0;
+        long[654_321].1 = -9.0;
+        let kept_points = thin(long.clone());
+        assert!(kept_points.len() <= 6 * LINE_RUNS, "{}", kept_points.len());
+        assert!(kept_points.len() >= 2 * LINE_RUNS, "{}", kept_points.len());
+        assert_eq!(kept_points.first(), long.first());
+        assert_eq!(kept_points.last(), long.last());
+        assert!(kept_points.windows(2).all(|w| w[0].0 < w[1].0), "in order");
+        assert!(kept_points.contains(&long[123_457]) && kept_points.contains(&long[654_321]));
+        // Every point is one of the samples, and each run's extremes are kept.
+        for r in 0..LINE_RUNS {
+            let run = &long[r * n / LINE_RUNS..(r + 1) * n / LINE_RUNS];
+            let (lo, hi) = span(run.iter().map(|p| p.1));
+            let kept: Vec<f64> = kept_points
+                .iter()
+                .filter(|p| p.0 >= run[0].0 && p.0 <= run[run.len() - 1].0)
+                .map(|p| p.1)
+                .collect();
+            assert_eq!(span(kept), (lo, hi), "run {r}");
+        }
+        // A closed trajectory keeps its bounding box.
+        let circle: Vec<(f64, f64)> = (0..n)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / n as f64;
+                (a.cos(), a.sin())
+            })
+            .collect();
+        let c = thin(circle.clone());
+        assert_eq!(
+            span(c.iter().map(|p| p.0)),
+            span(circle.iter().map(|p| p.0))
+        );
+        assert_eq!(
+            span(c.iter().map(|p| p.1)),
+            span(circle.iter().map(|p| p.1))
+        );
     }
 
     /// Hostile ends (non-finite, 1e307, equal, reversed, far apart): every range is

@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use super::axes::{
     TRAJ_MARGIN, TRAJ_X_LABELS, TRAJ_Y_LABELS, draw_legend, equal_aspect, guarantee_text,
-    lin_range, lin_tick, log_range, padded, si_prefix, span, styled_mesh, time_unit, title,
+    lin_range, lin_tick, log_range, padded, si_prefix, span, styled_mesh, thin, time_unit, title,
 };
 use super::data::RunData;
 use super::{CAPTION, DrawResult, FONT, LABEL, TICK};
@@ -40,7 +40,12 @@ pub(super) fn error<DB: DrawingBackend>(
         .draw()?;
     chart
         .draw_series(LineSeries::new(
-            t.iter().zip(e).map(|(t, e)| (t / tu, e.max(y_lo))),
+            thin(
+                t.iter()
+                    .zip(e)
+                    .map(|(t, e)| (t / tu, e.max(y_lo)))
+                    .collect(),
+            ),
             BLUE.stroke_width(3),
         ))?
         .label("|rho - rho_dock|")
@@ -142,7 +147,7 @@ pub(super) fn trajectory<DB: DrawingBackend>(
             .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], grey.filled()));
         chart
             .draw_series(LineSeries::new(
-                tt.iter().copied().zip(y.iter().copied()),
+                thin(tt.iter().copied().zip(y.iter().copied()).collect()),
                 BLUE.stroke_width(3),
             ))?
             .label("chaser trajectory")
@@ -203,7 +208,7 @@ pub(super) fn mass<DB: DrawingBackend>(
         steps.push((ti / tu, mi));
     }
     chart
-        .draw_series(LineSeries::new(steps, BLUE.stroke_width(3)))?
+        .draw_series(LineSeries::new(thin(steps), BLUE.stroke_width(3)))?
         .label("chaser mass")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], BLUE.stroke_width(3)));
     let orange = RGBColor(230, 120, 0);
@@ -293,7 +298,7 @@ pub(super) fn acceleration<DB: DrawingBackend>(
         let orange = RGBColor(230, 120, 0);
         chart
             .draw_series(LineSeries::new(
-                t.iter().zip(dc).map(|(t, a)| (t / tu, a * f)),
+                thin(t.iter().zip(dc).map(|(t, a)| (t / tu, a * f)).collect()),
                 orange.stroke_width(5),
             ))?
             .label("demand (unsaturated)")
@@ -302,17 +307,18 @@ pub(super) fn acceleration<DB: DrawingBackend>(
             });
         chart
             .draw_series(LineSeries::new(
-                t.iter().zip(uc).map(|(t, a)| (t / tu, a * f)),
+                thin(t.iter().zip(uc).map(|(t, a)| (t / tu, a * f)).collect()),
                 BLUE.stroke_width(2),
             ))?
             .label("command (after the limit)")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], BLUE.stroke_width(2)));
         if let Some(l) = show_limit {
-            let upper: Vec<(f64, f64)> = t
-                .iter()
-                .zip(mass)
-                .map(|(t, m)| (t / tu, l[i] / m * f))
-                .collect();
+            let upper: Vec<(f64, f64)> = thin(
+                t.iter()
+                    .zip(mass)
+                    .map(|(t, m)| (t / tu, l[i] / m * f))
+                    .collect(),
+            );
             let lower: Vec<(f64, f64)> = upper.iter().map(|(t, a)| (*t, -a)).collect();
             chart
                 .draw_series(DashedLineSeries::new(upper, 10, 6, RED.stroke_width(2)))?

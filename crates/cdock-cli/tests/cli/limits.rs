@@ -296,3 +296,37 @@ fn plot_refuses_a_time_series_longer_than_a_run_writes() {
     );
     assert!(!dir.join("error.svg").exists());
 }
+
+/// The points of the longest line (polyline) of an SVG figure.
+fn longest_line(svg: &str) -> usize {
+    svg.split("<polyline")
+        .skip(1)
+        .filter_map(|p| p.split("points=\"").nth(1)?.split('"').next())
+        .map(|points| points.split_whitespace().count())
+        .max()
+        .unwrap_or(0)
+}
+
+/// The longest time series a run writes (1 000 000 rows) plots, and its figures do not
+/// grow with the rows: a line of more than 4000 samples is drawn through the extremes of
+/// 1500 runs of them (at most 6 points each). f0c9851 drew every row: a 14 MB
+/// `error.svg` for this one (240 MB of SVG for an allocated run of that length).
+#[test]
+fn plot_draws_the_longest_time_series_at_the_figures_resolution() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let good = short_run(d);
+    let dir = hand_edited(d, &good, "longest", |_| {}, &error_series(1_000_000));
+    let (code, e) = plot_within_deadline(&dir);
+    assert_eq!(code, Some(0), "{e}");
+    let svg = std::fs::read_to_string(dir.join("error.svg")).unwrap();
+    assert!(svg.len() < 300_000, "error.svg: {} bytes", svg.len());
+    let n = longest_line(&svg);
+    assert!((3000..=9000).contains(&n), "{n} points");
+    // A short series is drawn through every sample, as before.
+    let dir = hand_edited(d, &good, "short", |_| {}, &error_series(3000));
+    let (code, e) = plot_within_deadline(&dir);
+    assert_eq!(code, Some(0), "{e}");
+    let svg = std::fs::read_to_string(dir.join("error.svg")).unwrap();
+    assert_eq!(longest_line(&svg), 3000);
+}
