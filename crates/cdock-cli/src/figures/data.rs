@@ -85,8 +85,10 @@ impl RunData {
                 )));
             }
             rows += 1;
-            for (v, slot) in rec.iter().zip(values.iter_mut()) {
-                let x: f64 = v.parse().map_err(|e| bad(&ts, &e))?;
+            for (k, (v, slot)) in rec.iter().zip(values.iter_mut()).enumerate() {
+                let x: f64 = v
+                    .parse()
+                    .map_err(|_| not_a_number(&ts, &rec, &header, k, v))?;
                 if let Some(col) = slot {
                     col.push(x);
                 }
@@ -170,6 +172,38 @@ impl RunData {
             .iter()
             .all(|n| self.cols.get(*n).is_some_and(|v| !v.is_empty()))
     }
+}
+
+/// Longest part of a CSV value a message shows, in characters.
+const SHOWN_CHARS: usize = 40;
+
+/// The refusal of value `v` of field `k` (from 0) of record `rec` of `file`: the line,
+/// the column by name and number, the value (its first [`SHOWN_CHARS`] characters).
+fn not_a_number(
+    file: &Path,
+    rec: &csv::StringRecord,
+    header: &[String],
+    k: usize,
+    v: &str,
+) -> CliError {
+    let line = rec.position().map_or(0, csv::Position::line);
+    let name = header.get(k).map_or("", String::as_str);
+    let value = if v.is_empty() {
+        "an empty value".to_owned()
+    } else {
+        let head: String = v.chars().take(SHOWN_CHARS).collect();
+        let more = if head.len() < v.len() {
+            format!("... ({} bytes)", v.len())
+        } else {
+            String::new()
+        };
+        format!("`{}`{more}", head.escape_debug())
+    };
+    CliError::Input(format!(
+        "{}:{line}: error: column `{name}` (field {}): {value} is not a number",
+        file.display(),
+        k + 1
+    ))
 }
 
 /// The text of `path`, refused (exit 2, naming the file and the limit) when it has more

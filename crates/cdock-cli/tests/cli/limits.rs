@@ -330,3 +330,47 @@ fn plot_draws_the_longest_time_series_at_the_figures_resolution() {
     let svg = std::fs::read_to_string(dir.join("error.svg")).unwrap();
     assert_eq!(longest_line(&svg), 3000);
 }
+
+/// f0c9851's `cdock plot` said only `timeseries.csv: error: invalid float literal` for a
+/// value that is not a number. The message names the line, the column by name and field
+/// number, and the value (its first 40 characters); exit 2, no figure.
+#[test]
+fn plot_names_the_line_and_column_of_a_value_that_is_not_a_number() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let good = short_run(d);
+    let csv = std::fs::read_to_string(good.join("timeseries.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let k = header.iter().position(|h| *h == "rho_t_m").unwrap();
+    let long = "9".repeat(30) + &"x".repeat(100);
+    for (value, shown) in [
+        ("abc", "`abc`"),
+        ("1.5.2", "`1.5.2`"),
+        ("", "an empty value"),
+        (long.as_str(), &format!("`{}`... (130 bytes)", &long[..40])),
+    ] {
+        let edited: String = csv
+            .lines()
+            .enumerate()
+            .map(|(i, l)| {
+                if i == 4 {
+                    let mut cells: Vec<&str> = l.split(',').collect();
+                    cells[k] = value;
+                    cells.join(",") + "\n"
+                } else {
+                    format!("{l}\n")
+                }
+            })
+            .collect();
+        let dir = hand_edited(d, &good, "bad", |_| {}, &edited);
+        let (code, e) = plot_within_deadline(&dir);
+        assert_eq!(code, Some(2), "{value}: {e}");
+        let needle = format!(
+            "timeseries.csv:5: error: column `rho_t_m` (field {}): {shown} is not a number",
+            k + 1
+        );
+        assert!(e.contains(&needle), "{value}: {e}");
+        assert!(!dir.join("error.png").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
