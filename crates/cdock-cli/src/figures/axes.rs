@@ -225,22 +225,13 @@ pub(super) fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
         let Some(run) = points.get(r * n / LINE_RUNS..(r + 1) * n / LINE_RUNS) else {
             continue;
         };
-        let extreme = |key: fn(&(f64, f64)) -> f64, largest: bool| {
-            let pick = run.iter().enumerate().map(|(i, p)| (i, key(p)));
-            if largest {
-                pick.max_by(|a, b| a.1.total_cmp(&b.1)).map(|(i, _)| i)
-            } else {
-                pick.min_by(|a, b| a.1.total_cmp(&b.1)).map(|(i, _)| i)
-            }
-        };
-        let (x, y): (fn(&(f64, f64)) -> f64, fn(&(f64, f64)) -> f64) = (|p| p.0, |p| p.1);
         let mut keep: Vec<usize> = [
             Some(0),
             run.len().checked_sub(1),
-            extreme(x, false),
-            extreme(x, true),
-            extreme(y, false),
-            extreme(y, true),
+            extreme(run, |p| p.0, false),
+            extreme(run, |p| p.0, true),
+            extreme(run, |p| p.1, false),
+            extreme(run, |p| p.1, true),
         ]
         .into_iter()
         .flatten()
@@ -250,6 +241,16 @@ pub(super) fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
         out.extend(keep.into_iter().filter_map(|i| run.get(i).copied()));
     }
     out
+}
+
+/// The index of the smallest (or `largest`) `key` of `run`.
+fn extreme(run: &[(f64, f64)], key: fn(&(f64, f64)) -> f64, largest: bool) -> Option<usize> {
+    let keys = run.iter().map(key).enumerate();
+    if largest {
+        keys.max_by(|a, b| a.1.total_cmp(&b.1)).map(|(i, _)| i)
+    } else {
+        keys.min_by(|a, b| a.1.total_cmp(&b.1)).map(|(i, _)| i)
+    }
 }
 
 /// Width of the legend strip to the right of the panels of the allocation figures, px.

@@ -207,7 +207,8 @@ fn plot_refuses_a_summary_beyond_what_a_run_writes() {
             s["summary"]["separations"] = serde_json::Value::Array(vec![one; n]);
         }
     };
-    let cases: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "huge",
             Box::new(seps(300_000)),
