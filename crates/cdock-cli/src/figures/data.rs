@@ -21,9 +21,9 @@ use crate::output::ResultsDir;
 /// below it.
 pub const PLOT_LIMIT: f64 = 1e100;
 
-/// Most bytes of a `summary.json` that `cdock plot` reads. A run writes a few kB (about
-/// 4 kB for the hybrid docking; with [`MAX_SEPARATIONS`] separations, 12 thrusters and
-/// its warnings under 40 kB); a larger file was not written by cdock and is refused before
+/// Most bytes of a `summary.json` that `cdock plot` reads. A run writes a few kB (2 kB
+/// for the hybrid docking; 26 kB with [`MAX_SEPARATIONS`] separations and 12 thrusters,
+/// under 40 kB with long warnings); a larger file was not written by cdock and is refused before
 /// it is parsed.
 pub const MAX_SUMMARY_BYTES: u64 = 1 << 20;
 
