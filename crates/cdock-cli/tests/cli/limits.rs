@@ -137,7 +137,10 @@ fn records_beyond_the_limit_are_refused_by_check_and_run() {
         "[simulation]\nduration_s = 999999.0\nrecord_every = 1\n",
     );
     assert!(
-        m.starts_with("every.toml:3:16: error: key `simulation.record_every`: the run would record up to 1000001 instants"),
+        m.starts_with(
+            "every.toml:3:16: error: key `simulation.record_every`: the run would record up \
+             to 1000001 instants"
+        ),
         "{m}"
     );
     std::fs::write(
