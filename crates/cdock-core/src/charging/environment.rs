@@ -20,7 +20,8 @@
 use nalgebra::Vector3;
 
 use super::{
-    ChargingError, HoldingGuns, MaxwellianCraft, MaxwellianPlasma, Photoemission, Surface,
+    CannotFloat, ChargingError, Component, Craft, CraftCurrents, HoldingGuns, MaxwellianCraft,
+    MaxwellianPlasma, Photoemission, Surface, Unbalanced,
 };
 use crate::check::check_param;
 use crate::constants::{K_COULOMB_N_M2_C2, PROTON_MASS_KG};
@@ -549,7 +550,6 @@ impl PlasmaPair {
         target: &CraftPlace,
         commanded_v: f64,
     ) -> Result<super::GunHold, ChargingError> {
-        use super::CraftCurrents;
         let env = &self.environment;
         let t = env.craft(
             &self.target,
@@ -598,20 +598,10 @@ impl PlasmaPair {
         chaser: &CraftPlace,
         target: &CraftPlace,
     ) -> Result<(MaxwellianCraft, MaxwellianCraft), ChargingError> {
-        let env = &self.environment;
-        let c = env.craft(
-            &self.chaser,
-            self.radius_chaser_m,
-            chaser.speed_m_s,
-            env.sunlit_fraction(&chaser.r_eci_m)?,
-        )?;
-        let t = env.craft(
-            &self.target,
-            self.radius_target_m,
-            target.speed_m_s,
-            env.sunlit_fraction(&target.r_eci_m)?,
-        )?;
-        Ok((c, t))
+        Ok((
+            self.craft_at(Craft::Chaser, chaser)?,
+            self.craft_at(Craft::Target, target)?,
+        ))
     }
 
     /// The potentials the craft settle at (each the root of its total current: the
@@ -631,35 +621,199 @@ impl PlasmaPair {
         chaser_device_a: f64,
         target_device_a: f64,
     ) -> Result<SettledPotentials, ChargingError> {
-        use super::CraftCurrents;
-        let (c, t) = self.crafts(chaser, target)?;
-        let chaser_device_a = check_param(
-            "chaser device current",
-            chaser_device_a,
-            "A",
-            "finite",
-            |_| true,
-        )?;
-        let target_device_a = check_param(
-            "target device current",
-            target_device_a,
-            "A",
-            "finite",
-            |_| true,
-        )?;
-        let chaser_v = super::floating::root_v(
-            |phi| Ok(c.total_current_a(phi)? + chaser_device_a),
-            &self.root,
-        )?;
-        let target_v = super::floating::root_v(
-            |phi| Ok(t.total_current_a(phi)? + target_device_a),
-            &self.root,
-        )?;
+        self.settle_per_craft(chaser, target, chaser_device_a, target_device_a)
+            .map_err(|(_, e)| e)
+    }
+
+    /// [`Self::settle`], its error with the craft it is about.
+    ///
+    /// # Errors
+    /// As [`Self::settle`], with the craft whose current or root failed.
+    pub fn settle_per_craft(
+        &self,
+        chaser: &CraftPlace,
+        target: &CraftPlace,
+        chaser_device_a: f64,
+        target_device_a: f64,
+    ) -> Result<SettledPotentials, (Craft, ChargingError)> {
+        let c = self
+            .craft_at(Craft::Chaser, chaser)
+            .map_err(|e| (Craft::Chaser, e))?;
+        let t = self
+            .craft_at(Craft::Target, target)
+            .map_err(|e| (Craft::Target, e))?;
+        let settle = |craft: &MaxwellianCraft, name, device_a| {
+            let device_a = check_param(name, device_a, "A", "finite", |_| true)?;
+            let v = super::floating::root_v(
+                |phi| Ok(craft.total_current_a(phi)? + device_a),
+                &self.root,
+            )?;
+            Ok::<_, ChargingError>((v, craft.total_current_a(v)?))
+        };
+        let (chaser_v, chaser_environment_a) =
+            settle(&c, "chaser device current", chaser_device_a).map_err(|e| (Craft::Chaser, e))?;
+        let (target_v, target_environment_a) =
+            settle(&t, "target device current", target_device_a).map_err(|e| (Craft::Target, e))?;
         Ok(SettledPotentials {
             chaser_v,
             target_v,
-            chaser_environment_a: c.total_current_a(chaser_v)?,
-            target_environment_a: t.total_current_a(target_v)?,
+            chaser_environment_a,
+            target_environment_a,
         })
     }
+
+    /// One craft in the plasma at `place` (its sunlit fraction from the eclipse model).
+    fn craft_at(&self, craft: Craft, place: &CraftPlace) -> Result<MaxwellianCraft, ChargingError> {
+        let env = &self.environment;
+        let (settings, radius_m) = match craft {
+            Craft::Chaser => (&self.chaser, self.radius_chaser_m),
+            Craft::Target => (&self.target, self.radius_target_m),
+        };
+        env.craft(
+            settings,
+            radius_m,
+            place.speed_m_s,
+            env.sunlit_fraction(&place.r_eci_m)?,
+        )
+    }
+
+    /// The conditions under which a run in this plasma cannot go on whatever it commands,
+    /// checked before it starts with both craft where they start (`chaser`, `target`:
+    /// their sunlit fractions and speeds there) and `commands`, what the run may command.
+    /// Every control step solves each craft's potential as the root of its total current
+    /// inside the bracket ([`Self::settle`]); this refuses what makes that root impossible
+    /// for every command (each condition is necessary for any root, so nothing that could
+    /// run is refused):
+    ///
+    /// 1. every current component of both craft is finite at the bracket's ends and at
+    ///    0 V (the plan's first potential);
+    /// 2. the chaser with the constant plan: its emitters and gun drive out the constant
+    ///    `I_env` (to the charge balance's rounding `r`, of either sign), so its current
+    ///    must exceed `I_env + r` at the lower end and be below `I_env - r` at the upper
+    ///    one (within the rounding, the root exists only while the rounding has one sign,
+    ///    and a run fails at the first step where it has the other);
+    /// 3. the chaser with the plan that knows the plasma: the devices drive out the
+    ///    plasma's own current at the planned `V_c`, so some allowed `V_c` must have a
+    ///    current below the lower end's and above the upper end's, each by more than `r`
+    ///    (the current falls with the potential, so this is: `I(+V_lim) < I(lo) - r`,
+    ///    `I(-V_lim) > I(hi) + r` and `I(lo) - I(hi) > 2 r`);
+    /// 4. a target whose guns cannot drive the current its plasma needs at any allowed
+    ///    `V_t` (no electron gun where the current is negative, no ion gun where it is
+    ///    positive) floats: its own current must change sign between the ends.
+    ///
+    /// # Errors
+    /// [`ChargingError::NonFiniteCurrent`] (condition 1),
+    /// [`ChargingError::CannotFloat`] (2 to 4), or a bad position or speed.
+    pub fn preflight(
+        &self,
+        chaser: &CraftPlace,
+        target: &CraftPlace,
+        commands: &PlasmaCommands,
+    ) -> Result<(), ChargingError> {
+        let c = self.craft_at(Craft::Chaser, chaser)?;
+        let t = self.craft_at(Craft::Target, target)?;
+        let (lo, hi) = (self.root.lo_v, self.root.hi_v);
+        for (craft, model) in [(Craft::Chaser, &c), (Craft::Target, &t)] {
+            for phi_v in [lo, 0.0, hi] {
+                if !(lo..=hi).contains(&phi_v) {
+                    continue;
+                }
+                let i = model.currents(phi_v)?;
+                let total_a = i.total_a();
+                let parts = [
+                    (Component::Electron, i.electron_a),
+                    (Component::Ion, i.ion_a),
+                    (Component::Photoelectron, i.photoelectron_a),
+                ];
+                // The component that is not finite, else the largest one of a total
+                // that overflows.
+                let bad = parts.iter().find(|(_, v)| !v.is_finite()).or_else(|| {
+                    (!total_a.is_finite())
+                        .then(|| parts.iter().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())))
+                        .flatten()
+                });
+                if let Some(&(component, value_a)) = bad {
+                    return Err(ChargingError::NonFiniteCurrent {
+                        craft,
+                        component,
+                        phi_v,
+                        value_a,
+                        total_a,
+                    });
+                }
+            }
+        }
+        let r = commands.charge_rounding_a;
+        let cannot = |craft, current_lo_a, current_hi_a, case| {
+            Err(ChargingError::CannotFloat(CannotFloat {
+                craft,
+                lo_v: lo,
+                hi_v: hi,
+                current_lo_a,
+                current_hi_a,
+                case,
+            }))
+        };
+        let (c_lo, c_hi) = (c.total_current_a(lo)?, c.total_current_a(hi)?);
+        match self.environment.plan() {
+            PlasmaPlan::Constant => {
+                let i_env = commands.environment_current_a;
+                if !(c_lo - i_env > r && c_hi - i_env < -r) {
+                    return cannot(
+                        Craft::Chaser,
+                        c_lo,
+                        c_hi,
+                        Unbalanced::Constant {
+                            environment_current_a: i_env,
+                            tolerance_a: r,
+                        },
+                    );
+                }
+            }
+            PlasmaPlan::Truth => {
+                let v = commands.chaser_limit_v;
+                let (minus, plus) = (c.total_current_a(-v)?, c.total_current_a(v)?);
+                if !(plus < c_lo - r && minus > c_hi + r && c_lo - c_hi > 2.0 * r) {
+                    return cannot(
+                        Craft::Chaser,
+                        c_lo,
+                        c_hi,
+                        Unbalanced::Truth {
+                            limit_v: v,
+                            current_at_minus_a: minus,
+                            current_at_plus_a: plus,
+                            tolerance_a: r,
+                        },
+                    );
+                }
+            }
+        }
+        let v = commands.target_limit_v;
+        let (minus, plus) = (t.total_current_a(-v)?, t.total_current_a(v)?);
+        // The current falls with the potential: negative somewhere in the range iff at
+        // +V_t,max, positive somewhere iff at -V_t,max.
+        let guns = &self.target_guns;
+        let floats =
+            (guns.electron.is_none() || plus >= 0.0) && (guns.ion.is_none() || minus <= 0.0);
+        let (t_lo, t_hi) = (t.total_current_a(lo)?, t.total_current_a(hi)?);
+        if floats && !(t_lo > 0.0 && t_hi < 0.0) {
+            return cannot(Craft::Target, t_lo, t_hi, Unbalanced::Floating);
+        }
+        Ok(())
+    }
+}
+
+/// What a run may command of the craft in a plasma ([`PlasmaPair::preflight`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlasmaCommands {
+    /// The largest `|V_c|` the allocation may command, V (> 0).
+    pub chaser_limit_v: f64,
+    /// The largest `|V_t|`, V (>= 0).
+    pub target_limit_v: f64,
+    /// The constant plan's environment current `I_env`, A.
+    pub environment_current_a: f64,
+    /// The rounding of the chaser's charge balance, A (>= 0): the residual of the
+    /// emitters' and gun's currents against their balance, of either sign (about
+    /// `f64::EPSILON` times the currents they can carry).
+    pub charge_rounding_a: f64,
 }

@@ -37,8 +37,8 @@ pub mod spectrum;
 
 pub use beam::{BASILISK_BEAM_TURN_ON_EV, BeamCurrents, ElectronBeam};
 pub use environment::{
-    CraftPlace, CraftPlasmaSettings, Illumination, PlasmaEnvironment, PlasmaPair, PlasmaParameters,
-    PlasmaPlan, PlasmaPreset, PlasmaSettings, SettledPotentials,
+    CraftPlace, CraftPlasmaSettings, Illumination, PlasmaCommands, PlasmaEnvironment, PlasmaPair,
+    PlasmaParameters, PlasmaPlan, PlasmaPreset, PlasmaSettings, SettledPotentials,
 };
 pub use floating::{
     BeamCoupling, PairPotentials, RootSettings, floating_potential_v, pair_floating_potentials,
@@ -122,8 +122,7 @@ pub enum ChargingError {
     /// potential inside it.
     #[error(
         "no floating potential in [{lo_v}, {hi_v}] V: the total current does not change \
-         sign (I = {current_lo_a} A at {lo_v} V, {current_hi_a} A at {hi_v} V); widen the \
-         bracket or check the environment"
+         sign (I = {current_lo_a:e} A at {lo_v} V, {current_hi_a:e} A at {hi_v} V)"
     )]
     NoSignChange {
         /// Lower end of the bracket, V.
@@ -159,9 +158,179 @@ pub enum ChargingError {
     /// `dI/dphi = 0`: the potential does not relax, the time constant is infinite.
     #[error("dI/dphi = 0 A/V: the charging time constant C/|dI/dphi| is infinite")]
     ZeroSlope,
+    /// A current of a craft in the plasma is not finite at a potential the run evaluates
+    /// it at (a plasma or surface parameter that f64 cannot carry through the OML
+    /// formulas: a thermal speed, a random current or their product overflows).
+    #[error(
+        "the {craft}'s {component} current at {phi_v} V is {value_a:e} A (total {total_a:e} \
+         A): the plasma's currents must be finite"
+    )]
+    NonFiniteCurrent {
+        /// Which craft.
+        craft: Craft,
+        /// Which current.
+        component: Component,
+        /// The potential, V.
+        phi_v: f64,
+        /// The component's value, A.
+        value_a: f64,
+        /// The total current there, A.
+        total_a: f64,
+    },
+    /// Whatever the run commands, a craft has no floating potential in the bracket
+    /// ([`PlasmaPair::preflight`]).
+    #[error("{0}")]
+    CannotFloat(CannotFloat),
 }
 
 crate::check::from_bad_parameter!(ChargingError);
+
+/// One of the two craft of a run in the plasma.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Craft {
+    /// The chaser (the allocation's emitters and gun).
+    Chaser,
+    /// The target (its holding guns, `[target.gun]`).
+    Target,
+}
+
+impl Craft {
+    /// `chaser` or `target`: the craft's table under `[environment.plasma]`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Chaser => "chaser",
+            Self::Target => "target",
+        }
+    }
+}
+
+impl core::fmt::Display for Craft {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A current component of a craft in a Maxwellian plasma ([`Currents`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Component {
+    /// Collected plasma electrons ([`Currents::electron_a`]).
+    Electron,
+    /// Collected plasma ions, thermal or ram ([`Currents::ion_a`]).
+    Ion,
+    /// Photoelectrons ([`Currents::photoelectron_a`]).
+    Photoelectron,
+}
+
+impl core::fmt::Display for Component {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            Self::Electron => "electron",
+            Self::Ion => "ion",
+            Self::Photoelectron => "photoelectron",
+        })
+    }
+}
+
+/// Why a craft has no floating potential in the bracket for any command the run may give
+/// ([`PlasmaPair::preflight`]): the total current at the bracket's ends,
+/// `current_lo_a` at `lo_v` and `current_hi_a` at `hi_v` (A), against what the devices
+/// drive into it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CannotFloat {
+    /// Which craft.
+    pub craft: Craft,
+    /// Lower end of the bracket, V.
+    pub lo_v: f64,
+    /// Upper end of the bracket, V.
+    pub hi_v: f64,
+    /// The plasma's current on the craft at `lo_v`, A.
+    pub current_lo_a: f64,
+    /// The plasma's current on the craft at `hi_v`, A.
+    pub current_hi_a: f64,
+    /// What the devices would have to balance.
+    pub case: Unbalanced,
+}
+
+/// What a craft's devices drive against the plasma in [`CannotFloat`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Unbalanced {
+    /// The chaser with the constant plan: its emitters and gun drive out the constant
+    /// `environment_current_a` (A), to the charge balance's rounding `tolerance_a` (A).
+    Constant {
+        /// The plan's `I_env`, A.
+        environment_current_a: f64,
+        /// The rounding of the charge balance, A.
+        tolerance_a: f64,
+    },
+    /// The chaser with the plan that knows the plasma: the devices drive out the plasma's
+    /// own current at the planned `V_c` in `[-limit_v, limit_v]`, where it runs from
+    /// `current_at_minus_a` to `current_at_plus_a` (A).
+    Truth {
+        /// The largest `|V_c|` the allocation may command, V.
+        limit_v: f64,
+        /// The plasma's current at `-limit_v`, A.
+        current_at_minus_a: f64,
+        /// The plasma's current at `+limit_v`, A.
+        current_at_plus_a: f64,
+        /// The rounding of the charge balance, A.
+        tolerance_a: f64,
+    },
+    /// The target, whose guns cannot drive the current the plasma needs at any allowed
+    /// `V_t` (no gun of that kind), so it floats with no device current.
+    Floating,
+}
+
+impl core::fmt::Display for CannotFloat {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let Self {
+            craft,
+            lo_v,
+            hi_v,
+            current_lo_a,
+            current_hi_a,
+            case,
+        } = *self;
+        write!(
+            f,
+            "the plasma's current on the {craft} is {current_lo_a:e} A at {lo_v} V and \
+             {current_hi_a:e} A at {hi_v} V; "
+        )?;
+        match case {
+            Unbalanced::Constant {
+                environment_current_a,
+                tolerance_a,
+            } => write!(
+                f,
+                "it must cross the plan's constant environment current I_env = \
+                 {environment_current_a:e} A by more than the charge balance's rounding \
+                 {tolerance_a:e} A (above it at {lo_v} V, below it at {hi_v} V)"
+            )?,
+            Unbalanced::Truth {
+                limit_v,
+                current_at_minus_a,
+                current_at_plus_a,
+                tolerance_a,
+            } => write!(
+                f,
+                "at the allowed chaser potentials [-{limit_v}, {limit_v}] V it runs from \
+                 {current_at_minus_a:e} A to {current_at_plus_a:e} A, and no potential there \
+                 has a current both below the one at {lo_v} V and above the one at {hi_v} V by \
+                 more than the charge balance's rounding {tolerance_a:e} A"
+            )?,
+            Unbalanced::Floating => f.write_str(
+                "its guns cannot drive the current it needs at any allowed V_t, so it floats, \
+                 and the current must then change sign between the two ends",
+            )?,
+        }
+        write!(
+            f,
+            ": the {craft} has no floating potential in the bracket whatever the run commands"
+        )
+    }
+}
 
 /// The current components of one craft at one potential, A (positive: raises the
 /// potential). Components a model does not have are zero. Also used for their

@@ -12,7 +12,7 @@ use super::record::{
 };
 use super::{DockingTolerance, STATE_DIM, SimConfig, SimError, SimulateError as Error, Staging};
 use crate::allocation::{Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS};
-use crate::charging::{CraftCurrents, CraftPlace, PlasmaPlan};
+use crate::charging::{Craft, CraftCurrents, CraftPlace, PlasmaPlan};
 use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::coulomb::CoulombInteraction;
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
@@ -772,14 +772,14 @@ fn allocation_step(
         target_from_chaser_rtn_m(&ts, &cs)?,
         a.truth_coulomb.spheres().contact_distance_m(),
     );
-    let plasma_error = |source| SimError::Plasma { t_s, source };
+    let plasma_error = |craft, source| SimError::Plasma { t_s, craft, source };
     // The plan's environment current: the constant I_env, or the plasma's current on the
     // chaser at each planned V_c (`plan = "truth"`).
     let (allocation, i_env_a) = match &a.plasma {
         Some(pair) if pair.environment.plan() == PlasmaPlan::Truth => {
             let (chaser_craft, _) = pair
                 .crafts(&place(&cs), &place(&ts))
-                .map_err(plasma_error)?;
+                .map_err(|e| plasma_error(Craft::Chaser, e))?;
             a.potential_rules()
                 .allocate_in_environment(alloc, &force_rtn_n, &d, previous_chaser_v, |v| {
                     chaser_craft.total_current_a(v)
@@ -788,7 +788,9 @@ fn allocation_step(
                     EnvironmentPlanError::Allocation(source) => {
                         SimError::Allocation { t_s, source }
                     }
-                    EnvironmentPlanError::Environment(source) => plasma_error(source),
+                    EnvironmentPlanError::Environment(source) => {
+                        plasma_error(Craft::Chaser, source)
+                    }
                 })?
         }
         _ => (
@@ -809,15 +811,15 @@ fn allocation_step(
             let net_emitted_a = allocation.charge_balance_residual_a + i_env_a;
             let target_gun = pair
                 .hold_target(&place(&ts), allocation.target_potential_v)
-                .map_err(plasma_error)?;
+                .map_err(|e| plasma_error(Craft::Target, e))?;
             let settled = pair
-                .settle(
+                .settle_per_craft(
                     &place(&cs),
                     &place(&ts),
                     -net_emitted_a,
                     target_gun.into_craft_a,
                 )
-                .map_err(plasma_error)?;
+                .map_err(|(craft, e)| plasma_error(craft, e))?;
             Some(PlasmaRecord {
                 settled,
                 target_gun,

@@ -112,11 +112,14 @@ pub enum SimError {
         source: AllocationError,
     },
     /// No potential balances a craft's currents in the plasma at a control instant (a
-    /// commanded current beyond what the plasma returns inside the bracket).
-    #[error("the plasma potentials failed at t = {t_s} s: {source}")]
+    /// commanded current beyond what the plasma returns inside the bracket), or the
+    /// plasma's current on it could not be evaluated.
+    #[error("the {craft}'s potential in the plasma failed at t = {t_s} s: {source}")]
     Plasma {
         /// Time of the failure, s.
         t_s: f64,
+        /// The craft whose potential or current failed.
+        craft: crate::charging::Craft,
         /// What failed.
         source: crate::charging::ChargingError,
     },
