@@ -130,13 +130,25 @@ class ScenarioError(CdockError, ValueError):
 class SimulationError(CdockError, RuntimeError):
     """A simulation run that could not proceed (for example, the integrator failed).
 
+    The message names the key behind the failure and the simulated time:
+    ``FILE[:LINE:COLUMN]: error: the simulation failed: key `PATH`: the run failed at
+    t = T s: WHAT``.
+
     Attributes
     ----------
     file : str or None
         The source of the scenario whose run failed.
+    line, column : int or None
+        Where the key is in the text (1-based), when the scenario came from text.
+    key : str or None
+        Dotted path of the key behind the failure (the one given, or the one whose value
+        derived the bad one).
     """
 
     file: str | None = None
+    line: int | None = None
+    column: int | None = None
+    key: str | None = None
 
 
 class IntegerOverflowError(CdockError, ValueError, OverflowError):

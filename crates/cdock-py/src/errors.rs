@@ -153,12 +153,13 @@ pub enum BindError {
         /// What is wrong.
         error: SweepError,
     },
-    /// A valid scenario whose simulation failed.
+    /// A valid scenario whose simulation failed: the key behind it and the time
+    /// ([`cdock_core::scenario::Loaded::run`]).
     Run {
         /// The scenario's source.
         label: String,
         /// What the core said.
-        error: Error,
+        error: ScenarioError,
     },
     /// One case of a batch of runs failed.
     Case {
@@ -233,9 +234,9 @@ impl BindError {
                     ..located(label, None)
                 },
             },
-            Self::Run { label, .. } => Attributes {
-                file: Some(label.clone()),
-                ..Attributes::default()
+            Self::Run { label, error } => Attributes {
+                key: (!error.path.is_empty()).then(|| error.path.clone()),
+                ..located(label, error.location.as_ref())
             },
             Self::Case { index, error } => Attributes {
                 case: Some(*index),
@@ -275,9 +276,20 @@ impl fmt::Display for BindError {
             | Self::Other(m) => f.write_str(m),
             Self::Scenario { label, error } => f.write_str(&error.display_in(label)),
             Self::Sweep { label, error } => f.write_str(&error.display_in(label)),
-            Self::Run { label, error } => {
-                write!(f, "{label}: error: the simulation failed: {error}")
-            }
+            Self::Run { label, error } => match &error.location {
+                Some(l) => write!(
+                    f,
+                    "{label}:{}:{}: error: the simulation failed: {}",
+                    l.line,
+                    l.column,
+                    error.describe()
+                ),
+                None => write!(
+                    f,
+                    "{label}: error: the simulation failed: {}",
+                    error.describe()
+                ),
+            },
             Self::Case { index, error } => write!(f, "case {index}: {error}"),
         }
     }
@@ -356,6 +368,7 @@ pub fn kind_name(kind: ErrorKind) -> &'static str {
         ErrorKind::MissingKey => "missing_key",
         ErrorKind::OutOfRange => "out_of_range",
         ErrorKind::Conflict => "conflict",
+        ErrorKind::RunFailed => "run_failed",
         _ => "other",
     }
 }

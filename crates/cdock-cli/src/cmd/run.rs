@@ -44,13 +44,10 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let new = NewResults::begin(&out.dir, &files)?;
 
     let untouched = format!("the results in {} are unchanged", out.dir.display());
-    let result =
-        crate::interrupt::armed(&untouched, |c| loaded.run_cancellable(c))?.map_err(|e| {
-            CliError::Internal(format!(
-                "{}: error: the simulation failed: {e}",
-                loaded.label
-            ))
-        })?;
+    // A run that fails names the key behind it (`file:line:column: error: key ...: the
+    // run failed at t = ... s: ...`); it passed the check, so it is exit 1, not bad input.
+    let result = crate::interrupt::armed(&untouched, |c| loaded.run_cancellable(c))?
+        .map_err(|e| CliError::Internal(e.display_in(&loaded.label)))?;
 
     for w in run_warnings(&loaded.built.config.actuation, &result.summary) {
         eprintln!("{}: warning: {w}", loaded.label);

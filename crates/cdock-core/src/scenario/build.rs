@@ -19,7 +19,7 @@ use crate::allocation::{AllocationError, AllocatorConfig, ThrusterLayout};
 use crate::charging::{ChargingError, PlasmaPair, PlasmaPlan, RootSettings};
 use crate::control::{
     ActuatorLimit, AnyController, Approach, ControlError, Controller, DockingGeometry, Lyapunov,
-    LyapunovParams, PhiError, PhiParams, Ptsmc, Reference,
+    LyapunovParams, PhiParams, Ptsmc, Reference,
 };
 use crate::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
 use crate::orbit::frames::{RelativeState, chaser_from_lvlh};
@@ -246,10 +246,11 @@ impl Scenario {
             authority,
             warnings,
         };
-        // What the run computes at t = 0 (the controller's first step with its
-        // allocation, the rates), so that a scenario that builds does not fail there.
+        // What the run computes in its first control period (the controller's first two
+        // steps with their allocations, the integration between), so that a scenario
+        // that builds does not fail there.
         crate::sim::first_step(&built.config, &mut built.controller.clone())
-            .map_err(|e| self.first_step_error(e, &built))?;
+            .map_err(|f| self.run_failure(&built, f, "the run would fail"))?;
         Ok(built)
     }
 
@@ -281,7 +282,7 @@ impl Scenario {
     /// The key behind an exp() overflow of a PTSMC `Phi` at the start, for the scaled
     /// initial error `xi0`: `Phi_1` acts on the position error over `L` (1 unless `L` is
     /// given), `Phi_2` on `z = tau sigma` (`tau = m1 q1 T1 / e` unless given).
-    fn phi_overflow_key(&self, xi0: f64) -> &'static str {
+    pub(crate) fn phi_overflow_key(&self, xi0: f64) -> &'static str {
         let s = &self.controller.ptsmc;
         let phi1 = crate::math::powf(xi0, s.m1 * s.q1) > crate::control::phi::MAX_EXPONENT;
         match (s.length_scale_m, s.time_scale_s) {
@@ -290,42 +291,6 @@ impl Scenario {
             (Some(_), None) => "controller.ptsmc.length_scale_m",
             (None, None) => "controller.ptsmc.t1_s",
         }
-    }
-
-    /// The key behind a failure of the run's first instant ([`crate::sim::first_step`]).
-    fn first_step_error(&self, e: crate::sim::SimulateError, built: &Built) -> ScenarioError {
-        use crate::sim::SimulateError as E;
-        let controller = match self.controller.kind {
-            ControllerKind::Ptsmc => "controller.ptsmc",
-            ControllerKind::Lyapunov => "controller.lyapunov",
-        };
-        let key = match &e {
-            E::Sim(SimError::Controller {
-                source: ControlError::Phi(PhiError::Overflow { .. }),
-                ..
-            }) => match &built.controller {
-                AnyController::Ptsmc(c) => {
-                    let xi0 = (Vector3::from(self.chaser.offset_lvlh_m)
-                        - c.reference().at(0.0).position_m)
-                        .norm()
-                        / c.params().length_scale_m;
-                    self.phi_overflow_key(xi0)
-                }
-                AnyController::Lyapunov(_) => controller,
-            },
-            E::Sim(SimError::Controller { .. }) | E::Control(_) => controller,
-            E::Sim(SimError::Allocation { .. }) | E::Allocation(_) | E::Thruster(_) => "allocation",
-            E::Sim(SimError::MassExhausted { .. }) | E::Staging(_) => "staging",
-            // The plasma cannot return the currents the devices drive (no root).
-            E::Sim(SimError::Plasma { .. }) => "environment.plasma",
-            E::Perturbation(_) => "perturbations",
-            E::Coulomb(_) => "geometry",
-            E::Integrate(_) => "simulation.integrator",
-            E::Orbit(_) | E::Sim(_) => "orbit",
-        };
-        let mut err = ScenarioError::out_of_range(key, crate::Error::from(e));
-        err.message = format!("the run would fail at t = 0: {}", err.message);
-        err
     }
 
     fn target_mee(&self) -> Result<Mee, ScenarioError> {

@@ -27,6 +27,9 @@ pub enum ErrorKind {
     OutOfRange,
     /// Keys that exclude each other, or a key that another key's choice requires.
     Conflict,
+    /// A run that the check accepted failed later ([`super::Loaded::run`]), or was
+    /// cancelled: the key behind it and the time.
+    RunFailed,
 }
 
 /// Line and column (1-based, columns in characters) of the offending text, with its byte
@@ -125,6 +128,16 @@ impl ScenarioError {
             suggestion: None,
             source: None,
         }))
+    }
+
+    /// Whether this is a run stopped through its cancellation flag
+    /// ([`super::Loaded::run_cancellable`]): not a failure of the scenario.
+    #[must_use]
+    pub fn is_cancelled(&self) -> bool {
+        matches!(
+            self.source,
+            Some(crate::Error::Sim(crate::sim::SimError::Cancelled { .. }))
+        )
     }
 
     /// An out-of-range value at `path`, explained by the core's error `source`.

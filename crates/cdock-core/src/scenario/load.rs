@@ -10,7 +10,7 @@ use super::{Built, ErrorKind, Scenario, ScenarioError};
 use crate::control::Controller;
 use std::sync::atomic::AtomicBool;
 
-use crate::sim::{SimResult, simulate, simulate_cancellable};
+use crate::sim::{SimResult, simulate, simulate_cancellable, simulate_timed};
 
 /// A validated scenario, its runtime objects, and its provenance.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,19 +112,35 @@ impl Loaded {
     /// disturbances).
     ///
     /// # Errors
-    /// The simulation's error (for instance a controller overflow or an orbit driven
-    /// open).
-    pub fn run(&self) -> Result<SimResult, crate::Error> {
-        self.built.simulate()
+    /// [`ScenarioError`] of kind [`ErrorKind::RunFailed`] when the simulation fails (for
+    /// instance a controller overflow or an orbit driven open): the key behind it (the one
+    /// the text gives, or the one whose value derived the bad one, "derived from"),
+    /// located in the text, the simulated time, and the simulation's error as its source.
+    pub fn run(&self) -> Result<SimResult, ScenarioError> {
+        self.run_with(None)
     }
 
     /// [`Loaded::run`] that stops when `cancel` becomes `true` (polled before every
     /// control step, [`crate::sim::simulate_cancellable`]); the same run otherwise.
     ///
     /// # Errors
-    /// As [`Loaded::run`], and [`crate::sim::SimError::Cancelled`] once `cancel` is set.
-    pub fn run_cancellable(&self, cancel: &AtomicBool) -> Result<SimResult, crate::Error> {
-        self.built.simulate_cancellable(cancel)
+    /// As [`Loaded::run`], and one without a key whose source is
+    /// [`crate::sim::SimError::Cancelled`] once `cancel` is set
+    /// ([`ScenarioError::is_cancelled`]).
+    pub fn run_cancellable(&self, cancel: &AtomicBool) -> Result<SimResult, ScenarioError> {
+        self.run_with(Some(cancel))
+    }
+
+    fn run_with(&self, cancel: Option<&AtomicBool>) -> Result<SimResult, ScenarioError> {
+        let mut controller = self.built.controller.clone();
+        simulate_timed(&self.built.config, &mut controller, cancel).map_err(|f| {
+            let mut e = self.scenario.run_failure(&self.built, f, "the run failed");
+            e.kind = ErrorKind::RunFailed;
+            match &self.positions {
+                Some(p) if !e.path.is_empty() => e.located(p),
+                _ => e,
+            }
+        })
     }
 }
 

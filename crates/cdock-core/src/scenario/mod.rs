@@ -36,6 +36,7 @@
 //! assert_eq!(err.location.as_ref().map(|l| (l.line, l.column)), Some((2, 1)));
 //! ```
 
+mod blame;
 pub mod build;
 pub mod error;
 pub mod load;

@@ -43,7 +43,7 @@ use super::runner::{Hooks, Runner};
 use super::{
     BUILTIN_LABEL, BUILTIN_TOML, ErrorKind, Loaded, Location, Positions, Scenario, ScenarioError,
 };
-use crate::sim::{SimError, Summary};
+use crate::sim::Summary;
 
 /// Why a sweep file was refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -236,8 +236,8 @@ pub enum CaseOutcome {
     Ran(Box<Summary>),
     /// The case's scenario is invalid (e.g. a dispersed mass below zero).
     Invalid(ScenarioError),
-    /// The simulation failed.
-    Failed(crate::Error),
+    /// The simulation failed: the key behind it and the time ([`Loaded::run`]).
+    Failed(ScenarioError),
     /// Not run: the sweep was cancelled first.
     Cancelled,
 }
@@ -706,7 +706,7 @@ impl Sweep {
         };
         match result {
             Ok(r) => CaseOutcome::Ran(Box::new(r.summary)),
-            Err(crate::Error::Sim(SimError::Cancelled { .. })) => CaseOutcome::Cancelled,
+            Err(e) if e.is_cancelled() => CaseOutcome::Cancelled,
             Err(e) => CaseOutcome::Failed(e),
         }
     }

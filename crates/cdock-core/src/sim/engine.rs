@@ -10,7 +10,9 @@ use super::record::{
     ActuatorRecord, Guarantee, Outcome, PlasmaRecord, PlasmaSummary, Record, Separation, SimResult,
     Summary,
 };
-use super::{DockingTolerance, STATE_DIM, SimConfig, SimError, SimulateError as Error, Staging};
+use super::{
+    DockingTolerance, RunFailure, STATE_DIM, SimConfig, SimError, SimulateError as Error, Staging,
+};
 use crate::allocation::{Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS};
 use crate::charging::{Craft, CraftCurrents, CraftPlace, PlasmaPlan};
 use crate::control::{ControlInput, ControlOutput, Controller};
@@ -26,7 +28,7 @@ use crate::perturbation::PerturbationSet;
 mod first_step;
 mod quiet;
 
-pub use first_step::first_step;
+pub use first_step::{FIRST_PERIOD_STEPS, first_step};
 
 use quiet::QuietStep;
 
@@ -209,7 +211,7 @@ fn to_array<const N: usize>(v: &SVector<f64, N>) -> [f64; N] {
 /// the integrator's or the dynamics' errors (for instance an orbit driven open); a failed
 /// run returns no partial result.
 pub fn simulate<C: Controller>(config: &SimConfig, controller: &mut C) -> Result<SimResult, Error> {
-    run_loop(config, controller, None)
+    run_loop(config, controller, None).map_err(|f| f.error)
 }
 
 /// [`simulate`] that can be stopped from another thread (a Ctrl-C watcher, a signal
@@ -225,7 +227,25 @@ pub fn simulate_cancellable<C: Controller>(
     controller: &mut C,
     cancel: &AtomicBool,
 ) -> Result<SimResult, Error> {
-    run_loop(config, controller, Some(cancel))
+    run_loop(config, controller, Some(cancel)).map_err(|f| f.error)
+}
+
+/// [`simulate`] (or [`simulate_cancellable`] with `cancel`) whose error says when the run
+/// failed: the same run, bit for bit.
+///
+/// # Errors
+/// As [`simulate_cancellable`], with the simulated time of the failure.
+pub fn simulate_timed<C: Controller>(
+    config: &SimConfig,
+    controller: &mut C,
+    cancel: Option<&AtomicBool>,
+) -> Result<SimResult, RunFailure> {
+    run_loop(config, controller, cancel)
+}
+
+/// `error` at the simulated time `t_s`.
+fn at(t_s: f64) -> impl FnOnce(Error) -> RunFailure {
+    move |error| RunFailure { t_s, error }
 }
 
 /// The loop of [`simulate`] and [`simulate_cancellable`].
@@ -233,18 +253,13 @@ fn run_loop<C: Controller>(
     config: &SimConfig,
     controller: &mut C,
     cancel: Option<&AtomicBool>,
-) -> Result<SimResult, Error> {
-    config.validate()?;
-    let mut run = Run::start(config)?;
-    let mut stepper = {
-        let mut f = |t: f64, y: &State| run.dynamics.rate(t, y);
-        Dopri5::new(&mut f, 0.0, &run.y, config.integrator)?
-    };
+) -> Result<SimResult, RunFailure> {
+    let (mut run, mut stepper) = Run::begin(config)?;
     let (outcome, t_end, y_end, last_step) = loop {
         if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-            return Err(SimError::Cancelled { t_s: run.t }.into());
+            return Err(at(run.t)(SimError::Cancelled { t_s: run.t }.into()));
         }
-        let step = run.control_step(controller)?;
+        let step = run.control_step(controller).map_err(at(run.t))?;
         if let Some(outcome) = run.docked_at_start(&step) {
             break (outcome, run.t, run.y, step);
         }
@@ -252,10 +267,14 @@ fn run_loop<C: Controller>(
         if config.stop_on_saturation && step.saturated {
             break (Outcome::StoppedSaturated, run.t, run.y, step);
         }
-        if let Some((outcome, t_event, y_event)) = run.integrate_segment(&mut stepper, &step)? {
-            break (outcome, t_event, y_event, step);
+        match run
+            .integrate_segment(&mut stepper, &step)
+            .map_err(|e| at(stepper.t_s())(e))?
+        {
+            Segment::Event(outcome, t_event, y_event) => break (outcome, t_event, y_event, step),
+            Segment::Done | Segment::OutOfBudget => {}
         }
-        run.end_segment()?;
+        run.end_segment().map_err(at(run.t))?;
         if run.t >= config.duration_s {
             break (Outcome::Timeout, run.t, run.y, step);
         }
@@ -267,6 +286,17 @@ fn run_loop<C: Controller>(
         &last_step,
         controller.guarantee_time_s(),
     )
+    .map_err(at(t_end))
+}
+
+/// How [`Run::integrate_segment`] ended.
+enum Segment {
+    /// At the next control instant (or the end of the run).
+    Done,
+    /// At a docking or contact: the outcome, its time (s) and state.
+    Event(Outcome, f64, State),
+    /// Before the next control instant, its step budget ([`Run::step_budget`]) spent.
+    OutOfBudget,
 }
 
 /// Propellant used by `t_s`, kg: `base` at `start` plus the held flow since.
@@ -313,9 +343,24 @@ struct Run<'c> {
     t: f64,
     /// Index of the current control step.
     k: u64,
+    /// Integrator steps left before [`Run::integrate_segment`] gives up (`None`: no limit,
+    /// as in a run; the check of the first control period sets one).
+    step_budget: Option<u32>,
 }
 
 impl<'c> Run<'c> {
+    /// The run's start ([`Run::start`], after the settings' check) and its integrator,
+    /// started with the rates at `t = 0`.
+    fn begin(config: &'c SimConfig) -> Result<(Self, Dopri5<STATE_DIM>), RunFailure> {
+        config.validate().map_err(|e| at(0.0)(e.into()))?;
+        let run = Run::start(config).map_err(at(0.0))?;
+        let stepper = {
+            let mut f = |t: f64, y: &State| run.dynamics.rate(t, y);
+            Dopri5::new(&mut f, 0.0, &run.y, config.integrator).map_err(at(0.0))?
+        };
+        Ok((run, stepper))
+    }
+
     /// The initial state: stage mass, perturbations, allocator and both craft, with the
     /// check that the spheres do not intersect at the start.
     fn start(config: &'c SimConfig) -> Result<Self, Error> {
@@ -380,6 +425,7 @@ impl<'c> Run<'c> {
             next_separation: 1,
             separations: Vec::new(),
             quiet: QuietStep::new(config, dock_point, contact_m),
+            step_budget: None,
             records: Vec::new(),
             totals: Totals::default(),
             min_distance: f64::INFINITY,
@@ -506,7 +552,7 @@ impl<'c> Run<'c> {
         &mut self,
         stepper: &mut Dopri5<STATE_DIM>,
         step: &Step,
-    ) -> Result<Option<(Outcome, f64, State)>, Error> {
+    ) -> Result<Segment, Error> {
         let config = self.config;
         let mu = self.mu;
         let event_settings = EventSettings {
@@ -520,6 +566,12 @@ impl<'c> Run<'c> {
         // Control instants are k dt exactly (no accumulated round-off).
         let segment_end = ((self.k + 1) as f64 * config.control_period_s).min(config.duration_s);
         while stepper.t_s() < segment_end {
+            if let Some(budget) = &mut self.step_budget {
+                let Some(left) = budget.checked_sub(1) else {
+                    return Ok(Segment::OutOfBudget);
+                };
+                *budget = left;
+            }
             let sep_t = self
                 .separation_time(self.next_separation)
                 .filter(|&ts| ts > stepper.t_s());
@@ -559,7 +611,7 @@ impl<'c> Run<'c> {
                     Outcome::SoftContact
                 };
                 self.totals.add_time(step, event.t_s - t_before);
-                return Ok(Some((outcome, event.t_s, event.y)));
+                return Ok(Segment::Event(outcome, event.t_s, event.y));
             }
             self.totals.add_time(step, stepper.t_s() - t_before);
             self.y = stepper.y();
@@ -570,7 +622,7 @@ impl<'c> Run<'c> {
             }
         }
         self.t = segment_end;
-        Ok(None)
+        Ok(Segment::Done)
     }
 
     /// Time of separation `n`, s, if the run has stages and that one.

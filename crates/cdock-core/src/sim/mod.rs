@@ -17,7 +17,10 @@ pub use actuation::{
 pub use columns::{
     ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, PLASMA_COLUMNS, RunColumn, columns_for,
 };
-pub use engine::{Dynamics, HeldCommand, first_step, simulate, simulate_cancellable};
+pub use engine::{
+    Dynamics, FIRST_PERIOD_STEPS, HeldCommand, first_step, simulate, simulate_cancellable,
+    simulate_timed,
+};
 pub use record::{
     ActuatorRecord, Guarantee, Outcome, PlasmaRecord, PlasmaSummary, Record, Separation, SimResult,
     Summary,
@@ -74,6 +77,18 @@ pub enum SimulateError {
     /// Invalid simulation settings or a failed run.
     #[error(transparent)]
     Sim(#[from] SimError),
+}
+
+/// A run that failed ([`simulate_timed`], [`first_step`]): what failed and when.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{error}")]
+pub struct RunFailure {
+    /// The simulated time of the failure, s: the control instant of a failed control
+    /// step, else the last time the integrator reached before the step that failed.
+    pub t_s: f64,
+    /// What failed.
+    #[source]
+    pub error: SimulateError,
 }
 
 /// Errors of a simulation set-up.

@@ -394,13 +394,14 @@ fn a_truth_plan_needs_a_plasma_and_no_constant_current() {
 #[test]
 fn a_plasma_that_cannot_return_the_commanded_current_is_refused_at_the_start() {
     // The constant plan's I_env = 1 mA is more than the worst-case eclipse plasma returns
-    // to a 1 m sphere anywhere in +-400 kV: no root, refused by the t = 0 check.
-    let (k, p, _) = err_of(&format!(
+    // to a 1 m sphere anywhere in +-400 kV: no root, refused by the t = 0 check, naming
+    // the preset (no plasma key is given).
+    let (k, p, line) = err_of(&format!(
         "{ALLOCATED}[allocation]\nenvironment_current_a = 1e-3\n{WORST_ECLIPSE}"
     ));
     assert_eq!(
-        (k, p.as_str()),
-        (ErrorKind::OutOfRange, "environment.plasma")
+        (k, p.as_str(), line),
+        (ErrorKind::OutOfRange, "environment.plasma.preset", Some(6))
     );
     let e = Loaded::from_text(
         &format!("{ALLOCATED}[allocation]\nenvironment_current_a = 1e-3\n{WORST_ECLIPSE}"),
@@ -413,5 +414,6 @@ fn a_plasma_that_cannot_return_the_commanded_current_is_refused_at_the_start() {
         text.contains("no floating potential") && text.contains("does not change sign"),
         "{text}"
     );
+    assert!(!text.contains("widen"), "{text}");
     assert!(!text.contains("NaN"), "{text}");
 }

@@ -110,8 +110,8 @@ fn a_flag_set_during_a_case_stops_it() {
         cancel.store(true, Ordering::Relaxed);
         run.join().unwrap()
     });
-    match result {
-        Err(cdock_core::Error::Sim(cdock_core::sim::SimError::Cancelled { t_s })) => {
+    match result.map_err(|e| e.source.clone()) {
+        Err(Some(cdock_core::Error::Sim(cdock_core::sim::SimError::Cancelled { t_s }))) => {
             // Cancelled at all means the running case read the flag (unread, it docks at
             // about 31 800 s and returns Ok). No bound on how soon: a loaded machine may
             // hold this thread for a while after the meeting.

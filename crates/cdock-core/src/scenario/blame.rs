@@ -1,0 +1,407 @@
+//! Which key a failure of the run is about: the run's failures (the check's first control
+//! period, and a run that fails later) named by the key the user wrote, or by the key
+//! whose value derived the bad one ("derived from"), with the time of the failure.
+//!
+//! A failure of the run is a [`RunFailure`] of the simulation (an error and its simulated
+//! time); [`Scenario::run_failure`] makes it a [`ScenarioError`] about a key path, which
+//! the load locates in the text ([`ScenarioError::located`]).
+
+use nalgebra::Vector3;
+
+use super::spec::{ControllerKind, LimitKind, Scenario, TargetReaction};
+use super::{Built, ErrorKind, ScenarioError};
+use crate::allocation::AllocationError;
+use crate::charging::{
+    CannotFloat, ChargingError, Component, Craft, PlasmaPlan, PlasmaPreset, Unbalanced,
+};
+use crate::constants::K_COULOMB_N_M2_C2;
+use crate::control::{AnyController, ControlError, Controller, PhiError, ptsmc::PtsmcSettings};
+use crate::sim::{Actuation, RunFailure, SimError, SimulateError};
+
+/// The key a failure is about, and how its value led there (when it is not the bad value
+/// itself).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Blame {
+    /// Dotted key path.
+    pub key: String,
+    /// `derived from ...`: how the key's value gave the value that failed.
+    pub note: Option<String>,
+}
+
+impl Blame {
+    fn key(key: impl Into<String>) -> Self {
+        Self {
+            key: key.into(),
+            note: None,
+        }
+    }
+
+    fn derived(key: impl Into<String>, note: String) -> Self {
+        Self {
+            key: key.into(),
+            note: Some(note),
+        }
+    }
+}
+
+/// The preset's name in the file.
+fn preset_name(p: PlasmaPreset) -> &'static str {
+    match p {
+        PlasmaPreset::None => "none",
+        PlasmaPreset::GeoModerate => "geo_moderate",
+        PlasmaPreset::GeoWorstCase => "geo_worst_case",
+        PlasmaPreset::BasiliskDefault => "basilisk_default",
+    }
+}
+
+/// How far a value given for a key is from the value it replaces (its preset's or
+/// default), in orders of magnitude of e: `|ln(|v| / |d|)|`, and for a zero on either
+/// side (a density of 0, a bulk speed where the preset has none) larger than any finite
+/// ratio.
+fn distance(value: f64, default: f64) -> f64 {
+    let (v, d) = (value.abs(), default.abs());
+    if v == d {
+        0.0
+    } else if v == 0.0 || d == 0.0 {
+        f64::MAX
+    } else {
+        let r = (v.ln() - d.ln()).abs();
+        if r.is_finite() { r } else { f64::MAX }
+    }
+}
+
+impl Scenario {
+    /// The failure `f` of a run of this scenario (built as `built`) as an error about the
+    /// key behind it: `what` (`the run would fail`, `the run failed`) at its time, the
+    /// simulation's message and, when the key derived the bad value, how.
+    pub(crate) fn run_failure(&self, built: &Built, f: RunFailure, what: &str) -> ScenarioError {
+        let RunFailure { t_s, error } = f;
+        let blame = match &error {
+            SimulateError::Sim(SimError::Cancelled { .. }) => Blame::key(""),
+            e => self.blame(built, e),
+        };
+        let source = crate::Error::from(error);
+        let mut err = ScenarioError::out_of_range(blame.key, source.clone());
+        err.message = match &blame.note {
+            Some(note) => format!("{what} at t = {t_s} s: {source} ({note})"),
+            None => format!("{what} at t = {t_s} s: {source}"),
+        };
+        if matches!(source, crate::Error::Sim(SimError::Cancelled { .. })) {
+            err.kind = ErrorKind::RunFailed;
+            err.message = source.to_string();
+        }
+        err
+    }
+
+    /// The key behind the run's error `e`.
+    fn blame(&self, built: &Built, e: &SimulateError) -> Blame {
+        use SimulateError as E;
+        let controller = match self.controller.kind {
+            ControllerKind::Ptsmc => "controller.ptsmc",
+            ControllerKind::Lyapunov => "controller.lyapunov",
+        };
+        match e {
+            E::Sim(SimError::Controller { t_s, source }) => match source {
+                ControlError::Phi(PhiError::Overflow { norm, exponent }) => {
+                    self.phi_blame(built, *t_s, *norm, *exponent)
+                }
+                ControlError::Orbit(_) => self.orbit_blame(built),
+                _ => Blame::key(controller),
+            },
+            E::Control(ControlError::Orbit(_)) => self.orbit_blame(built),
+            E::Control(_) => Blame::key(controller),
+            E::Sim(SimError::Allocation { source, .. }) | E::Allocation(source) => {
+                self.allocation_blame(built, source)
+            }
+            E::Thruster(_) => Blame::key("allocation"),
+            E::Sim(SimError::Plasma { craft, source, .. }) => {
+                self.plasma_blame(built, Some(*craft), None, Some(source))
+            }
+            E::Sim(SimError::MassExhausted { .. }) | E::Staging(_) => {
+                let default = crate::staging::StagingSettings::default();
+                if self.staging.separations > 0
+                    && self.staging.stage_mass_kg != default.stage_mass_kg
+                {
+                    Blame::key("staging.stage_mass_kg")
+                } else {
+                    Blame::key("chaser.mass_kg")
+                }
+            }
+            E::Perturbation(_) => Blame::key("perturbations"),
+            E::Coulomb(_) => Blame::key("geometry"),
+            E::Integrate(_) => self
+                .free_target_blame(built)
+                .unwrap_or_else(|| Blame::key("simulation.integrator")),
+            E::Orbit(_) | E::Sim(_) => self.orbit_blame(built),
+        }
+    }
+
+    /// An exp() overflow of a PTSMC `Phi` at `t_s`: `Phi_1` acts on the position error
+    /// over `L`, `Phi_2` on `z = tau sigma`. At `t = 0` the initial error decides
+    /// ([`Scenario::phi_overflow_key`]); later the overflowing function's scale, given or
+    /// derived from `T1` (`tau = m1 q1 T1 / e`, and `L` of the initial distance).
+    fn phi_blame(&self, built: &Built, t_s: f64, norm: f64, exponent: f64) -> Blame {
+        let s = &self.controller.ptsmc;
+        let AnyController::Ptsmc(c) = &built.controller else {
+            return Blame::key("controller.lyapunov");
+        };
+        if t_s == 0.0 {
+            let xi0 = (Vector3::from(self.chaser.offset_lvlh_m) - c.reference().at(0.0).position_m)
+                .norm()
+                / c.params().length_scale_m;
+            return Blame::key(self.phi_overflow_key(xi0));
+        }
+        let phi1 = crate::math::powf(norm, s.m1 * s.q1) == exponent;
+        let default = PtsmcSettings::default();
+        let p = c.params();
+        if phi1 {
+            if s.length_scale_m.is_some() {
+                return Blame::key("controller.ptsmc.length_scale_m");
+            }
+        } else if s.time_scale_s.is_some() {
+            return Blame::key("controller.ptsmc.time_scale_s");
+        }
+        // The key among the gains that was given, T1 first (it sets tau); else T1.
+        let key = if s.t1_s != default.t1_s || s.t2_s == default.t2_s {
+            "controller.ptsmc.t1_s"
+        } else {
+            "controller.ptsmc.t2_s"
+        };
+        let f = crate::param::format_float;
+        let note = if phi1 {
+            format!(
+                "Phi_1 acts on the position error over L = {} m, derived from the initial distance to the docking point; its gains T1 = {} s, T2 = {} s",
+                f(p.length_scale_m),
+                f(p.t1_s),
+                f(p.t2_s)
+            )
+        } else {
+            format!(
+                "Phi_2 acts on z = tau sigma with tau = m1 q1 T1 / e = {} s derived from controller.ptsmc.t1_s = {} s; T2 = {} s",
+                f(p.time_scale_s),
+                f(p.t1_s),
+                f(p.t2_s)
+            )
+        };
+        Blame::derived(key, note)
+    }
+
+    /// The allocation's error: an environment current that the plasma's plan gave, the
+    /// constant plan's current, else the `[allocation]` table.
+    fn allocation_blame(&self, built: &Built, e: &AllocationError) -> Blame {
+        let truth = self.environment.plasma.plan == PlasmaPlan::Truth
+            && self.environment.plasma.preset != PlasmaPreset::None;
+        match e {
+            // The plan's I_env(V_c) is the plasma's current on the chaser.
+            AllocationError::NonFinite(_)
+            | AllocationError::ChargeBalanceInfeasible { .. }
+            | AllocationError::EnvironmentCurrentOutOfReach { .. }
+                if truth =>
+            {
+                self.plasma_blame(built, Some(Craft::Chaser), None, None)
+            }
+            AllocationError::ChargeBalanceInfeasible { .. }
+            | AllocationError::EnvironmentCurrentOutOfReach { .. } => {
+                Blame::key("allocation.environment_current_a")
+            }
+            _ => Blame::key("allocation"),
+        }
+    }
+
+    /// The plasma key behind a failure of `craft`'s potential or currents (`None`: either
+    /// craft), of its current `component` if known: of the plasma's numeric keys and the
+    /// craft's areas that the file gives, the one farthest from the value it replaces
+    /// (the preset's, or the sphere's area). Without one: the constant plan's `I_env`
+    /// where the plasma alone would balance, the target's guns where they leave it
+    /// floating, else the preset itself.
+    pub(crate) fn plasma_blame(
+        &self,
+        built: &Built,
+        craft: Option<Craft>,
+        component: Option<Component>,
+        e: Option<&ChargingError>,
+    ) -> Blame {
+        let p = &self.environment.plasma;
+        if let Some(ChargingError::CannotFloat(CannotFloat {
+            current_lo_a,
+            current_hi_a,
+            case:
+                Unbalanced::Constant {
+                    environment_current_a,
+                    tolerance_a,
+                },
+            ..
+        })) = e
+        {
+            if *environment_current_a != 0.0
+                && current_lo_a > tolerance_a
+                && current_hi_a < &-tolerance_a
+            {
+                return Blame::key("allocation.environment_current_a");
+            }
+        }
+        let preset = p.preset.parameters();
+        let geometry = built.config.geometry;
+        let mut candidates: Vec<(String, Option<f64>, f64, &[Component])> = Vec::new();
+        {
+            use Component::{Electron, Ion, Photoelectron};
+            let d =
+                |f: fn(&crate::charging::PlasmaParameters) -> f64| preset.as_ref().map_or(0.0, f);
+            let top: [(&str, Option<f64>, f64, &[Component]); 8] = [
+                (
+                    "electron_temperature_ev",
+                    p.electron_temperature_ev,
+                    d(|x| x.electron_temperature_ev),
+                    &[Electron],
+                ),
+                (
+                    "electron_density_m3",
+                    p.electron_density_m3,
+                    d(|x| x.electron_density_m3),
+                    &[Electron],
+                ),
+                (
+                    "ion_temperature_ev",
+                    p.ion_temperature_ev,
+                    d(|x| x.ion_temperature_ev),
+                    &[Ion],
+                ),
+                (
+                    "ion_density_m3",
+                    p.ion_density_m3,
+                    d(|x| x.ion_density_m3),
+                    &[Ion],
+                ),
+                ("ion_mass_kg", p.ion_mass_kg, d(|x| x.ion_mass_kg), &[Ion]),
+                (
+                    "ion_bulk_speed_m_s",
+                    p.ion_bulk_speed_m_s,
+                    d(|x| x.ion_bulk_speed_m_s),
+                    &[Ion],
+                ),
+                (
+                    "photoelectron_current_density_a_m2",
+                    p.photoelectron_current_density_a_m2,
+                    d(|x| x.photoelectron_current_density_a_m2),
+                    &[Photoelectron],
+                ),
+                (
+                    "photoelectron_temperature_ev",
+                    p.photoelectron_temperature_ev,
+                    d(|x| x.photoelectron_temperature_ev),
+                    &[Photoelectron],
+                ),
+            ];
+            for (k, v, dflt, c) in top {
+                candidates.push((format!("environment.plasma.{k}"), v, dflt, c));
+            }
+            let crafts: &[Craft] = match craft {
+                Some(Craft::Chaser) => &[Craft::Chaser],
+                Some(Craft::Target) => &[Craft::Target],
+                None => &[Craft::Chaser, Craft::Target],
+            };
+            for &c in crafts {
+                let (settings, r) = match c {
+                    Craft::Chaser => (&p.chaser, geometry.radius_chaser_m()),
+                    Craft::Target => (&p.target, geometry.radius_target_m()),
+                };
+                let disc = core::f64::consts::PI * r * r;
+                let areas: [(&str, Option<f64>, f64, &[Component]); 3] = [
+                    ("area_m2", settings.area_m2, 4.0 * disc, &[Electron, Ion]),
+                    (
+                        "sunlit_area_m2",
+                        settings.sunlit_area_m2,
+                        disc,
+                        &[Photoelectron],
+                    ),
+                    ("ram_area_m2", settings.ram_area_m2, disc, &[Ion]),
+                ];
+                for (k, v, dflt, comps) in areas {
+                    candidates.push((
+                        format!("environment.plasma.{}.{k}", c.name()),
+                        v,
+                        dflt,
+                        comps,
+                    ));
+                }
+            }
+        }
+        let best = candidates
+            .iter()
+            .filter(|(_, v, _, comps)| v.is_some() && component.is_none_or(|c| comps.contains(&c)))
+            .map(|(k, v, dflt, _)| (k, v.map_or(0.0, |v| distance(v, *dflt))))
+            .fold(None::<(&String, f64)>, |best, (k, score)| match best {
+                Some((_, s)) if s >= score => best,
+                _ => Some((k, score)),
+            });
+        if let Some((key, _)) = best {
+            return Blame::key(key.clone());
+        }
+        if craft == Some(Craft::Target)
+            && self.target.gun.kind != crate::charging::HoldingGunChoice::Bipolar
+        {
+            return Blame::key("target.gun.kind");
+        }
+        Blame::derived(
+            "environment.plasma.preset",
+            format!(
+                "with the parameters of preset = \"{}\"",
+                preset_name(p.preset)
+            ),
+        )
+    }
+
+    /// An orbit driven open or invalid during the run: the free target's mass when the
+    /// Coulomb reaction can outweigh its gravity, `mu` when the file gives it, else the
+    /// orbit's size.
+    fn orbit_blame(&self, built: &Built) -> Blame {
+        if let Some(b) = self.free_target_blame(built) {
+            return b;
+        }
+        if self.orbit.mu_m3_s2 != crate::constants::MU_EARTH_M3_S2 {
+            return Blame::key("orbit.mu_m3_s2");
+        }
+        match (&self.orbit.mee, &self.orbit.classical) {
+            (Some(_), _) => Blame::key("orbit.mee.p_m"),
+            (None, Some(_)) => Blame::key("orbit.classical.a_m"),
+            (None, None) => Blame::key("orbit.mu_m3_s2"),
+        }
+    }
+
+    /// A free target on which the largest Coulomb force the allocation may command at
+    /// the start, `R_t R_c V_t,max V_c,max / (k_c d^2)` over its mass, outweighs the
+    /// gravity `mu / r^2` there: its mass (the reaction `-F / m_t` moves its orbit).
+    fn free_target_blame(&self, built: &Built) -> Option<Blame> {
+        if self.target.reaction != TargetReaction::Free
+            || self.actuator.limit != LimitKind::Allocated
+        {
+            return None;
+        }
+        let Actuation::Allocated(a) = &built.config.actuation else {
+            return None;
+        };
+        let g = &built.config.geometry;
+        let d = Vector3::from(self.chaser.offset_lvlh_m).norm();
+        let force_n = g.radius_target_m()
+            * g.radius_chaser_m()
+            * a.config.target_voltage_max_v
+            * a.config.chaser_voltage_limit_v()
+            / (K_COULOMB_N_M2_C2 * d * d);
+        let m_t = self.target.mass_kg;
+        let mu = built.config.mu_m3_s2;
+        let r = built.config.target.to_cartesian(mu).ok()?.r_m.norm();
+        let gravity = mu / (r * r);
+        (force_n / m_t > gravity).then(|| {
+            let f = crate::param::format_float;
+            Blame::derived(
+                "target.mass_kg",
+                format!(
+                    "derived from target.mass_kg = {} kg with target.reaction = \"free\": the Coulomb reaction -F/m_t on the target, up to {} m/s^2 at the start, outweighs its gravity {} m/s^2",
+                    f(m_t),
+                    f(force_n / m_t),
+                    f(gravity)
+                ),
+            )
+        })
+    }
+}
