@@ -246,12 +246,132 @@ impl Scenario {
             authority,
             warnings,
         };
+        // What decides a failure later in the run, in closed form: an orbit that the
+        // approach must open, a plasma in which a craft cannot float.
+        self.escape_check(&built, &target_state)?;
+        self.plasma_check(&built, &target_state)?;
         // What the run computes in its first control period (the controller's first two
         // steps with their allocations, the integration between), so that a scenario
         // that builds does not fail there.
         crate::sim::first_step(&built.config, &mut built.controller.clone())
             .map_err(|f| self.run_failure(&built, f, "the run would fail"))?;
         Ok(built)
+    }
+
+    /// The PTSMC's approach must not open the chaser's orbit: it brings the chaser the
+    /// distance `d` to the docking point (less the docking tolerance) within `T1 + T2`
+    /// when it does not saturate (the pre-flight authority check), so at some instant the
+    /// relative speed is at least `d / (T1 + T2)`; the chaser's ECI speed is then at
+    /// least that less the target's speed `v_t` and the frame's rotation `|omega| |rho|`,
+    /// and if that is above the escape speed `sqrt(2 mu / (r_t - |rho|))` the orbit opens
+    /// (the run fails with `e >= 1`).
+    fn escape_check(
+        &self,
+        built: &Built,
+        target: &crate::orbit::CartesianState,
+    ) -> Result<(), ScenarioError> {
+        let (Some(t_h), Some(check)) = (built.guarantee_time_s(), built.authority) else {
+            return Ok(());
+        };
+        if check.exceeded {
+            return Ok(());
+        }
+        let c = &built.config;
+        let mu = c.mu_m3_s2;
+        let offset = Vector3::from(self.chaser.offset_lvlh_m);
+        let rho = offset.norm();
+        let d = (offset - c.geometry.docking_point_m()).norm() - c.docking.position_m;
+        let r_t = target.r_m.norm();
+        let v_t = target.v_mps.norm();
+        let omega = target.r_m.cross(&target.v_mps).norm() / (r_t * r_t);
+        let need = d / t_h;
+        let v_esc = crate::math::sqrt(2.0 * mu / (r_t - rho));
+        if need > v_t + omega * rho + v_esc {
+            let f = crate::param::format_float;
+            let key = match (&self.orbit.mee, &self.orbit.classical) {
+                _ if self.orbit.mu_m3_s2 != crate::constants::MU_EARTH_M3_S2 => "orbit.mu_m3_s2",
+                (Some(_), _) => "orbit.mee.p_m",
+                (None, Some(_)) => "orbit.classical.a_m",
+                (None, None) => "orbit.mu_m3_s2",
+            };
+            return Err(ScenarioError::new(
+                ErrorKind::OutOfRange,
+                key,
+                format!(
+                    "the approach would open the chaser's orbit: it must cover {} m to the docking point within T1 + T2 = {} s, at {} m/s on average, while the target moves at {} m/s and the escape speed is {} m/s (mu = {} m^3/s^2 at r = {} m): the chaser's orbit would turn hyperbolic (e >= 1) during the run",
+                    f(d),
+                    f(t_h),
+                    f(need),
+                    f(v_t),
+                    f(v_esc),
+                    f(mu),
+                    f(r_t)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The plasma's conditions for any floating potential
+    /// ([`crate::charging::PlasmaPair::preflight`]), with both craft where they start and
+    /// what the allocation may command; a refusal names the plasma key behind it.
+    fn plasma_check(
+        &self,
+        built: &Built,
+        target: &crate::orbit::CartesianState,
+    ) -> Result<(), ScenarioError> {
+        let Actuation::Allocated(a) = &built.config.actuation else {
+            return Ok(());
+        };
+        let Some(pair) = &a.plasma else {
+            return Ok(());
+        };
+        let mu = built.config.mu_m3_s2;
+        let chaser = built
+            .config
+            .chaser
+            .to_cartesian(mu)
+            .map_err(|e| oor("orbit")(e.into()))?;
+        let place = |s: &crate::orbit::CartesianState| crate::charging::CraftPlace {
+            r_eci_m: s.r_m,
+            speed_m_s: s.v_mps.norm(),
+        };
+        // What the emitters and the gun can carry: the charge balance's rounding is about
+        // the machine epsilon of it.
+        let carried_a: f64 = a
+            .config
+            .thrusters
+            .as_slice()
+            .iter()
+            .map(|t| 2.0 * t.current_max_a())
+            .sum::<f64>()
+            + a.config.gun.map_or(0.0, |g| g.current_max_a())
+            + a.environment_current_a.abs();
+        let commands = crate::charging::PlasmaCommands {
+            chaser_limit_v: a.config.chaser_voltage_limit_v(),
+            target_limit_v: a.config.target_voltage_max_v,
+            environment_current_a: a.environment_current_a,
+            charge_rounding_a: f64::EPSILON * carried_a,
+        };
+        pair.preflight(&place(&chaser), &place(target), &commands)
+            .map_err(|e| {
+                let (craft, component) = match &e {
+                    ChargingError::NonFiniteCurrent {
+                        craft, component, ..
+                    } => (Some(*craft), Some(*component)),
+                    ChargingError::CannotFloat(c) => (Some(c.craft), None),
+                    _ => (None, None),
+                };
+                let blame = self.plasma_blame(built, craft, component, Some(&e));
+                let mut err = ScenarioError::out_of_range(blame.key, e);
+                err.message = match blame.note {
+                    Some(note) => {
+                        format!("no run can go on in this plasma: {} ({note})", err.message)
+                    }
+                    None => format!("no run can go on in this plasma: {}", err.message),
+                };
+                err
+            })
     }
 
     /// The chaser's initial orbit is not closed: an orbit too small for the offset (the
@@ -291,6 +411,35 @@ impl Scenario {
             (Some(_), None) => "controller.ptsmc.length_scale_m",
             (None, None) => "controller.ptsmc.t1_s",
         }
+    }
+
+    /// The default length scale, the initial distance to the docking point `dock` (m,
+    /// target LVLH), overflows: the key of the largest of the lengths it is derived from
+    /// (the chaser's offset, or the radii and margin that place the docking point).
+    fn infinite_length_scale(&self, dock: Vector3<f64>) -> ScenarioError {
+        let g = &self.geometry;
+        let offset_m = Vector3::from(self.chaser.offset_lvlh_m).norm();
+        let lengths = [
+            ("chaser.offset_lvlh_m", offset_m),
+            ("geometry.margin_m", g.margin_m),
+            ("geometry.radius_target_m", g.radius_target_m),
+            ("geometry.radius_chaser_m", g.radius_chaser_m),
+        ];
+        let f = crate::param::format_float;
+        let (key, value) = lengths
+            .iter()
+            .fold(lengths[0], |best, &l| if l.1 > best.1 { l } else { best });
+        ScenarioError::new(
+            ErrorKind::OutOfRange,
+            key,
+            format!(
+                "the default controller.ptsmc.length_scale_m, the initial distance to the docking point [{}, {}, {}] m, would be inf m (derived from {key} = {} m): it must be finite; give smaller lengths or controller.ptsmc.length_scale_m",
+                f(dock.x),
+                f(dock.y),
+                f(dock.z),
+                f(value)
+            ),
+        )
     }
 
     fn target_mee(&self) -> Result<Mee, ScenarioError> {
@@ -640,6 +789,9 @@ impl Scenario {
                 let initial_error_m = (offset - rho_r0).norm();
                 let dock = reference.geometry().docking_point_m();
                 let distance_m = (offset - dock).norm();
+                if s.length_scale_m.is_none() && distance_m.is_infinite() {
+                    return Err(self.infinite_length_scale(dock));
+                }
                 if s.length_scale_m.is_none() && !(distance_m > 0.0) {
                     return Err(ScenarioError::new(
                         ErrorKind::OutOfRange,

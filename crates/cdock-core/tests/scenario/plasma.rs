@@ -394,14 +394,18 @@ fn a_truth_plan_needs_a_plasma_and_no_constant_current() {
 #[test]
 fn a_plasma_that_cannot_return_the_commanded_current_is_refused_at_the_start() {
     // The constant plan's I_env = 1 mA is more than the worst-case eclipse plasma returns
-    // to a 1 m sphere anywhere in +-400 kV: no root, refused by the t = 0 check, naming
-    // the preset (no plasma key is given).
+    // to a 1 m sphere anywhere in +-400 kV: no root, refused by the check, naming the key
+    // (the plasma alone, with I_env = 0, would let the chaser float).
     let (k, p, line) = err_of(&format!(
         "{ALLOCATED}[allocation]\nenvironment_current_a = 1e-3\n{WORST_ECLIPSE}"
     ));
     assert_eq!(
         (k, p.as_str(), line),
-        (ErrorKind::OutOfRange, "environment.plasma.preset", Some(6))
+        (
+            ErrorKind::OutOfRange,
+            "allocation.environment_current_a",
+            Some(4)
+        )
     );
     let e = Loaded::from_text(
         &format!("{ALLOCATED}[allocation]\nenvironment_current_a = 1e-3\n{WORST_ECLIPSE}"),
@@ -411,7 +415,8 @@ fn a_plasma_that_cannot_return_the_commanded_current_is_refused_at_the_start() {
     .unwrap_err();
     let text = e.to_string();
     assert!(
-        text.contains("no floating potential") && text.contains("does not change sign"),
+        text.contains("no floating potential in the bracket whatever the run commands")
+            && text.contains("I_env = 1e-3 A"),
         "{text}"
     );
     assert!(!text.contains("widen"), "{text}");
