@@ -78,7 +78,7 @@ impl Scenario {
         let RunFailure { t_s, error } = f;
         let blame = match &error {
             SimulateError::Sim(SimError::Cancelled { .. }) => Blame::key(""),
-            e => self.blame(built, e),
+            e => self.blame(built, e, t_s),
         };
         let source = crate::Error::from(error);
         let mut err = ScenarioError::out_of_range(blame.key, source.clone());
@@ -94,7 +94,7 @@ impl Scenario {
     }
 
     /// The key behind the run's error `e`.
-    fn blame(&self, built: &Built, e: &SimulateError) -> Blame {
+    fn blame(&self, built: &Built, e: &SimulateError, t_s: f64) -> Blame {
         use SimulateError as E;
         let controller = match self.controller.kind {
             ControllerKind::Ptsmc => "controller.ptsmc",
@@ -105,10 +105,10 @@ impl Scenario {
                 ControlError::Phi(PhiError::Overflow { norm, exponent }) => {
                     self.phi_blame(built, *t_s, *norm, *exponent)
                 }
-                ControlError::Orbit(_) => self.orbit_blame(built),
+                ControlError::Orbit(_) => self.orbit_blame(built, *t_s),
                 _ => Blame::key(controller),
             },
-            E::Control(ControlError::Orbit(_)) => self.orbit_blame(built),
+            E::Control(ControlError::Orbit(_)) => self.orbit_blame(built, t_s),
             E::Control(_) => Blame::key(controller),
             E::Sim(SimError::Allocation { source, .. }) | E::Allocation(source) => {
                 self.allocation_blame(built, source)
@@ -132,7 +132,7 @@ impl Scenario {
             E::Integrate(_) => self
                 .free_target_blame(built)
                 .unwrap_or_else(|| Blame::key("simulation.integrator")),
-            E::Orbit(_) | E::Sim(_) => self.orbit_blame(built),
+            E::Orbit(_) | E::Sim(_) => self.orbit_blame(built, t_s),
         }
     }
 
@@ -351,11 +351,15 @@ impl Scenario {
         )
     }
 
-    /// An orbit driven open or invalid during the run: the free target's mass when the
-    /// Coulomb reaction can outweigh its gravity, `mu` when the file gives it, else the
-    /// orbit's size.
-    fn orbit_blame(&self, built: &Built) -> Blame {
+    /// An orbit driven open or invalid during the run (at `t_s`): the free target's mass
+    /// when the Coulomb reaction can outweigh its gravity, the separation speed when a
+    /// separation before `t_s` kicks the chaser by more than its escape margin, `mu` when
+    /// the file gives it, else the orbit's size.
+    fn orbit_blame(&self, built: &Built, t_s: f64) -> Blame {
         if let Some(b) = self.free_target_blame(built) {
+            return b;
+        }
+        if let Some(b) = self.separation_blame(built, t_s) {
             return b;
         }
         if self.orbit.mu_m3_s2 != crate::constants::MU_EARTH_M3_S2 {
@@ -366,6 +370,36 @@ impl Scenario {
             (None, Some(_)) => Blame::key("orbit.classical.a_m"),
             (None, None) => Blame::key("orbit.mu_m3_s2"),
         }
+    }
+
+    /// A stage separation at or before `t_s` whose kick on the chaser, `(m_s / m_after)
+    /// v_sep` (at least, with no propellant used), exceeds the escape margin
+    /// `sqrt(2 mu / r) - v` of the target's orbit at the start.
+    fn separation_blame(&self, built: &Built, t_s: f64) -> Option<Blame> {
+        let staging = built.config.staging?;
+        let first = staging.schedule.separation_time_s(1).ok()?;
+        if t_s < first {
+            return None;
+        }
+        let dv = staging
+            .schedule
+            .separation_dv_mps(1, staging.v_sep_mps, 0.0)
+            .ok()?;
+        let mu = built.config.mu_m3_s2;
+        let start = built.config.target.to_cartesian(mu).ok()?;
+        let margin = crate::math::sqrt(2.0 * mu / start.r_m.norm()) - start.v_mps.norm();
+        (dv > margin).then(|| {
+            let f = crate::param::format_float;
+            Blame::derived(
+                "staging.v_sep_mps",
+                format!(
+                    "derived from staging.v_sep_mps = {} m/s: each separation kicks the chaser by at least {} m/s, beyond the escape margin {} m/s of its orbit",
+                    f(staging.v_sep_mps),
+                    f(dv),
+                    f(margin)
+                ),
+            )
+        })
     }
 
     /// A free target on which the largest Coulomb force the allocation may command at
