@@ -4,10 +4,12 @@ use crate::args::CheckArgs;
 use crate::error::CliError;
 use crate::load::load;
 
-/// Parses and builds the scenario (the build also runs what the run computes first: the
-/// controller's first step with its allocation and the first integrator step, so a
-/// scenario that passes does not fail at `t = 0`); prints `ok` with a one-line
-/// description, or the error (`file:line:column: error: ...`, exit code 2).
+/// Parses and builds the scenario (the build also runs what the run computes in its first
+/// control period, the controller's first two steps with their allocations and the
+/// integration between, and refuses a plasma in which a craft cannot float or an approach
+/// that must open the orbit, so a scenario that passes does not fail there, and a later
+/// failure names its key); prints `ok` with a one-line description, or the error
+/// (`file:line:column: error: ...`, exit code 2).
 pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     let loaded = load(Some(&args.scenario))?;
     let built = &loaded.built;

@@ -140,8 +140,11 @@ fn internal_failures_exit_1() {
     .unwrap();
     let o = cdock(&["run", "steps.toml", "--out", "o"], d);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    // It names the key behind it, where the file gives it, and the time (issue 24).
     assert!(
-        text(&o.stderr).contains("the simulation failed"),
+        text(&o.stderr).starts_with(
+            "steps.toml:3:13: error: key `staging.v_sep_mps`: the run failed at t = 10 s"
+        ),
         "{}",
         text(&o.stderr)
     );

@@ -8,6 +8,7 @@ mod shared;
 mod common;
 mod errors;
 mod input;
+mod late;
 mod results;
 mod runs;
 mod signals;
