@@ -127,10 +127,21 @@ impl Scenario {
                     Blame::key("chaser.mass_kg")
                 }
             }
-            E::Perturbation(_) => Blame::key("perturbations"),
+            E::Perturbation(_) => self
+                .perturbation_blame(built, 0.0, "zero")
+                .unwrap_or_else(|| Blame::key("perturbations")),
             E::Coulomb(_) => Blame::key("geometry"),
             E::Integrate(_) => self
                 .free_target_blame(built)
+                .or_else(|| {
+                    self.gravity(built).and_then(|g| {
+                        self.perturbation_blame(
+                            built,
+                            1e-2 * g,
+                            "a hundredth of the gravity mu / r^2",
+                        )
+                    })
+                })
                 .unwrap_or_else(|| Blame::key("simulation.integrator")),
             E::Orbit(_) | E::Sim(_) => self.orbit_blame(built, t_s),
         }
@@ -154,6 +165,15 @@ impl Scenario {
         let phi1 = crate::math::powf(norm, s.m1 * s.q1) == exponent;
         let default = PtsmcSettings::default();
         let p = c.params();
+        // A relative perturbation beyond the disturbance the law rejects drives the error
+        // off: that perturbation, before the gains.
+        if let Some(b) = self.perturbation_blame(
+            built,
+            p.gamma_mps2,
+            "the controller's disturbance bound gamma",
+        ) {
+            return b;
+        }
         if phi1 {
             if s.length_scale_m.is_some() {
                 return Blame::key("controller.ptsmc.length_scale_m");
@@ -362,6 +382,11 @@ impl Scenario {
         if let Some(b) = self.separation_blame(built, t_s) {
             return b;
         }
+        if let Some(b) = self.gravity(built).and_then(|g| {
+            self.perturbation_blame(built, 1e-2 * g, "a hundredth of the gravity mu / r^2")
+        }) {
+            return b;
+        }
         if self.orbit.mu_m3_s2 != crate::constants::MU_EARTH_M3_S2 {
             return Blame::key("orbit.mu_m3_s2");
         }
@@ -370,6 +395,149 @@ impl Scenario {
             (None, Some(_)) => Blame::key("orbit.classical.a_m"),
             (None, None) => Blame::key("orbit.mu_m3_s2"),
         }
+    }
+
+    /// The gravity `mu / r^2` at the target's start, m/s^2.
+    fn gravity(&self, built: &Built) -> Option<f64> {
+        let mu = built.config.mu_m3_s2;
+        let r = built.config.target.to_cartesian(mu).ok()?.r_m.norm();
+        Some(mu / (r * r))
+    }
+
+    /// The perturbation model whose acceleration at the start differs most between the
+    /// two craft (what moves one against the other; a model on one craft only counts
+    /// whole, the test disturbance by its bound), when that exceeds `bound` m/s^2
+    /// (`bound_text` says what it is): of that model's keys on the craft it pushes
+    /// harder, the one given farthest from its default, else its `enabled` key.
+    fn perturbation_blame(&self, built: &Built, bound: f64, bound_text: &str) -> Option<Blame> {
+        use crate::perturbation::{
+            DisturbanceSettings, DragSettings, J2Settings, Perturbation, SrpSettings,
+        };
+        let c = &built.config;
+        let mu = c.mu_m3_s2;
+        let states = [
+            c.target.to_cartesian(mu).ok()?,
+            c.chaser.to_cartesian(mu).ok()?,
+        ];
+        let sets = [&c.target_perturbations, &c.chaser_perturbations];
+        // Per model: the acceleration on each craft (target, chaser), ECI.
+        let at = |i: usize, model: usize| -> Vector3<f64> {
+            let (set, state) = (sets[i], &states[i]);
+            let a = match model {
+                0 => set.j2.map(|m| m.acceleration_eci(0.0, state)),
+                1 => set.drag.map(|m| m.acceleration_eci(0.0, state)),
+                2 => set.srp.map(|m| m.acceleration_eci(0.0, state)),
+                _ => set
+                    .disturbance
+                    .map(|d| Ok(Vector3::new(d.bound_m_s2(), 0.0, 0.0))),
+            };
+            a.and_then(Result::ok)
+                .filter(|v| v.iter().all(|x| x.is_finite()))
+                .unwrap_or_else(|| {
+                    // A model that cannot be evaluated there is as strong as can be.
+                    if a.is_some() {
+                        Vector3::repeat(f64::MAX)
+                    } else {
+                        Vector3::zeros()
+                    }
+                })
+        };
+        let (model, relative) = (0..4)
+            .map(|m| {
+                let (t, ch) = (at(0, m), at(1, m));
+                // The test disturbance acts on each craft on its own.
+                let rel = if m == 3 {
+                    t.norm().max(ch.norm())
+                } else {
+                    (ch - t).norm()
+                };
+                (m, rel)
+            })
+            .fold((0, 0.0_f64), |best, x| if x.1 > best.1 { x } else { best });
+        if !(relative > bound) {
+            return None;
+        }
+        let craft = if at(1, model).norm() >= at(0, model).norm() {
+            "chaser"
+        } else {
+            "target"
+        };
+        let spec = match craft {
+            "chaser" => &self.perturbations.chaser,
+            _ => &self.perturbations.target,
+        };
+        let g = &c.geometry;
+        let r = if craft == "chaser" {
+            g.radius_chaser_m()
+        } else {
+            g.radius_target_m()
+        };
+        let disc = core::f64::consts::PI * r * r;
+        let (name, keys): (&str, Vec<(&str, Option<f64>, f64)>) = match model {
+            0 => {
+                let (j, d) = (&spec.j2, J2Settings::default());
+                (
+                    "j2",
+                    vec![
+                        ("j2", Some(j.j2), d.j2),
+                        ("r_eq_m", Some(j.r_eq_m), d.r_eq_m),
+                        ("mu_m3_s2", j.mu_m3_s2, mu),
+                    ],
+                )
+            }
+            1 => {
+                let (k, d) = (&spec.drag, DragSettings::default());
+                (
+                    "drag",
+                    vec![
+                        (
+                            "drag_coefficient",
+                            Some(k.drag_coefficient),
+                            d.drag_coefficient,
+                        ),
+                        ("area_m2", k.area_m2, disc),
+                        ("layer_density_kg_m3", k.layer_density_kg_m3, 1e-12),
+                        ("layer_scale_height_m", k.layer_scale_height_m, 6e4),
+                    ],
+                )
+            }
+            2 => {
+                let (k, d) = (&spec.srp, SrpSettings::default());
+                (
+                    "srp",
+                    vec![
+                        ("area_m2", k.area_m2, disc),
+                        ("pressure_n_m2", Some(k.pressure_n_m2), d.pressure_n_m2),
+                        ("reflectivity", Some(k.reflectivity), d.reflectivity),
+                    ],
+                )
+            }
+            _ => {
+                let (k, d) = (&spec.disturbance, DisturbanceSettings::default());
+                (
+                    "disturbance",
+                    vec![("bound_mps2", Some(k.bound_mps2), d.bound_mps2)],
+                )
+            }
+        };
+        let key = keys
+            .iter()
+            .filter_map(|(k, v, d)| v.map(|v| (*k, distance(v, *d))))
+            .filter(|(_, score)| *score > 0.0)
+            .fold(None::<(&str, f64)>, |best, (k, s)| match best {
+                Some((_, b)) if b >= s => best,
+                _ => Some((k, s)),
+            })
+            .map_or("enabled", |(k, _)| k);
+        let f = crate::param::format_float;
+        Some(Blame::derived(
+            format!("perturbations.{craft}.{name}.{key}"),
+            format!(
+                "derived from perturbations.{craft}.{name}: its acceleration at the start differs between the craft by {} m/s^2, beyond {bound_text} = {} m/s^2",
+                f(relative),
+                f(bound)
+            ),
+        ))
     }
 
     /// A stage separation at or before `t_s` whose kick on the chaser, `(m_s / m_after)

@@ -1,8 +1,9 @@
 //! A seeded mutation fuzzer over the scenario and sweep files (issue 14): the shipped
 //! files (`scenarios/`, `scenarios/sweeps/`) and the committed corpus
 //! (`tests/fuzz/corpus/`) mutated in their values, keys, arrays, types and text, each
-//! mutant through parse + build + the `t = 0` check (and a short run for some), asserting
-//! no panic, no hang, and that every error names a key or a position.
+//! mutant through parse + build + the check of the first control period (and a short run
+//! for some), asserting no panic, no hang, that every error names a key or a position,
+//! and that a run the check accepted either succeeds or fails naming a key and the time.
 //!
 //! Mutant `i` of a run comes from a ChaCha8 generator seeded with `SEED` on stream `i`, so
 //! a failure names the mutant by its index and replays exactly. The test command tries
@@ -107,6 +108,12 @@ const FLOATS: &[f64] = &[
     0.5,
     1e-9,
     4294967295.0,
+    // Beyond what f64 carries through a formula (issue 24): the smallest subnormal, the
+    // largest power of ten, and densities or areas of a plateau.
+    5e-324,
+    1e308,
+    1e-12,
+    1e12,
 ];
 const INTEGERS: &[i64] = &[
     0,
@@ -149,6 +156,18 @@ const STRINGS: &[&str] = &[
     "integer",
     "seed",
     "not a choice",
+    // The plasma's, the target gun's and the free target's choices (issue 24).
+    "geo_moderate",
+    "geo_worst_case",
+    "basilisk_default",
+    "truth",
+    "constant",
+    "sunlit",
+    "eclipse",
+    "shadow",
+    "bipolar",
+    "free",
+    "cancelled",
     "chaser.offset_lvlh_m[7]",
     "controller.ptsmc.t1_s",
     "orbit.classical",
@@ -266,6 +285,10 @@ const KEYS: &[&str] = &[
     "duration_s",
     "glide_duration_s",
     "directions_body",
+    "preset",
+    "plan",
+    "electron_density_m3",
+    "reaction",
 ];
 
 /// A structural mutation of the parsed table, written back as TOML.
@@ -407,6 +430,8 @@ struct Tally {
     refused: usize,
     passed: usize,
     ran: usize,
+    /// Short runs that failed naming a key.
+    failed: usize,
 }
 
 /// Parse + build + t = 0 check (and a short run for some): the problems found.
@@ -483,11 +508,19 @@ fn check(seed: &Seed, text: &str, index: usize, tally: &mut Tally) -> Result<(),
                         Ok(r) if r.records.iter().any(|x| !x.dock_error_m.is_finite()) => {
                             return Err("a run recorded a non-finite distance".into());
                         }
+                        Ok(_) => {}
                         // What fails at t = 0 is refused by the build (`cdock check`).
                         Err(e) if e.to_string().contains("at t = 0 s") => {
                             return Err(format!("passed the check, failed at t = 0: {e}"));
                         }
-                        _ => {}
+                        // Check ok implies the run succeeds or names a key and the time
+                        // (issue 24).
+                        Err(e) if e.path.is_empty() || !e.to_string().contains("at t = ") => {
+                            return Err(format!(
+                                "passed the check, failed without naming a key and a time: {e}"
+                            ));
+                        }
+                        Err(_) => tally.failed += 1,
                     }
                 }
             }
