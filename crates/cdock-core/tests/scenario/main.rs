@@ -11,6 +11,7 @@ mod names;
 mod output;
 mod paths;
 mod plasma;
+mod plasma_property;
 mod reaction;
 mod runner;
 mod spec;
