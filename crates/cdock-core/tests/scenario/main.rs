@@ -6,6 +6,7 @@
 mod contact;
 mod error;
 mod input;
+mod late;
 mod load;
 mod names;
 mod output;
