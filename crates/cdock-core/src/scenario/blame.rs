@@ -44,6 +44,9 @@ impl Blame {
     }
 }
 
+/// A key of a model's table, its value when given, and the value it replaces.
+type Candidate<'a> = (&'a str, Option<f64>, f64);
+
 /// The preset's name in the file.
 fn preset_name(p: PlasmaPreset) -> &'static str {
     match p {
@@ -413,16 +416,17 @@ impl Scenario {
         use crate::perturbation::{
             DisturbanceSettings, DragSettings, J2Settings, Perturbation, SrpSettings,
         };
+        type OnCraft = (
+            crate::perturbation::PerturbationSet,
+            crate::orbit::CartesianState,
+        );
         let c = &built.config;
         let mu = c.mu_m3_s2;
-        let states = [
-            c.target.to_cartesian(mu).ok()?,
-            c.chaser.to_cartesian(mu).ok()?,
-        ];
-        let sets = [&c.target_perturbations, &c.chaser_perturbations];
-        // Per model: the acceleration on each craft (target, chaser), ECI.
-        let at = |i: usize, model: usize| -> Vector3<f64> {
-            let (set, state) = (sets[i], &states[i]);
+        let target = (c.target_perturbations, c.target.to_cartesian(mu).ok()?);
+        let chaser = (c.chaser_perturbations, c.chaser.to_cartesian(mu).ok()?);
+        // Per model: the acceleration on one craft, ECI.
+        let at = |craft: &OnCraft, model: usize| -> Vector3<f64> {
+            let (set, state) = (&craft.0, &craft.1);
             let a = match model {
                 0 => set.j2.map(|m| m.acceleration_eci(0.0, state)),
                 1 => set.drag.map(|m| m.acceleration_eci(0.0, state)),
@@ -444,7 +448,7 @@ impl Scenario {
         };
         let (model, relative) = (0..4)
             .map(|m| {
-                let (t, ch) = (at(0, m), at(1, m));
+                let (t, ch) = (at(&target, m), at(&chaser, m));
                 // The test disturbance acts on each craft on its own.
                 let rel = if m == 3 {
                     t.norm().max(ch.norm())
@@ -457,7 +461,7 @@ impl Scenario {
         if !(relative > bound) {
             return None;
         }
-        let craft = if at(1, model).norm() >= at(0, model).norm() {
+        let craft = if at(&chaser, model).norm() >= at(&target, model).norm() {
             "chaser"
         } else {
             "target"
@@ -473,7 +477,7 @@ impl Scenario {
             g.radius_target_m()
         };
         let disc = core::f64::consts::PI * r * r;
-        let (name, keys): (&str, Vec<(&str, Option<f64>, f64)>) = match model {
+        let (name, keys): (&str, Vec<Candidate<'_>>) = match model {
             0 => {
                 let (j, d) = (&spec.j2, J2Settings::default());
                 (
