@@ -682,16 +682,17 @@ impl PlasmaPair {
     /// their sunlit fractions and speeds there) and `commands`, what the run may command.
     /// Every control step solves each craft's potential as the root of its total current
     /// inside the bracket ([`Self::settle`]); this refuses what makes that root impossible
-    /// for every command (each condition is necessary for any root, so nothing that could
-    /// run is refused):
+    /// for every command (each condition is necessary for a root at every control step;
+    /// the rounding `r` is the typical size of the charge balance's residual, whose sign
+    /// changes from step to step, so within it a root exists only at some steps and a run
+    /// fails at one of the first where it does not):
     ///
     /// 1. every current component of both craft is finite at the bracket's ends and at
     ///    0 V (the plan's first potential);
     /// 2. the chaser with the constant plan: its emitters and gun drive out the constant
     ///    `I_env` (to the charge balance's rounding `r`, of either sign), so its current
     ///    must exceed `I_env + r` at the lower end and be below `I_env - r` at the upper
-    ///    one (within the rounding, the root exists only while the rounding has one sign,
-    ///    and a run fails at the first step where it has the other);
+    ///    one;
     /// 3. the chaser with the plan that knows the plasma: the devices drive out the
     ///    plasma's own current at the planned `V_c`, so some allowed `V_c` must have a
     ///    current below the lower end's and above the upper end's, each by more than `r`
@@ -812,8 +813,9 @@ pub struct PlasmaCommands {
     pub target_limit_v: f64,
     /// The constant plan's environment current `I_env`, A.
     pub environment_current_a: f64,
-    /// The rounding of the chaser's charge balance, A (>= 0): the residual of the
-    /// emitters' and gun's currents against their balance, of either sign (about
-    /// `f64::EPSILON` times the currents they can carry).
+    /// The rounding of the chaser's charge balance, A (>= 0): the typical size of the
+    /// residual of the emitters' and gun's currents against their balance, which has
+    /// either sign from one control step to the next (about half an ulp of the largest
+    /// emitter current).
     pub charge_rounding_a: f64,
 }

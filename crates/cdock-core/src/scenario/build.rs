@@ -336,22 +336,22 @@ impl Scenario {
             r_eci_m: s.r_m,
             speed_m_s: s.v_mps.norm(),
         };
-        // What the emitters and the gun can carry: the charge balance's rounding is about
-        // the machine epsilon of it.
-        let carried_a: f64 = a
+        // The charge balance's residual is a sum of roundings of the emitters' currents:
+        // half an ulp of the largest one they may carry is its typical size (along the
+        // hybrid docking in the GEO plasmas the residual's median is 1.4e-20 to 2.7e-20
+        // A, half an ulp of 0.5 mA is 5.6e-20 A; its largest, 1.4e-18 A).
+        let largest_a = a
             .config
             .thrusters
             .as_slice()
             .iter()
-            .map(|t| 2.0 * t.current_max_a())
-            .sum::<f64>()
-            + a.config.gun.map_or(0.0, |g| g.current_max_a())
-            + a.environment_current_a.abs();
+            .map(|t| t.current_max_a())
+            .fold(0.0_f64, f64::max);
         let commands = crate::charging::PlasmaCommands {
             chaser_limit_v: a.config.chaser_voltage_limit_v(),
             target_limit_v: a.config.target_voltage_max_v,
             environment_current_a: a.environment_current_a,
-            charge_rounding_a: f64::EPSILON * carried_a,
+            charge_rounding_a: 0.5 * f64::EPSILON * largest_a,
         };
         pair.preflight(&place(&chaser), &place(target), &commands)
             .map_err(|e| {

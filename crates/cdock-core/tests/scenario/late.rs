@@ -109,9 +109,10 @@ fn a_truth_plan_in_a_plasma_without_current_is_refused() {
 }
 
 /// The constant plan within the charge balance's rounding: 1e-12 electrons per m^3 give
-/// -3e-21 A at +400 kV, below the rounding of the 9 mA the devices carry (2e-18 A); the
-/// root then exists only while the rounding has one sign (before: failed at t = 3 s). A
-/// density of 1 m^-3 (-3e-9 A) is well beyond it: accepted.
+/// -3e-21 A at +400 kV, below the rounding of the charge balance (half an ulp of the
+/// 0.5 mA emitters, 5.6e-20 A); the root then exists only while the rounding has one sign
+/// (before: failed at t = 3 s). A density of 1 m^-3 (-3e-9 A) is well beyond it:
+/// accepted.
 #[test]
 fn the_constant_plan_needs_a_crossing_beyond_the_rounding() {
     let table = |n_e: &str| {
