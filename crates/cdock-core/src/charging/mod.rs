@@ -122,7 +122,9 @@ pub enum ChargingError {
     /// potential inside it.
     #[error(
         "no floating potential in [{lo_v}, {hi_v}] V: the total current does not change \
-         sign (I = {current_lo_a:e} A at {lo_v} V, {current_hi_a:e} A at {hi_v} V)"
+         sign (I = {} A at {lo_v} V, {} A at {hi_v} V)",
+        Sci(*.current_lo_a),
+        Sci(*.current_hi_a)
     )]
     NoSignChange {
         /// Lower end of the bracket, V.
@@ -162,8 +164,10 @@ pub enum ChargingError {
     /// it at (a plasma or surface parameter that f64 cannot carry through the OML
     /// formulas: a thermal speed, a random current or their product overflows).
     #[error(
-        "the {craft}'s {component} current at {phi_v} V is {value_a:e} A (total {total_a:e} \
-         A): the plasma's currents must be finite"
+        "the {craft}'s {component} current at {phi_v} V is {} A (total {} \
+         A): the plasma's currents must be finite",
+        Sci(*.value_a),
+        Sci(*.total_a)
     )]
     NonFiniteCurrent {
         /// Which craft.
@@ -184,6 +188,20 @@ pub enum ChargingError {
 }
 
 crate::check::from_bad_parameter!(ChargingError);
+
+/// A current (or any value) in messages: `0` for zero, else in scientific notation with
+/// the digits that read back to it (`1.3349576615139793e-4`), never a long decimal.
+struct Sci(f64);
+
+impl core::fmt::Display for Sci {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        if self.0 == 0.0 {
+            f.write_str("0")
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
 
 /// One of the two craft of a run in the plasma.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -295,8 +313,9 @@ impl core::fmt::Display for CannotFloat {
         } = *self;
         write!(
             f,
-            "the plasma's current on the {craft} is {current_lo_a:e} A at {lo_v} V and \
-             {current_hi_a:e} A at {hi_v} V; "
+            "the plasma's current on the {craft} is {} A at {lo_v} V and {} A at {hi_v} V; ",
+            Sci(current_lo_a),
+            Sci(current_hi_a)
         )?;
         match case {
             Unbalanced::Constant {
@@ -305,8 +324,10 @@ impl core::fmt::Display for CannotFloat {
             } => write!(
                 f,
                 "it must cross the plan's constant environment current I_env = \
-                 {environment_current_a:e} A by more than the charge balance's rounding \
-                 {tolerance_a:e} A (above it at {lo_v} V, below it at {hi_v} V)"
+                 {} A by more than the charge balance's rounding {} A (above it at {lo_v} \
+                 V, below it at {hi_v} V)",
+                Sci(environment_current_a),
+                Sci(tolerance_a)
             )?,
             Unbalanced::Truth {
                 limit_v,
@@ -316,9 +337,12 @@ impl core::fmt::Display for CannotFloat {
             } => write!(
                 f,
                 "at the allowed chaser potentials [-{limit_v}, {limit_v}] V it runs from \
-                 {current_at_minus_a:e} A to {current_at_plus_a:e} A, and no potential there \
+                 {} A to {} A, and no potential there \
                  has a current both below the one at {lo_v} V and above the one at {hi_v} V by \
-                 more than the charge balance's rounding {tolerance_a:e} A"
+                 more than the charge balance's rounding {} A",
+                Sci(current_at_minus_a),
+                Sci(current_at_plus_a),
+                Sci(tolerance_a)
             )?,
             Unbalanced::Floating => f.write_str(
                 "its guns cannot drive the current it needs at any allowed V_t, so it floats, \
