@@ -8,6 +8,7 @@ mod shared;
 mod common;
 mod errors;
 mod input;
+mod late;
 mod limits;
 mod results;
 mod runs;

@@ -44,7 +44,7 @@ use super::{
     BUILTIN_LABEL, BUILTIN_TOML, ErrorKind, Loaded, Location, Positions, Scenario, ScenarioError,
 };
 use crate::check::Num;
-use crate::sim::{SimError, Summary};
+use crate::sim::Summary;
 
 /// Why a sweep file was refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -237,8 +237,8 @@ pub enum CaseOutcome {
     Ran(Box<Summary>),
     /// The case's scenario is invalid (e.g. a dispersed mass below zero).
     Invalid(ScenarioError),
-    /// The simulation failed.
-    Failed(crate::Error),
+    /// The simulation failed: the key behind it and the time ([`Loaded::run`]).
+    Failed(ScenarioError),
     /// Not run: the sweep was cancelled first.
     Cancelled,
 }
@@ -707,7 +707,7 @@ impl Sweep {
         };
         match result {
             Ok(r) => CaseOutcome::Ran(Box::new(r.summary)),
-            Err(crate::Error::Sim(SimError::Cancelled { .. })) => CaseOutcome::Cancelled,
+            Err(e) if e.is_cancelled() => CaseOutcome::Cancelled,
             Err(e) => CaseOutcome::Failed(e),
         }
     }

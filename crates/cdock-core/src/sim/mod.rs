@@ -17,7 +17,10 @@ pub use actuation::{
 pub use columns::{
     ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, PLASMA_COLUMNS, RunColumn, columns_for,
 };
-pub use engine::{Dynamics, HeldCommand, first_step, simulate, simulate_cancellable};
+pub use engine::{
+    Dynamics, FIRST_PERIOD_STEPS, HeldCommand, first_step, simulate, simulate_cancellable,
+    simulate_timed,
+};
 pub use record::{
     ActuatorRecord, Guarantee, Outcome, PlasmaRecord, PlasmaSummary, Record, Separation, SimResult,
     Summary,
@@ -129,6 +132,18 @@ impl core::fmt::Display for Count {
     }
 }
 
+/// A run that failed ([`simulate_timed`], [`first_step`]): what failed and when.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{error}")]
+pub struct RunFailure {
+    /// The simulated time of the failure, s: the control instant of a failed control
+    /// step, else the last time the integrator reached before the step that failed.
+    pub t_s: f64,
+    /// What failed.
+    #[source]
+    pub error: SimulateError,
+}
+
 /// Errors of a simulation set-up.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -165,11 +180,14 @@ pub enum SimError {
         source: AllocationError,
     },
     /// No potential balances a craft's currents in the plasma at a control instant (a
-    /// commanded current beyond what the plasma returns inside the bracket).
-    #[error("the plasma potentials failed at t = {t_s} s: {source}", t_s = Num(*t_s))]
+    /// commanded current beyond what the plasma returns inside the bracket), or the
+    /// plasma's current on it could not be evaluated.
+    #[error("the {craft}'s potential in the plasma failed at t = {t_s} s: {source}", t_s = Num(*t_s))]
     Plasma {
         /// Time of the failure, s.
         t_s: f64,
+        /// The craft whose potential or current failed.
+        craft: crate::charging::Craft,
         /// What failed.
         source: crate::charging::ChargingError,
     },

@@ -6,11 +6,13 @@
 mod contact;
 mod error;
 mod input;
+mod late;
 mod load;
 mod names;
 mod output;
 mod paths;
 mod plasma;
+mod plasma_property;
 mod reaction;
 mod runner;
 mod spec;
