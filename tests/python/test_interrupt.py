@@ -1,5 +1,6 @@
 """Ctrl-C during long calls (issue 14): ``run``, ``sweep``, ``cdock.distributed.sweep``,
-a big ``Allocator.allocate`` batch and a big ``spectrum_currents`` batch (issue 24) raise
+a big ``Allocator.allocate`` batch and big ``spectrum_currents`` and
+``maxwellian_floating_potential`` batches (issue 24) raise
 ``KeyboardInterrupt`` within about a second of SIGINT, and never a ``PanicException``.
 
 Each call runs in a subprocess. A second thread of that process sends the SIGINT as soon
@@ -44,7 +45,11 @@ CALLS = {
     "spectrum": (
         "cdock.spectrum_currents(phis, energies, electrons, ions, area_m2=1.0, trapezoids=100_000)"
     ),
+    "maxwellian": (
+        "cdock.maxwellian_floating_potential(n_e=densities, t_e=1e3, n_i=1e6, t_i=1e3, area_m2=1.0)"
+    ),
 }
+
 
 #: Set-up before the signalling thread starts: the inputs, and the distributed case's
 #: in-process cluster (its start-up takes a few seconds, and Ctrl-C is about the sweep,
@@ -79,6 +84,8 @@ SETUP = {
         phis = np.linspace(-1e3, 1e3, 1_000_000)
         """
     ),
+    # 30 million floating potentials: about a minute of work (2 us a root here).
+    "maxwellian": "densities = np.full(30_000_000, 1e6)\n",
 }
 
 SCRIPT = """\

@@ -121,6 +121,8 @@ fn maxwellian_args(
 ///     NaN, an unknown ``ram_area``.
 /// ShapeError
 ///     Wrong shapes, or different row counts.
+/// KeyboardInterrupt
+///     Ctrl-C during a batch of 64 rows or more (it stops before the next row).
 #[pyfunction]
 #[pyo3(signature = (
     phi, *, n_e, t_e, n_i, t_i, area_m2, sunlit_area_m2 = None, ram_area_m2 = None,
@@ -166,11 +168,9 @@ pub fn maxwellian_currents<'py>(
     let mut counts = args.row_counts();
     counts.push(("phi", phis.rows()));
     let n = common_rows(&counts)?;
-    let out = py.detach(|| {
-        map_broadcast(n, |i| {
-            let craft = maxwellian_craft(&args.row(i)?, &opts)?;
-            currents_row(&craft, phis.get(i)?)
-        })
+    let out = rows_interruptibly(py, n, |i| {
+        let craft = maxwellian_craft(&args.row(i)?, &opts)?;
+        currents_row(&craft, phis.get(i)?)
     })?;
     Ok(PyChargingCurrents::from_rows(py, &out)?)
 }
@@ -207,6 +207,8 @@ pub fn maxwellian_currents<'py>(
 ///     The root finder did not converge.
 /// ShapeError
 ///     Wrong shapes, or different row counts.
+/// KeyboardInterrupt
+///     Ctrl-C during a batch of 64 rows or more (it stops before the next row).
 #[pyfunction]
 #[pyo3(signature = (
     *, n_e, t_e, n_i, t_i, area_m2, sunlit_area_m2 = None, ram_area_m2 = None,
@@ -261,14 +263,32 @@ pub fn maxwellian_floating_potential<'py>(
         tol_v,
         ..RootSettings::default()
     };
-    let out = py.detach(|| {
-        map_broadcast(n, |i| {
-            let craft = maxwellian_craft(&args.row(i)?, &opts)?;
-            let c = cap.as_ref().map(|c| c.get(i)).transpose()?;
-            floating_row(&craft, &settings, c)
-        })
+    let out = rows_interruptibly(py, n, |i| {
+        let craft = maxwellian_craft(&args.row(i)?, &opts)?;
+        let c = cap.as_ref().map(|c| c.get(i)).transpose()?;
+        floating_row(&craft, &settings, c)
     })?;
     Ok(PyFloatingPotential::from_rows(py, &out, cap.is_some())?)
+}
+
+/// The rows of a vectorised charging call with the GIL released; a batch of
+/// [`crate::allocation::INTERRUPTIBLE_ROWS`] rows or more runs where Ctrl-C stops it
+/// before the next row (a smaller one is not worth a thread).
+///
+/// # Errors
+/// The first row's error, or the signal handler's exception (`KeyboardInterrupt`).
+fn rows_interruptibly<O: Send>(
+    py: Python<'_>,
+    n: Option<usize>,
+    f: impl Fn(usize) -> BindResult<O> + Sync,
+) -> PyResult<Batch<O>> {
+    if n.unwrap_or(1) >= crate::allocation::INTERRUPTIBLE_ROWS {
+        Ok(crate::interrupt::interruptible(py, |c| {
+            map_broadcast_cancellable(n, Some(c), &f)
+        })??)
+    } else {
+        Ok(py.detach(|| map_broadcast(n, &f))?)
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -390,6 +410,8 @@ fn spectrum_inputs(
 ///     Bad tables (lengths, order, negative entries), parameters out of range, NaN.
 /// ShapeError
 ///     Wrong shapes, or different row counts.
+/// KeyboardInterrupt
+///     Ctrl-C (it stops before the next row).
 #[pyfunction]
 #[pyo3(signature = (
     phi, energies_ev, electron_flux, ion_flux, *, area_m2, sunlit_area_m2 = None,
@@ -471,6 +493,8 @@ pub fn spectrum_currents<'py>(
 ///     The root finder did not converge.
 /// ShapeError
 ///     Wrong shapes, or different row counts.
+/// KeyboardInterrupt
+///     Ctrl-C (it stops before the next row).
 #[pyfunction]
 #[pyo3(signature = (
     energies_ev, electron_flux, ion_flux, *, area_m2, sunlit_area_m2 = None,
