@@ -216,6 +216,26 @@ pub fn map_broadcast<O>(
     map_broadcast_cancellable(rows, None, f)
 }
 
+/// The rows of a vectorised call with the GIL released (`f(i)` for row `i` of `rows`, as
+/// [`map_broadcast`]); a batch of [`crate::allocation::INTERRUPTIBLE_ROWS`] rows or more
+/// runs where Ctrl-C stops it before the next row (a smaller one is not worth a thread).
+///
+/// # Errors
+/// The first row's error, or the signal handler's exception (`KeyboardInterrupt`).
+pub fn rows_interruptibly<O: Send>(
+    py: Python<'_>,
+    rows: Option<usize>,
+    f: impl Fn(usize) -> BindResult<O> + Sync,
+) -> PyResult<Batch<O>> {
+    if rows.unwrap_or(1) >= crate::allocation::INTERRUPTIBLE_ROWS {
+        Ok(crate::interrupt::interruptible(py, |c| {
+            map_broadcast_cancellable(rows, Some(c), &f)
+        })??)
+    } else {
+        Ok(py.detach(|| map_broadcast(rows, &f))?)
+    }
+}
+
 /// [`map_broadcast`] that stops before the next row once `cancel` is set (the work of
 /// [`crate::interrupt::interruptible`]).
 ///

@@ -12,7 +12,9 @@ use cdock_core::orbit::{CartesianState, ClassicalElements, Mee};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 
-use crate::convert::{Batch, common_rows, finite, map_broadcast, rows, rows_to_numpy, to_numpy};
+use crate::convert::{
+    Batch, common_rows, finite, rows, rows_interruptibly, rows_to_numpy, to_numpy,
+};
 use crate::errors::BindResult;
 
 /// Splits `[x, y, z, vx, vy, vz]` into an ECI state (validated).
@@ -140,7 +142,7 @@ fn map6<'py>(
     f: impl Fn(&[f64; 6]) -> BindResult<[f64; 6]> + Send + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
     let input = rows::<6>(name, obj)?;
-    let out = py.detach(|| input.map(&f))?;
+    let out = rows_interruptibly(py, input.rows(), |i| f(&input.get(i)?))?;
     Ok(rows_to_numpy(py, &out)?)
 }
 
@@ -154,7 +156,7 @@ fn map6x6<'py>(
     let a = rows::<6>(name_a, a)?;
     let b = rows::<6>(name_b, b)?;
     let n = common_rows(&[(name_a, a.rows()), (name_b, b.rows())])?;
-    let out: Batch<[f64; 6]> = py.detach(|| map_broadcast(n, |i| f(&a.get(i)?, &b.get(i)?)))?;
+    let out: Batch<[f64; 6]> = rows_interruptibly(py, n, |i| f(&a.get(i)?, &b.get(i)?))?;
     Ok(rows_to_numpy(py, &out)?)
 }
 
@@ -328,7 +330,9 @@ pub mod py {
         #[pyo3(from_py_with = crate::convert::py_f64)] mu: f64,
     ) -> PyResult<Bound<'py, PyAny>> {
         let input = rows::<6>("mee", mee)?;
-        let out = py.detach(|| input.map(|m| super::gauss_matrix(m, mu)))?;
+        let out = rows_interruptibly(py, input.rows(), |i| {
+            super::gauss_matrix(&input.get(i)?, mu)
+        })?;
         crate::convert::finite_outputs(&out)?;
         let flat: Vec<f64> = out.items.iter().flatten().copied().collect();
         let shape: Vec<usize> = if out.batched {
@@ -377,8 +381,7 @@ pub mod py {
         let m = rows::<6>("mee", mee)?;
         let u = rows::<3>("accel_rtn_mps2", accel_rtn_mps2)?;
         let n = common_rows(&[("mee", m.rows()), ("accel_rtn_mps2", u.rows())])?;
-        let out =
-            py.detach(|| map_broadcast(n, |i| super::mee_rate(&m.get(i)?, &u.get(i)?, mu)))?;
+        let out = rows_interruptibly(py, n, |i| super::mee_rate(&m.get(i)?, &u.get(i)?, mu))?;
         Ok(rows_to_numpy(py, &out)?)
     }
 

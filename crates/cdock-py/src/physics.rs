@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::{
-    Batch, common_rows, map_broadcast, rows, rows_to_numpy, scalars, scalars_to_numpy,
+    Batch, common_rows, rows, rows_interruptibly, rows_to_numpy, scalars, scalars_to_numpy,
 };
 use crate::errors::{BindError, BindResult};
 
@@ -354,18 +354,16 @@ pub mod py {
             ("radius_target_m", rt.rows()),
             ("radius_chaser_m", rc.rows()),
         ])?;
-        let out = py.detach(|| {
-            map_broadcast(n, |i| {
-                let input = CoulombInput {
-                    target_pos_m: tp.get(i)?,
-                    chaser_pos_m: cp.get(i)?,
-                    voltage_target_v: vt.get(i)?,
-                    voltage_chaser_v: vc.get(i)?,
-                    radius_target_m: rt.get(i)?,
-                    radius_chaser_m: rc.get(i)?,
-                };
-                super::coulomb_force(&input, model, k_c)
-            })
+        let out = rows_interruptibly(py, n, |i| {
+            let input = CoulombInput {
+                target_pos_m: tp.get(i)?,
+                chaser_pos_m: cp.get(i)?,
+                voltage_target_v: vt.get(i)?,
+                voltage_chaser_v: vc.get(i)?,
+                radius_target_m: rt.get(i)?,
+                radius_chaser_m: rc.get(i)?,
+            };
+            super::coulomb_force(&input, model, k_c)
         })?;
         let pick = |f: fn(&CoulombRow) -> f64| Batch {
             items: out.items.iter().map(f).collect(),
@@ -448,10 +446,8 @@ pub mod py {
             ("polarity", k.rows()),
         ])?;
         let e = emitter(&i.items, current_max_a, v_th_v, q_over_m)?;
-        let out = py.detach(|| {
-            map_broadcast(n, |r| {
-                super::electrospray(&e, i.get(r)?, v.get(r)?, k.get(r)?)
-            })
+        let out = rows_interruptibly(py, n, |r| {
+            super::electrospray(&e, i.get(r)?, v.get(r)?, k.get(r)?)
         })?;
         let pick = |f: fn(&EmitterOutput) -> f64| Batch {
             items: out.items.iter().map(f).collect(),

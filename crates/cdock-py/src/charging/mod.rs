@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::{
-    Batch, common_rows, map_broadcast, map_broadcast_cancellable, scalars, scalars_to_numpy,
+    Batch, common_rows, map_broadcast_cancellable, rows_interruptibly, scalars, scalars_to_numpy,
 };
 use crate::errors::{BindError, BindResult};
 

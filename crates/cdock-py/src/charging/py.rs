@@ -271,26 +271,6 @@ pub fn maxwellian_floating_potential<'py>(
     Ok(PyFloatingPotential::from_rows(py, &out, cap.is_some())?)
 }
 
-/// The rows of a vectorised charging call with the GIL released; a batch of
-/// [`crate::allocation::INTERRUPTIBLE_ROWS`] rows or more runs where Ctrl-C stops it
-/// before the next row (a smaller one is not worth a thread).
-///
-/// # Errors
-/// The first row's error, or the signal handler's exception (`KeyboardInterrupt`).
-fn rows_interruptibly<O: Send>(
-    py: Python<'_>,
-    n: Option<usize>,
-    f: impl Fn(usize) -> BindResult<O> + Sync,
-) -> PyResult<Batch<O>> {
-    if n.unwrap_or(1) >= crate::allocation::INTERRUPTIBLE_ROWS {
-        Ok(crate::interrupt::interruptible(py, |c| {
-            map_broadcast_cancellable(n, Some(c), &f)
-        })??)
-    } else {
-        Ok(py.detach(|| map_broadcast(n, &f))?)
-    }
-}
-
 #[allow(clippy::too_many_arguments)]
 fn spectrum_tables(
     energies_ev: &Bound<'_, PyAny>,
