@@ -178,7 +178,7 @@ fn an_orbit_driven_open_names_mu_or_the_separation_speed() {
         "{m}"
     );
     assert!(
-        m.contains("derived from staging.v_sep_mps = 1e5 m/s"),
+        m.contains("derived from staging.v_sep_mps = 100000 m/s"),
         "{m}"
     );
 }

@@ -14,6 +14,7 @@ use crate::allocation::AllocationError;
 use crate::charging::{
     CannotFloat, ChargingError, Component, Craft, PlasmaPlan, PlasmaPreset, Unbalanced,
 };
+use crate::check::Num;
 use crate::constants::K_COULOMB_N_M2_C2;
 use crate::control::{AnyController, ControlError, Controller, PhiError, ptsmc::PtsmcSettings};
 use crate::sim::{Actuation, RunFailure, SimError, SimulateError};
@@ -190,7 +191,7 @@ impl Scenario {
         } else {
             "controller.ptsmc.t2_s"
         };
-        let f = crate::param::format_float;
+        let f = |x: f64| Num(x).to_string();
         let note = if phi1 {
             format!(
                 "Phi_1 acts on the position error over L = {} m, derived from the initial distance to the docking point; its gains T1 = {} s, T2 = {} s",
@@ -533,7 +534,7 @@ impl Scenario {
                 _ => Some((k, s)),
             })
             .map_or("enabled", |(k, _)| k);
-        let f = crate::param::format_float;
+        let f = |x: f64| Num(x).to_string();
         Some(Blame::derived(
             format!("perturbations.{craft}.{name}.{key}"),
             format!(
@@ -561,7 +562,7 @@ impl Scenario {
         let start = built.config.target.to_cartesian(mu).ok()?;
         let margin = crate::math::sqrt(2.0 * mu / start.r_m.norm()) - start.v_mps.norm();
         (dv > margin).then(|| {
-            let f = crate::param::format_float;
+            let f = |x: f64| Num(x).to_string();
             Blame::derived(
                 "staging.v_sep_mps",
                 format!(
@@ -598,7 +599,7 @@ impl Scenario {
         let r = built.config.target.to_cartesian(mu).ok()?.r_m.norm();
         let gravity = mu / (r * r);
         (force_n / m_t > gravity).then(|| {
-            let f = crate::param::format_float;
+            let f = |x: f64| Num(x).to_string();
             Blame::derived(
                 "target.mass_kg",
                 format!(

@@ -293,7 +293,7 @@ impl Scenario {
         let need = d / t_h;
         let v_esc = crate::math::sqrt(2.0 * mu / (r_t - rho));
         if need > v_t + omega * rho + v_esc {
-            let f = crate::param::format_float;
+            let f = |x: f64| Num(x).to_string();
             let key = match (&self.orbit.mee, &self.orbit.classical) {
                 _ if self.orbit.mu_m3_s2 != crate::constants::MU_EARTH_M3_S2 => "orbit.mu_m3_s2",
                 (Some(_), _) => "orbit.mee.p_m",
@@ -433,7 +433,7 @@ impl Scenario {
             ("geometry.radius_target_m", g.radius_target_m),
             ("geometry.radius_chaser_m", g.radius_chaser_m),
         ];
-        let f = crate::param::format_float;
+        let f = |x: f64| Num(x).to_string();
         let (key, value) = lengths
             .iter()
             .fold(lengths[0], |best, &l| if l.1 > best.1 { l } else { best });
