@@ -79,25 +79,40 @@ pub fn allocated_columns() -> Vec<String> {
 pub const BASIC_FIGURES: [&str; 4] = ["trajectory", "error", "mass", "acceleration"];
 pub const ALLOCATION_FIGURES: [&str; 3] = ["voltages", "currents", "forces"];
 
-/// Writes `body` to `dir/name` and runs `cdock check` and `cdock run` on it: both must
-/// exit 2 with the same message on stderr (and write no results), which is returned.
-pub fn refused_by_check_and_run(dir: &Path, name: &str, body: &str) -> String {
+/// Writes `body` to `dir/name`, runs `cdock check` and `cdock run --out out` on it and
+/// asserts their exit codes (`check_code`, `run_code`) and that the run wrote no results;
+/// returns both outputs.
+pub fn check_then_run(
+    dir: &Path,
+    name: &str,
+    body: &str,
+    (check_code, run_code): (i32, i32),
+) -> (std::process::Output, std::process::Output) {
     std::fs::write(dir.join(name), body).unwrap();
     let check = cdock(&["check", name], dir);
     assert_eq!(
         check.status.code(),
-        Some(2),
-        "check {name}: {}",
-        text(&check.stdout)
+        Some(check_code),
+        "check {name}: {}{}",
+        text(&check.stdout),
+        text(&check.stderr)
     );
     let run = cdock(&["run", name, "--out", "out"], dir);
     assert_eq!(
         run.status.code(),
-        Some(2),
-        "run {name}: {}",
+        Some(run_code),
+        "run {name}: {}{}",
+        text(&run.stdout),
         text(&run.stderr)
     );
     assert!(!dir.join("out/timeseries.csv").exists());
+    (check, run)
+}
+
+/// Writes `body` to `dir/name` and runs `cdock check` and `cdock run` on it: both must
+/// exit 2 with the same message on stderr (and write no results), which is returned.
+pub fn refused_by_check_and_run(dir: &Path, name: &str, body: &str) -> String {
+    let (check, run) = check_then_run(dir, name, body, (2, 2));
     let msg = text(&check.stderr);
     assert_eq!(
         msg,

@@ -34,23 +34,7 @@ fn assert_readable(m: &str) {
 /// Writes `body` to `dir/name`: `cdock check` accepts it (exit 0), `cdock run` fails with
 /// exit 1 and writes no results; returns run's message.
 fn accepted_then_fails(dir: &Path, name: &str, body: &str) -> String {
-    std::fs::write(dir.join(name), body).unwrap();
-    let check = cdock(&["check", name], dir);
-    assert_eq!(
-        check.status.code(),
-        Some(0),
-        "check {name}: {}",
-        text(&check.stderr)
-    );
-    let run = cdock(&["run", name, "--out", "out"], dir);
-    assert_eq!(
-        run.status.code(),
-        Some(1),
-        "run {name}: {}",
-        text(&run.stdout)
-    );
-    assert!(!dir.join("out/timeseries.csv").exists());
-    text(&run.stderr)
+    text(&check_then_run(dir, name, body, (0, 1)).1.stderr)
 }
 
 /// Before: `check` said ok, and `run` exited 1 at t = 2 or 3 s with "no floating
