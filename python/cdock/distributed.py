@@ -37,6 +37,9 @@ except ImportError as _e:
         'pip install "cdock[dask]" (or pip install "dask[distributed]")'
     ) from _e
 
+#: How long :func:`sweep` waits for its tasks between two looks at Ctrl-C, s.
+_WAIT_SLICE_S = 0.1
+
 __all__ = ["run_case", "sweep"]
 
 
@@ -165,7 +168,15 @@ def sweep(
         # pure=False: identical cases are still separate tasks (no hashing of scenarios).
         futures = c.map(run_case, cases, keep_series=keep_series, pure=False)
         try:
-            _distributed.wait(futures)  # type: ignore[no-untyped-call]
+            # In slices: a signal that the OS hands to another thread of the process
+            # reaches the main thread only when its wait returns (an unbounded wait left
+            # Ctrl-C unanswered for about 4 s in one run of three).
+            while True:
+                try:
+                    _distributed.wait(futures, timeout=_WAIT_SLICE_S)  # type: ignore[no-untyped-call]
+                    break
+                except TimeoutError:
+                    continue
         except KeyboardInterrupt:
             # Ctrl-C: drop the tasks, and stop every cdock run of this process (an
             # in-process cluster's workers are threads here; they see no signal).
