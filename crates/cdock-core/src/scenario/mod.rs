@@ -41,6 +41,7 @@ pub mod build;
 pub mod error;
 pub mod load;
 pub mod paths;
+pub mod report;
 pub mod runner;
 pub mod spec;
 pub mod sweep;
