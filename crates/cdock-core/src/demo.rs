@@ -301,6 +301,7 @@ pub fn demo() -> Result<Demo, Error> {
         record_every: run.record_every,
         actuation: Actuation::Ideal,
         stop_on_saturation: false,
+        uncertainty: None,
     };
     Ok(Demo {
         config,

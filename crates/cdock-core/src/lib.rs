@@ -84,5 +84,6 @@ pub mod scenario;
 pub mod sim;
 pub mod staging;
 pub mod thruster;
+pub mod uncertainty;
 
 pub use error::Error;

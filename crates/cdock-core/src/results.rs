@@ -14,8 +14,8 @@ use serde::{Deserialize, Serialize};
 use crate::scenario::{Built, Loaded};
 use crate::sim::columns::{RunColumn, columns_for};
 use crate::sim::{
-    ACTUATOR_COLUMNS, Actuation, AllocatorKind, COLUMNS, ColumnType, FinalPotentials, Outcome,
-    PLASMA_COLUMNS, Record, SimResult, Summary,
+    ACTUATOR_COLUMNS, Actuation, AllocatorKind, COLUMNS, ColumnType, FinalPotentials,
+    KNOWLEDGE_COLUMNS, Outcome, PLASMA_COLUMNS, Record, SimResult, Summary,
 };
 use crate::thruster::Electrospray;
 
@@ -48,7 +48,12 @@ pub fn timeseries_header(records: &[Record], kind: &str) -> Vec<&'static str> {
 pub fn all_timeseries_names() -> Vec<&'static str> {
     let mut names = Vec::new();
     for kind in ["ptsmc", "lyapunov"] {
-        for c in COLUMNS.iter().chain(ACTUATOR_COLUMNS).chain(PLASMA_COLUMNS) {
+        for c in COLUMNS
+            .iter()
+            .chain(ACTUATOR_COLUMNS)
+            .chain(PLASMA_COLUMNS)
+            .chain(KNOWLEDGE_COLUMNS)
+        {
             let these: &[&'static str] = if c.per_thruster {
                 &["i_plus_<k>_a", "i_minus_<k>_a"]
             } else {

@@ -34,6 +34,7 @@ use crate::sim::{
 };
 use crate::staging::{SeparationDirection, StageSchedule, interval_from_mission_duration};
 use crate::thruster::{Electrospray, Polarity, ThrusterError};
+use crate::uncertainty::Uncertainty;
 
 /// The closed-form demand at `t = 0` against the actuator authority (MODEL.md section 9).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -201,6 +202,7 @@ impl Scenario {
             record_every: sim.record_every,
             actuation: self.actuation(&geometry)?,
             stop_on_saturation: false,
+            uncertainty: self.uncertainty(duration_s, sim.control_period_s)?,
         };
         // Each key was checked against its range and the rest is built consistently, so a
         // failure here is the scenario as a whole.
@@ -609,6 +611,59 @@ impl Scenario {
     /// `[environment.plasma]`: the keys across each other (each was checked against its
     /// range), then both craft's surfaces with their sphere radii, and the target's guns
     /// (`[target.gun]`) that hold its commanded potential; `None` for `preset = "none"`.
+    /// The error models of `[uncertainty]`, if the table is given (every key was checked
+    /// against its range): the delay must end within the run (`duration_s`, s, in control
+    /// periods of `period_s`, s), and the sensing and current errors need potentials and
+    /// currents (`actuator.limit = "allocated"`).
+    fn uncertainty(
+        &self,
+        duration_s: f64,
+        period_s: f64,
+    ) -> Result<Option<Uncertainty>, ScenarioError> {
+        let Some(spec) = &self.uncertainty else {
+            return Ok(None);
+        };
+        let u = Uncertainty::try_new(spec)
+            .map_err(|e| ScenarioError::out_of_range("uncertainty", e))?;
+        let k = u.actuators.delay_steps;
+        if f64::from(k) * period_s >= duration_s {
+            return Err(ScenarioError::new(
+                ErrorKind::OutOfRange,
+                "uncertainty.actuators.delay_steps",
+                format!(
+                    "a delay of {k} control steps of {} s is {} s, which is not shorter than the run ({} s): no command would ever act",
+                    Num(period_s),
+                    Num(f64::from(k) * period_s),
+                    Num(duration_s)
+                ),
+            ));
+        }
+        if self.actuator.limit != LimitKind::Allocated {
+            let s = &u.sensing;
+            let a = &u.actuators;
+            let needs_allocation = [
+                ("sensing.target_scale", s.target_scale),
+                ("sensing.target_bias_v", s.target_bias_v),
+                ("sensing.target_noise_v", s.target_noise_v),
+                ("sensing.chaser_scale", s.chaser_scale),
+                ("sensing.chaser_bias_v", s.chaser_bias_v),
+                ("sensing.chaser_noise_v", s.chaser_noise_v),
+                ("actuators.emitter_scale", a.emitter_scale),
+                ("actuators.gun_scale", a.gun_scale),
+                ("actuators.current_noise", a.current_noise),
+                ("actuators.misalignment_rad", a.misalignment_rad),
+            ];
+            if let Some((key, _)) = needs_allocation.iter().find(|(_, v)| *v != 0.0) {
+                return Err(ScenarioError::new(
+                    ErrorKind::Conflict,
+                    format!("uncertainty.{key}"),
+                    "potential-sensing and current errors need potentials and currents: set actuator.limit = \"allocated\" (navigation errors and the delay work with any actuator)",
+                ));
+            }
+        }
+        Ok(Some(u))
+    }
+
     fn plasma(&self, geometry: &DockingGeometry) -> Result<Option<PlasmaPair>, ScenarioError> {
         let table = "environment.plasma";
         let error = |e: ChargingError| match e {

@@ -44,6 +44,7 @@ pub use crate::staging::DirectionKind;
 pub use crate::staging::StagingSettings as StagingSpec;
 pub use crate::thruster::GunChoice;
 pub use crate::thruster::GunSettings as GunSpec;
+pub use crate::uncertainty::UncertaintySettings as UncertaintySpec;
 
 /// Not numeric: serde or the owner checks it.
 const fn choice(text: &'static str) -> Range {
@@ -82,6 +83,8 @@ settings! {
         allocation: AllocationSpec,
         /// The space environment of both craft.
         environment: EnvironmentSpec,
+        /// What the controller and the allocator do not know: navigation, potential-sensing and actuator errors (absent: they know the truth).
+        uncertainty: Option<UncertaintySpec>,
     }
 }
 

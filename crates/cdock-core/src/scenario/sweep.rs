@@ -45,6 +45,7 @@ use super::{
 };
 use crate::check::Num;
 use crate::sim::Summary;
+use crate::uncertainty::standard_normal;
 
 /// Why a sweep file was refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -643,7 +644,7 @@ impl Sweep {
                     p.width,
                     m.iter()
                         .zip(s)
-                        .map(|(m, s)| m + s * normal(&mut rng))
+                        .map(|(m, s)| m + s * standard_normal(&mut rng))
                         .collect(),
                 ),
                 ParamKind::Integer(lo, hi) => {
@@ -769,14 +770,6 @@ impl Sweep {
         }
         out
     }
-}
-
-/// A standard normal draw (Box-Muller; two uniforms per draw, so the stream is fixed).
-fn normal(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = 1.0 - rng.random::<f64>(); // (0, 1]
-    let u2: f64 = rng.random::<f64>();
-    use crate::math::{cos, ln, sqrt};
-    sqrt(-2.0 * ln(u1)) * cos(2.0 * core::f64::consts::PI * u2)
 }
 
 /// A TOML value in a message: floats as [`Num`] writes them (TOML's own text writes every

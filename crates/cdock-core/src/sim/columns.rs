@@ -415,6 +415,102 @@ pub const PLASMA_COLUMNS: &[Column] = &[
     },
 ];
 
+/// The columns of runs with `[uncertainty]` only (from [`Record::knowledge`]): what the
+/// loop knew and planned beside the truth, in CSV order after the others.
+pub const KNOWLEDGE_COLUMNS: &[Column] = &[
+    Column {
+        key: "nav_rho_m",
+        ty: ColumnType::Float,
+        components: &["nav_rho_x_m", "nav_rho_y_m", "nav_rho_z_m"],
+        lyapunov_components: None,
+        unit: "m, target LVLH",
+        doc: "navigation solution of the relative position (the truth is rho_m)",
+        per_thruster: false,
+        values: |r, v| knowledge(r, v, |k| k.nav_rho_m),
+    },
+    Column {
+        key: "nav_rho_dot_mps",
+        ty: ColumnType::Float,
+        components: &[
+            "nav_rho_dot_x_mps",
+            "nav_rho_dot_y_mps",
+            "nav_rho_dot_z_mps",
+        ],
+        lyapunov_components: None,
+        unit: "m/s, target LVLH",
+        doc: "navigation solution of the relative velocity (the truth is rho_dot_mps)",
+        per_thruster: false,
+        values: |r, v| knowledge(r, v, |k| k.nav_rho_dot_mps),
+    },
+    Column {
+        key: "planned_force_rtn_n",
+        ty: ColumnType::Float,
+        components: &[
+            "planned_force_r_n",
+            "planned_force_t_n",
+            "planned_force_n_n",
+        ],
+        lyapunov_components: None,
+        unit: "N, chaser RTN",
+        doc: "force the step planned (allocated: Coulomb + thrust of its allocation; ideal: mass x command)",
+        per_thruster: false,
+        values: |r, v| knowledge(r, v, |k| k.planned_force_rtn_n),
+    },
+    Column {
+        key: "actual_force_rtn_n",
+        ty: ColumnType::Float,
+        components: &["actual_force_r_n", "actual_force_t_n", "actual_force_n_n"],
+        lyapunov_components: None,
+        unit: "N, chaser RTN",
+        doc: "force that acted at the control instant, after the delay and the actuator and sensing errors",
+        per_thruster: false,
+        values: |r, v| knowledge(r, v, |k| k.actual_force_rtn_n),
+    },
+    Column {
+        key: "planned_coulomb_force_rtn_n",
+        ty: ColumnType::Float,
+        components: &[
+            "planned_coulomb_force_r_n",
+            "planned_coulomb_force_t_n",
+            "planned_coulomb_force_n_n",
+        ],
+        lyapunov_components: None,
+        unit: "N, chaser RTN",
+        doc: "Coulomb force the step planned (zero for ideal actuation; the actual one is coulomb_force_rtn_n)",
+        per_thruster: false,
+        values: |r, v| knowledge(r, v, |k| k.planned_coulomb_force_rtn_n),
+    },
+    Column {
+        key: "sensed_potentials_v",
+        ty: ColumnType::Float,
+        components: &["sensed_target_potential_v", "sensed_chaser_potential_v"],
+        lyapunov_components: None,
+        unit: "V",
+        doc: "potentials of the acting command as the loop senses them (target, chaser)",
+        per_thruster: false,
+        values: |r, v| knowledge(r, v, |k| k.sensed_potentials_v),
+    },
+    Column {
+        key: "true_potentials_v",
+        ty: ColumnType::Float,
+        components: &["true_target_potential_v", "true_chaser_potential_v"],
+        lyapunov_components: None,
+        unit: "V",
+        doc: "potentials the craft actually held (target, chaser)",
+        per_thruster: false,
+        values: |r, v| knowledge(r, v, |k| k.actual_potentials_v),
+    },
+];
+
+/// Appends `f` of the record's knowledge (NaN without one).
+fn knowledge<const N: usize>(
+    r: &Record,
+    v: &mut Vec<f64>,
+    f: fn(&super::KnowledgeRecord) -> [f64; N],
+) {
+    v.extend(r.knowledge.as_ref().map_or([f64::NAN; N], f));
+}
+
 /// One column of a particular run: the column and how many values it has per record.
 #[derive(Debug, Clone, Copy)]
 pub struct RunColumn {
@@ -463,31 +559,37 @@ pub fn columns_for(records: &[Record]) -> Vec<RunColumn> {
                     .is_some_and(|b| b.thruster_count == a.thruster_count)
             }) =>
         {
-            a.thruster_count.min(MAX_THRUSTERS)
+            Some(a.thruster_count.min(MAX_THRUSTERS))
         }
-        _ => return out,
+        _ => None,
     };
-    out.extend(ACTUATOR_COLUMNS.iter().map(|column| RunColumn {
-        column,
-        width: if column.per_thruster {
-            2 * thrusters
-        } else {
-            column.width()
-        },
-    }));
-    if !records.is_empty() && records.iter().all(|r| r.plasma.is_some()) {
-        out.extend(PLASMA_COLUMNS.iter().map(fixed));
+    if let Some(thrusters) = thrusters {
+        out.extend(ACTUATOR_COLUMNS.iter().map(|column| RunColumn {
+            column,
+            width: if column.per_thruster {
+                2 * thrusters
+            } else {
+                column.width()
+            },
+        }));
+        if !records.is_empty() && records.iter().all(|r| r.plasma.is_some()) {
+            out.extend(PLASMA_COLUMNS.iter().map(fixed));
+        }
+    }
+    if !records.is_empty() && records.iter().all(|r| r.knowledge.is_some()) {
+        out.extend(KNOWLEDGE_COLUMNS.iter().map(fixed));
     }
     out
 }
 
-/// The column whose [`Column::key`] is `key` (either table).
+/// The column whose [`Column::key`] is `key` (any table).
 #[must_use]
 pub fn column(key: &str) -> Option<&'static Column> {
     COLUMNS
         .iter()
         .chain(ACTUATOR_COLUMNS)
         .chain(PLASMA_COLUMNS)
+        .chain(KNOWLEDGE_COLUMNS)
         .find(|c| c.key == key)
 }
 
@@ -522,6 +624,7 @@ mod tests {
             stage: 12,
             actuator: None,
             plasma: None,
+            knowledge: None,
         }
     }
 

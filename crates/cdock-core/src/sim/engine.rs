@@ -1,30 +1,31 @@
 //! The simulation loop.
 
+use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 use core::sync::atomic::{AtomicBool, Ordering};
 
 use nalgebra::{SVector, Vector3, Vector6};
 
-use super::actuation::{Actuation, Allocated};
+use super::actuation::Actuation;
 use super::record::{
-    ActuatorRecord, Guarantee, Outcome, PlasmaRecord, PlasmaSummary, Record, Separation, SimResult,
-    Summary,
+    ActuatorRecord, Guarantee, KnowledgeRecord, KnowledgeSummary, Outcome, PlasmaRecord,
+    PlasmaSummary, Record, Separation, SimResult, Summary, UncertaintySummary,
 };
 use super::{
     DockingTolerance, RunFailure, STATE_DIM, SimConfig, SimError, SimulateError as Error, Staging,
 };
 use crate::allocation::{Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS};
-use crate::charging::{Craft, CraftCurrents, CraftPlace, PlasmaPlan};
 use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::coulomb::CoulombInteraction;
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
 use crate::math::wrap_pi;
-use crate::onboard::{EnvironmentPlanError, target_from_chaser_rtn_m};
-use crate::orbit::frames::{RelativeState, eci_to_rtn, relative_lvlh, rtn_axes};
+use crate::orbit::frames::{RelativeState, chaser_from_lvlh, eci_to_rtn, relative_lvlh, rtn_axes};
 use crate::orbit::gauss::mee_rate_with;
 use crate::orbit::{CartesianState, Mee};
 use crate::perturbation::PerturbationSet;
+use crate::uncertainty::Errors;
 
+mod actuate;
 mod first_step;
 mod quiet;
 
@@ -295,6 +296,37 @@ fn run_loop<C: Controller>(
     .map_err(at(t_end))
 }
 
+/// A command on its way to the actuators (the command delay).
+// The line holds `k` of these by value (no allocation per step); most are allocations.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy)]
+enum Pending {
+    /// Nothing yet: the first `k` steps of a delay of `k`.
+    Nothing,
+    /// An acceleration, m/s^2, chaser RTN (ideal actuation).
+    Acceleration(Vector3<f64>),
+    /// A planned allocation.
+    Allocation(actuate::Plan),
+}
+
+/// The commands of the last `k` control steps, oldest first: a command planned at step
+/// `n` acts at step `n + k` ([`DelayLine::pass`]).
+#[derive(Debug, Clone)]
+struct DelayLine(VecDeque<Pending>);
+
+impl DelayLine {
+    /// A delay of `steps` (>= 1) control steps, holding nothing yet.
+    fn new(steps: u32) -> Self {
+        Self((0..steps).map(|_| Pending::Nothing).collect())
+    }
+
+    /// Takes this step's command and gives the one that acts now (planned `k` steps ago).
+    fn pass(&mut self, command: Pending) -> Pending {
+        self.0.push_back(command);
+        self.0.pop_front().unwrap_or(Pending::Nothing)
+    }
+}
+
 /// How [`Run::integrate_segment`] ended.
 enum Segment {
     /// At the next control instant (or the end of the run).
@@ -349,6 +381,10 @@ struct Run<'c> {
     t: f64,
     /// Index of the current control step.
     k: u64,
+    /// The error models' draws and state (`None`: the loop knows the truth).
+    errors: Option<Errors>,
+    /// The command delay (`None`: commands act at once).
+    delay: Option<DelayLine>,
     /// Integrator steps left before [`Run::integrate_segment`] gives up (`None`: no limit,
     /// as in a run; the check of the first control period sets one).
     step_budget: Option<u32>,
@@ -431,6 +467,14 @@ impl<'c> Run<'c> {
             next_separation: 1,
             separations: Vec::new(),
             quiet: QuietStep::new(config, dock_point, contact_m),
+            errors: config
+                .uncertainty
+                .map(|u| Errors::new(&u, config.control_period_s)),
+            delay: config
+                .uncertainty
+                .map(|u| u.actuators.delay_steps)
+                .filter(|&k| k > 0)
+                .map(DelayLine::new),
             step_budget: None,
             records: Vec::new(),
             totals: Totals::default(),
@@ -440,42 +484,127 @@ impl<'c> Run<'c> {
         })
     }
 
-    /// The control step at the current instant: the controller's command, then the held
-    /// command of the dynamics (the command itself, or its allocation).
+    /// The control step at the current instant: the navigation solution (the truth
+    /// without navigation errors), the controller's command on it, then the held command
+    /// of the dynamics (the command itself, or its allocation planned at the known
+    /// geometry and executed at the true one), after the command delay.
     fn control_step<C: Controller>(&mut self, controller: &mut C) -> Result<Step, Error> {
         let t = self.t;
+        let mu = self.mu;
         let (target, chaser) = split(&self.y)?;
+        let navigation = match self.errors.as_mut() {
+            Some(e) if e.model.navigation.active() => Some(e.navigation.solution(&self.rel_y)),
+            _ => None,
+        };
+        let ts = target.to_cartesian(mu)?;
+        let cs = chaser.to_cartesian(mu)?;
+        // The chaser the loop believes in: from the target and the navigation solution.
+        let (chaser_known, cs_known) = match &navigation {
+            Some(nav) => {
+                let known = chaser_from_lvlh(&ts, nav)?;
+                let mee = Mee::from_cartesian(&known, mu)?;
+                // The same revolution as the truth (from_cartesian gives L in (-pi, pi]).
+                let l = chaser.l_rad() + wrap_pi(mee.l_rad() - chaser.l_rad());
+                (mee.with_true_longitude(l)?, known)
+            }
+            None => (chaser, cs),
+        };
         let out = controller
             .step(&ControlInput {
                 t_s: t,
                 target,
-                chaser,
+                chaser: chaser_known,
                 mass_kg: self.mass,
             })
             .map_err(|source| SimError::Controller { t_s: t, source })?;
         let step = match (&self.config.actuation, self.allocator.as_mut()) {
             (Actuation::Allocated(a), Some(alloc)) => {
-                let (step, flow) = allocation_step(
-                    &mut self.dynamics,
+                let planned = actuate::plan(
                     a,
                     alloc,
-                    out,
-                    &target,
-                    &chaser,
+                    &out,
+                    &ts,
+                    &cs_known,
                     t,
                     self.mass,
                     self.planned_chaser_v,
                 )?;
-                self.mass_flow = flow;
-                if let Some(r) = &step.actuator {
-                    self.planned_chaser_v = r.chaser_potential_v;
+                self.planned_chaser_v = planned.allocation.chaser_potential_v;
+                let acting = match self.delay.as_mut() {
+                    Some(queue) => queue.pass(Pending::Allocation(planned)),
+                    None => Pending::Allocation(planned),
+                };
+                let acting = match acting {
+                    Pending::Allocation(p) => p,
+                    _ => actuate::Plan::nothing(a),
+                };
+                let executed = actuate::execute(
+                    &mut self.dynamics,
+                    a,
+                    out,
+                    &acting,
+                    &ts,
+                    &cs,
+                    t,
+                    self.mass,
+                    self.errors.as_mut(),
+                )?;
+                self.mass_flow = executed.mass_flow_kg_s;
+                let mut step = executed.step;
+                if self.errors.is_some() {
+                    // Saturation is the plan's: this step's demand met or not.
+                    step.saturated =
+                        out.saturated || planned.allocation.status != AllocationStatus::Feasible;
+                    let actual = step.actuator.map_or(Vector3::zeros(), |r| {
+                        Vector3::from(r.coulomb_force_rtn_n) + Vector3::from(r.thrust_force_rtn_n)
+                    });
+                    step.knowledge = Some(KnowledgeRecord {
+                        nav_rho_m: to_array(
+                            &navigation.map_or(self.rel_y.position_m, |n| n.position_m),
+                        ),
+                        nav_rho_dot_mps: to_array(
+                            &navigation.map_or(self.rel_y.velocity_mps, |n| n.velocity_mps),
+                        ),
+                        planned_force_rtn_n: to_array(&planned.allocation.force_rtn_n),
+                        actual_force_rtn_n: to_array(&actual),
+                        planned_coulomb_force_rtn_n: to_array(
+                            &planned.allocation.coulomb_force_rtn_n,
+                        ),
+                        sensed_potentials_v: executed.sensed_v,
+                        actual_potentials_v: executed.actual_v,
+                    });
                 }
                 step
             }
             _ => {
                 self.mass_flow = 0.0;
-                self.dynamics.command = HeldCommand::Acceleration(out.accel_rtn_mps2);
-                Step::ideal(out)
+                let acting = match self.delay.as_mut() {
+                    Some(queue) => queue.pass(Pending::Acceleration(out.accel_rtn_mps2)),
+                    None => Pending::Acceleration(out.accel_rtn_mps2),
+                };
+                let u = match acting {
+                    Pending::Acceleration(u) => u,
+                    _ => Vector3::zeros(),
+                };
+                self.dynamics.command = HeldCommand::Acceleration(u);
+                let mut step = Step::ideal(out);
+                step.applied_rtn_mps2 = u;
+                if self.errors.is_some() {
+                    step.knowledge = Some(KnowledgeRecord {
+                        nav_rho_m: to_array(
+                            &navigation.map_or(self.rel_y.position_m, |n| n.position_m),
+                        ),
+                        nav_rho_dot_mps: to_array(
+                            &navigation.map_or(self.rel_y.velocity_mps, |n| n.velocity_mps),
+                        ),
+                        planned_force_rtn_n: to_array(&(out.accel_rtn_mps2 * self.mass)),
+                        actual_force_rtn_n: to_array(&(u * self.mass)),
+                        planned_coulomb_force_rtn_n: [0.0; 3],
+                        sensed_potentials_v: [0.0; 2],
+                        actual_potentials_v: [0.0; 2],
+                    });
+                }
+                step
             }
         };
         self.hold_start = t;
@@ -492,7 +621,7 @@ impl<'c> Run<'c> {
         if self.k != 0 || dock > 0.0 {
             return None;
         }
-        self.totals.add_step(step, self.mass);
+        self.totals.add_step(step, self.mass, &self.rel_y);
         Some(if self.arcing(step) {
             Outcome::Arcing
         } else {
@@ -503,6 +632,10 @@ impl<'c> Run<'c> {
     /// Whether the held potentials of `step` (the actual ones in a plasma) differ by more
     /// than the arcing limit.
     fn arcing(&self, step: &Step) -> bool {
+        if let Some(k) = &step.knowledge {
+            let [t, c] = k.actual_potentials_v;
+            return (t - c).abs() > self.arcing_limit_v;
+        }
         if let Some(p) = &step.plasma {
             return (p.settled.target_v - p.settled.chaser_v).abs() > self.arcing_limit_v;
         }
@@ -514,7 +647,7 @@ impl<'c> Run<'c> {
     /// The step's totals, the closest approach so far, and the record of every
     /// `record_every`-th step.
     fn note_step(&mut self, step: &Step) {
-        self.totals.add_step(step, self.mass);
+        self.totals.add_step(step, self.mass, &self.rel_y);
         self.min_distance = self.min_distance.min(self.rel_y.position_m.norm());
         if self.k % u64::from(self.config.record_every) == 0 {
             let record = self.record(self.t, &self.y, &self.rel_y, step, self.mass);
@@ -548,6 +681,7 @@ impl<'c> Run<'c> {
             stage: self.next_separation - 1,
             actuator: step.actuator,
             plasma: step.plasma,
+            knowledge: step.knowledge,
         }
     }
 
@@ -760,6 +894,13 @@ impl<'c> Run<'c> {
             separations: self.separations,
             final_mass_kg: mass_end,
             plasma: totals.plasma,
+            uncertainty: self.errors.as_ref().map(|e| UncertaintySummary {
+                knowledge: totals.knowledge.unwrap_or_default(),
+                draws: e.draws(match &self.config.actuation {
+                    Actuation::Allocated(a) => a.config.thrusters.len(),
+                    Actuation::Ideal => 0,
+                }),
+            }),
         };
         Ok(SimResult {
             records: self.records,
@@ -803,111 +944,6 @@ fn event_values(
     [pos.max(vel) - 1.0, rel.position_m.norm() - contact_m]
 }
 
-/// The allocation step (the on-board step of `crate::onboard`, shared with the firmware):
-/// the demand `m U` allocated, held as the dynamics' command from `t_s`; returns the step
-/// and its propellant flow, kg/s.
-#[allow(clippy::too_many_arguments)]
-fn allocation_step(
-    dynamics: &mut Dynamics,
-    a: &Allocated,
-    alloc: &mut AnyAllocator,
-    out: ControlOutput,
-    target: &Mee,
-    chaser: &Mee,
-    t_s: f64,
-    mass_kg: f64,
-    previous_chaser_v: f64,
-) -> Result<(Step, f64), Error> {
-    let mu = dynamics.mu;
-    let ts = target.to_cartesian(mu)?;
-    let cs = chaser.to_cartesian(mu)?;
-    let place = |s: &CartesianState| CraftPlace {
-        r_eci_m: s.r_m,
-        speed_m_s: s.v_mps.norm(),
-    };
-    let force_rtn_n = out.accel_rtn_mps2 * mass_kg;
-    let d = outside_contact(
-        target_from_chaser_rtn_m(&ts, &cs)?,
-        a.truth_coulomb.spheres().contact_distance_m(),
-    );
-    let plasma_error = |craft, source| SimError::Plasma { t_s, craft, source };
-    // The plan's environment current: the constant I_env, or the plasma's current on the
-    // chaser at each planned V_c (`plan = "truth"`).
-    let (allocation, i_env_a) = match &a.plasma {
-        Some(pair) if pair.environment.plan() == PlasmaPlan::Truth => {
-            let (chaser_craft, _) = pair
-                .crafts(&place(&cs), &place(&ts))
-                .map_err(|e| plasma_error(Craft::Chaser, e))?;
-            a.potential_rules()
-                .allocate_in_environment(alloc, &force_rtn_n, &d, previous_chaser_v, |v| {
-                    chaser_craft.total_current_a(v)
-                })
-                .map_err(|e| match e {
-                    EnvironmentPlanError::Allocation(source) => {
-                        SimError::Allocation { t_s, source }
-                    }
-                    EnvironmentPlanError::Environment(source) => {
-                        plasma_error(Craft::Chaser, source)
-                    }
-                })?
-        }
-        _ => (
-            a.potential_rules()
-                .allocate(alloc, &force_rtn_n, &d)
-                .map_err(|source| SimError::Allocation { t_s, source })?,
-            a.environment_current_a,
-        ),
-    };
-    let mass_flow = allocation.mass_flow_kg_s;
-    // In a plasma the craft settle at the roots of their total currents with the
-    // commanded currents: on the chaser the emitters and gun drive out the net current
-    // `sum_j (I_j+ - I_j-) + s_g I_g` (= the residual + the plan's I_env); the target's
-    // gun drives what holds the commanded V_t, within its limit (`charging::hold`).
-    let settled = match &a.plasma {
-        None => None,
-        Some(pair) => {
-            let net_emitted_a = allocation.charge_balance_residual_a + i_env_a;
-            let target_gun = pair
-                .hold_target(&place(&ts), allocation.target_potential_v)
-                .map_err(|e| plasma_error(Craft::Target, e))?;
-            let settled = pair
-                .settle_per_craft(
-                    &place(&cs),
-                    &place(&ts),
-                    -net_emitted_a,
-                    target_gun.into_craft_a,
-                )
-                .map_err(|(craft, e)| plasma_error(craft, e))?;
-            Some(PlasmaRecord {
-                settled,
-                target_gun,
-                gun_power_w: a
-                    .config
-                    .gun
-                    .map_or(0.0, |g| allocation.gun_current_a * g.beam_energy_ev()),
-            })
-        }
-    };
-    let (target_potential_v, chaser_potential_v) = settled.map_or(
-        (allocation.target_potential_v, allocation.chaser_potential_v),
-        |p| (p.settled.target_v, p.settled.chaser_v),
-    );
-    dynamics.command = HeldCommand::Forces {
-        thrust_rtn_n: allocation.thrust_force_rtn_n,
-        target_potential_v,
-        chaser_potential_v,
-        coulomb: a.truth_coulomb,
-        mass_kg,
-        mass_flow_kg_s: mass_flow,
-        t_start_s: t_s,
-        target_reaction_mass_kg: a.target_reaction_mass_kg,
-    };
-    let (u, coulomb) = dynamics.control_acceleration(t_s, &ts, &cs)?;
-    let mut step = Step::allocated(out, u, coulomb, &allocation);
-    step.plasma = settled;
-    Ok((step, mass_flow))
-}
-
 /// What one control step commanded: the controller's output, the acceleration actually
 /// applied at the control instant, and the allocation, if any.
 #[derive(Debug, Clone, Copy)]
@@ -917,6 +953,8 @@ struct Step {
     saturated: bool,
     actuator: Option<ActuatorRecord>,
     plasma: Option<PlasmaRecord>,
+    /// What the loop knew and planned (runs with `[uncertainty]` only).
+    knowledge: Option<KnowledgeRecord>,
 }
 
 impl Step {
@@ -927,6 +965,7 @@ impl Step {
             saturated: control.saturated,
             actuator: None,
             plasma: None,
+            knowledge: None,
         }
     }
 
@@ -959,6 +998,7 @@ impl Step {
                 mass_flow_kg_s: a.mass_flow_kg_s,
             }),
             plasma: None,
+            knowledge: None,
         }
     }
 }
@@ -974,11 +1014,17 @@ struct Totals {
     peak_current_a: f64,
     max_charge_residual_a: f64,
     plasma: Option<PlasmaSummary>,
+    knowledge: Option<KnowledgeSummary>,
     mass_kg: f64,
 }
 
 impl Totals {
-    fn add_step(&mut self, step: &Step, mass_kg: f64) {
+    /// Counts `step`, taken at the true relative state `truth`.
+    fn add_step(&mut self, step: &Step, mass_kg: f64, truth: &RelativeState) {
+        if let Some(k) = &step.knowledge {
+            let s = self.knowledge.get_or_insert_with(KnowledgeSummary::default);
+            s.add(k, truth);
+        }
         self.control_steps += 1;
         self.saturated_steps += u64::from(step.saturated);
         self.peak_demand_mps2 = self

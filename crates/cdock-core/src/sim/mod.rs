@@ -15,15 +15,16 @@ pub use actuation::{
     Actuation, Allocated, AllocatorKind, AnyAllocator, FinalPotentials, TargetReaction,
 };
 pub use columns::{
-    ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, PLASMA_COLUMNS, RunColumn, columns_for,
+    ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, KNOWLEDGE_COLUMNS, PLASMA_COLUMNS, RunColumn,
+    columns_for,
 };
 pub use engine::{
     Dynamics, FIRST_PERIOD_STEPS, HeldCommand, first_step, simulate, simulate_cancellable,
     simulate_timed,
 };
 pub use record::{
-    ActuatorRecord, Guarantee, Outcome, PlasmaRecord, PlasmaSummary, Record, Separation, SimResult,
-    Summary,
+    ActuatorRecord, Guarantee, KnowledgeRecord, KnowledgeSummary, Outcome, PlasmaRecord,
+    PlasmaSummary, Record, Separation, SimResult, Summary, UncertaintySummary,
 };
 pub use settings::{IntegratorSettings, LYAPUNOV_DEFAULT_DURATION_S, SimulationSettings};
 
@@ -300,6 +301,9 @@ pub struct SimConfig {
     /// End the run at the first saturated control step (for feasibility searches, where
     /// the rest of a saturated run is of no interest). Default false.
     pub stop_on_saturation: bool,
+    /// What the controller and the allocator do not know (`None`: they are given the
+    /// truth; the `[uncertainty]` table).
+    pub uncertainty: Option<crate::uncertainty::Uncertainty>,
 }
 
 impl SimConfig {

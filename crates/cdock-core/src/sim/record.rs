@@ -43,6 +43,83 @@ pub struct Record {
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub plasma: Option<PlasmaRecord>,
+    /// What the loop knew and planned beside the truth (runs with `[uncertainty]` only).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub knowledge: Option<KnowledgeRecord>,
+}
+
+/// What the loop knew and planned at a control instant, beside the truth of the same
+/// [`Record`] (runs with `[uncertainty]` only).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct KnowledgeRecord {
+    /// Navigation solution of the relative position, m, target LVLH (the truth is
+    /// [`Record::rho_m`]).
+    pub nav_rho_m: [f64; 3],
+    /// Navigation solution of the relative velocity, m/s, target LVLH.
+    pub nav_rho_dot_mps: [f64; 3],
+    /// The force this step planned (allocated: Coulomb + thrust of its allocation;
+    /// ideal: mass x command), N, chaser RTN.
+    pub planned_force_rtn_n: [f64; 3],
+    /// The force that acted at the control instant (after the delay and the actuator and
+    /// sensing errors), N, chaser RTN.
+    pub actual_force_rtn_n: [f64; 3],
+    /// The Coulomb force this step planned, N, chaser RTN (zero for ideal actuation).
+    pub planned_coulomb_force_rtn_n: [f64; 3],
+    /// The potentials the acting command set, as sensed, `[V_t, V_c]`, V.
+    pub sensed_potentials_v: [f64; 2],
+    /// The potentials the craft actually held, `[V_t, V_c]`, V.
+    pub actual_potentials_v: [f64; 2],
+}
+
+/// The largest differences between knowledge and truth over a run (runs with
+/// `[uncertainty]` only).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct KnowledgeSummary {
+    /// Largest `|rho_nav - rho|`, m.
+    pub max_navigation_position_error_m: f64,
+    /// Largest `|rho_dot_nav - rho_dot|`, m/s.
+    pub max_navigation_velocity_error_mps: f64,
+    /// Largest `|V_sensed - V_actual|` of either craft, V.
+    pub max_potential_sensing_error_v: f64,
+    /// Largest `|F_planned - F_actual|`, N.
+    pub max_force_error_n: f64,
+}
+
+impl KnowledgeSummary {
+    /// Takes the step `k` at the true relative state `truth` into account.
+    pub fn add(&mut self, k: &KnowledgeRecord, truth: &crate::orbit::frames::RelativeState) {
+        use nalgebra::Vector3;
+        let nav_p = (Vector3::from(k.nav_rho_m) - truth.position_m).norm();
+        let nav_v = (Vector3::from(k.nav_rho_dot_mps) - truth.velocity_mps).norm();
+        let [st, sc] = k.sensed_potentials_v;
+        let [at, ac] = k.actual_potentials_v;
+        let force =
+            (Vector3::from(k.planned_force_rtn_n) - Vector3::from(k.actual_force_rtn_n)).norm();
+        self.max_navigation_position_error_m = self.max_navigation_position_error_m.max(nav_p);
+        self.max_navigation_velocity_error_mps = self.max_navigation_velocity_error_mps.max(nav_v);
+        self.max_potential_sensing_error_v = self
+            .max_potential_sensing_error_v
+            .max((st - at).abs())
+            .max((sc - ac).abs());
+        self.max_force_error_n = self.max_force_error_n.max(force);
+    }
+}
+
+/// What the error models drew and did over a run (runs with `[uncertainty]` only).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct UncertaintySummary {
+    /// The largest knowledge errors (their fields sit in the summary itself when
+    /// serialised).
+    #[cfg_attr(feature = "serde", serde(flatten))]
+    pub knowledge: KnowledgeSummary,
+    /// The per-run draws.
+    pub draws: crate::uncertainty::Draws,
 }
 
 /// A control instant in the plasma: where both craft settled with the commanded
@@ -255,6 +332,11 @@ pub struct Summary {
     /// itself when serialised).
     #[cfg_attr(feature = "serde", serde(flatten, default))]
     pub plasma: Option<PlasmaSummary>,
+    /// What the error models drew and the largest knowledge errors (runs with
+    /// `[uncertainty]` only; the errors sit in the summary itself when serialised, the
+    /// draws under `draws`).
+    #[cfg_attr(feature = "serde", serde(flatten, default))]
+    pub uncertainty: Option<UncertaintySummary>,
 }
 
 /// A complete run: time series and summary.

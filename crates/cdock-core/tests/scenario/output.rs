@@ -56,6 +56,7 @@ fn header_and_rows_agree() {
         stage: 2,
         actuator: None,
         plasma: None,
+        knowledge: None,
     };
     let csv = timeseries_csv(&[r, r], "ptsmc");
     let lines: Vec<&str> = csv.lines().collect();
