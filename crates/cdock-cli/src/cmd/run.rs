@@ -140,7 +140,17 @@ fn print_summary(f: &RunReport, out: &ResultsDir, written: &[&str]) {
         ),
         _ => "not applicable (the Lyapunov law has no predefined time)".to_owned(),
     };
-    println!("  predefined-time guarantee: {guarantee}");
+    println!("  predefined-time guarantee: {guarantee} (judged on the truth)");
+    if let Some(u) = &s.uncertainty {
+        let k = &u.knowledge;
+        println!(
+            "  knowledge vs truth (largest): navigation {:.3e} m, {:.3e} m/s; potentials {:.3e} V; force {:.3e} N",
+            k.max_navigation_position_error_m,
+            k.max_navigation_velocity_error_mps,
+            k.max_potential_sensing_error_v,
+            k.max_force_error_n
+        );
+    }
     println!(
         "  closest approach {:.3} m between centres (contact at {:.3} m)",
         s.min_distance_m,

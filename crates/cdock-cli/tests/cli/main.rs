@@ -14,4 +14,5 @@ mod results;
 mod runs;
 mod signals;
 mod sweep;
+mod uncertainty;
 mod user_files;
