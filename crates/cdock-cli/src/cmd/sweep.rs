@@ -9,8 +9,10 @@
 
 use std::path::{Path, PathBuf};
 
+use cdock_core::check::Num;
 use cdock_core::check::names::check_folder_name;
 use cdock_core::results::fmt_f64;
+use cdock_core::scenario::report::{CONFIDENCES, DispersionReport, Rate, percentile};
 use cdock_core::scenario::sweep::CaseRun;
 use cdock_core::scenario::{CaseOutcome, Hooks, Location, Runner, RunnerError, Sweep};
 use cdock_core::sim::{Guarantee, Outcome, PlasmaSummary};
@@ -107,8 +109,53 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
             );
         }
     }
+    print_report(&stats.report);
     println!("  results: {} ({CASES}, {STATS})", out.display());
     Ok(())
+}
+
+/// Prints the dispersion report: the two rates with their lower bounds, then one line per
+/// metric (in its unit, over its cases).
+fn print_report(report: &DispersionReport) {
+    println!("  {}", rate_line("docked", &report.docked));
+    println!("  {}", rate_line("guarantee held", &report.guarantee_held));
+    if report.metrics.is_empty() {
+        return;
+    }
+    println!(
+        "  {:<24} {:<5} {:<9} {:>5} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "metric", "unit", "over", "n", "mean", "std", "mean+3s", "p99.865", "max"
+    );
+    for m in &report.metrics {
+        let s = &m.stats;
+        let cells: Vec<String> = [s.mean, s.std, s.mean_plus_3sigma, s.p99_865, s.max]
+            .iter()
+            .map(|x| format!("{:>12}", Num(*x).to_string()))
+            .collect();
+        println!(
+            "  {:<24} {:<5} {:<9} {:>5} {}",
+            m.name,
+            m.unit,
+            m.over.name(),
+            s.count,
+            cells.join(" ")
+        );
+    }
+}
+
+/// `docked 128/128 = 100.00 % (>= 98.21 % at 90 %, >= 97.68 % at 95 %)`: the bounds
+/// rounded down to the digits shown (a lower bound is never shown above its value).
+fn rate_line(what: &str, r: &Rate) -> String {
+    let floor = |p: f64| (p * 1e4).floor() / 100.0;
+    let [c90, c95] = CONFIDENCES.map(|c| c * 100.0);
+    format!(
+        "{what} {}/{} = {:.2} % (>= {:.2} % at {c90:.0} %, >= {:.2} % at {c95:.0} %)",
+        r.successes,
+        r.cases,
+        100.0 * r.rate,
+        floor(r.lower_90),
+        floor(r.lower_95),
+    )
 }
 
 /// The sweep's name (its `name` key, else the file's stem) names the results folder: one
@@ -288,6 +335,9 @@ struct Stats {
     saturated_fraction: Option<Percentiles>,
     /// How the percentiles are computed.
     percentile_method: &'static str,
+    /// The dispersion report: rates with their lower confidence bounds, the statistics
+    /// of each figure of merit.
+    report: DispersionReport,
 }
 
 #[derive(Debug, Default, Serialize)]
@@ -313,18 +363,6 @@ struct Percentiles {
     p95: f64,
     max: f64,
     mean: f64,
-}
-
-/// Percentile `p` (0-100) of sorted `v`, linear between closest ranks (numpy's default).
-fn percentile(v: &[f64], p: f64) -> f64 {
-    let pos = p / 100.0 * (v.len() - 1) as f64;
-    let lo = pos.floor() as usize;
-    let hi = pos.ceil() as usize;
-    let (a, b) = (
-        v.get(lo).copied().unwrap_or(f64::NAN),
-        v.get(hi).copied().unwrap_or(f64::NAN),
-    );
-    a + (b - a) * (pos - lo as f64)
 }
 
 fn percentiles(mut v: Vec<f64>) -> Option<Percentiles> {
@@ -387,19 +425,6 @@ fn stats(sweep: &Sweep, runs: &[CaseRun]) -> Stats {
         propellant_kg: percentiles(props),
         saturated_fraction: percentiles(sats),
         percentile_method: "linear interpolation between closest ranks (numpy default)",
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn percentiles_interpolate_like_numpy() {
-        let v = [1.0, 2.0, 3.0, 4.0, 5.0];
-        assert_eq!(percentile(&v, 50.0), 3.0);
-        assert_eq!(percentile(&v, 25.0), 2.0);
-        assert!((percentile(&v, 5.0) - 1.2).abs() < 1e-12);
-        assert_eq!(percentile(&[7.0], 95.0), 7.0);
+        report: DispersionReport::new(runs),
     }
 }

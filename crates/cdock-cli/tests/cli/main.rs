@@ -10,6 +10,7 @@ mod errors;
 mod input;
 mod late;
 mod limits;
+mod report;
 mod results;
 mod runs;
 mod signals;
