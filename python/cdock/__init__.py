@@ -36,6 +36,10 @@ and error messages; :meth:`Scenario.with_overrides` for parameter studies),
 :class:`SimResult` (``series``: dict of numpy arrays, ``summary``: plain values,
 ``to_pandas()``), :func:`series_columns`, :func:`run_demo` (the built-in demo: the
 hybrid docking, as ``cdock run`` without a file).
+:func:`dispersion_report` (a sweep's results as :class:`DispersionReport`: the docking
+and guarantee-held :class:`Rate` with their lower confidence bounds, the
+:class:`Statistics` of each figure of merit; ``stats.json["report"]`` of ``cdock
+sweep``) and :func:`lower_bound` (the one-sided Clopper-Pearson bound on a rate).
 
 Optional modules: :mod:`cdock.plot` (matplotlib figures, extra ``plot``) and
 :mod:`cdock.distributed` (the same sweep on a Dask cluster, extra ``dask``).
@@ -58,11 +62,14 @@ from cdock._cdock import (
     ChargingCurrents,
     ControlOutput,
     CoulombForce,
+    DispersionReport,
     FloatingPotential,
     Lyapunov,
     Ptsmc,
+    Rate,
     Scenario,
     SimResult,
+    Statistics,
     SweepPlan,
     ThrusterOutput,
     __version__,
@@ -70,8 +77,10 @@ from cdock._cdock import (
     chaser_from_lvlh,
     classical_from_mee,
     coulomb_force,
+    dispersion_report,
     electrospray_thrust,
     gauss_matrix,
+    lower_bound,
     maxwellian_currents,
     maxwellian_floating_potential,
     mee_from_cartesian,
@@ -117,16 +126,19 @@ __all__ = [
     "ControlError",
     "ControlOutput",
     "CoulombForce",
+    "DispersionReport",
     "FloatingPotential",
     "IntegerOverflowError",
     "Lyapunov",
     "ModelError",
     "Ptsmc",
+    "Rate",
     "Scenario",
     "ScenarioError",
     "ShapeError",
     "SimResult",
     "SimulationError",
+    "Statistics",
     "SweepPlan",
     "ThrusterOutput",
     "__version__",
@@ -134,8 +146,10 @@ __all__ = [
     "chaser_from_lvlh",
     "classical_from_mee",
     "coulomb_force",
+    "dispersion_report",
     "electrospray_thrust",
     "gauss_matrix",
+    "lower_bound",
     "maxwellian_currents",
     "maxwellian_floating_potential",
     "mee_from_cartesian",

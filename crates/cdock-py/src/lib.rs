@@ -22,6 +22,7 @@
 //! | [`allocation`] | `Allocator` (from a scenario's `[allocation]`, or the hybrid demo's), `Allocation` |
 //! | [`scenario`] | `Scenario` (from a file, TOML text or a dict; `with_overrides`), `SweepPlan` (the cases of a sweep file) |
 //! | [`sim`] | `run`, `sweep` (parallel, local rayon pool), `run_demo`, `series_columns` (`SimResult`) |
+//! | [`report`] | `dispersion_report` (`DispersionReport`, `Rate`, `Statistics`), `lower_bound` |
 //!
 //! Scenarios, overrides, sweep cases, the time-series columns and the run report all come
 //! from `cdock_core::scenario` (feature `scenario`), the layer the CLI uses: the two front
@@ -45,6 +46,7 @@ pub mod interrupt;
 pub mod orbit;
 pub mod phi;
 pub mod physics;
+pub mod report;
 pub mod scenario;
 pub mod sim;
 
@@ -75,6 +77,10 @@ mod _cdock {
     use crate::physics::py::{coulomb_force, electrospray_thrust};
     #[pymodule_export]
     use crate::physics::{PyCoulombForce, PyThrusterOutput};
+    #[pymodule_export]
+    use crate::report::py::{dispersion_report, lower_bound};
+    #[pymodule_export]
+    use crate::report::{PyDispersionReport, PyRate, PyStatistics};
     #[pymodule_export]
     use crate::scenario::{PyScenario, PySweepPlan};
     #[pymodule_export]

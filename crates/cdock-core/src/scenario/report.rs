@@ -758,4 +758,14 @@ mod tests {
             .collect();
         assert!(order.windows(2).all(|w| w[0] < w[1]), "{text}");
     }
+
+    /// docs/cli.md lists every metric of the table with its unit and cases.
+    #[test]
+    fn docs_list_every_metric() {
+        let docs = include_str!("../../../../docs/cli.md");
+        for m in METRICS {
+            let row = format!("| `{}` | {} | {} |", m.name, m.unit, m.over.name());
+            assert!(docs.contains(&row), "docs/cli.md lacks the row {row}");
+        }
+    }
 }

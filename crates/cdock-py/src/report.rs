@@ -1,0 +1,461 @@
+//! The dispersion report of a sweep's results (`cdock.dispersion_report`) and the
+//! one-sided lower confidence bound on a rate (`cdock.lower_bound`): the core's
+//! [`cdock_core::scenario::report`], the code behind `stats.json["report"]` of
+//! `cdock sweep`.
+//!
+//! A result's summary comes back from its `summary` dict (plain values, the snake_case
+//! outcome and guarantee names) through serde into the core's [`Summary`], so a field the
+//! core adds to the summary reaches the report without a change here.
+
+use cdock_core::scenario::report::{
+    CaseResult, DispersionReport, Metric, Rate, checked_lower_bound,
+};
+use cdock_core::sim::{Guarantee, Outcome, Summary};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+
+use crate::convert::{float_arg, int_arg, type_name};
+use crate::errors::{BindError, BindResult, ERRORS_MODULE};
+use crate::sim::PySimResult;
+
+/// A rate over the cases with its one-sided lower confidence bounds at 90 % and 95 %
+/// (exact binomial, Clopper-Pearson; with no failure in ``n`` cases the bound is
+/// ``(1 - C)**(1/n)``). Dimensionless.
+///
+/// Attributes
+/// ----------
+/// successes : int
+///     Cases that succeeded.
+/// cases : int
+///     All cases.
+/// rate : float
+///     ``successes / cases`` (0 without cases).
+/// lower_90, lower_95 : float
+///     The lower bounds at 90 % and 95 % confidence, in [0, 1].
+#[pyclass(frozen, eq, module = "cdock._cdock", name = "Rate")]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PyRate {
+    #[pyo3(get)]
+    successes: u64,
+    #[pyo3(get)]
+    cases: u64,
+    #[pyo3(get)]
+    rate: f64,
+    #[pyo3(get)]
+    lower_90: f64,
+    #[pyo3(get)]
+    lower_95: f64,
+}
+
+impl From<Rate> for PyRate {
+    fn from(r: Rate) -> Self {
+        Self {
+            successes: r.successes,
+            cases: r.cases,
+            rate: r.rate,
+            lower_90: r.lower_90,
+            lower_95: r.lower_95,
+        }
+    }
+}
+
+#[pymethods]
+impl PyRate {
+    fn __repr__(&self) -> String {
+        format!(
+            "Rate(successes={}, cases={}, rate={:?}, lower_90={:?}, lower_95={:?})",
+            self.successes, self.cases, self.rate, self.lower_90, self.lower_95
+        )
+    }
+}
+
+/// The statistics of one figure of merit over the cases it is taken over, in its unit.
+///
+/// Attributes
+/// ----------
+/// name : str
+///     The metric (``"docking_time_s"``, ...: the ``cases.csv`` column).
+/// unit : str
+///     Its unit (``"1"``: dimensionless).
+/// over : str
+///     ``"docked"`` or ``"completed"`` (every case that ran to its end).
+/// count : int
+///     Values in the sample (its finite values).
+/// mean, std : float
+///     Mean and sample standard deviation (``ddof = 1``; 0 for one value).
+/// mean_plus_3sigma : float
+///     ``mean + 3 std``.
+/// p0_135, p99_865 : float
+///     The 0.135 and 99.865 percentiles (``numpy.percentile``'s default, linear
+///     interpolation between closest ranks).
+/// min, max : float
+///     Smallest and largest value.
+#[pyclass(frozen, eq, module = "cdock._cdock", name = "Statistics")]
+#[derive(Debug, Clone, PartialEq)]
+pub struct PyStatistics {
+    #[pyo3(get)]
+    name: &'static str,
+    #[pyo3(get)]
+    unit: &'static str,
+    #[pyo3(get)]
+    over: &'static str,
+    #[pyo3(get)]
+    count: usize,
+    #[pyo3(get)]
+    mean: f64,
+    #[pyo3(get)]
+    std: f64,
+    #[pyo3(get)]
+    mean_plus_3sigma: f64,
+    #[pyo3(get)]
+    p0_135: f64,
+    #[pyo3(get)]
+    p99_865: f64,
+    #[pyo3(get)]
+    min: f64,
+    #[pyo3(get)]
+    max: f64,
+}
+
+impl From<&Metric> for PyStatistics {
+    fn from(m: &Metric) -> Self {
+        let s = &m.stats;
+        Self {
+            name: m.name,
+            unit: m.unit,
+            over: m.over.name(),
+            count: s.count,
+            mean: s.mean,
+            std: s.std,
+            mean_plus_3sigma: s.mean_plus_3sigma,
+            p0_135: s.p0_135,
+            p99_865: s.p99_865,
+            min: s.min,
+            max: s.max,
+        }
+    }
+}
+
+#[pymethods]
+impl PyStatistics {
+    fn __repr__(&self) -> String {
+        format!(
+            "Statistics(name={:?}, unit={:?}, over={:?}, count={}, mean={:?}, std={:?}, \
+             mean_plus_3sigma={:?}, p0_135={:?}, p99_865={:?}, min={:?}, max={:?})",
+            self.name,
+            self.unit,
+            self.over,
+            self.count,
+            self.mean,
+            self.std,
+            self.mean_plus_3sigma,
+            self.p0_135,
+            self.p99_865,
+            self.min,
+            self.max
+        )
+    }
+}
+
+/// The dispersion report of a sweep's results (:func:`dispersion_report`): the docking
+/// and guarantee-held rates with their lower confidence bounds over every case (a failed
+/// or invalid case counts as neither docked nor held), and the statistics of each figure
+/// of merit. The same report as ``stats.json["report"]`` of ``cdock sweep``.
+///
+/// Attributes
+/// ----------
+/// cases, completed, invalid, failed, cancelled : int
+///     All cases; those that ran to their end; those given as a ``ScenarioError``; as
+///     another exception; not run.
+/// docked, guarantee_held : Rate
+///     Docked cases and cases whose predefined-time guarantee held, of all.
+/// metrics : dict[str, Statistics]
+///     By name, in report order: ``docking_time_s`` (s), ``propellant_kg`` (kg) and
+///     ``delta_v_mps`` (m/s) over the docked cases; ``final_position_error_m`` (m),
+///     ``min_distance_m`` (m, closest approach), ``peak_current_a`` (A) and
+///     ``saturated_fraction`` over the completed ones. A metric no case has is absent.
+#[pyclass(frozen, module = "cdock._cdock", name = "DispersionReport")]
+pub struct PyDispersionReport {
+    report: DispersionReport,
+}
+
+#[pymethods]
+impl PyDispersionReport {
+    #[getter]
+    fn cases(&self) -> u64 {
+        self.report.cases
+    }
+
+    #[getter]
+    fn completed(&self) -> u64 {
+        self.report.completed
+    }
+
+    #[getter]
+    fn invalid(&self) -> u64 {
+        self.report.invalid
+    }
+
+    #[getter]
+    fn failed(&self) -> u64 {
+        self.report.failed
+    }
+
+    #[getter]
+    fn cancelled(&self) -> u64 {
+        self.report.cancelled
+    }
+
+    #[getter]
+    fn docked(&self) -> PyRate {
+        self.report.docked.into()
+    }
+
+    #[getter]
+    fn guarantee_held(&self) -> PyRate {
+        self.report.guarantee_held.into()
+    }
+
+    #[getter]
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for m in &self.report.metrics {
+            d.set_item(m.name, PyStatistics::from(m))?;
+        }
+        Ok(d)
+    }
+
+    /// The report as plain values: the ``report`` object of ``stats.json``, key for key.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = serde_json::to_string(&self.report)
+            .map_err(|e| BindError::Other(format!("report: {e}")))?;
+        py.import("json")?.call_method1("loads", (text,))
+    }
+
+    fn __repr__(&self) -> String {
+        let r = &self.report;
+        format!(
+            "DispersionReport(cases={}, docked={}/{}, guarantee_held={}/{}, metrics={})",
+            r.cases,
+            r.docked.successes,
+            r.docked.cases,
+            r.guarantee_held.successes,
+            r.guarantee_held.cases,
+            r.metrics.len()
+        )
+    }
+}
+
+/// A Python value (from a summary dict) as JSON; `path` names it in errors.
+fn to_json(obj: &Bound<'_, PyAny>, path: &str) -> Result<serde_json::Value, String> {
+    use serde_json::Value;
+    if obj.is_none() {
+        return Ok(Value::Null);
+    }
+    if let Ok(b) = obj.cast::<PyBool>() {
+        return Ok(Value::Bool(b.is_true()));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        if let Ok(u) = obj.extract::<u64>() {
+            return Ok(u.into());
+        }
+        return obj
+            .extract::<i64>()
+            .map(Value::from)
+            .map_err(|_| format!("{path} = {obj} does not fit in 64 bits"));
+    }
+    if let Ok(f) = obj.cast::<PyFloat>() {
+        return serde_json::Number::from_f64(f.value())
+            .map(Value::Number)
+            .ok_or_else(|| format!("{path} = {} is not finite", f.value()));
+    }
+    if let Ok(s) = obj.cast::<PyString>() {
+        return Ok(Value::String(s.to_string()));
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let mut out = Vec::new();
+        for (i, item) in obj.try_iter().map_err(|e| e.to_string())?.enumerate() {
+            let item = item.map_err(|e| e.to_string())?;
+            out.push(to_json(&item, &format!("{path}[{i}]"))?);
+        }
+        return Ok(Value::Array(out));
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut map = serde_json::Map::new();
+        for (k, v) in d.iter() {
+            let key: String = k
+                .extract()
+                .map_err(|_| format!("{path}: keys must be strings, got {}", type_name(&k)))?;
+            let value = to_json(&v, &format!("{path}.{key}"))?;
+            map.insert(key, value);
+        }
+        return Ok(Value::Object(map));
+    }
+    Err(format!(
+        "{path}: a {} is not a summary value",
+        type_name(obj)
+    ))
+}
+
+/// Replaces the snake_case name (`name`) at `key` by the variant's serde form (`serde`).
+fn variant<T: Copy>(
+    map: &mut serde_json::Map<String, serde_json::Value>,
+    key: &str,
+    all: &[T],
+    name: fn(T) -> &'static str,
+    serde: fn(&T) -> serde_json::Result<serde_json::Value>,
+) -> Result<(), String> {
+    let Some(serde_json::Value::String(given)) = map.get(key) else {
+        return Err(format!("summary[{key:?}] is missing or not a string"));
+    };
+    let v = all.iter().find(|v| name(**v) == given).ok_or_else(|| {
+        let names: Vec<&str> = all.iter().map(|v| name(*v)).collect();
+        format!(
+            "summary[{key:?}] = {given:?} is not one of {}",
+            names.join(", ")
+        )
+    })?;
+    let serde_name = serde(v).map_err(|e| e.to_string())?;
+    map.insert(key.to_owned(), serde_name);
+    Ok(())
+}
+
+/// The core's summary from a result's `summary` dict.
+fn summary_of(dict: &Bound<'_, PyAny>) -> Result<Summary, String> {
+    let serde_json::Value::Object(mut map) = to_json(dict, "summary")? else {
+        return Err(format!("summary must be a dict, got {}", type_name(dict)));
+    };
+    variant(&mut map, "outcome", &Outcome::ALL, Outcome::name, |v| {
+        serde_json::to_value(v)
+    })?;
+    variant(
+        &mut map,
+        "guarantee",
+        &Guarantee::ALL,
+        Guarantee::name,
+        |v| serde_json::to_value(v),
+    )?;
+    serde_json::from_value(serde_json::Value::Object(map)).map_err(|e| format!("summary: {e}"))
+}
+
+/// What became of one item of the results: a run, or an exception in its place.
+enum Item {
+    Ran(Box<Summary>),
+    Invalid,
+    Failed,
+}
+
+fn item(obj: &Bound<'_, PyAny>, i: usize) -> BindResult<Item> {
+    let py = obj.py();
+    if obj.is_instance_of::<PySimResult>() {
+        let summary = obj
+            .getattr("summary")
+            .map_err(|e| BindError::Other(e.to_string()))?;
+        return summary_of(&summary)
+            .map(|s| Item::Ran(Box::new(s)))
+            .map_err(|m| BindError::Value(format!("results[{i}]: {m}")));
+    }
+    if obj.is_instance_of::<pyo3::exceptions::PyBaseException>() {
+        let scenario_error = py
+            .import(ERRORS_MODULE)
+            .and_then(|m| m.getattr("ScenarioError"))
+            .map_err(|e| BindError::Other(e.to_string()))?;
+        let invalid = obj
+            .is_instance(&scenario_error)
+            .map_err(|e| BindError::Other(e.to_string()))?;
+        return Ok(if invalid { Item::Invalid } else { Item::Failed });
+    }
+    Err(BindError::Type(format!(
+        "results[{i}] must be a cdock.SimResult or an exception (a failed case), got {}",
+        type_name(obj)
+    )))
+}
+
+/// Python wrappers (registered by `lib.rs`).
+pub mod py {
+    use super::*;
+
+    /// The dispersion report of a sweep's results, computed by the code behind
+    /// ``stats.json["report"]`` of ``cdock sweep``: the docking and guarantee-held rates
+    /// with their one-sided lower confidence bounds at 90 % and 95 %, and the mean,
+    /// standard deviation, mean + 3 sigma, 0.135 and 99.865 percentiles, minimum and
+    /// maximum of each figure of merit.
+    ///
+    /// Parameters
+    /// ----------
+    /// results : iterable of SimResult or BaseException
+    ///     One per case, e.g. ``cdock.sweep(plan.cases(), return_exceptions=True)``: a
+    ///     :class:`SimResult` is a case that ran (its ``summary`` is read); an exception
+    ///     in a case's place counts as an invalid case (a :class:`ScenarioError`) or a
+    ///     failed one (any other), neither docked nor held.
+    ///
+    /// Returns
+    /// -------
+    /// DispersionReport
+    ///
+    /// Raises
+    /// ------
+    /// TypeError
+    ///     An item is neither a :class:`SimResult` nor an exception (the message names
+    ///     its index).
+    /// ValueError
+    ///     A result's summary lacks a field of the core's summary or has a wrong value
+    ///     (the message names the index and the key).
+    #[pyfunction]
+    pub fn dispersion_report(results: &Bound<'_, PyAny>) -> PyResult<PyDispersionReport> {
+        let mut items = Vec::new();
+        for (i, obj) in results.try_iter()?.enumerate() {
+            items.push(item(&obj?, i)?);
+        }
+        let report = DispersionReport::from_results(items.iter().map(|it| match it {
+            Item::Ran(s) => CaseResult::Ran(s),
+            Item::Invalid => CaseResult::Invalid,
+            Item::Failed => CaseResult::Failed,
+        }));
+        Ok(PyDispersionReport { report })
+    }
+
+    /// The one-sided lower confidence bound on a success probability from ``successes``
+    /// in ``trials`` independent cases (exact binomial, Clopper-Pearson): the
+    /// ``1 - confidence`` quantile of ``Beta(successes, trials - successes + 1)``; with no
+    /// failure ``(1 - confidence)**(1/trials)``, so 852 of 852 give 0.9973 at 90 %.
+    ///
+    /// Parameters
+    /// ----------
+    /// successes : int
+    ///     Cases that succeeded, 0 to ``trials``.
+    /// trials : int
+    ///     All cases, >= 0.
+    /// confidence : float
+    ///     In (0, 1), e.g. 0.9.
+    ///
+    /// Returns
+    /// -------
+    /// float
+    ///     The bound, dimensionless, in [0, 1] (0 when nothing succeeded).
+    ///
+    /// Raises
+    /// ------
+    /// ValueError
+    ///     ``confidence`` outside (0, 1) (or NaN), a negative count, or
+    ///     ``successes > trials``; the message names the value and the allowed range.
+    /// TypeError
+    ///     A count that is not an int, a confidence that is not a number.
+    /// IntegerOverflowError
+    ///     A count beyond 64 bits.
+    #[pyfunction]
+    pub fn lower_bound(
+        successes: &Bound<'_, PyAny>,
+        trials: &Bound<'_, PyAny>,
+        confidence: &Bound<'_, PyAny>,
+    ) -> PyResult<f64> {
+        let count = |name: &str, obj: &Bound<'_, PyAny>| -> BindResult<u64> {
+            let n = int_arg(name, obj)?;
+            u64::try_from(n).map_err(|_| BindError::Value(format!("{name} must be >= 0, got {n}")))
+        };
+        let s = count("successes", successes)?;
+        let n = count("trials", trials)?;
+        let c = float_arg("confidence", confidence)?;
+        checked_lower_bound(s, n, c).map_err(|e| BindError::Value(e.to_string()).into())
+    }
+}
