@@ -38,7 +38,7 @@ pub enum Command {
     #[command(after_help = EXIT_CODES_HELP)]
     Check(CheckArgs),
     /// Run a Monte Carlo or grid sweep over scenario parameters, in parallel (cases.csv,
-    /// stats.json).
+    /// stats.json; the dispersion figures with --plot).
     #[command(after_help = EXIT_CODES_HELP)]
     Sweep(SweepArgs),
     /// Draw the figures (PNG and SVG) of a results folder written by `cdock run`.
@@ -82,6 +82,11 @@ pub struct SweepArgs {
     /// it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub threads: Option<u32>,
+    /// Also draw the dispersion figures into the results folder: histograms of the
+    /// docking time and the propellant, time against propellant by outcome, the
+    /// distribution of the closest approach, the saturated fraction per case.
+    #[arg(long)]
+    pub plot: bool,
 }
 
 /// `cdock plot`.

@@ -18,6 +18,7 @@ use serde::Serialize;
 
 use crate::args::SweepArgs;
 use crate::error::CliError;
+use crate::figures::dispersion;
 use crate::load::{file_stem, non_utf8_stem, read_text};
 use crate::output::{Files, NewResults, write_atomic, write_json};
 use crate::progress::Progress;
@@ -52,7 +53,9 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&sweep.name));
     // The new results go to a staging folder, swapped in when complete.
-    let new = NewResults::begin(&out, &Files::new(&[CASES, STATS], STATS))?;
+    let files =
+        Files::new(&[CASES, STATS], STATS).with_optional(&dispersion::file_names(), args.plot);
+    let new = NewResults::begin(&out, &files)?;
 
     // No thread without a case to run (the results do not depend on the count).
     let threads = args.threads.map(|t| (t as usize).min(n.max(1)));
@@ -83,6 +86,10 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     write_atomic(&new.file(CASES), &csv)?;
     let stats = stats(&sweep, &runs);
     write_json(&new.file(STATS), &stats)?;
+    let figures = args
+        .plot
+        .then(|| dispersion::draw_all(new.dir(), &sweep, &runs));
+    let figures = figures.transpose()?;
     new.commit()?;
     println!(
         "sweep `{}`: {} of {} case(s) docked ({:.1} %), {} invalid, {} failed",
@@ -108,6 +115,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         }
     }
     println!("  results: {} ({CASES}, {STATS})", out.display());
+    figures.iter().for_each(dispersion::Drawn::print);
     Ok(())
 }
 
@@ -206,7 +214,7 @@ fn not_ran(outcome: &CaseOutcome) -> Option<(&'static str, String)> {
     }
 }
 
-fn cases_csv(sweep: &Sweep, runs: &[CaseRun]) -> Result<Vec<u8>, csv::Error> {
+pub(crate) fn cases_csv(sweep: &Sweep, runs: &[CaseRun]) -> Result<Vec<u8>, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["case".to_owned()];
     header.extend(sweep.parameter_columns());

@@ -268,6 +268,8 @@ pub(super) enum Stroke {
     Solid(RGBColor, u32),
     /// Dashed line: colour, width, dash and gap lengths (px).
     Dashed(RGBColor, u32, u32, u32),
+    /// A filled dot of this colour (a marker series; [`line`] draws nothing for it).
+    Dot(RGBColor),
     /// No line: a legend entry of text only.
     Text,
 }
@@ -285,7 +287,8 @@ pub(super) fn key(stroke: Stroke, label: impl Into<String>) -> Key {
     }
 }
 
-/// Draws a line through `points` in `stroke` (nothing for [`Stroke::Text`]), [`thin`]ned.
+/// Draws a line through `points` in `stroke` (nothing for [`Stroke::Dot`] and
+/// [`Stroke::Text`]), [`thin`]ned.
 pub(super) fn line<DB: DrawingBackend, CT: CoordTranslate<From = (f64, f64)>>(
     chart: &mut ChartContext<'_, DB, CT>,
     points: Vec<(f64, f64)>,
@@ -299,7 +302,7 @@ pub(super) fn line<DB: DrawingBackend, CT: CoordTranslate<From = (f64, f64)>>(
         Stroke::Dashed(c, w, dash, gap) => {
             chart.draw_series(DashedLineSeries::new(points, dash, gap, c.stroke_width(w)))?;
         }
-        Stroke::Text => {}
+        Stroke::Dot(_) | Stroke::Text => {}
     }
     Ok(())
 }
@@ -331,6 +334,7 @@ pub(super) fn side_legend<DB: DrawingBackend>(
                 gap.min(8),
                 c.stroke_width(w),
             ))?,
+            Stroke::Dot(c) => area.draw(&Circle::new(((x0 + x1) / 2, y), 7, c.filled()))?,
             Stroke::Text => {}
         }
         let x_text = if matches!(k.stroke, Stroke::Text) {

@@ -12,6 +12,7 @@
 mod actuation;
 mod axes;
 mod data;
+pub mod dispersion;
 mod motion;
 
 use std::path::Path;
@@ -149,7 +150,6 @@ fn register_fonts() {
 /// Draws every figure whose columns are present into `dir` as PNG and SVG; returns the
 /// names drawn.
 pub fn draw_all(dir: &Path) -> Result<Vec<&'static str>, CliError> {
-    register_fonts();
     let data = RunData::read(dir)?;
     // Every column a figure will use is checked before any figure is written.
     let figures: Vec<Figure> = Figure::ALL
@@ -171,23 +171,45 @@ pub fn draw_all(dir: &Path) -> Result<Vec<&'static str>, CliError> {
     }
     let mut drawn = Vec::new();
     for fig in figures {
-        let png = dir.join(format!("{}.png", fig.name()));
-        write_atomic_with(&png, |tmp| {
-            let root = BitMapBackend::new(tmp, SIZE).into_drawing_area();
-            draw(fig, &root, &data).map_err(|e| e.to_string())?;
-            root.present().map_err(|e| e.to_string())
-        })?;
-        let svg = dir.join(format!("{}.svg", fig.name()));
-        let mut text = String::new();
-        {
-            let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();
-            draw(fig, &root, &data).map_err(|e| CliError::write(&svg, e))?;
-            root.present().map_err(|e| CliError::write(&svg, e))?;
-        }
-        write_atomic(&svg, text.as_bytes())?;
+        write_figure(dir, fig.name(), &RunFigure(fig, &data))?;
         drawn.push(fig.name());
     }
     Ok(drawn)
+}
+
+/// A figure that draws itself on any backend (on a white page [`write_figure`] fills).
+trait Draw {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB>;
+}
+
+/// Writes `fig` as `dir/NAME.png` ([`SIZE`] pixels) and `dir/NAME.svg`, each atomically.
+fn write_figure(dir: &Path, name: &str, fig: &impl Draw) -> Result<(), CliError> {
+    register_fonts();
+    let png = dir.join(format!("{name}.png"));
+    write_atomic_with(&png, |tmp| {
+        let root = BitMapBackend::new(tmp, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        fig.draw(&root).map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())
+    })?;
+    let svg = dir.join(format!("{name}.svg"));
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| CliError::write(&svg, e))?;
+        fig.draw(&root).map_err(|e| CliError::write(&svg, e))?;
+        root.present().map_err(|e| CliError::write(&svg, e))?;
+    }
+    write_atomic(&svg, text.as_bytes())
+}
+
+/// A figure of a run with its data.
+struct RunFigure<'a>(Figure, &'a RunData);
+
+impl Draw for RunFigure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        draw(self.0, root, self.1)
+    }
 }
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
@@ -197,7 +219,6 @@ fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     d: &RunData,
 ) -> DrawResult<DB> {
-    root.fill(&WHITE)?;
     match fig {
         Figure::Trajectory => trajectory(root, d),
         Figure::Error => error(root, d),
