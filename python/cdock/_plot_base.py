@@ -33,15 +33,21 @@ def _column(result: SimResult, key: str) -> npt.NDArray[Any]:
         raise ValueError(f"the result has no {key!r} series (columns: {have})") from None
 
 
+def _time_unit(t_max_s: float) -> tuple[float, str]:
+    """The unit of a time axis up to ``t_max_s``: its length in s and its name (h over 3 h,
+    min over 3 min, else s)."""
+    if t_max_s > 3 * 3600.0:
+        return 3600.0, "h"
+    if t_max_s > 180.0:
+        return 60.0, "min"
+    return 1.0, "s"
+
+
 def _time(result: SimResult, extra_s: float = 0.0) -> tuple[_F64, float, str]:
-    """Time column, the unit's length in s and its name: h for runs over 3 h, min over 3 min."""
+    """Time column, the unit's length in s and its name (:func:`_time_unit`)."""
     t = _column(result, "t_s").astype(np.float64)
     t_max = max(float(t[-1]) if t.size else 1.0, extra_s, 1.0)
-    if t_max > 3 * 3600.0:
-        return t, 3600.0, "h"
-    if t_max > 180.0:
-        return t, 60.0, "min"
-    return t, 1.0, "s"
+    return (t, *_time_unit(t_max))
 
 
 def _si_prefix(max_abs: float) -> tuple[float, str]:

@@ -37,6 +37,25 @@ has and :func:`save_all` writes them to files (the allocation figures only for a
 runs, whose limits they take from ``summary["actuation"]``; their legends stand to the right
 of the panels). Units: time in h, min or s (chosen from the run's length), everything else
 SI with a prefix where it helps (µm/s², µN; potentials in kV, currents in mA).
+
+The figures of ``cdock sweep --plot``, from the list :func:`cdock.sweep` returns (one
+result per case, in case order; exceptions are failed cases; no series needed):
+
+================================  ==========================================================
+function                          shows
+================================  ==========================================================
+:func:`docking_time_histogram`    docking time of the docked cases (s, min or h)
+:func:`propellant_histogram`      propellant of the docked cases (mg)
+:func:`docking_time_vs_propellant`  each completed case's end time against its propellant,
+                                  coloured by outcome
+:func:`closest_approach_ecdf`     empirical distribution of the closest approach (m) with
+                                  the contact distance ``R_t + R_c`` marked
+:func:`saturated_fraction_per_case`  saturated fraction (%) per case, coloured by the
+                                  guarantee's verdict
+:func:`dispersion`                all five as a dict by name (those with data)
+================================  ==========================================================
+
+Histograms have :func:`bins_for` bins (``ceil(sqrt(n))``, at most 50), as the CLI's.
 """
 
 from __future__ import annotations
@@ -86,18 +105,36 @@ from cdock._plot_base import (
     _time,
     _title,
 )
+from cdock._plot_dispersion import (
+    DISPERSION_FIGURES,
+    bins_for,
+    closest_approach_ecdf,
+    dispersion,
+    docking_time_histogram,
+    docking_time_vs_propellant,
+    propellant_histogram,
+    saturated_fraction_per_case,
+)
 from cdock._plot_plasma import plasma
 
 __all__ = [
+    "DISPERSION_FIGURES",
     "FIGURES",
     "FigureSpec",
     "acceleration",
     "all_figures",
+    "bins_for",
+    "closest_approach_ecdf",
     "currents",
+    "dispersion",
+    "docking_time_histogram",
+    "docking_time_vs_propellant",
     "error",
     "forces",
     "mass",
     "plasma",
+    "propellant_histogram",
+    "saturated_fraction_per_case",
     "save_all",
     "time_series",
     "trajectory",

@@ -394,20 +394,34 @@ fn breakdown(d: &SweepData) -> Vec<Key> {
     if !others.is_empty() {
         keys.push(key(
             Stroke::Text,
-            format!("not docked: {}", others.join(", ")),
+            format!("not docked: {}", two_a_line(&others)),
         ));
     }
-    if !d.invalid.is_empty() || !d.failed.is_empty() {
-        keys.push(key(
+    keys.extend(not_run(d));
+    keys
+}
+
+/// The legend line counting the cases that did not run, if any.
+fn not_run(d: &SweepData) -> Option<Key> {
+    (!d.invalid.is_empty() || !d.failed.is_empty()).then(|| {
+        key(
             Stroke::Text,
             format!(
-                "not run: {} invalid, {} failed",
+                "not run: {} invalid,\n{} failed",
                 d.invalid.len(),
                 d.failed.len()
             ),
-        ));
-    }
-    keys
+        )
+    })
+}
+
+/// `items` joined by commas, two a line (the legend strip is narrow).
+fn two_a_line(items: &[String]) -> String {
+    items
+        .chunks(2)
+        .map(|c| c.join(", "))
+        .collect::<Vec<_>>()
+        .join(",\n")
 }
 
 /// What `cdock sweep --plot` drew.
@@ -623,16 +637,7 @@ fn scatter<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &SweepData) -> 
         Stroke::Text,
         "one dot per completed case;\ntime: docking, contact,\nstop or end of the run",
     ));
-    if !d.invalid.is_empty() || !d.failed.is_empty() {
-        keys.push(key(
-            Stroke::Text,
-            format!(
-                "not run: {} invalid, {} failed",
-                d.invalid.len(),
-                d.failed.len()
-            ),
-        ));
-    }
+    keys.extend(not_run(d));
     side_legend(&key_area, &keys, 40)
 }
 
@@ -698,8 +703,8 @@ fn closest_approach<DB: DrawingBackend>(
         ([], _) => "contact R_t + R_c unknown".to_owned(),
         ([c], _) => format!("contact R_t + R_c = {}", m(*c)),
         (all, k) if k == all.len() => format!(
-            "contact R_t + R_c of the\ncases: {}",
-            all.iter().map(|c| m(*c)).collect::<Vec<_>>().join(", ")
+            "contact R_t + R_c of the cases:\n{}",
+            two_a_line(&all.iter().map(|c| m(*c)).collect::<Vec<_>>())
         ),
         (all, _) => format!(
             "contact R_t + R_c: the smallest,\n{} (of {} values up to {})",
@@ -763,7 +768,12 @@ fn saturation<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &SweepData) 
         )))?;
     }
     let mut keys = Vec::new();
-    let what = if group > 1 { "stems" } else { "cases" };
+    let what = |n: usize| match (group > 1, n == 1) {
+        (true, true) => "stem",
+        (true, false) => "stems",
+        (false, true) => "case",
+        (false, false) => "cases",
+    };
     for g in [
         Some(Guarantee::Held),
         Some(Guarantee::VoidSaturated),
@@ -776,7 +786,12 @@ fn saturation<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &SweepData) 
         if n > 0 {
             keys.push(key(
                 Stroke::Dot(verdict_colour(g)),
-                format!("{} ({n} {what})", verdict_text(g)),
+                format!(
+                    "{}\n{n} {}{}",
+                    verdict_text(g),
+                    what(n),
+                    if g.is_none() { ", crosses at 0" } else { "" }
+                ),
             ));
         }
     }

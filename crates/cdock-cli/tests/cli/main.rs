@@ -6,6 +6,7 @@
 mod shared;
 
 mod common;
+mod dispersion;
 mod errors;
 mod input;
 mod late;

@@ -277,11 +277,14 @@ fn the_plotted_data_are_the_rows_of_cases_csv() {
         SweepFigure::ALL.map(SweepFigure::name).to_vec()
     );
     let svg = std::fs::read_to_string(tmp.path().join("closest_approach_ecdf.svg")).unwrap();
-    assert!(
-        svg.contains("contact R_t + R_c of the"),
-        "two contacts listed"
-    );
-    assert!(svg.contains("cases: 1.75 m, 2 m"));
+    assert!(has_line(&svg, "contact R_t + R_c of the cases:"));
+    assert!(has_line(&svg, "1.75 m, 2 m"), "both contacts listed");
+    assert!(has_line(&svg, "not docked: 8 timeout"));
+}
+
+/// Whether `svg` has a text element of exactly `line` (plotters writes one per line).
+fn has_line(svg: &str, line: &str) -> bool {
+    svg.contains(&format!("\n{line}\n</text>"))
 }
 
 fn case(index: usize, outcome: Outcome, guarantee: Guarantee, sat: f64) -> Completed {
@@ -346,9 +349,10 @@ fn figures_are_drawn_or_skipped_for_any_sweep() {
     assert!(!dir.join("docking_time_histogram.png").exists());
     let svg = std::fs::read_to_string(dir.join("saturated_fraction_per_case.svg")).unwrap();
     assert!(
-        svg.contains("not run: invalid or failed (1 cases)"),
+        has_line(&svg, "not run: invalid or failed"),
         "the failed case"
     );
+    assert!(has_line(&svg, "1 case, crosses at 0"));
 
     let none = data(2, vec![], vec![0]);
     let drawn = draw_data(dir, &none).unwrap();
@@ -388,13 +392,23 @@ fn figures_are_drawn_or_skipped_for_any_sweep() {
         "soft_contact (1)",
         "arcing (1)",
         "stopped_saturated (1)",
-        "not run: 1 invalid, 1 failed",
+        "not run: 1 invalid,",
+        "1 failed",
     ] {
-        assert!(svg.contains(label), "{label}");
+        assert!(has_line(&svg, label), "{label}");
+    }
+    let svg = std::fs::read_to_string(dir.join("closest_approach_ecdf.svg")).unwrap();
+    for label in [
+        "not docked: 1 collision, 1 soft_contact,",
+        "1 timeout, 1 arcing,",
+        "1 stopped_saturated",
+    ] {
+        assert!(has_line(&svg, label), "{label}");
     }
     let svg = std::fs::read_to_string(dir.join("saturated_fraction_per_case.svg")).unwrap();
     assert!(svg.contains("in 3 of 7 completed cases"));
-    assert!(svg.contains("guarantee void: saturated (3 cases)"));
+    assert!(has_line(&svg, "guarantee void: saturated") && has_line(&svg, "3 cases"));
+    assert!(has_line(&svg, "guarantee held") && has_line(&svg, "2 cases"));
 
     // 20 000 cases: stems of 14 cases (the last one shorter).
     let n = 20_000;
