@@ -15,7 +15,7 @@ use cdock_core::results::fmt_f64;
 use cdock_core::scenario::report::{CONFIDENCES, DispersionReport, Rate, percentile};
 use cdock_core::scenario::sweep::CaseRun;
 use cdock_core::scenario::{CaseOutcome, Hooks, Location, Runner, RunnerError, Sweep};
-use cdock_core::sim::{Guarantee, Outcome, PlasmaSummary};
+use cdock_core::sim::{Guarantee, KnowledgeSummary, Outcome, PlasmaSummary};
 use serde::Serialize;
 
 use crate::args::SweepArgs;
@@ -225,6 +225,29 @@ const PLASMA_COLUMNS: &[&str] = &[
     "target_gun_short_steps",
 ];
 
+/// Columns after the plasma's when some case ran with `[uncertainty]`: its largest
+/// knowledge errors; empty for a case without the table.
+const KNOWLEDGE_COLUMNS: &[&str] = &[
+    "max_navigation_position_error_m",
+    "max_navigation_velocity_error_mps",
+    "max_potential_sensing_error_v",
+    "max_force_error_n",
+];
+
+fn knowledge_cells(k: Option<&KnowledgeSummary>) -> Vec<String> {
+    k.map_or_else(
+        || vec![String::new(); KNOWLEDGE_COLUMNS.len()],
+        |k| {
+            vec![
+                fmt_f64(k.max_navigation_position_error_m),
+                fmt_f64(k.max_navigation_velocity_error_mps),
+                fmt_f64(k.max_potential_sensing_error_v),
+                fmt_f64(k.max_force_error_n),
+            ]
+        },
+    )
+}
+
 fn plasma_cells(p: Option<&PlasmaSummary>) -> Vec<String> {
     p.map_or_else(
         || vec![String::new(); PLASMA_COLUMNS.len()],
@@ -272,6 +295,12 @@ pub(crate) fn cases_csv(sweep: &Sweep, runs: &[CaseRun]) -> Result<Vec<u8>, csv:
     if plasma {
         header.extend(PLASMA_COLUMNS.iter().map(|s| (*s).to_owned()));
     }
+    let knowledge = runs
+        .iter()
+        .any(|r| matches!(&r.outcome, CaseOutcome::Ran(s) if s.uncertainty.is_some()));
+    if knowledge {
+        header.extend(KNOWLEDGE_COLUMNS.iter().map(|s| (*s).to_owned()));
+    }
     w.write_record(&header)?;
     for run in runs {
         let case = &run.case;
@@ -303,6 +332,11 @@ pub(crate) fn cases_csv(sweep: &Sweep, runs: &[CaseRun]) -> Result<Vec<u8>, csv:
             if plasma {
                 row.extend(plasma_cells(s.plasma.as_ref()));
             }
+            if knowledge {
+                row.extend(knowledge_cells(
+                    s.uncertainty.as_ref().map(|u| &u.knowledge),
+                ));
+            }
         } else if let Some((name, message)) = not_ran(&run.outcome) {
             row.push(name.to_owned());
             row.push("0".to_owned());
@@ -313,6 +347,9 @@ pub(crate) fn cases_csv(sweep: &Sweep, runs: &[CaseRun]) -> Result<Vec<u8>, csv:
             row.push(message);
             if plasma {
                 row.extend(plasma_cells(None));
+            }
+            if knowledge {
+                row.extend(knowledge_cells(None));
             }
         }
         w.write_record(&row)?;

@@ -355,6 +355,25 @@ impl<const N: usize> Dopri5<N> {
         Ok(())
     }
 
+    /// Re-evaluates the derivative at the current point, keeping the step size: for a
+    /// right-hand side that changed there (a new command held from this instant), so that
+    /// the next step's first stage is the new right-hand side's and not the last stage of
+    /// the step before (first same as last). Evaluates `f` once.
+    ///
+    /// # Errors
+    /// The right-hand side's error ([`IntegrateError::NonFiniteDerivative`] included); the
+    /// stepper is then unchanged.
+    pub fn refresh<F, E>(&mut self, f: &mut F) -> Result<(), E>
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+        E: From<IntegrateError>,
+    {
+        let k1 = eval_rhs(f, self.t_s, &self.y)?;
+        self.stats.rhs_evaluations += 1;
+        self.k1 = k1;
+        Ok(())
+    }
+
     /// Current time, s.
     #[must_use]
     pub fn t_s(&self) -> f64 {

@@ -273,7 +273,36 @@ pub const METRICS: &[MetricRow] = &[
         over: Over::Completed,
         value: |s| Some(s.saturated_fraction),
     },
+    MetricRow {
+        name: "max_navigation_position_error_m",
+        unit: "m",
+        over: Over::Completed,
+        value: |s| knowledge(s).map(|k| k.max_navigation_position_error_m),
+    },
+    MetricRow {
+        name: "max_navigation_velocity_error_mps",
+        unit: "m/s",
+        over: Over::Completed,
+        value: |s| knowledge(s).map(|k| k.max_navigation_velocity_error_mps),
+    },
+    MetricRow {
+        name: "max_potential_sensing_error_v",
+        unit: "V",
+        over: Over::Completed,
+        value: |s| knowledge(s).map(|k| k.max_potential_sensing_error_v),
+    },
+    MetricRow {
+        name: "max_force_error_n",
+        unit: "N",
+        over: Over::Completed,
+        value: |s| knowledge(s).map(|k| k.max_force_error_n),
+    },
 ];
+
+/// The knowledge errors of a run with `[uncertainty]`.
+fn knowledge(s: &Summary) -> Option<&crate::sim::KnowledgeSummary> {
+    s.uncertainty.as_ref().map(|u| &u.knowledge)
+}
 
 /// A metric of the report: its row's name, unit and cases, and its statistics.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

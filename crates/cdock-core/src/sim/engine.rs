@@ -267,6 +267,7 @@ fn run_loop<C: Controller>(
             return Err(at(run.t)(SimError::Cancelled { t_s: run.t }.into()));
         }
         let step = run.control_step(controller).map_err(at(run.t))?;
+        run.refresh(&mut stepper).map_err(at(run.t))?;
         if let Some(outcome) = run.docked_at_start(&step) {
             break (outcome, run.t, run.y, step);
         }
@@ -609,6 +610,20 @@ impl<'c> Run<'c> {
         };
         self.hold_start = t;
         Ok(step)
+    }
+
+    /// After a control step of a run with error models on: the stepper's derivative at
+    /// the control instant re-evaluated with the new held command ([`Dopri5::refresh`]).
+    /// Without it the first stage of the next step is the old command's derivative (first
+    /// same as last), which the error control absorbs by shrinking the step: free when the
+    /// command changes smoothly (the runs without error models keep it, bit for bit), but
+    /// with noisy commands it costs about four times the steps.
+    fn refresh(&self, stepper: &mut Dopri5<STATE_DIM>) -> Result<(), Error> {
+        if self.errors.as_ref().is_some_and(|e| e.model.any_active()) {
+            let mut f = |t: f64, y: &State| self.dynamics.rate(t, y);
+            stepper.refresh(&mut f)?;
+        }
+        Ok(())
     }
 
     /// At the first control step, the outcome of a chaser that starts inside the docking

@@ -88,6 +88,9 @@ pub struct Actuators {
     misalignment_rad: [f64; MAX_THRUSTERS],
     /// Azimuth of each misalignment axis about the emitter's direction, rad.
     azimuth_rad: [f64; MAX_THRUSTERS],
+    /// The turned directions of the layout of the first [`Actuators::deliver`] (a run has
+    /// one layout), chaser body.
+    turned: Option<[Vector3<f64>; MAX_THRUSTERS]>,
     rng: ChaCha8Rng,
 }
 
@@ -117,6 +120,7 @@ impl Actuators {
             emitter_scale,
             misalignment_rad,
             azimuth_rad,
+            turned: None,
             rng: stream(seed, Stream::ActuatorNoise),
         }
     }
@@ -158,7 +162,8 @@ impl Actuators {
         Rotation3::from_axis_angle(&axis, angle) * direction
     }
 
-    /// What the emitters of `layout` and the gun deliver for the commanded `currents` (A)
+    /// What the emitters of `layout` (the same layout at every call of a run: its turned
+    /// directions are computed at the first) and the gun deliver for the commanded `currents` (A)
     /// and gun current `gun_a` (A) on a craft at the actual potential `chaser_v` (V); draws
     /// this step's noise (`2 n + 1` draws: `I+`, `I-` per emitter in order, then the gun).
     ///
@@ -171,6 +176,17 @@ impl Actuators {
         gun_a: f64,
         chaser_v: f64,
     ) -> Result<Delivered, ThrusterError> {
+        let turned = match self.turned {
+            Some(t) => t,
+            None => {
+                let mut t = [Vector3::zeros(); MAX_THRUSTERS];
+                for (j, (slot, e)) in t.iter_mut().zip(layout.as_slice()).enumerate() {
+                    *slot = self.direction(j, &e.direction_body());
+                }
+                self.turned = Some(t);
+                t
+            }
+        };
         let noise = self.settings.current_noise;
         let factor =
             |scale: f64, rng: &mut ChaCha8Rng| (1.0 + scale) * (1.0 + noise * clipped_normal(rng));
@@ -195,8 +211,8 @@ impl Actuators {
             let c_neg = t.thrust_coefficient_n_per_a(Polarity::Negative, chaser_v)?;
             // As the allocator counts them (`allocation::problem`): eq 29 per polarity,
             // the flow and the net current of both currents.
-            out.thrust_rtn_n +=
-                self.direction(j, &t.direction_body()) * (positive_a * c_pos + negative_a * c_neg);
+            let along = turned.get(j).copied().unwrap_or_else(Vector3::zeros);
+            out.thrust_rtn_n += along * (positive_a * c_pos + negative_a * c_neg);
             out.mass_flow_kg_s += (positive_a + negative_a) / t.q_over_m_c_per_kg();
             out.net_emitter_current_a += positive_a - negative_a;
             *slot = ThrusterCurrents {

@@ -3,8 +3,7 @@
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-use crate::math::{cos, ln, sqrt};
+use rand_distr::StandardNormal;
 
 /// The stream of each error model: a ChaCha8 generator seeded with the run's seed on its
 /// own stream number, so switching one model on leaves the draws of the others unchanged.
@@ -31,12 +30,11 @@ pub fn stream(seed: u64, stream: Stream) -> ChaCha8Rng {
     rng
 }
 
-/// A standard normal draw (Box-Muller, cosine branch; two uniforms per draw, so a stream's
-/// sequence of draws is fixed).
+/// A standard normal draw (`rand_distr`'s ziggurat: mostly one generator word and no
+/// transcendental function per draw; the same sequence for the same stream on every
+/// platform).
 pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = 1.0 - rng.random::<f64>(); // (0, 1]
-    let u2: f64 = rng.random::<f64>();
-    sqrt(-2.0 * ln(u1)) * cos(2.0 * core::f64::consts::PI * u2)
+    rng.sample(StandardNormal)
 }
 
 /// A standard normal draw clipped to `[-CLIP, CLIP]` ([`super::CLIP`]).

@@ -23,6 +23,7 @@ pub const FIRST_PERIOD_STEPS: u32 = 64;
 pub fn first_step<C: Controller>(config: &SimConfig, controller: &mut C) -> Result<(), RunFailure> {
     let (mut run, mut stepper) = Run::begin(config)?;
     let step = run.control_step(controller).map_err(at(0.0))?;
+    run.refresh(&mut stepper).map_err(at(0.0))?;
     if run.docked_at_start(&step).is_some() {
         return Ok(());
     }
