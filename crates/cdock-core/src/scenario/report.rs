@@ -648,6 +648,7 @@ mod tests {
             max_charge_residual_a: 0.0,
             final_mass_kg: 150.0,
             plasma: None,
+            uncertainty: None,
         }
     }
 

@@ -128,12 +128,8 @@ fn a_delay_shifts_the_commands_by_exactly_k_steps() {
         }
         let then = &rows[n - k];
         let planned = then.knowledge.unwrap().planned_force_rtn_n;
-        for i in 0..3 {
-            assert_eq!(
-                rec.u_rtn_mps2[i] * then.mass_kg,
-                planned[i],
-                "step {n}, axis {i}"
-            );
+        for (i, (u, p)) in rec.u_rtn_mps2.iter().zip(planned).enumerate() {
+            assert_eq!(u * then.mass_kg, p, "step {n}, axis {i}");
         }
     }
     // Allocated: the thrust acting at step n is the thrust planned at n - k.
