@@ -527,7 +527,11 @@ def sweep(
     return_exceptions: bool,
 ) -> list[SimResult | BaseException]: ...
 def series_columns(
-    controller: str = "ptsmc", thrusters: int | None = None, *, plasma: bool = False
+    controller: str = "ptsmc",
+    thrusters: int | None = None,
+    *,
+    plasma: bool = False,
+    uncertainty: bool = False,
 ) -> list[dict[str, Any]]: ...
 def _cancel_running() -> None: ...
 

@@ -4,8 +4,7 @@ recorded CSV column and JSON value, to the byte."""
 
 from __future__ import annotations
 
-import csv
-import hashlib
+import importlib.util
 import json
 import subprocess
 from pathlib import Path
@@ -18,28 +17,17 @@ from conftest import DATA, REPO
 GOLDEN: dict[str, Any] = json.loads((DATA / "off_golden.json").read_text())
 
 
-def column_hashes(path: Path) -> dict[str, str]:
-    with path.open(newline="") as f:
-        rows = list(csv.reader(f))
-    header, body = rows[0], rows[1:]
-    return {
-        name: hashlib.sha256("\n".join(r[i] for r in body).encode()).hexdigest()
-        for i, name in enumerate(header)
-    }
+def _golden_module() -> Any:
+    """tests/data/make_off_golden.py, whose flattening (CSV column hashes, JSON leaves) the
+    comparison uses: one implementation for writing and checking."""
+    spec = importlib.util.spec_from_file_location("make_off_golden", DATA / "make_off_golden.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
-def leaves(value: Any, prefix: str = "") -> dict[str, str]:
-    if isinstance(value, dict):
-        out: dict[str, str] = {}
-        for k, v in value.items():
-            out.update(leaves(v, f"{prefix}.{k}" if prefix else k))
-        return out
-    if isinstance(value, list) and value and isinstance(value[0], (dict, list)):
-        out = {}
-        for i, v in enumerate(value):
-            out.update(leaves(v, f"{prefix}[{i}]"))
-        return out
-    return {prefix: json.dumps(value)}
+MAKE = _golden_module()
 
 
 def command(name: str) -> list[str]:
@@ -62,8 +50,10 @@ def test_shipped_outputs_are_unchanged(name: str, cdock_bin: Path, tmp_path: Pat
         capture_output=True,
     )
     for file, recorded in GOLDEN[name].items():
-        now = column_hashes(out / file) if file.endswith(".csv") else leaves(
-            json.loads((out / file).read_text())
+        now = (
+            MAKE.column_hashes(out / file)
+            if file.endswith(".csv")
+            else MAKE.leaves(json.loads((out / file).read_text()))
         )
         changed = [k for k, v in recorded.items() if now.get(k) != v]
         assert not changed, f"{name}/{file}: changed {changed[:8]}"

@@ -5,11 +5,9 @@ earlier keys unchanged (tests/python/data/off_golden.json)."""
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
@@ -17,7 +15,7 @@ from scipy import stats
 from test_cli_parity import cli
 
 import cdock
-from conftest import REPO, SCENARIOS
+from conftest import SCENARIOS
 
 #: (successes, trials, confidence) with failures.
 WITH_FAILURES = [
@@ -195,29 +193,3 @@ def test_failed_cases_and_bad_items(results: list[cdock.SimResult | BaseExceptio
     wrong = cdock.SimResult({}, {**ran[0].summary, "outcome": "landed"})
     with pytest.raises(ValueError, match=r"results\[0\]: summary\[\"outcome\"\] = \"landed\""):
         cdock.dispersion_report([wrong])
-
-
-def _leaves(value: Any) -> dict[str, str]:
-    """make_off_golden.py's flattening (key path -> JSON text), loaded from its file."""
-    spec = importlib.util.spec_from_file_location(
-        "make_off_golden", REPO / "tests" / "python" / "data" / "make_off_golden.py"
-    )
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    out: dict[str, str] = module.leaves(value)
-    return out
-
-
-def test_stats_json_keeps_its_keys_and_values(cdock_bin: Path, tmp_path: Path) -> None:
-    """The shipped voltage sweep's stats.json has every key and value it had before the
-    report (off_golden.json, written at eea6aaf), and the report besides."""
-    golden = json.loads((REPO / "tests" / "python" / "data" / "off_golden.json").read_text())
-    out = tmp_path / "sweep_voltages"
-    done = cli(cdock_bin, "sweep", "scenarios/sweeps/voltages.toml", "--out", str(out))
-    assert done.returncode == 0, done.stderr
-    now = json.loads((out / "stats.json").read_text())
-    leaves = _leaves(now)
-    before = golden["sweep_voltages"]["stats.json"]
-    assert {k: leaves.get(k) for k in before} == before
-    assert set(now) - {k.split(".")[0] for k in before} == {"report"}

@@ -298,8 +298,13 @@ pub fn summary_dict<'py>(py: Python<'py>, report: &RunReport) -> PyResult<Bound<
 ///     ``gun_current_a``, ``thruster_currents_a``, ...), and runs in a plasma
 ///     (``[environment.plasma]``) the plasma columns after them: ``actual_potentials_v``
 ///     (N, 2) V, ``environment_currents_a`` (N, 2) A, ``target_gun_currents_a`` (N, 2) A
-///     (needed, emitted), ``gun_powers_w`` (N, 2) W (chaser, target). Empty (``{}``)
-///     for a :func:`cdock.sweep` result without ``keep_series``.
+///     (needed, emitted), ``gun_powers_w`` (N, 2) W (chaser, target). Runs with
+///     ``[uncertainty]`` add the knowledge columns last: ``nav_rho_m`` (N, 3) m and
+///     ``nav_rho_dot_mps`` (N, 3) m/s, the navigation solution (target LVLH);
+///     ``planned_force_rtn_n``, ``actual_force_rtn_n`` and ``planned_coulomb_force_rtn_n``
+///     (N, 3) N, chaser RTN; ``sensed_potentials_v`` and ``true_potentials_v`` (N, 2) V
+///     (target, chaser). Empty (``{}``) for a :func:`cdock.sweep` result without
+///     ``keep_series``.
 /// summary : dict[str, object]
 ///     Plain Python values (``summary.json`` flattened): the core's summary, ``outcome``
 ///     ("docked", "collision", "soft_contact", "timeout"), ``end_time_s`` (s),
@@ -314,6 +319,10 @@ pub fn summary_dict<'py>(py: Python<'py>, report: &RunReport) -> PyResult<Bound<
 ///     ``final_mass_kg``; in a plasma only, ``max_potential_error_v`` (V),
 ///     ``peak_gun_current_a``, ``gun_energy_j``, ``peak_target_gun_required_a``,
 ///     ``peak_target_gun_current_a``, ``target_gun_energy_j``, ``target_gun_short_steps``;
+///     with ``[uncertainty]`` only, the largest knowledge errors
+///     ``max_navigation_position_error_m`` (m), ``max_navigation_velocity_error_mps``
+///     (m/s), ``max_potential_sensing_error_v`` (V), ``max_force_error_n`` (N) and
+///     ``draws`` (dict: what the error models drew for the run, docs/cli.md);
 ///     and the run report:
 ///     ``cdock_version``, ``scenario`` (``name``, ``source``, ``controller``), ``docked``,
 ///     ``docking_time_s`` (or None), ``docking_point_lvlh_m`` (m, target LVLH),
@@ -603,6 +612,9 @@ pub mod py {
     /// plasma : bool, optional
     ///     ``True``: an allocated run in a plasma (``[environment.plasma]``), with the
     ///     plasma columns after the actuator columns (needs ``thrusters``).
+    /// uncertainty : bool, optional
+    ///     ``True``: a run with ``[uncertainty]``, with the knowledge columns last
+    ///     (navigation solution, planned and actual force, sensed and true potentials).
     ///
     /// Returns
     /// -------
@@ -610,8 +622,9 @@ pub mod py {
     ///     ``key`` (the series key), ``csv`` (the CSV column of each component),
     ///     ``shape`` (per row: ``()``, ``(k,)``, or ``(thrusters, 2)`` for the currents),
     ///     ``dtype`` (``"float64"``, ``"bool"``, ``"int64"``), ``unit`` (unit and frame),
-    ///     ``doc``, ``allocated_only`` (whether only allocated runs have it) and
-    ///     ``plasma_only`` (whether only runs in a plasma have it).
+    ///     ``doc``, ``allocated_only`` (whether only allocated runs have it),
+    ///     ``plasma_only`` (whether only runs in a plasma have it) and
+    ///     ``uncertainty_only`` (whether only runs with ``[uncertainty]`` have it).
     ///
     /// Raises
     /// ------
@@ -619,12 +632,13 @@ pub mod py {
     ///     An unknown controller name, ``thrusters`` outside 1..=12, or ``plasma``
     ///     without ``thrusters``.
     #[pyfunction]
-    #[pyo3(signature = (controller = "ptsmc", thrusters = None, *, plasma = false))]
+    #[pyo3(signature = (controller = "ptsmc", thrusters = None, *, plasma = false, uncertainty = false))]
     pub fn series_columns<'py>(
         py: Python<'py>,
         controller: &str,
         thrusters: Option<&Bound<'py, PyAny>>,
         plasma: bool,
+        uncertainty: bool,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let thrusters = opt_int_arg("thrusters", thrusters)?;
         if !matches!(controller, "ptsmc" | "lyapunov") {
@@ -657,12 +671,18 @@ pub mod py {
             &[]
         };
         let plasma_columns: &[cdock_core::sim::Column] = if plasma { PLASMA_COLUMNS } else { &[] };
+        let knowledge: &[cdock_core::sim::Column] = if uncertainty {
+            cdock_core::sim::KNOWLEDGE_COLUMNS
+        } else {
+            &[]
+        };
         COLUMNS
             .iter()
-            .map(|c| (c, false, false))
-            .chain(actuator.iter().map(|c| (c, true, false)))
-            .chain(plasma_columns.iter().map(|c| (c, true, true)))
-            .map(|(c, allocated_only, plasma_only)| {
+            .map(|c| (c, false, false, false))
+            .chain(actuator.iter().map(|c| (c, true, false, false)))
+            .chain(plasma_columns.iter().map(|c| (c, true, true, false)))
+            .chain(knowledge.iter().map(|c| (c, false, false, true)))
+            .map(|(c, allocated_only, plasma_only, uncertainty_only)| {
                 let d = PyDict::new(py);
                 let width = match thrusters {
                     Some(n) if c.per_thruster => 2 * n,
@@ -678,6 +698,7 @@ pub mod py {
                 )?;
                 d.set_item("allocated_only", allocated_only)?;
                 d.set_item("plasma_only", plasma_only)?;
+                d.set_item("uncertainty_only", uncertainty_only)?;
                 d.set_item(
                     "dtype",
                     match c.ty {

@@ -130,8 +130,14 @@ fn print_report(report: &DispersionReport) {
     if report.metrics.is_empty() {
         return;
     }
+    let width = report
+        .metrics
+        .iter()
+        .map(|m| m.name.len())
+        .max()
+        .unwrap_or(6);
     println!(
-        "  {:<24} {:<5} {:<9} {:>5} {:>12} {:>12} {:>12} {:>12} {:>12}",
+        "  {:<width$} {:<5} {:<9} {:>5} {:>12} {:>12} {:>12} {:>12} {:>12}",
         "metric", "unit", "over", "n", "mean", "std", "mean+3s", "p99.865", "max"
     );
     for m in &report.metrics {
@@ -141,7 +147,7 @@ fn print_report(report: &DispersionReport) {
             .map(|x| format!("{:>12}", Num(*x).to_string()))
             .collect();
         println!(
-            "  {:<24} {:<5} {:<9} {:>5} {}",
+            "  {:<width$} {:<5} {:<9} {:>5} {}",
             m.name,
             m.unit,
             m.over.name(),
