@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import cdock
 from conftest import REPO
 
 
@@ -58,3 +59,38 @@ def test_compare_variants_prints_both_comparisons_and_saves_figures(tmp_path: Pa
     pngs = sorted(p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*.png"))
     assert "comparison_1.png" in pngs and "comparison_2.png" in pngs
     assert "variant_1/trajectory.png" in pngs
+
+
+def test_dispersion_classes_prints_both_tables_with_the_counts_of_the_cases() -> None:
+    done = subprocess.run(
+        [sys.executable, str(REPO / "examples" / "dispersion_classes.py"), "--cases", "3"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    rows = [
+        line for line in done.stdout.splitlines() if line.startswith("| ") and "---" not in line
+    ]
+    names = [r.split("|")[1].strip() for r in rows]
+    assert names == [
+        "variant",
+        "every error",
+        "no error",
+        "navigation alone",
+        "sensing alone",
+        "actuators alone",
+        "scale error",
+        "1 %",
+        "2 %",
+        "5 %",
+        "10 %",
+        "15 %",
+    ]
+    # The first row against a run of the same three cases here.
+    plan = cdock.SweepPlan(str(REPO / "scenarios" / "sweeps" / "dispersion.toml"))
+    results = cdock.sweep(plan.cases()[:3])
+    docked = sum(r.summary["outcome"] == "docked" for r in results)
+    held = sum(r.summary["guarantee"] == "held" for r in results)
+    cells = [c.strip() for c in rows[1].split("|")]
+    assert cells[2].startswith(f"{docked}/3 ") and cells[3].startswith(f"{held}/3 ")
