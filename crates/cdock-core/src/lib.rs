@@ -43,6 +43,7 @@
 //! | MODEL 2, 5: propagation, staging events | RK4; adaptive DOPRI5 with dense output and reset after impulses; event location | [`integrate`] |
 //! | MODEL 5, 11 | closed-loop run: ZOH control, separations, docking/collision events | `sim` (feature `alloc`) |
 //! | MODEL 11 | per-step allocation on board: demand, final-distance rules | [`onboard`] |
+//! | issue 21: what the loop does not know | navigation (white noise + first-order Gauss-Markov bias), potential sensing (scale, bias, noise), actuator errors (current scale and noise, misalignment, delay); truth and knowledge kept apart in the loop | [`uncertainty`], `sim` |
 //! | MODEL 12 | the demo scenario (its on-board pieces without `alloc`) | [`demo`] |
 //! | MODEL 1-9, 11-12: every parameter from a file | TOML scenario spec, validation with key paths, build into `SimConfig` + controller | `scenario` (feature `scenario`) |
 #![cfg_attr(not(feature = "std"), no_std)]
