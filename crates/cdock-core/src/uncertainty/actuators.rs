@@ -14,7 +14,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use super::RELATIVE_SIGMA;
-use super::random::{Stream, clipped_normal, stream};
+use super::random::{Stream, clipped_normal, scaled, stream};
 use crate::allocation::{MAX_THRUSTERS, ThrusterCurrents, ThrusterLayout};
 use crate::param::{DefaultKind::Value, Range, settings};
 use crate::thruster::{Polarity, ThrusterError};
@@ -101,7 +101,7 @@ impl Actuators {
     #[must_use]
     pub fn new(settings: &ActuatorErrorSettings, seed: u64) -> Self {
         let mut draws = stream(seed, Stream::ActuatorDraws);
-        let gun_scale = settings.gun_scale * clipped_normal(&mut draws);
+        let gun_scale = scaled(settings.gun_scale, clipped_normal(&mut draws));
         let mut emitter_scale = [0.0; MAX_THRUSTERS];
         let mut misalignment_rad = [0.0; MAX_THRUSTERS];
         let mut azimuth_rad = [0.0; MAX_THRUSTERS];
@@ -110,8 +110,8 @@ impl Actuators {
             .zip(misalignment_rad.iter_mut())
             .zip(azimuth_rad.iter_mut())
         {
-            *e = settings.emitter_scale * clipped_normal(&mut draws);
-            *m = (settings.misalignment_rad * clipped_normal(&mut draws)).abs();
+            *e = scaled(settings.emitter_scale, clipped_normal(&mut draws));
+            *m = scaled(settings.misalignment_rad, clipped_normal(&mut draws)).abs();
             *a = core::f64::consts::TAU * draws.random::<f64>();
         }
         Self {

@@ -41,3 +41,9 @@ pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
 pub(crate) fn clipped_normal(rng: &mut ChaCha8Rng) -> f64 {
     standard_normal(rng).clamp(-super::CLIP, super::CLIP)
 }
+
+/// `sigma z`, and `+0` for a zero `sigma` (not `-0` for a negative draw `z`: a model that
+/// is off reports zeros). The draw is taken either way, so the stream stays aligned.
+pub(crate) fn scaled(sigma: f64, z: f64) -> f64 {
+    if sigma == 0.0 { 0.0 } else { sigma * z }
+}

@@ -11,7 +11,7 @@
 use rand_chacha::ChaCha8Rng;
 
 use super::RELATIVE_SIGMA;
-use super::random::{Stream, clipped_normal, standard_normal, stream};
+use super::random::{Stream, clipped_normal, scaled, standard_normal, stream};
 use crate::param::{DefaultKind::Value, Range, settings};
 
 settings! {
@@ -96,8 +96,8 @@ impl Sensing {
     pub fn new(settings: &SensingSettings, seed: u64) -> Self {
         let mut draws = stream(seed, Stream::SensingDraws);
         let mut craft = |scale: f64, bias: f64, noise: f64| PotentialSensing {
-            scale: scale * clipped_normal(&mut draws),
-            bias_v: bias * standard_normal(&mut draws),
+            scale: scaled(scale, clipped_normal(&mut draws)),
+            bias_v: scaled(bias, standard_normal(&mut draws)),
             noise_sigma_v: noise,
         };
         let target = craft(
