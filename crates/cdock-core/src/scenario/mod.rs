@@ -14,6 +14,7 @@
 //! - [`paths`]: parameter paths (`controller.ptsmc.t1_s`, `chaser.offset_lvlh_m[1]`) and
 //!   the overrides set through them ([`Loaded::with_overrides`]).
 //! - [`sweep`]: the sweep file and its cases (per-case seeds from the case index).
+//! - [`design`]: the horizon design over a sweep's cases (`cdock design`).
 //! - [`runner`]: the parallel runner of many cases (a sweep's, or any list of scenarios):
 //!   deterministic for any thread count, with progress and cancellation hooks.
 //!
@@ -38,6 +39,7 @@
 
 mod blame;
 pub mod build;
+pub mod design;
 pub mod error;
 pub mod load;
 pub mod paths;

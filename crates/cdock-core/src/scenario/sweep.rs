@@ -39,6 +39,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
 use super::paths::{PathTarget, array_len, check_path, coerce, floats, numbers, set_path};
+use super::design::{DesignPlan, DesignSettings, check_designable};
 use super::runner::{Hooks, Runner};
 use super::{
     BUILTIN_LABEL, BUILTIN_TOML, ErrorKind, Loaded, Location, Positions, Scenario, ScenarioError,
@@ -119,6 +120,9 @@ pub struct SweepFile {
     /// The parameters to vary.
     #[serde(default, rename = "parameter")]
     pub parameters: Vec<ParameterSpec>,
+    /// The horizon design of `cdock design` ([`super::design`]).
+    #[serde(default)]
+    pub design: DesignSettings,
 }
 
 /// `[sweep]`.
@@ -218,6 +222,8 @@ pub struct Sweep {
     pub samples: u32,
     /// Parameters in file order.
     pub parameters: Vec<Parameter>,
+    /// The `[design]` plan, or why this sweep cannot be designed on (located).
+    design: Result<DesignPlan, SweepError>,
 }
 
 /// One case: its index and the value of every parameter.
@@ -429,15 +435,45 @@ impl Sweep {
         check_distinct_paths(&spec.parameters, &positions)?;
         check_case_count(spec.sweep.samples, &parameters, &positions)?;
         let name = spec.sweep.name.clone().unwrap_or_else(|| stem.to_owned());
-        let sweep = Self {
+        // `[design]`: its keys refuse the file; what only `cdock design` needs is kept.
+        let located = |e: ScenarioError| from_scenario_error(e.located(&positions));
+        let base_spec = Scenario::deserialize(toml::Value::Table(base.clone())).map_err(|e| {
+            bad(text, None, &format!("the base scenario: {}", e.message()))
+        })?;
+        let plan = spec.design.resolve(&base_spec).map_err(located)?;
+        let mut sweep = Self {
             name,
             base,
             base_label,
             seed: spec.sweep.seed,
             samples: spec.sweep.samples,
             parameters,
+            design: Ok(plan),
         };
+        let cases = sweep.case_count().unwrap_or(0);
+        let designable = check_designable(
+            &plan,
+            &base_spec,
+            &sweep.base_label,
+            spec.scenario.is_some(),
+            &sweep.parameters,
+            &spec.parameters,
+            cases,
+        );
+        if let Err(e) = designable {
+            sweep.design = Err(located(e));
+        }
         Ok(sweep)
+    }
+
+    /// The horizon design's plan (`[design]` with its defaults resolved), or why this
+    /// sweep cannot be designed on: a Lyapunov base, a parameter varying `t1_s` or `t2_s`,
+    /// fewer cases than the target can be shown with (located in the sweep file).
+    ///
+    /// # Errors
+    /// That reason.
+    pub fn design(&self) -> Result<&DesignPlan, &SweepError> {
+        self.design.as_ref()
     }
 
     fn parameter(

@@ -1,0 +1,800 @@
+//! Horizon design (`cdock design`, the Python package's `cdock.design_horizon`): the
+//! shortest predefined-time horizon `T = T1 + T2`, at a given ratio `T1 : T2`, for which
+//! the guarantee holds (summary `guarantee == Held`: no saturated step, docked before
+//! `T1 + T2`) in at least a target fraction of a sweep's cases with a one-sided
+//! confidence: [`lower_bound`]`(held, cases, confidence) >= target` (Clopper-Pearson).
+//!
+//! Every horizon is evaluated on the same draws (common random numbers): the sweep's case
+//! indices and their values, with only `controller.ptsmc.t1_s` and `t2_s` set on top of
+//! each case's table ([`run_at`]).
+//!
+//! The held count need not grow with the horizon (issue 21 measured, on one 128-case
+//! dispersion of the hybrid docking, 107 held at `T1 = T2 = 10 h`, 127 at 14 h and 125 at
+//! 15 h), so the search
+//! ([`search`]) assumes no monotonicity: it scans a grid of horizons from the lower limit
+//! up, takes the first grid horizon that passes, refines between it and the grid point
+//! below by bisection to a tolerance, and reports the bracket it is sure of: the horizon
+//! found (evaluated, passes; no evaluated horizon below it passes) and the largest
+//! evaluated horizon below it (evaluated, fails). A horizon that was not evaluated is
+//! never reported as passing; a horizon between the bracket's ends, or below its lower
+//! end between two evaluated ones, may pass or fail.
+//!
+//! The settings are the sweep file's `[design]` table ([`DesignSettings`]), validated
+//! with the rest of the sweep file ([`super::Sweep::parse`]); what only the design needs
+//! (a PTSMC base, `t1_s` and `t2_s` not varied by a parameter, enough cases to show the
+//! target at all) is checked there too and kept for [`super::Sweep::design`].
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use serde::Serialize;
+
+use super::paths::set_path;
+use super::report::lower_bound;
+use super::runner::{Hooks, Runner};
+use super::spec::ControllerKind;
+use super::sweep::{CaseOutcome, CaseRun, Parameter, Sweep, SweepError};
+use super::{ErrorKind, Scenario, ScenarioError};
+use crate::check::Num;
+use crate::param::{DefaultKind, Range, Settings, settings};
+use crate::sim::Guarantee;
+
+/// The key paths the design sets on every case.
+pub const T1_PATH: &str = "controller.ptsmc.t1_s";
+/// See [`T1_PATH`].
+pub const T2_PATH: &str = "controller.ptsmc.t2_s";
+
+/// Dimensionless fractions strictly between 0 and 1 (a NaN fails).
+const OPEN_UNIT: Range = Range::new("(0, 1)", |x| x > 0.0 && x < 1.0);
+/// Grid sizes.
+const SCAN_POINTS: Range = Range::new("2 to 1000", |x| (2.0..=1000.0).contains(&x));
+
+settings! {
+    /// `[design]` of a sweep file: the search of `cdock design` for the shortest
+    /// predefined-time horizon `T1 + T2` that keeps the guarantee.
+    #[derive(Copy)]
+    pub struct DesignSettings {
+        /// `T1 / T2` of every horizon tried: `T2 = T / (1 + ratio)`, `T1 = T - T2`.
+        ratio: Option<f64> = None; "-", Range::POSITIVE, DefaultKind::Computed("the base scenario's `controller.ptsmc.t1_s / t2_s`"),
+        /// The fraction of cases in which the guarantee must hold, shown by the one-sided lower confidence bound (Clopper-Pearson) on the held rate.
+        target: f64 = 0.9973; "-", OPEN_UNIT, DefaultKind::Value,
+        /// The confidence of that bound.
+        confidence: f64 = 0.9; "-", OPEN_UNIT, DefaultKind::Value,
+        /// The shortest horizon `T1 + T2` tried (the first grid point).
+        horizon_min_s: Option<f64> = None; "s", Range::POSITIVE, DefaultKind::Computed("a quarter of the base scenario's `T1 + T2`"),
+        /// The longest horizon `T1 + T2` tried (the last grid point).
+        horizon_max_s: Option<f64> = None; "s", Range::POSITIVE, DefaultKind::Computed("4 times the base scenario's `T1 + T2`"),
+        /// Horizons of the scan, evenly spaced from `horizon_min_s` to `horizon_max_s`.
+        scan_points: u32 = 8; "-", SCAN_POINTS, DefaultKind::Value,
+        /// The refinement stops when the bracket (a failing and a passing horizon) is at most this wide.
+        tolerance_s: f64 = 600.0; "s", Range::POSITIVE, DefaultKind::Value,
+    }
+}
+
+/// The design's settings with every default resolved against the base scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DesignPlan {
+    /// `T1 / T2`, dimensionless, > 0.
+    pub ratio: f64,
+    /// The fraction to show, in (0, 1).
+    pub target: f64,
+    /// The confidence of the bound, in (0, 1).
+    pub confidence: f64,
+    /// The first grid horizon `T1 + T2`, s.
+    pub horizon_min_s: f64,
+    /// The last grid horizon, s (> `horizon_min_s`).
+    pub horizon_max_s: f64,
+    /// Grid points, 2 to 1000.
+    pub scan_points: u32,
+    /// Width at which the refinement stops, s.
+    pub tolerance_s: f64,
+}
+
+/// One horizon: `T1 + T2` and its two parts, s.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Horizon {
+    /// `T1 + T2`, s.
+    pub horizon_s: f64,
+    /// `T1`, s (the sliding phase).
+    pub t1_s: f64,
+    /// `T2`, s (the reaching phase).
+    pub t2_s: f64,
+}
+
+/// Which part of the search evaluated a horizon.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// A grid point of the scan.
+    Scan,
+    /// A bisection point between a failing and a passing horizon.
+    Refine,
+}
+
+/// One evaluated horizon.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Evaluation {
+    /// The horizon.
+    #[serde(flatten)]
+    pub horizon: Horizon,
+    /// Scan or refinement.
+    pub phase: Phase,
+    /// Cases whose guarantee held.
+    pub held: u64,
+    /// Cases run.
+    pub cases: u64,
+    /// The one-sided lower confidence bound on the held rate, in [0, 1].
+    pub lower_bound: f64,
+    /// `lower_bound >= target`.
+    pub passes: bool,
+}
+
+/// What the search found: every evaluation in the order made, and which is which.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Search {
+    /// Every horizon evaluated, in order.
+    pub evaluations: Vec<Evaluation>,
+    /// Index in `evaluations` of the horizon found (`None`: no grid horizon passes).
+    pub found: Option<usize>,
+    /// Index of the largest evaluated horizon below the one found (it fails; `None` when
+    /// the first grid point passes: nothing below it was evaluated).
+    pub failed_below: Option<usize>,
+}
+
+impl Search {
+    /// The horizon found, if any.
+    #[must_use]
+    pub fn found(&self) -> Option<&Evaluation> {
+        self.found.and_then(|i| self.evaluations.get(i))
+    }
+
+    /// The largest evaluated horizon below the one found.
+    #[must_use]
+    pub fn failed_below(&self) -> Option<&Evaluation> {
+        self.failed_below.and_then(|i| self.evaluations.get(i))
+    }
+}
+
+/// Every verdict over the cases of one horizon.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct Tally {
+    /// Cases.
+    pub cases: u64,
+    /// Guarantee held: no saturated step, docked before `T1 + T2`.
+    pub held: u64,
+    /// No saturation, yet not docked by `T1 + T2`.
+    pub missed: u64,
+    /// The actuators saturated.
+    pub void_saturated: u64,
+    /// The run ended before `T1 + T2`, not docked (`simulation.duration_s` too short).
+    pub undecided: u64,
+    /// No predefined time (Lyapunov law, set by a parameter).
+    pub not_applicable: u64,
+    /// The case's scenario does not validate at this horizon.
+    pub invalid: u64,
+    /// The simulation failed.
+    pub failed: u64,
+    /// Not run: cancelled.
+    pub cancelled: u64,
+}
+
+impl Tally {
+    /// The verdicts of `runs`.
+    #[must_use]
+    pub fn of(runs: &[CaseRun]) -> Self {
+        let mut t = Self {
+            cases: runs.len() as u64,
+            ..Self::default()
+        };
+        for r in runs {
+            let slot = match &r.outcome {
+                CaseOutcome::Ran(s) => match s.guarantee {
+                    Guarantee::Held => &mut t.held,
+                    Guarantee::Missed => &mut t.missed,
+                    Guarantee::VoidSaturated => &mut t.void_saturated,
+                    Guarantee::Undecided => &mut t.undecided,
+                    Guarantee::NotApplicable => &mut t.not_applicable,
+                },
+                CaseOutcome::Invalid(_) => &mut t.invalid,
+                CaseOutcome::Cancelled => &mut t.cancelled,
+                _ => &mut t.failed,
+            };
+            *slot += 1;
+        }
+        t
+    }
+}
+
+/// Why a design could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum DesignError {
+    /// The sweep cannot be designed on (located in the sweep file: a Lyapunov base, a
+    /// parameter that varies `t1_s` or `t2_s`, too few cases for the target).
+    #[error("{0}")]
+    Refused(SweepError),
+    /// Stopped through the cancellation flag.
+    #[error("the design was cancelled")]
+    Cancelled,
+}
+
+impl DesignSettings {
+    /// The plan: every default resolved against `base`, every key checked (named by its
+    /// path `design.KEY`, with its allowed range).
+    ///
+    /// # Errors
+    /// [`ScenarioError`] of kind [`ErrorKind::OutOfRange`] naming the key: a value outside
+    /// its range, `horizon_min_s >= horizon_max_s` (either resolved), or a default that is
+    /// not finite.
+    pub fn resolve(&self, base: &Scenario) -> Result<DesignPlan, ScenarioError> {
+        let key = |name: &str| format!("design.{name}");
+        let expected = |name: &str| Self::field(name).map(|f| f.expected());
+        if let Err(e) = self.validate() {
+            let mut err = ScenarioError::out_of_range(key(e.name), e);
+            err.expected = expected(e.name);
+            return Err(err);
+        }
+        let out_of_range = |name: &str, message: String| {
+            let mut err = ScenarioError::new(ErrorKind::OutOfRange, key(name), message);
+            err.expected = expected(name);
+            err
+        };
+        let ptsmc = &base.controller.ptsmc;
+        let base_total = ptsmc.t1_s + ptsmc.t2_s;
+        let ratio = self.ratio.unwrap_or(ptsmc.t1_s / ptsmc.t2_s);
+        if !(ratio.is_finite() && ratio > 0.0) {
+            return Err(out_of_range(
+                "ratio",
+                format!(
+                    "the base scenario's T1 / T2 = {} / {} is not a finite ratio > 0; set `ratio`",
+                    Num(ptsmc.t1_s),
+                    Num(ptsmc.t2_s)
+                ),
+            ));
+        }
+        let min = self.horizon_min_s.unwrap_or(base_total / 4.0);
+        let max = self.horizon_max_s.unwrap_or(4.0 * base_total);
+        let shown = |given: Option<f64>, x: f64, default: &str| match given {
+            Some(_) => format!("{} s", Num(x)),
+            None => format!("{} s (the default, {default})", Num(x)),
+        };
+        if !(min.is_finite() && max.is_finite() && min < max) {
+            let (name, other) = if self.horizon_max_s.is_some() {
+                ("horizon_max_s", "horizon_min_s")
+            } else {
+                ("horizon_min_s", "horizon_max_s")
+            };
+            return Err(out_of_range(
+                name,
+                format!(
+                    "horizon_min_s = {} must be below horizon_max_s = {} (finite); set `{other}` too",
+                    shown(
+                        self.horizon_min_s,
+                        min,
+                        "a quarter of the base's T1 + T2"
+                    ),
+                    shown(self.horizon_max_s, max, "4 times the base's T1 + T2"),
+                ),
+            ));
+        }
+        Ok(DesignPlan {
+            ratio,
+            target: self.target,
+            confidence: self.confidence,
+            horizon_min_s: min,
+            horizon_max_s: max,
+            scan_points: self.scan_points,
+            tolerance_s: self.tolerance_s,
+        })
+    }
+}
+
+impl DesignPlan {
+    /// The horizon `T1 + T2 = horizon_s` split at the plan's ratio.
+    #[must_use]
+    pub fn horizon(&self, horizon_s: f64) -> Horizon {
+        let t2_s = horizon_s / (1.0 + self.ratio);
+        Horizon {
+            horizon_s,
+            t1_s: horizon_s - t2_s,
+            t2_s,
+        }
+    }
+
+    /// The scan's horizons, s: `scan_points` evenly spaced from `horizon_min_s` to
+    /// `horizon_max_s` (both included), increasing.
+    #[must_use]
+    pub fn grid(&self) -> Vec<f64> {
+        let n = self.scan_points.max(2);
+        let (lo, hi) = (self.horizon_min_s, self.horizon_max_s);
+        (0..n)
+            .map(|i| {
+                if i + 1 == n {
+                    hi
+                } else {
+                    lo + (hi - lo) * f64::from(i) / f64::from(n - 1)
+                }
+            })
+            .collect()
+    }
+
+    /// The lower confidence bound of `held` in `cases`, and whether it meets the target.
+    #[must_use]
+    pub fn judge(&self, held: u64, cases: u64) -> (f64, bool) {
+        let bound = lower_bound(held, cases, self.confidence);
+        (bound, bound >= self.target)
+    }
+
+    /// The fewest cases with which the target can be shown at all (every case held:
+    /// `(1 - confidence)^(1/n) >= target`); 852 for 99.73 % at 90 %.
+    #[must_use]
+    pub fn cases_needed(&self) -> u64 {
+        // n >= ln(1 - C) / ln(target), then settled on lower_bound itself.
+        let estimate = (crate::math::ln(1.0 - self.confidence) / crate::math::ln(self.target))
+            .ceil()
+            .clamp(1.0, 1e18);
+        let mut n = estimate as u64;
+        while n > 1 && self.judge(n - 1, n - 1).1 {
+            n -= 1;
+        }
+        while !self.judge(n, n).1 && n < u64::MAX / 2 {
+            n += 1;
+        }
+        n
+    }
+
+    /// The fewest held cases of `cases` that pass (`None`: not even all of them).
+    #[must_use]
+    pub fn held_needed(&self, cases: u64) -> Option<u64> {
+        if !self.judge(cases, cases).1 {
+            return None;
+        }
+        // The bound grows with the held count: the smallest passing count by bisection.
+        let (mut lo, mut hi) = (0_u64, cases);
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            if self.judge(mid, cases).1 {
+                hi = mid;
+            } else {
+                lo = mid + 1;
+            }
+        }
+        Some(hi)
+    }
+
+    fn evaluation(&self, horizon: Horizon, phase: Phase, held: u64, cases: u64) -> Evaluation {
+        let (lower_bound, passes) = self.judge(held, cases);
+        Evaluation {
+            horizon,
+            phase,
+            held,
+            cases,
+            lower_bound,
+            passes,
+        }
+    }
+}
+
+/// The search (see the module docs) over `cases` cases, with `held_at(horizon)` the number
+/// of cases whose guarantee holds at that horizon (the same draws at every horizon). It
+/// evaluates the grid from the shortest horizon up to the first that passes, then bisects
+/// between it and the grid point below while they are more than `tolerance_s` apart; a
+/// horizon is evaluated at most once.
+///
+/// # Errors
+/// The evaluator's error, at once (the evaluations made so far are dropped).
+pub fn search<E>(
+    plan: &DesignPlan,
+    cases: u64,
+    mut held_at: impl FnMut(&Horizon) -> Result<u64, E>,
+) -> Result<Search, E> {
+    let mut evaluations: Vec<Evaluation> = Vec::new();
+    let mut evaluate = |h: f64, phase: Phase, evaluations: &mut Vec<Evaluation>| {
+        let horizon = plan.horizon(h);
+        let held = held_at(&horizon)?;
+        evaluations.push(plan.evaluation(horizon, phase, held, cases));
+        Ok::<usize, E>(evaluations.len() - 1)
+    };
+    // Scan up to the first passing grid point.
+    let mut below: Option<usize> = None;
+    let mut found: Option<usize> = None;
+    for h in plan.grid() {
+        let i = evaluate(h, Phase::Scan, &mut evaluations)?;
+        if evaluations[i].passes {
+            found = Some(i);
+            break;
+        }
+        below = Some(i);
+    }
+    let Some(mut hi) = found else {
+        return Ok(Search {
+            evaluations,
+            found: None,
+            failed_below: None,
+        });
+    };
+    // Bisect between the failing grid point below and the passing one.
+    if let Some(mut lo) = below {
+        loop {
+            let (a, b) = (
+                evaluations[lo].horizon.horizon_s,
+                evaluations[hi].horizon.horizon_s,
+            );
+            let mid = a + (b - a) / 2.0;
+            // Stop at the tolerance, or where the floats leave nothing between.
+            if b - a <= plan.tolerance_s || !(a < mid && mid < b) {
+                break;
+            }
+            let i = evaluate(mid, Phase::Refine, &mut evaluations)?;
+            if evaluations[i].passes {
+                hi = i;
+            } else {
+                lo = i;
+            }
+        }
+        below = Some(lo);
+    }
+    Ok(Search {
+        evaluations,
+        found: Some(hi),
+        failed_below: below,
+    })
+}
+
+/// The checks of a sweep that only the design needs, on the resolved `plan`: a PTSMC base,
+/// `t1_s` and `t2_s` not varied by a parameter (the design sets them), and enough cases
+/// to show the target even if every case holds. Errors name the key path in the sweep file
+/// (`parameter[1].paths`, `design.target`, `scenario.controller.kind` or `sweep.base`).
+///
+/// # Errors
+/// [`ScenarioError`] of kind [`ErrorKind::Conflict`] or [`ErrorKind::OutOfRange`].
+pub fn check_designable(
+    plan: &DesignPlan,
+    base: &Scenario,
+    base_label: &str,
+    inline_base: bool,
+    parameters: &[Parameter],
+    specs: &[super::sweep::ParameterSpec],
+    cases: usize,
+) -> Result<(), ScenarioError> {
+    if base.controller.kind != ControllerKind::Ptsmc {
+        let path = if inline_base {
+            "scenario.controller.kind"
+        } else {
+            "sweep.base"
+        };
+        return Err(ScenarioError::new(
+            ErrorKind::Conflict,
+            path,
+            format!(
+                "the horizon design needs the predefined-time controller: the base scenario \
+                 {base_label} has controller.kind = \"lyapunov\", which has no horizon T1 + T2"
+            ),
+        ));
+    }
+    for (i, (p, spec)) in parameters.iter().zip(specs).enumerate() {
+        if let Some(path) = p.paths.iter().find(|q| *q == T1_PATH || *q == T2_PATH) {
+            let key = if spec.path.is_some() { "path" } else { "paths" };
+            return Err(ScenarioError::new(
+                ErrorKind::Conflict,
+                format!("parameter[{i}].{key}"),
+                format!(
+                    "parameter {} varies `{path}`, which the horizon design sets on every \
+                     case itself (T1 + T2 at design.ratio); remove this parameter for \
+                     `cdock design`",
+                    i + 1
+                ),
+            ));
+        }
+    }
+    let needed = plan.cases_needed();
+    let cases = cases as u64;
+    if cases < needed {
+        let (best, _) = plan.judge(cases, cases);
+        let mut e = ScenarioError::new(
+            ErrorKind::OutOfRange,
+            "design.target",
+            format!(
+                "{cases} case(s) cannot show {} at {} confidence: even with every case held \
+                 the lower bound is {}; at least {needed} cases are needed (more \
+                 sweep.samples, or a lower design.target)",
+                Num(plan.target),
+                Num(plan.confidence),
+                Num(best)
+            ),
+        );
+        e.expected = DesignSettings::field("target").map(|f| f.expected());
+        return Err(e);
+    }
+    Ok(())
+}
+
+/// Runs every case of `sweep` at `horizon` (only `t1_s` and `t2_s` set on top of each
+/// case's table; the same case indices and draws as [`Sweep::run`]) on `runner`.
+#[must_use]
+pub fn run_at(sweep: &Sweep, horizon: &Horizon, runner: &Runner, hooks: Hooks<'_>) -> Vec<CaseRun> {
+    // No parameter sets t1_s or t2_s (check_designable), so setting them in the base is
+    // setting them on top of every case's table.
+    let mut at = sweep.clone();
+    set_path(&mut at.base, T1_PATH, toml::Value::Float(horizon.t1_s));
+    set_path(&mut at.base, T2_PATH, toml::Value::Float(horizon.t2_s));
+    at.run(runner, hooks)
+}
+
+/// What a caller watches while a design runs (the CLI's progress and lines, Python's
+/// nothing): every method has an empty default.
+pub trait Observer: Sync {
+    /// A horizon's cases are about to run.
+    fn started(&mut self, _horizon: &Horizon, _cases: usize) {}
+    /// One case finished (from the worker that ran it).
+    fn case_finished(&self) {}
+    /// A horizon is evaluated: its verdicts, its bound and whether it passes.
+    fn finished(&mut self, _horizon: &Horizon, _tally: &Tally, _lower_bound: f64, _passes: bool) {
+    }
+}
+
+/// An [`Observer`] that watches nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Unobserved;
+
+impl Observer for Unobserved {}
+
+/// A finished design: the plan, the search and the verdicts at every evaluated horizon.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Design {
+    /// The settings as used.
+    pub plan: DesignPlan,
+    /// Cases run at every horizon.
+    pub cases: u64,
+    /// The fewest cases that can show the target.
+    pub cases_needed: u64,
+    /// The fewest held cases of `cases` that pass.
+    pub held_needed: u64,
+    /// The search.
+    pub search: Search,
+    /// The verdicts at each evaluated horizon, in the order of `search.evaluations`.
+    pub tallies: Vec<Tally>,
+}
+
+/// The design of `sweep` ([`search`] with [`run_at`] as the evaluator): every horizon's
+/// cases on `runner`, stopped by `cancel` (polled before every case and every control
+/// step), watched by `observer`. The result is the same for any thread count.
+///
+/// # Errors
+/// [`DesignError::Refused`] if the sweep cannot be designed on ([`Sweep::design`]),
+/// [`DesignError::Cancelled`] once `cancel` is set.
+pub fn design(
+    sweep: &Sweep,
+    runner: &Runner,
+    cancel: Option<&AtomicBool>,
+    observer: &mut dyn Observer,
+) -> Result<Design, DesignError> {
+    let plan = *sweep.design().map_err(|e| DesignError::Refused(e.clone()))?;
+    let n = sweep.case_count().unwrap_or(0);
+    let cases = n as u64;
+    let mut tallies = Vec::new();
+    let search = search(&plan, cases, |horizon| {
+        observer.started(horizon, n);
+        let runs = {
+            let watcher: &dyn Observer = &*observer;
+            let tick = || watcher.case_finished();
+            let hooks = Hooks {
+                progress: &tick,
+                cancel,
+            };
+            run_at(sweep, horizon, runner, hooks)
+        };
+        if cancel.is_some_and(|c| c.load(Ordering::SeqCst)) {
+            return Err(DesignError::Cancelled);
+        }
+        let tally = Tally::of(&runs);
+        let (bound, passes) = plan.judge(tally.held, cases);
+        observer.finished(horizon, &tally, bound, passes);
+        tallies.push(tally);
+        Ok(tally.held)
+    })?;
+    Ok(Design {
+        plan,
+        cases,
+        cases_needed: plan.cases_needed(),
+        held_needed: plan.held_needed(cases).unwrap_or(cases),
+        search,
+        tallies,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plan(min: f64, max: f64, points: u32, tolerance: f64) -> DesignPlan {
+        DesignPlan {
+            ratio: 1.0,
+            target: 0.9973,
+            confidence: 0.9,
+            horizon_min_s: min,
+            horizon_max_s: max,
+            scan_points: points,
+            tolerance_s: tolerance,
+        }
+    }
+
+    /// Every horizon the search evaluated, and the answer, checked against the rules
+    /// (the found horizon passes, nothing evaluated below it passes, the bracket's lower
+    /// end is the largest evaluated horizon below it and fails).
+    fn assert_sound(p: &DesignPlan, s: &Search, passes: impl Fn(f64) -> bool) {
+        for e in &s.evaluations {
+            assert_eq!(e.passes, passes(e.horizon.horizon_s), "{e:?}");
+        }
+        if let Some(f) = s.found() {
+            assert!(f.passes);
+            for e in &s.evaluations {
+                if e.horizon.horizon_s < f.horizon.horizon_s {
+                    assert!(!e.passes, "{e:?} below the found {f:?} passes");
+                }
+            }
+            if let Some(b) = s.failed_below() {
+                assert!(!b.passes && b.horizon.horizon_s < f.horizon.horizon_s);
+                assert!(f.horizon.horizon_s - b.horizon.horizon_s <= p.tolerance_s);
+                let largest = s
+                    .evaluations
+                    .iter()
+                    .map(|e| e.horizon.horizon_s)
+                    .filter(|h| *h < f.horizon.horizon_s)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                assert_eq!(b.horizon.horizon_s, largest);
+            }
+        }
+        // No horizon evaluated twice.
+        let mut hs: Vec<f64> = s.evaluations.iter().map(|e| e.horizon.horizon_s).collect();
+        hs.sort_by(f64::total_cmp);
+        hs.dedup();
+        assert_eq!(hs.len(), s.evaluations.len());
+    }
+
+    /// Issue 21's measured held counts of 128 cases (T1 = T2, in hours of T1), with a
+    /// target between the bounds of 126 and 127 held of 128, so that 127 passes and 126
+    /// and 125 do not.
+    #[test]
+    fn the_issue_s_non_monotone_counts_give_the_first_passing_horizon() {
+        // Held count at T1 = h hours (piecewise constant between the measured points, as
+        // a real dispersion would be up to the next change).
+        let measured = [
+            (10.0, 107),
+            (11.0, 120),
+            (12.0, 123),
+            (13.0, 126),
+            (14.0, 127),
+            (15.0, 125),
+            (17.0, 128),
+            (20.0, 128),
+        ];
+        let held = |t1_h: f64| -> u64 {
+            measured
+                .iter()
+                .rev()
+                .find(|(h, _)| t1_h >= *h - 1e-9)
+                .map_or(0, |(_, n)| *n)
+        };
+        // Target: 127 of 128 passes, 126 does not (bounds by Clopper-Pearson at 90 %:
+        // 127/128 -> 0.9698..., 126/128 -> 0.9590...; computed here from the same formula
+        // the report module's test checks against the binomial tail).
+        let mut p = plan(20.0 * 3600.0, 40.0 * 3600.0, 11, 600.0);
+        let b127 = lower_bound(127, 128, 0.9);
+        let b126 = lower_bound(126, 128, 0.9);
+        let b125 = lower_bound(125, 128, 0.9);
+        assert!(b126 < b127 && b125 < b126);
+        p.target = (b126 + b127) / 2.0;
+        // Horizon T = 2 T1: grid every 2 h of T from 20 h (T1 = 10 h) to 40 h (20 h).
+        let passes = |h: f64| held(h / 7200.0) >= 127;
+        let s = search(&p, 128, |h| Ok::<u64, ()>(held(h.t1_s / 3600.0))).unwrap();
+        assert_sound(&p, &s, passes);
+        // T1 = 14 h passes (127), 15 h dips (125) and fails, 17 h passes again; the first
+        // passing horizon is T1 = 14 h exactly (the count changes there), bracketed from
+        // below within 600 s by a failing T1 < 14 h (126 held at 13 h).
+        let f = s.found().unwrap();
+        assert!(
+            f.horizon.t1_s >= 14.0 * 3600.0 && f.horizon.t1_s < 14.0 * 3600.0 + 300.0,
+            "{f:?}"
+        );
+        assert_eq!(f.held, 127);
+        let b = s.failed_below().unwrap();
+        assert!(b.horizon.t1_s < 14.0 * 3600.0 && b.held == 126, "{b:?}");
+        assert!(f.horizon.horizon_s - b.horizon.horizon_s <= 600.0);
+        assert_eq!(f.horizon.t1_s, f.horizon.t2_s);
+        assert_eq!(f.horizon.t1_s + f.horizon.t2_s, f.horizon.horizon_s);
+    }
+
+    /// Held counts that pass in a window below the first passing grid point and dip again
+    /// above it: the answer is the shortest evaluated passing horizon and its bracket, never
+    /// a horizon that was not evaluated. The bisection steps are worked by hand.
+    #[test]
+    fn a_window_below_the_first_passing_grid_point() {
+        let p = plan(1000.0, 9000.0, 9, 10.0);
+        // Passes on [4400, 4600) and from 5000. Scan: 1000 ... 4000 fail, 5000 passes.
+        // Bisection of (4000, 5000): 4500 P, 4250 F, 4375 F, 4437.5 P, 4406.25 P,
+        // 4390.625 F, 4398.4375 F; width 7.8125 <= 10.
+        let passes = |h: f64| (4400.0..4600.0).contains(&h) || h >= 5000.0;
+        let held = |h: &Horizon| Ok::<u64, ()>(if passes(h.horizon_s) { 1000 } else { 0 });
+        let s = search(&p, 1000, held).unwrap();
+        assert_sound(&p, &s, passes);
+        assert_eq!(s.evaluations.len(), 5 + 7);
+        assert_eq!(s.found().unwrap().horizon.horizon_s, 4406.25);
+        assert_eq!(s.failed_below().unwrap().horizon.horizon_s, 4398.4375);
+        // Between 4600 and 5000 (inside the scan's bracket) it fails again, and 4500
+        // passed: the bracket reported is the one around 4406.25.
+        assert!(s.evaluations.iter().any(|e| e.horizon.horizon_s == 4500.0 && e.passes));
+
+        // A window the bisection does not visit ([4300, 4400): 4500 fails first): the
+        // answer is 5000, bracketed by 4992.1875; the window is neither found nor
+        // reported (the search is sure of its bracket only).
+        let passes = |h: f64| (4300.0..4400.0).contains(&h) || h >= 5000.0;
+        let held = |h: &Horizon| Ok::<u64, ()>(if passes(h.horizon_s) { 1000 } else { 0 });
+        let s = search(&p, 1000, held).unwrap();
+        assert_sound(&p, &s, passes);
+        assert_eq!(s.found().unwrap().horizon.horizon_s, 5000.0);
+        assert_eq!(s.failed_below().unwrap().horizon.horizon_s, 4992.1875);
+        assert_eq!(s.evaluations.len(), 5 + 7);
+    }
+
+    #[test]
+    fn a_monotone_step_is_found_to_the_tolerance() {
+        let p = plan(3600.0, 36000.0, 5, 60.0);
+        let edge = 20_123.0;
+        let passes = |h: f64| h >= edge;
+        let s = search(&p, 900, |h| Ok::<u64, ()>(if passes(h.horizon_s) { 900 } else { 850 }))
+            .unwrap();
+        assert_sound(&p, &s, passes);
+        let f = s.found().unwrap().horizon.horizon_s;
+        let b = s.failed_below().unwrap().horizon.horizon_s;
+        assert!(b < edge && edge <= f && f - b <= 60.0, "{b} {f}");
+        // 5 grid points up to 27900 (the first passing), then bisection of 8100 s to 60 s:
+        // 8 halvings (8100 / 2^7 = 63 > 60, / 2^8 = 31.6).
+        assert_eq!(s.evaluations.len(), 4 + 8);
+    }
+
+    #[test]
+    fn the_first_grid_point_passing_has_no_bracket_and_none_passing_is_none() {
+        let mut p = plan(100.0, 200.0, 3, 1.0);
+        // 10 of 10 show 0.1^(1/10) = 0.794 at 90 %, 9 of 10 less.
+        p.target = 0.79;
+        let s = search(&p, 10, |_| Ok::<u64, ()>(10)).unwrap();
+        assert_eq!(s.evaluations.len(), 1);
+        assert_eq!(s.found().unwrap().horizon.horizon_s, 100.0);
+        assert!(s.failed_below().is_none());
+        let s = search(&p, 10, |_| Ok::<u64, ()>(9)).unwrap();
+        assert_eq!(s.evaluations.len(), 3);
+        assert!(s.found().is_none() && s.failed_below().is_none());
+        // The evaluator's error stops the search.
+        let mut calls = 0;
+        let r = search(&p, 10, |_| {
+            calls += 1;
+            if calls == 2 { Err("stop") } else { Ok(0) }
+        });
+        assert_eq!(r, Err("stop"));
+        assert_eq!(calls, 2);
+    }
+
+    #[test]
+    fn cases_needed_and_held_needed_match_the_closed_form() {
+        let p = plan(1.0, 2.0, 2, 1.0);
+        // (1 - 0.9)^(1/n) >= 0.9973  <=>  n >= ln 0.1 / ln 0.9973 = 851.67...
+        assert_eq!((0.1_f64.ln() / 0.9973_f64.ln()).ceil(), 852.0);
+        assert_eq!(p.cases_needed(), 852);
+        assert_eq!(p.held_needed(852), Some(852));
+        assert_eq!(p.held_needed(851), None);
+        // With 2000 cases a few failures are allowed: the smallest k whose bound passes.
+        let k = p.held_needed(2000).unwrap();
+        assert!(p.judge(k, 2000).1 && !p.judge(k - 1, 2000).1 && k < 2000);
+    }
+
+    #[test]
+    fn the_horizon_splits_at_the_ratio() {
+        let mut p = plan(1.0, 2.0, 2, 1.0);
+        p.ratio = 3.0;
+        let h = p.horizon(40_000.0);
+        assert_eq!((h.t1_s, h.t2_s), (30_000.0, 10_000.0));
+        assert_eq!(p.grid(), vec![1.0, 2.0]);
+        let p = plan(10.0, 20.0, 5, 1.0);
+        assert_eq!(p.grid(), vec![10.0, 12.5, 15.0, 17.5, 20.0]);
+    }
+}
