@@ -52,12 +52,19 @@ pub enum Command {
 /// `cdock run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Scenario file (TOML). Default: the built-in demo, the hybrid docking
-    /// (scenarios/hybrid.toml; the per-axis idealisation is scenarios/per_axis.toml).
+    /// Scenario file (TOML), or a sweep file with --case. Default: the built-in demo, the
+    /// hybrid docking (scenarios/hybrid.toml; the per-axis idealisation is
+    /// scenarios/per_axis.toml).
     pub scenario: Option<PathBuf>,
-    /// Results folder. Default: results/<scenario name>.
+    /// Results folder. Default: results/<scenario name>; for a sweep case
+    /// results/<sweep name>-case-<N>.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Run case N (from 0) of the sweep file alone, with its full time series: the
+    /// scenario `cdock sweep` runs for that case, whose results equal its row of
+    /// cases.csv; scenario.toml is that case's scenario.
+    #[arg(long, value_name = "N")]
+    pub case: Option<u64>,
     /// Also draw the figures into the results folder.
     #[arg(long)]
     pub plot: bool,

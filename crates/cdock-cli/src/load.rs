@@ -1,10 +1,11 @@
-//! Reading scenario files (the core does no file I/O): a scenario is loaded (parsed,
-//! validated and built once) by the core's [`Loaded`].
+//! Reading scenario and sweep files (the core does no file I/O): a scenario is loaded
+//! (parsed, validated and built once) by the core's [`Loaded`], a sweep file by the core's
+//! [`Sweep::parse`].
 
 use std::path::Path;
 
 use cdock_core::check::names::check_folder_name;
-use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Loaded};
+use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Loaded, Location, Sweep};
 
 use crate::error::CliError;
 
@@ -42,20 +43,21 @@ pub fn non_utf8_stem(label: &str, set: &str) -> CliError {
 /// is `scenarios/hybrid.toml` and names itself so). Prints the build's warnings on stderr
 /// (`label: warning: ...`).
 pub fn load(path: Option<&Path>) -> Result<Loaded, CliError> {
-    let (text, label, stem) = match path {
-        Some(p) => (
-            read_text(p)?,
-            p.display().to_string(),
-            file_stem(p, "scenario"),
-        ),
-        None => (
-            BUILTIN_TOML.to_owned(),
-            BUILTIN_LABEL.to_owned(),
-            Ok("hybrid".to_owned()),
-        ),
+    let text = match path {
+        Some(p) => read_text(p)?,
+        None => BUILTIN_TOML.to_owned(),
+    };
+    load_text(path, &text)
+}
+
+/// [`load`] of the text already read from `path` (`None`: the built-in demo's).
+pub fn load_text(path: Option<&Path>, text: &str) -> Result<Loaded, CliError> {
+    let (label, stem) = match path {
+        Some(p) => (p.display().to_string(), file_stem(p, "scenario")),
+        None => (BUILTIN_LABEL.to_owned(), Ok("hybrid".to_owned())),
     };
     let default_name = stem.clone().unwrap_or_else(|lossy| lossy);
-    let loaded = Loaded::from_text(&text, label.as_str(), default_name)
+    let loaded = Loaded::from_text(text, label.as_str(), default_name)
         .map_err(|e| CliError::scenario(&label, &e))?;
     // Without a `name` key the stem names the results folder: one folder name, never `..`
     // (from `...toml`), never converted from bytes that are not UTF-8, and not longer
@@ -73,4 +75,72 @@ pub fn load(path: Option<&Path>) -> Result<Loaded, CliError> {
         eprintln!("{label}: warning: {w}");
     }
     Ok(loaded)
+}
+
+/// Whether `text` is a sweep file: TOML with a `[sweep]` table (no scenario has one).
+pub fn is_sweep_file(text: &str) -> bool {
+    toml::de::DeTable::parse(text).is_ok_and(|doc| {
+        doc.get_ref()
+            .get("sweep")
+            .is_some_and(|v| v.get_ref().is_table())
+    })
+}
+
+/// Reads and validates the sweep file at `path` (its `sweep.base` relative to it), whose
+/// name (its `name` key, else the file's stem) must name a results folder; returns the
+/// sweep and its number of cases. Errors are bad input (exit 2), located in the file.
+pub fn load_sweep(path: &Path) -> Result<(Sweep, usize), CliError> {
+    let text = read_text(path)?;
+    load_sweep_text(path, &text)
+}
+
+/// [`load_sweep`] of the text already read from `path`.
+pub fn load_sweep_text(path: &Path, text: &str) -> Result<(Sweep, usize), CliError> {
+    let label = path.display().to_string();
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let stem = file_stem(path, "sweep");
+    let default_name = stem.clone().unwrap_or_else(|lossy| lossy);
+    let sweep = Sweep::parse(text, &label, &default_name, |base| {
+        let p = dir.join(base);
+        let t = read_text(&p).map_err(|e| e.to_string())?;
+        Ok((t, p.display().to_string()))
+    })
+    .map_err(|e| CliError::Input(e.display_in(&label)))?;
+    if stem.is_err() && name_span(text).is_none() {
+        return Err(non_utf8_stem(&label, "set `name` in [sweep]"));
+    }
+    check_sweep_name(text, &label, &sweep.name)?;
+    let n = sweep
+        .case_count()
+        .ok_or_else(|| CliError::Input(format!("{label}: error: too many cases")))?;
+    Ok((sweep, n))
+}
+
+/// The sweep's name (its `name` key, else the file's stem) names the results folder: one
+/// folder name ([`check_folder_name`]); the error names the key and where it is.
+fn check_sweep_name(text: &str, label: &str, name: &str) -> Result<(), CliError> {
+    let Err(e) = check_folder_name(name) else {
+        return Ok(());
+    };
+    Err(CliError::Input(match name_span(text) {
+        Some(s) => {
+            let at = Location::in_text(text, s);
+            format!(
+                "{label}:{}:{}: error: key `sweep.name`: {e}",
+                at.line, at.column
+            )
+        }
+        None => format!(
+            "{label}: error: the file name's stem names the results folder: {e}; set `name` \
+             in [sweep] or rename the file"
+        ),
+    }))
+}
+
+/// Where the key `sweep.name` stands in the sweep file `text`, if it is set.
+fn name_span(text: &str) -> Option<std::ops::Range<usize>> {
+    toml::de::DeTable::parse(text).ok().and_then(|doc| {
+        let sweep = doc.get_ref().get("sweep")?.get_ref().as_table()?;
+        Some(sweep.get("name")?.span())
+    })
 }

@@ -1,5 +1,6 @@
 //! One file per subcommand.
 
+pub mod case;
 pub mod check;
 pub mod keys;
 pub mod plot;

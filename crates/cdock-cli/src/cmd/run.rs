@@ -8,21 +8,22 @@ use cdock_core::sim::{Guarantee, Outcome};
 use crate::args::RunArgs;
 use crate::error::CliError;
 use crate::figures;
-use crate::load::load;
 use crate::output::{Files, NewResults, ResultsDir, write_atomic};
 
-/// Runs the scenario (or the built-in demo, the hybrid docking), writes timeseries.csv,
+/// Runs the scenario (the built-in demo, the hybrid docking, or one case of a sweep file
+/// with `--case`), writes timeseries.csv,
 /// scenario.toml and summary.json (last), the figures with `--plot`, and prints a short
 /// summary. Warnings go to stderr: the pre-flight ones before the run, those of the
 /// finished run (the eq 71 mode's charge balance) after it.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     // Fail (and warn) before touching the results folder.
-    let loaded = load(args.scenario.as_deref())?;
+    let input = crate::cmd::case::run_input(args)?;
+    let loaded = &input.loaded;
     let out = ResultsDir {
         dir: args
             .out
             .clone()
-            .unwrap_or_else(|| PathBuf::from("results").join(loaded.name())),
+            .unwrap_or_else(|| PathBuf::from("results").join(&input.folder)),
     };
     // Never delete or overwrite the input itself (`cdock run scenario.toml --out .`).
     let copy_is_input = args.scenario.as_ref().is_some_and(|p| {
@@ -56,8 +57,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let csv = timeseries_csv(&result.records, &summary.scenario.controller);
     write_atomic(&new.file(ResultsDir::TIMESERIES), csv.as_bytes())?;
     if !copy_is_input {
-        let text = loaded.text().unwrap_or_default();
-        write_atomic(&new.file(ResultsDir::SCENARIO), text.as_bytes())?;
+        write_atomic(&new.file(ResultsDir::SCENARIO), input.text.as_bytes())?;
     }
     let json = summary
         .to_json()

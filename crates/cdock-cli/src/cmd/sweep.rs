@@ -7,18 +7,17 @@
 //! [`Sweep::run`], and results are collected in index order, so both files are
 //! byte-identical for any thread count.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use cdock_core::check::names::check_folder_name;
 use cdock_core::results::fmt_f64;
 use cdock_core::scenario::sweep::CaseRun;
-use cdock_core::scenario::{CaseOutcome, Hooks, Location, Runner, RunnerError, Sweep};
+use cdock_core::scenario::{CaseOutcome, Hooks, Runner, RunnerError, Sweep};
 use cdock_core::sim::{Guarantee, Outcome, PlasmaSummary};
 use serde::Serialize;
 
 use crate::args::SweepArgs;
 use crate::error::CliError;
-use crate::load::{file_stem, non_utf8_stem, read_text};
+use crate::load::load_sweep;
 use crate::output::{Files, NewResults, write_atomic, write_json};
 use crate::progress::Progress;
 
@@ -29,24 +28,7 @@ pub const STATS: &str = "stats.json";
 
 /// Runs the sweep and writes its folder.
 pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
-    let text = read_text(&args.sweep)?;
-    let label = args.sweep.display().to_string();
-    let dir = args.sweep.parent().unwrap_or(Path::new("."));
-    let stem = file_stem(&args.sweep, "sweep");
-    let default_name = stem.clone().unwrap_or_else(|lossy| lossy);
-    let sweep = Sweep::parse(&text, &label, &default_name, |base| {
-        let p = dir.join(base);
-        let t = read_text(&p).map_err(|e| e.to_string())?;
-        Ok((t, p.display().to_string()))
-    })
-    .map_err(|e| CliError::Input(e.display_in(&label)))?;
-    if stem.is_err() && name_span(&text).is_none() {
-        return Err(non_utf8_stem(&label, "set `name` in [sweep]"));
-    }
-    check_sweep_name(&text, &label, &sweep.name)?;
-    let n = sweep
-        .case_count()
-        .ok_or_else(|| CliError::Input(format!("{label}: error: too many cases")))?;
+    let (sweep, n) = load_sweep(&args.sweep)?;
     let out = args
         .out
         .clone()
@@ -109,35 +91,6 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     }
     println!("  results: {} ({CASES}, {STATS})", out.display());
     Ok(())
-}
-
-/// The sweep's name (its `name` key, else the file's stem) names the results folder: one
-/// folder name ([`check_folder_name`]); the error names the key and where it is.
-fn check_sweep_name(text: &str, label: &str, name: &str) -> Result<(), CliError> {
-    let Err(e) = check_folder_name(name) else {
-        return Ok(());
-    };
-    Err(CliError::Input(match name_span(text) {
-        Some(s) => {
-            let at = Location::in_text(text, s);
-            format!(
-                "{label}:{}:{}: error: key `sweep.name`: {e}",
-                at.line, at.column
-            )
-        }
-        None => format!(
-            "{label}: error: the file name's stem names the results folder: {e}; set `name` \
-             in [sweep] or rename the file"
-        ),
-    }))
-}
-
-/// Where the key `sweep.name` stands in the sweep file `text`, if it is set.
-fn name_span(text: &str) -> Option<std::ops::Range<usize>> {
-    toml::de::DeTable::parse(text).ok().and_then(|doc| {
-        let sweep = doc.get_ref().get("sweep")?.get_ref().as_table()?;
-        Some(sweep.get("name")?.span())
-    })
 }
 
 /// Columns after the parameters.

@@ -5,6 +5,7 @@
 #[path = "../common/mod.rs"]
 mod shared;
 
+mod case;
 mod common;
 mod errors;
 mod input;

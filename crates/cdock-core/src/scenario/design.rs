@@ -267,11 +267,7 @@ impl DesignSettings {
                 name,
                 format!(
                     "horizon_min_s = {} must be below horizon_max_s = {} (finite); set `{other}` too",
-                    shown(
-                        self.horizon_min_s,
-                        min,
-                        "a quarter of the base's T1 + T2"
-                    ),
+                    shown(self.horizon_min_s, min, "a quarter of the base's T1 + T2"),
                     shown(self.horizon_max_s, max, "4 times the base's T1 + T2"),
                 ),
             ));
@@ -528,8 +524,7 @@ pub trait Observer: Sync {
     /// One case finished (from the worker that ran it).
     fn case_finished(&self) {}
     /// A horizon is evaluated: its verdicts, its bound and whether it passes.
-    fn finished(&mut self, _horizon: &Horizon, _tally: &Tally, _lower_bound: f64, _passes: bool) {
-    }
+    fn finished(&mut self, _horizon: &Horizon, _tally: &Tally, _lower_bound: f64, _passes: bool) {}
 }
 
 /// An [`Observer`] that watches nothing.
@@ -568,7 +563,9 @@ pub fn design(
     cancel: Option<&AtomicBool>,
     observer: &mut dyn Observer,
 ) -> Result<Design, DesignError> {
-    let plan = *sweep.design().map_err(|e| DesignError::Refused(e.clone()))?;
+    let plan = *sweep
+        .design()
+        .map_err(|e| DesignError::Refused(e.clone()))?;
     let n = sweep.case_count().unwrap_or(0);
     let cases = n as u64;
     let mut tallies = Vec::new();
@@ -722,7 +719,11 @@ mod tests {
         assert_eq!(s.failed_below().unwrap().horizon.horizon_s, 4398.4375);
         // Between 4600 and 5000 (inside the scan's bracket) it fails again, and 4500
         // passed: the bracket reported is the one around 4406.25.
-        assert!(s.evaluations.iter().any(|e| e.horizon.horizon_s == 4500.0 && e.passes));
+        assert!(
+            s.evaluations
+                .iter()
+                .any(|e| e.horizon.horizon_s == 4500.0 && e.passes)
+        );
 
         // A window the bisection does not visit ([4300, 4400): 4500 fails first): the
         // answer is 5000, bracketed by 4992.1875; the window is neither found nor
@@ -741,8 +742,10 @@ mod tests {
         let p = plan(3600.0, 36000.0, 5, 60.0);
         let edge = 20_123.0;
         let passes = |h: f64| h >= edge;
-        let s = search(&p, 900, |h| Ok::<u64, ()>(if passes(h.horizon_s) { 900 } else { 850 }))
-            .unwrap();
+        let s = search(&p, 900, |h| {
+            Ok::<u64, ()>(if passes(h.horizon_s) { 900 } else { 850 })
+        })
+        .unwrap();
         assert_sound(&p, &s, passes);
         let f = s.found().unwrap().horizon.horizon_s;
         let b = s.failed_below().unwrap().horizon.horizon_s;

@@ -38,8 +38,8 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use super::paths::{PathTarget, array_len, check_path, coerce, floats, numbers, set_path};
 use super::design::{DesignPlan, DesignSettings, check_designable};
+use super::paths::{PathTarget, array_len, check_path, coerce, floats, numbers, set_path};
 use super::runner::{Hooks, Runner};
 use super::{
     BUILTIN_LABEL, BUILTIN_TOML, ErrorKind, Loaded, Location, Positions, Scenario, ScenarioError,
@@ -437,9 +437,8 @@ impl Sweep {
         let name = spec.sweep.name.clone().unwrap_or_else(|| stem.to_owned());
         // `[design]`: its keys refuse the file; what only `cdock design` needs is kept.
         let located = |e: ScenarioError| from_scenario_error(e.located(&positions));
-        let base_spec = Scenario::deserialize(toml::Value::Table(base.clone())).map_err(|e| {
-            bad(text, None, &format!("the base scenario: {}", e.message()))
-        })?;
+        let base_spec = Scenario::deserialize(toml::Value::Table(base.clone()))
+            .map_err(|e| bad(text, None, &format!("the base scenario: {}", e.message())))?;
         let plan = spec.design.resolve(&base_spec).map_err(located)?;
         let mut sweep = Self {
             name,
