@@ -11,7 +11,7 @@ Exit codes:
   1  internal failure: the simulation could not be completed (e.g. a controller
      overflow or an orbit driven open), or results could not be written
   2  invalid input: a bad scenario or sweep file, a missing file, bad arguments
-  130, 143  `run` or `sweep` stopped by SIGINT (Ctrl-C) or SIGTERM; no results written";
+  130, 143  `run`, `sweep` or `design` stopped by SIGINT (Ctrl-C) or SIGTERM; no results written";
 
 /// Coulomb-assisted staged docking: run, check, sweep and plot scenarios.
 ///
@@ -41,6 +41,22 @@ pub enum Command {
     /// stats.json).
     #[command(after_help = EXIT_CODES_HELP)]
     Sweep(SweepArgs),
+    /// Find the shortest predefined-time horizon T1 + T2 (at a given T1 : T2) for which
+    /// the guarantee holds over a sweep's cases at a target fraction with a confidence
+    /// (design.json).
+    ///
+    /// Settings: the sweep file's [design] table (docs/cli.md): ratio (T1 / T2; default
+    /// the base's), target (0.9973), confidence (0.9), horizon_min_s and horizon_max_s
+    /// (a quarter of and 4 times the base's T1 + T2), scan_points (8), tolerance_s (600).
+    /// Every horizon runs the same cases with the same draws, only T1 and T2 set. The
+    /// held count need not grow with the horizon, so the scan goes up the grid to the
+    /// first horizon that passes (lower confidence bound on the held rate, Clopper-Pearson,
+    /// >= target), bisects between it and the grid point below to the tolerance, and
+    /// reports that bracket: the horizon found (evaluated, passes) and the largest
+    /// evaluated horizon below it (fails). A sweep with fewer cases than the target can
+    /// ever be shown with is refused (99.73 % at 90 % needs 852).
+    #[command(after_help = EXIT_CODES_HELP)]
+    Design(DesignArgs),
     /// Draw the figures (PNG and SVG) of a results folder written by `cdock run`.
     #[command(after_help = EXIT_CODES_HELP)]
     Plot(PlotArgs),
@@ -83,6 +99,20 @@ pub struct SweepArgs {
     /// Sweep file (TOML): a base scenario and the parameters to vary (see docs/cli.md).
     pub sweep: PathBuf,
     /// Results folder. Default: results/<sweep name>.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Worker threads, 1 to 1024 (default: one per core). The results do not depend on
+    /// it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
+}
+
+/// `cdock design`.
+#[derive(Debug, Args)]
+pub struct DesignArgs {
+    /// Sweep file (TOML) with an optional [design] table (see docs/cli.md).
+    pub sweep: PathBuf,
+    /// Results folder. Default: results/<sweep name>-design.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Worker threads, 1 to 1024 (default: one per core). The results do not depend on

@@ -1,4 +1,5 @@
-//! SIGINT (Ctrl-C) and SIGTERM during `cdock run` and `cdock sweep`: a watcher thread
+//! SIGINT (Ctrl-C) and SIGTERM during `cdock run`, `cdock sweep` and `cdock design`: a
+//! watcher thread
 //! ([`signal_hook::iterator::Signals`]) sets the core's cancellation flag, which the
 //! simulation polls before every control step
 //! ([`cdock_core::scenario::Loaded::run_cancellable`]), so the command stops within a

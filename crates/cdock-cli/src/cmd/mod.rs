@@ -2,6 +2,7 @@
 
 pub mod case;
 pub mod check;
+pub mod design;
 pub mod keys;
 pub mod plot;
 pub mod run;
@@ -16,6 +17,7 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Run(a) => run::run(&a),
         Command::Check(a) => check::check(&a),
         Command::Sweep(a) => sweep::sweep(&a),
+        Command::Design(a) => design::run(&a),
         Command::Plot(a) => plot::plot(&a),
         Command::Keys => keys::keys(),
     }

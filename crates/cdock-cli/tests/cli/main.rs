@@ -7,6 +7,7 @@ mod shared;
 
 mod case;
 mod common;
+mod design;
 mod errors;
 mod input;
 mod late;

@@ -112,7 +112,7 @@ fn previous_results(out: &Path) -> Vec<u8> {
 /// Writes `long.toml`, the hybrid docking with a 20 ms control period (1.6 million
 /// control steps to docking: seconds of work even in release, against the milliseconds
 /// between the simulation's start and the signal), into `dir` and returns its path.
-fn long_scenario(dir: &Path) -> PathBuf {
+pub(crate) fn long_scenario(dir: &Path) -> PathBuf {
     let text = std::fs::read_to_string(repo().join("scenarios/hybrid.toml")).unwrap();
     let path = dir.join("long.toml");
     std::fs::write(
@@ -128,7 +128,11 @@ fn long_scenario(dir: &Path) -> PathBuf {
 /// before it starts), sends `signal` and returns the exit status, stderr and the time from
 /// the signal to the exit. Nothing sleeps and hopes: the signal always reaches a running
 /// simulation, and a command that ignored it would fail the test after [`PATIENCE`].
-fn interrupt(args: &[&str], cwd: &Path, signal_name: &str) -> (Option<i32>, String, Duration) {
+pub(crate) fn interrupt(
+    args: &[&str],
+    cwd: &Path,
+    signal_name: &str,
+) -> (Option<i32>, String, Duration) {
     let armed = cwd.join("armed");
     let _ = std::fs::remove_file(&armed);
     let mut child = Command::new(BIN)

@@ -60,7 +60,7 @@ settings! {
         /// The confidence of that bound.
         confidence: f64 = 0.9; "-", OPEN_UNIT, DefaultKind::Value,
         /// The shortest horizon `T1 + T2` tried (the first grid point).
-        horizon_min_s: Option<f64> = None; "s", Range::POSITIVE, DefaultKind::Computed("a quarter of the base scenario's `T1 + T2`"),
+        horizon_min_s: Option<f64> = None; "s", Range::POSITIVE.described("> 0, below `horizon_max_s`"), DefaultKind::Computed("a quarter of the base scenario's `T1 + T2`"),
         /// The longest horizon `T1 + T2` tried (the last grid point).
         horizon_max_s: Option<f64> = None; "s", Range::POSITIVE, DefaultKind::Computed("4 times the base scenario's `T1 + T2`"),
         /// Horizons of the scan, evenly spaced from `horizon_min_s` to `horizon_max_s`.
@@ -217,6 +217,13 @@ pub enum DesignError {
     Cancelled,
 }
 
+/// The documented type, unit and range of the `[design]` key at `path` (`design.KEY`).
+#[must_use]
+pub fn expected_text(path: &str) -> Option<String> {
+    let key = path.strip_prefix("design.")?;
+    DesignSettings::field(key).map(|f| f.expected())
+}
+
 impl DesignSettings {
     /// The plan: every default resolved against `base`, every key checked (named by its
     /// path `design.KEY`, with its allowed range).
@@ -227,7 +234,7 @@ impl DesignSettings {
     /// not finite.
     pub fn resolve(&self, base: &Scenario) -> Result<DesignPlan, ScenarioError> {
         let key = |name: &str| format!("design.{name}");
-        let expected = |name: &str| Self::field(name).map(|f| f.expected());
+        let expected = |name: &str| expected_text(&key(name));
         if let Err(e) = self.validate() {
             let mut err = ScenarioError::out_of_range(key(e.name), e);
             err.expected = expected(e.name);
@@ -486,7 +493,7 @@ pub fn check_designable(
     let cases = cases as u64;
     if cases < needed {
         let (best, _) = plan.judge(cases, cases);
-        let mut e = ScenarioError::new(
+        return Err(ScenarioError::new(
             ErrorKind::OutOfRange,
             "design.target",
             format!(
@@ -497,9 +504,7 @@ pub fn check_designable(
                 Num(plan.confidence),
                 Num(best)
             ),
-        );
-        e.expected = DesignSettings::field("target").map(|f| f.expected());
-        return Err(e);
+        ));
     }
     Ok(())
 }
@@ -597,6 +602,79 @@ pub fn design(
         search,
         tallies,
     })
+}
+
+/// One evaluated horizon with every verdict of its cases (an element of
+/// [`DesignReport::evaluations`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EvaluatedHorizon {
+    /// The horizon, its held count and bound.
+    #[serde(flatten)]
+    pub evaluation: Evaluation,
+    /// Every verdict of its cases.
+    pub verdicts: Tally,
+}
+
+/// What `cdock design` writes to `design.json` and the Python package's
+/// `cdock.design_horizon` returns (as a dict): the sweep, the settings as used, the
+/// horizon found and the bracket, and every horizon evaluated.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignReport {
+    /// Version of cdock that wrote it.
+    pub cdock_version: String,
+    /// The sweep's name.
+    pub name: String,
+    /// The sweep's base scenario (its file, `FILE [scenario]` or `<built-in demo>`).
+    pub base: String,
+    /// The sweep's master seed.
+    pub seed: u64,
+    /// Cases run at every horizon (the same draws).
+    pub cases: u64,
+    /// The settings as used (`[design]` with its defaults resolved).
+    pub settings: DesignPlan,
+    /// The fewest cases that can show the target (all held).
+    pub cases_needed: u64,
+    /// The fewest held cases of `cases` that pass.
+    pub held_needed: u64,
+    /// Whether a horizon passed.
+    pub found: bool,
+    /// The horizon found: the shortest evaluated horizon that passes (`null`: none).
+    pub horizon: Option<Evaluation>,
+    /// The largest evaluated horizon below it, which fails (`null`: none was evaluated
+    /// below, the first grid point passes; or none was found).
+    pub failed_below: Option<Evaluation>,
+    /// Every horizon evaluated, in order.
+    pub evaluations: Vec<EvaluatedHorizon>,
+}
+
+impl Design {
+    /// The report of this design of `sweep`.
+    #[must_use]
+    pub fn report(&self, sweep: &Sweep) -> DesignReport {
+        DesignReport {
+            cdock_version: env!("CARGO_PKG_VERSION").to_owned(),
+            name: sweep.name.clone(),
+            base: sweep.base_label.clone(),
+            seed: sweep.seed,
+            cases: self.cases,
+            settings: self.plan,
+            cases_needed: self.cases_needed,
+            held_needed: self.held_needed,
+            found: self.search.found.is_some(),
+            horizon: self.search.found().copied(),
+            failed_below: self.search.failed_below().copied(),
+            evaluations: self
+                .search
+                .evaluations
+                .iter()
+                .zip(&self.tallies)
+                .map(|(e, t)| EvaluatedHorizon {
+                    evaluation: *e,
+                    verdicts: *t,
+                })
+                .collect(),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -296,6 +296,13 @@ fn read_file(text: &str) -> Result<(SweepFile, Positions), SweepError> {
         e.message = e
             .message
             .replace("expected u64", "expected an integer >= 0");
+        // `[design]` keys: their documented type and range in place of serde's.
+        if let Some(x) = super::design::expected_text(&e.path) {
+            if let Some((head, _)) = e.message.split_once(", expected ") {
+                e.message = head.to_owned();
+            }
+            e.expected = Some(x);
+        }
         from_scenario_error(e)
     })?;
     Ok((spec, positions))
