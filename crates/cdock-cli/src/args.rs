@@ -50,8 +50,8 @@ pub enum Command {
     /// (a quarter of and 4 times the base's T1 + T2), scan_points (8), tolerance_s (600).
     /// Every horizon runs the same cases with the same draws, only T1 and T2 set. The
     /// held count need not grow with the horizon, so the scan goes up the grid to the
-    /// first horizon that passes (lower confidence bound on the held rate, Clopper-Pearson,
-    /// >= target), bisects between it and the grid point below to the tolerance, and
+    /// first horizon that passes (its lower confidence bound on the held rate,
+    /// Clopper-Pearson, at least the target), bisects between it and the grid point below to the tolerance, and
     /// reports that bracket: the horizon found (evaluated, passes) and the largest
     /// evaluated horizon below it (fails). A sweep with fewer cases than the target can
     /// ever be shown with is refused (99.73 % at 90 % needs 852).

@@ -316,7 +316,7 @@ fn the_design_keys_are_documented_as_declared() {
     let (_, table) = generated.split_once('\n').unwrap();
     let doc = std::fs::read_to_string(repo().join("docs/cli.md")).unwrap();
     assert!(
-        doc.contains(&table),
+        doc.contains(table),
         "docs/cli.md lacks the [design] table as the code declares it:\n{table}"
     );
 }

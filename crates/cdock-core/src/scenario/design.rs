@@ -391,24 +391,26 @@ pub fn search<E>(
     mut held_at: impl FnMut(&Horizon) -> Result<u64, E>,
 ) -> Result<Search, E> {
     let mut evaluations: Vec<Evaluation> = Vec::new();
+    // Evaluates horizon `h`: its index in `evaluations` and whether it passes.
     let mut evaluate = |h: f64, phase: Phase, evaluations: &mut Vec<Evaluation>| {
         let horizon = plan.horizon(h);
         let held = held_at(&horizon)?;
-        evaluations.push(plan.evaluation(horizon, phase, held, cases));
-        Ok::<usize, E>(evaluations.len() - 1)
+        let e = plan.evaluation(horizon, phase, held, cases);
+        evaluations.push(e);
+        Ok::<(usize, bool), E>((evaluations.len() - 1, e.passes))
     };
-    // Scan up to the first passing grid point.
-    let mut below: Option<usize> = None;
-    let mut found: Option<usize> = None;
+    // Scan up to the first passing grid point: (index, horizon) of it and of the one below.
+    let mut below: Option<(usize, f64)> = None;
+    let mut found: Option<(usize, f64)> = None;
     for h in plan.grid() {
-        let i = evaluate(h, Phase::Scan, &mut evaluations)?;
-        if evaluations[i].passes {
-            found = Some(i);
+        let (i, passes) = evaluate(h, Phase::Scan, &mut evaluations)?;
+        if passes {
+            found = Some((i, h));
             break;
         }
-        below = Some(i);
+        below = Some((i, h));
     }
-    let Some(mut hi) = found else {
+    let Some((mut hi, mut hi_s)) = found else {
         return Ok(Search {
             evaluations,
             found: None,
@@ -416,30 +418,26 @@ pub fn search<E>(
         });
     };
     // Bisect between the failing grid point below and the passing one.
-    if let Some(mut lo) = below {
+    if let Some((mut lo, mut lo_s)) = below {
         loop {
-            let (a, b) = (
-                evaluations[lo].horizon.horizon_s,
-                evaluations[hi].horizon.horizon_s,
-            );
-            let mid = a + (b - a) / 2.0;
+            let mid = lo_s + (hi_s - lo_s) / 2.0;
             // Stop at the tolerance, or where the floats leave nothing between.
-            if b - a <= plan.tolerance_s || !(a < mid && mid < b) {
+            if hi_s - lo_s <= plan.tolerance_s || !(lo_s < mid && mid < hi_s) {
                 break;
             }
-            let i = evaluate(mid, Phase::Refine, &mut evaluations)?;
-            if evaluations[i].passes {
-                hi = i;
+            let (i, passes) = evaluate(mid, Phase::Refine, &mut evaluations)?;
+            if passes {
+                (hi, hi_s) = (i, mid);
             } else {
-                lo = i;
+                (lo, lo_s) = (i, mid);
             }
         }
-        below = Some(lo);
+        below = Some((lo, lo_s));
     }
     Ok(Search {
         evaluations,
         found: Some(hi),
-        failed_below: below,
+        failed_below: below.map(|(i, _)| i),
     })
 }
 
