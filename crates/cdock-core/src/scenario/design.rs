@@ -511,12 +511,19 @@ pub fn check_designable(
 /// case's table; the same case indices and draws as [`Sweep::run`]) on `runner`.
 #[must_use]
 pub fn run_at(sweep: &Sweep, horizon: &Horizon, runner: &Runner, hooks: Hooks<'_>) -> Vec<CaseRun> {
-    // No parameter sets t1_s or t2_s (check_designable), so setting them in the base is
-    // setting them on top of every case's table.
+    at_horizon(sweep, horizon).run(runner, hooks)
+}
+
+/// `sweep` with `t1_s` and `t2_s` of `horizon` set in its base: where no parameter sets
+/// them ([`Sweep::design`] refuses a sweep whose parameters do), every case's table is the
+/// case's table of `sweep` with only those two keys set on top, and its draws are the same
+/// (they depend on the seed, the case index and the parameters only).
+#[must_use]
+pub fn at_horizon(sweep: &Sweep, horizon: &Horizon) -> Sweep {
     let mut at = sweep.clone();
     set_path(&mut at.base, T1_PATH, toml::Value::Float(horizon.t1_s));
     set_path(&mut at.base, T2_PATH, toml::Value::Float(horizon.t2_s));
-    at.run(runner, hooks)
+    at
 }
 
 /// What a caller watches while a design runs (the CLI's progress and lines, Python's
@@ -864,6 +871,50 @@ mod tests {
         // With 2000 cases a few failures are allowed: the smallest k whose bound passes.
         let k = p.held_needed(2000).unwrap();
         assert!(p.judge(k, 2000).1 && !p.judge(k - 1, 2000).1 && k < 2000);
+    }
+
+    fn no_base(_: &str) -> Result<(String, String), String> {
+        Err("no base file".to_owned())
+    }
+
+    /// The defaults come from the base; at a horizon every case's table is the case's own
+    /// with only `t1_s` and `t2_s` set, and its drawn values are the same.
+    #[test]
+    fn defaults_from_the_base_and_common_random_numbers() {
+        let text = "[sweep]\nseed = 5\nsamples = 900\n[scenario.controller.ptsmc]\nt1_s = 30000.0\nt2_s = 10000.0\n[[parameter]]\npath = \"chaser.mass_kg\"\ndistribution = \"uniform\"\nlow = 100.0\nhigh = 200.0\n[[parameter]]\npath = \"perturbations.chaser.disturbance.seed\"\ndistribution = \"seed\"\n";
+        let sweep = Sweep::parse(text, "s.toml", "s", no_base).unwrap();
+        let p = *sweep.design().unwrap();
+        assert_eq!(p.ratio, 3.0);
+        assert_eq!((p.horizon_min_s, p.horizon_max_s), (10_000.0, 160_000.0));
+        assert_eq!(
+            (p.target, p.confidence, p.scan_points, p.tolerance_s),
+            (0.9973, 0.9, 8, 600.0)
+        );
+        let h = p.horizon(8000.0);
+        assert_eq!((h.t1_s, h.t2_s), (6000.0, 2000.0));
+        let at = at_horizon(&sweep, &h);
+        for i in [0, 1, 899] {
+            let (a, b) = (sweep.case(i), at.case(i));
+            assert_eq!(a, b);
+            let mut expected = sweep.case_table(&a);
+            set_path(&mut expected, T1_PATH, toml::Value::Float(6000.0));
+            set_path(&mut expected, T2_PATH, toml::Value::Float(2000.0));
+            assert_eq!(at.case_table(&b), expected);
+            let s = at.case_scenario(&b).unwrap();
+            assert_eq!(
+                (s.controller.ptsmc.t1_s, s.controller.ptsmc.t2_s),
+                (6000.0, 2000.0)
+            );
+        }
+        // 851 cases cannot show the default target: the sweep parses (cdock sweep runs
+        // it), its design is refused, naming design.target.
+        let short = text.replace("samples = 900", "samples = 851");
+        let sweep = Sweep::parse(&short, "s.toml", "s", no_base).unwrap();
+        let e = sweep.design().unwrap_err().display_in("s.toml");
+        assert!(
+            e.contains("key `design.target`: 851 case(s) cannot show"),
+            "{e}"
+        );
     }
 
     #[test]
