@@ -32,7 +32,10 @@ Runs
 :class:`Scenario` (from a TOML file, TOML text or a dict, with the ``cdock`` command's schema
 and error messages; :meth:`Scenario.with_overrides` for parameter studies),
 :func:`run` (one scenario, GIL released), :func:`sweep` (many, in parallel in Rust),
-:class:`SweepPlan` (the cases of a sweep file, as ``cdock sweep`` makes them),
+:class:`SweepPlan` (the cases of a sweep file, as ``cdock sweep`` makes them; one case
+alone is ``run(plan.case(N))``, as ``cdock run SWEEP.toml --case N``),
+:func:`design_horizon` (the shortest ``T1 + T2`` that keeps the guarantee over a sweep's
+cases, as ``cdock design``),
 :class:`SimResult` (``series``: dict of numpy arrays, ``summary``: plain values,
 ``to_pandas()``), :func:`series_columns`, :func:`run_demo` (the built-in demo: the
 hybrid docking, as ``cdock run`` without a file).
@@ -70,6 +73,7 @@ from cdock._cdock import (
     chaser_from_lvlh,
     classical_from_mee,
     coulomb_force,
+    design_horizon,
     electrospray_thrust,
     gauss_matrix,
     maxwellian_currents,
@@ -134,6 +138,7 @@ __all__ = [
     "chaser_from_lvlh",
     "classical_from_mee",
     "coulomb_force",
+    "design_horizon",
     "electrospray_thrust",
     "gauss_matrix",
     "maxwellian_currents",

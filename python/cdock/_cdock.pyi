@@ -39,6 +39,7 @@ __all__ = [
     "chaser_from_lvlh",
     "classical_from_mee",
     "coulomb_force",
+    "design_horizon",
     "electrospray_thrust",
     "gauss_matrix",
     "maxwellian_currents",
@@ -521,6 +522,7 @@ def sweep(
     keep_series: bool = False,
     return_exceptions: bool,
 ) -> list[SimResult | BaseException]: ...
+def design_horizon(plan: SweepPlan | _Path, *, workers: int | None = None) -> dict[str, Any]: ...
 def series_columns(
     controller: str = "ptsmc", thrusters: int | None = None, *, plasma: bool = False
 ) -> list[dict[str, Any]]: ...

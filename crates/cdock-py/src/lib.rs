@@ -22,6 +22,7 @@
 //! | [`allocation`] | `Allocator` (from a scenario's `[allocation]`, or the hybrid demo's), `Allocation` |
 //! | [`scenario`] | `Scenario` (from a file, TOML text or a dict; `with_overrides`), `SweepPlan` (the cases of a sweep file) |
 //! | [`sim`] | `run`, `sweep` (parallel, local rayon pool), `run_demo`, `series_columns` (`SimResult`) |
+//! | [`design`] | `design_horizon` (the horizon design of a sweep, `cdock design`) |
 //!
 //! Scenarios, overrides, sweep cases, the time-series columns and the run report all come
 //! from `cdock_core::scenario` (feature `scenario`), the layer the CLI uses: the two front
@@ -40,6 +41,7 @@ pub mod allocation;
 pub mod charging;
 pub mod control;
 pub mod convert;
+pub mod design;
 pub mod errors;
 pub mod interrupt;
 pub mod orbit;
@@ -64,6 +66,8 @@ mod _cdock {
     use crate::charging::{PyChargingCurrents, PyFloatingPotential};
     #[pymodule_export]
     use crate::control::{PyControlOutput, PyLyapunov, PyPtsmc};
+    #[pymodule_export]
+    use crate::design::design_horizon;
     #[pymodule_export]
     use crate::orbit::py::{
         cartesian_from_mee, chaser_from_lvlh, classical_from_mee, gauss_matrix, mee_from_cartesian,

@@ -611,7 +611,11 @@ impl PySweepPlan {
         })
     }
 
-    fn file(path: &Path) -> PyResult<Self> {
+    /// Reads the sweep file at `path` (its `sweep.base` relative to it).
+    ///
+    /// # Errors
+    /// As ``SweepPlan(path)``.
+    pub fn file(path: &Path) -> PyResult<Self> {
         let text = read_text(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
         Self::parse(
@@ -620,6 +624,18 @@ impl PySweepPlan {
             &stem(path, "sweep"),
             dir,
         )
+    }
+
+    /// The core's sweep.
+    #[must_use]
+    pub fn sweep(&self) -> &Sweep {
+        &self.sweep
+    }
+
+    /// How messages name the sweep file.
+    #[must_use]
+    pub fn source(&self) -> &str {
+        &self.source
     }
 
     fn case_data(&self, index: usize) -> BindResult<Loaded> {

@@ -71,6 +71,27 @@ pub fn run_data_cancellable(data: &Loaded, cancel: Option<&AtomicBool>) -> BindR
     Ok(Finished { result, report })
 }
 
+/// The local pool of `workers` threads (rayon's default, one per core, for `None`) for
+/// `cases` cases: never more threads than cases (results do not depend on the count).
+///
+/// # Errors
+/// [`BindError::Value`] for `workers` outside `1..=MAX_THREADS`, [`BindError::Other`] if
+/// the pool cannot start.
+pub fn runner(workers: Option<i64>, cases: usize) -> BindResult<Runner> {
+    let threads = workers
+        .map(|w| {
+            usize::try_from(w)
+                .ok()
+                .filter(|n| (1..=MAX_THREADS).contains(n))
+                .map(|n| n.min(cases.max(1)))
+                .ok_or_else(|| {
+                    BindError::Value(format!("workers must be in [1, {MAX_THREADS}], got {w}"))
+                })
+        })
+        .transpose()?;
+    Runner::new(threads).map_err(|e| BindError::Other(e.to_string()))
+}
+
 /// Runs every scenario on a local pool of `workers` threads (rayon's default, one per
 /// core, for `None`); results in input order, each case's error at its place.
 /// Deterministic: a case's result depends only on its scenario. Without `keep_series`,
@@ -98,19 +119,7 @@ pub fn run_many_cancellable(
     keep_series: bool,
     cancel: Option<&AtomicBool>,
 ) -> BindResult<Vec<BindResult<Finished>>> {
-    let threads = workers
-        .map(|w| {
-            usize::try_from(w)
-                .ok()
-                .filter(|n| (1..=MAX_THREADS).contains(n))
-                // No thread without a case to run (results do not depend on the count).
-                .map(|n| n.min(items.len().max(1)))
-                .ok_or_else(|| {
-                    BindError::Value(format!("workers must be in [1, {MAX_THREADS}], got {w}"))
-                })
-        })
-        .transpose()?;
-    let runner = Runner::new(threads).map_err(|e| BindError::Other(e.to_string()))?;
+    let runner = runner(workers, items.len())?;
     let run = |i: usize, d: &Loaded| {
         run_data_cancellable(d, cancel)
             .map(|mut f| {
@@ -220,7 +229,7 @@ pub fn series_dict<'py>(py: Python<'py>, records: &[Record]) -> PyResult<Bound<'
 }
 
 /// A JSON value as a plain Python object.
-fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+pub fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
     use serde_json::Value;
     Ok(match v {
         Value::Null => py.None().into_bound(py),
