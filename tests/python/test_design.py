@@ -14,7 +14,7 @@ import pytest
 from test_cli_parity import assert_same_summary, cli, read_csv, same_bits, series_from_csv
 
 import cdock
-from conftest import SCENARIOS
+from conftest import SCENARIOS, stopped_by_another_thread
 
 #: Per-axis docking, a grid of two staging choices x 3 draws of a normal offset and a
 #: uniform mass: 6 cases.
@@ -149,3 +149,18 @@ def test_design_horizon_refusals(tmp_path: Path) -> None:
         cdock.design_horizon(42)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match=r"workers must be in \[1, 1024\], got 0"):
         cdock.design_horizon(write(tmp_path, "d.toml", DESIGN), workers=0)
+
+
+def test_design_horizon_releases_the_gil_and_stops(tmp_path: Path) -> None:
+    """While a design computes in another thread, this thread keeps running Python and
+    stops it (``KeyboardInterrupt``, as Ctrl-C would)."""
+    long = tmp_path / "long.toml"
+    long.write_text(
+        (SCENARIOS / "hybrid.toml").read_text() + "\n[simulation]\ncontrol_period_s = 0.02\n"
+    )
+    path = tmp_path / "long_design.toml"
+    path.write_text(
+        f'[sweep]\nbase = "{long}"\nsamples = 2\n[design]\ntarget = 0.2\nconfidence = 0.5\n'
+    )
+    plan = cdock.SweepPlan(path)
+    assert stopped_by_another_thread(lambda: cdock.design_horizon(plan, workers=1))
