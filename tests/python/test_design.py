@@ -94,6 +94,24 @@ def test_a_case_alone_equals_the_cli_bit_for_bit(
     summary = json.loads((out / "summary.json").read_text())
     assert summary["scenario"]["source"] == f"{path} case {case}"
     assert_same_summary(summary, result.summary)
+    # And its row of the sweep's cases.csv, cell for cell as the CLI writes floats.
+    done = cli(cdock_bin, "sweep", str(path), "--out", str(tmp_path / "sweep"))
+    assert done.returncode == 0, done.stderr
+    header, rows = read_csv(tmp_path / "sweep" / "cases.csv")
+    row = dict(zip(header, rows[case], strict=True))
+    s = result.summary
+    assert (row["outcome"], row["guarantee"]) == (s["outcome"], s["guarantee"])
+    for key in (
+        "end_time_s",
+        "delta_v_mps",
+        "saturated_fraction",
+        "final_position_error_m",
+        "min_distance_m",
+        "peak_demand_mps2",
+        "final_mass_kg",
+        "propellant_kg",
+    ):
+        assert float(row[key]).hex() == float(s[key]).hex(), key
 
 
 def passes(held: int, cases: int, target: float, confidence: float) -> bool:

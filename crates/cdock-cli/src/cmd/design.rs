@@ -30,11 +30,9 @@ struct Lines {
 impl Observer for Lines {
     fn started(&mut self, horizon: &Horizon, cases: usize) {
         eprintln!(
-            "horizon {}: T1 + T2 = {} (T1 {} s, T2 {} s), {cases} case(s)",
+            "horizon {}: {}, {cases} case(s)",
             self.evaluated + 1,
-            time_text(horizon.horizon_s),
-            Num(horizon.t1_s),
-            Num(horizon.t2_s)
+            horizon_text(horizon)
         );
         self.progress = Some(Progress::new(cases as u64, "cases"));
     }
@@ -72,9 +70,15 @@ impl Observer for Lines {
     }
 }
 
-/// `12345 s (3.43 h)`.
-fn time_text(t_s: f64) -> String {
-    format!("{} s ({:.2} h)", Num(t_s), t_s / 3600.0)
+/// `T1 + T2 = 97200 s (27.00 h; T1 48600 s, T2 48600 s)`.
+fn horizon_text(h: &Horizon) -> String {
+    format!(
+        "T1 + T2 = {} s ({:.2} h; T1 {} s, T2 {} s)",
+        Num(h.horizon_s),
+        h.horizon_s / 3600.0,
+        Num(h.t1_s),
+        Num(h.t2_s)
+    )
 }
 
 /// Runs the design and writes its folder.
@@ -141,10 +145,8 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
 
 fn point(e: &Evaluation) -> String {
     format!(
-        "T1 + T2 = {} (T1 {} s, T2 {} s): {} of {} held, lower bound {}",
-        time_text(e.horizon.horizon_s),
-        Num(e.horizon.t1_s),
-        Num(e.horizon.t2_s),
+        "{}: {} of {} held, lower bound {}",
+        horizon_text(&e.horizon),
         e.held,
         e.cases,
         Num(e.lower_bound)
