@@ -43,6 +43,7 @@ __all__ = [
     "classical_from_mee",
     "coulomb_force",
     "dispersion_report",
+    "design_horizon",
     "electrospray_thrust",
     "gauss_matrix",
     "lower_bound",
@@ -526,6 +527,7 @@ def sweep(
     keep_series: bool = False,
     return_exceptions: bool,
 ) -> list[SimResult | BaseException]: ...
+def design_horizon(plan: SweepPlan | _Path, *, workers: int | None = None) -> dict[str, Any]: ...
 def series_columns(
     controller: str = "ptsmc",
     thrusters: int | None = None,

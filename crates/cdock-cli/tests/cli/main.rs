@@ -5,7 +5,9 @@
 #[path = "../common/mod.rs"]
 mod shared;
 
+mod case;
 mod common;
+mod design;
 mod dispersion;
 mod errors;
 mod input;
