@@ -120,9 +120,10 @@ fn print_summary(f: &RunReport, out: &ResultsDir, written: &[&str]) {
         );
     }
     println!(
-        "  saturated {:.1} % of {} control steps; peak demand {:.3e} m/s^2",
-        100.0 * s.saturated_fraction,
+        "  saturated {} of {} control steps ({:.1} %); peak demand {:.3e} m/s^2",
+        s.saturated_steps,
         s.control_steps,
+        100.0 * s.saturated_fraction,
         s.peak_demand_mps2
     );
     let guarantee = match (s.guarantee, s.guarantee_time_s) {

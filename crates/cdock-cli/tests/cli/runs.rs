@@ -22,7 +22,7 @@ fn the_default_run_is_the_hybrid_docking() {
         "hybrid: docked at",
         "allocated (active_set): propellant",
         "predefined-time guarantee: held",
-        "saturated 0.0 %",
+        "saturated 0 of 31821 control steps (0.0 %)",
     ] {
         assert!(stdout.contains(line), "{stdout}");
     }
@@ -110,7 +110,10 @@ fn per_axis_run_writes_every_promised_file() {
         stdout.contains("predefined-time guarantee: held"),
         "{stdout}"
     );
-    assert!(stdout.contains("saturated 0.0 %"), "{stdout}");
+    assert!(
+        stdout.contains("saturated 0 of 31821 control steps (0.0 %)"),
+        "{stdout}"
+    );
     assert!(!stdout.contains("allocated ("), "{stdout}");
 
     let rows = assert_complete_csv(&out.join("timeseries.csv"));
@@ -262,7 +265,16 @@ fn each_example_scenario_checks_runs_and_docks() {
         assert!(o.status.success(), "run {p}: {}", text(&o.stderr));
         let s = summary(&out);
         assert_eq!(s["docked"], true, "{p}: {}", text(&o.stdout));
-        assert_eq!(s["summary"]["guarantee"], "Held", "{p}");
+        if path
+            .file_name()
+            .is_some_and(|f| f == "hybrid_uncertain.toml")
+        {
+            // With its errors it docks, but 15 of its 32 382 plans could not meet their
+            // demand (the dispersion's guarantee-held rate is 23 %: README).
+            assert_eq!(s["summary"]["guarantee"], "VoidSaturated", "{p}");
+        } else {
+            assert_eq!(s["summary"]["guarantee"], "Held", "{p}");
+        }
     }
     assert!(n >= 5, "expected the five example scenarios, found {n}");
 }
