@@ -32,7 +32,7 @@ pub use drag::{
 pub use j2::{J2Gravity, J2Settings};
 pub use srp::{SolarRadiationPressure, SrpSettings};
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::check::{NonFinite, Num, finite};
 use crate::orbit::frames::{eci_to_rtn, rtn_axes, rtn_to_eci};
@@ -289,8 +289,21 @@ impl PerturbationSet {
         t_s: f64,
         state: &CartesianState,
     ) -> Result<Vector3<f64>, PerturbationError> {
-        let axes = rtn_axes(state)?;
-        let mut a = eci_to_rtn(&axes, &self.sum_eci(t_s, state)?);
+        self.acceleration_rtn_with_axes(t_s, state, &rtn_axes(state)?)
+    }
+
+    /// [`PerturbationSet::acceleration_rtn`] with the RTN axes of `state` already computed
+    /// (`axes` must be `rtn_axes(state)`), for a caller that also needs them.
+    ///
+    /// # Errors
+    /// Any selected model's error.
+    pub(crate) fn acceleration_rtn_with_axes(
+        &self,
+        t_s: f64,
+        state: &CartesianState,
+        axes: &Matrix3<f64>,
+    ) -> Result<Vector3<f64>, PerturbationError> {
+        let mut a = eci_to_rtn(axes, &self.sum_eci(t_s, state)?);
         if let Some(d) = &self.disturbance {
             a += d.acceleration_rtn_at(t_s)?;
         }

@@ -3,7 +3,7 @@
 use alloc::vec::Vec;
 use core::sync::atomic::{AtomicBool, Ordering};
 
-use nalgebra::{SVector, Vector3, Vector6};
+use nalgebra::{Matrix3, SVector, Vector3, Vector6};
 
 use super::actuation::{Actuation, Allocated};
 use super::record::{
@@ -16,14 +16,14 @@ use super::{
 use crate::allocation::{Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS};
 use crate::charging::{Craft, CraftCurrents, CraftPlace, PlasmaPlan};
 use crate::control::{ControlInput, ControlOutput, Controller};
-use crate::coulomb::CoulombInteraction;
+use crate::coulomb::{CoulombError, CoulombInteraction};
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
 use crate::math::wrap_pi;
 use crate::onboard::{EnvironmentPlanError, target_from_chaser_rtn_m};
 use crate::orbit::frames::{RelativeState, eci_to_rtn, relative_lvlh, rtn_axes};
 use crate::orbit::gauss::mee_rate_with;
-use crate::orbit::{CartesianState, Mee};
-use crate::perturbation::PerturbationSet;
+use crate::orbit::{CartesianState, Mee, OrbitError};
+use crate::perturbation::{PerturbationError, PerturbationSet};
 
 mod first_step;
 mod quiet;
@@ -89,18 +89,22 @@ impl Dynamics {
         target: &CartesianState,
         chaser: &CartesianState,
     ) -> Result<(Vector3<f64>, Vector3<f64>), Error> {
-        let held = self.held_forces(t_s, target, chaser)?;
+        let held = self.held_forces(t_s, target, chaser, &rtn_axes(target), &rtn_axes(chaser))?;
         Ok((held.control_rtn_mps2, held.coulomb_rtn_n))
     }
 
     /// [`Dynamics::control_acceleration`] and the Coulomb reaction acceleration of a
     /// free target, m/s^2, target RTN (`None` for ideal actuation or a target that
-    /// cancels the reaction): `-F / m_t`.
+    /// cancels the reaction): `-F / m_t`. `target_axes` and `chaser_axes` are
+    /// `rtn_axes(target)` and `rtn_axes(chaser)` (computed once by the caller, who needs
+    /// them too); their errors are raised where the axes are used, as before.
     fn held_forces(
         &self,
         t_s: f64,
         target: &CartesianState,
         chaser: &CartesianState,
+        target_axes: &Result<Matrix3<f64>, OrbitError>,
+        chaser_axes: &Result<Matrix3<f64>, OrbitError>,
     ) -> Result<HeldForces, Error> {
         match self.command {
             HeldCommand::Acceleration(u) => Ok(HeldForces {
@@ -128,13 +132,18 @@ impl Dynamics {
                     target_potential_v,
                     chaser_potential_v,
                 )?;
-                let f_rtn = f.on_chaser_rtn_n(chaser)?;
+                // As `f.on_chaser_rtn_n(chaser)`, with the axes computed once.
+                let axes_c = chaser_axes.as_ref().map_err(|e| CoulombError::from(*e))?;
+                let f_rtn = eci_to_rtn(axes_c, &f.on_chaser_eci_n);
                 let m = mass_kg - mass_flow_kg_s * (t_s - t_start_s);
                 if !(m > 0.0) {
                     return Err(SimError::MassExhausted { t_s, mass_kg: m }.into());
                 }
                 let reaction = match target_reaction_mass_kg {
-                    Some(m_t) => Some(eci_to_rtn(&rtn_axes(target)?, &f.on_target_eci_n()) / m_t),
+                    Some(m_t) => {
+                        let axes_t = target_axes.as_ref().map_err(|e| *e)?;
+                        Some(eci_to_rtn(axes_t, &f.on_target_eci_n()) / m_t)
+                    }
                     None => None,
                 };
                 Ok(HeldForces {
@@ -157,13 +166,24 @@ impl Dynamics {
         let (aux_t, aux_c) = (target.aux(), chaser.aux());
         let ts = target.cartesian_with_aux(&aux_t, self.mu)?;
         let cs = chaser.cartesian_with_aux(&aux_c, self.mu)?;
-        let held = self.held_forces(t_s, &ts, &cs)?;
+        // The RTN axes of each craft, once for the Coulomb force and the perturbations.
+        let (axes_t, axes_c) = (rtn_axes(&ts), rtn_axes(&cs));
+        let held = self.held_forces(t_s, &ts, &cs, &axes_t, &axes_c)?;
         let u = held.control_rtn_mps2;
-        let mut a_t = self.target.acceleration_rtn(t_s, &ts)?;
+        // As `acceleration_rtn(t_s, state)`, with the axes computed once.
+        fn frame(a: &Result<Matrix3<f64>, OrbitError>) -> Result<&Matrix3<f64>, PerturbationError> {
+            a.as_ref().map_err(|e| PerturbationError::from(*e))
+        }
+        let mut a_t = self
+            .target
+            .acceleration_rtn_with_axes(t_s, &ts, frame(&axes_t)?)?;
         if let Some(r) = held.target_reaction_rtn_mps2 {
             a_t += r;
         }
-        let a_c = self.chaser.acceleration_rtn(t_s, &cs)? + u;
+        let a_c = self
+            .chaser
+            .acceleration_rtn_with_axes(t_s, &cs, frame(&axes_c)?)?
+            + u;
         let dt = mee_rate_with(&target, &aux_t, self.mu, &a_t)?;
         let dc = mee_rate_with(&chaser, &aux_c, self.mu, &a_c)?;
         let mut out = State::zeros();
