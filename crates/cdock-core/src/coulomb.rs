@@ -371,6 +371,50 @@ impl CoulombInteraction {
         })
     }
 
+    /// The force on the chaser, N, ECI, of [`CoulombInteraction::force`] with the target
+    /// at the origin and the chaser at `separation_m` (m, ECI): the same value and the same
+    /// errors, bit for bit, with the checks of the usual case (a finite separation outside
+    /// contact, finite potentials, charges and force) made together. The hot path of the
+    /// simulation's dynamics, which evaluates the force at every derivative evaluation.
+    ///
+    /// # Errors
+    /// As [`CoulombInteraction::force`].
+    pub(crate) fn force_on_chaser_eci_n(
+        &self,
+        separation_m: &Vector3<f64>,
+        voltage_target_v: f64,
+        voltage_chaser_v: f64,
+    ) -> Result<Vector3<f64>, CoulombError> {
+        // `force` takes `chaser - target = separation_m - 0`, which is `separation_m` to
+        // the bit, and its norm.
+        let d = separation_m.norm();
+        let in_range = separation_m.x.is_finite()
+            && separation_m.y.is_finite()
+            && separation_m.z.is_finite()
+            && d.is_finite()
+            && d >= self.spheres.contact_distance_m()
+            && voltage_target_v.is_finite()
+            && voltage_chaser_v.is_finite();
+        if in_range {
+            let (q_t, q_c) = self.charges_unchecked(d, voltage_target_v, voltage_chaser_v);
+            let magnitude_n = match self.beta_unchecked(d) {
+                Some(beta) => beta * voltage_target_v * voltage_chaser_v,
+                None => self.spheres.k_c_n_m2_c2 * q_t * q_c / (d * d),
+            };
+            if q_t.is_finite() && q_c.is_finite() && magnitude_n.is_finite() {
+                return Ok(separation_m / d * magnitude_n);
+            }
+        }
+        // A check fails: `force` names it.
+        self.force(
+            &Vector3::zeros(),
+            separation_m,
+            voltage_target_v,
+            voltage_chaser_v,
+        )
+        .map(|f| f.on_chaser_eci_n)
+    }
+
     /// Charges for a checked distance and potentials; may overflow only for absurd input.
     fn charges_unchecked(&self, d: f64, v_t: f64, v_c: f64) -> (f64, f64) {
         let SpherePair {

@@ -123,8 +123,7 @@ impl Dynamics {
                 target_reaction_mass_kg,
             } => {
                 // The force depends on the separation only (target at the origin).
-                let f = coulomb.force(
-                    &Vector3::zeros(),
+                let f_eci = coulomb.force_on_chaser_eci_n(
                     &outside_contact(
                         chaser.r_m - target.r_m,
                         coulomb.spheres().contact_distance_m(),
@@ -132,9 +131,9 @@ impl Dynamics {
                     target_potential_v,
                     chaser_potential_v,
                 )?;
-                // As `f.on_chaser_rtn_n(chaser)`, with the axes computed once.
+                // As `CoulombForce::on_chaser_rtn_n(chaser)`, with the axes computed once.
                 let axes_c = chaser_axes.as_ref().map_err(|e| CoulombError::from(*e))?;
-                let f_rtn = eci_to_rtn(axes_c, &f.on_chaser_eci_n);
+                let f_rtn = eci_to_rtn(axes_c, &f_eci);
                 let m = mass_kg - mass_flow_kg_s * (t_s - t_start_s);
                 if !(m > 0.0) {
                     return Err(SimError::MassExhausted { t_s, mass_kg: m }.into());
@@ -142,7 +141,8 @@ impl Dynamics {
                 let reaction = match target_reaction_mass_kg {
                     Some(m_t) => {
                         let axes_t = target_axes.as_ref().map_err(|e| *e)?;
-                        Some(eci_to_rtn(axes_t, &f.on_target_eci_n()) / m_t)
+                        // `CoulombForce::on_target_eci_n`: `-F`.
+                        Some(eci_to_rtn(axes_t, &-f_eci) / m_t)
                     }
                     None => None,
                 };
