@@ -62,6 +62,45 @@ impl Mee {
         k: f64,
         l_rad: f64,
     ) -> Result<Self, OrbitError> {
+        // The usual case, all checks at once (the elements of every derivative
+        // evaluation pass here); a failure goes through the checks in their order.
+        if p_m > 0.0
+            && p_m.is_finite()
+            && f.is_finite()
+            && g.is_finite()
+            && h.is_finite()
+            && k.is_finite()
+            && l_rad.is_finite()
+            && math::sqrt(f * f + g * g) < 1.0
+        {
+            Ok(Self {
+                p_m,
+                f,
+                g,
+                h,
+                k,
+                l_rad,
+            })
+        } else {
+            Err(Self::rejection(p_m, f, g, h, k, l_rad))
+        }
+    }
+
+    /// Why [`Mee::try_new`] refuses these elements (called only when it does).
+    #[cold]
+    #[inline(never)]
+    fn rejection(p_m: f64, f: f64, g: f64, h: f64, k: f64, l_rad: f64) -> OrbitError {
+        match Self::checked(p_m, f, g, h, k, l_rad) {
+            Err(e) => e,
+            // Not reached: the checks refuse what the usual case refused.
+            Ok(_) => OrbitError::NotClosed {
+                e: math::sqrt(f * f + g * g),
+            },
+        }
+    }
+
+    /// [`Mee::try_new`]'s checks one by one, in the order that names the first failure.
+    fn checked(p_m: f64, f: f64, g: f64, h: f64, k: f64, l_rad: f64) -> Result<Self, OrbitError> {
         finite("p (m)", p_m)?;
         finite("f", f)?;
         finite("g", g)?;
