@@ -74,14 +74,25 @@ pub fn relative_lvlh(
     target: &CartesianState,
     chaser: &CartesianState,
 ) -> Result<RelativeState, OrbitError> {
-    let c = rtn_axes(target)?;
+    Ok(relative_lvlh_with_axes(target, &rtn_axes(target)?, chaser))
+}
+
+/// [`relative_lvlh`] with the target's RTN axes already computed (`axes` must be
+/// `rtn_axes(target)`), for a caller that has them.
+#[must_use]
+pub(crate) fn relative_lvlh_with_axes(
+    target: &CartesianState,
+    axes: &Matrix3<f64>,
+    chaser: &CartesianState,
+) -> RelativeState {
+    let c = axes;
     let rho = c.tr_mul(&(chaser.r_m - target.r_m));
     let omega_lvlh = c.tr_mul(&rtn_angular_velocity(target));
     let rho_dot = c.tr_mul(&(chaser.v_mps - target.v_mps)) - omega_lvlh.cross(&rho);
-    Ok(RelativeState {
+    RelativeState {
         position_m: rho,
         velocity_mps: rho_dot,
-    })
+    }
 }
 
 /// Inverse of [`relative_lvlh`]: the chaser's ECI state from the target's ECI state and

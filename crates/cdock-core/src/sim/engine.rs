@@ -20,7 +20,9 @@ use crate::coulomb::{CoulombError, CoulombInteraction};
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
 use crate::math::wrap_pi;
 use crate::onboard::{EnvironmentPlanError, target_from_chaser_rtn_m};
-use crate::orbit::frames::{RelativeState, eci_to_rtn, relative_lvlh, rtn_axes};
+use crate::orbit::frames::{
+    RelativeState, eci_to_rtn, relative_lvlh, relative_lvlh_with_axes, rtn_axes,
+};
 use crate::orbit::gauss::mee_rate_with;
 use crate::orbit::{CartesianState, Mee, OrbitError};
 use crate::perturbation::{PerturbationError, PerturbationSet};
@@ -161,6 +163,14 @@ impl Dynamics {
     /// An invalid orbit in `y`, a perturbation model's error, or as
     /// [`Dynamics::control_acceleration`].
     pub fn rate(&self, t_s: f64, y: &State) -> Result<State, Error> {
+        self.rate_seen(t_s, y, |_| {})
+    }
+
+    /// [`Dynamics::rate`], handing `seen` the craft states it computed on the way (once it
+    /// has succeeded), so that the relative state at the same `y` needs no second
+    /// conversion ([`relative_seen`]).
+    #[inline(always)]
+    fn rate_seen(&self, t_s: f64, y: &State, seen: impl FnOnce(Seen)) -> Result<State, Error> {
         let (target, chaser) = split(y)?;
         // sin L and cos L of each craft, once for the conversion and the Gauss equations.
         let (aux_t, aux_c) = (target.aux(), chaser.aux());
@@ -190,7 +200,42 @@ impl Dynamics {
         out.fixed_rows_mut::<6>(0).copy_from(&dt);
         out.fixed_rows_mut::<6>(6).copy_from(&dc);
         out.fixed_rows_mut::<1>(12).fill(u.norm());
+        seen(Seen {
+            y: *y,
+            target: ts,
+            chaser: cs,
+            target_axes: axes_t,
+        });
         Ok(out)
+    }
+}
+
+/// The craft states of one evaluation of [`Dynamics::rate`] at `y`.
+#[derive(Clone, Copy)]
+struct Seen {
+    y: State,
+    /// Target ECI state, `target.to_cartesian(mu)`.
+    target: CartesianState,
+    /// Chaser ECI state.
+    chaser: CartesianState,
+    /// `rtn_axes(target)`.
+    target_axes: Result<Matrix3<f64>, OrbitError>,
+}
+
+/// [`relative`] at `y`, from the states of the evaluation `seen` when it was at `y` to the
+/// bit (the same conversions, so the same relative state).
+fn relative_seen(y: &State, seen: Option<&Seen>, mu: f64) -> Result<RelativeState, Error> {
+    match seen {
+        Some(s)
+            if s.y
+                .iter()
+                .zip(y.iter())
+                .all(|(a, b)| a.to_bits() == b.to_bits()) =>
+        {
+            let axes = s.target_axes.as_ref().map_err(|e| *e)?;
+            Ok(relative_lvlh_with_axes(&s.target, axes, &s.chaser))
+        }
+        _ => relative(y, mu),
     }
 }
 
@@ -603,12 +648,15 @@ impl<'c> Run<'c> {
                 .filter(|&ts| ts > stepper.t_s());
             let stop = sep_t.map_or(segment_end, |ts| ts.min(segment_end));
             let t_before = stepper.t_s();
+            // The last evaluation of an accepted step is at its end state (FSAL).
+            let mut last = None;
             let dense = {
-                let mut f = |t: f64, y: &State| self.dynamics.rate(t, y);
+                let dynamics = &self.dynamics;
+                let mut f = |t: f64, y: &State| dynamics.rate_seen(t, y, |s| last = Some(s));
                 stepper.step(&mut f, stop)?
             };
             // Cannot fail where the step's last derivative evaluation succeeded.
-            let rel_end = relative(&dense.y_end(), mu)?;
+            let rel_end = relative_seen(&dense.y_end(), last.as_ref(), mu)?;
             let [dock, touch] = if self.quiet.no_event_possible(
                 &self.y,
                 &self.rel_y,
