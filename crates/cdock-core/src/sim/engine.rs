@@ -163,14 +163,19 @@ impl Dynamics {
     /// An invalid orbit in `y`, a perturbation model's error, or as
     /// [`Dynamics::control_acceleration`].
     pub fn rate(&self, t_s: f64, y: &State) -> Result<State, Error> {
-        self.rate_seen(t_s, y, |_| {})
+        self.rate_seen(t_s, y, |_, _, _, _| {})
     }
 
-    /// [`Dynamics::rate`], handing `seen` the craft states it computed on the way (once it
-    /// has succeeded), so that the relative state at the same `y` needs no second
-    /// conversion ([`relative_seen`]).
+    /// [`Dynamics::rate`], handing `seen` the state `y`, the craft's ECI states and the
+    /// target's RTN axes it computed on the way (once it has succeeded), so that the
+    /// relative state at the same `y` needs no second conversion ([`relative_seen`]).
     #[inline(always)]
-    fn rate_seen(&self, t_s: f64, y: &State, seen: impl FnOnce(Seen)) -> Result<State, Error> {
+    fn rate_seen(
+        &self,
+        t_s: f64,
+        y: &State,
+        seen: impl FnOnce(&State, &CartesianState, &CartesianState, &Result<Matrix3<f64>, OrbitError>),
+    ) -> Result<State, Error> {
         let (target, chaser) = split(y)?;
         // sin L and cos L of each craft, once for the conversion and the Gauss equations.
         let (aux_t, aux_c) = (target.aux(), chaser.aux());
@@ -200,12 +205,7 @@ impl Dynamics {
         out.fixed_rows_mut::<6>(0).copy_from(&dt);
         out.fixed_rows_mut::<6>(6).copy_from(&dc);
         out.fixed_rows_mut::<1>(12).fill(u.norm());
-        seen(Seen {
-            y: *y,
-            target: ts,
-            chaser: cs,
-            target_axes: axes_t,
-        });
+        seen(y, &ts, &cs, &axes_t);
         Ok(out)
     }
 }
@@ -648,11 +648,23 @@ impl<'c> Run<'c> {
                 .filter(|&ts| ts > stepper.t_s());
             let stop = sep_t.map_or(segment_end, |ts| ts.min(segment_end));
             let t_before = stepper.t_s();
-            // The last evaluation of an accepted step is at its end state (FSAL).
+            // The last evaluation of an accepted step is at its end state (FSAL); the states
+            // of the evaluations at `stop` are kept (those of a step that ends there).
             let mut last = None;
             let dense = {
                 let dynamics = &self.dynamics;
-                let mut f = |t: f64, y: &State| dynamics.rate_seen(t, y, |s| last = Some(s));
+                let mut f = |t: f64, y: &State| {
+                    dynamics.rate_seen(t, y, |y, target, chaser, target_axes| {
+                        if t == stop {
+                            last = Some(Seen {
+                                y: *y,
+                                target: *target,
+                                chaser: *chaser,
+                                target_axes: *target_axes,
+                            });
+                        }
+                    })
+                };
                 stepper.step(&mut f, stop)?
             };
             // Cannot fail where the step's last derivative evaluation succeeded.
