@@ -372,7 +372,8 @@ impl CoulombInteraction {
     }
 
     /// The force on the chaser, N, ECI, of [`CoulombInteraction::force`] with the target
-    /// at the origin and the chaser at `separation_m` (m, ECI): the same value and the same
+    /// at the origin and the chaser at `separation_m` (m, ECI), whose norm the caller has
+    /// computed (`distance_m` must be `separation_m.norm()`): the same value and the same
     /// errors, bit for bit, with the checks of the usual case (a finite separation outside
     /// contact, finite potentials, charges and force) made together. The hot path of the
     /// simulation's dynamics, which evaluates the force at every derivative evaluation.
@@ -382,12 +383,13 @@ impl CoulombInteraction {
     pub(crate) fn force_on_chaser_eci_n(
         &self,
         separation_m: &Vector3<f64>,
+        distance_m: f64,
         voltage_target_v: f64,
         voltage_chaser_v: f64,
     ) -> Result<Vector3<f64>, CoulombError> {
         // `force` takes `chaser - target = separation_m - 0`, which is `separation_m` to
         // the bit, and its norm.
-        let d = separation_m.norm();
+        let d = distance_m;
         let in_range = separation_m.x.is_finite()
             && separation_m.y.is_finite()
             && separation_m.z.is_finite()

@@ -125,11 +125,13 @@ impl Dynamics {
                 target_reaction_mass_kg,
             } => {
                 // The force depends on the separation only (target at the origin).
+                let (separation, distance) = outside_contact_with_norm(
+                    chaser.r_m - target.r_m,
+                    coulomb.spheres().contact_distance_m(),
+                );
                 let f_eci = coulomb.force_on_chaser_eci_n(
-                    &outside_contact(
-                        chaser.r_m - target.r_m,
-                        coulomb.spheres().contact_distance_m(),
-                    ),
+                    &separation,
+                    distance,
                     target_potential_v,
                     chaser_potential_v,
                 )?;
@@ -857,16 +859,23 @@ impl<'c> Run<'c> {
 /// round-off). This continuous extension lets both go on instead of failing; it never
 /// moves an accepted state by more than that round-off.
 fn outside_contact(separation: Vector3<f64>, contact_m: f64) -> Vector3<f64> {
+    outside_contact_with_norm(separation, contact_m).0
+}
+
+/// [`outside_contact`] and the norm of the separation it returns, m (computed on the way).
+fn outside_contact_with_norm(separation: Vector3<f64>, contact_m: f64) -> (Vector3<f64>, f64) {
     let d = separation.norm();
     if !(d < contact_m && d > 0.0) {
-        return separation;
+        return (separation, d);
     }
     let mut at_contact = separation * (contact_m / d);
     // The scaled norm may round below contact_m; a few ulps out settles it.
-    while at_contact.norm() < contact_m {
+    let mut norm = at_contact.norm();
+    while norm < contact_m {
         at_contact *= 1.0 + f64::EPSILON;
+        norm = at_contact.norm();
     }
-    at_contact
+    (at_contact, norm)
 }
 
 /// The event functions at `rel`, docking then contact (one conversion to the relative
