@@ -380,6 +380,7 @@ impl CoulombInteraction {
     ///
     /// # Errors
     /// As [`CoulombInteraction::force`].
+    #[inline]
     pub(crate) fn force_on_chaser_eci_n(
         &self,
         separation_m: &Vector3<f64>,
@@ -418,6 +419,7 @@ impl CoulombInteraction {
     }
 
     /// Charges for a checked distance and potentials; may overflow only for absurd input.
+    #[inline]
     fn charges_unchecked(&self, d: f64, v_t: f64, v_c: f64) -> (f64, f64) {
         let SpherePair {
             radius_target_m: r_t,
@@ -444,6 +446,7 @@ impl CoulombInteraction {
     }
 
     /// `beta(d)` for the bilinear models, `None` for the two-sphere model.
+    #[inline]
     fn beta_unchecked(&self, d: f64) -> Option<f64> {
         let SpherePair {
             radius_target_m: r_t,

@@ -42,6 +42,7 @@ impl CartesianState {
 
     /// Specific angular momentum `r x v`, m^2/s, ECI.
     #[must_use]
+    #[inline]
     pub fn angular_momentum(&self) -> Vector3<f64> {
         self.r_m.cross(&self.v_mps)
     }

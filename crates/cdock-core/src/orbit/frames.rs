@@ -15,6 +15,7 @@ use super::{CartesianState, OrbitError};
 /// # Errors
 /// [`OrbitError::ZeroRadius`] for `r = 0`, [`OrbitError::ZeroAngularMomentum`] when
 /// `r x v = 0` (no orbit plane).
+#[inline]
 pub fn rtn_axes(state: &CartesianState) -> Result<Matrix3<f64>, OrbitError> {
     let r = state.r_m.norm();
     let has_radius = r > 0.0; // false for NaN too
@@ -36,6 +37,7 @@ pub fn rtn_axes(state: &CartesianState) -> Result<Matrix3<f64>, OrbitError> {
 
 /// Rotates a vector from ECI into the RTN frame given by `axes` (from [`rtn_axes`]).
 #[must_use]
+#[inline]
 pub fn eci_to_rtn(axes: &Matrix3<f64>, x_eci: &Vector3<f64>) -> Vector3<f64> {
     axes.tr_mul(x_eci)
 }
@@ -51,6 +53,7 @@ pub fn rtn_to_eci(axes: &Matrix3<f64>, x_rtn: &Vector3<f64>) -> Vector3<f64> {
 /// motion; a perturbing acceleration `a_n` normal to the orbit adds a radial component
 /// `|r| a_n / |r x v|`, which is neglected (it is ~1e-12 rad/s for the accelerations here).
 #[must_use]
+#[inline]
 pub fn rtn_angular_velocity(state: &CartesianState) -> Vector3<f64> {
     state.angular_momentum() / state.r_m.norm_squared()
 }
@@ -80,6 +83,7 @@ pub fn relative_lvlh(
 /// [`relative_lvlh`] with the target's RTN axes already computed (`axes` must be
 /// `rtn_axes(target)`), for a caller that has them.
 #[must_use]
+#[inline]
 pub(crate) fn relative_lvlh_with_axes(
     target: &CartesianState,
     axes: &Matrix3<f64>,

@@ -20,6 +20,7 @@ pub fn gauss_matrix(mee: &Mee, mu_m3_s2: f64) -> Result<Matrix6x3<f64>, OrbitErr
 }
 
 /// [`gauss_matrix`] with `aux = mee.aux()` already computed.
+#[inline]
 fn gauss_matrix_with(mee: &Mee, a: &MeeAux, mu_m3_s2: f64) -> Result<Matrix6x3<f64>, OrbitError> {
     let mu = check_mu(mu_m3_s2)?;
     let (f, g, h, k, p) = (mee.f(), mee.g(), mee.h(), mee.k(), mee.p_m());
@@ -48,6 +49,7 @@ pub fn kepler_drift(mee: &Mee, mu_m3_s2: f64) -> Result<Vector6<f64>, OrbitError
 }
 
 /// [`kepler_drift`] with `aux = mee.aux()` already computed.
+#[inline]
 fn kepler_drift_with(mee: &Mee, aux: &MeeAux, mu_m3_s2: f64) -> Result<Vector6<f64>, OrbitError> {
     let mu = check_mu(mu_m3_s2)?;
     let w = aux.w;
@@ -74,6 +76,7 @@ pub fn mee_rate(
 ///
 /// # Errors
 /// As [`gauss_matrix`].
+#[inline]
 pub(crate) fn mee_rate_with(
     mee: &Mee,
     aux: &MeeAux,

@@ -54,6 +54,7 @@ impl Mee {
     /// [`OrbitError::NonFinite`] for NaN/infinite values,
     /// [`OrbitError::NonPositiveSemiLatusRectum`] for `p <= 0`, [`OrbitError::NotClosed`]
     /// for `e = sqrt(f^2 + g^2) >= 1`.
+    #[inline]
     pub fn try_new(
         p_m: f64,
         f: f64,
@@ -185,6 +186,7 @@ impl Mee {
 
     /// The auxiliary quantities of eqs 7-10.
     #[must_use]
+    #[inline]
     pub fn aux(&self) -> MeeAux {
         let (sin_l, cos_l) = math::sin_cos(self.l_rad);
         let w = 1.0 + self.f * cos_l + self.g * sin_l;
@@ -213,6 +215,7 @@ impl Mee {
     ///
     /// # Errors
     /// As [`Mee::to_cartesian`].
+    #[inline]
     pub(crate) fn cartesian_with_aux(
         &self,
         aux: &MeeAux,

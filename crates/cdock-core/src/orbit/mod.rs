@@ -76,6 +76,7 @@ pub enum OrbitError {
 }
 
 /// Validates a gravitational parameter, m^3/s^2.
+#[inline]
 pub(crate) fn check_mu(mu_m3_s2: f64) -> Result<f64, OrbitError> {
     finite("mu (m^3/s^2)", mu_m3_s2)?;
     if mu_m3_s2 > 0.0 {

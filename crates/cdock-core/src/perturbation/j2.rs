@@ -60,6 +60,7 @@ impl Perturbation for J2Gravity {
     ///
     /// # Errors
     /// [`OrbitError::ZeroRadius`] (as [`PerturbationError::Orbit`]) for `r = 0`.
+    #[inline]
     fn acceleration_eci(
         &self,
         _t_s: f64,

@@ -144,6 +144,7 @@ fn check_mass(mass_kg: f64) -> Result<f64, PerturbationError> {
 }
 
 /// Returns the acceleration if all its components are finite.
+#[inline]
 fn check_acceleration(a_m_s2: Vector3<f64>) -> Result<Vector3<f64>, PerturbationError> {
     for x in a_m_s2.iter() {
         finite("acceleration (m/s^2)", *x)?;
@@ -248,6 +249,7 @@ impl PerturbationSet {
     }
 
     /// Sum of the ECI-native models (J2, drag, SRP), m/s^2, ECI.
+    #[inline]
     fn sum_eci(&self, t_s: f64, state: &CartesianState) -> Result<Vector3<f64>, PerturbationError> {
         let mut a = Vector3::zeros();
         if let Some(j2) = &self.j2 {
@@ -297,6 +299,7 @@ impl PerturbationSet {
     ///
     /// # Errors
     /// Any selected model's error.
+    #[inline]
     pub(crate) fn acceleration_rtn_with_axes(
         &self,
         t_s: f64,

@@ -100,6 +100,7 @@ impl Dynamics {
     /// cancels the reaction): `-F / m_t`. `target_axes` and `chaser_axes` are
     /// `rtn_axes(target)` and `rtn_axes(chaser)` (computed once by the caller, who needs
     /// them too); their errors are raised where the axes are used, as before.
+    #[inline]
     fn held_forces(
         &self,
         t_s: f64,
@@ -252,6 +253,7 @@ struct HeldForces {
 }
 
 /// Target and chaser MEE from the integrated state.
+#[inline]
 fn split(y: &State) -> Result<(Mee, Mee), Error> {
     let t: Vector6<f64> = y.fixed_rows::<6>(0).into_owned();
     let c: Vector6<f64> = y.fixed_rows::<6>(6).into_owned();
@@ -863,6 +865,7 @@ fn outside_contact(separation: Vector3<f64>, contact_m: f64) -> Vector3<f64> {
 }
 
 /// [`outside_contact`] and the norm of the separation it returns, m (computed on the way).
+#[inline]
 fn outside_contact_with_norm(separation: Vector3<f64>, contact_m: f64) -> (Vector3<f64>, f64) {
     let d = separation.norm();
     if !(d < contact_m && d > 0.0) {
