@@ -655,22 +655,20 @@ impl<'c> Run<'c> {
             // The last evaluation of an accepted step is at its end state (FSAL); the states
             // of the evaluations at `stop` are kept (those of a step that ends there).
             let mut last = None;
-            let dense = {
-                let dynamics = &self.dynamics;
-                let mut f = |t: f64, y: &State| {
-                    dynamics.rate_seen(t, y, |y, target, chaser, target_axes| {
-                        if t == stop {
-                            last = Some(Seen {
-                                y: *y,
-                                target: *target,
-                                chaser: *chaser,
-                                target_axes: *target_axes,
-                            });
-                        }
-                    })
-                };
-                stepper.step(&mut f, stop)?
+            let dynamics = &self.dynamics;
+            let mut f = |t: f64, y: &State| {
+                dynamics.rate_seen(t, y, |y, target, chaser, target_axes| {
+                    if t == stop {
+                        last = Some(Seen {
+                            y: *y,
+                            target: *target,
+                            chaser: *chaser,
+                            target_axes: *target_axes,
+                        });
+                    }
+                })
             };
+            let dense = stepper.step(&mut f, stop)?;
             // Cannot fail where the step's last derivative evaluation succeeded.
             let rel_end = relative_seen(&dense.y_end(), last.as_ref(), mu)?;
             let [dock, touch] = if self.quiet.no_event_possible(
