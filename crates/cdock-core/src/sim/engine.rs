@@ -36,6 +36,9 @@ use quiet::QuietStep;
 
 type State = SVector<f64, STATE_DIM>;
 
+/// The RTN axes of a craft, or why its state has none ([`rtn_axes`]).
+type RtnAxes = Result<Matrix3<f64>, OrbitError>;
+
 /// The command held over one control period (zero-order hold).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum HeldCommand {
@@ -106,8 +109,8 @@ impl Dynamics {
         t_s: f64,
         target: &CartesianState,
         chaser: &CartesianState,
-        target_axes: &Result<Matrix3<f64>, OrbitError>,
-        chaser_axes: &Result<Matrix3<f64>, OrbitError>,
+        target_axes: &RtnAxes,
+        chaser_axes: &RtnAxes,
     ) -> Result<HeldForces, Error> {
         match self.command {
             HeldCommand::Acceleration(u) => Ok(HeldForces {
@@ -177,7 +180,7 @@ impl Dynamics {
         &self,
         t_s: f64,
         y: &State,
-        seen: impl FnOnce(&State, &CartesianState, &CartesianState, &Result<Matrix3<f64>, OrbitError>),
+        seen: impl FnOnce(&State, &CartesianState, &CartesianState, &RtnAxes),
     ) -> Result<State, Error> {
         let (target, chaser) = split(y)?;
         // sin L and cos L of each craft, once for the conversion and the Gauss equations.
@@ -189,7 +192,7 @@ impl Dynamics {
         let held = self.held_forces(t_s, &ts, &cs, &axes_t, &axes_c)?;
         let u = held.control_rtn_mps2;
         // As `acceleration_rtn(t_s, state)`, with the axes computed once.
-        fn frame(a: &Result<Matrix3<f64>, OrbitError>) -> Result<&Matrix3<f64>, PerturbationError> {
+        fn frame(a: &RtnAxes) -> Result<&Matrix3<f64>, PerturbationError> {
             a.as_ref().map_err(|e| PerturbationError::from(*e))
         }
         let mut a_t = self
@@ -222,7 +225,7 @@ struct Seen {
     /// Chaser ECI state.
     chaser: CartesianState,
     /// `rtn_axes(target)`.
-    target_axes: Result<Matrix3<f64>, OrbitError>,
+    target_axes: RtnAxes,
 }
 
 /// [`relative`] at `y`, from the states of the evaluation `seen` when it was at `y` to the
