@@ -324,3 +324,74 @@ fn bad_orbits_are_typed_errors() {
         .to_string();
     assert!(msg.contains("e = 1") && msg.contains("[0, 1)"), "{msg}");
 }
+
+/// `Mee::try_new` accepts exactly the elements its definition does: all six finite, `p >
+/// 0` and `e = sqrt(f^2 + g^2) < 1` (the square root computed here, as the definition
+/// states it), at the circle's edge to the last ulp and on random points around it; and
+/// names the first failing check.
+#[test]
+fn try_new_accepts_exactly_its_definition_at_the_edge() {
+    let below_one = 1.0 - f64::EPSILON / 2.0; // the largest double below 1
+    let mut pairs = vec![
+        (below_one, 0.0),
+        (1.0, 0.0),
+        (1.0 + f64::EPSILON, 0.0),
+        (0.0, -below_one),
+        (0.6, 0.8),
+        (-0.6, 0.8),
+        (0.8, 0.6),
+        (
+            std::f64::consts::FRAC_1_SQRT_2,
+            std::f64::consts::FRAC_1_SQRT_2,
+        ),
+        (1e-300, below_one),
+        (0.0, 0.0),
+        (-0.0, -0.0),
+    ];
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    for _ in 0..20_000 {
+        // Points within a few ulps of the unit circle, and anywhere in the square.
+        let angle = rng.random_range(-PI..PI);
+        let radius = 1.0 + f64::EPSILON * f64::from(rng.random_range(-4_i32..=4));
+        pairs.push((radius * angle.cos(), radius * angle.sin()));
+        pairs.push((rng.random_range(-1.5..1.5), rng.random_range(-1.5..1.5)));
+    }
+    let (mut closed, mut open) = (0, 0);
+    for (f, g) in pairs {
+        let e = (f * f + g * g).sqrt();
+        match Mee::try_new(7e6, f, g, 0.1, -0.2, 3.0) {
+            Ok(m) => {
+                assert!(e < 1.0, "accepted f = {f:e}, g = {g:e}, e = {e:e}");
+                assert_eq!(m.to_vector(), Vector6::new(7e6, f, g, 0.1, -0.2, 3.0));
+                closed += 1;
+            }
+            Err(OrbitError::NotClosed { e: reported }) => {
+                assert!(!(e < 1.0), "refused f = {f:e}, g = {g:e}, e = {e:e}");
+                assert_eq!(reported.to_bits(), e.to_bits());
+                open += 1;
+            }
+            Err(other) => panic!("f = {f:e}, g = {g:e}: {other}"),
+        }
+    }
+    assert!(
+        closed > 5_000 && open > 5_000,
+        "{closed} closed, {open} open"
+    );
+    // The first failing check names its value: non-finite ones in the order p, f, g, h,
+    // k, L, before the sign of p and the eccentricity.
+    let names = ["p (m)", "f", "g", "h", "k", "L (rad)"];
+    for (i, name) in names.iter().enumerate() {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut x = [-1.0, 2.0, 0.0, 0.0, 0.0, 0.0];
+            x[i] = bad;
+            match Mee::try_new(x[0], x[1], x[2], x[3], x[4], x[5]) {
+                Err(OrbitError::NonFinite(n)) => assert_eq!(n.name, *name),
+                other => panic!("{name} = {bad}: {other:?}"),
+            }
+        }
+    }
+    assert!(matches!(
+        Mee::try_new(-0.0, 2.0, 0.0, 0.0, 0.0, 0.0),
+        Err(OrbitError::NonPositiveSemiLatusRectum { .. })
+    ));
+}
