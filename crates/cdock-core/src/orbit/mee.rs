@@ -68,6 +68,7 @@ impl Mee {
         // `x - x` is 0 for a finite `x` and NaN otherwise, so the sum is 0 exactly when all
         // six are finite. `f^2 + g^2 < 1` is `e < 1` exactly: the correctly rounded square
         // root of the largest double below 1 is below 1, and of 1 or more is not.
+        #[allow(clippy::eq_op)] // x - x is the finiteness test
         let finite_sum = (p_m - p_m) + (f - f) + (g - g) + (h - h) + (k - k) + (l_rad - l_rad);
         if finite_sum == 0.0 && p_m > 0.0 && f * f + g * g < 1.0 {
             Ok(Self {
