@@ -380,6 +380,7 @@ impl CoulombInteraction {
     ///
     /// # Errors
     /// As [`CoulombInteraction::force`].
+    #[cfg(feature = "alloc")] // its one caller, the simulation, needs `alloc`
     #[inline]
     pub(crate) fn force_on_chaser_eci_n(
         &self,
