@@ -54,6 +54,7 @@ impl Mee {
     /// [`OrbitError::NonFinite`] for NaN/infinite values,
     /// [`OrbitError::NonPositiveSemiLatusRectum`] for `p <= 0`, [`OrbitError::NotClosed`]
     /// for `e = sqrt(f^2 + g^2) >= 1`.
+    #[inline]
     pub fn try_new(
         p_m: f64,
         f: f64,
@@ -62,6 +63,42 @@ impl Mee {
         k: f64,
         l_rad: f64,
     ) -> Result<Self, OrbitError> {
+        // The usual case, all checks at once (the elements of every derivative
+        // evaluation pass here); a failure goes through the checks in their order.
+        // `x - x` is 0 for a finite `x` and NaN otherwise, so the sum is 0 exactly when all
+        // six are finite. `f^2 + g^2 < 1` is `e < 1` exactly: the correctly rounded square
+        // root of the largest double below 1 is below 1, and of 1 or more is not.
+        #[allow(clippy::eq_op)] // x - x is the finiteness test
+        let finite_sum = (p_m - p_m) + (f - f) + (g - g) + (h - h) + (k - k) + (l_rad - l_rad);
+        if finite_sum == 0.0 && p_m > 0.0 && f * f + g * g < 1.0 {
+            Ok(Self {
+                p_m,
+                f,
+                g,
+                h,
+                k,
+                l_rad,
+            })
+        } else {
+            Err(Self::rejection(p_m, f, g, h, k, l_rad))
+        }
+    }
+
+    /// Why [`Mee::try_new`] refuses these elements (called only when it does).
+    #[cold]
+    #[inline(never)]
+    fn rejection(p_m: f64, f: f64, g: f64, h: f64, k: f64, l_rad: f64) -> OrbitError {
+        match Self::checked(p_m, f, g, h, k, l_rad) {
+            Err(e) => e,
+            // Not reached: the checks refuse what the usual case refused.
+            Ok(_) => OrbitError::NotClosed {
+                e: math::sqrt(f * f + g * g),
+            },
+        }
+    }
+
+    /// [`Mee::try_new`]'s checks one by one, in the order that names the first failure.
+    fn checked(p_m: f64, f: f64, g: f64, h: f64, k: f64, l_rad: f64) -> Result<Self, OrbitError> {
         finite("p (m)", p_m)?;
         finite("f", f)?;
         finite("g", g)?;
@@ -146,6 +183,7 @@ impl Mee {
 
     /// The auxiliary quantities of eqs 7-10.
     #[must_use]
+    #[inline]
     pub fn aux(&self) -> MeeAux {
         let (sin_l, cos_l) = math::sin_cos(self.l_rad);
         let w = 1.0 + self.f * cos_l + self.g * sin_l;
@@ -174,6 +212,7 @@ impl Mee {
     ///
     /// # Errors
     /// As [`Mee::to_cartesian`].
+    #[inline]
     pub(crate) fn cartesian_with_aux(
         &self,
         aux: &MeeAux,

@@ -32,7 +32,7 @@ pub use drag::{
 pub use j2::{J2Gravity, J2Settings};
 pub use srp::{SolarRadiationPressure, SrpSettings};
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::check::{NonFinite, Num, finite};
 use crate::orbit::frames::{eci_to_rtn, rtn_axes, rtn_to_eci};
@@ -144,6 +144,7 @@ fn check_mass(mass_kg: f64) -> Result<f64, PerturbationError> {
 }
 
 /// Returns the acceleration if all its components are finite.
+#[inline]
 fn check_acceleration(a_m_s2: Vector3<f64>) -> Result<Vector3<f64>, PerturbationError> {
     for x in a_m_s2.iter() {
         finite("acceleration (m/s^2)", *x)?;
@@ -248,6 +249,7 @@ impl PerturbationSet {
     }
 
     /// Sum of the ECI-native models (J2, drag, SRP), m/s^2, ECI.
+    #[inline]
     fn sum_eci(&self, t_s: f64, state: &CartesianState) -> Result<Vector3<f64>, PerturbationError> {
         let mut a = Vector3::zeros();
         if let Some(j2) = &self.j2 {
@@ -289,8 +291,22 @@ impl PerturbationSet {
         t_s: f64,
         state: &CartesianState,
     ) -> Result<Vector3<f64>, PerturbationError> {
-        let axes = rtn_axes(state)?;
-        let mut a = eci_to_rtn(&axes, &self.sum_eci(t_s, state)?);
+        self.acceleration_rtn_with_axes(t_s, state, &rtn_axes(state)?)
+    }
+
+    /// [`PerturbationSet::acceleration_rtn`] with the RTN axes of `state` already computed
+    /// (`axes` must be `rtn_axes(state)`), for a caller that also needs them.
+    ///
+    /// # Errors
+    /// Any selected model's error.
+    #[inline]
+    pub(crate) fn acceleration_rtn_with_axes(
+        &self,
+        t_s: f64,
+        state: &CartesianState,
+        axes: &Matrix3<f64>,
+    ) -> Result<Vector3<f64>, PerturbationError> {
+        let mut a = eci_to_rtn(axes, &self.sum_eci(t_s, state)?);
         if let Some(d) = &self.disturbance {
             a += d.acceleration_rtn_at(t_s)?;
         }

@@ -4,7 +4,7 @@ use alloc::collections::VecDeque;
 use alloc::vec::Vec;
 use core::sync::atomic::{AtomicBool, Ordering};
 
-use nalgebra::{SVector, Vector3, Vector6};
+use nalgebra::{Matrix3, SVector, Vector3, Vector6};
 
 use super::actuation::Actuation;
 use super::record::{
@@ -16,13 +16,16 @@ use super::{
 };
 use crate::allocation::{Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS};
 use crate::control::{ControlInput, ControlOutput, Controller};
-use crate::coulomb::CoulombInteraction;
+use crate::coulomb::{CoulombError, CoulombInteraction};
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
 use crate::math::wrap_pi;
-use crate::orbit::frames::{RelativeState, chaser_from_lvlh, eci_to_rtn, relative_lvlh, rtn_axes};
+use crate::orbit::frames::{
+    RelativeState, chaser_from_lvlh, eci_to_rtn, relative_lvlh, relative_lvlh_with_axes,
+    rtn_axes,
+};
 use crate::orbit::gauss::mee_rate_with;
-use crate::orbit::{CartesianState, Mee};
-use crate::perturbation::PerturbationSet;
+use crate::orbit::{CartesianState, Mee, OrbitError};
+use crate::perturbation::{PerturbationError, PerturbationSet};
 use crate::uncertainty::Errors;
 
 mod actuate;
@@ -34,6 +37,9 @@ pub use first_step::{FIRST_PERIOD_STEPS, first_step};
 use quiet::QuietStep;
 
 type State = SVector<f64, STATE_DIM>;
+
+/// The RTN axes of a craft, or why its state has none ([`rtn_axes`]).
+type RtnAxes = Result<Matrix3<f64>, OrbitError>;
 
 /// The command held over one control period (zero-order hold).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -90,18 +96,23 @@ impl Dynamics {
         target: &CartesianState,
         chaser: &CartesianState,
     ) -> Result<(Vector3<f64>, Vector3<f64>), Error> {
-        let held = self.held_forces(t_s, target, chaser)?;
+        let held = self.held_forces(t_s, target, chaser, &rtn_axes(target), &rtn_axes(chaser))?;
         Ok((held.control_rtn_mps2, held.coulomb_rtn_n))
     }
 
     /// [`Dynamics::control_acceleration`] and the Coulomb reaction acceleration of a
     /// free target, m/s^2, target RTN (`None` for ideal actuation or a target that
-    /// cancels the reaction): `-F / m_t`.
+    /// cancels the reaction): `-F / m_t`. `target_axes` and `chaser_axes` are
+    /// `rtn_axes(target)` and `rtn_axes(chaser)` (computed once by the caller, who needs
+    /// them too); their errors are raised where the axes are used, as before.
+    #[inline]
     fn held_forces(
         &self,
         t_s: f64,
         target: &CartesianState,
         chaser: &CartesianState,
+        target_axes: &RtnAxes,
+        chaser_axes: &RtnAxes,
     ) -> Result<HeldForces, Error> {
         match self.command {
             HeldCommand::Acceleration(u) => Ok(HeldForces {
@@ -120,22 +131,29 @@ impl Dynamics {
                 target_reaction_mass_kg,
             } => {
                 // The force depends on the separation only (target at the origin).
-                let f = coulomb.force(
-                    &Vector3::zeros(),
-                    &outside_contact(
-                        chaser.r_m - target.r_m,
-                        coulomb.spheres().contact_distance_m(),
-                    ),
+                let (separation, distance) = outside_contact_with_norm(
+                    chaser.r_m - target.r_m,
+                    coulomb.spheres().contact_distance_m(),
+                );
+                let f_eci = coulomb.force_on_chaser_eci_n(
+                    &separation,
+                    distance,
                     target_potential_v,
                     chaser_potential_v,
                 )?;
-                let f_rtn = f.on_chaser_rtn_n(chaser)?;
+                // As `CoulombForce::on_chaser_rtn_n(chaser)`, with the axes computed once.
+                let axes_c = chaser_axes.as_ref().map_err(|e| CoulombError::from(*e))?;
+                let f_rtn = eci_to_rtn(axes_c, &f_eci);
                 let m = mass_kg - mass_flow_kg_s * (t_s - t_start_s);
                 if !(m > 0.0) {
                     return Err(SimError::MassExhausted { t_s, mass_kg: m }.into());
                 }
                 let reaction = match target_reaction_mass_kg {
-                    Some(m_t) => Some(eci_to_rtn(&rtn_axes(target)?, &f.on_target_eci_n()) / m_t),
+                    Some(m_t) => {
+                        let axes_t = target_axes.as_ref().map_err(|e| *e)?;
+                        // `CoulombForce::on_target_eci_n`: `-F`.
+                        Some(eci_to_rtn(axes_t, &-f_eci) / m_t)
+                    }
                     None => None,
                 };
                 Ok(HeldForces {
@@ -153,25 +171,79 @@ impl Dynamics {
     /// An invalid orbit in `y`, a perturbation model's error, or as
     /// [`Dynamics::control_acceleration`].
     pub fn rate(&self, t_s: f64, y: &State) -> Result<State, Error> {
+        self.rate_seen(t_s, y, |_, _, _, _| {})
+    }
+
+    /// [`Dynamics::rate`], handing `seen` the state `y`, the craft's ECI states and the
+    /// target's RTN axes it computed on the way (once it has succeeded), so that the
+    /// relative state at the same `y` needs no second conversion ([`relative_seen`]).
+    #[inline(always)]
+    fn rate_seen(
+        &self,
+        t_s: f64,
+        y: &State,
+        seen: impl FnOnce(&State, &CartesianState, &CartesianState, &RtnAxes),
+    ) -> Result<State, Error> {
         let (target, chaser) = split(y)?;
         // sin L and cos L of each craft, once for the conversion and the Gauss equations.
         let (aux_t, aux_c) = (target.aux(), chaser.aux());
         let ts = target.cartesian_with_aux(&aux_t, self.mu)?;
         let cs = chaser.cartesian_with_aux(&aux_c, self.mu)?;
-        let held = self.held_forces(t_s, &ts, &cs)?;
+        // The RTN axes of each craft, once for the Coulomb force and the perturbations.
+        let (axes_t, axes_c) = (rtn_axes(&ts), rtn_axes(&cs));
+        let held = self.held_forces(t_s, &ts, &cs, &axes_t, &axes_c)?;
         let u = held.control_rtn_mps2;
-        let mut a_t = self.target.acceleration_rtn(t_s, &ts)?;
+        // As `acceleration_rtn(t_s, state)`, with the axes computed once.
+        fn frame(a: &RtnAxes) -> Result<&Matrix3<f64>, PerturbationError> {
+            a.as_ref().map_err(|e| PerturbationError::from(*e))
+        }
+        let mut a_t = self
+            .target
+            .acceleration_rtn_with_axes(t_s, &ts, frame(&axes_t)?)?;
         if let Some(r) = held.target_reaction_rtn_mps2 {
             a_t += r;
         }
-        let a_c = self.chaser.acceleration_rtn(t_s, &cs)? + u;
+        let a_c = self
+            .chaser
+            .acceleration_rtn_with_axes(t_s, &cs, frame(&axes_c)?)?
+            + u;
         let dt = mee_rate_with(&target, &aux_t, self.mu, &a_t)?;
         let dc = mee_rate_with(&chaser, &aux_c, self.mu, &a_c)?;
         let mut out = State::zeros();
         out.fixed_rows_mut::<6>(0).copy_from(&dt);
         out.fixed_rows_mut::<6>(6).copy_from(&dc);
         out.fixed_rows_mut::<1>(12).fill(u.norm());
+        seen(y, &ts, &cs, &axes_t);
         Ok(out)
+    }
+}
+
+/// The craft states of one evaluation of [`Dynamics::rate`] at `y`.
+#[derive(Clone, Copy)]
+struct Seen {
+    y: State,
+    /// Target ECI state, `target.to_cartesian(mu)`.
+    target: CartesianState,
+    /// Chaser ECI state.
+    chaser: CartesianState,
+    /// `rtn_axes(target)`.
+    target_axes: RtnAxes,
+}
+
+/// [`relative`] at `y`, from the states of the evaluation `seen` when it was at `y` to the
+/// bit (the same conversions, so the same relative state).
+fn relative_seen(y: &State, seen: Option<&Seen>, mu: f64) -> Result<RelativeState, Error> {
+    match seen {
+        Some(s)
+            if s.y
+                .iter()
+                .zip(y.iter())
+                .all(|(a, b)| a.to_bits() == b.to_bits()) =>
+        {
+            let axes = s.target_axes.as_ref().map_err(|e| *e)?;
+            Ok(relative_lvlh_with_axes(&s.target, axes, &s.chaser))
+        }
+        _ => relative(y, mu),
     }
 }
 
@@ -186,6 +258,7 @@ struct HeldForces {
 }
 
 /// Target and chaser MEE from the integrated state.
+#[inline]
 fn split(y: &State) -> Result<(Mee, Mee), Error> {
     let t: Vector6<f64> = y.fixed_rows::<6>(0).into_owned();
     let c: Vector6<f64> = y.fixed_rows::<6>(6).into_owned();
@@ -732,12 +805,25 @@ impl<'c> Run<'c> {
                 .filter(|&ts| ts > stepper.t_s());
             let stop = sep_t.map_or(segment_end, |ts| ts.min(segment_end));
             let t_before = stepper.t_s();
-            let dense = {
-                let mut f = |t: f64, y: &State| self.dynamics.rate(t, y);
-                stepper.step(&mut f, stop)?
+            // The last evaluation of an accepted step is at its end state (FSAL); the states
+            // of the evaluations at `stop` are kept (those of a step that ends there).
+            let mut last = None;
+            let dynamics = &self.dynamics;
+            let mut f = |t: f64, y: &State| {
+                dynamics.rate_seen(t, y, |y, target, chaser, target_axes| {
+                    if t == stop {
+                        last = Some(Seen {
+                            y: *y,
+                            target: *target,
+                            chaser: *chaser,
+                            target_axes: *target_axes,
+                        });
+                    }
+                })
             };
+            let dense = stepper.step(&mut f, stop)?;
             // Cannot fail where the step's last derivative evaluation succeeded.
-            let rel_end = relative(&dense.y_end(), mu)?;
+            let rel_end = relative_seen(&dense.y_end(), last.as_ref(), mu)?;
             let [dock, touch] = if self.quiet.no_event_possible(
                 &self.y,
                 &self.rel_y,
@@ -933,16 +1019,24 @@ impl<'c> Run<'c> {
 /// round-off). This continuous extension lets both go on instead of failing; it never
 /// moves an accepted state by more than that round-off.
 fn outside_contact(separation: Vector3<f64>, contact_m: f64) -> Vector3<f64> {
+    outside_contact_with_norm(separation, contact_m).0
+}
+
+/// [`outside_contact`] and the norm of the separation it returns, m (computed on the way).
+#[inline]
+fn outside_contact_with_norm(separation: Vector3<f64>, contact_m: f64) -> (Vector3<f64>, f64) {
     let d = separation.norm();
     if !(d < contact_m && d > 0.0) {
-        return separation;
+        return (separation, d);
     }
     let mut at_contact = separation * (contact_m / d);
     // The scaled norm may round below contact_m; a few ulps out settles it.
-    while at_contact.norm() < contact_m {
+    let mut norm = at_contact.norm();
+    while norm < contact_m {
         at_contact *= 1.0 + f64::EPSILON;
+        norm = at_contact.norm();
     }
-    at_contact
+    (at_contact, norm)
 }
 
 /// The event functions at `rel`, docking then contact (one conversion to the relative
