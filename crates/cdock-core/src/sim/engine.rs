@@ -20,8 +20,7 @@ use crate::coulomb::{CoulombError, CoulombInteraction};
 use crate::integrate::{Dopri5, EventDirection, EventSettings, find_events};
 use crate::math::wrap_pi;
 use crate::orbit::frames::{
-    RelativeState, chaser_from_lvlh, eci_to_rtn, relative_lvlh, relative_lvlh_with_axes,
-    rtn_axes,
+    RelativeState, chaser_from_lvlh, eci_to_rtn, relative_lvlh, relative_lvlh_with_axes, rtn_axes,
 };
 use crate::orbit::gauss::mee_rate_with;
 use crate::orbit::{CartesianState, Mee, OrbitError};
