@@ -722,11 +722,24 @@ mod tests {
         assert!(none.metrics.is_empty());
     }
 
+    /// The rows of runs with `[uncertainty]` only.
+    const KNOWLEDGE_ROWS: [&str; 4] = [
+        "max_navigation_position_error_m",
+        "max_navigation_velocity_error_mps",
+        "max_potential_sensing_error_v",
+        "max_force_error_n",
+    ];
+
     #[test]
     fn metrics_take_their_cases() {
         let r = DispersionReport::new(&ten_runs());
         let names: Vec<&str> = r.metrics.iter().map(|m| m.name).collect();
-        let table: Vec<&str> = METRICS.iter().map(|m| m.name).collect();
+        // Runs without [uncertainty] have no knowledge errors: those rows are left out.
+        let table: Vec<&str> = METRICS
+            .iter()
+            .map(|m| m.name)
+            .filter(|n| !KNOWLEDGE_ROWS.contains(n))
+            .collect();
         assert_eq!(names, table);
         // Docking time over the five docked cases: 1000, 2000, 4000, 3000, 5000 s.
         let t = r.metric("docking_time_s").unwrap();
@@ -784,8 +797,12 @@ mod tests {
         }
         let order: Vec<usize> = METRICS
             .iter()
+            .filter(|m| !KNOWLEDGE_ROWS.contains(&m.name))
             .map(|m| text.find(&format!("\"{}\":{{", m.name)).unwrap())
             .collect();
+        for k in KNOWLEDGE_ROWS {
+            assert!(!text.contains(k), "{k} in {text}");
+        }
         assert!(order.windows(2).all(|w| w[0] < w[1]), "{text}");
     }
 
