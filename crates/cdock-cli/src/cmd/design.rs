@@ -10,7 +10,6 @@ use cdock_core::check::names::check_folder_name;
 use cdock_core::scenario::design::{
     DesignError, DesignReport, Evaluation, Horizon, Observer, Tally, design,
 };
-use cdock_core::scenario::{Runner, RunnerError};
 
 use crate::args::DesignArgs;
 use crate::error::CliError;
@@ -103,11 +102,7 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
         }
     };
     let new = NewResults::begin(&out, &Files::new(&[DESIGN], DESIGN))?;
-    let threads = args.threads.map(|t| (t as usize).min(n.max(1)));
-    let runner = Runner::new(threads).map_err(|e| match e {
-        RunnerError::Threads(_) => CliError::Input(format!("error: --threads: {e}")),
-        RunnerError::Start(_) => CliError::Internal(format!("error: {e}")),
-    })?;
+    let runner = super::sweep::runner_for(args.threads, n)?;
     eprintln!(
         "design `{}`: {n} case(s) per horizon on {} thread(s), base {}; target {} at {} \
          confidence (at least {} of {n} held); horizons {} to {} s, {} scan points, \

@@ -41,12 +41,7 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         Files::new(&[CASES, STATS], STATS).with_optional(&dispersion::file_names(), args.plot);
     let new = NewResults::begin(&out, &files)?;
 
-    // No thread without a case to run (the results do not depend on the count).
-    let threads = args.threads.map(|t| (t as usize).min(n.max(1)));
-    let runner = Runner::new(threads).map_err(|e| match e {
-        RunnerError::Threads(_) => CliError::Input(format!("error: --threads: {e}")),
-        RunnerError::Start(_) => CliError::Internal(format!("error: {e}")),
-    })?;
+    let runner = runner_for(args.threads, n)?;
     eprintln!(
         "sweep `{}`: {n} case(s) on {} thread(s), base {}",
         sweep.name,
@@ -102,6 +97,16 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     println!("  results: {} ({CASES}, {STATS})", out.display());
     figures.iter().for_each(dispersion::Drawn::print);
     Ok(())
+}
+
+/// The runner of `--threads` for `cases` cases: no thread without a case to run (the
+/// results do not depend on the count).
+pub(crate) fn runner_for(threads: Option<u32>, cases: usize) -> Result<Runner, CliError> {
+    let threads = threads.map(|t| (t as usize).min(cases.max(1)));
+    Runner::new(threads).map_err(|e| match e {
+        RunnerError::Threads(_) => CliError::Input(format!("error: --threads: {e}")),
+        RunnerError::Start(_) => CliError::Internal(format!("error: {e}")),
+    })
 }
 
 /// Prints the dispersion report: the two rates with their lower bounds, then one line per
