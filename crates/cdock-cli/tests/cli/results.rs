@@ -316,6 +316,7 @@ fn output_names_from_scenarios_stay_one_folder_name() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
     let body = "[simulation]\nduration_s = 60.0\n";
+    let absolute = d.join("absolute").join("x");
     let cases: Vec<(String, String, &str)> = vec![
         ("...toml".into(), body.into(), "the file name's stem"),
         ("..toml".into(), body.into(), "the file name's stem"),
@@ -332,7 +333,9 @@ fn output_names_from_scenarios_stay_one_folder_name() {
         ),
         (
             "abs.toml".into(),
-            format!("name = \"/tmp/x\"\n{body}"),
+            // An absolute path (inside this test's own folder, so that nothing else on the
+            // machine can have written there).
+            format!("name = \"{}\"\n{body}", absolute.display()),
             "key `name`",
         ),
         (
@@ -366,7 +369,7 @@ fn output_names_from_scenarios_stay_one_folder_name() {
         "{\"mine\": 1}\n"
     );
     assert!(!d.join("timeseries.csv").exists() && !d.join("results").exists());
-    assert!(!Path::new("/tmp/x/summary.json").exists());
+    assert!(!absolute.exists(), "{}", absolute.display());
     // At 200 bytes the name is fine.
     let ok = format!("name = \"{}\"\n{body}", "n".repeat(200));
     std::fs::write(d.join("ok.toml"), ok).unwrap();
