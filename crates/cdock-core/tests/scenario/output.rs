@@ -68,8 +68,10 @@ fn header_and_rows_agree() {
     assert_eq!(lines[1].split(',').count(), n);
     assert_eq!(timeseries_header(&[r], "lyapunov").len(), n);
     // 38 + 6 Lyapunov names + 2 + 1 + 2 current patterns + 6 + 3 actuator names + 8
-    // plasma names (actual potentials, environment currents, target gun, gun powers).
-    assert_eq!(all_timeseries_names().len(), n + 6 + 14 + 8);
+    // plasma names (actual potentials, environment currents, target gun, gun powers) + 19
+    // knowledge names (navigation 3 + 3, planned, actual and planned Coulomb force 3 each,
+    // sensed and true potentials 2 each).
+    assert_eq!(all_timeseries_names().len(), n + 6 + 14 + 8 + 19);
 }
 
 /// A short run of `actuator.limit = "allocated"` with `allocator = ALLOCATOR`, every

@@ -74,7 +74,8 @@ fn documented_keys_are_exactly_the_serde_fields() {
     assert_eq!(documented::<Scenario>(), fields::<Scenario>());
     assert_eq!(documented::<AllocationSpec>(), fields::<AllocationSpec>());
     let paths: Vec<String> = tables().into_iter().map(|t| t.path).collect();
-    assert_eq!(paths.len(), 34, "{paths:?}");
+    // 34 + [uncertainty] and its navigation, sensing and actuators tables.
+    assert_eq!(paths.len(), 38, "{paths:?}");
     assert!(paths.contains(&"environment.plasma.target".to_owned()));
     assert!(paths.contains(&"target.gun".to_owned()));
     assert!(paths.contains(&"perturbations.chaser.disturbance".to_owned()));
