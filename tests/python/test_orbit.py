@@ -11,10 +11,22 @@ from conftest import random_classical, read_reference_csv, wrap_pi
 
 #: Rows of the big batch (the brief: 10^5).
 N_BIG = 100_000
-#: Round trips, relative in p/a and absolute in the dimensionless elements and angles.
-ROUND_TRIP_TOL = 1e-9
-#: Agreement with Basilisk's elem2rv, relative (the core's own test uses the same).
-BASILISK_TOL = 1e-9
+#: The double epsilon, 2.2e-16: the tolerances below are multiples of it, each about ten
+#: times the worst error measured here.
+EPS = float(np.finfo(np.float64).eps)
+#: Round trips, relative in p/a and absolute in the dimensionless elements and angles:
+#: measured worst 23 EPS (p of rv -> MEE), f, g 14 EPS, L 16 EPS, the classical angles
+#: 12 EPS.
+ROUND_TRIP_TOL = 256 * EPS
+#: h, k of rv -> MEE, absolute, per unit of max(1, |h|, |k|) (1 + h^2 + k^2): the
+#: conversion amplifies round-off by the condition 1 + h^2 + k^2 = sec^2(i/2) (2300 at
+#: i = 3.1 rad). Measured worst 2.8 EPS.
+HK_COND_TOL = 32 * EPS
+#: Agreement with Basilisk's elem2rv (tests/data/elements.csv, an independent code): r and
+#: v per component relative to their norms, p relative, f, g, h, k and L absolute.
+#: Measured worst 3.5 EPS (r, v; the MEE from the classical elements are the file's, which
+#: are the same closed formulas, bit for bit).
+BASILISK_TOL = 32 * EPS
 
 MEE_COLUMNS = ["p", "f", "g", "h", "k", "L"]
 COE_COLUMNS = ["a", "e", "i", "RAAN", "argp", "nu"]
@@ -55,7 +67,10 @@ def test_round_trips(big_batch: dict[str, np.ndarray]) -> None:
 
     mee2 = cdock.mee_from_cartesian(rv)
     assert np.all(np.abs(mee2[:, 0] / mee[:, 0] - 1) < ROUND_TRIP_TOL)
-    assert np.all(np.abs(mee2[:, 1:5] - mee[:, 1:5]) < ROUND_TRIP_TOL)
+    assert np.all(np.abs(mee2[:, 1:3] - mee[:, 1:3]) < ROUND_TRIP_TOL)
+    h, k = mee[:, 3], mee[:, 4]
+    hk_tol = HK_COND_TOL * np.maximum(1, np.maximum(np.abs(h), np.abs(k))) * (1 + h**2 + k**2)
+    assert np.all(np.abs(mee2[:, 3:5] - mee[:, 3:5]) <= hk_tol[:, None])
     assert np.all(np.abs(wrap_pi(mee2[:, 5] - mee[:, 5])) < ROUND_TRIP_TOL)
     # L conventions: [0, 2 pi) from classical elements, (-pi, pi] from Cartesian states.
     assert np.all((mee[:, 5] >= 0) & (mee[:, 5] < 2 * np.pi))
@@ -106,24 +121,28 @@ def test_gauss_matrix_and_rates(rng: np.random.Generator) -> None:
     assert cdock.gauss_matrix(mee[3]).shape == (6, 3)
     assert np.array_equal(cdock.gauss_matrix(mee[3]), a[3])
     # Closed forms of eq 18: row p is (0, 2p/w, 0) sqrt(p/mu); row h is (0, 0, s2 cosL/2w) ...
+    # The same few operations in another order: to 8 EPS (measured 0, and 1 EPS for the
+    # rate below).
     p, f, g, h, k, ell = mee.T
     mu = cdock.MU_EARTH_M3_S2
     w = 1 + f * np.cos(ell) + g * np.sin(ell)
     c = np.sqrt(p / mu)
-    np.testing.assert_allclose(a[:, 0, 1], 2 * p / w * c, rtol=1e-14)
+    np.testing.assert_allclose(a[:, 0, 1], 2 * p / w * c, rtol=8 * EPS, atol=0)
     s2 = 1 + h**2 + k**2
-    np.testing.assert_allclose(a[:, 3, 2], s2 * np.cos(ell) / (2 * w) * c, rtol=1e-12, atol=1e-18)
+    np.testing.assert_allclose(a[:, 3, 2], s2 * np.cos(ell) / (2 * w) * c, rtol=8 * EPS, atol=0)
     assert np.all(a[:, 0, [0, 2]] == 0) and np.all(a[:, 3:5, :2] == 0)
 
     # Unforced rates: only L moves, at sqrt(mu p) (w/p)^2 (eq 19).
     rate = cdock.mee_rate(mee, [0.0, 0.0, 0.0])
     assert rate.shape == (500, 6)
     assert np.all(rate[:, :5] == 0)
-    np.testing.assert_allclose(rate[:, 5], np.sqrt(mu * p) * (w / p) ** 2, rtol=1e-14)
-    # Forced: A u + b, per row.
+    np.testing.assert_allclose(rate[:, 5], np.sqrt(mu * p) * (w / p) ** 2, rtol=8 * EPS, atol=0)
+    # Forced: A u + b, per row, to 8 EPS of the sum's size |A| |u| + |b| (the round-off
+    # bound of a short sum; measured 1 EPS).
     u = rng.normal(0.0, 1e-6, (500, 3))
     forced = cdock.mee_rate(mee, u)
-    np.testing.assert_allclose(forced, np.einsum("nij,nj->ni", a, u) + rate, rtol=1e-12, atol=1e-25)
+    size = np.einsum("nij,nj->ni", np.abs(a), np.abs(u)) + np.abs(rate)
+    assert np.all(np.abs(forced - (np.einsum("nij,nj->ni", a, u) + rate)) <= 8 * EPS * size)
 
 
 def test_lvlh_frame_and_broadcasting() -> None:
@@ -135,7 +154,11 @@ def test_lvlh_frame_and_broadcasting() -> None:
     chasers = cdock.chaser_from_lvlh(target, rel)
     assert chasers.shape == (50, 6)
     back = cdock.relative_lvlh(target, chasers)
-    np.testing.assert_allclose(back, rel, atol=1e-7)
+    # The round trip passes through inertial states, whose last bit is EPS |r_t| = 9 nm
+    # and EPS |v_t| = 0.7 pm/s: to 4 and 8 of those (measured 0.37 and 0.63).
+    r_t, v_t = np.linalg.norm(target[:3]), np.linalg.norm(target[3:])
+    np.testing.assert_allclose(back[:, :3], rel[:, :3], rtol=0, atol=4 * EPS * r_t)
+    np.testing.assert_allclose(back[:, 3:], rel[:, 3:], rtol=0, atol=8 * EPS * v_t)
     # A single target row broadcasts against a batch, and equals the per-row call.
     assert np.array_equal(back[4], cdock.relative_lvlh(target, chasers[4]))
     targets = np.repeat(target[None, :], 50, axis=0)
@@ -146,4 +169,6 @@ def test_lvlh_frame_and_broadcasting() -> None:
     r_hat = r / np.linalg.norm(r)
     n_hat = np.cross(r, v) / np.linalg.norm(np.cross(r, v))
     c_t = np.column_stack([r_hat, np.cross(n_hat, r_hat), n_hat])
-    np.testing.assert_allclose(back[:, :3], (chasers[:, :3] - r) @ c_t, atol=1e-7)
+    # The same difference and rotation: to 8 EPS of |rho| (measured 0.6).
+    rho = (chasers[:, :3] - r) @ c_t
+    np.testing.assert_allclose(back[:, :3], rho, rtol=0, atol=8 * EPS * np.abs(rho).max())

@@ -12,10 +12,26 @@ use nalgebra::{Vector3, Vector6};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Relative tolerance of the round trips and the reference comparisons (issue 2).
-const ROUND_TRIP_REL: f64 = 1e-9;
-/// Angle tolerance, rad.
-const ANGLE_TOL_RAD: f64 = 1e-9;
+// Tolerances in units of the double epsilon EPS = 2.2e-16, each about ten times the worst
+// error this file measures (so a change of formula that loses a few bits still passes, one
+// that loses a digit fails):
+/// Round trips over the random orbits (p relative; f, g absolute; L, rad; the Cartesian
+/// position and velocity relative to their norms): measured worst 47 EPS (velocity of
+/// rv -> MEE -> rv, e = 0.95), p 28 EPS, f, g, L 10 EPS.
+const ROUND_TRIP_REL: f64 = 512.0 * f64::EPSILON;
+/// Against Basilisk's `elem2rv` (tests/data/elements.csv, an independent code): r and v
+/// relative to their norms, p relative, f, g and L absolute. Measured worst 4 EPS
+/// (rv -> MEE of the rows; `Mee::from_classical` reproduces the file's MEE, which are
+/// the same closed formulas, bit for bit).
+const BASILISK_REL: f64 = 32.0 * f64::EPSILON;
+/// h, k near the retrograde singularity: the conversion from a Cartesian state amplifies
+/// round-off by the condition 1 + h^2 + k^2 = sec^2(i/2) (2.5e4 at i = 179 deg), so h and
+/// k are checked to this times max(1, |h|, |k|) (1 + h^2 + k^2). Measured worst 2.3 EPS
+/// (round trips; the Basilisk rows 0.12 EPS, the i = 170 deg row).
+const HK_COND_REL: f64 = 32.0 * f64::EPSILON;
+/// The classical round trip (a relative, e absolute, angles rad) of orbits with e >= 0.01
+/// and 0.01 <= i <= 3.1 rad: measured worst 8 EPS (nu, two ulps of an angle near 2 pi).
+const CLASSICAL_TOL: f64 = 64.0 * f64::EPSILON;
 
 /// A random closed orbit: e up to 0.95, i up to 179 deg, with exactly circular,
 /// near-circular, exactly equatorial and near-equatorial cases over-represented.
@@ -44,11 +60,12 @@ fn random_classical(rng: &mut ChaCha8Rng) -> ClassicalElements {
     .unwrap()
 }
 
-/// Asserts two element sets agree: p to `rel`, f, g to `rel` absolute (they are at most
-/// 1), h, k to `rel` relative to max(1, |h|, |k|) and L to `ANGLE_TOL_RAD` modulo 2 pi.
+/// Asserts two element sets agree: p to `rel` relative, f, g and L (modulo 2 pi) to `rel`
+/// absolute, h, k to [`HK_COND_REL`] max(1, |h|, |k|) (1 + h^2 + k^2) absolute.
 fn assert_mee_close(a: &Mee, b: &Mee, rel: f64, what: &str) {
     let d = relative_mee(a, b);
     let hk_scale = 1f64.max(a.h().abs()).max(a.k().abs());
+    let hk_tol = HK_COND_REL * hk_scale * (1.0 + a.h() * a.h() + a.k() * a.k());
     assert!(
         d[0].abs() <= rel * a.p_m(),
         "{what}: p {} vs {}",
@@ -60,11 +77,11 @@ fn assert_mee_close(a: &Mee, b: &Mee, rel: f64, what: &str) {
         "{what}: f,g {a:?} vs {b:?}"
     );
     assert!(
-        d[3].abs() <= rel * hk_scale && d[4].abs() <= rel * hk_scale,
+        d[3].abs() <= hk_tol && d[4].abs() <= hk_tol,
         "{what}: h,k {a:?} vs {b:?}"
     );
     assert!(
-        d[5].abs() <= ANGLE_TOL_RAD,
+        d[5].abs() <= rel,
         "{what}: L {} vs {}",
         a.l_rad(),
         b.l_rad()
@@ -115,15 +132,15 @@ fn classical_angles_survive_the_round_trip_where_defined() {
         )
         .unwrap();
         let back = Mee::from_classical(&c).unwrap().to_classical().unwrap();
-        assert!((back.a_m - c.a_m).abs() <= ROUND_TRIP_REL * c.a_m);
-        assert!((back.e - c.e).abs() <= ROUND_TRIP_REL);
-        assert!((back.i_rad - c.i_rad).abs() <= ANGLE_TOL_RAD);
+        assert!((back.a_m - c.a_m).abs() <= CLASSICAL_TOL * c.a_m);
+        assert!((back.e - c.e).abs() <= CLASSICAL_TOL);
+        assert!((back.i_rad - c.i_rad).abs() <= CLASSICAL_TOL);
         for (x, y) in [
             (back.raan_rad, c.raan_rad),
             (back.argp_rad, c.argp_rad),
             (back.nu_rad, c.nu_rad),
         ] {
-            assert!(wrap_pi(x - y).abs() <= ANGLE_TOL_RAD, "{c:?} -> {back:?}");
+            assert!(wrap_pi(x - y).abs() <= CLASSICAL_TOL, "{c:?} -> {back:?}");
         }
     }
 }
@@ -175,20 +192,20 @@ fn conversions_reproduce_basilisk_reference_vectors() {
             ClassicalElements::try_new(row.a, row.e, row.i, row.raan, row.argp, row.nu).unwrap();
         let m = Mee::from_classical(&c).unwrap();
         let reference = Mee::try_new(row.p, row.f, row.g, row.h, row.k, row.l).unwrap();
-        assert_mee_close(&reference, &m, ROUND_TRIP_REL, &row.name);
+        assert_mee_close(&reference, &m, BASILISK_REL, &row.name);
 
         let s = m.to_cartesian(row.mu).unwrap();
         let r_ref = Vector3::new(row.rx, row.ry, row.rz);
         let v_ref = Vector3::new(row.vx, row.vy, row.vz);
-        assert_vec_close(&r_ref, &s.r_m, ROUND_TRIP_REL, &format!("{} r", row.name));
-        assert_vec_close(&v_ref, &s.v_mps, ROUND_TRIP_REL, &format!("{} v", row.name));
+        assert_vec_close(&r_ref, &s.r_m, BASILISK_REL, &format!("{} r", row.name));
+        assert_vec_close(&v_ref, &s.v_mps, BASILISK_REL, &format!("{} v", row.name));
 
         let from_ref =
             Mee::from_cartesian(&CartesianState::try_new(r_ref, v_ref).unwrap(), row.mu).unwrap();
         assert_mee_close(
             &reference,
             &from_ref,
-            ROUND_TRIP_REL,
+            BASILISK_REL,
             &format!("{} rv->MEE", row.name),
         );
     }
@@ -196,14 +213,16 @@ fn conversions_reproduce_basilisk_reference_vectors() {
 
 /// Column j of `A` is the rate of the elements per unit RTN acceleration along axis j,
 /// i.e. d(Delta)/d(v) C e_j. Central differences of `Mee::from_cartesian` under velocity
-/// kicks of 1e-3 m/s (relative 1e-7: truncation ~1e-14, round-off ~1e-9) check it, to
-/// 1e-6 of the size of each row. Rows that (nearly) vanish, such as the L row of a
+/// kicks of 1e-3 m/s check it, to 4e-7 of the size of each row: the worst difference
+/// measured over these 500 orbits is 4.3e-8 of the row (truncation and round-off of the
+/// quotient: the kick is up to 1e-5 of the slow apogee speeds of e = 0.95 orbits), and the
+/// bound is ten times that. Rows that (nearly) vanish, such as the L row of a
 /// near-equatorial orbit, are below what a difference quotient resolves: there the bound
 /// is the quotient's round-off floor, 16 ulp of the element's scale divided by the kick.
 #[test]
 fn gauss_matrix_is_the_jacobian_of_the_elements_under_rtn_velocity_kicks() {
     const KICK_MPS: f64 = 1e-3;
-    const JACOBIAN_REL: f64 = 1e-6;
+    const JACOBIAN_REL: f64 = 4e-7;
     let mut rng = ChaCha8Rng::seed_from_u64(99);
     for _ in 0..500 {
         let m = Mee::from_classical(&random_classical(&mut rng)).unwrap();
