@@ -11,8 +11,13 @@ from conftest import read_reference_csv
 
 #: Basilisk hard-codes this Coulomb constant (tests/data/README.md).
 K_C_BASILISK = 8.99e9
-#: Agreement with the reference file, relative (the core's own test uses the same).
-REFERENCE_RTOL = 1e-12
+#: The double epsilon, 2.2e-16.
+EPS = float(np.finfo(np.float64).eps)
+#: Agreement with Basilisk's msmForceTorque (tests/data/electrostatic_force.csv, an
+#: independent code), relative: measured worst 8 EPS (q1 of the two-sphere solve, whose
+#: d V_t - R_c V_c and d^2 - R_t R_c cancel near contact), 1.5 EPS for the point-charge
+#: column; 64 EPS is eight times that.
+REFERENCE_RTOL = 64 * EPS
 
 
 @pytest.fixture(scope="module")
@@ -101,19 +106,38 @@ def test_overlapping_rows_are_refused(msm: dict[str, np.ndarray]) -> None:
 
 def test_model_figures_of_model_md() -> None:
     """MODEL.md section 3: point charges overestimate like-charge forces by 96 %, 44 %, 21 %
-    at 2.5, 5, 10 m for two 1 m spheres; Debye shielding at GEO costs ~1 % at 30 m."""
+    at 2.5, 5, 10 m for two 1 m spheres, exactly ((d + R)/d)^2 - 1; Debye shielding at GEO
+    (lambda_D = 200 m) costs exp(-d/lambda_D)(1 + d/lambda_D) - 1 = -1.02 % at 30 m between
+    given charges, and at given potentials, where each sphere's capacitance grows by
+    1 + R/lambda_D, -0.026 %."""
     d = np.array([2.5, 5.0, 10.0])
     chaser = np.column_stack([d, np.zeros(3), np.zeros(3)])
     point = cdock.coulomb_force([0, 0, 0], chaser, 1e4, 1e4).force_eci_n[:, 0]
     exact = cdock.coulomb_force([0, 0, 0], chaser, 1e4, 1e4, "two_sphere").force_eci_n[:, 0]
-    np.testing.assert_allclose(point / exact - 1, [0.96, 0.44, 0.21], atol=0.01)
+    # Equal like potentials: q = R d V/(k (d + R)) on each sphere, so the ratio is
+    # ((d + R)/d)^2 (R = 1 m, the default radius): to 8 EPS (measured 2 EPS).
+    np.testing.assert_allclose(point / exact, ((d + 1.0) / d) ** 2, rtol=8 * EPS, atol=0)
+    # The figures themselves, exact in these cases (measured 7.5 EPS, from the subtraction).
+    np.testing.assert_allclose(point / exact - 1, [0.96, 0.44, 0.21], rtol=64 * EPS, atol=0)
     assert np.all(point > 0), "like charges repel: the force on the chaser points away"
     at_30 = [30.0, 0.0, 0.0]
     f_point = cdock.coulomb_force([0, 0, 0], at_30, 2e4, 2e4).force_eci_n[0]
     f_debye = cdock.coulomb_force(
         [0, 0, 0], at_30, 2e4, 2e4, "debye", debye_length_m=200.0
     ).force_eci_n[0]
-    assert abs(f_debye / f_point - 1) < 0.02
+    # By hand, R = 1 m, V = 20 kV, d = 30 m, lambda_D = 200 m: the point force
+    # k (R V/k)^2/d^2, and the Debye one that times (1 + R/lambda_D)^2 exp(-x)(1 + x),
+    # x = d/lambda_D; both to 8 EPS (measured 1 and 0.5 EPS).
+    k, x = cdock.K_COULOMB_N_M2_C2, 30.0 / 200.0
+    point_by_hand = k * (1.0 * 2e4 / k) ** 2 / 30.0**2
+    debye_factor = (1 + 1.0 / 200.0) ** 2 * np.exp(-x) * (1 + x)
+    assert f_point == pytest.approx(point_by_hand, rel=8 * EPS, abs=0)
+    assert f_debye == pytest.approx(point_by_hand * debye_factor, rel=8 * EPS, abs=0)
+    # The tolerance resolves the effect: without shielding (factor 1) or with the
+    # capacitance gain alone (1.010025) the force would be off by 2.6e-4 or 1.0e-2 of
+    # itself, 10^11 times the tolerance.
+    assert debye_factor == pytest.approx(0.999_737_06, rel=1e-8)
+    assert abs(debye_factor - 1) > 1e9 * 8 * EPS
     leo = cdock.coulomb_force([0, 0, 0], at_30, 2e4, 2e4, "debye", debye_length_m=1e-3)
     assert leo.force_eci_n[0] == 0.0
     opposite = cdock.coulomb_force([0, 0, 0], at_30, 2e4, -2e4).force_eci_n[0]
@@ -140,7 +164,7 @@ def test_thruster_hand_values() -> None:
     # polarity is cut off (V_eff = 1500 - 20000 < 0) and carries nothing away.
     v = cdock.electrospray_thrust([0.5e-3, 0.5e-3], [2e4, 2e4], polarity=[1, -1])
     assert v.thrust_n[0] == pytest.approx(0.5e-3 * np.sqrt(2 * 21_500 / 5e5), rel=1e-15)
-    assert v.thrust_n[0] == pytest.approx(1.466e-4, rel=1e-3)
+    assert v.thrust_n[0] == pytest.approx(1.466e-4, abs=0.5e-7)  # to its printed digits
     assert list(v.cut_off) == [False, True]
     assert v.thrust_n[1] == 0.0 and v.mass_flow_kg_s[1] == 0.0 and v.emitted_current_a[1] == 0.0
     assert v.emitted_current_a[0] == 0.5e-3
@@ -165,8 +189,12 @@ def test_thruster_batches_match_loop_and_broadcast() -> None:
     assert np.array_equal(out.thrust_n, loop)
     v_eff = 1500.0 + pol * v_c
     assert np.array_equal(out.cut_off, v_eff <= 0)
+    # F = I sqrt(2 V_eff/(q/m)) by hand: to 4 EPS (measured 0).
     np.testing.assert_allclose(
-        out.thrust_n, np.where(v_eff > 0, current * np.sqrt(2 * np.clip(v_eff, 0, None) / 5e5), 0)
+        out.thrust_n,
+        np.where(v_eff > 0, current * np.sqrt(2 * np.clip(v_eff, 0, None) / 5e5), 0),
+        rtol=4 * EPS,
+        atol=0,
     )
     swept = cdock.electrospray_thrust(0.5e-3, np.linspace(-2e3, 2e3, 5))
     assert swept.thrust_n.shape == (5,)

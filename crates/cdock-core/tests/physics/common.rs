@@ -19,10 +19,14 @@ pub use nalgebra::Vector3;
 pub const K_C_BASILISK: f64 = 8.99e9;
 /// CODATA Coulomb constant, N m^2/C^2, typed from MODEL.md.
 pub const K_C_CODATA: f64 = 8.987_551_792_3e9;
-/// Agreement with the Basilisk file, relative (the file agrees with the formulas to ~2e-15).
-pub const REL_TOL_REFERENCE: f64 = 1e-12;
-/// Agreement of two floating-point evaluations of the same closed form, relative.
-pub const REL_TOL_FORMULA: f64 = 1e-12;
+/// Agreement with the Basilisk file (msmForceTorque, an independent code), relative:
+/// measured worst 8 EPS (q1 of the two-sphere solve, whose d V_t - R_c V_c and
+/// d^2 - R_t R_c cancel near contact; the codata columns 2.7 EPS); 64 EPS is eight times
+/// that.
+pub const REL_TOL_REFERENCE: f64 = 64.0 * f64::EPSILON;
+/// Agreement of two floating-point evaluations of the same closed form (a few operations
+/// in another order), relative: measured worst 2.3 EPS.
+pub const REL_TOL_FORMULA: f64 = 16.0 * f64::EPSILON;
 
 pub fn rel_err(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()

@@ -90,8 +90,9 @@ fn debye_at_geo_hand_value() {
     // charges shrinks by exp(-0.15)(1 + 0.15).
     let shielding = (-0.15f64).exp() * 1.15;
     assert_rel("ratio", ratio, 1.005 * 1.005 * shielding, REL_TOL_FORMULA);
-    // Calculator: exp(-0.15) * 1.15 = 0.98981417289, 1.005^2 = 1.010025.
-    assert_rel("shielding by hand", shielding, 0.989_814_172_89, 1e-10);
+    // Calculator: exp(-0.15) * 1.15 = 0.98981417289, 1.005^2 = 1.010025 (to the printed
+    // 11 digits: half a unit of the last is 5e-12).
+    assert_rel("shielding by hand", shielding, 0.989_814_172_89, 1e-11);
     assert_rel("ratio by hand", ratio, 0.999_737_06, 1e-8);
     // MODEL.md's "~1 % at 30 m" is the shielding at fixed charges (-1.02 %); at fixed
     // potentials the larger capacitance nearly cancels it (-0.026 %).
@@ -232,12 +233,13 @@ fn force_rotates_into_chaser_rtn() {
 
 #[test]
 fn self_capacitance_by_hand() {
-    // 1 m sphere: 4 pi eps0 * 1 m = 1/8.9875517923e9 = 1.112650056e-10 F (calculator).
+    // 1 m sphere: 4 pi eps0 * 1 m = 1/8.9875517923e9 = 1.11265005544e-10 F (calculator; to
+    // the printed 12 digits, half a unit of the last is 4.5e-12 relative).
     assert_rel(
         "C",
         self_capacitance_f(1.0, K_C_CODATA).expect("valid"),
-        1.112_650_056e-10,
-        1e-9,
+        1.112_650_055_44e-10,
+        1e-11,
     );
     assert!(matches!(
         self_capacitance_f(0.0, K_C_CODATA),
