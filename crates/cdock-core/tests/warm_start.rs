@@ -1,22 +1,34 @@
 //! Warm-started allocation (issue 10): along a whole hybrid docking, every warm allocation
-//! equals a cold one, and the run docks as the earlier, independent search made it dock.
+//! equals a cold one; the run's propellant, thruster delta-v and Coulomb impulse are the
+//! integrals of its recorded currents and forces, its docking time that of the same
+//! controller with ideal actuators; and a regression pin holds the run's docking time and
+//! propellant.
 
 use cdock_core::allocation::{ActiveSetAllocator, Allocation, Allocator, Demand};
 use cdock_core::demo::demo;
 use cdock_core::orbit::Mee;
 use cdock_core::orbit::frames::rtn_axes;
-use cdock_core::sim::{Actuation, FinalPotentials, Outcome, Record, simulate};
+use cdock_core::sim::{Actuation, FinalPotentials, Outcome, Record, SimResult, Summary, simulate};
+use nalgebra::Vector3;
 
-/// Warm and cold allocations agree to this (relative), objective and residual.
-const WARM_EQUALS_COLD_REL: f64 = 1e-9;
-/// The run's docking time and propellant agree with the earlier search's to this
-/// (relative): the search changed, the optimum it finds did not.
-const SAME_RUN_REL: f64 = 1e-6;
-/// Docking time (s) and propellant (kg) of `cdock run scenarios/hybrid.toml` with the grid
-/// and golden-section search this search replaced (commit 48d50ea): an independent
-/// algorithm reaching the same optima.
-const EARLIER_DOCKING_TIME_S: f64 = 31_820.568_461_506_21;
-const EARLIER_PROPELLANT_KG: f64 = 1.135_656_274_811_257_2e-5;
+/// Warm and cold allocations agree to this (relative), objective and residual: measured
+/// worst 2.3e-15 (the two searches land on the same `V_c`); the searches' certificates
+/// only promise 1e-7 (the pruning gap), so 1e-13 checks more than they promise, that the
+/// warm start finds the cold search's optimum, with room for rounding.
+const WARM_EQUALS_COLD_REL: f64 = 1e-13;
+
+/// Regression pin: the code's own output, not a reference. Docking time (s) and
+/// propellant (kg) of `cdock run scenarios/hybrid.toml` as commit 6a354cc recorded them
+/// (from the grid and golden-section search of commit 48d50ea, which that commit
+/// replaced); bit for bit the output at commit 926fd84. The independent checks of these
+/// numbers are in `hybrid_docking_totals_are_the_integrals_of_its_records` and
+/// `hybrid_docks_when_the_same_controller_with_ideal_actuators_does`.
+const REGRESSION_PIN_DOCKING_TIME_S: f64 = 31_820.568_461_506_21;
+const REGRESSION_PIN_PROPELLANT_KG: f64 = 1.135_656_274_811_257_2e-5;
+/// How far the pinned numbers may move (relative): they are reproduced to the bit; 1e-9
+/// lets a change of rounding through (a sum reordered), and flags a change of the optima
+/// the allocator finds (its certificate's gap is 1e-7) or of the dynamics.
+const REGRESSION_PIN_REL: f64 = 1e-9;
 
 fn mee(x: &[f64; 6]) -> Mee {
     Mee::try_new(x[0], x[1], x[2], x[3], x[4], x[5]).unwrap()
@@ -37,27 +49,51 @@ fn relative(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE)
 }
 
-/// Every control step of the hybrid demo, replayed: the warm allocator (as the simulation
-/// ran it) reproduces the run's allocations bit for bit, and a cold allocation of the
-/// same demand has the same objective and residual to 1e-9 relative. The run docks at
-/// the earlier search's time and with its propellant to 1e-6.
-#[test]
-fn warm_allocations_equal_cold_ones_along_the_hybrid_docking() {
+/// The totals against the integrals of the records (relative): sums of 31 822 positive
+/// terms, which a different order of summation changes by about sqrt(n) EPS = 4e-14
+/// (n EPS = 7e-12 at worst); measured 0 (the same order).
+const INTEGRAL_REL: f64 = 1e-12;
+/// Each record's mass flow, thrust (relative to the sum of the emitters' thrust
+/// magnitudes) and mass against the hand formulas: a dozen terms, measured worst 2 EPS.
+const RECORD_REL: f64 = 16.0 * f64::EPSILON;
+/// Docking time of the hybrid run against the ideal-actuator run of the same controller,
+/// s: measured 0.108 s (what the zero-order hold of forces leaves out); 1 s is ten times
+/// that, 3e-5 of the docking time.
+const IDEAL_DOCKING_TIME_TOL_S: f64 = 1.0;
+
+/// The hybrid demo with every control step recorded.
+fn hybrid_run() -> (cdock_core::demo::Demo, SimResult) {
     let mut d = demo().unwrap().allocated(20e3).unwrap();
     d.config.record_every = 1;
     let run = simulate(&d.config, &mut d.controller(false).unwrap()).unwrap();
-    let s = &run.summary;
-    assert_eq!(s.outcome, Outcome::Docked);
+    assert_eq!(run.summary.outcome, Outcome::Docked);
+    (d, run)
+}
+
+/// Regression pin (see [`REGRESSION_PIN_DOCKING_TIME_S`]): the code's own earlier output.
+#[test]
+fn regression_pin_hybrid_docking_time_and_propellant() {
+    let (_, run) = hybrid_run();
+    let s: &Summary = &run.summary;
     assert!(
-        relative(s.end_time_s, EARLIER_DOCKING_TIME_S) <= SAME_RUN_REL,
-        "docked at {} s, the earlier search at {EARLIER_DOCKING_TIME_S} s",
+        relative(s.end_time_s, REGRESSION_PIN_DOCKING_TIME_S) <= REGRESSION_PIN_REL,
+        "docked at {} s, pinned {REGRESSION_PIN_DOCKING_TIME_S} s",
         s.end_time_s
     );
     assert!(
-        relative(s.propellant_kg, EARLIER_PROPELLANT_KG) <= SAME_RUN_REL,
-        "propellant {} kg, the earlier search {EARLIER_PROPELLANT_KG} kg",
+        relative(s.propellant_kg, REGRESSION_PIN_PROPELLANT_KG) <= REGRESSION_PIN_REL,
+        "propellant {} kg, pinned {REGRESSION_PIN_PROPELLANT_KG} kg",
         s.propellant_kg
     );
+}
+
+/// Every control step of the hybrid demo, replayed: the warm allocator (as the simulation
+/// ran it) reproduces the run's allocations bit for bit, and a cold allocation of the
+/// same demand has the same objective and residual to [`WARM_EQUALS_COLD_REL`].
+#[test]
+fn warm_allocations_equal_cold_ones_along_the_hybrid_docking() {
+    let (d, run) = hybrid_run();
+    let s = &run.summary;
 
     let Actuation::Allocated(a) = d.config.actuation else {
         panic!("the hybrid demo allocates")
@@ -135,5 +171,107 @@ fn warm_allocations_equal_cold_ones_along_the_hybrid_docking() {
         "{} control steps ({searched} searched): warm vs cold objective {worst_objective:.1e}, \
          residual {worst_residual:.1e} (relative)",
         s.control_steps
+    );
+}
+
+/// The run's totals from its records, by hand (the electrospray model): each emitter
+/// polarity not cut off (`V_eff = V_th + s V_c > 0`) with current `I` burns
+/// `I/(q/m)` kg/s and thrusts `I sqrt(2 V_eff/(q/m))` N along its direction (chaser body
+/// = RTN); a command is held from its control instant to the next record (zero-order
+/// hold), so the propellant is the sum of flow times hold, the chaser mass the stage mass
+/// less the propellant so far, the thruster delta-v the sum of |thrust|/mass times hold and
+/// the Coulomb impulse that of |Coulomb force| times hold.
+#[test]
+fn hybrid_docking_totals_are_the_integrals_of_its_records() {
+    let (d, run) = hybrid_run();
+    let Actuation::Allocated(a) = d.config.actuation else {
+        panic!("the hybrid demo allocates")
+    };
+    let schedule = d.config.staging.expect("the demo stages").schedule;
+    let thrusters = a.config.thrusters.as_slice();
+    let (mut propellant, mut dv, mut impulse) = (0.0_f64, 0.0_f64, 0.0_f64);
+    let (mut worst_flow, mut worst_thrust, mut worst_mass) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for pair in run.records.windows(2) {
+        let (r, next) = (&pair[0], &pair[1]);
+        let act = r.actuator.expect("allocated records");
+        let (mut flow, mut thrust, mut thrust_size) = (0.0, Vector3::zeros(), 0.0);
+        for (e, [i_pos, i_neg]) in thrusters.iter().zip(act.thruster_currents_a) {
+            for (sign, current) in [(1.0, i_pos), (-1.0, i_neg)] {
+                let v_eff = e.v_th_v() + sign * act.chaser_potential_v;
+                if v_eff <= 0.0 {
+                    assert_eq!(
+                        current, 0.0,
+                        "t = {} s: a cut-off emitter carries current",
+                        r.t_s
+                    );
+                    continue;
+                }
+                let q_m = e.q_over_m_c_per_kg();
+                let f = current * (2.0 * v_eff / q_m).sqrt();
+                flow += current / q_m;
+                thrust += e.direction_body() * f;
+                thrust_size += f;
+            }
+        }
+        worst_flow = worst_flow.max(relative(act.mass_flow_kg_s, flow));
+        let recorded = Vector3::from(act.thrust_force_rtn_n);
+        worst_thrust = worst_thrust.max((recorded - thrust).norm() / thrust_size.max(1e-300));
+        let stage_mass = schedule.initial_mass_kg() - f64::from(r.stage) * schedule.stage_mass_kg();
+        worst_mass = worst_mass.max((r.mass_kg - (stage_mass - propellant)).abs() / r.mass_kg);
+        let hold = next.t_s - r.t_s;
+        propellant += flow * hold;
+        dv += recorded.norm() / r.mass_kg * hold;
+        impulse += Vector3::from(act.coulomb_force_rtn_n).norm() * hold;
+    }
+    let s = &run.summary;
+    for (what, total, by_hand) in [
+        ("propellant (kg)", s.propellant_kg, propellant),
+        ("thruster delta-v (m/s)", s.thruster_delta_v_mps, dv),
+        ("Coulomb impulse (N s)", s.coulomb_impulse_ns, impulse),
+    ] {
+        assert!(
+            relative(total, by_hand) <= INTEGRAL_REL,
+            "{what}: summary {total:e}, integral of the records {by_hand:e}"
+        );
+    }
+    assert!(propellant > 0.0 && dv > 0.0 && impulse > 0.0);
+    assert!(
+        worst_flow <= RECORD_REL && worst_thrust <= RECORD_REL && worst_mass <= RECORD_REL,
+        "flow {worst_flow:e}, thrust {worst_thrust:e}, mass {worst_mass:e} (relative)"
+    );
+}
+
+/// The allocator meets the PTSMC's demand exactly along the whole run (zero force
+/// residual), so the hybrid docking is the ideal-actuator docking of the same controller
+/// (`demo()`: no allocator, no Coulomb or thruster model, no propellant) but for what the
+/// holds keep constant: the ideal run holds the acceleration over each 1 s control step,
+/// the allocated one the potentials and currents, so its Coulomb force follows the
+/// distance within the step and its acceleration the falling mass. The ideal run docks
+/// 0.108 s earlier; both dock within the PTSMC's predefined time T1 + T2, the
+/// independent bound.
+#[test]
+fn hybrid_docks_when_the_same_controller_with_ideal_actuators_does() {
+    let (_, run) = hybrid_run();
+    let ideal_demo = demo().unwrap();
+    assert!(matches!(ideal_demo.config.actuation, Actuation::Ideal));
+    let ideal = simulate(
+        &ideal_demo.config,
+        &mut ideal_demo.controller(false).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(ideal.summary.outcome, Outcome::Docked);
+    let s = &run.summary;
+    let guarantee = s.guarantee_time_s.expect("the PTSMC has a predefined time");
+    assert!(
+        (s.end_time_s - ideal.summary.end_time_s).abs() <= IDEAL_DOCKING_TIME_TOL_S,
+        "hybrid docks at {} s, ideal actuators at {} s",
+        s.end_time_s,
+        ideal.summary.end_time_s
+    );
+    assert!(s.end_time_s <= guarantee && ideal.summary.end_time_s <= guarantee);
+    assert!(
+        run.records
+            .iter()
+            .all(|r| r.actuator.is_some_and(|a| a.force_residual_n == 0.0))
     );
 }
