@@ -39,12 +39,29 @@ ALLOCATED_SHAPES = {
     "force_residual_n": (),
     "mass_flow_kg_s": (),
 }
-#: README: the hybrid demo docks at 31 821 s, using 11.36 mg of propellant, 8.4e-3 m/s of
-#: thruster delta-v and a Coulomb impulse of 0.374 N s.
-DOCK_TIME_S = 31_821.0
-PROPELLANT_KG = 11.36e-6
-THRUSTER_DV_MPS = 8.4e-3
-COULOMB_IMPULSE_NS = 0.374
+#: Regression pin: the code's own output, not a reference. The README's figures of the
+#: hybrid demo (docks at 31 821 s, using 11.36 mg of propellant, 8.4e-3 m/s of thruster
+#: delta-v and a Coulomb impulse of 0.374 N s; peak demand 7.6e-7 m/s^2), which are the
+#: run's output at commit 926fd84 rounded, each with half a unit of its last printed digit:
+#: a check that the README still describes the run. The independent checks of these
+#: numbers are test_the_demo_totals_are_the_integrals_of_its_records (propellant, delta-v,
+#: impulse, peak demand) and test_the_demo_docks_when_ideal_actuators_do (docking time).
+README_PIN = {
+    "end_time_s": (31_821.0, 0.5),
+    "propellant_kg": (11.36e-6, 0.005e-6),
+    "thruster_delta_v_mps": (8.4e-3, 0.05e-3),
+    "coulomb_impulse_ns": (0.374, 0.0005),
+    "peak_demand_mps2": (7.6e-7, 0.05e-7),
+}
+#: The double epsilon, 2.2e-16.
+EPS = float(np.finfo(np.float64).eps)
+#: Chaser mass at the start, kg: the mass book's round-off is a few EPS of it.
+MASS_0_KG = 150.0
+#: GEO radius, m: inertial positions (and what is computed from them) carry EPS of it.
+R_GEO_M = 42_164e3
+#: The demo's thrusters: q/m (C/kg) and V_th (V) (scenarios/hybrid.toml).
+Q_OVER_M = 5e5
+V_TH_V = 1500.0
 
 
 @pytest.fixture(scope="module")
@@ -71,17 +88,25 @@ def test_series_have_the_documented_shapes(run: cdock.SimResult) -> None:
     assert np.all(np.diff(s["stage"]) >= 0) and s["stage"][-1] == 3
     # The mass: the stages dropped and the propellant burnt so far, which only grows and
     # ends at the summary's.
-    burnt = 150.0 - 10.0 * s["stage"] - s["mass_kg"]
-    assert np.all(np.diff(burnt) >= -1e-12) and burnt[0] == 0.0
-    assert burnt[-1] == pytest.approx(run.summary["propellant_kg"], abs=1e-12)
-    # The relative state agrees with the recorded MEE through the Python building blocks.
+    # (The subtraction from 150 kg rounds to 4 EPS of it: measured 0.1.)
+    book = 4 * EPS * MASS_0_KG
+    burnt = MASS_0_KG - 10.0 * s["stage"] - s["mass_kg"]
+    assert np.all(np.diff(burnt) >= -book) and burnt[0] == 0.0
+    assert burnt[-1] == pytest.approx(run.summary["propellant_kg"], rel=0, abs=book)
+    # The relative state agrees with the recorded MEE through the Python building blocks,
+    # to the round-off of inertial states at GEO, 4 EPS |r| and 8 EPS |v| as in
+    # test_orbit.py (measured 0: the same functions).
     rel = cdock.relative_lvlh(
         cdock.cartesian_from_mee(s["target_mee"]), cdock.cartesian_from_mee(s["chaser_mee"])
     )
-    np.testing.assert_allclose(rel[:, :3], s["rho_m"], atol=1e-6)
-    np.testing.assert_allclose(rel[:, 3:], s["rho_dot_mps"], atol=1e-9)
+    v_geo = np.sqrt(cdock.MU_EARTH_M3_S2 / R_GEO_M)
+    np.testing.assert_allclose(rel[:, :3], s["rho_m"], rtol=0, atol=4 * EPS * R_GEO_M)
+    np.testing.assert_allclose(rel[:, 3:], s["rho_dot_mps"], rtol=0, atol=8 * EPS * v_geo)
     np.testing.assert_allclose(
-        s["dock_error_m"], np.linalg.norm(s["rho_m"] - [0.0, -2.5, 0.0], axis=1), atol=1e-6
+        s["dock_error_m"],
+        np.linalg.norm(s["rho_m"] - [0.0, -2.5, 0.0], axis=1),
+        rtol=0,
+        atol=8 * EPS * 50.0,  # a norm of a difference of vectors up to 50 m: measured 0
     )
 
 
@@ -95,34 +120,96 @@ def test_the_demo_is_the_hybrid_docking(run: cdock.SimResult) -> None:
     # The potentials and the gun are used within their limits, the charge stays balanced,
     # and both potentials are zero at the end (inside 5 m).
     vc, vt = s["potentials_v"][:, 0], s["potentials_v"][:, 1]
-    assert np.max(np.abs(vc)) > 1e3 and np.max(np.abs(vc)) <= 20e3 * (1 + 1e-12)
-    assert np.max(np.abs(vt)) <= 20e3 * (1 + 1e-12)
+    # The active-set allocator holds its bounds to rounding (measured: exactly at 20 kV).
+    assert np.max(np.abs(vc)) > 1e3 and np.max(np.abs(vc)) <= 20e3 * (1 + 4 * EPS)
+    assert np.max(np.abs(vt)) <= 20e3 * (1 + 4 * EPS)
     assert vc[-1] == 0.0 and vt[-1] == 0.0
     assert np.max(s["gun_current_a"]) > 0.0
-    assert np.max(np.abs(s["charge_residual_a"])) < 1e-9
-    assert np.max(s["thruster_currents_a"]) <= 0.5e-3 * (1 + 1e-12)
+    # The balance sums a dozen currents up to the gun's 3 mA: round-off 8 EPS of that,
+    # 5e-18 A (measured 1.6e-19 A).
+    assert np.max(np.abs(s["charge_residual_a"])) <= 8 * EPS * 3e-3
+    assert np.max(s["thruster_currents_a"]) <= 0.5e-3 * (1 + 4 * EPS)
 
 
 def test_the_demo_docks(run: cdock.SimResult) -> None:
     m = run.summary
     assert m["outcome"] == "docked"
-    assert m["end_time_s"] == pytest.approx(DOCK_TIME_S, abs=5.0)
     assert m["guarantee"] == "held" and m["guarantee_time_s"] == 72_000.0
     assert m["saturated_steps"] == 0 and m["saturated_fraction"] == 0.0
-    assert m["final_position_error_m"] <= 0.05 + 1e-6
+    # Docked inside the 5 cm tolerance: the event is located to 1e-9 s (a few pm at the
+    # final speed), the distance computed from inertial states to 4 EPS |r|.
+    assert m["final_position_error_m"] <= 0.05 + 4 * EPS * R_GEO_M
     assert m["final_velocity_error_mps"] < 1e-3
     assert m["min_distance_m"] > 2.0  # never touched
-    assert m["peak_demand_mps2"] == pytest.approx(7.6e-7, rel=0.01)
-    assert m["propellant_kg"] == pytest.approx(PROPELLANT_KG, rel=0.01)
-    assert m["thruster_delta_v_mps"] == pytest.approx(THRUSTER_DV_MPS, rel=0.01)
-    assert m["coulomb_impulse_ns"] == pytest.approx(COULOMB_IMPULSE_NS, rel=0.01)
-    # The mass books close: 150 kg = final + propellant + three 10 kg stages.
-    assert m["final_mass_kg"] + m["propellant_kg"] + 30.0 == pytest.approx(150.0, abs=1e-12)
+    # The mass books close: 150 kg = final + propellant + three 10 kg stages (measured 0).
+    book = 4 * EPS * MASS_0_KG
+    assert m["final_mass_kg"] + m["propellant_kg"] + 30.0 == pytest.approx(
+        MASS_0_KG, rel=0, abs=book
+    )
     assert [sep["t_s"] for sep in m["separations"]] == [9_000.0, 18_000.0, 27_000.0]
     after = [sep["mass_after_kg"] for sep in m["separations"]]
-    np.testing.assert_allclose(after, [140.0, 130.0, 120.0], atol=PROPELLANT_KG)
-    assert run.series["dock_error_m"][-1] == pytest.approx(m["final_position_error_m"], abs=1e-6)
+    np.testing.assert_allclose(after, [140.0, 130.0, 120.0], rtol=0, atol=m["propellant_kg"])
+    assert run.series["dock_error_m"][-1] == m["final_position_error_m"]
     assert "outcome=docked" in repr(run)
+
+
+def test_regression_pin_the_readme_figures(run: cdock.SimResult) -> None:
+    """Regression pin (README_PIN): the README's figures are the run's, to their digits."""
+    for key, (figure, half_digit) in README_PIN.items():
+        assert run.summary[key] == pytest.approx(figure, rel=0, abs=half_digit), key
+
+
+def test_the_demo_totals_are_the_integrals_of_its_records() -> None:
+    """Every control step recorded: each emitter polarity not cut off (V_eff = V_th + s V_c
+    > 0) with current I burns I/(q/m) kg/s and thrusts I sqrt(2 V_eff/(q/m)) N along its
+    axis (chaser body = RTN); a command is held to the next record. So the propellant is
+    the sum of flow times hold, the separations leave 150 - 10 n kg less the propellant so
+    far, the thruster delta-v is the sum of |thrust|/mass times hold and the Coulomb
+    impulse that of |Coulomb force| times hold; the peak demand is the largest demand."""
+    full = cdock.run_demo(record_every=1)
+    s, m = full.series, full.summary
+    assert s["t_s"].shape[0] == m["control_steps"] + 1
+    v_c = s["potentials_v"][:, 0]
+    currents = s["thruster_currents_a"]  # (N, 6, 2): [I+, I-] of the emitters +-x, +-y, +-z
+    v_eff = V_TH_V + np.array([1.0, -1.0])[None, :] * v_c[:, None]  # (N, 2)
+    on = v_eff > 0
+    assert np.all(currents[~np.repeat(on[:, None, :], 6, axis=1)] == 0.0), "cut off"
+    flow = np.sum(currents, axis=(1, 2)) / Q_OVER_M
+    per_emitter = np.sum(currents * np.sqrt(2 * np.clip(v_eff, 0, None) / Q_OVER_M)[:, None], 2)
+    thrust = per_emitter[:, 0::2] - per_emitter[:, 1::2]  # +axis minus -axis emitters
+    # Per record, a dozen terms: 16 EPS (measured 2.5 EPS for the flow, 0 for the thrust).
+    np.testing.assert_allclose(s["mass_flow_kg_s"], flow, rtol=16 * EPS, atol=0)
+    size = np.sum(per_emitter, axis=1, keepdims=True)
+    assert np.all(np.abs(s["thrust_force_rtn_n"] - thrust) <= 16 * EPS * size)
+    # Sums of 31 822 positive terms: another order of summation moves them by about
+    # sqrt(n) EPS = 4e-14 (n EPS = 7e-12 at worst); to 1e-12 (measured 4.6e-15, numpy
+    # summing pairwise where the run sums in order; 0 for the propellant's cumsum).
+    hold = np.diff(s["t_s"])
+    used = np.concatenate([[0.0], np.cumsum(flow[:-1] * hold)])
+    assert m["propellant_kg"] == pytest.approx(used[-1], rel=1e-12, abs=0)
+    dv = np.sum(np.linalg.norm(s["thrust_force_rtn_n"][:-1], axis=1) / s["mass_kg"][:-1] * hold)
+    assert m["thruster_delta_v_mps"] == pytest.approx(dv, rel=1e-12, abs=0)
+    impulse = np.sum(np.linalg.norm(s["coulomb_force_rtn_n"][:-1], axis=1) * hold)
+    assert m["coulomb_impulse_ns"] == pytest.approx(impulse, rel=1e-12, abs=0)
+    for sep in m["separations"]:
+        (k,) = np.flatnonzero(s["t_s"] == sep["t_s"])
+        assert sep["mass_after_kg"] == pytest.approx(
+            MASS_0_KG - 10.0 * sep["n"] - used[k], rel=0, abs=4 * EPS * MASS_0_KG
+        )
+    demand = np.linalg.norm(s["demand_rtn_mps2"], axis=1)
+    assert m["peak_demand_mps2"] == np.max(demand[:-1]) == demand[0]
+
+
+def test_the_demo_docks_when_ideal_actuators_do(run: cdock.SimResult) -> None:
+    """The allocator meets the demand exactly (zero force residual), so the hybrid docking
+    is the ideal-actuator docking of the same controller but for what the holds keep
+    constant (the ideal run holds the acceleration over each 1 s step, the allocated one
+    potentials and currents): 0.108 s apart, to 1 s. Both within T1 + T2 = 72 000 s."""
+    assert np.all(run.series["force_residual_n"] == 0.0)
+    ideal = cdock.run_demo(limited=False, record_every=3_600)
+    assert ideal.summary["outcome"] == "docked"
+    assert run.summary["end_time_s"] == pytest.approx(ideal.summary["end_time_s"], rel=0, abs=1.0)
+    assert max(run.summary["end_time_s"], ideal.summary["end_time_s"]) <= 72_000.0
 
 
 def test_summary_holds_plain_python_values(run: cdock.SimResult) -> None:
