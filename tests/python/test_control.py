@@ -22,9 +22,19 @@ OFFSET_LVLH_M = np.array([0.0, -50.0, 0.0])
 DOCK_LVLH_M = np.array([0.0, -2.5, 0.0])  # R_t + R_c + 0.5 m behind on V-bar
 LENGTH_SCALE_M = float(np.linalg.norm(OFFSET_LVLH_M - DOCK_LVLH_M))  # 47.5 m
 MASS_KG = 150.0
-#: Step demand vs the closed form: the closed form omits the drift compensation, which is
-#: ~3 n^2 * (d^2 / 2R) ~ 5e-13 m/s^2 here (V-bar is an equilibrium of the linear drift).
-CLOSED_FORM_RTOL = 1e-5
+#: The double epsilon, 2.2e-16.
+EPS = float(np.finfo(np.float64).eps)
+#: GEO radius of the demo target, m.
+R_GEO_M = 42_164e3
+#: The demo's chaser state is built through inertial states, whose last bit is EPS R_GEO
+#: = 9 nm: the scaled tracking error xi = offset / L carries 4 EPS R_GEO / L = 7.9e-10
+#: (measured 3.1e-10).
+XI_FLOOR = 4 * EPS * R_GEO_M / LENGTH_SCALE_M
+#: Step demand vs the closed form, relative: the closed form omits the drift compensation
+#: (~1.4e-12 m/s^2 along R here, 1.8e-6 of the demand: second order, 2e-12, in the norm)
+#: and the state's round-off XI_FLOOR moves the demand by about as much again as xi:
+#: measured 3.7e-10; five times XI_FLOOR.
+CLOSED_FORM_RTOL = 5 * XI_FLOOR
 
 
 def phi_closed_form(x: np.ndarray, mq: float) -> np.ndarray:
@@ -93,10 +103,12 @@ def test_settling_time_lemma_2() -> None:
 def test_ptsmc_initial_demand_matches_model_closed_form() -> None:
     ctrl = cdock.Ptsmc.demo(limited=True)
     assert ctrl.params["length_scale_m"] == pytest.approx(LENGTH_SCALE_M, rel=1e-15)
-    # Without the boundary layer: the controller's own closed form, and MODEL.md's.
-    assert ctrl.initial_demand_mps2(1.0) == pytest.approx(closed_form_demand(0.0), rel=1e-12)
-    # README: peak demand 7.6e-7 m/s^2, below the 147 uN / 150 kg authority per axis.
-    assert ctrl.initial_demand_mps2() == pytest.approx(7.6e-7, rel=0.01)
+    # Without the boundary layer: the controller's own closed form, and MODEL.md's (the
+    # same formula in another order: 16 EPS, measured 0).
+    assert ctrl.initial_demand_mps2(1.0) == pytest.approx(closed_form_demand(0.0), rel=16 * EPS)
+    # README: peak demand 7.6e-7 m/s^2 (to its printed digits), below the 147 uN / 150 kg
+    # authority per axis.
+    assert ctrl.initial_demand_mps2() == pytest.approx(7.6e-7, rel=0, abs=0.05e-7)
 
     target, chaser = demo_states()
     out = ctrl.step(0.0, target, chaser, MASS_KG)
@@ -104,18 +116,21 @@ def test_ptsmc_initial_demand_matches_model_closed_form() -> None:
     want = closed_form_demand(BOUNDARY_LAYER)
     assert np.linalg.norm(demand) == pytest.approx(want, rel=CLOSED_FORM_RTOL)
     # Chaser behind the docking point on V-bar: the demand points along +T (its RTN axes
-    # are the target's to 1e-6 rad at 50 m).
-    assert demand[1] / np.linalg.norm(demand) > 1 - 1e-9
+    # are the target's to 50 m / R_GEO = 1.2e-6 rad, and the drift compensation adds
+    # 1.8e-6 of it along R: 1 - cos of those is 2e-12; measured 1.6e-12).
+    assert demand[1] / np.linalg.norm(demand) > 1 - 1e-11
     assert not out.saturated and np.array_equal(out.accel_rtn_mps2, demand)
     # The terms add up; the tracking error is the unit scaled offset, at rest.
     total = out.equivalent_rtn_mps2 + out.switching_rtn_mps2 + out.reaching_rtn_mps2
     np.testing.assert_allclose(total, demand, rtol=1e-15, atol=1e-30)
     np.testing.assert_allclose(
-        out.xi[:3], (OFFSET_LVLH_M - DOCK_LVLH_M) / LENGTH_SCALE_M, atol=1e-9
+        out.xi[:3], (OFFSET_LVLH_M - DOCK_LVLH_M) / LENGTH_SCALE_M, rtol=0, atol=XI_FLOOR
     )
     np.testing.assert_allclose(out.xi[3:], 0.0, atol=1e-12)
+    # |z0| = 1: the switching term gamma |z0|/(|z0| + eps_b), whose sensitivity to |z0| is
+    # eps_b/(1 + eps_b) = 0.01 times XI_FLOOR: 8e-12 (measured 1.4e-12).
     assert np.linalg.norm(out.switching_rtn_mps2) == pytest.approx(
-        GAMMA_MPS2 / (1 + BOUNDARY_LAYER), rel=1e-6
+        GAMMA_MPS2 / (1 + BOUNDARY_LAYER), rel=0.01 * XI_FLOOR
     )
 
 
@@ -193,14 +208,19 @@ def test_lyapunov_at_the_reference_point_demands_only_the_equivalent_control() -
     at_dock = cdock.mee_from_cartesian(cdock.chaser_from_lvlh(t_rv, np.r_[DOCK_LVLH_M, 0, 0, 0]))
     law = cdock.Lyapunov(1 / 2000.0)
     out = law.step(0.0, target, at_dock, MASS_KG)
-    assert np.all(np.abs(out.xi[1:]) < 1e-12) and abs(out.xi[0]) < 1e-5
+    # At the docking point up to the round-off of rv -> MEE (p to 4 EPS, the others 4 EPS
+    # absolute, tests/python/test_orbit.py): 16 EPS (measured 0).
+    assert np.all(np.abs(out.xi[1:]) <= 16 * EPS) and abs(out.xi[0]) <= 16 * EPS * R_GEO_M
     assert np.array_equal(out.sigma, np.zeros(3))
     assert np.linalg.norm(out.reaching_rtn_mps2) < 1e-12
     np.testing.assert_allclose(law.params["gain_inv_s"], np.full(6, 1 / 2000.0))
-    # From the demo's start (50 m behind, only L differs) the error is all in L (MODEL.md 7).
+    # From the demo's start (50 m behind, only L differs) the error is all in L (MODEL.md 7):
+    # the angle between the chaser and the docking point seen from the Earth's centre,
+    # atan(50 m/R) - atan(2.5 m/R) = 47.5 m/R (1 - 4.9e-13); to 16 EPS (measured 0).
     _, chaser = demo_states()
     far = law.step(0.0, target, chaser, MASS_KG)
-    assert abs(far.xi[5]) == pytest.approx(47.5 / 42_164e3, rel=1e-3)
+    along_l = math.atan(50.0 / R_GEO_M) - math.atan(2.5 / R_GEO_M)
+    assert abs(far.xi[5]) == pytest.approx(along_l, rel=16 * EPS)
     assert np.all(np.isfinite(far.accel_rtn_mps2))
 
 
