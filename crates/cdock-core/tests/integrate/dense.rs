@@ -117,14 +117,19 @@ fn event_location_finds_the_analytic_node_crossing() {
         }
     };
     assert!(!event.rising);
+    // The root is located to 1e-9 s on the dense output, which carries the integration's
+    // error at rtol 1e-12: measured 1.4e-9 s here and 5.9e-9 s at the ascending crossing
+    // below; to 5e-8 s. At the located time the interpolated y is zero to |v| 1e-9 s
+    // (|v| < 10 km/s): 1e-5 m (measured 6.4e-10 m).
+    const EVENT_TIME_TOL_S: f64 = 5e-8;
     let dt = (event.t_s - t_cross).abs();
     assert!(
-        dt < 1e-6,
+        dt < EVENT_TIME_TOL_S,
         "event at {} s, analytic {} s, |dt| = {dt} s",
         event.t_s,
         t_cross
     );
-    assert!(event.y[1].abs() < 1e-3, "y at event {} m", event.y[1]);
+    assert!(event.y[1].abs() < 1e-5, "y at event {} m", event.y[1]);
     eprintln!("node crossing: |t_event - t_analytic| = {dt:.3e} s");
 
     // Rising-only search skips that crossing and finds the ascending one half an orbit on.
@@ -141,7 +146,7 @@ fn event_location_finds_the_analytic_node_crossing() {
             break event;
         }
     };
-    assert!(event.rising && (event.t_s - t_asc).abs() < 1e-6);
+    assert!(event.rising && (event.t_s - t_asc).abs() < EVENT_TIME_TOL_S);
 }
 
 #[test]

@@ -167,8 +167,10 @@ fn dopri5_reset_after_an_impulse() {
     stepper.advance_to(&mut oscillator, 6.0).unwrap();
     let at_kick = oscillator_exact(0.0, &y0, t_kick) + Vector2::new(0.0, 0.75);
     let exact = oscillator_exact(t_kick, &at_kick, 6.0);
+    // The global error of rtol = 1e-11 over these two periods: measured 1.3e-11 (the
+    // oscillator above: about 20 rtol over six periods); to ten rtol.
     assert!(
-        (stepper.y() - exact).norm() < 1e-9,
+        (stepper.y() - exact).norm() < 1e-10,
         "{}",
         (stepper.y() - exact).norm()
     );
