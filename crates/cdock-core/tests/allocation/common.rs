@@ -12,9 +12,12 @@ pub use rand_chacha::ChaCha8Rng;
 
 /// Force balance where feasible: `|F_demand - F_achieved|` relative to the sum of
 /// `|F_demand|`, `|F_coulomb|`, each thruster's thrust and one thruster's thrust at
-/// `V_c = 0` (the terms whose rounding errors add up).
-pub const FORCE_BALANCE_REL: f64 = 1e-9;
-/// Charge balance where feasible, A.
+/// `V_c = 0` (the terms whose rounding errors add up). Measured worst over this suite
+/// (its property tests run with a fixed seed) 2.4e-11, the conditioning of the scaled
+/// QPs of random layouts; ten times that.
+pub const FORCE_BALANCE_REL: f64 = 2.5e-10;
+/// Charge balance where feasible, A: measured worst 7.6e-14 A (currents up to tens of mA
+/// in the random layouts); thirteen times that.
 pub const CHARGE_BALANCE_A: f64 = 1e-12;
 /// Objective agreement where both are feasible (relative).
 pub const OBJECTIVE_REL: f64 = 1e-6;
