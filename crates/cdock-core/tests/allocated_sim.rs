@@ -23,18 +23,20 @@ fn hybrid_demo_with_the_no_std_allocator_docks_and_the_books_close() {
     );
     assert_eq!(s.outcome, Outcome::Docked, "{s:?}");
     assert!(s.min_distance_m > 2.0);
-    // Mass: m0 = final + propellant + ejected stages.
+    // Mass: m0 = final + propellant + ejected stages, to the rounding of sums of 150 kg
+    // (4 EPS of it; measured 0).
     let ejected = 10.0 * s.separations.len() as f64;
     assert!(
-        (150.0 - (s.final_mass_kg + s.propellant_kg + ejected)).abs() < 1e-12,
+        (150.0 - (s.final_mass_kg + s.propellant_kg + ejected)).abs() <= 4.0 * f64::EPSILON * 150.0,
         "mass books: {} + {} + {ejected}",
         s.final_mass_kg,
         s.propellant_kg
     );
     assert!(s.propellant_kg > 0.0);
-    // Charge: every allocation held the potential.
+    // Charge: every allocation held the potential, to the round-off of a balance of a
+    // dozen currents up to the gun's 3 mA: 8 EPS of that, 5.3e-18 A (measured 7.0e-19 A).
     assert!(
-        s.max_charge_residual_a <= 1e-12,
+        s.max_charge_residual_a <= 8.0 * f64::EPSILON * 3e-3,
         "charge residual {}",
         s.max_charge_residual_a
     );
@@ -45,8 +47,9 @@ fn hybrid_demo_with_the_no_std_allocator_docks_and_the_books_close() {
 /// Issue 4: with all voltage limits zero, the hybrid run (gun on board, truth Coulomb
 /// model evaluated at zero potentials) is the thrusters-only run (no gun): no Coulomb
 /// force, an idle gun, and the same trajectory and currents. The two QPs differ by the gun
-/// variable, so their solutions agree to the solver's rounding (1e-11 of I_max), not bit
-/// for bit.
+/// variable, so their solutions agree to the solver's rounding, not bit for bit: measured
+/// 0.25 EPS of I_max for the currents, 1.4e-19 A of idle gun current, the same trajectory
+/// and propellant to the bit.
 #[test]
 fn zero_voltage_limits_give_exactly_the_thrusters_only_run() {
     let mut base = demo().unwrap();
@@ -75,26 +78,41 @@ fn zero_voltage_limits_give_exactly_the_thrusters_only_run() {
         assert_eq!(ha.chaser_potential_v, 0.0);
         assert_eq!(ha.target_potential_v, 0.0);
         assert_eq!(ha.coulomb_force_rtn_n, [0.0; 3]);
-        assert!(ha.gun_current_a <= 1e-15, "gun {}", ha.gun_current_a);
+        // Idle to the round-off of the charge balance (8 EPS of its 3 mA limit).
+        assert!(
+            ha.gun_current_a <= 8.0 * f64::EPSILON * 3e-3,
+            "gun {}",
+            ha.gun_current_a
+        );
         for (a, b) in ha
             .thruster_currents_a
             .iter()
             .flatten()
             .zip(ta.thruster_currents_a.iter().flatten())
         {
-            // Two solutions, each within ~1e-12 of I_max: compare at 1e-11 of I_max.
-            assert!((a - b).abs() <= 1e-11 * 0.5e-3, "currents {a} vs {b}");
+            // Two solutions, each at the solver's rounding: to 16 EPS of I_max.
+            assert!(
+                (a - b).abs() <= 16.0 * f64::EPSILON * 0.5e-3,
+                "currents {a} vs {b}"
+            );
         }
         let d = (0..3)
             .map(|i| (h.rho_m[i] - t.rho_m[i]).abs())
             .fold(0.0, f64::max);
-        assert!(d < 1e-6, "trajectories differ by {d} m at t = {}", h.t_s);
+        // Forces equal to 16 EPS move the relative position far less than its round-off
+        // from inertial states at GEO, 4 EPS of 42 164 km = 37 nm.
+        assert!(
+            d <= 4.0 * f64::EPSILON * 42_164e3,
+            "trajectories differ by {d} m at t = {}",
+            h.t_s
+        );
     }
     assert_eq!(hybrid.summary.saturated_steps, 0);
     assert_eq!(hybrid.summary.outcome, thrusters_only.summary.outcome);
+    // Currents equal to 16 EPS of I_max (about 1e-14 of the flow): to 1e-13 (measured 0).
     assert!(
         (hybrid.summary.propellant_kg - thrusters_only.summary.propellant_kg).abs()
-            < 1e-12 * hybrid.summary.propellant_kg.max(1e-300) + 1e-18
+            <= 1e-13 * hybrid.summary.propellant_kg
     );
     assert_eq!(hybrid.summary.coulomb_impulse_ns, 0.0);
     assert!(hybrid.summary.propellant_kg > 0.0);
