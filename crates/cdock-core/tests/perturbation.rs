@@ -67,8 +67,12 @@ fn j2_is_the_gradient_of_its_potential() {
             dr[i] = step_m;
             (j2_potential(&(s.r_m + dr)) - j2_potential(&(s.r_m - dr))) / (2.0 * step_m)
         });
+        // The quotient's round-off, EPS |U| / step relative to |a| ~ 3 |U| / r, is about
+        // EPS r / step (1e-9 at 45 000 km; measured at most 1.25 of it), its truncation
+        // (step / r)^2 < 3e-12: to 16 EPS r / step.
+        let tol = 16.0 * f64::EPSILON * s.r_m.norm() / step_m;
         assert!(
-            rel_err(&a, &grad) < 1e-6,
+            rel_err(&a, &grad) <= tol,
             "J2 {a} vs finite differences {grad}"
         );
         worst = worst.max(rel_err(&a, &grad));
@@ -80,17 +84,30 @@ fn j2_is_the_gradient_of_its_potential() {
 fn j2_magnitude_in_leo() {
     let j2 = J2Gravity::default();
     let r = R_EARTH_M + 400e3;
-    // Equator: |a| = 1.5 mu J2 R^2 / r^4 = 0.012475 m/s^2 (hand), toward the Earth.
+    // Equator: |a| = 1.5 mu J2 R^2 / r^4 = 0.01247539 m/s^2 (hand), toward the Earth; the
+    // formula to 8 EPS (a few operations in another order), the printed figure to half a
+    // unit of its last digit.
+    let equator = 1.5 * MU_EARTH_M3_S2 * J2_EARTH * R_EARTH_M.powi(2) / r.powi(4);
     let a = j2
         .acceleration_eci(0.0, &state([r, 0.0, 0.0], [0.0, 7668.6, 0.0]))
         .unwrap();
-    assert!((a.norm() / 0.012_475_39 - 1.0).abs() < 1e-5, "{}", a.norm());
+    assert!(
+        (a.norm() / equator - 1.0).abs() <= 8.0 * f64::EPSILON,
+        "{}",
+        a.norm()
+    );
+    assert!((a.norm() - 0.012_475_39).abs() <= 0.5e-8, "{}", a.norm());
     assert!(a.x < 0.0 && a.y.abs() < 1e-18 && a.z.abs() < 1e-18);
-    // Pole: |a| = 3 mu J2 R^2 / r^4 = 0.024951 m/s^2, away from the Earth.
+    // Pole: |a| = 3 mu J2 R^2 / r^4 = 0.02495078 m/s^2, away from the Earth.
     let a = j2
         .acceleration_eci(0.0, &state([0.0, 0.0, r], [7668.6, 0.0, 0.0]))
         .unwrap();
-    assert!((a.z / 0.024_950_78 - 1.0).abs() < 1e-5, "{}", a.z);
+    assert!(
+        (a.z / (2.0 * equator) - 1.0).abs() <= 8.0 * f64::EPSILON,
+        "{}",
+        a.z
+    );
+    assert!((a.z - 0.024_950_78).abs() <= 0.5e-8, "{}", a.z);
     // Time does not matter.
     let s = state([r, 1e5, 2e6], [0.0, 7000.0, 1000.0]);
     assert_eq!(
@@ -173,8 +190,16 @@ fn drag_opposes_the_relative_velocity_with_the_hand_magnitude() {
         .acceleration_eci(0.0, &state([r, 0.0, 0.0], [0.0, v, 0.0]))
         .unwrap();
     // v_rel = 7668.558 - 7.292115e-5 * 6778137 = 7174.289 m/s;
-    // |a| = 0.5 * 3.725e-12 * 2.2 * (2 / 100) * 7174.289^2 = 4.21800e-6 m/s^2 (hand).
-    assert!((a.norm() / 4.218_00e-6 - 1.0).abs() < 1e-5, "{}", a.norm());
+    // |a| = 0.5 * 3.725e-12 * 2.2 * (2 / 100) * 7174.289^2 = 4.21800e-6 m/s^2 (hand): the
+    // formula to 8 EPS, the printed figure to half a unit of its last digit.
+    let v_rel = v - 7.292_115e-5 * r;
+    let by_hand = 0.5 * 3.725e-12 * 2.2 * (2.0 / 100.0) * v_rel * v_rel;
+    assert!(
+        (a.norm() / by_hand - 1.0).abs() <= 8.0 * f64::EPSILON,
+        "{}",
+        a.norm()
+    );
+    assert!((a.norm() - 4.218_00e-6).abs() <= 0.5e-11, "{}", a.norm());
     assert!(a.y < 0.0 && a.x == 0.0 && a.z == 0.0);
 
     // Inclined, eccentric-ish state: a is antiparallel to v - omega x r.
@@ -188,9 +213,12 @@ fn drag_opposes_the_relative_velocity_with_the_hand_magnitude() {
 #[test]
 fn atmosphere_density_follows_the_table() {
     let table = Atmosphere::ValladoTable;
-    // Inside the 400-450 km layer: 3.725e-12 exp(-25 / 58.515) = 2.42984e-12 (hand).
+    // Inside the 400-450 km layer: 3.725e-12 exp(-25 / 58.515) = 2.429841e-12 (hand): the
+    // formula to 8 EPS, the printed figure to half a unit of its last digit.
     let rho = table.density_kg_m3(425e3).unwrap();
-    assert!((rho / 2.429_841e-12 - 1.0).abs() < 1e-6, "{rho}");
+    let by_hand = 3.725e-12 * (-25.0 / 58.515f64).exp();
+    assert!((rho / by_hand - 1.0).abs() <= 8.0 * f64::EPSILON, "{rho}");
+    assert!((rho - 2.429_841e-12).abs() <= 0.5e-18, "{rho}");
     assert_eq!(table.density_kg_m3(0.0).unwrap(), 1.225);
     // Density decreases with altitude across all layers up to GEO.
     let mut previous = f64::INFINITY;
