@@ -65,14 +65,20 @@ def test_maxwellian_steady_states_match_basilisk(dynamics: list[dict[str, str]])
         capacitance_f=_col(dynamics, "capacitance_f"),
     )
     assert out.phi_v.shape == (3,)
-    np.testing.assert_allclose(out.phi_v, _col(dynamics, "phi_v"), rtol=0, atol=1e-6)
+    # The reference potentials are roots to 3e-9 V (tests/data/charging/README.md): to ten
+    # times that (measured 0).
+    np.testing.assert_allclose(out.phi_v, _col(dynamics, "phi_v"), rtol=0, atol=3e-8)
     assert out.tau_s is not None
-    # The reference slope is a finite difference (4e-8 off the analytic one in sunlight).
-    np.testing.assert_allclose(out.tau_s, _col(dynamics, "tau_s"), rtol=1e-6)
+    # The reference slope is a finite difference (4e-8 off the analytic one in sunlight;
+    # measured 4.2e-8): to ten times that.
+    np.testing.assert_allclose(out.tau_s, _col(dynamics, "tau_s"), rtol=4e-7)
     currents = cdock.maxwellian_currents(out.phi_v, **env)  # type: ignore[arg-type]
-    np.testing.assert_allclose(currents.electron_a, _col(dynamics, "electron_a"), rtol=1e-9)
-    np.testing.assert_allclose(currents.ion_a, _col(dynamics, "ion_a"), rtol=1e-9)
-    np.testing.assert_allclose(currents.photoelectron_a, _col(dynamics, "photo_a"), rtol=1e-9)
+    # Basilisk's currents at the same potentials: measured worst 3.9e-12 (photoelectrons),
+    # 4e-13 (electrons, ions); to ten times the worst.
+    rtol = 4e-11
+    np.testing.assert_allclose(currents.electron_a, _col(dynamics, "electron_a"), rtol=rtol)
+    np.testing.assert_allclose(currents.ion_a, _col(dynamics, "ion_a"), rtol=rtol)
+    np.testing.assert_allclose(currents.photoelectron_a, _col(dynamics, "photo_a"), rtol=rtol)
     np.testing.assert_array_equal(currents.see_electron_a, 0.0)
 
 
@@ -112,8 +118,12 @@ def test_spectrum_currents_match_basilisk_at_its_potentials(
             ("backscatter_a", "backscatter_a"),
             ("photoelectron_a", "photo_a"),
         ]:
+            # The same trapezoid sums as Basilisk's: measured 2 EPS; to 64 EPS.
             np.testing.assert_allclose(
-                getattr(c, ours), float(row[theirs]), rtol=1e-12, err_msg=f"{row['case']} {ours}"
+                getattr(c, ours),
+                float(row[theirs]),
+                rtol=64 * np.finfo(np.float64).eps,
+                err_msg=f"{row['case']} {ours}",
             )
 
 
@@ -135,6 +145,8 @@ def test_spectrum_floating_potentials_without_beam(equilibrium: list[dict[str, s
             sunlit_area_m2=float(row["sunlit_area_m2"]),
         )
         assert out.tau_s is None
+        # Basilisk bisects to 1e-6 V (servicer) and 1e-8 V (target): to ten times the
+        # coarser (measured 4.3e-7 V).
         assert abs(float(out.phi_v) - float(row["phi_v"])) <= 1e-5, row["case"]
 
 
@@ -165,7 +177,9 @@ def test_slope_against_finite_differences() -> None:
     hi = cdock.maxwellian_currents(phi + h, sunlit_area_m2=12.566, **env).total_a  # type: ignore[arg-type]
     lo = cdock.maxwellian_currents(phi - h, sunlit_area_m2=12.566, **env).total_a  # type: ignore[arg-type]
     slope = cdock.maxwellian_currents(phi, sunlit_area_m2=12.566, **env).slope_a_per_v  # type: ignore[arg-type]
-    np.testing.assert_allclose(slope, (hi - lo) / (2 * h), rtol=1e-6)
+    # The central difference's truncation (h/T_e)^2/6 is at most 1e-8 (h = 0.5 V at -5 kV,
+    # T_e = 2 keV; measured 8.1e-9), its round-off EPS T_e/h = 1e-12: to 1e-7.
+    np.testing.assert_allclose(slope, (hi - lo) / (2 * h), rtol=1e-7)
 
 
 def test_ram_area_option() -> None:
