@@ -22,12 +22,20 @@ pub const YIELD_SEE_E: &str = include_str!("../../../../tests/data/charging/yiel
 pub const YIELD_SEE_I: &str = include_str!("../../../../tests/data/charging/yieldSEEion.txt");
 pub const YIELD_BS: &str = include_str!("../../../../tests/data/charging/yieldBackscattered.txt");
 
-/// The brief's tolerances: equilibrium (tabulated) potentials, V, and currents, relative;
-/// Maxwellian steady states, V, and currents, relative.
+/// Equilibrium (tabulated spectra) potentials against Basilisk, V: its bisection stops at
+/// 1e-6 V (servicer), and with the exact elementary charge instead of Basilisk's the roots
+/// move by up to 8.8e-6 V (measured; 4.3e-7 V with Basilisk's charge).
 pub const EQ_PHI_TOL_V: f64 = 1e-5;
+/// Equilibrium currents at those potentials, relative: measured worst 1.1e-7 (the
+/// potentials' 1e-6 V on the steep electron current).
 pub const EQ_CURRENT_REL: f64 = 1e-6;
-pub const MAX_PHI_TOL_V: f64 = 1e-6;
-pub const MAX_CURRENT_REL: f64 = 1e-9;
+/// Maxwellian steady states, V: the references are roots to 3e-9 V (and the independent
+/// bisections of these tests to 1e-11 V), the code's to 1e-9 V; ten times the reference's
+/// (measured 0 and one ulp).
+pub const MAX_PHI_TOL_V: f64 = 3e-8;
+/// Maxwellian currents against Basilisk's at the steady states, relative: measured worst
+/// 3.9e-12 (the photocurrent); ten times that.
+pub const MAX_CURRENT_REL: f64 = 4e-11;
 
 pub fn table(text: &str) -> Vec<f64> {
     text.trim()

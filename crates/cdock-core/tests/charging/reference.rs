@@ -104,12 +104,13 @@ fn dynamics_module_reference_steady_states() {
         // The reference's slope is a finite difference (it is 4e-8 off the analytic one
         // in sunlight, where the photocurrent curves on a 2 V scale); the analytic slope
         // is checked against finite differences in
-        // `slopes_and_time_constant_against_finite_differences`.
+        // `slopes_and_time_constant_against_finite_differences`. Measured 4.2e-8: to ten
+        // times that.
         worst_tau = worst_tau.max(assert_rel(
             &format!("{case}: tau"),
             tau,
             row.f("tau_s"),
-            1e-6,
+            4e-7,
         ));
     }
     println!(
