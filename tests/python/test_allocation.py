@@ -20,6 +20,11 @@ Q_OVER_M = 5e5
 V_MAX_V = 20e3
 GUN_MAX_A = 3e-3
 DEBYE_M = 200.0
+#: The double epsilon, 2.2e-16.
+EPS = float(np.finfo(np.float64).eps)
+#: Round-off of a charge balance of a dozen currents up to the gun's 3 mA, A: 32 EPS of
+#: that, 2.1e-17 A (measured 2.7e-18 A over the 300 random demands below).
+CHARGE_ROUND_OFF_A = 32 * EPS * GUN_MAX_A
 
 
 def demands(n: int, seed: int) -> tuple[np.ndarray[Any, Any], np.ndarray[Any, Any]]:
@@ -79,27 +84,29 @@ def test_allocations_meet_force_and_charge_balance_within_every_limit() -> None:
     np.testing.assert_array_equal(a.residual_n, 0.0)
     # Force balance, recomputed from the potentials and currents.
     achieved = independent_force(a, target)
-    scale = np.linalg.norm(force, axis=1) + 1e-9
-    err = np.linalg.norm(achieved - force, axis=1) / scale
-    assert err.max() < 1e-8, err.max()
+    # The same physics summed in another order: to 64 EPS of the demand (measured 3 EPS;
+    # the Coulomb force and the thrust may partly cancel).
+    err = np.linalg.norm(achieved - force, axis=1) / np.linalg.norm(force, axis=1)
+    assert err.max() <= 64 * EPS, err.max()
     # Charge balance: emitted positive ions remove charge, negative ions and the electron
     # gun (s_g = -1) ... sum (I+ - I-) + s_g I_g = I_env = 0.
     i_plus, i_minus = a.thruster_currents_a[..., 0], a.thruster_currents_a[..., 1]
     net = i_plus.sum(axis=1) - i_minus.sum(axis=1) - a.gun_current_a
-    assert np.abs(net).max() < 1e-12
-    # Limits.
+    assert np.abs(net).max() <= CHARGE_ROUND_OFF_A
+    # Limits, held to rounding.
     assert (a.thruster_currents_a >= 0).all()
-    assert ((i_plus + i_minus) <= I_MAX_A * (1 + 1e-12)).all()
+    assert ((i_plus + i_minus) <= I_MAX_A * (1 + 4 * EPS)).all()
     assert (np.abs(a.chaser_potential_v) <= V_MAX_V).all()
     assert (np.abs(a.target_potential_v) <= V_MAX_V).all()
-    assert ((a.gun_current_a >= 0) & (a.gun_current_a <= GUN_MAX_A * (1 + 1e-12))).all()
-    # Propellant flow = emitted current / (q/m).
+    assert ((a.gun_current_a >= 0) & (a.gun_current_a <= GUN_MAX_A * (1 + 4 * EPS))).all()
+    # Propellant flow = emitted current / (q/m): a sum of twelve, to 16 EPS (measured 1.5).
     np.testing.assert_allclose(
-        a.mass_flow_kg_s, a.thruster_currents_a.sum(axis=(1, 2)) / Q_OVER_M, rtol=1e-12
+        a.mass_flow_kg_s, a.thruster_currents_a.sum(axis=(1, 2)) / Q_OVER_M, rtol=16 * EPS
     )
-    # The Coulomb force is along the line of centres.
+    # The Coulomb force is along the line of centres (to 8 EPS; measured 0.7 EPS).
     cross = np.cross(a.coulomb_force_rtn_n, target)
-    assert (np.linalg.norm(cross, axis=1) <= 1e-9 * np.linalg.norm(target, axis=1) * 1e-3).all()
+    size = np.linalg.norm(target, axis=1) * np.linalg.norm(a.coulomb_force_rtn_n, axis=1)
+    assert (np.linalg.norm(cross, axis=1) <= 8 * EPS * size).all()
 
 
 def test_a_batch_equals_a_loop_over_rows() -> None:
@@ -157,18 +164,23 @@ def test_held_potential_and_potential_difference_limit() -> None:
     assert not stuck.feasible
     assert np.abs(stuck.thruster_currents_a).max() < 1e-20
     assert stuck.gun_current_a == 0.0
-    assert stuck.coulomb_force_rtn_n[1] == pytest.approx(force[1], rel=1e-9)
-    assert stuck.residual_n == pytest.approx(abs(force[0]), rel=1e-9)
+    # An infeasible step minimises the residual plus delta = 1e-8 (scaled) times the
+    # objective (crates/cdock-core/src/allocation/active_set.rs), so the component it can
+    # meet is met to about delta: measured 1.0e-8 of it; to 2e-8. The residual is then the
+    # unmet R component, plus (1e-8 F_T)^2/(2 F_R) = 1e-17 of it: to 4 EPS (measured 0).
+    assert stuck.coulomb_force_rtn_n[1] == pytest.approx(force[1], rel=2e-8, abs=0)
+    assert stuck.residual_n == pytest.approx(abs(force[0]), rel=4 * EPS, abs=0)
     equal = alloc.allocate(force, target, max_potential_difference_v=0.0)
     assert abs(equal.target_potential_v - equal.chaser_potential_v) <= 1e-9
     assert equal.feasible
+    # The physics recomputed: to 64 EPS of the demand, as above (measured 1.7e-16 of it).
     np.testing.assert_allclose(
         independent_force(
             alloc.allocate(force[None], target[None], max_potential_difference_v=0.0), target[None]
         )[0],
         force,
-        rtol=1e-8,
-        atol=1e-15,
+        rtol=0,
+        atol=64 * EPS * np.linalg.norm(force),
     )
 
 
@@ -176,7 +188,8 @@ def test_an_unreachable_demand_is_met_as_closely_as_possible() -> None:
     force, target = np.array([5e-3, 0.0, 0.0]), np.array([0.0, 20.0, 0.0])
     a = cdock.Allocator().allocate(force, target)
     assert not a.feasible
-    assert a.residual_n == pytest.approx(np.linalg.norm(force - a.force_rtn_n), rel=1e-9)
+    # The same norm of a difference: to 8 EPS (measured 0).
+    assert a.residual_n == pytest.approx(np.linalg.norm(force - a.force_rtn_n), rel=8 * EPS, abs=0)
     assert a.residual_n > 4e-3
 
 
@@ -200,7 +213,8 @@ def test_allocators_from_scenarios() -> None:
     c0 = np.sqrt(2 * V_TH_V / Q_OVER_M)
     per_axis = np.abs(force) / (2 * c0)
     active = a.thruster_currents_a.reshape(3, 2, 2).max(axis=1)
-    np.testing.assert_allclose(active, np.repeat(per_axis[:, None], 2, axis=1), rtol=1e-9)
+    # To 16 EPS (measured 3 EPS).
+    np.testing.assert_allclose(active, np.repeat(per_axis[:, None], 2, axis=1), rtol=16 * EPS)
 
     simplified = cdock.Scenario.from_dict(
         {"actuator": {"limit": "allocated"}, "allocation": {"allocator": "simplified"}}
@@ -261,7 +275,8 @@ def test_the_eq71_mode_warns_with_its_largest_charge_residual() -> None:
     net = i_plus.sum(axis=1) - i_minus.sum(axis=1) - s["gun_current_a"]
     largest = float(np.abs(net).max())
     assert largest > 1e-5  # far from balanced
-    assert eq71.summary["max_charge_residual_a"] == pytest.approx(largest, rel=1e-12)
+    # A sum of thirteen currents in another order: to 16 EPS (measured 0).
+    assert eq71.summary["max_charge_residual_a"] == pytest.approx(largest, rel=16 * EPS, abs=0)
     [warning] = eq71.summary["warnings"]
     assert 'allocator = "simplified"' in warning and "keeps no charge balance" in warning
     shown = warning.split("residual of this run is ")[1].split(" ")[0]

@@ -125,9 +125,10 @@ def test_the_demo_is_the_hybrid_docking(run: cdock.SimResult) -> None:
     assert np.max(np.abs(vt)) <= 20e3 * (1 + 4 * EPS)
     assert vc[-1] == 0.0 and vt[-1] == 0.0
     assert np.max(s["gun_current_a"]) > 0.0
-    # The balance sums a dozen currents up to the gun's 3 mA: round-off 8 EPS of that,
-    # 5e-18 A (measured 1.6e-19 A).
-    assert np.max(np.abs(s["charge_residual_a"])) <= 8 * EPS * 3e-3
+    # The balance sums a dozen currents up to the gun's 3 mA: round-off 32 EPS of that,
+    # 2.1e-17 A (measured 1.6e-19 A here, 2.7e-18 A over random demands in
+    # test_allocation.py).
+    assert np.max(np.abs(s["charge_residual_a"])) <= 32 * EPS * 3e-3
     assert np.max(s["thruster_currents_a"]) <= 0.5e-3 * (1 + 4 * EPS)
 
 

@@ -34,9 +34,10 @@ fn hybrid_demo_with_the_no_std_allocator_docks_and_the_books_close() {
     );
     assert!(s.propellant_kg > 0.0);
     // Charge: every allocation held the potential, to the round-off of a balance of a
-    // dozen currents up to the gun's 3 mA: 8 EPS of that, 5.3e-18 A (measured 7.0e-19 A).
+    // dozen currents up to the gun's 3 mA: 32 EPS of that, 2.1e-17 A (measured 7.0e-19 A
+    // here, 2.7e-18 A over random demands in tests/python/test_allocation.py).
     assert!(
-        s.max_charge_residual_a <= 8.0 * f64::EPSILON * 3e-3,
+        s.max_charge_residual_a <= 32.0 * f64::EPSILON * 3e-3,
         "charge residual {}",
         s.max_charge_residual_a
     );
@@ -78,9 +79,9 @@ fn zero_voltage_limits_give_exactly_the_thrusters_only_run() {
         assert_eq!(ha.chaser_potential_v, 0.0);
         assert_eq!(ha.target_potential_v, 0.0);
         assert_eq!(ha.coulomb_force_rtn_n, [0.0; 3]);
-        // Idle to the round-off of the charge balance (8 EPS of its 3 mA limit).
+        // Idle to the round-off of the charge balance (32 EPS of its 3 mA limit).
         assert!(
-            ha.gun_current_a <= 8.0 * f64::EPSILON * 3e-3,
+            ha.gun_current_a <= 32.0 * f64::EPSILON * 3e-3,
             "gun {}",
             ha.gun_current_a
         );
