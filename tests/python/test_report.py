@@ -17,6 +17,12 @@ from test_cli_parity import cli
 import cdock
 from conftest import SCENARIOS
 
+#: The double epsilon, 2.2e-16.
+EPS = float(np.finfo(np.float64).eps)
+#: The bounds against scipy's beta quantile (Boost's inversion; ours is an independent
+#: one), relative: measured worst 2.2e-13 (127 of 128 at 90 %, where the quantile sits
+#: near 1); ten times that.
+BOUND_RTOL = 2e-12
 #: (successes, trials, confidence) with failures.
 WITH_FAILURES = [
     (120, 128, 0.95),
@@ -32,7 +38,7 @@ WITH_FAILURES = [
 @pytest.mark.parametrize(("s", "n", "c"), WITH_FAILURES)
 def test_bound_is_scipys_beta_quantile(s: int, n: int, c: float) -> None:
     expected = float(stats.beta.ppf(1 - c, s, n - s + 1))
-    assert cdock.lower_bound(s, n, c) == pytest.approx(expected, rel=1e-10, abs=1e-14)
+    assert cdock.lower_bound(s, n, c) == pytest.approx(expected, rel=BOUND_RTOL, abs=0)
 
 
 def test_bound_without_failure_is_the_closed_form() -> None:
@@ -144,7 +150,7 @@ def test_report_of_a_sweep_against_numpy(
         assert (rate.successes, rate.cases, rate.rate) == (s, 16, s / 16)
         for bound, c in ((rate.lower_90, 0.9), (rate.lower_95, 0.95)):
             expected = float(stats.beta.ppf(1 - c, s, 16 - s + 1)) if s else 0.0
-            assert bound == pytest.approx(expected, rel=1e-10, abs=1e-14), (s, c)
+            assert bound == pytest.approx(expected, rel=BOUND_RTOL, abs=0), (s, c)
 
     assert list(report.metrics) == list(METRICS)
     for name, (key, unit, over) in METRICS.items():
@@ -152,12 +158,14 @@ def test_report_of_a_sweep_against_numpy(
         sample = docked if over == "docked" else ran
         x = np.array([r.summary[key] for r in sample], dtype=np.float64)
         assert (m.name, m.unit, m.over, m.count) == (name, unit, over, len(x)), name
-        assert m.mean == pytest.approx(np.mean(x), rel=1e-13, abs=1e-300), name
+        # Sums of at most 16 values in another order (the std's two passes): 16 EPS and
+        # 64 EPS (measured 1 EPS and 0); numpy's linear percentiles: 4 EPS (measured 0).
+        assert m.mean == pytest.approx(np.mean(x), rel=16 * EPS, abs=1e-300), name
         std = float(np.std(x, ddof=1))
-        assert m.std == pytest.approx(std, rel=1e-9, abs=1e-300), name
-        assert m.mean_plus_3sigma == pytest.approx(np.mean(x) + 3 * std, rel=1e-12), name
+        assert m.std == pytest.approx(std, rel=64 * EPS, abs=1e-300), name
+        assert m.mean_plus_3sigma == pytest.approx(np.mean(x) + 3 * std, rel=64 * EPS), name
         for got, p in ((m.p0_135, 0.135), (m.p99_865, 99.865)):
-            assert got == pytest.approx(np.percentile(x, p), rel=1e-14, abs=1e-300), (name, p)
+            assert got == pytest.approx(np.percentile(x, p), rel=4 * EPS, abs=1e-300), (name, p)
         assert (m.min, m.max) == (x.min(), x.max()), name
     assert report.metrics["docking_time_s"].std > 0
 
