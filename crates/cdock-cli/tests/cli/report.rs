@@ -95,8 +95,9 @@ fn report_agrees_with_cases_csv_and_the_closed_form_bound() {
         assert_eq!(m["count"], 8);
         let mean = v.iter().sum::<f64>() / 8.0;
         let got = num(&m["mean"]);
+        // Eight values summed in another order: 16 EPS.
         assert!(
-            (got - mean).abs() <= 1e-12 * mean.abs(),
+            (got - mean).abs() <= 16.0 * f64::EPSILON * mean.abs(),
             "{name}: {got} vs {mean}"
         );
         let max = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -106,8 +107,9 @@ fn report_agrees_with_cases_csv_and_the_closed_form_bound() {
         // The sample standard deviation (n - 1), two passes.
         let std = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 7.0).sqrt();
         let got = num(&m["std"]);
+        // The same two passes in another order: 64 EPS.
         assert!(
-            (got - std).abs() <= 1e-9 * std,
+            (got - std).abs() <= 64.0 * f64::EPSILON * std,
             "{name}: std {got} vs {std}"
         );
         assert!(

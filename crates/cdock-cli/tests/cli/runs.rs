@@ -43,10 +43,20 @@ fn the_default_run_is_the_hybrid_docking() {
     // chaser's charge balanced.
     let vc = column(&out, "chaser_potential_v");
     assert!(vc.iter().any(|v| v.abs() > 1e3), "V_c never above 1 kV");
-    assert!(vc.iter().all(|v| v.abs() <= 20e3 * (1.0 + 1e-12)));
+    assert!(
+        vc.iter()
+            .all(|v| v.abs() <= 20e3 * (1.0 + 4.0 * f64::EPSILON))
+    );
     assert!(column(&out, "i_plus_3_a").iter().any(|i| *i > 0.0));
+    // To the round-off of a balance of a dozen currents up to the gun's 3 mA (32 EPS of
+    // it, 2.1e-17 A; the CSV text round-trips the doubles).
     let balance = column(&out, "charge_residual_a");
-    assert!(balance.iter().all(|r| r.abs() < 1e-9), "unbalanced charge");
+    assert!(
+        balance
+            .iter()
+            .all(|r| r.abs() <= 32.0 * f64::EPSILON * 3e-3),
+        "unbalanced charge"
+    );
 
     let s = summary(&out);
     assert_eq!(s["docked"], true);
