@@ -99,7 +99,9 @@ def test_a_truth_plan_holds_both_commanded_potentials(truth: cdock.SimResult) ->
     # The target's gun emits what holding V_t needs: the plasma's current there, reversed.
     gun = s["target_gun_currents_a"]
     np.testing.assert_array_equal(gun[:, 1], gun[:, 0])
-    np.testing.assert_allclose(s["environment_currents_a"][:, 1], -gun[:, 0], rtol=1e-12)
+    # To 16 EPS (measured 2 EPS: the gun's current is the balance of the others).
+    eps = float(np.finfo(np.float64).eps)
+    np.testing.assert_allclose(s["environment_currents_a"][:, 1], -gun[:, 0], rtol=16 * eps)
 
 
 def test_the_loop_uses_the_plasma_of_the_charging_functions(truth: cdock.SimResult) -> None:
@@ -110,8 +112,11 @@ def test_the_loop_uses_the_plasma_of_the_charging_functions(truth: cdock.SimResu
         expected = cdock.maxwellian_currents(
             actual[:, craft], n_e=n_e, t_e=t_e, n_i=n_i, t_i=t_i, area_m2=4 * np.pi, ion_mass_kg=m_p
         ).total_a
+        # The same formulas: to 16 EPS (measured 0).
         np.testing.assert_allclose(
-            truth.series["environment_currents_a"][:, craft], expected, rtol=1e-12
+            truth.series["environment_currents_a"][:, craft],
+            expected,
+            rtol=16 * float(np.finfo(np.float64).eps),
         )
     # Uncontrolled, a sphere floats near -47 kV there.
     floating = cdock.maxwellian_floating_potential(

@@ -32,7 +32,9 @@ def test_file_string_and_dict_give_the_same_scenario() -> None:
     assert a.warnings == []
     pre = a.preflight
     assert pre is not None and not pre["exceeded"]
-    assert pre["initial_demand_mps2"] == pytest.approx(7.6e-7, rel=0.01)
+    # The README's figure, to its printed digits (the closed form is checked in
+    # test_control.py).
+    assert pre["initial_demand_mps2"] == pytest.approx(7.6e-7, rel=0, abs=0.05e-7)
     assert "per_axis" in repr(a)
     # The stem names a file without a name key.
     unstaged = cdock.Scenario(SCENARIOS / "unstaged.toml")
