@@ -170,9 +170,12 @@ mod tests {
     fn wraps_into_half_open_intervals() {
         assert_eq!(wrap_pi(PI), PI);
         assert!((wrap_pi(-PI) - PI).abs() < 1e-15);
-        assert!((wrap_pi(3.0 * PI + 0.1) - (-PI + 0.1)).abs() < 1e-12);
+        // fmod is exact; the arguments 3 pi + 0.1 and 7 pi carry half an ulp of 9.5 and
+        // of 22 (4 and 8 EPS): to 16 EPS (measured 2 and 0 EPS).
+        let tol = 16.0 * f64::EPSILON;
+        assert!((wrap_pi(3.0 * PI + 0.1) - (-PI + 0.1)).abs() <= tol);
         assert!((wrap_two_pi(-0.1) - (2.0 * PI - 0.1)).abs() < 1e-15);
         assert_eq!(wrap_two_pi(2.0 * PI), 0.0);
-        assert!((wrap_two_pi(7.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_two_pi(7.0 * PI) - PI).abs() <= tol);
     }
 }
