@@ -65,7 +65,8 @@ fn propagate_cartesian(
 }
 
 /// Issue 2: constant RTN thrust on two LEO orbits for two revolutions: the MEE solution
-/// and the Cartesian one agree to better than 1 m.
+/// and the Cartesian one agree to 1e-4 m (issue 2 asked for 1 m; measured 2.1e-7 m and
+/// 1.0e-5 m, the latter mostly the fixed-step RK4's truncation on the e = 0.05 orbit).
 #[test]
 fn gauss_equations_match_cartesian_propagation_under_constant_rtn_thrust() {
     let cases = [
@@ -97,14 +98,15 @@ fn gauss_equations_match_cartesian_propagation_under_constant_rtn_thrust() {
             coe.a_m,
             (r_mee - r_kepler).norm()
         );
-        assert!(diff < 1.0, "MEE and Cartesian differ by {diff} m");
+        assert!(diff < 1e-4, "MEE and Cartesian differ by {diff} m");
         // The thrust must matter far more than the tolerance, or the test shows nothing.
         assert!((r_mee - r_kepler).norm() > 1e4);
     }
 }
 
 /// Issue 2: with no thrust, L follows Kepler's equation over 10 revolutions of an
-/// e = 0.5 orbit to better than 1e-8 rad.
+/// e = 0.5 orbit to 1e-9 rad (issue 2 asked for 1e-8; measured 1.1e-10 rad, the
+/// integration's error at rtol 1e-13).
 #[test]
 fn unperturbed_true_longitude_follows_keplers_equation() {
     let (a, e, raan, argp, nu0) = (2.0e7, 0.5, 0.7, 1.9, 0.3_f64);
@@ -133,5 +135,5 @@ fn unperturbed_true_longitude_follows_keplers_equation() {
         worst = worst.max(wrap_pi(l - expected).abs());
     }
     println!("Kepler: worst L error over 10 revolutions {worst:.2e} rad");
-    assert!(worst < 1e-8, "L error {worst} rad");
+    assert!(worst < 1e-9, "L error {worst} rad");
 }
