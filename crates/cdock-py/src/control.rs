@@ -1,124 +1,104 @@
-//! Controllers (`cdock_core::control`): predefined-time functions, the PTSMC and the
-//! Lyapunov law with a `step` a user can call from their own simulator.
+//! Controllers (`cdock_core::control`): the PTSMC and the Lyapunov law with a `step` a
+//! user can call from their own simulator, and its result `ControlOutput`.
+//!
+//! The PTSMC is built from its settings table, [`PtsmcSettings`] (the scenario's
+//! `[controller.ptsmc]`): the defaults between the GENERATED markers come from the settings
+//! declarations (`PtsmcSettings`, `GeometrySpec`, `OrbitSpec`; `cargo test -p cdock-cli
+//! --test generated` fails when they are stale and rewrites them with `CDOCK_BLESS=1`), the
+//! struct literal does not compile without a new field, and `params` lists the fields.
 
+use cdock_core::control::ptsmc::PtsmcSettings;
 use cdock_core::control::{
     ActuatorLimit, Approach, ControlInput, ControlOutput, Controller, DockingGeometry, Lyapunov,
-    LyapunovParams, Ptsmc, PtsmcParams, Reference,
+    LyapunovParams, Ptsmc, Reference,
 };
 use cdock_core::orbit::Mee;
+use cdock_core::param::Settings;
 use nalgebra::{Vector3, Vector6};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{finite, float_arg, number_or_vector, to_numpy, vector};
+use crate::args::{finite, float_arg, number};
+use crate::convert::{number_or_vector, vector};
 use crate::errors::{BindError, BindResult};
 use crate::orbit::cartesian;
+use crate::results::{Store, result_class};
+use crate::scenario::from_toml;
 
-/// Docking geometry and approach of a controller's reference.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReferenceSpec {
-    /// Target sphere radius, m.
-    pub radius_target_m: f64,
-    /// Chaser sphere radius, m.
-    pub radius_chaser_m: f64,
-    /// Stand-off margin, m.
-    pub margin_m: f64,
-    /// Docking axis, target LVLH (normalised by the core).
-    pub axis_lvlh: [f64; 3],
-    /// Glide start (target LVLH, m) and duration (s), or hold the docking point.
-    pub glide: Option<([f64; 3], f64)>,
-}
-
-impl ReferenceSpec {
-    /// The validated reference.
-    ///
-    /// # Errors
-    /// `ControlError` for bad radii, margin, axis or glide.
-    pub fn build(&self) -> BindResult<Reference> {
-        let geometry = DockingGeometry::try_new(
-            self.radius_target_m,
-            self.radius_chaser_m,
-            self.margin_m,
-            Vector3::from(self.axis_lvlh),
-        )?;
-        let approach = match self.glide {
-            None => Approach::Hold,
-            Some((start, duration_s)) => Approach::Glide {
-                start_lvlh_m: Vector3::from(start),
-                duration_s,
-            },
-        };
-        Ok(Reference::try_new(geometry, approach)?)
+result_class! {
+/// The result of one controller step (read-only): the command and the terms it is made
+/// of, ``demand = equivalent + switching + reaching`` (m/s^2, chaser RTN), the command
+/// ``accel_rtn_mps2`` being the demand after the actuator limit, and the tracking errors
+/// ``xi`` (6,) and ``sigma`` (3,).
+    class PyControlOutput = "ControlOutput", from ControlOutput {
+        /// Commanded non-gravitational acceleration, m/s^2, chaser RTN, shape (3,) (after the
+        /// actuator limit, if one is set).
+        accel_rtn_mps2: Py<PyAny> as "_F64" = |o| o.accel_rtn_mps2,
+        /// The unsaturated demand, m/s^2, chaser RTN, shape (3,).
+        demand_rtn_mps2: Py<PyAny> as "_F64" = |o| o.demand_rtn_mps2,
+        /// Whether the actuator limit clipped the demand.
+        saturated: bool as "bool" = |o| o.saturated,
+        /// Tracking error, shape (6,). PTSMC: ``(xi_p, xi_v)``, the scaled LVLH position error
+        /// (dimensionless) and its rate (1/s). Lyapunov: the MEE error ``delta - delta_r``
+        /// ``(m, 1, 1, 1, 1, rad)``.
+        xi: Py<PyAny> as "_F64" = |o| o.xi,
+        /// PTSMC sliding variable ``sigma``, 1/s, target LVLH, shape (3,) (zeros for the
+        /// Lyapunov law).
+        sigma: Py<PyAny> as "_F64" = |o| o.sigma,
+        /// Equivalent control (cancels the known dynamics, follows the reference), m/s^2,
+        /// chaser RTN, shape (3,).
+        equivalent_rtn_mps2: Py<PyAny> as "_F64" = |o| o.equivalent_rtn_mps2,
+        /// Robust switching term (PTSMC: ``-gamma z/(|z| + eps_b)``), m/s^2, chaser RTN,
+        /// shape (3,).
+        switching_rtn_mps2: Py<PyAny> as "_F64" = |o| o.switching_rtn_mps2,
+        /// Convergence term (PTSMC: the ``Phi_2`` reaching law; Lyapunov: ``A^+ P^-1 xi``),
+        /// m/s^2, chaser RTN, shape (3,).
+        reaching_rtn_mps2: Py<PyAny> as "_F64" = |o| o.reaching_rtn_mps2,
     }
-}
-
-/// One controller step from MEE rows.
-///
-/// # Errors
-/// `ModelError` for invalid states, NaN time or a bad mass; `ControlError` for a
-/// controller failure (e.g. `Phi` overflow).
-pub fn step<C: Controller + Clone>(
-    controller: &C,
-    t_s: f64,
-    target_mee: &[f64; 6],
-    chaser_mee: &[f64; 6],
-    mass_kg: f64,
-) -> BindResult<ControlOutput> {
-    let input = ControlInput {
-        t_s: finite("t_s (s)", t_s)?,
-        target: Mee::try_from(*target_mee)?,
-        chaser: Mee::try_from(*chaser_mee)?,
-        mass_kg,
+    /// The fields as a dict (arrays and a bool).
+    as_dict -> "dict[str, Any]";
+    repr = |s: &Self, py: Python<'_>| {
+        let [x, y, z]: [f64; 3] = s.accel_rtn_mps2.extract(py)?;
+        let saturated = if s.saturated { "True" } else { "False" };
+        Ok(format!("ControlOutput(accel_rtn_mps2=[{x:e}, {y:e}, {z:e}], saturated={saturated})"))
     };
-    // `step` takes `&mut self` for stateful laws; these two are stateless, so a copy
-    // keeps the Python objects immutable (and shareable between threads).
-    Ok(controller.clone().step(&input)?)
 }
 
-/// One controller step from Python MEE rows (shape (6,)), as the classes' ``step``.
-fn step_objects<C: Controller + Clone>(
+/// One control step from Python MEE rows (shape (6,)), as the classes' ``step``.
+fn step<C: Controller + Clone>(
     controller: &C,
-    t_s: &Bound<'_, PyAny>,
-    target_mee: &Bound<'_, PyAny>,
-    chaser_mee: &Bound<'_, PyAny>,
-    mass_kg: &Bound<'_, PyAny>,
+    [t_s, target_mee, chaser_mee, mass_kg]: [&Bound<'_, PyAny>; 4],
 ) -> PyResult<PyControlOutput> {
     let (t_s, mass_kg) = (float_arg("t_s", t_s)?, float_arg("mass_kg", mass_kg)?);
     let t = vector::<6>("target_mee", target_mee)?;
     let c = vector::<6>("chaser_mee", chaser_mee)?;
-    let inner = step(controller, t_s, &t, &c, mass_kg)?;
-    Ok(PyControlOutput { inner })
-}
-
-fn actuator_limit(force_max_n: Option<&Bound<'_, PyAny>>) -> BindResult<Option<ActuatorLimit>> {
-    let Some(obj) = force_max_n else {
-        return Ok(None);
+    let input = ControlInput {
+        t_s: finite("t_s (s)", t_s)?,
+        target: Mee::try_from(t).map_err(BindError::from)?,
+        chaser: Mee::try_from(c).map_err(BindError::from)?,
+        mass_kg,
     };
-    let f = number_or_vector::<3>("force_max_n", obj)?;
-    Ok(Some(ActuatorLimit::try_new(Vector3::from(f))?))
-}
-
-/// The ``force_max_n`` property: the limit's per-axis authority, shape (3,), or ``None``.
-fn limit_array(py: Python<'_>, limit: Option<&ActuatorLimit>) -> PyResult<Option<Py<PyAny>>> {
-    limit.map(|l| vec3(py, &l.force_max_n())).transpose()
+    // `step` takes `&mut self` for stateful laws; these two are stateless, so a copy keeps
+    // the Python objects immutable (and shareable between threads).
+    let out = controller.clone().step(&input).map_err(BindError::from)?;
+    PyControlOutput::new(target_mee.py(), &out)
 }
 
 /// The reference and the actuator limit from the keywords both controller classes share
-/// (checked in that order).
+/// (checked in that order): the radii and margin (m), the docking axis (target LVLH), the
+/// glide's start (m, target LVLH) and duration (s), the per-axis authority (N, chaser RTN).
 fn reference_and_limit(
-    radius_target_m: f64,
-    radius_chaser_m: f64,
-    margin_m: f64,
+    [radius_target_m, radius_chaser_m, margin_m]: [f64; 3],
     docking_axis_lvlh: Option<&Bound<'_, PyAny>>,
     glide_start_lvlh_m: Option<&Bound<'_, PyAny>>,
     glide_duration_s: Option<f64>,
     force_max_n: Option<&Bound<'_, PyAny>>,
 ) -> BindResult<(Reference, Option<ActuatorLimit>)> {
-    let axis_lvlh = match docking_axis_lvlh {
+    let axis = match docking_axis_lvlh {
         Some(a) => vector::<3>("docking_axis_lvlh", a)?,
         None => [0.0, -1.0, 0.0],
     };
-    let glide = match (glide_start_lvlh_m, glide_duration_s) {
+    let approach = match (glide_start_lvlh_m, glide_duration_s) {
         (None, None) => None,
         (Some(start), Some(duration)) => {
             Some((vector::<3>("glide_start_lvlh_m", start)?, duration))
@@ -129,144 +109,57 @@ fn reference_and_limit(
             ));
         }
     };
-    let reference = ReferenceSpec {
-        radius_target_m,
-        radius_chaser_m,
-        margin_m,
-        axis_lvlh,
-        glide,
-    }
-    .build()?;
-    Ok((reference, actuator_limit(force_max_n)?))
+    let geometry =
+        DockingGeometry::try_new(radius_target_m, radius_chaser_m, margin_m, axis.into())?;
+    let approach = match approach {
+        None => Approach::Hold,
+        Some((start, duration_s)) => Approach::Glide {
+            start_lvlh_m: Vector3::from(start),
+            duration_s,
+        },
+    };
+    let reference = Reference::try_new(geometry, approach)?;
+    let limit = match force_max_n {
+        Some(f) => Some(ActuatorLimit::try_new(Vector3::from(
+            number_or_vector::<3>("force_max_n", f)?,
+        ))?),
+        None => None,
+    };
+    Ok((reference, limit))
 }
 
-fn vec3(py: Python<'_>, v: &Vector3<f64>) -> PyResult<Py<PyAny>> {
-    crate::convert::finite_outputs(&crate::convert::Batch::single(to_row(v)))?;
-    Ok(to_numpy(py, &[3], v.as_slice().to_vec())?.unbind())
+/// A vector output as a numpy array (refused when not finite).
+fn array<const K: usize>(py: Python<'_>, v: nalgebra::SVector<f64, K>) -> PyResult<Py<PyAny>> {
+    v.store(py)
 }
 
-fn vec6(py: Python<'_>, v: &Vector6<f64>) -> PyResult<Py<PyAny>> {
-    crate::convert::finite_outputs(&crate::convert::Batch::single(to_row(v)))?;
-    Ok(to_numpy(py, &[6], v.as_slice().to_vec())?.unbind())
-}
-
-/// A fixed-size vector as an array (for the finiteness check of outputs).
-fn to_row<const K: usize>(v: &nalgebra::SVector<f64, K>) -> [f64; K] {
-    let mut a = [0.0; K];
-    a.copy_from_slice(v.as_slice());
-    a
-}
-
-fn reference_dict<'py>(py: Python<'py>, r: &Reference) -> PyResult<Bound<'py, PyDict>> {
-    let g = r.geometry();
-    let d = PyDict::new(py);
+/// The ``params`` keys both classes share: the reference's and ``force_max_n``.
+fn reference_params(
+    d: &Bound<'_, PyDict>,
+    reference: &Reference,
+    limit: Option<&ActuatorLimit>,
+) -> PyResult<()> {
+    let py = d.py();
+    let g = reference.geometry();
     d.set_item("radius_target_m", g.radius_target_m())?;
     d.set_item("radius_chaser_m", g.radius_chaser_m())?;
     d.set_item("margin_m", g.margin_m())?;
-    d.set_item("docking_axis_lvlh", vec3(py, &g.axis_lvlh())?)?;
-    match r.approach() {
-        Approach::Hold => {
-            d.set_item("glide_start_lvlh_m", py.None())?;
-            d.set_item("glide_duration_s", py.None())?;
-        }
+    d.set_item("docking_axis_lvlh", array(py, g.axis_lvlh())?)?;
+    let (start, duration) = match reference.approach() {
+        Approach::Hold => (None, None),
         Approach::Glide {
             start_lvlh_m,
             duration_s,
-        } => {
-            d.set_item("glide_start_lvlh_m", vec3(py, start_lvlh_m)?)?;
-            d.set_item("glide_duration_s", *duration_s)?;
-        }
-    }
-    Ok(d)
+        } => (Some(array(py, *start_lvlh_m)?), Some(*duration_s)),
+    };
+    d.set_item("glide_start_lvlh_m", start)?;
+    d.set_item("glide_duration_s", duration)?;
+    d.set_item("force_max_n", force_max(py, limit)?)
 }
 
-/// The result of one controller step (read-only): the command and the terms it is made
-/// of, ``demand = equivalent + switching + reaching`` (m/s^2, chaser RTN), the command
-/// ``accel_rtn_mps2`` being the demand after the actuator limit, and the tracking errors
-/// ``xi`` (6,) and ``sigma`` (3,).
-#[pyclass(frozen, module = "cdock._cdock", name = "ControlOutput")]
-pub struct PyControlOutput {
-    inner: ControlOutput,
-}
-
-#[pymethods]
-impl PyControlOutput {
-    /// Commanded non-gravitational acceleration, m/s^2, chaser RTN, shape (3,) (after the
-    /// actuator limit, if one is set).
-    #[getter]
-    fn accel_rtn_mps2(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        vec3(py, &self.inner.accel_rtn_mps2)
-    }
-    /// The unsaturated demand, m/s^2, chaser RTN, shape (3,).
-    #[getter]
-    fn demand_rtn_mps2(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        vec3(py, &self.inner.demand_rtn_mps2)
-    }
-    /// Whether the actuator limit clipped the demand.
-    #[getter]
-    fn saturated(&self) -> bool {
-        self.inner.saturated
-    }
-    /// Tracking error, shape (6,). PTSMC: ``(xi_p, xi_v)``, the scaled LVLH position error
-    /// (dimensionless) and its rate (1/s). Lyapunov: the MEE error ``delta - delta_r``
-    /// ``(m, 1, 1, 1, 1, rad)``.
-    #[getter]
-    fn xi(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        vec6(py, &self.inner.xi)
-    }
-    /// PTSMC sliding variable ``sigma``, 1/s, target LVLH, shape (3,) (zeros for the
-    /// Lyapunov law).
-    #[getter]
-    fn sigma(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        vec3(py, &self.inner.sigma)
-    }
-    /// Equivalent control (cancels the known dynamics, follows the reference), m/s^2,
-    /// chaser RTN, shape (3,).
-    #[getter]
-    fn equivalent_rtn_mps2(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        vec3(py, &self.inner.equivalent_rtn_mps2)
-    }
-    /// Robust switching term (PTSMC: ``-gamma z/(|z| + eps_b)``), m/s^2, chaser RTN,
-    /// shape (3,).
-    #[getter]
-    fn switching_rtn_mps2(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        vec3(py, &self.inner.switching_rtn_mps2)
-    }
-    /// Convergence term (PTSMC: the ``Phi_2`` reaching law; Lyapunov: ``A^+ P^-1 xi``),
-    /// m/s^2, chaser RTN, shape (3,).
-    #[getter]
-    fn reaching_rtn_mps2(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        vec3(py, &self.inner.reaching_rtn_mps2)
-    }
-
-    /// The fields as a dict (arrays and a bool).
-    fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("accel_rtn_mps2", self.accel_rtn_mps2(py)?)?;
-        d.set_item("demand_rtn_mps2", self.demand_rtn_mps2(py)?)?;
-        d.set_item("saturated", self.saturated())?;
-        d.set_item("xi", self.xi(py)?)?;
-        d.set_item("sigma", self.sigma(py)?)?;
-        d.set_item("equivalent_rtn_mps2", self.equivalent_rtn_mps2(py)?)?;
-        d.set_item("switching_rtn_mps2", self.switching_rtn_mps2(py)?)?;
-        d.set_item("reaching_rtn_mps2", self.reaching_rtn_mps2(py)?)?;
-        Ok(d)
-    }
-
-    fn __repr__(&self) -> String {
-        let a = self.inner.accel_rtn_mps2;
-        format!(
-            "ControlOutput(accel_rtn_mps2=[{:e}, {:e}, {:e}], saturated={})",
-            a.x,
-            a.y,
-            a.z,
-            if self.inner.saturated {
-                "True"
-            } else {
-                "False"
-            }
-        )
-    }
+/// The ``force_max_n`` property: the limit's per-axis authority, shape (3,), or ``None``.
+fn force_max(py: Python<'_>, limit: Option<&ActuatorLimit>) -> PyResult<Option<Py<PyAny>>> {
+    limit.map(|l| array(py, l.force_max_n())).transpose()
 }
 
 /// The predefined-time sliding-mode controller (paper eq 47 made well-posed, MODEL.md
@@ -323,9 +216,6 @@ pub struct PyPtsmc {
 #[pymethods]
 impl PyPtsmc {
     #[new]
-    // The defaults between the GENERATED markers come from the settings declarations
-    // (`PtsmcSettings`, `GeometrySpec`, `OrbitSpec`); `cargo test -p cdock-cli --test generated` fails
-    // when they are stale and rewrites them with `CDOCK_BLESS=1`.
     #[pyo3(signature = (
         t1_s, t2_s, length_scale_m, *,
         // BEGIN GENERATED: controller.ptsmc
@@ -351,45 +241,48 @@ impl PyPtsmc {
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        #[pyo3(from_py_with = crate::convert::py_f64)] t1_s: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] t2_s: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] length_scale_m: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] m1: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] q1: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] m2: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] q2: f64,
-        #[pyo3(from_py_with = crate::convert::py_opt_f64)] time_scale_s: Option<f64>,
-        #[pyo3(from_py_with = crate::convert::py_f64)] gamma_mps2: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] boundary_layer: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] phi_radius: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] mu: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] radius_target_m: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] radius_chaser_m: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] margin_m: f64,
+        #[pyo3(from_py_with = number)] t1_s: f64,
+        #[pyo3(from_py_with = number)] t2_s: f64,
+        #[pyo3(from_py_with = number)] length_scale_m: f64,
+        #[pyo3(from_py_with = number)] m1: f64,
+        #[pyo3(from_py_with = number)] q1: f64,
+        #[pyo3(from_py_with = number)] m2: f64,
+        #[pyo3(from_py_with = number)] q2: f64,
+        #[pyo3(from_py_with = number)] time_scale_s: Option<f64>,
+        #[pyo3(from_py_with = number)] gamma_mps2: f64,
+        #[pyo3(from_py_with = number)] boundary_layer: f64,
+        #[pyo3(from_py_with = number)] phi_radius: f64,
+        #[pyo3(from_py_with = number)] mu: f64,
+        #[pyo3(from_py_with = number)] radius_target_m: f64,
+        #[pyo3(from_py_with = number)] radius_chaser_m: f64,
+        #[pyo3(from_py_with = number)] margin_m: f64,
         docking_axis_lvlh: Option<&Bound<'_, PyAny>>,
         glide_start_lvlh_m: Option<&Bound<'_, PyAny>>,
-        #[pyo3(from_py_with = crate::convert::py_opt_f64)] glide_duration_s: Option<f64>,
+        #[pyo3(from_py_with = number)] glide_duration_s: Option<f64>,
         force_max_n: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let mut params = PtsmcParams::new(t1_s, t2_s, length_scale_m);
-        params.m1 = m1;
-        params.q1 = q1;
-        params.m2 = m2;
-        params.q2 = q2;
-        params.time_scale_s = time_scale_s.unwrap_or_else(|| params.default_time_scale_s());
-        params.gamma_mps2 = gamma_mps2;
-        params.boundary_layer = boundary_layer;
-        params.phi_radius = phi_radius;
-        params.mu_m3_s2 = mu;
+        let settings = PtsmcSettings {
+            t1_s,
+            t2_s,
+            m1,
+            q1,
+            m2,
+            q2,
+            length_scale_m: Some(length_scale_m),
+            time_scale_s,
+            gamma_mps2,
+            boundary_layer,
+            phi_radius,
+            mu_m3_s2: Some(mu),
+        };
         let (reference, limit) = reference_and_limit(
-            radius_target_m,
-            radius_chaser_m,
-            margin_m,
+            [radius_target_m, radius_chaser_m, margin_m],
             docking_axis_lvlh,
             glide_start_lvlh_m,
             glide_duration_s,
             force_max_n,
         )?;
+        let params = settings.params(length_scale_m, mu);
         let inner = Ptsmc::try_new(params, reference, limit).map_err(BindError::from)?;
         Ok(Self { inner })
     }
@@ -438,7 +331,7 @@ impl PyPtsmc {
         chaser_mee: &Bound<'_, PyAny>,
         mass_kg: &Bound<'_, PyAny>,
     ) -> PyResult<PyControlOutput> {
-        step_objects(&self.inner, t_s, target_mee, chaser_mee, mass_kg)
+        step(&self.inner, [t_s, target_mee, chaser_mee, mass_kg])
     }
 
     /// One control step from both craft's ECI states ``r [m], v [m/s]`` (shape (6,)).
@@ -455,11 +348,11 @@ impl PyPtsmc {
         let t = cartesian(&vector::<6>("target_rv", target_rv)?)?;
         let c = cartesian(&vector::<6>("chaser_rv", chaser_rv)?)?;
         let t_s = finite("t_s (s)", t_s)?;
-        let inner = self
+        let out = self
             .inner
             .step_cartesian(t_s, &t, &c, mass_kg)
             .map_err(BindError::from)?;
-        Ok(PyControlOutput { inner })
+        PyControlOutput::new(target_rv.py(), &out)
     }
 
     /// Predicted demand norm at the start, m/s^2, in closed form for a chaser at rest
@@ -467,10 +360,7 @@ impl PyPtsmc {
     /// ``gamma + (L/(tau T2)) |Phi_2(z0)|``, ``|z0| = (tau/T1) |Phi_1(xi0)|`` (no drift
     /// compensation, no boundary layer).
     #[pyo3(signature = (norm_xi0 = 1.0))]
-    fn initial_demand_mps2(
-        &self,
-        #[pyo3(from_py_with = crate::convert::py_f64)] norm_xi0: f64,
-    ) -> PyResult<f64> {
+    fn initial_demand_mps2(&self, #[pyo3(from_py_with = number)] norm_xi0: f64) -> PyResult<f64> {
         let x = finite("norm_xi0", norm_xi0)?;
         Ok(self.inner.initial_demand_mps2(x).map_err(BindError::from)?)
     }
@@ -484,34 +374,33 @@ impl PyPtsmc {
     /// The docking point this controller steers to (its reference's), m, target LVLH, shape (3,).
     #[getter]
     fn docking_point_lvlh_m(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        vec3(py, &self.inner.reference().geometry().docking_point_m())
+        array(py, self.inner.reference().geometry().docking_point_m())
     }
 
     /// Per-axis actuator authority, N, chaser RTN, shape (3,), or ``None``.
     #[getter]
     fn force_max_n(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
-        limit_array(py, self.inner.limit())
+        force_max(py, self.inner.limit())
     }
 
     /// The parameters and the reference, as a dict of the constructor's keywords.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let p = self.inner.params();
+        // The settings table's keys in the constructor's order (the positional three
+        // first), with the law's values; the settings' `mu_m3_s2` is the keyword `mu`.
+        let values = toml::Table::try_from(self.inner.params())
+            .map_err(|e| BindError::Other(format!("params: {e}")))?;
+        let positional = ["t1_s", "t2_s", "length_scale_m"];
+        let keys = PtsmcSettings::FIELDS
+            .iter()
+            .map(|f| f.key)
+            .filter(|k| !positional.contains(k));
         let d = PyDict::new(py);
-        d.set_item("t1_s", p.t1_s)?;
-        d.set_item("t2_s", p.t2_s)?;
-        d.set_item("length_scale_m", p.length_scale_m)?;
-        d.set_item("m1", p.m1)?;
-        d.set_item("q1", p.q1)?;
-        d.set_item("m2", p.m2)?;
-        d.set_item("q2", p.q2)?;
-        d.set_item("time_scale_s", p.time_scale_s)?;
-        d.set_item("gamma_mps2", p.gamma_mps2)?;
-        d.set_item("boundary_layer", p.boundary_layer)?;
-        d.set_item("phi_radius", p.phi_radius)?;
-        d.set_item("mu", p.mu_m3_s2)?;
-        d.update(reference_dict(py, self.inner.reference())?.as_mapping())?;
-        d.set_item("force_max_n", self.force_max_n(py)?)?;
+        for key in positional.into_iter().chain(keys) {
+            let value = values.get(key).map(|v| from_toml(py, v)).transpose()?;
+            d.set_item(if key == "mu_m3_s2" { "mu" } else { key }, value)?;
+        }
+        reference_params(&d, self.inner.reference(), self.inner.limit())?;
         Ok(d)
     }
 
@@ -562,9 +451,6 @@ impl PyPtsmc {
 #[pyclass(frozen, module = "cdock._cdock", name = "Lyapunov")]
 pub struct PyLyapunov {
     inner: Lyapunov,
-    params: LyapunovParams,
-    reference: Reference,
-    limit: Option<ActuatorLimit>,
 }
 
 #[pymethods]
@@ -586,13 +472,13 @@ impl PyLyapunov {
     #[allow(clippy::too_many_arguments)]
     fn new(
         gain_inv_s: &Bound<'_, PyAny>,
-        #[pyo3(from_py_with = crate::convert::py_f64)] mu: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] radius_target_m: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] radius_chaser_m: f64,
-        #[pyo3(from_py_with = crate::convert::py_f64)] margin_m: f64,
+        #[pyo3(from_py_with = number)] mu: f64,
+        #[pyo3(from_py_with = number)] radius_target_m: f64,
+        #[pyo3(from_py_with = number)] radius_chaser_m: f64,
+        #[pyo3(from_py_with = number)] margin_m: f64,
         docking_axis_lvlh: Option<&Bound<'_, PyAny>>,
         glide_start_lvlh_m: Option<&Bound<'_, PyAny>>,
-        #[pyo3(from_py_with = crate::convert::py_opt_f64)] glide_duration_s: Option<f64>,
+        #[pyo3(from_py_with = number)] glide_duration_s: Option<f64>,
         force_max_n: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let params = LyapunovParams {
@@ -600,21 +486,14 @@ impl PyLyapunov {
             mu_m3_s2: mu,
         };
         let (reference, limit) = reference_and_limit(
-            radius_target_m,
-            radius_chaser_m,
-            margin_m,
+            [radius_target_m, radius_chaser_m, margin_m],
             docking_axis_lvlh,
             glide_start_lvlh_m,
             glide_duration_s,
             force_max_n,
         )?;
         let inner = Lyapunov::try_new(params, reference, limit).map_err(BindError::from)?;
-        Ok(Self {
-            inner,
-            params,
-            reference,
-            limit,
-        })
+        Ok(Self { inner })
     }
 
     /// One control step from both craft's MEE; arguments and errors as
@@ -626,23 +505,22 @@ impl PyLyapunov {
         chaser_mee: &Bound<'_, PyAny>,
         mass_kg: &Bound<'_, PyAny>,
     ) -> PyResult<PyControlOutput> {
-        step_objects(&self.inner, t_s, target_mee, chaser_mee, mass_kg)
+        step(&self.inner, [t_s, target_mee, chaser_mee, mass_kg])
     }
 
     /// The docking point this controller steers to (its reference's), m, target LVLH, shape (3,).
     #[getter]
     fn docking_point_lvlh_m(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        vec3(py, &self.reference.geometry().docking_point_m())
+        array(py, self.inner.reference().geometry().docking_point_m())
     }
 
     /// The parameters and the reference, as a dict of the constructor's keywords.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        d.set_item("gain_inv_s", vec6(py, &self.params.gain_inv_s)?)?;
-        d.set_item("mu", self.params.mu_m3_s2)?;
-        d.update(reference_dict(py, &self.reference)?.as_mapping())?;
-        d.set_item("force_max_n", self.force_max_n(py)?)?;
+        d.set_item("gain_inv_s", array(py, self.inner.params().gain_inv_s)?)?;
+        d.set_item("mu", self.inner.params().mu_m3_s2)?;
+        reference_params(&d, self.inner.reference(), self.inner.limit())?;
         Ok(d)
     }
 
@@ -653,7 +531,7 @@ impl PyLyapunov {
         py: Python<'py>,
     ) -> PyResult<((Py<PyAny>,), Bound<'py, PyDict>)> {
         let d = self.params(py)?;
-        let gains = vec6(py, &self.params.gain_inv_s)?;
+        let gains = array(py, self.inner.params().gain_inv_s)?;
         d.del_item("gain_inv_s")?;
         Ok(((gains,), d))
     }
@@ -661,13 +539,13 @@ impl PyLyapunov {
     /// Per-axis actuator authority, N, chaser RTN, shape (3,), or ``None``.
     #[getter]
     fn force_max_n(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
-        limit_array(py, self.limit.as_ref())
+        force_max(py, self.inner.limit())
     }
 
     fn __repr__(&self) -> String {
         format!(
             "Lyapunov(gain_inv_s={:?}, ...)",
-            self.params.gain_inv_s.as_slice()
+            self.inner.params().gain_inv_s.as_slice()
         )
     }
 }

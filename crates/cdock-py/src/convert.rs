@@ -66,66 +66,15 @@ pub fn float_array<'py>(
         })
 }
 
-/// Reads an integer argument `name`; a Python int beyond 64 bits is an
-/// `IntegerOverflowError` naming it (pyo3's own extraction raised a bare `OverflowError`).
+/// A serde value (the run and design reports) as plain Python values, through Python's
+/// `json` module: the same floats (JSON's shortest round-trip text), ints, strings, lists
+/// and dicts (in serde's key order) as the `.json` files of the CLI.
 ///
 /// # Errors
-/// [`BindError::Overflow`] beyond 64 bits, [`BindError::Type`] for a non-integer.
-pub fn int_arg(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<i64> {
-    if obj.is_instance_of::<pyo3::types::PyBool>() {
-        return Err(BindError::Type(format!("{name} must be an int, got bool")));
-    }
-    obj.extract::<i64>().map_err(|e| {
-        if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(obj.py()) {
-            BindError::Overflow(format!(
-                "{name} = {obj} does not fit in 64 bits (allowed: -2**63 to 2**63 - 1)"
-            ))
-        } else {
-            BindError::Type(format!("{name} must be an int, got {}", type_name(obj)))
-        }
-    })
-}
-
-/// Reads a real argument `name`; a Python int beyond float64 (`10**400`) is an
-/// `IntegerOverflowError` naming it (pyo3's own extraction raised a bare `OverflowError`).
-///
-/// # Errors
-/// [`BindError::Overflow`] beyond float64, [`BindError::Type`] for a non-number.
-pub fn float_arg(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<f64> {
-    obj.extract::<f64>().map_err(|e| {
-        if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(obj.py()) {
-            BindError::Overflow(format!(
-                "{name} = {obj} is too large for float64 (|x| must be below 1.8e308)"
-            ))
-        } else {
-            BindError::Type(format!("{name} must be a float, got {}", type_name(obj)))
-        }
-    })
-}
-
-/// [`int_arg`] for an optional argument (`None` stays `None`).
-///
-/// # Errors
-/// As [`int_arg`].
-pub fn opt_int_arg(name: &str, obj: Option<&Bound<'_, PyAny>>) -> BindResult<Option<i64>> {
-    obj.filter(|o| !o.is_none())
-        .map(|o| int_arg(name, o))
-        .transpose()
-}
-
-/// Checks that an input number is finite (NaN and infinities are `ModelError`s naming it).
-///
-/// # Errors
-/// [`BindError::Model`] naming `name` and the value.
-pub fn finite(name: &str, value: f64) -> BindResult<f64> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(BindError::Model(format!(
-            "{name} must be finite, got {}",
-            Num(value)
-        )))
-    }
+/// A value serde cannot write as JSON (not expected).
+pub fn json_to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(v).map_err(|e| BindError::Other(format!("json: {e}")))?;
+    py.import("json")?.call_method1("loads", (text,))
 }
 
 /// A batch of items: one (`batched == false`) or many.
@@ -204,20 +153,8 @@ pub fn common_rows(args: &[(&str, Option<usize>)]) -> BindResult<Option<usize>> 
     Ok(found.map(|(_, n)| n))
 }
 
-/// Applies `f` to row `i` of a broadcast set of batches of common length `rows` (one
-/// row if `None`); a failure names its row when batched.
-///
-/// # Errors
-/// The first error of `f`.
-pub fn map_broadcast<O>(
-    rows: Option<usize>,
-    f: impl Fn(usize) -> BindResult<O>,
-) -> BindResult<Batch<O>> {
-    map_broadcast_cancellable(rows, None, f)
-}
-
 /// The rows of a vectorised call with the GIL released (`f(i)` for row `i` of `rows`, as
-/// [`map_broadcast`]); a batch of [`crate::allocation::INTERRUPTIBLE_ROWS`] rows or more
+/// [`map_rows`]); a batch of [`crate::allocation::INTERRUPTIBLE_ROWS`] rows or more
 /// runs where Ctrl-C stops it before the next row (a smaller one is not worth a thread).
 ///
 /// # Errors
@@ -229,22 +166,23 @@ pub fn rows_interruptibly<O: Send>(
 ) -> PyResult<Batch<O>> {
     if rows.unwrap_or(1) >= crate::allocation::INTERRUPTIBLE_ROWS {
         Ok(crate::interrupt::interruptible(py, |c| {
-            map_broadcast_cancellable(rows, Some(c), &f)
+            map_rows(rows, Some(c), &f)
         })??)
     } else {
-        Ok(py.detach(|| map_broadcast(rows, &f))?)
+        Ok(py.detach(|| map_rows(rows, None, &f))?)
     }
 }
 
-/// [`map_broadcast`] that stops before the next row once `cancel` is set (the work of
-/// [`crate::interrupt::interruptible`]).
+/// Applies `f` to row `i` of a broadcast set of batches of common length `rows` (one row if
+/// `None`), stopping before the next row once `cancel` is set (the work of
+/// [`crate::interrupt::interruptible`]); a failure names its row when batched.
 ///
 /// # Errors
 /// The first error of `f`, or [`BindError::Other`] `cancelled` once `cancel` is set.
-pub fn map_broadcast_cancellable<O>(
+pub fn map_rows<O>(
     rows: Option<usize>,
     cancel: Option<&std::sync::atomic::AtomicBool>,
-    f: impl Fn(usize) -> BindResult<O>,
+    mut f: impl FnMut(usize) -> BindResult<O>,
 ) -> BindResult<Batch<O>> {
     let n = rows.unwrap_or(1);
     let items = (0..n)
@@ -510,65 +448,4 @@ mod tests {
         let single = Batch::single(-2.0).map(fail).err().map(|e| e.to_string());
         assert!(single.is_some_and(|m| m.starts_with("eccentricity")));
     }
-}
-
-// ---------------------------------------------------------------------------------------
-// Plain number arguments (`#[pyo3(from_py_with = ...)]`): pyo3's own extraction raises a
-// bare `OverflowError` for a Python int beyond the argument's type; these raise the
-// documented `IntegerOverflowError` (with the value and the allowed range) instead, and
-// leave every other error as pyo3 makes it (a `TypeError` naming the argument).
-
-/// The value of a too-large int in a message: its first digits when it is long.
-fn shown(obj: &Bound<'_, PyAny>) -> String {
-    let text = obj.to_string();
-    match text.char_indices().nth(24) {
-        Some((cut, _)) => format!("{}... ({} digits)", &text[..cut], text.len()),
-        None => text,
-    }
-}
-
-/// A failed extraction of `obj`: an overflow becomes `IntegerOverflowError` saying `range`.
-fn overflow_in(obj: &Bound<'_, PyAny>, e: PyErr, range: &str) -> PyErr {
-    if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(obj.py()) {
-        BindError::Overflow(format!(
-            "an argument = {} is out of range: it must be {range}",
-            shown(obj)
-        ))
-        .into()
-    } else {
-        e
-    }
-}
-
-/// Defines a `from_py_with` reader of `$ty` and one of `Option<$ty>` (`None` stays `None`).
-macro_rules! number_args {
-    ($($one:ident, $opt:ident: $ty:ty, $range:literal;)+) => {$(
-        #[doc = concat!("A `", stringify!($ty), "` argument (see the section comment).")]
-        ///
-        /// # Errors
-        /// `IntegerOverflowError` for an int out of range; pyo3's `TypeError` otherwise.
-        pub fn $one(obj: &Bound<'_, PyAny>) -> PyResult<$ty> {
-            obj.extract::<$ty>().map_err(|e| overflow_in(obj, e, $range))
-        }
-
-        #[doc = concat!("An optional `", stringify!($ty), "` argument (`None` stays `None`).")]
-        ///
-        /// # Errors
-        #[doc = concat!("As [`", stringify!($one), "`].")]
-        pub fn $opt(obj: &Bound<'_, PyAny>) -> PyResult<Option<$ty>> {
-            if obj.is_none() {
-                Ok(None)
-            } else {
-                $one(obj).map(Some)
-            }
-        }
-    )+};
-}
-
-number_args! {
-    py_f64, py_opt_f64: f64, "below 1.8e308 in magnitude (a float64)";
-    py_u32, py_opt_u32: u32, "an integer from 0 to 2**32 - 1";
-    py_u64, py_opt_u64: u64, "an integer from 0 to 2**64 - 1";
-    py_usize, py_opt_usize: usize, "an integer from 0 to 2**64 - 1";
-    py_i64, py_opt_i64: i64, "an integer from -2**63 to 2**63 - 1";
 }

@@ -8,11 +8,12 @@ use cdock_core::scenario::design::{DesignError, Unobserved, design};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{opt_int_arg, type_name};
+use crate::args::opt_int_arg;
+use crate::convert::{json_to_py, type_name};
 use crate::errors::BindError;
 use crate::interrupt::interruptible;
 use crate::scenario::PySweepPlan;
-use crate::sim::{json_to_py, runner};
+use crate::sim::runner;
 
 /// The shortest predefined-time horizon ``T1 + T2`` (at the ratio ``T1 : T2`` of the
 /// sweep file's ``[design]`` table) for which the guarantee holds over the sweep's cases
@@ -91,9 +92,7 @@ pub fn design_horizon<'py>(
             other => BindError::Other(other.to_string()),
         })?;
     let report = designed.report(sweep);
-    let value = serde_json::to_value(&report)
-        .map_err(|e| BindError::Other(format!("design report: {e}")))?;
-    json_to_py(py, &value)?
+    json_to_py(py, &report)?
         .cast_into::<PyDict>()
         .map_err(|_| BindError::Other("design report: not a dict".to_owned()).into())
 }

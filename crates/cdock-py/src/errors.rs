@@ -31,7 +31,7 @@ use cdock_core::sim::SimError;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::PyType;
+use pyo3::types::{PyModule, PyType};
 
 /// Python module that defines the exception classes.
 pub const ERRORS_MODULE: &str = "cdock.errors";
@@ -373,42 +373,22 @@ pub fn kind_name(kind: ErrorKind) -> &'static str {
     }
 }
 
-static CLASSES: [PyOnceLock<Py<PyType>>; 7] = [
-    PyOnceLock::new(),
-    PyOnceLock::new(),
-    PyOnceLock::new(),
-    PyOnceLock::new(),
-    PyOnceLock::new(),
-    PyOnceLock::new(),
-    PyOnceLock::new(),
-];
-
-fn cell(class: ErrorClass) -> Option<&'static PyOnceLock<Py<PyType>>> {
-    let i = match class {
-        ErrorClass::Base => 0,
-        ErrorClass::Model => 1,
-        ErrorClass::Control => 2,
-        ErrorClass::Shape => 3,
-        ErrorClass::Scenario => 4,
-        ErrorClass::Simulation => 5,
-        ErrorClass::Overflow => 6,
-        ErrorClass::Type | ErrorClass::Value => return None,
-    };
-    CLASSES.get(i)
-}
-
 /// The Python exception for `e`, of the class [`BindError::class`] says.
 pub fn to_pyerr(py: Python<'_>, e: &BindError) -> PyErr {
+    static MODULE: PyOnceLock<Py<PyModule>> = PyOnceLock::new();
     let message = e.to_string();
     let class = e.class();
-    let (Some(name), Some(cell)) = (class.class_name(), cell(class)) else {
+    let Some(name) = class.class_name() else {
         return if class == ErrorClass::Value {
             PyValueError::new_err(message)
         } else {
             PyTypeError::new_err(message)
         };
     };
-    let ty = match cell.import(py, ERRORS_MODULE, name) {
+    let ty = MODULE
+        .get_or_try_init(py, || py.import(ERRORS_MODULE).map(Bound::unbind))
+        .and_then(|m| Ok(m.bind(py).getattr(name)?.cast_into::<PyType>()?));
+    let ty = match ty {
         Ok(ty) => ty,
         // Only if `cdock.errors` cannot be imported (a broken installation): still a
         // ValueError with the message, never a panic.
@@ -418,38 +398,29 @@ pub fn to_pyerr(py: Python<'_>, e: &BindError) -> PyErr {
             ));
         }
     };
-    let attrs = e.attributes();
-    if attrs == Attributes::default() {
-        return PyErr::from_type(ty.clone(), message);
+    let a = e.attributes();
+    if a == Attributes::default() {
+        return PyErr::from_type(ty, message);
     }
     // Instantiate now to set the attributes (pickled with the exception's __dict__).
+    fn set<'py, T: IntoPyObject<'py>>(
+        v: &Bound<'py, PyAny>,
+        k: &str,
+        x: Option<T>,
+    ) -> PyResult<()> {
+        x.map_or(Ok(()), |x| v.setattr(k, x))
+    }
     let with_attributes = || -> PyResult<PyErr> {
-        let value = ty.call1((message.clone(),))?;
-        if let Some(x) = &attrs.file {
-            value.setattr("file", x)?;
-        }
-        if let Some(x) = attrs.line {
-            value.setattr("line", x)?;
-        }
-        if let Some(x) = attrs.column {
-            value.setattr("column", x)?;
-        }
-        if let Some(x) = &attrs.key {
-            value.setattr("key", x)?;
-        }
-        if let Some(x) = &attrs.suggestion {
-            value.setattr("suggestion", x)?;
-        }
-        if let Some(x) = &attrs.expected {
-            value.setattr("expected", x)?;
-        }
-        if let Some(x) = attrs.kind {
-            value.setattr("kind", x)?;
-        }
-        if let Some(x) = attrs.case {
-            value.setattr("case", x)?;
-        }
-        Ok(PyErr::from_value(value))
+        let v = ty.call1((message.clone(),))?;
+        set(&v, "file", a.file.as_deref())?;
+        set(&v, "line", a.line)?;
+        set(&v, "column", a.column)?;
+        set(&v, "key", a.key.as_deref())?;
+        set(&v, "suggestion", a.suggestion.as_deref())?;
+        set(&v, "expected", a.expected.as_deref())?;
+        set(&v, "kind", a.kind)?;
+        set(&v, "case", a.case)?;
+        Ok(PyErr::from_value(v))
     };
     with_attributes().unwrap_or_else(|err| err)
 }

@@ -2,23 +2,30 @@
 //!
 //! The extension module `cdock._cdock` of the Python package `cdock` (pyo3 0.30 + numpy
 //! 0.30, built by maturin from the repository's `pyproject.toml`). The package itself
-//! (`python/cdock`) re-exports everything, holds the exception classes (`cdock.errors`)
-//! and the hand-written stubs (`_cdock.pyi`).
+//! (`python/cdock`) re-exports the extension's `__all__` (the registrations below: the one
+//! list of exported names), holds the exception classes (`cdock.errors`) and the stubs
+//! (`_cdock.pyi`; tests/python/test_exports.py checks that the three agree).
 //!
-//! Each Python function is a pure-Rust function on plain data (fixed-size rows, `f64`s,
-//! core types) plus a thin `#[pyfunction]` wrapper in a `py` submodule that converts the
-//! arguments ([`convert`]), releases the GIL for the work and maps errors ([`errors`]).
-//! Nothing here panics on user input: every core error becomes a `cdock.CdockError`
-//! subclass. Long calls (`run`, `sweep`, `run_demo`, `Allocator.allocate` on big batches)
-//! run on a worker thread that Ctrl-C stops ([`interrupt`]): they raise
+//! Each Python function reads its arguments into plain data ([`args`]: plain numbers by
+//! `#[pyo3(from_py_with = number)]`, arrays by name with [`args::Args`], which broadcasts
+//! them; [`convert`]), does the work with the GIL released on rows of numbers and core types,
+//! and maps errors ([`errors`]). Nothing here panics on user input: every core error becomes
+//! a `cdock.CdockError` subclass. Long calls (`run`, `sweep`, `run_demo`, `design_horizon`,
+//! big batches) run on a worker thread that Ctrl-C stops ([`interrupt`]): they raise
 //! `KeyboardInterrupt` within about 50 ms plus one control step.
+//!
+//! Where things go: a new function in the file of its topic (below), registered in
+//! `_cdock` and declared in `_cdock.pyi`; a new result class (or a field of one) in its
+//! [`results::result_class!`] declaration, one line per field, whose stub lines
+//! `CDOCK_BLESS=1 cargo test -p cdock-py stub` writes; a new controller parameter in the
+//! core's settings struct (the defaults of the signatures are generated from it).
 //!
 //! | file | Python API |
 //! |---|---|
 //! | [`orbit`] | `mee_from_classical`, `classical_from_mee`, `cartesian_from_mee`, `mee_from_cartesian`, `gauss_matrix`, `mee_rate`, `relative_lvlh`, `chaser_from_lvlh` |
 //! | [`physics`] | `coulomb_force` (`CoulombForce`), `electrospray_thrust` (`ThrusterOutput`) |
 //! | [`charging`] | `maxwellian_currents`, `spectrum_currents` (`ChargingCurrents`), `maxwellian_floating_potential`, `spectrum_floating_potential` (`FloatingPotential`) |
-//! | [`control`] | `phi`, `settling_time`, `Ptsmc`, `Lyapunov`, `ControlOutput` |
+//! | [`phi`], [`control`] | `phi`, `settling_time`; `Ptsmc`, `Lyapunov`, `ControlOutput` |
 //! | [`allocation`] | `Allocator` (from a scenario's `[allocation]`, or the hybrid demo's), `Allocation` |
 //! | [`scenario`] | `Scenario` (from a file, TOML text or a dict; `with_overrides`), `SweepPlan` (the cases of a sweep file) |
 //! | [`sim`] | `run`, `sweep` (parallel, local rayon pool), `run_demo`, `series_columns` (`SimResult`) |
@@ -39,6 +46,7 @@
 )]
 
 pub mod allocation;
+pub mod args;
 pub mod charging;
 pub mod control;
 pub mod convert;
@@ -49,6 +57,7 @@ pub mod orbit;
 pub mod phi;
 pub mod physics;
 pub mod report;
+pub mod results;
 pub mod scenario;
 pub mod sim;
 
@@ -60,37 +69,29 @@ mod _cdock {
     #[pymodule_export]
     use crate::allocation::{PyAllocation, PyAllocator};
     #[pymodule_export]
-    use crate::charging::py::{
-        maxwellian_currents, maxwellian_floating_potential, spectrum_currents,
-        spectrum_floating_potential,
+    use crate::charging::{
+        PyChargingCurrents, PyFloatingPotential, maxwellian_currents,
+        maxwellian_floating_potential, spectrum_currents, spectrum_floating_potential,
     };
-    #[pymodule_export]
-    use crate::charging::{PyChargingCurrents, PyFloatingPotential};
     #[pymodule_export]
     use crate::control::{PyControlOutput, PyLyapunov, PyPtsmc};
     #[pymodule_export]
     use crate::design::design_horizon;
     #[pymodule_export]
-    use crate::orbit::py::{
+    use crate::orbit::{
         cartesian_from_mee, chaser_from_lvlh, classical_from_mee, gauss_matrix, mee_from_cartesian,
         mee_from_classical, mee_rate, relative_lvlh,
     };
     #[pymodule_export]
-    use crate::phi::py::{phi, settling_time};
+    use crate::phi::{phi, settling_time};
     #[pymodule_export]
-    use crate::physics::py::{coulomb_force, electrospray_thrust};
+    use crate::physics::{PyCoulombForce, PyThrusterOutput, coulomb_force, electrospray_thrust};
     #[pymodule_export]
-    use crate::physics::{PyCoulombForce, PyThrusterOutput};
-    #[pymodule_export]
-    use crate::report::py::{dispersion_report, lower_bound};
-    #[pymodule_export]
-    use crate::report::{PyDispersionReport, PyRate, PyStatistics};
+    use crate::report::{PyDispersionReport, PyRate, PyStatistics, dispersion_report, lower_bound};
     #[pymodule_export]
     use crate::scenario::{PyScenario, PySweepPlan};
     #[pymodule_export]
-    use crate::sim::PySimResult;
-    #[pymodule_export]
-    use crate::sim::py::{run, run_demo, series_columns, sweep};
+    use crate::sim::{PySimResult, run, run_demo, series_columns, sweep};
 
     /// Stops every ``run``, ``sweep``, ``run_demo`` and big ``Allocator.allocate`` call
     /// running in this process, on any thread: each raises ``KeyboardInterrupt`` within

@@ -5,6 +5,10 @@
 //! - classical: `a [m], e, i [rad], RAAN [rad], argp [rad], nu [rad]`;
 //! - Cartesian: `rx, ry, rz [m], vx, vy, vz [m/s]`, ECI;
 //! - relative: `rho [m], rho_dot [m/s]`, target LVLH (rates seen in the rotating frame).
+//!
+//! Defaults are written as literals so that Python's signatures show them; those between
+//! GENERATED markers come from the settings declarations (`cargo test -p cdock-cli --test
+//! generated` fails when they are stale, `CDOCK_BLESS=1` rewrites them).
 
 use cdock_core::orbit::frames::{self, RelativeState};
 use cdock_core::orbit::gauss;
@@ -12,12 +16,11 @@ use cdock_core::orbit::{CartesianState, ClassicalElements, Mee};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 
-use crate::convert::{
-    Batch, common_rows, finite, rows, rows_interruptibly, rows_to_numpy, to_numpy,
-};
+use crate::args::{Args, finite, number};
+use crate::convert::{Batch, finite_outputs, rows, rows_interruptibly, rows_to_numpy, to_numpy};
 use crate::errors::BindResult;
 
-/// Splits `[x, y, z, vx, vy, vz]` into an ECI state (validated).
+/// Splits `[x, y, z, vx, vy, vz]` (m, m/s, ECI) into a validated state.
 ///
 /// # Errors
 /// NaN/infinite components or `r = 0` (`ModelError`).
@@ -31,107 +34,6 @@ pub fn cartesian(rv: &[f64; 6]) -> BindResult<CartesianState> {
 
 fn state_row(s: &CartesianState) -> [f64; 6] {
     [s.r_m.x, s.r_m.y, s.r_m.z, s.v_mps.x, s.v_mps.y, s.v_mps.z]
-}
-
-/// MEE from classical elements `(a, e, i, RAAN, argp, nu)`; `L` wrapped to [0, 2 pi).
-///
-/// # Errors
-/// Invalid elements (`a <= 0`, `e` outside [0, 1), `i` outside [0, pi), NaN).
-pub fn mee_from_classical(coe: &[f64; 6]) -> BindResult<[f64; 6]> {
-    let [a, e, i, raan, argp, nu] = *coe;
-    let c = ClassicalElements::try_new(a, e, i, raan, argp, nu)?;
-    Ok(Mee::from_classical(&c)?.into())
-}
-
-/// Classical elements `(a, e, i, RAAN, argp, nu)` from MEE (angles in [0, 2 pi)).
-///
-/// # Errors
-/// Invalid MEE (`p <= 0`, `e >= 1`, NaN).
-pub fn classical_from_mee(mee: &[f64; 6]) -> BindResult<[f64; 6]> {
-    let c = Mee::try_from(*mee)?.to_classical()?;
-    Ok([c.a_m, c.e, c.i_rad, c.raan_rad, c.argp_rad, c.nu_rad])
-}
-
-/// ECI state `(r [m], v [m/s])` from MEE for `mu` (m^3/s^2).
-///
-/// # Errors
-/// Invalid MEE or `mu`.
-pub fn cartesian_from_mee(mee: &[f64; 6], mu_m3_s2: f64) -> BindResult<[f64; 6]> {
-    Ok(state_row(&Mee::try_from(*mee)?.to_cartesian(mu_m3_s2)?))
-}
-
-/// MEE from an ECI state for `mu` (m^3/s^2); `L` in (-pi, pi].
-///
-/// # Errors
-/// Invalid state (NaN, `r = 0`, rectilinear, open orbit, i = 180 deg) or `mu`.
-pub fn mee_from_cartesian(rv: &[f64; 6], mu_m3_s2: f64) -> BindResult<[f64; 6]> {
-    Ok(Mee::from_cartesian(&cartesian(rv)?, mu_m3_s2)?.into())
-}
-
-/// Gauss matrix `A(Delta)` (6 x 3), row-major.
-///
-/// # Errors
-/// Invalid MEE or `mu`.
-pub fn gauss_matrix(mee: &[f64; 6], mu_m3_s2: f64) -> BindResult<[f64; 18]> {
-    let a = gauss::gauss_matrix(&Mee::try_from(*mee)?, mu_m3_s2)?;
-    // The transpose's column-major storage is A in row-major order.
-    let mut out = [0.0; 18];
-    out.copy_from_slice(a.transpose().as_slice());
-    Ok(out)
-}
-
-/// Element rates `A(Delta) u + b(Delta)` for an RTN acceleration `u` (m/s^2).
-///
-/// # Errors
-/// Invalid MEE or `mu`, NaN acceleration.
-pub fn mee_rate(mee: &[f64; 6], accel_rtn_mps2: &[f64; 3], mu_m3_s2: f64) -> BindResult<[f64; 6]> {
-    for (name, x) in ["u_R (m/s^2)", "u_T (m/s^2)", "u_N (m/s^2)"]
-        .iter()
-        .zip(accel_rtn_mps2)
-    {
-        finite(name, *x)?;
-    }
-    let u = Vector3::from(*accel_rtn_mps2);
-    let rate = gauss::mee_rate(&Mee::try_from(*mee)?, mu_m3_s2, &u)?;
-    let mut out = [0.0; 6];
-    out.copy_from_slice(rate.as_slice());
-    Ok(out)
-}
-
-/// The chaser's `(rho, rho_dot)` in the target's LVLH frame.
-///
-/// # Errors
-/// Invalid states, or a target state without an orbit plane.
-pub fn relative_lvlh(target_rv: &[f64; 6], chaser_rv: &[f64; 6]) -> BindResult<[f64; 6]> {
-    let rel = frames::relative_lvlh(&cartesian(target_rv)?, &cartesian(chaser_rv)?)?;
-    let (p, v) = (rel.position_m, rel.velocity_mps);
-    Ok([p.x, p.y, p.z, v.x, v.y, v.z])
-}
-
-/// The chaser's ECI state from the target's and the chaser's `(rho, rho_dot)` in LVLH.
-///
-/// # Errors
-/// Invalid states, or a target state without an orbit plane.
-pub fn chaser_from_lvlh(target_rv: &[f64; 6], rel: &[f64; 6]) -> BindResult<[f64; 6]> {
-    let [x, y, z, vx, vy, vz] = *rel;
-    for (name, value) in [
-        ("rho_R (m)", x),
-        ("rho_T (m)", y),
-        ("rho_N (m)", z),
-        ("rho_dot_R (m/s)", vx),
-        ("rho_dot_T (m/s)", vy),
-        ("rho_dot_N (m/s)", vz),
-    ] {
-        finite(name, value)?;
-    }
-    let rel = RelativeState {
-        position_m: Vector3::new(x, y, z),
-        velocity_mps: Vector3::new(vx, vy, vz),
-    };
-    Ok(state_row(&frames::chaser_from_lvlh(
-        &cartesian(target_rv)?,
-        &rel,
-    )?))
 }
 
 /// Reads rows of six, maps them with the GIL released, returns `(N, 6)` or `(6,)`.
@@ -149,355 +51,333 @@ fn map6<'py>(
 /// Two broadcast row arguments of six, mapped with the GIL released.
 fn map6x6<'py>(
     py: Python<'py>,
-    (name_a, a): (&str, &Bound<'py, PyAny>),
-    (name_b, b): (&str, &Bound<'py, PyAny>),
+    (name_a, a): (&'static str, &Bound<'py, PyAny>),
+    (name_b, b): (&'static str, &Bound<'py, PyAny>),
     f: impl Fn(&[f64; 6], &[f64; 6]) -> BindResult<[f64; 6]> + Send + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let a = rows::<6>(name_a, a)?;
-    let b = rows::<6>(name_b, b)?;
-    let n = common_rows(&[(name_a, a.rows()), (name_b, b.rows())])?;
-    let out: Batch<[f64; 6]> = rows_interruptibly(py, n, |i| f(&a.get(i)?, &b.get(i)?))?;
+    let mut args = Args::default();
+    let (a, b) = (args.rows::<6>(name_a, a)?, args.rows::<6>(name_b, b)?);
+    let out = rows_interruptibly(py, args.rows_count()?, |i| f(&a.get(i)?, &b.get(i)?))?;
     Ok(rows_to_numpy(py, &out)?)
 }
 
-/// Python wrappers (registered by `lib.rs`).
-pub mod py {
-    // Defaults are written as literals so that Python's signatures show them; those between
-    // GENERATED markers come from the settings declarations (`cargo test -p cdock-cli
-    // --test generated` fails when they are stale, `CDOCK_BLESS=1` rewrites them).
-    use super::*;
-
-    /// Modified equinoctial elements from classical elements (paper eqs 1-6).
-    ///
-    /// Parameters
-    /// ----------
-    /// coe : array_like, shape (6,) or (N, 6)
-    ///     Classical elements ``a [m], e, i [rad], raan [rad], argp [rad], nu [rad]``
-    ///     with ``a > 0``, ``0 <= e < 1``, ``0 <= i < pi``.
-    ///
-    /// Returns
-    /// -------
-    /// numpy.ndarray, shape (6,) or (N, 6)
-    ///     MEE ``p [m], f, g, h, k, L [rad]``, ``L`` wrapped to [0, 2 pi).
-    ///
-    /// Raises
-    /// ------
-    /// ModelError
-    ///     Invalid elements (NaN, ``a <= 0``, ``e`` outside [0, 1), ``i`` outside
-    ///     [0, pi)); the message names the row of a batch.
-    /// ShapeError
-    ///     ``coe`` is not of shape (6,) or (N, 6).
-    #[pyfunction]
-    pub fn mee_from_classical<'py>(
-        py: Python<'py>,
-        coe: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        map6(py, "coe", coe, super::mee_from_classical)
-    }
-
-    /// Classical elements from modified equinoctial elements.
-    ///
-    /// Parameters
-    /// ----------
-    /// mee : array_like, shape (6,) or (N, 6)
-    ///     MEE ``p [m], f, g, h, k, L [rad]`` with ``p > 0``, ``f^2 + g^2 < 1``.
-    ///
-    /// Returns
-    /// -------
-    /// numpy.ndarray, shape (6,) or (N, 6)
-    ///     ``a [m], e, i [rad], raan [rad], argp [rad], nu [rad]``, angles in [0, 2 pi).
-    ///     Where an angle is undefined: ``argp = 0`` for ``e = 0`` (``nu`` from the node),
-    ///     ``raan = 0`` for ``i = 0``.
-    ///
-    /// Raises
-    /// ------
-    /// ModelError
-    ///     Invalid MEE (NaN, ``p <= 0``, ``e >= 1``).
-    /// ShapeError
-    ///     ``mee`` is not of shape (6,) or (N, 6).
-    #[pyfunction]
-    pub fn classical_from_mee<'py>(
-        py: Python<'py>,
-        mee: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        map6(py, "mee", mee, super::classical_from_mee)
-    }
-
-    /// ECI position and velocity from modified equinoctial elements (paper eq 25 and the
-    /// Betts velocity).
-    ///
-    /// Parameters
-    /// ----------
-    /// mee : array_like, shape (6,) or (N, 6)
-    ///     MEE ``p [m], f, g, h, k, L [rad]``.
-    /// mu : float, optional
-    ///     Gravitational parameter, m^3/s^2 (default Earth, 3.986004418e14).
-    ///
-    /// Returns
-    /// -------
-    /// numpy.ndarray, shape (6,) or (N, 6)
-    ///     ``rx, ry, rz [m], vx, vy, vz [m/s]``, ECI.
-    ///
-    /// Raises
-    /// ------
-    /// ModelError
-    ///     Invalid MEE or ``mu``.
-    /// ShapeError
-    ///     ``mee`` is not of shape (6,) or (N, 6).
-    #[pyfunction]
-    #[pyo3(signature = (
-        mee, *,
-        // BEGIN GENERATED: orbit
-        mu = 3.986004418e14,
-        // END GENERATED: orbit
-    ))]
-    pub fn cartesian_from_mee<'py>(
-        py: Python<'py>,
-        mee: &Bound<'py, PyAny>,
-        #[pyo3(from_py_with = crate::convert::py_f64)] mu: f64,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        map6(py, "mee", mee, move |m| super::cartesian_from_mee(m, mu))
-    }
-
-    /// Modified equinoctial elements of the orbit through an ECI state.
-    ///
-    /// Parameters
-    /// ----------
-    /// rv : array_like, shape (6,) or (N, 6)
-    ///     ``rx, ry, rz [m], vx, vy, vz [m/s]``, ECI.
-    /// mu : float, optional
-    ///     Gravitational parameter, m^3/s^2 (default Earth).
-    ///
-    /// Returns
-    /// -------
-    /// numpy.ndarray, shape (6,) or (N, 6)
-    ///     MEE ``p [m], f, g, h, k, L [rad]``, ``L`` in (-pi, pi].
-    ///
-    /// Raises
-    /// ------
-    /// ModelError
-    ///     NaN, ``r = 0``, rectilinear motion, an open orbit (``e >= 1``), a retrograde
-    ///     equatorial orbit (``i = 180 deg``, where MEE are singular), or a bad ``mu``.
-    /// ShapeError
-    ///     ``rv`` is not of shape (6,) or (N, 6).
-    #[pyfunction]
-    #[pyo3(signature = (
-        rv, *,
-        // BEGIN GENERATED: orbit
-        mu = 3.986004418e14,
-        // END GENERATED: orbit
-    ))]
-    pub fn mee_from_cartesian<'py>(
-        py: Python<'py>,
-        rv: &Bound<'py, PyAny>,
-        #[pyo3(from_py_with = crate::convert::py_f64)] mu: f64,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        map6(py, "rv", rv, move |s| super::mee_from_cartesian(s, mu))
-    }
-
-    /// Gauss matrix ``A(Delta)`` of paper eq 18 (eq 13 corrected): the rate of the MEE per
-    /// unit non-gravitational acceleration in the spacecraft's RTN frame.
-    ///
-    /// Parameters
-    /// ----------
-    /// mee : array_like, shape (6,) or (N, 6)
-    ///     MEE ``p [m], f, g, h, k, L [rad]``.
-    /// mu : float, optional
-    ///     Gravitational parameter, m^3/s^2 (default Earth).
-    ///
-    /// Returns
-    /// -------
-    /// numpy.ndarray, shape (6, 3) or (N, 6, 3)
-    ///     Rows ``p, f, g, h, k, L``, columns ``u_R, u_T, u_N``; units ``(m, 1, 1, 1, 1,
-    ///     rad)`` per second per (m/s^2).
-    ///
-    /// Raises
-    /// ------
-    /// ModelError
-    ///     Invalid MEE or ``mu``.
-    /// ShapeError
-    ///     ``mee`` is not of shape (6,) or (N, 6).
-    #[pyfunction]
-    #[pyo3(signature = (
-        mee, *,
-        // BEGIN GENERATED: orbit
-        mu = 3.986004418e14,
-        // END GENERATED: orbit
-    ))]
-    pub fn gauss_matrix<'py>(
-        py: Python<'py>,
-        mee: &Bound<'py, PyAny>,
-        #[pyo3(from_py_with = crate::convert::py_f64)] mu: f64,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let input = rows::<6>("mee", mee)?;
-        let out = rows_interruptibly(py, input.rows(), |i| {
-            super::gauss_matrix(&input.get(i)?, mu)
-        })?;
-        crate::convert::finite_outputs(&out)?;
-        let flat: Vec<f64> = out.items.iter().flatten().copied().collect();
-        let shape: Vec<usize> = if out.batched {
-            vec![out.items.len(), 6, 3]
-        } else {
-            vec![6, 3]
-        };
-        Ok(to_numpy(py, &shape, flat)?)
-    }
-
-    /// Rate of the MEE under an RTN acceleration, ``A(Delta) u + b(Delta)`` (paper eq 17).
-    ///
-    /// Parameters
-    /// ----------
-    /// mee : array_like, shape (6,) or (N, 6)
-    ///     MEE ``p [m], f, g, h, k, L [rad]``.
-    /// accel_rtn_mps2 : array_like, shape (3,) or (N, 3)
-    ///     Non-gravitational acceleration, m/s^2, in the spacecraft's own RTN frame.
-    /// mu : float, optional
-    ///     Gravitational parameter, m^3/s^2 (default Earth).
-    ///
-    /// Returns
-    /// -------
-    /// numpy.ndarray, shape (6,) or (N, 6)
-    ///     ``p_dot [m/s], f_dot, g_dot, h_dot, k_dot [1/s], L_dot [rad/s]``.
-    ///
-    /// Raises
-    /// ------
-    /// ModelError
-    ///     Invalid MEE, acceleration or ``mu``.
-    /// ShapeError
-    ///     Wrong shapes, or different row counts.
-    #[pyfunction]
-    #[pyo3(signature = (
-        mee, accel_rtn_mps2, *,
-        // BEGIN GENERATED: orbit
-        mu = 3.986004418e14,
-        // END GENERATED: orbit
-    ))]
-    pub fn mee_rate<'py>(
-        py: Python<'py>,
-        mee: &Bound<'py, PyAny>,
-        accel_rtn_mps2: &Bound<'py, PyAny>,
-        #[pyo3(from_py_with = crate::convert::py_f64)] mu: f64,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let m = rows::<6>("mee", mee)?;
-        let u = rows::<3>("accel_rtn_mps2", accel_rtn_mps2)?;
-        let n = common_rows(&[("mee", m.rows()), ("accel_rtn_mps2", u.rows())])?;
-        let out = rows_interruptibly(py, n, |i| super::mee_rate(&m.get(i)?, &u.get(i)?, mu))?;
-        Ok(rows_to_numpy(py, &out)?)
-    }
-
-    /// The chaser's position and velocity in the target's LVLH (Hill) frame.
-    ///
-    /// LVLH axes are the target's RTN axes (radial ``r/|r|``, transverse ``n x r``,
-    /// normal ``(r x v)/|r x v|``) with the origin at the target:
-    /// ``rho = C_t^T (r_c - r_t)`` and ``rho_dot = C_t^T (v_c - v_t) - omega x rho``, the
-    /// rate seen in the rotating frame.
-    ///
-    /// Parameters
-    /// ----------
-    /// target_rv, chaser_rv : array_like, shape (6,) or (N, 6)
-    ///     ECI states ``r [m], v [m/s]``; a single row broadcasts against a batch.
-    ///
-    /// Returns
-    /// -------
-    /// numpy.ndarray, shape (6,) or (N, 6)
-    ///     ``rho_R, rho_T, rho_N [m], rho_dot_R, rho_dot_T, rho_dot_N [m/s]``, target LVLH.
-    ///
-    /// Raises
-    /// ------
-    /// ModelError
-    ///     NaN, ``r = 0`` or a target state without an orbit plane.
-    /// ShapeError
-    ///     Wrong shapes, or different row counts.
-    #[pyfunction]
-    pub fn relative_lvlh<'py>(
-        py: Python<'py>,
-        target_rv: &Bound<'py, PyAny>,
-        chaser_rv: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        map6x6(
-            py,
-            ("target_rv", target_rv),
-            ("chaser_rv", chaser_rv),
-            super::relative_lvlh,
-        )
-    }
-
-    /// Inverse of :func:`relative_lvlh`: the chaser's ECI state from the target's ECI
-    /// state and the chaser's position and velocity in the target's LVLH frame.
-    ///
-    /// Parameters
-    /// ----------
-    /// target_rv : array_like, shape (6,) or (N, 6)
-    ///     Target ECI state ``r [m], v [m/s]``.
-    /// rel : array_like, shape (6,) or (N, 6)
-    ///     ``rho [m], rho_dot [m/s]``, target LVLH (rate in the rotating frame).
-    ///
-    /// Returns
-    /// -------
-    /// numpy.ndarray, shape (6,) or (N, 6)
-    ///     Chaser ECI state ``r [m], v [m/s]``.
-    ///
-    /// Raises
-    /// ------
-    /// ModelError
-    ///     NaN, ``r = 0`` or a target state without an orbit plane.
-    /// ShapeError
-    ///     Wrong shapes, or different row counts.
-    #[pyfunction]
-    pub fn chaser_from_lvlh<'py>(
-        py: Python<'py>,
-        target_rv: &Bound<'py, PyAny>,
-        rel: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        map6x6(
-            py,
-            ("target_rv", target_rv),
-            ("rel", rel),
-            super::chaser_from_lvlh,
-        )
-    }
+/// Modified equinoctial elements from classical elements (paper eqs 1-6).
+///
+/// Parameters
+/// ----------
+/// coe : array_like, shape (6,) or (N, 6)
+///     Classical elements ``a [m], e, i [rad], raan [rad], argp [rad], nu [rad]``
+///     with ``a > 0``, ``0 <= e < 1``, ``0 <= i < pi``.
+///
+/// Returns
+/// -------
+/// numpy.ndarray, shape (6,) or (N, 6)
+///     MEE ``p [m], f, g, h, k, L [rad]``, ``L`` wrapped to [0, 2 pi).
+///
+/// Raises
+/// ------
+/// ModelError
+///     Invalid elements (NaN, ``a <= 0``, ``e`` outside [0, 1), ``i`` outside
+///     [0, pi)); the message names the row of a batch.
+/// ShapeError
+///     ``coe`` is not of shape (6,) or (N, 6).
+#[pyfunction]
+pub fn mee_from_classical<'py>(
+    py: Python<'py>,
+    coe: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    map6(py, "coe", coe, |coe| {
+        let [a, e, i, raan, argp, nu] = *coe;
+        let c = ClassicalElements::try_new(a, e, i, raan, argp, nu)?;
+        Ok(Mee::from_classical(&c)?.into())
+    })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use cdock_core::constants::MU_EARTH_M3_S2;
+/// Classical elements from modified equinoctial elements.
+///
+/// Parameters
+/// ----------
+/// mee : array_like, shape (6,) or (N, 6)
+///     MEE ``p [m], f, g, h, k, L [rad]`` with ``p > 0``, ``f^2 + g^2 < 1``.
+///
+/// Returns
+/// -------
+/// numpy.ndarray, shape (6,) or (N, 6)
+///     ``a [m], e, i [rad], raan [rad], argp [rad], nu [rad]``, angles in [0, 2 pi).
+///     Where an angle is undefined: ``argp = 0`` for ``e = 0`` (``nu`` from the node),
+///     ``raan = 0`` for ``i = 0``.
+///
+/// Raises
+/// ------
+/// ModelError
+///     Invalid MEE (NaN, ``p <= 0``, ``e >= 1``).
+/// ShapeError
+///     ``mee`` is not of shape (6,) or (N, 6).
+#[pyfunction]
+pub fn classical_from_mee<'py>(
+    py: Python<'py>,
+    mee: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    map6(py, "mee", mee, |mee| {
+        let c = Mee::try_from(*mee)?.to_classical()?;
+        Ok([c.a_m, c.e, c.i_rad, c.raan_rad, c.argp_rad, c.nu_rad])
+    })
+}
 
-    #[test]
-    fn classical_round_trip() {
-        let coe = [7.0e6, 0.1, 0.5, 1.0, 2.0, 3.0];
-        let mee = mee_from_classical(&coe).ok();
-        let back = mee.and_then(|m| classical_from_mee(&m).ok());
-        let back = back.unwrap_or([f64::NAN; 6]);
-        for (a, b) in coe.iter().zip(back.iter()) {
-            assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{a} vs {b}");
-        }
-    }
+/// ECI position and velocity from modified equinoctial elements (paper eq 25 and the
+/// Betts velocity).
+///
+/// Parameters
+/// ----------
+/// mee : array_like, shape (6,) or (N, 6)
+///     MEE ``p [m], f, g, h, k, L [rad]``.
+/// mu : float, optional
+///     Gravitational parameter, m^3/s^2 (default Earth, 3.986004418e14).
+///
+/// Returns
+/// -------
+/// numpy.ndarray, shape (6,) or (N, 6)
+///     ``rx, ry, rz [m], vx, vy, vz [m/s]``, ECI.
+///
+/// Raises
+/// ------
+/// ModelError
+///     Invalid MEE or ``mu``.
+/// ShapeError
+///     ``mee`` is not of shape (6,) or (N, 6).
+#[pyfunction]
+#[pyo3(signature = (
+    mee, *,
+    // BEGIN GENERATED: orbit
+    mu = 3.986004418e14,
+    // END GENERATED: orbit
+))]
+pub fn cartesian_from_mee<'py>(
+    py: Python<'py>,
+    mee: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = number)] mu: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    map6(py, "mee", mee, |m| {
+        Ok(state_row(&Mee::try_from(*m)?.to_cartesian(mu)?))
+    })
+}
 
-    #[test]
-    fn cartesian_round_trip_and_errors() {
-        let mee = [7.0e6, 0.01, -0.02, 0.1, 0.2, 1.0];
-        let rv = cartesian_from_mee(&mee, MU_EARTH_M3_S2).unwrap_or([f64::NAN; 6]);
-        let back = mee_from_cartesian(&rv, MU_EARTH_M3_S2).unwrap_or([f64::NAN; 6]);
-        assert!((back[0] - mee[0]).abs() < 1e-6);
-        for j in 1..6 {
-            assert!((back[j] - mee[j]).abs() < 1e-12, "{j}");
-        }
-        let open = mee_from_classical(&[7.0e6, 1.0, 0.1, 0.0, 0.0, 0.0]);
-        assert!(open.is_err_and(|e| e.to_string().contains("eccentricity e = 1")));
-        let nan = cartesian_from_mee(&[f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0], MU_EARTH_M3_S2);
-        assert!(nan.is_err_and(|e| e.to_string().contains("p (m) must be finite")));
-    }
+/// Modified equinoctial elements of the orbit through an ECI state.
+///
+/// Parameters
+/// ----------
+/// rv : array_like, shape (6,) or (N, 6)
+///     ``rx, ry, rz [m], vx, vy, vz [m/s]``, ECI.
+/// mu : float, optional
+///     Gravitational parameter, m^3/s^2 (default Earth).
+///
+/// Returns
+/// -------
+/// numpy.ndarray, shape (6,) or (N, 6)
+///     MEE ``p [m], f, g, h, k, L [rad]``, ``L`` in (-pi, pi].
+///
+/// Raises
+/// ------
+/// ModelError
+///     NaN, ``r = 0``, rectilinear motion, an open orbit (``e >= 1``), a retrograde
+///     equatorial orbit (``i = 180 deg``, where MEE are singular), or a bad ``mu``.
+/// ShapeError
+///     ``rv`` is not of shape (6,) or (N, 6).
+#[pyfunction]
+#[pyo3(signature = (
+    rv, *,
+    // BEGIN GENERATED: orbit
+    mu = 3.986004418e14,
+    // END GENERATED: orbit
+))]
+pub fn mee_from_cartesian<'py>(
+    py: Python<'py>,
+    rv: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = number)] mu: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    map6(py, "rv", rv, |s| {
+        Ok(Mee::from_cartesian(&cartesian(s)?, mu)?.into())
+    })
+}
 
-    #[test]
-    fn lvlh_round_trip() {
-        let target = cartesian_from_mee(&[4.2164e7, 0.0, 0.0, 4e-4, 0.0, 0.3], MU_EARTH_M3_S2)
-            .unwrap_or([f64::NAN; 6]);
-        let rel = [1.0, -50.0, 2.0, 1e-3, 0.0, -2e-3];
-        let chaser = chaser_from_lvlh(&target, &rel).unwrap_or([f64::NAN; 6]);
-        let back = relative_lvlh(&target, &chaser).unwrap_or([f64::NAN; 6]);
-        for (a, b) in rel.iter().zip(back.iter()) {
-            assert!((a - b).abs() < 1e-7, "{a} vs {b}");
+/// Gauss matrix ``A(Delta)`` of paper eq 18 (eq 13 corrected): the rate of the MEE per
+/// unit non-gravitational acceleration in the spacecraft's RTN frame.
+///
+/// Parameters
+/// ----------
+/// mee : array_like, shape (6,) or (N, 6)
+///     MEE ``p [m], f, g, h, k, L [rad]``.
+/// mu : float, optional
+///     Gravitational parameter, m^3/s^2 (default Earth).
+///
+/// Returns
+/// -------
+/// numpy.ndarray, shape (6, 3) or (N, 6, 3)
+///     Rows ``p, f, g, h, k, L``, columns ``u_R, u_T, u_N``; units ``(m, 1, 1, 1, 1,
+///     rad)`` per second per (m/s^2).
+///
+/// Raises
+/// ------
+/// ModelError
+///     Invalid MEE or ``mu``.
+/// ShapeError
+///     ``mee`` is not of shape (6,) or (N, 6).
+#[pyfunction]
+#[pyo3(signature = (
+    mee, *,
+    // BEGIN GENERATED: orbit
+    mu = 3.986004418e14,
+    // END GENERATED: orbit
+))]
+pub fn gauss_matrix<'py>(
+    py: Python<'py>,
+    mee: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = number)] mu: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let input = rows::<6>("mee", mee)?;
+    let out = rows_interruptibly(py, input.rows(), |i| {
+        let a = gauss::gauss_matrix(&Mee::try_from(input.get(i)?)?, mu)?;
+        // The transpose's column-major storage is A in row-major order.
+        let mut row = [0.0; 18];
+        row.copy_from_slice(a.transpose().as_slice());
+        Ok(row)
+    })?;
+    finite_outputs(&out)?;
+    let flat: Vec<f64> = out.items.iter().flatten().copied().collect();
+    let shape: &[usize] = if out.batched {
+        &[out.items.len(), 6, 3]
+    } else {
+        &[6, 3]
+    };
+    Ok(to_numpy(py, shape, flat)?)
+}
+
+/// Rate of the MEE under an RTN acceleration, ``A(Delta) u + b(Delta)`` (paper eq 17).
+///
+/// Parameters
+/// ----------
+/// mee : array_like, shape (6,) or (N, 6)
+///     MEE ``p [m], f, g, h, k, L [rad]``.
+/// accel_rtn_mps2 : array_like, shape (3,) or (N, 3)
+///     Non-gravitational acceleration, m/s^2, in the spacecraft's own RTN frame.
+/// mu : float, optional
+///     Gravitational parameter, m^3/s^2 (default Earth).
+///
+/// Returns
+/// -------
+/// numpy.ndarray, shape (6,) or (N, 6)
+///     ``p_dot [m/s], f_dot, g_dot, h_dot, k_dot [1/s], L_dot [rad/s]``.
+///
+/// Raises
+/// ------
+/// ModelError
+///     Invalid MEE, acceleration or ``mu``.
+/// ShapeError
+///     Wrong shapes, or different row counts.
+#[pyfunction]
+#[pyo3(signature = (
+    mee, accel_rtn_mps2, *,
+    // BEGIN GENERATED: orbit
+    mu = 3.986004418e14,
+    // END GENERATED: orbit
+))]
+pub fn mee_rate<'py>(
+    py: Python<'py>,
+    mee: &Bound<'py, PyAny>,
+    accel_rtn_mps2: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = number)] mu: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut a = Args::default();
+    let (m, u) = (
+        a.rows::<6>("mee", mee)?,
+        a.rows::<3>("accel_rtn_mps2", accel_rtn_mps2)?,
+    );
+    let out: Batch<[f64; 6]> = rows_interruptibly(py, a.rows_count()?, |i| {
+        let u = u.get(i)?;
+        for (name, x) in ["u_R (m/s^2)", "u_T (m/s^2)", "u_N (m/s^2)"].iter().zip(u) {
+            finite(name, x)?;
         }
-    }
+        let rate = gauss::mee_rate(&Mee::try_from(m.get(i)?)?, mu, &Vector3::from(u))?;
+        Ok(rate.into())
+    })?;
+    Ok(rows_to_numpy(py, &out)?)
+}
+
+/// The chaser's position and velocity in the target's LVLH (Hill) frame.
+///
+/// LVLH axes are the target's RTN axes (radial ``r/|r|``, transverse ``n x r``,
+/// normal ``(r x v)/|r x v|``) with the origin at the target:
+/// ``rho = C_t^T (r_c - r_t)`` and ``rho_dot = C_t^T (v_c - v_t) - omega x rho``, the
+/// rate seen in the rotating frame.
+///
+/// Parameters
+/// ----------
+/// target_rv, chaser_rv : array_like, shape (6,) or (N, 6)
+///     ECI states ``r [m], v [m/s]``; a single row broadcasts against a batch.
+///
+/// Returns
+/// -------
+/// numpy.ndarray, shape (6,) or (N, 6)
+///     ``rho_R, rho_T, rho_N [m], rho_dot_R, rho_dot_T, rho_dot_N [m/s]``, target LVLH.
+///
+/// Raises
+/// ------
+/// ModelError
+///     NaN, ``r = 0`` or a target state without an orbit plane.
+/// ShapeError
+///     Wrong shapes, or different row counts.
+#[pyfunction]
+pub fn relative_lvlh<'py>(
+    py: Python<'py>,
+    target_rv: &Bound<'py, PyAny>,
+    chaser_rv: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let pair = (("target_rv", target_rv), ("chaser_rv", chaser_rv));
+    map6x6(py, pair.0, pair.1, |t, c| {
+        let rel = frames::relative_lvlh(&cartesian(t)?, &cartesian(c)?)?;
+        let (p, v) = (rel.position_m, rel.velocity_mps);
+        Ok([p.x, p.y, p.z, v.x, v.y, v.z])
+    })
+}
+
+/// Inverse of :func:`relative_lvlh`: the chaser's ECI state from the target's ECI
+/// state and the chaser's position and velocity in the target's LVLH frame.
+///
+/// Parameters
+/// ----------
+/// target_rv : array_like, shape (6,) or (N, 6)
+///     Target ECI state ``r [m], v [m/s]``.
+/// rel : array_like, shape (6,) or (N, 6)
+///     ``rho [m], rho_dot [m/s]``, target LVLH (rate in the rotating frame).
+///
+/// Returns
+/// -------
+/// numpy.ndarray, shape (6,) or (N, 6)
+///     Chaser ECI state ``r [m], v [m/s]``.
+///
+/// Raises
+/// ------
+/// ModelError
+///     NaN, ``r = 0`` or a target state without an orbit plane.
+/// ShapeError
+///     Wrong shapes, or different row counts.
+#[pyfunction]
+pub fn chaser_from_lvlh<'py>(
+    py: Python<'py>,
+    target_rv: &Bound<'py, PyAny>,
+    rel: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    map6x6(py, ("target_rv", target_rv), ("rel", rel), |t, r| {
+        let [x, y, z, vx, vy, vz] = *r;
+        let names = ["rho_R (m)", "rho_T (m)", "rho_N (m)"];
+        let rates = ["rho_dot_R (m/s)", "rho_dot_T (m/s)", "rho_dot_N (m/s)"];
+        for (name, value) in names.iter().chain(&rates).zip(r) {
+            finite(name, *value)?;
+        }
+        let rel = RelativeState {
+            position_m: Vector3::new(x, y, z),
+            velocity_mps: Vector3::new(vx, vy, vz),
+        };
+        Ok(state_row(&frames::chaser_from_lvlh(&cartesian(t)?, &rel)?))
+    })
 }

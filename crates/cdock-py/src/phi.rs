@@ -6,7 +6,8 @@ use cdock_core::control::PhiParams;
 use nalgebra::SVector;
 use pyo3::prelude::*;
 
-use crate::convert::{Batch, finite_outputs, float_arg, float_array, to_numpy};
+use crate::args::{float_arg, number};
+use crate::convert::{Batch, finite_outputs, float_array, to_numpy};
 use crate::errors::{BindError, BindResult};
 
 /// `Phi_{m,q}` of each row of `d` numbers (`flat` is row-major, `d` in 1..=6).
@@ -14,7 +15,7 @@ use crate::errors::{BindError, BindResult};
 /// # Errors
 /// [`BindError::Shape`] for another `d`; NaN (`ModelError`) or an `exp()` overflow
 /// (`ControlError`) in a row, named by its index when `batched`.
-pub fn phi_rows(params: &PhiParams, d: usize, flat: &[f64], batched: bool) -> BindResult<Vec<f64>> {
+fn phi_rows(params: &PhiParams, d: usize, flat: &[f64], batched: bool) -> BindResult<Vec<f64>> {
     fn eval<const N: usize>(p: &PhiParams, flat: &[f64], batched: bool) -> BindResult<Vec<f64>> {
         let mut out = Vec::with_capacity(flat.len());
         for (i, chunk) in flat.chunks_exact(N).enumerate() {
@@ -44,7 +45,7 @@ pub fn phi_rows(params: &PhiParams, d: usize, flat: &[f64], batched: bool) -> Bi
 ///
 /// # Errors
 /// `ControlError` for bad exponents or `T_c`, `ModelError` for a NaN or negative norm.
-pub fn settling_time(params: &PhiParams, norm_x0: f64, t_c_s: f64) -> BindResult<f64> {
+fn settling_time_s(params: &PhiParams, norm_x0: f64, t_c_s: f64) -> BindResult<f64> {
     if !(norm_x0.is_finite() && norm_x0 >= 0.0) {
         return Err(BindError::Model(format!(
             "norm_x0 = {} (dimensionless) must be finite and >= 0",
@@ -60,125 +61,120 @@ pub fn settling_time(params: &PhiParams, norm_x0: f64, t_c_s: f64) -> BindResult
     Ok(params.settling_time_s(norm_x0, t_c_s))
 }
 
-/// Python wrappers of the predefined-time functions (registered by `lib.rs`).
-pub mod py {
-    use super::*;
-
-    /// The predefined-time function ``Phi_{m,q}(x) = (1/(mq)) exp(|x|^{mq}) x / |x|^{mq}``
-    /// (paper eqs 41-46, MODEL.md section 8), on a dimensionless vector ``x``.
-    ///
-    /// Parameters
-    /// ----------
-    /// x : float or array_like, shape (d,) or (N, d), 1 <= d <= 6
-    ///     Dimensionless argument(s); a batch applies ``Phi`` to each row.
-    /// m, q : float
-    ///     Exponents, ``m >= 1``, ``0 < q <= 1/m``.
-    /// radius : float, optional
-    ///     Inside ``|x| < radius`` ``Phi`` is the linear map matching it on the sphere
-    ///     (default 0: no regularisation; ``Phi(0) = 0`` still).
-    ///
-    /// Returns
-    /// -------
-    /// numpy.ndarray
-    ///     ``Phi(x)``, the shape of ``x``.
-    ///
-    /// Raises
-    /// ------
-    /// ControlError
-    ///     Bad exponents or radius, or ``|x|^{mq} > 700`` (``exp`` would overflow).
-    /// ModelError
-    ///     NaN in ``x``, or a result that is not finite.
-    /// IntegerOverflowError
-    ///     ``m`` or ``q`` an int beyond float64.
-    /// ShapeError
-    ///     ``x`` of more than 2 dimensions or with more than 6 components.
-    #[pyfunction]
-    #[pyo3(signature = (x, m, q, *, radius = 0.0))]
-    pub fn phi<'py>(
-        py: Python<'py>,
-        x: &Bound<'py, PyAny>,
-        m: &Bound<'py, PyAny>,
-        q: &Bound<'py, PyAny>,
-        #[pyo3(from_py_with = crate::convert::py_f64)] radius: f64,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let (m, q) = (float_arg("m", m)?, float_arg("q", q)?);
-        let params = PhiParams::try_new(m, q, radius).map_err(BindError::from)?;
-        let array = float_array("x", x)?;
-        let view = array.as_array();
-        let shape = view.shape().to_vec();
-        let (d, batched) = match shape.as_slice() {
-            [] => (1, false),
-            [d] => (*d, false),
-            [_, d] => (*d, true),
-            other => {
-                return Err(BindError::Shape(format!(
-                    "x must have shape (d,) or (N, d), got {}",
-                    crate::convert::fmt_shape(other)
-                ))
-                .into());
-            }
-        };
-        let flat: Vec<f64> = view.iter().copied().collect();
-        let out = py.detach(|| phi_rows(&params, d, &flat, batched))?;
-        finite_outputs(&Batch {
-            items: out.clone(),
-            batched: true,
-        })?;
-        Ok(to_numpy(py, &shape, out)?)
-    }
-
-    /// Lemma 2's settling time of ``x_dot = -Phi_{m,q}(x)/T_c`` from ``|x0|``:
-    /// ``T_c (1 - exp(-|x0|^{mq}))``, s, always below ``T_c``.
-    ///
-    /// Parameters
-    /// ----------
-    /// norm_x0 : float or array_like
-    ///     Initial norm ``|x0|`` (dimensionless, >= 0); any shape.
-    /// t_c_s : float
-    ///     Predefined time ``T_c``, s (> 0).
-    /// m, q : float
-    ///     Exponents, ``m >= 1``, ``0 < q <= 1/m``.
-    ///
-    /// Returns
-    /// -------
-    /// float or numpy.ndarray
-    ///     Settling time, s: a float for a number, else an array of the shape of
-    ///     ``norm_x0``.
-    ///
-    /// Raises
-    /// ------
-    /// ControlError
-    ///     Bad exponents or ``t_c_s``.
-    /// ModelError
-    ///     A negative or NaN norm, or a result that is not finite.
-    /// IntegerOverflowError
-    ///     ``t_c_s``, ``m`` or ``q`` an int beyond float64.
-    #[pyfunction]
-    pub fn settling_time<'py>(
-        py: Python<'py>,
-        norm_x0: &Bound<'py, PyAny>,
-        t_c_s: &Bound<'py, PyAny>,
-        m: &Bound<'py, PyAny>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let t_c_s = float_arg("t_c_s", t_c_s)?;
-        let (m, q) = (float_arg("m", m)?, float_arg("q", q)?);
-        let params = PhiParams::try_new(m, q, 0.0).map_err(BindError::from)?;
-        let array = float_array("norm_x0", norm_x0)?;
-        let view = array.as_array();
-        let shape = view.shape().to_vec();
-        let input = Batch {
-            items: view.iter().copied().collect(),
-            batched: !shape.is_empty(),
-        };
-        let out = input.map(|x| super::settling_time(&params, *x, t_c_s))?;
-        finite_outputs(&out)?;
-        if shape.is_empty() {
-            let t = out.items.first().copied().unwrap_or(f64::NAN);
-            return Ok(t.into_pyobject(py)?.into_any());
+/// The predefined-time function ``Phi_{m,q}(x) = (1/(mq)) exp(|x|^{mq}) x / |x|^{mq}``
+/// (paper eqs 41-46, MODEL.md section 8), on a dimensionless vector ``x``.
+///
+/// Parameters
+/// ----------
+/// x : float or array_like, shape (d,) or (N, d), 1 <= d <= 6
+///     Dimensionless argument(s); a batch applies ``Phi`` to each row.
+/// m, q : float
+///     Exponents, ``m >= 1``, ``0 < q <= 1/m``.
+/// radius : float, optional
+///     Inside ``|x| < radius`` ``Phi`` is the linear map matching it on the sphere
+///     (default 0: no regularisation; ``Phi(0) = 0`` still).
+///
+/// Returns
+/// -------
+/// numpy.ndarray
+///     ``Phi(x)``, the shape of ``x``.
+///
+/// Raises
+/// ------
+/// ControlError
+///     Bad exponents or radius, or ``|x|^{mq} > 700`` (``exp`` would overflow).
+/// ModelError
+///     NaN in ``x``, or a result that is not finite.
+/// IntegerOverflowError
+///     ``m`` or ``q`` an int beyond float64.
+/// ShapeError
+///     ``x`` of more than 2 dimensions or with more than 6 components.
+#[pyfunction]
+#[pyo3(signature = (x, m, q, *, radius = 0.0))]
+pub fn phi<'py>(
+    py: Python<'py>,
+    x: &Bound<'py, PyAny>,
+    m: &Bound<'py, PyAny>,
+    q: &Bound<'py, PyAny>,
+    #[pyo3(from_py_with = number)] radius: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (m, q) = (float_arg("m", m)?, float_arg("q", q)?);
+    let params = PhiParams::try_new(m, q, radius).map_err(BindError::from)?;
+    let array = float_array("x", x)?;
+    let view = array.as_array();
+    let shape = view.shape().to_vec();
+    let (d, batched) = match shape.as_slice() {
+        [] => (1, false),
+        [d] => (*d, false),
+        [_, d] => (*d, true),
+        other => {
+            return Err(BindError::Shape(format!(
+                "x must have shape (d,) or (N, d), got {}",
+                crate::convert::fmt_shape(other)
+            ))
+            .into());
         }
-        Ok(to_numpy(py, &shape, out.items)?)
+    };
+    let flat: Vec<f64> = view.iter().copied().collect();
+    let out = py.detach(|| phi_rows(&params, d, &flat, batched))?;
+    finite_outputs(&Batch {
+        items: out.clone(),
+        batched: true,
+    })?;
+    Ok(to_numpy(py, &shape, out)?)
+}
+
+/// Lemma 2's settling time of ``x_dot = -Phi_{m,q}(x)/T_c`` from ``|x0|``:
+/// ``T_c (1 - exp(-|x0|^{mq}))``, s, always below ``T_c``.
+///
+/// Parameters
+/// ----------
+/// norm_x0 : float or array_like
+///     Initial norm ``|x0|`` (dimensionless, >= 0); any shape.
+/// t_c_s : float
+///     Predefined time ``T_c``, s (> 0).
+/// m, q : float
+///     Exponents, ``m >= 1``, ``0 < q <= 1/m``.
+///
+/// Returns
+/// -------
+/// float or numpy.ndarray
+///     Settling time, s: a float for a number, else an array of the shape of
+///     ``norm_x0``.
+///
+/// Raises
+/// ------
+/// ControlError
+///     Bad exponents or ``t_c_s``.
+/// ModelError
+///     A negative or NaN norm, or a result that is not finite.
+/// IntegerOverflowError
+///     ``t_c_s``, ``m`` or ``q`` an int beyond float64.
+#[pyfunction]
+pub fn settling_time<'py>(
+    py: Python<'py>,
+    norm_x0: &Bound<'py, PyAny>,
+    t_c_s: &Bound<'py, PyAny>,
+    m: &Bound<'py, PyAny>,
+    q: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let t_c_s = float_arg("t_c_s", t_c_s)?;
+    let (m, q) = (float_arg("m", m)?, float_arg("q", q)?);
+    let params = PhiParams::try_new(m, q, 0.0).map_err(BindError::from)?;
+    let array = float_array("norm_x0", norm_x0)?;
+    let view = array.as_array();
+    let shape = view.shape().to_vec();
+    let input = Batch {
+        items: view.iter().copied().collect(),
+        batched: !shape.is_empty(),
+    };
+    let out = input.map(|x| settling_time_s(&params, *x, t_c_s))?;
+    finite_outputs(&out)?;
+    if shape.is_empty() {
+        let t = out.items.first().copied().unwrap_or(f64::NAN);
+        return Ok(t.into_pyobject(py)?.into_any());
     }
+    Ok(to_numpy(py, &shape, out.items)?)
 }
 
 #[cfg(test)]
@@ -201,9 +197,9 @@ mod tests {
     #[test]
     fn settling_time_checks_inputs() {
         let p = PhiParams::try_new(1.0, 0.45, 0.0).unwrap_or_else(|_| unreachable!());
-        let t = settling_time(&p, 1.0, 100.0).unwrap_or(f64::NAN);
+        let t = settling_time_s(&p, 1.0, 100.0).unwrap_or(f64::NAN);
         assert!((t - 100.0 * (1.0 - (-1.0f64).exp())).abs() < 1e-12);
-        assert!(settling_time(&p, -1.0, 100.0).is_err());
-        assert!(settling_time(&p, 1.0, 0.0).is_err());
+        assert!(settling_time_s(&p, -1.0, 100.0).is_err());
+        assert!(settling_time_s(&p, 1.0, 0.0).is_err());
     }
 }

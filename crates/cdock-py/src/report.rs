@@ -14,10 +14,13 @@ use cdock_core::sim::{Guarantee, Outcome, Summary};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
-use crate::convert::{float_arg, int_arg, type_name};
+use crate::args::{float_arg, int_arg};
+use crate::convert::{json_to_py, type_name};
 use crate::errors::{BindError, BindResult, ERRORS_MODULE};
+use crate::results::result_class;
 use crate::sim::PySimResult;
 
+result_class! {
 /// A rate over the cases with its one-sided lower confidence bounds at 90 % and 95 %
 /// (exact binomial, Clopper-Pearson; with no failure in ``n`` cases the bound is
 /// ``(1 - C)**(1/n)``). Dimensionless.
@@ -32,43 +35,18 @@ use crate::sim::PySimResult;
 ///     ``successes / cases`` (0 without cases).
 /// lower_90, lower_95 : float
 ///     The lower bounds at 90 % and 95 % confidence, in [0, 1].
-#[pyclass(frozen, eq, module = "cdock._cdock", name = "Rate")]
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PyRate {
-    #[pyo3(get)]
-    successes: u64,
-    #[pyo3(get)]
-    cases: u64,
-    #[pyo3(get)]
-    rate: f64,
-    #[pyo3(get)]
-    lower_90: f64,
-    #[pyo3(get)]
-    lower_95: f64,
-}
-
-impl From<Rate> for PyRate {
-    fn from(r: Rate) -> Self {
-        Self {
-            successes: r.successes,
-            cases: r.cases,
-            rate: r.rate,
-            lower_90: r.lower_90,
-            lower_95: r.lower_95,
-        }
+    #[derive(PartialEq)]
+    class PyRate = "Rate" (eq), from Rate {
+        successes: u64 as "int" = |r| r.successes,
+        cases: u64 as "int" = |r| r.cases,
+        rate: f64 as "float" = |r| r.rate,
+        lower_90: f64 as "float" = |r| r.lower_90,
+        lower_95: f64 as "float" = |r| r.lower_95,
     }
+    repr debug;
 }
 
-#[pymethods]
-impl PyRate {
-    fn __repr__(&self) -> String {
-        format!(
-            "Rate(successes={}, cases={}, rate={:?}, lower_90={:?}, lower_95={:?})",
-            self.successes, self.cases, self.rate, self.lower_90, self.lower_95
-        )
-    }
-}
-
+result_class! {
 /// The statistics of one figure of merit over the cases it is taken over, in its unit.
 ///
 /// Attributes
@@ -90,71 +68,21 @@ impl PyRate {
 ///     interpolation between closest ranks).
 /// min, max : float
 ///     Smallest and largest value.
-#[pyclass(frozen, eq, module = "cdock._cdock", name = "Statistics")]
-#[derive(Debug, Clone, PartialEq)]
-pub struct PyStatistics {
-    #[pyo3(get)]
-    name: &'static str,
-    #[pyo3(get)]
-    unit: &'static str,
-    #[pyo3(get)]
-    over: &'static str,
-    #[pyo3(get)]
-    count: usize,
-    #[pyo3(get)]
-    mean: f64,
-    #[pyo3(get)]
-    std: f64,
-    #[pyo3(get)]
-    mean_plus_3sigma: f64,
-    #[pyo3(get)]
-    p0_135: f64,
-    #[pyo3(get)]
-    p99_865: f64,
-    #[pyo3(get)]
-    min: f64,
-    #[pyo3(get)]
-    max: f64,
-}
-
-impl From<&Metric> for PyStatistics {
-    fn from(m: &Metric) -> Self {
-        let s = &m.stats;
-        Self {
-            name: m.name,
-            unit: m.unit,
-            over: m.over.name(),
-            count: s.count,
-            mean: s.mean,
-            std: s.std,
-            mean_plus_3sigma: s.mean_plus_3sigma,
-            p0_135: s.p0_135,
-            p99_865: s.p99_865,
-            min: s.min,
-            max: s.max,
-        }
+    #[derive(PartialEq)]
+    class PyStatistics = "Statistics" (eq), from Metric {
+        name: &'static str as "str" = |m| m.name,
+        unit: &'static str as "str" = |m| m.unit,
+        over: &'static str as "str" = |m| m.over.name(),
+        count: usize as "int" = |m| m.stats.count,
+        mean: f64 as "float" = |m| m.stats.mean,
+        std: f64 as "float" = |m| m.stats.std,
+        mean_plus_3sigma: f64 as "float" = |m| m.stats.mean_plus_3sigma,
+        p0_135: f64 as "float" = |m| m.stats.p0_135,
+        p99_865: f64 as "float" = |m| m.stats.p99_865,
+        min: f64 as "float" = |m| m.stats.min,
+        max: f64 as "float" = |m| m.stats.max,
     }
-}
-
-#[pymethods]
-impl PyStatistics {
-    fn __repr__(&self) -> String {
-        format!(
-            "Statistics(name={:?}, unit={:?}, over={:?}, count={}, mean={:?}, std={:?}, \
-             mean_plus_3sigma={:?}, p0_135={:?}, p99_865={:?}, min={:?}, max={:?})",
-            self.name,
-            self.unit,
-            self.over,
-            self.count,
-            self.mean,
-            self.std,
-            self.mean_plus_3sigma,
-            self.p0_135,
-            self.p99_865,
-            self.min,
-            self.max
-        )
-    }
+    repr debug;
 }
 
 /// The dispersion report of a sweep's results (:func:`dispersion_report`): the docking
@@ -207,29 +135,27 @@ impl PyDispersionReport {
     }
 
     #[getter]
-    fn docked(&self) -> PyRate {
-        self.report.docked.into()
+    fn docked(&self, py: Python<'_>) -> PyResult<PyRate> {
+        PyRate::new(py, &self.report.docked)
     }
 
     #[getter]
-    fn guarantee_held(&self) -> PyRate {
-        self.report.guarantee_held.into()
+    fn guarantee_held(&self, py: Python<'_>) -> PyResult<PyRate> {
+        PyRate::new(py, &self.report.guarantee_held)
     }
 
     #[getter]
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for m in &self.report.metrics {
-            d.set_item(m.name, PyStatistics::from(m))?;
+            d.set_item(m.name, PyStatistics::new(py, m)?)?;
         }
         Ok(d)
     }
 
     /// The report as plain values: the ``report`` object of ``stats.json``, key for key.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let text = serde_json::to_string(&self.report)
-            .map_err(|e| BindError::Other(format!("report: {e}")))?;
-        py.import("json")?.call_method1("loads", (text,))
+        json_to_py(py, &self.report)
     }
 
     fn __repr__(&self) -> String {
@@ -371,91 +297,86 @@ fn item(obj: &Bound<'_, PyAny>, i: usize) -> BindResult<Item> {
     )))
 }
 
-/// Python wrappers (registered by `lib.rs`).
-pub mod py {
-    use super::*;
-
-    /// The dispersion report of a sweep's results, computed by the code behind
-    /// ``stats.json["report"]`` of ``cdock sweep``: the docking and guarantee-held rates
-    /// with their one-sided lower confidence bounds at 90 % and 95 %, and the mean,
-    /// standard deviation, mean + 3 sigma, 0.135 and 99.865 percentiles, minimum and
-    /// maximum of each figure of merit.
-    ///
-    /// Parameters
-    /// ----------
-    /// results : iterable of SimResult or BaseException
-    ///     One per case, e.g. ``cdock.sweep(plan.cases(), return_exceptions=True)``: a
-    ///     :class:`SimResult` is a case that ran (its ``summary`` is read); an exception
-    ///     in a case's place counts as an invalid case (a :class:`ScenarioError`) or a
-    ///     failed one (any other), neither docked nor held.
-    ///
-    /// Returns
-    /// -------
-    /// DispersionReport
-    ///
-    /// Raises
-    /// ------
-    /// TypeError
-    ///     An item is neither a :class:`SimResult` nor an exception (the message names
-    ///     its index).
-    /// ValueError
-    ///     A result's summary lacks a field of the core's summary or has a wrong value
-    ///     (the message names the index and the key).
-    #[pyfunction]
-    pub fn dispersion_report(results: &Bound<'_, PyAny>) -> PyResult<PyDispersionReport> {
-        let mut items = Vec::new();
-        for (i, obj) in results.try_iter()?.enumerate() {
-            items.push(item(&obj?, i)?);
-        }
-        let report = DispersionReport::from_results(items.iter().map(|it| match it {
-            Item::Ran(s) => CaseResult::Ran(s),
-            Item::Invalid => CaseResult::Invalid,
-            Item::Failed => CaseResult::Failed,
-        }));
-        Ok(PyDispersionReport { report })
+/// The dispersion report of a sweep's results, computed by the code behind
+/// ``stats.json["report"]`` of ``cdock sweep``: the docking and guarantee-held rates
+/// with their one-sided lower confidence bounds at 90 % and 95 %, and the mean,
+/// standard deviation, mean + 3 sigma, 0.135 and 99.865 percentiles, minimum and
+/// maximum of each figure of merit.
+///
+/// Parameters
+/// ----------
+/// results : iterable of SimResult or BaseException
+///     One per case, e.g. ``cdock.sweep(plan.cases(), return_exceptions=True)``: a
+///     :class:`SimResult` is a case that ran (its ``summary`` is read); an exception
+///     in a case's place counts as an invalid case (a :class:`ScenarioError`) or a
+///     failed one (any other), neither docked nor held.
+///
+/// Returns
+/// -------
+/// DispersionReport
+///
+/// Raises
+/// ------
+/// TypeError
+///     An item is neither a :class:`SimResult` nor an exception (the message names
+///     its index).
+/// ValueError
+///     A result's summary lacks a field of the core's summary or has a wrong value
+///     (the message names the index and the key).
+#[pyfunction]
+pub fn dispersion_report(results: &Bound<'_, PyAny>) -> PyResult<PyDispersionReport> {
+    let mut items = Vec::new();
+    for (i, obj) in results.try_iter()?.enumerate() {
+        items.push(item(&obj?, i)?);
     }
+    let report = DispersionReport::from_results(items.iter().map(|it| match it {
+        Item::Ran(s) => CaseResult::Ran(s),
+        Item::Invalid => CaseResult::Invalid,
+        Item::Failed => CaseResult::Failed,
+    }));
+    Ok(PyDispersionReport { report })
+}
 
-    /// The one-sided lower confidence bound on a success probability from ``successes``
-    /// in ``trials`` independent cases (exact binomial, Clopper-Pearson): the
-    /// ``1 - confidence`` quantile of ``Beta(successes, trials - successes + 1)``; with no
-    /// failure ``(1 - confidence)**(1/trials)``, so 852 of 852 give 0.9973 at 90 %.
-    ///
-    /// Parameters
-    /// ----------
-    /// successes : int
-    ///     Cases that succeeded, 0 to ``trials``.
-    /// trials : int
-    ///     All cases, >= 0.
-    /// confidence : float
-    ///     In (0, 1), e.g. 0.9.
-    ///
-    /// Returns
-    /// -------
-    /// float
-    ///     The bound, dimensionless, in [0, 1] (0 when nothing succeeded).
-    ///
-    /// Raises
-    /// ------
-    /// ValueError
-    ///     ``confidence`` outside (0, 1) (or NaN), a negative count, or
-    ///     ``successes > trials``; the message names the value and the allowed range.
-    /// TypeError
-    ///     A count that is not an int, a confidence that is not a number.
-    /// IntegerOverflowError
-    ///     A count beyond 64 bits.
-    #[pyfunction]
-    pub fn lower_bound(
-        successes: &Bound<'_, PyAny>,
-        trials: &Bound<'_, PyAny>,
-        confidence: &Bound<'_, PyAny>,
-    ) -> PyResult<f64> {
-        let count = |name: &str, obj: &Bound<'_, PyAny>| -> BindResult<u64> {
-            let n = int_arg(name, obj)?;
-            u64::try_from(n).map_err(|_| BindError::Value(format!("{name} must be >= 0, got {n}")))
-        };
-        let s = count("successes", successes)?;
-        let n = count("trials", trials)?;
-        let c = float_arg("confidence", confidence)?;
-        checked_lower_bound(s, n, c).map_err(|e| BindError::Value(e.to_string()).into())
-    }
+/// The one-sided lower confidence bound on a success probability from ``successes``
+/// in ``trials`` independent cases (exact binomial, Clopper-Pearson): the
+/// ``1 - confidence`` quantile of ``Beta(successes, trials - successes + 1)``; with no
+/// failure ``(1 - confidence)**(1/trials)``, so 852 of 852 give 0.9973 at 90 %.
+///
+/// Parameters
+/// ----------
+/// successes : int
+///     Cases that succeeded, 0 to ``trials``.
+/// trials : int
+///     All cases, >= 0.
+/// confidence : float
+///     In (0, 1), e.g. 0.9.
+///
+/// Returns
+/// -------
+/// float
+///     The bound, dimensionless, in [0, 1] (0 when nothing succeeded).
+///
+/// Raises
+/// ------
+/// ValueError
+///     ``confidence`` outside (0, 1) (or NaN), a negative count, or
+///     ``successes > trials``; the message names the value and the allowed range.
+/// TypeError
+///     A count that is not an int, a confidence that is not a number.
+/// IntegerOverflowError
+///     A count beyond 64 bits.
+#[pyfunction]
+pub fn lower_bound(
+    successes: &Bound<'_, PyAny>,
+    trials: &Bound<'_, PyAny>,
+    confidence: &Bound<'_, PyAny>,
+) -> PyResult<f64> {
+    let count = |name: &str, obj: &Bound<'_, PyAny>| -> BindResult<u64> {
+        let n = int_arg(name, obj)?;
+        u64::try_from(n).map_err(|_| BindError::Value(format!("{name} must be >= 0, got {n}")))
+    };
+    let s = count("successes", successes)?;
+    let n = count("trials", trials)?;
+    let c = float_arg("confidence", confidence)?;
+    checked_lower_bound(s, n, c).map_err(|e| BindError::Value(e.to_string()).into())
 }

@@ -14,14 +14,15 @@ use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyType
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
-use crate::convert::{int_arg, type_name};
+use crate::args::int_arg;
+use crate::convert::type_name;
 use crate::errors::{BindError, BindResult};
 
 /// Loads TOML text (parsed, validated and built once); errors as the CLI reports them for
-/// `source`.
+/// `source`, with the line and column.
 ///
 /// # Errors
-/// [`BindError::Scenario`] with the line and column.
+/// [`BindError::Scenario`].
 pub fn load_text(text: &str, default_name: &str, source: &str) -> BindResult<Loaded> {
     Loaded::from_text(text, source, default_name).map_err(BindError::invalid_scenario(source))
 }
@@ -55,24 +56,14 @@ pub fn with_overrides(
     Ok(out)
 }
 
-/// The spec as a TOML table (defaults included).
-///
-/// # Errors
-/// [`BindError::Scenario`] if the spec cannot be written (not expected).
-pub fn to_table(data: &Loaded) -> BindResult<toml::Table> {
-    data.scenario
-        .to_table()
-        .map_err(BindError::invalid_scenario(&data.label))
+/// The spec as a TOML table (defaults included; an error is not expected).
+fn to_table(data: &Loaded) -> BindResult<toml::Table> {
+    (data.scenario.to_table()).map_err(BindError::invalid_scenario(&data.label))
 }
 
-/// The canonical TOML text (every key, defaults included).
-///
-/// # Errors
-/// [`BindError::Scenario`] if the spec cannot be written (not expected).
-pub fn to_toml_text(data: &Loaded) -> BindResult<String> {
-    data.scenario
-        .to_toml_string()
-        .map_err(BindError::invalid_scenario(&data.label))
+/// The canonical TOML text (every key, defaults included; an error is not expected).
+fn to_toml_text(data: &Loaded) -> BindResult<String> {
+    (data.scenario.to_toml_string()).map_err(BindError::invalid_scenario(&data.label))
 }
 
 /// What `with_overrides` appends to the source.
@@ -83,33 +74,17 @@ fn wrong(path: &str, message: String) -> ScenarioError {
     ScenarioError::new(ErrorKind::WrongType, path, message)
 }
 
-fn join(parent: &str, key: &str) -> String {
-    if parent.is_empty() {
-        key.to_owned()
-    } else {
-        format!("{parent}.{key}")
-    }
-}
-
 /// How deeply values may nest (tables in tables, lists in lists): far beyond any scenario,
 /// and a guard against self-referencing lists and dicts.
-pub const MAX_DEPTH: usize = 32;
+const MAX_DEPTH: usize = 32;
 
 /// A Python value as a TOML value: bool, int, float, str, list/tuple, dict, and numpy
-/// scalars and arrays (through `tolist()`). `path` names it in errors.
+/// scalars and arrays (through `tolist()`), `depth` deep; `path` names it in errors.
 ///
 /// # Errors
 /// [`ScenarioError`] (`WrongType`) for `None`, non-string dict keys, integers beyond 64
 /// bits, values nested deeper than [`MAX_DEPTH`] and objects TOML cannot hold.
-pub fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, ScenarioError> {
-    to_toml_at(obj, path, 0)
-}
-
-fn to_toml_at(
-    obj: &Bound<'_, PyAny>,
-    path: &str,
-    depth: usize,
-) -> Result<toml::Value, ScenarioError> {
+fn to_toml(obj: &Bound<'_, PyAny>, path: &str, depth: usize) -> Result<toml::Value, ScenarioError> {
     if depth > MAX_DEPTH {
         return Err(wrong(
             path,
@@ -134,7 +109,7 @@ fn to_toml_at(
         return Ok(toml::Value::String(s.to_string()));
     }
     if let Ok(d) = obj.cast::<PyDict>() {
-        return dict_to_table_at(d, path, depth + 1).map(toml::Value::Table);
+        return dict_to_table(d, path, depth + 1).map(toml::Value::Table);
     }
     if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
         let mut out = Vec::new();
@@ -144,7 +119,7 @@ fn to_toml_at(
             .enumerate()
         {
             let item = item.map_err(|e| wrong(path, e.to_string()))?;
-            out.push(to_toml_at(&item, &format!("{path}[{i}]"), depth + 1)?);
+            out.push(to_toml(&item, &format!("{path}[{i}]"), depth + 1)?);
         }
         return Ok(toml::Value::Array(out));
     }
@@ -160,7 +135,7 @@ fn to_toml_at(
             .call_method0("tolist")
             .map_err(|e| wrong(path, e.to_string()))?;
         if !plain.hasattr("dtype").unwrap_or(false) {
-            return to_toml_at(&plain, path, depth + 1);
+            return to_toml(&plain, path, depth + 1);
         }
     }
     Err(wrong(
@@ -172,15 +147,8 @@ fn to_toml_at(
     ))
 }
 
-/// A Python dict as a TOML table (keys must be strings).
-///
-/// # Errors
-/// As [`to_toml`].
-pub fn dict_to_table(d: &Bound<'_, PyDict>, path: &str) -> Result<toml::Table, ScenarioError> {
-    dict_to_table_at(d, path, 0)
-}
-
-fn dict_to_table_at(
+/// A Python dict as a TOML table (keys must be strings), as [`to_toml`].
+fn dict_to_table(
     d: &Bound<'_, PyDict>,
     path: &str,
     depth: usize,
@@ -194,7 +162,7 @@ fn dict_to_table_at(
             ));
         };
         let key = key.to_string();
-        let value = to_toml_at(&v, &join(path, &key), depth)?;
+        let value = to_toml(&v, &cdock_core::param::join(path, &key), depth)?;
         t.insert(key, value);
     }
     Ok(t)
@@ -223,10 +191,7 @@ pub fn from_toml<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, P
 }
 
 /// A TOML table as a Python dict.
-///
-/// # Errors
-/// Only a failure to build Python objects.
-pub fn table_to_dict<'py>(py: Python<'py>, t: &toml::Table) -> PyResult<Bound<'py, PyDict>> {
+fn table_to_dict<'py>(py: Python<'py>, t: &toml::Table) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for (k, v) in t {
         d.set_item(k, from_toml(py, v)?)?;
@@ -394,7 +359,7 @@ impl PyScenario {
         let d = d
             .cast::<PyDict>()
             .map_err(|_| PyTypeError::new_err(format!("d must be a dict, got {}", type_name(d))))?;
-        let table = dict_to_table(d, "").map_err(BindError::invalid_scenario(source))?;
+        let table = dict_to_table(d, "", 0).map_err(BindError::invalid_scenario(source))?;
         Ok(Self {
             data: load_table(table, "scenario", source)?,
         })
@@ -445,7 +410,7 @@ impl PyScenario {
             let value = if v.is_none() {
                 None
             } else {
-                Some(to_toml(&v, &path).map_err(BindError::invalid_scenario(&label))?)
+                Some(to_toml(&v, &path, 0).map_err(BindError::invalid_scenario(&label))?)
             };
             list.push((path, value));
         }

@@ -12,29 +12,18 @@ use cdock_core::results::RunReport;
 use cdock_core::scenario::paths::apply_overrides;
 use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Hooks, Loaded, MAX_THREADS, Runner};
 use cdock_core::sim::{
-    ACTUATOR_COLUMNS, COLUMNS, ColumnType, Guarantee, Outcome, PLASMA_COLUMNS, Record, SimResult,
-    columns_for,
+    ACTUATOR_COLUMNS, COLUMNS, ColumnType, PLASMA_COLUMNS, Record, SimResult, columns_for,
 };
 use std::sync::atomic::AtomicBool;
 
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 
-use crate::convert::{opt_int_arg, to_numpy, type_name};
+use crate::args::{number, opt_int_arg};
+use crate::convert::{json_to_py, to_numpy, type_name};
 use crate::errors::{BindError, BindResult};
+use crate::interrupt::interruptible;
 use crate::scenario::{PyScenario, load_table, load_text};
-
-/// Python name of an outcome (the core's [`Outcome::name`]).
-#[must_use]
-pub fn outcome_name(o: Outcome) -> &'static str {
-    o.name()
-}
-
-/// Python name of a guarantee verdict (the core's [`Guarantee::name`]).
-#[must_use]
-pub fn guarantee_name(g: Guarantee) -> &'static str {
-    g.name()
-}
 
 /// A finished run: the core's result and its report.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,20 +34,12 @@ pub struct Finished {
     pub report: RunReport,
 }
 
-/// Runs one scenario (its kept build).
-///
-/// # Errors
-/// [`BindError::Run`] if the simulation fails.
-pub fn run_data(data: &Loaded) -> BindResult<Finished> {
-    run_data_cancellable(data, None)
-}
-
-/// [`run_data`] that stops once `cancel` is set (polled every control step; the error is
-/// then the core's `SimError::Cancelled`).
+/// Runs one scenario (its kept build); it stops once `cancel` is set (polled every control
+/// step; the error is then the core's `SimError::Cancelled`).
 ///
 /// # Errors
 /// [`BindError::Run`] if the simulation fails or was cancelled.
-pub fn run_data_cancellable(data: &Loaded, cancel: Option<&AtomicBool>) -> BindResult<Finished> {
+pub fn run_data(data: &Loaded, cancel: Option<&AtomicBool>) -> BindResult<Finished> {
     let result = match cancel {
         Some(c) => data.run_cancellable(c),
         None => data.run(),
@@ -95,7 +76,9 @@ pub fn runner(workers: Option<i64>, cases: usize) -> BindResult<Runner> {
 /// Runs every scenario on a local pool of `workers` threads (rayon's default, one per
 /// core, for `None`); results in input order, each case's error at its place.
 /// Deterministic: a case's result depends only on its scenario. Without `keep_series`,
-/// each case's records are dropped as soon as it finishes.
+/// each case's records are dropped as soon as it finishes. Once `cancel` is set, cases not
+/// started are skipped and running cases stop at their next control step (both come back
+/// as errors).
 ///
 /// # Errors
 /// [`BindError::Value`] for `workers` outside `1..=MAX_THREADS`, [`BindError::Other`] if
@@ -104,24 +87,11 @@ pub fn run_many(
     items: &[Loaded],
     workers: Option<i64>,
     keep_series: bool,
-) -> BindResult<Vec<BindResult<Finished>>> {
-    run_many_cancellable(items, workers, keep_series, None)
-}
-
-/// [`run_many`] that stops once `cancel` is set: cases not started are skipped and
-/// running cases stop at their next control step (both come back as errors).
-///
-/// # Errors
-/// As [`run_many`].
-pub fn run_many_cancellable(
-    items: &[Loaded],
-    workers: Option<i64>,
-    keep_series: bool,
     cancel: Option<&AtomicBool>,
 ) -> BindResult<Vec<BindResult<Finished>>> {
     let runner = runner(workers, items.len())?;
     let run = |i: usize, d: &Loaded| {
-        run_data_cancellable(d, cancel)
+        run_data(d, cancel)
             .map(|mut f| {
                 if !keep_series {
                     f.result.records = Vec::new();
@@ -187,20 +157,6 @@ pub fn demo_data(
     load_table(table, "hybrid", source)
 }
 
-/// The demo run: the hybrid docking (MODEL.md sections 10-12) with the PTSMC and allocated
-/// actuation, or ideal actuators; `record_every` overrides the decimation, `duration_s`
-/// (s) the run length.
-///
-/// # Errors
-/// `ScenarioError` for `record_every < 1` or a bad `duration_s`; the run's own errors.
-pub fn run_demo(
-    limited: bool,
-    record_every: Option<i64>,
-    duration_s: Option<f64>,
-) -> BindResult<Finished> {
-    run_data(&demo_data(limited, record_every, duration_s)?)
-}
-
 /// The time series as a dict of arrays, one per column of the run
 /// ([`columns_for`]: [`COLUMNS`], and the actuator columns of an allocated run): `(N,)`
 /// for a scalar column, `(N, k)` for a vector, `(N, n, 2)` for the per-thruster currents;
@@ -228,35 +184,6 @@ pub fn series_dict<'py>(py: Python<'py>, records: &[Record]) -> PyResult<Bound<'
     Ok(d)
 }
 
-/// A JSON value as a plain Python object.
-pub fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
-    use serde_json::Value;
-    Ok(match v {
-        Value::Null => py.None().into_bound(py),
-        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any(),
-        Value::Number(n) => match (n.as_u64(), n.as_i64()) {
-            (Some(u), _) => u.into_pyobject(py)?.into_any(),
-            (None, Some(i)) => i.into_pyobject(py)?.into_any(),
-            _ => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any(),
-        },
-        Value::String(s) => s.into_pyobject(py)?.into_any(),
-        Value::Array(a) => {
-            let l = PyList::empty(py);
-            for x in a {
-                l.append(json_to_py(py, x)?)?;
-            }
-            l.into_any()
-        }
-        Value::Object(o) => {
-            let d = PyDict::new(py);
-            for (k, x) in o {
-                d.set_item(k, json_to_py(py, x)?)?;
-            }
-            d.into_any()
-        }
-    })
-}
-
 /// The summary as a dict of plain Python values: the core's summary (as
 /// `summary.json["summary"]`, with the snake_case outcome and guarantee names), then the
 /// rest of the run report (as the top level of `summary.json`). Converted by serde, so
@@ -279,11 +206,7 @@ pub fn summary_dict<'py>(py: Python<'py>, report: &RunReport) -> PyResult<Bound<
     for (k, v) in top {
         summary.entry(k).or_insert(v);
     }
-    let d = PyDict::new(py);
-    for (k, v) in &summary {
-        d.set_item(k, json_to_py(py, v)?)?;
-    }
-    Ok(d)
+    Ok(json_to_py(py, &summary)?.cast_into::<PyDict>()?)
 }
 
 /// The result of a closed-loop run (:func:`cdock.run`, :func:`cdock.sweep`,
@@ -425,313 +348,300 @@ impl PySimResult {
     }
 }
 
-/// Python wrappers (registered by `lib.rs`).
-pub mod py {
-    use super::*;
-    use crate::interrupt::interruptible;
+/// Runs the built-in demo, the paper's hybrid docking, with the GIL released.
+///
+/// GEO (``a = 42164 km``, ``e = 0``, ``i = 0.05 deg``), chaser 50 m behind the target
+/// on V-bar at rest, docking point 2.5 m behind the target, 1 m spheres, chaser 150 kg
+/// with three 10 kg separations every 2.5 h, control period 1 s, J2 on both craft,
+/// PTSMC ``T1 = T2 = 10 h`` (MODEL.md section 12), with allocated actuation (sections
+/// 10 and 11): every control step the allocator chooses the chaser and target
+/// potentials (up to +-20 kV), the 30 keV electron gun's current and the currents of six
+/// bipolar electrosprays, with the chaser's charge balanced, and the chaser feels the
+/// Coulomb force and the thrust. It docks at about 8.8 h on about 11 mg of propellant.
+/// The same as ``cdock.run(cdock.Scenario.from_file("scenarios/hybrid.toml"))`` and as
+/// ``cdock run`` without a file (the CLI's built-in scenario), with the source
+/// ``"<built-in demo>"``. The per-axis idealisation is ``scenarios/per_axis.toml``.
+///
+/// Parameters
+/// ----------
+/// limited : bool, optional
+///     Allocate the command (default True); False: ideal actuators
+///     (``actuator.limit = "none"``: the PTSMC's command applied as it is).
+/// record_every : int, optional
+///     Record every this many control steps (>= 1; the demo's default is 60).
+/// duration_s : float, optional
+///     Run length in s (> 0; default ``T1 + T2`` = 72 000 s); a shorter run ends in a
+///     timeout before docking.
+///
+/// Returns
+/// -------
+/// SimResult
+///     ``series`` (dict of arrays, N rows, with the allocation's columns when limited)
+///     and ``summary`` (dict of plain values).
+///
+/// Raises
+/// ------
+/// ScenarioError
+///     ``record_every < 1`` (``key`` is ``simulation.record_every``) or a bad
+///     ``duration_s`` (``key`` is ``simulation.duration_s``).
+/// SimulationError
+///     The integrator or the allocator could not proceed.
+/// IntegerOverflowError
+///     ``record_every`` beyond 64 bits.
+/// KeyboardInterrupt
+///     Ctrl-C: the run stops within a control step.
+#[pyfunction]
+#[pyo3(signature = (*, limited = true, record_every = None, duration_s = None))]
+pub fn run_demo(
+    py: Python<'_>,
+    limited: bool,
+    record_every: Option<&Bound<'_, PyAny>>,
+    #[pyo3(from_py_with = number)] duration_s: Option<f64>,
+) -> PyResult<PySimResult> {
+    let record_every = opt_int_arg("record_every", record_every)?;
+    let data = demo_data(limited, record_every, duration_s)?;
+    let finished = interruptible(py, |c| run_data(&data, Some(c)))??;
+    PySimResult::from_finished(py, &finished, true)
+}
 
-    /// Runs the built-in demo, the paper's hybrid docking, with the GIL released.
-    ///
-    /// GEO (``a = 42164 km``, ``e = 0``, ``i = 0.05 deg``), chaser 50 m behind the target
-    /// on V-bar at rest, docking point 2.5 m behind the target, 1 m spheres, chaser 150 kg
-    /// with three 10 kg separations every 2.5 h, control period 1 s, J2 on both craft,
-    /// PTSMC ``T1 = T2 = 10 h`` (MODEL.md section 12), with allocated actuation (sections
-    /// 10 and 11): every control step the allocator chooses the chaser and target
-    /// potentials (up to +-20 kV), the 30 keV electron gun's current and the currents of six
-    /// bipolar electrosprays, with the chaser's charge balanced, and the chaser feels the
-    /// Coulomb force and the thrust. It docks at about 8.8 h on about 11 mg of propellant.
-    /// The same as ``cdock.run(cdock.Scenario.from_file("scenarios/hybrid.toml"))`` and as
-    /// ``cdock run`` without a file (the CLI's built-in scenario), with the source
-    /// ``"<built-in demo>"``. The per-axis idealisation is ``scenarios/per_axis.toml``.
-    ///
-    /// Parameters
-    /// ----------
-    /// limited : bool, optional
-    ///     Allocate the command (default True); False: ideal actuators
-    ///     (``actuator.limit = "none"``: the PTSMC's command applied as it is).
-    /// record_every : int, optional
-    ///     Record every this many control steps (>= 1; the demo's default is 60).
-    /// duration_s : float, optional
-    ///     Run length in s (> 0; default ``T1 + T2`` = 72 000 s); a shorter run ends in a
-    ///     timeout before docking.
-    ///
-    /// Returns
-    /// -------
-    /// SimResult
-    ///     ``series`` (dict of arrays, N rows, with the allocation's columns when limited)
-    ///     and ``summary`` (dict of plain values).
-    ///
-    /// Raises
-    /// ------
-    /// ScenarioError
-    ///     ``record_every < 1`` (``key`` is ``simulation.record_every``) or a bad
-    ///     ``duration_s`` (``key`` is ``simulation.duration_s``).
-    /// SimulationError
-    ///     The integrator or the allocator could not proceed.
-    /// IntegerOverflowError
-    ///     ``record_every`` beyond 64 bits.
-    /// KeyboardInterrupt
-    ///     Ctrl-C: the run stops within a control step.
-    #[pyfunction]
-    #[pyo3(signature = (*, limited = true, record_every = None, duration_s = None))]
-    pub fn run_demo(
-        py: Python<'_>,
-        limited: bool,
-        record_every: Option<&Bound<'_, PyAny>>,
-        #[pyo3(from_py_with = crate::convert::py_opt_f64)] duration_s: Option<f64>,
-    ) -> PyResult<PySimResult> {
-        let record_every = opt_int_arg("record_every", record_every)?;
-        let data = super::demo_data(limited, record_every, duration_s)?;
-        let finished = interruptible(py, |c| super::run_data_cancellable(&data, Some(c)))??;
-        PySimResult::from_finished(py, &finished, true)
-    }
-
-    /// Runs a scenario with the GIL released: the same computation as ``cdock run FILE``,
-    /// bit for bit (the same function in the Rust core), so ``series`` equals the CLI's
-    /// ``timeseries.csv`` and ``summary`` its ``summary.json``.
-    ///
-    /// Parameters
-    /// ----------
-    /// scenario : Scenario
-    ///     The scenario (validated when it was made).
-    ///
-    /// Returns
-    /// -------
-    /// SimResult
-    ///     ``series`` (dict of (N, ...) arrays, SI) and ``summary`` (plain values).
-    ///
-    /// Raises
-    /// ------
-    /// SimulationError
-    ///     The simulation could not be completed (an integrator failure, an orbit driven
-    ///     open, a controller overflow): ``FILE: error: the simulation failed: ...``.
-    /// TypeError
-    ///     ``scenario`` is not a :class:`Scenario`.
-    /// KeyboardInterrupt
-    ///     Ctrl-C: the run stops within a control step (the simulation polls a
-    ///     cancellation flag that the waiting thread sets).
-    #[pyfunction]
-    pub fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<PySimResult> {
-        let data = scenario
-            .cast::<PyScenario>()
-            .map_err(|_| {
-                BindError::Type(format!(
-                    "scenario must be a cdock.Scenario, got {}",
-                    type_name(scenario)
-                ))
-            })?
-            .get()
-            .data
-            .clone();
-        let finished = interruptible(py, |c| super::run_data_cancellable(&data, Some(c)))??;
-        PySimResult::from_finished(py, &finished, true)
-    }
-
-    /// Runs many scenarios in parallel in Rust (a local rayon pool of ``workers``
-    /// threads) with the GIL released; results in input order. Deterministic: a case's
-    /// result depends only on its scenario (per-case seeds are in the scenarios, e.g. from
-    /// :class:`SweepPlan`), never on ``workers`` or on which case finishes first.
-    ///
-    /// Parameters
-    /// ----------
-    /// scenarios : iterable of Scenario
-    ///     The cases.
-    /// workers : int, optional
-    ///     Threads, 1 to 1024 (never more than the cases); default one per core.
-    /// keep_series : bool, optional
-    ///     Keep each case's time series (default False: ``series`` is ``{}`` and only the
-    ///     summaries are kept, so large sweeps stay small in memory).
-    /// return_exceptions : bool, optional
-    ///     Put a failed case's exception in its place in the list instead of raising it
-    ///     (default False: the first failed case, in input order, is raised after every
-    ///     case ran).
-    ///
-    /// Returns
-    /// -------
-    /// list[SimResult]
-    ///     One per scenario, in input order.
-    ///
-    /// Raises
-    /// ------
-    /// SimulationError
-    ///     A case failed (``case`` holds its index; message ``case I: ...``).
-    /// TypeError
-    ///     An item is not a :class:`Scenario`.
-    /// ValueError
-    ///     ``workers`` outside 1 to 1024.
-    /// IntegerOverflowError
-    ///     ``workers`` beyond 64 bits.
-    /// KeyboardInterrupt
-    ///     Ctrl-C: the running cases stop within a control step.
-    #[pyfunction]
-    #[pyo3(signature = (scenarios, workers = None, *, keep_series = false, return_exceptions = false))]
-    pub fn sweep<'py>(
-        py: Python<'py>,
-        scenarios: &Bound<'py, PyAny>,
-        workers: Option<&Bound<'py, PyAny>>,
-        keep_series: bool,
-        return_exceptions: bool,
-    ) -> PyResult<Vec<Bound<'py, PyAny>>> {
-        let workers = opt_int_arg("workers", workers)?;
-        let mut items = Vec::new();
-        for (i, item) in scenarios.try_iter()?.enumerate() {
-            let item = item?;
-            let s = item.cast::<PyScenario>().map_err(|_| {
-                BindError::Type(format!(
-                    "scenarios[{i}] must be a cdock.Scenario, got {}",
-                    type_name(&item)
-                ))
-            })?;
-            items.push(s.get().data.clone());
-        }
-        let results = interruptible(py, |c| {
-            super::run_many_cancellable(&items, workers, keep_series, Some(c))
-        })??;
-        let mut out = Vec::with_capacity(results.len());
-        for r in results {
-            match r {
-                Ok(f) => {
-                    let r = PySimResult::from_finished(py, &f, keep_series)?;
-                    out.push(Bound::new(py, r)?.into_any());
-                }
-                Err(e) if return_exceptions => {
-                    out.push(
-                        crate::errors::to_pyerr(py, &e)
-                            .into_value(py)
-                            .into_bound(py)
-                            .into_any(),
-                    );
-                }
-                Err(e) => return Err(e.into()),
-            }
-        }
-        Ok(out)
-    }
-
-    /// The columns of :attr:`SimResult.series`, in ``timeseries.csv`` order.
-    ///
-    /// Parameters
-    /// ----------
-    /// controller : str, optional
-    ///     ``"ptsmc"`` (default) or ``"lyapunov"``: the CSV names of ``xi`` differ.
-    /// thrusters : int, optional
-    ///     ``None`` (default): the columns of a run with ideal actuation. The number of
-    ///     thrusters of an allocated run (``actuator.limit = "allocated"``): its columns,
-    ///     with the actuator columns after the others.
-    /// plasma : bool, optional
-    ///     ``True``: an allocated run in a plasma (``[environment.plasma]``), with the
-    ///     plasma columns after the actuator columns (needs ``thrusters``).
-    /// uncertainty : bool, optional
-    ///     ``True``: a run with ``[uncertainty]``, with the knowledge columns last
-    ///     (navigation solution, planned and actual force, sensed and true potentials).
-    ///
-    /// Returns
-    /// -------
-    /// list[dict[str, object]]
-    ///     ``key`` (the series key), ``csv`` (the CSV column of each component),
-    ///     ``shape`` (per row: ``()``, ``(k,)``, or ``(thrusters, 2)`` for the currents),
-    ///     ``dtype`` (``"float64"``, ``"bool"``, ``"int64"``), ``unit`` (unit and frame),
-    ///     ``doc``, ``allocated_only`` (whether only allocated runs have it),
-    ///     ``plasma_only`` (whether only runs in a plasma have it) and
-    ///     ``uncertainty_only`` (whether only runs with ``[uncertainty]`` have it).
-    ///
-    /// Raises
-    /// ------
-    /// ValueError
-    ///     An unknown controller name, ``thrusters`` outside 1..=12, or ``plasma``
-    ///     without ``thrusters``.
-    #[pyfunction]
-    #[pyo3(signature = (controller = "ptsmc", thrusters = None, *, plasma = false, uncertainty = false))]
-    pub fn series_columns<'py>(
-        py: Python<'py>,
-        controller: &str,
-        thrusters: Option<&Bound<'py, PyAny>>,
-        plasma: bool,
-        uncertainty: bool,
-    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        let thrusters = opt_int_arg("thrusters", thrusters)?;
-        if !matches!(controller, "ptsmc" | "lyapunov") {
-            return Err(BindError::Value(format!(
-                "controller must be \"ptsmc\" or \"lyapunov\", got {controller:?}"
+/// Runs a scenario with the GIL released: the same computation as ``cdock run FILE``,
+/// bit for bit (the same function in the Rust core), so ``series`` equals the CLI's
+/// ``timeseries.csv`` and ``summary`` its ``summary.json``.
+///
+/// Parameters
+/// ----------
+/// scenario : Scenario
+///     The scenario (validated when it was made).
+///
+/// Returns
+/// -------
+/// SimResult
+///     ``series`` (dict of (N, ...) arrays, SI) and ``summary`` (plain values).
+///
+/// Raises
+/// ------
+/// SimulationError
+///     The simulation could not be completed (an integrator failure, an orbit driven
+///     open, a controller overflow): ``FILE: error: the simulation failed: ...``.
+/// TypeError
+///     ``scenario`` is not a :class:`Scenario`.
+/// KeyboardInterrupt
+///     Ctrl-C: the run stops within a control step (the simulation polls a
+///     cancellation flag that the waiting thread sets).
+#[pyfunction]
+pub fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<PySimResult> {
+    let data = scenario
+        .cast::<PyScenario>()
+        .map_err(|_| {
+            BindError::Type(format!(
+                "scenario must be a cdock.Scenario, got {}",
+                type_name(scenario)
             ))
-            .into());
-        }
-        let max = cdock_core::allocation::MAX_THRUSTERS;
-        let thrusters = thrusters
-            .map(|n| {
-                usize::try_from(n)
-                    .ok()
-                    .filter(|k| (1..=max).contains(k))
-                    .ok_or_else(|| {
-                        BindError::Value(format!("thrusters must be in 1..={max}, got {n}"))
-                    })
-            })
-            .transpose()?;
-        if plasma && thrusters.is_none() {
-            return Err(BindError::Value(
-                "plasma = True needs thrusters: only allocated runs have the plasma columns"
-                    .to_owned(),
-            )
-            .into());
-        }
-        let actuator: &[cdock_core::sim::Column] = if thrusters.is_some() {
-            ACTUATOR_COLUMNS
-        } else {
-            &[]
-        };
-        let plasma_columns: &[cdock_core::sim::Column] = if plasma { PLASMA_COLUMNS } else { &[] };
-        let knowledge: &[cdock_core::sim::Column] = if uncertainty {
-            cdock_core::sim::KNOWLEDGE_COLUMNS
-        } else {
-            &[]
-        };
-        COLUMNS
-            .iter()
-            .map(|c| (c, false, false, false))
-            .chain(actuator.iter().map(|c| (c, true, false, false)))
-            .chain(plasma_columns.iter().map(|c| (c, true, true, false)))
-            .chain(knowledge.iter().map(|c| (c, false, false, true)))
-            .map(|(c, allocated_only, plasma_only, uncertainty_only)| {
-                let d = PyDict::new(py);
-                let width = match thrusters {
-                    Some(n) if c.per_thruster => 2 * n,
-                    _ => c.width(),
-                };
-                let run_column = cdock_core::sim::RunColumn { column: c, width };
-                d.set_item("key", c.key)?;
-                d.set_item("csv", run_column.csv_names(controller).to_vec())?;
-                let shape = run_column.shape(1);
-                d.set_item(
-                    "shape",
-                    pyo3::types::PyTuple::new(py, shape.get(1..).unwrap_or(&[]))?,
-                )?;
-                d.set_item("allocated_only", allocated_only)?;
-                d.set_item("plasma_only", plasma_only)?;
-                d.set_item("uncertainty_only", uncertainty_only)?;
-                d.set_item(
-                    "dtype",
-                    match c.ty {
-                        ColumnType::Float => "float64",
-                        ColumnType::Bool => "bool",
-                        ColumnType::Integer => "int64",
-                    },
-                )?;
-                d.set_item("unit", c.unit)?;
-                d.set_item("doc", c.doc)?;
-                Ok(d)
-            })
-            .collect()
+        })?
+        .get()
+        .data
+        .clone();
+    let finished = interruptible(py, |c| run_data(&data, Some(c)))??;
+    PySimResult::from_finished(py, &finished, true)
+}
+
+/// Runs many scenarios in parallel in Rust (a local rayon pool of ``workers``
+/// threads) with the GIL released; results in input order. Deterministic: a case's
+/// result depends only on its scenario (per-case seeds are in the scenarios, e.g. from
+/// :class:`SweepPlan`), never on ``workers`` or on which case finishes first.
+///
+/// Parameters
+/// ----------
+/// scenarios : iterable of Scenario
+///     The cases.
+/// workers : int, optional
+///     Threads, 1 to 1024 (never more than the cases); default one per core.
+/// keep_series : bool, optional
+///     Keep each case's time series (default False: ``series`` is ``{}`` and only the
+///     summaries are kept, so large sweeps stay small in memory).
+/// return_exceptions : bool, optional
+///     Put a failed case's exception in its place in the list instead of raising it
+///     (default False: the first failed case, in input order, is raised after every
+///     case ran).
+///
+/// Returns
+/// -------
+/// list[SimResult]
+///     One per scenario, in input order.
+///
+/// Raises
+/// ------
+/// SimulationError
+///     A case failed (``case`` holds its index; message ``case I: ...``).
+/// TypeError
+///     An item is not a :class:`Scenario`.
+/// ValueError
+///     ``workers`` outside 1 to 1024.
+/// IntegerOverflowError
+///     ``workers`` beyond 64 bits.
+/// KeyboardInterrupt
+///     Ctrl-C: the running cases stop within a control step.
+#[pyfunction]
+#[pyo3(signature = (scenarios, workers = None, *, keep_series = false, return_exceptions = false))]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    scenarios: &Bound<'py, PyAny>,
+    workers: Option<&Bound<'py, PyAny>>,
+    keep_series: bool,
+    return_exceptions: bool,
+) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    let workers = opt_int_arg("workers", workers)?;
+    let mut items = Vec::new();
+    for (i, item) in scenarios.try_iter()?.enumerate() {
+        let item = item?;
+        let s = item.cast::<PyScenario>().map_err(|_| {
+            BindError::Type(format!(
+                "scenarios[{i}] must be a cdock.Scenario, got {}",
+                type_name(&item)
+            ))
+        })?;
+        items.push(s.get().data.clone());
     }
+    let results = interruptible(py, |c| run_many(&items, workers, keep_series, Some(c)))??;
+    let mut out = Vec::with_capacity(results.len());
+    for r in results {
+        match r {
+            Ok(f) => {
+                let r = PySimResult::from_finished(py, &f, keep_series)?;
+                out.push(Bound::new(py, r)?.into_any());
+            }
+            Err(e) if return_exceptions => {
+                out.push(
+                    crate::errors::to_pyerr(py, &e)
+                        .into_value(py)
+                        .into_bound(py)
+                        .into_any(),
+                );
+            }
+            Err(e) => return Err(e.into()),
+        }
+    }
+    Ok(out)
+}
+
+/// The columns of :attr:`SimResult.series`, in ``timeseries.csv`` order.
+///
+/// Parameters
+/// ----------
+/// controller : str, optional
+///     ``"ptsmc"`` (default) or ``"lyapunov"``: the CSV names of ``xi`` differ.
+/// thrusters : int, optional
+///     ``None`` (default): the columns of a run with ideal actuation. The number of
+///     thrusters of an allocated run (``actuator.limit = "allocated"``): its columns,
+///     with the actuator columns after the others.
+/// plasma : bool, optional
+///     ``True``: an allocated run in a plasma (``[environment.plasma]``), with the
+///     plasma columns after the actuator columns (needs ``thrusters``).
+/// uncertainty : bool, optional
+///     ``True``: a run with ``[uncertainty]``, with the knowledge columns last
+///     (navigation solution, planned and actual force, sensed and true potentials).
+///
+/// Returns
+/// -------
+/// list[dict[str, object]]
+///     ``key`` (the series key), ``csv`` (the CSV column of each component),
+///     ``shape`` (per row: ``()``, ``(k,)``, or ``(thrusters, 2)`` for the currents),
+///     ``dtype`` (``"float64"``, ``"bool"``, ``"int64"``), ``unit`` (unit and frame),
+///     ``doc``, ``allocated_only`` (whether only allocated runs have it),
+///     ``plasma_only`` (whether only runs in a plasma have it) and
+///     ``uncertainty_only`` (whether only runs with ``[uncertainty]`` have it).
+///
+/// Raises
+/// ------
+/// ValueError
+///     An unknown controller name, ``thrusters`` outside 1..=12, or ``plasma``
+///     without ``thrusters``.
+#[pyfunction]
+#[pyo3(signature = (controller = "ptsmc", thrusters = None, *, plasma = false, uncertainty = false))]
+pub fn series_columns<'py>(
+    py: Python<'py>,
+    controller: &str,
+    thrusters: Option<&Bound<'py, PyAny>>,
+    plasma: bool,
+    uncertainty: bool,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let thrusters = opt_int_arg("thrusters", thrusters)?;
+    if !matches!(controller, "ptsmc" | "lyapunov") {
+        return Err(BindError::Value(format!(
+            "controller must be \"ptsmc\" or \"lyapunov\", got {controller:?}"
+        ))
+        .into());
+    }
+    let max = cdock_core::allocation::MAX_THRUSTERS;
+    let thrusters = thrusters
+        .map(|n| {
+            usize::try_from(n)
+                .ok()
+                .filter(|k| (1..=max).contains(k))
+                .ok_or_else(|| BindError::Value(format!("thrusters must be in 1..={max}, got {n}")))
+        })
+        .transpose()?;
+    if plasma && thrusters.is_none() {
+        return Err(BindError::Value(
+            "plasma = True needs thrusters: only allocated runs have the plasma columns".to_owned(),
+        )
+        .into());
+    }
+    let actuator: &[cdock_core::sim::Column] = if thrusters.is_some() {
+        ACTUATOR_COLUMNS
+    } else {
+        &[]
+    };
+    let plasma_columns: &[cdock_core::sim::Column] = if plasma { PLASMA_COLUMNS } else { &[] };
+    let knowledge: &[cdock_core::sim::Column] = if uncertainty {
+        cdock_core::sim::KNOWLEDGE_COLUMNS
+    } else {
+        &[]
+    };
+    COLUMNS
+        .iter()
+        .map(|c| (c, false, false, false))
+        .chain(actuator.iter().map(|c| (c, true, false, false)))
+        .chain(plasma_columns.iter().map(|c| (c, true, true, false)))
+        .chain(knowledge.iter().map(|c| (c, false, false, true)))
+        .map(|(c, allocated_only, plasma_only, uncertainty_only)| {
+            let d = PyDict::new(py);
+            let width = match thrusters {
+                Some(n) if c.per_thruster => 2 * n,
+                _ => c.width(),
+            };
+            let run_column = cdock_core::sim::RunColumn { column: c, width };
+            d.set_item("key", c.key)?;
+            d.set_item("csv", run_column.csv_names(controller).to_vec())?;
+            let shape = run_column.shape(1);
+            d.set_item(
+                "shape",
+                pyo3::types::PyTuple::new(py, shape.get(1..).unwrap_or(&[]))?,
+            )?;
+            d.set_item("allocated_only", allocated_only)?;
+            d.set_item("plasma_only", plasma_only)?;
+            d.set_item("uncertainty_only", uncertainty_only)?;
+            d.set_item(
+                "dtype",
+                match c.ty {
+                    ColumnType::Float => "float64",
+                    ColumnType::Bool => "bool",
+                    ColumnType::Integer => "int64",
+                },
+            )?;
+            d.set_item("unit", c.unit)?;
+            d.set_item("doc", c.doc)?;
+            Ok(d)
+        })
+        .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn names_are_snake_case() {
-        assert_eq!(outcome_name(Outcome::SoftContact), "soft_contact");
-        assert_eq!(guarantee_name(Guarantee::VoidSaturated), "void_saturated");
+    fn run_demo(l: bool, every: Option<i64>, duration: Option<f64>) -> BindResult<Finished> {
+        run_data(&demo_data(l, every, duration)?, None)
     }
 
     #[test]
@@ -785,13 +695,13 @@ mod tests {
                 crate::scenario::with_overrides(&base, &o).unwrap()
             })
             .collect();
-        let singles: Vec<Finished> = items.iter().map(|d| run_data(d).unwrap()).collect();
+        let singles: Vec<Finished> = items.iter().map(|d| run_data(d, None).unwrap()).collect();
         for workers in [Some(1), Some(2), None] {
-            let many = run_many(&items, workers, true).unwrap();
+            let many = run_many(&items, workers, true, None).unwrap();
             for (m, s) in many.iter().zip(&singles) {
                 assert_eq!(m.as_ref().unwrap(), s);
             }
         }
-        assert!(run_many(&items, Some(0), true).is_err());
+        assert!(run_many(&items, Some(0), true, None).is_err());
     }
 }
