@@ -1,6 +1,8 @@
-# Hand-written stubs of the extension module cdock._cdock (crates/cdock-py).
-# Checked against the built module by `python -m mypy.stubtest cdock._cdock` in
-# scripts/test-all.sh. Units: SI; angles in rad. Docstrings live in the Rust sources.
+# Stubs of the extension module cdock._cdock (crates/cdock-py), written by hand except the
+# result classes, whose lines come from their `result_class!` declarations (`cargo test -p
+# cdock-py stub` fails when they differ, `CDOCK_BLESS=1` rewrites them). Checked against the
+# built module by `python -m mypy.stubtest cdock._cdock` and tests/python/test_exports.py.
+# Units: SI; angles in rad. Docstrings live in the Rust sources.
 
 from collections.abc import Iterable
 from os import PathLike
