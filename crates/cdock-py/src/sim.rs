@@ -12,7 +12,8 @@ use cdock_core::results::RunReport;
 use cdock_core::scenario::paths::apply_overrides;
 use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Hooks, Loaded, MAX_THREADS, Runner};
 use cdock_core::sim::{
-    ACTUATOR_COLUMNS, COLUMNS, ColumnType, PLASMA_COLUMNS, Record, SimResult, columns_for,
+    ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, KNOWLEDGE_COLUMNS, PLASMA_COLUMNS, Record,
+    RunColumn, SimResult, columns_for,
 };
 use std::sync::atomic::AtomicBool;
 
@@ -587,22 +588,18 @@ pub fn series_columns<'py>(
         )
         .into());
     }
-    let actuator: &[cdock_core::sim::Column] = if thrusters.is_some() {
-        ACTUATOR_COLUMNS
-    } else {
-        &[]
-    };
-    let plasma_columns: &[cdock_core::sim::Column] = if plasma { PLASMA_COLUMNS } else { &[] };
-    let knowledge: &[cdock_core::sim::Column] = if uncertainty {
-        cdock_core::sim::KNOWLEDGE_COLUMNS
-    } else {
-        &[]
-    };
+    let only = |on: bool, columns: &'static [Column]| if on { columns } else { &[] };
+    let actuator = only(thrusters.is_some(), ACTUATOR_COLUMNS);
+    let knowledge = only(uncertainty, KNOWLEDGE_COLUMNS);
     COLUMNS
         .iter()
         .map(|c| (c, false, false, false))
         .chain(actuator.iter().map(|c| (c, true, false, false)))
-        .chain(plasma_columns.iter().map(|c| (c, true, true, false)))
+        .chain(
+            only(plasma, PLASMA_COLUMNS)
+                .iter()
+                .map(|c| (c, true, true, false)),
+        )
         .chain(knowledge.iter().map(|c| (c, false, false, true)))
         .map(|(c, allocated_only, plasma_only, uncertainty_only)| {
             let d = PyDict::new(py);
@@ -610,7 +607,7 @@ pub fn series_columns<'py>(
                 Some(n) if c.per_thruster => 2 * n,
                 _ => c.width(),
             };
-            let run_column = cdock_core::sim::RunColumn { column: c, width };
+            let run_column = RunColumn { column: c, width };
             d.set_item("key", c.key)?;
             d.set_item("csv", run_column.csv_names(controller).to_vec())?;
             let shape = run_column.shape(1);
