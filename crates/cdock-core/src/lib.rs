@@ -31,7 +31,7 @@
 //! | MODEL 9: relative motion in LVLH | drift of rho under two-body gravity | [`orbit::relative`] |
 //! | MODEL 2: perturbations as RTN accelerations | J2, exponential drag, cannonball SRP, bounded test disturbance; their sum | [`perturbation`], [`perturbation::PerturbationSet`] |
 //! | eqs 26-27 (eq 27 corrected, MODEL 3) | Coulomb force and charges: point charge, Debye, two-sphere; `beta` | [`coulomb`] |
-//! | issue 13: spacecraft charging | Maxwellian OML and tabulated-spectrum currents (secondaries, backscatter, photoelectrons), the electron beam between the craft, floating potential, time constant `C/|dI/dphi|`, sunlit fraction from the cylindrical shadow | [`charging`] |
+//! | docs/model.md §13: spacecraft charging | Maxwellian OML and tabulated-spectrum currents (secondaries, backscatter, photoelectrons), the electron beam between the craft, floating potential, time constant `C/|dI/dphi|`, sunlit fraction from the cylindrical shadow | [`charging`] |
 //! | eqs 28-29, 64-69 (MODEL 4, 10) | electrospray thrust, `c+-(V_c)`, flow, eq 29 inverse, charge gun, charge balance | [`thruster`] |
 //! | eq 30 (MODEL 5) | stage mass schedule, separation dv | [`staging`] |
 //! | eq 31 | control acceleration in chaser RTN | [`control::ControlOutput`] |
@@ -43,7 +43,7 @@
 //! | MODEL 2, 5: propagation, staging events | RK4; adaptive DOPRI5 with dense output and reset after impulses; event location | [`integrate`] |
 //! | MODEL 5, 11 | closed-loop run: ZOH control, separations, docking/collision events | `sim` (feature `alloc`) |
 //! | MODEL 11 | per-step allocation on board: demand, final-distance rules | [`onboard`] |
-//! | issue 21: what the loop does not know | navigation (white noise + first-order Gauss-Markov bias), potential sensing (scale, bias, noise), actuator errors (current scale and noise, misalignment, delay); truth and knowledge kept apart in the loop | [`uncertainty`], `sim` |
+//! | docs/model.md §15: what the loop does not know | navigation (white noise + first-order Gauss-Markov bias), potential sensing (scale, bias, noise), actuator errors (current scale and noise, misalignment, delay); truth and knowledge kept apart in the loop | [`uncertainty`], `sim` |
 //! | MODEL 12 | the demo scenario (its on-board pieces without `alloc`) | [`demo`] |
 //! | MODEL 1-9, 11-12: every parameter from a file | TOML scenario spec, validation with key paths, build into `SimConfig` + controller | `scenario` (feature `scenario`) |
 #![cfg_attr(not(feature = "std"), no_std)]

@@ -1,6 +1,6 @@
 //! What the controller and the allocator do not know: navigation, potential-sensing and
-//! actuator errors (issue 21; the scenario's `[uncertainty]` table, docs/scenario.md
-//! "What the controller does not know").
+//! actuator errors (issue 21; the model is docs/model.md section 15, the scenario's
+//! `[uncertainty]` table is in docs/scenario.md, "What the controller does not know").
 //!
 //! A run keeps two worlds apart. The **truth** is the integrated state, the potentials the
 //! craft actually hold and the forces that actually act. The **knowledge** is what the
