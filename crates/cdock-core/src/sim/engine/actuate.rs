@@ -1,12 +1,19 @@
-//! The allocation step of a control instant, in two parts kept apart: the **plan** (the
+//! The actuation of a control step: how the controller's command becomes the plant's
+//! held command, through the command delay.
+//!
+//! Ideal actuation holds the commanded acceleration (m/s^2, chaser RTN). Allocated
+//! actuation is the **allocation step**, in two parts kept apart: the **plan** (the
 //! on-board step of `crate::onboard`, shared with the firmware, at the geometry the
-//! navigation solution gives) and its **execution** (what the actuators deliver and the
-//! potentials the craft actually reach, at the true geometry). With the error models off
-//! the plan is executed exactly as it was planned.
+//! navigation solution gives: the demand `m U` in N, chaser RTN, to potentials in V and
+//! currents in A) and its **execution** (what the actuators deliver and the potentials
+//! the craft actually reach, at the true geometry, ECI positions in m). With the error
+//! models off the plan is executed exactly as it was planned.
 
 use nalgebra::Vector3;
 
-use super::{Dynamics, Error, HeldCommand, Step, outside_contact};
+use super::delay::DelayLine;
+use super::plant::{Dynamics, HeldCommand, outside_contact};
+use super::step::{Step, to_array};
 use crate::allocation::{
     Allocation, AllocationStatus, AnyAllocator, MAX_THRUSTERS, ThrusterCurrents,
 };
@@ -14,15 +21,195 @@ use crate::charging::{Craft, CraftCurrents, CraftPlace, PlasmaPlan};
 use crate::control::ControlOutput;
 use crate::onboard::{EnvironmentPlanError, target_from_chaser_rtn_m};
 use crate::orbit::CartesianState;
-use crate::sim::SimError;
-use crate::sim::actuation::Allocated;
-use crate::sim::record::PlasmaRecord;
+use crate::orbit::frames::RelativeState;
+use crate::sim::actuation::{Actuation, Allocated};
+use crate::sim::record::{KnowledgeRecord, PlasmaRecord};
+use crate::sim::{SimError, SimulateError as Error};
 use crate::thruster::GunKind;
 use crate::uncertainty::Errors;
 
+/// Where a control step acts: the truth and what the loop knows of it.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ControlInstant {
+    /// The control instant, s.
+    pub t_s: f64,
+    /// The target's true state, ECI.
+    pub target: CartesianState,
+    /// The chaser's true state, ECI.
+    pub chaser: CartesianState,
+    /// The chaser's state as the loop knows it (the navigation solution), ECI.
+    pub chaser_known: CartesianState,
+    /// The relative state as the loop knows it, target LVLH.
+    pub relative_known: RelativeState,
+}
+
+/// The chaser's actuators as a run drives them, with what they keep from one control
+/// step to the next.
+#[derive(Debug, Clone)]
+pub(super) enum Actuators<'c> {
+    /// The commanded acceleration is held as it is.
+    Ideal {
+        /// The command delay (`None`: commands act at once).
+        delay: Option<DelayLine<Vector3<f64>>>,
+    },
+    /// The command is allocated.
+    Allocated(AllocationStep<'c>),
+}
+
+impl<'c> Actuators<'c> {
+    /// The actuators of `actuation`, commands delayed by `delay_steps` control steps.
+    ///
+    /// # Errors
+    /// The allocator's configuration error.
+    pub(super) fn new(actuation: &'c Actuation, delay_steps: Option<u32>) -> Result<Self, Error> {
+        Ok(match actuation {
+            Actuation::Ideal => Self::Ideal {
+                delay: delay_steps.map(DelayLine::new),
+            },
+            Actuation::Allocated(a) => Self::Allocated(AllocationStep {
+                settings: a,
+                allocator: a.allocator()?,
+                planned_chaser_v: 0.0,
+                delay: delay_steps.map(DelayLine::new),
+            }),
+        })
+    }
+
+    /// The command `out` of the controller at `at`, given the chaser mass `mass_kg` (kg):
+    /// the held command of `dynamics` set (after the delay), and the step with its
+    /// knowledge record when the loop has error models (`errors`). Returns the step and
+    /// the propellant flow of the held command, kg/s.
+    ///
+    /// # Errors
+    /// The allocation's, the plasma's or the actuators' errors.
+    pub(super) fn actuate(
+        &mut self,
+        out: ControlOutput,
+        at: &ControlInstant,
+        dynamics: &mut Dynamics,
+        mass_kg: f64,
+        errors: Option<&mut Errors>,
+    ) -> Result<(Step, f64), Error> {
+        let knows = errors.is_some();
+        match self {
+            Self::Allocated(s) => s.step(out, at, dynamics, mass_kg, errors),
+            Self::Ideal { delay } => {
+                let u = match delay.as_mut() {
+                    Some(queue) => queue
+                        .pass(out.accel_rtn_mps2)
+                        .unwrap_or_else(Vector3::zeros),
+                    None => out.accel_rtn_mps2,
+                };
+                dynamics.command = HeldCommand::Acceleration(u);
+                let mut step = Step::ideal(out);
+                step.applied_rtn_mps2 = u;
+                if knows {
+                    step.knowledge = Some(knowledge(
+                        &at.relative_known,
+                        &(out.accel_rtn_mps2 * mass_kg),
+                        &(u * mass_kg),
+                        &Vector3::zeros(),
+                        [0.0; 2],
+                        [0.0; 2],
+                    ));
+                }
+                Ok((step, 0.0))
+            }
+        }
+    }
+}
+
+/// What the loop knew and planned at a step: the relative state it knew (target LVLH),
+/// the force it planned and the force that acted (N, chaser RTN), the Coulomb part of
+/// the plan (N), and the potentials sensed and reached (V, `[target, chaser]`).
+fn knowledge(
+    known: &RelativeState,
+    planned_force_rtn_n: &Vector3<f64>,
+    actual_force_rtn_n: &Vector3<f64>,
+    planned_coulomb_force_rtn_n: &Vector3<f64>,
+    sensed_potentials_v: [f64; 2],
+    actual_potentials_v: [f64; 2],
+) -> KnowledgeRecord {
+    KnowledgeRecord {
+        nav_rho_m: to_array(&known.position_m),
+        nav_rho_dot_mps: to_array(&known.velocity_mps),
+        planned_force_rtn_n: to_array(planned_force_rtn_n),
+        actual_force_rtn_n: to_array(actual_force_rtn_n),
+        planned_coulomb_force_rtn_n: to_array(planned_coulomb_force_rtn_n),
+        sensed_potentials_v,
+        actual_potentials_v,
+    }
+}
+
+/// The allocation step's state from one control step to the next.
+#[derive(Debug, Clone)]
+pub(super) struct AllocationStep<'c> {
+    /// The allocated actuation's settings.
+    settings: &'c Allocated,
+    /// The allocator (with its warm start).
+    allocator: AnyAllocator,
+    /// The chaser potential the last allocation commanded, V (0 before the first): where
+    /// the next plan in a plasma starts its fixed point.
+    planned_chaser_v: f64,
+    /// The command delay (`None`: commands act at once).
+    delay: Option<DelayLine<Plan>>,
+}
+
+impl AllocationStep<'_> {
+    /// One allocation step ([`Actuators::actuate`]): planned at the known geometry,
+    /// through the delay, executed at the true one.
+    fn step(
+        &mut self,
+        out: ControlOutput,
+        at: &ControlInstant,
+        dynamics: &mut Dynamics,
+        mass_kg: f64,
+        errors: Option<&mut Errors>,
+    ) -> Result<(Step, f64), Error> {
+        let a = self.settings;
+        let knows = errors.is_some();
+        let planned = plan(
+            a,
+            &mut self.allocator,
+            &out,
+            &at.target,
+            &at.chaser_known,
+            at.t_s,
+            mass_kg,
+            self.planned_chaser_v,
+        )?;
+        self.planned_chaser_v = planned.allocation.chaser_potential_v;
+        let acting = match self.delay.as_mut() {
+            Some(queue) => queue.pass(planned).unwrap_or_else(|| Plan::nothing(a)),
+            None => planned,
+        };
+        let executed = execute(
+            dynamics, a, out, &acting, &at.target, &at.chaser, at.t_s, mass_kg, errors,
+        )?;
+        let mut step = executed.step;
+        if knows {
+            // Saturation is the plan's: this step's demand met or not.
+            step.saturated =
+                out.saturated || planned.allocation.status != AllocationStatus::Feasible;
+            let actual = step.actuator.map_or(Vector3::zeros(), |r| {
+                Vector3::from(r.coulomb_force_rtn_n) + Vector3::from(r.thrust_force_rtn_n)
+            });
+            step.knowledge = Some(knowledge(
+                &at.relative_known,
+                &planned.allocation.force_rtn_n,
+                &actual,
+                &planned.allocation.coulomb_force_rtn_n,
+                executed.sensed_v,
+                executed.actual_v,
+            ));
+        }
+        Ok((step, executed.mass_flow_kg_s))
+    }
+}
+
 /// A planned allocation and the environment current its plan assumed, A.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Plan {
+struct Plan {
     /// The allocation.
     pub allocation: Allocation,
     /// The plan's environment current on the chaser, A (the constant `I_env`, or the
@@ -33,7 +220,7 @@ pub(super) struct Plan {
 impl Plan {
     /// What acts before the first delayed command arrives: no current, zero commanded
     /// potentials (the charge balance then leaves `-I_env` unbalanced).
-    pub fn nothing(a: &Allocated) -> Self {
+    fn nothing(a: &Allocated) -> Self {
         let i_env = a.environment_current_a;
         Self {
             allocation: Allocation {
@@ -68,7 +255,7 @@ fn place(s: &CartesianState) -> CraftPlace {
 /// `target` and `chaser` (ECI), starting a plasma plan's fixed point at
 /// `previous_chaser_v` (V).
 #[allow(clippy::too_many_arguments)]
-pub(super) fn plan(
+fn plan(
     a: &Allocated,
     alloc: &mut AnyAllocator,
     out: &ControlOutput,
@@ -120,7 +307,7 @@ pub(super) fn plan(
 /// What the execution of a plan did besides the step: the potentials the craft were
 /// commanded (as sensed) and actually reached, V, `[target, chaser]`.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Executed {
+struct Executed {
     /// The step (its actuator record holds what the actuators delivered).
     pub step: Step,
     /// Propellant flow, kg/s.
@@ -137,7 +324,7 @@ pub(super) struct Executed {
 /// currents leave them), and the truth Coulomb force acts there; the held command of
 /// `dynamics` is set.
 #[allow(clippy::too_many_arguments)]
-pub(super) fn execute(
+fn execute(
     dynamics: &mut Dynamics,
     a: &Allocated,
     out: ControlOutput,

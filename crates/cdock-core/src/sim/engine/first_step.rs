@@ -1,9 +1,9 @@
 //! A run's first control period without the rest of the run: what `cdock check` runs so
 //! that a scenario it accepts does not fail there.
 
-use super::{Run, RunFailure, Segment, at};
+use super::run::{Run, Segment, at};
 use crate::control::Controller;
-use crate::sim::SimConfig;
+use crate::sim::{RunFailure, SimConfig};
 
 /// Most integrator steps [`first_step`] takes over the first control period: a check
 /// stays quick whatever the control period (a period that needs more is checked up to

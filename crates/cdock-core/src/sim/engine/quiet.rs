@@ -2,7 +2,7 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::State;
+use super::plant::State;
 use crate::math;
 use crate::orbit::frames::RelativeState;
 use crate::sim::SimConfig;
@@ -89,9 +89,11 @@ impl QuietStep {
 
 #[cfg(test)]
 mod tests {
-    use super::super::*;
+    use super::super::plant::{Dynamics, HeldCommand, relative};
     use super::*;
     use crate::demo::demo;
+    use crate::integrate::Dopri5;
+    use crate::orbit::Mee;
     use crate::orbit::frames::chaser_from_lvlh;
 
     /// Every step the test skips has no point (the samples, and 200 more) at which an
