@@ -268,7 +268,7 @@ impl RunReport {
             warnings: built
                 .warnings
                 .iter()
-                .cloned()
+                .map(ToString::to_string)
                 .chain(run_warnings(&built.config.actuation, s))
                 .collect(),
             summary: s.clone(),

@@ -387,7 +387,10 @@ fn an_unused_allocation_table_is_a_warning() {
     let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
     assert_eq!(built.config.actuation, Actuation::Ideal);
     assert!(
-        built.warnings.iter().any(|w| w.contains("[allocation]")),
+        built
+            .warnings
+            .iter()
+            .any(|w| w.to_string().contains("[allocation]")),
         "{:?}",
         built.warnings
     );

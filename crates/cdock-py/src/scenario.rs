@@ -518,7 +518,12 @@ impl PyScenario {
     /// authority, which voids the ``T1 + T2`` guarantee).
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.data.built.warnings.clone()
+        self.data
+            .built
+            .warnings
+            .iter()
+            .map(ToString::to_string)
+            .collect()
     }
 
     /// The pre-flight check (PTSMC): ``initial_demand_mps2`` (m/s^2), ``authority_mps2``

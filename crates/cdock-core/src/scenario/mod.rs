@@ -37,7 +37,6 @@
 //! assert_eq!(err.location.as_ref().map(|l| (l.line, l.column)), Some((2, 1)));
 //! ```
 
-mod blame;
 pub mod build;
 pub mod design;
 pub mod error;
@@ -48,7 +47,7 @@ pub mod runner;
 pub mod spec;
 pub mod sweep;
 
-pub use build::{AuthorityCheck, Built};
+pub use build::{AuthorityCheck, Built, Warning};
 pub use error::{
     ErrorDetail, ErrorKind, Location, Positions, ScenarioError, all_key_paths, nearest_key,
     nearest_key_path,

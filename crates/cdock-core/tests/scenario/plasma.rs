@@ -93,7 +93,7 @@ fn a_plasma_table_builds_into_the_allocated_actuation() {
         built
             .warnings
             .iter()
-            .all(|w| !w.contains("environment.plasma"))
+            .all(|w| !w.to_string().contains("environment.plasma"))
     );
 
     // Without allocated actuation it is checked, and the run says it is not used.
@@ -103,7 +103,8 @@ fn a_plasma_table_builds_into_the_allocated_actuation() {
         built
             .warnings
             .iter()
-            .any(|w| w.contains("[environment.plasma]") && w.contains("not used")),
+            .any(|w| w.to_string().contains("[environment.plasma]")
+                && w.to_string().contains("not used")),
         "{:?}",
         built.warnings
     );

@@ -174,7 +174,10 @@ fn target_reaction_keys_are_checked() {
         .build()
         .unwrap();
     assert!(
-        built.warnings.iter().any(|w| w.contains("target.reaction")),
+        built
+            .warnings
+            .iter()
+            .any(|w| w.to_string().contains("target.reaction")),
         "{:?}",
         built.warnings
     );

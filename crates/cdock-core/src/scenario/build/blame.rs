@@ -8,8 +8,8 @@
 
 use nalgebra::Vector3;
 
-use super::spec::{ControllerKind, LimitKind, Scenario, TargetReaction};
-use super::{Built, ErrorKind, ScenarioError};
+use super::Built;
+use super::table::Table;
 use crate::allocation::AllocationError;
 use crate::charging::{
     CannotFloat, ChargingError, Component, Craft, PlasmaPlan, PlasmaPreset, Unbalanced,
@@ -17,6 +17,8 @@ use crate::charging::{
 use crate::check::Num;
 use crate::constants::K_COULOMB_N_M2_C2;
 use crate::control::{AnyController, ControlError, Controller, PhiError, ptsmc::PtsmcSettings};
+use crate::scenario::spec::{ControllerKind, LimitKind, Scenario, TargetReaction};
+use crate::scenario::{ErrorKind, ScenarioError};
 use crate::sim::{Actuation, RunFailure, SimError, SimulateError};
 
 /// The key a failure is about, and how its value led there (when it is not the bad value
@@ -153,7 +155,7 @@ impl Scenario {
 
     /// An exp() overflow of a PTSMC `Phi` at `t_s`: `Phi_1` acts on the position error
     /// over `L`, `Phi_2` on `z = tau sigma`. At `t = 0` the initial error decides
-    /// ([`Scenario::phi_overflow_key`]); later the overflowing function's scale, given or
+    /// (the controller builder's `phi_overflow_key`); later the overflowing function's scale, given or
     /// derived from `T1` (`tau = m1 q1 T1 / e`, and `L` of the initial distance).
     fn phi_blame(&self, built: &Built, t_s: f64, norm: f64, exponent: f64) -> Blame {
         let s = &self.controller.ptsmc;
@@ -164,7 +166,11 @@ impl Scenario {
             let xi0 = (Vector3::from(self.chaser.offset_lvlh_m) - c.reference().at(0.0).position_m)
                 .norm()
                 / c.params().length_scale_m;
-            return Blame::key(self.phi_overflow_key(xi0));
+            return Blame::key(
+                Table::new(&self.controller, "controller")
+                    .ptsmc()
+                    .phi_overflow_key(xi0),
+            );
         }
         let phi1 = crate::math::powf(norm, s.m1 * s.q1) == exponent;
         let default = PtsmcSettings::default();
