@@ -438,3 +438,68 @@ fn lyapunov_and_mee_scenarios_build() {
     assert_eq!(built.config.duration_s, LYAPUNOV_DEFAULT_DURATION_S);
     assert!(built.authority.is_none());
 }
+
+/// The build's warnings, in their order, and their text: a regression pin of the text
+/// itself (the CLI prints it, Python returns it, `summary.json` lists it, so it may not
+/// drift), with the numbers it shows computed here: `m1 q1 = 1 x 0.8`, and the demand
+/// and authority of the pre-flight check printed to 4 significant digits.
+#[test]
+fn the_warnings_come_in_order_with_their_text() {
+    // Three tables another table's choice leaves unused (thrusters limit, not allocated).
+    let text = "[target]\nreaction = \"free\"\n[environment.plasma]\npreset = \"geo_moderate\"\n\
+                [allocation]\nchaser_voltage_max_v = 1e4\n";
+    let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
+    assert_eq!(
+        built.warnings,
+        [
+            Warning::FreeTargetWithoutCoulomb,
+            Warning::PlasmaNotUsed,
+            Warning::AllocationNotUsed
+        ]
+    );
+    let texts: Vec<String> = built.warnings.iter().map(ToString::to_string).collect();
+    assert_eq!(
+        texts,
+        [
+            "target.reaction = \"free\" but actuator.limit is not \"allocated\": there is no Coulomb force, the target keeps its natural orbit",
+            "the [environment.plasma] table sets a plasma but actuator.limit is not \"allocated\": no potentials are commanded, it is not used",
+            "the [allocation] table is set but actuator.limit is not \"allocated\": it is not used",
+        ]
+    );
+
+    // A PTSMC unbounded at its settling instant (m1 q1 = 0.8 > 1/2).
+    let built = Scenario::from_toml_str("[controller.ptsmc]\nq1 = 0.8\n")
+        .unwrap()
+        .build()
+        .unwrap();
+    assert_eq!(
+        built.warnings[0],
+        Warning::UnboundedAtSettling { m1_q1: 0.8 }
+    );
+    assert_eq!(
+        built.warnings[0].to_string(),
+        "controller.ptsmc: m1 q1 = 0.8 > 1/2: the control is unbounded at the settling instant (MODEL.md section 8)"
+    );
+
+    // A demand above the authority of emitters of 1 uA.
+    let built = Scenario::from_toml_str("[actuator.thrusters]\ncurrent_max_a = 1e-6\n")
+        .unwrap()
+        .build()
+        .unwrap();
+    let check = built.authority.unwrap();
+    assert!(check.exceeded, "{check:?}");
+    let (demand, authority) = (check.initial_demand_mps2, check.authority_mps2.unwrap());
+    assert_eq!(
+        built.warnings,
+        [Warning::DemandAboveAuthority {
+            initial_demand_mps2: demand,
+            authority_mps2: authority
+        }]
+    );
+    assert_eq!(
+        built.warnings[0].to_string(),
+        format!(
+            "the closed-form demand at t = 0, {demand:.3e} m/s^2, exceeds the actuator authority {authority:.3e} m/s^2 (smallest axis at m_0): the run will saturate, the T1 + T2 guarantee is void and the run may diverge; lengthen controller.ptsmc.t1_s / t2_s or raise the authority"
+        )
+    );
+}

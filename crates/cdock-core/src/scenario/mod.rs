@@ -38,7 +38,9 @@
 //! ```
 
 pub mod build;
+mod confidence;
 pub mod design;
+mod design_plan;
 pub mod error;
 pub mod load;
 pub mod paths;

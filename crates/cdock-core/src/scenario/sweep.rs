@@ -34,19 +34,23 @@
 use core::fmt;
 use std::sync::atomic::AtomicBool;
 
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Deserialize;
 
-use super::design::{DesignPlan, DesignSettings, check_designable};
-use super::paths::{PathTarget, array_len, check_path, coerce, floats, numbers, set_path};
+use super::design_plan::{DesignPlan, DesignSettings, T1_PATH, T2_PATH};
+use super::paths::set_path;
 use super::runner::{Hooks, Runner};
+use super::spec::ControllerKind;
 use super::{
     BUILTIN_LABEL, BUILTIN_TOML, ErrorKind, Loaded, Location, Positions, Scenario, ScenarioError,
 };
 use crate::check::Num;
 use crate::sim::Summary;
-use crate::uncertainty::standard_normal;
+
+mod parameter;
+
+pub use parameter::{Distribution, ParamKind, Parameter, ParameterSpec};
 
 /// Why a sweep file was refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -146,68 +150,6 @@ fn one() -> u32 {
     1
 }
 
-/// How a random parameter is drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Distribution {
-    /// Uniform in `[low, high)` (floats; arrays component-wise).
-    Uniform,
-    /// Normal with `mean`, `std` (floats; arrays component-wise).
-    Normal,
-    /// Uniform integer in `[low, high]`.
-    Integer,
-    /// A fresh seed in `[0, 2^63)`.
-    Seed,
-}
-
-/// `[[parameter]]`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ParameterSpec {
-    /// One scenario key path (`chaser.offset_lvlh_m`, or one component `...[1]`).
-    pub path: Option<String>,
-    /// Several key paths set to the same value.
-    pub paths: Option<Vec<String>>,
-    /// Grid values.
-    pub values: Option<Vec<toml::Value>>,
-    /// Or a distribution.
-    pub distribution: Option<Distribution>,
-    /// Lower bound (uniform, integer).
-    pub low: Option<toml::Value>,
-    /// Upper bound (uniform, integer).
-    pub high: Option<toml::Value>,
-    /// Mean (normal).
-    pub mean: Option<toml::Value>,
-    /// Standard deviation (normal).
-    pub std: Option<toml::Value>,
-}
-
-/// A validated parameter.
-#[derive(Debug, Clone)]
-pub struct Parameter {
-    /// The key paths it sets.
-    pub paths: Vec<String>,
-    /// Grid values or a sampler.
-    pub kind: ParamKind,
-    /// Number of scalar components of its value (1, or the array length).
-    pub width: usize,
-}
-
-/// Grid or random.
-#[derive(Debug, Clone)]
-pub enum ParamKind {
-    /// Grid values.
-    Grid(Vec<toml::Value>),
-    /// Uniform per component.
-    Uniform(Vec<f64>, Vec<f64>),
-    /// Normal per component.
-    Normal(Vec<f64>, Vec<f64>),
-    /// Integer in `[low, high]`.
-    Integer(i64, i64),
-    /// A random seed.
-    Seed,
-}
-
 /// A validated sweep.
 #[derive(Debug, Clone)]
 pub struct Sweep {
@@ -298,7 +240,7 @@ fn read_file(text: &str) -> Result<(SweepFile, Positions), SweepError> {
             .message
             .replace("expected u64", "expected an integer >= 0");
         // `[design]` keys: their documented type and range in place of serde's.
-        if let Some(x) = super::design::expected_text(&e.path) {
+        if let Some(x) = super::design_plan::expected_text(&e.path) {
             if let Some((head, _)) = e.message.split_once(", expected ") {
                 e.message = head.to_owned();
             }
@@ -376,15 +318,6 @@ fn check_case_count(
     Ok(())
 }
 
-/// The span of `parameter[index].key` in the sweep text, if present.
-fn param_span(text: &str, index: usize, key: &str) -> Option<core::ops::Range<usize>> {
-    let doc = toml::de::DeTable::parse(text).ok()?;
-    let arr = doc.get_ref().get("parameter")?.get_ref().as_array()?;
-    let item = arr.get(index)?;
-    let t = item.get_ref().as_table()?;
-    Some(t.get(key).map_or_else(|| item.span(), |v| v.span()))
-}
-
 impl Sweep {
     /// Reads and validates a sweep file. `file` names it in labels (`FILE [scenario]` for
     /// an inline base), `stem` names the sweep when the file gives no `name`; `read_base` reads the file named by `sweep.base` (as written in the sweep
@@ -438,7 +371,7 @@ impl Sweep {
         };
         let mut parameters = Vec::new();
         for (i, p) in spec.parameters.iter().enumerate() {
-            parameters.push(Self::parameter(p, i, text, &base)?);
+            parameters.push(Parameter::parse(p, i, text, &base)?);
         }
         check_distinct_paths(&spec.parameters, &positions)?;
         check_case_count(spec.sweep.samples, &parameters, &positions)?;
@@ -483,157 +416,6 @@ impl Sweep {
         self.design.as_ref()
     }
 
-    fn parameter(
-        p: &ParameterSpec,
-        i: usize,
-        text: &str,
-        base: &toml::Table,
-    ) -> Result<Parameter, SweepError> {
-        // Every message names the parameter by its place in the file.
-        let here = |key: &str, msg: String| {
-            bad(
-                text,
-                param_span(text, i, key),
-                &format!("parameter {}: {msg}", i + 1),
-            )
-        };
-        let paths = match (&p.path, &p.paths) {
-            (Some(one), None) => vec![one.clone()],
-            (None, Some(many)) if !many.is_empty() => many.clone(),
-            _ => {
-                return Err(here(
-                    "path",
-                    "give `path` or a non-empty `paths`".to_owned(),
-                ));
-            }
-        };
-        let key_of = if p.path.is_some() { "path" } else { "paths" };
-        let first = paths.first().cloned().unwrap_or_default();
-        let mut ty: Option<String> = None;
-        for path in &paths {
-            let t = match check_path(path, base) {
-                Ok(PathTarget::Key { ty, .. }) => ty,
-                Ok(PathTarget::Table) => {
-                    return Err(here(
-                        key_of,
-                        format!("`{path}` is a table; vary one of its keys"),
-                    ));
-                }
-                Err(e) if e.kind == super::ErrorKind::UnknownKey => {
-                    let hint = e
-                        .suggestion
-                        .as_ref()
-                        .map_or_else(String::new, |s| format!("; did you mean `{s}`?"));
-                    return Err(here(
-                        key_of,
-                        format!("`{path}` is not a scenario key{hint}"),
-                    ));
-                }
-                Err(e) => return Err(here(key_of, format!("`{path}`: {}", e.message))),
-            };
-            if ty.as_ref().is_some_and(|prev| *prev != t) {
-                return Err(here(key_of, "the paths have different types".to_owned()));
-            }
-            ty = Some(t);
-        }
-        let ty = ty.unwrap_or_default();
-        let width = array_len(&ty);
-        let is_float = ty == "float" || ty.starts_with("array of");
-        let need_numbers = |key: &str, v: &Option<toml::Value>| -> Result<Vec<f64>, SweepError> {
-            let v = v
-                .as_ref()
-                .ok_or_else(|| here("distribution", format!("`{key}` is required")))?;
-            let n = numbers(v).ok_or_else(|| {
-                here(
-                    key,
-                    format!("`{key}` must be a number or an array of numbers"),
-                )
-            })?;
-            match n.as_slice() {
-                [x] => Ok(vec![*x; width]),
-                m if m.len() == width => Ok(n),
-                m => Err(here(
-                    key,
-                    format!("`{key}` has {} elements, the key takes {width}", m.len()),
-                )),
-            }
-        };
-        let kind = match (&p.values, p.distribution) {
-            (Some(values), None) => {
-                if values.is_empty() {
-                    return Err(here("values", "`values` is empty".to_owned()));
-                }
-                let mut out = Vec::new();
-                for v in values {
-                    out.push(coerce(v, &ty).ok_or_else(|| {
-                        here(
-                            "values",
-                            format!("value {} does not fit the key's type ({ty})", shown(v)),
-                        )
-                    })?);
-                }
-                ParamKind::Grid(out)
-            }
-            (None, Some(d)) => match d {
-                Distribution::Uniform | Distribution::Normal if !is_float => {
-                    return Err(here(
-                        "distribution",
-                        format!(
-                            "a {d:?} distribution needs a float key, `{}` is {ty}",
-                            first
-                        ),
-                    ));
-                }
-                Distribution::Uniform => {
-                    let (lo, hi) = (need_numbers("low", &p.low)?, need_numbers("high", &p.high)?);
-                    if lo
-                        .iter()
-                        .zip(&hi)
-                        .any(|(a, b)| !(a <= b && a.is_finite() && b.is_finite()))
-                    {
-                        return Err(here("high", "need finite low <= high".to_owned()));
-                    }
-                    ParamKind::Uniform(lo, hi)
-                }
-                Distribution::Normal => {
-                    let (m, s) = (need_numbers("mean", &p.mean)?, need_numbers("std", &p.std)?);
-                    if s.iter().chain(&m).any(|x| !x.is_finite()) || s.iter().any(|x| *x < 0.0) {
-                        return Err(here("std", "need finite mean and std >= 0".to_owned()));
-                    }
-                    ParamKind::Normal(m, s)
-                }
-                Distribution::Integer | Distribution::Seed if ty != "integer" => {
-                    return Err(here(
-                        "distribution",
-                        format!(
-                            "a {d:?} distribution needs an integer key, `{}` is {ty}",
-                            first
-                        ),
-                    ));
-                }
-                Distribution::Integer => {
-                    let int = |key: &str, v: &Option<toml::Value>| match v {
-                        Some(toml::Value::Integer(x)) => Ok(*x),
-                        _ => Err(here(key, format!("`{key}` must be an integer"))),
-                    };
-                    let (lo, hi) = (int("low", &p.low)?, int("high", &p.high)?);
-                    if lo > hi {
-                        return Err(here("high", "need low <= high".to_owned()));
-                    }
-                    ParamKind::Integer(lo, hi)
-                }
-                Distribution::Seed => ParamKind::Seed,
-            },
-            _ => {
-                return Err(here(
-                    "values",
-                    "give either `values` (a grid) or `distribution`".to_owned(),
-                ));
-            }
-        };
-        Ok(Parameter { paths, kind, width })
-    }
-
     /// Number of grid points.
     fn grid_points(&self) -> Option<usize> {
         self.parameters
@@ -673,30 +455,7 @@ impl Sweep {
             .parameters
             .iter()
             .zip(&digits)
-            .map(|(p, &d)| match &p.kind {
-                ParamKind::Grid(v) => v.get(d).cloned().unwrap_or(toml::Value::Float(f64::NAN)),
-                ParamKind::Uniform(lo, hi) => floats(
-                    p.width,
-                    lo.iter()
-                        .zip(hi)
-                        .map(|(a, b)| a + (b - a) * rng.random::<f64>())
-                        .collect(),
-                ),
-                ParamKind::Normal(m, s) => floats(
-                    p.width,
-                    m.iter()
-                        .zip(s)
-                        .map(|(m, s)| m + s * standard_normal(&mut rng))
-                        .collect(),
-                ),
-                ParamKind::Integer(lo, hi) => {
-                    // hi - lo + 1 values; the whole i64 range has 2^64 (every u64 draw).
-                    let draw = rng.random::<u64>();
-                    let offset = hi.abs_diff(*lo).checked_add(1).map_or(draw, |n| draw % n);
-                    toml::Value::Integer(lo.wrapping_add_unsigned(offset))
-                }
-                ParamKind::Seed => toml::Value::Integer((rng.random::<u64>() >> 1) as i64),
-            })
+            .map(|(p, &d)| p.value(d, &mut rng))
             .collect();
         Case { index, values }
     }
@@ -814,15 +573,68 @@ impl Sweep {
     }
 }
 
-/// A TOML value in a message: floats as [`Num`] writes them (TOML's own text writes every
-/// digit of `1e300`), arrays element by element.
-fn shown(v: &toml::Value) -> String {
-    match v {
-        toml::Value::Float(x) => Num(*x).to_string(),
-        toml::Value::Array(a) => {
-            let items: Vec<String> = a.iter().map(shown).collect();
-            format!("[{}]", items.join(", "))
-        }
-        other => other.to_string(),
+/// The checks of a sweep that only the design needs, on the resolved `plan`: a PTSMC base,
+/// `t1_s` and `t2_s` not varied by a parameter (the design sets them), and enough cases
+/// to show the target even if every case holds. Errors name the key path in the sweep file
+/// (`parameter[1].paths`, `design.target`, `scenario.controller.kind` or `sweep.base`).
+///
+/// # Errors
+/// [`ScenarioError`] of kind [`ErrorKind::Conflict`] or [`ErrorKind::OutOfRange`].
+pub fn check_designable(
+    plan: &DesignPlan,
+    base: &Scenario,
+    base_label: &str,
+    inline_base: bool,
+    parameters: &[Parameter],
+    specs: &[ParameterSpec],
+    cases: usize,
+) -> Result<(), ScenarioError> {
+    if base.controller.kind != ControllerKind::Ptsmc {
+        let path = if inline_base {
+            "scenario.controller.kind"
+        } else {
+            "sweep.base"
+        };
+        return Err(ScenarioError::new(
+            ErrorKind::Conflict,
+            path,
+            format!(
+                "the horizon design needs the predefined-time controller: the base scenario \
+                 {base_label} has controller.kind = \"lyapunov\", which has no horizon T1 + T2"
+            ),
+        ));
     }
+    for (i, (p, spec)) in parameters.iter().zip(specs).enumerate() {
+        if let Some(path) = p.paths.iter().find(|q| *q == T1_PATH || *q == T2_PATH) {
+            let key = if spec.path.is_some() { "path" } else { "paths" };
+            return Err(ScenarioError::new(
+                ErrorKind::Conflict,
+                format!("parameter[{i}].{key}"),
+                format!(
+                    "parameter {} varies `{path}`, which the horizon design sets on every \
+                     case itself (T1 + T2 at design.ratio); remove this parameter for \
+                     `cdock design`",
+                    i + 1
+                ),
+            ));
+        }
+    }
+    let needed = plan.cases_needed();
+    let cases = cases as u64;
+    if cases < needed {
+        let (best, _) = plan.judge(cases, cases);
+        return Err(ScenarioError::new(
+            ErrorKind::OutOfRange,
+            "design.target",
+            format!(
+                "{cases} case(s) cannot show {} at {} confidence: even with every case held \
+                 the lower bound is {}; at least {needed} cases are needed (more \
+                 sweep.samples, or a lower design.target)",
+                Num(plan.target),
+                Num(plan.confidence),
+                Num(best)
+            ),
+        ));
+    }
+    Ok(())
 }
