@@ -366,7 +366,7 @@ pub(super) fn relative_seen(
 }
 
 /// Target and chaser MEE from the integrated state.
-#[inline]
+#[inline(always)]
 pub(super) fn split(y: &State) -> Result<(Mee, Mee), Error> {
     let t: Vector6<f64> = y.fixed_rows::<6>(0).into_owned();
     let c: Vector6<f64> = y.fixed_rows::<6>(6).into_owned();
