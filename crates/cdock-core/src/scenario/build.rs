@@ -1,26 +1,28 @@
 //! From a [`Scenario`] to the runtime objects: [`SimConfig`] and an [`AnyController`].
 //!
-//! One builder per table ([`table::Table`]: the table's settings and its key path, with
-//! which it names its errors): `[orbit]` ([`orbit`]), `[chaser]` ([`chaser`]),
-//! `[geometry]` ([`geometry`]), `[staging]` ([`staging`]), `[actuator]` and its thrusters
-//! ([`actuator`]), `[controller]` ([`controller`]), `[perturbations.*]`
-//! ([`perturbations`]), `[simulation]` ([`simulation`]), `[allocation]` ([`allocation`]),
-//! `[environment.plasma]` ([`plasma`]) and `[uncertainty]` ([`uncertainty`]). Every value
-//! goes through the core's validating constructors; their typed errors are mapped to the
-//! key that holds the value ([`ScenarioError::out_of_range`]). [`Scenario::build`] calls
-//! them in the order of the keys' use, then the warnings across tables in their own pass
-//! ([`warnings`]), then the pre-flight checks ([`preflight`]: MODEL.md section 9's
-//! closed-form demand at `t = 0` against the actuator authority is the controller's) and
-//! the run's first control period, whose failures name the key behind them ([`blame`]).
+//! One builder per table, in the file named for it (`build/builder.rs`: the table's
+//! settings and its key path, with which it names its errors): `[orbit]` (`orbit.rs`),
+//! `[chaser]`, `[geometry]`, `[staging]`, `[actuator]` with its thrusters (`actuator.rs`),
+//! `[controller]`, `[perturbations.*]`, `[simulation]`, `[allocation]`,
+//! `[environment.plasma]` (`plasma.rs`) and `[uncertainty]`. Every value goes through the
+//! core's validating constructors; their typed errors are mapped to the key that holds
+//! the value ([`ScenarioError::out_of_range`]). [`Scenario::build`] calls them in the
+//! order of the keys' use, then finds the warnings across tables in their own pass
+//! (`warnings.rs`, [`Warning`]), then runs the pre-flight checks (`preflight.rs`; MODEL.md
+//! section 9's closed-form demand at `t = 0` against the actuator authority is the
+//! controller's, [`AuthorityCheck`]) and the run's first control period, whose failures
+//! name the key behind them (`blame.rs`).
 
 use super::ScenarioError;
-use super::spec::{LimitKind, Scenario};
+use super::spec::{ActuatorSpec, LimitKind, Scenario};
+use crate::charging::PlasmaPair;
 use crate::control::{ActuatorLimit, AnyController, Controller, DockingGeometry};
 use crate::sim::{Actuation, SimConfig};
 
 mod actuator;
 mod allocation;
 mod blame;
+mod builder;
 mod chaser;
 mod controller;
 mod geometry;
@@ -30,15 +32,14 @@ mod plasma;
 mod preflight;
 mod simulation;
 mod staging;
-mod table;
 mod uncertainty;
 mod warnings;
 
 pub use controller::AuthorityCheck;
 pub use warnings::Warning;
 
+use builder::Builder;
 use controller::Start;
-use table::Table;
 
 /// A validated scenario: what [`crate::sim::simulate`] takes, and what to tell the user
 /// before the run.
@@ -80,40 +81,37 @@ impl Scenario {
         if let Some((path, e)) = crate::param::Table::first_invalid(self, "") {
             return Err(ScenarioError::out_of_range(path, e));
         }
-        let orbit = Table::new(&self.orbit, "orbit");
+        let orbit = Builder::new(&self.orbit, "orbit");
         let mu = self.orbit.mu_m3_s2;
         let target = orbit.target_mee()?;
         let target_state = orbit.state(&target)?;
         // The chaser's initial state, from its offset in target LVLH.
-        let chaser_table = Table::new(&self.chaser, "chaser");
+        let chaser_table = Builder::new(&self.chaser, "chaser");
         let chaser = chaser_table.initial_mee(&target_state, mu, &self.orbit)?;
         let offset = chaser_table.offset();
-        let reference = Table::new(&self.geometry, "geometry").reference(offset)?;
+        let reference = Builder::new(&self.geometry, "geometry").reference(offset)?;
         let geometry = *reference.geometry();
         chaser_table.outside_contact(&geometry)?;
 
         let m0 = self.chaser.mass_kg;
-        let staging = Table::new(&self.staging, "staging").staging(m0)?;
-        let actuator = Table::new(&self.actuator, "actuator");
+        let staging = Builder::new(&self.staging, "staging").staging(m0)?;
+        let actuator = Builder::new(&self.actuator, "actuator");
         let limit = actuator.limit()?;
         let start = Start {
             offset,
             mass_kg: m0,
             geometry: &self.geometry,
         };
-        let (controller, authority) =
-            Table::new(&self.controller, "controller").controller(mu, &reference, &start, limit)?;
+        let (controller, authority) = Builder::new(&self.controller, "controller")
+            .controller(mu, &reference, &start, limit)?;
 
-        let target_perturbations = Table::new(&self.perturbations.target, "perturbations.target")
-            .perturbations(
-            mu,
-            self.target.mass_kg,
-            geometry.radius_target_m(),
-        )?;
-        let chaser_perturbations = Table::new(&self.perturbations.chaser, "perturbations.chaser")
+        let perturbations = &self.perturbations;
+        let target_perturbations = Builder::new(&perturbations.target, "perturbations.target")
+            .perturbations(mu, self.target.mass_kg, geometry.radius_target_m())?;
+        let chaser_perturbations = Builder::new(&perturbations.chaser, "perturbations.chaser")
             .perturbations(mu, m0, geometry.radius_chaser_m())?;
 
-        let sim = Table::new(&self.simulation, "simulation");
+        let sim = Builder::new(&self.simulation, "simulation");
         let duration_s = sim.duration_s(controller.guarantee_time_s());
         let integrator = sim.integrator()?;
         let actuation = self.actuation(&actuator, &geometry)?;
@@ -121,7 +119,7 @@ impl Scenario {
             .uncertainty
             .as_ref()
             .map(|spec| {
-                Table::new(spec, "uncertainty").uncertainty(
+                Builder::new(spec, "uncertainty").uncertainty(
                     duration_s,
                     self.simulation.control_period_s,
                     self.actuator.limit,
@@ -173,11 +171,8 @@ impl Scenario {
     }
 
     /// `[environment.plasma]` with `[target.gun]` between the spheres of `geometry`.
-    fn plasma(
-        &self,
-        geometry: &DockingGeometry,
-    ) -> Result<Option<crate::charging::PlasmaPair>, ScenarioError> {
-        Table::new(&self.environment.plasma, "environment.plasma")
+    fn plasma(&self, geometry: &DockingGeometry) -> Result<Option<PlasmaPair>, ScenarioError> {
+        Builder::new(&self.environment.plasma, "environment.plasma")
             .plasma(geometry, &self.target.gun)
     }
 
@@ -186,14 +181,14 @@ impl Scenario {
     /// `[environment.plasma]`.
     fn actuation(
         &self,
-        actuator: &Table<'_, crate::scenario::spec::ActuatorSpec>,
+        actuator: &Builder<'_, ActuatorSpec>,
         geometry: &DockingGeometry,
     ) -> Result<Actuation, ScenarioError> {
         if self.actuator.limit != LimitKind::Allocated {
             return Ok(Actuation::Ideal);
         }
         let layout = actuator.thrusters().layout()?;
-        let allocated = Table::new(&self.allocation, "allocation").allocated(
+        let allocated = Builder::new(&self.allocation, "allocation").allocated(
             layout,
             geometry,
             || self.plasma(geometry),

@@ -6,17 +6,17 @@
 
 use nalgebra::Vector3;
 
-use super::table::Table;
+use super::builder::Builder;
 use crate::allocation::ThrusterLayout;
 use crate::control::ActuatorLimit;
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::{ActuatorSpec, LimitKind, ThrustersSpec};
 use crate::thruster::{Electrospray, Polarity, ThrusterError};
 
-impl Table<'_, ActuatorSpec> {
+impl Builder<'_, ActuatorSpec> {
     /// `[actuator.thrusters]`.
-    pub(super) fn thrusters(&self) -> Table<'_, ThrustersSpec> {
-        Table::new(&self.spec.thrusters, "actuator.thrusters")
+    pub(super) fn thrusters(&self) -> Builder<'_, ThrustersSpec> {
+        Builder::new(&self.spec.thrusters, "actuator.thrusters")
     }
 
     /// The per-axis limit of `limit = "force"` or `"thrusters"` (`None`: no limit, or
@@ -37,7 +37,7 @@ impl Table<'_, ActuatorSpec> {
     }
 }
 
-impl Table<'_, ThrustersSpec> {
+impl Builder<'_, ThrustersSpec> {
     /// A thruster error: each key was checked against its range, so what is left is a
     /// direction of the layout that is not a unit vector.
     fn error(&self, e: ThrusterError) -> ScenarioError {

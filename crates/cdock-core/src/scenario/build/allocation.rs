@@ -4,7 +4,7 @@
 //! models it plans with and the truth feels (Debye lengths in m), and the potential rules
 //! before contact (distances in m, potential differences in V, MODEL.md section 11).
 
-use super::table::Table;
+use super::builder::Builder;
 use crate::allocation::{AllocationError, AllocatorConfig, ThrusterLayout};
 use crate::charging::{PlasmaPair, PlasmaPlan};
 use crate::control::DockingGeometry;
@@ -15,7 +15,7 @@ use crate::scenario::spec::{
 };
 use crate::sim::{Allocated, AllocatorKind};
 
-impl Table<'_, AllocationSpec> {
+impl Builder<'_, AllocationSpec> {
     /// The allocated actuation over `layout` between the spheres of `geometry`, in the
     /// plasma `plasma` gives (built when its turn comes, so that its errors come in the
     /// order of the keys' use), with the Coulomb reaction on the `target` if it is free.

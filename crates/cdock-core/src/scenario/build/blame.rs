@@ -9,7 +9,7 @@
 use nalgebra::Vector3;
 
 use super::Built;
-use super::table::Table;
+use super::builder::Builder;
 use crate::allocation::AllocationError;
 use crate::charging::{
     CannotFloat, ChargingError, Component, Craft, PlasmaPlan, PlasmaPreset, Unbalanced,
@@ -167,7 +167,7 @@ impl Scenario {
                 .norm()
                 / c.params().length_scale_m;
             return Blame::key(
-                Table::new(&self.controller, "controller")
+                Builder::new(&self.controller, "controller")
                     .ptsmc()
                     .phi_overflow_key(xi0),
             );

@@ -4,7 +4,7 @@
 
 use nalgebra::Vector3;
 
-use super::table::Table;
+use super::builder::Builder;
 use crate::check::Num;
 use crate::control::DockingGeometry;
 use crate::orbit::frames::{RelativeState, chaser_from_lvlh};
@@ -13,7 +13,7 @@ use crate::scenario::ScenarioError;
 use crate::scenario::spec::{ChaserSpec, OrbitSpec};
 use crate::sim::SimError;
 
-impl Table<'_, ChaserSpec> {
+impl Builder<'_, ChaserSpec> {
     /// The offset from the target, m, target LVLH.
     pub(super) fn offset(&self) -> Vector3<f64> {
         Vector3::from(self.spec.offset_lvlh_m)

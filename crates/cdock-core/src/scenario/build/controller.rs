@@ -6,7 +6,7 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::table::Table;
+use super::builder::Builder;
 use crate::check::Num;
 use crate::control::{
     ActuatorLimit, AnyController, ControlError, Lyapunov, LyapunovParams, PhiParams, Ptsmc,
@@ -42,10 +42,10 @@ pub(super) struct Start<'s> {
     pub geometry: &'s GeometrySpec,
 }
 
-impl Table<'_, ControllerSpec> {
+impl Builder<'_, ControllerSpec> {
     /// `[controller.ptsmc]`.
-    pub(super) fn ptsmc(&self) -> Table<'_, PtsmcSpec> {
-        Table::new(&self.spec.ptsmc, "controller.ptsmc")
+    pub(super) fn ptsmc(&self) -> Builder<'_, PtsmcSpec> {
+        Builder::new(&self.spec.ptsmc, "controller.ptsmc")
     }
 
     /// The controller of `kind`, tracking `reference` from `start` with the actuator
@@ -63,14 +63,14 @@ impl Table<'_, ControllerSpec> {
                 .ptsmc()
                 .ptsmc(mu, reference, start, limit)
                 .map(|(c, check)| (AnyController::Ptsmc(c), Some(check))),
-            ControllerKind::Lyapunov => Table::new(&self.spec.lyapunov, "controller.lyapunov")
+            ControllerKind::Lyapunov => Builder::new(&self.spec.lyapunov, "controller.lyapunov")
                 .lyapunov(mu, reference, limit)
                 .map(|c| (AnyController::Lyapunov(c), None)),
         }
     }
 }
 
-impl Table<'_, PtsmcSpec> {
+impl Builder<'_, PtsmcSpec> {
     /// The PTSMC and its pre-flight check.
     fn ptsmc(
         &self,
@@ -187,7 +187,7 @@ fn infinite_length_scale(start: &Start<'_>, dock: Vector3<f64>) -> ScenarioError
     )
 }
 
-impl Table<'_, LyapunovSpec> {
+impl Builder<'_, LyapunovSpec> {
     /// The Lyapunov law: its gains from `time_constant_s` or `gains_per_s`, not both.
     fn lyapunov(
         &self,

@@ -5,12 +5,12 @@
 
 use nalgebra::Vector3;
 
-use super::table::Table;
+use super::builder::Builder;
 use crate::control::{Approach, ControlError, DockingGeometry, Reference};
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::{ApproachKind, GeometrySpec};
 
-impl Table<'_, GeometrySpec> {
+impl Builder<'_, GeometrySpec> {
     /// The reference, for a chaser starting at `offset` (m, target LVLH: the glide's
     /// default start).
     pub(super) fn reference(&self, offset: Vector3<f64>) -> Result<Reference, ScenarioError> {

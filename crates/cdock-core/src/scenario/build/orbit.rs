@@ -5,7 +5,7 @@
 
 use core::f64::consts::PI;
 
-use super::table::Table;
+use super::builder::Builder;
 use crate::orbit::{CartesianState, ClassicalElements, Mee, OrbitError};
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::OrbitSpec;
@@ -15,7 +15,7 @@ fn deg(x: f64) -> f64 {
     x * PI / 180.0
 }
 
-impl Table<'_, OrbitSpec> {
+impl Builder<'_, OrbitSpec> {
     /// The target's initial MEE: from `[orbit.classical]` (the demo's elements when
     /// neither table is given) or `[orbit.mee]`, not both.
     pub(super) fn target_mee(&self) -> Result<Mee, ScenarioError> {
@@ -26,7 +26,7 @@ impl Table<'_, OrbitSpec> {
             )),
             (classical, None) => {
                 let c = classical.unwrap_or_default();
-                let table = Table::new(&c, "orbit.classical");
+                let table = Builder::new(&c, "orbit.classical");
                 let key = |e: &OrbitError| match e {
                     OrbitError::NonPositiveSemiMajorAxis { .. } => "a_m",
                     OrbitError::NotClosed { .. } => "e",
@@ -45,7 +45,7 @@ impl Table<'_, OrbitSpec> {
                 .map_err(|e| table.out_of_range(key(&e), e))
             }
             (None, Some(m)) => {
-                let table = Table::new(m, "orbit.mee");
+                let table = Builder::new(m, "orbit.mee");
                 let key = |e: &OrbitError| match e {
                     OrbitError::NonPositiveSemiLatusRectum { .. } => "p_m",
                     OrbitError::NotClosed { .. } => {

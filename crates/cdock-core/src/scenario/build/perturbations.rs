@@ -8,7 +8,7 @@ use core::f64::consts::PI;
 
 use nalgebra::Vector3;
 
-use super::table::Table;
+use super::builder::Builder;
 use crate::perturbation::{
     Atmosphere, AtmosphereKind, AtmosphereLayer, BoundedDisturbance, DisturbanceParams,
     ExponentialDrag, J2Gravity, PerturbationSet, SolarRadiationPressure,
@@ -16,7 +16,7 @@ use crate::perturbation::{
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::CraftPerturbationsSpec;
 
-impl Table<'_, CraftPerturbationsSpec> {
+impl Builder<'_, CraftPerturbationsSpec> {
     /// The perturbations of a craft of mass `mass_kg` (kg) and sphere radius `radius_m`
     /// (m: the default area `pi R^2`), `orbit_mu` (m^3/s^2) the default of J2's `mu`.
     pub(super) fn perturbations(

@@ -3,13 +3,13 @@
 //! charge-control guns that hold its commanded potential against them (MODEL.md
 //! sections 13 and 14).
 
-use super::table::Table;
+use super::builder::Builder;
 use crate::charging::{ChargingError, HoldingGunSettings, PlasmaPair, RootSettings};
 use crate::control::DockingGeometry;
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::PlasmaSpec;
 
-impl Table<'_, PlasmaSpec> {
+impl Builder<'_, PlasmaSpec> {
     /// A plasma error, named by the key behind it.
     fn error(&self, e: ChargingError) -> ScenarioError {
         match e {

@@ -6,7 +6,7 @@
 use nalgebra::Vector3;
 
 use super::Built;
-use super::table::Table;
+use super::builder::Builder;
 use crate::charging::ChargingError;
 use crate::check::Num;
 use crate::scenario::spec::Scenario;
@@ -82,7 +82,7 @@ impl Scenario {
         let Some(pair) = &a.plasma else {
             return Ok(());
         };
-        let chaser = Table::new(&self.orbit, "orbit").state(&built.config.chaser)?;
+        let chaser = Builder::new(&self.orbit, "orbit").state(&built.config.chaser)?;
         let place = |s: &crate::orbit::CartesianState| crate::charging::CraftPlace {
             r_eci_m: s.r_m,
             speed_m_s: s.v_mps.norm(),

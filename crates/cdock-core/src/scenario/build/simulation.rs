@@ -3,13 +3,13 @@
 //! bounds in s) and the decimation of the records; and the checks of the whole run's
 //! settings ([`SimConfig::validate`], the number of records).
 
-use super::table::Table;
+use super::builder::Builder;
 use crate::integrate::AdaptiveSettings;
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::{LYAPUNOV_DEFAULT_DURATION_S, SimulationSpec};
 use crate::sim::{DockingTolerance, STATE_DIM, SimConfig};
 
-impl Table<'_, SimulationSpec> {
+impl Builder<'_, SimulationSpec> {
     /// The run's length, s: `duration_s`, else the controller's predefined time
     /// `guarantee_time_s` (s), else the Lyapunov law's default.
     pub(super) fn duration_s(&self, guarantee_time_s: Option<f64>) -> f64 {

@@ -4,13 +4,13 @@
 
 use nalgebra::Vector3;
 
-use super::table::Table;
+use super::builder::Builder;
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::{DEFAULT_STAGE_INTERVAL_S, DirectionKind, StagingSpec};
 use crate::sim::Staging;
 use crate::staging::{SeparationDirection, StageSchedule, interval_from_mission_duration};
 
-impl Table<'_, StagingSpec> {
+impl Builder<'_, StagingSpec> {
     /// The separations of a chaser of initial mass `m0` (kg); `None` without any.
     pub(super) fn staging(&self, m0: f64) -> Result<Option<Staging>, ScenarioError> {
         let s = self.spec;

@@ -2,13 +2,13 @@
 //! errors in m and m/s, target LVLH; potential-sensing errors in V; current errors,
 //! dimensionless scales, misalignments in rad) and the command delay (control steps).
 
-use super::table::Table;
+use super::builder::Builder;
 use crate::check::Num;
 use crate::scenario::ScenarioError;
 use crate::scenario::spec::{LimitKind, UncertaintySpec};
 use crate::uncertainty::Uncertainty;
 
-impl Table<'_, UncertaintySpec> {
+impl Builder<'_, UncertaintySpec> {
     /// The error models (every key was checked against its range): the delay must end
     /// within the run (`duration_s`, s, in control periods of `period_s`, s), and the
     /// sensing and current errors need potentials and currents (`limit` allocated).

@@ -1,20 +1,21 @@
-//! One table of the scenario as its builder holds it: the table's settings and its key
-//! path (`orbit.classical`, `perturbations.chaser`), with which the builder names its
-//! errors (`orbit.classical.a_m`), so that an error always names the key the file gives.
+//! The builder of one table of the scenario: the table's settings and its key path
+//! (`orbit.classical`, `perturbations.chaser`), with which it names its errors
+//! (`orbit.classical.a_m`), so that an error always names the key the file gives. Each
+//! table's building is an `impl Builder<'_, ItsSpec>` in the file named for the table.
 
 use crate::param::join;
 use crate::scenario::{ErrorKind, ScenarioError};
 
-/// A table of the scenario and its key path: what its builder reads and names.
+/// The builder of a table: its settings and its key path, what it reads and names.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Table<'s, S> {
+pub(super) struct Builder<'s, S> {
     /// The table's settings as the file gives them (defaults filled in).
     pub spec: &'s S,
     /// The table's key path.
     pub path: &'static str,
 }
 
-impl<'s, S> Table<'s, S> {
+impl<'s, S> Builder<'s, S> {
     /// The table `spec` at the key path `path`.
     pub(super) fn new(spec: &'s S, path: &'static str) -> Self {
         Self { spec, path }
