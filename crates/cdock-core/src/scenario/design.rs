@@ -2,7 +2,8 @@
 //! shortest predefined-time horizon `T = T1 + T2`, at a given ratio `T1 : T2`, for which
 //! the guarantee holds (summary `guarantee == Held`: no saturated step, docked before
 //! `T1 + T2`) in at least a target fraction of a sweep's cases with a one-sided
-//! confidence: [`lower_bound`](super::report::lower_bound)`(held, cases, confidence) >= target` (Clopper-Pearson).
+//! confidence: [`lower_bound`](super::report::lower_bound)`(held, cases, confidence) >=
+//! target` (Clopper-Pearson).
 //!
 //! Every horizon is evaluated on the same draws (common random numbers): the sweep's case
 //! indices and their values, with only `controller.ptsmc.t1_s` and `t2_s` set on top of
