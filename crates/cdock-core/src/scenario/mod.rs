@@ -37,9 +37,10 @@
 //! assert_eq!(err.location.as_ref().map(|l| (l.line, l.column)), Some((2, 1)));
 //! ```
 
-mod blame;
 pub mod build;
+mod confidence;
 pub mod design;
+mod design_plan;
 pub mod error;
 pub mod load;
 pub mod paths;
@@ -48,7 +49,7 @@ pub mod runner;
 pub mod spec;
 pub mod sweep;
 
-pub use build::{AuthorityCheck, Built};
+pub use build::{AuthorityCheck, Built, Warning};
 pub use error::{
     ErrorDetail, ErrorKind, Location, Positions, ScenarioError, all_key_paths, nearest_key,
     nearest_key_path,
