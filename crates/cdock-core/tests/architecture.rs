@@ -1,16 +1,29 @@
-//! The import direction of cdock-core, checked on its source text.
+//! The import direction of cdock-core, checked on its source text, at every level of the
+//! module tree.
 //!
-//! The scanner reads every `src/**.rs` file, and for each top-level module (the first
-//! component of the file's path: `src/orbit/mee.rs` belongs to `orbit`, `src/demo.rs` to
-//! `demo`) collects what it names of the crate:
-//! - `use crate::...` lines, grouped ones included (`use crate::{Error, math};`);
-//! - `crate::x::y` paths used inline in code, and `$crate::x` in macros;
-//! - `super::` paths that climb out of the file's top-level module
-//!   (`super::super::sim` from `src/orbit/mee.rs`).
+//! The scanner reads every `src/**.rs` file as one module (`src/orbit/mee.rs` is
+//! `orbit::mee`, `src/orbit/mod.rs` is `orbit`, `src/param/strict.rs` is
+//! `param::strict`) and collects what each names of the crate:
+//! - every path of its `use` declarations, grouped ones leaf by leaf
+//!   (`use crate::{Error, math::sqrt};` names `crate::Error` and `crate::math::sqrt`);
+//! - the paths in code that start with `crate::`, `$crate::` (macros), `super::` or
+//!   `self::` (`crate::param::Settings::validate(..)`, `super::problem::Var::Gun`).
 //!
-//! The first segment after `crate::` is a top-level module, or an item `lib.rs`
-//! re-exports (`crate::Error` is `pub use error::Error`, so it names `error`); anything
-//! else fails the test as unresolved.
+//! Each path is resolved to the module it names: segments that are modules are followed,
+//! and a name a module binds with `use` (a re-export such as `pub use error::Error` in
+//! `lib.rs` or `pub use active_set::ActiveSetAllocator` in `allocation/mod.rs`, or a
+//! private `use` its submodules may reach through `super::`) is followed to the module it
+//! binds; the first name that is neither is an item of the module reached. A path through
+//! a re-export depends on both the module it is written through and the one the name
+//! comes from. At the crate root, a name after `crate::` that is no module nor a name
+//! `lib.rs` binds fails the test as unresolved.
+//!
+//! A reference from module `F` to module `W` is an edge between the two children of
+//! their deepest common ancestor that hold them: `allocation::search` naming
+//! `allocation::bound::Cut` is the edge `search -> bound` among the modules of
+//! `allocation`; naming `crate::coulomb` it is `allocation -> coulomb` among the
+//! top-level modules. A module naming its own ancestor or descendant adds no edge (a
+//! parent declares its children, and children use their parent's shared items).
 //!
 //! What it does not count, by decision:
 //! - comments and doc comments (line, block, `///`, `//!`): a doc link
@@ -19,19 +32,24 @@
 //! - items under `#[cfg(test)]` (the crate's own unit-test modules): they are compiled
 //!   only for `cargo test` and may use any module (a test of `sim` may build the `demo`
 //!   scenario), so they are not part of the library's import graph;
-//! - `lib.rs`, the crate root, which declares every module.
+//! - the references of `lib.rs`, the crate root, which declares every module (its `use`
+//!   bindings are read, to resolve `crate::Error`);
+//! - paths that start with a plain name (`nalgebra::Vector3`, or `search::run` after
+//!   `use super::search;`, whose `use` line is the reference).
 //!
-//! `super::` inside an inline (non-test) `mod` block is resolved as if it were at the
-//! file's level; the crate has no such blocks outside tests.
+//! The crate has no inline (non-test) `mod name { ... }` blocks; the test fails if one
+//! appears, since the scanner reads one module per file.
 //!
 //! Rules:
 //! 1. a physics module imports none of control, allocation, sim, scenario, error;
 //! 2. `check` imports no module of the crate;
-//! 3. no cycle between top-level modules.
+//! 3. no cycle between top-level modules, nor between the children of any module
+//!    (the files of `allocation/`, of `sim/`, of `sim/engine/`, ...); a cycle is printed
+//!    with the reference behind each of its edges.
 //!
 //! `onboard` and `demo` sit above the physics (they may import control and allocation).
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -60,21 +78,32 @@ const ABOVE_PHYSICS: [&str; 6] = [
     "error",
 ];
 
-/// One reference to a crate module found in a source file.
+/// A module's path from the crate root (`[]` is the root, `[allocation, search]` is
+/// `allocation::search`).
+type ModPath = Vec<String>;
+
+/// One path of the crate named in a source file.
 #[derive(Debug, Clone, PartialEq, Eq)]
-struct Import {
-    /// Top-level module of the file that imports.
-    from: String,
-    /// Top-level module named (or the unresolved name).
-    to: String,
+struct Reference {
+    /// The module of the file that names it.
+    from: ModPath,
     /// File, relative to `src/`.
     file: String,
     /// 1-based line.
     line: usize,
-    /// The path as written, e.g. `crate::sim::Foo`.
+    /// The path as written, e.g. `crate::sim::Foo` or `super::bound::Cut`.
     text: String,
-    /// Whether `to` names a known module.
-    resolved: bool,
+    /// The path from the crate root (`super::` and `self::` resolved).
+    path: Vec<String>,
+}
+
+/// What a name a module binds with `use` stands for.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Binding {
+    /// A path of the crate, from its root.
+    Crate(Vec<String>),
+    /// Something outside the crate (`nalgebra::Vector3`).
+    External,
 }
 
 /// The source text with comments, string and char literals replaced by spaces (newlines
@@ -193,20 +222,33 @@ fn ident_before(chars: &[char], i: usize) -> bool {
     i > 0 && is_ident(chars[i - 1])
 }
 
-/// Blanks every item under `#[cfg(test)]` (a `mod name { ... }` block, or an item up to
-/// its `;` or its braced body) in stripped text.
+/// Blanks every item compiled for tests only (under `#[cfg(test)]` or
+/// `#[cfg(all(test, ...))]`: a `mod name { ... }` block, or an item up to its `;` or its
+/// braced body) in stripped text.
 fn strip_cfg_test(code: &str) -> String {
     let mut chars: Vec<char> = code.chars().collect();
-    let pattern: Vec<char> = "#[cfg(test)]".chars().collect();
+    let pattern: Vec<char> = "#[cfg(".chars().collect();
     let mut i = 0;
     while i + pattern.len() <= chars.len() {
         if chars[i..i + pattern.len()] != pattern[..] {
             i += 1;
             continue;
         }
+        // The attribute, to its closing `]`, without spaces.
+        let close = (i..chars.len())
+            .find(|&k| chars[k] == ']')
+            .unwrap_or(chars.len());
+        let attribute: String = chars[i..close]
+            .iter()
+            .filter(|c| !c.is_whitespace())
+            .collect();
+        if attribute != "#[cfg(test)" && !attribute.starts_with("#[cfg(all(test,") {
+            i += 1;
+            continue;
+        }
         // The item ends at the first `;` at brace depth 0, or at the `}` closing its
         // first brace.
-        let mut j = i + pattern.len();
+        let mut j = close + 1;
         let mut depth = 0usize;
         while j < chars.len() {
             match chars[j] {
@@ -234,8 +276,11 @@ fn strip_cfg_test(code: &str) -> String {
 }
 
 /// Module path of a file relative to `src/` (`orbit/mee.rs` -> `[orbit, mee]`,
-/// `orbit/mod.rs` -> `[orbit]`).
-fn module_path(file: &str) -> Vec<String> {
+/// `orbit/mod.rs` -> `[orbit]`, `lib.rs` -> `[]`).
+fn module_path(file: &str) -> ModPath {
+    if file == "lib.rs" {
+        return Vec::new();
+    }
     let mut parts: Vec<String> = file
         .trim_end_matches(".rs")
         .split('/')
@@ -247,253 +292,443 @@ fn module_path(file: &str) -> Vec<String> {
     parts
 }
 
-/// Reads an identifier starting at `i` (after skipping spaces); returns it and the index
-/// after it.
-fn ident_at(chars: &[char], mut i: usize) -> (String, usize) {
-    while i < chars.len() && chars[i].is_whitespace() {
-        i += 1;
-    }
-    let start = i;
-    while i < chars.len() && is_ident(chars[i]) {
-        i += 1;
-    }
-    (chars[start..i].iter().collect(), i)
+/// A token of a `use` declaration, with the index of its first character.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Token {
+    Ident(String),
+    /// `::`
+    Sep,
+    Open,
+    Close,
+    Comma,
+    Star,
 }
 
-/// The first identifier of each top-level element of the brace group starting at `open`
-/// (`{Error, math, a::{b, c}}` -> `Error, math, a`).
-fn group_heads(chars: &[char], open: usize) -> Vec<String> {
-    let mut heads = Vec::new();
-    let mut depth = 0usize;
-    let mut expect_head = true;
-    let mut i = open;
-    while i < chars.len() {
-        match chars[i] {
-            '{' => {
-                depth += 1;
-                if depth == 1 {
-                    expect_head = true;
-                }
-                i += 1;
-            }
-            '}' => {
-                depth -= 1;
-                i += 1;
-                if depth == 0 {
-                    break;
-                }
-            }
-            ',' if depth == 1 => {
-                expect_head = true;
-                i += 1;
-            }
-            c if depth == 1 && expect_head && is_ident(c) => {
-                let (name, j) = ident_at(chars, i);
-                heads.push(name);
-                expect_head = false;
-                i = j;
-            }
-            _ => i += 1,
+fn tokens(chars: &[char], start: usize, end: usize) -> Vec<(Token, usize)> {
+    let mut out = Vec::new();
+    let mut i = start;
+    while i < end {
+        let c = chars[i];
+        if c == ':' && chars.get(i + 1) == Some(&':') {
+            out.push((Token::Sep, i));
+            i += 2;
+            continue;
         }
-    }
-    heads
-}
-
-/// Every reference to a crate module in one file (`file` relative to `src/`).
-/// `modules` are the top-level modules, `reexports` maps a root re-export to its module.
-fn scan_file(
-    file: &str,
-    source: &str,
-    modules: &BTreeSet<String>,
-    reexports: &BTreeMap<String, String>,
-) -> Vec<Import> {
-    let code = strip_cfg_test(&strip_comments_and_literals(source));
-    let chars: Vec<char> = code.chars().collect();
-    let path = module_path(file);
-    let from = path.first().cloned().unwrap_or_default();
-    let line_of = |i: usize| chars[..i].iter().filter(|&&c| c == '\n').count() + 1;
-    let resolve = |name: &str| -> (String, bool) {
-        if modules.contains(name) {
-            (name.to_owned(), true)
-        } else if let Some(m) = reexports.get(name) {
-            (m.clone(), true)
+        let simple = match c {
+            '{' => Some(Token::Open),
+            '}' => Some(Token::Close),
+            ',' => Some(Token::Comma),
+            '*' => Some(Token::Star),
+            _ => None,
+        };
+        if let Some(t) = simple {
+            out.push((t, i));
+            i += 1;
+        } else if is_ident(c) || c == '$' {
+            let begin = i;
+            i += 1;
+            while i < end && is_ident(chars[i]) {
+                i += 1;
+            }
+            let word: String = chars[begin..i].iter().collect();
+            out.push((
+                Token::Ident(word.trim_start_matches("r#").to_owned()),
+                begin,
+            ));
         } else {
-            (name.to_owned(), false)
+            i += 1;
         }
-    };
-    let mut found = Vec::new();
-    let mut push = |to_name: &str, at: usize, text: String| {
-        let (to, resolved) = resolve(to_name);
-        found.push(Import {
-            from: from.clone(),
-            to,
-            file: file.to_owned(),
-            line: line_of(at),
-            text,
-            resolved,
-        });
-    };
+    }
+    out
+}
+
+/// A leaf of a `use` tree: its full path as written, the name it binds (`None` for a
+/// glob or `as _`) and where its last segment starts.
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct Leaf {
+    path: Vec<String>,
+    name: Option<String>,
+    at: usize,
+}
+
+/// Parses one use tree from `toks[*i..]` under `prefix` into its leaves. A leading `::`
+/// (an external crate) is the empty segment.
+fn parse_tree(toks: &[(Token, usize)], i: &mut usize, prefix: &[String], out: &mut Vec<Leaf>) {
+    let mut path = prefix.to_vec();
+    loop {
+        match toks.get(*i) {
+            Some((Token::Sep, _)) => {
+                if path.is_empty() {
+                    path.push(String::new());
+                }
+                *i += 1;
+            }
+            Some((Token::Open, _)) => {
+                *i += 1;
+                loop {
+                    match toks.get(*i) {
+                        None => return,
+                        Some((Token::Close, _)) => {
+                            *i += 1;
+                            return;
+                        }
+                        Some((Token::Comma, _)) => *i += 1,
+                        Some(_) => {
+                            let before = *i;
+                            parse_tree(toks, i, &path, out);
+                            if *i == before {
+                                *i += 1;
+                            }
+                        }
+                    }
+                }
+            }
+            Some((Token::Star, at)) => {
+                *i += 1;
+                out.push(Leaf {
+                    path,
+                    name: None,
+                    at: *at,
+                });
+                return;
+            }
+            Some((Token::Ident(word), at)) => {
+                *i += 1;
+                path.push(word.clone());
+                if matches!(toks.get(*i), Some((Token::Sep, _))) {
+                    continue;
+                }
+                let mut name = Some(word.clone());
+                if matches!(toks.get(*i), Some((Token::Ident(w), _)) if w == "as") {
+                    name = match toks.get(*i + 1) {
+                        Some((Token::Ident(alias), _)) if alias != "_" => Some(alias.clone()),
+                        _ => None,
+                    };
+                    *i += 2;
+                }
+                if word == "self" {
+                    path.pop();
+                    if name.as_deref() == Some("self") {
+                        name = path.last().cloned();
+                    }
+                }
+                out.push(Leaf {
+                    path,
+                    name,
+                    at: *at,
+                });
+                return;
+            }
+            _ => return,
+        }
+    }
+}
+
+/// The `use` declarations of stripped code: their leaves, and the code with every `use`
+/// declaration blanked (newlines kept).
+fn use_declarations(code: &str) -> (Vec<Leaf>, String) {
+    let mut chars: Vec<char> = code.chars().collect();
+    let mut leaves = Vec::new();
+    let mut i = 0;
+    while i + 3 < chars.len() {
+        let is_use = chars[i..i + 3] == ['u', 's', 'e']
+            && !ident_before(&chars, i)
+            && chars
+                .get(i + 3)
+                .is_some_and(|c| c.is_whitespace() || *c == '{' || *c == ':');
+        if !is_use {
+            i += 1;
+            continue;
+        }
+        let end = (i..chars.len())
+            .find(|&k| chars[k] == ';')
+            .unwrap_or(chars.len());
+        let toks = tokens(&chars, i + 3, end);
+        let mut k = 0;
+        parse_tree(&toks, &mut k, &[], &mut leaves);
+        for ch in chars.iter_mut().take(end).skip(i) {
+            if *ch != '\n' {
+                *ch = ' ';
+            }
+        }
+        i = end;
+    }
+    (leaves, chars.into_iter().collect())
+}
+
+/// The paths in code that start with `crate::`, `$crate::`, `super::` or `self::`: their
+/// segments and where they start.
+fn code_paths(code: &str) -> Vec<(Vec<String>, usize)> {
+    let chars: Vec<char> = code.chars().collect();
+    let mut out = Vec::new();
     let mut i = 0;
     while i < chars.len() {
         let starts_word = i == 0 || !(is_ident(chars[i - 1]) || chars[i - 1] == ':');
-        let rest: String = chars[i..(i + 7).min(chars.len())].iter().collect();
-        if starts_word && rest == "crate::" {
-            let after = i + 7;
-            let mut j = after;
+        let head = ["$crate::", "crate::", "super::", "self::"]
+            .into_iter()
+            .find(|h| {
+                let n = h.chars().count();
+                chars
+                    .get(i..i + n)
+                    .is_some_and(|s| s.iter().copied().eq(h.chars()))
+            });
+        let Some(head) = head.filter(|_| starts_word) else {
+            i += 1;
+            continue;
+        };
+        let start = i;
+        let mut segs = vec![head.trim_end_matches("::").to_owned()];
+        i += head.chars().count();
+        loop {
+            while i < chars.len() && chars[i].is_whitespace() {
+                i += 1;
+            }
+            let begin = i;
+            while i < chars.len() && is_ident(chars[i]) {
+                i += 1;
+            }
+            if begin == i {
+                break;
+            }
+            segs.push(chars[begin..i].iter().collect());
+            if chars.get(i) == Some(&':') && chars.get(i + 1) == Some(&':') {
+                i += 2;
+            } else {
+                break;
+            }
+        }
+        out.push((segs, start));
+    }
+    out
+}
+
+/// Non-test inline module blocks (`mod name {`) of stripped code: their names.
+fn inline_modules(code: &str) -> Vec<String> {
+    let chars: Vec<char> = code.chars().collect();
+    let mut out = Vec::new();
+    for i in 0..chars.len().saturating_sub(4) {
+        if chars[i..i + 3] == ['m', 'o', 'd']
+            && !ident_before(&chars, i)
+            && chars[i + 3].is_whitespace()
+        {
+            let mut j = i + 3;
             while j < chars.len() && chars[j].is_whitespace() {
                 j += 1;
             }
-            if chars.get(j) == Some(&'{') {
-                let heads = group_heads(&chars, j);
-                let end = (j..chars.len()).find(|&k| chars[k] == ';').unwrap_or(j);
-                let text: String = chars[i..end].iter().collect();
-                for h in heads {
-                    push(&h, i, text.split_whitespace().collect::<Vec<_>>().join(" "));
-                }
-                i = after;
-            } else {
-                let (name, k) = ident_at(&chars, after);
-                let (second, _) = if chars.get(k) == Some(&':') {
-                    ident_at(&chars, k + 2)
-                } else {
-                    (String::new(), k)
-                };
-                let text = if second.is_empty() {
-                    format!("crate::{name}")
-                } else {
-                    format!("crate::{name}::{second}")
-                };
-                if !name.is_empty() {
-                    push(&name, i, text);
-                }
-                i = k;
+            let begin = j;
+            while j < chars.len() && is_ident(chars[j]) {
+                j += 1;
             }
-            continue;
+            while j < chars.len() && chars[j].is_whitespace() {
+                j += 1;
+            }
+            if chars.get(j) == Some(&'{') && j > begin {
+                out.push(chars[begin..j].iter().collect::<String>().trim().to_owned());
+            }
         }
-        let rest: String = chars[i..(i + 7).min(chars.len())].iter().collect();
-        if starts_word && rest == "super::" {
-            let start = i;
-            let mut supers = 0;
-            let mut j = i;
-            loop {
-                let word: String = chars[j..(j + 7).min(chars.len())].iter().collect();
-                if word != "super::" {
-                    break;
-                }
-                supers += 1;
-                j += 7;
-                while j < chars.len() && chars[j].is_whitespace() {
-                    j += 1;
-                }
-            }
-            // `supers` levels up from this file's module; at the crate root the next
-            // segment names a top-level module.
-            if supers >= path.len() {
-                let heads = if chars.get(j) == Some(&'{') {
-                    group_heads(&chars, j)
-                } else {
-                    vec![ident_at(&chars, j).0]
-                };
-                let text: String = chars[start..(j + 20).min(chars.len())]
-                    .iter()
-                    .take_while(|&&c| c != ';' && c != '\n')
-                    .collect();
-                for h in heads.into_iter().filter(|h| !h.is_empty()) {
-                    push(&h, start, text.trim().to_owned());
-                }
-            }
-            i = j;
-            continue;
-        }
-        i += 1;
     }
-    found
+    out
 }
 
-/// Root re-exports of `lib.rs`: `pub use error::Error;` maps `Error` to `error`.
-fn root_reexports(lib: &str) -> BTreeMap<String, String> {
-    let code = strip_comments_and_literals(lib);
-    let mut map = BTreeMap::new();
-    for stmt in code.split(';') {
-        let stmt = stmt.trim();
-        let Some(rest) = stmt.strip_prefix("pub use ") else {
-            continue;
-        };
-        let rest = rest
-            .trim_start_matches("crate::")
-            .trim_start_matches("self::");
-        let module = rest.split("::").next().unwrap_or("").trim().to_owned();
-        let tail = rest.rsplit("::").next().unwrap_or("");
-        for item in tail
-            .trim_matches(|c| c == '{' || c == '}')
-            .split(',')
-            .map(|s| s.split(" as ").last().unwrap_or("").trim())
-            .filter(|s| !s.is_empty())
-        {
-            map.insert(item.to_owned(), module.clone());
+/// The crate as the scanner sees it: its modules, what each binds with `use`, and every
+/// reference.
+struct Scan {
+    modules: BTreeSet<ModPath>,
+    bindings: BTreeMap<ModPath, BTreeMap<String, Binding>>,
+    references: Vec<Reference>,
+    /// Problems found while reading (inline modules).
+    errors: Vec<String>,
+}
+
+/// `segs` (a path as written in module `module`) from the crate root; `None` for a path
+/// outside the crate.
+fn absolute(module: &ModPath, segs: &[String], modules: &BTreeSet<ModPath>) -> Option<Vec<String>> {
+    let first = segs.first()?;
+    match first.as_str() {
+        "crate" | "$crate" => Some(segs[1..].to_vec()),
+        "super" => {
+            let ups = segs.iter().take_while(|s| *s == "super").count();
+            let keep = module.len().checked_sub(ups)?;
+            Some(module[..keep].iter().chain(&segs[ups..]).cloned().collect())
+        }
+        "self" => Some(module.iter().chain(&segs[1..]).cloned().collect()),
+        "" => None,
+        name => {
+            let mut child = module.clone();
+            child.push(name.to_owned());
+            modules
+                .contains(&child)
+                .then(|| module.iter().chain(segs).cloned().collect())
         }
     }
-    map
+}
+
+impl Scan {
+    fn new(files: &[(String, String)]) -> Self {
+        let modules: BTreeSet<ModPath> = files.iter().map(|(f, _)| module_path(f)).collect();
+        let mut bindings: BTreeMap<ModPath, BTreeMap<String, Binding>> = BTreeMap::new();
+        let mut references = Vec::new();
+        let mut errors = Vec::new();
+        for (file, text) in files {
+            let module = module_path(file);
+            let code = strip_cfg_test(&strip_comments_and_literals(text));
+            for name in inline_modules(&code) {
+                errors.push(format!(
+                    "src/{file}: inline module `{name}` outside tests: the scanner reads one \
+                     module per file (move it to its own file)"
+                ));
+            }
+            let chars: Vec<char> = code.chars().collect();
+            let line_of = |i: usize| {
+                chars[..i.min(chars.len())]
+                    .iter()
+                    .filter(|&&c| c == '\n')
+                    .count()
+                    + 1
+            };
+            let (leaves, rest) = use_declarations(&code);
+            let mut found: Vec<(Vec<String>, usize)> = Vec::new();
+            for leaf in &leaves {
+                let target = absolute(&module, &leaf.path, &modules);
+                if let Some(name) = &leaf.name {
+                    bindings.entry(module.clone()).or_default().insert(
+                        name.clone(),
+                        target.clone().map_or(Binding::External, Binding::Crate),
+                    );
+                }
+                found.push((leaf.path.clone(), leaf.at));
+            }
+            found.extend(code_paths(&rest));
+            if module.is_empty() {
+                // lib.rs declares every module: its bindings count, not its references.
+                continue;
+            }
+            for (segs, at) in found {
+                let Some(path) = absolute(&module, &segs, &modules) else {
+                    continue;
+                };
+                references.push(Reference {
+                    from: module.clone(),
+                    file: file.clone(),
+                    line: line_of(at),
+                    text: segs.join("::"),
+                    path,
+                });
+            }
+        }
+        Self {
+            modules,
+            bindings,
+            references,
+            errors,
+        }
+    }
+
+    /// The modules a path from the crate root names: every module it passes through or
+    /// reaches through a binding, the last one being where its item lives; and the first
+    /// name after `crate::` if it is no module nor a name the root binds.
+    fn resolve(&self, path: &[String]) -> (Vec<ModPath>, Option<String>) {
+        let mut named = Vec::new();
+        let mut path = path.to_vec();
+        let mut cur: ModPath = Vec::new();
+        let mut i = 0;
+        let mut jumps = 0;
+        while i < path.len() {
+            let s = &path[i];
+            let mut next = cur.clone();
+            next.push(s.clone());
+            if self.modules.contains(&next) {
+                named.push(next.clone());
+                cur = next;
+                i += 1;
+                continue;
+            }
+            match self.bindings.get(&cur).and_then(|b| b.get(s)) {
+                Some(Binding::Crate(target)) if jumps < 16 => {
+                    jumps += 1;
+                    path = target.iter().chain(&path[i + 1..]).cloned().collect();
+                    cur = Vec::new();
+                    i = 0;
+                }
+                Some(_) => break,
+                None => {
+                    if cur.is_empty() {
+                        return (named, Some(s.clone()));
+                    }
+                    break;
+                }
+            }
+        }
+        (named, None)
+    }
+}
+
+/// The edges between the children of each module, with the first reference of each edge
+/// as its witness: parent -> (child -> (child -> reference)).
+type Graphs<'a> = BTreeMap<ModPath, BTreeMap<String, BTreeMap<String, &'a Reference>>>;
+
+/// The sibling edges of every reference (module docs).
+fn graphs(scan: &Scan) -> Graphs<'_> {
+    let mut graphs: Graphs<'_> = BTreeMap::new();
+    for r in &scan.references {
+        for w in scan.resolve(&r.path).0 {
+            let depth = r.from.iter().zip(&w).take_while(|(a, b)| a == b).count();
+            if r.from.len() > depth && w.len() > depth {
+                graphs
+                    .entry(r.from[..depth].to_vec())
+                    .or_default()
+                    .entry(r.from[depth].clone())
+                    .or_default()
+                    .entry(w[depth].clone())
+                    .or_insert(r);
+            }
+        }
+    }
+    graphs
 }
 
 /// The violations of the three rules in `files` (path relative to `src/`, text), one
-/// message per line. `lib.rs` is read for the root re-exports.
+/// message per line; a cycle prints the reference behind each of its edges.
 fn check_sources(files: &[(String, String)]) -> Vec<String> {
-    let mut modules = BTreeSet::new();
-    let mut reexports = BTreeMap::new();
-    for (file, text) in files {
-        if file == "lib.rs" {
-            reexports = root_reexports(text);
-        } else {
-            modules.insert(module_path(file)[0].clone());
-        }
-    }
-    let mut imports = Vec::new();
-    for (file, text) in files.iter().filter(|(f, _)| f != "lib.rs") {
-        imports.extend(scan_file(file, text, &modules, &reexports));
-    }
-    let mut errors = Vec::new();
-    for imp in &imports {
-        let at = format!("src/{}:{}: `{}`", imp.file, imp.line, imp.text);
-        if !imp.resolved {
-            errors.push(format!(
-                "{at}: `{}` is no module nor root re-export",
-                imp.to
-            ));
-        } else if imp.from == imp.to {
+    let scan = Scan::new(files);
+    let mut errors = scan.errors.clone();
+    for r in &scan.references {
+        let at = format!("src/{}:{}: `{}`", r.file, r.line, r.text);
+        let (named, unresolved) = scan.resolve(&r.path);
+        if let Some(name) = unresolved {
+            errors.push(format!("{at}: `{name}` is no module nor root re-export"));
             continue;
-        } else if imp.from == "check" {
-            errors.push(format!(
-                "{at}: `check` is the leaf of checks and imports nothing of the crate (imports `{}`)",
-                imp.to
-            ));
-        } else if PHYSICS.contains(&imp.from.as_str()) && ABOVE_PHYSICS.contains(&imp.to.as_str()) {
-            errors.push(format!(
-                "{at}: physics module `{}` imports `{}`",
-                imp.from, imp.to
-            ));
+        }
+        let from = &r.from[0];
+        let tops: BTreeSet<&String> = named.iter().map(|w| &w[0]).collect();
+        for to in tops.into_iter().filter(|t| *t != from) {
+            if from == "check" {
+                errors.push(format!(
+                    "{at}: `check` is the leaf of checks and imports nothing of the crate (imports `{to}`)"
+                ));
+            } else if PHYSICS.contains(&from.as_str()) && ABOVE_PHYSICS.contains(&to.as_str()) {
+                errors.push(format!("{at}: physics module `{from}` imports `{to}`"));
+            }
         }
     }
-    // The module graph, with the first import of each edge as its witness.
-    let mut edges: BTreeMap<String, BTreeMap<String, &Import>> = BTreeMap::new();
-    for imp in imports.iter().filter(|i| i.resolved && i.from != i.to) {
-        edges
-            .entry(imp.from.clone())
-            .or_default()
-            .entry(imp.to.clone())
-            .or_insert(imp);
-    }
-    for cycle in cycles(&edges) {
-        let mut msg = format!("import cycle: {}", cycle.join(" -> "));
-        for pair in cycle.windows(2) {
-            let imp = edges[&pair[0]][&pair[1]];
-            let _ = write!(
-                msg,
-                "\n    {} -> {}: src/{}:{}: `{}`",
-                pair[0], pair[1], imp.file, imp.line, imp.text
-            );
+    for (parent, edges) in &graphs(&scan) {
+        let name = if parent.is_empty() {
+            "crate".to_owned()
+        } else {
+            parent.join("::")
+        };
+        for cycle in cycles(edges) {
+            let mut msg = format!("import cycle in {name}: {}", cycle.join(" -> "));
+            for pair in cycle.windows(2) {
+                let r = edges[&pair[0]][&pair[1]];
+                let _ = write!(
+                    msg,
+                    "\n    {} -> {}: src/{}:{}: `{}`",
+                    pair[0], pair[1], r.file, r.line, r.text
+                );
+            }
+            errors.push(msg);
         }
-        errors.push(msg);
     }
     errors
 }
@@ -542,7 +777,7 @@ fn cycles<T>(edges: &BTreeMap<String, BTreeMap<String, T>>) -> Vec<Vec<String>> 
         done.extend(component.iter().cloned());
         // Shortest cycle through `n`, by breadth-first search back to it.
         let mut parent: BTreeMap<String, String> = BTreeMap::new();
-        let mut queue = std::collections::VecDeque::from([n.clone()]);
+        let mut queue = VecDeque::from([n.clone()]);
         'bfs: while let Some(u) = queue.pop_front() {
             for s in succ(&u) {
                 if &s == n {
@@ -591,33 +826,51 @@ fn read_sources(root: &Path, dir: &Path, out: &mut Vec<(String, String)>) {
     }
 }
 
-#[test]
-fn core_imports_follow_the_layering() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    read_sources(&root, &root, &mut files);
-    // The scan saw the crate: every module of the layering and the root re-export.
-    let names: BTreeSet<String> = files
-        .iter()
-        .map(|(f, _)| module_path(f)[0].clone())
-        .collect();
-    for m in PHYSICS.iter().chain(ABOVE_PHYSICS.iter()) {
-        assert!(names.contains(*m), "module `{m}` not found under src/");
-    }
-    let lib = &files.iter().find(|(f, _)| f == "lib.rs").unwrap().1;
-    assert_eq!(
-        root_reexports(lib).get("Error").map(String::as_str),
-        Some("error")
-    );
-    let errors = check_sources(&files);
-    assert!(errors.is_empty(), "{}", errors.join("\n"));
-}
-
 fn synthetic(files: &[(&str, &str)]) -> Vec<(String, String)> {
     files
         .iter()
         .map(|(f, t)| ((*f).to_owned(), (*t).to_owned()))
         .collect()
+}
+
+fn path(segments: &[&str]) -> ModPath {
+    segments.iter().map(|s| (*s).to_owned()).collect()
+}
+
+#[test]
+fn core_imports_follow_the_layering() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    read_sources(&root, &root, &mut files);
+    // The scan saw the crate: every module of the layering, the root re-export and the
+    // modules inside the directories.
+    let names: BTreeSet<String> = files
+        .iter()
+        .filter_map(|(f, _)| module_path(f).first().cloned())
+        .collect();
+    for m in PHYSICS.iter().chain(ABOVE_PHYSICS.iter()) {
+        assert!(names.contains(*m), "module `{m}` not found under src/");
+    }
+    let scan = Scan::new(&files);
+    assert_eq!(
+        scan.resolve(&path(&["Error"])),
+        (vec![path(&["error"])], None)
+    );
+    let graphs = graphs(&scan);
+    for dir in ["allocation", "sim", "scenario", "charging", "uncertainty"] {
+        let edges = graphs
+            .get(&path(&[dir]))
+            .map_or(0, |g| g.values().map(BTreeMap::len).sum());
+        assert!(edges > 0, "no edge seen between the modules of `{dir}`");
+    }
+    assert!(
+        graphs[&path(&["allocation"])]
+            .get("search")
+            .is_some_and(|to| to.contains_key("bound")),
+        "allocation::search names allocation::bound"
+    );
+    let errors = check_sources(&files);
+    assert!(errors.is_empty(), "{}", errors.join("\n"));
 }
 
 #[test]
@@ -639,20 +892,42 @@ fn scanner_finds_forbidden_imports_and_cycles() {
         // are not imports.
         (
             "check.rs",
-            "/// See [crate::sim::Foo].\n//! crate::sim\n/* crate::sim */\nconst S: &str = \"crate::sim\";\nconst R: &str = r#\"crate::a\"#;\nfn h<'a>(x: &'a str) -> char { '{' }\nuse crate::a::W;\n#[cfg(test)]\nmod tests {\n    use crate::sim::Z;\n}\n",
+            "/// See [crate::sim::Foo].\n//! crate::sim\n/* crate::sim */\nconst S: &str = \"crate::sim\";\nconst R: &str = r#\"crate::a\"#;\nfn h<'a>(x: &'a str) -> char { '{' }\nuse crate::a::W;\n#[cfg(test)]\nmod tests {\n    use crate::sim::Z;\n}\n#[cfg(all(test, feature = \"x\"))]\nmod more {\n    use crate::sim::Z;\n}\n",
         ),
         (
             "error.rs",
             "use crate::orbit::OrbitError;\nuse crate::Nope;\n",
         ),
+        // Second level: x and y of `alloc` import each other (a use line, a path in
+        // code); z reaches y through the parent's re-export, w reaches x through the
+        // parent's private `use self::...`.
+        (
+            "alloc/mod.rs",
+            "mod w;\nmod x;\nmod y;\nmod z;\npub use y::Y;\nuse self::x::Hidden;\nuse nalgebra::Vector3;\n",
+        ),
+        ("alloc/x.rs", "use super::y::Thing;\nuse super::Vector3;\n"),
+        ("alloc/y.rs", "pub fn f() {\n    crate::alloc::x::g();\n}\n"),
+        ("alloc/z.rs", "use super::Y;\n"),
+        (
+            "alloc/w.rs",
+            "pub fn h() -> super::Hidden {\n    todo!()\n}\n",
+        ),
+        // Third level: p and q of `deep::inner`.
+        ("deep/mod.rs", "pub mod inner;\n"),
+        ("deep/inner/mod.rs", "mod p;\nmod q;\n"),
+        ("deep/inner/p.rs", "use super::{q::A, q};\n"),
+        ("deep/inner/q.rs", "pub fn a() {\n    super::p::b();\n}\n"),
+        // An inline module outside tests.
+        ("inline.rs", "pub mod hidden {\n}\n"),
     ]);
     let errors = check_sources(&files);
     let text = errors.join("\n");
     let expected = [
-        "src/orbit/mod.rs:2: `crate::{check::finite, sim::Foo}`: physics module `orbit` imports `sim`",
+        "src/orbit/mod.rs:2: `crate::sim::Foo`: physics module `orbit` imports `sim`",
         "src/orbit/mod.rs:3: `crate::Error`: physics module `orbit` imports `error`",
         "src/check.rs:7: `crate::a::W`: `check` is the leaf of checks and imports nothing of the crate (imports `a`)",
         "src/error.rs:2: `crate::Nope`: `Nope` is no module nor root re-export",
+        "src/inline.rs: inline module `hidden` outside tests: the scanner reads one module per file (move it to its own file)",
     ];
     for e in expected {
         assert!(errors.iter().any(|x| x == e), "missing `{e}` in:\n{text}");
@@ -666,42 +941,96 @@ fn scanner_finds_forbidden_imports_and_cycles() {
         1,
         "{text}"
     );
-    // The cycles: a <-> sim, and orbit -> error -> orbit; orbit -> a -> sim -> a is
-    // not a cycle through orbit.
+    // The cycles: a <-> sim and orbit -> error -> orbit at the root (orbit -> a -> sim
+    // -> a is not a cycle through orbit), x <-> y in alloc, p <-> q in deep::inner.
     let cycle_msgs: Vec<&String> = errors
         .iter()
         .filter(|e| e.starts_with("import cycle"))
         .collect();
-    assert_eq!(cycle_msgs.len(), 2, "{text}");
-    assert!(
+    assert_eq!(cycle_msgs.len(), 4, "{text}");
+    let has = |head: &str, witnesses: &[&str]| {
         cycle_msgs
             .iter()
-            .any(|e| e.starts_with("import cycle: a -> sim -> a\n")
-                && e.contains("a -> sim: src/a.rs:1: `crate::sim::Z`")
-                && e.contains("sim -> a: src/sim/mod.rs:1: `crate::a::X`")),
+            .any(|e| e.starts_with(head) && witnesses.iter().all(|w| e.contains(w)))
+    };
+    assert!(
+        has(
+            "import cycle in crate: a -> sim -> a\n",
+            &[
+                "a -> sim: src/a.rs:1: `crate::sim::Z`",
+                "sim -> a: src/sim/mod.rs:1: `crate::a::X`"
+            ]
+        ),
         "{text}"
     );
     assert!(
-        cycle_msgs
-            .iter()
-            .any(|e| e.starts_with("import cycle: error -> orbit -> error\n")
-                && e.contains("orbit -> error: src/orbit/mod.rs:3: `crate::Error`")),
+        has(
+            "import cycle in crate: error -> orbit -> error\n",
+            &["orbit -> error: src/orbit/mod.rs:3: `crate::Error`"]
+        ),
         "{text}"
     );
-    // `super::super::a` is an import of `a` by `orbit`; plain `super::Y` stays inside.
-    let imports = scan_file(
-        "orbit/mee.rs",
-        "use super::super::a::X;\nuse super::Y;\n",
-        &["a", "orbit"].iter().map(|s| (*s).to_owned()).collect(),
-        &BTreeMap::new(),
+    assert!(
+        has(
+            "import cycle in alloc: x -> y -> x\n",
+            &[
+                "x -> y: src/alloc/x.rs:1: `super::y::Thing`",
+                "y -> x: src/alloc/y.rs:2: `crate::alloc::x::g`"
+            ]
+        ),
+        "{text}"
     );
-    assert_eq!(imports.len(), 1, "{imports:?}");
+    assert!(
+        has(
+            "import cycle in deep::inner: p -> q -> p\n",
+            &[
+                "p -> q: src/deep/inner/p.rs:1: `super::q::A`",
+                "q -> p: src/deep/inner/q.rs:2: `super::p::b`"
+            ]
+        ),
+        "{text}"
+    );
+    // The edges behind them: `super::super::a` is an import of `a` by `orbit` (plain
+    // `super::Y` stays inside); the parent's re-export and private `use` lead z to y and
+    // w to x; a parent's external `use` leads nowhere.
+    let scan = Scan::new(&files);
+    let graphs = graphs(&scan);
+    let edges = |parent: &[&str]| -> BTreeSet<(String, String)> {
+        graphs
+            .get(&path(parent))
+            .map(|g| {
+                g.iter()
+                    .flat_map(|(a, to)| to.keys().map(move |b| (a.clone(), b.clone())))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    let pairs = |list: &[(&str, &str)]| -> BTreeSet<(String, String)> {
+        list.iter()
+            .map(|(a, b)| ((*a).to_owned(), (*b).to_owned()))
+            .collect()
+    };
     assert_eq!(
-        (imports[0].from.as_str(), imports[0].to.as_str()),
-        ("orbit", "a")
+        edges(&["alloc"]),
+        pairs(&[("w", "x"), ("x", "y"), ("y", "x"), ("z", "y")])
+    );
+    assert_eq!(edges(&["deep", "inner"]), pairs(&[("p", "q"), ("q", "p")]));
+    assert_eq!(edges(&["deep"]), BTreeSet::new());
+    assert_eq!(
+        edges(&[]),
+        pairs(&[
+            ("a", "sim"),
+            ("check", "a"),
+            ("error", "orbit"),
+            ("orbit", "a"),
+            ("orbit", "check"),
+            ("orbit", "error"),
+            ("orbit", "sim"),
+            ("sim", "a"),
+        ])
     );
 
-    // A clean layering gives no error at all.
+    // A clean layering gives no error at all, at any level.
     let clean = synthetic(&[
         ("lib.rs", lib),
         ("check.rs", "pub fn finite() {}\n"),
@@ -709,6 +1038,18 @@ fn scanner_finds_forbidden_imports_and_cycles() {
         ("sim/mod.rs", "use crate::orbit::Mee;\nuse crate::Error;\n"),
         ("error.rs", "use crate::orbit::OrbitError;\n"),
         ("a.rs", "use crate::sim::Z;\n"),
+        (
+            "alloc/mod.rs",
+            "mod x;\nmod y;\npub use y::Y;\npub struct Shared;\n",
+        ),
+        (
+            "alloc/x.rs",
+            "use super::y::Thing;\nuse super::{Shared, Y};\n",
+        ),
+        (
+            "alloc/y.rs",
+            "use super::Shared;\nfn f() -> super::super::a::Z { todo!() }\n",
+        ),
     ]);
     assert_eq!(check_sources(&clean), Vec::<String>::new());
 }
