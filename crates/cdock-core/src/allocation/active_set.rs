@@ -32,32 +32,20 @@
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::bound::{Cut, CutKind};
-use super::degrade::allocate_degrading;
-use super::dense::At;
+use super::dense::{At, normal_basis};
+use super::driver::CertifiedAllocator;
 use super::hot_start::WorkingSet;
-use super::problem::{NX, Setup, VcProblem, at_potential};
+use super::problem::{NX, VcProblem};
 use super::qp::{Dual, NV, Qp};
-use super::search::{Candidate, Certificate, LEAST_RESIDUAL_WEIGHT, Solve, search, warm};
-use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
+use super::settings::Tolerances;
+use super::setup::Setup;
+use super::traits::{Candidate, VcSolver};
+use super::{AllocationError, AllocatorConfig};
 
-/// Proximal weight `rho` of the LP iterations (scaled units).
-const PROXIMAL_WEIGHT: f64 = 1e-3;
-/// Most proximal iterations of the LP.
-const MAX_PROXIMAL_ITERATIONS: usize = 50;
-/// Proximal iterations stop when no scaled current moves by more than this (the last,
-/// unit-weight step then removes what is left).
-const PROXIMAL_TOLERANCE: f64 = 1e-10;
-
-/// Two unit vectors completing `u` to an orthonormal basis.
-pub(super) fn normal_basis(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let seed = if u.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let e1 = (seed - u * seed.dot(u)).normalize();
-    (e1, u.cross(&e1))
-}
+/// The no_std allocator: the certified `V_c` search (warm-started from the previous
+/// call's certificate) over the Goldfarb-Idnani QP at fixed `V_c`
+/// ([`ActiveSetSolver`]).
+pub type ActiveSetAllocator = CertifiedAllocator<ActiveSetSolver>;
 
 /// Row `k` of the thrust matrix projected on `axis`, padded to the QP size.
 fn projected_row(p: &VcProblem, axis: &Vector3<f64>) -> SVector<f64, NV> {
@@ -68,82 +56,61 @@ fn projected_row(p: &VcProblem, axis: &Vector3<f64>) -> SVector<f64, NV> {
     row
 }
 
-/// The no_std allocator: the certified `V_c` search of [`super::search`] (warm-started
-/// from the previous call's certificate), Goldfarb-Idnani QP at fixed `V_c`.
+/// The fixed-`V_c` solver of [`ActiveSetAllocator`] (module docs): the QP workspace
+/// (about 34 kB, no heap) and the working set of the last solve that met the force (its
+/// hot start).
 #[derive(Debug, Clone)]
-pub struct ActiveSetAllocator {
-    config: AllocatorConfig,
+pub struct ActiveSetSolver {
     qp: Qp,
-    certificate: Certificate,
-    /// The working set of the last solve that met the force (hot start).
     hot: Option<WorkingSet>,
 }
 
-impl ActiveSetAllocator {
-    /// An allocator for a configuration (validated here).
-    ///
-    /// # Errors
-    /// As [`AllocatorConfig::validate`].
-    pub fn try_new(config: AllocatorConfig) -> Result<Self, AllocationError> {
-        config.validate()?;
+impl VcSolver for ActiveSetSolver {
+    fn new(config: &AllocatorConfig) -> Result<Self, AllocationError> {
         Ok(Self {
-            config,
-            qp: Qp::new(),
-            certificate: Certificate::default(),
+            qp: Qp::new(&config.tolerances),
             hot: None,
         })
     }
 
-    /// The candidate at fixed `V_c`, with its multipliers.
+    /// The candidate at fixed `V_c`, with its multipliers: the hot start, else step 1
+    /// (meet the force), else step 2 (least residual).
     #[inline(never)]
-    fn solve_at(
-        qp: &mut Qp,
-        hot: &mut Option<WorkingSet>,
+    fn solve(
+        &mut self,
         setup: &Setup<'_>,
         p: &VcProblem,
     ) -> Result<Option<Candidate>, AllocationError> {
-        let value_of = |x: &SVector<f64, NX>| {
-            (0..p.n)
-                .map(|k| {
-                    let xk = x.at(k, 0);
-                    0.5 * p.hess.at(k, 0) * xk * xk + p.lin.at(k, 0) * xk
-                })
-                .sum::<f64>()
-        };
-        if let Some((x, coulomb, cut)) = hot.as_ref().and_then(|ws| ws.solve(p)) {
-            return Ok(Some(Candidate {
-                allocation: p.allocation(setup, &x, coulomb, true)?,
-                met: true,
-                value: value_of(&x),
-                cut: Some(cut),
-            }));
+        let tolerances = &setup.config.tolerances;
+        let (qp, hot) = (&mut self.qp, &mut self.hot);
+        if let Some((x, coulomb, cut)) = hot.as_ref().and_then(|ws| ws.solve(p, tolerances)) {
+            return Ok(Some(Candidate::meeting(
+                p.allocation(setup, &x, coulomb, true)?,
+                p.cost(&x),
+                Some(cut),
+            )));
         }
-        if let Some((x, coulomb)) = meet_force(qp, p)? {
-            *hot = Some(WorkingSet::of(p, &x, coulomb));
+        if let Some((x, coulomb)) = meet_force(qp, p, tolerances)? {
+            *hot = Some(WorkingSet::of(p, &x, coulomb, tolerances));
             let (lambda, nu) = qp.multipliers();
-            return Ok(Some(Candidate {
-                allocation: p.allocation(setup, &x, coulomb, true)?,
-                met: true,
-                value: value_of(&x),
-                cut: Some(Cut {
+            return Ok(Some(Candidate::meeting(
+                p.allocation(setup, &x, coulomb, true)?,
+                p.cost(&x),
+                Some(Cut {
                     lambda,
                     nu,
                     kind: CutKind::Meet,
                 }),
-            }));
+            )));
         }
-        let Some((x, coulomb, cut)) = least_residual(qp, p)? else {
+        let Some((x, coulomb, cut)) = least_residual(qp, p, tolerances)? else {
             return Ok(None);
         };
         let n = p.n;
         let residual = p.force - p.thrust.columns(0, n) * x.rows(0, n) - p.u * coulomb;
         let cost: f64 = (0..n)
             .map(|k| {
-                let (h, l) = if p.hess.at(k, 0) > 0.0 {
-                    (p.hess.at(k, 0), 0.0)
-                } else {
-                    (1.0, p.lin.at(k, 0))
-                };
+                let (h, l) = p.least_residual_cost(k);
                 0.5 * h * x.at(k, 0) * x.at(k, 0) + l * x.at(k, 0)
             })
             .sum();
@@ -152,61 +119,21 @@ impl ActiveSetAllocator {
         } else {
             0.5 * coulomb * coulomb
         };
-        Ok(Some(Candidate {
-            allocation: p.allocation(setup, &x, coulomb, false)?,
-            met: false,
-            value: 0.5 * residual.norm_squared() + LEAST_RESIDUAL_WEIGHT * (cost + free_coulomb),
-            cut: Some(cut),
-        }))
-    }
-}
-
-impl ActiveSetAllocator {
-    /// The allocation of `demand` as posed (an error where the charge cannot be balanced).
-    fn allocate_exact(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
-        let config = self.config;
-        let setup = Setup::new(&config, demand)?;
-        let (qp, hot) = (&mut self.qp, &mut self.hot);
-        let solve: &mut Solve<'_> = &mut |p: &VcProblem| Self::solve_at(qp, hot, &setup, p);
-        if let Some(allocation) = warm(&setup, solve, &mut self.certificate)? {
-            return Ok(allocation);
-        }
-        search(&setup, solve, &mut self.certificate)
+        Ok(Some(Candidate::short(
+            p.allocation(setup, &x, coulomb, false)?,
+            &residual,
+            cost + free_coulomb,
+            tolerances.least_residual_weight,
+            Some(cut),
+        )))
     }
 
-    /// The allocation of `demand` at `vc` (V) as posed.
-    fn allocate_exact_at(
-        &mut self,
-        demand: &Demand,
-        vc: f64,
-    ) -> Result<Allocation, AllocationError> {
-        let config = self.config;
-        let setup = Setup::new(&config, demand)?;
-        let (qp, hot) = (&mut self.qp, &mut self.hot);
-        at_potential(&setup, vc, &mut |p: &VcProblem| {
-            Self::solve_at(qp, hot, &setup, p)
-        })
-    }
-}
-
-impl Allocator for ActiveSetAllocator {
-    fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
-        let config = self.config;
-        allocate_degrading(&config, demand, None, |d| self.allocate_exact(d))
+    fn warm_starts(&self) -> bool {
+        true
     }
 
-    fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
-        let config = self.config;
-        allocate_degrading(&config, demand, Some(vc), |d| self.allocate_exact_at(d, vc))
-    }
-
-    fn config(&self) -> &AllocatorConfig {
-        &self.config
-    }
-
-    /// Forgets the certificate and the hot-start working set.
-    fn reset_warm_start(&mut self) {
-        self.certificate.invalidate();
+    /// Forgets the hot-start working set.
+    fn reset(&mut self) {
         self.hot = None;
     }
 }
@@ -221,7 +148,11 @@ fn currents_of(x: &SVector<f64, NV>) -> SVector<f64, NX> {
 /// Step 1 of the module docs: the least-cost currents that meet the force exactly, or
 /// `None` if no currents within the limits do.
 #[inline(never)]
-fn meet_force(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, AllocationError> {
+fn meet_force(
+    qp: &mut Qp,
+    p: &VcProblem,
+    tolerances: &Tolerances,
+) -> Result<Option<Point>, AllocationError> {
     let is_lp = p.hess.iter().take(p.n).all(|&h| h == 0.0);
     let x = if is_lp {
         // Proximal point: small steps reach an LP optimum (in practice in one or two
@@ -229,13 +160,13 @@ fn meet_force(qp: &mut Qp, p: &VcProblem) -> Result<Option<Point>, AllocationErr
         // a unit weight from there recovers full accuracy (the small weight scales the
         // unconstrained minimum up by 1/rho).
         let mut center = SVector::<f64, NV>::zeros();
-        for _ in 0..MAX_PROXIMAL_ITERATIONS {
-            if !solve_meet(qp, p, Some((PROXIMAL_WEIGHT, &center)))? {
+        for _ in 0..tolerances.proximal_max_iterations {
+            if !solve_meet(qp, p, Some((tolerances.proximal_weight, &center)))? {
                 return Ok(None);
             }
             let moved = (qp.x - center).amax();
             center = qp.x;
-            if moved <= PROXIMAL_TOLERANCE {
+            if moved <= tolerances.proximal_tolerance {
                 break;
             }
         }
@@ -308,7 +239,9 @@ fn solve_meet(
 fn least_residual(
     qp: &mut Qp,
     p: &VcProblem,
+    tolerances: &Tolerances,
 ) -> Result<Option<(SVector<f64, NX>, f64, Cut)>, AllocationError> {
+    let delta = tolerances.least_residual_weight;
     let n = p.n;
     let free_coulomb = !p.coulomb_fixed();
     let nv = if free_coulomb { n + 1 } else { n };
@@ -327,16 +260,12 @@ fn least_residual(
     qp.h = m.transpose() * m;
     qp.g = -(m.transpose() * target);
     for k in 0..n {
-        let (h, l) = if p.hess.at(k, 0) > 0.0 {
-            (p.hess.at(k, 0), 0.0)
-        } else {
-            (1.0, p.lin.at(k, 0))
-        };
-        qp.h.put(k, k, qp.h.at(k, k) + (LEAST_RESIDUAL_WEIGHT * h));
-        qp.g.put(k, 0, qp.g.at(k, 0) + (LEAST_RESIDUAL_WEIGHT * l));
+        let (h, l) = p.least_residual_cost(k);
+        qp.h.put(k, k, qp.h.at(k, k) + (delta * h));
+        qp.g.put(k, 0, qp.g.at(k, 0) + (delta * l));
     }
     if free_coulomb {
-        qp.h.put(n, n, qp.h.at(n, n) + (LEAST_RESIDUAL_WEIGHT));
+        qp.h.put(n, n, qp.h.at(n, n) + (delta));
         qp.push_lower(n, p.coulomb_lo);
         let mut row = SVector::<f64, NV>::zeros();
         row.put(n, 0, -1.0);
@@ -359,7 +288,7 @@ fn least_residual(
         nu: qp.multipliers().1,
         kind: CutKind::Residual,
     };
-    p.polish(&mut x, &mut coulomb, false);
+    p.polish(&mut x, &mut coulomb, false, tolerances);
     Ok(Some((x, coulomb, cut)))
 }
 
@@ -387,8 +316,20 @@ fn push_charge_and_bounds(qp: &mut Qp, p: &VcProblem) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::allocation::ThrusterLayout;
     use crate::allocation::bound::{Target, lower_bound};
+    use crate::allocation::{Demand, ThrusterLayout};
+
+    const LEAST_RESIDUAL_WEIGHT: f64 = Tolerances::DEFAULT.least_residual_weight;
+
+    /// The cold solve at `p` (no hot start).
+    fn cold_solve(
+        solver: &mut ActiveSetSolver,
+        setup: &Setup<'_>,
+        p: &VcProblem,
+    ) -> Result<Option<Candidate>, AllocationError> {
+        solver.reset();
+        solver.solve(setup, p)
+    }
     use crate::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
     use crate::thruster::{ChargeGun, Electrospray, GunKind};
     use rand::{RngExt, SeedableRng};
@@ -426,7 +367,6 @@ mod tests {
     #[test]
     fn cuts_bound_the_value_and_are_tight_at_their_potential() {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
-        let mut qp = Qp::new();
         let mut checked = 0;
         for case in 0..120 {
             let model = match case % 3 {
@@ -444,6 +384,7 @@ mod tests {
                 demand.max_potential_difference_v = Some(rng.random_range(0.0..20e3));
             }
             let setup = Setup::new(&config, &demand).unwrap();
+            let mut solver = ActiveSetSolver::new(&config).unwrap();
             let limit = setup.vc_limit_v;
             let (breaks, n) = setup.breakpoints();
             let v0 = rng.random_range(-limit..limit);
@@ -465,8 +406,7 @@ mod tests {
             if !p0.charge_feasible {
                 continue;
             }
-            let Some(c0) = ActiveSetAllocator::solve_at(&mut qp, &mut None, &setup, &p0).unwrap()
-            else {
+            let Some(c0) = cold_solve(&mut solver, &setup, &p0).unwrap() else {
                 continue;
             };
             let cut = c0.cut.unwrap();
@@ -498,8 +438,7 @@ mod tests {
             for i in 0..=40 {
                 let v = lo + (hi - lo) * f64::from(i) / 40.0;
                 let p = VcProblem::new(&setup, v).unwrap();
-                let Some(c) = ActiveSetAllocator::solve_at(&mut qp, &mut None, &setup, &p).unwrap()
-                else {
+                let Some(c) = cold_solve(&mut solver, &setup, &p).unwrap() else {
                     continue;
                 };
                 // A meet cut bounds J where the force is met; a residual cut bounds R.
@@ -523,7 +462,8 @@ mod tests {
     #[test]
     fn hot_start_gives_the_cold_optimum_or_nothing() {
         let mut rng = ChaCha8Rng::seed_from_u64(12);
-        let mut qp = Qp::new();
+        let tolerances = Tolerances::DEFAULT;
+        let mut qp = Qp::new(&tolerances);
         let (mut hits, mut tries) = (0, 0);
         for case in 0..300 {
             let model = match case % 3 {
@@ -543,19 +483,19 @@ mod tests {
             if !p.charge_feasible {
                 continue;
             }
-            let Some((x, coulomb)) = meet_force(&mut qp, &p).unwrap() else {
+            let Some((x, coulomb)) = meet_force(&mut qp, &p, &tolerances).unwrap() else {
                 continue;
             };
-            let ws = WorkingSet::of(&p, &x, coulomb);
+            let ws = WorkingSet::of(&p, &x, coulomb, &tolerances);
             for scale in [0.0, 1e-6, 1e-2] {
                 let mut demand = base;
                 demand.force_rtn_n += unit(&mut rng) * (scale * force.norm());
                 let setup = Setup::new(&config, &demand).unwrap();
                 let p = VcProblem::new(&setup, vc).unwrap();
-                let cold = meet_force(&mut qp, &p).unwrap();
+                let cold = meet_force(&mut qp, &p, &tolerances).unwrap();
                 let (lambda, nu) = qp.multipliers();
                 tries += 1;
-                let Some((xh, ch, cut)) = ws.solve(&p) else {
+                let Some((xh, ch, cut)) = ws.solve(&p, &tolerances) else {
                     assert!(
                         scale > 0.0 || cold.is_none(),
                         "case {case}: no hot start on its own demand"

@@ -27,11 +27,12 @@
 use nalgebra::Vector3;
 
 use super::dense::At;
-use super::problem::{Setup, VcProblem};
+use super::problem::VcProblem;
+use super::setup::Setup;
 
 /// Which problem a cut bounds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum CutKind {
+pub enum CutKind {
     /// The meet-the-force QP: bounds `J` (scaled objective).
     Meet,
     /// The least-residual QP with cost weight `delta`: bounds `R = 1/2 |r|^2 + delta cost`.
@@ -40,7 +41,7 @@ pub(crate) enum CutKind {
 
 /// Multipliers of the equality rows of one fixed-`V_c` solve (scaled units).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Cut {
+pub struct Cut {
     /// Force-row multipliers, chaser RTN, scaled.
     pub lambda: Vector3<f64>,
     /// Charge-row multiplier, scaled.

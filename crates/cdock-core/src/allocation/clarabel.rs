@@ -36,28 +36,17 @@ use ::clarabel::solver::{
 use nalgebra::{SVector, Vector3};
 
 use super::bound::{Cut, CutKind};
-use super::degrade::allocate_degrading;
 use super::dense::At;
-use super::problem::at_potential;
-use super::problem::{NX, Setup, VcProblem};
-use super::search::{Candidate, Certificate, Solve, search};
-use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
+use super::driver::CertifiedAllocator;
+use super::problem::{NX, VcProblem};
+use super::settings::Tolerances;
+use super::setup::Setup;
+use super::traits::{Candidate, VcSolver};
+use super::{Allocation, AllocationError, AllocationStatus, AllocatorConfig, Objective};
 
-/// Weight `lambda` of the residual norm in the refinement step (scaled units).
-const RESIDUAL_WEIGHT: f64 = 1e4;
-/// The refinement is kept when its residual exceeds the least one by at most this
-/// fraction...
-const RESIDUAL_SLACK: f64 = 1e-7;
-/// ...plus this (scaled units).
-const RESIDUAL_FLOOR: f64 = 1e-12;
-/// A solution of step 1 counts as meeting the force only if the polish brings the force
-/// residual below this (scaled units).
-const POLISHED_TOLERANCE: f64 = 1e-12;
-/// When step 1 stalls (rather than proving infeasibility), the force counts as met if
-/// the least residual is below this (scaled units); the polish then closes it.
-const MET_TOLERANCE: f64 = 1e-9;
-/// Clarabel's gap and feasibility tolerances (scaled problem).
-const TOLERANCE: f64 = 1e-8;
+/// The reference allocator: the certified `V_c` search (always cold) over clarabel at
+/// fixed `V_c` ([`ClarabelSolver`]).
+pub type ClarabelAllocator = CertifiedAllocator<ClarabelSolver>;
 
 const SOLVER: &str = "clarabel";
 
@@ -91,52 +80,48 @@ struct CachedSolver {
     solver: DefaultSolver<f64>,
 }
 
-/// The reference allocator: the certified `V_c` search, clarabel at fixed `V_c`. Its
-/// solvers are set up once per sparsity pattern and then re-solved through clarabel's
-/// data updates (`update_P`, `update_q`, `update_A`, `update_b`), not rebuilt per
-/// `V_c`.
-pub struct ClarabelAllocator {
-    config: AllocatorConfig,
+/// The fixed-`V_c` solver of [`ClarabelAllocator`] (module docs). Its clarabel solvers are
+/// set up once per sparsity pattern and then re-solved through clarabel's data updates
+/// (`update_P`, `update_q`, `update_A`, `update_b`), not rebuilt per `V_c`.
+pub struct ClarabelSolver {
     settings: DefaultSettings<f64>,
     solvers: Vec<CachedSolver>,
 }
 
-impl Clone for ClarabelAllocator {
-    /// A copy with the same configuration and no solvers set up yet.
+impl Clone for ClarabelSolver {
+    /// A copy with the same settings and no solvers set up yet.
     fn clone(&self) -> Self {
         Self {
-            config: self.config,
             settings: self.settings.clone(),
             solvers: Vec::new(),
         }
     }
 }
 
-impl core::fmt::Debug for ClarabelAllocator {
+impl core::fmt::Debug for ClarabelSolver {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.debug_struct("ClarabelAllocator")
-            .field("config", &self.config)
+        f.debug_struct("ClarabelSolver")
             .field("cached_solvers", &self.solvers.len())
             .finish()
     }
 }
 
-impl ClarabelAllocator {
-    /// An allocator for a configuration (validated here).
+impl VcSolver for ClarabelSolver {
+    /// Clarabel's settings from the configuration's tolerances.
     ///
     /// # Errors
-    /// As [`AllocatorConfig::validate`]; [`AllocationError::Solver`] if clarabel rejects
-    /// its settings.
-    pub fn try_new(config: AllocatorConfig) -> Result<Self, AllocationError> {
-        config.validate()?;
+    /// [`AllocationError::Solver`] if clarabel rejects its settings.
+    fn new(config: &AllocatorConfig) -> Result<Self, AllocationError> {
+        let tolerances = &config.tolerances;
+        let tolerance = tolerances.clarabel_tolerance;
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
-            .max_iter(1000)
-            .tol_gap_abs(TOLERANCE)
-            .tol_gap_rel(TOLERANCE)
-            .tol_feas(TOLERANCE)
-            .tol_infeas_abs(TOLERANCE)
-            .tol_infeas_rel(TOLERANCE)
+            .max_iter(tolerances.clarabel_max_iterations)
+            .tol_gap_abs(tolerance)
+            .tol_gap_rel(tolerance)
+            .tol_feas(tolerance)
+            .tol_infeas_abs(tolerance)
+            .tol_infeas_rel(tolerance)
             // Data updates need the problem as given: no presolve, no dropped zeros (chordal
             // decomposition applies to semidefinite cones only).
             .presolve_enable(false)
@@ -147,12 +132,26 @@ impl ClarabelAllocator {
                 reason: "settings rejected",
             })?;
         Ok(Self {
-            config,
             settings,
             solvers: Vec::new(),
         })
     }
 
+    fn solve(
+        &mut self,
+        setup: &Setup<'_>,
+        p: &VcProblem,
+    ) -> Result<Option<Candidate>, AllocationError> {
+        self.solve_at(setup, p)
+    }
+
+    /// Never: the reference searches every demand cold.
+    fn warm_starts(&self) -> bool {
+        false
+    }
+}
+
+impl ClarabelSolver {
     /// The allocation at fixed `V_c`: `None` where the charge cannot be balanced.
     fn solve_at(
         &mut self,
@@ -175,6 +174,7 @@ impl ClarabelAllocator {
         for (row, rhs) in layout.force_rows(&p, nz) {
             zero.push(row, rhs);
         }
+        let tolerances = &setup.config.tolerances;
         let (status, z, duals) = self.run(&cost_p, &cost_q, &zero, &bounds, None)?;
         let proved_infeasible = match status {
             SolverStatus::Solved => {
@@ -186,7 +186,7 @@ impl ClarabelAllocator {
                     nu: dual(0),
                     kind: CutKind::Meet,
                 };
-                let allocation = layout.allocation(&p, setup, &z, true)?;
+                let allocation = layout.allocation(&p, setup, &z, true, tolerances)?;
                 let value = 0.5
                     * (0..p.n)
                         .map(|k| p.hess.at(k, 0) * z.get(k).copied().unwrap_or(0.0).powi(2))
@@ -194,13 +194,18 @@ impl ClarabelAllocator {
                     + (0..p.n)
                         .map(|k| p.lin.at(k, 0) * z.get(k).copied().unwrap_or(0.0))
                         .sum::<f64>();
-                // The polish may find the force not met after all.
-                let met = allocation.status == super::AllocationStatus::Feasible;
-                return Ok(Some(Candidate {
-                    allocation,
-                    met,
-                    value: if met { value } else { f64::INFINITY },
-                    cut: met.then_some(cut),
+                // The polish may find the force not met after all: then it ranks below
+                // every candidate of its kind.
+                let met = allocation.status == AllocationStatus::Feasible;
+                return Ok(Some(if met {
+                    Candidate::meeting(allocation, value, Some(cut))
+                } else {
+                    Candidate {
+                        allocation,
+                        met,
+                        value: f64::INFINITY,
+                        cut: None,
+                    }
                 }));
             }
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => true,
@@ -234,12 +239,14 @@ impl ClarabelAllocator {
         let mut cost_p_t = cost_p;
         cost_p_t.push(0.0);
         let mut cost_q_t = cost_q;
-        cost_q_t.push(RESIDUAL_WEIGHT);
+        cost_q_t.push(tolerances.clarabel_residual_weight);
         let (status, refined, _) = self.run(&cost_p_t, &cost_q_t, &zero, &bounds_t, Some(&cone))?;
         let t_refined = refined.last().copied().unwrap_or(f64::INFINITY);
         let (z, t_least) = match (least_status, status) {
             (SolverStatus::Solved, SolverStatus::Solved)
-                if t_refined <= t_least * (1.0 + RESIDUAL_SLACK) + RESIDUAL_FLOOR =>
+                if t_refined
+                    <= t_least * (1.0 + tolerances.clarabel_residual_slack)
+                        + tolerances.clarabel_residual_floor =>
             {
                 (refined, t_least)
             }
@@ -247,9 +254,9 @@ impl ClarabelAllocator {
             (_, SolverStatus::Solved) => (refined, t_refined),
             (failed, _) => return Err(failure(failed)),
         };
-        let met = !proved_infeasible && t_least <= MET_TOLERANCE;
-        let allocation = layout.allocation(&p, setup, &z, met)?;
-        let met = allocation.status == super::AllocationStatus::Feasible;
+        let met = !proved_infeasible && t_least <= tolerances.clarabel_met;
+        let allocation = layout.allocation(&p, setup, &z, met, tolerances)?;
+        let met = allocation.status == AllocationStatus::Feasible;
         // The residual (scaled) is the least-residual problem's multiplier of the force
         // rows; the charge multiplier of `min |r|^2 / 2` is `|r|` times that of `min |r|`
         // (step 2a, clarabel's dual of the charge row with its sign turned, as above).
@@ -265,25 +272,24 @@ impl ClarabelAllocator {
         };
         let nu = -residual.norm() * least_duals.first().copied().unwrap_or(0.0);
         let cost = allocation.objective
-            / match self.config.objective {
-                super::Objective::SumOfSquares => setup.current_scale_a * setup.current_scale_a,
-                super::Objective::TotalCurrent => setup.current_scale_a,
+            / match setup.config.objective {
+                Objective::SumOfSquares => setup.current_scale_a * setup.current_scale_a,
+                Objective::TotalCurrent => setup.current_scale_a,
             };
-        let value = if met {
-            cost
+        Ok(Some(if met {
+            Candidate::meeting(allocation, cost, None)
         } else {
-            0.5 * residual.norm_squared() + super::search::LEAST_RESIDUAL_WEIGHT * cost
-        };
-        let cut = (!met).then_some(Cut {
-            lambda: residual,
-            nu,
-            kind: CutKind::Residual,
-        });
-        Ok(Some(Candidate {
-            allocation,
-            met,
-            value,
-            cut,
+            Candidate::short(
+                allocation,
+                &residual,
+                cost,
+                tolerances.least_residual_weight,
+                Some(Cut {
+                    lambda: residual,
+                    nu,
+                    kind: CutKind::Residual,
+                }),
+            )
         }))
     }
 
@@ -469,6 +475,7 @@ impl Layout {
         setup: &Setup<'_>,
         z: &[f64],
         met: bool,
+        tolerances: &Tolerances,
     ) -> Result<Allocation, AllocationError> {
         let mut x = SVector::<f64, NX>::zeros();
         for (k, v) in z.iter().take(p.n).enumerate() {
@@ -481,11 +488,11 @@ impl Layout {
         };
         // The interior point leaves equality residuals of about its tolerance (1e-8
         // scaled, i.e. ~1e-12 A in the charge balance): remove them.
-        p.polish(&mut x, &mut coulomb, met);
+        p.polish(&mut x, &mut coulomb, met, tolerances);
         // A marginal force (a thruster at its limit and the Coulomb force at its bound)
         // can leave the tolerance's residual with nothing free to close it: then it was
         // not met, and the status says so.
-        let met = met && p.force_residual(&x, coulomb) <= POLISHED_TOLERANCE;
+        let met = met && p.force_residual(&x, coulomb) <= tolerances.clarabel_polished;
         p.allocation(setup, &x, coulomb, met)
     }
 }
@@ -516,42 +523,5 @@ fn failure(status: SolverStatus) -> AllocationError {
     AllocationError::Solver {
         solver: SOLVER,
         reason,
-    }
-}
-
-impl ClarabelAllocator {
-    /// The allocation of `demand` as posed (an error where the charge cannot be balanced).
-    fn allocate_exact(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
-        let config = self.config;
-        let setup = Setup::new(&config, demand)?;
-        let solve: &mut Solve<'_> = &mut |p: &VcProblem| self.solve_at(&setup, p);
-        search(&setup, solve, &mut Certificate::default())
-    }
-
-    /// The allocation of `demand` at `vc` (V) as posed.
-    fn allocate_exact_at(
-        &mut self,
-        demand: &Demand,
-        vc: f64,
-    ) -> Result<Allocation, AllocationError> {
-        let config = self.config;
-        let setup = Setup::new(&config, demand)?;
-        at_potential(&setup, vc, &mut |p: &VcProblem| self.solve_at(&setup, p))
-    }
-}
-
-impl Allocator for ClarabelAllocator {
-    fn allocate(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
-        let config = self.config;
-        allocate_degrading(&config, demand, None, |d| self.allocate_exact(d))
-    }
-
-    fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
-        let config = self.config;
-        allocate_degrading(&config, demand, Some(vc), |d| self.allocate_exact_at(d, vc))
-    }
-
-    fn config(&self) -> &AllocatorConfig {
-        &self.config
     }
 }

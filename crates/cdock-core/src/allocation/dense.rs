@@ -1,9 +1,21 @@
-//! Panic-free element access for the fixed-size nalgebra matrices of the allocators'
-//! dense linear algebra. Loop bounds keep every index inside the fixed dimensions; should
-//! one not be, a read gives the scalar's default (zero) and a write does nothing, instead
-//! of a panic in flight code.
+//! The small dense linear algebra of the allocators, on fixed-size nalgebra matrices (no
+//! heap): panic-free element access ([`At`]), the basis normal to a direction, the
+//! Cholesky factorisation and solve that the active-set QP (`super::qp`) and its hot start
+//! (`super::hot_start`) share, the hot start's weighted least-norm solve and the polish's
+//! regularised least-norm step (`super::polish`).
+//!
+//! Loop bounds keep every index inside the fixed dimensions; should one not be, a read
+//! gives the scalar's default (zero) and a write does nothing, instead of a panic in
+//! flight code.
+//!
+//! Two Cholesky codes remain, on purpose: [`cholesky_in_place`] (the QP's factor and the
+//! hot start's, which computed every entry with the same operations in the same order:
+//! `L_ik = (A_ik - sum_{p<k} L_ip L_kp) / L_kk`, the sum subtracted term by term) and
+//! nalgebra's in [`least_norm_step`], whose back substitution forms each dot product
+//! before subtracting it: a different rounding, kept so that every result stays bit for
+//! bit what it was.
 
-use nalgebra::{SMatrix, Scalar};
+use nalgebra::{Matrix4, SMatrix, SVector, Scalar, Vector3, Vector4};
 
 /// Element access by `(row, column)`; vectors use column 0.
 pub(crate) trait At<T> {
@@ -23,6 +35,186 @@ impl<T: Scalar + Copy + Default, const R: usize, const C: usize> At<T> for SMatr
     fn put(&mut self, i: usize, j: usize, value: T) {
         if let Some(entry) = self.get_mut((i, j)) {
             *entry = value;
+        }
+    }
+}
+
+/// Two unit vectors completing the unit vector `u` to an orthonormal basis `(e1, e2, u)`
+/// (right-handed: `e2 = u x e1`).
+pub(crate) fn normal_basis(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let seed = if u.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let e1 = (seed - u * seed.dot(u)).normalize();
+    (e1, u.cross(&e1))
+}
+
+/// Factors the leading `n x n` block of the symmetric matrix whose lower triangle `m`
+/// holds as `L L^T`, in place (`L` in the lower triangle; the upper one is neither read
+/// nor written). `false` when it is not positive definite (a pivot not `> 0`, NaN
+/// included).
+pub(crate) fn cholesky_in_place<const N: usize>(m: &mut SMatrix<f64, N, N>, n: usize) -> bool {
+    for i in 0..n {
+        for k in 0..=i {
+            let mut s = m.at(i, k);
+            for p in 0..k {
+                s -= m.at(i, p) * m.at(k, p);
+            }
+            if i == k {
+                if !(s > 0.0) {
+                    return false;
+                }
+                m.put(i, i, crate::math::sqrt(s));
+            } else {
+                m.put(i, k, s / m.at(k, k));
+            }
+        }
+    }
+    true
+}
+
+/// `(L L^T)^-1 b` for the factor `L` of [`cholesky_in_place`] (leading `n x n` block),
+/// by forward and back substitution; entries from `n` on are zero.
+pub(crate) fn cholesky_solve<const N: usize>(
+    l: &SMatrix<f64, N, N>,
+    b: &SVector<f64, N>,
+    n: usize,
+) -> SVector<f64, N> {
+    let mut y = SVector::<f64, N>::zeros();
+    for i in 0..n {
+        let mut s = b.at(i, 0);
+        for k in 0..i {
+            s -= l.at(i, k) * y.at(k, 0);
+        }
+        y.put(i, 0, s / l.at(i, i));
+    }
+    for i in (0..n).rev() {
+        let mut s = y.at(i, 0);
+        for k in i + 1..n {
+            s -= l.at(k, i) * y.at(k, 0);
+        }
+        y.put(i, 0, s / l.at(i, i));
+    }
+    y
+}
+
+/// The least-norm solution of `A x = b` in the metric of the positive diagonal `h`
+/// (`min 1/2 x^T diag(h) x` subject to the leading `rows` rows): `x = H^-1 A^T mu` with
+/// `(A H^-1 A^T) mu = b`, over the columns `k < n` with `free(k)` (the others are zero).
+/// Returns `x` and `mu`; `None` when the Gram matrix is not positive definite (dependent
+/// rows).
+pub(crate) fn weighted_least_norm<const R: usize, const C: usize>(
+    a: &SMatrix<f64, R, C>,
+    h: &SVector<f64, C>,
+    b: &SVector<f64, R>,
+    rows: usize,
+    n: usize,
+    free: impl Fn(usize) -> bool,
+) -> Option<(SVector<f64, C>, SVector<f64, R>)> {
+    // The Gram matrix of the used rows over the free columns, factored in place (loops
+    // over the used block only).
+    let mut gram = SMatrix::<f64, R, R>::zeros();
+    for i in 0..rows {
+        for j in 0..=i {
+            let mut sum = 0.0;
+            for k in (0..n).filter(|&k| free(k)) {
+                sum += a.at(i, k) * a.at(j, k) / h.at(k, 0);
+            }
+            gram.put(i, j, sum);
+        }
+    }
+    if !cholesky_in_place(&mut gram, rows) {
+        return None;
+    }
+    let mu = cholesky_solve(&gram, b, rows);
+    let mut x = SVector::<f64, C>::zeros();
+    for k in (0..n).filter(|&k| free(k)) {
+        let mut sum = 0.0;
+        for i in 0..rows {
+            sum += a.at(i, k) * mu.at(i, 0);
+        }
+        x.put(k, 0, sum / h.at(k, 0));
+    }
+    Some((x, mu))
+}
+
+/// The regularised least-norm step `A^T (A A^T + eps I)^-1 r` of the polish, for the first
+/// `rows` of the four rows of `a` (the others are zero and get a unit diagonal so that the
+/// factor exists), `eps = regularisation` times the Gram matrix's largest diagonal entry;
+/// by nalgebra's Cholesky (see the module docs). `None` when the factor does not exist.
+pub(crate) fn least_norm_step<const C: usize>(
+    a: &SMatrix<f64, 4, C>,
+    residual: &Vector4<f64>,
+    rows: usize,
+    regularisation: f64,
+) -> Option<SVector<f64, C>> {
+    let mut gram = a * a.transpose();
+    for i in rows..4 {
+        gram.put(i, i, 1.0);
+    }
+    let regularised = gram + Matrix4::identity() * (regularisation * gram.diagonal().amax());
+    let cholesky = regularised.cholesky()?;
+    Some(a.transpose() * cholesky.solve(residual))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The factor and solve against a hand computation: `A = [[4, 2], [2, 3]]` has
+    /// `L = [[2, 0], [1, sqrt 2]]`, and `A x = (2, 1)` has `x = (1/2, 0)`; a matrix that
+    /// is not positive definite is refused.
+    #[test]
+    fn cholesky_matches_a_hand_factor() {
+        let mut m = SMatrix::<f64, 3, 3>::zeros();
+        m.put(0, 0, 4.0);
+        m.put(1, 0, 2.0);
+        m.put(1, 1, 3.0);
+        assert!(cholesky_in_place(&mut m, 2));
+        assert_eq!((m.at(0, 0), m.at(1, 0)), (2.0, 1.0));
+        assert!((m.at(1, 1) - 2f64.sqrt()).abs() < 1e-15);
+        let b = SVector::<f64, 3>::new(2.0, 1.0, 7.0);
+        let x = cholesky_solve(&m, &b, 2);
+        assert!((x.x - 0.5).abs() < 1e-15 && x.y.abs() < 1e-15 && x.z == 0.0);
+        let mut bad = SMatrix::<f64, 2, 2>::zeros();
+        bad.put(0, 0, 1.0);
+        bad.put(1, 0, 2.0);
+        bad.put(1, 1, 1.0);
+        assert!(!cholesky_in_place(&mut bad, 2));
+    }
+
+    /// The weighted least-norm solution against its closed form: `min 1/2 (x1^2 + 2 x2^2)`
+    /// subject to `x1 + x2 = 3` is `x = (2, 1)` (`x_k = mu / h_k`, `mu = 3 / (1 + 1/2)`);
+    /// a column left out stays zero.
+    #[test]
+    fn weighted_least_norm_matches_the_closed_form() {
+        let mut a = SMatrix::<f64, 2, 3>::zeros();
+        a.put(0, 0, 1.0);
+        a.put(0, 1, 1.0);
+        a.put(0, 2, 1.0);
+        let h = SVector::<f64, 3>::new(1.0, 2.0, 1.0);
+        let b = SVector::<f64, 2>::new(3.0, 0.0);
+        let (x, mu) = weighted_least_norm(&a, &h, &b, 1, 3, |k| k != 2).unwrap();
+        assert!((x.x - 2.0).abs() < 1e-14 && (x.y - 1.0).abs() < 1e-14 && x.z == 0.0);
+        assert!((mu.x - 2.0).abs() < 1e-14);
+    }
+
+    /// The basis is orthonormal and right-handed for directions near and far from x.
+    #[test]
+    fn normal_basis_is_orthonormal() {
+        for u in [
+            Vector3::x(),
+            Vector3::new(0.6, 0.8, 0.0),
+            Vector3::new(-1.0, 2.0, 2.0) / 3.0,
+        ] {
+            let (e1, e2) = normal_basis(&u);
+            for (a, b) in [(e1, e2), (e1, u), (e2, u)] {
+                assert!(a.dot(&b).abs() < 1e-15);
+            }
+            assert!((e1.norm() - 1.0).abs() < 1e-15 && (e2.norm() - 1.0).abs() < 1e-15);
+            assert!((e1.cross(&e2) - u).norm() < 1e-15);
         }
     }
 }

@@ -19,20 +19,15 @@
 //! The best point evaluated anywhere is returned, so a grid point (such as the end of the
 //! interval) is returned exactly.
 
-use super::problem::{MAX_BREAKPOINTS, Setup};
+use super::setup::{MAX_BREAKPOINTS, Setup};
 use super::{Allocation, AllocationError, MAX_GRID_POINTS};
 
 /// `1 / phi`, the golden-section ratio.
 const INV_PHI: f64 = 0.618_033_988_749_894_8;
-/// Cap on golden-section iterations (the tolerance is normally met in about 30).
-const MAX_GOLDEN_ITERATIONS: usize = 200;
 /// Most grid points including breakpoints.
 const MAX_POINTS: usize = MAX_GRID_POINTS + MAX_BREAKPOINTS;
 /// How many of the best local minima of the grid are refined.
 const REFINED_MINIMA: usize = 2;
-/// The second local minimum is refined only if its grid value (residual, or objective
-/// when both meet the force) is within this fraction of the best one's.
-const VALLEY_MARGIN: f64 = 0.25;
 
 /// What candidates are ranked by (see the module docs).
 #[derive(Debug, Clone, Copy)]
@@ -59,9 +54,10 @@ impl Merit {
         }
     }
 
-    /// Whether this grid merit is within [`VALLEY_MARGIN`] of `best`'s.
-    fn competitive_with(&self, best: &Self) -> bool {
-        let margin = 1.0 + VALLEY_MARGIN;
+    /// Whether this grid merit is within `valley_margin`
+    /// ([`Tolerances::valley_margin`](super::Tolerances::valley_margin)) of `best`'s.
+    fn competitive_with(&self, best: &Self, valley_margin: f64) -> bool {
+        let margin = 1.0 + valley_margin;
         if best.residual_n > 0.0 || self.residual_n > 0.0 {
             self.residual_n <= best.residual_n * margin
         } else {
@@ -164,7 +160,7 @@ pub(crate) fn grid_search(
     for i in refine.into_iter().flatten() {
         // A valley much shallower than the best on the grid is not refined.
         if let (Some(first), Some(m)) = (first, merits.get(i)) {
-            if !m.competitive_with(&first) {
+            if !m.competitive_with(&first, setup.config.tolerances.valley_margin) {
                 continue;
             }
         }
@@ -172,7 +168,8 @@ pub(crate) fn grid_search(
         let a = at(i.saturating_sub(1));
         let b = at((i + 1).min(count.saturating_sub(1)));
         if b - a > tolerance {
-            golden(solve, &mut best, a, b, tolerance)?;
+            let iterations = setup.config.tolerances.golden_max_iterations;
+            golden(solve, &mut best, (a, b), tolerance, iterations)?;
         }
     }
     best.allocation
@@ -181,19 +178,20 @@ pub(crate) fn grid_search(
         })
 }
 
-/// Golden-section search of `[a, b]` (V) down to `tolerance` (V), updating `best`.
+/// Golden-section search of `[a, b]` (V) down to `tolerance` (V), in at most
+/// `max_iterations` steps, updating `best`.
 fn golden(
     solve: &mut Solve<'_>,
     best: &mut Best,
-    mut a: f64,
-    mut b: f64,
+    (mut a, mut b): (f64, f64),
     tolerance: f64,
+    max_iterations: usize,
 ) -> Result<(), AllocationError> {
     let mut c = b - INV_PHI * (b - a);
     let mut d = a + INV_PHI * (b - a);
     let mut fc = best.evaluate(solve, c)?;
     let mut fd = best.evaluate(solve, d)?;
-    for _ in 0..MAX_GOLDEN_ITERATIONS {
+    for _ in 0..max_iterations {
         if b - a <= tolerance {
             break;
         }

@@ -11,19 +11,13 @@
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::bound::{Cut, CutKind};
-use super::dense::At;
+use super::dense::{At, normal_basis, weighted_least_norm};
 use super::problem::{NX, Var, VcProblem};
+use super::settings::Tolerances;
 
 /// Most rows of the KKT system: three force rows, the charge row and up to four thrusters
 /// at their limit (a working set with more goes to the cold solve).
 const MR: usize = 8;
-/// Primal tolerance of the optimality check (scaled units).
-const PRIMAL_TOLERANCE: f64 = 1e-12;
-/// Dual tolerance of the optimality check (scaled units).
-const DUAL_TOLERANCE: f64 = 1e-12;
-/// A current at most this (scaled) counts as at zero; a group within this of its limit
-/// as at its limit, when the working set is read off a solution.
-const ACTIVE_TOLERANCE: f64 = 1e-12;
 
 /// Where the Coulomb force along `u` sits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,22 +46,24 @@ pub(crate) struct WorkingSet {
 }
 
 impl WorkingSet {
-    /// The working set of a solution `x`, `coulomb` (scaled) of `p`.
-    pub fn of(p: &VcProblem, x: &SVector<f64, NX>, coulomb: f64) -> Self {
+    /// The working set of a solution `x`, `coulomb` (scaled) of `p`, read to
+    /// [`Tolerances::hot_active`].
+    pub fn of(p: &VcProblem, x: &SVector<f64, NX>, coulomb: f64, tolerances: &Tolerances) -> Self {
+        let active = tolerances.hot_active;
         let mut at_zero = 0;
         for k in 0..p.n {
-            if x.at(k, 0) <= ACTIVE_TOLERANCE {
+            if x.at(k, 0) <= active {
                 at_zero |= 1 << k;
             }
         }
         let mut full = 0;
         for (g, grp) in p.groups().iter().enumerate() {
             let sum = x.at(grp.first, 0) + grp.second.map_or(0.0, |s| x.at(s, 0));
-            if sum >= 1.0 - ACTIVE_TOLERANCE {
+            if sum >= 1.0 - active {
                 full |= 1 << g;
             }
         }
-        let scale = ACTIVE_TOLERANCE * (1.0 + p.coulomb_lo.abs().max(p.coulomb_hi.abs()));
+        let scale = active * (1.0 + p.coulomb_lo.abs().max(p.coulomb_hi.abs()));
         let coulomb = if p.coulomb_fixed() {
             CoulombAt::Fixed
         } else if coulomb - p.coulomb_lo <= scale {
@@ -99,9 +95,15 @@ impl WorkingSet {
     }
 
     /// The optimum of `p` (sum of squares, force met) if this working set is optimal
-    /// there: currents, Coulomb force (scaled) and the multipliers; `None` otherwise.
+    /// there, to [`Tolerances::hot_primal`] and [`Tolerances::hot_dual`]: currents,
+    /// Coulomb force (scaled) and the multipliers; `None` otherwise.
     #[inline(never)]
-    pub fn solve(&self, p: &VcProblem) -> Option<(SVector<f64, NX>, f64, Cut)> {
+    pub fn solve(
+        &self,
+        p: &VcProblem,
+        tolerances: &Tolerances,
+    ) -> Option<(SVector<f64, NX>, f64, Cut)> {
+        let (primal, dual) = (tolerances.hot_primal, tolerances.hot_dual);
         if !self.fits(p)
             || p.hess.iter().take(p.n).any(|&h| !(h > 0.0))
             || self.full.count_ones() as usize > MR - 4
@@ -117,7 +119,7 @@ impl WorkingSet {
         let mut rows = 0;
         let (axes, f_bound): ([Vector3<f64>; 3], Option<f64>) = match self.coulomb {
             CoulombAt::Free => {
-                let (e1, e2) = normal_pair(&p.u);
+                let (e1, e2) = normal_basis(&p.u);
                 ([e1, e2, Vector3::zeros()], None)
             }
             CoulombAt::Low | CoulombAt::Fixed => (
@@ -157,34 +159,15 @@ impl WorkingSet {
             b.put(rows, 0, 1.0);
             rows += 1;
         }
-        // x = H^-1 A^T mu with (A H^-1 A^T) mu = b: the Gram matrix of the used rows
-        // over the free currents, factored in place (loops over the used block only).
-        let mut gram = SMatrix::<f64, MR, MR>::zeros();
-        for i in 0..rows {
-            for j in 0..=i {
-                let mut sum = 0.0;
-                for k in (0..n).filter(|&k| free(k)) {
-                    sum += a.at(i, k) * a.at(j, k) / p.hess.at(k, 0);
-                }
-                gram.put(i, j, sum);
-            }
-        }
-        let mu = cholesky_solve(&mut gram, &b, rows)?;
-        let mut x = SVector::<f64, NX>::zeros();
-        for k in (0..n).filter(|&k| free(k)) {
-            let mut sum = 0.0;
-            for i in 0..rows {
-                sum += a.at(i, k) * mu.at(i, 0);
-            }
-            x.put(k, 0, sum / p.hess.at(k, 0));
-        }
+        // x = H^-1 A^T mu with (A H^-1 A^T) mu = b.
+        let (x, mu) = weighted_least_norm(&a, &p.hess, &b, rows, n, free)?;
         // Primal feasibility of what is not in the working set.
-        if (0..n).any(|k| free(k) && x.at(k, 0) < -PRIMAL_TOLERANCE) {
+        if (0..n).any(|k| free(k) && x.at(k, 0) < -primal) {
             return None;
         }
         for (g, grp) in p.groups().iter().enumerate() {
             let sum = x.at(grp.first, 0) + grp.second.map_or(0.0, |s| x.at(s, 0));
-            if self.full & (1 << g) == 0 && sum > 1.0 + PRIMAL_TOLERANCE {
+            if self.full & (1 << g) == 0 && sum > 1.0 + primal {
                 return None;
             }
         }
@@ -193,7 +176,7 @@ impl WorkingSet {
             Some(f) => f,
             None => {
                 let f = p.force.dot(&p.u) - thrust.dot(&p.u);
-                if f < p.coulomb_lo - PRIMAL_TOLERANCE || f > p.coulomb_hi + PRIMAL_TOLERANCE {
+                if f < p.coulomb_lo - primal || f > p.coulomb_hi + primal {
                     return None;
                 }
                 f
@@ -205,7 +188,7 @@ impl WorkingSet {
             lambda += axis * mu.at(i, 0);
         }
         let nu = mu.at(charge_row, 0);
-        if (first_group_row..rows).any(|i| mu.at(i, 0) > DUAL_TOLERANCE) {
+        if (first_group_row..rows).any(|i| mu.at(i, 0) > dual) {
             return None;
         }
         // Currents at zero: their multiplier -(A^T mu)_k of x_k >= 0 must be >= 0.
@@ -219,7 +202,7 @@ impl WorkingSet {
                     pull += mu.at(row, 0);
                 }
             }
-            if pull > DUAL_TOLERANCE {
+            if pull > dual {
                 return None;
             }
         }
@@ -227,8 +210,8 @@ impl WorkingSet {
         let along = lambda.dot(&p.u);
         let coulomb_ok = match self.coulomb {
             CoulombAt::Free | CoulombAt::Fixed => true,
-            CoulombAt::High => along >= -DUAL_TOLERANCE,
-            CoulombAt::Low => along <= DUAL_TOLERANCE,
+            CoulombAt::High => along >= -dual,
+            CoulombAt::Low => along <= dual,
         };
         if !coulomb_ok {
             return None;
@@ -247,53 +230,4 @@ impl WorkingSet {
             },
         ))
     }
-}
-
-/// Solves `G mu = b` for the leading `m x m` block of the symmetric positive definite `G`
-/// (lower triangle given), by Cholesky factorisation in place; `None` when it is not
-/// positive definite (a working set with dependent rows).
-fn cholesky_solve(
-    g: &mut SMatrix<f64, MR, MR>,
-    b: &SVector<f64, MR>,
-    m: usize,
-) -> Option<SVector<f64, MR>> {
-    for j in 0..m {
-        let mut d = g.at(j, j);
-        for k in 0..j {
-            d -= g.at(j, k) * g.at(j, k);
-        }
-        if !(d > 0.0) {
-            return None;
-        }
-        let d = crate::math::sqrt(d);
-        g.put(j, j, d);
-        for i in j + 1..m {
-            let mut s = g.at(i, j);
-            for k in 0..j {
-                s -= g.at(i, k) * g.at(j, k);
-            }
-            g.put(i, j, s / d);
-        }
-    }
-    let mut y = SVector::<f64, MR>::zeros();
-    for i in 0..m {
-        let mut s = b.at(i, 0);
-        for k in 0..i {
-            s -= g.at(i, k) * y.at(k, 0);
-        }
-        y.put(i, 0, s / g.at(i, i));
-    }
-    for i in (0..m).rev() {
-        let mut s = y.at(i, 0);
-        for k in i + 1..m {
-            s -= g.at(k, i) * y.at(k, 0);
-        }
-        y.put(i, 0, s / g.at(i, i));
-    }
-    Some(y)
-}
-
-/// Two unit vectors completing `u` to an orthonormal basis (as the cold solve uses).
-fn normal_pair(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    super::active_set::normal_basis(u)
 }

@@ -70,16 +70,23 @@ mod active_set;
 #[cfg(feature = "alloc")]
 mod any;
 mod bound;
+mod certificate;
 #[cfg(feature = "clarabel")]
 mod clarabel;
 mod degrade;
 mod dense;
+mod driver;
 mod grid;
 mod hot_start;
+mod layout;
+mod polish;
 mod problem;
 mod qp;
 mod search;
+mod settings;
+mod setup;
 mod simplified;
+mod traits;
 
 use nalgebra::Vector3;
 
@@ -87,13 +94,19 @@ use crate::check::{NonFinite, Num, check_param, finite};
 use crate::coulomb::{CoulombError, CoulombInteraction};
 use crate::thruster::{ChargeGun, Electrospray, ThrusterError};
 
+pub use self::active_set::{ActiveSetAllocator, ActiveSetSolver};
 #[cfg(feature = "clarabel")]
-pub use self::clarabel::ClarabelAllocator;
-pub use active_set::ActiveSetAllocator;
+pub use self::clarabel::{ClarabelAllocator, ClarabelSolver};
+pub use self::driver::CertifiedAllocator;
+pub use self::layout::ThrusterLayout;
+pub use self::settings::{
+    DEFAULT_GUN_WEIGHT, MAX_GRID_POINTS, NEGLIGIBLE_CURRENT_RATIO, OPEN_LIMIT_MARGIN_V,
+    SearchSettings, Tolerances,
+};
+pub use self::simplified::SimplifiedAllocator;
+pub use self::traits::VcSolver;
 #[cfg(feature = "alloc")]
 pub use any::{AllocatorKind, AnyAllocator};
-pub use search::OPEN_LIMIT_MARGIN_V;
-pub use simplified::SimplifiedAllocator;
 
 /// Largest number of thrusters a layout may have.
 pub const MAX_THRUSTERS: usize = 12;
@@ -197,55 +210,6 @@ pub enum AllocationError {
 
 crate::check::from_bad_parameter!(AllocationError);
 
-/// The chaser's electrospray thrusters: 1 to [`MAX_THRUSTERS`] of them in a fixed-capacity
-/// array (no heap). Directions in the chaser body frame (= chaser RTN).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ThrusterLayout {
-    thrusters: [Electrospray; MAX_THRUSTERS],
-    len: usize,
-}
-
-impl ThrusterLayout {
-    /// A layout of the given (already validated) thrusters, in that order.
-    ///
-    /// # Errors
-    /// [`AllocationError::ThrusterCount`] for none or more than [`MAX_THRUSTERS`].
-    pub fn try_new(thrusters: &[Electrospray]) -> Result<Self, AllocationError> {
-        let count = thrusters.len();
-        let first = match thrusters.first() {
-            Some(first) if count <= MAX_THRUSTERS => *first,
-            _ => {
-                return Err(AllocationError::ThrusterCount {
-                    count,
-                    max: MAX_THRUSTERS,
-                });
-            }
-        };
-        Ok(Self {
-            thrusters: core::array::from_fn(|k| thrusters.get(k).copied().unwrap_or(first)),
-            len: count,
-        })
-    }
-
-    /// The thrusters, in order.
-    #[must_use]
-    pub fn as_slice(&self) -> &[Electrospray] {
-        self.thrusters.get(..self.len).unwrap_or(&[])
-    }
-
-    /// Number of thrusters.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.len
-    }
-
-    /// Always `false`: a layout has at least one thruster.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-}
-
 /// What the allocation minimises.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(
@@ -262,31 +226,6 @@ pub enum Objective {
     TotalCurrent,
 }
 crate::param::choice!(Objective);
-
-crate::param::settings! {
-    /// The outer search over the chaser potential `V_c`: a branch and bound over the segments between breakpoints, proved optimal within 1e-7 relative by lower bounds from each solve's multipliers (warm-started from the previous control step).
-    #[derive(Copy)]
-    pub struct SearchSettings {
-        /// Uniform grid points over `[-V_c,lim, V_c,lim]` of the eq 71 (`simplified`) allocator's grid search, used when a potential-difference limit applies; the certified search of the other allocators needs no grid.
-        grid_points: u32 = 24; "-", crate::param::Range::new("3 to 64", |n| (3.0..=64.0).contains(&n)), crate::param::DefaultKind::Value,
-        /// Width below which the search stops splitting an interval of `V_c` (and Brent's and golden-section refinement stop).
-        tolerance_v: f64 = 1e-3; "V", crate::param::Range::POSITIVE, crate::param::DefaultKind::Value,
-    }
-}
-
-/// Most uniform grid points [`SearchSettings::grid_points`] may ask for.
-pub const MAX_GRID_POINTS: usize = 64;
-
-/// Currents (a thruster's `I_max`, the gun's `I_g,max`) below this fraction of the
-/// largest thruster's `I_max` (dimensionless) are left out of the allocation: their
-/// charge and thrust are below the rounding of the scaled problem, and their near-zero
-/// curvature in the scaled objective can make the fixed-`V_c` solvers fail (issue 14's
-/// property test met a 5 pA gun beside 10 mA emitters failing).
-pub const NEGLIGIBLE_CURRENT_RATIO: f64 = 1e-9;
-
-/// Default gun weight `w_g` (dimensionless): a gun ampere costs 1/1000 of a thruster
-/// ampere, so the gun carries the charge wherever it can.
-pub const DEFAULT_GUN_WEIGHT: f64 = 1e-3;
 
 /// Everything the allocators need to know about the two craft. Validate with
 /// [`AllocatorConfig::validate`] (the allocators' constructors do).
@@ -308,11 +247,13 @@ pub struct AllocatorConfig {
     pub gun_weight: f64,
     /// The outer search over `V_c`.
     pub search: SearchSettings,
+    /// The solvers' tolerances, weights and iteration caps.
+    pub tolerances: Tolerances,
 }
 
 impl AllocatorConfig {
     /// A configuration without gun, with [`Objective::SumOfSquares`],
-    /// [`DEFAULT_GUN_WEIGHT`] and the default search; limits in V.
+    /// [`DEFAULT_GUN_WEIGHT`], the default search and the default tolerances; limits in V.
     #[must_use]
     pub fn new(
         thrusters: ThrusterLayout,
@@ -329,11 +270,12 @@ impl AllocatorConfig {
             objective: Objective::default(),
             gun_weight: DEFAULT_GUN_WEIGHT,
             search: SearchSettings::default(),
+            tolerances: Tolerances::DEFAULT,
         }
     }
 
-    /// Checks the limits, the gun weight and the search settings (thrusters, gun and
-    /// Coulomb model are validated by their own constructors).
+    /// Checks the limits, the gun weight, the search settings and the tolerances
+    /// (thrusters, gun and Coulomb model are validated by their own constructors).
     ///
     /// # Errors
     /// [`AllocationError::BadParameter`] or [`AllocationError::ThrusterCount`].
@@ -361,6 +303,7 @@ impl AllocatorConfig {
             |x| x > 0.0,
         )?;
         crate::param::Settings::validate(&self.search)?;
+        self.tolerances.validate()?;
         if self.thrusters.is_empty() {
             return Err(AllocationError::ThrusterCount {
                 count: 0,
@@ -371,7 +314,8 @@ impl AllocatorConfig {
     }
 
     /// Whether a current limit `current_max_a` (A) counts: at least
-    /// [`NEGLIGIBLE_CURRENT_RATIO`] of the largest thruster's `I_max`.
+    /// [`Tolerances::negligible_current_ratio`] (by default [`NEGLIGIBLE_CURRENT_RATIO`])
+    /// of the largest thruster's `I_max`.
     #[must_use]
     pub fn carries(&self, current_max_a: f64) -> bool {
         let scale = self
@@ -380,7 +324,7 @@ impl AllocatorConfig {
             .iter()
             .map(Electrospray::current_max_a)
             .fold(0.0, f64::max);
-        current_max_a >= NEGLIGIBLE_CURRENT_RATIO * scale
+        current_max_a >= self.tolerances.negligible_current_ratio * scale
     }
 
     /// The chaser potential limit actually used, V: `V_c,max` with a gun, and

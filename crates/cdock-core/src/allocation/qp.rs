@@ -14,27 +14,20 @@
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::AllocationError;
-use super::dense::At;
-use super::problem::NX;
+use super::dense::{At, cholesky_in_place, cholesky_solve};
+use super::problem::{MAX_GROUPS, NX};
+use super::settings::Tolerances;
 
 /// Most QP variables: the currents and the Coulomb force.
 pub(crate) const NV: usize = NX + 1;
 /// Most equality constraints: three force rows and the charge balance.
 pub(crate) const ME: usize = 4;
 /// Most inequality constraints: lower bounds, groups, two Coulomb bounds.
-pub(crate) const MI: usize = NV + super::problem::MAX_GROUPS + 2;
+pub(crate) const MI: usize = NV + MAX_GROUPS + 2;
 /// Active-set slots: at most `NV` active constraints and the one being added.
 pub(crate) const NA: usize = NV + 1;
 /// Marks an inequality whose normal is stored densely.
 const DENSE: usize = usize::MAX;
-
-/// A constraint is violated below this slack (scaled units, unit-length rows).
-const FEASIBILITY_TOLERANCE: f64 = 1e-11;
-/// A new constraint normal is linearly dependent on the active ones when its component
-/// outside their span is below this fraction of its size.
-const DEPENDENCE_TOLERANCE: f64 = 1e-12;
-/// A row shorter than this is treated as zero.
-const ZERO_ROW: f64 = 1e-14;
 
 const SOLVER: &str = "active-set";
 
@@ -56,6 +49,12 @@ impl Default for Active {
 /// Goldfarb-Idnani workspace.
 #[derive(Debug, Clone)]
 pub(crate) struct Qp {
+    /// A constraint is violated below this slack ([`Tolerances::qp_feasibility`]).
+    feasibility: f64,
+    /// [`Tolerances::qp_dependence`].
+    dependence: f64,
+    /// A row shorter than this is treated as zero ([`Tolerances::qp_zero_row`]).
+    zero_row: f64,
     pub n: usize,
     me: usize,
     mi: usize,
@@ -102,8 +101,12 @@ pub(crate) enum Dual {
 }
 
 impl Qp {
-    pub(crate) fn new() -> Self {
+    /// An empty QP with the tolerances `tolerances` gives it.
+    pub(crate) fn new(tolerances: &Tolerances) -> Self {
         Self {
+            feasibility: tolerances.qp_feasibility,
+            dependence: tolerances.qp_dependence,
+            zero_row: tolerances.qp_zero_row,
             n: 0,
             me: 0,
             mi: 0,
@@ -146,8 +149,8 @@ impl Qp {
     /// i.e. an inconsistent constraint.
     pub(crate) fn push_eq(&mut self, row: &SVector<f64, NV>, rhs: f64, dual: Dual) -> bool {
         let norm = row.norm();
-        if norm <= ZERO_ROW {
-            return rhs.abs() <= FEASIBILITY_TOLERANCE;
+        if norm <= self.zero_row {
+            return rhs.abs() <= self.feasibility;
         }
         if self.me < ME {
             if let Some(slot) = self.eq_dual.get_mut(self.me) {
@@ -163,8 +166,8 @@ impl Qp {
     /// Adds `row^T x >= rhs` (normalised). `Ok(false)`: a zero row that can never hold.
     pub(crate) fn push_ineq(&mut self, row: &SVector<f64, NV>, rhs: f64, dual: Dual) -> bool {
         let norm = row.norm();
-        if norm <= ZERO_ROW {
-            return rhs <= FEASIBILITY_TOLERANCE;
+        if norm <= self.zero_row {
+            return rhs <= self.feasibility;
         }
         if self.mi < MI {
             if let Some(slot) = self.ineq_dual.get_mut(self.mi) {
@@ -206,25 +209,10 @@ impl Qp {
     /// iteration limit is reached.
     pub(crate) fn solve(&mut self) -> Result<bool, AllocationError> {
         let n = self.n;
+        let feasibility = self.feasibility;
         self.factor()?;
         // x = -H^-1 g, the unconstrained minimum.
-        for i in 0..n {
-            let mut s = -self.g.at(i, 0);
-            for k in 0..i {
-                s -= self.l.at(i, k) * self.x.at(k, 0);
-            }
-            self.x.put(i, 0, s / self.l.at(i, i));
-        }
-        for i in (0..n).rev() {
-            let mut s = self.x.at(i, 0);
-            for k in i + 1..n {
-                s -= self.l.at(k, i) * self.x.at(k, 0);
-            }
-            self.x.put(i, 0, s / self.l.at(i, i));
-        }
-        for i in n..NV {
-            self.x.put(i, 0, 0.0);
-        }
+        self.x = cholesky_solve(&self.l, &(-self.g), n);
         self.u.fill(0.0);
         self.is_active.fill(false);
         self.r_norm = 1.0;
@@ -237,7 +225,7 @@ impl Qp {
             self.step_direction(&normal, iq);
             if self.dependent(iq) {
                 // In the span of the active equalities: redundant or inconsistent.
-                if violation.abs() > FEASIBILITY_TOLERANCE {
+                if violation.abs() > feasibility {
                     return Ok(false);
                 }
                 continue;
@@ -269,9 +257,7 @@ impl Qp {
             for i in 0..self.mi {
                 let s = self.ineq_dot(i, &self.x) - self.ineq_rhs.at(i, 0);
                 self.slack.put(i, 0, s);
-                if !self.is_active.at(i, 0)
-                    && s < -FEASIBILITY_TOLERANCE
-                    && worst.is_none_or(|(_, w)| s < w)
+                if !self.is_active.at(i, 0) && s < -feasibility && worst.is_none_or(|(_, w)| s < w)
                 {
                     worst = Some((i, s));
                 }
@@ -384,24 +370,14 @@ impl Qp {
             }
             return Ok(());
         }
-        for i in 0..n {
-            for k in 0..=i {
-                let mut s = self.h.at(i, k);
-                for m in 0..k {
-                    s -= self.l.at(i, m) * self.l.at(k, m);
-                }
-                if i == k {
-                    if !(s > 0.0) {
-                        return Err(AllocationError::Solver {
-                            solver: SOLVER,
-                            reason: "the Hessian is not positive definite",
-                        });
-                    }
-                    self.l.put(i, i, crate::math::sqrt(s));
-                } else {
-                    self.l.put(i, k, s / self.l.at(k, k));
-                }
-            }
+        self.l
+            .view_mut((0, 0), (n, n))
+            .copy_from(&self.h.view((0, 0), (n, n)));
+        if !cholesky_in_place(&mut self.l, n) {
+            return Err(AllocationError::Solver {
+                solver: SOLVER,
+                reason: "the Hessian is not positive definite",
+            });
         }
         // Column i of J solves L^T z = e_i (upper triangular).
         for i in 0..n {
@@ -469,8 +445,7 @@ impl Qp {
                 outside += dk;
             }
         }
-        crate::math::sqrt(outside)
-            <= DEPENDENCE_TOLERANCE * self.r_norm.max(crate::math::sqrt(total))
+        crate::math::sqrt(outside) <= self.dependence * self.r_norm.max(crate::math::sqrt(total))
     }
 
     /// Adds the constraint whose `d` was last computed: Givens rotations zero `d` below
@@ -575,7 +550,7 @@ mod tests {
     /// min 1/2 |x|^2 - x_1 - x_2 s.t. x_1 + x_2 = 1, x_1 >= 0.8: x = (0.8, 0.2).
     #[test]
     fn small_qp() {
-        let mut qp = Qp::new();
+        let mut qp = Qp::new(&Tolerances::DEFAULT);
         qp.reset(2);
         qp.h[(0, 0)] = 1.0;
         qp.h[(1, 1)] = 1.0;
@@ -593,7 +568,7 @@ mod tests {
     /// x >= 1 and -x >= 0 cannot both hold.
     #[test]
     fn detects_infeasibility() {
-        let mut qp = Qp::new();
+        let mut qp = Qp::new(&Tolerances::DEFAULT);
         qp.reset(1);
         qp.h[(0, 0)] = 1.0;
         qp.push_lower(0, 1.0);

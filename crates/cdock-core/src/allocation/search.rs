@@ -9,7 +9,7 @@
 //!    slowed polarity's thrust per ampere vanishes like `sqrt(V_th - |V_c|)` and it
 //!    becomes a cheap way to carry charge, so `J` falls toward an infimum that the
 //!    breakpoint itself (where the polarity is gone) does not attain. That side's segment
-//!    ends [`OPEN_LIMIT_MARGIN_V`] short of the breakpoint; the search never returns a
+//!    ends [`OPEN_LIMIT_MARGIN_V`](super::OPEN_LIMIT_MARGIN_V) short of the breakpoint; the search never returns a
 //!    potential within the margin of a cut-off point on its working side.
 //! 2. **Bounds.** Every fixed-`V_c` solve returns the multipliers of its force and charge
 //!    rows, a *cut* ([`super::bound`]), which bounds `J` from below over any interval of
@@ -31,194 +31,25 @@
 //! turn up on the way, the search restarts in that mode (any point that meets the force
 //! ranks before any that does not). Ties go to the smaller `|V_c|`, then positive `V_c`.
 //!
-//! ## Warm starts
-//! The pruned pieces, their cuts and the optimum form a [`Certificate`]. For the next
-//! demand of a run (which differs by parts per million), when the optimum lay at a
-//! segment end, the allocator solves at that same `V_c` and re-checks every pruned piece
-//! with the new demand (the cuts stay valid lower bounds; only their demand-dependent
-//! terms change); a piece that no longer prunes is tried with the new solve's cut, and
-//! if it still does not, the cold search runs. A changed form (another potential limit,
-//! the force no longer met) also falls back to the cold search.
+//! What a search proved is kept for the next demand (`super::certificate`).
 
-use super::bound::{
-    Cut, CutKind, Target, coulomb_enclosure_n, demand_term, group_term, lower_bound,
-};
-use super::problem::{MAX_BREAKPOINTS, Setup, VcProblem};
+use super::bound::{CutKind, Target, group_term, lower_bound};
+use super::certificate::{Certificate, MAX_PIECES, Piece, threshold};
+use super::problem::VcProblem;
+use super::setup::{MAX_BREAKPOINTS, Setup};
+use super::traits::{Candidate, VcSolver};
 use super::{Allocation, AllocationError};
 
-/// How far short of a cut-off point the segment on its working side ends, V.
-pub const OPEN_LIMIT_MARGIN_V: f64 = 1.0;
-/// Relative optimality gap of the pruning test.
-const GAP_REL: f64 = 1e-7;
-/// Absolute optimality gap (scaled units).
-const GAP_ABS: f64 = 1e-18;
-/// A least-residual cut proves the force unreachable when it bounds `|r|^2 / 2` above
-/// this (scaled units: a residual of 1e-9 `F_s`).
-const UNREACHABLE: f64 = 0.5e-18;
 /// Most fixed-`V_c` solves of one search (a safety cap; a search that reaches it returns
 /// its best point without a certificate).
 const MAX_EVALUATIONS: usize = 96;
-/// Most cuts kept.
-const MAX_CUTS: usize = 96;
-/// Most pieces pending or kept in the certificate.
-const MAX_PIECES: usize = 160;
 /// Most segments: one more than the breakpoints.
 const MAX_SEGMENTS: usize = MAX_BREAKPOINTS + 1;
-/// Most pieces one search visits (a safety cap, like [`MAX_EVALUATIONS`]).
-const MAX_VISITS: usize = 4096;
-/// How many search tolerances inward of a segment end the final probe looks.
-const END_PROBE_STEPS: f64 = 10.0;
-/// Iterations of Brent's minimisation in one valley.
-const MAX_BRENT_ITERATIONS: usize = 60;
-/// Weight `delta` of the current in the least-residual problem (scaled units); the
-/// fixed-`V_c` solvers use the same.
-pub(crate) const LEAST_RESIDUAL_WEIGHT: f64 = 1e-8;
-
-/// One fixed-`V_c` result handed back to the search.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Candidate {
-    /// The physical allocation.
-    pub allocation: Allocation,
-    /// Whether it meets the force.
-    pub met: bool,
-    /// The scaled value of its problem: `J` when met, else `R = 1/2 |r|^2 + delta cost`.
-    pub value: f64,
-    /// Its multipliers, if the solver gives them.
-    pub cut: Option<Cut>,
-}
-
-impl Candidate {
-    /// Whether `self` ranks before `other` (see the module docs).
-    fn better(&self, other: &Self) -> bool {
-        if self.met != other.met {
-            return self.met;
-        }
-        if self.value != other.value {
-            return self.value < other.value;
-        }
-        let (a, b) = (
-            self.allocation.chaser_potential_v,
-            other.allocation.chaser_potential_v,
-        );
-        if a.abs() != b.abs() {
-            return a.abs() < b.abs();
-        }
-        a > b
-    }
-}
-
-/// The fixed-`V_c` solver: the candidate at the problem's `V_c`, or `None` where the
-/// charge cannot be balanced.
-pub(crate) type Solve<'s> =
-    dyn FnMut(&VcProblem) -> Result<Option<Candidate>, AllocationError> + 's;
-
-/// A piece `[lo, hi]` (V) of a segment and how it was settled.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Piece {
-    lo: f64,
-    hi: f64,
-    /// The cut that pruned it (index into the certificate's cuts), or `None` when it was
-    /// accepted at the tolerance.
-    cut: Option<usize>,
-    /// The cut's demand-independent group term over the piece (scaled).
-    groups: f64,
-    /// What the cut bounded.
-    target: Target,
-}
-
-/// What the last cold search proved, kept for warm starts (see the module docs).
-#[derive(Debug, Clone)]
-pub(crate) struct Certificate {
-    /// Whether it can serve a warm start.
-    valid: bool,
-    /// The optimum's `V_c`, V.
-    vc_v: f64,
-    /// The `V_c` limit and potential-difference limit it was proved for.
-    vc_limit_v: f64,
-    max_difference_v: Option<f64>,
-    /// The environment current it was proved for, A (it decides whether the currents
-    /// are pinned at zero, which changes the problems' variables).
-    environment_current_a: f64,
-    cuts: [Option<Cut>; MAX_CUTS],
-    n_cuts: usize,
-    pieces: [Piece; MAX_PIECES],
-    n_pieces: usize,
-    /// The fixed-`V_c` problem at the optimum, refreshed with each warm demand.
-    problem: Option<VcProblem>,
-    /// The piece that holds the optimum and the problems at its ends (its bound is the
-    /// one that must be renewed at almost every warm call: it is tight at the optimum).
-    star: Option<(usize, VcProblem, VcProblem)>,
-}
-
-impl Default for Certificate {
-    fn default() -> Self {
-        Self {
-            valid: false,
-            vc_v: 0.0,
-            vc_limit_v: 0.0,
-            max_difference_v: None,
-            environment_current_a: 0.0,
-            cuts: [None; MAX_CUTS],
-            n_cuts: 0,
-            pieces: [Piece {
-                lo: 0.0,
-                hi: 0.0,
-                cut: None,
-                groups: 0.0,
-                target: Target::Value,
-            }; MAX_PIECES],
-            n_pieces: 0,
-            problem: None,
-            star: None,
-        }
-    }
-}
-
-impl Certificate {
-    /// Forgets everything (the next search is cold).
-    pub fn invalidate(&mut self) {
-        self.valid = false;
-    }
-
-    fn clear(&mut self) {
-        self.valid = false;
-        self.n_cuts = 0;
-        self.n_pieces = 0;
-    }
-
-    fn add_cut(&mut self, cut: Cut) -> Option<usize> {
-        let k = self.n_cuts;
-        let slot = self.cuts.get_mut(k)?;
-        *slot = Some(cut);
-        self.n_cuts += 1;
-        Some(k)
-    }
-
-    fn cut(&self, k: usize) -> Option<Cut> {
-        self.cuts.get(k).copied().flatten()
-    }
-
-    fn push_piece(&mut self, piece: Piece) -> bool {
-        match self.pieces.get_mut(self.n_pieces) {
-            Some(slot) => {
-                *slot = piece;
-                self.n_pieces += 1;
-                true
-            }
-            None => false,
-        }
-    }
-}
-
-/// The pruning threshold for best value `v`: a bound at or above it prunes.
-fn threshold(v: f64) -> f64 {
-    v - (GAP_REL * v.abs() + GAP_ABS)
-}
 
 /// The search state of one demand.
-struct State<'a, 's> {
+struct State<'a> {
     setup: &'a Setup<'a>,
-    solve: &'a mut Solve<'s>,
+    solver: &'a mut dyn VcSolver,
     cert: &'a mut Certificate,
     best: Option<Candidate>,
     /// Evaluated potentials (V) and what they gave: `(met, value)`, `None` where the
@@ -231,7 +62,7 @@ struct State<'a, 's> {
     visits: usize,
 }
 
-impl State<'_, '_> {
+impl State<'_> {
     /// Whether any point has met the force.
     fn met(&self) -> bool {
         self.best.is_some_and(|b| b.met)
@@ -251,7 +82,7 @@ impl State<'_, '_> {
         self.n_evaluated += 1;
         let p = VcProblem::new(self.setup, vc)?;
         let candidate = if p.charge_feasible {
-            (self.solve)(&p)?
+            self.solver.solve(self.setup, &p)?
         } else {
             None
         };
@@ -310,25 +141,22 @@ impl State<'_, '_> {
         let mut lowest = f64::NEG_INFINITY;
         let p_lo = VcProblem::new(self.setup, lo)?;
         let p_hi = VcProblem::new(self.setup, hi)?;
-        let level = threshold(best.value);
-        for k in 0..self.cert.n_cuts {
+        let tolerances = &self.setup.config.tolerances;
+        let level = threshold(best.value, tolerances);
+        for k in 0..self.cert.n_cuts() {
             let Some(cut) = self.cert.cut(k) else {
                 continue;
             };
             let (target, needed) = match (best.met, cut.kind) {
                 (true, CutKind::Meet) => (Target::Value, level),
-                (true, CutKind::Residual) => (Target::PureResidual, UNREACHABLE),
+                (true, CutKind::Residual) => {
+                    (Target::PureResidual, tolerances.unreachable_residual)
+                }
                 (false, CutKind::Residual) => (Target::Value, level),
                 (false, CutKind::Meet) => continue,
             };
-            let bound = lower_bound(
-                &cut,
-                target,
-                LEAST_RESIDUAL_WEIGHT,
-                self.setup,
-                &p_lo,
-                &p_hi,
-            );
+            let delta = tolerances.least_residual_weight;
+            let bound = lower_bound(&cut, target, delta, self.setup, &p_lo, &p_hi);
             let pruned = match target {
                 Target::Value => {
                     lowest = lowest.max(bound);
@@ -341,7 +169,7 @@ impl State<'_, '_> {
                     lo,
                     hi,
                     cut: Some(k),
-                    groups: group_term(&cut, target, LEAST_RESIDUAL_WEIGHT, &p_lo, &p_hi),
+                    groups: group_term(&cut, target, delta, &p_lo, &p_hi),
                     target,
                 }));
             }
@@ -377,7 +205,7 @@ impl State<'_, '_> {
             count -= 1;
             pending.swap(pick, count);
             self.visits += 1;
-            if self.visits > MAX_VISITS {
+            if self.visits > self.setup.config.tolerances.max_visits {
                 self.capped = true;
             }
             let lowest = match self.prune(a, b)? {
@@ -435,7 +263,8 @@ impl State<'_, '_> {
         Ok(())
     }
 
-    /// Where the best point is a segment end, probes [`END_PROBE_STEPS`] tolerances
+    /// Where the best point is a segment end, probes
+    /// [`Tolerances::end_probe_steps`](super::Tolerances::end_probe_steps) tolerances
     /// inward; if that is better, the valley that runs into the end (within the gap of the
     /// bounds, which cannot tell it from the end) is refined by Brent's minimisation.
     #[inline(never)]
@@ -444,7 +273,8 @@ impl State<'_, '_> {
             return Ok(());
         };
         let v = best.allocation.chaser_potential_v;
-        let step = END_PROBE_STEPS * self.setup.config.search.tolerance_v;
+        let step =
+            self.setup.config.tolerances.end_probe_steps * self.setup.config.search.tolerance_v;
         for &(lo, hi) in segs {
             let inward = if v == hi && hi - lo > step {
                 v - step
@@ -500,7 +330,7 @@ impl State<'_, '_> {
         let (mut x, mut w, mut v) = (x, x, x);
         let (mut fx, mut fw, mut fv) = (fx, fx, fx);
         let (mut d, mut e): (f64, f64) = (0.0, 0.0);
-        for _ in 0..MAX_BRENT_ITERATIONS {
+        for _ in 0..self.setup.config.tolerances.max_brent_iterations {
             let m = 0.5 * (a + b);
             let tol1 = 0.5 * tolerance;
             let tol2 = 2.0 * tol1;
@@ -573,6 +403,7 @@ impl State<'_, '_> {
 /// increasing order, each with one form throughout.
 fn segments(setup: &Setup<'_>) -> Result<([(f64, f64); MAX_SEGMENTS], usize), AllocationError> {
     let limit = setup.vc_limit_v;
+    let margin = setup.config.tolerances.open_limit_margin_v;
     let mut out = [(0.0, 0.0); MAX_SEGMENTS];
     if limit <= 0.0 {
         return Ok((out, 1));
@@ -596,12 +427,12 @@ fn segments(setup: &Setup<'_>) -> Result<([(f64, f64); MAX_SEGMENTS], usize), Al
             let mut lo = if setup.form(a)? == inside {
                 a
             } else {
-                a + OPEN_LIMIT_MARGIN_V
+                a + margin
             };
             let mut hi = if setup.form(b)? == inside {
                 b
             } else {
-                b - OPEN_LIMIT_MARGIN_V
+                b - margin
             };
             if lo > hi {
                 let mid = 0.5 * (a + b);
@@ -619,14 +450,15 @@ fn segments(setup: &Setup<'_>) -> Result<([(f64, f64); MAX_SEGMENTS], usize), Al
     Ok((out, n))
 }
 
-/// The certified search (module docs). `cert` receives what was proved.
+/// The certified search (module docs) with the fixed-`V_c` solver `solver`. `cert`
+/// receives what was proved.
 ///
 /// # Errors
 /// [`AllocationError::ChargeBalanceInfeasible`] when no allowed potential balances the
-/// charge; errors of `solve`.
+/// charge; errors of the solver.
 pub(crate) fn search(
     setup: &Setup<'_>,
-    solve: &mut Solve<'_>,
+    solver: &mut dyn VcSolver,
     cert: &mut Certificate,
 ) -> Result<Allocation, AllocationError> {
     cert.clear();
@@ -634,7 +466,7 @@ pub(crate) fn search(
     let segs = segs.get(..n_segs).unwrap_or(&[]);
     let mut state = State {
         setup,
-        solve,
+        solver,
         cert,
         best: None,
         evaluated: [(0.0, None); MAX_EVALUATIONS],
@@ -652,7 +484,7 @@ pub(crate) fn search(
     // residual, restarts the search in that mode.
     for _ in 0..2 {
         let met_before = state.met();
-        state.cert.n_pieces = 0;
+        state.cert.restart_pieces();
         state.run(segs)?;
         if state.met() == met_before {
             break;
@@ -665,126 +497,6 @@ pub(crate) fn search(
     let vc = best.allocation.chaser_potential_v;
     let at_end = segs.iter().any(|&(lo, hi)| vc == lo || vc == hi);
     let capped = state.capped;
-    cert.valid = !capped && best.met && at_end;
-    cert.vc_v = vc;
-    cert.problem = Some(VcProblem::new(setup, vc)?);
-    cert.star = None;
-    if let Some((i, piece)) = cert
-        .pieces
-        .iter()
-        .take(cert.n_pieces)
-        .enumerate()
-        .find(|(_, p)| p.cut.is_some() && p.lo <= vc && vc <= p.hi)
-    {
-        let (lo, hi) = (piece.lo, piece.hi);
-        cert.star = Some((i, VcProblem::new(setup, lo)?, VcProblem::new(setup, hi)?));
-    }
-    cert.vc_limit_v = setup.vc_limit_v;
-    cert.max_difference_v = setup.demand.max_potential_difference_v;
-    cert.environment_current_a = setup.demand.environment_current_a;
-    // Accepted pieces must lie next to the optimum for a warm start to stand on them.
-    let tolerance = setup.config.search.tolerance_v;
-    let near = |p: &Piece| p.lo - tolerance <= vc && vc <= p.hi + tolerance;
-    if cert
-        .pieces
-        .iter()
-        .take(cert.n_pieces)
-        .any(|p| p.cut.is_none() && !near(p) && p.hi - p.lo > 0.0)
-    {
-        cert.valid = false;
-    }
+    cert.close(setup, vc, !capped && best.met && at_end)?;
     Ok(best.allocation)
-}
-
-/// A warm search: the allocation at the certified optimum's `V_c` for a new demand, if
-/// the certificate still proves it optimal; `None` when the cold search must run.
-///
-/// # Errors
-/// Errors of `solve`.
-pub(crate) fn warm(
-    setup: &Setup<'_>,
-    solve: &mut Solve<'_>,
-    cert: &mut Certificate,
-) -> Result<Option<Allocation>, AllocationError> {
-    if !cert.valid
-        || cert.vc_limit_v != setup.vc_limit_v
-        || cert.max_difference_v != setup.demand.max_potential_difference_v
-        || cert.environment_current_a != setup.demand.environment_current_a
-    {
-        return Ok(None);
-    }
-    let Some(p) = cert.problem.as_mut() else {
-        return Ok(None);
-    };
-    if !p.refresh_demand(setup) || !p.charge_feasible {
-        return Ok(None);
-    }
-    let Some(candidate) = solve(p)? else {
-        return Ok(None);
-    };
-    if !candidate.met {
-        return Ok(None);
-    }
-    let (force, charge_target, u) = (p.force, p.charge_target, p.u);
-    let level = threshold(candidate.value);
-    let f_s = setup.force_scale_n;
-    let mut fresh: Option<usize> = None;
-    for i in 0..cert.n_pieces {
-        let Some(piece) = cert.pieces.get(i).copied() else {
-            continue;
-        };
-        let Some(k) = piece.cut else { continue };
-        let Some(cut) = cert.cut(k) else {
-            return Ok(None);
-        };
-        let (f_lo, f_hi) = coulomb_enclosure_n(setup, piece.lo, piece.hi);
-        let coulomb = (f_lo / f_s, f_hi / f_s);
-        let holds = |cut: &Cut, groups: f64| {
-            let bound = groups + demand_term(cut, &force, charge_target, &u, coulomb);
-            match piece.target {
-                Target::Value => bound >= level,
-                Target::PureResidual => bound > UNREACHABLE,
-            }
-        };
-        if holds(&cut, piece.groups) {
-            continue;
-        }
-        // The new solve's cut, over this piece.
-        let Some(new_cut) = candidate.cut.filter(|_| piece.target == Target::Value) else {
-            cert.invalidate();
-            return Ok(None);
-        };
-        let groups = match &cert.star {
-            Some((star, p_lo, p_hi)) if *star == i => {
-                group_term(&new_cut, Target::Value, LEAST_RESIDUAL_WEIGHT, p_lo, p_hi)
-            }
-            _ => {
-                let p_lo = VcProblem::new(setup, piece.lo)?;
-                let p_hi = VcProblem::new(setup, piece.hi)?;
-                group_term(&new_cut, Target::Value, LEAST_RESIDUAL_WEIGHT, &p_lo, &p_hi)
-            }
-        };
-        if !holds(&new_cut, groups) {
-            cert.invalidate();
-            return Ok(None);
-        }
-        let index = match fresh {
-            Some(index) => index,
-            None => match cert.add_cut(new_cut) {
-                Some(index) => {
-                    fresh = Some(index);
-                    index
-                }
-                None => {
-                    cert.invalidate();
-                    return Ok(None);
-                }
-            },
-        };
-        if let Some(slot) = cert.pieces.get_mut(i) {
-            slot.cut = Some(index);
-            slot.groups = groups;
-        }
-    }
-    Ok(Some(candidate.allocation))
 }

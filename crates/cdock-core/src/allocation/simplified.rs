@@ -23,7 +23,7 @@
 use nalgebra::Vector3;
 
 use super::grid::grid_search;
-use super::problem::Setup;
+use super::setup::Setup;
 use super::{
     Allocation, AllocationError, Allocator, AllocatorConfig, Demand, MAX_THRUSTERS,
     ThrusterCurrents,
