@@ -187,13 +187,11 @@ impl ClarabelSolver {
                     kind: CutKind::Meet,
                 };
                 let allocation = layout.allocation(&p, setup, &z, true, tolerances)?;
-                let value = 0.5
-                    * (0..p.n)
-                        .map(|k| p.hess.at(k, 0) * z.get(k).copied().unwrap_or(0.0).powi(2))
-                        .sum::<f64>()
-                    + (0..p.n)
-                        .map(|k| p.lin.at(k, 0) * z.get(k).copied().unwrap_or(0.0))
-                        .sum::<f64>();
+                let mut x = SVector::<f64, NX>::zeros();
+                for (k, v) in z.iter().take(p.n).enumerate() {
+                    x.put(k, 0, *v);
+                }
+                let value = p.cost(&x);
                 // The polish may find the force not met after all: then it ranks below
                 // every candidate of its kind.
                 let met = allocation.status == AllocationStatus::Feasible;
