@@ -49,15 +49,20 @@
 //! duality); pieces are split and evaluated until each is pruned by such a bound or
 //! narrower than the search tolerance, and Brent's minimisation refines the valleys found.
 //! The active-set allocator keeps what the last search proved and, for the next demand of
-//! a run, re-checks it instead of searching again (a warm start, with the QP itself
-//! hot-started from the previous working set, `hot_start`); it falls back to the cold
-//! search whenever the proof no longer holds. The allocators differ only in the
-//! fixed-`V_c` solver:
-//! - [`ActiveSetAllocator`] (no_std, no heap): a dense Goldfarb-Idnani active-set QP on
-//!   fixed-size nalgebra matrices, any layout up to [`MAX_THRUSTERS`] thrusters;
-//! - [`ClarabelAllocator`] (feature `clarabel`): the same problem through the clarabel
-//!   interior-point conic solver, the reference;
-//! - [`SimplifiedAllocator`]: the paper's per-axis closed form (eq 71), six-axis layout.
+//! a run, re-checks it instead of searching again (a warm start, `certificate`, with the
+//! QP itself hot-started from the previous working set, `hot_start`); it falls back to
+//! the cold search whenever the proof no longer holds. The certified allocators are one
+//! generic allocator, [`CertifiedAllocator`], over the one role in which they differ, the
+//! fixed-`V_c` solver ([`VcSolver`]):
+//! - [`ActiveSetAllocator`] = `CertifiedAllocator<`[`ActiveSetSolver`]`>` (no_std, no
+//!   heap): a dense Goldfarb-Idnani active-set QP on fixed-size nalgebra matrices, any
+//!   layout up to [`MAX_THRUSTERS`] thrusters;
+//! - [`ClarabelAllocator`] = `CertifiedAllocator<`[`ClarabelSolver`]`>` (feature
+//!   `clarabel`): the same problem through the clarabel interior-point conic solver, the
+//!   reference (always cold);
+//!
+//! and beside them [`SimplifiedAllocator`]: the paper's per-axis closed form (eq 71),
+//! six-axis layout, over the uncertified grid search of `grid`.
 //!
 //! When the demand cannot be met, the allocation meets it as closely as possible (least
 //! `|F - F_demand|_2` over all `V_c`, then least current) and says so:
@@ -65,6 +70,30 @@
 //! met (an environment current beyond what the emitters and the gun can carry), it
 //! carries the nearest current it can, meets the force as closely as possible with that,
 //! and says so: [`AllocationStatus::ChargeUnbalanced`] with both residuals (`degrade`).
+//!
+//! ## The modules
+//! Each imports only those above it in this list (`tests/architecture.rs` fails on a
+//! circle):
+//! - `dense`: the small dense linear algebra (element access, Cholesky factor and solve,
+//!   the least-norm solves);
+//! - `settings`: [`SearchSettings`] (the scenario's `[allocation.search]`) and every
+//!   tolerance, weight and iteration cap of the solvers ([`Tolerances`], part of
+//!   [`AllocatorConfig`]);
+//! - `layout`: [`ThrusterLayout`] and what its geometry decides;
+//! - `setup`: one demand's geometry, Coulomb form and scales, and the physical allocation;
+//! - `problem`: the scaled fixed-`V_c` problem; `polish`: the least-norm clean-up of its
+//!   solutions;
+//! - `bound`: the cuts and the lower bounds they give over an interval of `V_c`;
+//! - `traits`: the roles, [`VcSolver`] and the `Candidate` a solve
+//!   returns with its merit value;
+//! - `qp`, `hot_start`, `active_set`: the active-set solver; `clarabel`: the clarabel one;
+//! - `certificate` (what a search proved, the warm start), `search` (the cold certified
+//!   search), `grid` (the uncertified grid search), `degrade` (the charge balance that
+//!   cannot be met);
+//! - `driver`: [`CertifiedAllocator`]; `simplified`: eq 71; `any`: [`AnyAllocator`].
+//!
+//! A new fixed-`V_c` solver is a module implementing [`VcSolver`]; its allocator is
+//! `CertifiedAllocator<ItsSolver>`, with no change to the search.
 
 mod active_set;
 #[cfg(feature = "alloc")]
