@@ -8,9 +8,11 @@
 //! gives the scalar's default (zero) and a write does nothing, instead of a panic in
 //! flight code.
 //!
-//! Two Cholesky codes remain, on purpose: [`cholesky_in_place`] (the QP's factor and the
-//! hot start's, which computed every entry with the same operations in the same order:
-//! `L_ik = (A_ik - sum_{p<k} L_ip L_kp) / L_kk`, the sum subtracted term by term) and
+//! Two Cholesky codes remain, on purpose: [`cholesky_in_place`] (the QP's factor, which
+//! went row by row, and the hot start's, which went column by column: both computed every
+//! entry with the same operations in the same order, `L_ik = (A_ik - sum_{p<k} L_ip L_kp)
+//! / L_kk` with the sum subtracted term by term, from entries already final, so the order
+//! of the entries does not change a bit) and
 //! nalgebra's in [`least_norm_step`], whose back substitution forms each dot product
 //! before subtracting it: a different rounding, kept so that every result stays bit for
 //! bit what it was.
@@ -52,24 +54,27 @@ pub(crate) fn normal_basis(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
 }
 
 /// Factors the leading `n x n` block of the symmetric matrix whose lower triangle `m`
-/// holds as `L L^T`, in place (`L` in the lower triangle; the upper one is neither read
-/// nor written). `false` when it is not positive definite (a pivot not `> 0`, NaN
-/// included).
+/// holds as `L L^T`, in place, column by column (`L` in the lower triangle; the upper one
+/// is neither read nor written). `false` when it is not positive definite (a pivot not
+/// `> 0`, NaN included).
+#[inline(always)]
 pub(crate) fn cholesky_in_place<const N: usize>(m: &mut SMatrix<f64, N, N>, n: usize) -> bool {
-    for i in 0..n {
-        for k in 0..=i {
-            let mut s = m.at(i, k);
-            for p in 0..k {
-                s -= m.at(i, p) * m.at(k, p);
+    for j in 0..n {
+        let mut d = m.at(j, j);
+        for k in 0..j {
+            d -= m.at(j, k) * m.at(j, k);
+        }
+        if !(d > 0.0) {
+            return false;
+        }
+        let d = crate::math::sqrt(d);
+        m.put(j, j, d);
+        for i in j + 1..n {
+            let mut s = m.at(i, j);
+            for k in 0..j {
+                s -= m.at(i, k) * m.at(j, k);
             }
-            if i == k {
-                if !(s > 0.0) {
-                    return false;
-                }
-                m.put(i, i, crate::math::sqrt(s));
-            } else {
-                m.put(i, k, s / m.at(k, k));
-            }
+            m.put(i, j, s / d);
         }
     }
     true
@@ -77,6 +82,7 @@ pub(crate) fn cholesky_in_place<const N: usize>(m: &mut SMatrix<f64, N, N>, n: u
 
 /// `(L L^T)^-1 b` for the factor `L` of [`cholesky_in_place`] (leading `n x n` block),
 /// by forward and back substitution; entries from `n` on are zero.
+#[inline(always)]
 pub(crate) fn cholesky_solve<const N: usize>(
     l: &SMatrix<f64, N, N>,
     b: &SVector<f64, N>,
@@ -105,6 +111,7 @@ pub(crate) fn cholesky_solve<const N: usize>(
 /// `(A H^-1 A^T) mu = b`, over the columns `k < n` with `free(k)` (the others are zero).
 /// Returns `x` and `mu`; `None` when the Gram matrix is not positive definite (dependent
 /// rows).
+#[inline(always)]
 pub(crate) fn weighted_least_norm<const R: usize, const C: usize>(
     a: &SMatrix<f64, R, C>,
     h: &SVector<f64, C>,

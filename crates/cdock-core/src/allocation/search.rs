@@ -9,8 +9,9 @@
 //!    slowed polarity's thrust per ampere vanishes like `sqrt(V_th - |V_c|)` and it
 //!    becomes a cheap way to carry charge, so `J` falls toward an infimum that the
 //!    breakpoint itself (where the polarity is gone) does not attain. That side's segment
-//!    ends [`OPEN_LIMIT_MARGIN_V`](super::OPEN_LIMIT_MARGIN_V) short of the breakpoint; the search never returns a
-//!    potential within the margin of a cut-off point on its working side.
+//!    ends [`Tolerances::open_limit_margin_v`](super::Tolerances::open_limit_margin_v)
+//!    (by default 1 V) short of the breakpoint; the search never returns a potential
+//!    within the margin of a cut-off point on its working side.
 //! 2. **Bounds.** Every fixed-`V_c` solve returns the multipliers of its force and charge
 //!    rows, a *cut* ([`super::bound`]), which bounds `J` from below over any interval of
 //!    any segment in closed form, exactly at its own `V_c` and loosely elsewhere.

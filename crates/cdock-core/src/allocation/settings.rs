@@ -146,8 +146,8 @@ pub struct Tolerances {
     /// (dimensionless, >= 0).
     pub valley_margin: f64,
 
-    // The layout check ([`ThrusterLayout::one_sided_direction`](super::ThrusterLayout::one_sided_direction),
-    // which has no configuration and uses the defaults).
+    // The layout check (`ThrusterLayout::one_sided_direction`, which has no
+    // configuration and uses the defaults).
     /// Tolerance of the cone test on unit directions: coefficients, determinants
     /// (dimensionless, > 0).
     pub cone_tolerance: f64,
@@ -201,209 +201,99 @@ impl Tolerances {
     /// [`AllocationError::BadParameter`] naming the first field out of range (or not
     /// finite).
     pub fn validate(&self) -> Result<(), AllocationError> {
-        let positive = |x: f64| x > 0.0;
-        let non_negative = |x: f64| x >= 0.0;
-        let scaled = "(scaled units)";
-        let none = "(dimensionless)";
-        for (name, value, unit, range, ok) in [
-            (
-                "tolerances.negligible_current_ratio",
-                self.negligible_current_ratio,
-                none,
-                "in [0, 1)",
-                (|x: f64| (0.0..1.0).contains(&x)) as fn(f64) -> bool,
-            ),
-            (
-                "tolerances.max_scaled_demand",
-                self.max_scaled_demand,
-                none,
-                ">= 1",
-                |x| x >= 1.0,
-            ),
-            (
-                "tolerances.charge_reach_slack",
-                self.charge_reach_slack,
-                none,
-                ">= 0",
-                non_negative,
-            ),
+        const SCALED: &str = "(scaled units)";
+        const NONE: &str = "(dimensionless)";
+        check_param(
+            "tolerances.negligible_current_ratio",
+            self.negligible_current_ratio,
+            NONE,
+            "in [0, 1)",
+            |x| (0.0..1.0).contains(&x),
+        )?;
+        check_param(
+            "tolerances.max_scaled_demand",
+            self.max_scaled_demand,
+            NONE,
+            ">= 1",
+            |x| x >= 1.0,
+        )?;
+        for (name, value, unit) in [
             (
                 "tolerances.open_limit_margin_v",
                 self.open_limit_margin_v,
                 "V",
-                "> 0",
-                positive,
             ),
-            (
-                "tolerances.gap_rel",
-                self.gap_rel,
-                none,
-                ">= 0",
-                non_negative,
-            ),
-            (
-                "tolerances.gap_abs",
-                self.gap_abs,
-                scaled,
-                ">= 0",
-                non_negative,
-            ),
-            (
-                "tolerances.unreachable_residual",
-                self.unreachable_residual,
-                scaled,
-                ">= 0",
-                non_negative,
-            ),
-            (
-                "tolerances.end_probe_steps",
-                self.end_probe_steps,
-                none,
-                "> 0",
-                positive,
-            ),
+            ("tolerances.end_probe_steps", self.end_probe_steps, NONE),
             (
                 "tolerances.least_residual_weight",
                 self.least_residual_weight,
-                scaled,
-                "> 0",
-                positive,
+                SCALED,
             ),
-            (
-                "tolerances.polish_done",
-                self.polish_done,
-                scaled,
-                "> 0",
-                positive,
-            ),
+            ("tolerances.polish_done", self.polish_done, SCALED),
             (
                 "tolerances.polish_regularisation",
                 self.polish_regularisation,
-                none,
-                "> 0",
-                positive,
+                NONE,
             ),
-            (
-                "tolerances.qp_feasibility",
-                self.qp_feasibility,
-                scaled,
-                "> 0",
-                positive,
-            ),
-            (
-                "tolerances.qp_dependence",
-                self.qp_dependence,
-                none,
-                "> 0",
-                positive,
-            ),
-            (
-                "tolerances.qp_zero_row",
-                self.qp_zero_row,
-                scaled,
-                "> 0",
-                positive,
-            ),
-            (
-                "tolerances.proximal_weight",
-                self.proximal_weight,
-                scaled,
-                "> 0",
-                positive,
-            ),
+            ("tolerances.qp_feasibility", self.qp_feasibility, SCALED),
+            ("tolerances.qp_dependence", self.qp_dependence, NONE),
+            ("tolerances.qp_zero_row", self.qp_zero_row, SCALED),
+            ("tolerances.proximal_weight", self.proximal_weight, SCALED),
             (
                 "tolerances.proximal_tolerance",
                 self.proximal_tolerance,
-                scaled,
-                "> 0",
-                positive,
+                SCALED,
             ),
-            (
-                "tolerances.hot_primal",
-                self.hot_primal,
-                scaled,
-                "> 0",
-                positive,
-            ),
-            (
-                "tolerances.hot_dual",
-                self.hot_dual,
-                scaled,
-                "> 0",
-                positive,
-            ),
-            (
-                "tolerances.hot_active",
-                self.hot_active,
-                scaled,
-                "> 0",
-                positive,
-            ),
+            ("tolerances.hot_primal", self.hot_primal, SCALED),
+            ("tolerances.hot_dual", self.hot_dual, SCALED),
+            ("tolerances.hot_active", self.hot_active, SCALED),
             (
                 "tolerances.clarabel_tolerance",
                 self.clarabel_tolerance,
-                scaled,
-                "> 0",
-                positive,
+                SCALED,
             ),
             (
                 "tolerances.clarabel_residual_weight",
                 self.clarabel_residual_weight,
-                scaled,
-                "> 0",
-                positive,
-            ),
-            (
-                "tolerances.clarabel_residual_slack",
-                self.clarabel_residual_slack,
-                none,
-                ">= 0",
-                non_negative,
-            ),
-            (
-                "tolerances.clarabel_residual_floor",
-                self.clarabel_residual_floor,
-                scaled,
-                ">= 0",
-                non_negative,
+                SCALED,
             ),
             (
                 "tolerances.clarabel_polished",
                 self.clarabel_polished,
-                scaled,
-                "> 0",
-                positive,
+                SCALED,
             ),
-            (
-                "tolerances.clarabel_met",
-                self.clarabel_met,
-                scaled,
-                "> 0",
-                positive,
-            ),
-            (
-                "tolerances.valley_margin",
-                self.valley_margin,
-                none,
-                ">= 0",
-                non_negative,
-            ),
-            (
-                "tolerances.cone_tolerance",
-                self.cone_tolerance,
-                none,
-                "> 0",
-                positive,
-            ),
-            (
-                "tolerances.cone_residual",
-                self.cone_residual,
-                none,
-                "> 0",
-                positive,
-            ),
+            ("tolerances.clarabel_met", self.clarabel_met, SCALED),
+            ("tolerances.cone_tolerance", self.cone_tolerance, NONE),
+            ("tolerances.cone_residual", self.cone_residual, NONE),
         ] {
-            check_param(name, value, unit, range, ok)?;
+            check_param(name, value, unit, "> 0", |x| x > 0.0)?;
+        }
+        for (name, value, unit) in [
+            (
+                "tolerances.charge_reach_slack",
+                self.charge_reach_slack,
+                NONE,
+            ),
+            ("tolerances.gap_rel", self.gap_rel, NONE),
+            ("tolerances.gap_abs", self.gap_abs, SCALED),
+            (
+                "tolerances.unreachable_residual",
+                self.unreachable_residual,
+                SCALED,
+            ),
+            (
+                "tolerances.clarabel_residual_slack",
+                self.clarabel_residual_slack,
+                NONE,
+            ),
+            (
+                "tolerances.clarabel_residual_floor",
+                self.clarabel_residual_floor,
+                SCALED,
+            ),
+            ("tolerances.valley_margin", self.valley_margin, NONE),
+        ] {
+            check_param(name, value, unit, ">= 0", |x| x >= 0.0)?;
         }
         for (name, count) in [
             ("tolerances.max_visits", self.max_visits),
@@ -422,7 +312,7 @@ impl Tolerances {
                 self.golden_max_iterations,
             ),
         ] {
-            // Counts are reported as floats, the error's value type (exact below 2^53).
+            // A count is reported as a float, the error's value type (exact below 2^53).
             #[allow(clippy::cast_precision_loss)]
             let value = count as f64;
             check_param(name, value, "(count)", ">= 1", |x| x >= 1.0)?;

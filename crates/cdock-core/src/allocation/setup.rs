@@ -59,14 +59,15 @@ impl<'a> Setup<'a> {
     }
 
     /// The demanded force in units of `F_s`, its length capped at
-    /// [`Tolerances::max_scaled_demand`](super::Tolerances::max_scaled_demand) times the most any allocation could reach ([`Setup::reach_scaled`], at least 1). A
-    /// demand beyond any reach (a controller far from its reference asks for up to 1e10 N
-    /// of a 1e-4 N actuator) keeps its direction but no longer swamps the least-residual
-    /// QP, whose solver fails at squared residuals of 1e28. The least-residual allocation (the point of the
-    /// reachable set nearest the demand) then moves by at most about 1e-3 of the reach
-    /// (none where the demand's direction meets a corner of the set); the reported
-    /// residual is against the demand as given. Demands within the cap are untouched, bit
-    /// for bit.
+    /// [`Tolerances::max_scaled_demand`](super::Tolerances::max_scaled_demand) times the
+    /// most any allocation could reach ([`Setup::reach_scaled`], at least 1). A demand
+    /// beyond any reach (a controller far from its reference asks for up to 1e10 N of a
+    /// 1e-4 N actuator) keeps its direction but no longer swamps the least-residual QP,
+    /// whose solver fails at squared residuals of 1e28. The least-residual allocation (the
+    /// point of the reachable set nearest the demand) then moves by at most about 1e-3 of
+    /// the reach (none where the demand's direction meets a corner of the set); the
+    /// reported residual is against the demand as given. Demands within the cap are
+    /// untouched, bit for bit.
     pub(crate) fn scaled_demand(&self) -> Vector3<f64> {
         let f = self.demand.force_rtn_n / self.force_scale_n;
         // The largest component first: the norm of a 1e200 vector would overflow.

@@ -12,3 +12,4 @@ mod degrade;
 mod exact;
 mod extreme_demand;
 mod property;
+mod tolerances;
