@@ -1,5 +1,5 @@
-//! Criterion benches of the allocators (MODEL.md section 10) on the demo configuration
-//! (MODEL.md section 12: six axes, point charges, +-20 kV, a 3 mA electron gun), over a
+//! Criterion benches of the allocators (docs/model.md section 10) on the demo configuration
+//! (docs/model.md section 12: six axes, point charges, +-20 kV, a 3 mA electron gun), over a
 //! fixed set of seeded random demands: geometry 2.5-100 m in random directions, demands
 //! from zero to beyond the actuators' reach. Each measurement allocates the whole set;
 //! criterion reports the time per allocation (throughput in elements).

@@ -1,5 +1,5 @@
 //! Criterion benches of the hot paths: one PTSMC step, one truth-dynamics evaluation,
-//! and a whole demo docking run (MODEL.md section 12).
+//! and a whole demo docking run (docs/model.md section 12).
 
 use std::hint::black_box;
 

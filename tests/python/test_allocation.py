@@ -13,7 +13,7 @@ import pytest
 
 import cdock
 
-#: The hybrid demo (MODEL.md section 12), written out here.
+#: The hybrid demo (docs/model.md section 12), written out here.
 I_MAX_A = 0.5e-3
 V_TH_V = 1500.0
 Q_OVER_M = 5e5

@@ -13,7 +13,7 @@ import pytest
 import cdock
 from conftest import SCENARIOS
 
-# The demo of MODEL.md section 12, restated here from the model notes (not from the code).
+# The demo of docs/model.md section 12, restated here from the model notes (not from the code).
 T1_S = T2_S = 36_000.0
 M1Q1, M2Q2 = 0.45, 0.8
 GAMMA_MPS2 = 1e-8
@@ -38,7 +38,7 @@ CLOSED_FORM_RTOL = 5 * XI_FLOOR
 
 
 def phi_closed_form(x: np.ndarray, mq: float) -> np.ndarray:
-    """MODEL.md section 8 with m = 1: (1/mq) exp(|x|^mq) x / |x|^mq."""
+    """docs/model.md section 8 with m = 1: (1/mq) exp(|x|^mq) x / |x|^mq."""
     n = np.linalg.norm(x)
     return np.asarray(np.exp(n**mq) * x / (mq * n**mq))
 
@@ -59,7 +59,7 @@ def demo_states() -> tuple[np.ndarray, np.ndarray]:
 
 
 def closed_form_demand(boundary_layer: float) -> float:
-    """MODEL.md section 9: |a0| = gamma |z0|/(|z0| + eps_b) + (L/(tau T2)) |Phi_2(z0)|,
+    """docs/model.md section 9: |a0| = gamma |z0|/(|z0| + eps_b) + (L/(tau T2)) |Phi_2(z0)|,
     |z0| = (tau/T1) |Phi_1(xi0)|, with |xi0| = 1 (L is the initial distance)."""
     tau = M1Q1 * T1_S / math.e
     z0 = tau / T1_S * np.linalg.norm(phi_closed_form(np.array([1.0, 0, 0]), M1Q1))
@@ -103,7 +103,7 @@ def test_settling_time_lemma_2() -> None:
 def test_ptsmc_initial_demand_matches_model_closed_form() -> None:
     ctrl = cdock.Ptsmc.demo(limited=True)
     assert ctrl.params["length_scale_m"] == pytest.approx(LENGTH_SCALE_M, rel=1e-15)
-    # Without the boundary layer: the controller's own closed form, and MODEL.md's (the
+    # Without the boundary layer: the controller's own closed form, and docs/model.md's (the
     # same formula in another order: 16 EPS, measured 0).
     assert ctrl.initial_demand_mps2(1.0) == pytest.approx(closed_form_demand(0.0), rel=16 * EPS)
     # README: peak demand 7.6e-7 m/s^2 (to its printed digits), below the 147 uN / 150 kg
@@ -214,9 +214,10 @@ def test_lyapunov_at_the_reference_point_demands_only_the_equivalent_control() -
     assert np.array_equal(out.sigma, np.zeros(3))
     assert np.linalg.norm(out.reaching_rtn_mps2) < 1e-12
     np.testing.assert_allclose(law.params["gain_inv_s"], np.full(6, 1 / 2000.0))
-    # From the demo's start (50 m behind, only L differs) the error is all in L (MODEL.md 7):
-    # the angle between the chaser and the docking point seen from the Earth's centre,
-    # atan(50 m/R) - atan(2.5 m/R) = 47.5 m/R (1 - 4.9e-13); to 16 EPS (measured 0).
+    # From the demo's start (50 m behind, only L differs) the error is all in L
+    # (docs/model.md section 7): the angle between the chaser and the docking point seen
+    # from the Earth's centre, atan(50 m/R) - atan(2.5 m/R) = 47.5 m/R (1 - 4.9e-13); to
+    # 16 EPS (measured 0).
     _, chaser = demo_states()
     far = law.step(0.0, target, chaser, MASS_KG)
     along_l = math.atan(50.0 / R_GEO_M) - math.atan(2.5 / R_GEO_M)

@@ -105,7 +105,7 @@ def test_overlapping_rows_are_refused(msm: dict[str, np.ndarray]) -> None:
 
 
 def test_model_figures_of_model_md() -> None:
-    """MODEL.md section 3: point charges overestimate like-charge forces by 96 %, 44 %, 21 %
+    """docs/model.md section 3: point charges overestimate like-charge forces by 96 %, 44 %, 21 %
     at 2.5, 5, 10 m for two 1 m spheres, exactly ((d + R)/d)^2 - 1; Debye shielding at GEO
     (lambda_D = 200 m) costs exp(-d/lambda_D)(1 + d/lambda_D) - 1 = -1.02 % at 30 m between
     given charges, and at given potentials, where each sphere's capacitance grows by
@@ -160,7 +160,7 @@ def test_thruster_hand_values() -> None:
     assert float(out.thrust_n) == 0.5e-3 * np.sqrt(2 * 1500 / 5e5)
     assert float(out.mass_flow_kg_s) == pytest.approx(1e-9, rel=1e-15)
     assert float(out.v_eff_v) == 1500.0 and not out.cut_off
-    # Boosted polarity at V_c = +20 kV: about 147 uN (MODEL.md section 12); the slowed
+    # Boosted polarity at V_c = +20 kV: about 147 uN (docs/model.md section 12); the slowed
     # polarity is cut off (V_eff = 1500 - 20000 < 0) and carries nothing away.
     v = cdock.electrospray_thrust([0.5e-3, 0.5e-3], [2e4, 2e4], polarity=[1, -1])
     assert v.thrust_n[0] == pytest.approx(0.5e-3 * np.sqrt(2 * 21_500 / 5e5), rel=1e-15)

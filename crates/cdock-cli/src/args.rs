@@ -18,7 +18,7 @@ Exit codes:
 /// A scenario is a TOML file (reference of every key: `cdock keys`, docs/scenario.md).
 /// Without a file, `cdock run` runs the built-in demo: the paper's hybrid docking
 /// (scenarios/hybrid.toml: allocated Coulomb force, electron gun and electrosprays,
-/// staging; MODEL.md sections 10-12).
+/// staging; docs/model.md sections 10-12).
 #[derive(Debug, Parser)]
 #[command(name = "cdock", version, after_help = EXIT_CODES_HELP)]
 pub struct Cli {

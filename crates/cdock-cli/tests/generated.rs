@@ -134,7 +134,7 @@ fn python_defaults_match_the_settings_declarations() {
     }
 }
 
-/// The generator itself: the demo's PTSMC gains come out as the literals MODEL.md section
+/// The generator itself: the demo's PTSMC gains come out as the literals docs/model.md section
 /// 12 gives, and a region is rewritten in place.
 #[test]
 fn the_generator_writes_the_declared_defaults() {

@@ -1,4 +1,4 @@
-//! The demo docking run of MODEL.md section 12 (GEO, 50 m behind on V-bar, PTSMC with
+//! The demo docking run of docs/model.md section 12 (GEO, 50 m behind on V-bar, PTSMC with
 //! T1 = T2 = 10 h, three stage separations, one boosted thruster's authority per axis).
 //!
 //! `cargo run --release -p cdock-core --example demo`

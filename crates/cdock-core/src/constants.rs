@@ -1,4 +1,4 @@
-//! Physical constants (SI). MODEL.md: Earth and Coulomb constants used by default.
+//! Physical constants (SI). docs/model.md: Earth and Coulomb constants used by default.
 
 /// Earth's gravitational parameter, m^3/s^2 (EGM-96/WGS-84 value).
 pub const MU_EARTH_M3_S2: f64 = 3.986_004_418e14;

@@ -1,4 +1,4 @@
-//! Coulomb force between the two spherical craft (paper eqs 26-27, MODEL.md section 3).
+//! Coulomb force between the two spherical craft (paper eqs 26-27, docs/model.md section 3).
 //!
 //! The paper's eq 27 is dimensionally wrong (`1/(k R_t R_c)`); for an isolated sphere in
 //! vacuum `V = k_c q / R`, so `q = R V / k_c` and the force on the chaser is
@@ -12,7 +12,7 @@
 //! | (c) [`CoulombModel::TwoSphere`] | `[V_t; V_c] = k_c [[1/R_t, 1/d], [1/d, 1/R_c]] [q_t; q_c]` | `k_c q_t q_c / d^2` |
 //!
 //! Models (a) and (b) are bilinear in the potentials: `F = beta(d) V_t V_c u`, with `beta`
-//! from [`CoulombInteraction::force_coefficient_n_per_v2`] (the allocator's form, MODEL.md
+//! from [`CoulombInteraction::force_coefficient_n_per_v2`] (the allocator's form, docs/model.md
 //! section 10). Model (c) is the close-proximity correction; with one sphere per body it is
 //! exactly Basilisk's multi-sphere method (`tests/data/electrostatic_force.csv`).
 //!
@@ -200,7 +200,7 @@ impl SpherePair {
     }
 }
 
-/// Which electrostatic model gives the charges and the force (MODEL.md section 3).
+/// Which electrostatic model gives the charges and the force (docs/model.md section 3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum CoulombModel {

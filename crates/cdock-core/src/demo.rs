@@ -1,4 +1,4 @@
-//! The demo scenario of MODEL.md section 12 as runtime types: a GEO docking from 50 m
+//! The demo scenario of docs/model.md section 12 as runtime types: a GEO docking from 50 m
 //! behind the target on V-bar, PTSMC with `T1 = T2 = 10 h`, three stage separations.
 //! Tests, benches, the scenario defaults, the Python package and the firmware start
 //! from it.
@@ -58,7 +58,7 @@ pub const DEMO_VOLTAGE_MAX_V: f64 = 20_000.0;
 pub struct Demo {
     /// Run settings (no test disturbance; J2 on both craft; three separations).
     pub config: SimConfig,
-    /// PTSMC parameters (MODEL.md section 12 defaults, length scale = the initial
+    /// PTSMC parameters (docs/model.md section 12 defaults, length scale = the initial
     /// distance to the docking point).
     pub ptsmc: PtsmcParams,
     /// Docking geometry and approach (hold the docking point).
@@ -79,7 +79,7 @@ pub const DEMO_GUN_BEAM_ENERGY_EV: f64 = crate::thruster::DEFAULT_GUN_BEAM_ENERG
 /// Maximum current of the demo's electron gun, A.
 pub const DEMO_GUN_CURRENT_MAX_A: f64 = crate::thruster::DEFAULT_GUN_CURRENT_MAX_A;
 
-/// The allocator configuration of MODEL.md section 12: six bipolar thrusters (+-R, +-T,
+/// The allocator configuration of docs/model.md section 12: six bipolar thrusters (+-R, +-T,
 /// +-N, `I_max = 0.5 mA`, `V_th = 1.5 kV`, `q/m = 5e5 C/kg`), both potentials limited to
 /// `voltage_max_v` (V; 20 kV in the demo, 0 for thrusters only), a 30 keV, 3 mA electron
 /// gun on the chaser, Debye-shielded Coulomb force (`lambda_D = 200 m`).
@@ -118,7 +118,7 @@ pub fn demo_coulomb() -> Result<CoulombInteraction, Error> {
     )?)
 }
 
-/// The demo's potential rules: both potentials brought to zero inside 5 m (MODEL.md
+/// The demo's potential rules: both potentials brought to zero inside 5 m (docs/model.md
 /// section 11), no plasma current.
 #[must_use]
 pub fn demo_potential_rules() -> PotentialRules {
@@ -130,7 +130,7 @@ pub fn demo_potential_rules() -> PotentialRules {
     }
 }
 
-/// The actuation of MODEL.md section 12: [`demo_allocator_config`]`(voltage_max_v)` for
+/// The actuation of docs/model.md section 12: [`demo_allocator_config`]`(voltage_max_v)` for
 /// the no_std active-set allocator, the same Coulomb model as truth,
 /// [`demo_potential_rules`], arcing above 100 V.
 ///
@@ -216,7 +216,7 @@ pub fn demo_reference() -> Result<Reference, Error> {
     Ok(Reference::try_new(geometry, Approach::Hold).map_err(ControlError::from)?)
 }
 
-/// The demo's PTSMC parameters: `T1 = T2 = 10 h`, MODEL.md section 12 defaults, length
+/// The demo's PTSMC parameters: `T1 = T2 = 10 h`, docs/model.md section 12 defaults, length
 /// scale = the initial distance to the docking point, m.
 ///
 /// # Errors
@@ -240,7 +240,7 @@ pub fn demo_allocated_controller() -> Result<Ptsmc, Error> {
     )?)
 }
 
-/// The hybrid docking of MODEL.md sections 10-12, the main job: [`demo`] with allocated
+/// The hybrid docking of docs/model.md sections 10-12, the main job: [`demo`] with allocated
 /// actuation [`demo_actuation`]`(`[`DEMO_VOLTAGE_MAX_V`]`)`. Run it with
 /// `controller(false)`: the allocator is the limit. `scenarios/hybrid.toml` (the CLI's
 /// built-in scenario) builds exactly this.
@@ -252,7 +252,7 @@ pub fn hybrid() -> Result<Demo, Error> {
     demo()?.allocated(DEMO_VOLTAGE_MAX_V)
 }
 
-/// Builds the demo scenario of MODEL.md section 12 with the per-axis idealised authority
+/// Builds the demo scenario of docs/model.md section 12 with the per-axis idealised authority
 /// (every scenario key's default; `scenarios/per_axis.toml`). The paper's system is
 /// [`hybrid`].
 ///

@@ -3,7 +3,7 @@
 //! Physics, control and allocation for Coulomb-assisted staged docking of two spacecraft
 //! with bipolar electrospray thrusters (the seed paper, "Novel Coulomb Staged-Docking with
 //! Bipolar Electrospray Thrusters using Predefined-Time Sliding Mode Control", as corrected
-//! in the project's `MODEL.md`).
+//! in the project's `docs/model.md`).
 //!
 //! `#![no_std]` unless the `std` feature (default) is on; with `--no-default-features
 //! --features libm` it builds for bare-metal targets such as `thumbv7em-none-eabihf`.
@@ -22,30 +22,30 @@
 //! |---|---|---|
 //! | eqs 1-6 | modified equinoctial elements | [`orbit::Mee`], [`orbit::Mee::from_classical`] |
 //! | eqs 7-10 | alpha^2, s^2, w, r | [`orbit::Mee::aux`] |
-//! | eq 25 + velocity (MODEL 1) | MEE -> ECI position/velocity | [`orbit::Mee::to_cartesian`] |
+//! | eq 25 + velocity (docs/model.md §1) | MEE -> ECI position/velocity | [`orbit::Mee::to_cartesian`] |
 //! | inverse of eq 25 | ECI -> MEE | [`orbit::Mee::from_cartesian`] |
 //! | eq 24 (misprinted) | classical elements | [`orbit::ClassicalElements`] |
-//! | RTN / LVLH (MODEL 1) | frames, relative state | [`orbit::frames`] |
+//! | RTN / LVLH (docs/model.md §1) | frames, relative state | [`orbit::frames`] |
 //! | eqs 11-19 (eq 13 corrected) | Gauss equations A(Delta), b(Delta) | [`orbit::gauss`] |
 //! | eqs 20-23 | relative MEE, L wrapped | [`orbit::gauss::relative_mee`] |
-//! | MODEL 9: relative motion in LVLH | drift of rho under two-body gravity | [`orbit::relative`] |
-//! | MODEL 2: perturbations as RTN accelerations | J2, exponential drag, cannonball SRP, bounded test disturbance; their sum | [`perturbation`], [`perturbation::PerturbationSet`] |
-//! | eqs 26-27 (eq 27 corrected, MODEL 3) | Coulomb force and charges: point charge, Debye, two-sphere; `beta` | [`coulomb`] |
+//! | docs/model.md §2.5: relative motion in LVLH | drift of rho under two-body gravity | [`orbit::relative`] |
+//! | docs/model.md §2: perturbations as RTN accelerations | J2, exponential drag, cannonball SRP, bounded test disturbance; their sum | [`perturbation`], [`perturbation::PerturbationSet`] |
+//! | eqs 26-27 (eq 27 corrected, docs/model.md §3) | Coulomb force and charges: point charge, Debye, two-sphere; `beta` | [`coulomb`] |
 //! | docs/model.md §13: spacecraft charging | Maxwellian OML and tabulated-spectrum currents (secondaries, backscatter, photoelectrons), the electron beam between the craft, floating potential, time constant `C/|dI/dphi|`, sunlit fraction from the cylindrical shadow | [`charging`] |
-//! | eqs 28-29, 64-69 (MODEL 4, 10) | electrospray thrust, `c+-(V_c)`, flow, eq 29 inverse, charge gun, charge balance | [`thruster`] |
-//! | eq 30 (MODEL 5) | stage mass schedule, separation dv | [`staging`] |
+//! | eqs 28-29, 64-69 (docs/model.md §4, 10) | electrospray thrust, `c+-(V_c)`, flow, eq 29 inverse, charge gun, charge balance | [`thruster`] |
+//! | eq 30 (docs/model.md §5) | stage mass schedule, separation dv | [`staging`] |
 //! | eq 31 | control acceleration in chaser RTN | [`control::ControlOutput`] |
-//! | eqs 32-33 (MODEL 7) | Lyapunov MEE controller, right pseudo-inverse of A | [`control::lyapunov`] |
-//! | eqs 41-46 (MODEL 8) | predefined-time functions Phi, Lemma 2 settling time | [`control::phi`] |
-//! | eq 47 (MODEL 9, made well-posed) | PTSMC in LVLH form; zeta = epsilon A | [`control::ptsmc`] |
-//! | MODEL 9, 11 | docking geometry and reference trajectory | [`control::reference`] |
-//! | eqs 63-73 (MODEL 10) | allocation: voltages, gun and thruster currents; V_c search; active-set (no_std), clarabel (feature `clarabel`) and the eq 71 closed form | [`allocation`] |
-//! | MODEL 2, 5: propagation, staging events | RK4; adaptive DOPRI5 with dense output and reset after impulses; event location | [`integrate`] |
-//! | MODEL 5, 11 | closed-loop run: ZOH control, separations, docking/collision events | `sim` (feature `alloc`) |
-//! | MODEL 11 | per-step allocation on board: demand, final-distance rules | [`onboard`] |
+//! | eqs 32-33 (docs/model.md §7) | Lyapunov MEE controller, right pseudo-inverse of A | [`control::lyapunov`] |
+//! | eqs 41-46 (docs/model.md §8) | predefined-time functions Phi, Lemma 2 settling time | [`control::phi`] |
+//! | eq 47 (docs/model.md §9, made well-posed) | PTSMC in LVLH form; zeta = epsilon A | [`control::ptsmc`] |
+//! | docs/model.md §9, 11 | docking geometry and reference trajectory | [`control::reference`] |
+//! | eqs 63-73 (docs/model.md §10) | allocation: voltages, gun and thruster currents; V_c search; active-set (no_std), clarabel (feature `clarabel`) and the eq 71 closed form | [`allocation`] |
+//! | docs/model.md §2, 5: propagation, staging events | RK4; adaptive DOPRI5 with dense output and reset after impulses; event location | [`integrate`] |
+//! | docs/model.md §5, 11 | closed-loop run: ZOH control, separations, docking/collision events | `sim` (feature `alloc`) |
+//! | docs/model.md §11 | per-step allocation on board: demand, final-distance rules | [`onboard`] |
 //! | docs/model.md §15: what the loop does not know | navigation (white noise + first-order Gauss-Markov bias), potential sensing (scale, bias, noise), actuator errors (current scale and noise, misalignment, delay); truth and knowledge kept apart in the loop | [`uncertainty`], `sim` |
-//! | MODEL 12 | the demo scenario (its on-board pieces without `alloc`) | [`demo`] |
-//! | MODEL 1-9, 11-12: every parameter from a file | TOML scenario spec, validation with key paths, build into `SimConfig` + controller | `scenario` (feature `scenario`) |
+//! | docs/model.md §12 | the demo scenario (its on-board pieces without `alloc`) | [`demo`] |
+//! | docs/model.md §1-9, 11-12: every parameter from a file | TOML scenario spec, validation with key paths, build into `SimConfig` + controller | `scenario` (feature `scenario`) |
 #![cfg_attr(not(feature = "std"), no_std)]
 #![cfg_attr(
     not(test),

@@ -1,5 +1,5 @@
 //! What the flight software does at each control instant once the controller has
-//! spoken (no heap, no_std): the potential rules near contact (MODEL.md section 11), the
+//! spoken (no heap, no_std): the potential rules near contact (docs/model.md section 11), the
 //! allocator's [`Demand`] built from the commanded acceleration and the geometry, and the
 //! choice between the `V_c` search ([`Allocator::allocate`]) and the potential held at
 //! zero ([`Allocator::allocate_at`]).
@@ -16,7 +16,7 @@ use crate::control::{ControlInput, ControlOutput};
 use crate::orbit::frames::rtn_axes;
 use crate::orbit::{CartesianState, OrbitError};
 
-/// Where the potentials go inside the final distance (MODEL.md section 11: "brought
+/// Where the potentials go inside the final distance (docs/model.md section 11: "brought
 /// together, to zero by default").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(
@@ -36,7 +36,7 @@ pub enum FinalPotentials {
 crate::param::choice!(FinalPotentials);
 
 /// The potential rules of the approach and the plasma current, as the allocation needs
-/// them at every control step (MODEL.md section 11).
+/// them at every control step (docs/model.md section 11).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PotentialRules {
     /// Centre distance, m, below which `|V_t - V_c|` must stay within

@@ -102,7 +102,7 @@ pub fn timeseries_csv(records: &[Record], kind: &str) -> String {
 }
 
 /// The `preflight` block of the report: the closed-form demand at t = 0 against the
-/// authority (MODEL.md section 9).
+/// authority (docs/model.md section 9).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Preflight {
     /// Closed-form demand at t = 0, m/s^2.

@@ -1,4 +1,4 @@
-//! Staged chaser mass and separation impulses (paper eq 30, MODEL.md section 5).
+//! Staged chaser mass and separation impulses (paper eq 30, docs/model.md section 5).
 //!
 //! `N` separations of a stage of mass `m_s` each, every `t_s` seconds. Stage `n` spans
 //! `[n t_s, (n+1) t_s)` and the chaser mass there is `m_n = m_0 - n m_s - m_prop` with
@@ -485,7 +485,7 @@ pub enum DirectionKind {
 }
 
 /// Default stage interval when neither `interval_s` nor `mission_duration_s` is given, s
-/// (2.5 h, MODEL.md section 12).
+/// (2.5 h, docs/model.md section 12).
 pub const DEFAULT_STAGE_INTERVAL_S: f64 = 9_000.0;
 
 /// `0..=MAX_SEPARATIONS`.
@@ -494,7 +494,7 @@ const SEPARATIONS: Range = Range::new("0 to 100 (0 = unstaged)", |x| {
 });
 
 crate::param::settings! {
-    /// Stage separations (eq 30, MODEL.md section 5).
+    /// Stage separations (eq 30, docs/model.md section 5).
     #[derive(Copy)]
     pub struct StagingSettings {
         /// Number of stage separations `N`.

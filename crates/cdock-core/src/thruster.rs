@@ -1,5 +1,5 @@
 //! Bipolar electrospray thrusters, the charge-control gun and the chaser's charge balance
-//! (paper eqs 28-29 and 64-69, MODEL.md sections 4 and 10).
+//! (paper eqs 28-29 and 64-69, docs/model.md sections 4 and 10).
 //!
 //! One emitter of polarity `kappa` (+1 positive ions, -1 negative ions) at current `I`
 //! on a craft at potential `V_c`:
@@ -17,7 +17,7 @@
 //! `+1` for an ion gun, and `I_env` is the net positive current *collected* from the
 //! environment. Then `dQ_c/dt = -I_net + I_env` ([`charge_rate_a`]), and the potential is
 //! held when `sum_j (I_j+ - I_j-) + s_g I_g = I_env` ([`charge_balance_residual_a`] = 0),
-//! which is MODEL.md section 10's constraint.
+//! which is docs/model.md section 10's constraint.
 //!
 //! The craft's self-capacitance is `C = R / k_c` ([`crate::coulomb::self_capacitance_f`],
 //! ~111 pF for 1 m), so thruster currents move its potential in milliseconds
@@ -225,7 +225,7 @@ impl Electrospray {
         })
     }
 
-    /// The default layout of MODEL.md section 4: six identical emitters pushing along
+    /// The default layout of docs/model.md section 4: six identical emitters pushing along
     /// +R, -R, +T, -T, +N, -N (body frame aligned with RTN), in that order.
     ///
     /// # Errors
@@ -291,7 +291,7 @@ impl Electrospray {
         Ok(self.v_th_v + polarity.kappa() * finite("chaser potential V_c (V)", v_c_v)?)
     }
 
-    /// Thrust per unit current, `c(V_c) = sqrt(2 V_eff / (q/m))`, N/A (MODEL.md section
+    /// Thrust per unit current, `c(V_c) = sqrt(2 V_eff / (q/m))`, N/A (docs/model.md section
     /// 10: `c+-(V_c) = sqrt(2 (V_th +- V_c)/(q/m))`); zero when `V_eff <= 0`.
     ///
     /// # Errors
@@ -443,7 +443,7 @@ impl GunKind {
     }
 }
 
-/// A charge-control emitter (electron or ion gun, MODEL.md section 4), validated by
+/// A charge-control emitter (electron or ion gun, docs/model.md section 4), validated by
 /// [`ChargeGun::try_new`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChargeGun {
@@ -536,7 +536,7 @@ impl ChargeGun {
     }
 }
 
-/// Residual of the charge balance (MODEL.md section 10), A:
+/// Residual of the charge balance (docs/model.md section 10), A:
 /// `sum_j (I_j+ - I_j-) + s_g I_g - I_env`, with `i_net_thrusters_a = sum_j (I_j+ - I_j-)`
 /// (from [`net_emitted_current_a`]), `gun_current_a = I_g >= 0` (escaping, from
 /// [`ChargeGun::escaping_current_a`]) and `i_env_a` the net positive current collected from
@@ -623,13 +623,13 @@ pub enum GunChoice {
     Ion,
 }
 
-/// Default beam energy of the charge-control gun, eV (the demo's, MODEL.md section 12).
+/// Default beam energy of the charge-control gun, eV (the demo's, docs/model.md section 12).
 pub const DEFAULT_GUN_BEAM_ENERGY_EV: f64 = 30e3;
 /// Default maximum current of the charge-control gun, A (the demo's).
 pub const DEFAULT_GUN_CURRENT_MAX_A: f64 = 3e-3;
 
 crate::param::settings! {
-    /// The chaser's charge-control gun (MODEL.md section 6).
+    /// The chaser's charge-control gun (docs/model.md section 4).
     #[derive(Copy)]
     pub struct GunSettings {
         /// The chaser's charge-control gun (electrons raise the craft's charge, ions lower it).

@@ -1,4 +1,4 @@
-//! Closed-loop runs with allocated actuation (MODEL.md sections 4, 10, 11): the chaser
+//! Closed-loop runs with allocated actuation (docs/model.md sections 4, 10, 11): the chaser
 //! feels the allocated Coulomb force and thrust, propellant lowers its mass.
 
 use cdock_core::demo::demo;
@@ -120,7 +120,7 @@ fn zero_voltage_limits_give_exactly_the_thrusters_only_run() {
 }
 
 /// The bisection finds the shortest feasible T (T1 = T2 = T) for the ideal actuator with
-/// per-axis limit a_max; the closed-form initial demand (MODEL.md section 9, unit scaled
+/// per-axis limit a_max; the closed-form initial demand (docs/model.md section 9, unit scaled
 /// error, z0 = 1 with tau = m1 q1 T1 / e) gives it independently:
 /// gamma + L e^2 / (m1 q1 m2 q2 T^2) = a_max.
 #[test]
@@ -153,7 +153,7 @@ fn bisection_finds_the_horizon_the_closed_form_predicts() {
     );
 }
 
-/// MODEL.md section 11: without bringing the potentials together before contact, the
+/// docs/model.md section 11: without bringing the potentials together before contact, the
 /// hybrid demo docks with the craft at different potentials, which is an arcing failure.
 #[test]
 fn docking_with_the_potentials_apart_is_reported_as_arcing() {
@@ -167,7 +167,7 @@ fn docking_with_the_potentials_apart_is_reported_as_arcing() {
     assert_eq!(s.outcome, Outcome::Arcing, "{:?}", s.outcome);
 }
 
-/// MODEL.md section 11: inside the final distance the potentials are brought together, to
+/// docs/model.md section 11: inside the final distance the potentials are brought together, to
 /// zero by default (`FinalPotentials::Zero`: V_c held at 0, V_t within the safe difference
 /// of it) or to a common value the allocator picks (`Equal`). A final distance the chaser
 /// crosses early (49.5 m, it starts 50 m out) keeps the runs short.

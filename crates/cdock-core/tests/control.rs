@@ -171,7 +171,7 @@ fn demo_reference() -> Reference {
     Reference::try_new(geometry, Approach::Hold).unwrap()
 }
 
-/// MODEL.md section 9: `zeta = epsilon A(Delta_c)` with `epsilon = d sigma / d delta`
+/// docs/model.md section 9: `zeta = epsilon A(Delta_c)` with `epsilon = d sigma / d delta`
 /// (3x6) is `-(1/L) C_t^T C_c`: invertible, a rotation scaled by 1/L.
 #[test]
 fn ptsmc_input_matrix_epsilon_a_is_a_scaled_rotation() {

@@ -478,7 +478,7 @@ fn the_warnings_come_in_order_with_their_text() {
     );
     assert_eq!(
         built.warnings[0].to_string(),
-        "controller.ptsmc: m1 q1 = 0.8 > 1/2: the control is unbounded at the settling instant (MODEL.md section 8)"
+        "controller.ptsmc: m1 q1 = 0.8 > 1/2: the control is unbounded at the settling instant (docs/model.md section 8)"
     );
 
     // A demand above the authority of emitters of 1 uA.

@@ -1,4 +1,4 @@
-//! Closed-loop runs of the demo scenario (MODEL.md section 12): PTSMC with ideal and with
+//! Closed-loop runs of the demo scenario (docs/model.md section 12): PTSMC with ideal and with
 //! limited actuators, the Lyapunov law, stage separations and determinism.
 
 use cdock_core::control::{Controller, Lyapunov, LyapunovParams};
@@ -57,7 +57,7 @@ fn ptsmc_ideal_actuators_dock_before_t1_plus_t2_for_100_disturbances() {
     println!("ideal PTSMC, 100 disturbances: latest docking {latest:.0} s of {GUARANTEE_S} s");
 }
 
-/// Issue 3: with the actuator limit of MODEL.md section 12 (one boosted thruster per
+/// Issue 3: with the actuator limit of docs/model.md section 12 (one boosted thruster per
 /// axis) and the demo's T1 = T2 = 10 h, the demand is feasible: docks, no collision, the
 /// summary says the guarantee held.
 #[test]

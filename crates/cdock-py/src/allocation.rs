@@ -108,7 +108,7 @@ result_class! {
     as_dict -> "dict[str, npt.NDArray[Any]]";
 }
 
-/// The allocator of MODEL.md section 10: each demanded force on the chaser becomes the
+/// The allocator of docs/model.md section 10: each demanded force on the chaser becomes the
 /// chaser and target potentials, the chaser's gun current and the currents of every
 /// emitter, with least current, force balance, charge balance and every limit (the same
 /// code the simulation runs each control step).

@@ -162,7 +162,7 @@ fn force_max(py: Python<'_>, limit: Option<&ActuatorLimit>) -> PyResult<Option<P
     limit.map(|l| array(py, l.force_max_n())).transpose()
 }
 
-/// The predefined-time sliding-mode controller (paper eq 47 made well-posed, MODEL.md
+/// The predefined-time sliding-mode controller (paper eq 47 made well-posed, docs/model.md
 /// section 9), in target-LVLH form.
 ///
 /// ``xi_p = (rho - rho_r)/L``, ``xi_v = (rho_dot - rho_r_dot)/L``,
@@ -287,7 +287,7 @@ impl PyPtsmc {
         Ok(Self { inner })
     }
 
-    /// The demo scenario's controller (MODEL.md section 12): ``T1 = T2 = 10 h``,
+    /// The demo scenario's controller (docs/model.md section 12): ``T1 = T2 = 10 h``,
     /// ``L`` = the initial distance to the docking point (47.5 m), V-bar docking behind
     /// the target; with ``limited=True`` the per-axis authority of one boosted thruster
     /// at ``V_c = +20 kV`` (about 147 uN).
@@ -427,7 +427,7 @@ impl PyPtsmc {
     }
 }
 
-/// The paper's Lyapunov controller on the MEE error (eq 33, MODEL.md section 7), with
+/// The paper's Lyapunov controller on the MEE error (eq 33, docs/model.md section 7), with
 /// the weighted right pseudo-inverse of ``A``: ``U = A^+ (Pi + P^-1 xi)``.
 ///
 /// ``V_dot = -xi^T xi`` holds only on the range of ``A``: the part of ``xi`` outside it

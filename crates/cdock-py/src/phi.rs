@@ -1,4 +1,4 @@
-//! The predefined-time functions of `cdock_core::control::phi` (paper eqs 41-46, MODEL.md
+//! The predefined-time functions of `cdock_core::control::phi` (paper eqs 41-46, docs/model.md
 //! section 8) for Python: `Phi_{m,q}` on rows of numbers and Lemma 2's settling time.
 
 use cdock_core::check::Num;
@@ -62,7 +62,7 @@ fn settling_time_s(params: &PhiParams, norm_x0: f64, t_c_s: f64) -> BindResult<f
 }
 
 /// The predefined-time function ``Phi_{m,q}(x) = (1/(mq)) exp(|x|^{mq}) x / |x|^{mq}``
-/// (paper eqs 41-46, MODEL.md section 8), on a dimensionless vector ``x``.
+/// (paper eqs 41-46, docs/model.md section 8), on a dimensionless vector ``x``.
 ///
 /// Parameters
 /// ----------

@@ -115,7 +115,7 @@ result_class! {
 }
 
 /// Electrostatic force between the two spherical craft (paper eqs 26-27, eq 27
-/// corrected; MODEL.md section 3).
+/// corrected; docs/model.md section 3).
 ///
 /// Parameters
 /// ----------
@@ -186,7 +186,7 @@ pub fn coulomb_force<'py>(
     Ok(PyCoulombForce::from_batch(py, &out)?)
 }
 
-/// Thrust of one bipolar electrospray emitter (paper eqs 28-29; MODEL.md section 4).
+/// Thrust of one bipolar electrospray emitter (paper eqs 28-29; docs/model.md section 4).
 ///
 /// ``V_eff = V_th + kappa V_c`` and ``F = I sqrt(2 V_eff / (q/m))``; a positively
 /// charged craft speeds positive ions up and slows negative ones. Where

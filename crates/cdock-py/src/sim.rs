@@ -354,7 +354,7 @@ impl PySimResult {
 /// GEO (``a = 42164 km``, ``e = 0``, ``i = 0.05 deg``), chaser 50 m behind the target
 /// on V-bar at rest, docking point 2.5 m behind the target, 1 m spheres, chaser 150 kg
 /// with three 10 kg separations every 2.5 h, control period 1 s, J2 on both craft,
-/// PTSMC ``T1 = T2 = 10 h`` (MODEL.md section 12), with allocated actuation (sections
+/// PTSMC ``T1 = T2 = 10 h`` (docs/model.md section 12), with allocated actuation (sections
 /// 10 and 11): every control step the allocator chooses the chaser and target
 /// potentials (up to +-20 kV), the 30 keV electron gun's current and the currents of six
 /// bipolar electrosprays, with the chaser's charge balanced, and the chaser feels the

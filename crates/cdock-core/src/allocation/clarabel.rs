@@ -3,7 +3,7 @@
 //! inside the shared `V_c` search. The only file that touches clarabel.
 //!
 //! Variables `z = (x, f_c)` (currents in units of their maxima, Coulomb force along `u`
-//! in units of `F_s`; `f_c` is left out when it is fixed), all of order one: MODEL.md
+//! in units of `F_s`; `f_c` is left out when it is fixed), all of order one: docs/model.md
 //! section 10 warns that the unscaled problem comes back "Solved" far from the optimum.
 //!
 //! 1. **Meet the force**: the QP `min 1/2 x^T diag(h) x + l^T x` with the force and charge

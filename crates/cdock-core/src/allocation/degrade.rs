@@ -1,5 +1,5 @@
 //! What the emitters and the gun can do at all, and the allocation where the charge
-//! balance cannot be met (MODEL.md sections 4 and 10): instead of failing, the allocators
+//! balance cannot be met (docs/model.md sections 4 and 10): instead of failing, the allocators
 //! balance as much of the environment current as any allowed `V_c` can carry, meet the
 //! force as closely as possible with that, and flag the result
 //! [`AllocationStatus::ChargeUnbalanced`] with the charge residual.

@@ -1,4 +1,4 @@
-//! Allocation (paper section 6, eqs 63-73; MODEL.md section 10): each control step, turn
+//! Allocation (paper section 6, eqs 63-73; docs/model.md section 10): each control step, turn
 //! the demanded force `m_n U` (N, chaser RTN) into the two craft potentials, the chaser
 //! gun current and the electrospray currents.
 //!
@@ -24,7 +24,7 @@
 //! current costs power, not propellant: its weight `w_g` is small and must be > 0.
 //!
 //! Without a gun, electrosprays cannot hold a potential beyond their extraction voltage
-//! (MODEL.md section 4): the chaser limit is then `V_c,lim = min(V_c,max, min_j V_th,j)`
+//! (docs/model.md section 4): the chaser limit is then `V_c,lim = min(V_c,max, min_j V_th,j)`
 //! ([`AllocatorConfig::chaser_voltage_limit_v`]); at the limit the slowed polarity is cut
 //! off and the charge balance decides what the other can still do.
 //!
@@ -33,7 +33,7 @@
 //! so the force it can give is an interval `[f_lo, f_hi]` (N) and any value in it is
 //! reached by some `V_t`. The fixed-`V_c` problem in the currents and that force `f_c` is
 //! linear except for the objective: a small convex QP. This covers all three Coulomb
-//! models: for the bilinear models (a), (b) `f_c = beta V_t V_c` (MODEL.md's `P = V_t V_c`
+//! models: for the bilinear models (a), (b) `f_c = beta V_t V_c` (docs/model.md's `P = V_t V_c`
 //! scaled by `beta`); for the two-sphere model (c) `f_c` is quadratic in `V_t`, its range
 //! over the interval includes the vertex of the parabola, and `V_t` is recovered from
 //! `f_c` by the root of that quadratic in the interval. The force is met exactly by
@@ -358,7 +358,7 @@ impl AllocatorConfig {
 
     /// The chaser potential limit actually used, V: `V_c,max` with a gun, and
     /// `min(V_c,max, min_j V_th,j)` without one (electrosprays alone cannot hold more,
-    /// MODEL.md section 4).
+    /// docs/model.md section 4).
     #[must_use]
     pub fn chaser_voltage_limit_v(&self) -> f64 {
         match self.gun {

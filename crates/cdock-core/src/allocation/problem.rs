@@ -6,7 +6,7 @@
 //! `V_c`) at `I = x_k I_max,j`, and the gun (if it can emit at `V_c`) at
 //! `I_g = x_k I_g,max`. Forces are divided by the force scale `F_s = max(|F_demand|,
 //! max_j I_max,j c_j(0))` and currents by `I_s = max_j I_max,j`, so every coefficient is
-//! of order one (MODEL.md section 10: unscaled, clarabel returns "Solved" with answers
+//! of order one (docs/model.md section 10: unscaled, clarabel returns "Solved" with answers
 //! tens of times worse). The demand itself does not enter the scales: an unreachable
 //! demand only makes the right-hand side large. The Coulomb force along `u` is a further variable `f_c` (in
 //! units of `F_s`) in `[f_lo, f_hi]`, the range the model gives over the allowed `V_t`

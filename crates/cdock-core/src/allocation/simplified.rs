@@ -1,10 +1,10 @@
-//! The paper's simplified allocation (eqs 63-72, with MODEL.md's corrections): one signed
+//! The paper's simplified allocation (eqs 63-72, with docs/model.md's corrections): one signed
 //! current per axis of the six-axis layout, binary `chi_i` (which of the axis's two
 //! thrusters) and `kappa_i` (which polarity), no charge balance, Coulomb force
 //! `beta_i V_t V_c`.
 //!
-//! Eq 71 with the corrected eq 27 physics (MODEL.md section 3) and eq 65 read as
-//! `c(V_c) = sqrt(2 (V_th + kappa_i V_c)/(q/m))` (MODEL.md section 4):
+//! Eq 71 with the corrected eq 27 physics (docs/model.md section 3) and eq 65 read as
+//! `c(V_c) = sqrt(2 (V_th + kappa_i V_c)/(q/m))` (docs/model.md section 4):
 //!
 //! `|I_i| = (m_n U_i - beta_i V_t V_c) / (chi_i c(V_c))`, `beta_i = beta(d) u_i =
 //! R_t R_c (r_c - r_t)_i / (k_c |r_c - r_t|^3)` (point charges; the Debye model's `beta`

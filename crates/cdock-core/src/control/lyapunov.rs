@@ -1,5 +1,5 @@
 //! The paper's Lyapunov controller (eq 33, Theorem 1) on the MEE error, with the right
-//! pseudo-inverse of `A` that MODEL.md section 7 prescribes.
+//! pseudo-inverse of `A` that docs/model.md section 7 prescribes.
 //!
 //! `xi = delta - delta_r` with `delta = Delta_t - Delta_c` and `delta_r = Delta_t -
 //! Delta_r` where `Delta_r` are the elements of the reference point (the docking point of
@@ -175,7 +175,7 @@ impl Controller for Lyapunov {
 pub const LYAPUNOV_DEFAULT_TIME_CONSTANT_S: f64 = 2_000.0;
 
 crate::param::settings! {
-    /// Lyapunov MEE controller with the right pseudo-inverse of A (MODEL.md section 7).
+    /// Lyapunov MEE controller with the right pseudo-inverse of A (docs/model.md section 7).
     #[derive(Copy)]
     pub struct LyapunovSettings {
         /// One time constant for all six elements: `P^-1 = I / time_constant_s`. Give this or `gains_per_s`.

@@ -1,4 +1,4 @@
-//! Controllers (paper section 5, MODEL.md sections 7-9): predefined-time functions, the
+//! Controllers (paper section 5, docs/model.md sections 7-9): predefined-time functions, the
 //! reference trajectory, the Lyapunov MEE controller and the predefined-time sliding-mode
 //! controller, behind one interface ([`Controller`]).
 //!

@@ -1,4 +1,4 @@
-//! Predefined-time functions `Phi_{m,q}` (paper eqs 41-46, MODEL.md section 8).
+//! Predefined-time functions `Phi_{m,q}` (paper eqs 41-46, docs/model.md section 8).
 //!
 //! `Phi_{m,q}(x) = (1/(mq)) exp(|x|^{mq}) x / |x|^{mq}` with `m >= 1`, `0 < q <= 1/m`, on a
 //! dimensionless `x`. The system `x_dot = -Phi(x)/T_c` reaches `x = 0` at exactly

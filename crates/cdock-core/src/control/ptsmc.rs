@@ -1,5 +1,5 @@
 //! Predefined-time sliding-mode controller (paper eq 47, Theorem 2), in the well-posed
-//! form of MODEL.md section 9, implemented directly in target-LVLH coordinates.
+//! form of docs/model.md section 9, implemented directly in target-LVLH coordinates.
 //!
 //! With `L` the declared length scale (m) and `tau` the declared time scale (s):
 //! - `xi_p = (rho - rho_r)/L` (dimensionless), `xi_v = (rho_dot - rho_r_dot)/L` (1/s);
@@ -71,7 +71,7 @@ pub struct PtsmcParams {
 }
 
 impl PtsmcParams {
-    /// Parameters with the defaults of [`PtsmcSettings`] (MODEL.md section 12: `m1 q1 =
+    /// Parameters with the defaults of [`PtsmcSettings`] (docs/model.md section 12: `m1 q1 =
     /// 0.45`, `m2 q2 = 0.8`, `tau = m1 q1 T1 / e`, `gamma = 1e-8 m/s^2`, boundary layer
     /// 0.01, `Phi` linear inside `|x| < 1e-4`) and Earth's `mu`.
     #[must_use]
@@ -273,7 +273,7 @@ impl Controller for Ptsmc {
 }
 
 /// The sliding variable as a function of the chaser MEE, for the finite-difference check
-/// of `zeta = epsilon A` (MODEL.md section 9).
+/// of `zeta = epsilon A` (docs/model.md section 9).
 ///
 /// # Errors
 /// As [`Ptsmc::sliding_variable`].
@@ -288,11 +288,11 @@ pub fn sigma_of_mee(
     Ok(controller.sliding_variable(&rel, t_s)?.sigma)
 }
 
-/// Default predefined times `T1 = T2`, s (10 h, MODEL.md section 12).
+/// Default predefined times `T1 = T2`, s (10 h, docs/model.md section 12).
 pub const DEFAULT_PREDEFINED_TIME_S: f64 = 36_000.0;
 
 crate::param::settings! {
-    /// Predefined-time sliding mode controller (MODEL.md sections 8, 9; defaults of section 12).
+    /// Predefined-time sliding mode controller (docs/model.md sections 8, 9; defaults of section 12).
     #[derive(Copy)]
     pub struct PtsmcSettings {
         /// Predefined time of the sliding phase `T1`.

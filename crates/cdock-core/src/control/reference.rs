@@ -1,5 +1,5 @@
 //! Reference trajectory `rho_r(t)` in the target LVLH frame, carrying the docking geometry
-//! (MODEL.md section 9, last item; section 11).
+//! (docs/model.md section 9, last item; section 11).
 //!
 //! The docking point lies on a docking axis (a unit vector in target LVLH) at distance
 //! `R_t + R_c + margin` from the target's centre. The reference either sits there from the
@@ -59,7 +59,7 @@ pub struct DockingGeometry {
 }
 
 impl DockingGeometry {
-    /// Geometry with target and chaser sphere radii (m, > 0), margin (m, >= 0; MODEL.md
+    /// Geometry with target and chaser sphere radii (m, > 0), margin (m, >= 0; docs/model.md
     /// default 0.5 m) and a docking axis in target LVLH (normalised here), e.g.
     /// `(0, -1, 0)` for docking from behind on V-bar.
     ///

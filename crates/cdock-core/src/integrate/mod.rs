@@ -1,4 +1,4 @@
-//! Numerical integration of `y' = f(t, y)` for fixed-size states (MODEL.md sections 2 and
+//! Numerical integration of `y' = f(t, y)` for fixed-size states (docs/model.md sections 2 and
 //! 5: the dynamics of both craft, with events such as stage separations and contacts).
 //!
 //! - [`rk4_step`] / [`rk4_integrate`]: classical fixed-step fourth-order Runge-Kutta.

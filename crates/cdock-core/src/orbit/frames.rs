@@ -1,4 +1,4 @@
-//! RTN frame of a spacecraft and the target's LVLH (Hill) frame (MODEL.md section 1).
+//! RTN frame of a spacecraft and the target's LVLH (Hill) frame (docs/model.md section 1).
 //!
 //! RTN: `r_hat = r/|r|`, `n_hat = (r x v)/|r x v|`, `t_hat = n_hat x r_hat`. The matrix
 //! returned by [`rtn_axes`] has these unit vectors (ECI components) as its columns, so
@@ -69,7 +69,7 @@ pub struct RelativeState {
     pub velocity_mps: Vector3<f64>,
 }
 
-/// The chaser's position and velocity in the target's LVLH frame (MODEL.md section 1).
+/// The chaser's position and velocity in the target's LVLH frame (docs/model.md section 1).
 ///
 /// # Errors
 /// As [`rtn_axes`] for the target state.

@@ -1,4 +1,4 @@
-//! Gauss variational equations in modified equinoctial elements (paper eqs 11-23, MODEL.md
+//! Gauss variational equations in modified equinoctial elements (paper eqs 11-23, docs/model.md
 //! section 2): `Delta_dot = A(Delta) U + b(Delta)` with `U` the non-gravitational
 //! acceleration in the spacecraft's RTN frame (m/s^2).
 //!

@@ -1,4 +1,4 @@
-//! Modified equinoctial elements (paper eqs 1-10, 25; MODEL.md section 1).
+//! Modified equinoctial elements (paper eqs 1-10, 25; docs/model.md section 1).
 //!
 //! `Delta = (p, f, g, h, k, L)`: semi-latus rectum `p` (m), eccentricity-vector components
 //! `f, g`, node-vector components `h, k` and true longitude `L` (rad), with the prograde
@@ -197,7 +197,7 @@ impl Mee {
         }
     }
 
-    /// ECI position (eq 25) and velocity (MODEL.md section 1, Betts) for gravitational
+    /// ECI position (eq 25) and velocity (docs/model.md section 1, Betts) for gravitational
     /// parameter `mu_m3_s2` (m^3/s^2).
     ///
     /// # Errors

@@ -1,5 +1,5 @@
 //! Orbital states, conversions, frames and the Gauss variational equations
-//! (paper eqs 1-25, MODEL.md sections 1-2).
+//! (paper eqs 1-25, docs/model.md sections 1-2).
 
 pub mod cartesian;
 pub mod classical;

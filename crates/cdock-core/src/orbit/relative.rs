@@ -1,5 +1,5 @@
 //! Relative motion of the chaser in the target's LVLH frame under two-body gravity
-//! (MODEL.md sections 1 and 9): the part of the relative acceleration that does not depend
+//! (docs/model.md sections 1 and 9): the part of the relative acceleration that does not depend
 //! on the control.
 //!
 //! In the rotating frame with angular velocity `omega` (target LVLH, `omega = (0, 0,

@@ -16,7 +16,7 @@ pub const DISTURBANCE_TERMS: usize = 4;
 /// Parameters of a [`BoundedDisturbance`].
 ///
 /// Default: seed 0, bound 1e-8 m/s^2 (the matched-disturbance bound `gamma` of the
-/// MODEL.md section 12 demo), frequencies 1e-5 to 1e-3 Hz (periods of 17 min to 28 h).
+/// docs/model.md section 12 demo), frequencies 1e-5 to 1e-3 Hz (periods of 17 min to 28 h).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DisturbanceParams {

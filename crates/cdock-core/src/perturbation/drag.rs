@@ -125,7 +125,7 @@ impl Atmosphere {
 /// velocity relative to the atmosphere co-rotating with the Earth,
 /// `v_rel = v - omega_E x r`, `omega_E = (0, 0, earth_rate_rad_s)` in ECI.
 ///
-/// Default: the MODEL.md section 12 chaser, a sphere of radius 1 m (`A = pi m^2`) of
+/// Default: the docs/model.md section 12 chaser, a sphere of radius 1 m (`A = pi m^2`) of
 /// 150 kg, `C_D = 2.2`, Vallado's table, `omega_E = 7.292115e-5 rad/s`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

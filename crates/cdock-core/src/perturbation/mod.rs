@@ -1,4 +1,4 @@
-//! Perturbing accelerations on one spacecraft (MODEL.md section 2: J2, drag, solar
+//! Perturbing accelerations on one spacecraft (docs/model.md section 2: J2, drag, solar
 //! radiation pressure and a bounded test disturbance enter the Gauss equations as RTN
 //! accelerations, for both craft).
 //!

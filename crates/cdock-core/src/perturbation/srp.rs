@@ -26,7 +26,7 @@ use crate::param::{
 /// on the night side (`r . s_hat < 0`) within the cylinder of radius `R_E` behind the
 /// Earth (`|r - (r . s_hat) s_hat| < R_E`); off by default (no eclipse).
 ///
-/// Default: the MODEL.md section 12 chaser, a sphere of radius 1 m (`A = pi m^2`) of
+/// Default: the docs/model.md section 12 chaser, a sphere of radius 1 m (`A = pi m^2`) of
 /// 150 kg, `C_R = 1.3`, `P` at 1 AU, the Sun along ECI +x (the March equinox), no shadow.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -8,7 +8,7 @@
 //! core's validating constructors; their typed errors are mapped to the key that holds
 //! the value ([`ScenarioError::out_of_range`]). [`Scenario::build`] calls them in the
 //! order of the keys' use, then finds the warnings across tables in their own pass
-//! (`warnings.rs`, [`Warning`]), then runs the pre-flight checks (`preflight.rs`; MODEL.md
+//! (`warnings.rs`, [`Warning`]), then runs the pre-flight checks (`preflight.rs`; docs/model.md
 //! section 9's closed-form demand at `t = 0` against the actuator authority is the
 //! controller's, [`AuthorityCheck`]) and the run's first control period, whose failures
 //! name the key behind them (`blame.rs`).

@@ -1,7 +1,7 @@
 //! The scenario file format (feature `scenario`): one TOML parser and validator shared by
 //! the CLI and the Python package.
 //!
-//! - [`spec`]: the serde types (every table `deny_unknown_fields`, defaults = the MODEL.md
+//! - [`spec`]: the serde types (every table `deny_unknown_fields`, defaults = the docs/model.md
 //!   section 12 demo with the per-axis authority, [`PER_AXIS_TOML`]) and the documentation
 //!   of every key ([`spec::tables`]).
 //! - [`build`]: the validated runtime objects: [`crate::sim::SimConfig`] and an
@@ -65,7 +65,7 @@ pub use sweep::{CaseOutcome, Sweep, SweepError};
 /// it gives exactly [`crate::demo::hybrid`].
 pub const BUILTIN_TOML: &str = include_str!("../../../../scenarios/hybrid.toml");
 
-/// The MODEL.md section 12 demo with the per-axis idealised authority of one boosted
+/// The docs/model.md section 12 demo with the per-axis idealised authority of one boosted
 /// emitter (`scenarios/per_axis.toml`, every key at its default); building it gives
 /// exactly [`crate::demo::demo`].
 pub const PER_AXIS_TOML: &str = include_str!("../../../../scenarios/per_axis.toml");

@@ -2,7 +2,7 @@
 //! and docs ([`crate::param`]).
 //!
 //! Every table refuses unknown keys and gives a left-out key its default; the defaults are
-//! the MODEL.md section 12 demo with the per-axis authority ([`crate::demo::demo`],
+//! the docs/model.md section 12 demo with the per-axis authority ([`crate::demo::demo`],
 //! `scenarios/per_axis.toml`), so an empty file is that; the hybrid docking (the built-in
 //! scenario, `scenarios/hybrid.toml`) adds `[actuator] limit = "allocated"`, whose
 //! `[allocation]` defaults are the hybrid demo's. Keys whose default depends on other keys
@@ -142,7 +142,7 @@ settings! {
 }
 
 settings! {
-    /// The target (uncontrolled: it stays on its natural orbit, or with `reaction = "free"` feels the Coulomb reaction, MODEL.md section 2).
+    /// The target (uncontrolled: it stays on its natural orbit, or with `reaction = "free"` feels the Coulomb reaction, docs/model.md section 2).
     #[derive(Copy)]
     pub struct TargetSpec {
         /// Target mass (the target's drag and SRP, and the Coulomb reaction with `reaction = "free"`); always checked.
@@ -170,7 +170,7 @@ settings! {
 }
 
 settings! {
-    /// Spheres, docking point and the reference's approach profile (MODEL.md sections 9, 11).
+    /// Spheres, docking point and the reference's approach profile (docs/model.md sections 9, 11).
     #[derive(Copy)]
     pub struct GeometrySpec {
         /// Target sphere radius `R_t`.
@@ -220,7 +220,7 @@ settings! {
 }
 
 settings! {
-    /// Six-axis bipolar electrospray layout (+-R, +-T, +-N; MODEL.md section 4).
+    /// Six-axis bipolar electrospray layout (+-R, +-T, +-N; docs/model.md section 4).
     pub struct ThrustersSpec {
         /// Maximum current of one emitter `I_max`.
         current_max_a: f64 = 0.5e-3; "A", Range::POSITIVE, Value,
@@ -238,7 +238,7 @@ settings! {
 }
 
 settings! {
-    /// Allocation of the demanded force to the chaser and target potentials, the gun and the thruster currents with least current (MODEL.md section 10), and the potential rules before contact (section 11). Used when `actuator.limit = "allocated"`; the defaults are the hybrid demo (`cdock_core::demo::demo_actuation(20e3)`).
+    /// Allocation of the demanded force to the chaser and target potentials, the gun and the thruster currents with least current (docs/model.md section 10), and the potential rules before contact (section 11). Used when `actuator.limit = "allocated"`; the defaults are the hybrid demo (`cdock_core::demo::demo_actuation(20e3)`).
     #[derive(Copy)]
     pub struct AllocationSpec {
         /// The no_std active-set solver (flight software), the clarabel conic solver (reference), or the paper's per-axis closed form (eq 71; no charge balance: its runs warn with their largest charge-balance residual, in summary.json and on stderr).
@@ -251,7 +251,7 @@ settings! {
         target_voltage_max_v: f64 = crate::demo::DEMO_VOLTAGE_MAX_V; "V", Range::NON_NEGATIVE, Value,
         /// Weight `w_g` of the gun current in the objective.
         gun_weight: f64 = crate::allocation::DEFAULT_GUN_WEIGHT; "-", Range::POSITIVE, Value,
-        /// Coulomb model the allocator plans with: point charges in vacuum, Debye-shielded, or two-sphere elastance (MODEL.md section 3).
+        /// Coulomb model the allocator plans with: point charges in vacuum, Debye-shielded, or two-sphere elastance (docs/model.md section 3).
         coulomb_model: CoulombChoice = CoulombChoice::Debye; "-", choice("\"point\", \"debye\" or \"two_sphere\""), Value,
         /// Debye length `lambda_D` of the plan's model (used by `debye`; ~200 m at GEO).
         debye_length_m: f64 = crate::demo::DEMO_DEBYE_LENGTH_M; "m", Range::POSITIVE, Value,
@@ -259,11 +259,11 @@ settings! {
         truth_coulomb_model: Option<CoulombChoice> = None; "-", choice("as `coulomb_model`"), Computed("`coulomb_model`"),
         /// Debye length of the truth model.
         truth_debye_length_m: Option<f64> = None; "m", Range::POSITIVE, Computed("`debye_length_m`"),
-        /// Centre distance inside which `|V_t - V_c|` is brought within `safe_potential_difference_v` before contact (MODEL.md section 11).
+        /// Centre distance inside which `|V_t - V_c|` is brought within `safe_potential_difference_v` before contact (docs/model.md section 11).
         final_distance_m: f64 = crate::demo::DEMO_FINAL_DISTANCE_M; "m", Range::NON_NEGATIVE, Value,
         /// Largest `|V_t - V_c|` inside `final_distance_m`.
         safe_potential_difference_v: f64 = 0.0; "V", Range::NON_NEGATIVE, Value,
-        /// Inside `final_distance_m`: both potentials to zero (`V_c = 0`, `|V_t|` within the safe difference; MODEL.md section 11's default), or together at a common potential the allocator chooses (the Coulomb force stays available to the end).
+        /// Inside `final_distance_m`: both potentials to zero (`V_c = 0`, `|V_t|` within the safe difference; docs/model.md section 11's default), or together at a common potential the allocator chooses (the Coulomb force stays available to the end).
         final_potentials: crate::onboard::FinalPotentials = crate::onboard::FinalPotentials::Zero; "-", choice("\"zero\" or \"equal\""), Value,
         /// Docking or contact with `|V_t - V_c|` above this is an arcing failure.
         arcing_limit_v: f64 = crate::demo::DEMO_ARCING_LIMIT_V; "V", Range::NON_NEGATIVE, Value,
@@ -289,7 +289,7 @@ settings! {
 }
 
 settings! {
-    /// Perturbations on each craft (RTN accelerations in the Gauss equations, MODEL.md section 2).
+    /// Perturbations on each craft (RTN accelerations in the Gauss equations, docs/model.md section 2).
     #[derive(Copy)]
     pub struct PerturbationsSpec {}
     tables {
@@ -334,10 +334,10 @@ pub enum ApproachKind {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum ControllerKind {
-    /// Predefined-time sliding mode (eq 47, MODEL.md section 9).
+    /// Predefined-time sliding mode (eq 47, docs/model.md section 9).
     #[default]
     Ptsmc,
-    /// Lyapunov MEE law (eq 33, MODEL.md section 7).
+    /// Lyapunov MEE law (eq 33, docs/model.md section 7).
     Lyapunov,
 }
 
@@ -354,7 +354,7 @@ pub enum LimitKind {
     Thrusters,
     /// No limit in the controller: the allocator of `[allocation]` turns the demand into
     /// potentials and thruster currents, the chaser feels the allocated Coulomb force and
-    /// thrust, and the allocator's reach is the limit (MODEL.md section 10).
+    /// thrust, and the allocator's reach is the limit (docs/model.md section 10).
     Allocated,
 }
 

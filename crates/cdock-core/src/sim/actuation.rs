@@ -1,4 +1,4 @@
-//! How the controller's command becomes force on the chaser (MODEL.md sections 4, 6, 10,
+//! How the controller's command becomes force on the chaser (docs/model.md sections 4, 6, 10,
 //! 11): applied ideally, or allocated to voltages and currents, in which case the chaser
 //! feels exactly the allocated Coulomb force (through the truth force model) plus the
 //! allocated thrust, and the propellant flow lowers its mass.
@@ -22,7 +22,7 @@ pub struct Allocated {
     /// two-sphere truth against a point-charge plan).
     pub truth_coulomb: CoulombInteraction,
     /// Centre distance, m, below which `|V_t - V_c|` must stay within
-    /// `safe_potential_difference_v` (MODEL.md section 11).
+    /// `safe_potential_difference_v` (docs/model.md section 11).
     pub final_distance_m: f64,
     /// Largest `|V_t - V_c|`, V, allowed inside `final_distance_m`.
     pub safe_potential_difference_v: f64,
@@ -36,7 +36,7 @@ pub struct Allocated {
     /// The truth plasma (`None`: no plasma, the potentials are the commanded ones).
     pub plasma: Option<crate::charging::PlasmaPair>,
     /// The target's side of the Coulomb force: `None`, the target cancels the reaction on
-    /// itself and stays on its natural orbit (the paper's assumption, MODEL.md section 2);
+    /// itself and stays on its natural orbit (the paper's assumption, docs/model.md section 2);
     /// `Some(m_t)`, a free target of mass `m_t` (kg, > 0) that feels `-F`, so the relative
     /// Coulomb acceleration is `F (1/m_c + 1/m_t)`.
     pub target_reaction_mass_kg: Option<f64>,

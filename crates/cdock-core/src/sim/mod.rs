@@ -1,7 +1,7 @@
 //! Closed-loop simulation (needs the `alloc` feature for its time series): both craft
 //! propagated in MEE with the Gauss equations and their perturbations, the controller
 //! sampled every control period with zero-order hold, and events located exactly: stage
-//! separations (the integrator steps to `n t_s`), docking, contact and timeout (MODEL.md
+//! separations (the integrator steps to `n t_s`), docking, contact and timeout (docs/model.md
 //! sections 5, 9 and 11).
 
 mod actuation;
@@ -231,7 +231,7 @@ pub enum SimError {
     },
 }
 
-/// How the run decides that the chaser has docked (MODEL.md section 11).
+/// How the run decides that the chaser has docked (docs/model.md section 11).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DockingTolerance {
@@ -251,7 +251,7 @@ impl Default for DockingTolerance {
     }
 }
 
-/// Stage separations: the schedule of eq 30 and the separation impulse (MODEL.md
+/// Stage separations: the schedule of eq 30 and the separation impulse (docs/model.md
 /// section 5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Staging {
@@ -272,7 +272,7 @@ pub struct SimConfig {
     pub target: Mee,
     /// Initial chaser MEE.
     pub chaser: Mee,
-    /// Perturbations on the target (it is not controlled: MODEL.md section 2).
+    /// Perturbations on the target (it is not controlled: docs/model.md section 2).
     pub target_perturbations: PerturbationSet,
     /// Perturbations on the chaser (including any bounded test disturbance).
     pub chaser_perturbations: PerturbationSet,

@@ -229,7 +229,7 @@ impl Outcome {
     }
 }
 
-/// Whether the predefined-time guarantee `T1 + T2` held (MODEL.md section 9).
+/// Whether the predefined-time guarantee `T1 + T2` held (docs/model.md section 9).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Guarantee {

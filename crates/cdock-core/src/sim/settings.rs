@@ -23,7 +23,7 @@ const RECORD_EVERY: Range = AT_LEAST_ONE
 pub const LYAPUNOV_DEFAULT_DURATION_S: f64 = 72_000.0;
 
 settings! {
-    /// Run settings and docking tolerances (MODEL.md section 11).
+    /// Run settings and docking tolerances (docs/model.md section 11).
     #[derive(Copy)]
     pub struct SimulationSettings {
         /// Control period (zero-order hold).

@@ -39,7 +39,7 @@ pub const LIMIT_REL: f64 = 1e-12;
 /// Rounding allowance on the potential-difference limit, V.
 pub const POTENTIAL_DIFFERENCE_V: f64 = 1e-9;
 
-// MODEL.md section 12 numbers.
+// docs/model.md section 12 numbers.
 pub const I_MAX_A: f64 = 0.5e-3;
 pub const V_TH_V: f64 = 1500.0;
 pub const Q_OVER_M: f64 = 5e5;
@@ -170,7 +170,7 @@ pub fn random_case(rng: &mut ChaCha8Rng, general: bool) -> (AllocatorConfig, Dem
     (config, demand)
 }
 
-/// Every limit of MODEL.md section 10 holds.
+/// Every limit of docs/model.md section 10 holds.
 pub fn assert_limits(config: &AllocatorConfig, demand: &Demand, a: &Allocation, what: &str) {
     let vc = a.chaser_potential_v;
     let vt = a.target_potential_v;

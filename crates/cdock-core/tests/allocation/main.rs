@@ -1,4 +1,4 @@
-//! Allocation (MODEL.md section 10): the no_std active-set allocator against clarabel on
+//! Allocation (docs/model.md section 10): the no_std active-set allocator against clarabel on
 //! seeded random cases, both against brute-force grids, the eq 71 closed form by hand,
 //! the thrusters-only limit, infeasible demands, the two-sphere model and typed errors.
 //!

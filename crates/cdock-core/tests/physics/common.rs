@@ -17,7 +17,7 @@ pub use nalgebra::Vector3;
 
 /// Basilisk's hard-coded Coulomb constant, N m^2/C^2 (tests/data/README.md).
 pub const K_C_BASILISK: f64 = 8.99e9;
-/// CODATA Coulomb constant, N m^2/C^2, typed from MODEL.md.
+/// CODATA Coulomb constant, N m^2/C^2, typed from docs/model.md.
 pub const K_C_CODATA: f64 = 8.987_551_792_3e9;
 /// Agreement with the Basilisk file (msmForceTorque, an independent code), relative:
 /// measured worst 8 EPS (q1 of the two-sphere solve, whose d V_t - R_c V_c and
@@ -91,7 +91,7 @@ pub fn force_of(row: &Row, k_c: f64, model: CoulombModel) -> Result<CoulombForce
     interaction(row.f("R1"), row.f("R2"), k_c, model).force(&r_t, &r_c, row.f("V1"), row.f("V2"))
 }
 
-/// The demo emitter of MODEL.md section 12: I_max = 0.5 mA, V_th = 1.5 kV, q/m = 5e5 C/kg.
+/// The demo emitter of docs/model.md section 12: I_max = 0.5 mA, V_th = 1.5 kV, q/m = 5e5 C/kg.
 pub fn demo_emitter() -> Electrospray {
     Electrospray::try_new(Vector3::x(), 0.5e-3, 1500.0, 5e5).expect("valid emitter")
 }

@@ -1,4 +1,4 @@
-//! The Coulomb models against hand calculations and MODEL.md's claims, and their typed
+//! The Coulomb models against hand calculations and docs/model.md's claims, and their typed
 //! errors.
 
 use crate::common::*;
@@ -14,7 +14,7 @@ fn along(model: CoulombModel, r: f64, d: f64, v_t: f64, v_c: f64) -> f64 {
 
 #[test]
 fn point_charge_vs_two_sphere_claims_of_model_md() {
-    // MODEL.md section 3: two 1 m spheres, equal like voltages: point charge too high by
+    // docs/model.md section 3: two 1 m spheres, equal like voltages: point charge too high by
     // 96 %, 44 %, 21 % at 2.5, 5, 10 m; opposite: too low by 64 %, 36 %, 19 %.
     // By hand: equal like voltages give q = R d V/(k (d + R)), so the ratio is ((d+R)/d)^2;
     // opposite ones give q = R d V/(k (d - R)), ratio ((d-R)/d)^2.
@@ -94,7 +94,7 @@ fn debye_at_geo_hand_value() {
     // 11 digits: half a unit of the last is 5e-12).
     assert_rel("shielding by hand", shielding, 0.989_814_172_89, 1e-11);
     assert_rel("ratio by hand", ratio, 0.999_737_06, 1e-8);
-    // MODEL.md's "~1 % at 30 m" is the shielding at fixed charges (-1.02 %); at fixed
+    // docs/model.md section 3.2: the shielding at fixed charges is -1.02 %; at fixed
     // potentials the larger capacitance nearly cancels it (-0.026 %).
     assert!((0.009..0.011).contains(&(1.0 - shielding)));
     assert!((1.0 - ratio).abs() < 1e-3);

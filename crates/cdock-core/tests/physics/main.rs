@@ -1,4 +1,4 @@
-//! Physics of MODEL.md sections 3-5: Coulomb models against Basilisk reference data and
+//! Physics of docs/model.md sections 3-5: Coulomb models against Basilisk reference data and
 //! hand calculations, electrospray thrusters, the charge gun and charge balance, staging.
 
 mod charge;

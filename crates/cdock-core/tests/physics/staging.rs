@@ -2,7 +2,7 @@
 
 use crate::common::*;
 
-/// MODEL.md section 12: 150 kg, 3 separations of 10 kg every 2.5 h.
+/// docs/model.md section 12: 150 kg, 3 separations of 10 kg every 2.5 h.
 fn demo_schedule() -> StageSchedule {
     StageSchedule::try_new(150.0, 10.0, 9000.0, 3).expect("valid schedule")
 }

@@ -40,7 +40,7 @@ fn thrust_flow_and_current_by_hand() {
     );
     assert_rel("plus by hand", plus.thrust_n, 4.795_831_5e-5, 1e-7);
     assert_rel("minus by hand", minus.thrust_n, 2.645_751_3e-5, 1e-7);
-    // MODEL.md: measured pairs lose 25-36 % at +-800 V, "in line with sqrt(V_eff/V_th)":
+    // docs/model.md: measured pairs lose 25-36 % at +-800 V, "in line with sqrt(V_eff/V_th)":
     // here 1 - sqrt(700/1500) = 31.7 %.
     let loss = 1.0 - minus.thrust_n / 3.872_983_346e-5;
     assert!((0.25..=0.36).contains(&loss), "loss {loss}");
@@ -49,7 +49,7 @@ fn thrust_flow_and_current_by_hand() {
 #[test]
 fn boosted_polarity_at_20_kv_and_cut_off_beam() {
     let e = demo_emitter();
-    // MODEL.md section 12: ~150 uN for the boosted polarity at V_c = +20 kV.
+    // docs/model.md section 12: ~150 uN for the boosted polarity at V_c = +20 kV.
     let boosted = e
         .output(Polarity::Positive, 0.5e-3, 20_000.0)
         .expect("valid");

@@ -1,6 +1,6 @@
 //! `target.reaction`: the target cancels the Coulomb reaction (the paper's assumption,
 //! the default) or, `"free"`, feels `-F` with its own mass. Checked against an
-//! independent computation: the point-charge force written here from MODEL.md section 3,
+//! independent computation: the point-charge force written here from docs/model.md section 3,
 //! and each craft's MEE rates against a finite-difference Jacobian `d(MEE)/d(v)` of the
 //! Cartesian-to-MEE conversion times its expected acceleration (not the Gauss equations
 //! the dynamics use).
@@ -94,7 +94,7 @@ fn a_free_target_feels_the_reaction_and_the_relative_acceleration_is_f_over_the_
         rate(&idle),
     );
 
-    // The force on the chaser, from MODEL.md section 3: q = R V / k_c, like signs repel.
+    // The force on the chaser, from docs/model.md section 3: q = R V / k_c, like signs repel.
     let (q_t, q_c) = (v_t / K_C, v_c / K_C);
     let r = cs.r_m - ts.r_m;
     let f = K_C * q_t * q_c * r / r.norm().powi(3);

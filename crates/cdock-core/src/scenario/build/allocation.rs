@@ -1,8 +1,8 @@
 //! `[allocation]` (with `actuator.limit = "allocated"`): the allocation of the demanded
 //! force (N, chaser RTN) to the chaser and target potentials (V), the gun current and
-//! the emitters' currents (A) over the thruster layout (MODEL.md section 10), the Coulomb
+//! the emitters' currents (A) over the thruster layout (docs/model.md section 10), the Coulomb
 //! models it plans with and the truth feels (Debye lengths in m), and the potential rules
-//! before contact (distances in m, potential differences in V, MODEL.md section 11).
+//! before contact (distances in m, potential differences in V, docs/model.md section 11).
 
 use super::builder::Builder;
 use crate::allocation::{AllocationError, AllocatorConfig, ThrusterLayout};

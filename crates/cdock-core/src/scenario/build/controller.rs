@@ -1,8 +1,8 @@
 //! `[controller]`: the control law and its gains, `[controller.ptsmc]` (the
-//! predefined-time sliding mode controller, MODEL.md sections 7 to 9: times in s, the
+//! predefined-time sliding mode controller, docs/model.md sections 7 to 9: times in s, the
 //! length scale in m) or `[controller.lyapunov]` (gains in 1/s, `mu` in m^3/s^2), with the
 //! actuator limit; for the PTSMC the pre-flight check of its closed-form demand at
-//! `t = 0` (m/s^2) against the authority (MODEL.md section 9).
+//! `t = 0` (m/s^2) against the authority (docs/model.md section 9).
 
 use nalgebra::{Vector3, Vector6};
 
@@ -18,7 +18,7 @@ use crate::scenario::spec::{
 };
 use crate::scenario::{ErrorKind, ScenarioError};
 
-/// The closed-form demand at `t = 0` against the actuator authority (MODEL.md section 9).
+/// The closed-form demand at `t = 0` against the actuator authority (docs/model.md section 9).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AuthorityCheck {
     /// `gamma + (L/(tau T2)) |Phi_2(z0)|` for the initial scaled error, m/s^2 (the drift

@@ -1,5 +1,5 @@
 //! `[perturbations.target]` and `[perturbations.chaser]`: the models acting on one craft,
-//! as RTN accelerations (m/s^2) in the Gauss equations (MODEL.md section 2): J2 (`mu` in
+//! as RTN accelerations (m/s^2) in the Gauss equations (docs/model.md section 2): J2 (`mu` in
 //! m^3/s^2, the equatorial radius in m), exponential drag and solar radiation pressure
 //! (areas in m^2, the craft's mass in kg, densities in kg/m^3, pressure in N/m^2, the Sun
 //! direction ECI) and a bounded test disturbance (m/s^2, frequencies in Hz).

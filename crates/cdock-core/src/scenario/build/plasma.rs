@@ -1,6 +1,6 @@
 //! `[environment.plasma]` with `[target.gun]`: the plasma whose currents (A) set each
 //! craft's floating potential (V) on its sphere (radius in m), and the target's
-//! charge-control guns that hold its commanded potential against them (MODEL.md
+//! charge-control guns that hold its commanded potential against them (docs/model.md
 //! sections 13 and 14).
 
 use super::builder::Builder;

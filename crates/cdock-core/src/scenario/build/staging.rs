@@ -1,4 +1,4 @@
-//! `[staging]`: the stage separations of eq 30 (MODEL.md section 5): the schedule of
+//! `[staging]`: the stage separations of eq 30 (docs/model.md section 5): the schedule of
 //! masses (kg) and times (s) from the initial mass `m_0`, the separation speed (m/s) and
 //! its direction (away from the target, or fixed in chaser RTN).
 

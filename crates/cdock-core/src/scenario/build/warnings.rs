@@ -17,7 +17,7 @@ use crate::scenario::spec::{AllocationSpec, ControllerKind, LimitKind, Scenario,
 #[non_exhaustive]
 pub enum Warning {
     /// `controller.ptsmc`: `m1 q1 > 1/2`, so the control is unbounded at the settling
-    /// instant (MODEL.md section 8).
+    /// instant (docs/model.md section 8).
     UnboundedAtSettling {
         /// `m1 q1`, dimensionless.
         m1_q1: f64,
@@ -45,7 +45,7 @@ impl fmt::Display for Warning {
         match self {
             Self::UnboundedAtSettling { m1_q1 } => write!(
                 f,
-                "controller.ptsmc: m1 q1 = {} > 1/2: the control is unbounded at the settling instant (MODEL.md section 8)",
+                "controller.ptsmc: m1 q1 = {} > 1/2: the control is unbounded at the settling instant (docs/model.md section 8)",
                 Num(*m1_q1)
             ),
             Self::FreeTargetWithoutCoulomb => f.write_str(

@@ -1,4 +1,4 @@
-//! The events that end a run, and how it ends at one (MODEL.md section 11): docking (the
+//! The events that end a run, and how it ends at one (docs/model.md section 11): docking (the
 //! chaser within the docking tolerances, m and m/s, of the docking point, target LVLH)
 //! and contact of the spheres (centre distance `R_t + R_c`, m); at either, an arcing
 //! failure when the held potentials differ by more than the arcing limit (V), and at

@@ -1,6 +1,6 @@
 //! The chaser's mass book: its mass at every instant of a run, kg.
 //!
-//! The mass is the stage mass (eq 30: the initial mass less the stages dropped, MODEL.md
+//! The mass is the stage mass (eq 30: the initial mass less the stages dropped, docs/model.md
 //! section 5) less the propellant used since the start. The propellant flows at the held
 //! allocation's rate (kg/s, constant over a control period), so under zero-order hold the
 //! book is exact: the propellant used by `t` is the amount at the start of the hold plus

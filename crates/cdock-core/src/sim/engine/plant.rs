@@ -2,7 +2,7 @@
 //!
 //! The integrated state `y` ([`State`], 13 elements) is the target's MEE (`p` in m, `f`,
 //! `g`, `h`, `k`, `L` in rad), the chaser's MEE (the same), and the control delta-v, m/s.
-//! Both craft follow the Gauss equations with their perturbations (MODEL.md section 2);
+//! Both craft follow the Gauss equations with their perturbations (docs/model.md section 2);
 //! the chaser's command is held over the control period (zero-order hold): an
 //! acceleration (m/s^2, chaser RTN) or the allocated potentials (V) and thrust (N, chaser
 //! RTN), whose Coulomb force follows the true geometry (ECI separation, m) through the
@@ -293,7 +293,7 @@ impl Plant {
     }
 
     /// The separation impulse of stage separation `n` at the stepper's current time
-    /// (MODEL.md section 5), `used` kg of propellant spent by then: the chaser's velocity
+    /// (docs/model.md section 5), `used` kg of propellant spent by then: the chaser's velocity
     /// kicked, the stepper restarted from the kicked state. Returns the kick, m/s, chaser
     /// RTN.
     pub(super) fn separation_kick(

@@ -338,7 +338,7 @@ impl<'c> Run<'c> {
     }
 
     /// The stage separation at the stepper's current time: mass drop and separation
-    /// impulse (MODEL.md section 5), the stepper restarted from the kicked state.
+    /// impulse (docs/model.md section 5), the stepper restarted from the kicked state.
     fn separate(
         &mut self,
         stepper: &mut Dopri5<STATE_DIM>,
