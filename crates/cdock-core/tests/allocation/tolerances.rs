@@ -170,10 +170,10 @@ fn every_field_out_of_range_is_named() {
 }
 
 /// A changed tolerance reaches the solvers. Without a gun, issue 10's held-back demand
-/// has its optimum where the valley runs into the open limit below `+V_th`: the search
-/// returns the end of that segment, `V_th - margin`, for margins of 1 V (the default),
-/// 5 V and 20 V, and no potential of a 10 V grid of fixed-`V_c` solves up to that end
-/// (clarabel's and the active set's own `allocate_at`) does better.
+/// has its optimum where a valley runs into an open limit at `|V_c| = V_th`: the search
+/// returns the end of that segment, `|V_c| = V_th - margin`, for margins of 1 V (the
+/// default), 5 V and 20 V, and no potential of a 10 V grid of fixed-`V_c` solves up to
+/// the ends (clarabel's and the active set's own `allocate_at`) does better.
 #[test]
 fn the_open_limit_margin_moves_the_segment_end() {
     let demand = Demand::new(
@@ -196,7 +196,7 @@ fn the_open_limit_margin_moves_the_segment_end() {
             let best = allocator.allocate(&demand).unwrap();
             assert_eq!(best.status, AllocationStatus::Feasible, "{name}");
             assert_eq!(
-                best.chaser_potential_v,
+                best.chaser_potential_v.abs(),
                 V_TH_V - margin,
                 "{name}, {margin} V"
             );
