@@ -82,6 +82,7 @@ impl<'c> Actuators<'c> {
     ///
     /// # Errors
     /// The allocation's, the plasma's or the actuators' errors.
+    #[inline]
     pub(super) fn actuate(
         &mut self,
         out: ControlOutput,
