@@ -511,7 +511,7 @@ crate::param::settings! {
         direction: DirectionKind = DirectionKind::AwayFromTarget; "-", Range::choice("\"away_from_target\" or \"fixed\""), Value,
         /// Fixed ejection direction of the stage, chaser RTN (the chaser is pushed the other way).
         direction_rtn: Option<[f64; 3]> = None; "-", Range::FINITE.described("unit norm (within 1e-9)"), Computed("required for `direction = \"fixed\"`"),
-        /// Propellant budget checked against the final mass (the run does not yet deplete propellant).
+        /// Propellant budget, checked against the final mass when the scenario is built; a run's mass book subtracts the propellant its thrusters burn and does not stop at the budget.
         propellant_budget_kg: Option<f64> = None; "kg", Range::NON_NEGATIVE.described(">= 0; m_0 - N m_s - budget > 0"), Computed("none"),
     }
 }
