@@ -24,6 +24,11 @@ cargo build -p cdock-core --no-default-features --features libm,serde --target t
 cargo build -p cdock-core --no-default-features --features libm,alloc --target thumbv7em-none-eabihf
 cargo build -p cdock-core --features serde
 
+echo "== cross-target checks: the CLI for Windows (x86_64-pc-windows-gnu) and macOS (aarch64-apple-darwin)"
+rustup target add x86_64-pc-windows-gnu aarch64-apple-darwin
+cargo check -p cdock-cli --target x86_64-pc-windows-gnu
+cargo check -p cdock-cli --target aarch64-apple-darwin
+
 echo "== cargo test"
 cargo test --workspace --all-features
 

@@ -89,7 +89,8 @@ pub struct RunArgs {
 /// `cdock check`.
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// Scenario file (TOML).
+    /// Scenario file (TOML), or a sweep file (checked as a sweep: its parameters, base
+    /// scenario and case count).
     pub scenario: PathBuf,
 }
 

@@ -1,6 +1,7 @@
 //! SIGINT (Ctrl-C) and SIGTERM during `cdock run`, `cdock sweep` and `cdock design`: a
-//! watcher thread
-//! ([`signal_hook::iterator::Signals`]) sets the core's cancellation flag, which the
+//! watcher thread (on Unix `signal_hook::iterator::Signals`; on Windows the `ctrlc`
+//! crate's console handler, for Ctrl-C and Ctrl-Break, reported as SIGINT) sets the
+//! core's cancellation flag, which the
 //! simulation polls before every control step
 //! ([`cdock_core::scenario::Loaded::run_cancellable`]), so the command stops within a
 //! control step, writes nothing, and exits with `128 + signal` (130 for SIGINT, 143 for
@@ -17,8 +18,16 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
 use std::sync::{Mutex, MutexGuard, OnceLock, PoisonError};
 
+#[cfg(unix)]
 use signal_hook::consts::{SIGINT, SIGTERM};
-use signal_hook::iterator::Signals;
+
+/// SIGINT's number where the platform has no signals (Windows): Ctrl-C and Ctrl-Break
+/// are reported as it, so the exit code is 130 on every platform.
+#[cfg(not(unix))]
+const SIGINT: i32 = 2;
+/// SIGTERM's number where the platform has no signals (named in messages only).
+#[cfg(not(unix))]
+const SIGTERM: i32 = 15;
 
 use crate::error::CliError;
 
@@ -93,30 +102,41 @@ fn name(signal: i32) -> &'static str {
 /// [`CliError::Internal`] if the signals cannot be watched.
 pub fn install() -> Result<(), CliError> {
     WATCHER
-        .get_or_init(|| {
-            let mut signals = Signals::new([SIGINT, SIGTERM]).map_err(|e| e.to_string())?;
-            std::thread::Builder::new()
-                .name("cdock-signals".to_owned())
-                .spawn(move || {
-                    for sig in signals.forever() {
-                        let first = SIGNAL
-                            .compare_exchange(0, sig, Ordering::SeqCst, Ordering::SeqCst)
-                            .is_ok();
-                        if first && ARMED.load(Ordering::SeqCst) {
-                            CANCEL.store(true, Ordering::SeqCst);
-                        } else {
-                            // Not running (writing results, say), or a second signal: end
-                            // now, as the signal's default action would, leaving nothing
-                            // of this process beside the results folder.
-                            exit_on(sig);
-                        }
-                    }
-                })
-                .map(|_| ())
-                .map_err(|e| e.to_string())
-        })
+        .get_or_init(watch)
         .clone()
         .map_err(|e| CliError::Internal(format!("error: cannot handle signals: {e}")))
+}
+
+/// What the watcher does with `signal`: the first one while a simulation runs stops it;
+/// any other ends the process now, as the signal's default action would, leaving nothing
+/// of this process beside the results folder.
+fn on_signal(signal: i32) {
+    let first = SIGNAL
+        .compare_exchange(0, signal, Ordering::SeqCst, Ordering::SeqCst)
+        .is_ok();
+    if first && ARMED.load(Ordering::SeqCst) {
+        CANCEL.store(true, Ordering::SeqCst);
+    } else {
+        exit_on(signal);
+    }
+}
+
+/// Starts the watcher thread of SIGINT and SIGTERM.
+#[cfg(unix)]
+fn watch() -> Result<(), String> {
+    let mut signals =
+        signal_hook::iterator::Signals::new([SIGINT, SIGTERM]).map_err(|e| e.to_string())?;
+    std::thread::Builder::new()
+        .name("cdock-signals".to_owned())
+        .spawn(move || signals.forever().for_each(on_signal))
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+}
+
+/// Starts the watcher of Ctrl-C and Ctrl-Break (the `ctrlc` crate's handler thread).
+#[cfg(not(unix))]
+fn watch() -> Result<(), String> {
+    ctrlc::set_handler(|| on_signal(SIGINT)).map_err(|e| e.to_string())
 }
 
 /// Runs `work(flag)` with SIGINT and SIGTERM setting `flag` (the simulation polls it and

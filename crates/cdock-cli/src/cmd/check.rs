@@ -4,16 +4,31 @@ use cdock_core::check::Num;
 
 use crate::args::CheckArgs;
 use crate::error::CliError;
-use crate::load::load;
+use crate::load::{is_sweep_file, load_sweep_text, load_text, read_text};
 
 /// Parses and builds the scenario (the build also runs what the run computes in its first
 /// control period, the controller's first two steps with their allocations and the
 /// integration between, and refuses a plasma in which a craft cannot float or an approach
 /// that must open the orbit, so a scenario that passes does not fail there, and a later
 /// failure names its key); prints `ok` with a one-line description, or the error
-/// (`file:line:column: error: ...`, exit code 2).
+/// (`file:line:column: error: ...`, exit code 2). A sweep file (one with a `[sweep]`
+/// table) is checked as a sweep: its parameters, its base scenario and its case count,
+/// and the answer says so and how to run it.
 pub fn check(args: &CheckArgs) -> Result<(), CliError> {
-    let loaded = load(Some(&args.scenario))?;
+    let path = args.scenario.as_path();
+    let text = read_text(path)?;
+    if is_sweep_file(&text) {
+        let (sweep, n) = load_sweep_text(path, &text)?;
+        let shown = path.display();
+        println!(
+            "{shown}: ok: sweep file `{}` of {n} case(s); run them with `cdock sweep {shown}`, \
+             or one with `cdock run {shown} --case N` (N from 0 to {})",
+            sweep.name,
+            n.saturating_sub(1)
+        );
+        return Ok(());
+    }
+    let loaded = load_text(Some(path), &text)?;
     let built = &loaded.built;
     let c = &built.config;
     let stages = c.staging.map_or(0, |s| s.schedule.separations());

@@ -258,3 +258,28 @@ fn case_refusals_name_the_cases_and_write_nothing() {
     let m = refused(&["run", "typo.toml", "--case", "0", "--out", "out"]);
     assert!(m.starts_with("typo.toml:2:1: error:"), "{m}");
 }
+
+/// `cdock check` on a sweep file checks it as a sweep (not as a scenario, whose keys it
+/// does not have) and says how to run it; a sweep's own error is located as `sweep` and
+/// `run --case` locate it.
+#[test]
+fn check_of_a_sweep_file_checks_the_sweep() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    std::fs::write(d.join("s.toml"), sweep_text()).unwrap();
+    let o = cdock(&["check", "s.toml"], d);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    // 3 samples x 2 values of `staging.separations` (the file's grid) = 6 cases.
+    assert_eq!(
+        out.trim_end(),
+        "s.toml: ok: sweep file `small` of 6 case(s); run them with `cdock sweep s.toml`, \
+         or one with `cdock run s.toml --case N` (N from 0 to 5)"
+    );
+    std::fs::write(d.join("typo.toml"), "[sweep]\nsampels = 2\n").unwrap();
+    let o = cdock(&["check", "typo.toml"], d);
+    assert_eq!(o.status.code(), Some(2));
+    let m = text(&o.stderr);
+    assert!(m.starts_with("typo.toml:2:1: error:"), "{m}");
+    assert!(!m.contains("unknown key `parameter"), "{m}");
+}
