@@ -20,12 +20,29 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     if is_sweep_file(&text) {
         let (sweep, n) = load_sweep_text(path, &text)?;
         let shown = path.display();
+        // Each case as `cdock sweep` builds it; an invalid one is recorded `invalid` in
+        // cases.csv by the sweep (a dispersion may draw one), so it is reported, not refused.
+        let invalid: Vec<(usize, String)> = (0..n)
+            .filter_map(|i| {
+                let label = format!("{shown} case {i}");
+                sweep
+                    .case_loaded(&sweep.case(i), &label)
+                    .err()
+                    .map(|e| (i, e.display_in(&label)))
+            })
+            .collect();
         println!(
             "{shown}: ok: sweep file `{}` of {n} case(s); run them with `cdock sweep {shown}`, \
              or one with `cdock run {shown} --case N` (N from 0 to {})",
             sweep.name,
             n.saturating_sub(1)
         );
+        if let Some((_, first)) = invalid.first() {
+            println!(
+                "  {} case(s) invalid (recorded `invalid` in cases.csv), the first: {first}",
+                invalid.len()
+            );
+        }
         return Ok(());
     }
     let loaded = load_text(Some(path), &text)?;

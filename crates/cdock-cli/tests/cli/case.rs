@@ -282,4 +282,18 @@ fn check_of_a_sweep_file_checks_the_sweep() {
     let m = text(&o.stderr);
     assert!(m.starts_with("typo.toml:2:1: error:"), "{m}");
     assert!(!m.contains("unknown key `parameter"), "{m}");
+    // A case the sweep would record `invalid` (a mass below zero) is reported, not refused,
+    // as `cdock sweep` runs the others.
+    std::fs::write(
+        d.join("bad.toml"),
+        "[sweep]\n[scenario.simulation]\nduration_s = 60.0\n[[parameter]]\npath = \"chaser.mass_kg\"\nvalues = [150.0, -1.0]\n",
+    )
+    .unwrap();
+    let o = cdock(&["check", "bad.toml"], d);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    assert!(
+        out.contains("\n  1 case(s) invalid (recorded `invalid` in cases.csv), the first: bad.toml case 1: error: key `chaser.mass_kg`"),
+        "{out}"
+    );
 }
