@@ -142,6 +142,21 @@ fn print_summary(f: &RunReport, out: &ResultsDir, written: &[&str]) {
         _ => "not applicable (the Lyapunov law has no predefined time)".to_owned(),
     };
     println!("  predefined-time guarantee: {guarantee} (judged on the truth)");
+    if let Some(p) = &s.plasma {
+        println!(
+            "  plasma: potentials off the command by at most {:.3e} V; chaser gun peak {:.3} mA, {:.4e} J",
+            p.max_potential_error_v,
+            p.peak_gun_current_a * 1e3,
+            p.gun_energy_j
+        );
+        println!(
+            "  plasma: target guns peak {:.3} mA (needed {:.3} mA), {:.4e} J, short in {} control step(s)",
+            p.peak_target_gun_current_a * 1e3,
+            p.peak_target_gun_required_a * 1e3,
+            p.target_gun_energy_j,
+            p.target_gun_short_steps
+        );
+    }
     if let Some(u) = &s.uncertainty {
         let k = &u.knowledge;
         println!(

@@ -236,3 +236,49 @@ fn an_infinite_derived_length_scale_names_the_margin() {
     );
     assert_readable(&m);
 }
+
+/// The printed run summary gives the plasma's figures of `summary.json` (`Summary::plasma`) when a
+/// plasma is set, and no plasma line otherwise. Each printed number is the summary's, at
+/// the printed precision.
+#[test]
+fn the_printed_summary_gives_the_plasma() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let plasma = "[environment.plasma]\npreset = \"geo_moderate\"\nplan = \"truth\"\n";
+    let body = hybrid(&format!("{plasma}[simulation]\nduration_s = 600.0\n"));
+    std::fs::write(d.join("p.toml"), &body).unwrap();
+    let o = cdock(&["run", "p.toml", "--out", "out"], d);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    // `plasma` is flattened into the summary object of summary.json.
+    let p = &summary(&d.join("out"))["summary"];
+    let f = |k: &str| p[k].as_f64().unwrap();
+    let first = format!(
+        "  plasma: potentials off the command by at most {:.3e} V; chaser gun peak {:.3} mA, {:.4e} J",
+        f("max_potential_error_v"),
+        f("peak_gun_current_a") * 1e3,
+        f("gun_energy_j")
+    );
+    assert!(out.contains(&first), "{first}\nnot in\n{out}");
+    let second = format!(
+        "  plasma: target guns peak {:.3} mA (needed {:.3} mA), {:.4e} J, short in {} control step(s)",
+        f("peak_target_gun_current_a") * 1e3,
+        f("peak_target_gun_required_a") * 1e3,
+        f("target_gun_energy_j"),
+        p["target_gun_short_steps"].as_u64().unwrap()
+    );
+    assert!(out.contains(&second), "{second}\nnot in\n{out}");
+    // The guns worked: a positive energy, printed (not a default zero).
+    assert!(
+        f("gun_energy_j") > 0.0 && f("target_gun_energy_j") > 0.0,
+        "{p}"
+    );
+    std::fs::write(
+        d.join("q.toml"),
+        hybrid("[simulation]\nduration_s = 600.0\n"),
+    )
+    .unwrap();
+    let o = cdock(&["run", "q.toml", "--out", "out2"], d);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(!text(&o.stdout).contains("plasma:"));
+}
