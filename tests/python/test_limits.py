@@ -49,7 +49,7 @@ def test_numbers_in_messages_have_at_most_six_significant_digits() -> None:
     cases: list[tuple[type[Exception], str, Callable[[], object]]] = [
         (
             cdock.ScenarioError,
-            "e = 1.23457e300 must be [0, 1)",
+            "e = 1.23457e300 must be in [0, 1)",
             lambda: cdock.Scenario.from_toml("[orbit.classical]\ne = 1.2345678e300\n"),
         ),
         (

@@ -14,7 +14,7 @@ import pytest
 import cdock
 from conftest import SCENARIOS
 
-DEMO = SCENARIOS / "per_axis.toml"  # every key at its default
+DEMO = SCENARIOS / "per_axis.toml"  # every key at its default but actuator.limit
 
 
 def test_file_string_and_dict_give_the_same_scenario() -> None:
@@ -22,7 +22,7 @@ def test_file_string_and_dict_give_the_same_scenario() -> None:
     b = cdock.Scenario.from_file(str(DEMO))
     c = cdock.Scenario.from_toml(DEMO.read_text())
     d = cdock.Scenario.from_dict(a.to_dict())
-    e = cdock.Scenario.from_toml("")  # the defaults are the per-axis demo
+    e = cdock.Scenario.from_toml("")  # the defaults are the hybrid docking
     assert a == b == c == d
     assert cdock.Scenario.from_toml(a.to_toml()) == a
     assert (a.name, a.source, a.controller) == ("per_axis", str(DEMO), "ptsmc")

@@ -3,11 +3,13 @@
 //! Tests, benches, the scenario defaults, the Python package and the firmware start
 //! from it.
 //!
-//! - [`demo`]: the base, every scenario key at its default (`scenarios/per_axis.toml`):
-//!   the controller's command applied through the per-axis idealised authority of one
-//!   boosted emitter ([`Actuation::Ideal`] clipped to [`Demo::limit`]).
-//! - [`hybrid`]: the paper's system, the main job (`scenarios/hybrid.toml`, the CLI's
-//!   built-in run and Python's `run_demo`): the base with allocated actuation
+//! - [`demo`]: the base with the per-axis idealisation (`scenarios/per_axis.toml`, which
+//!   sets `actuator.limit = "thrusters"`): the controller's command applied through the
+//!   per-axis idealised authority of one boosted emitter ([`Actuation::Ideal`] clipped to
+//!   [`Demo::limit`]).
+//! - [`hybrid`]: the paper's system, the main job and every scenario key at its default
+//!   (`scenarios/hybrid.toml`, the CLI's built-in run and Python's `run_demo`): the base
+//!   with allocated actuation
 //!   ([`demo_actuation`]`(`[`DEMO_VOLTAGE_MAX_V`]`)`: Coulomb force, electron gun and six
 //!   bipolar electrosprays chosen by the allocator every control step, staging).
 //!
@@ -253,8 +255,8 @@ pub fn hybrid() -> Result<Demo, Error> {
 }
 
 /// Builds the demo scenario of docs/model.md section 12 with the per-axis idealised authority
-/// (every scenario key's default; `scenarios/per_axis.toml`). The paper's system is
-/// [`hybrid`].
+/// (`scenarios/per_axis.toml`: the scenario defaults with `actuator.limit = "thrusters"`).
+/// The paper's system, whose keys are the scenario defaults, is [`hybrid`].
 ///
 /// # Errors
 /// Never for these constants; typed for uniformity.

@@ -65,11 +65,25 @@ fn the_builtin_toml_builds_exactly_the_hybrid_demo() {
     assert!(!check.exceeded);
 }
 
-/// The defaults are the demo too: an empty file builds the same objects.
+/// The defaults are the paper's system: an empty file (or one with only a name) builds
+/// the hybrid docking, `hybrid()`, with no warning; `actuator.limit = "thrusters"` alone
+/// builds the per-axis demo, `demo()`.
 #[test]
-fn an_empty_scenario_is_the_demo() {
+fn an_empty_scenario_is_the_hybrid_docking() {
+    let h = hybrid().unwrap();
+    for text in ["", "name = \"x\"\n"] {
+        let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
+        assert_eq!(built.config, h.config);
+        assert_eq!(built.limit, None);
+        assert_eq!(
+            built.controller,
+            AnyController::Ptsmc(h.controller(false).unwrap())
+        );
+        assert!(built.warnings.is_empty(), "{:?}", built.warnings);
+    }
     let d = demo().unwrap();
-    let built = Scenario::from_toml_str("").unwrap().build().unwrap();
+    let text = "[actuator]\nlimit = \"thrusters\"\n";
+    let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
     assert_eq!(built.config, d.config);
     assert_eq!(
         built.controller,
@@ -383,7 +397,7 @@ fn configurations_that_can_never_work_are_refused_with_a_reason() {
 
 #[test]
 fn an_unused_allocation_table_is_a_warning() {
-    let text = "[allocation]\nchaser_voltage_max_v = 1e4\n";
+    let text = "[allocation]\nchaser_voltage_max_v = 1e4\n[actuator]\nlimit = \"thrusters\"\n";
     let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
     assert_eq!(built.config.actuation, Actuation::Ideal);
     assert!(
@@ -447,7 +461,7 @@ fn lyapunov_and_mee_scenarios_build() {
 fn the_warnings_come_in_order_with_their_text() {
     // Three tables another table's choice leaves unused (thrusters limit, not allocated).
     let text = "[target]\nreaction = \"free\"\n[environment.plasma]\npreset = \"geo_moderate\"\n\
-                [allocation]\nchaser_voltage_max_v = 1e4\n";
+                [allocation]\nchaser_voltage_max_v = 1e4\n[actuator]\nlimit = \"thrusters\"\n";
     let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
     assert_eq!(
         built.warnings,
@@ -481,11 +495,13 @@ fn the_warnings_come_in_order_with_their_text() {
         "controller.ptsmc: m1 q1 = 0.8 > 1/2: the control is unbounded at the settling instant (docs/model.md section 8)"
     );
 
-    // A demand above the authority of emitters of 1 uA.
-    let built = Scenario::from_toml_str("[actuator.thrusters]\ncurrent_max_a = 1e-6\n")
-        .unwrap()
-        .build()
-        .unwrap();
+    // A demand above the per-axis authority of emitters of 1 uA.
+    let built = Scenario::from_toml_str(
+        "[actuator]\nlimit = \"thrusters\"\n[actuator.thrusters]\ncurrent_max_a = 1e-6\n",
+    )
+    .unwrap()
+    .build()
+    .unwrap();
     let check = built.authority.unwrap();
     assert!(check.exceeded, "{check:?}");
     let (demand, authority) = (check.initial_demand_mps2, check.authority_mps2.unwrap());

@@ -1,6 +1,7 @@
 //! `cdock check`: validate a scenario without running it.
 
 use cdock_core::check::Num;
+use cdock_core::sim::Actuation;
 
 use crate::args::CheckArgs;
 use crate::error::CliError;
@@ -62,11 +63,18 @@ pub fn check(args: &CheckArgs) -> Result<(), CliError> {
             .map_or_else(String::new, |t| format!(", T1 + T2 = {} s", Num(t)))
     );
     if let Some(a) = built.authority {
+        let allocated = matches!(c.actuation, Actuation::Allocated(_));
         println!(
             "  pre-flight: closed-form demand at t = 0 {:.3e} m/s^2, authority {}",
             a.initial_demand_mps2,
             a.authority_mps2.map_or_else(
-                || "unlimited".to_owned(),
+                || if allocated {
+                    "allocated (the allocator's reach, found at every control step; the first \
+                     control period was run)"
+                        .to_owned()
+                } else {
+                    "unlimited".to_owned()
+                },
                 |x| format!(
                     "{x:.3e} m/s^2 ({})",
                     if a.exceeded {

@@ -171,10 +171,10 @@ fn bad_design_input_is_refused_with_its_place_and_nothing_is_written() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
     for (key, value, says) in [
-        ("confidence", "1.5", "confidence = 1.5 must be (0, 1)"),
-        ("confidence", "0.0", "confidence = 0 must be (0, 1)"),
-        ("target", "1.0", "target = 1 must be (0, 1)"),
-        ("target", "nan", "target = NaN must be (0, 1)"),
+        ("confidence", "1.5", "confidence = 1.5 must be in (0, 1)"),
+        ("confidence", "0.0", "confidence = 0 must be in (0, 1)"),
+        ("target", "1.0", "target = 1 must be in (0, 1)"),
+        ("target", "nan", "target = NaN must be in (0, 1)"),
         ("tolerance_s", "-5.0", "tolerance_s = -5 s must be > 0"),
         ("horizon_min_s", "-1.0", "horizon_min_s = -1 s must be > 0"),
         ("ratio", "0.0", "ratio = 0 must be > 0"),

@@ -185,3 +185,103 @@ fn docs_scenario_md_matches_the_generated_key_reference() {
     // Every documented key appears in the demo's reference.
     assert!(generated.contains("| `inclination_deg` | float | deg | 0.05 | [0, 180) |"));
 }
+
+/// Every `$ cdock ...` line of a fenced block in docs/*.md and README.md runs as written in
+/// docs/examples/ (the files it names are shipped there) and prints exactly the lines that
+/// follow it, up to the next `$` line or the block's end (a `# ...` after the command is a
+/// comment for the reader). A message that changes fails here until the docs show it.
+#[test]
+fn the_documented_cdock_sessions_print_what_the_docs_show() {
+    let mut pages: Vec<_> = std::fs::read_dir(repo().join("docs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "md"))
+        .collect();
+    pages.push(repo().join("README.md"));
+    pages.sort();
+    let examples = repo().join("docs/examples");
+    let mut sessions = 0;
+    for page in pages {
+        let body = std::fs::read_to_string(&page).unwrap();
+        let mut in_block = false;
+        let mut current: Option<(String, Vec<String>)> = None;
+        let mut done = Vec::new();
+        for line in body.lines() {
+            if line.starts_with("```") {
+                in_block = !in_block;
+                done.extend(current.take());
+                continue;
+            }
+            if !in_block {
+                continue;
+            }
+            if let Some(cmd) = line.strip_prefix("$ cdock ") {
+                done.extend(current.take());
+                let cmd = cmd.split(" #").next().unwrap().trim().to_owned();
+                current = Some((cmd, Vec::new()));
+            } else if let Some((_, out)) = current.as_mut() {
+                out.push(line.to_owned());
+            }
+        }
+        for (cmd, expected) in done {
+            let args: Vec<&str> = cmd.split_whitespace().collect();
+            let o = cdock(&args, &examples);
+            let printed = format!("{}{}", text(&o.stdout), text(&o.stderr));
+            assert_eq!(
+                printed.lines().collect::<Vec<_>>(),
+                expected,
+                "{}: `cdock {cmd}` printed otherwise",
+                page.display()
+            );
+            sessions += 1;
+        }
+    }
+    assert!(sessions >= 3, "found {sessions} documented sessions");
+}
+
+/// Every ```toml block of docs/*.md and README.md that is a sweep file (a `[sweep]` table)
+/// is one as written: `cdock check` accepts it, beside the scenario files it names, and
+/// every case builds (no invalid case, no warning).
+#[test]
+fn the_documented_sweep_files_are_valid() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    for s in std::fs::read_dir(repo().join("scenarios")).unwrap() {
+        let s = s.unwrap().path();
+        if s.extension().is_some_and(|e| e == "toml") {
+            std::fs::copy(&s, d.join(s.file_name().unwrap())).unwrap();
+        }
+    }
+    let mut pages: Vec<_> = std::fs::read_dir(repo().join("docs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "md"))
+        .collect();
+    pages.push(repo().join("README.md"));
+    let mut checked = 0;
+    for page in pages {
+        let body = std::fs::read_to_string(&page).unwrap();
+        for (i, block) in body.split("```toml\n").skip(1).enumerate() {
+            let block = block.split("```").next().unwrap();
+            if !block.contains("[sweep]") {
+                continue;
+            }
+            let name = format!("doc-{i}.toml");
+            std::fs::write(d.join(&name), block).unwrap();
+            let o = cdock(&["check", &name], d);
+            let out = text(&o.stdout);
+            assert_eq!(
+                o.status.code(),
+                Some(0),
+                "{}: {}",
+                page.display(),
+                text(&o.stderr)
+            );
+            assert!(out.contains(": ok: sweep file"), "{out}");
+            assert!(!out.contains("invalid"), "{}: {out}", page.display());
+            assert!(text(&o.stderr).is_empty(), "{}", text(&o.stderr));
+            checked += 1;
+        }
+    }
+    assert!(checked >= 1, "no documented sweep file found");
+}

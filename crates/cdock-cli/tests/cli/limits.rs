@@ -26,12 +26,12 @@ fn numbers_in_messages_have_at_most_six_significant_digits() {
         (
             "e.toml",
             "[orbit.classical]\ne = 1e300\n",
-            "e.toml:2:5: error: key `orbit.classical.e`: e = 1e300 must be [0, 1)",
+            "e.toml:2:5: error: key `orbit.classical.e`: e = 1e300 must be in [0, 1)",
         ),
         (
             "e7.toml",
             "[orbit.classical]\ne = 1.2345678e300\n",
-            "key `orbit.classical.e`: e = 1.23457e300 must be [0, 1)",
+            "key `orbit.classical.e`: e = 1.23457e300 must be in [0, 1)",
         ),
         // A core error's Display (staging::StagingError), a cross-key check of the build.
         (

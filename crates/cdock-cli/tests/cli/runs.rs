@@ -265,6 +265,24 @@ fn each_example_scenario_checks_runs_and_docks() {
         let o = cdock(&["check", p], tmp.path());
         assert!(o.status.success(), "check {p}: {}", text(&o.stderr));
         assert!(text(&o.stderr).is_empty(), "{p} warns: {}", text(&o.stderr));
+        // An allocated run's authority (the default) is the allocator's reach, not
+        // "unlimited".
+        let scenario = std::fs::read_to_string(&path).unwrap();
+        let allocated = scenario
+            .lines()
+            .find(|l| l.starts_with("limit = "))
+            .is_none_or(|l| l == "limit = \"allocated\"");
+        assert_eq!(
+            text(&o.stdout).contains("authority allocated (the allocator's reach"),
+            allocated,
+            "{p}: {}",
+            text(&o.stdout)
+        );
+        assert!(
+            !text(&o.stdout).contains("unlimited"),
+            "{p}: {}",
+            text(&o.stdout)
+        );
         n += 1;
         if path.file_name().is_some_and(|f| f == "hybrid.toml") {
             // Run (twice) and checked by the_default_run_is_the_hybrid_docking.

@@ -148,7 +148,7 @@ pub enum AllocationError {
     #[error(transparent)]
     NonFinite(#[from] NonFinite),
     /// A configuration or demand value is outside its allowed range.
-    #[error("allocation parameter {name} = {value} {unit} must be {range}", value = Num(*value))]
+    #[error("allocation parameter {name} = {value} {unit} must be {}", crate::check::InRange(range), value = Num(*value))]
     BadParameter {
         /// Parameter name.
         name: &'static str,

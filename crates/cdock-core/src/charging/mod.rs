@@ -62,7 +62,7 @@ use crate::perturbation::SolarRadiationPressure;
 #[non_exhaustive]
 pub enum ChargingError {
     /// A parameter was NaN, infinite or outside its range.
-    #[error("{name} = {value} {unit} is out of range: must be {range}", value = Num(*value))]
+    #[error("{name} = {value} {unit} is out of range: must be {}", crate::check::InRange(range), value = Num(*value))]
     BadParameter {
         /// Parameter name.
         name: &'static str,

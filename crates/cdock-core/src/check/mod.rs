@@ -44,7 +44,7 @@ pub struct NonFinite {
 /// variants of the module errors (allocation, control, charging) carry; each module error
 /// converts it into its own variant with `?` (see `from_bad_parameter!`).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("{name} = {value}{} must be {range}", Unit(unit), value = Num(*value))]
+#[error("{name} = {value}{} must be {}", Unit(unit), InRange(range), value = Num(*value))]
 pub struct BadParameter {
     /// Parameter name.
     pub name: &'static str,
@@ -54,6 +54,18 @@ pub struct BadParameter {
     pub unit: &'static str,
     /// The allowed range, in words.
     pub range: &'static str,
+}
+
+/// A range in a message: an interval reads `in [0, 1)`, a bound `> 0` as it is.
+pub(crate) struct InRange<'a>(pub(crate) &'a str);
+
+impl core::fmt::Display for InRange<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        if self.0.starts_with(['[', '(']) {
+            f.write_str("in ")?;
+        }
+        f.write_str(self.0)
+    }
 }
 
 /// A unit in a message: ` unit`, or nothing for a dimensionless value (`-`).

@@ -24,7 +24,7 @@ pub use reference::{Approach, DockingGeometry, Reference, ReferenceError, Refere
 #[non_exhaustive]
 pub enum ControlError {
     /// A controller parameter is outside its allowed range.
-    #[error("controller parameter {name} = {value} {unit} must be {range}", value = Num(*value))]
+    #[error("controller parameter {name} = {value} {unit} must be {}", crate::check::InRange(range), value = Num(*value))]
     BadParameter {
         /// Parameter name.
         name: &'static str,

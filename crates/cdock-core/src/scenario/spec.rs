@@ -2,10 +2,10 @@
 //! and docs ([`crate::param`]).
 //!
 //! Every table refuses unknown keys and gives a left-out key its default; the defaults are
-//! the docs/model.md section 12 demo with the per-axis authority ([`crate::demo::demo`],
-//! `scenarios/per_axis.toml`), so an empty file is that; the hybrid docking (the built-in
-//! scenario, `scenarios/hybrid.toml`) adds `[actuator] limit = "allocated"`, whose
-//! `[allocation]` defaults are the hybrid demo's. Keys whose default depends on other keys
+//! the paper's system, the hybrid docking of docs/model.md section 12 with allocated
+//! actuation ([`crate::demo::hybrid`], the built-in scenario `scenarios/hybrid.toml`), so an
+//! empty file is that; the per-axis idealisation (`scenarios/per_axis.toml`,
+//! [`crate::demo::demo`]) sets `[actuator] limit = "thrusters"`. Keys whose default depends on other keys
 //! are `Option`s (absent = computed, see the key's documentation); keys that only matter for
 //! one choice (a glide duration, a fixed separation direction) are `Option`s that the build
 //! step requires when that choice is made.
@@ -209,7 +209,7 @@ settings! {
     /// The chaser's actuator authority, per axis of the chaser RTN frame.
     pub struct ActuatorSpec {
         /// Ideal actuator without limit, ideal actuator with the per-axis limit `force_max_n`, the limit derived from `[actuator.thrusters]` (a clipped command is reported as saturation), or allocated actuation: the `[allocation]` allocator turns the demand into potentials and the currents of every emitter of `[actuator.thrusters]`, and the chaser feels the allocated Coulomb force and thrust (a demand beyond its reach is reported as saturation).
-        limit: LimitKind = LimitKind::Thrusters; "-", choice("\"none\", \"force\", \"thrusters\" or \"allocated\""), Value,
+        limit: LimitKind = LimitKind::Allocated; "-", choice("\"none\", \"force\", \"thrusters\" or \"allocated\""), Value,
         /// Per-axis force limit, chaser RTN.
         force_max_n: Option<[f64; 3]> = None; "N", Range::POSITIVE.described("each > 0"), Computed("required for `limit = \"force\"`"),
     }

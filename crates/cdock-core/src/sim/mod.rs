@@ -150,7 +150,7 @@ pub struct RunFailure {
 #[non_exhaustive]
 pub enum SimError {
     /// A simulation setting is outside its allowed range.
-    #[error("simulation setting {name} = {value} {unit} must be {range}", value = Num(*value))]
+    #[error("simulation setting {name} = {value} {unit} must be {}", crate::check::InRange(range), value = Num(*value))]
     BadSetting {
         /// Setting name.
         name: &'static str,

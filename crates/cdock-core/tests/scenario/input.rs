@@ -356,3 +356,27 @@ fn a_scenario_that_builds_does_not_fail_at_t0() {
         Loaded::from_text(text, "t", "t").unwrap();
     }
 }
+
+/// `[controller.lyapunov]` with both `time_constant_s` and `gains_per_s` is refused,
+/// located at `gains_per_s`, whether the Lyapunov law is chosen or the table is unused
+/// (the PTSMC runs): before, the unused table's conflict passed while a negative value in
+/// it was refused, so the file broke only when its `kind` changed.
+#[test]
+fn conflicting_lyapunov_keys_are_refused_even_in_an_unused_table() {
+    let table = "[controller.lyapunov]\ntime_constant_s = 1000.0\ngains_per_s = [1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3]\n";
+    for kind in ["lyapunov", "ptsmc"] {
+        let text = format!("[controller]\nkind = \"{kind}\"\n{table}");
+        let (e, path, at) = err_of(&text);
+        assert_eq!(e.kind, ErrorKind::Conflict, "{kind}: {e}");
+        assert_eq!(path, "controller.lyapunov.gains_per_s", "{kind}");
+        assert_eq!(at, Some((5, 15)), "{kind}: {e}");
+        assert!(e.to_string().contains("not both"), "{kind}: {e}");
+    }
+    // One of the two is accepted, in the unused table as in the used one.
+    for kind in ["lyapunov", "ptsmc"] {
+        let text = format!(
+            "[controller]\nkind = \"{kind}\"\n[controller.lyapunov]\ntime_constant_s = 1000.0\n"
+        );
+        Loaded::from_text(&text, "t.toml", "t").unwrap();
+    }
+}

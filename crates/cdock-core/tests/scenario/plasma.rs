@@ -96,8 +96,19 @@ fn a_plasma_table_builds_into_the_allocated_actuation() {
             .all(|w| !w.to_string().contains("environment.plasma"))
     );
 
-    // Without allocated actuation it is checked, and the run says it is not used.
+    // A file with the plasma and no other key: the defaults are allocated actuation, so
+    // the plasma is used, without a warning.
     let text = "[environment.plasma]\npreset = \"geo_moderate\"\n";
+    let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
+    let Actuation::Allocated(a) = &built.config.actuation else {
+        panic!("the default actuation is allocated")
+    };
+    assert!(a.plasma.is_some());
+    assert!(built.warnings.is_empty(), "{:?}", built.warnings);
+
+    // Without allocated actuation it is checked, and the run says it is not used.
+    let text =
+        "[environment.plasma]\npreset = \"geo_moderate\"\n[actuator]\nlimit = \"thrusters\"\n";
     let built = Scenario::from_toml_str(text).unwrap().build().unwrap();
     assert!(
         built

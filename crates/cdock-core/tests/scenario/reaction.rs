@@ -168,11 +168,24 @@ fn target_reaction_keys_are_checked() {
         panic!("allocated")
     };
     assert_eq!(a.target_reaction_mass_kg, None);
-    // Without allocated actuation there is no Coulomb force: it says so.
+    // A file with a free target and no other key: the defaults are allocated actuation,
+    // so the target feels the Coulomb force, without a warning.
     let built = Scenario::from_toml_str("[target]\nreaction = \"free\"\n")
         .unwrap()
         .build()
         .unwrap();
+    let Actuation::Allocated(a) = built.config.actuation else {
+        panic!("the default actuation is allocated")
+    };
+    assert!(a.target_reaction_mass_kg.is_some());
+    assert!(built.warnings.is_empty(), "{:?}", built.warnings);
+    // Without allocated actuation there is no Coulomb force: it says so.
+    let built = Scenario::from_toml_str(
+        "[target]\nreaction = \"free\"\n[actuator]\nlimit = \"thrusters\"\n",
+    )
+    .unwrap()
+    .build()
+    .unwrap();
     assert!(
         built
             .warnings

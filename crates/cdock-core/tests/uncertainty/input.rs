@@ -55,7 +55,8 @@ fn bad_values_name_the_key_and_where_it_is() {
             (2, 1),
         ),
         (
-            "[uncertainty.actuators]\nemitter_scale = 0.01\n",
+            // Actuator errors need allocated actuation (the default; here the per-axis one).
+            "[uncertainty.actuators]\nemitter_scale = 0.01\n[actuator]\nlimit = \"thrusters\"\n",
             "uncertainty.actuators.emitter_scale",
             ErrorKind::Conflict,
             (2, 17),

@@ -48,9 +48,16 @@ impl Builder<'_, ControllerSpec> {
         Builder::new(&self.spec.ptsmc, "controller.ptsmc")
     }
 
+    /// `[controller.lyapunov]`.
+    fn lyapunov(&self) -> Builder<'_, LyapunovSpec> {
+        Builder::new(&self.spec.lyapunov, "controller.lyapunov")
+    }
+
     /// The controller of `kind`, tracking `reference` from `start` with the actuator
     /// `limit` (the truth `mu`, m^3/s^2, is the default of the laws' own), and its
-    /// pre-flight check (PTSMC only).
+    /// pre-flight check (PTSMC only). An unused `[controller.lyapunov]` is checked as
+    /// the used one is (its ranges at parse, its conflicting keys here), so that a file
+    /// that passes still builds when its `kind` changes.
     pub(super) fn controller(
         &self,
         mu: f64,
@@ -59,11 +66,14 @@ impl Builder<'_, ControllerSpec> {
         limit: Option<ActuatorLimit>,
     ) -> Result<(AnyController, Option<AuthorityCheck>), ScenarioError> {
         match self.spec.kind {
-            ControllerKind::Ptsmc => self
-                .ptsmc()
-                .ptsmc(mu, reference, start, limit)
-                .map(|(c, check)| (AnyController::Ptsmc(c), Some(check))),
-            ControllerKind::Lyapunov => Builder::new(&self.spec.lyapunov, "controller.lyapunov")
+            ControllerKind::Ptsmc => {
+                self.lyapunov().gains()?;
+                self.ptsmc()
+                    .ptsmc(mu, reference, start, limit)
+                    .map(|(c, check)| (AnyController::Ptsmc(c), Some(check)))
+            }
+            ControllerKind::Lyapunov => self
+                .lyapunov()
                 .lyapunov(mu, reference, limit)
                 .map(|c| (AnyController::Lyapunov(c), None)),
         }
@@ -188,15 +198,11 @@ fn infinite_length_scale(start: &Start<'_>, dock: Vector3<f64>) -> ScenarioError
 }
 
 impl Builder<'_, LyapunovSpec> {
-    /// The Lyapunov law: its gains from `time_constant_s` or `gains_per_s`, not both.
-    fn lyapunov(
-        &self,
-        orbit_mu: f64,
-        reference: &Reference,
-        limit: Option<ActuatorLimit>,
-    ) -> Result<Lyapunov, ScenarioError> {
+    /// The gains `P^-1`, 1/s, from `time_constant_s` or `gains_per_s`, not both, and the
+    /// key they came from.
+    fn gains(&self) -> Result<(Vector6<f64>, &'static str), ScenarioError> {
         let s = self.spec;
-        let (gains, key) = match (s.time_constant_s, s.gains_per_s) {
+        Ok(match (s.time_constant_s, s.gains_per_s) {
             (Some(_), Some(_)) => {
                 return Err(self.conflict(
                     "gains_per_s",
@@ -209,7 +215,18 @@ impl Builder<'_, LyapunovSpec> {
                 Vector6::repeat(1.0 / t.unwrap_or(LYAPUNOV_DEFAULT_TIME_CONSTANT_S)),
                 "time_constant_s",
             ),
-        };
+        })
+    }
+
+    /// The Lyapunov law with [`Self::gains`].
+    fn lyapunov(
+        &self,
+        orbit_mu: f64,
+        reference: &Reference,
+        limit: Option<ActuatorLimit>,
+    ) -> Result<Lyapunov, ScenarioError> {
+        let s = self.spec;
+        let (gains, key) = self.gains()?;
         let params = LyapunovParams {
             gain_inv_s: gains,
             mu_m3_s2: s.mu_m3_s2.unwrap_or(orbit_mu),
