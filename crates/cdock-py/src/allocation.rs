@@ -46,94 +46,27 @@ fn allocator_of(scenario: Option<&PyScenario>) -> BindResult<AnyAllocator> {
 }
 
 result_class! {
-/// The result of :meth:`Allocator.allocate` (read-only). For one demand the fields are
-/// scalars (0-d arrays) and vectors of shape (3,); for N demands they gain a leading axis
-/// of N.
-///
-/// Attributes
-/// ----------
-/// chaser_potential_v, target_potential_v : numpy.ndarray, shape () or (N,)
-///     Potentials ``V_c``, ``V_t``, V (``V_t`` is sent to the cooperative target).
-/// gun_current_a : numpy.ndarray, shape () or (N,)
-///     Chaser gun current ``I_g >= 0``, A (zero without a gun).
-/// thruster_currents_a : numpy.ndarray, shape (n, 2) or (N, n, 2)
-///     ``[I+, I-]`` of each of the n emitters, layout order, A.
-/// force_rtn_n, coulomb_force_rtn_n, thrust_force_rtn_n : numpy.ndarray, shape (3,) or (N, 3)
-///     Achieved total force, its Coulomb part and its thrust part on the chaser, N,
-///     chaser RTN.
-/// force_residual_rtn_n : numpy.ndarray, shape (3,) or (N, 3)
-///     Demand minus achieved force, N, chaser RTN (rounding-level when feasible).
-/// charge_balance_residual_a : numpy.ndarray, shape () or (N,)
-///     ``sum (I+ - I-) + s_g I_g - I_env``, A (rounding-level except for the simplified
-///     allocator, which has no charge balance).
-/// mass_flow_kg_s : numpy.ndarray, shape () or (N,)
-///     Propellant flow ``sum I / (q/m)``, kg/s.
-/// objective : numpy.ndarray, shape () or (N,)
-///     The value minimised: A^2 (sum of squares) or A (total current).
-/// feasible : numpy.ndarray of bool, shape () or (N,)
-///     Whether the demand was met.
-/// residual_n : numpy.ndarray, shape () or (N,)
-///     ``|F_demand - F_achieved|``, N, where infeasible; zero where feasible.
     class PyAllocation = "Allocation", rows of Allocation {
-        /// Chaser potential ``V_c``, V.
         chaser_potential_v: "_F64" = |a| a.chaser_potential_v,
-        /// Target potential ``V_t``, V.
         target_potential_v: "_F64" = |a| a.target_potential_v,
-        /// Chaser gun current, A.
         gun_current_a: "_F64" = |a| a.gun_current_a,
-        /// ``[I+, I-]`` per emitter, A, shape (n, 2) or (N, n, 2).
         thruster_currents_a: "_F64" = |a| {
             a.thruster_currents().iter().map(|c| [c.positive_a, c.negative_a]).collect::<Vec<_>>()
         },
-        /// Achieved force, N, chaser RTN.
         force_rtn_n: "_F64" = |a| a.force_rtn_n,
-        /// Coulomb part, N, chaser RTN.
         coulomb_force_rtn_n: "_F64" = |a| a.coulomb_force_rtn_n,
-        /// Thrust part, N, chaser RTN.
         thrust_force_rtn_n: "_F64" = |a| a.thrust_force_rtn_n,
-        /// Demand minus achieved, N, chaser RTN.
         force_residual_rtn_n: "_F64" = |a| a.force_residual_rtn_n,
-        /// Charge-balance residual, A.
         charge_balance_residual_a: "_F64" = |a| a.charge_balance_residual_a,
-        /// Propellant flow, kg/s.
         mass_flow_kg_s: "_F64" = |a| a.mass_flow_kg_s,
-        /// Objective value (A^2 or A).
         objective: "_F64" = |a| a.objective,
-        /// Whether the demand was met.
         feasible: "npt.NDArray[np.bool_]" = |a| a.status == AllocationStatus::Feasible,
-        /// Unmet force, N.
         residual_n: "_F64" = Allocation::residual_n,
     }
-    /// The fields as a dict of arrays.
     as_dict -> "dict[str, npt.NDArray[Any]]";
 }
 
-/// The allocator of docs/model.md section 10: each demanded force on the chaser becomes the
-/// chaser and target potentials, the chaser's gun current and the currents of every
-/// emitter, with least current, force balance, charge balance and every limit (the same
-/// code the simulation runs each control step).
-///
-/// Parameters
-/// ----------
-/// scenario : Scenario, optional
-///     A scenario with ``actuator.limit = "allocated"``: its ``[allocation]`` table,
-///     ``[actuator.thrusters]`` and sphere radii (``[geometry]``). Default: the hybrid
-///     demo (+-20 kV, 30 keV electron gun, six bipolar emitters, Debye length 200 m, the
-///     no_std active-set allocator).
-///
-/// Raises
-/// ------
-/// ScenarioError
-///     The scenario does not use allocated actuation.
-/// ModelError
-///     An allocator that does not accept the configuration (e.g. the simplified one on a
-///     layout other than six-axis).
-///
-/// Notes
-/// -----
-/// One ``Allocator`` may be shared by threads: their calls take turns (each waits, with
-/// the GIL released, for the one before), and every row starts cold, so each result is
-/// the same as from an allocator of its own.
+#[doc = py_doc!("Allocator")]
 #[pyclass(frozen, module = "cdock._cdock", name = "Allocator")]
 pub struct PyAllocator {
     /// The allocator: its warm start is state, so calls from several threads take turns.
@@ -161,19 +94,19 @@ impl PyAllocator {
         })
     }
 
-    /// ``"active_set"``, ``"clarabel"`` or ``"simplified"``.
+    #[doc = py_doc!("Allocator.kind")]
     #[getter]
     fn kind(&self) -> &'static str {
         self.kind.name()
     }
 
-    /// Number of emitters in the layout.
+    #[doc = py_doc!("Allocator.thruster_count")]
     #[getter]
     fn thruster_count(&self) -> usize {
         self.config.thrusters.as_slice().len()
     }
 
-    /// Thrust direction of each emitter, shape (n, 3), chaser body frame (= chaser RTN).
+    #[doc = py_doc!("Allocator.thruster_directions_body")]
     #[getter]
     fn thruster_directions_body<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let t = self.config.thrusters.as_slice();
@@ -187,53 +120,19 @@ impl PyAllocator {
         Ok(to_numpy(py, &[t.len(), 3], flat)?)
     }
 
-    /// Chaser potential limit in use, V: ``V_c,max``, or ``min V_th`` without a gun.
+    #[doc = py_doc!("Allocator.chaser_voltage_limit_v")]
     #[getter]
     fn chaser_voltage_limit_v(&self) -> f64 {
         self.config.chaser_voltage_limit_v()
     }
 
-    /// Target potential limit ``V_t,max``, V.
+    #[doc = py_doc!("Allocator.target_voltage_max_v")]
     #[getter]
     fn target_voltage_max_v(&self) -> f64 {
         self.config.target_voltage_max_v
     }
 
-    /// Allocates one demand (arrays of shape (3,)) or N demands (shape (N, 3); scalars
-    /// broadcast), in order, with the GIL released.
-    ///
-    /// Parameters
-    /// ----------
-    /// force_rtn_n : array_like, shape (3,) or (N, 3)
-    ///     Demanded force on the chaser ``m U``, N, chaser RTN.
-    /// target_from_chaser_rtn_m : array_like, shape (3,) or (N, 3)
-    ///     Position of the target's centre relative to the chaser's, m, chaser RTN; its
-    ///     length is the centre distance (at least ``R_t + R_c``).
-    /// max_potential_difference_v : float or array_like, shape (N,), optional
-    ///     Largest allowed ``|V_t - V_c|``, V (>= 0), e.g. inside the final distance
-    ///     before contact. Default: no limit.
-    /// environment_current_a : float or array_like, shape (N,), optional
-    ///     Net current the chaser collects from the plasma ``I_env``, A (default 0).
-    /// chaser_potential_v : float or array_like, shape (N,), optional
-    ///     Hold the chaser at this potential, V (within the limit) instead of searching
-    ///     for the best one.
-    ///
-    /// Returns
-    /// -------
-    /// Allocation
-    ///
-    /// Raises
-    /// ------
-    /// ModelError
-    ///     NaN, intersecting spheres, a negative potential-difference limit, a commanded
-    ///     potential outside the limit, or a charge balance no potential can meet (the
-    ///     row is named for a batch).
-    /// ShapeError
-    ///     Wrong shapes, or batches of different lengths.
-    /// IntegerOverflowError
-    ///     An int beyond float64 in an argument.
-    /// KeyboardInterrupt
-    ///     Ctrl-C during a batch of 64 rows or more (it stops before the next row).
+    #[doc = py_doc!("Allocator.allocate")]
     #[pyo3(signature = (
         force_rtn_n, target_from_chaser_rtn_m, *, max_potential_difference_v = None,
         environment_current_a = None, chaser_potential_v = None

@@ -18,41 +18,16 @@ use crate::interrupt::interruptible;
 use crate::results::result_class;
 
 result_class! {
-/// Currents of one craft at one potential, per component (read-only); every field has the
-/// broadcast shape of the inputs, () or (N,).
-///
-/// Attributes
-/// ----------
-/// electron_a, ion_a : numpy.ndarray
-///     Collected plasma electrons (<= 0) and ions (>= 0), A.
-/// see_electron_a, see_ion_a, backscatter_a : numpy.ndarray
-///     Secondary electrons under electron and ion impact, backscattered electrons
-///     (>= 0, A; zero for a Maxwellian plasma).
-/// photoelectron_a : numpy.ndarray
-///     Photoelectrons leaving the sunlit area (>= 0), A.
-/// total_a : numpy.ndarray
-///     Sum of the components, A (positive raises the potential).
-/// slope_a_per_v : numpy.ndarray
-///     ``dI/dphi`` of the total, A/V.
     class PyChargingCurrents = "ChargingCurrents", rows of Evaluation {
-        /// Collected plasma electrons, A.
         electron_a: "_F64" = |e| e.currents.electron_a,
-        /// Collected plasma ions, A.
         ion_a: "_F64" = |e| e.currents.ion_a,
-        /// Secondary electrons under electron impact, A.
         see_electron_a: "_F64" = |e| e.currents.see_electron_a,
-        /// Secondary electrons under ion impact, A.
         see_ion_a: "_F64" = |e| e.currents.see_ion_a,
-        /// Backscattered electrons, A.
         backscatter_a: "_F64" = |e| e.currents.backscatter_a,
-        /// Photoelectrons, A.
         photoelectron_a: "_F64" = |e| e.currents.photoelectron_a,
-        /// Total current, A.
         total_a: "_F64" = |e| e.currents.total_a(),
-        /// `dI/dphi` of the total, A/V.
         slope_a_per_v: "_F64" = |e| e.slopes.total_a(),
     }
-    /// The fields as a dict of arrays.
     as_dict -> "dict[str, _F64]";
 }
 
@@ -61,26 +36,11 @@ result_class! {
 pub struct FloatingRow(f64, f64, Option<f64>);
 
 result_class! {
-/// A floating potential (read-only); every field has the broadcast shape of the inputs,
-/// () or (N,).
-///
-/// Attributes
-/// ----------
-/// phi_v : numpy.ndarray
-///     Floating potential (zero total current), V, relative to the plasma far away.
-/// slope_a_per_v : numpy.ndarray
-///     ``dI/dphi`` of the total current there, A/V (negative: the potential is stable).
-/// tau_s : numpy.ndarray or None
-///     Charging time constant ``C / |dI/dphi|``, s; ``None`` when no capacitance was given.
     class PyFloatingPotential = "FloatingPotential", rows of FloatingRow {
-        /// Floating potential, V.
         phi_v: "_F64" = |r| r.0,
-        /// `dI/dphi` there, A/V.
         slope_a_per_v: "_F64" = |r| r.1,
-        /// `C / |dI/dphi|`, s, or `None`.
         tau_s: "_F64 | None" = |r| r.2,
     }
-    /// The fields as a dict (``tau_s`` may be ``None``).
     as_dict -> "dict[str, _F64 | None]";
 }
 
@@ -272,57 +232,7 @@ fn spectrum_settings(
     }
 }
 
-/// Currents of a craft in a Maxwellian plasma, orbit-motion limited (Hammerl &
-/// Schaub 2024, as Basilisk's ``spacecraftChargingDynamics``).
-///
-/// Electrons ``-I_e0 exp(phi/T_e)`` (phi <= 0) or ``-I_e0 (1 + phi/T_e)``; ions
-/// ``I_i0 (1 - phi/T_i)`` (phi <= 0) or ``I_i0 exp(-phi/T_i)``, with
-/// ``I_0 = A q n v / 4`` and ``v = sqrt(8 q T / (pi m))``; when the ion flow is faster
-/// than ``v_i``, the ram current ``q n_i v_rel A_ram`` instead; photoelectrons
-/// ``j_ph A_sun`` (phi <= 0) or ``j_ph A_sun exp(-phi/T_ph)``.
-///
-/// Parameters
-/// ----------
-/// phi : float or array_like, shape (N,)
-///     Craft potential, V, relative to the plasma far away.
-/// n_e, n_i : float or array_like, shape (N,)
-///     Electron and ion densities, m^-3 (>= 0).
-/// t_e, t_i : float or array_like, shape (N,)
-///     Electron and ion temperatures, eV (> 0).
-/// area_m2 : float or array_like, shape (N,)
-///     Total surface area ``A``, m^2 (> 0).
-/// sunlit_area_m2 : float or array_like, shape (N,), optional
-///     Sunlit area ``A_sun``, m^2, in ``[0, A]`` (default 0: eclipse).
-/// ram_area_m2 : float or array_like, shape (N,), optional
-///     Cross-section facing the ion flow, m^2, in ``[0, A]`` (default ``A / 4``, a
-///     sphere's).
-/// ion_flow_speed : float or array_like, shape (N,), optional
-///     Speed of the ion flow relative to the craft, m/s (>= 0, default 0).
-/// j_ph : float or array_like, shape (N,), optional
-///     Photoelectron current density, A/m^2 (>= 0, default 2e-5).
-/// t_ph : float, optional
-///     Photoelectron temperature, eV (> 0, default 2).
-/// ion_mass_kg : float, optional
-///     Ion mass, kg (default the CODATA 2018 proton mass; Basilisk uses
-///     ``BASILISK_PROTON_MASS_KG``).
-/// ram_area : {"projected", "sunlit"}, optional
-///     Area of the ram current: ``"projected"`` (default, the physics) or ``"sunlit"``
-///     (Basilisk compatibility).
-///
-/// Returns
-/// -------
-/// ChargingCurrents
-///     Components, total and ``dI/dphi``, each of shape () or (N,).
-///
-/// Raises
-/// ------
-/// ModelError
-///     A negative density, a non-positive temperature or area, an area out of range,
-///     NaN, an unknown ``ram_area``.
-/// ShapeError
-///     Wrong shapes, or different row counts.
-/// KeyboardInterrupt
-///     Ctrl-C during a batch of 64 rows or more (it stops before the next row).
+#[doc = py_doc!("maxwellian_currents")]
 #[pyfunction]
 #[pyo3(signature = (
     phi, *, n_e, t_e, n_i, t_i, area_m2, sunlit_area_m2 = None, ram_area_m2 = None,
@@ -364,40 +274,7 @@ pub fn maxwellian_currents<'py>(
     Ok(PyChargingCurrents::from_batch(py, &out)?)
 }
 
-/// Floating potential (zero total current) of a craft in a Maxwellian plasma, and its
-/// charging time constant ``C / |dI/dphi|``; the currents as in
-/// :func:`maxwellian_currents`, the root by Brent's method in ``[lo_v, hi_v]``.
-///
-/// Parameters
-/// ----------
-/// n_e, t_e, n_i, t_i, area_m2, sunlit_area_m2, ram_area_m2, ion_flow_speed, j_ph, t_ph, ion_mass_kg, ram_area
-///     As :func:`maxwellian_currents`.
-/// capacitance_f : float or array_like, shape (N,), optional
-///     Capacitance ``C``, F (> 0; a sphere of radius ``R``: ``R / k_c``). Without it
-///     ``tau_s`` is ``None``.
-/// lo_v, hi_v : float, optional
-///     Bracket of the root, V (default Basilisk's -4e5, 4e5).
-/// tol_v : float, optional
-///     Tolerance of the root, V (default 1e-9).
-///
-/// Returns
-/// -------
-/// FloatingPotential
-///     ``phi_v`` (V), ``slope_a_per_v`` (A/V), ``tau_s`` (s, or ``None``), each of
-///     shape () or (N,).
-///
-/// Raises
-/// ------
-/// ModelError
-///     Bad parameters as :func:`maxwellian_currents`, a bad bracket or tolerance, a
-///     zero slope, or no sign change of the current in the bracket (no floating
-///     potential there).
-/// CdockError
-///     The root finder did not converge.
-/// ShapeError
-///     Wrong shapes, or different row counts.
-/// KeyboardInterrupt
-///     Ctrl-C during a batch of 64 rows or more (it stops before the next row).
+#[doc = py_doc!("maxwellian_floating_potential")]
 #[pyfunction]
 #[pyo3(signature = (
     *, n_e, t_e, n_i, t_i, area_m2, sunlit_area_m2 = None, ram_area_m2 = None,
@@ -443,52 +320,7 @@ pub fn maxwellian_floating_potential<'py>(
     Ok(PyFloatingPotential::from_batch(py, &out)?)
 }
 
-/// Currents of a craft in a plasma given by tabulated differential flux spectra, with
-/// optional secondary-electron (electron- and ion-induced) and backscatter yields, as
-/// Basilisk's ``spacecraftChargingEquilibrium`` computes them: ``I = -+ q A INT
-/// Y(E) E/(E -+ phi) F(E -+ phi) dE`` by the trapezoid rule, emissions times
-/// ``exp(-phi/T)`` for ``phi > 0``, photoelectrons as :func:`maxwellian_currents`.
-///
-/// Parameters
-/// ----------
-/// phi : float or array_like, shape (N,)
-///     Craft potential, V.
-/// energies_ev : array_like, shape (K,)
-///     Energy grid, eV (> 0, strictly increasing, K >= 2).
-/// electron_flux, ion_flux : array_like, shape (K,)
-///     One-sided differential number fluxes far from the craft, m^-2 s^-1 eV^-1
-///     (>= 0; ``pi`` times an isotropic intensity per steradian).
-/// area_m2 : float
-///     Total surface area, m^2 (> 0).
-/// sunlit_area_m2 : float or array_like, shape (N,), optional
-///     Sunlit area, m^2, in ``[0, A]`` (default 0).
-/// yield_see_electron, yield_see_ion, yield_backscatter : array_like, shape (K,), optional
-///     Yields on the grid (all three or none; none: no secondaries, no backscatter).
-/// j_ph : float, optional
-///     Photoelectron current density, A/m^2 (default Basilisk's 4e-5).
-/// t_ph, t_see, t_bs : float, optional
-///     Photo-, secondary and backscattered electron temperatures, eV (default 2, 5, 5).
-/// min_energy_ev : float, optional
-///     Lowest landing energy integrated, eV (default 0.1).
-/// trapezoids : int, optional
-///     Trapezoids per integral, 1 to 100 000 (default 1000).
-/// elementary_charge_c : float, optional
-///     Charge of the plasma currents, C (default exact;
-///     ``BASILISK_EQUILIBRIUM_ELEMENTARY_CHARGE_C`` reproduces Basilisk).
-///
-/// Returns
-/// -------
-/// ChargingCurrents
-///     Components, total and ``dI/dphi``, each of shape () or (N,).
-///
-/// Raises
-/// ------
-/// ModelError
-///     Bad tables (lengths, order, negative entries), parameters out of range, NaN.
-/// ShapeError
-///     Wrong shapes, or different row counts.
-/// KeyboardInterrupt
-///     Ctrl-C (it stops before the next row).
+#[doc = py_doc!("spectrum_currents")]
 #[pyfunction]
 #[pyo3(signature = (
     phi, energies_ev, electron_flux, ion_flux, *, area_m2, sunlit_area_m2 = None,
@@ -538,33 +370,7 @@ pub fn spectrum_currents<'py>(
     Ok(PyChargingCurrents::from_batch(py, &out)?)
 }
 
-/// Floating potential and time constant of a craft in tabulated spectra (the currents
-/// of :func:`spectrum_currents`), vectorised over the sunlit area and capacitance.
-///
-/// Parameters
-/// ----------
-/// energies_ev, electron_flux, ion_flux, area_m2, sunlit_area_m2, yield_see_electron, yield_see_ion, yield_backscatter, j_ph, t_ph, t_see, t_bs, min_energy_ev, trapezoids, elementary_charge_c
-///     As :func:`spectrum_currents`.
-/// capacitance_f : float or array_like, shape (N,), optional
-///     Capacitance, F (> 0). Without it ``tau_s`` is ``None``.
-/// lo_v, hi_v, tol_v : float, optional
-///     Bracket and tolerance of the root, V (default -4e5, 4e5, 1e-9).
-///
-/// Returns
-/// -------
-/// FloatingPotential
-///     ``phi_v`` (V), ``slope_a_per_v`` (A/V), ``tau_s`` (s, or ``None``).
-///
-/// Raises
-/// ------
-/// ModelError
-///     Bad tables or parameters, or no floating potential in the bracket.
-/// CdockError
-///     The root finder did not converge.
-/// ShapeError
-///     Wrong shapes, or different row counts.
-/// KeyboardInterrupt
-///     Ctrl-C (it stops before the next row).
+#[doc = py_doc!("spectrum_floating_potential")]
 #[pyfunction]
 #[pyo3(signature = (
     energies_ev, electron_flux, ion_flux, *, area_m2, sunlit_area_m2 = None,

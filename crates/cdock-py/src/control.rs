@@ -26,36 +26,16 @@ use crate::results::{Store, result_class};
 use crate::scenario::from_toml;
 
 result_class! {
-/// The result of one controller step (read-only): the command and the terms it is made
-/// of, ``demand = equivalent + switching + reaching`` (m/s^2, chaser RTN), the command
-/// ``accel_rtn_mps2`` being the demand after the actuator limit, and the tracking errors
-/// ``xi`` (6,) and ``sigma`` (3,).
     class PyControlOutput = "ControlOutput", from ControlOutput {
-        /// Commanded non-gravitational acceleration, m/s^2, chaser RTN, shape (3,) (after the
-        /// actuator limit, if one is set).
         accel_rtn_mps2: Py<PyAny> as "_F64" = |o| o.accel_rtn_mps2,
-        /// The unsaturated demand, m/s^2, chaser RTN, shape (3,).
         demand_rtn_mps2: Py<PyAny> as "_F64" = |o| o.demand_rtn_mps2,
-        /// Whether the actuator limit clipped the demand.
         saturated: bool as "bool" = |o| o.saturated,
-        /// Tracking error, shape (6,). PTSMC: ``(xi_p, xi_v)``, the scaled LVLH position error
-        /// (dimensionless) and its rate (1/s). Lyapunov: the MEE error ``delta - delta_r``
-        /// ``(m, 1, 1, 1, 1, rad)``.
         xi: Py<PyAny> as "_F64" = |o| o.xi,
-        /// PTSMC sliding variable ``sigma``, 1/s, target LVLH, shape (3,) (zeros for the
-        /// Lyapunov law).
         sigma: Py<PyAny> as "_F64" = |o| o.sigma,
-        /// Equivalent control (cancels the known dynamics, follows the reference), m/s^2,
-        /// chaser RTN, shape (3,).
         equivalent_rtn_mps2: Py<PyAny> as "_F64" = |o| o.equivalent_rtn_mps2,
-        /// Robust switching term (PTSMC: ``-gamma z/(|z| + eps_b)``), m/s^2, chaser RTN,
-        /// shape (3,).
         switching_rtn_mps2: Py<PyAny> as "_F64" = |o| o.switching_rtn_mps2,
-        /// Convergence term (PTSMC: the ``Phi_2`` reaching law; Lyapunov: ``A^+ P^-1 xi``),
-        /// m/s^2, chaser RTN, shape (3,).
         reaching_rtn_mps2: Py<PyAny> as "_F64" = |o| o.reaching_rtn_mps2,
     }
-    /// The fields as a dict (arrays and a bool).
     as_dict -> "dict[str, Any]";
     repr = |s: &Self, py: Python<'_>| {
         let [x, y, z]: [f64; 3] = s.accel_rtn_mps2.extract(py)?;
@@ -162,52 +142,7 @@ fn force_max(py: Python<'_>, limit: Option<&ActuatorLimit>) -> PyResult<Option<P
     limit.map(|l| array(py, l.force_max_n())).transpose()
 }
 
-/// The predefined-time sliding-mode controller (paper eq 47 made well-posed, docs/model.md
-/// section 9), in target-LVLH form.
-///
-/// ``xi_p = (rho - rho_r)/L``, ``xi_v = (rho_dot - rho_r_dot)/L``,
-/// ``sigma = xi_v + Phi_1(xi_p)/T1``, ``z = tau sigma``; the command makes ``z`` reach 0
-/// within ``T2`` and then ``xi_p`` within ``T1`` (absent saturation, for a matched
-/// disturbance below ``gamma``).
-///
-/// Parameters
-/// ----------
-/// t1_s, t2_s : float
-///     Predefined times ``T1`` (sliding phase) and ``T2`` (reaching phase), s (> 0).
-/// length_scale_m : float
-///     Length scale ``L``, m (> 0): position errors are divided by it before ``Phi_1``.
-/// m1, q1, m2, q2 : float, optional
-///     Exponents of ``Phi_1`` (on ``xi_p``) and ``Phi_2`` (on ``z``): ``m >= 1``,
-///     ``0 < q <= 1/m``; defaults ``m1 q1 = 0.45``, ``m2 q2 = 0.8``. ``m1 q1 <= 1/2``
-///     keeps the control bounded at the settling instant.
-/// time_scale_s : float, optional
-///     ``tau``, s (> 0); default ``m1 q1 T1 / e``.
-/// gamma_mps2 : float, optional
-///     Switching gain, m/s^2 (>= 0, default 1e-8): the matched-disturbance bound.
-/// boundary_layer : float, optional
-///     ``eps_b`` in ``z`` (>= 0, default 0.01; 0 is a pure sign function).
-/// phi_radius : float, optional
-///     Radius of the linear ball of both ``Phi`` (dimensionless, default 1e-4).
-/// mu : float, optional
-///     Gravitational parameter of the controller's model, m^3/s^2 (default Earth).
-/// radius_target_m, radius_chaser_m, margin_m : float, optional
-///     Docking geometry, m (defaults 1, 1, 0.5): the docking point lies at
-///     ``R_t + R_c + margin`` along ``docking_axis_lvlh``.
-/// docking_axis_lvlh : array_like, shape (3,), optional
-///     Docking axis in target LVLH (normalised); default ``(0, -1, 0)``, V-bar behind.
-/// glide_start_lvlh_m : array_like, shape (3,), optional
-///     Start of a minimum-jerk glide of the reference, m, target LVLH (with
-///     ``glide_duration_s``, s); default: hold the docking point.
-/// glide_duration_s : float, optional
-///     Duration of the glide, s.
-/// force_max_n : float or array_like, shape (3,), optional
-///     Per-axis actuator authority, N, chaser RTN: demands above it are clipped and
-///     flagged ``saturated``. Default: no limit.
-///
-/// Raises
-/// ------
-/// ControlError
-///     A parameter outside its range (the message names it, with unit and range).
+#[doc = py_doc!("Ptsmc")]
 #[pyclass(frozen, module = "cdock._cdock", name = "Ptsmc")]
 pub struct PyPtsmc {
     inner: Ptsmc,
@@ -287,10 +222,7 @@ impl PyPtsmc {
         Ok(Self { inner })
     }
 
-    /// The demo scenario's controller (docs/model.md section 12): ``T1 = T2 = 10 h``,
-    /// ``L`` = the initial distance to the docking point (47.5 m), V-bar docking behind
-    /// the target; with ``limited=True`` the per-axis authority of one boosted thruster
-    /// at ``V_c = +20 kV`` (about 147 uN).
+    #[doc = py_doc!("Ptsmc.demo")]
     #[staticmethod]
     #[pyo3(signature = (limited = true))]
     fn demo(limited: bool) -> PyResult<Self> {
@@ -299,31 +231,7 @@ impl PyPtsmc {
         Ok(Self { inner })
     }
 
-    /// One control step from both craft's MEE.
-    ///
-    /// Parameters
-    /// ----------
-    /// t_s : float
-    ///     Time since the start of the run, s (the reference depends on it).
-    /// target_mee, chaser_mee : array_like, shape (6,)
-    ///     MEE ``p [m], f, g, h, k, L [rad]`` of target and chaser.
-    /// mass_kg : float
-    ///     Chaser mass, kg (> 0; used by the actuator limit).
-    ///
-    /// Returns
-    /// -------
-    /// ControlOutput
-    ///
-    /// Raises
-    /// ------
-    /// ModelError
-    ///     Invalid states or mass, NaN, or a command that would not be finite.
-    /// IntegerOverflowError
-    ///     ``t_s`` or ``mass_kg`` an int beyond float64.
-    /// ControlError
-    ///     ``exp()`` in ``Phi`` would overflow (errors far outside the declared scales).
-    /// ShapeError
-    ///     A state not of shape (6,).
+    #[doc = py_doc!("Ptsmc.step")]
     fn step(
         &self,
         t_s: &Bound<'_, PyAny>,
@@ -334,9 +242,7 @@ impl PyPtsmc {
         step(&self.inner, [t_s, target_mee, chaser_mee, mass_kg])
     }
 
-    /// One control step from both craft's ECI states ``r [m], v [m/s]`` (shape (6,)).
-    ///
-    /// Same as :meth:`step` without the MEE -> Cartesian conversion.
+    #[doc = py_doc!("Ptsmc.step_cartesian")]
     fn step_cartesian(
         &self,
         t_s: &Bound<'_, PyAny>,
@@ -355,35 +261,32 @@ impl PyPtsmc {
         PyControlOutput::new(target_rv.py(), &out)
     }
 
-    /// Predicted demand norm at the start, m/s^2, in closed form for a chaser at rest
-    /// relative to the reference with scaled error ``|xi_p| = norm_xi0``:
-    /// ``gamma + (L/(tau T2)) |Phi_2(z0)|``, ``|z0| = (tau/T1) |Phi_1(xi0)|`` (no drift
-    /// compensation, no boundary layer).
+    #[doc = py_doc!("Ptsmc.initial_demand_mps2")]
     #[pyo3(signature = (norm_xi0 = 1.0))]
     fn initial_demand_mps2(&self, #[pyo3(from_py_with = number)] norm_xi0: f64) -> PyResult<f64> {
         let x = finite("norm_xi0", norm_xi0)?;
         Ok(self.inner.initial_demand_mps2(x).map_err(BindError::from)?)
     }
 
-    /// ``T1 + T2``, s: the predefined convergence time.
+    #[doc = py_doc!("Ptsmc.guarantee_time_s")]
     #[getter]
     fn guarantee_time_s(&self) -> f64 {
         self.inner.guarantee_time_s().unwrap_or(f64::NAN)
     }
 
-    /// The docking point this controller steers to (its reference's), m, target LVLH, shape (3,).
+    #[doc = py_doc!("Ptsmc.docking_point_lvlh_m")]
     #[getter]
     fn docking_point_lvlh_m(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         array(py, self.inner.reference().geometry().docking_point_m())
     }
 
-    /// Per-axis actuator authority, N, chaser RTN, shape (3,), or ``None``.
+    #[doc = py_doc!("Ptsmc.force_max_n")]
     #[getter]
     fn force_max_n(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
         force_max(py, self.inner.limit())
     }
 
-    /// The parameters and the reference, as a dict of the constructor's keywords.
+    #[doc = py_doc!("Ptsmc.params")]
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         // The settings table's keys in the constructor's order (the positional three
@@ -404,8 +307,7 @@ impl PyPtsmc {
         Ok(d)
     }
 
-    /// Pickle support (e.g. to send a controller to Dask workers): the constructor's
-    /// arguments, rebuilt and re-validated by ``__new__``.
+    #[doc = py_doc!("Ptsmc.__getnewargs_ex__")]
     fn __getnewargs_ex__<'py>(
         &self,
         py: Python<'py>,
@@ -427,27 +329,7 @@ impl PyPtsmc {
     }
 }
 
-/// The paper's Lyapunov controller on the MEE error (eq 33, docs/model.md section 7), with
-/// the weighted right pseudo-inverse of ``A``: ``U = A^+ (Pi + P^-1 xi)``.
-///
-/// ``V_dot = -xi^T xi`` holds only on the range of ``A``: the part of ``xi`` outside it
-/// (notably the ``L`` error of a near-equatorial orbit) is not actuated.
-///
-/// Parameters
-/// ----------
-/// gain_inv_s : float or array_like, shape (6,)
-///     Diagonal of ``P^-1``, 1/s (each > 0), for ``p, f, g, h, k, L``; a number applies to
-///     all six (e.g. ``1/2000``).
-/// mu : float, optional
-///     Gravitational parameter, m^3/s^2 (default Earth).
-/// radius_target_m, radius_chaser_m, margin_m, docking_axis_lvlh, glide_start_lvlh_m,
-/// glide_duration_s, force_max_n
-///     As for :class:`Ptsmc`.
-///
-/// Raises
-/// ------
-/// ControlError
-///     A non-positive gain or ``mu``, or a bad geometry.
+#[doc = py_doc!("Lyapunov")]
 #[pyclass(frozen, module = "cdock._cdock", name = "Lyapunov")]
 pub struct PyLyapunov {
     inner: Lyapunov,
@@ -496,8 +378,7 @@ impl PyLyapunov {
         Ok(Self { inner })
     }
 
-    /// One control step from both craft's MEE; arguments and errors as
-    /// :meth:`Ptsmc.step`.
+    #[doc = py_doc!("Lyapunov.step")]
     fn step(
         &self,
         t_s: &Bound<'_, PyAny>,
@@ -508,13 +389,13 @@ impl PyLyapunov {
         step(&self.inner, [t_s, target_mee, chaser_mee, mass_kg])
     }
 
-    /// The docking point this controller steers to (its reference's), m, target LVLH, shape (3,).
+    #[doc = py_doc!("Lyapunov.docking_point_lvlh_m")]
     #[getter]
     fn docking_point_lvlh_m(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         array(py, self.inner.reference().geometry().docking_point_m())
     }
 
-    /// The parameters and the reference, as a dict of the constructor's keywords.
+    #[doc = py_doc!("Lyapunov.params")]
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -524,8 +405,7 @@ impl PyLyapunov {
         Ok(d)
     }
 
-    /// Pickle support: the constructor's arguments, rebuilt and re-validated by
-    /// ``__new__``.
+    #[doc = py_doc!("Lyapunov.__getnewargs_ex__")]
     fn __getnewargs_ex__<'py>(
         &self,
         py: Python<'py>,
@@ -536,7 +416,7 @@ impl PyLyapunov {
         Ok(((gains,), d))
     }
 
-    /// Per-axis actuator authority, N, chaser RTN, shape (3,), or ``None``.
+    #[doc = py_doc!("Lyapunov.force_max_n")]
     #[getter]
     fn force_max_n(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
         force_max(py, self.inner.limit())

@@ -15,46 +15,7 @@ use crate::interrupt::interruptible;
 use crate::scenario::PySweepPlan;
 use crate::sim::runner;
 
-/// The shortest predefined-time horizon ``T1 + T2`` (at the ratio ``T1 : T2`` of the
-/// sweep file's ``[design]`` table) for which the guarantee holds over the sweep's cases
-/// in at least the target fraction with the given confidence: the computation of
-/// ``cdock design SWEEP.toml`` (docs/cli.md), with the GIL released. Every horizon runs
-/// the same cases with the same draws, only ``controller.ptsmc.t1_s`` and ``t2_s`` set;
-/// the search scans the grid up to the first horizon that passes and bisects below it to
-/// the tolerance, reporting the bracket it is sure of.
-///
-/// Parameters
-/// ----------
-/// plan : SweepPlan or str or os.PathLike
-///     The sweep (a :class:`SweepPlan`, or the path of its file).
-/// workers : int, optional
-///     Threads, 1 to 1024 (never more than the cases); default one per core. The result
-///     does not depend on it.
-///
-/// Returns
-/// -------
-/// dict[str, object]
-///     What ``cdock design`` writes to ``design.json``: ``cases``, ``settings`` (ratio,
-///     target, confidence, horizon_min_s and horizon_max_s in s, scan_points,
-///     tolerance_s in s), ``cases_needed``, ``held_needed``, ``found``, ``horizon`` and
-///     ``failed_below`` (``horizon_s``, ``t1_s``, ``t2_s`` in s, ``phase``, ``held``,
-///     ``cases``, ``lower_bound``, ``passes``; ``None`` when absent) and
-///     ``evaluations`` (every horizon evaluated, in order, with its ``verdicts``).
-///
-/// Raises
-/// ------
-/// ScenarioError
-///     The sweep cannot be designed on (``FILE:LINE:COLUMN: error: ...``): a Lyapunov
-///     base, a parameter varying ``t1_s`` or ``t2_s``, fewer cases than the target can
-///     be shown with; or an invalid sweep file.
-/// TypeError
-///     ``plan`` is neither a :class:`SweepPlan` nor a path.
-/// ValueError
-///     ``workers`` outside 1 to 1024.
-/// FileNotFoundError, OSError
-///     The file cannot be read.
-/// KeyboardInterrupt
-///     Ctrl-C: the running cases stop within a control step.
+#[doc = py_doc!("design_horizon")]
 #[pyfunction]
 #[pyo3(signature = (plan, *, workers = None))]
 pub fn design_horizon<'py>(

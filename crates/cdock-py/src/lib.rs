@@ -15,10 +15,12 @@
 //! `KeyboardInterrupt` within about 50 ms plus one control step.
 //!
 //! Where things go: a new function in the file of its topic (below), registered in
-//! `_cdock` and declared in `_cdock.pyi`; a new result class (or a field of one) in its
-//! [`results::result_class!`] declaration, one line per field, whose stub lines
-//! `CDOCK_BLESS=1 cargo test -p cdock-py stub` writes; a new controller parameter in the
-//! core's settings struct (the defaults of the signatures are generated from it).
+//! `_cdock` and declared, with its docstring, in `_cdock.pyi` (the docstrings' one home:
+//! the item takes it by `#[doc = py_doc!("name")]`); a new result class (or a field of one)
+//! in its [`results::result_class!`] declaration, one line per field, and its docstring in
+//! the stub, whose other lines `CDOCK_BLESS=1 cargo test -p cdock-py stub` writes; a new
+//! controller parameter in the core's settings struct (the defaults of the signatures are
+//! generated from it).
 //!
 //! | file | Python API |
 //! |---|---|
@@ -44,6 +46,16 @@
         clippy::indexing_slicing
     )
 )]
+
+/// The Python docstring of `ITEM` (a function or class `name`, a method or property
+/// `Class.name`) from the stub `python/cdock/_cdock.pyi`, the one home of the docstrings:
+/// `#[doc = py_doc!("ITEM")]` on the item (build.rs writes them to `OUT_DIR/doc`; an item
+/// without one fails to compile, naming `doc/ITEM.txt`).
+macro_rules! py_doc {
+    ($($item:expr),+) => {
+        include_str!(concat!(env!("OUT_DIR"), "/doc/", $($item),+, ".txt"))
+    };
+}
 
 pub mod allocation;
 pub mod args;
@@ -93,10 +105,7 @@ mod _cdock {
     #[pymodule_export]
     use crate::sim::{PySimResult, run, run_demo, series_columns, sweep};
 
-    /// Stops every ``run``, ``sweep``, ``run_demo`` and big ``Allocator.allocate`` call
-    /// running in this process, on any thread: each raises ``KeyboardInterrupt`` within
-    /// about 50 ms plus a control step. Used by :func:`cdock.distributed.sweep` after
-    /// Ctrl-C for the runs of its in-process workers; not part of the public API.
+    #[doc = py_doc!("_cancel_running")]
     #[pyfunction]
     fn _cancel_running() {
         crate::interrupt::cancel_running();

@@ -61,26 +61,7 @@ fn map6x6<'py>(
     Ok(rows_to_numpy(py, &out)?)
 }
 
-/// Modified equinoctial elements from classical elements (paper eqs 1-6).
-///
-/// Parameters
-/// ----------
-/// coe : array_like, shape (6,) or (N, 6)
-///     Classical elements ``a [m], e, i [rad], raan [rad], argp [rad], nu [rad]``
-///     with ``a > 0``, ``0 <= e < 1``, ``0 <= i < pi``.
-///
-/// Returns
-/// -------
-/// numpy.ndarray, shape (6,) or (N, 6)
-///     MEE ``p [m], f, g, h, k, L [rad]``, ``L`` wrapped to [0, 2 pi).
-///
-/// Raises
-/// ------
-/// ModelError
-///     Invalid elements (NaN, ``a <= 0``, ``e`` outside [0, 1), ``i`` outside
-///     [0, pi)); the message names the row of a batch.
-/// ShapeError
-///     ``coe`` is not of shape (6,) or (N, 6).
+#[doc = py_doc!("mee_from_classical")]
 #[pyfunction]
 pub fn mee_from_classical<'py>(
     py: Python<'py>,
@@ -93,26 +74,7 @@ pub fn mee_from_classical<'py>(
     })
 }
 
-/// Classical elements from modified equinoctial elements.
-///
-/// Parameters
-/// ----------
-/// mee : array_like, shape (6,) or (N, 6)
-///     MEE ``p [m], f, g, h, k, L [rad]`` with ``p > 0``, ``f^2 + g^2 < 1``.
-///
-/// Returns
-/// -------
-/// numpy.ndarray, shape (6,) or (N, 6)
-///     ``a [m], e, i [rad], raan [rad], argp [rad], nu [rad]``, angles in [0, 2 pi).
-///     Where an angle is undefined: ``argp = 0`` for ``e = 0`` (``nu`` from the node),
-///     ``raan = 0`` for ``i = 0``.
-///
-/// Raises
-/// ------
-/// ModelError
-///     Invalid MEE (NaN, ``p <= 0``, ``e >= 1``).
-/// ShapeError
-///     ``mee`` is not of shape (6,) or (N, 6).
+#[doc = py_doc!("classical_from_mee")]
 #[pyfunction]
 pub fn classical_from_mee<'py>(
     py: Python<'py>,
@@ -124,27 +86,7 @@ pub fn classical_from_mee<'py>(
     })
 }
 
-/// ECI position and velocity from modified equinoctial elements (paper eq 25 and the
-/// Betts velocity).
-///
-/// Parameters
-/// ----------
-/// mee : array_like, shape (6,) or (N, 6)
-///     MEE ``p [m], f, g, h, k, L [rad]``.
-/// mu : float, optional
-///     Gravitational parameter, m^3/s^2 (default Earth, 3.986004418e14).
-///
-/// Returns
-/// -------
-/// numpy.ndarray, shape (6,) or (N, 6)
-///     ``rx, ry, rz [m], vx, vy, vz [m/s]``, ECI.
-///
-/// Raises
-/// ------
-/// ModelError
-///     Invalid MEE or ``mu``.
-/// ShapeError
-///     ``mee`` is not of shape (6,) or (N, 6).
+#[doc = py_doc!("cartesian_from_mee")]
 #[pyfunction]
 #[pyo3(signature = (
     mee, *,
@@ -162,27 +104,7 @@ pub fn cartesian_from_mee<'py>(
     })
 }
 
-/// Modified equinoctial elements of the orbit through an ECI state.
-///
-/// Parameters
-/// ----------
-/// rv : array_like, shape (6,) or (N, 6)
-///     ``rx, ry, rz [m], vx, vy, vz [m/s]``, ECI.
-/// mu : float, optional
-///     Gravitational parameter, m^3/s^2 (default Earth).
-///
-/// Returns
-/// -------
-/// numpy.ndarray, shape (6,) or (N, 6)
-///     MEE ``p [m], f, g, h, k, L [rad]``, ``L`` in (-pi, pi].
-///
-/// Raises
-/// ------
-/// ModelError
-///     NaN, ``r = 0``, rectilinear motion, an open orbit (``e >= 1``), a retrograde
-///     equatorial orbit (``i = 180 deg``, where MEE are singular), or a bad ``mu``.
-/// ShapeError
-///     ``rv`` is not of shape (6,) or (N, 6).
+#[doc = py_doc!("mee_from_cartesian")]
 #[pyfunction]
 #[pyo3(signature = (
     rv, *,
@@ -200,28 +122,7 @@ pub fn mee_from_cartesian<'py>(
     })
 }
 
-/// Gauss matrix ``A(Delta)`` of paper eq 18 (eq 13 corrected): the rate of the MEE per
-/// unit non-gravitational acceleration in the spacecraft's RTN frame.
-///
-/// Parameters
-/// ----------
-/// mee : array_like, shape (6,) or (N, 6)
-///     MEE ``p [m], f, g, h, k, L [rad]``.
-/// mu : float, optional
-///     Gravitational parameter, m^3/s^2 (default Earth).
-///
-/// Returns
-/// -------
-/// numpy.ndarray, shape (6, 3) or (N, 6, 3)
-///     Rows ``p, f, g, h, k, L``, columns ``u_R, u_T, u_N``; units ``(m, 1, 1, 1, 1,
-///     rad)`` per second per (m/s^2).
-///
-/// Raises
-/// ------
-/// ModelError
-///     Invalid MEE or ``mu``.
-/// ShapeError
-///     ``mee`` is not of shape (6,) or (N, 6).
+#[doc = py_doc!("gauss_matrix")]
 #[pyfunction]
 #[pyo3(signature = (
     mee, *,
@@ -252,28 +153,7 @@ pub fn gauss_matrix<'py>(
     Ok(to_numpy(py, shape, flat)?)
 }
 
-/// Rate of the MEE under an RTN acceleration, ``A(Delta) u + b(Delta)`` (paper eq 17).
-///
-/// Parameters
-/// ----------
-/// mee : array_like, shape (6,) or (N, 6)
-///     MEE ``p [m], f, g, h, k, L [rad]``.
-/// accel_rtn_mps2 : array_like, shape (3,) or (N, 3)
-///     Non-gravitational acceleration, m/s^2, in the spacecraft's own RTN frame.
-/// mu : float, optional
-///     Gravitational parameter, m^3/s^2 (default Earth).
-///
-/// Returns
-/// -------
-/// numpy.ndarray, shape (6,) or (N, 6)
-///     ``p_dot [m/s], f_dot, g_dot, h_dot, k_dot [1/s], L_dot [rad/s]``.
-///
-/// Raises
-/// ------
-/// ModelError
-///     Invalid MEE, acceleration or ``mu``.
-/// ShapeError
-///     Wrong shapes, or different row counts.
+#[doc = py_doc!("mee_rate")]
 #[pyfunction]
 #[pyo3(signature = (
     mee, accel_rtn_mps2, *,
@@ -303,29 +183,7 @@ pub fn mee_rate<'py>(
     Ok(rows_to_numpy(py, &out)?)
 }
 
-/// The chaser's position and velocity in the target's LVLH (Hill) frame.
-///
-/// LVLH axes are the target's RTN axes (radial ``r/|r|``, transverse ``n x r``,
-/// normal ``(r x v)/|r x v|``) with the origin at the target:
-/// ``rho = C_t^T (r_c - r_t)`` and ``rho_dot = C_t^T (v_c - v_t) - omega x rho``, the
-/// rate seen in the rotating frame.
-///
-/// Parameters
-/// ----------
-/// target_rv, chaser_rv : array_like, shape (6,) or (N, 6)
-///     ECI states ``r [m], v [m/s]``; a single row broadcasts against a batch.
-///
-/// Returns
-/// -------
-/// numpy.ndarray, shape (6,) or (N, 6)
-///     ``rho_R, rho_T, rho_N [m], rho_dot_R, rho_dot_T, rho_dot_N [m/s]``, target LVLH.
-///
-/// Raises
-/// ------
-/// ModelError
-///     NaN, ``r = 0`` or a target state without an orbit plane.
-/// ShapeError
-///     Wrong shapes, or different row counts.
+#[doc = py_doc!("relative_lvlh")]
 #[pyfunction]
 pub fn relative_lvlh<'py>(
     py: Python<'py>,
@@ -340,27 +198,7 @@ pub fn relative_lvlh<'py>(
     })
 }
 
-/// Inverse of :func:`relative_lvlh`: the chaser's ECI state from the target's ECI
-/// state and the chaser's position and velocity in the target's LVLH frame.
-///
-/// Parameters
-/// ----------
-/// target_rv : array_like, shape (6,) or (N, 6)
-///     Target ECI state ``r [m], v [m/s]``.
-/// rel : array_like, shape (6,) or (N, 6)
-///     ``rho [m], rho_dot [m/s]``, target LVLH (rate in the rotating frame).
-///
-/// Returns
-/// -------
-/// numpy.ndarray, shape (6,) or (N, 6)
-///     Chaser ECI state ``r [m], v [m/s]``.
-///
-/// Raises
-/// ------
-/// ModelError
-///     NaN, ``r = 0`` or a target state without an orbit plane.
-/// ShapeError
-///     Wrong shapes, or different row counts.
+#[doc = py_doc!("chaser_from_lvlh")]
 #[pyfunction]
 pub fn chaser_from_lvlh<'py>(
     py: Python<'py>,

@@ -61,34 +61,7 @@ fn settling_time_s(params: &PhiParams, norm_x0: f64, t_c_s: f64) -> BindResult<f
     Ok(params.settling_time_s(norm_x0, t_c_s))
 }
 
-/// The predefined-time function ``Phi_{m,q}(x) = (1/(mq)) exp(|x|^{mq}) x / |x|^{mq}``
-/// (paper eqs 41-46, docs/model.md section 8), on a dimensionless vector ``x``.
-///
-/// Parameters
-/// ----------
-/// x : float or array_like, shape (d,) or (N, d), 1 <= d <= 6
-///     Dimensionless argument(s); a batch applies ``Phi`` to each row.
-/// m, q : float
-///     Exponents, ``m >= 1``, ``0 < q <= 1/m``.
-/// radius : float, optional
-///     Inside ``|x| < radius`` ``Phi`` is the linear map matching it on the sphere
-///     (default 0: no regularisation; ``Phi(0) = 0`` still).
-///
-/// Returns
-/// -------
-/// numpy.ndarray
-///     ``Phi(x)``, the shape of ``x``.
-///
-/// Raises
-/// ------
-/// ControlError
-///     Bad exponents or radius, or ``|x|^{mq} > 700`` (``exp`` would overflow).
-/// ModelError
-///     NaN in ``x``, or a result that is not finite.
-/// IntegerOverflowError
-///     ``m`` or ``q`` an int beyond float64.
-/// ShapeError
-///     ``x`` of more than 2 dimensions or with more than 6 components.
+#[doc = py_doc!("phi")]
 #[pyfunction]
 #[pyo3(signature = (x, m, q, *, radius = 0.0))]
 pub fn phi<'py>(
@@ -124,32 +97,7 @@ pub fn phi<'py>(
     Ok(to_numpy(py, &shape, out)?)
 }
 
-/// Lemma 2's settling time of ``x_dot = -Phi_{m,q}(x)/T_c`` from ``|x0|``:
-/// ``T_c (1 - exp(-|x0|^{mq}))``, s, always below ``T_c``.
-///
-/// Parameters
-/// ----------
-/// norm_x0 : float or array_like
-///     Initial norm ``|x0|`` (dimensionless, >= 0); any shape.
-/// t_c_s : float
-///     Predefined time ``T_c``, s (> 0).
-/// m, q : float
-///     Exponents, ``m >= 1``, ``0 < q <= 1/m``.
-///
-/// Returns
-/// -------
-/// float or numpy.ndarray
-///     Settling time, s: a float for a number, else an array of the shape of
-///     ``norm_x0``.
-///
-/// Raises
-/// ------
-/// ControlError
-///     Bad exponents or ``t_c_s``.
-/// ModelError
-///     A negative or NaN norm, or a result that is not finite.
-/// IntegerOverflowError
-///     ``t_c_s``, ``m`` or ``q`` an int beyond float64.
+#[doc = py_doc!("settling_time")]
 #[pyfunction]
 pub fn settling_time<'py>(
     py: Python<'py>,

@@ -57,99 +57,27 @@ fn polarity(kappa: f64) -> BindResult<Polarity> {
 }
 
 result_class! {
-/// The result of :func:`coulomb_force` (read-only).
-///
-/// Attributes
-/// ----------
-/// force_eci_n : numpy.ndarray, shape (3,) or (N, 3)
-///     Force on the chaser, N, ECI (the force on the target is its negative).
-/// charge_target_c, charge_chaser_c : numpy.ndarray, shape () or (N,)
-///     Charges ``q_t``, ``q_c`` the model implies, C.
-/// distance_m : numpy.ndarray, shape () or (N,)
-///     Centre distance ``d = |r_c - r_t|``, m.
     class PyCoulombForce = "CoulombForce", rows of CoulombForce {
-        /// Force on the chaser, N, ECI, shape (3,) or (N, 3); the force on the target is its
-        /// negative.
         force_eci_n: "_F64" = |f| f.on_chaser_eci_n,
-        /// Target charge ``q_t``, C, shape () or (N,).
         charge_target_c: "_F64" = |f| f.charge_target_c,
-        /// Chaser charge ``q_c``, C, shape () or (N,).
         charge_chaser_c: "_F64" = |f| f.charge_chaser_c,
-        /// Centre distance ``d = |r_c - r_t|``, m, shape () or (N,).
         distance_m: "_F64" = |f| f.distance_m,
     }
-    /// The fields as a dict of arrays.
     as_dict -> "dict[str, _F64]";
 }
 
 result_class! {
-/// The result of :func:`electrospray_thrust` (read-only); every field has the broadcast
-/// shape of the inputs, () or (N,).
-///
-/// Attributes
-/// ----------
-/// thrust_n : numpy.ndarray
-///     Thrust, N (zero when cut off).
-/// v_eff_v : numpy.ndarray
-///     Effective accelerating voltage ``V_eff = V_th + kappa V_c``, V (may be <= 0).
-/// mass_flow_kg_s : numpy.ndarray
-///     Propellant flow ``I / (q/m)``, kg/s (zero when cut off).
-/// emitted_current_a : numpy.ndarray
-///     Signed current leaving the craft, ``kappa I``, A (zero when cut off).
-/// cut_off : numpy.ndarray of bool
-///     ``True`` where ``V_eff <= 0``: the beam cannot escape the craft's potential.
     class PyThrusterOutput = "ThrusterOutput", rows of EmitterOutput {
-        /// Thrust, N (zero when cut off), shape () or (N,).
         thrust_n: "_F64" = |o| o.thrust_n,
-        /// Effective accelerating voltage ``V_eff = V_th + kappa V_c``, V (may be <= 0).
         v_eff_v: "_F64" = |o| o.v_eff_v,
-        /// Propellant mass flow ``I / (q/m)``, kg/s (zero when cut off).
         mass_flow_kg_s: "_F64" = |o| o.mass_flow_kg_s,
-        /// Signed current leaving the craft ``kappa I``, A (zero when cut off).
         emitted_current_a: "_F64" = |o| o.emitted_current_a,
-        /// ``True`` where ``V_eff <= 0``: the beam cannot escape the craft's potential.
         cut_off: "npt.NDArray[np.bool_]" = |o| o.cut_off,
     }
-    /// The fields as a dict of arrays.
     as_dict -> "dict[str, npt.NDArray[Any]]";
 }
 
-/// Electrostatic force between the two spherical craft (paper eqs 26-27, eq 27
-/// corrected; docs/model.md section 3).
-///
-/// Parameters
-/// ----------
-/// target_pos, chaser_pos : array_like, shape (3,) or (N, 3)
-///     Sphere centres, m, ECI.
-/// v_t, v_c : float or array_like, shape (N,)
-///     Target and chaser potentials, V, relative to the surrounding plasma.
-/// model : {"point", "debye", "two_sphere"}, optional
-///     ``"point"`` (default): isolated point charges ``q = R V / k_c``, the paper's
-///     model; ``"debye"``: Debye-shielded plasma, needs ``debye_length_m``;
-///     ``"two_sphere"``: the two-sphere elastance (mutual capacitance) model for close
-///     proximity, which equals Basilisk's multi-sphere method with one sphere each.
-/// radius_target_m, radius_chaser_m : float or array_like, shape (N,), optional
-///     Sphere radii, m (default 1).
-/// debye_length_m : float, optional
-///     Debye length, m, for ``model="debye"`` only (about 200 m at GEO).
-/// k_c : float, optional
-///     Coulomb constant, N m^2/C^2 (default CODATA 8.9875517923e9; Basilisk uses
-///     8.99e9).
-///
-/// Returns
-/// -------
-/// CoulombForce
-///     ``force_eci_n`` (3,) or (N, 3), N, ECI, on the chaser (like signs repel);
-///     ``charge_target_c``, ``charge_chaser_c`` (C) and ``distance_m`` (m), shape ()
-///     or (N,). Arguments given per row broadcast against single values.
-///
-/// Raises
-/// ------
-/// ModelError
-///     Intersecting spheres (``d < R_t + R_c``), non-positive radii, ``k_c`` or Debye
-///     length, NaN, overflow, or an unknown ``model``.
-/// ShapeError
-///     Wrong shapes, or different row counts.
+#[doc = py_doc!("coulomb_force")]
 #[pyfunction]
 #[pyo3(signature = (
     target_pos, chaser_pos, v_t, v_c, model = "point", *,
@@ -186,41 +114,7 @@ pub fn coulomb_force<'py>(
     Ok(PyCoulombForce::from_batch(py, &out)?)
 }
 
-/// Thrust of one bipolar electrospray emitter (paper eqs 28-29; docs/model.md section 4).
-///
-/// ``V_eff = V_th + kappa V_c`` and ``F = I sqrt(2 V_eff / (q/m))``; a positively
-/// charged craft speeds positive ions up and slows negative ones. Where
-/// ``V_eff <= 0`` the beam cannot escape: thrust, flow and emitted current are zero.
-///
-/// Parameters
-/// ----------
-/// current_a : float or array_like, shape (N,)
-///     Emitter current ``I``, A (>= 0).
-/// v_c : float or array_like, shape (N,)
-///     Chaser potential ``V_c``, V.
-/// polarity : int or array_like, shape (N,), optional
-///     ``kappa``: +1 (default) emits positive ions, -1 negative ions.
-/// v_th_v : float, optional
-///     Extraction voltage ``V_th``, V (default 1500).
-/// q_over_m : float, optional
-///     Propellant specific charge ``q/m``, C/kg (default 5e5, ionic-liquid ions).
-/// current_max_a : float, optional
-///     Emitter current limit ``I_max``, A; currents above it are refused. Default: no
-///     limit.
-///
-/// Returns
-/// -------
-/// ThrusterOutput
-///     ``thrust_n`` (N), ``v_eff_v`` (V), ``mass_flow_kg_s`` (kg/s),
-///     ``emitted_current_a`` (A) and ``cut_off`` (bool), each of shape () or (N,).
-///
-/// Raises
-/// ------
-/// ModelError
-///     Negative current (or above ``current_max_a``), a polarity other than +-1,
-///     non-positive ``v_th_v`` or ``q_over_m``, NaN.
-/// ShapeError
-///     Wrong shapes, or different row counts.
+#[doc = py_doc!("electrospray_thrust")]
 #[pyfunction]
 #[pyo3(signature = (
     current_a, v_c, polarity = None, *,

@@ -21,22 +21,8 @@ use crate::results::result_class;
 use crate::sim::PySimResult;
 
 result_class! {
-/// A rate over the cases with its one-sided lower confidence bounds at 90 % and 95 %
-/// (exact binomial, Clopper-Pearson; with no failure in ``n`` cases the bound is
-/// ``(1 - C)**(1/n)``). Dimensionless.
-///
-/// Attributes
-/// ----------
-/// successes : int
-///     Cases that succeeded.
-/// cases : int
-///     All cases.
-/// rate : float
-///     ``successes / cases`` (0 without cases).
-/// lower_90, lower_95 : float
-///     The lower bounds at 90 % and 95 % confidence, in [0, 1].
     #[derive(PartialEq)]
-    class PyRate = "Rate" (eq), from Rate {
+    class PyRate = "Rate" (eq), from Rate, no field docstrings {
         successes: u64 as "int" = |r| r.successes,
         cases: u64 as "int" = |r| r.cases,
         rate: f64 as "float" = |r| r.rate,
@@ -47,29 +33,8 @@ result_class! {
 }
 
 result_class! {
-/// The statistics of one figure of merit over the cases it is taken over, in its unit.
-///
-/// Attributes
-/// ----------
-/// name : str
-///     The metric (``"docking_time_s"``, ...: the ``cases.csv`` column).
-/// unit : str
-///     Its unit (``"1"``: dimensionless).
-/// over : str
-///     ``"docked"`` or ``"completed"`` (every case that ran to its end).
-/// count : int
-///     Values in the sample (its finite values).
-/// mean, std : float
-///     Mean and sample standard deviation (``ddof = 1``; 0 for one value).
-/// mean_plus_3sigma : float
-///     ``mean + 3 std``.
-/// p0_135, p99_865 : float
-///     The 0.135 and 99.865 percentiles (``numpy.percentile``'s default, linear
-///     interpolation between closest ranks).
-/// min, max : float
-///     Smallest and largest value.
     #[derive(PartialEq)]
-    class PyStatistics = "Statistics" (eq), from Metric {
+    class PyStatistics = "Statistics" (eq), from Metric, no field docstrings {
         name: &'static str as "str" = |m| m.name,
         unit: &'static str as "str" = |m| m.unit,
         over: &'static str as "str" = |m| m.over.name(),
@@ -85,23 +50,7 @@ result_class! {
     repr debug;
 }
 
-/// The dispersion report of a sweep's results (:func:`dispersion_report`): the docking
-/// and guarantee-held rates with their lower confidence bounds over every case (a failed
-/// or invalid case counts as neither docked nor held), and the statistics of each figure
-/// of merit. The same report as ``stats.json["report"]`` of ``cdock sweep``.
-///
-/// Attributes
-/// ----------
-/// cases, completed, invalid, failed, cancelled : int
-///     All cases; those that ran to their end; those given as a ``ScenarioError``; as
-///     another exception; not run.
-/// docked, guarantee_held : Rate
-///     Docked cases and cases whose predefined-time guarantee held, of all.
-/// metrics : dict[str, Statistics]
-///     By name, in report order: ``docking_time_s`` (s), ``propellant_kg`` (kg) and
-///     ``delta_v_mps`` (m/s) over the docked cases; ``final_position_error_m`` (m),
-///     ``min_distance_m`` (m, closest approach), ``peak_current_a`` (A) and
-///     ``saturated_fraction`` over the completed ones. A metric no case has is absent.
+#[doc = py_doc!("DispersionReport")]
 #[pyclass(frozen, module = "cdock._cdock", name = "DispersionReport")]
 pub struct PyDispersionReport {
     report: DispersionReport,
@@ -153,7 +102,7 @@ impl PyDispersionReport {
         Ok(d)
     }
 
-    /// The report as plain values: the ``report`` object of ``stats.json``, key for key.
+    #[doc = py_doc!("DispersionReport.to_dict")]
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         json_to_py(py, &self.report)
     }
@@ -297,32 +246,7 @@ fn item(obj: &Bound<'_, PyAny>, i: usize) -> BindResult<Item> {
     )))
 }
 
-/// The dispersion report of a sweep's results, computed by the code behind
-/// ``stats.json["report"]`` of ``cdock sweep``: the docking and guarantee-held rates
-/// with their one-sided lower confidence bounds at 90 % and 95 %, and the mean,
-/// standard deviation, mean + 3 sigma, 0.135 and 99.865 percentiles, minimum and
-/// maximum of each figure of merit.
-///
-/// Parameters
-/// ----------
-/// results : iterable of SimResult or BaseException
-///     One per case, e.g. ``cdock.sweep(plan.cases(), return_exceptions=True)``: a
-///     :class:`SimResult` is a case that ran (its ``summary`` is read); an exception
-///     in a case's place counts as an invalid case (a :class:`ScenarioError`) or a
-///     failed one (any other), neither docked nor held.
-///
-/// Returns
-/// -------
-/// DispersionReport
-///
-/// Raises
-/// ------
-/// TypeError
-///     An item is neither a :class:`SimResult` nor an exception (the message names
-///     its index).
-/// ValueError
-///     A result's summary lacks a field of the core's summary or has a wrong value
-///     (the message names the index and the key).
+#[doc = py_doc!("dispersion_report")]
 #[pyfunction]
 pub fn dispersion_report(results: &Bound<'_, PyAny>) -> PyResult<PyDispersionReport> {
     let mut items = Vec::new();
@@ -337,34 +261,7 @@ pub fn dispersion_report(results: &Bound<'_, PyAny>) -> PyResult<PyDispersionRep
     Ok(PyDispersionReport { report })
 }
 
-/// The one-sided lower confidence bound on a success probability from ``successes``
-/// in ``trials`` independent cases (exact binomial, Clopper-Pearson): the
-/// ``1 - confidence`` quantile of ``Beta(successes, trials - successes + 1)``; with no
-/// failure ``(1 - confidence)**(1/trials)``, so 852 of 852 give 0.9973 at 90 %.
-///
-/// Parameters
-/// ----------
-/// successes : int
-///     Cases that succeeded, 0 to ``trials``.
-/// trials : int
-///     All cases, >= 0.
-/// confidence : float
-///     In (0, 1), e.g. 0.9.
-///
-/// Returns
-/// -------
-/// float
-///     The bound, dimensionless, in [0, 1] (0 when nothing succeeded).
-///
-/// Raises
-/// ------
-/// ValueError
-///     ``confidence`` outside (0, 1) (or NaN), a negative count, or
-///     ``successes > trials``; the message names the value and the allowed range.
-/// TypeError
-///     A count that is not an int, a confidence that is not a number.
-/// IntegerOverflowError
-///     A count beyond 64 bits.
+#[doc = py_doc!("lower_bound")]
 #[pyfunction]
 pub fn lower_bound(
     successes: &Bound<'_, PyAny>,

@@ -11,7 +11,9 @@
 //!   `SOURCE` (a vector becomes a numpy array through [`Store`]), built by `new`.
 //!
 //! A field is one line: `name: "stub type" = |row| value,` (`name: Type as "stub type" = ...`
-//! for `from`), its doc comment the property's docstring.
+//! for `from`); its docstring, and the class's, are in the stub (the docstrings' home,
+//! [`py_doc!`]), which a `from` class declared `from SOURCE, no field docstrings` does
+//! without for its fields.
 
 use nalgebra::{SVector, Vector3};
 use pyo3::prelude::*;
@@ -126,21 +128,51 @@ pub fn python_repr(name: &str, fields: &Bound<'_, PyDict>) -> PyResult<String> {
     Ok(format!("{name}({})", parts.join(", ")))
 }
 
-/// The class's lines of `_cdock.pyi`: `@final`, the class, a property per field, `as_dict`
-/// and, for a class with `==`, `__hash__ = None` and `__eq__`.
+/// A docstring as the stub writes it, its lines after the first indented by `indent`.
+fn docstring(text: &str, indent: &str) -> String {
+    let mut lines = text.split('\n');
+    let mut s = format!("{indent}\"\"\"{}", lines.next().unwrap_or_default());
+    if text.contains('\n') {
+        for line in lines {
+            s.push('\n');
+            if !line.is_empty() {
+                s.push_str(indent);
+                s.push_str(line);
+            }
+        }
+        s.push('\n');
+        s.push_str(indent);
+    }
+    s + "\"\"\"\n"
+}
+
+/// A member of a class in the stub: `def ...: ...`, or with its docstring as the body.
+fn member(signature: &str, doc: Option<&str>) -> String {
+    match doc {
+        None => format!("    {signature}: ...\n"),
+        Some(doc) => format!("    {signature}:\n{}", docstring(doc, "        ")),
+    }
+}
+
+/// The class's lines of `_cdock.pyi`: `@final`, the class and its docstring, a property
+/// per field (`(name, type, docstring)`), `as_dict` (`(type, docstring)`) and, for a class
+/// with `==`, `__hash__ = None` and `__eq__`.
 #[must_use]
-pub fn stub(name: &str, eq: bool, fields: &[(&str, &str)], as_dict: Option<&str>) -> String {
-    let mut s = format!("@final\nclass {name}:\n");
+pub fn stub(
+    [name, doc]: [&str; 2],
+    eq: bool,
+    fields: &[(&str, &str, Option<&str>)],
+    as_dict: Option<[&str; 2]>,
+) -> String {
+    let mut s = format!("@final\nclass {name}:\n{}", docstring(doc, "    "));
     if eq {
-        s.push_str("    __hash__: ClassVar[None]  # type: ignore[assignment]\n");
+        s.push_str("\n    __hash__: ClassVar[None]  # type: ignore[assignment]\n");
     }
-    for (field, ty) in fields {
-        s.push_str(&format!(
-            "    @property\n    def {field}(self) -> {ty}: ...\n"
-        ));
+    for (field, ty, doc) in fields {
+        s += &member(&format!("@property\n    def {field}(self) -> {ty}"), *doc);
     }
-    if let Some(ty) = as_dict {
-        s.push_str(&format!("    def as_dict(self) -> {ty}: ...\n"));
+    if let Some([ty, doc]) = as_dict {
+        s += &member(&format!("def as_dict(self) -> {ty}"), Some(doc));
     }
     if eq {
         s.push_str("    def __eq__(self, value: object, /) -> bool: ...\n");
@@ -151,15 +183,12 @@ pub fn stub(name: &str, eq: bool, fields: &[(&str, &str)], as_dict: Option<&str>
 /// Declares a result class (see the module's docs).
 macro_rules! result_class {
     (
-        $(#[doc = $doc:literal])*
         class $py:ident = $name:literal, rows of $row:ty {
-            $( $(#[doc = $fdoc:literal])* $field:ident: $stub:literal = $init:expr, )+
+            $( $field:ident: $stub:literal = $init:expr, )+
         }
-        $(#[doc = $ddoc:literal])*
         as_dict -> $dict:literal;
     ) => {
-        $crate::results::result_class!(@struct [] $py $name [$(#[doc = $doc])*] []
-            [$( [$(#[doc = $fdoc])*] $field: Py<PyAny> ),+]);
+        $crate::results::result_class!(@struct [] $py $name [] [$( $field: Py<PyAny> ),+] []);
 
         impl $py {
             /// One array per field from the rows of a batch.
@@ -172,20 +201,20 @@ macro_rules! result_class {
             }
         }
 
-        $crate::results::result_class!(@common $py, $name, [$($field: $stub),+], false,
-            [$(#[doc = $ddoc])* $dict], [python]);
+        $crate::results::result_class!(@common $py, $name, [$($field: $stub),+], false, [$dict],
+            [python], []);
     };
     (
-        $(#[doc = $doc:literal])*
         $(#[derive($($derive:ident),+)])?
-        class $py:ident = $name:literal $(($eq:ident))?, from $source:ty {
-            $( $(#[doc = $fdoc:literal])* $field:ident: $ty:ty as $stub:literal = $init:expr, )+
+        class $py:ident = $name:literal $(($eq:ident))?, from $source:ty
+            $(, $no:ident field docstrings)? {
+            $( $field:ident: $ty:ty as $stub:literal = $init:expr, )+
         }
-        $( $(#[doc = $ddoc:literal])* as_dict -> $dict:literal; )?
+        $( as_dict -> $dict:literal; )?
         repr $($repr:tt)+
     ) => {
-        $crate::results::result_class!(@struct [$($eq)?] $py $name [$(#[doc = $doc])*]
-            [$($($derive),+)?] [$( [$(#[doc = $fdoc])*] $field: $ty ),+]);
+        $crate::results::result_class!(@struct [$($eq)?] $py $name [$($($derive),+)?]
+            [$( $field: $ty ),+] [$($no)?]);
 
         impl $py {
             /// The fields of `source`.
@@ -199,22 +228,31 @@ macro_rules! result_class {
         }
 
         $crate::results::result_class!(@common $py, $name, [$($field: $stub),+],
-            false $(|| stringify!($eq) == "eq")?, [$( $(#[doc = $ddoc])* $dict )?], [$($repr)+]);
+            false $(|| stringify!($eq) == "eq")?, [$($dict)?], [$($repr)+], [$($no)?]);
     };
-    (@struct [] $py:ident $name:literal [$(#[doc = $doc:literal])*] [$($derive:ident),*]
-        [$( [$(#[doc = $fdoc:literal])*] $field:ident: $ty:ty ),+]) => {
-        $(#[doc = $doc])*
+    (@struct $eq:tt $py:ident $name:literal $derive:tt [$( $field:ident: $ty:ty ),+] []) => {
+        $crate::results::result_class!(@struct $eq $py $name $derive
+            [$( [py_doc!($name, ".", stringify!($field))] $field: $ty ),+]);
+    };
+    (@struct $eq:tt $py:ident $name:literal $derive:tt [$( $field:ident: $ty:ty ),+] [no]) => {
+        $crate::results::result_class!(@struct $eq $py $name $derive [$( [] $field: $ty ),+]);
+    };
+    (@struct [] $py:ident $name:literal [$($derive:ident),*]
+        [$( [$($fdoc:expr)?] $field:ident: $ty:ty ),+]) => {
+        #[doc = py_doc!($name)]
         #[derive($($derive),*)]
         #[pyclass(frozen, module = "cdock._cdock", name = $name)]
-        pub struct $py { $( $(#[doc = $fdoc])* #[pyo3(get)] $field: $ty, )+ }
+        pub struct $py { $( $(#[doc = $fdoc])? #[pyo3(get)] $field: $ty, )+ }
     };
-    (@struct [eq] $py:ident $name:literal [$(#[doc = $doc:literal])*] [$($derive:ident),*]
-        [$( [$(#[doc = $fdoc:literal])*] $field:ident: $ty:ty ),+]) => {
-        $(#[doc = $doc])*
+    (@struct [eq] $py:ident $name:literal [$($derive:ident),*]
+        [$( [$($fdoc:expr)?] $field:ident: $ty:ty ),+]) => {
+        #[doc = py_doc!($name)]
         #[derive($($derive),*)]
         #[pyclass(frozen, eq, module = "cdock._cdock", name = $name)]
-        pub struct $py { $( $(#[doc = $fdoc])* #[pyo3(get)] $field: $ty, )+ }
+        pub struct $py { $( $(#[doc = $fdoc])? #[pyo3(get)] $field: $ty, )+ }
     };
+    (@doc $name:literal $field:ident []) => { Some(py_doc!($name, ".", stringify!($field))) };
+    (@doc $name:literal $field:ident [no]) => { None };
     (@repr [debug;] $name:literal [$($field:ident),+]) => {
         |s: &Self, _: Python<'_>| Ok($crate::results::debug_repr($name,
             &[$( (stringify!($field), &s.$field as &dyn core::fmt::Debug) ),+]))
@@ -224,7 +262,7 @@ macro_rules! result_class {
     };
     (@repr [= $repr:expr;] $name:literal [$($field:ident),+]) => { $repr };
     (@common $py:ident, $name:literal, [$($field:ident: $stub:literal),+], $eq:expr,
-        [$( $(#[doc = $ddoc:literal])* $dict:literal )?], [$($repr:tt)+]) => {
+        [$($dict:literal)?], [$($repr:tt)+], $docs:tt) => {
         impl $py {
             /// The fields as a dict, in order.
             #[allow(dead_code, reason = "as_dict and the Python repr use it")]
@@ -237,15 +275,18 @@ macro_rules! result_class {
             /// The class's lines in `_cdock.pyi`.
             #[cfg(test)]
             pub(crate) fn stub() -> String {
-                let dict: Option<&str> = None $(.or(Some($dict)))?;
-                $crate::results::stub($name, $eq, &[$( (stringify!($field), $stub) ),+], dict)
+                let fields = [$(
+                    (stringify!($field), $stub, $crate::results::result_class!(@doc $name $field $docs)),
+                )+];
+                let dict = None $(.or(Some([$dict, py_doc!($name, ".as_dict")])))?;
+                $crate::results::stub([$name, py_doc!($name)], $eq, &fields, dict)
             }
         }
 
         #[pymethods]
         impl $py {
             $(
-                $(#[doc = $ddoc])*
+                #[doc = py_doc!($name, ".as_dict")]
                 fn as_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
                     let _: &str = $dict;
                     self.fields_dict(py)
@@ -293,10 +334,14 @@ mod tests {
                 .find(&header)
                 .unwrap_or_else(|| panic!("{header} not in {path}"));
             let body = &fixed[start + header.len()..];
-            let len = body
-                .lines()
-                .take_while(|l| l.starts_with("    "))
-                .map(|l| l.len() + 1)
+            // The indented lines, and blank lines between them (after a docstring).
+            let lines: Vec<&str> = body.split_inclusive('\n').collect();
+            let len = (lines.iter().enumerate())
+                .take_while(|(i, l)| {
+                    let next = lines.get(i + 1).copied().unwrap_or_default();
+                    l.starts_with("    ") || (**l == "\n" && next.starts_with("    "))
+                })
+                .map(|(_, l)| l.len())
                 .sum::<usize>();
             fixed.replace_range(start..start + header.len() + len, &class);
         }

@@ -232,28 +232,7 @@ fn stem(path: &Path, default: &str) -> String {
         .map_or_else(|| default.to_owned(), |s| s.to_string_lossy().into_owned())
 }
 
-/// A scenario: every physical and numerical parameter of a run, validated with the CLI's
-/// schema (docs/scenario.md lists every key, its unit and range).
-///
-/// ``Scenario(path)`` is ``Scenario.from_file(path)``; ``Scenario.from_toml(text)`` and
-/// ``Scenario.from_dict(d)`` take the same content as a string or a dict. An empty
-/// scenario is the demo (every key defaults to it). Scenarios are immutable:
-/// :meth:`with_overrides` returns a modified copy. They pickle (for Dask workers) and
-/// compare equal when their content and name are equal.
-///
-/// Parameters
-/// ----------
-/// path : str or os.PathLike
-///     A scenario TOML file.
-///
-/// Raises
-/// ------
-/// ScenarioError
-///     Invalid content, with the CLI's message ``FILE:LINE:COLUMN: error: key `PATH`:
-///     ...`` and the attributes ``file``, ``line``, ``column``, ``key``, ``suggestion``
-///     (the nearest valid key for a misspelt one), ``expected`` and ``kind``.
-/// FileNotFoundError, OSError
-///     The file cannot be read.
+#[doc = py_doc!("Scenario")]
 #[pyclass(frozen, eq, module = "cdock._cdock", name = "Scenario")]
 #[derive(Debug, Clone)]
 pub struct PyScenario {
@@ -283,46 +262,13 @@ impl PyScenario {
         Self::file(&path)
     }
 
-    /// Reads a scenario file (the CLI's ``cdock run FILE``). Its name is the file's
-    /// ``name`` key, else the file's stem.
-    ///
-    /// Parameters
-    /// ----------
-    /// path : str or os.PathLike
-    ///     The TOML file.
-    ///
-    /// Returns
-    /// -------
-    /// Scenario
-    ///
-    /// Raises
-    /// ------
-    /// ScenarioError
-    ///     ``path:LINE:COLUMN: error: key `...`: ...`` (the CLI's message).
-    /// FileNotFoundError, OSError
-    ///     The file cannot be read.
+    #[doc = py_doc!("Scenario.from_file")]
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
         Self::file(&path)
     }
 
-    /// Parses a scenario from TOML text.
-    ///
-    /// Parameters
-    /// ----------
-    /// text : str
-    ///     The TOML content (an empty string is the demo).
-    /// source : str, optional
-    ///     How to name it in messages and in the run report (default ``"<string>"``).
-    ///
-    /// Returns
-    /// -------
-    /// Scenario
-    ///
-    /// Raises
-    /// ------
-    /// ScenarioError
-    ///     ``<string>:LINE:COLUMN: error: key `...`: ...``.
+    #[doc = py_doc!("Scenario.from_toml")]
     #[staticmethod]
     #[pyo3(signature = (text, *, source = "<string>"))]
     fn from_toml(text: &str, source: &str) -> PyResult<Self> {
@@ -331,28 +277,7 @@ impl PyScenario {
         })
     }
 
-    /// A scenario from a dict with the file's structure (nested dicts for tables, e.g.
-    /// ``{"controller": {"ptsmc": {"t1_s": 7200.0}}}``); lists and numpy arrays for
-    /// arrays, ints accepted for floats.
-    ///
-    /// Parameters
-    /// ----------
-    /// d : dict
-    ///     The content.
-    /// source : str, optional
-    ///     How to name it in messages (default ``"<dict>"``).
-    ///
-    /// Returns
-    /// -------
-    /// Scenario
-    ///
-    /// Raises
-    /// ------
-    /// ScenarioError
-    ///     ``<dict>: error: key `...`: ...`` (no line and column); also for values TOML
-    ///     cannot hold (``None``, objects).
-    /// TypeError
-    ///     ``d`` is not a dict.
+    #[doc = py_doc!("Scenario.from_dict")]
     #[staticmethod]
     #[pyo3(signature = (d, *, source = "<dict>"))]
     fn from_dict(d: &Bound<'_, PyAny>, source: &str) -> PyResult<Self> {
@@ -365,29 +290,7 @@ impl PyScenario {
         })
     }
 
-    /// A copy with parameters set by path, for parameter studies: the sweep file's paths
-    /// (``"controller.ptsmc.t1_s"``, one array element ``"chaser.offset_lvlh_m[1]"``, or a
-    /// whole table as a dict). A value of ``None`` removes the key, so that its default
-    /// (or computed default, e.g. ``simulation.duration_s = T1 + T2``) applies again. The
-    /// result is validated like a file; its source gets `` with overrides`` appended.
-    ///
-    /// Parameters
-    /// ----------
-    /// overrides : dict[str, object]
-    ///     Path -> value, applied in order; values in the file's units (SI, angles in
-    ///     degrees where the key says ``_deg``).
-    ///
-    /// Returns
-    /// -------
-    /// Scenario
-    ///
-    /// Raises
-    /// ------
-    /// ScenarioError
-    ///     An unknown path (``suggestion`` holds the nearest key path), a value of the
-    ///     wrong type, or a value out of range; ``key`` names the path.
-    /// TypeError
-    ///     ``overrides`` is not a dict or has non-string keys.
+    #[doc = py_doc!("Scenario.with_overrides")]
     fn with_overrides(&self, overrides: &Bound<'_, PyAny>) -> PyResult<Self> {
         let d = overrides.cast::<PyDict>().map_err(|_| {
             PyTypeError::new_err(format!(
@@ -419,13 +322,7 @@ impl PyScenario {
         })
     }
 
-    /// The value at a path (``"controller.ptsmc.t1_s"``, ``"chaser.offset_lvlh_m[1]"``,
-    /// a table as a dict); ``None`` for a key whose default is computed and not given.
-    ///
-    /// Raises
-    /// ------
-    /// ScenarioError
-    ///     Not a scenario key (with a suggestion).
+    #[doc = py_doc!("Scenario.get")]
     fn get<'py>(&self, py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyAny>> {
         let table = to_table(&self.data)?;
         check_path(path, &table).map_err(BindError::invalid_scenario(&self.data.label))?;
@@ -435,52 +332,48 @@ impl PyScenario {
         }
     }
 
-    /// The scenario as TOML text with every key (defaults written out; keys whose default
-    /// is computed only if given). ``Scenario.from_toml`` reads it back to an equal
-    /// scenario.
+    #[doc = py_doc!("Scenario.to_toml")]
     fn to_toml(&self) -> PyResult<String> {
         Ok(to_toml_text(&self.data)?)
     }
 
-    /// The scenario as a dict (the structure of :meth:`to_toml`).
+    #[doc = py_doc!("Scenario.to_dict")]
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let table = to_table(&self.data)?;
         table_to_dict(py, &table)
     }
 
-    /// Name: the ``name`` key, else the file's stem (``"scenario"`` for strings and dicts).
+    #[doc = py_doc!("Scenario.name")]
     #[getter]
     fn name(&self) -> &str {
         self.data.name()
     }
 
-    /// Where it came from: the path as given, ``"<string>"`` or ``"<dict>"`` (plus
-    /// `` with overrides``).
+    #[doc = py_doc!("Scenario.source")]
     #[getter]
     fn source(&self) -> &str {
         &self.data.label
     }
 
-    /// ``"ptsmc"`` or ``"lyapunov"``.
+    #[doc = py_doc!("Scenario.controller")]
     #[getter]
     fn controller(&self) -> &str {
         self.data.built.controller_kind()
     }
 
-    /// ``T1 + T2`` of the PTSMC, s (``None`` for the Lyapunov law).
+    #[doc = py_doc!("Scenario.guarantee_time_s")]
     #[getter]
     fn guarantee_time_s(&self) -> Option<f64> {
         self.data.built.guarantee_time_s()
     }
 
-    /// Run length, s (``simulation.duration_s`` or its computed default).
+    #[doc = py_doc!("Scenario.duration_s")]
     #[getter]
     fn duration_s(&self) -> f64 {
         self.data.built.config.duration_s
     }
 
-    /// What the CLI warns about before a run (e.g. an initial demand above the actuator
-    /// authority, which voids the ``T1 + T2`` guarantee).
+    #[doc = py_doc!("Scenario.warnings")]
     #[getter]
     fn warnings(&self) -> Vec<String> {
         self.data
@@ -491,8 +384,7 @@ impl PyScenario {
             .collect()
     }
 
-    /// The pre-flight check (PTSMC): ``initial_demand_mps2`` (m/s^2), ``authority_mps2``
-    /// (m/s^2, ``None``: no limit) and ``exceeded``; ``None`` for the Lyapunov law.
+    #[doc = py_doc!("Scenario.preflight")]
     #[getter]
     fn preflight<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         self.data
@@ -508,7 +400,7 @@ impl PyScenario {
             .transpose()
     }
 
-    /// Pickle support: the canonical TOML text, the default name and the source.
+    #[doc = py_doc!("Scenario.__reduce__")]
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, (String, String, String))> {
@@ -524,7 +416,7 @@ impl PyScenario {
         ))
     }
 
-    /// Unpickling: the inverse of ``__reduce__``.
+    #[doc = py_doc!("Scenario._restore")]
     #[staticmethod]
     fn _restore(text: &str, default_name: &str, source: &str) -> PyResult<Self> {
         Ok(Self {
@@ -542,20 +434,7 @@ impl PyScenario {
     }
 }
 
-/// The cases of a sweep file, exactly as ``cdock sweep`` makes them (the same parser,
-/// grid expansion and per-case seeds: case ``c`` draws from a ChaCha8 generator seeded with
-/// the master seed on stream ``c``, so a case depends only on its index). The sweep file
-/// format is in docs/cli.md.
-///
-/// ``SweepPlan(path)`` is ``SweepPlan.from_file(path)``. Run the cases with
-/// :func:`cdock.sweep` or :func:`cdock.distributed.sweep`.
-///
-/// Raises
-/// ------
-/// ScenarioError
-///     An invalid sweep file (``FILE:LINE:COLUMN: error: ...``) or base scenario.
-/// FileNotFoundError, OSError
-///     A file cannot be read.
+#[doc = py_doc!("SweepPlan")]
 #[pyclass(frozen, module = "cdock._cdock", name = "SweepPlan")]
 pub struct PySweepPlan {
     sweep: Sweep,
@@ -644,22 +523,13 @@ impl PySweepPlan {
         Self::file(&path)
     }
 
-    /// Reads a sweep file; a relative ``sweep.base`` is read relative to it.
-    ///
-    /// Raises
-    /// ------
-    /// ScenarioError, FileNotFoundError, OSError
+    #[doc = py_doc!("SweepPlan.from_file")]
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
         Self::file(&path)
     }
 
-    /// Parses a sweep file's text; a relative ``sweep.base`` is read relative to
-    /// ``base_dir`` (default: the working directory).
-    ///
-    /// Raises
-    /// ------
-    /// ScenarioError, FileNotFoundError, OSError
+    #[doc = py_doc!("SweepPlan.from_toml")]
     #[staticmethod]
     #[pyo3(signature = (text, *, base_dir = None, source = "<string>"))]
     fn from_toml(text: &str, base_dir: Option<PathBuf>, source: &str) -> PyResult<Self> {
@@ -667,32 +537,31 @@ impl PySweepPlan {
         Self::parse(text, source, "sweep", &dir)
     }
 
-    /// The sweep's name (``sweep.name``, else the file's stem).
+    #[doc = py_doc!("SweepPlan.name")]
     #[getter]
     fn name(&self) -> &str {
         &self.sweep.name
     }
 
-    /// The master seed.
+    #[doc = py_doc!("SweepPlan.seed")]
     #[getter]
     fn seed(&self) -> u64 {
         self.sweep.seed
     }
 
-    /// Monte Carlo draws per grid point.
+    #[doc = py_doc!("SweepPlan.samples")]
     #[getter]
     fn samples(&self) -> u32 {
         self.sweep.samples
     }
 
-    /// The base scenario: its file, ``"FILE [scenario]"`` or ``"<built-in demo>"``.
+    #[doc = py_doc!("SweepPlan.base")]
     #[getter]
     fn base(&self) -> &str {
         &self.sweep.base_label
     }
 
-    /// The parameter columns of ``cases.csv`` (array values one column per element,
-    /// ``path[i]``).
+    #[doc = py_doc!("SweepPlan.parameter_columns")]
     #[getter]
     fn parameter_columns(&self) -> Vec<String> {
         self.sweep.parameter_columns()
@@ -702,17 +571,7 @@ impl PySweepPlan {
         self.sweep.case_count().unwrap_or(0)
     }
 
-    /// The scenario of case ``index`` (negative indices count from the end).
-    ///
-    /// Raises
-    /// ------
-    /// ScenarioError
-    ///     The case's values make an invalid scenario (``cdock sweep`` reports the case as
-    ///     ``invalid``); ``case`` holds the index.
-    /// IndexError
-    ///     No such case.
-    /// IntegerOverflowError
-    ///     ``index`` beyond 64 bits.
+    #[doc = py_doc!("SweepPlan.case")]
     fn case(&self, index: &Bound<'_, PyAny>) -> PyResult<PyScenario> {
         let i = self.checked(int_arg("index", index)?)?;
         Ok(PyScenario {
@@ -720,12 +579,7 @@ impl PySweepPlan {
         })
     }
 
-    /// Every case's scenario, in case order.
-    ///
-    /// Raises
-    /// ------
-    /// ScenarioError
-    ///     The first invalid case (``case`` holds its index).
+    #[doc = py_doc!("SweepPlan.cases")]
     fn cases(&self) -> PyResult<Vec<PyScenario>> {
         (0..self.__len__())
             .map(|i| {
@@ -736,15 +590,7 @@ impl PySweepPlan {
             .collect()
     }
 
-    /// The parameter values of case ``index``: column of :attr:`parameter_columns` ->
-    /// value (as in ``cases.csv``).
-    ///
-    /// Raises
-    /// ------
-    /// IndexError
-    ///     No such case.
-    /// IntegerOverflowError
-    ///     ``index`` beyond 64 bits.
+    #[doc = py_doc!("SweepPlan.case_values")]
     fn case_values<'py>(
         &self,
         py: Python<'py>,

@@ -210,68 +210,13 @@ pub fn summary_dict<'py>(py: Python<'py>, report: &RunReport) -> PyResult<Bound<
     Ok(json_to_py(py, &summary)?.cast_into::<PyDict>()?)
 }
 
-/// The result of a closed-loop run (:func:`cdock.run`, :func:`cdock.sweep`,
-/// :func:`cdock.run_demo`). Pickles (for Dask workers).
-///
-/// Attributes
-/// ----------
-/// series : dict[str, numpy.ndarray]
-///     One row per recorded control instant (N rows: every ``simulation.record_every``
-///     control steps, plus the first and last instants), SI units; the columns of
-///     ``timeseries.csv`` grouped by quantity (:func:`cdock.series_columns` lists them with
-///     their CSV names): ``t_s`` (N,) s; ``rho_m`` (N, 3) m and ``rho_dot_mps`` (N, 3)
-///     m/s, chaser relative to the target in target LVLH (rate in the rotating frame);
-///     ``dock_error_m`` (N,) m, distance to the docking point; ``u_rtn_mps2`` (N, 3)
-///     commanded and ``demand_rtn_mps2`` (N, 3) unsaturated acceleration, m/s^2, chaser
-///     RTN; ``saturated`` (N,) bool; ``mass_kg`` (N,) kg; ``stage`` (N,) int64,
-///     separations so far; ``sigma`` (N, 3) 1/s, target LVLH; ``xi`` (N, 6) tracking error
-///     (PTSMC: LVLH position error / length scale and its rate, 1/s; Lyapunov: MEE error
-///     ``p [m], f, g, h, k, L [rad]``); ``target_mee``, ``chaser_mee`` (N, 6) ``p [m], f,
-///     g, h, k, L [rad]``. Allocated runs add the actuator columns (``potentials_v``,
-///     ``gun_current_a``, ``thruster_currents_a``, ...), and runs in a plasma
-///     (``[environment.plasma]``) the plasma columns after them: ``actual_potentials_v``
-///     (N, 2) V, ``environment_currents_a`` (N, 2) A, ``target_gun_currents_a`` (N, 2) A
-///     (needed, emitted), ``gun_powers_w`` (N, 2) W (chaser, target). Runs with
-///     ``[uncertainty]`` add the knowledge columns last: ``nav_rho_m`` (N, 3) m and
-///     ``nav_rho_dot_mps`` (N, 3) m/s, the navigation solution (target LVLH);
-///     ``planned_force_rtn_n``, ``actual_force_rtn_n`` and ``planned_coulomb_force_rtn_n``
-///     (N, 3) N, chaser RTN; ``sensed_potentials_v`` and ``true_potentials_v`` (N, 2) V
-///     (target, chaser). Empty (``{}``) for a :func:`cdock.sweep` result without
-///     ``keep_series``.
-/// summary : dict[str, object]
-///     Plain Python values (``summary.json`` flattened): the core's summary, ``outcome``
-///     ("docked", "collision", "soft_contact", "timeout"), ``end_time_s`` (s),
-///     ``final_position_error_m``, ``final_velocity_error_mps``, ``min_distance_m``
-///     (centre distance), ``delta_v_mps`` (control delta-v), ``control_steps``,
-///     ``saturated_steps``, ``saturated_fraction``, ``peak_demand_mps2``,
-///     ``guarantee_time_s`` (``T1 + T2`` in s, or None), ``guarantee`` ("held", "missed",
-///     "void_saturated", "not_applicable", "undecided": a timeout before ``T1 + T2``),
-///     ``separations`` (list of dicts ``n, t_s, mass_after_kg, dv_rtn_mps``),
-///     ``propellant_kg``, ``thruster_delta_v_mps``, ``coulomb_impulse_ns``,
-///     ``peak_current_a``, ``max_charge_residual_a`` (zero for ideal actuation),
-///     ``final_mass_kg``; in a plasma only, ``max_potential_error_v`` (V),
-///     ``peak_gun_current_a``, ``gun_energy_j``, ``peak_target_gun_required_a``,
-///     ``peak_target_gun_current_a``, ``target_gun_energy_j``, ``target_gun_short_steps``;
-///     with ``[uncertainty]`` only, the largest knowledge errors
-///     ``max_navigation_position_error_m`` (m), ``max_navigation_velocity_error_mps``
-///     (m/s), ``max_potential_sensing_error_v`` (V), ``max_force_error_n`` (N) and
-///     ``draws`` (dict: what the error models drew for the run, docs/cli.md);
-///     and the run report:
-///     ``cdock_version``, ``scenario`` (``name``, ``source``, ``controller``), ``docked``,
-///     ``docking_time_s`` (or None), ``docking_point_lvlh_m`` (m, target LVLH),
-///     ``radius_target_m``, ``radius_chaser_m``, ``position_tolerance_m``, ``force_max_n``
-///     (per-axis limit in N, chaser RTN, or None), ``preflight`` (``initial_demand_mps2``,
-///     ``authority_mps2``, ``exceeded``, or None), ``actuation`` (allocated runs: the
-///     allocator and its limits, or None), ``warnings`` (list of str: the pre-flight
-///     warnings, then the finished run's; a run with ``allocation.allocator =
-///     "simplified"``, the eq 71 mode that keeps no charge balance, warns with its largest
-///     charge-balance residual in A).
+#[doc = py_doc!("SimResult")]
 #[pyclass(frozen, module = "cdock._cdock", name = "SimResult")]
 pub struct PySimResult {
-    /// The time series, a dict of numpy arrays.
+    #[doc = py_doc!("SimResult.series")]
     #[pyo3(get)]
     series: Py<PyDict>,
-    /// The summary, a dict of plain Python values.
+    #[doc = py_doc!("SimResult.summary")]
     #[pyo3(get)]
     summary: Py<PyDict>,
 }
@@ -304,26 +249,12 @@ impl PySimResult {
         }
     }
 
-    /// Pickle support (e.g. to return results from Dask workers).
+    #[doc = py_doc!("SimResult.__getnewargs__")]
     fn __getnewargs__(&self, py: Python<'_>) -> (Py<PyDict>, Py<PyDict>) {
         (self.series.clone_ref(py), self.summary.clone_ref(py))
     }
 
-    /// The time series as a pandas DataFrame: one column per scalar, in SI units; a
-    /// vector column ``key`` of width 3 becomes ``key_x, key_y, key_z`` (the frame's
-    /// axes: R, T, N for LVLH and RTN), any other width ``key_0 .. key_{k-1}``.
-    ///
-    /// Returns
-    /// -------
-    /// pandas.DataFrame
-    ///     N rows; dtypes float64, bool (``saturated``) and int64 (``stage``).
-    ///
-    /// Raises
-    /// ------
-    /// ImportError
-    ///     pandas is not installed (``pip install "cdock[pandas]"``).
-    /// ValueError
-    ///     The result has no series (a sweep result without ``keep_series``).
+    #[doc = py_doc!("SimResult.to_pandas")]
     fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         py.import("cdock._frames")?
             .call_method1("series_frame", (self.series.bind(py),))
@@ -349,48 +280,7 @@ impl PySimResult {
     }
 }
 
-/// Runs the built-in demo, the paper's hybrid docking, with the GIL released.
-///
-/// GEO (``a = 42164 km``, ``e = 0``, ``i = 0.05 deg``), chaser 50 m behind the target
-/// on V-bar at rest, docking point 2.5 m behind the target, 1 m spheres, chaser 150 kg
-/// with three 10 kg separations every 2.5 h, control period 1 s, J2 on both craft,
-/// PTSMC ``T1 = T2 = 10 h`` (docs/model.md section 12), with allocated actuation (sections
-/// 10 and 11): every control step the allocator chooses the chaser and target
-/// potentials (up to +-20 kV), the 30 keV electron gun's current and the currents of six
-/// bipolar electrosprays, with the chaser's charge balanced, and the chaser feels the
-/// Coulomb force and the thrust. It docks at about 8.8 h on about 11 mg of propellant.
-/// The same as ``cdock.run(cdock.Scenario.from_file("scenarios/hybrid.toml"))`` and as
-/// ``cdock run`` without a file (the CLI's built-in scenario), with the source
-/// ``"<built-in demo>"``. The per-axis idealisation is ``scenarios/per_axis.toml``.
-///
-/// Parameters
-/// ----------
-/// limited : bool, optional
-///     Allocate the command (default True); False: ideal actuators
-///     (``actuator.limit = "none"``: the PTSMC's command applied as it is).
-/// record_every : int, optional
-///     Record every this many control steps (>= 1; the demo's default is 60).
-/// duration_s : float, optional
-///     Run length in s (> 0; default ``T1 + T2`` = 72 000 s); a shorter run ends in a
-///     timeout before docking.
-///
-/// Returns
-/// -------
-/// SimResult
-///     ``series`` (dict of arrays, N rows, with the allocation's columns when limited)
-///     and ``summary`` (dict of plain values).
-///
-/// Raises
-/// ------
-/// ScenarioError
-///     ``record_every < 1`` (``key`` is ``simulation.record_every``) or a bad
-///     ``duration_s`` (``key`` is ``simulation.duration_s``).
-/// SimulationError
-///     The integrator or the allocator could not proceed.
-/// IntegerOverflowError
-///     ``record_every`` beyond 64 bits.
-/// KeyboardInterrupt
-///     Ctrl-C: the run stops within a control step.
+#[doc = py_doc!("run_demo")]
 #[pyfunction]
 #[pyo3(signature = (*, limited = true, record_every = None, duration_s = None))]
 pub fn run_demo(
@@ -405,30 +295,7 @@ pub fn run_demo(
     PySimResult::from_finished(py, &finished, true)
 }
 
-/// Runs a scenario with the GIL released: the same computation as ``cdock run FILE``,
-/// bit for bit (the same function in the Rust core), so ``series`` equals the CLI's
-/// ``timeseries.csv`` and ``summary`` its ``summary.json``.
-///
-/// Parameters
-/// ----------
-/// scenario : Scenario
-///     The scenario (validated when it was made).
-///
-/// Returns
-/// -------
-/// SimResult
-///     ``series`` (dict of (N, ...) arrays, SI) and ``summary`` (plain values).
-///
-/// Raises
-/// ------
-/// SimulationError
-///     The simulation could not be completed (an integrator failure, an orbit driven
-///     open, a controller overflow): ``FILE: error: the simulation failed: ...``.
-/// TypeError
-///     ``scenario`` is not a :class:`Scenario`.
-/// KeyboardInterrupt
-///     Ctrl-C: the run stops within a control step (the simulation polls a
-///     cancellation flag that the waiting thread sets).
+#[doc = py_doc!("run")]
 #[pyfunction]
 pub fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<PySimResult> {
     let data = scenario
@@ -446,42 +313,7 @@ pub fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<PySimResult>
     PySimResult::from_finished(py, &finished, true)
 }
 
-/// Runs many scenarios in parallel in Rust (a local rayon pool of ``workers``
-/// threads) with the GIL released; results in input order. Deterministic: a case's
-/// result depends only on its scenario (per-case seeds are in the scenarios, e.g. from
-/// :class:`SweepPlan`), never on ``workers`` or on which case finishes first.
-///
-/// Parameters
-/// ----------
-/// scenarios : iterable of Scenario
-///     The cases.
-/// workers : int, optional
-///     Threads, 1 to 1024 (never more than the cases); default one per core.
-/// keep_series : bool, optional
-///     Keep each case's time series (default False: ``series`` is ``{}`` and only the
-///     summaries are kept, so large sweeps stay small in memory).
-/// return_exceptions : bool, optional
-///     Put a failed case's exception in its place in the list instead of raising it
-///     (default False: the first failed case, in input order, is raised after every
-///     case ran).
-///
-/// Returns
-/// -------
-/// list[SimResult]
-///     One per scenario, in input order.
-///
-/// Raises
-/// ------
-/// SimulationError
-///     A case failed (``case`` holds its index; message ``case I: ...``).
-/// TypeError
-///     An item is not a :class:`Scenario`.
-/// ValueError
-///     ``workers`` outside 1 to 1024.
-/// IntegerOverflowError
-///     ``workers`` beyond 64 bits.
-/// KeyboardInterrupt
-///     Ctrl-C: the running cases stop within a control step.
+#[doc = py_doc!("sweep")]
 #[pyfunction]
 #[pyo3(signature = (scenarios, workers = None, *, keep_series = false, return_exceptions = false))]
 pub fn sweep<'py>(
@@ -525,38 +357,7 @@ pub fn sweep<'py>(
     Ok(out)
 }
 
-/// The columns of :attr:`SimResult.series`, in ``timeseries.csv`` order.
-///
-/// Parameters
-/// ----------
-/// controller : str, optional
-///     ``"ptsmc"`` (default) or ``"lyapunov"``: the CSV names of ``xi`` differ.
-/// thrusters : int, optional
-///     ``None`` (default): the columns of a run with ideal actuation. The number of
-///     thrusters of an allocated run (``actuator.limit = "allocated"``): its columns,
-///     with the actuator columns after the others.
-/// plasma : bool, optional
-///     ``True``: an allocated run in a plasma (``[environment.plasma]``), with the
-///     plasma columns after the actuator columns (needs ``thrusters``).
-/// uncertainty : bool, optional
-///     ``True``: a run with ``[uncertainty]``, with the knowledge columns last
-///     (navigation solution, planned and actual force, sensed and true potentials).
-///
-/// Returns
-/// -------
-/// list[dict[str, object]]
-///     ``key`` (the series key), ``csv`` (the CSV column of each component),
-///     ``shape`` (per row: ``()``, ``(k,)``, or ``(thrusters, 2)`` for the currents),
-///     ``dtype`` (``"float64"``, ``"bool"``, ``"int64"``), ``unit`` (unit and frame),
-///     ``doc``, ``allocated_only`` (whether only allocated runs have it),
-///     ``plasma_only`` (whether only runs in a plasma have it) and
-///     ``uncertainty_only`` (whether only runs with ``[uncertainty]`` have it).
-///
-/// Raises
-/// ------
-/// ValueError
-///     An unknown controller name, ``thrusters`` outside 1..=12, or ``plasma``
-///     without ``thrusters``.
+#[doc = py_doc!("series_columns")]
 #[pyfunction]
 #[pyo3(signature = (controller = "ptsmc", thrusters = None, *, plasma = false, uncertainty = false))]
 pub fn series_columns<'py>(
