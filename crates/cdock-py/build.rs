@@ -12,83 +12,53 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// The item a `def` or `class` line declares, with the indentation of its body.
-fn header(line: &str, class: Option<&str>) -> Option<(String, usize)> {
-    let name = |rest: &str| -> String {
-        rest.chars()
-            .take_while(|c| c.is_alphanumeric() || *c == '_')
-            .collect()
-    };
-    if let Some(rest) = line.strip_prefix("class ") {
-        Some((name(rest), 4))
-    } else if let Some(rest) = line.strip_prefix("def ") {
-        Some((name(rest), 4))
-    } else {
-        let rest = line.strip_prefix("    def ")?;
-        Some((format!("{}.{}", class?, name(rest)), 8))
-    }
-}
-
 /// The docstrings of the stub, by item.
 fn docstrings(stub: &str) -> Result<BTreeMap<String, String>, String> {
-    let mut docs = BTreeMap::new();
-    let mut class: Option<String> = None;
-    let mut pending: Option<(String, usize)> = None;
+    let name = |rest: &str| -> String {
+        let end = rest.find(|c: char| !c.is_alphanumeric() && c != '_');
+        rest[..end.unwrap_or(rest.len())].to_owned()
+    };
+    let (mut docs, mut class, mut item) = (BTreeMap::new(), String::new(), None);
     let mut lines = stub.lines().enumerate();
     while let Some((n, line)) = lines.next() {
-        if let Some(item) = header(line, class.as_deref()) {
-            if line.starts_with("class ") {
-                class = Some(item.0.clone());
-            } else if line.starts_with("def ") {
-                class = None;
-            }
-            pending = Some(item);
-            continue;
+        if let Some(rest) = line.strip_prefix("class ") {
+            class = name(rest);
+            item = Some((class.clone(), "    "));
+        } else if let Some(rest) = line.strip_prefix("def ") {
+            item = Some((name(rest), "    "));
+        } else if let Some(rest) = line.strip_prefix("    def ") {
+            item = Some((format!("{class}.{}", name(rest)), "        "));
         }
-        let Some((item, indent)) = &pending else {
-            continue;
-        };
-        let Some(first) = line
-            .strip_prefix(&" ".repeat(*indent))
-            .and_then(|l| l.strip_prefix("\"\"\""))
+        let Some((key, indent)) = &item else { continue };
+        let Some(first) = (line.strip_prefix(indent)).and_then(|l| l.strip_prefix("\"\"\""))
         else {
             continue;
         };
-        let at = |what: &str| format!("_cdock.pyi:{}: the docstring of {item}: {what}", n + 1);
-        let mut text = vec![];
-        if let Some(one) = first.strip_suffix("\"\"\"") {
-            text.push(one.to_owned());
-        } else {
-            text.push(first.to_owned());
-            loop {
-                let Some((_, l)) = lines.next() else {
-                    return Err(at("no closing quotes"));
-                };
-                let body = if l.is_empty() {
-                    ""
-                } else {
-                    l.strip_prefix(&" ".repeat(*indent))
-                        .ok_or_else(|| at("a line indented less than the body"))?
-                };
-                if let Some(last) = body.strip_suffix("\"\"\"") {
-                    if !last.is_empty() {
-                        text.push(last.to_owned());
-                    }
-                    break;
-                }
-                text.push(body.to_owned());
+        let at = |what: &str| format!("_cdock.pyi:{}: the docstring of {key}: {what}", n + 1);
+        let mut text = vec![first.strip_suffix("\"\"\"").unwrap_or(first)];
+        while !line.ends_with("\"\"\"") || line.len() == indent.len() + 3 {
+            let Some((_, l)) = lines.next() else {
+                return Err(at("no closing quotes"));
+            };
+            let body = match l.strip_prefix(indent) {
+                Some(body) => body,
+                None if l.is_empty() => "",
+                None => return Err(at("a line indented less than the body")),
+            };
+            if let Some(last) = body.strip_suffix("\"\"\"") {
+                text.extend(Some(last).filter(|l| !l.is_empty()));
+                break;
             }
+            text.push(body);
         }
         let text = text.join("\n");
         if text.contains(['\\', '\0']) || text.contains("\"\"\"") {
-            return Err(at(
-                "a backslash, NUL or triple quote (write them otherwise)",
-            ));
+            return Err(at("a backslash, NUL or triple quote (write them otherwise)"));
         }
-        if docs.insert(item.clone(), text).is_some() {
+        if docs.insert(key.clone(), text).is_some() {
             return Err(at("a second docstring (give an overloaded function one)"));
         }
-        pending = None;
+        item = None;
     }
     Ok(docs)
 }

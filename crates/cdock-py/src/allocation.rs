@@ -1,8 +1,7 @@
 //! Allocation (`cdock_core::allocation`): the demanded force to potentials, gun and emitter
 //! currents, one demand or a batch.
 
-use std::sync::atomic::AtomicBool;
-use std::sync::{Mutex, MutexGuard, PoisonError};
+use std::sync::Mutex;
 
 use cdock_core::allocation::Demand;
 use cdock_core::allocation::{
@@ -13,8 +12,9 @@ use nalgebra::Vector3;
 use pyo3::prelude::*;
 
 use crate::args::{Args, row_of};
-use crate::convert::{map_rows, to_numpy};
+use crate::convert::{rows_interruptibly, to_numpy};
 use crate::errors::{BindError, BindResult};
+use crate::interrupt::lock;
 use crate::results::result_class;
 use crate::scenario::PyScenario;
 
@@ -74,11 +74,6 @@ pub struct PyAllocator {
     /// Its configuration and kind, read without waiting for a running call.
     config: AllocatorConfig,
     kind: AllocatorKind,
-}
-
-/// The allocator of `m`, even if a call that held it panicked (every row starts cold).
-fn lock(m: &Mutex<AnyAllocator>) -> MutexGuard<'_, AnyAllocator> {
-    m.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
 #[pymethods]
@@ -154,31 +149,23 @@ impl PyAllocator {
         let vc = a.opt_scalars("chaser_potential_v", chaser_potential_v)?;
         let n = a.rows_count()?;
         // Every row starts cold (the warm start of the previous row forgotten), so that a
-        // row's result depends on that row alone, in any order and batch.
-        let allocate = |allocator: &mut AnyAllocator, cancel: Option<&AtomicBool>| {
-            map_rows(n, cancel, |i| {
-                let demand = Demand {
-                    force_rtn_n: Vector3::from(force.get(i)?),
-                    target_from_chaser_rtn_m: Vector3::from(target.get(i)?),
-                    max_potential_difference_v: row_of(dv.as_ref(), i)?,
-                    environment_current_a: row_of(env.as_ref(), i)?.unwrap_or(0.0),
-                };
-                let vc = row_of(vc.as_ref(), i)?;
-                allocator.reset_warm_start();
-                Ok(match vc {
-                    None => allocator.allocate(&demand),
-                    Some(v) => allocator.allocate_at(&demand, v),
-                }?)
-            })
-        };
-        let inner = &self.inner;
-        // A big batch runs where Ctrl-C can stop it; a small one is not worth a thread.
-        // Either waits for the allocator (another thread's call) without the GIL.
-        let out = if n.unwrap_or(1) >= INTERRUPTIBLE_ROWS {
-            crate::interrupt::interruptible(py, |c| allocate(&mut lock(inner), Some(c)))??
-        } else {
-            py.detach(|| allocate(&mut lock(inner), None))?
-        };
+        // row's result depends on that row alone, in any order and batch, and whatever
+        // another thread's call did with the allocator between two rows.
+        let out = rows_interruptibly(py, n, |i| {
+            let demand = Demand {
+                force_rtn_n: Vector3::from(force.get(i)?),
+                target_from_chaser_rtn_m: Vector3::from(target.get(i)?),
+                max_potential_difference_v: row_of(dv.as_ref(), i)?,
+                environment_current_a: row_of(env.as_ref(), i)?.unwrap_or(0.0),
+            };
+            let vc = row_of(vc.as_ref(), i)?;
+            let mut allocator = lock(&self.inner);
+            allocator.reset_warm_start();
+            Ok(match vc {
+                None => allocator.allocate(&demand),
+                Some(v) => allocator.allocate_at(&demand, v),
+            }?)
+        })?;
         Ok(PyAllocation::from_batch(py, &out)?)
     }
 

@@ -83,15 +83,11 @@ struct Maxwellian {
 }
 
 impl Maxwellian {
-    #[allow(clippy::too_many_arguments)]
     fn read(
         a: &mut Args,
-        [n_e, t_e, n_i, t_i]: [&Bound<'_, PyAny>; 4],
-        area_m2: &Bound<'_, PyAny>,
+        [n_e, t_e, n_i, t_i, area_m2]: [&Bound<'_, PyAny>; 5],
         [sunlit, ram, flow, j_ph]: [Option<&Bound<'_, PyAny>>; 4],
-        t_ph: f64,
-        ion_mass_kg: f64,
-        ram_area: &str,
+        (t_ph, ion_mass_kg, ram_area): (f64, f64, &str),
     ) -> BindResult<Self> {
         let ram_area = match ram_area {
             "projected" => RamArea::Projected,
@@ -148,12 +144,21 @@ struct Tables {
 }
 
 impl Tables {
+    /// The tables, `[area, j_ph, t_ph]` and the settings: `[t_see, t_bs, min_energy_ev,
+    /// elementary_charge_c]` and `trapezoids`.
     fn read(
         [energies, electron, ion]: [&Bound<'_, PyAny>; 3],
         yields: [Option<&Bound<'_, PyAny>>; 3],
         area_j_t: [f64; 3],
-        settings: SpectrumSettings,
+        ([t_see, t_bs, min_energy_ev, elementary_charge_c], trapezoids): ([f64; 4], u32),
     ) -> BindResult<Self> {
+        let settings = SpectrumSettings {
+            see_temperature_ev: t_see,
+            backscatter_temperature_ev: t_bs,
+            min_energy_ev,
+            trapezoids,
+            elementary_charge_c,
+        };
         // A 1-D table argument.
         let table = |name: &str, obj: &Bound<'_, PyAny>| -> BindResult<Vec<f64>> {
             let b = scalars(name, obj)?;
@@ -217,21 +222,6 @@ impl Tables {
     }
 }
 
-/// The integration settings and emission temperatures of the spectrum functions.
-fn spectrum_settings(
-    [t_see, t_bs, min_energy_ev]: [f64; 3],
-    trapezoids: u32,
-    elementary_charge_c: f64,
-) -> SpectrumSettings {
-    SpectrumSettings {
-        see_temperature_ev: t_see,
-        backscatter_temperature_ev: t_bs,
-        min_energy_ev,
-        trapezoids,
-        elementary_charge_c,
-    }
-}
-
 #[doc = py_doc!("maxwellian_currents")]
 #[pyfunction]
 #[pyo3(signature = (
@@ -258,15 +248,8 @@ pub fn maxwellian_currents<'py>(
 ) -> PyResult<PyChargingCurrents> {
     let mut a = Args::default();
     let optional = [sunlit_area_m2, ram_area_m2, ion_flow_speed, j_ph];
-    let m = Maxwellian::read(
-        &mut a,
-        [n_e, t_e, n_i, t_i],
-        area_m2,
-        optional,
-        t_ph,
-        ion_mass_kg,
-        ram_area,
-    )?;
+    let options = (t_ph, ion_mass_kg, ram_area);
+    let m = Maxwellian::read(&mut a, [n_e, t_e, n_i, t_i, area_m2], optional, options)?;
     let phis = a.scalars("phi", phi)?;
     let out = rows_interruptibly(py, a.rows_count()?, |i| {
         Ok(m.craft(i)?.evaluate(phis.get(i)?)?)
@@ -303,15 +286,8 @@ pub fn maxwellian_floating_potential<'py>(
 ) -> PyResult<PyFloatingPotential> {
     let mut a = Args::default();
     let optional = [sunlit_area_m2, ram_area_m2, ion_flow_speed, j_ph];
-    let m = Maxwellian::read(
-        &mut a,
-        [n_e, t_e, n_i, t_i],
-        area_m2,
-        optional,
-        t_ph,
-        ion_mass_kg,
-        ram_area,
-    )?;
+    let options = (t_ph, ion_mass_kg, ram_area);
+    let m = Maxwellian::read(&mut a, [n_e, t_e, n_i, t_i, area_m2], optional, options)?;
     let cap = a.opt_scalars("capacitance_f", capacitance_f)?;
     let settings = root_settings(lo_v, hi_v, tol_v);
     let out = rows_interruptibly(py, a.rows_count()?, |i| {
@@ -348,16 +324,13 @@ pub fn spectrum_currents<'py>(
     #[pyo3(from_py_with = number)] trapezoids: u32,
     #[pyo3(from_py_with = number)] elementary_charge_c: f64,
 ) -> PyResult<PyChargingCurrents> {
-    let tables = Tables::read(
-        [energies_ev, electron_flux, ion_flux],
-        [yield_see_electron, yield_see_ion, yield_backscatter],
-        [area_m2, j_ph, t_ph],
-        spectrum_settings(
-            [t_see, t_bs, min_energy_ev],
-            trapezoids,
-            elementary_charge_c,
-        ),
-    )?;
+    let tables = [energies_ev, electron_flux, ion_flux];
+    let yields = [yield_see_electron, yield_see_ion, yield_backscatter];
+    let settings = (
+        [t_see, t_bs, min_energy_ev, elementary_charge_c],
+        trapezoids,
+    );
+    let tables = Tables::read(tables, yields, [area_m2, j_ph, t_ph], settings)?;
     let sunlit = sunlit_area_m2.map_or(Ok(Batch::single(0.0)), |s| scalars("sunlit_area_m2", s))?;
     let phis = scalars("phi", phi)?;
     let n = common_rows(&[("phi", phis.rows()), ("sunlit_area_m2", sunlit.rows())])?;
@@ -402,16 +375,13 @@ pub fn spectrum_floating_potential<'py>(
     #[pyo3(from_py_with = number)] hi_v: f64,
     #[pyo3(from_py_with = number)] tol_v: f64,
 ) -> PyResult<PyFloatingPotential> {
-    let tables = Tables::read(
-        [energies_ev, electron_flux, ion_flux],
-        [yield_see_electron, yield_see_ion, yield_backscatter],
-        [area_m2, j_ph, t_ph],
-        spectrum_settings(
-            [t_see, t_bs, min_energy_ev],
-            trapezoids,
-            elementary_charge_c,
-        ),
-    )?;
+    let tables = [energies_ev, electron_flux, ion_flux];
+    let yields = [yield_see_electron, yield_see_ion, yield_backscatter];
+    let settings = (
+        [t_see, t_bs, min_energy_ev, elementary_charge_c],
+        trapezoids,
+    );
+    let tables = Tables::read(tables, yields, [area_m2, j_ph, t_ph], settings)?;
     let mut a = Args::default();
     let sunlit = a.scalars_or("sunlit_area_m2", sunlit_area_m2, 0.0)?;
     let cap = a.opt_scalars("capacitance_f", capacitance_f)?;

@@ -36,6 +36,20 @@ pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
         .map_or_else(|_| "?".to_owned(), |n| n.to_string())
 }
 
+/// `obj` as a `T` (a Python type such as `PyDict`, or a class of the bindings), else the
+/// `TypeError` "`name` must be a `what`, got TYPE".
+///
+/// # Errors
+/// [`BindError::Type`] when `obj` is not a `T`.
+pub fn cast<'a, 'py, T: pyo3::type_object::PyTypeCheck>(
+    name: &str,
+    what: &str,
+    obj: &'a Bound<'py, PyAny>,
+) -> BindResult<&'a Bound<'py, T>> {
+    (obj.cast::<T>())
+        .map_err(|_| BindError::Type(format!("{name} must be a {what}, got {}", type_name(obj))))
+}
+
 /// Reads `obj` as a float64 array; `name` is the argument's name for messages.
 ///
 /// # Errors

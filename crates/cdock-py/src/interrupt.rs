@@ -36,7 +36,9 @@ struct Slot<T> {
     ready: Condvar,
 }
 
-fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+/// The value of `m`, even if a thread that held it panicked (the allocator's rows start
+/// cold, a slot holds a whole result or none).
+pub fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(PoisonError::into_inner)
 }
 

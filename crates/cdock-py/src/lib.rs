@@ -14,25 +14,14 @@
 //! big batches) run on a worker thread that Ctrl-C stops ([`interrupt`]): they raise
 //! `KeyboardInterrupt` within about 50 ms plus one control step.
 //!
-//! Where things go: a new function in the file of its topic (below), registered in
-//! `_cdock` and declared, with its docstring, in `_cdock.pyi` (the docstrings' one home:
-//! the item takes it by `#[doc = py_doc!("name")]`); a new result class (or a field of one)
-//! in its [`results::result_class!`] declaration, one line per field, and its docstring in
-//! the stub, whose other lines `CDOCK_BLESS=1 cargo test -p cdock-py stub` writes; a new
+//! Where things go: a new function in the file of its topic (the registrations below list
+//! each file's names), registered in `_cdock` and declared, with its docstring, in
+//! `_cdock.pyi` (the docstrings' one home: the item takes its own by `#[doc =
+//! py_doc!("name")]`); a new result class (or a field of one) in its
+//! [`results::result_class!`] declaration, one line per field, and its docstring in the
+//! stub, whose other lines `CDOCK_BLESS=1 cargo test -p cdock-py stub` writes; a new
 //! controller parameter in the core's settings struct (the defaults of the signatures are
 //! generated from it).
-//!
-//! | file | Python API |
-//! |---|---|
-//! | [`orbit`] | `mee_from_classical`, `classical_from_mee`, `cartesian_from_mee`, `mee_from_cartesian`, `gauss_matrix`, `mee_rate`, `relative_lvlh`, `chaser_from_lvlh` |
-//! | [`physics`] | `coulomb_force` (`CoulombForce`), `electrospray_thrust` (`ThrusterOutput`) |
-//! | [`charging`] | `maxwellian_currents`, `spectrum_currents` (`ChargingCurrents`), `maxwellian_floating_potential`, `spectrum_floating_potential` (`FloatingPotential`) |
-//! | [`phi`], [`control`] | `phi`, `settling_time`; `Ptsmc`, `Lyapunov`, `ControlOutput` |
-//! | [`allocation`] | `Allocator` (from a scenario's `[allocation]`, or the hybrid demo's), `Allocation` |
-//! | [`scenario`] | `Scenario` (from a file, TOML text or a dict; `with_overrides`), `SweepPlan` (the cases of a sweep file) |
-//! | [`sim`] | `run`, `sweep` (parallel, local rayon pool), `run_demo`, `series_columns` (`SimResult`) |
-//! | [`report`] | `dispersion_report` (`DispersionReport`, `Rate`, `Statistics`), `lower_bound` |
-//! | [`design`] | `design_horizon` (the horizon design of a sweep, `cdock design`) |
 //!
 //! Scenarios, overrides, sweep cases, the time-series columns and the run report all come
 //! from `cdock_core::scenario` (feature `scenario`), the layer the CLI uses: the two front

@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 use crate::args::int_arg;
-use crate::convert::type_name;
+use crate::convert::{cast, type_name};
 use crate::errors::{BindError, BindResult};
 
 /// Loads TOML text (parsed, validated and built once); errors as the CLI reports them for
@@ -247,11 +247,16 @@ impl PartialEq for PyScenario {
     }
 }
 
+impl From<Loaded> for PyScenario {
+    fn from(data: Loaded) -> Self {
+        Self { data }
+    }
+}
+
 impl PyScenario {
     fn file(path: &Path) -> PyResult<Self> {
         let text = read_text(path)?;
-        let data = load_text(&text, &stem(path, "scenario"), &path.display().to_string())?;
-        Ok(Self { data })
+        Ok(load_text(&text, &stem(path, "scenario"), &path.display().to_string())?.into())
     }
 }
 
@@ -272,32 +277,21 @@ impl PyScenario {
     #[staticmethod]
     #[pyo3(signature = (text, *, source = "<string>"))]
     fn from_toml(text: &str, source: &str) -> PyResult<Self> {
-        Ok(Self {
-            data: load_text(text, "scenario", source)?,
-        })
+        Ok(load_text(text, "scenario", source)?.into())
     }
 
     #[doc = py_doc!("Scenario.from_dict")]
     #[staticmethod]
     #[pyo3(signature = (d, *, source = "<dict>"))]
     fn from_dict(d: &Bound<'_, PyAny>, source: &str) -> PyResult<Self> {
-        let d = d
-            .cast::<PyDict>()
-            .map_err(|_| PyTypeError::new_err(format!("d must be a dict, got {}", type_name(d))))?;
+        let d = cast::<PyDict>("d", "dict", d)?;
         let table = dict_to_table(d, "", 0).map_err(BindError::invalid_scenario(source))?;
-        Ok(Self {
-            data: load_table(table, "scenario", source)?,
-        })
+        Ok(load_table(table, "scenario", source)?.into())
     }
 
     #[doc = py_doc!("Scenario.with_overrides")]
     fn with_overrides(&self, overrides: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let d = overrides.cast::<PyDict>().map_err(|_| {
-            PyTypeError::new_err(format!(
-                "overrides must be a dict of path -> value, got {}",
-                type_name(overrides)
-            ))
-        })?;
+        let d = cast::<PyDict>("overrides", "dict of path -> value", overrides)?;
         let label = format!(
             "{}{OVERRIDDEN}",
             self.data.label.trim_end_matches(OVERRIDDEN)
@@ -317,9 +311,7 @@ impl PyScenario {
             };
             list.push((path, value));
         }
-        Ok(Self {
-            data: with_overrides(&self.data, &list)?,
-        })
+        Ok(with_overrides(&self.data, &list)?.into())
     }
 
     #[doc = py_doc!("Scenario.get")]
@@ -419,9 +411,7 @@ impl PyScenario {
     #[doc = py_doc!("Scenario._restore")]
     #[staticmethod]
     fn _restore(text: &str, default_name: &str, source: &str) -> PyResult<Self> {
-        Ok(Self {
-            data: load_text(text, default_name, source)?,
-        })
+        Ok(load_text(text, default_name, source)?.into())
     }
 
     fn __repr__(&self) -> String {
@@ -574,19 +564,13 @@ impl PySweepPlan {
     #[doc = py_doc!("SweepPlan.case")]
     fn case(&self, index: &Bound<'_, PyAny>) -> PyResult<PyScenario> {
         let i = self.checked(int_arg("index", index)?)?;
-        Ok(PyScenario {
-            data: self.case_data(i)?,
-        })
+        Ok(self.case_data(i)?.into())
     }
 
     #[doc = py_doc!("SweepPlan.cases")]
     fn cases(&self) -> PyResult<Vec<PyScenario>> {
         (0..self.__len__())
-            .map(|i| {
-                Ok(PyScenario {
-                    data: self.case_data(i)?,
-                })
-            })
+            .map(|i| Ok(self.case_data(i)?.into()))
             .collect()
     }
 

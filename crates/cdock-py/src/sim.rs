@@ -21,7 +21,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::args::{number, opt_int_arg};
-use crate::convert::{json_to_py, to_numpy, type_name};
+use crate::convert::{cast, json_to_py, to_numpy};
 use crate::errors::{BindError, BindResult};
 use crate::interrupt::interruptible;
 use crate::scenario::{PyScenario, load_table, load_text};
@@ -298,17 +298,8 @@ pub fn run_demo(
 #[doc = py_doc!("run")]
 #[pyfunction]
 pub fn run(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<PySimResult> {
-    let data = scenario
-        .cast::<PyScenario>()
-        .map_err(|_| {
-            BindError::Type(format!(
-                "scenario must be a cdock.Scenario, got {}",
-                type_name(scenario)
-            ))
-        })?
-        .get()
-        .data
-        .clone();
+    let data = cast::<PyScenario>("scenario", "cdock.Scenario", scenario)?;
+    let data = data.get().data.clone();
     let finished = interruptible(py, |c| run_data(&data, Some(c)))??;
     PySimResult::from_finished(py, &finished, true)
 }
@@ -327,12 +318,7 @@ pub fn sweep<'py>(
     let mut items = Vec::new();
     for (i, item) in scenarios.try_iter()?.enumerate() {
         let item = item?;
-        let s = item.cast::<PyScenario>().map_err(|_| {
-            BindError::Type(format!(
-                "scenarios[{i}] must be a cdock.Scenario, got {}",
-                type_name(&item)
-            ))
-        })?;
+        let s = cast::<PyScenario>(&format!("scenarios[{i}]"), "cdock.Scenario", &item)?;
         items.push(s.get().data.clone());
     }
     let results = interruptible(py, |c| run_many(&items, workers, keep_series, Some(c)))??;
