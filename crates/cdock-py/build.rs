@@ -30,8 +30,7 @@ fn docstrings(stub: &str) -> Result<BTreeMap<String, String>, String> {
             item = Some((format!("{class}.{}", name(rest)), "        "));
         }
         let Some((key, indent)) = &item else { continue };
-        let Some(first) = (line.strip_prefix(indent)).and_then(|l| l.strip_prefix("\"\"\""))
-        else {
+        let Some(first) = (line.strip_prefix(indent)).and_then(|l| l.strip_prefix("\"\"\"")) else {
             continue;
         };
         let at = |what: &str| format!("_cdock.pyi:{}: the docstring of {key}: {what}", n + 1);
@@ -53,7 +52,9 @@ fn docstrings(stub: &str) -> Result<BTreeMap<String, String>, String> {
         }
         let text = text.join("\n");
         if text.contains(['\\', '\0']) || text.contains("\"\"\"") {
-            return Err(at("a backslash, NUL or triple quote (write them otherwise)"));
+            return Err(at(
+                "a backslash, NUL or triple quote (write them otherwise)",
+            ));
         }
         if docs.insert(key.clone(), text).is_some() {
             return Err(at("a second docstring (give an overloaded function one)"));

@@ -70,8 +70,7 @@ fn step<C: Controller + Clone>(
 fn reference_and_limit(
     [radius_target_m, radius_chaser_m, margin_m]: [f64; 3],
     docking_axis_lvlh: Option<&Bound<'_, PyAny>>,
-    glide_start_lvlh_m: Option<&Bound<'_, PyAny>>,
-    glide_duration_s: Option<f64>,
+    (glide_start_lvlh_m, glide_duration_s): (Option<&Bound<'_, PyAny>>, Option<f64>),
     force_max_n: Option<&Bound<'_, PyAny>>,
 ) -> BindResult<(Reference, Option<ActuatorLimit>)> {
     let axis = match docking_axis_lvlh {
@@ -210,13 +209,10 @@ impl PyPtsmc {
             phi_radius,
             mu_m3_s2: Some(mu),
         };
-        let (reference, limit) = reference_and_limit(
-            [radius_target_m, radius_chaser_m, margin_m],
-            docking_axis_lvlh,
-            glide_start_lvlh_m,
-            glide_duration_s,
-            force_max_n,
-        )?;
+        let geometry = [radius_target_m, radius_chaser_m, margin_m];
+        let glide = (glide_start_lvlh_m, glide_duration_s);
+        let (reference, limit) =
+            reference_and_limit(geometry, docking_axis_lvlh, glide, force_max_n)?;
         let params = settings.params(length_scale_m, mu);
         let inner = Ptsmc::try_new(params, reference, limit).map_err(BindError::from)?;
         Ok(Self { inner })
@@ -367,13 +363,10 @@ impl PyLyapunov {
             gain_inv_s: Vector6::from(number_or_vector::<6>("gain_inv_s", gain_inv_s)?),
             mu_m3_s2: mu,
         };
-        let (reference, limit) = reference_and_limit(
-            [radius_target_m, radius_chaser_m, margin_m],
-            docking_axis_lvlh,
-            glide_start_lvlh_m,
-            glide_duration_s,
-            force_max_n,
-        )?;
+        let geometry = [radius_target_m, radius_chaser_m, margin_m];
+        let glide = (glide_start_lvlh_m, glide_duration_s);
+        let (reference, limit) =
+            reference_and_limit(geometry, docking_axis_lvlh, glide, force_max_n)?;
         let inner = Lyapunov::try_new(params, reference, limit).map_err(BindError::from)?;
         Ok(Self { inner })
     }

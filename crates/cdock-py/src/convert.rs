@@ -8,7 +8,7 @@
 //! along the leading axis, as numpy would.
 
 use cdock_core::check::Num;
-use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
+use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{AllowTypeChange, Element, IntoPyArray, PyArrayLikeDyn};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyString};
@@ -213,14 +213,13 @@ pub fn map_rows<O>(
     })
 }
 
-fn copy_row<const K: usize>(view: &ArrayViewD<'_, f64>, i: usize) -> [f64; K] {
-    let mut row = [0.0; K];
-    for (j, x) in row.iter_mut().enumerate() {
-        if let Some(v) = view.get([i, j].as_slice()) {
-            *x = *v;
-        }
+/// `K` numbers from `values` (which the caller checked to hold `K`).
+fn fixed<const K: usize>(values: impl IntoIterator<Item = f64>) -> [f64; K] {
+    let mut out = [0.0; K];
+    for (x, v) in out.iter_mut().zip(values) {
+        *x = v;
     }
-    row
+    out
 }
 
 /// Rows of `K` numbers: shape `(K,)` (one row) or `(N, K)`.
@@ -231,15 +230,11 @@ pub fn rows<const K: usize>(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<Ba
     let array = float_array(name, obj)?;
     let view = array.as_array();
     match view.shape() {
-        &[k] if k == K => {
-            let mut row = [0.0; K];
-            for (x, v) in row.iter_mut().zip(view.iter()) {
-                *x = *v;
-            }
-            Ok(Batch::single(row))
-        }
-        &[n, k] if k == K => Ok(Batch {
-            items: (0..n).map(|i| copy_row::<K>(&view, i)).collect(),
+        &[k] if k == K => Ok(Batch::single(fixed(view.iter().copied()))),
+        &[_, k] if k == K => Ok(Batch {
+            items: (view.outer_iter())
+                .map(|row| fixed(row.iter().copied()))
+                .collect(),
             batched: true,
         }),
         shape => Err(BindError::Shape(format!(
@@ -276,13 +271,7 @@ pub fn number_or_vector<const K: usize>(
     let view = array.as_array();
     match view.shape() {
         [] => Ok([view.iter().next().copied().unwrap_or(f64::NAN); K]),
-        &[k] if k == K => {
-            let mut out = [0.0; K];
-            for (x, v) in out.iter_mut().zip(view.iter()) {
-                *x = *v;
-            }
-            Ok(out)
-        }
+        &[k] if k == K => Ok(fixed(view.iter().copied())),
         shape => Err(BindError::Shape(format!(
             "{name} must be a number or have shape ({K},), got {}",
             fmt_shape(shape)

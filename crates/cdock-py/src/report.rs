@@ -173,12 +173,11 @@ fn to_json(obj: &Bound<'_, PyAny>, path: &str) -> Result<serde_json::Value, Stri
 }
 
 /// Replaces the snake_case name (`name`) at `key` by the variant's serde form (`serde`).
-fn variant<T: Copy>(
+fn variant<T: Copy + serde::Serialize>(
     map: &mut serde_json::Map<String, serde_json::Value>,
     key: &str,
     all: &[T],
     name: fn(T) -> &'static str,
-    serde: fn(&T) -> serde_json::Result<serde_json::Value>,
 ) -> Result<(), String> {
     let Some(serde_json::Value::String(given)) = map.get(key) else {
         return Err(format!("summary[{key:?}] is missing or not a string"));
@@ -190,7 +189,7 @@ fn variant<T: Copy>(
             names.join(", ")
         )
     })?;
-    let serde_name = serde(v).map_err(|e| e.to_string())?;
+    let serde_name = serde_json::to_value(v).map_err(|e| e.to_string())?;
     map.insert(key.to_owned(), serde_name);
     Ok(())
 }
@@ -200,16 +199,8 @@ fn summary_of(dict: &Bound<'_, PyAny>) -> Result<Summary, String> {
     let serde_json::Value::Object(mut map) = to_json(dict, "summary")? else {
         return Err(format!("summary must be a dict, got {}", type_name(dict)));
     };
-    variant(&mut map, "outcome", &Outcome::ALL, Outcome::name, |v| {
-        serde_json::to_value(v)
-    })?;
-    variant(
-        &mut map,
-        "guarantee",
-        &Guarantee::ALL,
-        Guarantee::name,
-        |v| serde_json::to_value(v),
-    )?;
+    variant(&mut map, "outcome", &Outcome::ALL, Outcome::name)?;
+    variant(&mut map, "guarantee", &Guarantee::ALL, Guarantee::name)?;
     serde_json::from_value(serde_json::Value::Object(map)).map_err(|e| format!("summary: {e}"))
 }
 

@@ -375,20 +375,17 @@ pub fn series_columns<'py>(
         )
         .into());
     }
-    let only = |on: bool, columns: &'static [Column]| if on { columns } else { &[] };
-    let actuator = only(thrusters.is_some(), ACTUATOR_COLUMNS);
-    let knowledge = only(uncertainty, KNOWLEDGE_COLUMNS);
-    COLUMNS
-        .iter()
-        .map(|c| (c, false, false, false))
-        .chain(actuator.iter().map(|c| (c, true, false, false)))
-        .chain(
-            only(plasma, PLASMA_COLUMNS)
-                .iter()
-                .map(|c| (c, true, true, false)),
-        )
-        .chain(knowledge.iter().map(|c| (c, false, false, true)))
-        .map(|(c, allocated_only, plasma_only, uncertainty_only)| {
+    // Each group of columns, whether the run has it, and its `*_only` flags.
+    let groups: [(&[Column], bool, [bool; 3]); 4] = [
+        (COLUMNS, true, [false, false, false]),
+        (ACTUATOR_COLUMNS, thrusters.is_some(), [true, false, false]),
+        (PLASMA_COLUMNS, plasma, [true, true, false]),
+        (KNOWLEDGE_COLUMNS, uncertainty, [false, false, true]),
+    ];
+    (groups.into_iter())
+        .filter(|(_, on, _)| *on)
+        .flat_map(|(columns, _, only)| columns.iter().map(move |c| (c, only)))
+        .map(|(c, [allocated_only, plasma_only, uncertainty_only])| {
             let d = PyDict::new(py);
             let width = match thrusters {
                 Some(n) if c.per_thruster => 2 * n,
