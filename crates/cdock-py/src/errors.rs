@@ -1,17 +1,8 @@
 //! Errors of the bindings and their Python exception classes.
 //!
 //! The classes live in the pure-Python module `cdock.errors` (a real hierarchy with
-//! multiple inheritance, which `create_exception!` cannot express):
-//!
-//! | class | bases | raised for |
-//! |---|---|---|
-//! | `CdockError` | `Exception` | base of all; also any core error not classified below |
-//! | `ModelError` | `CdockError, ValueError` | invalid physics input: orbits, masses, spheres, thrusters, charging environments (and no floating potential in the bracket), NaN |
-//! | `ControlError` | `CdockError, ValueError` | controller parameters, reference geometry, `Phi` overflow |
-//! | `ShapeError` | `CdockError, ValueError` | arrays of the wrong shape or inconsistent row counts |
-//! | `ScenarioError` | `CdockError, ValueError` | scenario files, strings, dicts, overrides and sweep files; simulation settings |
-//! | `SimulationError` | `CdockError, RuntimeError` | a run that could not proceed (integrator failure, an orbit driven open) |
-//! | `IntegerOverflowError` | `CdockError, ValueError, OverflowError` | a Python int beyond what its argument holds (64 bits for integer arguments, float64 for real ones) |
+//! multiple inheritance, which `create_exception!` cannot express), whose docstring's table
+//! gives each one's bases and what it is raised for; [`ErrorClass`] names them here.
 //!
 //! Wrong Python types (a string where an array belongs) raise the built-in `TypeError`,
 //! bad plain arguments (`workers=0`) the built-in `ValueError`.
