@@ -5,7 +5,7 @@ use std::sync::Mutex;
 
 use cdock_core::allocation::Demand;
 use cdock_core::allocation::{
-    Allocation, AllocationStatus, Allocator, AllocatorConfig, AllocatorKind, AnyAllocator,
+    Allocation, AllocationStatus, Allocator, AllocatorConfig, AnyAllocator,
 };
 use cdock_core::sim::Actuation;
 use nalgebra::Vector3;
@@ -71,9 +71,20 @@ result_class! {
 pub struct PyAllocator {
     /// The allocator: its warm start is state, so calls from several threads take turns.
     inner: Mutex<AnyAllocator>,
-    /// Its configuration and kind, read without waiting for a running call.
+    /// Its configuration and the values below, read without waiting for a running call.
     config: AllocatorConfig,
-    kind: AllocatorKind,
+    #[doc = py_doc!("Allocator.kind")]
+    #[pyo3(get)]
+    kind: &'static str,
+    #[doc = py_doc!("Allocator.thruster_count")]
+    #[pyo3(get)]
+    thruster_count: usize,
+    #[doc = py_doc!("Allocator.chaser_voltage_limit_v")]
+    #[pyo3(get)]
+    chaser_voltage_limit_v: f64,
+    #[doc = py_doc!("Allocator.target_voltage_max_v")]
+    #[pyo3(get)]
+    target_voltage_max_v: f64,
 }
 
 #[pymethods]
@@ -82,23 +93,15 @@ impl PyAllocator {
     #[pyo3(signature = (scenario = None))]
     fn py_new(scenario: Option<PyRef<'_, PyScenario>>) -> PyResult<Self> {
         let inner = allocator_of(scenario.as_deref())?;
+        let config = *inner.config();
         Ok(Self {
-            config: *inner.config(),
-            kind: inner.kind(),
+            config,
+            kind: inner.kind().name(),
+            thruster_count: config.thrusters.as_slice().len(),
+            chaser_voltage_limit_v: config.chaser_voltage_limit_v(),
+            target_voltage_max_v: config.target_voltage_max_v,
             inner: Mutex::new(inner),
         })
-    }
-
-    #[doc = py_doc!("Allocator.kind")]
-    #[getter]
-    fn kind(&self) -> &'static str {
-        self.kind.name()
-    }
-
-    #[doc = py_doc!("Allocator.thruster_count")]
-    #[getter]
-    fn thruster_count(&self) -> usize {
-        self.config.thrusters.as_slice().len()
     }
 
     #[doc = py_doc!("Allocator.thruster_directions_body")]
@@ -113,18 +116,6 @@ impl PyAllocator {
             })
             .collect();
         Ok(to_numpy(py, &[t.len(), 3], flat)?)
-    }
-
-    #[doc = py_doc!("Allocator.chaser_voltage_limit_v")]
-    #[getter]
-    fn chaser_voltage_limit_v(&self) -> f64 {
-        self.config.chaser_voltage_limit_v()
-    }
-
-    #[doc = py_doc!("Allocator.target_voltage_max_v")]
-    #[getter]
-    fn target_voltage_max_v(&self) -> f64 {
-        self.config.target_voltage_max_v
     }
 
     #[doc = py_doc!("Allocator.allocate")]
@@ -172,10 +163,7 @@ impl PyAllocator {
     fn __repr__(&self) -> String {
         format!(
             "Allocator(kind={:?}, thrusters={}, chaser_voltage_limit_v={}, target_voltage_max_v={})",
-            self.kind(),
-            self.thruster_count(),
-            self.chaser_voltage_limit_v(),
-            self.target_voltage_max_v()
+            self.kind, self.thruster_count, self.chaser_voltage_limit_v, self.target_voltage_max_v
         )
     }
 }

@@ -54,35 +54,20 @@ result_class! {
 #[pyclass(frozen, module = "cdock._cdock", name = "DispersionReport")]
 pub struct PyDispersionReport {
     report: DispersionReport,
+    #[pyo3(get)]
+    cases: u64,
+    #[pyo3(get)]
+    completed: u64,
+    #[pyo3(get)]
+    invalid: u64,
+    #[pyo3(get)]
+    failed: u64,
+    #[pyo3(get)]
+    cancelled: u64,
 }
 
 #[pymethods]
 impl PyDispersionReport {
-    #[getter]
-    fn cases(&self) -> u64 {
-        self.report.cases
-    }
-
-    #[getter]
-    fn completed(&self) -> u64 {
-        self.report.completed
-    }
-
-    #[getter]
-    fn invalid(&self) -> u64 {
-        self.report.invalid
-    }
-
-    #[getter]
-    fn failed(&self) -> u64 {
-        self.report.failed
-    }
-
-    #[getter]
-    fn cancelled(&self) -> u64 {
-        self.report.cancelled
-    }
-
     #[getter]
     fn docked(&self, py: Python<'_>) -> PyResult<PyRate> {
         PyRate::new(py, &self.report.docked)
@@ -249,7 +234,14 @@ pub fn dispersion_report(results: &Bound<'_, PyAny>) -> PyResult<PyDispersionRep
         Item::Invalid => CaseResult::Invalid,
         Item::Failed => CaseResult::Failed,
     }));
-    Ok(PyDispersionReport { report })
+    Ok(PyDispersionReport {
+        cases: report.cases,
+        completed: report.completed,
+        invalid: report.invalid,
+        failed: report.failed,
+        cancelled: report.cancelled,
+        report,
+    })
 }
 
 #[doc = py_doc!("lower_bound")]
