@@ -257,8 +257,12 @@ fn least_residual(
     } else {
         p.force - p.u * p.coulomb_lo
     };
-    qp.h = m.transpose() * m;
-    qp.g = -(m.transpose() * target);
+    // Into the workspace directly (`mul_to` is the product's own arithmetic, without a
+    // temporary matrix on the stack).
+    let mt = m.transpose();
+    mt.mul_to(&m, &mut qp.h);
+    mt.mul_to(&target, &mut qp.g);
+    qp.g.neg_mut();
     for k in 0..n {
         let (h, l) = p.least_residual_cost(k);
         qp.h.put(k, k, qp.h.at(k, k) + (delta * h));

@@ -10,8 +10,17 @@
 //! inequalities). Every row is normalised to unit length; tolerances are in the scaled
 //! units of the caller. Elements are reached through [`super::dense::At`] (no indexing
 //! that could panic); loop bounds `n <= NV`, `m <= MI` keep them in range.
+//!
+//! Memory (the allocator keeps one [`Qp`] in its workspace; issue 23 item 4): the
+//! Hessian, its Cholesky factor `L` and the Goldfarb-Idnani matrix `J` share one `NV x NV`
+//! matrix ([`Qp::h`]: `H` as given, `L` in its lower triangle after the factorisation,
+//! `J` from the first step on; `L`'s diagonal is kept apart while `J` is formed), only
+//! the inequalities with a dense normal store it (bounds `x_k >= lo` are unit normals),
+//! and `R` (upper triangular, one subdiagonal while a constraint is dropped) is stored
+//! packed by columns. Every entry is computed by the same operations in the same order as
+//! with separate full matrices: only where the numbers live changed.
 
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::{ArrayStorage, SMatrix, SVector, Vector3};
 
 use super::AllocationError;
 use super::dense::{At, cholesky_in_place, cholesky_solve};
@@ -26,8 +35,12 @@ pub(crate) const ME: usize = 4;
 pub(crate) const MI: usize = NV + MAX_GROUPS + 2;
 /// Active-set slots: at most `NV` active constraints and the one being added.
 pub(crate) const NA: usize = NV + 1;
-/// Marks an inequality whose normal is stored densely.
-const DENSE: usize = usize::MAX;
+/// Most inequalities with a dense normal: one per group and the two Coulomb bounds (the
+/// others are the lower bounds, unit normals).
+pub(crate) const MD: usize = MAX_GROUPS + 2;
+/// Entries of `R` stored packed: column `k` holds rows `0..=k+1` (upper triangle and one
+/// subdiagonal).
+const NR: usize = NV * (NV + 3) / 2;
 
 const SOLVER: &str = "active-set";
 
@@ -44,6 +57,14 @@ impl Default for Active {
     }
 }
 
+/// The normal of an inequality row: the unit vector `e_k` of a bound `x_k >= rhs`, or
+/// column `c` of the dense normals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Normal {
+    Unit(usize),
+    Dense(usize),
+}
+
 /// A dense strictly convex QP `min 1/2 x^T H x + g^T x` subject to `E^T x = e` and
 /// `C^T x >= c` (columns of `E`, `C` are the constraint normals), with the
 /// Goldfarb-Idnani workspace.
@@ -58,27 +79,32 @@ pub(crate) struct Qp {
     pub n: usize,
     me: usize,
     mi: usize,
+    /// Inequalities with a dense normal (columns of `ineq`).
+    n_dense: usize,
+    /// The Hessian `H` (leading `n x n` block, symmetric) as the caller sets it; the
+    /// solve factors it in place and then keeps `J` here (module docs).
     pub h: SMatrix<f64, NV, NV>,
     pub g: SVector<f64, NV>,
     eq: SMatrix<f64, NV, ME>,
     eq_rhs: SVector<f64, ME>,
-    ineq: SMatrix<f64, NV, MI>,
+    /// The dense inequality normals.
+    ineq: SMatrix<f64, NV, MD>,
     ineq_rhs: SVector<f64, MI>,
-    /// For a bound `x_k >= rhs`, `k` (its normal is the unit vector, not stored in
-    /// `ineq`); `DENSE` otherwise.
-    ineq_unit: SVector<usize, MI>,
+    /// The normal of each inequality row.
+    ineq_normal: [Normal; MI],
     /// What the multiplier of each equality row stands for, and the row's norm before
     /// normalisation.
     eq_dual: [(Dual, f64); ME],
-    /// The same for the inequality rows.
-    ineq_dual: [(Dual, f64); MI],
+    /// The same for the dense inequality rows (a bound's is `(Dual::None, 1.0)`).
+    ineq_dual: [(Dual, f64); MD],
     /// Active constraints at the solution (slots `0..n_active` of `active` and `u`).
     n_active: usize,
     // Workspace.
     pub x: SVector<f64, NV>,
-    l: SMatrix<f64, NV, NV>,
-    j: SMatrix<f64, NV, NV>,
-    r: SMatrix<f64, NV, NV>,
+    /// The diagonal of the Cholesky factor `L`, kept while `J` overwrites it.
+    l_diag: SVector<f64, NV>,
+    /// `R` packed by columns (`r_at`, `r_put`).
+    r: [f64; NR],
     d: SVector<f64, NV>,
     z: SVector<f64, NV>,
     dual_step: SVector<f64, NV>,
@@ -103,35 +129,70 @@ pub(crate) enum Dual {
 impl Qp {
     /// An empty QP with the tolerances `tolerances` gives it.
     pub(crate) fn new(tolerances: &Tolerances) -> Self {
-        Self {
-            feasibility: tolerances.qp_feasibility,
-            dependence: tolerances.qp_dependence,
-            zero_row: tolerances.qp_zero_row,
-            n: 0,
-            me: 0,
-            mi: 0,
-            h: SMatrix::zeros(),
-            g: SVector::zeros(),
-            eq: SMatrix::zeros(),
-            eq_rhs: SVector::zeros(),
-            ineq: SMatrix::zeros(),
-            ineq_rhs: SVector::zeros(),
-            ineq_unit: SVector::repeat(DENSE),
-            x: SVector::zeros(),
-            l: SMatrix::zeros(),
-            j: SMatrix::zeros(),
-            r: SMatrix::zeros(),
-            d: SVector::zeros(),
-            z: SVector::zeros(),
-            dual_step: SVector::zeros(),
-            u: SVector::zeros(),
-            active: SVector::repeat(Active::Equality(0)),
-            is_active: SVector::repeat(false),
-            slack: SVector::zeros(),
-            r_norm: 1.0,
-            eq_dual: [(Dual::None, 1.0); ME],
-            ineq_dual: [(Dual::None, 1.0); MI],
-            n_active: 0,
+        let mut qp = Self::BLANK;
+        qp.set_tolerances(tolerances);
+        qp
+    }
+
+    /// An empty QP without tolerances (all zero: [`Qp::set_tolerances`] before use), as a
+    /// constant, so that a workspace can be set up in place (written from this constant,
+    /// not built on the stack).
+    pub(crate) const BLANK: Self = Self {
+        feasibility: 0.0,
+        dependence: 0.0,
+        zero_row: 0.0,
+        n: 0,
+        me: 0,
+        mi: 0,
+        n_dense: 0,
+        h: SMatrix::from_array_storage(ArrayStorage([[0.0; NV]; NV])),
+        g: SVector::from_array_storage(ArrayStorage([[0.0; NV]; 1])),
+        eq: SMatrix::from_array_storage(ArrayStorage([[0.0; NV]; ME])),
+        eq_rhs: SVector::from_array_storage(ArrayStorage([[0.0; ME]; 1])),
+        ineq: SMatrix::from_array_storage(ArrayStorage([[0.0; NV]; MD])),
+        ineq_rhs: SVector::from_array_storage(ArrayStorage([[0.0; MI]; 1])),
+        ineq_normal: [Normal::Unit(0); MI],
+        x: SVector::from_array_storage(ArrayStorage([[0.0; NV]; 1])),
+        l_diag: SVector::from_array_storage(ArrayStorage([[0.0; NV]; 1])),
+        r: [0.0; NR],
+        d: SVector::from_array_storage(ArrayStorage([[0.0; NV]; 1])),
+        z: SVector::from_array_storage(ArrayStorage([[0.0; NV]; 1])),
+        dual_step: SVector::from_array_storage(ArrayStorage([[0.0; NV]; 1])),
+        u: SVector::from_array_storage(ArrayStorage([[0.0; NA]; 1])),
+        active: SVector::from_array_storage(ArrayStorage([[Active::Equality(0); NA]; 1])),
+        is_active: SVector::from_array_storage(ArrayStorage([[false; MI]; 1])),
+        slack: SVector::from_array_storage(ArrayStorage([[0.0; MI]; 1])),
+        r_norm: 1.0,
+        eq_dual: [(Dual::None, 1.0); ME],
+        ineq_dual: [(Dual::None, 1.0); MD],
+        n_active: 0,
+    };
+
+    /// Takes the tolerances `tolerances` gives the QP.
+    pub(crate) fn set_tolerances(&mut self, tolerances: &Tolerances) {
+        self.feasibility = tolerances.qp_feasibility;
+        self.dependence = tolerances.qp_dependence;
+        self.zero_row = tolerances.qp_zero_row;
+    }
+
+    /// Element `(i, k)` of `R` (zero below the subdiagonal).
+    #[inline]
+    fn r_at(&self, i: usize, k: usize) -> f64 {
+        if i > k + 1 {
+            return 0.0;
+        }
+        self.r.get(k * (k + 3) / 2 + i).copied().unwrap_or_default()
+    }
+
+    /// Sets element `(i, k)` of `R`; below the subdiagonal only zeros are written, and
+    /// they are not stored.
+    #[inline]
+    fn r_put(&mut self, i: usize, k: usize, value: f64) {
+        if i > k + 1 {
+            return;
+        }
+        if let Some(entry) = self.r.get_mut(k * (k + 3) / 2 + i) {
+            *entry = value;
         }
     }
 
@@ -141,6 +202,7 @@ impl Qp {
         self.n = n;
         self.me = 0;
         self.mi = 0;
+        self.n_dense = 0;
         self.h.view_mut((0, 0), (n, n)).fill(0.0);
         self.g.fill(0.0);
     }
@@ -169,13 +231,17 @@ impl Qp {
         if norm <= self.zero_row {
             return rhs <= self.feasibility;
         }
-        if self.mi < MI {
-            if let Some(slot) = self.ineq_dual.get_mut(self.mi) {
+        if self.mi < MI && self.n_dense < MD {
+            let c = self.n_dense;
+            if let Some(slot) = self.ineq_dual.get_mut(c) {
                 *slot = (dual, norm);
             }
-            self.ineq.set_column(self.mi, &(row / norm));
+            self.ineq.set_column(c, &(row / norm));
             self.ineq_rhs.put(self.mi, 0, rhs / norm);
-            self.ineq_unit.put(self.mi, 0, DENSE);
+            if let Some(slot) = self.ineq_normal.get_mut(self.mi) {
+                *slot = Normal::Dense(c);
+            }
+            self.n_dense += 1;
             self.mi += 1;
         }
         true
@@ -184,21 +250,25 @@ impl Qp {
     /// Adds the lower bound `x_k >= lo`.
     pub(crate) fn push_lower(&mut self, k: usize, lo: f64) {
         if self.mi < MI {
-            if let Some(slot) = self.ineq_dual.get_mut(self.mi) {
-                *slot = (Dual::None, 1.0);
-            }
             self.ineq_rhs.put(self.mi, 0, lo);
-            self.ineq_unit.put(self.mi, 0, k);
+            if let Some(slot) = self.ineq_normal.get_mut(self.mi) {
+                *slot = Normal::Unit(k);
+            }
             self.mi += 1;
         }
     }
 
     /// `a_i^T v` for inequality `i`.
     fn ineq_dot(&self, i: usize, v: &SVector<f64, NV>) -> f64 {
-        match self.ineq_unit.at(i, 0) {
-            DENSE => self.ineq.view((0, i), (self.n, 1)).dot(&v.rows(0, self.n)),
-            k => v[k],
+        match self.normal(i) {
+            Normal::Dense(c) => self.ineq.view((0, c), (self.n, 1)).dot(&v.rows(0, self.n)),
+            Normal::Unit(k) => v.at(k, 0),
         }
+    }
+
+    /// The normal of inequality `i`.
+    fn normal(&self, i: usize) -> Normal {
+        self.ineq_normal.get(i).copied().unwrap_or(Normal::Unit(0))
     }
 
     /// Solves the QP. `Ok(true)`: optimal, the solution in `self.x`; `Ok(false)`:
@@ -210,9 +280,10 @@ impl Qp {
     pub(crate) fn solve(&mut self) -> Result<bool, AllocationError> {
         let n = self.n;
         let feasibility = self.feasibility;
-        self.factor()?;
+        let diagonal = self.factor()?;
         // x = -H^-1 g, the unconstrained minimum.
-        self.x = cholesky_solve(&self.l, &(-self.g), n);
+        self.x = cholesky_solve(&self.h, &(-self.g), n);
+        self.form_j(diagonal);
         self.u.fill(0.0);
         self.is_active.fill(false);
         self.r_norm = 1.0;
@@ -266,19 +337,17 @@ impl Qp {
                 self.n_active = iq;
                 return Ok(true);
             };
-            let unit = self.ineq_unit.at(p, 0);
-            let normal: SVector<f64, NV> = if unit == DENSE {
-                self.ineq.column(p).into()
-            } else {
-                SVector::zeros()
+            let row = self.normal(p);
+            let normal: SVector<f64, NV> = match row {
+                Normal::Dense(c) => self.ineq.column(c).into(),
+                Normal::Unit(_) => SVector::zeros(),
             };
             self.u.put(iq, 0, 0.0);
             // Step 2: move until p is satisfied, dropping constraints that block.
             loop {
-                if unit == DENSE {
-                    self.step_direction(&normal, iq);
-                } else {
-                    self.step_direction_unit(unit, iq);
+                match row {
+                    Normal::Dense(_) => self.step_direction(&normal, iq),
+                    Normal::Unit(k) => self.step_direction_unit(k, iq),
                 }
                 // Partial (dual) step: the first active inequality whose multiplier
                 // reaches zero.
@@ -335,7 +404,10 @@ impl Qp {
         for slot in 0..self.n_active {
             let (dual, norm) = match self.active.at(slot, 0) {
                 Active::Equality(i) => self.eq_dual.get(i),
-                Active::Inequality(i) => self.ineq_dual.get(i),
+                Active::Inequality(i) => match self.normal(i) {
+                    Normal::Dense(c) => self.ineq_dual.get(c),
+                    Normal::Unit(_) => None,
+                },
             }
             .copied()
             .unwrap_or((Dual::None, 1.0));
@@ -349,14 +421,15 @@ impl Qp {
         (lambda, nu)
     }
 
-    /// Cholesky factor `H = L L^T` and `J = L^-T`.
-    fn factor(&mut self) -> Result<(), AllocationError> {
+    /// Cholesky factor `H = L L^T`, in place (`L` in the lower triangle of `h`, its
+    /// upper triangle left as it was); `L`'s diagonal also in `l_diag`. A diagonal `H`
+    /// gives the diagonal `L` with exact zeros below the diagonal. `Ok(true)` for a
+    /// diagonal `H`.
+    fn factor(&mut self) -> Result<bool, AllocationError> {
         let n = self.n;
-        // Only the leading n x n blocks are read; L's upper part never.
-        self.j.view_mut((0, 0), (n, n)).fill(0.0);
+        // Only the leading n x n block is read; L's upper part never.
         let diagonal = (0..n).all(|i| (0..i).all(|k| self.h.at(i, k) == 0.0));
         if diagonal {
-            self.l.view_mut((0, 0), (n, n)).fill(0.0);
             for i in 0..n {
                 let h = self.h.at(i, i);
                 if !(h > 0.0) {
@@ -365,31 +438,52 @@ impl Qp {
                         reason: "the Hessian is not positive definite",
                     });
                 }
-                self.l.put(i, i, crate::math::sqrt(h));
-                self.j.put(i, i, 1.0 / self.l.at(i, i));
+                for k in i + 1..n {
+                    self.h.put(k, i, 0.0);
+                }
+                self.h.put(i, i, crate::math::sqrt(h));
             }
-            return Ok(());
-        }
-        self.l
-            .view_mut((0, 0), (n, n))
-            .copy_from(&self.h.view((0, 0), (n, n)));
-        if !cholesky_in_place(&mut self.l, n) {
+        } else if !cholesky_in_place(&mut self.h, n) {
             return Err(AllocationError::Solver {
                 solver: SOLVER,
                 reason: "the Hessian is not positive definite",
             });
         }
-        // Column i of J solves L^T z = e_i (upper triangular).
+        for i in 0..n {
+            self.l_diag.put(i, 0, self.h.at(i, i));
+        }
+        Ok(diagonal)
+    }
+
+    /// `J = L^-T` over the factor in `h` (upper triangular, written over `L`'s upper
+    /// triangle and diagonal, from `L`'s strictly lower triangle and `l_diag`), then the
+    /// lower triangle cleared: `h` holds `J` from here on. For a `diagonal` factor, the
+    /// diagonal `J` directly.
+    fn form_j(&mut self, diagonal: bool) {
+        let n = self.n;
+        if diagonal {
+            self.h.view_mut((0, 0), (n, n)).fill(0.0);
+            for i in 0..n {
+                self.h.put(i, i, 1.0 / self.l_diag.at(i, 0));
+            }
+            return;
+        }
+        // Column i of J solves L^T z = e_i (upper triangular). It reads L(m, k), m > k,
+        // and J(m, i), m <= i: entries column i has already written.
         for i in 0..n {
             for k in (0..=i).rev() {
                 let mut s = if k == i { 1.0 } else { 0.0 };
                 for m in k + 1..=i {
-                    s -= self.l.at(m, k) * self.j.at(m, i);
+                    s -= self.h.at(m, k) * self.h.at(m, i);
                 }
-                self.j.put(k, i, s / self.l.at(k, k));
+                self.h.put(k, i, s / self.l_diag.at(k, 0));
             }
         }
-        Ok(())
+        for i in 0..n {
+            for k in i + 1..n {
+                self.h.put(k, i, 0.0);
+            }
+        }
     }
 
     /// `d = J^T n`, primal step `z = J_2 d_2`, dual step `r = R^-1 d_1` for `iq` active.
@@ -398,7 +492,7 @@ impl Qp {
         for i in 0..n {
             let mut s = 0.0;
             for k in 0..n {
-                s += self.j.at(k, i) * normal.at(k, 0);
+                s += self.h.at(k, i) * normal.at(k, 0);
             }
             self.d.put(i, 0, s);
         }
@@ -408,7 +502,7 @@ impl Qp {
     /// [`Qp::step_direction`] for the unit normal `e_k`: `d` is row `k` of `J`.
     fn step_direction_unit(&mut self, k: usize, iq: usize) {
         for i in 0..self.n {
-            self.d.put(i, 0, self.j.at(k, i));
+            self.d.put(i, 0, self.h.at(k, i));
         }
         self.steps_from_d(iq);
     }
@@ -419,16 +513,16 @@ impl Qp {
         for i in 0..n {
             let mut s = 0.0;
             for k in iq..n {
-                s += self.j.at(i, k) * self.d.at(k, 0);
+                s += self.h.at(i, k) * self.d.at(k, 0);
             }
             self.z.put(i, 0, s);
         }
         for i in (0..iq).rev() {
             let mut s = self.d.at(i, 0);
             for k in i + 1..iq {
-                s -= self.r.at(i, k) * self.dual_step.at(k, 0);
+                s -= self.r_at(i, k) * self.dual_step.at(k, 0);
             }
-            self.dual_step.put(i, 0, s / self.r.at(i, i));
+            self.dual_step.put(i, 0, s / self.r_at(i, i));
         }
     }
 
@@ -469,16 +563,15 @@ impl Qp {
             }
             let xny = ss / (1.0 + cc);
             for k in 0..n {
-                let t1 = self.j.at(k, jj - 1);
-                let t2 = self.j.at(k, jj);
+                let t1 = self.h.at(k, jj - 1);
+                let t2 = self.h.at(k, jj);
                 let new = t1 * cc + t2 * ss;
-                self.j.put(k, jj - 1, new);
-                self.j.put(k, jj, xny * (t1 + new) - t2);
+                self.h.put(k, jj - 1, new);
+                self.h.put(k, jj, xny * (t1 + new) - t2);
             }
         }
         for i in 0..n {
-            self.r
-                .put(i, *iq, if i <= *iq { self.d.at(i, 0) } else { 0.0 });
+            self.r_put(i, *iq, if i <= *iq { self.d.at(i, 0) } else { 0.0 });
         }
         self.r_norm = self.r_norm.max(self.d.at(*iq, 0).abs());
         *iq += 1;
@@ -496,11 +589,11 @@ impl Qp {
             self.active.put(i, 0, self.active.at(i + 1, 0));
             self.u.put(i, 0, self.u.at(i + 1, 0));
             for k in 0..n {
-                self.r.put(
+                self.r_put(
                     k,
                     i,
                     if i + 1 < *iq {
-                        self.r.at(k, i + 1)
+                        self.r_at(k, i + 1)
                     } else {
                         0.0
                     },
@@ -510,34 +603,34 @@ impl Qp {
         self.u.put(*iq, 0, 0.0);
         *iq -= 1;
         for jj in slot..*iq {
-            let (cc, ss) = (self.r.at(jj, jj), self.r.at(jj + 1, jj));
+            let (cc, ss) = (self.r_at(jj, jj), self.r_at(jj + 1, jj));
             let h = crate::math::sqrt(cc * cc + ss * ss);
             if h == 0.0 {
                 continue;
             }
             let (mut cc, mut ss) = (cc / h, ss / h);
-            self.r.put(jj + 1, jj, 0.0);
+            self.r_put(jj + 1, jj, 0.0);
             if cc < 0.0 {
-                self.r.put(jj, jj, -h);
+                self.r_put(jj, jj, -h);
                 cc = -cc;
                 ss = -ss;
             } else {
-                self.r.put(jj, jj, h);
+                self.r_put(jj, jj, h);
             }
             let xny = ss / (1.0 + cc);
             for k in jj + 1..*iq {
-                let t1 = self.r.at(jj, k);
-                let t2 = self.r.at(jj + 1, k);
+                let t1 = self.r_at(jj, k);
+                let t2 = self.r_at(jj + 1, k);
                 let new = t1 * cc + t2 * ss;
-                self.r.put(jj, k, new);
-                self.r.put(jj + 1, k, xny * (t1 + new) - t2);
+                self.r_put(jj, k, new);
+                self.r_put(jj + 1, k, xny * (t1 + new) - t2);
             }
             for k in 0..n {
-                let t1 = self.j.at(k, jj);
-                let t2 = self.j.at(k, jj + 1);
+                let t1 = self.h.at(k, jj);
+                let t2 = self.h.at(k, jj + 1);
                 let new = t1 * cc + t2 * ss;
-                self.j.put(k, jj, new);
-                self.j.put(k, jj + 1, xny * (new + t1) - t2);
+                self.h.put(k, jj, new);
+                self.h.put(k, jj + 1, xny * (new + t1) - t2);
             }
         }
     }
