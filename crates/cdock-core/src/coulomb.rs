@@ -136,6 +136,14 @@ pub struct SpherePair {
 }
 
 impl SpherePair {
+    /// A placeholder (not a valid pair: every field zero), only to be written in
+    /// place and overwritten before use (`crate::onboard::OnboardState::init_in`).
+    pub(crate) const PLACEHOLDER: Self = Self {
+        radius_target_m: 0.0,
+        radius_chaser_m: 0.0,
+        k_c_n_m2_c2: 0.0,
+    };
+
     /// Target radius `R_t` and chaser radius `R_c` (m), both finite and > 0, with the
     /// CODATA Coulomb constant [`K_COULOMB_N_M2_C2`] (change it with
     /// [`SpherePair::with_coulomb_constant`]).
@@ -271,6 +279,13 @@ pub struct CoulombInteraction {
 }
 
 impl CoulombInteraction {
+    /// A placeholder (not a valid interaction: every field zero), only to be written in
+    /// place and overwritten before use (`crate::onboard::OnboardState::init_in`).
+    pub(crate) const PLACEHOLDER: Self = Self {
+        spheres: SpherePair::PLACEHOLDER,
+        model: CoulombModel::PointCharge,
+    };
+
     /// Combines spheres (already validated) and a model (validated here).
     ///
     /// # Errors

@@ -85,6 +85,7 @@ impl From<crate::onboard::OnboardError> for Error {
         match e {
             OnboardError::Orbit(e) => Self::Orbit(e),
             OnboardError::Allocation(e) => Self::Allocation(e),
+            OnboardError::Control(e) => Self::Control(e),
         }
     }
 }

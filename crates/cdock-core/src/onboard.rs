@@ -9,10 +9,15 @@
 //! the microcontroller is what the simulation ran, call for call: the allocator is called
 //! once per control step, in order, and keeps whatever state it keeps between calls.
 
+use core::mem::MaybeUninit;
+
 use nalgebra::Vector3;
 
-use crate::allocation::{Allocation, AllocationError, AllocationStatus, Allocator, Demand};
-use crate::control::{ControlInput, ControlOutput};
+use crate::allocation::{
+    ActiveSetAllocator, Allocation, AllocationError, AllocationStatus, Allocator, AllocatorConfig,
+    Demand,
+};
+use crate::control::{ControlError, ControlInput, ControlOutput, Controller, Ptsmc};
 use crate::orbit::frames::rtn_axes;
 use crate::orbit::{CartesianState, OrbitError};
 
@@ -258,6 +263,9 @@ pub enum OnboardError {
     /// Invalid allocator configuration or demand, or an allocation that failed.
     #[error(transparent)]
     Allocation(#[from] AllocationError),
+    /// The controller's step failed ([`OnboardState::step`]).
+    #[error(transparent)]
+    Control(#[from] ControlError),
 }
 
 /// The allocation of one controller command, from what the controller measured: the ECI
@@ -268,6 +276,7 @@ pub enum OnboardError {
 /// # Errors
 /// [`OnboardError::Orbit`] for states that are not orbits, [`OnboardError::Allocation`]
 /// for the allocator's errors.
+#[inline(never)]
 pub fn allocate_command<A: Allocator + ?Sized>(
     allocator: &mut A,
     rules: &PotentialRules,
@@ -280,6 +289,104 @@ pub fn allocate_command<A: Allocator + ?Sized>(
     let d = target_from_chaser_rtn_m(&target, &chaser)?;
     let force = command.accel_rtn_mps2 * input.mass_kg;
     Ok(rules.allocate(allocator, &force, &d)?)
+}
+
+/// Everything the flight computer keeps from one control step to the next: the PTSMC
+/// controller, the no_std allocator (its configuration, QP workspace and certificate) and
+/// the potential rules; `size_of::<OnboardState>()` bytes (the firmware runner prints it
+/// for the Cortex-M). Set up in the caller's memory with [`OnboardState::init_in`], then
+/// one [`OnboardState::step`] per control instant. No heap.
+#[derive(Debug)]
+pub struct OnboardState {
+    controller: Ptsmc,
+    allocator: ActiveSetAllocator,
+    rules: PotentialRules,
+    /// Gravitational parameter of the central body, m^3/s^2.
+    mu_m3_s2: f64,
+}
+
+impl OnboardState {
+    /// The on-board state built in place in `slot` (a static, a caller-owned workspace):
+    /// written there from a constant (not built on the stack and copied, so setting up
+    /// takes a few hundred bytes of stack), then the allocator set up in place for
+    /// `config` (validated here, [`crate::allocation::CertifiedAllocator::init`]), the controller, the potential rules and the gravitational
+    /// parameter `mu_m3_s2` (m^3/s^2) of [`allocate_command`]. On an error `slot` is left
+    /// uninitialised.
+    ///
+    /// # Errors
+    /// [`OnboardError::Allocation`] for an invalid allocator configuration.
+    pub fn init_in<'a>(
+        slot: &'a mut MaybeUninit<Self>,
+        controller: Ptsmc,
+        config: &AllocatorConfig,
+        rules: PotentialRules,
+        mu_m3_s2: f64,
+    ) -> Result<&'a mut Self, OnboardError> {
+        config.validate()?;
+        let this = slot.write(Self::BLANK);
+        this.allocator.init(config)?;
+        this.controller = controller;
+        this.rules = rules;
+        this.mu_m3_s2 = mu_m3_s2;
+        Ok(this)
+    }
+
+    /// A state not set up yet (placeholders), as a constant: what
+    /// [`OnboardState::init_in`] writes in place before setting each part up.
+    const BLANK: Self = Self {
+        controller: Ptsmc::PLACEHOLDER,
+        allocator: ActiveSetAllocator::BLANK,
+        rules: PotentialRules {
+            final_distance_m: 0.0,
+            safe_potential_difference_v: 0.0,
+            final_potentials: FinalPotentials::Zero,
+            environment_current_a: 0.0,
+        },
+        mu_m3_s2: 0.0,
+    };
+
+    /// One control step, as the simulation runs it: the controller's command for
+    /// `input`, then its allocation ([`allocate_command`]).
+    ///
+    /// # Errors
+    /// [`OnboardError::Control`] for the controller's errors, the others as
+    /// [`allocate_command`].
+    pub fn step(
+        &mut self,
+        input: &ControlInput,
+    ) -> Result<(ControlOutput, Allocation), OnboardError> {
+        let command = self.controller.step(input)?;
+        let allocation = allocate_command(
+            &mut self.allocator,
+            &self.rules,
+            self.mu_m3_s2,
+            input,
+            &command,
+        )?;
+        Ok((command, allocation))
+    }
+
+    /// The controller.
+    pub fn controller_mut(&mut self) -> &mut Ptsmc {
+        &mut self.controller
+    }
+
+    /// The allocator (for example to [`Allocator::reset_warm_start`]).
+    pub fn allocator_mut(&mut self) -> &mut ActiveSetAllocator {
+        &mut self.allocator
+    }
+
+    /// The potential rules.
+    #[must_use]
+    pub fn rules(&self) -> &PotentialRules {
+        &self.rules
+    }
+
+    /// The gravitational parameter of [`allocate_command`], m^3/s^2.
+    #[must_use]
+    pub fn mu_m3_s2(&self) -> f64 {
+        self.mu_m3_s2
+    }
 }
 
 #[cfg(test)]

@@ -184,6 +184,15 @@ pub struct Electrospray {
 }
 
 impl Electrospray {
+    /// A placeholder (not a valid emitter: every field zero, the direction `+x`), only to be written in
+    /// place and overwritten before use (`crate::onboard::OnboardState::init_in`).
+    pub(crate) const PLACEHOLDER: Self = Self {
+        direction_body: Unit::new_unchecked(Vector3::new(1.0, 0.0, 0.0)),
+        current_max_a: 0.0,
+        v_th_v: 0.0,
+        q_over_m_c_per_kg: 0.0,
+    };
+
     /// An emitter pushing the chaser along `direction_body` (chaser body frame, unit norm
     /// within [`math::UNIT_NORM_TOLERANCE`], then normalised; the beam leaves along the
     /// opposite direction), with maximum current `I_max` (A), extraction voltage `V_th`

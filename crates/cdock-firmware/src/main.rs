@@ -3,11 +3,13 @@
 //! the hybrid docking (embedded in the image, see `protocol`), the PTSMC step and the
 //! allocation of its command by the no_std active-set allocator, called in order on
 //! contiguous control steps as the simulation calls them ([`cdock_core::onboard`]),
-//! with the allocator built afresh at the first frame of each window.
+//! with the allocator started cold at the first frame of each window.
 //!
-//! No heap: the allocator lives in a static ([`cortex_m::singleton!`]). Reports go to the
-//! host over semihosting (`protocol`): each step's outputs as f64 bit patterns with the
-//! SysTick ticks of the controller step and of the allocation, the stack use, then `END`.
+//! No heap: the on-board state ([`OnboardState`]: controller, allocator, potential rules)
+//! is built in place in a static ([`cortex_m::singleton!`], [`OnboardState::init_in`]),
+//! never on the stack. Reports go to the host over semihosting (`protocol`): each step's
+//! outputs as f64 bit patterns with the SysTick ticks of the controller step and of the
+//! allocation, the size of the state and the stack peak of each phase, then `END`.
 //! Any failure (an error, a panic, a hard fault, a stack that reached the end of its
 //! region) prints a line naming it and exits QEMU with a failure status.
 //!
@@ -30,11 +32,13 @@ mod protocol;
 use core::fmt;
 use core::hint::black_box;
 
+use core::mem::{MaybeUninit, size_of};
+
 use cdock_core::allocation::{ActiveSetAllocator, Allocator as _};
 use cdock_core::constants::MU_EARTH_M3_S2;
-use cdock_core::control::Controller as _;
+use cdock_core::control::{Controller as _, Ptsmc};
 use cdock_core::demo::{demo_allocated_controller, demo_allocator_config, demo_potential_rules};
-use cdock_core::onboard::allocate_command;
+use cdock_core::onboard::{OnboardState, allocate_command};
 use cortex_m::peripheral::SYST;
 use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::{ExceptionFrame, entry, exception};
@@ -69,7 +73,7 @@ impl fmt::Display for Failure {
             Self::Core(e) => write!(f, "cdock-core: {e}"),
             Self::Orbit(e) => write!(f, "input state: {e}"),
             Self::NoPeripherals => write!(f, "core peripherals already taken"),
-            Self::AllocatorTaken => write!(f, "allocator static already taken"),
+            Self::AllocatorTaken => write!(f, "on-board state static already taken"),
             Self::StackOverflow => write!(
                 f,
                 "stack overflow: the stack came within {} bytes of the end of its region ({} bytes)",
@@ -221,16 +225,19 @@ fn run() -> Result<(), Failure> {
     }
 
     let h = header(INPUTS).map_err(Failure::Inputs)?;
-    let mut controller = demo_allocated_controller()?;
-    let rules = demo_potential_rules();
-    let config = demo_allocator_config(h.voltage_max_v)?;
-    let fresh = ActiveSetAllocator::try_new(config).map_err(cdock_core::Error::from)?;
-    let allocator: &'static mut ActiveSetAllocator =
-        cortex_m::singleton!(: ActiveSetAllocator = fresh).ok_or(Failure::AllocatorTaken)?;
+    cortex_m_stack::repaint_stack();
+    let state = set_up(h.voltage_max_v)?;
     let (setup_stack, overflow) = stack_used();
     if overflow {
         return Err(Failure::StackOverflow);
     }
+    hprintln!(
+        "STATE bytes={} controller={} allocator={}",
+        size_of::<OnboardState>(),
+        size_of::<Ptsmc>(),
+        size_of::<ActiveSetAllocator>()
+    );
+    let (rules, mu) = (*state.rules(), state.mu_m3_s2());
 
     let mut window = None;
     let mut steps_stack = 0_u32;
@@ -239,20 +246,20 @@ fn run() -> Result<(), Failure> {
         if window != Some(frame.window) {
             // A window starts cold (no warm start from the previous window), in place:
             // a fresh allocator would be built on the stack first.
-            allocator.reset_warm_start();
+            state.allocator_mut().reset_warm_start();
             window = Some(frame.window);
         }
         let input = frame.input().map_err(Failure::Orbit)?;
         cortex_m_stack::repaint_stack();
 
         let t0 = SYST::get_current();
-        let command = black_box(&mut controller).step(black_box(&input));
+        let command = black_box(state.controller_mut()).step(black_box(&input));
         let command = black_box(command).map_err(cdock_core::Error::from)?;
         let t1 = SYST::get_current();
         let allocation = allocate_command(
-            black_box(&mut *allocator),
+            black_box(state.allocator_mut()),
             black_box(&rules),
-            MU_EARTH_M3_S2,
+            mu,
             black_box(&input),
             black_box(&command),
         );
@@ -272,9 +279,7 @@ fn run() -> Result<(), Failure> {
             control: control_values(&command),
             allocation: allocation_values(&allocation),
         };
-        let mut line = Line::new();
-        write_step(&mut line, &report).map_err(|_| Failure::Report)?;
-        cortex_m_semihosting::hprint!("{}", line.as_str());
+        print_step(&report)?;
         count += 1;
     }
     hprintln!(
@@ -284,6 +289,30 @@ fn run() -> Result<(), Failure> {
         steps_stack
     );
     hprintln!("END frames={} expected={}", count, h.frames);
+    Ok(())
+}
+
+/// The on-board state, built in place in its static: the stack holds the arguments, not
+/// the state (the set-up phase's stack peak shows it).
+#[inline(never)]
+fn set_up(voltage_max_v: f64) -> Result<&'static mut OnboardState, Failure> {
+    let controller = demo_allocated_controller()?;
+    let rules = demo_potential_rules();
+    let config = demo_allocator_config(voltage_max_v)?;
+    let slot: &'static mut MaybeUninit<OnboardState> =
+        cortex_m::singleton!(: MaybeUninit<OnboardState> = MaybeUninit::uninit())
+            .ok_or(Failure::AllocatorTaken)?;
+    OnboardState::init_in(slot, controller, &config, rules, MU_EARTH_M3_S2)
+        .map_err(|e| Failure::Core(e.into()))
+}
+
+/// One step's report line, assembled in this frame (not in the steps' caller, whose frame
+/// the steps' stack peak includes) and written with one semihosting call.
+#[inline(never)]
+fn print_step(report: &StepReport) -> Result<(), Failure> {
+    let mut line = Line::new();
+    write_step(&mut line, report).map_err(|_| Failure::Report)?;
+    cortex_m_semihosting::hprint!("{}", line.as_str());
     Ok(())
 }
 

@@ -39,13 +39,28 @@ use super::problem::{NX, VcProblem};
 use super::qp::{Dual, NV, Qp};
 use super::settings::Tolerances;
 use super::setup::Setup;
-use super::traits::{Candidate, VcSolver};
+use super::traits::{Candidate, InPlaceSolver, VcSolver};
 use super::{AllocationError, AllocatorConfig};
 
 /// The no_std allocator: the certified `V_c` search (warm-started from the previous
 /// call's certificate) over the Goldfarb-Idnani QP at fixed `V_c`
 /// ([`ActiveSetSolver`]).
 pub type ActiveSetAllocator = CertifiedAllocator<ActiveSetSolver>;
+
+impl InPlaceSolver for ActiveSetSolver {
+    const BLANK: Self = Self {
+        qp: Qp::BLANK,
+        hot: None,
+    };
+
+    /// The QP's tolerances and no hot start: what [`VcSolver::new`] gives (the QP's
+    /// matrices are rewritten by every solve before they are read).
+    fn init(&mut self, config: &AllocatorConfig) -> Result<(), AllocationError> {
+        self.qp.set_tolerances(&config.tolerances);
+        self.hot = None;
+        Ok(())
+    }
+}
 
 /// Row `k` of the thrust matrix projected on `axis`, padded to the QP size.
 fn projected_row(p: &VcProblem, axis: &Vector3<f64>) -> SVector<f64, NV> {

@@ -67,26 +67,31 @@ pub(crate) struct Certificate {
 
 impl Default for Certificate {
     fn default() -> Self {
-        Self {
-            valid: false,
-            vc_v: 0.0,
-            vc_limit_v: 0.0,
-            max_difference_v: None,
-            environment_current_a: 0.0,
-            cuts: [None; MAX_CUTS],
-            n_cuts: 0,
-            pieces: [Piece {
-                lo: 0.0,
-                hi: 0.0,
-                cut: None,
-                groups: 0.0,
-                target: Target::Value,
-            }; MAX_PIECES],
-            n_pieces: 0,
-            problem: None,
-            star: None,
-        }
+        Self::BLANK
     }
+}
+
+impl Certificate {
+    /// An empty certificate, as a constant (written in place, not built on the stack).
+    pub(crate) const BLANK: Self = Self {
+        valid: false,
+        vc_v: 0.0,
+        vc_limit_v: 0.0,
+        max_difference_v: None,
+        environment_current_a: 0.0,
+        cuts: [None; MAX_CUTS],
+        n_cuts: 0,
+        pieces: [Piece {
+            lo: 0.0,
+            hi: 0.0,
+            cut: None,
+            groups: 0.0,
+            target: Target::Value,
+        }; MAX_PIECES],
+        n_pieces: 0,
+        problem: None,
+        star: None,
+    };
 }
 
 impl Certificate {
@@ -184,12 +189,28 @@ impl Certificate {
     }
 }
 
+/// The group term of `cut` over `piece` ([`group_term`] with the problems at its ends),
+/// the two problems in this function's frame only.
+#[inline(never)]
+fn piece_group_term(
+    setup: &Setup<'_>,
+    cut: &Cut,
+    delta: f64,
+    piece: &Piece,
+) -> Result<f64, AllocationError> {
+    let (mut p_lo, mut p_hi) = (VcProblem::EMPTY, VcProblem::EMPTY);
+    p_lo.fill(setup, piece.lo)?;
+    p_hi.fill(setup, piece.hi)?;
+    Ok(group_term(cut, Target::Value, delta, &p_lo, &p_hi))
+}
+
 /// A warm search: the allocation at the certified optimum's `V_c` for a new demand, if
 /// the certificate still proves it optimal (with the solve of `solver` there); `None`
 /// when the cold search must run.
 ///
 /// # Errors
 /// Errors of the solver.
+#[inline(never)]
 pub(crate) fn warm(
     setup: &Setup<'_>,
     solver: &mut dyn VcSolver,
@@ -249,11 +270,7 @@ pub(crate) fn warm(
             Some((star, p_lo, p_hi)) if *star == i => {
                 group_term(&new_cut, Target::Value, delta, p_lo, p_hi)
             }
-            _ => {
-                let p_lo = VcProblem::new(setup, piece.lo)?;
-                let p_hi = VcProblem::new(setup, piece.hi)?;
-                group_term(&new_cut, Target::Value, delta, &p_lo, &p_hi)
-            }
+            _ => piece_group_term(setup, &new_cut, delta, &piece)?,
         };
         if !holds(&new_cut, groups) {
             cert.invalidate();

@@ -69,10 +69,23 @@ pub(crate) fn allocate_degrading(
     vc_v: Option<f64>,
     mut allocate: impl FnMut(&Demand) -> Result<Allocation, AllocationError>,
 ) -> Result<Allocation, AllocationError> {
-    let infeasible = match allocate(demand) {
-        Err(e @ AllocationError::ChargeBalanceInfeasible { .. }) => e,
-        other => return other,
-    };
+    match allocate(demand) {
+        Err(e @ AllocationError::ChargeBalanceInfeasible { .. }) => {
+            degraded(config, demand, vc_v, e)
+        }
+        other => other,
+    }
+}
+
+/// [`allocate_degrading`] where `allocate` found the charge balance `infeasible`: out of
+/// line, so that its frame is not on the stack of every allocation.
+#[inline(never)]
+fn degraded(
+    config: &AllocatorConfig,
+    demand: &Demand,
+    vc_v: Option<f64>,
+    infeasible: AllocationError,
+) -> Result<Allocation, AllocationError> {
     let (lo, hi) = config.net_current_range_a(vc_v.unwrap_or(0.0))?;
     let wanted = demand.environment_current_a;
     if (lo..=hi).contains(&wanted) {

@@ -17,6 +17,13 @@ pub struct ThrusterLayout {
 }
 
 impl ThrusterLayout {
+    /// A placeholder (not a valid layout: every field zero, no thrusters), only to be written in
+    /// place and overwritten before use (`crate::onboard::OnboardState::init_in`).
+    pub(crate) const PLACEHOLDER: Self = Self {
+        thrusters: [Electrospray::PLACEHOLDER; MAX_THRUSTERS],
+        len: 0,
+    };
+
     /// A layout of the given (already validated) thrusters, in that order.
     ///
     /// # Errors

@@ -133,7 +133,7 @@ pub use self::settings::{
     SearchSettings, Tolerances,
 };
 pub use self::simplified::SimplifiedAllocator;
-pub use self::traits::VcSolver;
+pub use self::traits::{InPlaceSolver, VcSolver};
 #[cfg(feature = "alloc")]
 pub use any::{AllocatorKind, AnyAllocator};
 
@@ -281,6 +281,23 @@ pub struct AllocatorConfig {
 }
 
 impl AllocatorConfig {
+    /// A placeholder (not a valid configuration: every field zero, no thrusters), only to be written in
+    /// place and overwritten before use (`crate::onboard::OnboardState::init_in`).
+    pub(crate) const PLACEHOLDER: Self = Self {
+        thrusters: ThrusterLayout::PLACEHOLDER,
+        coulomb: CoulombInteraction::PLACEHOLDER,
+        chaser_voltage_max_v: 0.0,
+        target_voltage_max_v: 0.0,
+        gun: None,
+        objective: Objective::SumOfSquares,
+        gun_weight: 0.0,
+        search: SearchSettings {
+            grid_points: 0,
+            tolerance_v: 0.0,
+        },
+        tolerances: Tolerances::DEFAULT,
+    };
+
     /// A configuration without gun, with [`Objective::SumOfSquares`],
     /// [`DEFAULT_GUN_WEIGHT`], the default search and the default tolerances; limits in V.
     #[must_use]

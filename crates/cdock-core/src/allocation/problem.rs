@@ -20,7 +20,7 @@
 //!   I_s)^2`, `l = 0`; total current: `h = 0`, `l_k = w_k I_max,k / I_s`), with `w_k = 1`
 //!   for thrusters and `w_g` for the gun; `f_c` costs nothing.
 
-use nalgebra::{SMatrix, SVector, Vector3};
+use nalgebra::{ArrayStorage, SMatrix, SVector, Vector3};
 
 use super::dense::At;
 use super::setup::Setup;
@@ -94,12 +94,60 @@ pub struct VcProblem {
 
 impl VcProblem {
     /// The problem at chaser potential `vc` (V, within the allowed interval).
-    #[inline(never)]
+    #[inline]
     pub fn new(setup: &Setup<'_>, vc: f64) -> Result<Self, AllocationError> {
+        let mut p = Self::EMPTY;
+        p.fill(setup, vc)?;
+        Ok(p)
+    }
+
+    /// Whether the charge can be balanced at `vc` ([`VcProblem::charge_feasible`] of
+    /// [`VcProblem::new`]), with the problem in this function's frame only.
+    ///
+    /// # Errors
+    /// As [`VcProblem::new`].
+    #[inline(never)]
+    pub(crate) fn charge_feasible_at(setup: &Setup<'_>, vc: f64) -> Result<bool, AllocationError> {
+        let mut p = Self::EMPTY;
+        p.fill(setup, vc)?;
+        Ok(p.charge_feasible)
+    }
+
+    /// No variables, all zero (what [`VcProblem::fill`] overwrites).
+    pub(crate) const EMPTY: Self = Self {
+        vc_v: 0.0,
+        n: 0,
+        vars: [Var::Gun; NX],
+        unit_a: SVector::from_array_storage(ArrayStorage([[0.0; NX]; 1])),
+        thrust: SMatrix::from_array_storage(ArrayStorage([[0.0; 3]; NX])),
+        charge: SVector::from_array_storage(ArrayStorage([[0.0; NX]; 1])),
+        hess: SVector::from_array_storage(ArrayStorage([[0.0; NX]; 1])),
+        lin: SVector::from_array_storage(ArrayStorage([[0.0; NX]; 1])),
+        groups: [Group {
+            first: 0,
+            second: None,
+        }; MAX_GROUPS],
+        n_groups: 0,
+        u: Vector3::new(0.0, 0.0, 0.0),
+        coulomb_lo: 0.0,
+        coulomb_hi: 0.0,
+        force: Vector3::new(0.0, 0.0, 0.0),
+        charge_target: 0.0,
+        charge_feasible: false,
+    };
+
+    /// [`VcProblem::new`] written into `self` (no copy of the problem on the stack); on
+    /// an error `self` holds a partial problem.
+    ///
+    /// # Errors
+    /// As [`VcProblem::new`].
+    #[inline(never)]
+    pub fn fill(&mut self, setup: &Setup<'_>, vc: f64) -> Result<(), AllocationError> {
         let config = setup.config;
         let negligible = config.tolerances.negligible_current_ratio;
         let (f_s, i_s) = (setup.force_scale_n, setup.current_scale_a);
-        let mut p = Self {
+        let p = self;
+        *p = Self {
             vc_v: vc,
             n: 0,
             vars: [Var::Gun; NX],
@@ -181,7 +229,7 @@ impl VcProblem {
             p.n = 0;
             p.n_groups = 0;
         }
-        Ok(p)
+        Ok(())
     }
 
     #[allow(clippy::too_many_arguments)]

@@ -81,7 +81,8 @@ impl State<'_> {
         }
         let slot = self.n_evaluated;
         self.n_evaluated += 1;
-        let p = VcProblem::new(self.setup, vc)?;
+        let mut p = VcProblem::EMPTY;
+        p.fill(self.setup, vc)?;
         let candidate = if p.charge_feasible {
             self.solver.solve(self.setup, &p)?
         } else {
@@ -140,8 +141,9 @@ impl State<'_> {
             return Ok(Err(f64::NEG_INFINITY));
         };
         let mut lowest = f64::NEG_INFINITY;
-        let p_lo = VcProblem::new(self.setup, lo)?;
-        let p_hi = VcProblem::new(self.setup, hi)?;
+        let (mut p_lo, mut p_hi) = (VcProblem::EMPTY, VcProblem::EMPTY);
+        p_lo.fill(self.setup, lo)?;
+        p_hi.fill(self.setup, hi)?;
         let tolerances = &self.setup.config.tolerances;
         let level = threshold(best.value, tolerances);
         for k in 0..self.cert.n_cuts() {
@@ -186,7 +188,7 @@ impl State<'_> {
         let mut count = 0;
         for &(lo, hi) in segs {
             // Charge feasibility is the same throughout a segment.
-            if !VcProblem::new(self.setup, lo)?.charge_feasible {
+            if !VcProblem::charge_feasible_at(self.setup, lo)? {
                 continue;
             }
             if let Some(slot) = pending.get_mut(count) {

@@ -117,3 +117,21 @@ pub trait VcSolver {
     /// working set): the next solve depends on its problem alone.
     fn reset(&mut self) {}
 }
+
+/// A [`VcSolver`] whose workspace can be set up where it will live, without a copy of it
+/// on the stack (a flight computer's caller-owned workspace, issue 23): a constant blank
+/// value is written in place ([`InPlaceSolver::BLANK`], a copy from a constant, not a value
+/// built on the stack), then [`InPlaceSolver::init`] sets it up for a configuration.
+/// [`ActiveSetSolver`](super::ActiveSetSolver) implements it;
+/// [`CertifiedAllocator::init_in`](super::CertifiedAllocator::init_in) uses it.
+pub trait InPlaceSolver: VcSolver + Sized {
+    /// A solver not set up yet ([`InPlaceSolver::init`] before any solve).
+    const BLANK: Self;
+
+    /// Sets `self` up, in place, for the validated `config`: afterwards it solves as
+    /// [`VcSolver::new`]`(config)` would.
+    ///
+    /// # Errors
+    /// As [`VcSolver::new`].
+    fn init(&mut self, config: &AllocatorConfig) -> Result<(), AllocationError>;
+}

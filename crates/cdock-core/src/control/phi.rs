@@ -80,6 +80,14 @@ pub struct PhiParams {
 }
 
 impl PhiParams {
+    /// A placeholder (not a valid set: every field zero), only to be written in
+    /// place and overwritten before use (`crate::onboard::OnboardState::init_in`).
+    pub(crate) const PLACEHOLDER: Self = Self {
+        m: 0.0,
+        q: 0.0,
+        radius: 0.0,
+    };
+
     /// Validated parameters: `m >= 1`, `0 < q <= 1/m`, `radius >= 0` (0: no
     /// regularisation; `Phi(0) = 0` still holds).
     ///

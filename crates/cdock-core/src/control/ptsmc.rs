@@ -114,6 +114,29 @@ pub struct Ptsmc {
 }
 
 impl Ptsmc {
+    /// A placeholder (not a valid controller: every field zero), only to be written in
+    /// place and overwritten before use (`crate::onboard::OnboardState::init_in`).
+    pub(crate) const PLACEHOLDER: Self = Self {
+        params: PtsmcParams {
+            t1_s: 0.0,
+            t2_s: 0.0,
+            m1: 0.0,
+            q1: 0.0,
+            m2: 0.0,
+            q2: 0.0,
+            length_scale_m: 0.0,
+            time_scale_s: 0.0,
+            gamma_mps2: 0.0,
+            boundary_layer: 0.0,
+            phi_radius: 0.0,
+            mu_m3_s2: 0.0,
+        },
+        phi1: PhiParams::PLACEHOLDER,
+        phi2: PhiParams::PLACEHOLDER,
+        reference: Reference::PLACEHOLDER,
+        limit: None,
+    };
+
     /// A controller from validated parameters.
     ///
     /// # Errors

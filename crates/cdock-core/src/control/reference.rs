@@ -59,6 +59,15 @@ pub struct DockingGeometry {
 }
 
 impl DockingGeometry {
+    /// A placeholder (not a valid geometry: every field zero), only to be written in
+    /// place and overwritten before use (`crate::onboard::OnboardState::init_in`).
+    pub(crate) const PLACEHOLDER: Self = Self {
+        radius_target_m: 0.0,
+        radius_chaser_m: 0.0,
+        margin_m: 0.0,
+        axis_lvlh: Vector3::new(0.0, 0.0, 0.0),
+    };
+
     /// Geometry with target and chaser sphere radii (m, > 0), margin (m, >= 0; docs/model.md
     /// default 0.5 m) and a docking axis in target LVLH (normalised here), e.g.
     /// `(0, -1, 0)` for docking from behind on V-bar.
@@ -176,6 +185,13 @@ pub struct Reference {
 }
 
 impl Reference {
+    /// A placeholder (not a valid reference: every field zero), only to be written in
+    /// place and overwritten before use (`crate::onboard::OnboardState::init_in`).
+    pub(crate) const PLACEHOLDER: Self = Self {
+        geometry: DockingGeometry::PLACEHOLDER,
+        approach: Approach::Hold,
+    };
+
     /// A validated reference.
     ///
     /// # Errors
