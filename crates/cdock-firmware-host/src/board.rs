@@ -111,8 +111,13 @@ pub struct Report {
     pub calibration: Option<(f64, f64)>,
     /// Peak stack of the control steps, bytes.
     pub stack_steps: u64,
-    /// Peak stack of the set-up (allocator built on the stack), bytes.
+    /// Peak stack of the set-up (the on-board state built in place in its static), bytes.
     pub stack_setup: u64,
+    /// Size of the on-board state (`cdock_core::onboard::OnboardState`: controller,
+    /// allocator with its QP workspace and certificate, potential rules), bytes.
+    pub state_bytes: u64,
+    /// Of which the controller and the allocator, bytes.
+    pub state_parts: (u64, u64),
     /// Size of the stack region, bytes.
     pub stack_region: u64,
 }
@@ -136,6 +141,12 @@ impl Report {
                 if let (Some(i), Some(t)) = (field(line, "instructions"), field(line, "ticks")) {
                     r.calibration = Some((i as f64, t as f64));
                 }
+            } else if line.starts_with("STATE") {
+                r.state_bytes = field(line, "bytes").unwrap_or(0);
+                r.state_parts = (
+                    field(line, "controller").unwrap_or(0),
+                    field(line, "allocator").unwrap_or(0),
+                );
             } else if line.starts_with("STACK") {
                 r.stack_steps = field(line, "steps_peak").unwrap_or(0);
                 r.stack_setup = field(line, "setup_peak").unwrap_or(0);

@@ -14,7 +14,10 @@
 //!    hard fault, a stack overflow, a timeout or a missing report;
 //! 4. compares every output with the host's (1e-12 relative; bit identity reported per
 //!    quantity) and prints the instruction counts (median and worst per controller step
-//!    and per allocation), the stack peak and the image sizes;
+//!    and per allocation), the stack peak of each phase (set-up, steps), the size of the
+//!    on-board state, the largest stack frames of the image (from the functions'
+//!    prologues, `frames`) and the image sizes; fails when a step's stack exceeds
+//!    [`STEP_STACK_LIMIT`] or the state [`STATE_LIMIT`] on either board;
 //! 5. checks that its own failure detection works: the M7 image with an injected panic,
 //!    hard fault, stack overflow and endless loop must each be reported as a failure.
 //!
@@ -30,6 +33,7 @@ mod protocol;
 
 mod board;
 mod compare;
+mod frames;
 mod reference;
 
 use std::path::PathBuf;
@@ -40,6 +44,17 @@ use compare::{Comparison, compare};
 
 /// Largest relative difference allowed between the firmware's and the host's outputs.
 const TOLERANCE: f64 = 1e-12;
+
+/// Most stack one control step (controller step and allocation, with the frames of the
+/// firmware's loop above them) may take on either board, bytes (16 KiB; issue 23).
+const STEP_STACK_LIMIT: u64 = 16 * 1024;
+
+/// Largest on-board state (`cdock_core::onboard::OnboardState`, what a caller-owned
+/// workspace holds) on either board, bytes (32 KiB; issue 23).
+const STATE_LIMIT: u64 = 32 * 1024;
+
+/// Largest frames printed per board.
+const TOP_FRAMES: usize = 12;
 
 struct Options {
     window: usize,
@@ -153,6 +168,8 @@ fn run() -> Result<(), String> {
         let cmp = compare(&report.steps, &libm, TOLERANCE)?;
         let against_std = compare(&report.steps, &host, TOLERANCE)?;
         let sizes = board::sizes(&elf)?;
+        let image = std::fs::read(&elf).map_err(|e| format!("{}: {e}", elf.display()))?;
+        let frames = frames::frames(&image).map_err(|e| format!("{}: {e}", elf.display()))?;
         println!(
             "{}: {} steps run in {:.1} s of emulation, {:.4} instructions per tick (calibration)",
             b.name,
@@ -160,14 +177,14 @@ fn run() -> Result<(), String> {
             seconds,
             report.instructions_per_tick()
         );
-        runs.push((b, report, cmp, against_std, sizes));
+        runs.push((b, report, cmp, against_std, sizes, frames));
     }
 
     println!();
     println!(
         "== firmware against the host with libm (cdock-firmware-reference: the same code and math library; tolerance {TOLERANCE:e} relative)"
     );
-    for (b, _, cmp, _, _) in &runs {
+    for (b, _, cmp, _, _, _) in &runs {
         cmp.print(b.name, true);
     }
     println!();
@@ -175,7 +192,7 @@ fn run() -> Result<(), String> {
         "== for information: against the host with std math (the simulation's; glibc and libm differ in last bits, which the cancellation in the relative state amplifies)"
     );
     host_vs_libm.print("host with libm against host with std", false);
-    for (b, _, _, against_std, _) in &runs {
+    for (b, _, _, against_std, _, _) in &runs {
         let worst = against_std
             .quantities
             .iter()
@@ -189,7 +206,8 @@ fn run() -> Result<(), String> {
     }
     println!();
     print_cost(&runs);
-    for (b, _, cmp, _, _) in &runs {
+    print_memory(&runs);
+    for (b, _, cmp, _, _, _) in &runs {
         if !cmp.failures.is_empty() {
             return Err(format!(
                 "{}: outputs differ from the host's by more than {TOLERANCE:e} relative",
@@ -197,6 +215,7 @@ fn run() -> Result<(), String> {
             ));
         }
     }
+    check_memory(&runs)?;
 
     println!();
     println!("== failure detection (M7 image with injected faults; each must fail)");
@@ -227,21 +246,81 @@ fn run() -> Result<(), String> {
     Ok(())
 }
 
-fn print_cost(runs: &[(&Board, board::Report, Comparison, Comparison, board::Sizes)]) {
+/// One board's run: the board, its report, the comparisons with the libm and the std
+/// host, the image sizes and its stack frames.
+type Run<'a> = (
+    &'a Board,
+    board::Report,
+    Comparison,
+    Comparison,
+    board::Sizes,
+    Vec<frames::Frame>,
+);
+
+/// The stack peak of each phase, the state and the largest frames of each board.
+fn print_memory(runs: &[Run]) {
+    println!();
+    println!(
+        "== memory (stack: painted at reset, repainted before the set-up and before every step, high-water mark read after it; frames: each function's prologue in the ELF)"
+    );
+    for (b, r, _, _, _, frames) in runs {
+        println!(
+            "{}: stack peak: set-up {} B, steps {} B (limit {STEP_STACK_LIMIT} B, region {} B); on-board state {} B (limit {STATE_LIMIT} B: controller {} B, allocator {} B)",
+            b.name,
+            r.stack_setup,
+            r.stack_steps,
+            r.stack_region,
+            r.state_bytes,
+            r.state_parts.0,
+            r.state_parts.1
+        );
+        println!("  largest stack frames:");
+        for f in frames.iter().take(TOP_FRAMES) {
+            println!("  {:>7} B  {}", f.bytes, f.name);
+        }
+    }
+}
+
+/// Fails when a step's stack or the state exceeds its limit on some board.
+fn check_memory(runs: &[Run]) -> Result<(), String> {
+    for (b, r, _, _, _, _) in runs {
+        if r.stack_steps == 0 || r.state_bytes == 0 {
+            return Err(format!(
+                "{}: the firmware reported no stack peak or state size",
+                b.name
+            ));
+        }
+        if r.stack_steps > STEP_STACK_LIMIT {
+            return Err(format!(
+                "{}: one step's stack is {} B, above the limit of {STEP_STACK_LIMIT} B (16 KiB)",
+                b.name, r.stack_steps
+            ));
+        }
+        if r.state_bytes > STATE_LIMIT {
+            return Err(format!(
+                "{}: the on-board state is {} B, above the limit of {STATE_LIMIT} B (32 KiB)",
+                b.name, r.state_bytes
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn print_cost(runs: &[Run]) {
     println!(
         "== cost on target (instructions = SysTick ticks x calibrated instructions/tick under -icount shift=0)"
     );
     println!(
-        "| board | controller step: median / worst | allocation: median / worst | stack peak (steps / set-up) | flash | static RAM | worst step + allocation at clock |"
+        "| board | controller step: median / worst | allocation: median / worst | stack peak (steps / set-up) | on-board state | flash | static RAM | worst step + allocation at clock |"
     );
-    println!("|---|---|---|---|---|---|---|");
-    for (b, r, _, _, s) in runs {
+    println!("|---|---|---|---|---|---|---|---|");
+    for (b, r, _, _, s, _) in runs {
         let c = r.control_instructions();
         let a = r.allocation_instructions();
         let worst_total = r.worst_total_instructions();
         let ms = worst_total / b.clock_hz * 1e3;
         println!(
-            "| {} | {:.0} / {:.0} | {:.0} / {:.0} | {} B / {} B | {} B | {} B | {:.2} ms at {:.0} MHz ({:.3} % of the 1 s period) |",
+            "| {} | {:.0} / {:.0} | {:.0} / {:.0} | {} B / {} B | {} B | {} B | {} B | {:.2} ms at {:.0} MHz ({:.3} % of the 1 s period) |",
             b.name,
             compare::median(&c),
             compare::max(&c),
@@ -249,6 +328,7 @@ fn print_cost(runs: &[(&Board, board::Report, Comparison, Comparison, board::Siz
             compare::max(&a),
             r.stack_steps,
             r.stack_setup,
+            r.state_bytes,
             s.flash,
             s.ram,
             ms,
