@@ -34,11 +34,11 @@ use core::hint::black_box;
 
 use core::mem::{MaybeUninit, size_of};
 
-use cdock_core::allocation::{ActiveSetAllocator, Allocator as _};
+use cdock_core::allocation::{ActiveSetAllocator, Allocation, Allocator as _};
 use cdock_core::constants::MU_EARTH_M3_S2;
-use cdock_core::control::{Controller as _, Ptsmc};
+use cdock_core::control::{ControlInput, ControlOutput, Controller as _, Ptsmc};
 use cdock_core::demo::{demo_allocated_controller, demo_allocator_config, demo_potential_rules};
-use cdock_core::onboard::{OnboardState, allocate_command};
+use cdock_core::onboard::{OnboardState, PotentialRules, allocate_command};
 use cortex_m::peripheral::SYST;
 use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::{ExceptionFrame, entry, exception};
@@ -251,35 +251,8 @@ fn run() -> Result<(), Failure> {
         }
         let input = frame.input().map_err(Failure::Orbit)?;
         cortex_m_stack::repaint_stack();
-
-        let t0 = SYST::get_current();
-        let command = black_box(state.controller_mut()).step(black_box(&input));
-        let command = black_box(command).map_err(cdock_core::Error::from)?;
-        let t1 = SYST::get_current();
-        let allocation = allocate_command(
-            black_box(state.allocator_mut()),
-            black_box(&rules),
-            mu,
-            black_box(&input),
-            black_box(&command),
-        );
-        let allocation = black_box(allocation).map_err(cdock_core::Error::from)?;
-        let t2 = SYST::get_current();
-
-        let (used, overflow) = stack_used();
-        if overflow {
-            return Err(Failure::StackOverflow);
-        }
+        let used = step(state, &rules, mu, &frame, &input)?;
         steps_stack = steps_stack.max(used);
-        let report = StepReport {
-            window: frame.window,
-            step: frame.step,
-            control_ticks: ticks_between(t0, t1),
-            allocation_ticks: ticks_between(t1, t2),
-            control: control_values(&command),
-            allocation: allocation_values(&allocation),
-        };
-        print_step(&report)?;
         count += 1;
     }
     hprintln!(
@@ -290,6 +263,40 @@ fn run() -> Result<(), Failure> {
     );
     hprintln!("END frames={} expected={}", count, h.frames);
     Ok(())
+}
+
+/// One control step of `frame` (the controller step and the allocation, each timed by
+/// SysTick), its report printed; the stack used from the last repaint to the end of the
+/// allocation, bytes. Out of line, with the report assembled in [`print_step`] after the
+/// stack was read, so that the loop's frame stays small.
+#[inline(never)]
+fn step(
+    state: &mut OnboardState,
+    rules: &PotentialRules,
+    mu: f64,
+    frame: &protocol::Frame,
+    input: &ControlInput,
+) -> Result<u32, Failure> {
+    let t0 = SYST::get_current();
+    let command = black_box(state.controller_mut()).step(black_box(input));
+    let command = black_box(command).map_err(cdock_core::Error::from)?;
+    let t1 = SYST::get_current();
+    let allocation = allocate_command(
+        black_box(state.allocator_mut()),
+        black_box(rules),
+        mu,
+        black_box(input),
+        black_box(&command),
+    );
+    let allocation = black_box(allocation).map_err(cdock_core::Error::from)?;
+    let t2 = SYST::get_current();
+
+    let (used, overflow) = stack_used();
+    if overflow {
+        return Err(Failure::StackOverflow);
+    }
+    print_step(frame, ticks_between(t0, t1), ticks_between(t1, t2), &command, &allocation)?;
+    Ok(used)
 }
 
 /// The on-board state, built in place in its static: the stack holds the arguments, not
@@ -309,9 +316,23 @@ fn set_up(voltage_max_v: f64) -> Result<&'static mut OnboardState, Failure> {
 /// One step's report line, assembled in this frame (not in the steps' caller, whose frame
 /// the steps' stack peak includes) and written with one semihosting call.
 #[inline(never)]
-fn print_step(report: &StepReport) -> Result<(), Failure> {
+fn print_step(
+    frame: &protocol::Frame,
+    control_ticks: u32,
+    allocation_ticks: u32,
+    command: &ControlOutput,
+    allocation: &Allocation,
+) -> Result<(), Failure> {
+    let report = StepReport {
+        window: frame.window,
+        step: frame.step,
+        control_ticks,
+        allocation_ticks,
+        control: control_values(command),
+        allocation: allocation_values(allocation),
+    };
     let mut line = Line::new();
-    write_step(&mut line, report).map_err(|_| Failure::Report)?;
+    write_step(&mut line, &report).map_err(|_| Failure::Report)?;
     cortex_m_semihosting::hprint!("{}", line.as_str());
     Ok(())
 }

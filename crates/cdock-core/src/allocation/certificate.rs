@@ -20,6 +20,59 @@ use super::{Allocation, AllocationError};
 const MAX_CUTS: usize = 96;
 /// Most pieces pending or kept in the certificate.
 pub(crate) const MAX_PIECES: usize = 160;
+/// Most fixed-`V_c` solves of one search (a safety cap; a search that reaches it returns
+/// its best point without a certificate).
+pub(crate) const MAX_EVALUATIONS: usize = 96;
+
+/// A pending piece of the cold search: `(lo, hi, lower bound when queued, whether a
+/// whole segment)` (V, V, scaled value).
+pub(crate) type PendingPiece = (f64, f64, f64, bool);
+
+/// An evaluated potential (V) and what it gave: `(met, value)`, `None` where the charge
+/// could not be balanced.
+pub(crate) type Evaluation = (f64, Option<(bool, f64)>);
+
+/// The cold search's working lists, kept by columns (no padding).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SearchLists {
+    lo: [f64; MAX_PIECES],
+    hi: [f64; MAX_PIECES],
+    bound: [f64; MAX_PIECES],
+    whole: [bool; MAX_PIECES],
+    vc: [f64; MAX_EVALUATIONS],
+    value: [f64; MAX_EVALUATIONS],
+    /// 0: charge not balanced, 1: force not met, 2: met.
+    kind: [u8; MAX_EVALUATIONS],
+}
+
+/// What the certificate's large storage holds: the cold search's lists while it runs
+/// (they are dead once it has closed), then the problems a warm start reuses (written
+/// when the search closes). One storage for both keeps the workspace small and the
+/// lists off the stack.
+#[derive(Debug, Clone, Copy)]
+enum Scratch {
+    Search(SearchLists),
+    Warm {
+        /// The fixed-`V_c` problem at the optimum, refreshed with each warm demand.
+        problem: VcProblem,
+        /// The piece that holds the optimum and the problems at its ends (its bound is
+        /// the one that must be renewed at almost every warm call: it is tight at the
+        /// optimum).
+        star: Option<(usize, VcProblem, VcProblem)>,
+    },
+}
+
+impl SearchLists {
+    const EMPTY: Self = Self {
+        lo: [0.0; MAX_PIECES],
+        hi: [0.0; MAX_PIECES],
+        bound: [0.0; MAX_PIECES],
+        whole: [false; MAX_PIECES],
+        vc: [0.0; MAX_EVALUATIONS],
+        value: [0.0; MAX_EVALUATIONS],
+        kind: [0; MAX_EVALUATIONS],
+    };
+}
 
 /// The pruning threshold for best value `v`: a bound at or above it prunes
 /// ([`Tolerances::gap_rel`], [`Tolerances::gap_abs`]).
@@ -58,11 +111,8 @@ pub(crate) struct Certificate {
     n_cuts: usize,
     pieces: [Piece; MAX_PIECES],
     n_pieces: usize,
-    /// The fixed-`V_c` problem at the optimum, refreshed with each warm demand.
-    problem: Option<VcProblem>,
-    /// The piece that holds the optimum and the problems at its ends (its bound is the
-    /// one that must be renewed at almost every warm call: it is tight at the optimum).
-    star: Option<(usize, VcProblem, VcProblem)>,
+    /// The search's lists, or the warm start's problems.
+    scratch: Scratch,
 }
 
 impl Default for Certificate {
@@ -89,8 +139,7 @@ impl Certificate {
             target: Target::Value,
         }; MAX_PIECES],
         n_pieces: 0,
-        problem: None,
-        star: None,
+        scratch: Scratch::Search(SearchLists::EMPTY),
     };
 }
 
@@ -100,11 +149,103 @@ impl Certificate {
         self.valid = false;
     }
 
-    /// Empties it for a new search.
+    /// Empties it for a new search (its storage now holds the search's lists).
     pub(crate) fn clear(&mut self) {
         self.valid = false;
         self.n_cuts = 0;
         self.n_pieces = 0;
+        if !matches!(self.scratch, Scratch::Search(_)) {
+            self.scratch = Scratch::Search(SearchLists::EMPTY);
+        }
+    }
+
+    /// The search's lists (`None` outside a search: never, between [`Certificate::clear`]
+    /// and [`Certificate::close`]).
+    fn lists(&self) -> Option<&SearchLists> {
+        match &self.scratch {
+            Scratch::Search(lists) => Some(lists),
+            Scratch::Warm { .. } => None,
+        }
+    }
+
+    fn lists_mut(&mut self) -> Option<&mut SearchLists> {
+        match &mut self.scratch {
+            Scratch::Search(lists) => Some(lists),
+            Scratch::Warm { .. } => None,
+        }
+    }
+
+    /// Pending piece `i`.
+    pub(crate) fn pending(&self, i: usize) -> Option<PendingPiece> {
+        let l = self.lists()?;
+        Some((
+            *l.lo.get(i)?,
+            *l.hi.get(i)?,
+            *l.bound.get(i)?,
+            *l.whole.get(i)?,
+        ))
+    }
+
+    /// The bound of pending piece `i`.
+    pub(crate) fn pending_bound(&self, i: usize) -> Option<f64> {
+        self.lists()?.bound.get(i).copied()
+    }
+
+    /// Sets pending piece `i`; `false` beyond the capacity ([`MAX_PIECES`]).
+    pub(crate) fn set_pending(&mut self, i: usize, piece: PendingPiece) -> bool {
+        let Some(l) = self.lists_mut() else {
+            return false;
+        };
+        match (
+            l.lo.get_mut(i),
+            l.hi.get_mut(i),
+            l.bound.get_mut(i),
+            l.whole.get_mut(i),
+        ) {
+            (Some(lo), Some(hi), Some(bound), Some(whole)) => {
+                (*lo, *hi, *bound, *whole) = piece;
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// Swaps pending pieces `i` and `j` (nothing if either is beyond the capacity).
+    pub(crate) fn swap_pending(&mut self, i: usize, j: usize) {
+        if let Some(l) = self.lists_mut() {
+            if i.max(j) < MAX_PIECES {
+                l.lo.swap(i, j);
+                l.hi.swap(i, j);
+                l.bound.swap(i, j);
+                l.whole.swap(i, j);
+            }
+        }
+    }
+
+    /// Evaluation `i`.
+    pub(crate) fn evaluation(&self, i: usize) -> Option<Evaluation> {
+        let l = self.lists()?;
+        let vc = *l.vc.get(i)?;
+        let value = *l.value.get(i)?;
+        Some(match l.kind.get(i)? {
+            0 => (vc, None),
+            k => (vc, Some((*k == 2, value))),
+        })
+    }
+
+    /// Sets evaluation `i` (nothing beyond the capacity, [`MAX_EVALUATIONS`]).
+    pub(crate) fn set_evaluation(&mut self, i: usize, (vc, found): Evaluation) {
+        if let Some(l) = self.lists_mut() {
+            if let (Some(v), Some(value), Some(kind)) =
+                (l.vc.get_mut(i), l.value.get_mut(i), l.kind.get_mut(i))
+            {
+                *v = vc;
+                (*value, *kind) = match found {
+                    None => (0.0, 0),
+                    Some((met, x)) => (x, 1 + u8::from(met)),
+                };
+            }
+        }
     }
 
     /// Forgets the settled pieces (a new pass of the search), keeping the cuts.
@@ -150,6 +291,7 @@ impl Certificate {
     ///
     /// # Errors
     /// Those of [`VcProblem::new`].
+    #[inline(never)]
     pub(crate) fn close(
         &mut self,
         setup: &Setup<'_>,
@@ -159,17 +301,35 @@ impl Certificate {
         let vc = vc_v;
         self.valid = usable;
         self.vc_v = vc;
-        self.problem = Some(VcProblem::new(setup, vc)?);
-        self.star = None;
-        if let Some((i, piece)) = self
+        // The problems are filled where they are kept, over the search's lists (no copy
+        // on the stack); should a fill fail, the certificate cannot serve a warm start.
+        let star = self
             .pieces
             .iter()
             .take(self.n_pieces)
             .enumerate()
             .find(|(_, p)| p.cut.is_some() && p.lo <= vc && vc <= p.hi)
+            .map(|(i, piece)| (i, piece.lo, piece.hi));
+        self.scratch = Scratch::Warm {
+            problem: VcProblem::EMPTY,
+            star: star.map(|(i, _, _)| (i, VcProblem::EMPTY, VcProblem::EMPTY)),
+        };
+        if let Scratch::Warm {
+            problem,
+            star: kept,
+        } = &mut self.scratch
         {
-            let (lo, hi) = (piece.lo, piece.hi);
-            self.star = Some((i, VcProblem::new(setup, lo)?, VcProblem::new(setup, hi)?));
+            let mut filled = problem.fill(setup, vc);
+            if let (Some((_, lo, hi)), Some((_, p_lo, p_hi))) = (star, kept.as_mut()) {
+                filled = filled
+                    .and_then(|()| p_lo.fill(setup, lo))
+                    .and_then(|()| p_hi.fill(setup, hi));
+            }
+            if let Err(e) = filled {
+                self.valid = false;
+                self.scratch = Scratch::Search(SearchLists::EMPTY);
+                return Err(e);
+            }
         }
         self.vc_limit_v = setup.vc_limit_v;
         self.max_difference_v = setup.demand.max_potential_difference_v;
@@ -225,7 +385,7 @@ pub(crate) fn warm(
     {
         return Ok(None);
     }
-    let Some(p) = cert.problem.as_mut() else {
+    let Scratch::Warm { problem: p, .. } = &mut cert.scratch else {
         return Ok(None);
     };
     if !p.refresh_demand(setup) || !p.charge_feasible {
@@ -266,10 +426,11 @@ pub(crate) fn warm(
             cert.invalidate();
             return Ok(None);
         };
-        let groups = match &cert.star {
-            Some((star, p_lo, p_hi)) if *star == i => {
-                group_term(&new_cut, Target::Value, delta, p_lo, p_hi)
-            }
+        let groups = match &cert.scratch {
+            Scratch::Warm {
+                star: Some((star, p_lo, p_hi)),
+                ..
+            } if *star == i => group_term(&new_cut, Target::Value, delta, p_lo, p_hi),
             _ => piece_group_term(setup, &new_cut, delta, &piece)?,
         };
         if !holds(&new_cut, groups) {

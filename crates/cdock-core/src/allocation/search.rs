@@ -35,15 +35,12 @@
 //! What a search proved is kept for the next demand (`super::certificate`).
 
 use super::bound::{CutKind, Target, group_term, lower_bound};
-use super::certificate::{Certificate, MAX_PIECES, Piece, threshold};
+use super::certificate::{Certificate, MAX_EVALUATIONS, Piece, threshold};
 use super::problem::VcProblem;
 use super::setup::{MAX_BREAKPOINTS, Setup};
 use super::traits::{Candidate, VcSolver};
 use super::{Allocation, AllocationError};
 
-/// Most fixed-`V_c` solves of one search (a safety cap; a search that reaches it returns
-/// its best point without a certificate).
-const MAX_EVALUATIONS: usize = 96;
 /// Most segments: one more than the breakpoints.
 const MAX_SEGMENTS: usize = MAX_BREAKPOINTS + 1;
 
@@ -53,9 +50,8 @@ struct State<'a> {
     solver: &'a mut dyn VcSolver,
     cert: &'a mut Certificate,
     best: Option<Candidate>,
-    /// Evaluated potentials (V) and what they gave: `(met, value)`, `None` where the
-    /// charge could not be balanced.
-    evaluated: [(f64, Option<(bool, f64)>); MAX_EVALUATIONS],
+    /// Evaluated potentials (V) and what they gave (kept in the certificate's storage,
+    /// [`Certificate::evaluation`]).
     n_evaluated: usize,
     /// Whether some evaluation hit a cap (no certificate then).
     capped: bool,
@@ -88,9 +84,8 @@ impl State<'_> {
         } else {
             None
         };
-        if let Some(entry) = self.evaluated.get_mut(slot) {
-            *entry = (vc, candidate.map(|c| (c.met, c.value)));
-        }
+        self.cert
+            .set_evaluation(slot, (vc, candidate.map(|c| (c.met, c.value))));
         if let Some(c) = candidate {
             if let Some(cut) = c.cut {
                 if self.cert.add_cut(cut).is_none() {
@@ -106,19 +101,16 @@ impl State<'_> {
 
     /// Whether some point in `[lo, hi]` has been evaluated.
     fn has_point(&self, lo: f64, hi: f64) -> bool {
-        self.evaluated
-            .iter()
-            .take(self.n_evaluated)
-            .any(|&(v, _)| v >= lo && v <= hi)
+        (0..self.n_evaluated)
+            .filter_map(|i| self.cert.evaluation(i))
+            .any(|(v, _)| v >= lo && v <= hi)
     }
 
     /// What the evaluation at `vc` gave, evaluating it if needed.
     fn value_at(&mut self, vc: f64) -> Result<Option<(bool, f64)>, AllocationError> {
-        if let Some(&(_, found)) = self
-            .evaluated
-            .iter()
-            .take(self.n_evaluated)
-            .find(|&&(v, _)| v == vc)
+        if let Some((_, found)) = (0..self.n_evaluated)
+            .filter_map(|i| self.cert.evaluation(i))
+            .find(|&(v, _)| v == vc)
         {
             return Ok(found);
         }
@@ -183,16 +175,18 @@ impl State<'_> {
     /// Best-first branch and bound over the segments (module docs).
     fn run(&mut self, segs: &[(f64, f64)]) -> Result<(), AllocationError> {
         let tolerance = self.setup.config.search.tolerance_v;
-        // Pending pieces: (lo, hi, lower bound when queued, whether a whole segment).
-        let mut pending = [(0.0, 0.0, f64::NEG_INFINITY, false); MAX_PIECES];
+        // Pending pieces (lo, hi, lower bound when queued, whether a whole segment), kept
+        // in the certificate's storage ([`Certificate::pending`]).
         let mut count = 0;
         for &(lo, hi) in segs {
             // Charge feasibility is the same throughout a segment.
             if !VcProblem::charge_feasible_at(self.setup, lo)? {
                 continue;
             }
-            if let Some(slot) = pending.get_mut(count) {
-                *slot = (lo, hi, f64::NEG_INFINITY, true);
+            if self
+                .cert
+                .set_pending(count, (lo, hi, f64::NEG_INFINITY, true))
+            {
                 count += 1;
             }
         }
@@ -200,13 +194,13 @@ impl State<'_> {
             // The piece with the lowest bound.
             let mut pick = 0;
             for i in 1..count {
-                if pending.get(i).map(|p| p.2) < pending.get(pick).map(|p| p.2) {
+                if self.cert.pending_bound(i) < self.cert.pending_bound(pick) {
                     pick = i;
                 }
             }
-            let (a, b, _, whole) = pending.get(pick).copied().unwrap_or_default();
+            let (a, b, _, whole) = self.cert.pending(pick).unwrap_or_default();
             count -= 1;
-            pending.swap(pick, count);
+            self.cert.swap_pending(pick, count);
             self.visits += 1;
             if self.visits > self.setup.config.tolerances.max_visits {
                 self.capped = true;
@@ -225,8 +219,7 @@ impl State<'_> {
                 // limits).
                 self.ensure(a)?;
                 self.ensure(b)?;
-                if let Some(slot) = pending.get_mut(count) {
-                    *slot = (a, b, lowest, false);
+                if self.cert.set_pending(count, (a, b, lowest, false)) {
                     count += 1;
                 }
                 continue;
@@ -254,12 +247,10 @@ impl State<'_> {
                 }
             }
             for (lo, hi) in [(a, mid), (mid, b)] {
-                match pending.get_mut(count) {
-                    Some(slot) => {
-                        *slot = (lo, hi, lowest, false);
-                        count += 1;
-                    }
-                    None => self.capped = true,
+                if self.cert.set_pending(count, (lo, hi, lowest, false)) {
+                    count += 1;
+                } else {
+                    self.capped = true;
                 }
             }
         }
@@ -472,7 +463,6 @@ pub(crate) fn search(
         solver,
         cert,
         best: None,
-        evaluated: [(0.0, None); MAX_EVALUATIONS],
         n_evaluated: 0,
         capped: false,
         visits: 0,
