@@ -9,7 +9,9 @@
 //! if it still does not, the cold search runs. A changed form (another potential limit,
 //! the force no longer met) also falls back to the cold search.
 
-use super::bound::{Cut, Target, coulomb_enclosure_n, demand_term, group_term};
+use nalgebra::Vector3;
+
+use super::bound::{Cut, CutKind, Target, coulomb_enclosure_n, demand_term, group_term};
 use super::problem::VcProblem;
 use super::settings::Tolerances;
 use super::setup::Setup;
@@ -23,6 +25,117 @@ pub(crate) const MAX_PIECES: usize = 160;
 /// Most fixed-`V_c` solves of one search (a safety cap; a search that reaches it returns
 /// its best point without a certificate).
 pub(crate) const MAX_EVALUATIONS: usize = 96;
+
+/// Marks a piece without a cut in [`Pieces::cut`].
+const NO_CUT: u16 = u16::MAX;
+const _: () = assert!(MAX_CUTS < NO_CUT as usize);
+
+/// The settled pieces, kept by columns (a [`Piece`] each; no padding).
+#[derive(Debug, Clone, Copy)]
+struct Pieces {
+    lo: [f64; MAX_PIECES],
+    hi: [f64; MAX_PIECES],
+    groups: [f64; MAX_PIECES],
+    /// The cut's index, or [`NO_CUT`].
+    cut: [u16; MAX_PIECES],
+    target: [Target; MAX_PIECES],
+}
+
+impl Pieces {
+    const EMPTY: Self = Self {
+        lo: [0.0; MAX_PIECES],
+        hi: [0.0; MAX_PIECES],
+        groups: [0.0; MAX_PIECES],
+        cut: [NO_CUT; MAX_PIECES],
+        target: [Target::Value; MAX_PIECES],
+    };
+
+    /// Piece `i`.
+    fn get(&self, i: usize) -> Option<Piece> {
+        let cut = *self.cut.get(i)?;
+        Some(Piece {
+            lo: *self.lo.get(i)?,
+            hi: *self.hi.get(i)?,
+            cut: (cut != NO_CUT).then_some(usize::from(cut)),
+            groups: *self.groups.get(i)?,
+            target: *self.target.get(i)?,
+        })
+    }
+
+    /// Sets piece `i`; `false` beyond the capacity.
+    fn set(&mut self, i: usize, piece: Piece) -> bool {
+        let cut = piece
+            .cut
+            .and_then(|k| u16::try_from(k).ok())
+            .unwrap_or(NO_CUT);
+        match (
+            self.lo.get_mut(i),
+            self.hi.get_mut(i),
+            self.groups.get_mut(i),
+            self.cut.get_mut(i),
+            self.target.get_mut(i),
+        ) {
+            (Some(lo), Some(hi), Some(groups), Some(c), Some(target)) => {
+                (*lo, *hi, *groups, *c, *target) =
+                    (piece.lo, piece.hi, piece.groups, cut, piece.target);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// The first `n` pieces.
+    fn iter(&self, n: usize) -> impl Iterator<Item = Piece> + '_ {
+        (0..n).filter_map(|i| self.get(i))
+    }
+}
+
+/// The cuts, kept by columns (a [`Cut`] each; no padding).
+#[derive(Debug, Clone, Copy)]
+struct Cuts {
+    lambda: [Vector3<f64>; MAX_CUTS],
+    nu: [f64; MAX_CUTS],
+    kind: [CutKind; MAX_CUTS],
+    /// Slots written since the certificate was made (a slot once written stays readable,
+    /// as a cut kept in an `Option` slot would).
+    written: usize,
+}
+
+impl Cuts {
+    const EMPTY: Self = Self {
+        lambda: [Vector3::new(0.0, 0.0, 0.0); MAX_CUTS],
+        nu: [0.0; MAX_CUTS],
+        kind: [CutKind::Meet; MAX_CUTS],
+        written: 0,
+    };
+
+    fn get(&self, k: usize) -> Option<Cut> {
+        if k >= self.written {
+            return None;
+        }
+        Some(Cut {
+            lambda: *self.lambda.get(k)?,
+            nu: *self.nu.get(k)?,
+            kind: *self.kind.get(k)?,
+        })
+    }
+
+    /// Sets slot `k`; `false` beyond the capacity.
+    fn set(&mut self, k: usize, cut: Cut) -> bool {
+        match (
+            self.lambda.get_mut(k),
+            self.nu.get_mut(k),
+            self.kind.get_mut(k),
+        ) {
+            (Some(lambda), Some(nu), Some(kind)) => {
+                (*lambda, *nu, *kind) = (cut.lambda, cut.nu, cut.kind);
+                self.written = self.written.max(k + 1);
+                true
+            }
+            _ => false,
+        }
+    }
+}
 
 /// A pending piece of the cold search: `(lo, hi, lower bound when queued, whether a
 /// whole segment)` (V, V, scaled value).
@@ -107,9 +220,9 @@ pub(crate) struct Certificate {
     /// The environment current it was proved for, A (it decides whether the currents
     /// are pinned at zero, which changes the problems' variables).
     environment_current_a: f64,
-    cuts: [Option<Cut>; MAX_CUTS],
+    cuts: Cuts,
     n_cuts: usize,
-    pieces: [Piece; MAX_PIECES],
+    pieces: Pieces,
     n_pieces: usize,
     /// The search's lists, or the warm start's problems.
     scratch: Scratch,
@@ -129,15 +242,9 @@ impl Certificate {
         vc_limit_v: 0.0,
         max_difference_v: None,
         environment_current_a: 0.0,
-        cuts: [None; MAX_CUTS],
+        cuts: Cuts::EMPTY,
         n_cuts: 0,
-        pieces: [Piece {
-            lo: 0.0,
-            hi: 0.0,
-            cut: None,
-            groups: 0.0,
-            target: Target::Value,
-        }; MAX_PIECES],
+        pieces: Pieces::EMPTY,
         n_pieces: 0,
         scratch: Scratch::Search(SearchLists::EMPTY),
     };
@@ -256,8 +363,9 @@ impl Certificate {
     /// Keeps a cut; its index, or `None` when the certificate is full.
     pub(crate) fn add_cut(&mut self, cut: Cut) -> Option<usize> {
         let k = self.n_cuts;
-        let slot = self.cuts.get_mut(k)?;
-        *slot = Some(cut);
+        if !self.cuts.set(k, cut) {
+            return None;
+        }
         self.n_cuts += 1;
         Some(k)
     }
@@ -269,19 +377,16 @@ impl Certificate {
 
     /// Cut `k`.
     pub(crate) fn cut(&self, k: usize) -> Option<Cut> {
-        self.cuts.get(k).copied().flatten()
+        self.cuts.get(k)
     }
 
     /// Keeps a settled piece; `false` when the certificate is full.
     pub(crate) fn push_piece(&mut self, piece: Piece) -> bool {
-        match self.pieces.get_mut(self.n_pieces) {
-            Some(slot) => {
-                *slot = piece;
-                self.n_pieces += 1;
-                true
-            }
-            None => false,
+        let stored = self.pieces.set(self.n_pieces, piece);
+        if stored {
+            self.n_pieces += 1;
         }
+        stored
     }
 
     /// Completes what a search proved: its optimum at `vc_v` (V), the limits and the
@@ -305,8 +410,7 @@ impl Certificate {
         // on the stack); should a fill fail, the certificate cannot serve a warm start.
         let star = self
             .pieces
-            .iter()
-            .take(self.n_pieces)
+            .iter(self.n_pieces)
             .enumerate()
             .find(|(_, p)| p.cut.is_some() && p.lo <= vc && vc <= p.hi)
             .map(|(i, piece)| (i, piece.lo, piece.hi));
@@ -339,9 +443,8 @@ impl Certificate {
         let near = |p: &Piece| p.lo - tolerance <= vc && vc <= p.hi + tolerance;
         if self
             .pieces
-            .iter()
-            .take(self.n_pieces)
-            .any(|p| p.cut.is_none() && !near(p) && p.hi - p.lo > 0.0)
+            .iter(self.n_pieces)
+            .any(|p| p.cut.is_none() && !near(&p) && p.hi - p.lo > 0.0)
         {
             self.valid = false;
         }
@@ -402,7 +505,7 @@ pub(crate) fn warm(
     let f_s = setup.force_scale_n;
     let mut fresh: Option<usize> = None;
     for i in 0..cert.n_pieces {
-        let Some(piece) = cert.pieces.get(i).copied() else {
+        let Some(piece) = cert.pieces.get(i) else {
             continue;
         };
         let Some(k) = piece.cut else { continue };
@@ -450,10 +553,14 @@ pub(crate) fn warm(
                 }
             },
         };
-        if let Some(slot) = cert.pieces.get_mut(i) {
-            slot.cut = Some(index);
-            slot.groups = groups;
-        }
+        cert.pieces.set(
+            i,
+            Piece {
+                cut: Some(index),
+                groups,
+                ..piece
+            },
+        );
     }
     Ok(Some(candidate.allocation))
 }
