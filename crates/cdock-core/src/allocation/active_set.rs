@@ -272,12 +272,25 @@ fn least_residual(
     } else {
         p.force - p.u * p.coulomb_lo
     };
-    // Into the workspace directly (`mul_to` is the product's own arithmetic, without a
-    // temporary matrix on the stack).
-    let mt = m.transpose();
-    mt.mul_to(&m, &mut qp.h);
-    mt.mul_to(&target, &mut qp.g);
-    qp.g.neg_mut();
+    // H = M^T M and g = -M^T F' into the workspace, as nalgebra's products form them
+    // (`gemv` over the columns of M^T: `y = m_0 x_0`, then `y = m_k x_k + y`), without a
+    // temporary matrix on the stack.
+    for j in 0..NV {
+        for i in 0..NV {
+            let mut sum = m.at(0, i) * m.at(0, j);
+            for k in 1..3 {
+                sum = m.at(k, i) * m.at(k, j) + sum;
+            }
+            qp.h.put(i, j, sum);
+        }
+    }
+    for i in 0..NV {
+        let mut sum = m.at(0, i) * target.at(0, 0);
+        for k in 1..3 {
+            sum = m.at(k, i) * target.at(k, 0) + sum;
+        }
+        qp.g.put(i, 0, -sum);
+    }
     for k in 0..n {
         let (h, l) = p.least_residual_cost(k);
         qp.h.put(k, k, qp.h.at(k, k) + (delta * h));

@@ -157,13 +157,34 @@ pub(crate) fn least_norm_step<const C: usize>(
     rows: usize,
     regularisation: f64,
 ) -> Option<SVector<f64, C>> {
-    let mut gram = a * a.transpose();
+    // `A A^T` and `A^T mu` as nalgebra's products form them (`gemv` over the columns:
+    // `y = a_0 x_0`, then `y = a_k x_k + y`), without the transposed copy of `A` on the
+    // stack.
+    let mut gram = Matrix4::<f64>::zeros();
+    for i in 0..4 {
+        for j in 0..4 {
+            let mut sum = a.at(i, 0) * a.at(j, 0);
+            for k in 1..C {
+                sum = a.at(i, k) * a.at(j, k) + sum;
+            }
+            gram.put(i, j, sum);
+        }
+    }
     for i in rows..4 {
         gram.put(i, i, 1.0);
     }
     let regularised = gram + Matrix4::identity() * (regularisation * gram.diagonal().amax());
     let cholesky = regularised.cholesky()?;
-    Some(a.transpose() * cholesky.solve(residual))
+    let mu = cholesky.solve(residual);
+    let mut step = SVector::<f64, C>::zeros();
+    for k in 0..C {
+        let mut sum = a.at(0, k) * mu.at(0, 0);
+        for i in 1..4 {
+            sum = a.at(i, k) * mu.at(i, 0) + sum;
+        }
+        step.put(k, 0, sum);
+    }
+    Some(step)
 }
 
 #[cfg(test)]
