@@ -52,7 +52,9 @@ impl VcProblem {
     }
 
     /// One least-norm correction of the equality residuals over the variables strictly
-    /// inside their bounds; `false` when there is nothing (left) to correct.
+    /// inside their bounds; `false` when there is nothing (left) to correct. Out of line:
+    /// its matrices are on the stack only while it runs, not beside the QP solve's.
+    #[inline(never)]
     fn correct(
         &self,
         x: &mut SVector<f64, NX>,

@@ -352,7 +352,8 @@ impl VcProblem {
 
     /// The physical allocation for scaled currents `x` and Coulomb force `f_c` (units of
     /// `F_s`): currents clamped into their bounds (a rounding-level change), `V_t` from
-    /// the Coulomb model.
+    /// the Coulomb model. Out of line, so that its arrays are not in every caller's frame.
+    #[inline(never)]
     pub fn allocation(
         &self,
         setup: &Setup<'_>,
