@@ -23,9 +23,10 @@
 //!    a final least-norm correction of the interior currents removes (`VcProblem::polish`).
 //!
 //! Every row is normalised to unit length; tolerances are in scaled units. The QP
-//! workspace lives in the allocator (about 34 kB: four 26 x 26 matrices and the
-//! constraints), not on the stack; one allocation uses a few kB of stack (about 12 kB in
-//! the least-residual path). No heap. Elements of the fixed-size nalgebra matrices are
+//! workspace lives in the allocator (about 16 kB on a 32-bit target: one 26 x 26 matrix
+//! for `H`, its factor and `J`, `R` packed, the dense constraints; see `super::qp`), not
+//! on the stack; a whole on-board step takes about 15 kB of stack on the Cortex-M (the
+//! firmware runner measures it). No heap. Elements of the fixed-size nalgebra matrices are
 //! reached through [`super::dense::At`] (no indexing that could panic); loop bounds
 //! `n <= NV`, `m <= MI` keep them in range.
 
@@ -72,7 +73,7 @@ fn projected_row(p: &VcProblem, axis: &Vector3<f64>) -> SVector<f64, NV> {
 }
 
 /// The fixed-`V_c` solver of [`ActiveSetAllocator`] (module docs): the QP workspace
-/// (about 34 kB, no heap) and the working set of the last solve that met the force (its
+/// (about 16 kB, no heap) and the working set of the last solve that met the force (its
 /// hot start).
 #[derive(Debug, Clone)]
 pub struct ActiveSetSolver {

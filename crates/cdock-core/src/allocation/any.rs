@@ -27,7 +27,7 @@ pub enum AllocatorKind {
 /// the Python package's `Allocator` use).
 #[derive(Debug, Clone)]
 pub enum AnyAllocator {
-    /// The no_std active-set allocator; its workspace (~34 kB) lives on the heap, not in
+    /// The no_std active-set allocator; its workspace (~30 kB) lives on the heap, not in
     /// the caller's frame.
     ActiveSet(Box<ActiveSetAllocator>),
     /// The clarabel reference.
