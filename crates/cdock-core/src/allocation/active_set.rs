@@ -280,7 +280,7 @@ fn least_residual(
         for i in 0..NV {
             let mut sum = m.at(0, i) * m.at(0, j);
             for k in 1..3 {
-                sum = m.at(k, i) * m.at(k, j) + sum;
+                sum += m.at(k, i) * m.at(k, j);
             }
             qp.h.put(i, j, sum);
         }
@@ -288,7 +288,7 @@ fn least_residual(
     for i in 0..NV {
         let mut sum = m.at(0, i) * target.at(0, 0);
         for k in 1..3 {
-            sum = m.at(k, i) * target.at(k, 0) + sum;
+            sum += m.at(k, i) * target.at(k, 0);
         }
         qp.g.put(i, 0, -sum);
     }

@@ -162,6 +162,8 @@ pub(crate) struct SearchLists {
 /// (they are dead once it has closed), then the problems a warm start reuses (written
 /// when the search closes). One storage for both keeps the workspace small and the
 /// lists off the stack.
+// The variants are of similar size (5.6 kB and 5.5 kB) and share one storage on purpose.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy)]
 enum Scratch {
     Search(SearchLists),

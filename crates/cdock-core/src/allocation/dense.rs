@@ -165,7 +165,7 @@ pub(crate) fn least_norm_step<const C: usize>(
         for j in 0..4 {
             let mut sum = a.at(i, 0) * a.at(j, 0);
             for k in 1..C {
-                sum = a.at(i, k) * a.at(j, k) + sum;
+                sum += a.at(i, k) * a.at(j, k);
             }
             gram.put(i, j, sum);
         }
@@ -180,7 +180,7 @@ pub(crate) fn least_norm_step<const C: usize>(
     for k in 0..C {
         let mut sum = a.at(0, k) * mu.at(0, 0);
         for i in 1..4 {
-            sum = a.at(i, k) * mu.at(i, 0) + sum;
+            sum += a.at(i, k) * mu.at(i, 0);
         }
         step.put(k, 0, sum);
     }
