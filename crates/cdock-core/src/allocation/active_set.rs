@@ -23,9 +23,10 @@
 //!    a final least-norm correction of the interior currents removes (`VcProblem::polish`).
 //!
 //! Every row is normalised to unit length; tolerances are in scaled units. The QP
-//! workspace lives in the allocator (about 34 kB: four 26 x 26 matrices and the
-//! constraints), not on the stack; one allocation uses a few kB of stack (about 12 kB in
-//! the least-residual path). No heap. Elements of the fixed-size nalgebra matrices are
+//! workspace lives in the allocator (about 16 kB on a 32-bit target: one 26 x 26 matrix
+//! for `H`, its factor and `J`, `R` packed, the dense constraints; see `super::qp`), not
+//! on the stack; a whole on-board step takes about 15 kB of stack on the Cortex-M (the
+//! firmware runner measures it). No heap. Elements of the fixed-size nalgebra matrices are
 //! reached through [`super::dense::At`] (no indexing that could panic); loop bounds
 //! `n <= NV`, `m <= MI` keep them in range.
 
@@ -39,13 +40,28 @@ use super::problem::{NX, VcProblem};
 use super::qp::{Dual, NV, Qp};
 use super::settings::Tolerances;
 use super::setup::Setup;
-use super::traits::{Candidate, VcSolver};
+use super::traits::{Candidate, InPlaceSolver, VcSolver};
 use super::{AllocationError, AllocatorConfig};
 
 /// The no_std allocator: the certified `V_c` search (warm-started from the previous
 /// call's certificate) over the Goldfarb-Idnani QP at fixed `V_c`
 /// ([`ActiveSetSolver`]).
 pub type ActiveSetAllocator = CertifiedAllocator<ActiveSetSolver>;
+
+impl InPlaceSolver for ActiveSetSolver {
+    const BLANK: Self = Self {
+        qp: Qp::BLANK,
+        hot: None,
+    };
+
+    /// The QP's tolerances and no hot start: what [`VcSolver::new`] gives (the QP's
+    /// matrices are rewritten by every solve before they are read).
+    fn init(&mut self, config: &AllocatorConfig) -> Result<(), AllocationError> {
+        self.qp.set_tolerances(&config.tolerances);
+        self.hot = None;
+        Ok(())
+    }
+}
 
 /// Row `k` of the thrust matrix projected on `axis`, padded to the QP size.
 fn projected_row(p: &VcProblem, axis: &Vector3<f64>) -> SVector<f64, NV> {
@@ -57,7 +73,7 @@ fn projected_row(p: &VcProblem, axis: &Vector3<f64>) -> SVector<f64, NV> {
 }
 
 /// The fixed-`V_c` solver of [`ActiveSetAllocator`] (module docs): the QP workspace
-/// (about 34 kB, no heap) and the working set of the last solve that met the force (its
+/// (about 16 kB, no heap) and the working set of the last solve that met the force (its
 /// hot start).
 #[derive(Debug, Clone)]
 pub struct ActiveSetSolver {
@@ -257,8 +273,25 @@ fn least_residual(
     } else {
         p.force - p.u * p.coulomb_lo
     };
-    qp.h = m.transpose() * m;
-    qp.g = -(m.transpose() * target);
+    // H = M^T M and g = -M^T F' into the workspace, as nalgebra's products form them
+    // (`gemv` over the columns of M^T: `y = m_0 x_0`, then `y = m_k x_k + y`), without a
+    // temporary matrix on the stack.
+    for j in 0..NV {
+        for i in 0..NV {
+            let mut sum = m.at(0, i) * m.at(0, j);
+            for k in 1..3 {
+                sum += m.at(k, i) * m.at(k, j);
+            }
+            qp.h.put(i, j, sum);
+        }
+    }
+    for i in 0..NV {
+        let mut sum = m.at(0, i) * target.at(0, 0);
+        for k in 1..3 {
+            sum += m.at(k, i) * target.at(k, 0);
+        }
+        qp.g.put(i, 0, -sum);
+    }
     for k in 0..n {
         let (h, l) = p.least_residual_cost(k);
         qp.h.put(k, k, qp.h.at(k, k) + (delta * h));
