@@ -39,7 +39,7 @@ use super::problem::{NX, VcProblem};
 use super::qp::{Dual, NV, Qp};
 use super::settings::Tolerances;
 use super::setup::Setup;
-use super::traits::{Candidate, VcSolver};
+use super::traits::{Candidate, SolverWork, VcSolver};
 use super::{AllocationError, AllocatorConfig};
 
 /// The no_std allocator: the certified `V_c` search (warm-started from the previous
@@ -83,6 +83,9 @@ impl VcSolver for ActiveSetSolver {
     ) -> Result<Option<Candidate>, AllocationError> {
         let tolerances = &setup.config.tolerances;
         let (qp, hot) = (&mut self.qp, &mut self.hot);
+        if hot.is_some() {
+            qp.work.hot_tries += 1;
+        }
         if let Some((x, coulomb, cut)) = hot.as_ref().and_then(|ws| ws.solve(p, tolerances)) {
             return Ok(Some(Candidate::meeting(
                 p.allocation(setup, &x, coulomb, true)?,
@@ -135,6 +138,10 @@ impl VcSolver for ActiveSetSolver {
     /// Forgets the hot-start working set.
     fn reset(&mut self) {
         self.hot = None;
+    }
+
+    fn take_work(&mut self) -> SolverWork {
+        core::mem::take(&mut self.qp.work)
     }
 }
 

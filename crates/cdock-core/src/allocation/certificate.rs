@@ -13,7 +13,7 @@ use super::bound::{Cut, Target, coulomb_enclosure_n, demand_term, group_term};
 use super::problem::VcProblem;
 use super::settings::Tolerances;
 use super::setup::Setup;
-use super::traits::VcSolver;
+use super::traits::{SearchStats, VcSolver};
 use super::{Allocation, AllocationError};
 
 /// Most cuts kept.
@@ -63,6 +63,8 @@ pub(crate) struct Certificate {
     /// The piece that holds the optimum and the problems at its ends (its bound is the
     /// one that must be renewed at almost every warm call: it is tight at the optimum).
     star: Option<(usize, VcProblem, VcProblem)>,
+    /// What the last cold search did.
+    pub(crate) stats: SearchStats,
 }
 
 impl Default for Certificate {
@@ -85,6 +87,7 @@ impl Default for Certificate {
             n_pieces: 0,
             problem: None,
             star: None,
+            stats: SearchStats::default(),
         }
     }
 }
@@ -98,6 +101,7 @@ impl Certificate {
     /// Empties it for a new search.
     pub(crate) fn clear(&mut self) {
         self.valid = false;
+        self.stats = SearchStats::default();
         self.n_cuts = 0;
         self.n_pieces = 0;
     }

@@ -17,7 +17,7 @@ use super::degrade::allocate_degrading;
 use super::problem::VcProblem;
 use super::search::search;
 use super::setup::Setup;
-use super::traits::VcSolver;
+use super::traits::{SearchStats, VcSolver};
 use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
 
 /// The certified allocator over the fixed-`V_c` solver `S` (module docs): the validated
@@ -56,6 +56,7 @@ impl<S: VcSolver> CertifiedAllocator<S> {
     /// The allocation of `demand` as posed, warm or cold (an error where the charge
     /// cannot be balanced).
     fn allocate_exact(&mut self, demand: &Demand) -> Result<Allocation, AllocationError> {
+        self.certificate.stats = SearchStats::default();
         let setup = Setup::new(&self.config, demand)?;
         if self.solver.warm_starts() {
             if let Some(allocation) = warm(&setup, &mut self.solver, &mut self.certificate)? {
@@ -63,6 +64,14 @@ impl<S: VcSolver> CertifiedAllocator<S> {
             }
         }
         search(&setup, &mut self.solver, &mut self.certificate)
+    }
+
+    /// What the last allocation's cold search did (all zero when it was warm, degraded
+    /// or at a commanded potential): the counters the worst-case bound of docs/model.md
+    /// section 10.4 is stated in.
+    #[must_use]
+    pub fn last_search_stats(&self) -> SearchStats {
+        self.certificate.stats
     }
 
     /// The allocation of `demand` at the commanded `vc` (V) as posed: no search, one
@@ -77,6 +86,7 @@ impl<S: VcSolver> CertifiedAllocator<S> {
         demand: &Demand,
         vc: f64,
     ) -> Result<Allocation, AllocationError> {
+        self.certificate.stats = SearchStats::default();
         let setup = Setup::new(&self.config, demand)?;
         setup.check_commanded(vc)?;
         let p = VcProblem::new(&setup, vc)?;

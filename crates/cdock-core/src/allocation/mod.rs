@@ -133,7 +133,7 @@ pub use self::settings::{
     SearchSettings, Tolerances,
 };
 pub use self::simplified::SimplifiedAllocator;
-pub use self::traits::VcSolver;
+pub use self::traits::{SearchStats, SolverWork, VcSolver};
 #[cfg(feature = "alloc")]
 pub use any::{AllocatorKind, AnyAllocator};
 

@@ -17,6 +17,7 @@ use super::AllocationError;
 use super::dense::{At, cholesky_in_place, cholesky_solve};
 use super::problem::{MAX_GROUPS, NX};
 use super::settings::Tolerances;
+use super::traits::SolverWork;
 
 /// Most QP variables: the currents and the Coulomb force.
 pub(crate) const NV: usize = NX + 1;
@@ -87,6 +88,8 @@ pub(crate) struct Qp {
     is_active: SVector<bool, MI>,
     slack: SVector<f64, MI>,
     r_norm: f64,
+    /// Work counters since the solver last handed them over.
+    pub(crate) work: SolverWork,
 }
 
 /// What a row's multiplier contributes to the allocation's multipliers ([`Qp::multipliers`]).
@@ -132,6 +135,7 @@ impl Qp {
             eq_dual: [(Dual::None, 1.0); ME],
             ineq_dual: [(Dual::None, 1.0); MI],
             n_active: 0,
+            work: SolverWork::default(),
         }
     }
 
@@ -208,6 +212,16 @@ impl Qp {
     /// [`AllocationError::Solver`] when the Hessian is not positive definite or the
     /// iteration limit is reached.
     pub(crate) fn solve(&mut self) -> Result<bool, AllocationError> {
+        let mut steps = 0;
+        let result = self.solve_counted(&mut steps);
+        self.work.qp_solves += 1;
+        self.work.qp_steps += steps;
+        self.work.max_qp_steps = self.work.max_qp_steps.max(steps);
+        result
+    }
+
+    /// [`Qp::solve`], counting its active-set steps in `steps`.
+    fn solve_counted(&mut self, steps: &mut u64) -> Result<bool, AllocationError> {
         let n = self.n;
         let feasibility = self.feasibility;
         self.factor()?;
@@ -222,6 +236,7 @@ impl Qp {
         for i in 0..self.me {
             let normal: SVector<f64, NV> = self.eq.column(i).into();
             let violation = self.eq_rhs.at(i, 0) - normal.dot(&self.x);
+            *steps += 1;
             self.step_direction(&normal, iq);
             if self.dependent(iq) {
                 // In the span of the active equalities: redundant or inconsistent.
@@ -275,6 +290,7 @@ impl Qp {
             self.u.put(iq, 0, 0.0);
             // Step 2: move until p is satisfied, dropping constraints that block.
             loop {
+                *steps += 1;
                 if unit == DENSE {
                     self.step_direction(&normal, iq);
                 } else {

@@ -38,7 +38,7 @@ use super::bound::{CutKind, Target, group_term, lower_bound};
 use super::certificate::{Certificate, MAX_PIECES, Piece, threshold};
 use super::problem::VcProblem;
 use super::setup::{MAX_BREAKPOINTS, Setup};
-use super::traits::{Candidate, VcSolver};
+use super::traits::{Candidate, SearchStats, VcSolver};
 use super::{Allocation, AllocationError};
 
 /// Most fixed-`V_c` solves of one search (a safety cap; a search that reaches it returns
@@ -61,6 +61,8 @@ struct State<'a> {
     capped: bool,
     /// Pieces visited.
     visits: usize,
+    /// What the search did.
+    stats: SearchStats,
 }
 
 impl State<'_> {
@@ -80,7 +82,12 @@ impl State<'_> {
             return Ok(None);
         }
         let slot = self.n_evaluated;
+        #[cfg(feature = "std")]
+        if std::env::var_os("TRACE").is_some() {
+            std::eprintln!("eval {vc:.6}");
+        }
         self.n_evaluated += 1;
+        self.stats.evaluations += 1;
         let p = VcProblem::new(self.setup, vc)?;
         let candidate = if p.charge_feasible {
             self.solver.solve(self.setup, &p)?
@@ -135,7 +142,7 @@ impl State<'_> {
     /// The pruning evidence for `[lo, hi]`: `Ok(piece)` if it is pruned, else the best
     /// lower bound of the value there (`-inf` without one).
     #[inline(never)]
-    fn prune(&self, lo: f64, hi: f64) -> Result<Result<Piece, f64>, AllocationError> {
+    fn prune(&mut self, lo: f64, hi: f64) -> Result<Result<Piece, f64>, AllocationError> {
         let Some(best) = self.best else {
             return Ok(Err(f64::NEG_INFINITY));
         };
@@ -157,6 +164,7 @@ impl State<'_> {
                 (false, CutKind::Meet) => continue,
             };
             let delta = tolerances.least_residual_weight;
+            self.stats.bounds += 1;
             let bound = lower_bound(&cut, target, delta, self.setup, &p_lo, &p_hi);
             let pruned = match target {
                 Target::Value => {
@@ -206,10 +214,16 @@ impl State<'_> {
             count -= 1;
             pending.swap(pick, count);
             self.visits += 1;
+            self.stats.visits += 1;
             if self.visits > self.setup.config.tolerances.max_visits {
                 self.capped = true;
             }
-            let lowest = match self.prune(a, b)? {
+            let pr = self.prune(a, b)?;
+            #[cfg(feature = "std")]
+            if std::env::var_os("TRACE").is_some() {
+                std::eprintln!("visit [{a:.6}, {b:.6}] w={:.3e} whole={whole} best={:?} -> {:?}", b - a, self.best.map(|c| (c.met, c.value, c.allocation.chaser_potential_v)), pr.as_ref().map(|p| p.cut).map_err(|l| *l));
+            }
+            let lowest = match pr {
                 Ok(piece) => {
                     if !self.cert.push_piece(piece) {
                         self.capped = true;
@@ -332,6 +346,7 @@ impl State<'_> {
         let (mut fx, mut fw, mut fv) = (fx, fx, fx);
         let (mut d, mut e): (f64, f64) = (0.0, 0.0);
         for _ in 0..self.setup.config.tolerances.max_brent_iterations {
+            self.stats.brent_iterations += 1;
             let m = 0.5 * (a + b);
             let tol1 = 0.5 * tolerance;
             let tol2 = 2.0 * tol1;
@@ -463,6 +478,8 @@ pub(crate) fn search(
     cert: &mut Certificate,
 ) -> Result<Allocation, AllocationError> {
     cert.clear();
+    // The counters from here on are this search's.
+    let _ = solver.take_work();
     let (segs, n_segs) = segments(setup)?;
     let segs = segs.get(..n_segs).unwrap_or(&[]);
     let mut state = State {
@@ -474,6 +491,10 @@ pub(crate) fn search(
         n_evaluated: 0,
         capped: false,
         visits: 0,
+        stats: SearchStats {
+            cold: true,
+            ..SearchStats::default()
+        },
     };
     // The ends of the whole interval first: the optimum lies there in most cases, and
     // their cuts prune most of the rest.
@@ -486,6 +507,7 @@ pub(crate) fn search(
     for _ in 0..2 {
         let met_before = state.met();
         state.cert.restart_pieces();
+        state.stats.passes += 1;
         state.run(segs)?;
         if state.met() == met_before {
             break;
@@ -498,6 +520,10 @@ pub(crate) fn search(
     let vc = best.allocation.chaser_potential_v;
     let at_end = segs.iter().any(|&(lo, hi)| vc == lo || vc == hi);
     let capped = state.capped;
+    let mut stats = state.stats;
+    stats.capped = capped;
+    stats.solver = state.solver.take_work();
+    cert.stats = stats;
     cert.close(setup, vc, !capped && best.met && at_end)?;
     Ok(best.allocation)
 }

@@ -116,4 +116,49 @@ pub trait VcSolver {
     /// Forgets what earlier solves left behind (the active-set solver's hot-start
     /// working set): the next solve depends on its problem alone.
     fn reset(&mut self) {}
+
+    /// The solver's work counters since the last call (QP solves, active-set steps, the
+    /// most steps of one QP solve), zeroing them, for [`SearchStats`]; zero for a solver
+    /// that does not count.
+    fn take_work(&mut self) -> SolverWork {
+        SolverWork::default()
+    }
+}
+
+/// Work counters of a fixed-`V_c` solver (dimensionless counts) over some solves.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SolverWork {
+    /// Dense QP solves (a proximal LP step, a meet-the-force or least-residual QP).
+    pub qp_solves: u64,
+    /// Active-set steps over all QP solves: each adds an equality, adds an inequality or
+    /// drops one, at `O(n^2)` work each (`n` the QP's variables).
+    pub qp_steps: u64,
+    /// The most active-set steps of one QP solve.
+    pub max_qp_steps: u64,
+    /// Hot-start KKT solves tried (`super::hot_start`).
+    pub hot_tries: u64,
+}
+
+/// What one cold search did (dimensionless counts): the numbers its worst-case bound is
+/// made of (docs/model.md section 10.4). All zero after a warm start.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SearchStats {
+    /// Whether the last allocation ran the cold search (`false`: warm, degraded or at a
+    /// commanded potential).
+    pub cold: bool,
+    /// Fixed-`V_c` solves (evaluations of `J`).
+    pub evaluations: u64,
+    /// Pieces taken from the branch-and-bound queue.
+    pub visits: u64,
+    /// Lower bounds computed (a cut over a piece).
+    pub bounds: u64,
+    /// Iterations of Brent's minimisation over all valleys.
+    pub brent_iterations: u64,
+    /// Passes of the branch and bound (1, or 2 when a point meeting the force turned up
+    /// while minimising the residual).
+    pub passes: u64,
+    /// The solver's work during the search.
+    pub solver: SolverWork,
+    /// Whether a safety cap ended the search (no certificate).
+    pub capped: bool,
 }
