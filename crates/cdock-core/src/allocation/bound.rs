@@ -27,7 +27,7 @@
 use nalgebra::Vector3;
 
 use super::dense::At;
-use super::problem::VcProblem;
+use super::problem::{NX, VcProblem};
 use super::setup::Setup;
 
 /// Which problem a cut bounds.
@@ -97,6 +97,78 @@ fn pair_min(h1: f64, g1: f64, h2: f64, g2: f64) -> f64 {
     0.5 * h1 * t * t + g1 * t + 0.5 * h2 * s * s + g2 * s
 }
 
+/// A cut's per-variable terms over `[p_lo.vc, p_hi.vc]`: the cost curvature `h_k` and
+/// the slope without thrust `l_k - nu a_k` of variable `k` in the bounded problem, and
+/// `lambda^T T_k` at both ends (scaled). Computed once per cut and piece, they give the
+/// group term over the piece and the dual function at either end.
+struct CutTerms {
+    h: [f64; NX],
+    base: [f64; NX],
+    at_lo: [f64; NX],
+    at_hi: [f64; NX],
+}
+
+impl CutTerms {
+    fn new(
+        cut: &Cut,
+        target: Target,
+        residual_weight: f64,
+        p_lo: &VcProblem,
+        p_hi: &VcProblem,
+    ) -> Self {
+        let mut terms = Self {
+            h: [0.0; NX],
+            base: [0.0; NX],
+            at_lo: [0.0; NX],
+            at_hi: [0.0; NX],
+        };
+        for k in 0..p_lo.n.min(NX) {
+            // Cost curvature and slope of variable k in the bounded problem (the same at
+            // both ends: a segment has one set of variables).
+            let hess = p_lo.hess.at(k, 0);
+            let (h, l) = match (cut.kind, target) {
+                (CutKind::Meet, _) => (hess, p_lo.lin.at(k, 0)),
+                (CutKind::Residual, Target::PureResidual) => (0.0, 0.0),
+                (CutKind::Residual, Target::Value) if hess > 0.0 => (residual_weight * hess, 0.0),
+                (CutKind::Residual, Target::Value) => {
+                    (residual_weight, residual_weight * p_lo.lin.at(k, 0))
+                }
+            };
+            if let (Some(hk), Some(bk), Some(lo), Some(hi)) = (
+                terms.h.get_mut(k),
+                terms.base.get_mut(k),
+                terms.at_lo.get_mut(k),
+                terms.at_hi.get_mut(k),
+            ) {
+                *hk = h;
+                *bk = l - cut.nu * p_lo.charge.at(k, 0);
+                *lo = cut.lambda.dot(&p_lo.thrust.column(k));
+                *hi = cut.lambda.dot(&p_hi.thrust.column(k));
+            }
+        }
+        terms
+    }
+
+    /// The sum of the groups' minima with `lambda^T T_k` taken as `thrust(at_lo, at_hi)`.
+    fn groups(&self, p: &VcProblem, thrust: impl Fn(f64, f64) -> f64) -> f64 {
+        let get = |a: &[f64; NX], k: usize| a.get(k).copied().unwrap_or(0.0);
+        let g = |k: usize| get(&self.base, k) - thrust(get(&self.at_lo, k), get(&self.at_hi, k));
+        let h = |k: usize| get(&self.h, k);
+        p.groups()
+            .iter()
+            .map(|grp| match grp.second {
+                Some(s) => pair_min(h(grp.first), g(grp.first), h(s), g(s)),
+                None => single_min(h(grp.first), g(grp.first)),
+            })
+            .sum()
+    }
+
+    /// The group term over the piece: each `g_k` at its worst end.
+    fn over_piece(&self, p_lo: &VcProblem) -> f64 {
+        self.groups(p_lo, f64::max)
+    }
+}
+
 /// The demand-independent part of a cut's bound over `[p_lo.vc, p_hi.vc]`: the sum of the
 /// groups' minima. `p_lo` and `p_hi` are the problems at the interval's ends (same
 /// segment, so the same variables).
@@ -107,32 +179,7 @@ pub(crate) fn group_term(
     p_lo: &VcProblem,
     p_hi: &VcProblem,
 ) -> f64 {
-    // Cost curvature and slope of variable k in the bounded problem.
-    let cost = |k: usize| -> (f64, f64) {
-        let hess = p_lo.hess.at(k, 0);
-        match (cut.kind, target) {
-            (CutKind::Meet, _) => (hess, p_lo.lin.at(k, 0)),
-            (CutKind::Residual, Target::PureResidual) => (0.0, 0.0),
-            (CutKind::Residual, Target::Value) if hess > 0.0 => (residual_weight * hess, 0.0),
-            (CutKind::Residual, Target::Value) => {
-                (residual_weight, residual_weight * p_lo.lin.at(k, 0))
-            }
-        }
-    };
-    let g = |k: usize| -> f64 {
-        let base = cost(k).1 - cut.nu * p_lo.charge.at(k, 0);
-        let a = cut.lambda.dot(&p_lo.thrust.column(k));
-        let b = cut.lambda.dot(&p_hi.thrust.column(k));
-        base - a.max(b)
-    };
-    let h = |k: usize| cost(k).0;
-    p_lo.groups()
-        .iter()
-        .map(|grp| match grp.second {
-            Some(s) => pair_min(h(grp.first), g(grp.first), h(s), g(s)),
-            None => single_min(h(grp.first), g(grp.first)),
-        })
-        .sum()
+    CutTerms::new(cut, target, residual_weight, p_lo, p_hi).over_piece(p_lo)
 }
 
 /// The demand-dependent part of a cut's bound: the constant `lambda^T F + nu q` (less
@@ -188,7 +235,7 @@ pub(crate) fn coulomb_enclosure_n(setup: &Setup<'_>, alpha: f64, beta: f64) -> (
 /// A cut's lower bound over `[p_lo.vc, p_hi.vc]` (scaled units of its problem): the larger
 /// of the first-order bound (each group at its worst end) and, where it applies, the
 /// second-order bound of [`curvature_bound`].
-#[inline(never)]
+#[cfg(test)]
 pub(crate) fn lower_bound(
     cut: &Cut,
     target: Target,
@@ -197,25 +244,46 @@ pub(crate) fn lower_bound(
     p_lo: &VcProblem,
     p_hi: &VcProblem,
 ) -> f64 {
-    let (f_lo, f_hi) = coulomb_enclosure_n(setup, p_lo.vc_v, p_hi.vc_v);
-    let f_s = setup.force_scale_n;
-    let first = group_term(cut, target, residual_weight, p_lo, p_hi)
-        + demand_term(
-            cut,
-            &p_lo.force,
-            p_lo.charge_target,
-            &p_lo.u,
-            (f_lo / f_s, f_hi / f_s),
-        );
-    match curvature_bound(cut, target, residual_weight, setup, p_lo, p_hi) {
-        Some(second) => first.max(second),
-        None => first,
-    }
+    let enclosure = scaled_enclosure(setup, p_lo, p_hi);
+    piece_bound(cut, target, residual_weight, setup, p_lo, p_hi, enclosure).0
 }
 
-/// The dual function of a cut at one potential (the problem `p` there), exact.
-fn dual_at(cut: &Cut, target: Target, residual_weight: f64, p: &VcProblem) -> f64 {
-    group_term(cut, target, residual_weight, p, p)
+/// [`coulomb_enclosure_n`] over `[p_lo.vc, p_hi.vc]` in units of the force scale: what
+/// [`piece_bound`] takes (the same for every cut of a piece).
+pub(crate) fn scaled_enclosure(setup: &Setup<'_>, p_lo: &VcProblem, p_hi: &VcProblem) -> (f64, f64) {
+    let (f_lo, f_hi) = coulomb_enclosure_n(setup, p_lo.vc_v, p_hi.vc_v);
+    let f_s = setup.force_scale_n;
+    (f_lo / f_s, f_hi / f_s)
+}
+
+/// A cut's lower bound over `[p_lo.vc, p_hi.vc]` (scaled units of its problem) and its
+/// group term ([`group_term`]): the larger of the first-order bound (each group at its
+/// worst end) and, where it applies, the second-order bound of [`curvature_bound`].
+/// `enclosure` is [`scaled_enclosure`] of the piece.
+#[inline(never)]
+pub(crate) fn piece_bound(
+    cut: &Cut,
+    target: Target,
+    residual_weight: f64,
+    setup: &Setup<'_>,
+    p_lo: &VcProblem,
+    p_hi: &VcProblem,
+    enclosure: (f64, f64),
+) -> (f64, f64) {
+    let terms = CutTerms::new(cut, target, residual_weight, p_lo, p_hi);
+    let groups = terms.over_piece(p_lo);
+    let first = groups + demand_term(cut, &p_lo.force, p_lo.charge_target, &p_lo.u, enclosure);
+    let bound = match curvature_bound(cut, &terms, setup, p_lo, p_hi) {
+        Some(second) => first.max(second),
+        None => first,
+    };
+    (bound, groups)
+}
+
+/// The dual function of a cut at one end of a piece (the problem `p` there, the cut's
+/// terms over the piece with `lambda^T T_k` at that end, `thrust`), exact.
+fn dual_at(cut: &Cut, terms: &CutTerms, p: &VcProblem, thrust: impl Fn(f64, f64) -> f64) -> f64 {
+    terms.groups(p, thrust)
         + demand_term(
             cut,
             &p.force,
@@ -238,8 +306,7 @@ fn dual_at(cut: &Cut, target: Target, residual_weight: f64, p: &VcProblem) -> f6
 /// width: this is what lets a piece next to a smooth minimum be pruned.
 fn curvature_bound(
     cut: &Cut,
-    target: Target,
-    residual_weight: f64,
+    terms: &CutTerms,
     setup: &Setup<'_>,
     p_lo: &VcProblem,
     p_hi: &VcProblem,
@@ -258,18 +325,16 @@ fn curvature_bound(
             continue;
         };
         let v_th = thrusters.get(index)?.v_th_v();
-        let curvature = |p: &VcProblem, v: f64| {
+        let curvature = |along: Option<&f64>, v: f64| {
             let v_eff = v_th + polarity.kappa() * v;
-            cut.lambda.dot(&p.thrust.column(k)).abs() / (4.0 * v_eff * v_eff)
+            along.copied().unwrap_or(0.0).abs() / (4.0 * v_eff * v_eff)
         };
-        remainder += curvature(p_lo, alpha).max(curvature(p_hi, beta)) * w * w / 8.0;
+        remainder += curvature(terms.at_lo.get(k), alpha).max(curvature(terms.at_hi.get(k), beta))
+            * w
+            * w
+            / 8.0;
     }
-    let ends = dual_at(cut, target, residual_weight, p_lo).min(dual_at(
-        cut,
-        target,
-        residual_weight,
-        p_hi,
-    ));
+    let ends = dual_at(cut, terms, p_lo, |lo, _| lo).min(dual_at(cut, terms, p_hi, |_, hi| hi));
     Some(ends - remainder)
 }
 

@@ -34,7 +34,7 @@
 //!
 //! What a search proved is kept for the next demand (`super::certificate`).
 
-use super::bound::{CutKind, Target, group_term, lower_bound};
+use super::bound::{CutKind, Target, piece_bound, scaled_enclosure};
 use super::certificate::{Certificate, MAX_PIECES, Piece, threshold};
 use super::problem::VcProblem;
 use super::setup::{MAX_BREAKPOINTS, Setup};
@@ -151,6 +151,7 @@ impl State<'_> {
         let p_hi = VcProblem::new(self.setup, hi)?;
         let tolerances = &self.setup.config.tolerances;
         let level = threshold(best.value, tolerances);
+        let enclosure = scaled_enclosure(self.setup, &p_lo, &p_hi);
         for k in 0..self.cert.n_cuts() {
             let Some(cut) = self.cert.cut(k) else {
                 continue;
@@ -165,7 +166,8 @@ impl State<'_> {
             };
             let delta = tolerances.least_residual_weight;
             self.stats.bounds += 1;
-            let bound = lower_bound(&cut, target, delta, self.setup, &p_lo, &p_hi);
+            let (bound, groups) =
+                piece_bound(&cut, target, delta, self.setup, &p_lo, &p_hi, enclosure);
             let pruned = match target {
                 Target::Value => {
                     lowest = lowest.max(bound);
@@ -178,7 +180,7 @@ impl State<'_> {
                     lo,
                     hi,
                     cut: Some(k),
-                    groups: group_term(&cut, target, delta, &p_lo, &p_hi),
+                    groups,
                     target,
                 }));
             }
