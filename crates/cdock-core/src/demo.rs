@@ -18,6 +18,14 @@
 
 use core::f64::consts::PI;
 
+#[cfg(feature = "alloc")]
+mod sample;
+#[cfg(feature = "alloc")]
+pub use sample::{
+    PLASMA_CURRENT_A, START_DISPERSION_M, START_DISPERSION_MPS, SampleInput, SampleKind,
+    SampleLayout, allocation_sample, sample_configs,
+};
+
 use nalgebra::Vector3;
 
 use crate::Error;

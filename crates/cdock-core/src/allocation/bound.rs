@@ -250,7 +250,11 @@ pub(crate) fn lower_bound(
 
 /// [`coulomb_enclosure_n`] over `[p_lo.vc, p_hi.vc]` in units of the force scale: what
 /// [`piece_bound`] takes (the same for every cut of a piece).
-pub(crate) fn scaled_enclosure(setup: &Setup<'_>, p_lo: &VcProblem, p_hi: &VcProblem) -> (f64, f64) {
+pub(crate) fn scaled_enclosure(
+    setup: &Setup<'_>,
+    p_lo: &VcProblem,
+    p_hi: &VcProblem,
+) -> (f64, f64) {
     let (f_lo, f_hi) = coulomb_enclosure_n(setup, p_lo.vc_v, p_hi.vc_v);
     let f_s = setup.force_scale_n;
     (f_lo / f_s, f_hi / f_s)
@@ -329,10 +333,9 @@ fn curvature_bound(
             let v_eff = v_th + polarity.kappa() * v;
             along.copied().unwrap_or(0.0).abs() / (4.0 * v_eff * v_eff)
         };
-        remainder += curvature(terms.at_lo.get(k), alpha).max(curvature(terms.at_hi.get(k), beta))
-            * w
-            * w
-            / 8.0;
+        remainder +=
+            curvature(terms.at_lo.get(k), alpha).max(curvature(terms.at_hi.get(k), beta)) * w * w
+                / 8.0;
     }
     let ends = dual_at(cut, terms, p_lo, |lo, _| lo).min(dual_at(cut, terms, p_hi, |_, hi| hi));
     Some(ends - remainder)

@@ -17,7 +17,7 @@ use super::traits::{SearchStats, VcSolver};
 use super::{Allocation, AllocationError};
 
 /// Most cuts kept.
-const MAX_CUTS: usize = 96;
+pub(crate) const MAX_CUTS: usize = 96;
 /// Most pieces pending or kept in the certificate.
 pub(crate) const MAX_PIECES: usize = 160;
 

@@ -128,6 +128,7 @@ pub use self::active_set::{ActiveSetAllocator, ActiveSetSolver};
 pub use self::clarabel::{ClarabelAllocator, ClarabelSolver};
 pub use self::driver::CertifiedAllocator;
 pub use self::layout::ThrusterLayout;
+pub use self::search::search_work_bound;
 pub use self::settings::{
     DEFAULT_GUN_WEIGHT, MAX_GRID_POINTS, NEGLIGIBLE_CURRENT_RATIO, OPEN_LIMIT_MARGIN_V,
     SearchSettings, Tolerances,

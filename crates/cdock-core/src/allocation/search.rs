@@ -37,9 +37,10 @@
 use super::bound::{CutKind, Target, piece_bound, scaled_enclosure};
 use super::certificate::{Certificate, MAX_PIECES, Piece, threshold};
 use super::problem::VcProblem;
+use super::qp::{MI, NA, NV};
 use super::setup::{MAX_BREAKPOINTS, Setup};
-use super::traits::{Candidate, SearchStats, VcSolver};
-use super::{Allocation, AllocationError};
+use super::traits::{Candidate, SearchStats, SolverWork, VcSolver};
+use super::{Allocation, AllocationError, AllocatorConfig, Objective};
 
 /// Most fixed-`V_c` solves of one search (a safety cap; a search that reaches it returns
 /// its best point without a certificate).
@@ -223,7 +224,13 @@ impl State<'_> {
             let pr = self.prune(a, b)?;
             #[cfg(feature = "std")]
             if std::env::var_os("TRACE").is_some() {
-                std::eprintln!("visit [{a:.6}, {b:.6}] w={:.3e} whole={whole} best={:?} -> {:?}", b - a, self.best.map(|c| (c.met, c.value, c.allocation.chaser_potential_v)), pr.as_ref().map(|p| p.cut).map_err(|l| *l));
+                std::eprintln!(
+                    "visit [{a:.6}, {b:.6}] w={:.3e} whole={whole} best={:?} -> {:?}",
+                    b - a,
+                    self.best
+                        .map(|c| (c.met, c.value, c.allocation.chaser_potential_v)),
+                    pr.as_ref().map(|p| p.cut).map_err(|l| *l)
+                );
             }
             let lowest = match pr {
                 Ok(piece) => {
@@ -414,6 +421,49 @@ impl State<'_> {
             }
         }
         Ok(())
+    }
+}
+
+/// The most work one cold search can do under `config` (docs/model.md section 10.4): every
+/// counter of [`SearchStats`] that a search of this configuration reports is at most the
+/// same counter here, derived from the search's fixed limits alone:
+/// - evaluations: at most `MAX_EVALUATIONS` (96);
+/// - visits: at most `max_visits + 1` before the cap, then every pending piece once
+///   (`MAX_PIECES` = 160) and each segment's pieces of the two passes
+///   (`3 MAX_SEGMENTS`), no piece being split once capped;
+/// - bounds: at most one per kept cut (`MAX_CUTS` = 96) and visit;
+/// - Brent iterations: each evaluates or ends its call, and each call follows an
+///   evaluation: at most `2 MAX_EVALUATIONS`;
+/// - QP solves: per evaluation the meet-the-force QP (`proximal_max_iterations + 1`
+///   proximal steps for the total-current objective) and the least-residual QP;
+/// - active-set steps of one QP: `ME` equality steps and, per outer iteration (at most
+///   `20 (NV + MI + 1)`, the QP's own limit), one step per active constraint dropped and
+///   one to add (`NA + 1`).
+#[must_use]
+pub fn search_work_bound(config: &AllocatorConfig) -> SearchStats {
+    let widen = |n: usize| n as u64;
+    let evaluations = widen(MAX_EVALUATIONS);
+    let visits = widen(config.tolerances.max_visits + 1 + MAX_PIECES + 3 * MAX_SEGMENTS);
+    let per_evaluation = match config.objective {
+        Objective::SumOfSquares => 2,
+        Objective::TotalCurrent => widen(config.tolerances.proximal_max_iterations) + 2,
+    };
+    let qp_solves = evaluations * per_evaluation;
+    let max_qp_steps = widen(super::qp::ME + 20 * (NV + MI + 1) * (NA + 1));
+    SearchStats {
+        cold: true,
+        evaluations,
+        visits,
+        bounds: visits * widen(super::certificate::MAX_CUTS),
+        brent_iterations: 2 * evaluations,
+        passes: 2,
+        solver: SolverWork {
+            qp_solves,
+            qp_steps: qp_solves * max_qp_steps,
+            max_qp_steps,
+            hot_tries: evaluations,
+        },
+        capped: true,
     }
 }
 

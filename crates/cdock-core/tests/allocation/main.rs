@@ -13,3 +13,4 @@ mod exact;
 mod extreme_demand;
 mod property;
 mod tolerances;
+mod worst_case;
