@@ -2,7 +2,7 @@
 //! (`cdock_core::demo::allocation_sample`): median, p99 and maximum time per layout, with
 //! the search's counters of the slowest inputs. Times are the least of three runs of each
 //! input (the machine's other load aside); criterion measures the whole sample in
-//! `benches/allocation.rs`.
+//! `benches/allocation.rs`. `ONLY=<index>` allocates that input alone, once.
 //!
 //! `cargo run --release -p cdock-core --example allocation_worst_case`
 
@@ -14,6 +14,8 @@ use cdock_core::demo::{SampleLayout, allocation_sample};
 fn main() -> Result<(), cdock_core::Error> {
     let start = Instant::now();
     let sample = allocation_sample(23, 2, 200)?;
+    let only: Option<usize> = std::env::var("ONLY").ok().and_then(|s| s.parse().ok());
+    let repeats = if only.is_some() { 1 } else { 3 };
     println!(
         "{} inputs, drawn in {:.1} s",
         sample.len(),
@@ -25,21 +27,25 @@ fn main() -> Result<(), cdock_core::Error> {
         SampleLayout::NoGun,
     ] {
         let mut times = Vec::new();
-        let mut allocator: Option<ActiveSetAllocator> = None;
-        for (i, s) in sample
-            .iter()
-            .enumerate()
-            .filter(|(_, s)| s.layout == layout)
-        {
-            let a = allocator.get_or_insert(ActiveSetAllocator::try_new(s.config)?);
+        for (i, s) in sample.iter().enumerate() {
+            if s.layout != layout || only.is_some_and(|k| k != i) {
+                continue;
+            }
+            let mut a = ActiveSetAllocator::try_new(s.config)?;
+            if only.is_some() {
+                eprintln!("START {:?}", s.demand);
+            }
             let mut best = f64::INFINITY;
-            for _ in 0..3 {
+            for _ in 0..repeats {
                 a.reset_warm_start();
                 let t = Instant::now();
                 let _ = std::hint::black_box(a.allocate(std::hint::black_box(&s.demand)));
                 best = best.min(t.elapsed().as_secs_f64() * 1e6);
             }
             times.push((best, i, a.last_search_stats()));
+        }
+        if times.is_empty() {
+            continue;
         }
         times.sort_by(|a, b| a.0.total_cmp(&b.0));
         let at = |q: f64| times[((times.len() - 1) as f64 * q).round() as usize].0;
@@ -50,6 +56,13 @@ fn main() -> Result<(), cdock_core::Error> {
             at(0.99),
             at(1.0)
         );
+        let mut counts: Vec<(u64, u64)> = times.iter().map(|t| (t.2.evaluations, t.2.bounds)).collect();
+        let capped = times.iter().filter(|t| t.2.capped).count();
+        counts.sort_by_key(|c| c.0);
+        let evals = (counts[counts.len() / 2].0, counts[counts.len() * 99 / 100].0, counts[counts.len() - 1].0);
+        counts.sort_by_key(|c| c.1);
+        let bounds = (counts[counts.len() / 2].1, counts[counts.len() * 99 / 100].1, counts[counts.len() - 1].1);
+        println!("  evaluations (median, p99, max) {evals:?}, bounds {bounds:?}, {capped} capped");
         for (t, i, stats) in times.iter().rev().take(3) {
             println!("  {t:.1} us: input {i} {:?}: {stats:?}", sample[*i].kind);
         }

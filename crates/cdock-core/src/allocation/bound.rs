@@ -318,12 +318,29 @@ fn curvature_bound(
     let (alpha, beta) = (p_lo.vc_v, p_hi.vc_v);
     let bilinear = setup.coulomb_lipschitz_n_per_v() == 0.0;
     let straddles = alpha < 0.0 && beta > 0.0;
-    if !bilinear || straddles || setup.demand.max_potential_difference_v.is_some() {
+    if !bilinear || straddles {
         return None;
     }
     let w = beta - alpha;
-    let thrusters = setup.config.thrusters.as_slice();
     let mut remainder = 0.0;
+    if let Some(dv) = setup.demand.max_potential_difference_v {
+        // The ends of the Coulomb range are quadratic in V_c between the kinks of the
+        // target interval: they leave their chord by at most w^2/8 of their second
+        // derivative, which the Coulomb term of G feels times |lambda^T u|.
+        let vt = setup.config.target_voltage_max_v;
+        if [0.5 * dv, -0.5 * dv, vt - dv, dv - vt]
+            .iter()
+            .any(|&k| k > alpha && k < beta)
+        {
+            return None;
+        }
+        remainder += cut.lambda.dot(&p_lo.u).abs() * setup.coulomb_curvature_n_per_v2()
+            / setup.force_scale_n
+            * w
+            * w
+            / 8.0;
+    }
+    let thrusters = setup.config.thrusters.as_slice();
     for (k, var) in p_lo.vars.iter().enumerate().take(p_lo.n) {
         let super::problem::Var::Thruster { index, polarity } = *var else {
             continue;

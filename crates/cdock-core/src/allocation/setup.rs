@@ -223,6 +223,19 @@ impl<'a> Setup<'a> {
         2.0 * (a * t + b * c) + 2.0 * (b * t + d * c)
     }
 
+    /// The largest second derivative in `V_c` of either end of the Coulomb range
+    /// ([`Setup::coulomb_range_n`]) for the bilinear models, N/V^2, between the kinks of
+    /// the target interval ([`Setup::target_interval_v`]): each end is `2 q_tc V_t V_c`
+    /// with `V_t` a constant or `V_c +- dV`, so at most `4 |q_tc|` (0 without a
+    /// potential-difference limit).
+    pub fn coulomb_curvature_n_per_v2(&self) -> f64 {
+        if self.demand.max_potential_difference_v.is_some() {
+            4.0 * self.q_tc.abs()
+        } else {
+            0.0
+        }
+    }
+
     /// Allowed target potentials at chaser potential `vc` (V): `[-V_t,max, V_t,max]`,
     /// narrowed to `[vc - dV, vc + dV]` when the demand limits the difference; V.
     pub fn target_interval_v(&self, vc: f64) -> (f64, f64) {
