@@ -56,12 +56,23 @@ fn main() -> Result<(), cdock_core::Error> {
             at(0.99),
             at(1.0)
         );
-        let mut counts: Vec<(u64, u64)> = times.iter().map(|t| (t.2.evaluations, t.2.bounds)).collect();
+        let mut counts: Vec<(u64, u64)> = times
+            .iter()
+            .map(|t| (t.2.evaluations, t.2.bounds))
+            .collect();
         let capped = times.iter().filter(|t| t.2.capped).count();
         counts.sort_by_key(|c| c.0);
-        let evals = (counts[counts.len() / 2].0, counts[counts.len() * 99 / 100].0, counts[counts.len() - 1].0);
+        let evals = (
+            counts[counts.len() / 2].0,
+            counts[counts.len() * 99 / 100].0,
+            counts[counts.len() - 1].0,
+        );
         counts.sort_by_key(|c| c.1);
-        let bounds = (counts[counts.len() / 2].1, counts[counts.len() * 99 / 100].1, counts[counts.len() - 1].1);
+        let bounds = (
+            counts[counts.len() / 2].1,
+            counts[counts.len() * 99 / 100].1,
+            counts[counts.len() - 1].1,
+        );
         println!("  evaluations (median, p99, max) {evals:?}, bounds {bounds:?}, {capped} capped");
         for (t, i, stats) in times.iter().rev().take(3) {
             println!("  {t:.1} us: input {i} {:?}: {stats:?}", sample[*i].kind);

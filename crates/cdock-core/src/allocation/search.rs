@@ -64,6 +64,10 @@ struct State<'a> {
     visits: usize,
     /// What the search did.
     stats: SearchStats,
+    /// The potential (V) of each cut, by the cut's index in the certificate.
+    cut_vc: [f64; MAX_EVALUATIONS],
+    /// The index of the best point's cut.
+    best_cut: Option<usize>,
 }
 
 impl State<'_> {
@@ -83,10 +87,6 @@ impl State<'_> {
             return Ok(None);
         }
         let slot = self.n_evaluated;
-        #[cfg(feature = "std")]
-        if std::env::var_os("TRACE").is_some() {
-            std::eprintln!("eval {vc:.6}");
-        }
         self.n_evaluated += 1;
         self.stats.evaluations += 1;
         let p = VcProblem::new(self.setup, vc)?;
@@ -99,13 +99,17 @@ impl State<'_> {
             *entry = (vc, candidate.map(|c| (c.met, c.value)));
         }
         if let Some(c) = candidate {
+            let mut index = None;
             if let Some(cut) = c.cut {
-                if self.cert.add_cut(cut).is_none() {
-                    self.capped = true;
+                index = self.cert.add_cut(cut);
+                match index.and_then(|k| self.cut_vc.get_mut(k)) {
+                    Some(slot) => *slot = vc,
+                    None => self.capped = true,
                 }
             }
             if self.best.is_none_or(|b| c.better(&b)) {
                 self.best = Some(c);
+                self.best_cut = index;
             }
         }
         Ok(candidate)
@@ -153,7 +157,26 @@ impl State<'_> {
         let tolerances = &self.setup.config.tolerances;
         let level = threshold(best.value, tolerances);
         let enclosure = scaled_enclosure(self.setup, &p_lo, &p_hi);
-        for k in 0..self.cert.n_cuts() {
+        // The cuts of the points in the piece, of the nearest point on either side and of
+        // the best point: a cut is tight at its own potential and loosens with the
+        // distance from it, so the others seldom prune what these do not.
+        let n_cuts = self.cert.n_cuts();
+        let vcs = self.cut_vc.get(..n_cuts).unwrap_or(&[]);
+        let left = vcs
+            .iter()
+            .copied()
+            .filter(|&v| v < lo)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let right = vcs
+            .iter()
+            .copied()
+            .filter(|&v| v > hi)
+            .fold(f64::INFINITY, f64::min);
+        for (k, &v) in vcs.iter().enumerate() {
+            let near = (v >= lo && v <= hi) || v == left || v == right;
+            if !near && self.best_cut != Some(k) {
+                continue;
+            }
             let Some(cut) = self.cert.cut(k) else {
                 continue;
             };
@@ -221,18 +244,7 @@ impl State<'_> {
             if self.visits > self.setup.config.tolerances.max_visits {
                 self.capped = true;
             }
-            let pr = self.prune(a, b)?;
-            #[cfg(feature = "std")]
-            if std::env::var_os("TRACE").is_some() {
-                std::eprintln!(
-                    "visit [{a:.6}, {b:.6}] w={:.3e} whole={whole} best={:?} -> {:?}",
-                    b - a,
-                    self.best
-                        .map(|c| (c.met, c.value, c.allocation.chaser_potential_v)),
-                    pr.as_ref().map(|p| p.cut).map_err(|l| *l)
-                );
-            }
-            let lowest = match pr {
+            let lowest = match self.prune(a, b)? {
                 Ok(piece) => {
                     if !self.cert.push_piece(piece) {
                         self.capped = true;
@@ -543,6 +555,8 @@ pub(crate) fn search(
         n_evaluated: 0,
         capped: false,
         visits: 0,
+        cut_vc: [0.0; MAX_EVALUATIONS],
+        best_cut: None,
         stats: SearchStats {
             cold: true,
             ..SearchStats::default()
