@@ -303,9 +303,11 @@ fn dual_at(cut: &Cut, terms: &CutTerms, p: &VcProblem, thrust: impl Fn(f64, f64)
 /// for the bilinear models without a potential-difference limit on a piece that does not
 /// straddle `0`, of the Coulomb range's ends, which are linear in `V_c` there. Along the
 /// chord between the two ends a concave function is at least its smaller end value; the
-/// columns leave the chord by at most `w^2/8 max |T_k''|` (`T_k ~ sqrt(V_eff)`, so
-/// `|T_k''| = |T_k| / (4 V_eff^2)`) and `G` changes by at most `|lambda^T dT_k|` per
-/// column change (its current is at most one). So `min(G(alpha), G(beta))` less that
+/// columns leave the chord by at most the largest distance of `sqrt(V_eff)` from its
+/// chord (`T_k ~ sqrt(V_eff)` along the thruster's direction: for `x` from `x1` to `x2`,
+/// `(sqrt(x2) - sqrt(x1))^2 / (4 (sqrt(x1) + sqrt(x2)))`, exact, and finite up to an open
+/// limit where the second derivative is not) and `G` changes by at most
+/// `|lambda^T dT_k|` per column change (its current is at most one). So `min(G(alpha), G(beta))` less that
 /// remainder bounds the dual function on the whole piece, tight to second order in the
 /// width: this is what lets a piece next to a smooth minimum be pruned.
 fn curvature_bound(
@@ -340,19 +342,22 @@ fn curvature_bound(
             * w
             / 8.0;
     }
-    let thrusters = setup.config.thrusters.as_slice();
     for (k, var) in p_lo.vars.iter().enumerate().take(p_lo.n) {
-        let super::problem::Var::Thruster { index, polarity } = *var else {
+        if !matches!(var, super::problem::Var::Thruster { .. }) {
             continue;
-        };
-        let v_th = thrusters.get(index)?.v_th_v();
-        let curvature = |along: Option<&f64>, v: f64| {
-            let v_eff = v_th + polarity.kappa() * v;
-            along.copied().unwrap_or(0.0).abs() / (4.0 * v_eff * v_eff)
-        };
-        remainder +=
-            curvature(terms.at_lo.get(k), alpha).max(curvature(terms.at_hi.get(k), beta)) * w * w
-                / 8.0;
+        }
+        // lambda^T T_k(V_c) = (lambda^T d_k) s(V_c) with s ~ sqrt(V_eff), V_eff affine in
+        // V_c: a concave function, whose largest distance from its chord over the piece
+        // is (sqrt(x2) - sqrt(x1))^2 / (4 (sqrt(x1) + sqrt(x2))) in units of its scale,
+        // i.e. (b - a)^2 / (4 (|a| + |b|)) with a, b its values at the ends.
+        let (a, b) = (
+            terms.at_lo.get(k).copied().unwrap_or(0.0),
+            terms.at_hi.get(k).copied().unwrap_or(0.0),
+        );
+        let size = a.abs() + b.abs();
+        if size > 0.0 {
+            remainder += (b - a) * (b - a) / (4.0 * size);
+        }
     }
     let ends = dual_at(cut, terms, p_lo, |lo, _| lo).min(dual_at(cut, terms, p_hi, |_, hi| hi));
     Some(ends - remainder)
