@@ -8,6 +8,14 @@
 //! over the set and on the set's median and slowest demand, and warm along the first hour
 //! of the hybrid docking (the demands the simulation hands it, in order).
 //!
+//! The worst-case sample of issue 23 item 5 (`cdock_core::demo::allocation_sample`: the
+//! whole hybrid docking from the nominal and two dispersed starts, with plasma currents and
+//! the potential-difference limit, plus demands at the open voltage limit) is measured cold
+//! with a gun (the hybrid configuration) and without (`docking_sample_gun`,
+//! `docking_sample_no_gun`), each as a whole and on its slowest input; its median, p99 and
+//! maximum per input are printed by `cargo run --release -p cdock-core --example
+//! allocation_worst_case`.
+//!
 //! `cargo bench -p cdock-core --features clarabel --bench allocation`
 
 use std::hint::black_box;
@@ -17,7 +25,7 @@ use cdock_core::allocation::{
     ThrusterLayout,
 };
 use cdock_core::coulomb::{CoulombInteraction, CoulombModel, SpherePair};
-use cdock_core::demo::demo;
+use cdock_core::demo::{SampleLayout, allocation_sample, demo};
 use cdock_core::orbit::Mee;
 use cdock_core::orbit::frames::rtn_axes;
 use cdock_core::sim::{Actuation, simulate};
@@ -160,7 +168,22 @@ fn bench_cold(
     group.finish();
 }
 
+/// The worst-case sample, cold, with a gun (the hybrid configuration) and without.
+fn docking_sample(c: &mut Criterion) {
+    let sample = allocation_sample(23, 2, 200).expect("sample");
+    for (set, layout) in [
+        ("docking_sample_gun", SampleLayout::Hybrid),
+        ("docking_sample_no_gun", SampleLayout::NoGun),
+    ] {
+        let inputs: Vec<_> = sample.iter().filter(|s| s.layout == layout).collect();
+        let mut allocator = ActiveSetAllocator::try_new(inputs[0].config).expect("allocator");
+        let demands: Vec<Demand> = inputs.iter().map(|s| s.demand).collect();
+        bench_cold(c, set, &mut allocator, &demands);
+    }
+}
+
 fn allocation(c: &mut Criterion) {
+    docking_sample(c);
     let config = demo_config();
     let (hybrid, trajectory) = hybrid_demands();
     {

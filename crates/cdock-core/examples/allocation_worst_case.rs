@@ -44,6 +44,20 @@ fn main() -> Result<(), cdock_core::Error> {
             }
             times.push((best, i, a.last_search_stats()));
         }
+        // The inputs inside the final distance (a potential-difference limit: a search
+        // only with `final_potentials = "equal"`) apart from the others.
+        let mut limited: Vec<f64> = times
+            .iter()
+            .filter(|t| sample[t.1].demand.max_potential_difference_v.is_some())
+            .map(|t| t.0)
+            .collect();
+        let mut free: Vec<f64> = times
+            .iter()
+            .filter(|t| sample[t.1].demand.max_potential_difference_v.is_none())
+            .map(|t| t.0)
+            .collect();
+        free.sort_by(f64::total_cmp);
+        limited.sort_by(f64::total_cmp);
         if times.is_empty() {
             continue;
         }
@@ -74,6 +88,18 @@ fn main() -> Result<(), cdock_core::Error> {
             counts[counts.len() - 1].1,
         );
         println!("  evaluations (median, p99, max) {evals:?}, bounds {bounds:?}, {capped} capped");
+        for (what, set) in [
+            ("without a potential-difference limit", &free),
+            ("with one (inside the final distance)", &limited),
+        ] {
+            if let (Some(&median), Some(&max)) = (set.get(set.len() / 2), set.last()) {
+                let p99 = set[((set.len() - 1) as f64 * 0.99).round() as usize];
+                println!(
+                    "  {what}: {} inputs, median {median:.1} us, p99 {p99:.1} us, max {max:.1} us",
+                    set.len()
+                );
+            }
+        }
         for (t, i, stats) in times.iter().rev().take(3) {
             println!("  {t:.1} us: input {i} {:?}: {stats:?}", sample[*i].kind);
         }

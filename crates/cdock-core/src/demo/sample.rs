@@ -96,9 +96,12 @@ pub fn sample_configs() -> Result<[(SampleLayout, AllocatorConfig); 3], Error> {
     ])
 }
 
-/// The trajectory records of one hybrid docking from the start `chaser`: `(force N, target
-/// position m, stage)`, chaser RTN.
-fn docking(chaser: Option<Mee>) -> Result<Vec<(Vector3<f64>, Vector3<f64>, u32)>, Error> {
+/// One record of a docking: the demanded force (N), the target's position (m), both chaser
+/// RTN, and the stage.
+type Step = (Vector3<f64>, Vector3<f64>, u32);
+
+/// The trajectory records of one hybrid docking from the start `chaser`.
+fn docking(chaser: Option<Mee>) -> Result<Vec<Step>, Error> {
     let mut d = super::hybrid()?;
     if let Some(c) = chaser {
         d.config.chaser = c;
@@ -142,9 +145,9 @@ pub fn allocation_sample(
             None
         } else {
             let mut s = nominal.config.chaser.to_cartesian(mu)?;
-            for i in 0..3 {
-                s.r_m[i] += rng.random_range(-START_DISPERSION_M..START_DISPERSION_M);
-                s.v_mps[i] += rng.random_range(-START_DISPERSION_MPS..START_DISPERSION_MPS);
+            for (r, v) in s.r_m.iter_mut().zip(s.v_mps.iter_mut()) {
+                *r += rng.random_range(-START_DISPERSION_M..START_DISPERSION_M);
+                *v += rng.random_range(-START_DISPERSION_MPS..START_DISPERSION_MPS);
             }
             Some(Mee::from_cartesian(&s, mu)?)
         };
@@ -173,9 +176,15 @@ pub fn allocation_sample(
         // boosted polarity at the open limit is the cheapest (or only) way.
         let axis = rng.random_range(0..6usize);
         let sign = if axis % 2 == 0 { 1.0 } else { -1.0 };
-        let mut direction = Vector3::zeros();
-        direction[axis / 2] = sign;
-        let thruster = no_gun.thrusters.as_slice()[0];
+        let direction = match axis / 2 {
+            0 => Vector3::x(),
+            1 => Vector3::y(),
+            _ => Vector3::z(),
+        } * sign;
+        // The six-axis layout's thrusters are alike.
+        let Some(&thruster) = no_gun.thrusters.as_slice().first() else {
+            break;
+        };
         let at_limit = thruster.current_max_a()
             * thruster.thrust_coefficient_n_per_a(
                 crate::thruster::Polarity::Positive,
