@@ -297,6 +297,20 @@ fn dual_at(cut: &Cut, terms: &CutTerms, p: &VcProblem, thrust: impl Fn(f64, f64)
         )
 }
 
+/// The largest distance from its chord of a function `c sqrt(x)` (`x` affine in the
+/// piece's parameter, `c` of either sign) whose values at the ends are `a` and `b`: with
+/// `x` from `x1` to `x2` it is `|c| (sqrt(x2) - sqrt(x1))^2 / (4 (sqrt(x1) + sqrt(x2)))`,
+/// at `sqrt(x) = (sqrt(x1) + sqrt(x2)) / 2`, i.e. `(b - a)^2 / (4 (|a| + |b|))`; 0 for
+/// `a = b = 0`.
+fn square_root_chord_distance(a: f64, b: f64) -> f64 {
+    let size = a.abs() + b.abs();
+    if size > 0.0 {
+        (b - a) * (b - a) / (4.0 * size)
+    } else {
+        0.0
+    }
+}
+
 /// The second-order bound over `[alpha, beta]` (the potentials of `p_lo`, `p_hi`): the
 /// dual function is a concave function `G` of the thrust columns `T_k(V_c)` (each group's
 /// minimum is concave in its linear coefficients, which are affine in the columns) and,
@@ -354,10 +368,7 @@ fn curvature_bound(
             terms.at_lo.get(k).copied().unwrap_or(0.0),
             terms.at_hi.get(k).copied().unwrap_or(0.0),
         );
-        let size = a.abs() + b.abs();
-        if size > 0.0 {
-            remainder += (b - a) * (b - a) / (4.0 * size);
-        }
+        remainder += square_root_chord_distance(a, b);
     }
     let ends = dual_at(cut, terms, p_lo, |lo, _| lo).min(dual_at(cut, terms, p_hi, |_, hi| hi));
     Some(ends - remainder)
@@ -366,6 +377,38 @@ fn curvature_bound(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The column remainder of the second-order bound, `(b - a)^2 / (4 (|a| + |b|))` for a
+    /// column `c sqrt(x)` with values `a`, `b` at the ends, against the largest distance of
+    /// `c sqrt(x)` from its chord on a fine grid, up to an open limit (`x1 -> 0`) and for
+    /// either sign of `c`.
+    #[test]
+    fn square_root_chord_distance_matches_a_grid() {
+        for (x1, x2, c) in [
+            (1.0, 1.37, 1.0),
+            (1.0, 101.0, -2.5),
+            (1e-6, 3.0, 0.7),
+            (1500.0, 3500.0, 1e-3),
+            (21_500.0, 21_500.5, -4.0),
+        ] {
+            let (a, b): (f64, f64) = (c * f64::sqrt(x1), c * f64::sqrt(x2));
+            let formula = square_root_chord_distance(a, b);
+            let n = 200_000;
+            let grid = (0..=n)
+                .map(|i| {
+                    let t = f64::from(i) / f64::from(n);
+                    let x = x1 + t * (x2 - x1);
+                    (c * x.sqrt() - (a + t * (b - a))).abs()
+                })
+                .fold(0.0, f64::max);
+            // The grid's own rounding: differences of values of size |a|, |b|.
+            let rounding = 8.0 * f64::EPSILON * a.abs().max(b.abs());
+            assert!(
+                grid <= formula + rounding && formula - grid <= 1e-6 * formula + rounding,
+                "x {x1}..{x2}, c {c}: formula {formula:e}, grid {grid:e}"
+            );
+        }
+    }
 
     /// The closed-form group minima against a fine grid.
     #[test]
