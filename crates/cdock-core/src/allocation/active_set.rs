@@ -40,7 +40,7 @@ use super::problem::{NX, VcProblem};
 use super::qp::{Dual, NV, Qp};
 use super::settings::Tolerances;
 use super::setup::Setup;
-use super::traits::{Candidate, InPlaceSolver, VcSolver};
+use super::traits::{Candidate, InPlaceSolver, SolverWork, VcSolver};
 use super::{AllocationError, AllocatorConfig};
 
 /// The no_std allocator: the certified `V_c` search (warm-started from the previous
@@ -99,6 +99,9 @@ impl VcSolver for ActiveSetSolver {
     ) -> Result<Option<Candidate>, AllocationError> {
         let tolerances = &setup.config.tolerances;
         let (qp, hot) = (&mut self.qp, &mut self.hot);
+        if hot.is_some() {
+            qp.work.hot_tries += 1;
+        }
         if let Some((x, coulomb, cut)) = hot.as_ref().and_then(|ws| ws.solve(p, tolerances)) {
             return Ok(Some(Candidate::meeting(
                 p.allocation(setup, &x, coulomb, true)?,
@@ -151,6 +154,10 @@ impl VcSolver for ActiveSetSolver {
     /// Forgets the hot-start working set.
     fn reset(&mut self) {
         self.hot = None;
+    }
+
+    fn take_work(&mut self) -> SolverWork {
+        core::mem::take(&mut self.qp.work)
     }
 }
 

@@ -15,11 +15,11 @@ use super::bound::{Cut, CutKind, Target, coulomb_enclosure_n, demand_term, group
 use super::problem::VcProblem;
 use super::settings::Tolerances;
 use super::setup::Setup;
-use super::traits::VcSolver;
+use super::traits::{SearchStats, VcSolver};
 use super::{Allocation, AllocationError};
 
 /// Most cuts kept.
-const MAX_CUTS: usize = 96;
+pub(crate) const MAX_CUTS: usize = 96;
 /// Most pieces pending or kept in the certificate.
 pub(crate) const MAX_PIECES: usize = 160;
 /// Most fixed-`V_c` solves of one search (a safety cap; a search that reaches it returns
@@ -228,6 +228,8 @@ pub(crate) struct Certificate {
     n_pieces: usize,
     /// The search's lists, or the warm start's problems.
     scratch: Scratch,
+    /// What the last cold search did.
+    pub(crate) stats: SearchStats,
 }
 
 impl Default for Certificate {
@@ -249,6 +251,7 @@ impl Certificate {
         pieces: Pieces::EMPTY,
         n_pieces: 0,
         scratch: Scratch::Search(SearchLists::EMPTY),
+        stats: SearchStats::ZERO,
     };
 }
 
@@ -261,6 +264,7 @@ impl Certificate {
     /// Empties it for a new search (its storage now holds the search's lists).
     pub(crate) fn clear(&mut self) {
         self.valid = false;
+        self.stats = SearchStats::ZERO;
         self.n_cuts = 0;
         self.n_pieces = 0;
         if !matches!(self.scratch, Scratch::Search(_)) {

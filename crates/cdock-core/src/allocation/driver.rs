@@ -17,7 +17,7 @@ use super::degrade::allocate_degrading;
 use super::problem::VcProblem;
 use super::search::search;
 use super::setup::Setup;
-use super::traits::{InPlaceSolver, VcSolver};
+use super::traits::{InPlaceSolver, SearchStats, VcSolver};
 use super::{Allocation, AllocationError, Allocator, AllocatorConfig, Demand};
 
 /// The certified allocator over the fixed-`V_c` solver `S` (module docs): the validated
@@ -52,6 +52,14 @@ impl<S: VcSolver> CertifiedAllocator<S> {
             certificate: Certificate::default(),
         })
     }
+
+    /// What the last allocation's cold search did (all zero when it was warm, degraded
+    /// or at a commanded potential): the counters the worst-case bound of docs/model.md
+    /// section 10.4 is stated in.
+    #[must_use]
+    pub fn last_search_stats(&self) -> SearchStats {
+        self.certificate.stats
+    }
 }
 
 /// The allocation of `demand` as posed, warm or cold (an error where the charge cannot be
@@ -64,6 +72,7 @@ fn allocate_exact<S: VcSolver>(
     certificate: &mut Certificate,
     demand: &Demand,
 ) -> Result<Allocation, AllocationError> {
+    certificate.stats = SearchStats::ZERO;
     let setup = Setup::new(config, demand)?;
     if solver.warm_starts() {
         if let Some(allocation) = warm(&setup, solver, certificate)? {
@@ -161,6 +170,7 @@ impl<S: VcSolver> Allocator for CertifiedAllocator<S> {
     }
 
     fn allocate_at(&mut self, demand: &Demand, vc: f64) -> Result<Allocation, AllocationError> {
+        self.certificate.stats = SearchStats::ZERO;
         let Self { config, solver, .. } = self;
         allocate_degrading(config, demand, Some(vc), |d| {
             allocate_exact_at(config, solver, d, vc)

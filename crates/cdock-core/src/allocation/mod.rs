@@ -128,12 +128,13 @@ pub use self::active_set::{ActiveSetAllocator, ActiveSetSolver};
 pub use self::clarabel::{ClarabelAllocator, ClarabelSolver};
 pub use self::driver::CertifiedAllocator;
 pub use self::layout::ThrusterLayout;
+pub use self::search::search_work_bound;
 pub use self::settings::{
     DEFAULT_GUN_WEIGHT, MAX_GRID_POINTS, NEGLIGIBLE_CURRENT_RATIO, OPEN_LIMIT_MARGIN_V,
     SearchSettings, Tolerances,
 };
 pub use self::simplified::SimplifiedAllocator;
-pub use self::traits::{InPlaceSolver, VcSolver};
+pub use self::traits::{InPlaceSolver, SearchStats, SolverWork, VcSolver};
 #[cfg(feature = "alloc")]
 pub use any::{AllocatorKind, AnyAllocator};
 

@@ -26,6 +26,7 @@ use super::AllocationError;
 use super::dense::{At, cholesky_in_place, cholesky_solve};
 use super::problem::{MAX_GROUPS, NX};
 use super::settings::Tolerances;
+use super::traits::SolverWork;
 
 /// Most QP variables: the currents and the Coulomb force.
 pub(crate) const NV: usize = NX + 1;
@@ -113,6 +114,8 @@ pub(crate) struct Qp {
     is_active: SVector<bool, MI>,
     slack: SVector<f64, MI>,
     r_norm: f64,
+    /// Work counters since the solver last handed them over.
+    pub(crate) work: SolverWork,
 }
 
 /// What a row's multiplier contributes to the allocation's multipliers ([`Qp::multipliers`]).
@@ -166,6 +169,7 @@ impl Qp {
         eq_dual: [(Dual::None, 1.0); ME],
         ineq_dual: [(Dual::None, 1.0); MD],
         n_active: 0,
+        work: SolverWork::ZERO,
     };
 
     /// Takes the tolerances `tolerances` gives the QP.
@@ -278,6 +282,16 @@ impl Qp {
     /// [`AllocationError::Solver`] when the Hessian is not positive definite or the
     /// iteration limit is reached.
     pub(crate) fn solve(&mut self) -> Result<bool, AllocationError> {
+        let mut steps = 0;
+        let result = self.solve_counted(&mut steps);
+        self.work.qp_solves += 1;
+        self.work.qp_steps += steps;
+        self.work.max_qp_steps = self.work.max_qp_steps.max(steps);
+        result
+    }
+
+    /// [`Qp::solve`], counting its active-set steps in `steps`.
+    fn solve_counted(&mut self, steps: &mut u64) -> Result<bool, AllocationError> {
         let n = self.n;
         let feasibility = self.feasibility;
         let diagonal = self.factor()?;
@@ -293,6 +307,7 @@ impl Qp {
         for i in 0..self.me {
             let normal: SVector<f64, NV> = self.eq.column(i).into();
             let violation = self.eq_rhs.at(i, 0) - normal.dot(&self.x);
+            *steps += 1;
             self.step_direction(&normal, iq);
             if self.dependent(iq) {
                 // In the span of the active equalities: redundant or inconsistent.
@@ -345,6 +360,7 @@ impl Qp {
             self.u.put(iq, 0, 0.0);
             // Step 2: move until p is satisfied, dropping constraints that block.
             loop {
+                *steps += 1;
                 match row {
                     Normal::Dense(_) => self.step_direction(&normal, iq),
                     Normal::Unit(k) => self.step_direction_unit(k, iq),

@@ -34,12 +34,13 @@
 //!
 //! What a search proved is kept for the next demand (`super::certificate`).
 
-use super::bound::{CutKind, Target, group_term, lower_bound};
-use super::certificate::{Certificate, MAX_EVALUATIONS, Piece, threshold};
+use super::bound::{CutKind, Target, piece_bound, scaled_enclosure};
+use super::certificate::{Certificate, MAX_EVALUATIONS, MAX_PIECES, Piece, threshold};
 use super::problem::VcProblem;
+use super::qp::{MI, NA, NV};
 use super::setup::{MAX_BREAKPOINTS, Setup};
-use super::traits::{Candidate, VcSolver};
-use super::{Allocation, AllocationError};
+use super::traits::{Candidate, SearchStats, SolverWork, VcSolver};
+use super::{Allocation, AllocationError, AllocatorConfig, Objective};
 
 /// Most segments: one more than the breakpoints.
 const MAX_SEGMENTS: usize = MAX_BREAKPOINTS + 1;
@@ -57,6 +58,12 @@ struct State<'a> {
     capped: bool,
     /// Pieces visited.
     visits: usize,
+    /// What the search did.
+    stats: SearchStats,
+    /// The potential (V) of each cut, by the cut's index in the certificate.
+    cut_vc: [f64; MAX_EVALUATIONS],
+    /// The index of the best point's cut.
+    best_cut: Option<usize>,
 }
 
 impl State<'_> {
@@ -77,6 +84,7 @@ impl State<'_> {
         }
         let slot = self.n_evaluated;
         self.n_evaluated += 1;
+        self.stats.evaluations += 1;
         let mut p = VcProblem::EMPTY;
         p.fill(self.setup, vc)?;
         let candidate = if p.charge_feasible {
@@ -87,13 +95,17 @@ impl State<'_> {
         self.cert
             .set_evaluation(slot, (vc, candidate.map(|c| (c.met, c.value))));
         if let Some(c) = candidate {
+            let mut index = None;
             if let Some(cut) = c.cut {
-                if self.cert.add_cut(cut).is_none() {
-                    self.capped = true;
+                index = self.cert.add_cut(cut);
+                match index.and_then(|k| self.cut_vc.get_mut(k)) {
+                    Some(slot) => *slot = vc,
+                    None => self.capped = true,
                 }
             }
             if self.best.is_none_or(|b| c.better(&b)) {
                 self.best = Some(c);
+                self.best_cut = index;
             }
         }
         Ok(candidate)
@@ -128,7 +140,7 @@ impl State<'_> {
     /// The pruning evidence for `[lo, hi]`: `Ok(piece)` if it is pruned, else the best
     /// lower bound of the value there (`-inf` without one).
     #[inline(never)]
-    fn prune(&self, lo: f64, hi: f64) -> Result<Result<Piece, f64>, AllocationError> {
+    fn prune(&mut self, lo: f64, hi: f64) -> Result<Result<Piece, f64>, AllocationError> {
         let Some(best) = self.best else {
             return Ok(Err(f64::NEG_INFINITY));
         };
@@ -138,7 +150,27 @@ impl State<'_> {
         p_hi.fill(self.setup, hi)?;
         let tolerances = &self.setup.config.tolerances;
         let level = threshold(best.value, tolerances);
-        for k in 0..self.cert.n_cuts() {
+        let enclosure = scaled_enclosure(self.setup, &p_lo, &p_hi);
+        // The cuts of the points in the piece, of the nearest point on either side and of
+        // the best point: a cut is tight at its own potential and loosens with the
+        // distance from it, so the others seldom prune what these do not.
+        let n_cuts = self.cert.n_cuts();
+        let vcs = self.cut_vc.get(..n_cuts).unwrap_or(&[]);
+        let left = vcs
+            .iter()
+            .copied()
+            .filter(|&v| v < lo)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let right = vcs
+            .iter()
+            .copied()
+            .filter(|&v| v > hi)
+            .fold(f64::INFINITY, f64::min);
+        for (k, &v) in vcs.iter().enumerate() {
+            let near = (v >= lo && v <= hi) || v == left || v == right;
+            if !near && self.best_cut != Some(k) {
+                continue;
+            }
             let Some(cut) = self.cert.cut(k) else {
                 continue;
             };
@@ -151,7 +183,9 @@ impl State<'_> {
                 (false, CutKind::Meet) => continue,
             };
             let delta = tolerances.least_residual_weight;
-            let bound = lower_bound(&cut, target, delta, self.setup, &p_lo, &p_hi);
+            self.stats.bounds += 1;
+            let (bound, groups) =
+                piece_bound(&cut, target, delta, self.setup, &p_lo, &p_hi, enclosure);
             let pruned = match target {
                 Target::Value => {
                     lowest = lowest.max(bound);
@@ -164,7 +198,7 @@ impl State<'_> {
                     lo,
                     hi,
                     cut: Some(k),
-                    groups: group_term(&cut, target, delta, &p_lo, &p_hi),
+                    groups,
                     target,
                 }));
             }
@@ -202,6 +236,7 @@ impl State<'_> {
             count -= 1;
             self.cert.swap_pending(pick, count);
             self.visits += 1;
+            self.stats.visits += 1;
             if self.visits > self.setup.config.tolerances.max_visits {
                 self.capped = true;
             }
@@ -325,6 +360,7 @@ impl State<'_> {
         let (mut fx, mut fw, mut fv) = (fx, fx, fx);
         let (mut d, mut e): (f64, f64) = (0.0, 0.0);
         for _ in 0..self.setup.config.tolerances.max_brent_iterations {
+            self.stats.brent_iterations += 1;
             let m = 0.5 * (a + b);
             let tol1 = 0.5 * tolerance;
             let tol2 = 2.0 * tol1;
@@ -393,6 +429,49 @@ impl State<'_> {
     }
 }
 
+/// The most work one cold search can do under `config` (docs/model.md section 10.4): every
+/// counter of [`SearchStats`] that a search of this configuration reports is at most the
+/// same counter here, derived from the search's fixed limits alone:
+/// - evaluations: at most `MAX_EVALUATIONS` (96);
+/// - visits: at most `max_visits + 1` before the cap, then every pending piece once
+///   (`MAX_PIECES` = 160) and each segment's pieces of the two passes
+///   (`3 MAX_SEGMENTS`), no piece being split once capped;
+/// - bounds: at most one per kept cut (`MAX_CUTS` = 96) and visit;
+/// - Brent iterations: each evaluates or ends its call, and each call follows an
+///   evaluation: at most `2 MAX_EVALUATIONS`;
+/// - QP solves: per evaluation the meet-the-force QP (`proximal_max_iterations + 1`
+///   proximal steps for the total-current objective) and the least-residual QP;
+/// - active-set steps of one QP: `ME` equality steps and, per outer iteration (at most
+///   `20 (NV + MI + 1)`, the QP's own limit), one step per active constraint dropped and
+///   one to add (`NA + 1`).
+#[must_use]
+pub fn search_work_bound(config: &AllocatorConfig) -> SearchStats {
+    let widen = |n: usize| n as u64;
+    let evaluations = widen(MAX_EVALUATIONS);
+    let visits = widen(config.tolerances.max_visits + 1 + MAX_PIECES + 3 * MAX_SEGMENTS);
+    let per_evaluation = match config.objective {
+        Objective::SumOfSquares => 2,
+        Objective::TotalCurrent => widen(config.tolerances.proximal_max_iterations) + 2,
+    };
+    let qp_solves = evaluations * per_evaluation;
+    let max_qp_steps = widen(super::qp::ME + 20 * (NV + MI + 1) * (NA + 1));
+    SearchStats {
+        cold: true,
+        evaluations,
+        visits,
+        bounds: visits * widen(super::certificate::MAX_CUTS),
+        brent_iterations: 2 * evaluations,
+        passes: 2,
+        solver: SolverWork {
+            qp_solves,
+            qp_steps: qp_solves * max_qp_steps,
+            max_qp_steps,
+            hot_tries: evaluations,
+        },
+        capped: true,
+    }
+}
+
 /// The segments of the allowed `V_c` interval (see the module docs): closed pieces, in
 /// increasing order, each with one form throughout.
 fn segments(setup: &Setup<'_>) -> Result<([(f64, f64); MAX_SEGMENTS], usize), AllocationError> {
@@ -456,6 +535,8 @@ pub(crate) fn search(
     cert: &mut Certificate,
 ) -> Result<Allocation, AllocationError> {
     cert.clear();
+    // The counters from here on are this search's.
+    let _ = solver.take_work();
     let (segs, n_segs) = segments(setup)?;
     let segs = segs.get(..n_segs).unwrap_or(&[]);
     let mut state = State {
@@ -466,6 +547,12 @@ pub(crate) fn search(
         n_evaluated: 0,
         capped: false,
         visits: 0,
+        cut_vc: [0.0; MAX_EVALUATIONS],
+        best_cut: None,
+        stats: SearchStats {
+            cold: true,
+            ..SearchStats::default()
+        },
     };
     // The ends of the whole interval first: the optimum lies there in most cases, and
     // their cuts prune most of the rest.
@@ -478,6 +565,7 @@ pub(crate) fn search(
     for _ in 0..2 {
         let met_before = state.met();
         state.cert.restart_pieces();
+        state.stats.passes += 1;
         state.run(segs)?;
         if state.met() == met_before {
             break;
@@ -490,6 +578,10 @@ pub(crate) fn search(
     let vc = best.allocation.chaser_potential_v;
     let at_end = segs.iter().any(|&(lo, hi)| vc == lo || vc == hi);
     let capped = state.capped;
+    let mut stats = state.stats;
+    stats.capped = capped;
+    stats.solver = state.solver.take_work();
+    cert.stats = stats;
     cert.close(setup, vc, !capped && best.met && at_end)?;
     Ok(best.allocation)
 }
