@@ -277,8 +277,28 @@ pub fn allocate_command<A: Allocator + ?Sized>(
 ) -> Result<Allocation, OnboardError> {
     let target = input.target.to_cartesian(mu_m3_s2)?;
     let chaser = input.chaser.to_cartesian(mu_m3_s2)?;
-    let d = target_from_chaser_rtn_m(&target, &chaser)?;
-    let force = command.accel_rtn_mps2 * input.mass_kg;
+    allocate_command_eci(allocator, rules, &target, &chaser, input.mass_kg, command)
+}
+
+/// [`allocate_command`] from the ECI states of both craft (positions in m, velocities
+/// in m/s) and the chaser mass `mass_kg` (kg): the target's position in chaser RTN, the
+/// demanded force `m U` (N, chaser RTN) from `command`'s acceleration, then
+/// [`PotentialRules::allocate`]. The C interface (`crates/cdock-onboard`) takes ECI
+/// states and calls this.
+///
+/// # Errors
+/// [`OnboardError::Orbit`] when the chaser's RTN frame is undefined,
+/// [`OnboardError::Allocation`] for the allocator's errors.
+pub fn allocate_command_eci<A: Allocator + ?Sized>(
+    allocator: &mut A,
+    rules: &PotentialRules,
+    target: &CartesianState,
+    chaser: &CartesianState,
+    mass_kg: f64,
+    command: &ControlOutput,
+) -> Result<Allocation, OnboardError> {
+    let d = target_from_chaser_rtn_m(target, chaser)?;
+    let force = command.accel_rtn_mps2 * mass_kg;
     Ok(rules.allocate(allocator, &force, &d)?)
 }
 

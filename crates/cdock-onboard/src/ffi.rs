@@ -1,0 +1,138 @@
+//! The exported C functions: pointer, alignment, size and magic-word checks, then the
+//! safe code of [`crate::config`] and [`crate::state`]. The only `unsafe` of the crate.
+#![allow(unsafe_code)]
+
+use core::ffi::{c_char, c_void};
+
+use crate::config::cdock_config;
+use crate::io::{cdock_input, cdock_output};
+use crate::state::{
+    CDOCK_WORKSPACE_ALIGN, CDOCK_WORKSPACE_SIZE, MAGIC, State, state_init_in_place,
+};
+use crate::status::cdock_status::{self, *};
+
+/// Initialises the caller-owned `workspace` (`workspace_size` bytes, at least
+/// `CDOCK_WORKSPACE_SIZE`, aligned to `CDOCK_WORKSPACE_ALIGN`) for the configuration
+/// `config`, after checking every field of `config`. No heap, no global state: any number
+/// of workspaces can be used side by side. Calling it again on an initialised workspace
+/// starts afresh (the allocator's warm start is dropped).
+///
+/// Returns `CDOCK_OK`, or the first refusal in this order: `CDOCK_ERR_NULL_CONFIG`,
+/// `CDOCK_ERR_NULL_WORKSPACE`, `CDOCK_ERR_WORKSPACE_MISALIGNED`,
+/// `CDOCK_ERR_WORKSPACE_TOO_SMALL`, then the `CDOCK_ERR_CONFIG_*` code of the first bad
+/// field in the order of the struct. When the workspace is aligned and large enough but
+/// the configuration is refused, the workspace is marked uninitialised (a later
+/// `cdock_step` on it returns `CDOCK_ERR_WORKSPACE_UNINITIALISED`).
+///
+/// # Safety
+/// `config` must be null or point to a readable `cdock_config`; `workspace` must be null
+/// or point to `workspace_size` writable bytes that nothing else uses during the call.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn cdock_init(
+    config: *const cdock_config,
+    workspace: *mut c_void,
+    workspace_size: usize,
+) -> cdock_status {
+    if config.is_null() {
+        return CDOCK_ERR_NULL_CONFIG;
+    }
+    let slot = match workspace_slot(workspace) {
+        Ok(slot) => slot,
+        Err(e) => return e,
+    };
+    if workspace_size < CDOCK_WORKSPACE_SIZE {
+        return CDOCK_ERR_WORKSPACE_TOO_SMALL;
+    }
+    // SAFETY: `slot` is non-null, aligned for a `State` (CDOCK_WORKSPACE_ALIGN is a
+    // multiple of its alignment) and the caller's `workspace_size >= size_of::<State>()`
+    // bytes are writable.
+    unsafe { core::ptr::addr_of_mut!((*slot).magic).write_volatile(0) };
+    // SAFETY: non-null; the caller guarantees a readable `cdock_config` (plain data:
+    // every bit pattern of its fields is a valid value).
+    let config = unsafe { core::ptr::read(config) };
+    match config.parts() {
+        // SAFETY: as above, `slot` is valid and aligned for a `State`.
+        Ok(parts) => match unsafe { state_init_in_place(slot, parts) } {
+            Ok(()) => CDOCK_OK,
+            Err(e) => e,
+        },
+        Err(e) => e,
+    }
+}
+
+/// One control step on an initialised `workspace`: the PTSMC command for `input`, then
+/// the allocation of its force, written to `*output`.
+///
+/// Returns `CDOCK_OK`, or the first refusal in this order: `CDOCK_ERR_NULL_WORKSPACE`,
+/// `CDOCK_ERR_NULL_INPUT`, `CDOCK_ERR_NULL_OUTPUT`, `CDOCK_ERR_WORKSPACE_MISALIGNED`,
+/// `CDOCK_ERR_WORKSPACE_UNINITIALISED`, the `CDOCK_ERR_INPUT_*` code of the first bad
+/// input, or `CDOCK_ERR_CONTROL` / `CDOCK_ERR_ALLOCATION` for a step that failed. On any
+/// status but `CDOCK_OK`, `*output` (when `output` is not null) is all zeros.
+///
+/// # Safety
+/// `workspace` must be null or point to a workspace of at least `CDOCK_WORKSPACE_SIZE`
+/// bytes that nothing else uses during the call; `input` null or pointing to a readable
+/// `cdock_input`; `output` null or pointing to a writable `cdock_output`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn cdock_step(
+    workspace: *mut c_void,
+    input: *const cdock_input,
+    output: *mut cdock_output,
+) -> cdock_status {
+    let result = (|| {
+        if workspace.is_null() {
+            return Err(CDOCK_ERR_NULL_WORKSPACE);
+        }
+        if input.is_null() {
+            return Err(CDOCK_ERR_NULL_INPUT);
+        }
+        if output.is_null() {
+            return Err(CDOCK_ERR_NULL_OUTPUT);
+        }
+        let slot = workspace_slot(workspace)?;
+        // SAFETY: `slot` is non-null and aligned; the caller guarantees at least
+        // CDOCK_WORKSPACE_SIZE >= size_of::<State>() bytes, so the magic word (the first
+        // field) is readable. Read as a volatile u64: any bit pattern is a valid u64.
+        let magic = unsafe { core::ptr::addr_of!((*slot).magic).read_volatile() };
+        if magic != MAGIC {
+            return Err(CDOCK_ERR_WORKSPACE_UNINITIALISED);
+        }
+        // SAFETY: the magic word is only written by `state_init_in_place`, after the
+        // whole state, so the workspace holds a valid `State`; the caller guarantees no
+        // other use of it during the call.
+        let state = unsafe { &mut *slot };
+        // SAFETY: non-null; the caller guarantees a readable `cdock_input` (plain data).
+        let input = unsafe { core::ptr::read(input) };
+        state.step(&input)
+    })();
+    let (status, out) = match result {
+        Ok(out) => (CDOCK_OK, out),
+        Err(e) => (e, cdock_output::default()),
+    };
+    if !output.is_null() {
+        // SAFETY: non-null; the caller guarantees a writable `cdock_output`.
+        unsafe { core::ptr::write(output, out) };
+    }
+    status
+}
+
+/// The name of status `code` (`"CDOCK_OK"`, `"CDOCK_ERR_CONFIG_T1"`, ...) as a static,
+/// NUL-terminated string; `"CDOCK_UNKNOWN_STATUS"` for a number that is no code. Never
+/// null.
+#[unsafe(no_mangle)]
+pub extern "C" fn cdock_status_name(code: i32) -> *const c_char {
+    cdock_status::from_code(code)
+        .map_or(c"CDOCK_UNKNOWN_STATUS", cdock_status::name)
+        .as_ptr()
+}
+
+/// `workspace` as a state pointer, if non-null and aligned.
+fn workspace_slot(workspace: *mut c_void) -> Result<*mut State, cdock_status> {
+    if workspace.is_null() {
+        Err(CDOCK_ERR_NULL_WORKSPACE)
+    } else if (workspace as usize) % CDOCK_WORKSPACE_ALIGN != 0 {
+        Err(CDOCK_ERR_WORKSPACE_MISALIGNED)
+    } else {
+        Ok(workspace.cast::<State>())
+    }
+}

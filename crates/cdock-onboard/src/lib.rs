@@ -1,0 +1,56 @@
+//! The onboard step of cdock (the PTSMC command and its allocation,
+//! [`cdock_core::onboard`]) behind a C interface, for flight software written in C or
+//! C++: fixed-size `repr(C)` structs in SI units, a caller-owned workspace, a status code
+//! for every call, no heap, no global state, no `std` on the target.
+//!
+//! The header `include/cdock_onboard.h` is generated from this crate by cbindgen
+//! (`tests/header.rs` fails while it is stale; `CDOCK_BLESS=1 cargo test -p cdock-onboard
+//! --test header` writes it). In C:
+//!
+//! ```c
+//! _Alignas(CDOCK_WORKSPACE_ALIGN) static unsigned char ws[CDOCK_WORKSPACE_SIZE];
+//! cdock_status s = cdock_init(&config, ws, sizeof ws);   /* names the bad field */
+//! s = cdock_step(ws, &input, &output);                    /* once per control step */
+//! ```
+//!
+//! - [`config`]: `cdock_config` (controller, reference, thrusters, Coulomb model,
+//!   allocator settings, potential rules) and its validation, field by field;
+//! - [`io`]: `cdock_input` (ECI states of both craft, time, mass) and `cdock_output`
+//!   (command, potentials, currents, forces, status and residuals);
+//! - [`status`]: the codes;
+//! - the functions `cdock_init`, `cdock_step`, `cdock_status_name` (`src/ffi.rs`, the only
+//!   `unsafe` code), the workspace's state (`src/state.rs`);
+//! - [`export`] (feature `scenario`): a scenario file's configuration and its C
+//!   initialiser (`cdock export onboard`).
+//!
+//! Build for the board: `cargo build -p cdock-onboard --no-default-features --features
+//! libm --target thumbv7em-none-eabihf` (`libcdock_onboard.a`).
+
+#![no_std]
+
+// A hosted target links std (its panic handler and unwinding); the bare-metal target has
+// the handler below.
+#[cfg(not(target_os = "none"))]
+extern crate std;
+
+pub mod config;
+#[cfg(feature = "scenario")]
+pub mod export;
+mod ffi;
+pub mod io;
+mod state;
+pub mod status;
+
+pub use config::cdock_config;
+pub use ffi::{cdock_init, cdock_status_name, cdock_step};
+pub use io::{cdock_input, cdock_output};
+pub use state::{CDOCK_WORKSPACE_ALIGN, CDOCK_WORKSPACE_SIZE, STATE_SIZE};
+pub use status::cdock_status;
+
+#[cfg(target_os = "none")]
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    loop {
+        core::hint::spin_loop();
+    }
+}
