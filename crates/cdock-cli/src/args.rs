@@ -63,6 +63,40 @@ pub enum Command {
     /// Print the reference of every scenario key (type, unit, default, allowed range) as
     /// Markdown: the generated part of docs/scenario.md.
     Keys,
+    /// Export what a scenario defines for another program (`cdock export onboard`: the
+    /// onboard library's configuration as a C initialiser).
+    #[command(after_help = EXIT_CODES_HELP)]
+    Export(ExportArgs),
+}
+
+/// `cdock export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// What to export.
+    #[command(subcommand)]
+    pub what: ExportWhat,
+}
+
+/// What `cdock export` writes.
+#[derive(Debug, Subcommand)]
+pub enum ExportWhat {
+    /// The scenario's onboard configuration (crates/cdock-onboard) as a C initialiser,
+    /// `static const cdock_config CDOCK_CONFIG = {...};`, every double exact (C99
+    /// hexadecimal literals), headed by a comment naming the scenario. The scenario must
+    /// have allocated actuation (`[actuator] limit = "allocated"`), the PTSMC controller,
+    /// the active-set allocator and no `plan = "truth"` plasma.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Onboard(ExportOnboardArgs),
+}
+
+/// `cdock export onboard`.
+#[derive(Debug, Args)]
+pub struct ExportOnboardArgs {
+    /// Scenario file (TOML).
+    pub scenario: PathBuf,
+    /// Write the initialiser to FILE (atomically: complete or absent) instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 /// `cdock run`.

@@ -3,6 +3,7 @@
 pub mod case;
 pub mod check;
 pub mod design;
+pub mod export;
 pub mod keys;
 pub mod plot;
 pub mod run;
@@ -20,5 +21,6 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Design(a) => design::run(&a),
         Command::Plot(a) => plot::plot(&a),
         Command::Keys => keys::keys(),
+        Command::Export(a) => export::export(&a),
     }
 }

@@ -1,0 +1,40 @@
+/*
+ * The replay of recorded control steps through the onboard library, free of host calls
+ * (no libc, no I/O): the same code runs on the host (replay_main.c) and on a board.
+ */
+#ifndef CDOCK_REPLAY_H
+#define CDOCK_REPLAY_H
+
+#include "cdock_onboard.h"
+
+/* One recorded control instant: its window (the workspace is initialised afresh at the
+ * first frame of each window), its control step k, and what the step is given. */
+typedef struct cdock_replay_frame {
+    uint32_t window;
+    uint32_t step;
+    cdock_input input;
+} cdock_replay_frame;
+
+/* Called after each step with its frame, status and output. */
+typedef void (*cdock_replay_sink)(void *ctx, const cdock_replay_frame *frame,
+                                  cdock_status status, const cdock_output *output);
+
+/* Steps through frames[0..count) in order on `workspace`, calling cdock_init with `config`
+ * at the first frame of each window and `sink` after every step. Returns CDOCK_OK, or the
+ * first status of cdock_init that is not CDOCK_OK (the replay then stops). */
+cdock_status cdock_replay(const cdock_config *config, void *workspace, size_t workspace_size,
+                          const cdock_replay_frame *frames, size_t count,
+                          cdock_replay_sink sink, void *ctx);
+
+/* Bytes cdock_replay_format needs at most. */
+#define CDOCK_REPLAY_LINE_MAX 8192
+
+/* Writes one report line for a step into buf (NUL-terminated, at most cap bytes):
+ * "S <window> <step> <status> <name>=<hex> ...\n", every field of cdock_output by name
+ * (arrays as name[i]) with the hex of its bit pattern (doubles as their 64-bit IEEE 754
+ * pattern, integers as their value), 16 hex digits each. Returns the length written, or 0
+ * if cap is too small. */
+size_t cdock_replay_format(char *buf, size_t cap, const cdock_replay_frame *frame,
+                           cdock_status status, const cdock_output *output);
+
+#endif /* CDOCK_REPLAY_H */
