@@ -117,7 +117,7 @@ fn compile(out: &Path, sources: &[PathBuf], extra_include: &Path) {
 
 /// The hybrid scenario run with every control step recorded, and three windows of it.
 fn record(loaded: &Loaded) -> (Vec<Record>, Vec<Frame>) {
-    let mut config = loaded.built.config.clone();
+    let mut config = loaded.built.config;
     config.record_every = 1;
     let mut controller = loaded.built.controller.clone();
     let result = simulate(&config, &mut controller).expect("the hybrid run");
@@ -248,9 +248,13 @@ fn run(program: &Path, args: &[&Path]) -> (bool, String) {
     (out.status.success(), stdout)
 }
 
-/// The replay's output: one map of field name to bits per step, with its status.
-fn replay_output() -> &'static (String, Vec<(u32, u32, i32, BTreeMap<String, u64>)>) {
-    static OUT: OnceLock<(String, Vec<(u32, u32, i32, BTreeMap<String, u64>)>)> = OnceLock::new();
+/// One replayed step: window, step, status, and every field's bits by name.
+type Step = (u32, u32, i32, BTreeMap<String, u64>);
+
+/// The replay's output: its text, and one map of field name to bits per step, with its
+/// status.
+fn replay_output() -> &'static (String, Vec<Step>) {
+    static OUT: OnceLock<(String, Vec<Step>)> = OnceLock::new();
     OUT.get_or_init(|| {
         let s = setup();
         let (ok, stdout) = run(&s.replay, &[&s.frames_file]);
@@ -584,4 +588,47 @@ fn every_refusal_gives_its_code_from_c() {
         assert!(produced.contains(name), "no case gives {name}:\n{stdout}");
     }
     assert!(done.ends_with("failed=0"), "{done}");
+}
+
+/// Every field the initialiser writes reaches C exactly: a configuration with a distinct
+/// value in every word (negative, tiny and huge doubles; not a valid configuration: the
+/// initialiser does not check), written by `c_initialiser` and compiled, has the bytes of
+/// the Rust struct. The `reserved` fields and the thruster slots past `thruster_count`,
+/// which the initialiser leaves to C's zero initialisation, are zero here.
+#[test]
+fn every_field_of_the_initialiser_reaches_c() {
+    let size = size_of::<cdock_config>();
+    let mut bytes = vec![0_u8; size];
+    for (i, word) in bytes.chunks_exact_mut(8).enumerate() {
+        let k = i32::try_from(i).expect("word index");
+        let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+        let x = sign * 10_f64.powi(k % 41 - 20) * (1.0 + f64::from(k) / 7.0);
+        word.copy_from_slice(&x.to_le_bytes());
+    }
+    // SAFETY: `bytes` holds size_of::<cdock_config>() initialised bytes, and every bit
+    // pattern is a valid cdock_config (f64 and u32 fields only).
+    let mut c: cdock_config = unsafe { std::ptr::read_unaligned(bytes.as_ptr().cast()) };
+    c.thruster_count = 12;
+    c.reserved = 0;
+    c.ptsmc.reserved = 0;
+    c.reference.reserved = 0;
+    c.coulomb.reserved = 0;
+    c.allocator.reserved = 0;
+    c.rules.reserved = 0;
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cdock_onboard_synthetic");
+    std::fs::create_dir_all(&dir).expect("tmp dir");
+    std::fs::write(
+        dir.join("config.h"),
+        c_initialiser(&c, "every */ field", "synthetic"),
+    )
+    .expect("config.h");
+    let program = dir.join("config_bytes");
+    compile(&program, &[crate_dir().join("c/config_bytes.c")], &dir);
+    let (ok, stdout) = run(&program, &[]);
+    assert!(ok, "{stdout}");
+    let want: String = config_bytes(&c)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    assert_eq!(stdout.trim_end(), format!("CONFIG {want}"));
 }

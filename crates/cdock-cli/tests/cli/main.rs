@@ -10,6 +10,7 @@ mod common;
 mod design;
 mod dispersion;
 mod errors;
+mod export;
 mod input;
 mod late;
 mod limits;
