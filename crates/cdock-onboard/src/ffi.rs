@@ -48,8 +48,9 @@ pub unsafe extern "C" fn cdock_init(
     // bytes are writable.
     unsafe { core::ptr::addr_of_mut!((*slot).magic).write_volatile(0) };
     // SAFETY: non-null; the caller guarantees a readable `cdock_config` (plain data:
-    // every bit pattern of its fields is a valid value).
-    let config = unsafe { core::ptr::read(config) };
+    // every bit pattern of its fields is a valid value). Read unaligned: C may hand any
+    // address.
+    let config = unsafe { core::ptr::read_unaligned(config) };
     match config.parts() {
         // SAFETY: as above, `slot` is valid and aligned for a `State`.
         Ok(parts) => match unsafe { state_init_in_place(slot, parts) } {
@@ -101,8 +102,9 @@ pub unsafe extern "C" fn cdock_step(
         // whole state, so the workspace holds a valid `State`; the caller guarantees no
         // other use of it during the call.
         let state = unsafe { &mut *slot };
-        // SAFETY: non-null; the caller guarantees a readable `cdock_input` (plain data).
-        let input = unsafe { core::ptr::read(input) };
+        // SAFETY: non-null; the caller guarantees a readable `cdock_input` (plain data),
+        // read unaligned.
+        let input = unsafe { core::ptr::read_unaligned(input) };
         state.step(&input)
     })();
     let (status, out) = match result {
@@ -110,8 +112,9 @@ pub unsafe extern "C" fn cdock_step(
         Err(e) => (e, cdock_output::default()),
     };
     if !output.is_null() {
-        // SAFETY: non-null; the caller guarantees a writable `cdock_output`.
-        unsafe { core::ptr::write(output, out) };
+        // SAFETY: non-null; the caller guarantees a writable `cdock_output` (written
+        // unaligned).
+        unsafe { core::ptr::write_unaligned(output, out) };
     }
     status
 }

@@ -632,3 +632,49 @@ fn every_field_of_the_initialiser_reaches_c() {
         .collect();
     assert_eq!(stdout.trim_end(), format!("CONFIG {want}"));
 }
+
+/// The replay's core (`c/replay.c`) needs no C library: it compiles freestanding with the
+/// compiler's own headers only (`stddef.h`, `stdint.h`) and calls nothing but the
+/// library's functions (and the `memcpy`/`memset` a freestanding compiler may emit), so
+/// the same file builds for a board.
+#[test]
+fn the_replay_core_is_freestanding() {
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_owned());
+    let own = Command::new(&cc)
+        .arg("-print-file-name=include")
+        .output()
+        .expect("the C compiler runs");
+    let own = String::from_utf8(own.stdout).expect("UTF-8 path");
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cdock_onboard_freestanding");
+    std::fs::create_dir_all(&dir).expect("tmp dir");
+    let object = dir.join("replay.o");
+    let status = Command::new(&cc)
+        .args(["-std=c11", "-O2", "-ffreestanding", "-nostdinc", "-isystem"])
+        .arg(own.trim())
+        .args(["-Wall", "-Wextra", "-Werror", "-pedantic", "-I"])
+        .arg(crate_dir().join("include"))
+        .arg("-c")
+        .arg(crate_dir().join("c/replay.c"))
+        .arg("-o")
+        .arg(&object)
+        .status()
+        .expect("the C compiler runs");
+    assert!(status.success(), "c/replay.c does not compile freestanding");
+    let nm = Command::new("nm")
+        .arg("--undefined-only")
+        .arg(&object)
+        .output()
+        .expect("nm runs");
+    let undefined: Vec<String> = String::from_utf8(nm.stdout)
+        .expect("UTF-8")
+        .lines()
+        .filter_map(|l| l.split_whitespace().last().map(str::to_owned))
+        .collect();
+    for name in &undefined {
+        assert!(
+            ["cdock_init", "cdock_step", "memcpy", "memset"].contains(&name.as_str()),
+            "c/replay.c calls {name}: keep host calls in c/replay_main.c"
+        );
+    }
+    assert!(undefined.iter().any(|n| n == "cdock_step"), "{undefined:?}");
+}
