@@ -115,7 +115,7 @@
  * Bytes the caller provides for a workspace (at least): `size_of` of the state on every
  * target this crate builds for, checked at compile time.
  */
-#define CDOCK_WORKSPACE_SIZE 57344
+#define CDOCK_WORKSPACE_SIZE 32768
 
 /**
  * Alignment, in bytes, of a workspace's start address (a multiple of the state's

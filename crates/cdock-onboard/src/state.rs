@@ -16,7 +16,7 @@ use crate::status::cdock_status::{self, *};
 
 /// Bytes the caller provides for a workspace (at least): `size_of` of the state on every
 /// target this crate builds for, checked at compile time.
-pub const CDOCK_WORKSPACE_SIZE: usize = 57_344;
+pub const CDOCK_WORKSPACE_SIZE: usize = 32_768;
 
 /// Alignment, in bytes, of a workspace's start address (a multiple of the state's
 /// alignment, checked at compile time).
@@ -52,13 +52,14 @@ pub const STATE_SIZE: usize = core::mem::size_of::<State>();
 
 /// Writes the state of `parts` into `slot`, the magic word last.
 ///
-/// This is the one place the state is built into the workspace: the allocator is built
-/// by its constructor (on the stack) and moved in with `core::ptr::write`; an in-place
-/// constructor can replace that here without touching anything else.
+/// This is the one place the state is built into the workspace, in place: the controller
+/// and the rules are written field by field, and the allocator is set up where it lives
+/// ([`cdock_core::allocation::CertifiedAllocator::init_in`]: written from a constant,
+/// then initialised), so no copy of the ~30 kB state passes through the stack.
 ///
 /// # Errors
-/// [`cdock_status::CDOCK_ERR_CONFIG_REJECTED`] when the allocator's constructor refuses
-/// the configuration.
+/// [`cdock_status::CDOCK_ERR_CONFIG_REJECTED`] when the allocator refuses the
+/// configuration (the magic word is then not written).
 ///
 /// # Safety
 /// `slot` must be valid for writes of a `State` and aligned for it.
@@ -67,19 +68,18 @@ pub(crate) unsafe fn state_init_in_place(
     slot: *mut State,
     parts: Parts,
 ) -> Result<(), cdock_status> {
-    let allocator =
-        ActiveSetAllocator::try_new(parts.allocator).map_err(|_| CDOCK_ERR_CONFIG_REJECTED)?;
-    let state = State {
-        magic: 0,
-        controller: parts.controller,
-        allocator,
-        rules: parts.rules,
-    };
-    // SAFETY: the caller guarantees `slot` is valid and aligned for a `State`; the
-    // previous contents (if any) are plain data without drop glue, so overwriting them
-    // without dropping leaks nothing.
+    // SAFETY: the caller guarantees `slot` is valid and aligned for a `State`, so each
+    // field's address is valid and aligned for its type; the fields are plain data without
+    // drop glue, so overwriting them without dropping leaks nothing, and a
+    // `MaybeUninit<ActiveSetAllocator>` has the allocator's layout.
     unsafe {
-        core::ptr::write(slot, state);
+        core::ptr::addr_of_mut!((*slot).magic).write_volatile(0);
+        core::ptr::addr_of_mut!((*slot).controller).write(parts.controller);
+        core::ptr::addr_of_mut!((*slot).rules).write(parts.rules);
+        let allocator = &mut *core::ptr::addr_of_mut!((*slot).allocator)
+            .cast::<core::mem::MaybeUninit<ActiveSetAllocator>>();
+        ActiveSetAllocator::init_in(allocator, &parts.allocator)
+            .map_err(|_| CDOCK_ERR_CONFIG_REJECTED)?;
         core::ptr::addr_of_mut!((*slot).magic).write_volatile(MAGIC);
     }
     Ok(())

@@ -349,3 +349,34 @@ fn running_into_the_input_folder_keeps_the_input() {
     );
     assert!(d.join("summary.json").is_file());
 }
+
+/// A one-line scenario file runs the allocated hybrid docking: its time series is the
+/// built-in run's byte for byte and its summary the same but for the file's own name and
+/// source (issue 25: the defaults are the paper's system).
+#[test]
+fn a_one_line_scenario_is_the_hybrid_docking() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    std::fs::write(d.join("x.toml"), "name = \"x\"\n").unwrap();
+    let o = cdock(&["run", "x.toml", "--out", "x"], d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(text(&o.stderr).is_empty(), "warns: {}", text(&o.stderr));
+    let o = cdock(&["run", "--out", "builtin"], d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(
+        std::fs::read(d.join("x/timeseries.csv")).unwrap(),
+        std::fs::read(d.join("builtin/timeseries.csv")).unwrap()
+    );
+    let (mut a, mut b) = (summary(&d.join("x")), summary(&d.join("builtin")));
+    assert_eq!(a["scenario"]["name"], "x");
+    assert_eq!(b["scenario"]["name"], "hybrid");
+    for s in [&mut a, &mut b] {
+        s["scenario"]
+            .as_object_mut()
+            .unwrap()
+            .retain(|k, _| k != "name" && k != "source" && k != "description");
+    }
+    assert_eq!(a, b);
+    assert_eq!(a["docked"], true);
+    assert!(a["actuation"]["allocator"] == "active_set", "{a}");
+}

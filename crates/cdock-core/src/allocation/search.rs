@@ -60,8 +60,6 @@ struct State<'a> {
     visits: usize,
     /// What the search did.
     stats: SearchStats,
-    /// The potential (V) of each cut, by the cut's index in the certificate.
-    cut_vc: [f64; MAX_EVALUATIONS],
     /// The index of the best point's cut.
     best_cut: Option<usize>,
 }
@@ -98,7 +96,7 @@ impl State<'_> {
             let mut index = None;
             if let Some(cut) = c.cut {
                 index = self.cert.add_cut(cut);
-                match index.and_then(|k| self.cut_vc.get_mut(k)) {
+                match index.and_then(|k| self.cert.cut_vc.get_mut(k)) {
                     Some(slot) => *slot = vc,
                     None => self.capped = true,
                 }
@@ -155,7 +153,7 @@ impl State<'_> {
         // the best point: a cut is tight at its own potential and loosens with the
         // distance from it, so the others seldom prune what these do not.
         let n_cuts = self.cert.n_cuts();
-        let vcs = self.cut_vc.get(..n_cuts).unwrap_or(&[]);
+        let vcs = self.cert.cut_vc.get(..n_cuts).unwrap_or(&[]);
         let left = vcs
             .iter()
             .copied()
@@ -547,7 +545,6 @@ pub(crate) fn search(
         n_evaluated: 0,
         capped: false,
         visits: 0,
-        cut_vc: [0.0; MAX_EVALUATIONS],
         best_cut: None,
         stats: SearchStats {
             cold: true,
