@@ -230,9 +230,6 @@ pub(crate) struct Certificate {
     scratch: Scratch,
     /// What the last cold search did.
     pub(crate) stats: SearchStats,
-    /// The potential (V) of each cut of the search, by the cut's index (here, not on the
-    /// search's stack: the firmware's step stack is at most 16 KiB).
-    pub(crate) cut_vc: [f64; MAX_EVALUATIONS],
 }
 
 impl Default for Certificate {
@@ -255,7 +252,6 @@ impl Certificate {
         n_pieces: 0,
         scratch: Scratch::Search(SearchLists::EMPTY),
         stats: SearchStats::ZERO,
-        cut_vc: [0.0; MAX_EVALUATIONS],
     };
 }
 

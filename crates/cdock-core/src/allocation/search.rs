@@ -35,7 +35,12 @@
 //! What a search proved is kept for the next demand (`super::certificate`).
 
 use super::bound::{CutKind, Target, piece_bound, scaled_enclosure};
-use super::certificate::{Certificate, MAX_EVALUATIONS, MAX_PIECES, Piece, threshold};
+use super::certificate::{Certificate, MAX_CUTS, MAX_EVALUATIONS, MAX_PIECES, Piece, threshold};
+
+const _: () = assert!(
+    MAX_EVALUATIONS <= 256,
+    "a cut's evaluation slot is kept in a byte"
+);
 use super::problem::VcProblem;
 use super::qp::{MI, NA, NV};
 use super::setup::{MAX_BREAKPOINTS, Setup};
@@ -60,6 +65,10 @@ struct State<'a> {
     visits: usize,
     /// What the search did.
     stats: SearchStats,
+    /// The evaluation (its slot, [`Certificate::evaluation`]) of each cut, by the cut's
+    /// index: its potential is the evaluation's (one byte here instead of the potential's
+    /// eight: this state is on the stack, which is at most 16 KiB on the firmware).
+    cut_slot: [u8; MAX_CUTS],
     /// The index of the best point's cut.
     best_cut: Option<usize>,
 }
@@ -96,9 +105,12 @@ impl State<'_> {
             let mut index = None;
             if let Some(cut) = c.cut {
                 index = self.cert.add_cut(cut);
-                match index.and_then(|k| self.cert.cut_vc.get_mut(k)) {
-                    Some(slot) => *slot = vc,
-                    None => self.capped = true,
+                match (
+                    index.and_then(|k| self.cut_slot.get_mut(k)),
+                    u8::try_from(slot),
+                ) {
+                    (Some(entry), Ok(slot)) => *entry = slot,
+                    _ => self.capped = true,
                 }
             }
             if self.best.is_none_or(|b| c.better(&b)) {
@@ -152,19 +164,24 @@ impl State<'_> {
         // The cuts of the points in the piece, of the nearest point on either side and of
         // the best point: a cut is tight at its own potential and loosens with the
         // distance from it, so the others seldom prune what these do not.
-        let n_cuts = self.cert.n_cuts();
-        let vcs = self.cert.cut_vc.get(..n_cuts).unwrap_or(&[]);
-        let left = vcs
-            .iter()
-            .copied()
+        let n_cuts = self.cert.n_cuts().min(MAX_CUTS);
+        // The potential of cut `k` (NaN, compared false, for a cut without one).
+        let (cert, cut_slot) = (&*self.cert, &self.cut_slot);
+        let cut_vc = |k: usize| {
+            cut_slot
+                .get(k)
+                .and_then(|&e| cert.evaluation(usize::from(e)))
+                .map_or(f64::NAN, |(vc, _)| vc)
+        };
+        let left = (0..n_cuts)
+            .map(cut_vc)
             .filter(|&v| v < lo)
             .fold(f64::NEG_INFINITY, f64::max);
-        let right = vcs
-            .iter()
-            .copied()
+        let right = (0..n_cuts)
+            .map(cut_vc)
             .filter(|&v| v > hi)
             .fold(f64::INFINITY, f64::min);
-        for (k, &v) in vcs.iter().enumerate() {
+        for (k, v) in (0..n_cuts).map(cut_vc).enumerate() {
             let near = (v >= lo && v <= hi) || v == left || v == right;
             if !near && self.best_cut != Some(k) {
                 continue;
@@ -545,6 +562,7 @@ pub(crate) fn search(
         n_evaluated: 0,
         capped: false,
         visits: 0,
+        cut_slot: [0; MAX_CUTS],
         best_cut: None,
         stats: SearchStats {
             cold: true,
