@@ -186,12 +186,8 @@ fn docs_scenario_md_matches_the_generated_key_reference() {
     assert!(generated.contains("| `inclination_deg` | float | deg | 0.05 | [0, 180) |"));
 }
 
-/// Every `$ cdock ...` line of a fenced block in docs/*.md and README.md runs as written in
-/// docs/examples/ (the files it names are shipped there) and prints exactly the lines that
-/// follow it, up to the next `$` line or the block's end (a `# ...` after the command is a
-/// comment for the reader). A message that changes fails here until the docs show it.
-#[test]
-fn the_documented_cdock_sessions_print_what_the_docs_show() {
+/// The pages whose examples are run: docs/*.md and README.md, in order.
+fn doc_pages() -> Vec<std::path::PathBuf> {
     let mut pages: Vec<_> = std::fs::read_dir(repo().join("docs"))
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -199,9 +195,18 @@ fn the_documented_cdock_sessions_print_what_the_docs_show() {
         .collect();
     pages.push(repo().join("README.md"));
     pages.sort();
+    pages
+}
+
+/// Every `$ cdock ...` line of a fenced block in docs/*.md and README.md runs as written in
+/// docs/examples/ (the files it names are shipped there) and prints exactly the lines that
+/// follow it, up to the next `$` line or the block's end (a `# ...` after the command is a
+/// comment for the reader). A message that changes fails here until the docs show it.
+#[test]
+fn the_documented_cdock_sessions_print_what_the_docs_show() {
     let examples = repo().join("docs/examples");
     let mut sessions = 0;
-    for page in pages {
+    for page in doc_pages() {
         let body = std::fs::read_to_string(&page).unwrap();
         let mut in_block = false;
         let mut current: Option<(String, Vec<String>)> = None;
@@ -252,14 +257,8 @@ fn the_documented_sweep_files_are_valid() {
             std::fs::copy(&s, d.join(s.file_name().unwrap())).unwrap();
         }
     }
-    let mut pages: Vec<_> = std::fs::read_dir(repo().join("docs"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "md"))
-        .collect();
-    pages.push(repo().join("README.md"));
     let mut checked = 0;
-    for page in pages {
+    for page in doc_pages() {
         let body = std::fs::read_to_string(&page).unwrap();
         for (i, block) in body.split("```toml\n").skip(1).enumerate() {
             let block = block.split("```").next().unwrap();
