@@ -295,7 +295,13 @@ fn step(
     if overflow {
         return Err(Failure::StackOverflow);
     }
-    print_step(frame, ticks_between(t0, t1), ticks_between(t1, t2), &command, &allocation)?;
+    print_step(
+        frame,
+        ticks_between(t0, t1),
+        ticks_between(t1, t2),
+        &command,
+        &allocation,
+    )?;
     Ok(used)
 }
 
