@@ -228,8 +228,9 @@ def test_allocators_from_scenarios() -> None:
     assert ref.feasible and ours.feasible
     assert float(ours.objective) <= float(ref.objective) * (1 + 1e-6)
 
+    # The defaults are allocated (the hybrid docking); the per-axis limit has no allocator.
     with pytest.raises(cdock.ScenarioError, match=r"actuator\.limit") as e:
-        cdock.Allocator(cdock.Scenario.from_dict({}))
+        cdock.Allocator(cdock.Scenario.from_dict({"actuator": {"limit": "thrusters"}}))
     assert e.value.key == "actuator.limit"
 
 

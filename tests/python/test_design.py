@@ -158,7 +158,7 @@ def test_design_horizon_refusals(tmp_path: Path) -> None:
         cdock.design_horizon(path)
     assert "key `design.target`" in str(e.value) and e.value.file == str(path)
     bad = write(tmp_path, "bad.toml", DESIGN.replace("confidence = 0.5", "confidence = 2.0"))
-    with pytest.raises(cdock.ScenarioError, match=r"confidence = 2 must be \(0, 1\)") as e:
+    with pytest.raises(cdock.ScenarioError, match=r"confidence = 2 must be in \(0, 1\)") as e:
         cdock.design_horizon(bad)
     line = bad.read_text().splitlines().index("confidence = 2.0") + 1
     assert (e.value.file, e.value.line, e.value.column) == (str(bad), line, 14)

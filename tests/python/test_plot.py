@@ -29,7 +29,8 @@ def saturating() -> cdock.SimResult:
     """Thrusters only with T1 = T2 = 10 h: the command hits the limit (and the guarantee
     is void), so the acceleration figure draws the limit."""
     s = cdock.Scenario.from_toml(
-        "[actuator.thrusters]\nchaser_voltage_v = 0.0\n[simulation]\nduration_s = 7200.0\n"
+        '[actuator]\nlimit = "thrusters"\n[actuator.thrusters]\nchaser_voltage_v = 0.0\n'
+        "[simulation]\nduration_s = 7200.0\n"
     )
     return cdock.run(s)
 
