@@ -78,6 +78,9 @@ done
 cargo run --release -p cdock-firmware-host
 echo "== firmware part took $((SECONDS - firmware_start)) s"
 
+echo "== the cdock command, as docs/cli.md builds it (the cargo build the pip command is compared with)"
+cargo build --release -p cdock-cli
+
 echo "== python: build tools in .venv (tests/python/requirements.txt)"
 python_start=$SECONDS
 if ! .venv/bin/python -c "import sys" >/dev/null 2>&1; then
@@ -87,24 +90,33 @@ fi
 .venv/bin/python -m pip install --quiet -r tests/python/requirements.txt
 
 echo "== python: the wheels (maturin build --release): the cdock package (abi3) and the cdock command"
-# Cargo's release profile in target/: the command's wheel is `cargo build --release -p
-# cdock-cli`'s target/release/cdock, which the check below runs as "the cargo build".
-rm -rf target/wheels
-.venv/bin/maturin build --quiet --release --out target/wheels
-(cd crates/cdock-cli && ../../.venv/bin/maturin build --quiet --release --out ../../target/wheels)
-ls target/wheels
-wheel=$(ls target/wheels/cdock-*-cp310-abi3-*.whl 2>/dev/null || true)
+# The README's lines, as written (tests/python/test_doc_commands.py checks that every pip and
+# maturin line of the README is here verbatim), with .venv's maturin and pip. Cargo's release
+# profile in target/: the command's wheel is `cargo build --release -p cdock-cli`'s
+# target/release/cdock, which the check below runs as "the cargo build".
+base_path=$PATH
+export VIRTUAL_ENV="$PWD/.venv"
+export PATH="$VIRTUAL_ENV/bin:$base_path"
+rm -rf dist
+maturin build --release --out dist && (cd crates/cdock-cli && maturin build --release --out ../../dist)
+ls dist
+wheel=$(ls dist/cdock-*-cp310-abi3-*.whl 2>/dev/null || true)
 if [ -z "$wheel" ]; then
-    echo "ERROR: no abi3 wheel (cdock-*-cp310-abi3-*.whl) in target/wheels" >&2
+    echo "ERROR: no abi3 wheel (cdock-*-cp310-abi3-*.whl) in dist" >&2
     exit 1
 fi
+# The README's installs from source, in .venv: each builds the extension (warm: the release
+# profile above).
+pip install .
+pip install -e .
+pip install ".[plot,dask,pandas,test]"
 
 echo "== python: a fresh environment .venv-wheel, without cargo or rustc on PATH, with the wheels installed"
 rm -rf .venv-wheel
 python3 -m venv .venv-wheel
 export VIRTUAL_ENV="$PWD/.venv-wheel"
 # PATH without any directory that holds cargo or rustc: what runs below cannot build Rust.
-no_rust_path=$(printf '%s' "$PATH" | tr ':' '\n' | while IFS= read -r d; do
+no_rust_path=$(printf '%s' "$base_path" | tr ':' '\n' | while IFS= read -r d; do
     [ -n "$d" ] && [ ! -e "$d/cargo" ] && [ ! -e "$d/rustc" ] && printf '%s\n' "$d"
 done | paste -sd: -)
 export PATH="$VIRTUAL_ENV/bin:$no_rust_path"
@@ -113,7 +125,7 @@ if command -v cargo >/dev/null 2>&1 || command -v rustc >/dev/null 2>&1; then
     exit 1
 fi
 python -m pip install --quiet -r tests/python/requirements.txt
-python -m pip install --quiet --no-index --find-links target/wheels "cdock[cli]"
+pip install --find-links dist "cdock[cli]"
 python -c "import cdock, pathlib; p = pathlib.Path(cdock.__file__); assert '.venv-wheel' in p.parts, p; print('cdock', cdock.__version__, 'from', p.parent)"
 
 echo "== python: ruff (lint and format)"

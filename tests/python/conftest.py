@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -126,6 +127,28 @@ def cdock_bin() -> Path:
     if not binary.is_file():
         pytest.fail("no cdock binary: set CDOCK_BIN or run cargo build --release -p cdock-cli")
     return binary
+
+
+@pytest.fixture(scope="session")
+def documented_run(
+    cdock_bin: Path, tmp_path_factory: pytest.TempPathFactory
+) -> Callable[[str], tuple[subprocess.CompletedProcess[str], Path]]:
+    """``cdock ARGS`` of the docs, run as written from a folder that holds the repository's
+    ``scenarios`` and ``examples`` (as a reader's clone does), once per session: the
+    finished process and that folder (the results are in its ``results/``)."""
+    done: dict[str, tuple[subprocess.CompletedProcess[str], Path]] = {}
+
+    def run(args: str) -> tuple[subprocess.CompletedProcess[str], Path]:
+        if args not in done:
+            clone = tmp_path_factory.mktemp("clone")
+            for name in ("scenarios", "examples"):
+                (clone / name).symlink_to(REPO / name, target_is_directory=True)
+            argv = [str(cdock_bin), *shlex.split(args)]
+            proc = subprocess.run(argv, cwd=clone, capture_output=True, text=True, check=False)
+            done[args] = (proc, clone)
+        return done[args]
+
+    return run
 
 
 #: 2 grid points x 32 draws: per-case offsets, masses and disturbance seeds from the
