@@ -430,3 +430,26 @@ def failures(verdicts: dict[str, int]) -> str:
     said = [f"{verdicts[k]} {name}" for k, name in kinds.items() if verdicts[k]]
     assert verdicts["held"] + sum(verdicts[k] for k in kinds) == verdicts["cases"], verdicts
     return ", ".join(said) or "-"
+
+
+def test_the_per_axis_ptsmc_figures() -> None:
+    per_axis = cdock.Scenario(str(SCENARIOS / "per_axis.toml"))
+    s = cdock.run(per_axis).summary
+    horizon = 72_000.0  # T1 + T2 of per_axis.toml
+    text = section("What the controllers achieve (demo scenario, per-axis authority)")
+    assert s["guarantee"] == "held" and s["saturated_fraction"] == 0.0
+    quotes(
+        text,
+        f"**docks at {grouped(s['end_time_s'])} s ({s['end_time_s'] / 3600:.1f} h, "
+        f"{s['end_time_s'] / horizon:.0%} of T1 + T2)**".replace("%", " %"),
+        f"(peak demand {sci(s['peak_demand_mps2'], 2)} m/s^2",
+        f"control delta-v {sci(s['delta_v_mps'], 3)} m/s, guarantee held",
+    )
+    short = cdock.run(
+        per_axis.with_overrides({"controller.ptsmc.t1_s": 3600.0, "controller.ptsmc.t2_s": 3600.0})
+    ).summary
+    assert short["saturated_fraction"] > 0 and short["guarantee"] == "void_saturated"
+    quotes(
+        text,
+        "With `T1 = T2 = 1 h` the same authority saturates and the run reports the guarantee void",
+    )

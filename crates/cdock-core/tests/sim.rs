@@ -11,6 +11,20 @@ use rayon::prelude::*;
 /// `T1 + T2` of the demo, s.
 const GUARANTEE_S: f64 = 2.0 * DEMO_T_S;
 
+#[path = "support/readme.rs"]
+mod readme;
+use readme::{grouped, readme_says};
+
+/// The README's section of these runs.
+const SECTION: &str = "What the controllers achieve";
+
+/// `x > 0` rounded up to two significant digits (an upper bound), as `7.2e-8`.
+fn two_digits_up(x: f64) -> String {
+    let e = x.log10().floor() as i32;
+    let m = (x / 10_f64.powi(e - 1)).ceil() / 10.0;
+    format!("{m:.1}e{e}")
+}
+
 fn with_disturbance(config: &SimConfig, seed: u64, bound_mps2: f64) -> SimConfig {
     let mut c = *config;
     let params = DisturbanceParams {
@@ -55,6 +69,13 @@ fn ptsmc_ideal_actuators_dock_before_t1_plus_t2_for_100_disturbances() {
         latest = latest.max(s.end_time_s);
     }
     println!("ideal PTSMC, 100 disturbances: latest docking {latest:.0} s of {GUARANTEE_S} s");
+    readme_says(
+        SECTION,
+        &format!(
+            "100 seeded disturbances of half `gamma`, all dock by {} s",
+            grouped(latest.ceil() as u64)
+        ),
+    );
 }
 
 /// Issue 3: with the actuator limit of docs/model.md section 12 (one boosted thruster per
@@ -224,6 +245,25 @@ fn lyapunov_converges_in_p_f_g_h_k_and_leaves_l() {
     assert_eq!(r.summary.outcome, Outcome::Timeout);
     assert_eq!(r.summary.guarantee, Guarantee::NotApplicable);
     let _ = ctrl.guarantee_time_s();
+    let fghk = last.xi[1..5].iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    readme_says(
+        SECTION,
+        &format!(
+            "the `p` error is {:.1} m (from {:.0} m) and `f, g, h, k` errors are below {}",
+            last.xi[0].abs(),
+            first.xi[0].abs(),
+            two_digits_up(fghk)
+        ),
+    );
+    readme_says(
+        SECTION,
+        &format!(
+            "the `L` error grows from {:.2e} rad to {:.2e} rad, the chaser drifts to **{:.2} km**",
+            first.xi[5].abs(),
+            last.xi[5].abs(),
+            last.dock_error_m / 1e3
+        ),
+    );
 }
 
 /// Same scenario and seed, same bits.

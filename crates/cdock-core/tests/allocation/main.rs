@@ -14,3 +14,6 @@ mod extreme_demand;
 mod property;
 mod tolerances;
 mod worst_case;
+
+#[path = "../support/readme.rs"]
+mod readme;

@@ -7,6 +7,7 @@
 //! fixed-`V_c` solve (`Allocator::allocate_at`, no search).
 
 use super::common::*;
+use crate::readme;
 use cdock_core::allocation::search_work_bound;
 use cdock_core::demo::{SampleKind, SampleLayout, allocation_sample};
 
@@ -133,6 +134,29 @@ fn cold_allocations_of_the_docking_sample_stay_within_the_bound_and_the_grid() {
         sample.len()
     );
     println!("worst counters {worst:?}; bound {bound:?}");
+    let g = readme::grouped;
+    readme::readme_says(
+        "Allocation and the paper's claims",
+        &format!(
+            "at most {} fixed-`V_c` solves (each a hot-start KKT solve, one meet-the-force QP and \
+             one least-residual QP), {} pieces visited, {} lower bounds and {} active-set steps \
+             per QP. Over a seeded sample of {} inputs",
+            bound.evaluations,
+            g(bound.visits),
+            g(bound.bounds),
+            g(bound.solver.max_qp_steps),
+            g(sample.len() as u64)
+        ),
+    );
+    readme::readme_says(
+        "Allocation and the paper's claims",
+        &format!(
+            "the largest counts are {} solves, {} visits and {} bounds",
+            worst[0],
+            g(worst[1]),
+            g(worst[2])
+        ),
+    );
     assert!(
         at_open_limit > 50,
         "only {at_open_limit} optima at the open limit"
