@@ -49,7 +49,8 @@ LONG = {
 EXEMPT = {
     "cargo bench -p cdock-core": "criterion measures for minutes (clippy builds the benches)",
     "cargo bench -p cdock-core --features clarabel --bench allocation": "as cargo bench",
-    "cargo run --release -p cdock-core --example paper_claims": "a 5-minute bisection",
+    "cargo run --release -p cdock-core --example paper_claims": "its library calls are"
+    " crates/cdock-core/tests/paper_claims.rs, which checks the README's table",
     "cargo run --release -p cdock-core --example allocation_worst_case": "a timing",
 }
 #: Most a campaign may take to show its first progress, s (bounded wait, not a timing).

@@ -21,7 +21,11 @@
 use core::f64::consts::PI;
 
 #[cfg(feature = "alloc")]
+mod claims;
+#[cfg(feature = "alloc")]
 mod sample;
+#[cfg(feature = "alloc")]
+pub use claims::{CLAIM_VARIANTS, claim_row, claim_run};
 #[cfg(feature = "alloc")]
 pub use sample::{
     PLASMA_CURRENT_A, START_DISPERSION_M, START_DISPERSION_MPS, SampleInput, SampleKind,
