@@ -21,6 +21,7 @@ pub fn readme_says(title: &str, figure: &str) {
 }
 
 /// `n` with its thousands set apart by a space, as the README prints integers.
+#[allow(dead_code)] // not every test crate that includes this module prints an integer
 pub fn grouped(n: u64) -> String {
     let digits = n.to_string();
     let mut out = String::new();
