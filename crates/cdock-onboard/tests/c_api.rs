@@ -678,3 +678,94 @@ fn the_replay_core_is_freestanding() {
     }
     assert!(undefined.iter().any(|n| n == "cdock_step"), "{undefined:?}");
 }
+
+/// The ```c blocks of a documentation page (README.md or docs/*.md), in order.
+fn doc_c_blocks(page: &str) -> Vec<String> {
+    let text = std::fs::read_to_string(crate_dir().join("../..").join(page)).expect("page");
+    text.split("```c\n")
+        .skip(1)
+        .map(|b| b.split("```").next().expect("block").to_owned())
+        .collect()
+}
+
+/// The README's C example runs as written: its lines, inside a `main` that gives them the
+/// exported hybrid configuration (`config.h`, as `cdock export onboard` writes it) and the
+/// first recorded control instant as `input`, step the library and name the status.
+#[test]
+fn the_readme_c_example_runs_as_written() {
+    let s = setup();
+    let blocks = doc_c_blocks("README.md");
+    let [snippet] = blocks.as_slice() else {
+        panic!(
+            "README.md has {} C examples, this test runs one",
+            blocks.len()
+        )
+    };
+    let f = &s.frames[0];
+    let mu = s.loaded.built.config.mu_m3_s2;
+    let (target, chaser) = (
+        mee(&f.target_mee).to_cartesian(mu).expect("target ECI"),
+        mee(&f.chaser_mee).to_cartesian(mu).expect("chaser ECI"),
+    );
+    let v3 = |v: &nalgebra::Vector3<f64>| format!("{{{:e}, {:e}, {:e}}}", v[0], v[1], v[2]);
+    let program = format!(
+        "#include <stdio.h>\n#include \"cdock_onboard.h\"\n#include \"config.h\"\n\n\
+         int main(void) {{\n\
+         static const cdock_input input = {{ {:e}, {}, {}, {}, {}, {:e} }};\n\
+         cdock_output output;\n\
+         {snippet}\
+         printf(\"%s %d %.17g\\n\", name, (int)s, output.chaser_potential_v);\n\
+         return s == CDOCK_OK ? 0 : 1;\n}}\n",
+        f.t_s,
+        v3(&target.r_m),
+        v3(&target.v_mps),
+        v3(&chaser.r_m),
+        v3(&chaser.v_mps),
+        f.mass_kg
+    );
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cdock_onboard_c_api");
+    let source = dir.join("readme_example.c");
+    std::fs::write(&source, program).expect("readme_example.c");
+    let exe = dir.join("readme_example");
+    compile(&exe, &[source], &dir);
+    let (ok, stdout) = run(&exe, &[]);
+    assert!(ok, "the README's C example: {stdout}");
+    // The step's chaser potential is the simulation's at that instant.
+    let words: Vec<&str> = stdout.split_whitespace().collect();
+    assert_eq!(words[..2], ["CDOCK_OK", "0"], "{stdout}");
+    let v_c: f64 = words[2].parse().expect("V_c");
+    let recorded = s.records[usize::try_from(f.step).expect("step")]
+        .actuator
+        .as_ref()
+        .expect("allocated records")
+        .chaser_potential_v;
+    assert_eq!(
+        v_c.to_bits(),
+        recorded.to_bits(),
+        "V_c {v_c} V, simulated {recorded} V"
+    );
+}
+
+/// docs/cli.md's excerpt of `cdock export onboard scenarios/hybrid.toml` is that output:
+/// its lines appear in it in order (a line ending in `...` up to the dots; a line of `...`
+/// alone stands for what is left out).
+#[test]
+fn the_documented_export_excerpt_is_the_export() {
+    let s = setup();
+    let output = c_initialiser(&s.config, s.loaded.name(), &s.loaded.label);
+    let blocks = doc_c_blocks("docs/cli.md");
+    let [excerpt] = blocks.as_slice() else {
+        panic!(
+            "docs/cli.md has {} C blocks, this test reads one",
+            blocks.len()
+        )
+    };
+    let mut lines = output.lines();
+    for want in excerpt.lines().filter(|l| l.trim() != "...") {
+        let prefix = want.trim_end_matches(" */").trim_end_matches("...");
+        assert!(
+            lines.any(|l| l.starts_with(prefix)),
+            "docs/cli.md's export excerpt line `{want}` is not in the export, in order:\n{output}"
+        );
+    }
+}
