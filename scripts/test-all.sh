@@ -21,11 +21,13 @@ cargo fmt --all --check
 echo "== cargo clippy (all targets and features, warnings are errors)"
 cargo clippy --workspace --all-targets --all-features -- -D warnings
 
-echo "== no_std build of cdock-core and cdock-onboard for thumbv7em-none-eabihf"
-cargo build -p cdock-core --no-default-features --features libm --target thumbv7em-none-eabihf
-cargo build -p cdock-core --no-default-features --features libm,serde --target thumbv7em-none-eabihf
-cargo build -p cdock-core --no-default-features --features libm,alloc --target thumbv7em-none-eabihf
-cargo build -p cdock-core --features serde
+echo "== no_std check of cdock-core and build of cdock-onboard for thumbv7em-none-eabihf"
+# Type-checked for each feature set (no code generation: the firmware below builds and runs
+# the board code itself).
+cargo check -p cdock-core --no-default-features --features libm --target thumbv7em-none-eabihf
+cargo check -p cdock-core --no-default-features --features libm,serde --target thumbv7em-none-eabihf
+cargo check -p cdock-core --no-default-features --features libm,alloc --target thumbv7em-none-eabihf
+cargo check -p cdock-core --features serde
 # The onboard C library's static library for the boards (libcdock_onboard.a).
 cargo build -p cdock-onboard --no-default-features --features libm --target thumbv7em-none-eabihf
 
