@@ -453,3 +453,29 @@ def test_the_per_axis_ptsmc_figures() -> None:
         text,
         "With `T1 = T2 = 1 h` the same authority saturates and the run reports the guarantee void",
     )
+
+
+def test_a_plan_that_ignores_the_sunlit_plasma(demo: dict[str, Any]) -> None:
+    """Sunlit, moderate plasma, `plan = "constant"` (I_env = 0): the chaser floats where
+    the photoelectrons balance the plasma, the Coulomb impulse is a sliver of the planned
+    (vacuum) one, and the chaser meets the target at the speed of its last record."""
+    ignores = cdock.run(
+        cdock.Scenario(str(SCENARIOS / "hybrid.toml")).with_overrides(
+            {
+                "environment.plasma.preset": "geo_moderate",
+                "environment.plasma.illumination": "sunlit",
+                "environment.plasma.plan": "constant",
+            }
+        )
+    )
+    chaser = ignores.series["actual_potentials_v"][:, 0]
+    assert np.ptp(chaser) < 1e-9  # one floating potential throughout
+    speed = float(np.linalg.norm(ignores.series["rho_dot_mps"][-1]))
+    share = ignores.summary["coulomb_impulse_ns"] / demo["coulomb_impulse_ns"]
+    assert ignores.summary["outcome"] == "collision"
+    quotes(
+        section("The plasma: spacecraft charging in the loop"),
+        f"In sunlight the chaser floats at +{chaser[0]:.1f} V",
+        f"({sci(share, 2)} of the planned impulse)",
+        f"meets the target at {speed * 1e3:.1f} mm/s, a collision",
+    )
