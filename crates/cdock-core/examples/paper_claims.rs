@@ -17,11 +17,11 @@ fn main() -> Result<(), cdock_core::Error> {
     );
     println!("|---|---|---|---|---|---|---|---|");
     let mut brackets = Vec::new();
-    for (name, voltage_v, staged) in CLAIM_VARIANTS {
-        let run = |t: f64| claim_run(&base, voltage_v, staged, t);
+    for variant in &CLAIM_VARIANTS {
+        let run = |t: f64| claim_run(&base, variant, t);
         let h = shortest_feasible_horizon(run, 2_000.0, 200_000.0, 0.01)?;
-        println!("{}", claim_row(name, h.horizon_s, &h.summary));
-        brackets.push((name, h.infeasible_below_s, h.horizon_s));
+        println!("{}", claim_row(variant.name, h.horizon_s, &h.summary));
+        brackets.push((variant.name, h.infeasible_below_s, h.horizon_s));
     }
     println!();
     for (name, below, at) in brackets {

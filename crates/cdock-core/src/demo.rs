@@ -25,7 +25,7 @@ mod claims;
 #[cfg(feature = "alloc")]
 mod sample;
 #[cfg(feature = "alloc")]
-pub use claims::{CLAIM_VARIANTS, claim_row, claim_run};
+pub use claims::{CLAIM_VARIANTS, ClaimVariant, claim_row, claim_run};
 #[cfg(feature = "alloc")]
 pub use sample::{
     PLASMA_CURRENT_A, START_DISPERSION_M, START_DISPERSION_MPS, SampleInput, SampleKind,

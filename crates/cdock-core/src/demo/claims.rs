@@ -6,32 +6,65 @@
 
 use crate::Error;
 use crate::control::PtsmcParams;
-use crate::sim::{Summary, simulate};
+use crate::onboard::FinalPotentials;
+use crate::sim::{Actuation, Summary, simulate};
 use crate::staging::StageSchedule;
 
 use super::Demo;
 
-/// The variants: name, potential limit of both craft (V; 0: thrusters only), staged.
-pub const CLAIM_VARIANTS: [(&str, f64, bool); 4] = [
-    ("hybrid, staged", 20e3, true),
-    ("hybrid, unstaged", 20e3, false),
-    ("thrusters only, staged", 0.0, true),
-    ("thrusters only, unstaged", 0.0, false),
-];
+/// One variant of the experiment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClaimVariant {
+    /// Its name in the README's table.
+    pub name: &'static str,
+    /// Potential limit of both craft, V (0: thrusters only).
+    pub voltage_max_v: f64,
+    /// With the demo's separations.
+    pub staged: bool,
+    /// The potentials inside the final distance (the demo's: both zero).
+    pub final_potentials: FinalPotentials,
+}
 
-/// The allocated demo `base` with both craft's potentials limited to `voltage_max_v` (V),
-/// with or without its separations (every 2.5 h as in the demo, as far as the run goes),
-/// run at `T1 = T2 = t_s` (s) for `2 t_s` and stopped at its first saturated step.
+/// The variants: hybrid against thrusters only, staged against unstaged, and the hybrid
+/// with its potentials held together (not at zero) inside the final distance.
+pub const CLAIM_VARIANTS: [ClaimVariant; 5] = {
+    const fn v(name: &'static str, voltage_max_v: f64, staged: bool) -> ClaimVariant {
+        ClaimVariant {
+            name,
+            voltage_max_v,
+            staged,
+            final_potentials: FinalPotentials::Zero,
+        }
+    }
+    [
+        v("hybrid, staged", 20e3, true),
+        v("hybrid, unstaged", 20e3, false),
+        ClaimVariant {
+            final_potentials: FinalPotentials::Equal,
+            ..v(
+                "hybrid, staged, potentials held together inside 5 m",
+                20e3,
+                true,
+            )
+        },
+        v("thrusters only, staged", 0.0, true),
+        v("thrusters only, unstaged", 0.0, false),
+    ]
+};
+
+/// The allocated demo `base` as `variant` sets it (both craft's potential limit, the
+/// separations, every 2.5 h as in the demo as far as the run goes, or none, the final
+/// potentials), run at `T1 = T2 = t_s` (s) for `2 t_s` and stopped at its first saturated
+/// step.
 ///
 /// # Errors
 /// The demo's and the run's errors.
-pub fn claim_run(
-    base: &Demo,
-    voltage_max_v: f64,
-    staged: bool,
-    t_s: f64,
-) -> Result<Summary, Error> {
-    let mut d = base.allocated(voltage_max_v)?;
+pub fn claim_run(base: &Demo, variant: &ClaimVariant, t_s: f64) -> Result<Summary, Error> {
+    let staged = variant.staged;
+    let mut d = base.allocated(variant.voltage_max_v)?;
+    if let Actuation::Allocated(a) = &mut d.config.actuation {
+        a.final_potentials = variant.final_potentials;
+    }
     d.ptsmc = PtsmcParams::new(t_s, t_s, base.ptsmc.length_scale_m);
     d.config.duration_s = 2.0 * t_s;
     d.config.stop_on_saturation = true;
