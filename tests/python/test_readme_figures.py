@@ -479,3 +479,22 @@ def test_a_plan_that_ignores_the_sunlit_plasma(demo: dict[str, Any]) -> None:
         f"({sci(share, 2)} of the planned impulse)",
         f"meets the target at {speed * 1e3:.1f} mm/s, a collision",
     )
+
+
+def test_a_velocity_bias_on_a_long_horizon_docks_late() -> None:
+    """hybrid_uncertain.toml at T1 = T2 = 20 h, with its velocity bias and with 5e-5 m/s:
+    the larger bias holds the position error near the tolerance for longer."""
+    long = cdock.Scenario(str(SCENARIOS / "hybrid_uncertain.toml")).with_overrides(
+        {"controller.ptsmc.t1_s": 72_000.0, "controller.ptsmc.t2_s": 72_000.0}
+    )
+    own = cdock.run(long).summary
+    biased = cdock.run(
+        long.with_overrides({"uncertainty.navigation.velocity_bias_mps": [5e-5, 5e-5, 5e-5]})
+    ).summary
+    assert own["outcome"] == biased["outcome"] == "docked"
+    quotes(
+        section("Dispersion: what the controller does not know"),
+        f"at T1 = T2 = 20 h (T1 + T2 = 40 h) `hybrid_uncertain.toml` docks at "
+        f"{own['end_time_s'] / 3600:.2f} h with its 2e-5 m/s of bias and at "
+        f"{biased['end_time_s'] / 3600:.2f} h with 5e-5 m/s",
+    )
