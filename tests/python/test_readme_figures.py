@@ -498,3 +498,26 @@ def test_a_velocity_bias_on_a_long_horizon_docks_late() -> None:
         f"{own['end_time_s'] / 3600:.2f} h with its 2e-5 m/s of bias and at "
         f"{biased['end_time_s'] / 3600:.2f} h with 5e-5 m/s",
     )
+
+
+def test_the_python_examples_comments() -> None:
+    """The figures in the README's Python example's comments."""
+    demo = cdock.Scenario(str(SCENARIOS / "per_axis.toml"))
+    fast = demo.with_overrides(
+        {
+            "controller.ptsmc.t1_s": 7200,
+            "controller.ptsmc.t2_s": 7200,
+            "simulation.duration_s": None,
+            "chaser.offset_lvlh_m[1]": -30.0,
+        }
+    )
+    (warning,) = fast.warnings
+    demand, authority = (float(x) for x in re.findall(r"(\d\.\d+e-\d+) m/s\^2", warning))
+    assert cdock.run(fast).summary["outcome"] == "collision"
+    quotes(
+        section("Python"),
+        f"(T1 = T2 = 2 h from 30 m asks {demand / authority:.0f}x the authority: "
+        "closer.warnings says so, and it collides)",
+        f"cdock.lower_bound(852, 852, 0.90) # {cdock.lower_bound(852, 852, 0.9):.5f}...: "
+        "852 clean cases show 99.73 %",
+    )
