@@ -514,6 +514,11 @@ def test_the_python_examples_comments() -> None:
     (warning,) = fast.warnings
     demand, authority = (float(x) for x in re.findall(r"(\d\.\d+e-\d+) m/s\^2", warning))
     assert cdock.run(fast).summary["outcome"] == "collision"
+    # The per-axis authority: that of one boosted thruster on the 150 kg chaser.
+    quotes(
+        section("What the controllers achieve (demo scenario, per-axis authority)"),
+        f"thruster ({authority * 150.0 * 1e6:.0f} uN at `V_c = +20 kV`",
+    )
     quotes(
         section("Python"),
         f"(T1 = T2 = 2 h from 30 m asks {demand / authority:.0f}x the authority: "
