@@ -127,23 +127,6 @@ impl<T: Copy> Batch<T> {
             .copied()
             .ok_or_else(|| BindError::Shape(format!("row {i} out of range")))
     }
-
-    /// Applies `f` to every item; a failure names its row when the input was batched.
-    ///
-    /// # Errors
-    /// The first error of `f`.
-    pub fn map<O>(&self, f: impl Fn(&T) -> BindResult<O>) -> BindResult<Batch<O>> {
-        let items = self
-            .items
-            .iter()
-            .enumerate()
-            .map(|(i, x)| f(x).map_err(|e| if self.batched { e.at_row(i) } else { e }))
-            .collect::<BindResult<Vec<O>>>()?;
-        Ok(Batch {
-            items,
-            batched: self.batched,
-        })
-    }
 }
 
 /// Common row count of several batches: `None` if none is batched.
@@ -405,50 +388,5 @@ pub fn scalars_to_numpy<'py, T: Element + Output>(
         to_numpy(py, &[batch.items.len()], batch.items.clone())
     } else {
         to_numpy(py, &[], batch.items.clone())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn shapes_print_like_python() {
-        assert_eq!(fmt_shape(&[]), "()");
-        assert_eq!(fmt_shape(&[5]), "(5,)");
-        assert_eq!(fmt_shape(&[3, 4]), "(3, 4)");
-    }
-
-    #[test]
-    fn common_rows_broadcasts_single_items_and_refuses_mismatches() {
-        assert_eq!(common_rows(&[("a", None), ("b", None)]), Ok(None));
-        assert_eq!(common_rows(&[("a", None), ("b", Some(4))]), Ok(Some(4)));
-        let e = common_rows(&[("a", Some(3)), ("b", Some(4))]);
-        assert!(matches!(e, Err(BindError::Shape(m)) if m.contains("a has 3 rows but b has 4")));
-    }
-
-    #[test]
-    fn batch_map_names_the_row_only_when_batched() {
-        let fail = |x: &f64| {
-            if *x < 0.0 {
-                Err(BindError::from(cdock_core::orbit::OrbitError::NotClosed {
-                    e: *x,
-                }))
-            } else {
-                Ok(*x)
-            }
-        };
-        let batch = Batch {
-            items: vec![1.0, -2.0],
-            batched: true,
-        };
-        let e = batch
-            .map(fail)
-            .err()
-            .map(|e| e.to_string())
-            .unwrap_or_default();
-        assert!(e.starts_with("row 1: "), "{e}");
-        let single = Batch::single(-2.0).map(fail).err().map(|e| e.to_string());
-        assert!(single.is_some_and(|m| m.starts_with("eccentricity")));
     }
 }

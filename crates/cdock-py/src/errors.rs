@@ -425,30 +425,12 @@ impl From<BindError> for PyErr {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use cdock_core::control::ReferenceError;
     use cdock_core::integrate::IntegrateError;
     use cdock_core::orbit::OrbitError;
-    use cdock_core::thruster::ThrusterError;
 
     #[test]
     fn core_errors_map_to_their_documented_classes() {
-        let orbit = Error::from(OrbitError::NotClosed { e: 1.5 });
-        assert_eq!(classify(&orbit), ErrorClass::Model);
-        let thr = Error::from(ThrusterError::NonPositiveThrust { thrust_n: -1.0 });
-        assert_eq!(classify(&thr), ErrorClass::Model);
-        let mass = Error::from(ControlError::BadMass { mass_kg: -1.0 });
-        assert_eq!(classify(&mass), ErrorClass::Model);
-        let nan_phi = Error::from(ControlError::Phi(PhiError::NonFinite { norm: f64::NAN }));
-        assert_eq!(classify(&nan_phi), ErrorClass::Model);
-        let overflow = Error::from(ControlError::Phi(PhiError::Overflow {
-            norm: 1e9,
-            exponent: 1e4,
-        }));
-        assert_eq!(classify(&overflow), ErrorClass::Control);
-        let geometry = Error::from(ControlError::Reference(ReferenceError::BadDuration {
-            duration_s: 0.0,
-        }));
-        assert_eq!(classify(&geometry), ErrorClass::Control);
+        // What Python reaches is tested there (tests/python/test_errors.py): these not.
         let integ = Error::from(IntegrateError::ZeroSteps);
         assert_eq!(classify(&integ), ErrorClass::Simulation);
         let setting = Error::from(SimError::BadSetting {
@@ -474,13 +456,6 @@ mod tests {
         });
         assert_eq!(classify(&solver), ErrorClass::Base);
         use cdock_core::charging::ChargingError;
-        let no_root = Error::from(ChargingError::NoSignChange {
-            lo_v: -1.0,
-            hi_v: 1.0,
-            current_lo_a: -1e-6,
-            current_hi_a: -2e-6,
-        });
-        assert_eq!(classify(&no_root), ErrorClass::Model);
         let not_converged = Error::from(ChargingError::RootNotConverged {
             lo_v: -1.0,
             hi_v: 1.0,
@@ -488,13 +463,5 @@ mod tests {
             max_iterations: 2,
         });
         assert_eq!(classify(&not_converged), ErrorClass::Base);
-    }
-
-    #[test]
-    fn row_index_prefixes_the_message() {
-        let e = BindError::from(OrbitError::NotClosed { e: 1.5 }).at_row(7);
-        let text = e.to_string();
-        assert!(text.starts_with("row 7: eccentricity e = 1.5"), "{text}");
-        assert_eq!(BindError::Shape("x".into()).at_row(3).to_string(), "x");
     }
 }

@@ -46,21 +46,21 @@ macro_rules! py_doc {
     };
 }
 
-pub mod allocation;
-pub mod args;
-pub mod charging;
-pub mod control;
-pub mod convert;
-pub mod design;
-pub mod errors;
-pub mod interrupt;
-pub mod orbit;
-pub mod phi;
-pub mod physics;
-pub mod report;
-pub mod results;
-pub mod scenario;
-pub mod sim;
+mod allocation;
+mod args;
+mod charging;
+mod control;
+mod convert;
+mod design;
+mod errors;
+mod interrupt;
+mod orbit;
+mod phi;
+mod physics;
+mod report;
+mod results;
+mod scenario;
+mod sim;
 
 /// The extension module `cdock._cdock`.
 #[pyo3::pymodule]

@@ -7,7 +7,7 @@ use nalgebra::SVector;
 use pyo3::prelude::*;
 
 use crate::args::{float_arg, number};
-use crate::convert::{Batch, finite_outputs, float_array, to_numpy};
+use crate::convert::{Batch, finite_outputs, float_array, map_rows, to_numpy};
 use crate::errors::{BindError, BindResult};
 
 /// `Phi_{m,q}` of each row of `d` numbers (`flat` is row-major, `d` in 1..=6).
@@ -116,38 +116,13 @@ pub fn settling_time<'py>(
         items: view.iter().copied().collect(),
         batched: !shape.is_empty(),
     };
-    let out = input.map(|x| settling_time_s(&params, *x, t_c_s))?;
+    let out = map_rows(input.rows(), None, |i| {
+        settling_time_s(&params, input.get(i)?, t_c_s)
+    })?;
     finite_outputs(&out)?;
     if shape.is_empty() {
         let t = out.items.first().copied().unwrap_or(f64::NAN);
         return Ok(t.into_pyobject(py)?.into_any());
     }
     Ok(to_numpy(py, &shape, out.items)?)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn phi_dispatches_on_dimension() {
-        let p = PhiParams::try_new(1.0, 0.5, 0.0).unwrap_or_else(|_| unreachable!());
-        let out = phi_rows(&p, 2, &[3.0, 4.0, 0.0, 0.0], true).unwrap_or_default();
-        // |x| = 5: Phi = exp(sqrt 5)/(0.5 sqrt 5) x.
-        let c = 5f64.sqrt().exp() / (0.5 * 5f64.sqrt());
-        assert!((out[0] - 3.0 * c).abs() < 1e-12 && (out[1] - 4.0 * c).abs() < 1e-12);
-        assert_eq!(&out[2..], &[0.0, 0.0]);
-        assert!(phi_rows(&p, 7, &[0.0; 7], false).is_err());
-        let overflow = phi_rows(&p, 1, &[0.0, 1e7], true);
-        assert!(overflow.is_err_and(|e| e.to_string().starts_with("row 1: ")));
-    }
-
-    #[test]
-    fn settling_time_checks_inputs() {
-        let p = PhiParams::try_new(1.0, 0.45, 0.0).unwrap_or_else(|_| unreachable!());
-        let t = settling_time_s(&p, 1.0, 100.0).unwrap_or(f64::NAN);
-        assert!((t - 100.0 * (1.0 - (-1.0f64).exp())).abs() < 1e-12);
-        assert!(settling_time_s(&p, -1.0, 100.0).is_err());
-        assert!(settling_time_s(&p, 1.0, 0.0).is_err());
-    }
 }

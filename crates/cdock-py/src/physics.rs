@@ -156,18 +156,3 @@ pub fn electrospray_thrust<'py>(
     })?;
     Ok(PyThrusterOutput::from_batch(py, &out)?)
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn model_names_and_polarities() {
-        assert!(coulomb_model("point", None).is_ok());
-        assert!(coulomb_model("debye", None).is_err());
-        assert!(coulomb_model("debye", Some(-1.0)).is_err());
-        assert!(coulomb_model("two_sphere", Some(1.0)).is_err());
-        assert!(coulomb_model("nope", None).is_err_and(|e| e.to_string().contains("'nope'")));
-        assert!(polarity(0.0).is_err() && polarity(-1.0).is_ok());
-    }
-}

@@ -129,6 +129,7 @@ pub fn python_repr(name: &str, fields: &Bound<'_, PyDict>) -> PyResult<String> {
 }
 
 /// A docstring as the stub writes it, its lines after the first indented by `indent`.
+#[cfg(test)]
 fn docstring(text: &str, indent: &str) -> String {
     let mut lines = text.split('\n');
     let mut s = format!("{indent}\"\"\"{}", lines.next().unwrap_or_default());
@@ -147,6 +148,7 @@ fn docstring(text: &str, indent: &str) -> String {
 }
 
 /// A member of a class in the stub: `def ...: ...`, or with its docstring as the body.
+#[cfg(test)]
 fn member(signature: &str, doc: Option<&str>) -> String {
     match doc {
         None => format!("    {signature}: ...\n"),
@@ -157,6 +159,7 @@ fn member(signature: &str, doc: Option<&str>) -> String {
 /// The class's lines of `_cdock.pyi`: `@final`, the class and its docstring, a property
 /// per field (`(name, type, docstring)`), `as_dict` (`(type, docstring)`) and, for a class
 /// with `==`, `__hash__ = None` and `__eq__`.
+#[cfg(test)]
 #[must_use]
 pub fn stub(
     [name, doc]: [&str; 2],

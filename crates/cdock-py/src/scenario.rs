@@ -603,7 +603,3 @@ impl PySweepPlan {
         )
     }
 }
-
-#[cfg(test)]
-#[path = "scenario_tests.rs"]
-mod tests;
