@@ -35,19 +35,12 @@ numbers! {
 }
 
 /// A plain number argument (`T`, or `Option<T>` with `None` kept): see the module's docs.
-///
-/// # Errors
-/// `IntegerOverflowError` for an int out of range; pyo3's `TypeError` otherwise.
 pub fn number<T: Argument>(obj: &Bound<'_, PyAny>) -> PyResult<T> {
     T::read(obj)
 }
 
 /// What [`number`] reads: a [`Number`] or an optional one.
 pub trait Argument: Sized {
-    /// Reads `obj`.
-    ///
-    /// # Errors
-    /// As [`number`].
     fn read(obj: &Bound<'_, PyAny>) -> PyResult<Self>;
 }
 
@@ -84,9 +77,6 @@ impl<T: Number> Argument for Option<T> {
 
 /// Reads an integer argument `name`; a Python int beyond 64 bits is an
 /// `IntegerOverflowError` naming it.
-///
-/// # Errors
-/// [`BindError::Overflow`] beyond 64 bits, [`BindError::Type`] for a non-integer.
 pub fn int_arg(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<i64> {
     if obj.is_instance_of::<pyo3::types::PyBool>() {
         return Err(BindError::Type(format!("{name} must be an int, got bool")));
@@ -103,9 +93,6 @@ pub fn int_arg(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<i64> {
 }
 
 /// [`int_arg`] for an optional argument (`None` stays `None`).
-///
-/// # Errors
-/// As [`int_arg`].
 pub fn opt_int_arg(name: &str, obj: Option<&Bound<'_, PyAny>>) -> BindResult<Option<i64>> {
     obj.filter(|o| !o.is_none())
         .map(|o| int_arg(name, o))
@@ -114,9 +101,6 @@ pub fn opt_int_arg(name: &str, obj: Option<&Bound<'_, PyAny>>) -> BindResult<Opt
 
 /// Reads a real argument `name`; a Python int beyond float64 (`10**400`) is an
 /// `IntegerOverflowError` naming it.
-///
-/// # Errors
-/// [`BindError::Overflow`] beyond float64, [`BindError::Type`] for a non-number.
 pub fn float_arg(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<f64> {
     obj.extract::<f64>().map_err(|e| {
         if e.is_instance_of::<pyo3::exceptions::PyOverflowError>(obj.py()) {
@@ -130,9 +114,6 @@ pub fn float_arg(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<f64> {
 }
 
 /// Checks that an input number is finite (NaN and infinities are `ModelError`s naming it).
-///
-/// # Errors
-/// [`BindError::Model`] naming `name` and the value.
 pub fn finite(name: &str, value: f64) -> BindResult<f64> {
     if value.is_finite() {
         Ok(value)
@@ -154,9 +135,6 @@ pub struct Args {
 
 impl Args {
     /// Scalars: shape `()` (one) or `(N,)`.
-    ///
-    /// # Errors
-    /// As [`scalars`].
     pub fn scalars(
         &mut self,
         name: &'static str,
@@ -168,9 +146,6 @@ impl Args {
     }
 
     /// [`Args::scalars`], or the single `default` when the argument is absent (`None`).
-    ///
-    /// # Errors
-    /// As [`scalars`].
     pub fn scalars_or(
         &mut self,
         name: &'static str,
@@ -181,9 +156,6 @@ impl Args {
     }
 
     /// [`Args::scalars`] of an optional argument.
-    ///
-    /// # Errors
-    /// As [`scalars`].
     pub fn opt_scalars(
         &mut self,
         name: &'static str,
@@ -193,9 +165,6 @@ impl Args {
     }
 
     /// Rows of `K` numbers: shape `(K,)` (one row) or `(N, K)`.
-    ///
-    /// # Errors
-    /// As [`rows`].
     pub fn rows<const K: usize>(
         &mut self,
         name: &'static str,
@@ -207,18 +176,12 @@ impl Args {
     }
 
     /// The common row count: `None` if no argument is batched.
-    ///
-    /// # Errors
-    /// [`BindError::Shape`] naming the first two batched arguments of different lengths.
     pub fn rows_count(&self) -> BindResult<Option<usize>> {
         common_rows(&self.counts)
     }
 }
 
 /// Row `i` of an optional broadcast argument.
-///
-/// # Errors
-/// As [`Batch::get`].
 pub fn row_of(batch: Option<&Batch<f64>>, i: usize) -> BindResult<Option<f64>> {
     batch.map(|b| b.get(i)).transpose()
 }

@@ -38,9 +38,6 @@ pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
 
 /// `obj` as a `T` (a Python type such as `PyDict`, or a class of the bindings), else the
 /// `TypeError` "`name` must be a `what`, got TYPE".
-///
-/// # Errors
-/// [`BindError::Type`] when `obj` is not a `T`.
 pub fn cast<'a, 'py, T: pyo3::type_object::PyTypeCheck>(
     name: &str,
     what: &str,
@@ -83,9 +80,6 @@ pub fn float_array<'py>(
 /// A serde value (the run and design reports) as plain Python values, through Python's
 /// `json` module: the same floats (JSON's shortest round-trip text), ints, strings, lists
 /// and dicts (in serde's key order) as the `.json` files of the CLI.
-///
-/// # Errors
-/// A value serde cannot write as JSON (not expected).
 pub fn json_to_py<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
     let text = serde_json::to_string(v).map_err(|e| BindError::Other(format!("json: {e}")))?;
     py.import("json")?.call_method1("loads", (text,))
@@ -101,7 +95,6 @@ pub struct Batch<T> {
 }
 
 impl<T: Copy> Batch<T> {
-    /// One item, not batched.
     #[must_use]
     pub fn single(item: T) -> Self {
         Self {
@@ -110,16 +103,12 @@ impl<T: Copy> Batch<T> {
         }
     }
 
-    /// Number of rows if batched.
     #[must_use]
     pub fn rows(&self) -> Option<usize> {
         self.batched.then_some(self.items.len())
     }
 
     /// Item `i` of the broadcast batch (the single item for every `i` when not batched).
-    ///
-    /// # Errors
-    /// [`BindError::Shape`] if `i` is out of range (a bug: lengths are checked first).
     pub fn get(&self, i: usize) -> BindResult<T> {
         let j = if self.batched { i } else { 0 };
         self.items
@@ -130,9 +119,6 @@ impl<T: Copy> Batch<T> {
 }
 
 /// Common row count of several batches: `None` if none is batched.
-///
-/// # Errors
-/// [`BindError::Shape`] when two batched arguments have different row counts.
 pub fn common_rows(args: &[(&str, Option<usize>)]) -> BindResult<Option<usize>> {
     let mut found: Option<(&str, usize)> = None;
     for &(name, rows) in args {
@@ -153,9 +139,6 @@ pub fn common_rows(args: &[(&str, Option<usize>)]) -> BindResult<Option<usize>> 
 /// The rows of a vectorised call with the GIL released (`f(i)` for row `i` of `rows`, as
 /// [`map_rows`]); a batch of [`crate::allocation::INTERRUPTIBLE_ROWS`] rows or more
 /// runs where Ctrl-C stops it before the next row (a smaller one is not worth a thread).
-///
-/// # Errors
-/// The first row's error, or the signal handler's exception (`KeyboardInterrupt`).
 pub fn rows_interruptibly<O: Send>(
     py: Python<'_>,
     rows: Option<usize>,
@@ -173,9 +156,6 @@ pub fn rows_interruptibly<O: Send>(
 /// Applies `f` to row `i` of a broadcast set of batches of common length `rows` (one row if
 /// `None`), stopping before the next row once `cancel` is set (the work of
 /// [`crate::interrupt::interruptible`]); a failure names its row when batched.
-///
-/// # Errors
-/// The first error of `f`, or [`BindError::Other`] `cancelled` once `cancel` is set.
 pub fn map_rows<O>(
     rows: Option<usize>,
     cancel: Option<&std::sync::atomic::AtomicBool>,
@@ -206,9 +186,6 @@ fn fixed<const K: usize>(values: impl IntoIterator<Item = f64>) -> [f64; K] {
 }
 
 /// Rows of `K` numbers: shape `(K,)` (one row) or `(N, K)`.
-///
-/// # Errors
-/// [`BindError::Type`] as [`float_array`], [`BindError::Shape`] for any other shape.
 pub fn rows<const K: usize>(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<Batch<[f64; K]>> {
     let array = float_array(name, obj)?;
     let view = array.as_array();
@@ -228,9 +205,6 @@ pub fn rows<const K: usize>(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<Ba
 }
 
 /// Exactly one row of `K` numbers, shape `(K,)`.
-///
-/// # Errors
-/// As [`rows`]; [`BindError::Shape`] for a batch.
 pub fn vector<const K: usize>(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<[f64; K]> {
     let b = rows::<K>(name, obj)?;
     match (b.batched, b.items.first()) {
@@ -243,9 +217,6 @@ pub fn vector<const K: usize>(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<
 }
 
 /// `K` numbers from a number (the same for all `K`) or an array of shape `(K,)`.
-///
-/// # Errors
-/// [`BindError::Type`] as [`float_array`], [`BindError::Shape`] for any other shape.
 pub fn number_or_vector<const K: usize>(
     name: &str,
     obj: &Bound<'_, PyAny>,
@@ -263,9 +234,6 @@ pub fn number_or_vector<const K: usize>(
 }
 
 /// Scalars: shape `()` (one) or `(N,)`.
-///
-/// # Errors
-/// [`BindError::Type`] as [`float_array`], [`BindError::Shape`] for any other shape.
 pub fn scalars(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<Batch<f64>> {
     let array = float_array(name, obj)?;
     let view = array.as_array();
@@ -285,9 +253,6 @@ pub fn scalars(name: &str, obj: &Bound<'_, PyAny>) -> BindResult<Batch<f64>> {
 }
 
 /// A numpy array of `shape` from row-major `flat` data.
-///
-/// # Errors
-/// [`BindError::Shape`] if the sizes disagree (a bug in the caller).
 pub fn to_numpy<'py, T: Element>(
     py: Python<'py>,
     shape: &[usize],
@@ -300,9 +265,7 @@ pub fn to_numpy<'py, T: Element>(
 
 /// An output value that may be non-finite (floats) or not (bools, integers).
 pub trait Output: Copy {
-    /// Whether the value is finite (always for non-floats).
     fn is_finite_output(&self) -> bool;
-    /// The value in a message (floats as [`Num`] writes them).
     fn shown(&self) -> String;
 }
 
@@ -359,9 +322,6 @@ pub fn finite_outputs<T: Output>(batch: &Batch<T>) -> BindResult<()> {
 }
 
 /// A batch of `K`-rows as `(N, K)`, or `(K,)` when not batched.
-///
-/// # Errors
-/// As [`to_numpy`]; [`finite_outputs`]' error for a NaN or an infinity.
 pub fn rows_to_numpy<'py, const K: usize>(
     py: Python<'py>,
     batch: &Batch<[f64; K]>,
@@ -376,9 +336,6 @@ pub fn rows_to_numpy<'py, const K: usize>(
 }
 
 /// A batch of scalars as `(N,)`, or a 0-d array when not batched.
-///
-/// # Errors
-/// As [`rows_to_numpy`].
 pub fn scalars_to_numpy<'py, T: Element + Output>(
     py: Python<'py>,
     batch: &Batch<T>,

@@ -37,7 +37,7 @@ pub fn design_horizon<'py>(
         ))
         .into());
     };
-    let (sweep, source) = (plan.sweep(), plan.source());
+    let (sweep, source) = (&plan.sweep, plan.source.as_str());
     // Refused before any thread starts.
     sweep.design().map_err(|e| BindError::Sweep {
         label: source.to_owned(),

@@ -2,7 +2,8 @@
 //!
 //! The classes live in the pure-Python module `cdock.errors` (a real hierarchy with
 //! multiple inheritance, which `create_exception!` cannot express), whose docstring's table
-//! gives each one's bases and what it is raised for; [`ErrorClass`] names them here.
+//! gives each one's bases and what it is raised for; the bindings name a class by its name
+//! there ([`BindError::class`]).
 //!
 //! Wrong Python types (a string where an array belongs) raise the built-in `TypeError`,
 //! bad plain arguments (`workers=0`) the built-in `ValueError`.
@@ -27,85 +28,44 @@ use pyo3::types::{PyModule, PyType};
 /// Python module that defines the exception classes.
 pub const ERRORS_MODULE: &str = "cdock.errors";
 
-/// The Python exception class an error is raised as.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ErrorClass {
-    /// `cdock.CdockError` itself (an error the bindings do not classify further).
-    Base,
-    /// `cdock.ModelError`: invalid physics input.
-    Model,
-    /// `cdock.ControlError`: controller parameters or a controller failure.
-    Control,
-    /// `cdock.ShapeError`: wrong array shape.
-    Shape,
-    /// `cdock.ScenarioError`: invalid simulation settings.
-    Scenario,
-    /// `cdock.SimulationError`: a run that could not proceed.
-    Simulation,
-    /// `cdock.IntegerOverflowError`: a Python int too large for its argument.
-    Overflow,
-    /// The built-in `TypeError`: a Python object of the wrong type.
-    Type,
-    /// The built-in `ValueError`: a bad plain argument (not physics, not a scenario).
-    Value,
-}
-
-impl ErrorClass {
-    /// Name of the class in `cdock.errors` (`None` for the built-in `TypeError`).
-    #[must_use]
-    pub fn class_name(self) -> Option<&'static str> {
-        match self {
-            Self::Base => Some("CdockError"),
-            Self::Model => Some("ModelError"),
-            Self::Control => Some("ControlError"),
-            Self::Shape => Some("ShapeError"),
-            Self::Scenario => Some("ScenarioError"),
-            Self::Simulation => Some("SimulationError"),
-            Self::Overflow => Some("IntegerOverflowError"),
-            Self::Type | Self::Value => None,
-        }
-    }
-}
-
 /// The class of a controller error: invalid measured states and masses are physics input
 /// (`ModelError`), as is a NaN reaching `Phi`; everything else is the controller's own.
-fn classify_control(e: &ControlError) -> ErrorClass {
+fn classify_control(e: &ControlError) -> &'static str {
     match e {
-        ControlError::Orbit(_) | ControlError::BadMass { .. } => ErrorClass::Model,
-        ControlError::Phi(PhiError::NonFinite { .. }) => ErrorClass::Model,
-        _ => ErrorClass::Control,
+        ControlError::Orbit(_) | ControlError::BadMass { .. } => "ModelError",
+        ControlError::Phi(PhiError::NonFinite { .. }) => "ModelError",
+        _ => "ControlError",
     }
 }
 
-/// The Python exception class of a core error (every variant of [`Error`]).
+/// The Python exception class of a core error (every variant of [`Error`]), by its name in
+/// `cdock.errors`.
 #[must_use]
-pub fn classify(e: &Error) -> ErrorClass {
+pub fn classify(e: &Error) -> &'static str {
     match e {
         Error::Orbit(_)
         | Error::Coulomb(_)
         | Error::Thruster(_)
         | Error::Staging(_)
-        | Error::Perturbation(_) => ErrorClass::Model,
+        | Error::Perturbation(_) => "ModelError",
         Error::Control(c) => classify_control(c),
         // Bad environments, surfaces and spectra, and no floating potential in the
         // bracket, are physics input; a root finder that did not converge is not.
         Error::Charging(cdock_core::charging::ChargingError::RootNotConverged { .. }) => {
-            ErrorClass::Base
+            "CdockError"
         }
-        Error::Charging(_) => ErrorClass::Model,
-        Error::Integrate(_) => ErrorClass::Simulation,
+        Error::Charging(_) => "ModelError",
+        Error::Integrate(_) => "SimulationError",
         // A solver failure is the library's, not the caller's input.
-        Error::Allocation(cdock_core::allocation::AllocationError::Solver { .. }) => {
-            ErrorClass::Base
-        }
-        Error::Allocation(_) => ErrorClass::Model,
+        Error::Allocation(cdock_core::allocation::AllocationError::Solver { .. }) => "CdockError",
+        Error::Allocation(_) => "ModelError",
         Error::Sim(s) => match s {
-            SimError::BadSetting { .. } => ErrorClass::Scenario,
+            SimError::BadSetting { .. } => "ScenarioError",
             SimError::Controller { source, .. } => classify_control(source),
-            SimError::Orbit(_) => ErrorClass::Model,
-            _ => ErrorClass::Base,
+            SimError::Orbit(_) => "ModelError",
+            _ => "CdockError",
         },
-        _ => ErrorClass::Base,
+        _ => "CdockError",
     }
 }
 
@@ -115,48 +75,36 @@ pub fn classify(e: &Error) -> ErrorClass {
 pub enum BindError {
     /// A core error, with the row of the batch it happened at (if the input was a batch).
     Core {
-        /// Row index of a batched input, `None` for a single input.
         row: Option<usize>,
-        /// What the core said.
         error: Error,
     },
-    /// An argument of the wrong shape.
     Shape(String),
     /// An invalid argument value found by the bindings (unknown model name, NaN).
     Model(String),
     /// An invalid controller argument found by the bindings.
     Control(String),
-    /// A Python object of the wrong type.
     Type(String),
     /// A bad plain argument value (raised as the built-in `ValueError`).
     Value(String),
     /// An invalid scenario from `label` (a file, `<string>`, `<dict>`).
     Scenario {
-        /// The scenario's source, as the CLI names it in messages.
         label: String,
-        /// What is wrong, where.
         error: ScenarioError,
     },
     /// An invalid sweep file `label`.
     Sweep {
-        /// The sweep file's name in messages.
         label: String,
-        /// What is wrong.
         error: SweepError,
     },
     /// A valid scenario whose simulation failed: the key behind it and the time
     /// ([`cdock_core::scenario::Loaded::run`]).
     Run {
-        /// The scenario's source.
         label: String,
-        /// What the core said.
         error: ScenarioError,
     },
     /// One case of a batch of runs failed.
     Case {
-        /// The case's index in the input.
         index: usize,
-        /// Its error.
         error: Box<BindError>,
     },
     /// A Python int too large for its argument (the message names the argument).
@@ -174,21 +122,22 @@ impl BindError {
         }
     }
 
-    /// The Python exception class this error is raised as.
+    /// The Python exception class this error is raised as: its name in `cdock.errors`, or the
+    /// built-in `TypeError` or `ValueError`.
     #[must_use]
-    pub fn class(&self) -> ErrorClass {
+    pub fn class(&self) -> &'static str {
         match self {
             Self::Core { error, .. } => classify(error),
-            Self::Shape(_) => ErrorClass::Shape,
-            Self::Model(_) => ErrorClass::Model,
-            Self::Control(_) => ErrorClass::Control,
-            Self::Type(_) => ErrorClass::Type,
-            Self::Value(_) => ErrorClass::Value,
-            Self::Scenario { .. } | Self::Sweep { .. } => ErrorClass::Scenario,
-            Self::Run { .. } => ErrorClass::Simulation,
+            Self::Shape(_) => "ShapeError",
+            Self::Model(_) => "ModelError",
+            Self::Control(_) => "ControlError",
+            Self::Type(_) => "TypeError",
+            Self::Value(_) => "ValueError",
+            Self::Scenario { .. } | Self::Sweep { .. } => "ScenarioError",
+            Self::Run { .. } => "SimulationError",
             Self::Case { error, .. } => error.class(),
-            Self::Overflow(_) => ErrorClass::Overflow,
-            Self::Other(_) => ErrorClass::Base,
+            Self::Overflow(_) => "IntegerOverflowError",
+            Self::Other(_) => "CdockError",
         }
     }
 
@@ -325,27 +274,18 @@ impl From<cdock_core::control::ReferenceError> for BindError {
     }
 }
 
-/// Result of a binding.
 pub type BindResult<T> = Result<T, BindError>;
 
 /// Extra attributes of a raised exception (`None`: not set, the class default applies).
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Attributes {
-    /// The scenario's (or sweep file's) source.
     pub file: Option<String>,
-    /// Line, from 1.
     pub line: Option<usize>,
-    /// Column, from 1.
     pub column: Option<usize>,
-    /// Dotted key path.
     pub key: Option<String>,
-    /// The nearest valid key or choice.
     pub suggestion: Option<String>,
-    /// Expected type, unit and range.
     pub expected: Option<String>,
-    /// The kind of scenario problem (`unknown_key`, `wrong_type`, ...).
     pub kind: Option<&'static str>,
-    /// Index of the failed case in a batch.
     pub case: Option<usize>,
 }
 
@@ -368,14 +308,12 @@ pub fn kind_name(kind: ErrorKind) -> &'static str {
 pub fn to_pyerr(py: Python<'_>, e: &BindError) -> PyErr {
     static MODULE: PyOnceLock<Py<PyModule>> = PyOnceLock::new();
     let message = e.to_string();
-    let class = e.class();
-    let Some(name) = class.class_name() else {
-        return if class == ErrorClass::Value {
-            PyValueError::new_err(message)
-        } else {
-            PyTypeError::new_err(message)
-        };
-    };
+    let name = e.class();
+    match name {
+        "TypeError" => return PyTypeError::new_err(message),
+        "ValueError" => return PyValueError::new_err(message),
+        _ => {}
+    }
     let ty = MODULE
         .get_or_try_init(py, || py.import(ERRORS_MODULE).map(Bound::unbind))
         .and_then(|m| Ok(m.bind(py).getattr(name)?.cast_into::<PyType>()?));
@@ -432,29 +370,29 @@ mod tests {
     fn core_errors_map_to_their_documented_classes() {
         // What Python reaches is tested there (tests/python/test_errors.py): these not.
         let integ = Error::from(IntegrateError::ZeroSteps);
-        assert_eq!(classify(&integ), ErrorClass::Simulation);
+        assert_eq!(classify(&integ), "SimulationError");
         let setting = Error::from(SimError::BadSetting {
             name: "duration",
             value: -1.0,
             unit: "s",
             range: "> 0",
         });
-        assert_eq!(classify(&setting), ErrorClass::Scenario);
+        assert_eq!(classify(&setting), "ScenarioError");
         let in_run = Error::from(SimError::Controller {
             t_s: 3.0,
             source: ControlError::Orbit(OrbitError::NotClosed { e: 1.0 }),
         });
-        assert_eq!(classify(&in_run), ErrorClass::Model);
+        assert_eq!(classify(&in_run), "ModelError");
         use cdock_core::allocation::AllocationError;
         let balance = Error::from(AllocationError::ChargeBalanceInfeasible {
             environment_current_a: 1.0,
         });
-        assert_eq!(classify(&balance), ErrorClass::Model);
+        assert_eq!(classify(&balance), "ModelError");
         let solver = Error::from(AllocationError::Solver {
             solver: "clarabel",
             reason: "max iterations",
         });
-        assert_eq!(classify(&solver), ErrorClass::Base);
+        assert_eq!(classify(&solver), "CdockError");
         use cdock_core::charging::ChargingError;
         let not_converged = Error::from(ChargingError::RootNotConverged {
             lo_v: -1.0,
@@ -462,6 +400,6 @@ mod tests {
             tol_v: 1e-9,
             max_iterations: 2,
         });
-        assert_eq!(classify(&not_converged), ErrorClass::Base);
+        assert_eq!(classify(&not_converged), "CdockError");
     }
 }

@@ -21,9 +21,6 @@ use crate::convert::{Batch, finite_outputs, rows, rows_interruptibly, rows_to_nu
 use crate::errors::BindResult;
 
 /// Splits `[x, y, z, vx, vy, vz]` (m, m/s, ECI) into a validated state.
-///
-/// # Errors
-/// NaN/infinite components or `r = 0` (`ModelError`).
 pub fn cartesian(rv: &[f64; 6]) -> BindResult<CartesianState> {
     let [rx, ry, rz, vx, vy, vz] = *rv;
     Ok(CartesianState::try_new(

@@ -42,9 +42,6 @@ fn phi_rows(params: &PhiParams, d: usize, flat: &[f64], batched: bool) -> BindRe
 }
 
 /// Lemma 2's settling time `T_c (1 - exp(-|x0|^{mq}))`, s, after checking the inputs.
-///
-/// # Errors
-/// `ControlError` for bad exponents or `T_c`, `ModelError` for a NaN or negative norm.
 fn settling_time_s(params: &PhiParams, norm_x0: f64, t_c_s: f64) -> BindResult<f64> {
     if !(norm_x0.is_finite() && norm_x0 >= 0.0) {
         return Err(BindError::Model(format!(

@@ -27,9 +27,6 @@ use crate::errors::BindResult;
 /// ([`finite_outputs`]).
 pub trait Column: Sized {
     /// The array (or `None`) of `items`, with a leading axis when `batched`.
-    ///
-    /// # Errors
-    /// [`finite_outputs`]' error for a value that is not finite.
     fn column(py: Python<'_>, items: Vec<Self>, batched: bool) -> BindResult<Py<PyAny>>;
 }
 
@@ -90,10 +87,6 @@ impl Column for Vec<[f64; 2]> {
 /// A value as a field of type `S` of a `from` class: itself, or a vector as a numpy array
 /// (refused when not finite).
 pub trait Store<S> {
-    /// The field's value.
-    ///
-    /// # Errors
-    /// A vector that is not finite ([`finite_outputs`]).
     fn store(self, py: Python<'_>) -> PyResult<S>;
 }
 
@@ -118,9 +111,6 @@ pub fn pick<S, R>(source: &S, f: impl FnOnce(&S) -> R) -> R {
 }
 
 /// The `__repr__` of a class whose fields are Python objects: `Name(a=<repr>, b=<repr>)`.
-///
-/// # Errors
-/// A field's `repr()` failed.
 pub fn python_repr(name: &str, fields: &Bound<'_, PyDict>) -> PyResult<String> {
     let parts = (fields.iter())
         .map(|(k, v)| Ok(format!("{k}={}", v.repr()?)))
@@ -194,7 +184,6 @@ macro_rules! result_class {
         $crate::results::result_class!(@struct [] $py $name [] [$( $field: Py<PyAny> ),+] []);
 
         impl $py {
-            /// One array per field from the rows of a batch.
             pub(crate) fn from_batch(
                 py: Python<'_>,
                 b: &$crate::convert::Batch<$row>,
@@ -220,10 +209,6 @@ macro_rules! result_class {
             [$( $field: $ty ),+] [$($no)?]);
 
         impl $py {
-            /// The fields of `source`.
-            ///
-            /// # Errors
-            /// A vector that is not finite (`cdock.ModelError`).
             pub(crate) fn new(py: Python<'_>, source: &$source) -> PyResult<Self> {
                 use $crate::results::{Store, pick};
                 Ok(Self { $( $field: Store::<$ty>::store(pick(source, $init), py)?, )+ })
@@ -267,7 +252,6 @@ macro_rules! result_class {
     (@common $py:ident, $name:literal, [$($field:ident: $stub:literal),+], $eq:expr,
         [$($dict:literal)?], [$($repr:tt)+], $docs:tt) => {
         impl $py {
-            /// The fields as a dict, in order.
             #[allow(dead_code, reason = "as_dict and the Python repr use it")]
             fn fields_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
                 let d = pyo3::types::PyDict::new(py);
@@ -275,7 +259,6 @@ macro_rules! result_class {
                 Ok(d)
             }
 
-            /// The class's lines in `_cdock.pyi`.
             #[cfg(test)]
             pub(crate) fn stub() -> String {
                 let fields = [$(

@@ -20,26 +20,17 @@ use crate::errors::{BindError, BindResult};
 
 /// Loads TOML text (parsed, validated and built once); errors as the CLI reports them for
 /// `source`, with the line and column.
-///
-/// # Errors
-/// [`BindError::Scenario`].
 pub fn load_text(text: &str, default_name: &str, source: &str) -> BindResult<Loaded> {
     Loaded::from_text(text, source, default_name).map_err(BindError::invalid_scenario(source))
 }
 
 /// Loads a table (a Python dict); errors carry the key path but no location.
-///
-/// # Errors
-/// [`BindError::Scenario`].
 pub fn load_table(table: toml::Table, default_name: &str, source: &str) -> BindResult<Loaded> {
     Loaded::from_table(table, source, default_name).map_err(BindError::invalid_scenario(source))
 }
 
 /// A copy with parameters set by path (`None` removes a key: its default applies), built
 /// once; its source gets ` with overrides` appended (once).
-///
-/// # Errors
-/// [`BindError::Scenario`] naming the path.
 pub fn with_overrides(
     data: &Loaded,
     overrides: &[(String, Option<toml::Value>)],
@@ -169,9 +160,6 @@ fn dict_to_table(
 }
 
 /// A TOML value as a plain Python object.
-///
-/// # Errors
-/// Only a failure to build Python objects.
 pub fn from_toml<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
     Ok(match v {
         toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
@@ -236,7 +224,6 @@ fn stem(path: &Path, default: &str) -> String {
 #[pyclass(frozen, eq, module = "cdock._cdock", name = "Scenario")]
 #[derive(Debug, Clone)]
 pub struct PyScenario {
-    /// The loaded scenario.
     pub data: Loaded,
 }
 
@@ -427,8 +414,9 @@ impl PyScenario {
 #[doc = py_doc!("SweepPlan")]
 #[pyclass(frozen, module = "cdock._cdock", name = "SweepPlan")]
 pub struct PySweepPlan {
-    sweep: Sweep,
-    source: String,
+    pub(crate) sweep: Sweep,
+    /// How messages name the sweep file.
+    pub(crate) source: String,
 }
 
 impl PySweepPlan {
@@ -451,9 +439,6 @@ impl PySweepPlan {
     }
 
     /// Reads the sweep file at `path` (its `sweep.base` relative to it).
-    ///
-    /// # Errors
-    /// As ``SweepPlan(path)``.
     pub fn file(path: &Path) -> PyResult<Self> {
         let text = read_text(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
@@ -463,18 +448,6 @@ impl PySweepPlan {
             &stem(path, "sweep"),
             dir,
         )
-    }
-
-    /// The core's sweep.
-    #[must_use]
-    pub fn sweep(&self) -> &Sweep {
-        &self.sweep
-    }
-
-    /// How messages name the sweep file.
-    #[must_use]
-    pub fn source(&self) -> &str {
-        &self.source
     }
 
     fn case_data(&self, index: usize) -> BindResult<Loaded> {

@@ -37,9 +37,6 @@ pub struct Finished {
 
 /// Runs one scenario (its kept build); it stops once `cancel` is set (polled every control
 /// step; the error is then the core's `SimError::Cancelled`).
-///
-/// # Errors
-/// [`BindError::Run`] if the simulation fails or was cancelled.
 pub fn run_data(data: &Loaded, cancel: Option<&AtomicBool>) -> BindResult<Finished> {
     let result = match cancel {
         Some(c) => data.run_cancellable(c),
@@ -80,10 +77,6 @@ pub fn runner(workers: Option<i64>, cases: usize) -> BindResult<Runner> {
 /// each case's records are dropped as soon as it finishes. Once `cancel` is set, cases not
 /// started are skipped and running cases stop at their next control step (both come back
 /// as errors).
-///
-/// # Errors
-/// [`BindError::Value`] for `workers` outside `1..=MAX_THREADS`, [`BindError::Other`] if
-/// the pool cannot start.
 pub fn run_many(
     items: &[Loaded],
     workers: Option<i64>,
@@ -121,9 +114,6 @@ pub fn run_many(
 /// The built-in demo (the CLI's built-in scenario, `scenarios/hybrid.toml`: the hybrid
 /// docking), optionally with ideal actuators, another decimation and another run length;
 /// built once (the overrides are set in the demo's table).
-///
-/// # Errors
-/// [`BindError::Scenario`] for a bad `record_every` or `duration_s`.
 pub fn demo_data(
     limited: bool,
     record_every: Option<i64>,
@@ -162,9 +152,6 @@ pub fn demo_data(
 /// ([`columns_for`]: [`COLUMNS`], and the actuator columns of an allocated run): `(N,)`
 /// for a scalar column, `(N, k)` for a vector, `(N, n, 2)` for the per-thruster currents;
 /// float64, bool or int64 as the column says.
-///
-/// # Errors
-/// Only a failure to build a numpy array or dict.
 pub fn series_dict<'py>(py: Python<'py>, records: &[Record]) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let mut v = Vec::new();
@@ -189,9 +176,6 @@ pub fn series_dict<'py>(py: Python<'py>, records: &[Record]) -> PyResult<Bound<'
 /// `summary.json["summary"]`, with the snake_case outcome and guarantee names), then the
 /// rest of the run report (as the top level of `summary.json`). Converted by serde, so
 /// fields added to the core's summary or report appear here unchanged.
-///
-/// # Errors
-/// Only a failure to build Python objects.
 pub fn summary_dict<'py>(py: Python<'py>, report: &RunReport) -> PyResult<Bound<'py, PyDict>> {
     let err = |e: serde_json::Error| BindError::Other(format!("summary: {e}"));
     let mut top = match serde_json::to_value(report).map_err(err)? {
@@ -223,9 +207,6 @@ pub struct PySimResult {
 
 impl PySimResult {
     /// Converts a finished run; without `series`, the series dict is empty.
-    ///
-    /// # Errors
-    /// Only a failure to build the arrays or dicts.
     pub fn from_finished(py: Python<'_>, f: &Finished, series: bool) -> PyResult<Self> {
         Ok(Self {
             series: if series {
