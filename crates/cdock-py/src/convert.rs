@@ -321,29 +321,18 @@ pub fn finite_outputs<T: Output>(batch: &Batch<T>) -> BindResult<()> {
     }
 }
 
-/// A batch of `K`-rows as `(N, K)`, or `(K,)` when not batched.
-pub fn rows_to_numpy<'py, const K: usize>(
-    py: Python<'py>,
-    batch: &Batch<[f64; K]>,
-) -> BindResult<Bound<'py, PyAny>> {
-    finite_outputs(batch)?;
-    let flat: Vec<f64> = batch.items.iter().flatten().copied().collect();
-    if batch.batched {
-        to_numpy(py, &[batch.items.len(), K], flat)
-    } else {
-        to_numpy(py, &[K], flat)
-    }
-}
-
-/// A batch of scalars as `(N,)`, or a 0-d array when not batched.
-pub fn scalars_to_numpy<'py, T: Element + Output>(
+/// A batch as one array of the items' `flat` data: `row` is one item's shape, behind a
+/// leading axis when batched; refused when not finite ([`finite_outputs`]).
+pub fn batch_to_numpy<'py, T: Output, E: Element>(
     py: Python<'py>,
     batch: &Batch<T>,
+    row: &[usize],
+    flat: Vec<E>,
 ) -> BindResult<Bound<'py, PyAny>> {
     finite_outputs(batch)?;
-    if batch.batched {
-        to_numpy(py, &[batch.items.len()], batch.items.clone())
-    } else {
-        to_numpy(py, &[], batch.items.clone())
-    }
+    let shape = match batch.batched {
+        true => [&[batch.items.len()], row].concat(),
+        false => row.to_vec(),
+    };
+    to_numpy(py, &shape, flat)
 }

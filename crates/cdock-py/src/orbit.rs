@@ -17,7 +17,7 @@ use nalgebra::Vector3;
 use pyo3::prelude::*;
 
 use crate::args::{Args, finite, number};
-use crate::convert::{Batch, finite_outputs, rows, rows_interruptibly, rows_to_numpy, to_numpy};
+use crate::convert::{Batch, batch_to_numpy, rows, rows_interruptibly};
 use crate::errors::BindResult;
 
 /// Splits `[x, y, z, vx, vy, vz]` (m, m/s, ECI) into a validated state.
@@ -42,7 +42,7 @@ fn map6<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let input = rows::<6>(name, obj)?;
     let out = rows_interruptibly(py, input.rows(), |i| f(&input.get(i)?))?;
-    Ok(rows_to_numpy(py, &out)?)
+    Ok(batch_to_numpy(py, &out, &[6], out.items.concat())?)
 }
 
 /// Two broadcast row arguments of six, mapped with the GIL released.
@@ -55,7 +55,7 @@ fn map6x6<'py>(
     let mut args = Args::default();
     let (a, b) = (args.rows::<6>(name_a, a)?, args.rows::<6>(name_b, b)?);
     let out = rows_interruptibly(py, args.rows_count()?, |i| f(&a.get(i)?, &b.get(i)?))?;
-    Ok(rows_to_numpy(py, &out)?)
+    Ok(batch_to_numpy(py, &out, &[6], out.items.concat())?)
 }
 
 #[doc = py_doc!("mee_from_classical")]
@@ -140,14 +140,7 @@ pub fn gauss_matrix<'py>(
         row.copy_from_slice(a.transpose().as_slice());
         Ok(row)
     })?;
-    finite_outputs(&out)?;
-    let flat: Vec<f64> = out.items.iter().flatten().copied().collect();
-    let shape: &[usize] = if out.batched {
-        &[out.items.len(), 6, 3]
-    } else {
-        &[6, 3]
-    };
-    Ok(to_numpy(py, shape, flat)?)
+    Ok(batch_to_numpy(py, &out, &[6, 3], out.items.concat())?)
 }
 
 #[doc = py_doc!("mee_rate")]
@@ -177,7 +170,7 @@ pub fn mee_rate<'py>(
         let rate = gauss::mee_rate(&Mee::try_from(m.get(i)?)?, mu, &Vector3::from(u))?;
         Ok(rate.into())
     })?;
-    Ok(rows_to_numpy(py, &out)?)
+    Ok(batch_to_numpy(py, &out, &[6], out.items.concat())?)
 }
 
 #[doc = py_doc!("relative_lvlh")]

@@ -19,7 +19,7 @@ use nalgebra::{SVector, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{Batch, finite_outputs, rows_to_numpy, scalars_to_numpy, to_numpy};
+use crate::convert::{Batch, batch_to_numpy, finite_outputs, to_numpy};
 use crate::errors::BindResult;
 
 /// A value of one row that becomes one numpy array for the batch: shape `()` / `(N,)` for a
@@ -34,7 +34,8 @@ macro_rules! scalar_columns {
     ($($t:ty),+) => {$(
         impl Column for $t {
             fn column(py: Python<'_>, items: Vec<Self>, batched: bool) -> BindResult<Py<PyAny>> {
-                Ok(scalars_to_numpy(py, &Batch { items, batched })?.unbind())
+                let b = Batch { items, batched };
+                Ok(batch_to_numpy(py, &b, &[], b.items.clone())?.unbind())
             }
         }
     )+};
@@ -43,7 +44,8 @@ scalar_columns!(f64, bool);
 
 impl<const K: usize> Column for [f64; K] {
     fn column(py: Python<'_>, items: Vec<Self>, batched: bool) -> BindResult<Py<PyAny>> {
-        Ok(rows_to_numpy(py, &Batch { items, batched })?.unbind())
+        let b = Batch { items, batched };
+        Ok(batch_to_numpy(py, &b, &[K], b.items.concat())?.unbind())
     }
 }
 
