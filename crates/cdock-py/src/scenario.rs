@@ -24,11 +24,6 @@ pub fn load_text(text: &str, default_name: &str, source: &str) -> BindResult<Loa
     Loaded::from_text(text, source, default_name).map_err(BindError::invalid_scenario(source))
 }
 
-/// Loads a table (a Python dict); errors carry the key path but no location.
-pub fn load_table(table: toml::Table, default_name: &str, source: &str) -> BindResult<Loaded> {
-    Loaded::from_table(table, source, default_name).map_err(BindError::invalid_scenario(source))
-}
-
 /// A copy with parameters set by path (`None` removes a key: its default applies), built
 /// once; its source gets ` with overrides` appended (once).
 pub fn with_overrides(
@@ -272,8 +267,11 @@ impl PyScenario {
     #[pyo3(signature = (d, *, source = "<dict>"))]
     fn from_dict(d: &Bound<'_, PyAny>, source: &str) -> PyResult<Self> {
         let d = cast::<PyDict>("d", "dict", d)?;
-        let table = dict_to_table(d, "", 0).map_err(BindError::invalid_scenario(source))?;
-        Ok(load_table(table, "scenario", source)?.into())
+        let invalid = BindError::invalid_scenario(source);
+        let table = dict_to_table(d, "", 0).map_err(&invalid)?;
+        Ok(Loaded::from_table(table, source, "scenario")
+            .map_err(invalid)?
+            .into())
     }
 
     #[doc = py_doc!("Scenario.with_overrides")]

@@ -9,7 +9,6 @@
 //! of plain Python values converted from the run report (`summary.json`) by serde.
 
 use cdock_core::results::RunReport;
-use cdock_core::scenario::paths::apply_overrides;
 use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Hooks, Loaded, MAX_THREADS, Runner};
 use cdock_core::sim::{
     ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, KNOWLEDGE_COLUMNS, PLASMA_COLUMNS, Record,
@@ -24,7 +23,7 @@ use crate::args::{number, opt_int_arg};
 use crate::convert::{cast, json_to_py, to_numpy};
 use crate::errors::{BindError, BindResult};
 use crate::interrupt::interruptible;
-use crate::scenario::{PyScenario, load_table, load_text};
+use crate::scenario::{PyScenario, load_text};
 
 /// A finished run: the core's result and its report.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,14 +111,12 @@ pub fn run_many(
 }
 
 /// The built-in demo (the CLI's built-in scenario, `scenarios/hybrid.toml`: the hybrid
-/// docking), optionally with ideal actuators, another decimation and another run length;
-/// built once (the overrides are set in the demo's table).
+/// docking), optionally with ideal actuators, another decimation and another run length.
 pub fn demo_data(
     limited: bool,
     record_every: Option<i64>,
     duration_s: Option<f64>,
 ) -> BindResult<Loaded> {
-    let source = BUILTIN_LABEL;
     let mut overrides = Vec::new();
     if !limited {
         overrides.push((
@@ -133,19 +130,11 @@ pub fn demo_data(
     if let Some(d) = duration_s {
         overrides.push(("simulation.duration_s", Some(toml::Value::Float(d))));
     }
+    let demo = load_text(BUILTIN_TOML, "hybrid", BUILTIN_LABEL)?;
     if overrides.is_empty() {
-        return load_text(BUILTIN_TOML, "hybrid", source);
+        return Ok(demo);
     }
-    let invalid = BindError::invalid_scenario(source);
-    let mut table: toml::Table = toml::from_str(BUILTIN_TOML).map_err(|e| {
-        invalid(cdock_core::scenario::ScenarioError::new(
-            cdock_core::scenario::ErrorKind::Syntax,
-            "",
-            e.message(),
-        ))
-    })?;
-    apply_overrides(&mut table, overrides).map_err(&invalid)?;
-    load_table(table, "hybrid", source)
+    (demo.with_overrides(overrides)).map_err(BindError::invalid_scenario(BUILTIN_LABEL))
 }
 
 /// The time series as a dict of arrays, one per column of the run
