@@ -1,31 +1,17 @@
 //! # cdock-py
 //!
 //! The extension module `cdock._cdock` of the Python package `cdock` (pyo3 0.30 + numpy
-//! 0.30, built by maturin from the repository's `pyproject.toml`). The package itself
-//! (`python/cdock`) re-exports the extension's `__all__` (the registrations below: the one
-//! list of exported names), holds the exception classes (`cdock.errors`) and the stubs
-//! (`_cdock.pyi`; tests/python/test_exports.py checks that the three agree).
+//! 0.30, built by maturin from the repository's `pyproject.toml`); the package
+//! (`python/cdock`) re-exports its `__all__`, the registrations below.
 //!
-//! Each Python function reads its arguments into plain data ([`args`]: plain numbers by
-//! `#[pyo3(from_py_with = number)]`, arrays by name with [`args::Args`], which broadcasts
-//! them; [`convert`]), does the work with the GIL released on rows of numbers and core types,
-//! and maps errors ([`errors`]). Nothing here panics on user input: every core error becomes
-//! a `cdock.CdockError` subclass. Long calls (`run`, `sweep`, `run_demo`, `design_horizon`,
-//! big batches) run on a worker thread that Ctrl-C stops ([`interrupt`]): they raise
-//! `KeyboardInterrupt` within about 50 ms plus one control step.
-//!
-//! Where things go: a new function in the file of its topic (the registrations below list
-//! each file's names), registered in `_cdock` and declared, with its docstring, in
-//! `_cdock.pyi` (the docstrings' one home: the item takes its own by `#[doc =
-//! py_doc!("name")]`); a new result class (or a field of one) in its
-//! [`results::result_class!`] declaration, one line per field, and its docstring in the
-//! stub, whose other lines `CDOCK_BLESS=1 cargo test -p cdock-py stub` writes; a new
-//! controller parameter in the core's settings struct (the defaults of the signatures are
-//! generated from it).
-//!
-//! Scenarios, overrides, sweep cases, the time-series columns and the run report all come
-//! from `cdock_core::scenario` (feature `scenario`), the layer the CLI uses: the two front
-//! ends never depend on each other and cannot drift apart.
+//! Each Python function reads its arguments into plain data ([`args`], [`convert`]), does
+//! the work with the GIL released on rows of numbers and core types, and maps errors
+//! ([`errors`]). Nothing here panics on user input: every core error becomes a
+//! `cdock.CdockError` subclass. Long calls run on a worker thread that Ctrl-C stops
+//! ([`interrupt`]). Scenarios, sweeps, the time-series columns and the run report come
+//! from `cdock_core::scenario`, the layer the CLI uses, so the two front ends cannot drift
+//! apart. Where a new function, result class or field goes: ARCHITECTURE.md, "Where to
+//! add a Python function or a result field".
 #![cfg_attr(
     not(test),
     deny(
