@@ -229,7 +229,6 @@ impl Tables {
     ion_flow_speed = None, j_ph = None, t_ph = 2.0, ion_mass_kg = 1.67262192369e-27,
     ram_area = "projected"
 ))]
-#[allow(clippy::too_many_arguments)]
 pub fn maxwellian_currents<'py>(
     py: Python<'py>,
     phi: &Bound<'py, PyAny>,
@@ -264,7 +263,6 @@ pub fn maxwellian_currents<'py>(
     ion_flow_speed = None, j_ph = None, t_ph = 2.0, ion_mass_kg = 1.67262192369e-27,
     ram_area = "projected", capacitance_f = None, lo_v = -4e5, hi_v = 4e5, tol_v = 1e-9
 ))]
-#[allow(clippy::too_many_arguments)]
 pub fn maxwellian_floating_potential<'py>(
     py: Python<'py>,
     n_e: &Bound<'py, PyAny>,
@@ -304,7 +302,6 @@ pub fn maxwellian_floating_potential<'py>(
     j_ph = 4e-5, t_ph = 2.0, t_see = 5.0, t_bs = 5.0, min_energy_ev = 0.1,
     trapezoids = 1000, elementary_charge_c = 1.602176634e-19
 ))]
-#[allow(clippy::too_many_arguments)]
 pub fn spectrum_currents<'py>(
     py: Python<'py>,
     phi: &Bound<'py, PyAny>,
@@ -352,7 +349,6 @@ pub fn spectrum_currents<'py>(
     trapezoids = 1000, elementary_charge_c = 1.602176634e-19, capacitance_f = None,
     lo_v = -4e5, hi_v = 4e5, tol_v = 1e-9
 ))]
-#[allow(clippy::too_many_arguments)]
 pub fn spectrum_floating_potential<'py>(
     py: Python<'py>,
     energies_ev: &Bound<'py, PyAny>,

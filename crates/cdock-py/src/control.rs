@@ -173,7 +173,6 @@ impl PyPtsmc {
         docking_axis_lvlh = None,
         glide_start_lvlh_m = None, glide_duration_s = None, force_max_n = None
     ))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         #[pyo3(from_py_with = number)] t1_s: f64,
         #[pyo3(from_py_with = number)] t2_s: f64,
@@ -347,7 +346,6 @@ impl PyLyapunov {
         docking_axis_lvlh = None,
         glide_start_lvlh_m = None, glide_duration_s = None, force_max_n = None
     ))]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         gain_inv_s: &Bound<'_, PyAny>,
         #[pyo3(from_py_with = number)] mu: f64,

@@ -216,20 +216,11 @@ impl fmt::Display for BindError {
             | Self::Other(m) => f.write_str(m),
             Self::Scenario { label, error } => f.write_str(&error.display_in(label)),
             Self::Sweep { label, error } => f.write_str(&error.display_in(label)),
-            Self::Run { label, error } => match &error.location {
-                Some(l) => write!(
-                    f,
-                    "{label}:{}:{}: error: the simulation failed: {}",
-                    l.line,
-                    l.column,
-                    error.describe()
-                ),
-                None => write!(
-                    f,
-                    "{label}: error: the simulation failed: {}",
-                    error.describe()
-                ),
-            },
+            Self::Run { label, error } => {
+                let at = (error.location.as_ref()).map(|l| format!(":{}:{}", l.line, l.column));
+                let (at, what) = (at.unwrap_or_default(), error.describe());
+                write!(f, "{label}{at}: error: the simulation failed: {what}")
+            }
             Self::Case { index, error } => write!(f, "case {index}: {error}"),
         }
     }

@@ -12,6 +12,8 @@
 //! from `cdock_core::scenario`, the layer the CLI uses, so the two front ends cannot drift
 //! apart. Where a new function, result class or field goes: ARCHITECTURE.md, "Where to
 //! add a Python function or a result field".
+// A Python function's Rust twin takes the Python arguments one by one, however many.
+#![allow(clippy::too_many_arguments)]
 #![cfg_attr(
     not(test),
     deny(

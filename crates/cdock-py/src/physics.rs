@@ -84,7 +84,6 @@ result_class! {
     radius_target_m = None, radius_chaser_m = None, debye_length_m = None,
     k_c = 8.9875517923e9
 ))]
-#[allow(clippy::too_many_arguments)]
 pub fn coulomb_force<'py>(
     py: Python<'py>,
     target_pos: &Bound<'py, PyAny>,

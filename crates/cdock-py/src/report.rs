@@ -21,7 +21,7 @@ use crate::results::result_class;
 use crate::sim::PySimResult;
 
 result_class! {
-    #[derive(PartialEq)]
+    #[derive(Clone, PartialEq)]
     class PyRate = "Rate" (eq), from Rate, no field docstrings {
         successes: u64 as "int" = |r| r.successes,
         cases: u64 as "int" = |r| r.cases,
@@ -64,20 +64,14 @@ pub struct PyDispersionReport {
     failed: u64,
     #[pyo3(get)]
     cancelled: u64,
+    #[pyo3(get)]
+    docked: PyRate,
+    #[pyo3(get)]
+    guarantee_held: PyRate,
 }
 
 #[pymethods]
 impl PyDispersionReport {
-    #[getter]
-    fn docked(&self, py: Python<'_>) -> PyResult<PyRate> {
-        PyRate::new(py, &self.report.docked)
-    }
-
-    #[getter]
-    fn guarantee_held(&self, py: Python<'_>) -> PyResult<PyRate> {
-        PyRate::new(py, &self.report.guarantee_held)
-    }
-
     #[getter]
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -240,6 +234,8 @@ pub fn dispersion_report(results: &Bound<'_, PyAny>) -> PyResult<PyDispersionRep
         invalid: report.invalid,
         failed: report.failed,
         cancelled: report.cancelled,
+        docked: PyRate::new(results.py(), &report.docked)?,
+        guarantee_held: PyRate::new(results.py(), &report.guarantee_held)?,
         report,
     })
 }

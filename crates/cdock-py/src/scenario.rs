@@ -220,6 +220,24 @@ fn stem(path: &Path, default: &str) -> String {
 #[derive(Debug, Clone)]
 pub struct PyScenario {
     pub data: Loaded,
+    #[doc = py_doc!("Scenario.name")]
+    #[pyo3(get)]
+    name: String,
+    #[doc = py_doc!("Scenario.source")]
+    #[pyo3(get)]
+    source: String,
+    #[doc = py_doc!("Scenario.controller")]
+    #[pyo3(get)]
+    controller: &'static str,
+    #[doc = py_doc!("Scenario.guarantee_time_s")]
+    #[pyo3(get)]
+    guarantee_time_s: Option<f64>,
+    #[doc = py_doc!("Scenario.duration_s")]
+    #[pyo3(get)]
+    duration_s: f64,
+    #[doc = py_doc!("Scenario.warnings")]
+    #[pyo3(get)]
+    warnings: Vec<String>,
 }
 
 /// Equal content and name (the source is provenance, not content).
@@ -231,7 +249,16 @@ impl PartialEq for PyScenario {
 
 impl From<Loaded> for PyScenario {
     fn from(data: Loaded) -> Self {
-        Self { data }
+        let built = &data.built;
+        Self {
+            name: data.name().to_owned(),
+            source: data.label.clone(),
+            controller: built.controller_kind(),
+            guarantee_time_s: built.guarantee_time_s(),
+            duration_s: built.config.duration_s,
+            warnings: built.warnings.iter().map(ToString::to_string).collect(),
+            data,
+        }
     }
 }
 
@@ -320,47 +347,6 @@ impl PyScenario {
         table_to_dict(py, &table)
     }
 
-    #[doc = py_doc!("Scenario.name")]
-    #[getter]
-    fn name(&self) -> &str {
-        self.data.name()
-    }
-
-    #[doc = py_doc!("Scenario.source")]
-    #[getter]
-    fn source(&self) -> &str {
-        &self.data.label
-    }
-
-    #[doc = py_doc!("Scenario.controller")]
-    #[getter]
-    fn controller(&self) -> &str {
-        self.data.built.controller_kind()
-    }
-
-    #[doc = py_doc!("Scenario.guarantee_time_s")]
-    #[getter]
-    fn guarantee_time_s(&self) -> Option<f64> {
-        self.data.built.guarantee_time_s()
-    }
-
-    #[doc = py_doc!("Scenario.duration_s")]
-    #[getter]
-    fn duration_s(&self) -> f64 {
-        self.data.built.config.duration_s
-    }
-
-    #[doc = py_doc!("Scenario.warnings")]
-    #[getter]
-    fn warnings(&self) -> Vec<String> {
-        self.data
-            .built
-            .warnings
-            .iter()
-            .map(ToString::to_string)
-            .collect()
-    }
-
     #[doc = py_doc!("Scenario.preflight")]
     #[getter]
     fn preflight<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
@@ -415,6 +401,21 @@ pub struct PySweepPlan {
     pub(crate) sweep: Sweep,
     /// How messages name the sweep file.
     pub(crate) source: String,
+    #[doc = py_doc!("SweepPlan.name")]
+    #[pyo3(get)]
+    name: String,
+    #[doc = py_doc!("SweepPlan.seed")]
+    #[pyo3(get)]
+    seed: u64,
+    #[doc = py_doc!("SweepPlan.samples")]
+    #[pyo3(get)]
+    samples: u32,
+    #[doc = py_doc!("SweepPlan.base")]
+    #[pyo3(get)]
+    base: String,
+    #[doc = py_doc!("SweepPlan.parameter_columns")]
+    #[pyo3(get)]
+    parameter_columns: Vec<String>,
 }
 
 impl PySweepPlan {
@@ -431,6 +432,11 @@ impl PySweepPlan {
             error,
         })?;
         Ok(Self {
+            name: sweep.name.clone(),
+            seed: sweep.seed,
+            samples: sweep.samples,
+            base: sweep.base_label.clone(),
+            parameter_columns: sweep.parameter_columns(),
             sweep,
             source: source.to_owned(),
         })
@@ -496,36 +502,6 @@ impl PySweepPlan {
     fn from_toml(text: &str, base_dir: Option<PathBuf>, source: &str) -> PyResult<Self> {
         let dir = base_dir.unwrap_or_else(|| PathBuf::from("."));
         Self::parse(text, source, "sweep", &dir)
-    }
-
-    #[doc = py_doc!("SweepPlan.name")]
-    #[getter]
-    fn name(&self) -> &str {
-        &self.sweep.name
-    }
-
-    #[doc = py_doc!("SweepPlan.seed")]
-    #[getter]
-    fn seed(&self) -> u64 {
-        self.sweep.seed
-    }
-
-    #[doc = py_doc!("SweepPlan.samples")]
-    #[getter]
-    fn samples(&self) -> u32 {
-        self.sweep.samples
-    }
-
-    #[doc = py_doc!("SweepPlan.base")]
-    #[getter]
-    fn base(&self) -> &str {
-        &self.sweep.base_label
-    }
-
-    #[doc = py_doc!("SweepPlan.parameter_columns")]
-    #[getter]
-    fn parameter_columns(&self) -> Vec<String> {
-        self.sweep.parameter_columns()
     }
 
     fn __len__(&self) -> usize {
