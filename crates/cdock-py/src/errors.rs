@@ -359,7 +359,8 @@ mod tests {
 
     #[test]
     fn core_errors_map_to_their_documented_classes() {
-        // What Python reaches is tested there (tests/python/test_errors.py): these not.
+        // Errors Python can reach are tested there (tests/python/test_errors.py); these it
+        // cannot reach, or not cheaply.
         let integ = Error::from(IntegrateError::ZeroSteps);
         assert_eq!(classify(&integ), "SimulationError");
         let setting = Error::from(SimError::BadSetting {
