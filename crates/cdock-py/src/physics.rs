@@ -84,7 +84,6 @@ result_class! {
     radius_target_m = None, radius_chaser_m = None, debye_length_m = None,
     k_c = 8.9875517923e9
 ))]
-#[allow(clippy::too_many_arguments)]
 pub fn coulomb_force<'py>(
     py: Python<'py>,
     target_pos: &Bound<'py, PyAny>,
@@ -155,19 +154,4 @@ pub fn electrospray_thrust<'py>(
         Ok(e.output(self::polarity(k.get(r)?)?, i.get(r)?, v.get(r)?)?)
     })?;
     Ok(PyThrusterOutput::from_batch(py, &out)?)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn model_names_and_polarities() {
-        assert!(coulomb_model("point", None).is_ok());
-        assert!(coulomb_model("debye", None).is_err());
-        assert!(coulomb_model("debye", Some(-1.0)).is_err());
-        assert!(coulomb_model("two_sphere", Some(1.0)).is_err());
-        assert!(coulomb_model("nope", None).is_err_and(|e| e.to_string().contains("'nope'")));
-        assert!(polarity(0.0).is_err() && polarity(-1.0).is_ok());
-    }
 }

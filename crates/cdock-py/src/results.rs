@@ -19,7 +19,7 @@ use nalgebra::{SVector, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert::{Batch, finite_outputs, rows_to_numpy, scalars_to_numpy, to_numpy};
+use crate::convert::{Batch, batch_to_numpy, finite_outputs, to_numpy};
 use crate::errors::BindResult;
 
 /// A value of one row that becomes one numpy array for the batch: shape `()` / `(N,)` for a
@@ -27,9 +27,6 @@ use crate::errors::BindResult;
 /// ([`finite_outputs`]).
 pub trait Column: Sized {
     /// The array (or `None`) of `items`, with a leading axis when `batched`.
-    ///
-    /// # Errors
-    /// [`finite_outputs`]' error for a value that is not finite.
     fn column(py: Python<'_>, items: Vec<Self>, batched: bool) -> BindResult<Py<PyAny>>;
 }
 
@@ -37,7 +34,8 @@ macro_rules! scalar_columns {
     ($($t:ty),+) => {$(
         impl Column for $t {
             fn column(py: Python<'_>, items: Vec<Self>, batched: bool) -> BindResult<Py<PyAny>> {
-                Ok(scalars_to_numpy(py, &Batch { items, batched })?.unbind())
+                let b = Batch { items, batched };
+                Ok(batch_to_numpy(py, &b, &[], b.items.clone())?.unbind())
             }
         }
     )+};
@@ -46,7 +44,8 @@ scalar_columns!(f64, bool);
 
 impl<const K: usize> Column for [f64; K] {
     fn column(py: Python<'_>, items: Vec<Self>, batched: bool) -> BindResult<Py<PyAny>> {
-        Ok(rows_to_numpy(py, &Batch { items, batched })?.unbind())
+        let b = Batch { items, batched };
+        Ok(batch_to_numpy(py, &b, &[K], b.items.concat())?.unbind())
     }
 }
 
@@ -90,10 +89,6 @@ impl Column for Vec<[f64; 2]> {
 /// A value as a field of type `S` of a `from` class: itself, or a vector as a numpy array
 /// (refused when not finite).
 pub trait Store<S> {
-    /// The field's value.
-    ///
-    /// # Errors
-    /// A vector that is not finite ([`finite_outputs`]).
     fn store(self, py: Python<'_>) -> PyResult<S>;
 }
 
@@ -118,9 +113,6 @@ pub fn pick<S, R>(source: &S, f: impl FnOnce(&S) -> R) -> R {
 }
 
 /// The `__repr__` of a class whose fields are Python objects: `Name(a=<repr>, b=<repr>)`.
-///
-/// # Errors
-/// A field's `repr()` failed.
 pub fn python_repr(name: &str, fields: &Bound<'_, PyDict>) -> PyResult<String> {
     let parts = (fields.iter())
         .map(|(k, v)| Ok(format!("{k}={}", v.repr()?)))
@@ -129,6 +121,7 @@ pub fn python_repr(name: &str, fields: &Bound<'_, PyDict>) -> PyResult<String> {
 }
 
 /// A docstring as the stub writes it, its lines after the first indented by `indent`.
+#[cfg(test)]
 fn docstring(text: &str, indent: &str) -> String {
     let mut lines = text.split('\n');
     let mut s = format!("{indent}\"\"\"{}", lines.next().unwrap_or_default());
@@ -147,6 +140,7 @@ fn docstring(text: &str, indent: &str) -> String {
 }
 
 /// A member of a class in the stub: `def ...: ...`, or with its docstring as the body.
+#[cfg(test)]
 fn member(signature: &str, doc: Option<&str>) -> String {
     match doc {
         None => format!("    {signature}: ...\n"),
@@ -157,6 +151,7 @@ fn member(signature: &str, doc: Option<&str>) -> String {
 /// The class's lines of `_cdock.pyi`: `@final`, the class and its docstring, a property
 /// per field (`(name, type, docstring)`), `as_dict` (`(type, docstring)`) and, for a class
 /// with `==`, `__hash__ = None` and `__eq__`.
+#[cfg(test)]
 #[must_use]
 pub fn stub(
     [name, doc]: [&str; 2],
@@ -191,7 +186,6 @@ macro_rules! result_class {
         $crate::results::result_class!(@struct [] $py $name [] [$( $field: Py<PyAny> ),+] []);
 
         impl $py {
-            /// One array per field from the rows of a batch.
             pub(crate) fn from_batch(
                 py: Python<'_>,
                 b: &$crate::convert::Batch<$row>,
@@ -217,10 +211,6 @@ macro_rules! result_class {
             [$( $field: $ty ),+] [$($no)?]);
 
         impl $py {
-            /// The fields of `source`.
-            ///
-            /// # Errors
-            /// A vector that is not finite (`cdock.ModelError`).
             pub(crate) fn new(py: Python<'_>, source: &$source) -> PyResult<Self> {
                 use $crate::results::{Store, pick};
                 Ok(Self { $( $field: Store::<$ty>::store(pick(source, $init), py)?, )+ })
@@ -264,7 +254,6 @@ macro_rules! result_class {
     (@common $py:ident, $name:literal, [$($field:ident: $stub:literal),+], $eq:expr,
         [$($dict:literal)?], [$($repr:tt)+], $docs:tt) => {
         impl $py {
-            /// The fields as a dict, in order.
             #[allow(dead_code, reason = "as_dict and the Python repr use it")]
             fn fields_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
                 let d = pyo3::types::PyDict::new(py);
@@ -272,7 +261,6 @@ macro_rules! result_class {
                 Ok(d)
             }
 
-            /// The class's lines in `_cdock.pyi`.
             #[cfg(test)]
             pub(crate) fn stub() -> String {
                 let fields = [$(

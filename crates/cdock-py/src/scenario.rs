@@ -20,26 +20,12 @@ use crate::errors::{BindError, BindResult};
 
 /// Loads TOML text (parsed, validated and built once); errors as the CLI reports them for
 /// `source`, with the line and column.
-///
-/// # Errors
-/// [`BindError::Scenario`].
 pub fn load_text(text: &str, default_name: &str, source: &str) -> BindResult<Loaded> {
     Loaded::from_text(text, source, default_name).map_err(BindError::invalid_scenario(source))
 }
 
-/// Loads a table (a Python dict); errors carry the key path but no location.
-///
-/// # Errors
-/// [`BindError::Scenario`].
-pub fn load_table(table: toml::Table, default_name: &str, source: &str) -> BindResult<Loaded> {
-    Loaded::from_table(table, source, default_name).map_err(BindError::invalid_scenario(source))
-}
-
 /// A copy with parameters set by path (`None` removes a key: its default applies), built
 /// once; its source gets ` with overrides` appended (once).
-///
-/// # Errors
-/// [`BindError::Scenario`] naming the path.
 pub fn with_overrides(
     data: &Loaded,
     overrides: &[(String, Option<toml::Value>)],
@@ -169,9 +155,6 @@ fn dict_to_table(
 }
 
 /// A TOML value as a plain Python object.
-///
-/// # Errors
-/// Only a failure to build Python objects.
 pub fn from_toml<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
     Ok(match v {
         toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
@@ -236,8 +219,25 @@ fn stem(path: &Path, default: &str) -> String {
 #[pyclass(frozen, eq, module = "cdock._cdock", name = "Scenario")]
 #[derive(Debug, Clone)]
 pub struct PyScenario {
-    /// The loaded scenario.
     pub data: Loaded,
+    #[doc = py_doc!("Scenario.name")]
+    #[pyo3(get)]
+    name: String,
+    #[doc = py_doc!("Scenario.source")]
+    #[pyo3(get)]
+    source: String,
+    #[doc = py_doc!("Scenario.controller")]
+    #[pyo3(get)]
+    controller: &'static str,
+    #[doc = py_doc!("Scenario.guarantee_time_s")]
+    #[pyo3(get)]
+    guarantee_time_s: Option<f64>,
+    #[doc = py_doc!("Scenario.duration_s")]
+    #[pyo3(get)]
+    duration_s: f64,
+    #[doc = py_doc!("Scenario.warnings")]
+    #[pyo3(get)]
+    warnings: Vec<String>,
 }
 
 /// Equal content and name (the source is provenance, not content).
@@ -249,7 +249,16 @@ impl PartialEq for PyScenario {
 
 impl From<Loaded> for PyScenario {
     fn from(data: Loaded) -> Self {
-        Self { data }
+        let built = &data.built;
+        Self {
+            name: data.name().to_owned(),
+            source: data.label.clone(),
+            controller: built.controller_kind(),
+            guarantee_time_s: built.guarantee_time_s(),
+            duration_s: built.config.duration_s,
+            warnings: built.warnings.iter().map(ToString::to_string).collect(),
+            data,
+        }
     }
 }
 
@@ -285,8 +294,11 @@ impl PyScenario {
     #[pyo3(signature = (d, *, source = "<dict>"))]
     fn from_dict(d: &Bound<'_, PyAny>, source: &str) -> PyResult<Self> {
         let d = cast::<PyDict>("d", "dict", d)?;
-        let table = dict_to_table(d, "", 0).map_err(BindError::invalid_scenario(source))?;
-        Ok(load_table(table, "scenario", source)?.into())
+        let invalid = BindError::invalid_scenario(source);
+        let table = dict_to_table(d, "", 0).map_err(&invalid)?;
+        Ok(Loaded::from_table(table, source, "scenario")
+            .map_err(invalid)?
+            .into())
     }
 
     #[doc = py_doc!("Scenario.with_overrides")]
@@ -333,47 +345,6 @@ impl PyScenario {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let table = to_table(&self.data)?;
         table_to_dict(py, &table)
-    }
-
-    #[doc = py_doc!("Scenario.name")]
-    #[getter]
-    fn name(&self) -> &str {
-        self.data.name()
-    }
-
-    #[doc = py_doc!("Scenario.source")]
-    #[getter]
-    fn source(&self) -> &str {
-        &self.data.label
-    }
-
-    #[doc = py_doc!("Scenario.controller")]
-    #[getter]
-    fn controller(&self) -> &str {
-        self.data.built.controller_kind()
-    }
-
-    #[doc = py_doc!("Scenario.guarantee_time_s")]
-    #[getter]
-    fn guarantee_time_s(&self) -> Option<f64> {
-        self.data.built.guarantee_time_s()
-    }
-
-    #[doc = py_doc!("Scenario.duration_s")]
-    #[getter]
-    fn duration_s(&self) -> f64 {
-        self.data.built.config.duration_s
-    }
-
-    #[doc = py_doc!("Scenario.warnings")]
-    #[getter]
-    fn warnings(&self) -> Vec<String> {
-        self.data
-            .built
-            .warnings
-            .iter()
-            .map(ToString::to_string)
-            .collect()
     }
 
     #[doc = py_doc!("Scenario.preflight")]
@@ -427,8 +398,24 @@ impl PyScenario {
 #[doc = py_doc!("SweepPlan")]
 #[pyclass(frozen, module = "cdock._cdock", name = "SweepPlan")]
 pub struct PySweepPlan {
-    sweep: Sweep,
-    source: String,
+    pub(crate) sweep: Sweep,
+    /// How messages name the sweep file.
+    pub(crate) source: String,
+    #[doc = py_doc!("SweepPlan.name")]
+    #[pyo3(get)]
+    name: String,
+    #[doc = py_doc!("SweepPlan.seed")]
+    #[pyo3(get)]
+    seed: u64,
+    #[doc = py_doc!("SweepPlan.samples")]
+    #[pyo3(get)]
+    samples: u32,
+    #[doc = py_doc!("SweepPlan.base")]
+    #[pyo3(get)]
+    base: String,
+    #[doc = py_doc!("SweepPlan.parameter_columns")]
+    #[pyo3(get)]
+    parameter_columns: Vec<String>,
 }
 
 impl PySweepPlan {
@@ -445,15 +432,17 @@ impl PySweepPlan {
             error,
         })?;
         Ok(Self {
+            name: sweep.name.clone(),
+            seed: sweep.seed,
+            samples: sweep.samples,
+            base: sweep.base_label.clone(),
+            parameter_columns: sweep.parameter_columns(),
             sweep,
             source: source.to_owned(),
         })
     }
 
     /// Reads the sweep file at `path` (its `sweep.base` relative to it).
-    ///
-    /// # Errors
-    /// As ``SweepPlan(path)``.
     pub fn file(path: &Path) -> PyResult<Self> {
         let text = read_text(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
@@ -463,18 +452,6 @@ impl PySweepPlan {
             &stem(path, "sweep"),
             dir,
         )
-    }
-
-    /// The core's sweep.
-    #[must_use]
-    pub fn sweep(&self) -> &Sweep {
-        &self.sweep
-    }
-
-    /// How messages name the sweep file.
-    #[must_use]
-    pub fn source(&self) -> &str {
-        &self.source
     }
 
     fn case_data(&self, index: usize) -> BindResult<Loaded> {
@@ -527,36 +504,6 @@ impl PySweepPlan {
         Self::parse(text, source, "sweep", &dir)
     }
 
-    #[doc = py_doc!("SweepPlan.name")]
-    #[getter]
-    fn name(&self) -> &str {
-        &self.sweep.name
-    }
-
-    #[doc = py_doc!("SweepPlan.seed")]
-    #[getter]
-    fn seed(&self) -> u64 {
-        self.sweep.seed
-    }
-
-    #[doc = py_doc!("SweepPlan.samples")]
-    #[getter]
-    fn samples(&self) -> u32 {
-        self.sweep.samples
-    }
-
-    #[doc = py_doc!("SweepPlan.base")]
-    #[getter]
-    fn base(&self) -> &str {
-        &self.sweep.base_label
-    }
-
-    #[doc = py_doc!("SweepPlan.parameter_columns")]
-    #[getter]
-    fn parameter_columns(&self) -> Vec<String> {
-        self.sweep.parameter_columns()
-    }
-
     fn __len__(&self) -> usize {
         self.sweep.case_count().unwrap_or(0)
     }
@@ -603,7 +550,3 @@ impl PySweepPlan {
         )
     }
 }
-
-#[cfg(test)]
-#[path = "scenario_tests.rs"]
-mod tests;

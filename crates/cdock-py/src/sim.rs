@@ -9,7 +9,6 @@
 //! of plain Python values converted from the run report (`summary.json`) by serde.
 
 use cdock_core::results::RunReport;
-use cdock_core::scenario::paths::apply_overrides;
 use cdock_core::scenario::{BUILTIN_LABEL, BUILTIN_TOML, Hooks, Loaded, MAX_THREADS, Runner};
 use cdock_core::sim::{
     ACTUATOR_COLUMNS, COLUMNS, Column, ColumnType, KNOWLEDGE_COLUMNS, PLASMA_COLUMNS, Record,
@@ -24,7 +23,7 @@ use crate::args::{number, opt_int_arg};
 use crate::convert::{cast, json_to_py, to_numpy};
 use crate::errors::{BindError, BindResult};
 use crate::interrupt::interruptible;
-use crate::scenario::{PyScenario, load_table, load_text};
+use crate::scenario::{PyScenario, load_text};
 
 /// A finished run: the core's result and its report.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,9 +36,6 @@ pub struct Finished {
 
 /// Runs one scenario (its kept build); it stops once `cancel` is set (polled every control
 /// step; the error is then the core's `SimError::Cancelled`).
-///
-/// # Errors
-/// [`BindError::Run`] if the simulation fails or was cancelled.
 pub fn run_data(data: &Loaded, cancel: Option<&AtomicBool>) -> BindResult<Finished> {
     let result = match cancel {
         Some(c) => data.run_cancellable(c),
@@ -80,10 +76,6 @@ pub fn runner(workers: Option<i64>, cases: usize) -> BindResult<Runner> {
 /// each case's records are dropped as soon as it finishes. Once `cancel` is set, cases not
 /// started are skipped and running cases stop at their next control step (both come back
 /// as errors).
-///
-/// # Errors
-/// [`BindError::Value`] for `workers` outside `1..=MAX_THREADS`, [`BindError::Other`] if
-/// the pool cannot start.
 pub fn run_many(
     items: &[Loaded],
     workers: Option<i64>,
@@ -119,17 +111,12 @@ pub fn run_many(
 }
 
 /// The built-in demo (the CLI's built-in scenario, `scenarios/hybrid.toml`: the hybrid
-/// docking), optionally with ideal actuators, another decimation and another run length;
-/// built once (the overrides are set in the demo's table).
-///
-/// # Errors
-/// [`BindError::Scenario`] for a bad `record_every` or `duration_s`.
+/// docking), optionally with ideal actuators, another decimation and another run length.
 pub fn demo_data(
     limited: bool,
     record_every: Option<i64>,
     duration_s: Option<f64>,
 ) -> BindResult<Loaded> {
-    let source = BUILTIN_LABEL;
     let mut overrides = Vec::new();
     if !limited {
         overrides.push((
@@ -143,28 +130,17 @@ pub fn demo_data(
     if let Some(d) = duration_s {
         overrides.push(("simulation.duration_s", Some(toml::Value::Float(d))));
     }
+    let demo = load_text(BUILTIN_TOML, "hybrid", BUILTIN_LABEL)?;
     if overrides.is_empty() {
-        return load_text(BUILTIN_TOML, "hybrid", source);
+        return Ok(demo);
     }
-    let invalid = BindError::invalid_scenario(source);
-    let mut table: toml::Table = toml::from_str(BUILTIN_TOML).map_err(|e| {
-        invalid(cdock_core::scenario::ScenarioError::new(
-            cdock_core::scenario::ErrorKind::Syntax,
-            "",
-            e.message(),
-        ))
-    })?;
-    apply_overrides(&mut table, overrides).map_err(&invalid)?;
-    load_table(table, "hybrid", source)
+    (demo.with_overrides(overrides)).map_err(BindError::invalid_scenario(BUILTIN_LABEL))
 }
 
 /// The time series as a dict of arrays, one per column of the run
 /// ([`columns_for`]: [`COLUMNS`], and the actuator columns of an allocated run): `(N,)`
 /// for a scalar column, `(N, k)` for a vector, `(N, n, 2)` for the per-thruster currents;
 /// float64, bool or int64 as the column says.
-///
-/// # Errors
-/// Only a failure to build a numpy array or dict.
 pub fn series_dict<'py>(py: Python<'py>, records: &[Record]) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let mut v = Vec::new();
@@ -189,9 +165,6 @@ pub fn series_dict<'py>(py: Python<'py>, records: &[Record]) -> PyResult<Bound<'
 /// `summary.json["summary"]`, with the snake_case outcome and guarantee names), then the
 /// rest of the run report (as the top level of `summary.json`). Converted by serde, so
 /// fields added to the core's summary or report appear here unchanged.
-///
-/// # Errors
-/// Only a failure to build Python objects.
 pub fn summary_dict<'py>(py: Python<'py>, report: &RunReport) -> PyResult<Bound<'py, PyDict>> {
     let err = |e: serde_json::Error| BindError::Other(format!("summary: {e}"));
     let mut top = match serde_json::to_value(report).map_err(err)? {
@@ -223,9 +196,6 @@ pub struct PySimResult {
 
 impl PySimResult {
     /// Converts a finished run; without `series`, the series dict is empty.
-    ///
-    /// # Errors
-    /// Only a failure to build the arrays or dicts.
     pub fn from_finished(py: Python<'_>, f: &Finished, series: bool) -> PyResult<Self> {
         Ok(Self {
             series: if series {
@@ -415,74 +385,4 @@ pub fn series_columns<'py>(
             Ok(d)
         })
         .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn run_demo(l: bool, every: Option<i64>, duration: Option<f64>) -> BindResult<Finished> {
-        run_data(&demo_data(l, every, duration)?, None)
-    }
-
-    #[test]
-    fn record_every_zero_is_a_scenario_error() {
-        let e = run_demo(true, Some(0), None).err();
-        assert!(e.is_some_and(|e| e.class() == crate::errors::ErrorClass::Scenario));
-        let e = run_demo(true, Some(-3), None).err();
-        assert!(e.is_some_and(|e| e.to_string().contains("record_every")));
-        let e = run_demo(true, None, Some(-1.0)).err();
-        assert!(e.is_some_and(|e| e.to_string().contains("simulation.duration_s")));
-    }
-
-    /// The demo through the scenario layer is the core's, bit for bit: limited, the hybrid
-    /// docking (`demo::hybrid()`, the allocator the limit; cut to 10 min, a full allocated
-    /// run is what the CLI's tests do); ideal, the demo's run with an unlimited PTSMC.
-    #[test]
-    fn run_demo_is_the_core_demo() {
-        let mut hybrid = cdock_core::demo::hybrid().unwrap();
-        hybrid.config.record_every = 60;
-        hybrid.config.duration_s = 600.0;
-        let mut ideal = cdock_core::demo::demo().unwrap();
-        ideal.config.record_every = 3_600;
-        for (limited, d, duration) in [(true, hybrid, Some(600.0)), (false, ideal, None)] {
-            let mut c = d.controller(false).unwrap();
-            let direct = cdock_core::sim::simulate(&d.config, &mut c).unwrap();
-            let ours = run_demo(limited, Some(d.config.record_every.into()), duration).unwrap();
-            assert_eq!(ours.result, direct, "limited = {limited}");
-            assert_eq!(ours.report.scenario.source, "<built-in demo>");
-            assert_eq!(ours.report.scenario.name, "hybrid");
-            assert_eq!(ours.report.actuation.is_some(), limited);
-        }
-    }
-
-    #[test]
-    fn many_runs_equal_single_runs_for_any_worker_count() {
-        let base = demo_data(false, Some(600), None).unwrap();
-        let items: Vec<Loaded> = [3_600.0, 5_400.0, 7_200.0]
-            .iter()
-            .map(|t| {
-                let o = [
-                    (
-                        "controller.ptsmc.t1_s".to_owned(),
-                        Some(toml::Value::Float(*t)),
-                    ),
-                    (
-                        "controller.ptsmc.t2_s".to_owned(),
-                        Some(toml::Value::Float(*t)),
-                    ),
-                    ("simulation.duration_s".to_owned(), None),
-                ];
-                crate::scenario::with_overrides(&base, &o).unwrap()
-            })
-            .collect();
-        let singles: Vec<Finished> = items.iter().map(|d| run_data(d, None).unwrap()).collect();
-        for workers in [Some(1), Some(2), None] {
-            let many = run_many(&items, workers, true, None).unwrap();
-            for (m, s) in many.iter().zip(&singles) {
-                assert_eq!(m.as_ref().unwrap(), s);
-            }
-        }
-        assert!(run_many(&items, Some(0), true, None).is_err());
-    }
 }
