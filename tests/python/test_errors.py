@@ -212,3 +212,20 @@ def test_hostile_inputs_raise_or_return_but_never_crash() -> None:
         else:
             outcomes["returned"] += 1
     assert outcomes["raised"] > 100 and outcomes["returned"] > 5, outcomes
+
+
+def test_every_class_the_bindings_name_is_an_exception_class() -> None:
+    """The bindings name the class of each error by its name in ``cdock.errors`` (or a
+    built-in's); a misspelt name there would degrade to a plain ValueError at run time."""
+    import builtins
+    import re
+
+    import cdock.errors
+    from conftest import REPO
+
+    sources = (REPO / "crates" / "cdock-py" / "src").glob("*.rs")
+    names = {n for s in sources for n in re.findall(r'"([A-Z]\w*Error)"', s.read_text())}
+    assert {"ModelError", "ScenarioError", "TypeError"} <= names
+    for name in names:
+        cls = getattr(cdock.errors, name, None) or getattr(builtins, name)
+        assert issubclass(cls, Exception), name
