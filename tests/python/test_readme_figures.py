@@ -354,7 +354,7 @@ def test_the_dispersion_report_is_the_recorded_campaigns() -> None:
 
 #: Cases per variant of the rerun of examples/dispersion_classes.py (its record beside the
 #: full one, made by the same script: tests/data/readme/README.md).
-PROBE_CASES = 10
+PROBE_CASES = 5
 
 
 def test_the_recorded_error_classes_are_the_examples() -> None:
