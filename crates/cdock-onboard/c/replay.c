@@ -6,7 +6,7 @@
 
 cdock_status cdock_replay(const cdock_config *config, void *workspace, size_t workspace_size,
                           const cdock_replay_frame *frames, size_t count,
-                          cdock_replay_sink sink, void *ctx) {
+                          cdock_replay_event event, cdock_replay_sink sink, void *ctx) {
     size_t i;
     uint32_t window = 0;
     int started = 0;
@@ -15,12 +15,21 @@ cdock_status cdock_replay(const cdock_config *config, void *workspace, size_t wo
         cdock_output out;
         cdock_status s;
         if (!started || f->window != window) {
+            if (event) {
+                event(ctx, CDOCK_REPLAY_BEFORE_INIT);
+            }
             s = cdock_init(config, workspace, workspace_size);
+            if (event) {
+                event(ctx, CDOCK_REPLAY_AFTER_INIT);
+            }
             if (s != CDOCK_OK) {
                 return s;
             }
             window = f->window;
             started = 1;
+        }
+        if (event) {
+            event(ctx, CDOCK_REPLAY_BEFORE_STEP);
         }
         s = cdock_step(workspace, &f->input, &out);
         sink(ctx, f, s, &out);

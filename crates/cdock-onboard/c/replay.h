@@ -19,12 +19,22 @@ typedef struct cdock_replay_frame {
 typedef void (*cdock_replay_sink)(void *ctx, const cdock_replay_frame *frame,
                                   cdock_status status, const cdock_output *output);
 
+/* The events of cdock_replay's loop that a caller can hook to time or measure the library's
+ * calls (the board's runner repaints the stack and reads its clock at each): */
+#define CDOCK_REPLAY_BEFORE_INIT 0 /* just before cdock_init */
+#define CDOCK_REPLAY_AFTER_INIT 1  /* just after cdock_init (also when it failed) */
+#define CDOCK_REPLAY_BEFORE_STEP 2 /* just before cdock_step (the sink follows it) */
+
+/* Called at each CDOCK_REPLAY_* event. */
+typedef void (*cdock_replay_event)(void *ctx, int event);
+
 /* Steps through frames[0..count) in order on `workspace`, calling cdock_init with `config`
- * at the first frame of each window and `sink` after every step. Returns CDOCK_OK, or the
- * first status of cdock_init that is not CDOCK_OK (the replay then stops). */
+ * at the first frame of each window and `sink` after every step; `event` (may be NULL) is
+ * called at each CDOCK_REPLAY_* event. Returns CDOCK_OK, or the first status of cdock_init
+ * that is not CDOCK_OK (the replay then stops). */
 cdock_status cdock_replay(const cdock_config *config, void *workspace, size_t workspace_size,
                           const cdock_replay_frame *frames, size_t count,
-                          cdock_replay_sink sink, void *ctx);
+                          cdock_replay_event event, cdock_replay_sink sink, void *ctx);
 
 /* Bytes cdock_replay_format needs at most. */
 #define CDOCK_REPLAY_LINE_MAX 8192

@@ -137,7 +137,8 @@ int main(int argc, char **argv) {
     if (!k.outputs || !k.statuses) {
         return 2;
     }
-    s = cdock_replay(&CDOCK_CONFIG, WS_A, sizeof WS_A, frames, count, print_and_keep, &k);
+    s = cdock_replay(&CDOCK_CONFIG, WS_A, sizeof WS_A, frames, count, NULL, print_and_keep,
+                     &k);
     if (s != CDOCK_OK) {
         printf("INIT %d %s\n", (int)s, cdock_status_name(s));
         return 1;

@@ -862,6 +862,13 @@ cdock_status cdock_step(void *workspace,
  */
 const char *cdock_status_name(int32_t code);
 
+/**
+ * Bytes of a workspace that the state occupies on this target (at most
+ * `CDOCK_WORKSPACE_SIZE`; the rest of the workspace is not used): for a caller that checks
+ * or reports its memory budget.
+ */
+size_t cdock_state_size(void);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif  // __cplusplus

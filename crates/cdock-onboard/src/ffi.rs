@@ -7,7 +7,7 @@ use core::ffi::{c_char, c_void};
 use crate::config::cdock_config;
 use crate::io::{cdock_input, cdock_output};
 use crate::state::{
-    CDOCK_WORKSPACE_ALIGN, CDOCK_WORKSPACE_SIZE, MAGIC, State, state_init_in_place,
+    CDOCK_WORKSPACE_ALIGN, CDOCK_WORKSPACE_SIZE, MAGIC, STATE_SIZE, State, state_init_in_place,
 };
 use crate::status::cdock_status::{self, *};
 
@@ -127,6 +127,59 @@ pub extern "C" fn cdock_status_name(code: i32) -> *const c_char {
     cdock_status::from_code(code)
         .map_or(c"CDOCK_UNKNOWN_STATUS", cdock_status::name)
         .as_ptr()
+}
+
+/// Bytes of the fields of a `cdock_config`, summed by hand: its size, so it has no padding
+/// (checked below at compile time) and all its bytes are initialised.
+const CONFIG_FIELD_BYTES: usize = (12 * 8 + 3 * 8 + 2 * 4) // ptsmc
+    + (10 * 8 + 2 * 4) // reference
+    + (12 * 6 * 8 + 2 * 4) // thrusters, count, reserved
+    + (4 * 8 + 2 * 4) // coulomb
+    + (6 * 8 + 4 * 4) // allocator
+    + (3 * 8 + 2 * 4); // rules
+
+const _: () = assert!(
+    core::mem::size_of::<cdock_config>() == CONFIG_FIELD_BYTES,
+    "cdock_config has padding or its fields changed: update CONFIG_FIELD_BYTES"
+);
+
+impl cdock_config {
+    /// The configuration's bytes as C lays the struct out on this target (native byte
+    /// order, no padding): a configuration table in binary, as flight software uploads
+    /// one, and what `cdock-firmware-host` compares with the bytes the board's C program
+    /// compiled from `cdock export onboard`'s initialiser.
+    #[must_use]
+    pub fn as_bytes(&self) -> &[u8] {
+        // SAFETY: `self` is a valid reference for `size_of::<Self>()` bytes, all of them
+        // initialised (no padding: asserted above).
+        unsafe {
+            core::slice::from_raw_parts(
+                core::ptr::from_ref(self).cast::<u8>(),
+                core::mem::size_of::<Self>(),
+            )
+        }
+    }
+
+    /// The configuration whose bytes ([`cdock_config::as_bytes`]) are `bytes`; `None`
+    /// unless `bytes.len()` is the struct's size. Not validated: `cdock_init` (or
+    /// [`cdock_config::parts`]) checks the fields.
+    #[must_use]
+    pub fn from_bytes(bytes: &[u8]) -> Option<Self> {
+        if bytes.len() != core::mem::size_of::<Self>() {
+            return None;
+        }
+        // SAFETY: `bytes` holds size_of::<cdock_config>() initialised bytes, and every bit
+        // pattern is a valid cdock_config (f64 and u32 fields only); read unaligned.
+        Some(unsafe { core::ptr::read_unaligned(bytes.as_ptr().cast::<Self>()) })
+    }
+}
+
+/// Bytes of a workspace that the state occupies on this target (at most
+/// `CDOCK_WORKSPACE_SIZE`; the rest of the workspace is not used): for a caller that checks
+/// or reports its memory budget.
+#[unsafe(no_mangle)]
+pub extern "C" fn cdock_state_size() -> usize {
+    STATE_SIZE
 }
 
 /// `workspace` as a state pointer, if non-null and aligned.

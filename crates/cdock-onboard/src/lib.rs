@@ -18,8 +18,8 @@
 //! - [`io`]: `cdock_input` (ECI states of both craft, time, mass) and `cdock_output`
 //!   (command, potentials, currents, forces, status and residuals);
 //! - [`status`]: the codes;
-//! - the functions `cdock_init`, `cdock_step`, `cdock_status_name` (`src/ffi.rs`, the only
-//!   `unsafe` code), the workspace's state (`src/state.rs`);
+//! - the functions `cdock_init`, `cdock_step`, `cdock_status_name`, `cdock_state_size`
+//!   (`src/ffi.rs`, the only `unsafe` code), the workspace's state (`src/state.rs`);
 //! - [`export`] (feature `scenario`): a scenario file's configuration and its C
 //!   initialiser (`cdock export onboard`).
 //!
@@ -42,7 +42,7 @@ mod state;
 pub mod status;
 
 pub use config::cdock_config;
-pub use ffi::{cdock_init, cdock_status_name, cdock_step};
+pub use ffi::{cdock_init, cdock_state_size, cdock_status_name, cdock_step};
 pub use io::{cdock_input, cdock_output};
 pub use state::{CDOCK_WORKSPACE_ALIGN, CDOCK_WORKSPACE_SIZE, STATE_SIZE};
 pub use status::cdock_status;

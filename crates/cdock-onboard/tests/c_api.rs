@@ -505,8 +505,8 @@ fn two_workspaces_are_independent_and_the_layouts_agree() {
     );
 }
 
-/// The bytes of a configuration (plain data with no padding: its size is the sum of its
-/// fields', checked here).
+/// The bytes of a configuration (`cdock_config::as_bytes`; plain data with no padding:
+/// its size is the sum of its fields', checked here), which `from_bytes` reads back.
 fn config_bytes(c: &cdock_config) -> Vec<u8> {
     let fields = 12 * 8 + 3 * 8 + 2 * 4 // ptsmc
         + 10 * 8 + 2 * 4 // reference
@@ -519,8 +519,11 @@ fn config_bytes(c: &cdock_config) -> Vec<u8> {
         fields,
         "cdock_config has no padding"
     );
-    // SAFETY: `c` is a valid reference to a plain-data struct without padding.
-    unsafe { std::slice::from_raw_parts((c as *const cdock_config).cast::<u8>(), fields) }.to_vec()
+    let bytes = c.as_bytes().to_vec();
+    assert_eq!(bytes.len(), fields);
+    assert_eq!(cdock_config::from_bytes(&bytes).as_ref(), Some(c));
+    assert_eq!(cdock_config::from_bytes(&bytes[1..]), None);
+    bytes
 }
 
 /// The exported configuration, compiled by C, is the Rust configuration of the same
