@@ -52,11 +52,23 @@ target/tools/actionlint .github/workflows/*.yml
 echo "== cargo test"
 cargo test --workspace --all-features
 
-echo "== firmware: the PTSMC step and the allocator on emulated Cortex-M4F and Cortex-M7 (QEMU)"
-# crates/cdock-firmware (bare metal) and crates/cdock-firmware-reference (its host twin
-# with libm) are their own workspaces: formatted and linted here, built and run by the
+echo "== firmware: the onboard C library called from C on emulated Cortex-M4F and Cortex-M7 (QEMU)"
+# crates/cdock-firmware (bare metal: the C program with the static library of
+# crates/cdock-onboard) and crates/cdock-firmware-reference (the same calls on the host in
+# Rust with libm) are their own workspaces: formatted and linted here, built and run by the
 # runner, which fails on any panic, hard fault, stack overflow, timeout or difference.
 firmware_start=$SECONDS
+if ! command -v arm-none-eabi-gcc >/dev/null 2>&1; then
+    echo "arm-none-eabi-gcc is missing: installing the Debian package gcc-arm-none-eabi"
+    sudo_cmd=""
+    if [ "$(id -u)" -ne 0 ] && command -v sudo >/dev/null 2>&1; then sudo_cmd="sudo"; fi
+    if ! { $sudo_cmd apt-get update && DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y --no-install-recommends gcc-arm-none-eabi; }; then
+        echo "ERROR: the firmware test needs arm-none-eabi-gcc (the boards' C compiler) and it could not be installed;" >&2
+        echo "       install the Debian package gcc-arm-none-eabi (apt-get install -y --no-install-recommends gcc-arm-none-eabi)" >&2
+        exit 1
+    fi
+fi
+arm-none-eabi-gcc --version | head -n 1
 if ! command -v qemu-system-arm >/dev/null 2>&1; then
     echo "qemu-system-arm is missing: installing the Debian package qemu-system-arm"
     sudo_cmd=""

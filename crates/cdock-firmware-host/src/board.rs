@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use object::{Object as _, ObjectSection as _, SectionFlags};
 
-use crate::protocol::{StepReport, parse_step};
+use crate::protocol::{Step, parse_step};
 
 /// One emulated board and how to build for it.
 pub struct Board {
@@ -18,8 +18,11 @@ pub struct Board {
     pub machine: &'static str,
     /// QEMU CPU.
     pub cpu: &'static str,
-    /// rustc flags beyond the linker script.
+    /// rustc flags beyond the linker script (the image and the static library).
     pub rustflags: &'static str,
+    /// arm-none-eabi-gcc flags of the C program (beyond the `cc` crate's
+    /// `-mthumb -mfloat-abi=hard -march=armv7e-m`).
+    pub cflags: &'static str,
     /// Expected CPUID part number (0xC24 Cortex-M4, 0xC27 Cortex-M7).
     pub part: u32,
     /// Typical clock of a part with this core, Hz (for the time per step).
@@ -34,6 +37,7 @@ pub const BOARDS: [Board; 2] = [
         machine: "mps2-an386",
         cpu: "cortex-m4",
         rustflags: "-C target-cpu=cortex-m4",
+        cflags: "-mcpu=cortex-m4 -mfpu=fpv4-sp-d16",
         part: 0xC24,
         clock_hz: 168e6,
     },
@@ -45,6 +49,7 @@ pub const BOARDS: [Board; 2] = [
         // `-C target-feature=+fp-armv8d16` gives the same instruction counts to one
         // SysTick tick, and rustc warns that it is an unstable feature.
         rustflags: "-C target-cpu=cortex-m7",
+        cflags: "-mcpu=cortex-m7 -mfpu=fpv5-d16",
         part: 0xC27,
         clock_hz: 600e6,
     },
@@ -58,6 +63,31 @@ pub fn qemu_version() -> Result<String, String> {
         )
     };
     let out = Command::new("qemu-system-arm")
+        .arg("--version")
+        .output()
+        .map_err(|e| missing(e.to_string()))?;
+    if !out.status.success() {
+        return Err(missing(format!("--version exited with {}", out.status)));
+    }
+    Ok(String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .next()
+        .unwrap_or("")
+        .to_string())
+}
+
+/// The C cross compiler of the boards' program (`cc` crate's default for
+/// `thumbv7em-none-eabihf`).
+pub const C_COMPILER: &str = "arm-none-eabi-gcc";
+
+/// The version line of [`C_COMPILER`], or an error naming the package.
+pub fn c_compiler_version() -> Result<String, String> {
+    let missing = |e: String| {
+        format!(
+            "{C_COMPILER} is needed to build the boards' C program ({e}): install the Debian package gcc-arm-none-eabi (apt-get install -y --no-install-recommends gcc-arm-none-eabi)"
+        )
+    };
+    let out = Command::new(C_COMPILER)
         .arg("--version")
         .output()
         .map_err(|e| missing(e.to_string()))?;
@@ -103,21 +133,25 @@ impl Outcome {
 pub struct Report {
     /// All lines.
     pub lines: Vec<String>,
-    /// The `S` lines.
-    pub steps: Vec<StepReport>,
+    /// The `S` lines, each with the ticks and stack of the `T` line before it.
+    pub steps: Vec<Step>,
+    /// The ticks and stack of each `cdock_init` (`INIT` lines).
+    pub inits: Vec<(u32, u32)>,
+    /// The bytes of the program's `CDOCK_CONFIG`, hex (`CONFIG` line).
+    pub config_hex: Option<String>,
     /// CPUID register.
     pub cpuid: Option<u32>,
     /// Calibration: instructions and ticks.
     pub calibration: Option<(f64, f64)>,
-    /// Peak stack of the control steps, bytes.
+    /// Peak stack of the control steps (`cdock_step`), bytes.
     pub stack_steps: u64,
-    /// Peak stack of the set-up (the on-board state built in place in its static), bytes.
+    /// Peak stack of the set-up (`cdock_init`, the state built in place in the
+    /// workspace), bytes.
     pub stack_setup: u64,
-    /// Size of the on-board state (`cdock_core::onboard::OnboardState`: controller,
-    /// allocator with its QP workspace and certificate, potential rules), bytes.
+    /// Bytes of the workspace the state occupies (`cdock_state_size()` on the board).
     pub state_bytes: u64,
-    /// Of which the controller and the allocator, bytes.
-    pub state_parts: (u64, u64),
+    /// Bytes of the workspace the program gives the library (`CDOCK_WORKSPACE_SIZE`).
+    pub workspace_bytes: u64,
     /// Size of the stack region, bytes.
     pub stack_region: u64,
 }
@@ -131,10 +165,21 @@ fn field(line: &str, key: &str) -> Option<u64> {
 impl Report {
     fn parse(text: &str) -> Self {
         let mut r = Self::default();
+        let mut pending = (0_u32, 0_u32);
+        let small = |x: Option<u64>| x.and_then(|v| u32::try_from(v).ok()).unwrap_or(0);
         for line in text.lines() {
             let line = line.trim_end();
-            if let Some(s) = parse_step(line) {
+            if let Some(mut s) = parse_step(line) {
+                (s.ticks, s.stack) = pending;
+                pending = (0, 0);
                 r.steps.push(s);
+            } else if line.starts_with("T ") {
+                pending = (small(field(line, "ticks")), small(field(line, "stack")));
+            } else if line.starts_with("INIT ") {
+                r.inits
+                    .push((small(field(line, "ticks")), small(field(line, "stack"))));
+            } else if let Some(hex) = line.strip_prefix("CONFIG ") {
+                r.config_hex = Some(hex.to_owned());
             } else if let Some(hex) = line.strip_prefix("BOARD cpuid=0x") {
                 r.cpuid = u32::from_str_radix(hex, 16).ok();
             } else if line.starts_with("CALIBRATION") {
@@ -143,10 +188,7 @@ impl Report {
                 }
             } else if line.starts_with("STATE") {
                 r.state_bytes = field(line, "bytes").unwrap_or(0);
-                r.state_parts = (
-                    field(line, "controller").unwrap_or(0),
-                    field(line, "allocator").unwrap_or(0),
-                );
+                r.workspace_bytes = field(line, "workspace").unwrap_or(0);
             } else if line.starts_with("STACK") {
                 r.stack_steps = field(line, "steps_peak").unwrap_or(0);
                 r.stack_setup = field(line, "setup_peak").unwrap_or(0);
@@ -179,31 +221,16 @@ impl Report {
         self.calibration.map_or(f64::NAN, |(i, t)| i / t)
     }
 
-    /// Instructions of each controller step.
-    pub fn control_instructions(&self) -> Vec<f64> {
+    /// Instructions of each `cdock_step` (the controller step and the allocation).
+    pub fn step_instructions(&self) -> Vec<f64> {
         let k = self.instructions_per_tick();
-        self.steps
-            .iter()
-            .map(|s| f64::from(s.control_ticks) * k)
-            .collect()
+        self.steps.iter().map(|s| f64::from(s.ticks) * k).collect()
     }
 
-    /// Instructions of each allocation.
-    pub fn allocation_instructions(&self) -> Vec<f64> {
+    /// Instructions of each `cdock_init`.
+    pub fn init_instructions(&self) -> Vec<f64> {
         let k = self.instructions_per_tick();
-        self.steps
-            .iter()
-            .map(|s| f64::from(s.allocation_ticks) * k)
-            .collect()
-    }
-
-    /// The largest controller step + allocation, instructions.
-    pub fn worst_total_instructions(&self) -> f64 {
-        let k = self.instructions_per_tick();
-        self.steps
-            .iter()
-            .map(|s| f64::from(s.control_ticks + s.allocation_ticks) * k)
-            .fold(0.0, f64::max)
+        self.inits.iter().map(|(t, _)| f64::from(*t) * k).collect()
     }
 
     fn failure(&self) -> Option<String> {
@@ -238,8 +265,49 @@ pub struct BoardRun {
 }
 
 impl Board {
-    /// Builds the image with `inputs` embedded into `dir/<machine>`; returns the ELF.
-    pub fn build(&self, root: &Path, dir: &Path, inputs: &Path) -> Result<PathBuf, String> {
+    /// Builds the board's static library of `crates/cdock-onboard` into
+    /// `dir/<machine>/onboard` (`cargo rustc --crate-type staticlib`, so that fat LTO
+    /// applies as in the image's own profile) and returns its path.
+    fn build_library(&self, root: &Path, dir: &Path) -> Result<PathBuf, String> {
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let target_dir = dir.join(self.machine).join("onboard");
+        let status = Command::new(cargo)
+            .current_dir(root)
+            .args([
+                "rustc",
+                "--release",
+                "--locked",
+                "-p",
+                "cdock-onboard",
+                "--lib",
+            ])
+            .args(["--crate-type", "staticlib", "--no-default-features"])
+            .args(["--features", "libm", "--target", "thumbv7em-none-eabihf"])
+            .args(["--config", "profile.release.lto=\"fat\""])
+            .args(["--config", "profile.release.codegen-units=1"])
+            .args(["--config", "profile.release.debug=true"])
+            .args(["--config", "profile.release.panic=\"abort\""])
+            .arg("--target-dir")
+            .arg(&target_dir)
+            .env("RUSTFLAGS", self.rustflags)
+            .env_remove("CARGO_TARGET_DIR")
+            .env_remove("CARGO_BUILD_TARGET")
+            .status()
+            .map_err(|e| format!("{}: cargo rustc -p cdock-onboard: {e}", self.name))?;
+        if !status.success() {
+            return Err(format!(
+                "{}: building libcdock_onboard.a failed ({status}); is the rustup target thumbv7em-none-eabihf installed?",
+                self.name
+            ));
+        }
+        Ok(target_dir.join("thumbv7em-none-eabihf/release/libcdock_onboard.a"))
+    }
+
+    /// Builds the board's static library and the image with the C program of `program`
+    /// (the folder holding `config.h` and `frames.h`) into `dir/<machine>`; returns the
+    /// ELF.
+    pub fn build(&self, root: &Path, dir: &Path, program: &Path) -> Result<PathBuf, String> {
+        let lib = self.build_library(root, dir)?;
         let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
         let target_dir = dir.join(self.machine);
         let crate_dir = root.join("crates/cdock-firmware");
@@ -253,14 +321,16 @@ impl Board {
                 "RUSTFLAGS",
                 format!("-C link-arg=-Tlink.x {}", self.rustflags),
             )
-            .env("CDOCK_FIRMWARE_INPUTS", inputs)
+            .env("CDOCK_FIRMWARE_PROGRAM", program)
+            .env("CDOCK_ONBOARD_LIB", &lib)
+            .env("CDOCK_FIRMWARE_CFLAGS", self.cflags)
             .env_remove("CARGO_TARGET_DIR")
             .env_remove("CARGO_BUILD_TARGET")
             .status()
             .map_err(|e| format!("{}: cargo build: {e}", self.name))?;
         if !status.success() {
             return Err(format!(
-                "{}: building the firmware failed ({status}); is the rustup target thumbv7em-none-eabihf installed?",
+                "{}: building the firmware failed ({status}); are the rustup target thumbv7em-none-eabihf and {C_COMPILER} installed?",
                 self.name
             ));
         }
@@ -348,10 +418,25 @@ impl Board {
     }
 }
 
-/// Builds `crates/cdock-firmware-reference` (the firmware's loop on the host, cdock-core
-/// without std: libm math) into `dir/reference` and runs it on `inputs`: the outputs the
-/// firmware must reproduce bit for bit.
-pub fn libm_reference(root: &Path, dir: &Path, inputs: &Path) -> Result<Vec<StepReport>, String> {
+/// What the host reference printed: its steps and the bytes of the configuration it used
+/// (hex).
+pub struct Reference {
+    /// One per frame.
+    pub steps: Vec<Step>,
+    /// The `CONFIG` line.
+    pub config_hex: String,
+}
+
+/// Builds `crates/cdock-firmware-reference` (the board program's sequence of calls on the
+/// host in Rust, cdock-core without std: libm math) into `dir/reference` and runs it on
+/// the configuration file `config` and the frames file `frames`: the outputs the boards
+/// must reproduce bit for bit.
+pub fn libm_reference(
+    root: &Path,
+    dir: &Path,
+    config: &Path,
+    frames: &Path,
+) -> Result<Reference, String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let target_dir = dir.join("reference");
     let status = Command::new(cargo)
@@ -368,7 +453,8 @@ pub fn libm_reference(root: &Path, dir: &Path, inputs: &Path) -> Result<Vec<Step
         ));
     }
     let out = Command::new(target_dir.join("release/cdock-firmware-reference"))
-        .arg(inputs)
+        .arg(config)
+        .arg(frames)
         .output()
         .map_err(|e| format!("cdock-firmware-reference: {e}"))?;
     let report = Report::parse(&String::from_utf8_lossy(&out.stdout));
@@ -379,7 +465,10 @@ pub fn libm_reference(root: &Path, dir: &Path, inputs: &Path) -> Result<Vec<Step
             report.tail(5)
         ));
     }
-    Ok(report.steps)
+    Ok(Reference {
+        steps: report.steps,
+        config_hex: report.config_hex.unwrap_or_default(),
+    })
 }
 
 /// Image sizes, bytes.

@@ -1,34 +1,44 @@
-//! Host runner of the bare-metal program `crates/cdock-firmware` (issue 11, flight reuse):
+//! Host runner of the bare-metal program `crates/cdock-firmware` (issues 11 and 23, flight
+//! reuse from C):
 //!
-//! 1. runs the hybrid docking of the demo (`demo().allocated(20e3)`, every control step
-//!    recorded) and takes three windows of contiguous control steps from it: the first
+//! 1. loads `scenarios/hybrid.toml`, exports its onboard configuration as
+//!    `cdock export onboard scenarios/hybrid.toml` does (`cdock_onboard::export`: the
+//!    `cdock_config` and its C initialiser `config.h`) and checks that it is the scenario's
+//!    own controller, allocator and potential rules; runs the scenario with every control
+//!    step recorded and takes three windows of contiguous control steps from it: the first
 //!    steps, the steps around the first stage separation, the steps across the final
 //!    distance (the centres within 5 m: the potentials go to zero there);
-//! 2. computes the host's outputs for them with the same calls the firmware makes (the
-//!    PTSMC step, then [`cdock_core::onboard::allocate_command`] with an allocator built
-//!    afresh at each window start), and checks that over the first window, which starts at
-//!    `t = 0`, they are the simulation's own, bit for bit;
-//! 3. builds the image for the Cortex-M4F (`mps2-an386`, single-precision FPU: f64 in
-//!    software) and the Cortex-M7 (`mps2-an500`, double-precision FPU) with the inputs
-//!    embedded, runs each in `qemu-system-arm` with a time limit, and fails on a panic, a
-//!    hard fault, a stack overflow, a timeout or a missing report;
-//! 4. compares every output with the host's (1e-12 relative; bit identity reported per
-//!    quantity) and prints the instruction counts (median and worst per controller step
-//!    and per allocation), the stack peak of each phase (set-up, steps), the size of the
-//!    on-board state, the largest stack frames of the image (from the functions'
+//! 2. computes the host's outputs for them with std math, the simulation's sequence of
+//!    calls (the allocator built afresh at each window start), and checks that over the
+//!    first window, which starts at `t = 0`, they are the simulation's own, bit for bit;
+//! 3. writes the board's C program's inputs into `target/firmware/program`: `config.h`,
+//!    `frames.h` (the frames' ECI states as a C initialiser), and for the host reference
+//!    `config.bin` (the configuration's bytes) and `frames.bin`; runs
+//!    `crates/cdock-firmware-reference`, the same calls on the host with libm math;
+//! 4. builds, for the Cortex-M4F (`mps2-an386`, single-precision FPU: f64 in software)
+//!    and the Cortex-M7 (`mps2-an500`, double-precision FPU), the static library of
+//!    `crates/cdock-onboard` and the image whose C program (`replay.c`'s loop) calls
+//!    `cdock_init` and `cdock_step` from it; runs each in `qemu-system-arm` with a time
+//!    limit, and fails on a panic, a hard fault, a stack overflow, a timeout or a missing
+//!    report;
+//! 5. checks that the configuration each board compiled is the one the reference used,
+//!    byte for byte, and that every output field of every step is the reference's, bit for
+//!    bit; prints the instruction counts of the C caller's calls (median and worst per
+//!    `cdock_step` and per `cdock_init`), the stack peak of each phase (set-up, steps), the
+//!    state and the workspace, the largest stack frames of the image (from the functions'
 //!    prologues, `frames`) and the image sizes; fails when a step's stack exceeds
-//!    [`STEP_STACK_LIMIT`] or the state [`STATE_LIMIT`] on either board;
-//! 5. checks that its own failure detection works: the M7 image with an injected panic,
+//!    [`STEP_STACK_LIMIT`] or the state or workspace [`STATE_LIMIT`] on either board;
+//! 6. checks that its own failure detection works: the M7 image with an injected panic,
 //!    hard fault, stack overflow and endless loop must each be reported as a failure.
 //!
-//! Run it with `cargo run --release -p cdock-firmware-host` (it needs `qemu-system-arm`
-//! and the `thumbv7em-none-eabihf` target; `scripts/test-all.sh` installs both). Options:
-//! `--window N` (control steps per window, default 50), `--timeout S` (seconds per QEMU
-//! run, default 240).
+//! Run it with `cargo run --release -p cdock-firmware-host` (it needs `qemu-system-arm`,
+//! `arm-none-eabi-gcc` and the `thumbv7em-none-eabihf` target; `scripts/test-all.sh`
+//! installs them). Options: `--window N` (control steps per window, default 50),
+//! `--timeout S` (seconds per QEMU run, default 240).
 
 // The wire format, shared with the firmware (each side uses a part of it).
 #[allow(dead_code)]
-#[path = "../../cdock-firmware/src/protocol.rs"]
+#[path = "../../cdock-firmware-reference/src/protocol.rs"]
 mod protocol;
 
 mod board;
@@ -39,18 +49,16 @@ mod reference;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use board::{BOARDS, Board, BoardRun, Outcome, qemu_version};
+use board::{BOARDS, Board, BoardRun, Outcome, c_compiler_version, qemu_version};
 use compare::{Comparison, compare};
 
-/// Largest relative difference allowed between the firmware's and the host's outputs.
-const TOLERANCE: f64 = 1e-12;
-
-/// Most stack one control step (controller step and allocation, with the frames of the
-/// firmware's loop above them) may take on either board, bytes (16 KiB; issue 23).
+/// Most stack one control step (`cdock_step`: controller step and allocation, with the
+/// frames of the C loop and the Rust start-up above it) may take on either board, bytes
+/// (16 KiB; issue 23).
 const STEP_STACK_LIMIT: u64 = 16 * 1024;
 
-/// Largest on-board state (`cdock_core::onboard::OnboardState`, what a caller-owned
-/// workspace holds) on either board, bytes (32 KiB; issue 23).
+/// Largest on-board state (what `cdock_init` writes into the caller-owned workspace) and
+/// workspace (`CDOCK_WORKSPACE_SIZE`) on either board, bytes (32 KiB; issue 23).
 const STATE_LIMIT: u64 = 32 * 1024;
 
 /// Largest frames printed per board.
@@ -106,11 +114,15 @@ fn main() -> ExitCode {
 fn run() -> Result<(), String> {
     let o = options()?;
     println!("qemu: {}", qemu_version()?);
+    println!("C compiler: {}", c_compiler_version()?);
 
     let start = std::time::Instant::now();
-    let rec = reference::record(o.window)?;
+    let rec = reference::record(&root(), o.window)?;
     println!(
-        "recorded {} control steps of the hybrid docking ({:?} at {:.0} s) in {:.1} s; windows start at steps {:?}, {} steps each",
+        "{}: exported its onboard configuration (cdock export onboard: {} bytes, {} lines of C); recorded {} control steps ({:?} at {:.0} s) in {:.1} s; windows start at steps {:?}, {} steps each",
+        reference::SCENARIO,
+        rec.config.as_bytes().len(),
+        rec.config_h.lines().count(),
         rec.control_steps,
         rec.outcome,
         rec.end_time_s,
@@ -120,7 +132,7 @@ fn run() -> Result<(), String> {
     );
     let host = reference::host_outputs(&rec)?;
     println!(
-        "host reference: window 0 (from t = 0) equals the simulation's own outputs bit for bit over {} steps",
+        "host with std math: window 0 (from t = 0) equals the simulation's own outputs bit for bit over {} steps",
         o.window
     );
     for (w, d) in reference::against_simulation(&rec, &host)?
@@ -133,23 +145,33 @@ fn run() -> Result<(), String> {
     }
 
     let dir = root().join("target/firmware");
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let inputs = dir.join("inputs.bin");
-    let blob = protocol::encode(rec.voltage_max_v, &rec.frames);
-    std::fs::write(&inputs, &blob).map_err(|e| format!("{}: {e}", inputs.display()))?;
+    let program = dir.join("program");
+    std::fs::create_dir_all(&program).map_err(|e| format!("{}: {e}", program.display()))?;
+    let write = |name: &str, bytes: &[u8]| {
+        let path = program.join(name);
+        std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok::<_, String>(path)
+    };
+    write("config.h", rec.config_h.as_bytes())?;
+    write("frames.h", reference::frames_h(&rec).as_bytes())?;
+    let config_bin = write("config.bin", rec.config.as_bytes())?;
+    let frames_bin = write("frames.bin", &protocol::encode_frames(&rec.frames))?;
     println!(
-        "inputs: {} frames, {} bytes, {}",
+        "program: {} frames; config.h, frames.h, config.bin, frames.bin in {}",
         rec.frames.len(),
-        blob.len(),
-        inputs.display()
+        program.display()
     );
 
-    let libm = board::libm_reference(&root(), &dir, &inputs)?;
-    let host_vs_libm = compare(&libm, &host, TOLERANCE)?;
+    let libm = board::libm_reference(&root(), &dir, &config_bin, &frames_bin)?;
+    let config_hex = protocol::hex(rec.config.as_bytes());
+    if libm.config_hex != config_hex {
+        return Err("the host reference did not use the exported configuration".into());
+    }
+    let host_vs_libm = compare(&libm.steps, &host)?;
 
     let mut runs = Vec::new();
     for b in &BOARDS {
-        let elf = b.build(&root(), &dir, &inputs)?;
+        let elf = b.build(&root(), &dir, &program)?;
         let run = b.run(&elf, "", o.timeout_s)?;
         let BoardRun {
             outcome,
@@ -165,13 +187,19 @@ fn run() -> Result<(), String> {
             ));
         }
         b.check_cpu(&report)?;
-        let cmp = compare(&report.steps, &libm, TOLERANCE)?;
-        let against_std = compare(&report.steps, &host, TOLERANCE)?;
+        if report.config_hex.as_deref() != Some(config_hex.as_str()) {
+            return Err(format!(
+                "{}: the configuration the board's C program compiled (config.h) is not the one the host reference used (the exported cdock_config): bytes {:?}, want {config_hex}",
+                b.name, report.config_hex
+            ));
+        }
+        let cmp = compare(&report.steps, &libm.steps)?;
+        let against_std = compare(&report.steps, &host)?;
         let sizes = board::sizes(&elf)?;
         let image = std::fs::read(&elf).map_err(|e| format!("{}: {e}", elf.display()))?;
         let frames = frames::frames(&image).map_err(|e| format!("{}: {e}", elf.display()))?;
         println!(
-            "{}: {} steps run in {:.1} s of emulation, {:.4} instructions per tick (calibration)",
+            "{}: {} steps run in {:.1} s of emulation, {:.4} instructions per tick (calibration); its CDOCK_CONFIG is the exported configuration, byte for byte",
             b.name,
             report.steps.len(),
             seconds,
@@ -182,7 +210,7 @@ fn run() -> Result<(), String> {
 
     println!();
     println!(
-        "== firmware against the host with libm (cdock-firmware-reference: the same code and math library; tolerance {TOLERANCE:e} relative)"
+        "== the boards' C program against the host reference (cdock-firmware-reference: the same calls in Rust with the same math library, libm)"
     );
     for (b, _, cmp, _, _, _) in &runs {
         cmp.print(b.name, true);
@@ -193,24 +221,19 @@ fn run() -> Result<(), String> {
     );
     host_vs_libm.print("host with libm against host with std", false);
     for (b, _, _, against_std, _, _) in &runs {
-        let worst = against_std
-            .quantities
-            .iter()
-            .map(|q| q.max_relative)
-            .fold(0.0, f64::max);
         println!(
-            "{}: largest relative difference from the std host {worst:.3e} ({} values beyond {TOLERANCE:e})",
+            "{}: largest relative difference from the std host {:.3e}",
             b.name,
-            against_std.failures.len()
+            against_std.worst()
         );
     }
     println!();
     print_cost(&runs);
     print_memory(&runs);
     for (b, _, cmp, _, _, _) in &runs {
-        if !cmp.failures.is_empty() {
+        if !cmp.bit_identical() {
             return Err(format!(
-                "{}: outputs differ from the host's by more than {TOLERANCE:e} relative",
+                "{}: outputs differ from the host reference's bits",
                 b.name
             ));
         }
@@ -220,7 +243,7 @@ fn run() -> Result<(), String> {
     println!();
     println!("== failure detection (M7 image with injected faults; each must fail)");
     let m7 = BOARDS.last().ok_or("no boards")?;
-    let elf = m7.build(&root(), &dir, &inputs)?; // built above: cargo has nothing to do
+    let elf = m7.build(&root(), &dir, &program)?; // built above: cargo has nothing to do
     for (fault, want) in [
         ("panic", "PANIC"),
         ("hardfault", "HARDFAULT"),
@@ -242,12 +265,14 @@ fn run() -> Result<(), String> {
             ));
         }
     }
-    println!("firmware: all outputs agree with the host's on both boards");
+    println!(
+        "firmware: the C program's outputs are the host reference's, bit for bit, on both boards"
+    );
     Ok(())
 }
 
-/// One board's run: the board, its report, the comparisons with the libm and the std
-/// host, the image sizes and its stack frames.
+/// One board's run: the board, its report, the comparisons with the libm reference and
+/// the std host, the image sizes and its stack frames.
 type Run<'a> = (
     &'a Board,
     board::Report,
@@ -261,18 +286,12 @@ type Run<'a> = (
 fn print_memory(runs: &[Run]) {
     println!();
     println!(
-        "== memory (stack: painted at reset, repainted before the set-up and before every step, high-water mark read after it; frames: each function's prologue in the ELF)"
+        "== memory (stack: painted at reset, repainted before each cdock_init and cdock_step, high-water mark read after it; frames: each function's prologue in the ELF)"
     );
     for (b, r, _, _, _, frames) in runs {
         println!(
-            "{}: stack peak: set-up {} B, steps {} B (limit {STEP_STACK_LIMIT} B, region {} B); on-board state {} B (limit {STATE_LIMIT} B: controller {} B, allocator {} B)",
-            b.name,
-            r.stack_setup,
-            r.stack_steps,
-            r.stack_region,
-            r.state_bytes,
-            r.state_parts.0,
-            r.state_parts.1
+            "{}: stack peak: set-up (cdock_init) {} B, steps (cdock_step) {} B (limit {STEP_STACK_LIMIT} B, region {} B); state {} B of the workspace's {} B (limit {STATE_LIMIT} B)",
+            b.name, r.stack_setup, r.stack_steps, r.stack_region, r.state_bytes, r.workspace_bytes
         );
         println!("  largest stack frames:");
         for f in frames.iter().take(TOP_FRAMES) {
@@ -281,12 +300,12 @@ fn print_memory(runs: &[Run]) {
     }
 }
 
-/// Fails when a step's stack or the state exceeds its limit on some board.
+/// Fails when a step's stack, the state or the workspace exceeds its limit on some board.
 fn check_memory(runs: &[Run]) -> Result<(), String> {
     for (b, r, _, _, _, _) in runs {
-        if r.stack_steps == 0 || r.state_bytes == 0 {
+        if r.stack_steps == 0 || r.state_bytes == 0 || r.workspace_bytes == 0 {
             return Err(format!(
-                "{}: the firmware reported no stack peak or state size",
+                "{}: the firmware reported no stack peak, state or workspace size",
                 b.name
             ));
         }
@@ -296,10 +315,18 @@ fn check_memory(runs: &[Run]) -> Result<(), String> {
                 b.name, r.stack_steps
             ));
         }
-        if r.state_bytes > STATE_LIMIT {
+        for (what, bytes) in [("state", r.state_bytes), ("workspace", r.workspace_bytes)] {
+            if bytes > STATE_LIMIT {
+                return Err(format!(
+                    "{}: the {what} is {bytes} B, above the limit of {STATE_LIMIT} B (32 KiB)",
+                    b.name
+                ));
+            }
+        }
+        if r.state_bytes > r.workspace_bytes {
             return Err(format!(
-                "{}: the on-board state is {} B, above the limit of {STATE_LIMIT} B (32 KiB)",
-                b.name, r.state_bytes
+                "{}: the state ({} B) does not fit the workspace ({} B)",
+                b.name, r.state_bytes, r.workspace_bytes
             ));
         }
     }
@@ -308,27 +335,28 @@ fn check_memory(runs: &[Run]) -> Result<(), String> {
 
 fn print_cost(runs: &[Run]) {
     println!(
-        "== cost on target (instructions = SysTick ticks x calibrated instructions/tick under -icount shift=0)"
+        "== cost on target of the C caller's calls (instructions = SysTick ticks x calibrated instructions/tick under -icount shift=0)"
     );
     println!(
-        "| board | controller step: median / worst | allocation: median / worst | stack peak (steps / set-up) | on-board state | flash | static RAM | worst step + allocation at clock |"
+        "| board | cdock_step (controller + allocation): median / worst | cdock_init: median / worst | stack peak (steps / set-up) | state (workspace) | flash | static RAM | worst step at clock |"
     );
     println!("|---|---|---|---|---|---|---|---|");
     for (b, r, _, _, s, _) in runs {
-        let c = r.control_instructions();
-        let a = r.allocation_instructions();
-        let worst_total = r.worst_total_instructions();
-        let ms = worst_total / b.clock_hz * 1e3;
+        let steps = r.step_instructions();
+        let inits = r.init_instructions();
+        let worst = compare::max(&steps);
+        let ms = worst / b.clock_hz * 1e3;
         println!(
-            "| {} | {:.0} / {:.0} | {:.0} / {:.0} | {} B / {} B | {} B | {} B | {} B | {:.2} ms at {:.0} MHz ({:.3} % of the 1 s period) |",
+            "| {} | {:.0} / {:.0} | {:.0} / {:.0} | {} B / {} B | {} B ({} B) | {} B | {} B | {:.2} ms at {:.0} MHz ({:.3} % of the 1 s period) |",
             b.name,
-            compare::median(&c),
-            compare::max(&c),
-            compare::median(&a),
-            compare::max(&a),
+            compare::median(&steps),
+            worst,
+            compare::median(&inits),
+            compare::max(&inits),
             r.stack_steps,
             r.stack_setup,
             r.state_bytes,
+            r.workspace_bytes,
             s.flash,
             s.ram,
             ms,

@@ -1,22 +1,35 @@
-//! The recorded inputs and the host's outputs for them.
+//! The scenario, its onboard configuration, the recorded inputs and the host's outputs for
+//! them.
 
-use cdock_core::control::Controller as _;
-use cdock_core::demo::{DEMO_FINAL_DISTANCE_M, demo};
+use std::fmt::Write as _;
+use std::path::Path;
+
+use cdock_core::control::{AnyController, ControlInput, Controller as _};
 use cdock_core::onboard::allocate_command;
-use cdock_core::sim::{Actuation, Allocated, Outcome, Record, SimConfig, simulate};
-use nalgebra::Vector3;
+use cdock_core::orbit::Mee;
+use cdock_core::scenario::Loaded;
+use cdock_core::sim::{Actuation, Allocated, Outcome, Record, simulate};
+use cdock_onboard::cdock_config;
+use cdock_onboard::cdock_output;
+use cdock_onboard::export::{c_initialiser, hex_float, onboard_config};
+use nalgebra::{Vector3, Vector6};
 
-use crate::protocol::{Frame, StepReport, allocation_values, control_values};
+use crate::protocol::{Frame, Step, output_fields};
 
-/// The demo's potential limit, V (the hybrid run).
-const VOLTAGE_MAX_V: f64 = 20e3;
+/// The scenario the firmware runs, relative to the repository's root (as
+/// `cdock export onboard scenarios/hybrid.toml` is run there).
+pub const SCENARIO: &str = "scenarios/hybrid.toml";
 
-/// A host run of the hybrid docking and the windows taken from it.
+/// A host run of the scenario, its onboard configuration and the windows taken from it.
 pub struct Recording {
-    /// The run's settings.
-    pub config: SimConfig,
+    /// The scenario, loaded and built.
+    pub loaded: Loaded,
     /// Its allocated actuation.
     pub allocated: Allocated,
+    /// Its onboard configuration ([`onboard_config`], what `cdock export onboard` writes).
+    pub config: cdock_config,
+    /// The configuration as `cdock export onboard` prints it: `config.h`.
+    pub config_h: String,
     /// Every control step's record (`records[k]` at `t = k dt`).
     pub records: Vec<Record>,
     /// Number of control steps.
@@ -27,30 +40,53 @@ pub struct Recording {
     pub end_time_s: f64,
     /// First step of each window.
     pub window_starts: [usize; 3],
-    /// The frames of all windows, in order.
+    /// The frames of all windows, in order (ECI states from the recorded MEE).
     pub frames: Vec<Frame>,
-    /// The allocator's potential limit, V.
-    pub voltage_max_v: f64,
 }
 
 fn err<E: std::fmt::Display>(what: &'static str) -> impl Fn(E) -> String {
     move |e| format!("{what}: {e}")
 }
 
-/// Runs the hybrid demo with every control step recorded and takes `window` steps from
+fn mee(v: &[f64; 6]) -> Result<Mee, String> {
+    Mee::try_from_vector(&Vector6::from(*v)).map_err(err("recorded MEE"))
+}
+
+/// Loads [`SCENARIO`] from `root`, exports its onboard configuration as the CLI does,
+/// checks that the configuration is the scenario's own controller, allocator and
+/// potential rules, runs it with every control step recorded and takes `window` steps from
 /// `t = 0`, around the first separation and across the final distance.
-pub fn record(window: usize) -> Result<Recording, String> {
-    let d = demo()
-        .and_then(|d| d.allocated(VOLTAGE_MAX_V))
-        .map_err(err("demo"))?;
-    let mut config = d.config;
-    config.record_every = 1;
-    let Actuation::Allocated(allocated) = config.actuation else {
-        return Err("the hybrid demo is not allocated".into());
+pub fn record(root: &Path, window: usize) -> Result<Recording, String> {
+    let path = root.join(SCENARIO);
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    // As `cdock export onboard scenarios/hybrid.toml` from the root: that label, the stem
+    // as the default name.
+    let loaded = Loaded::from_text(&text, SCENARIO, "hybrid").map_err(err(SCENARIO))?;
+    let config = onboard_config(&loaded.built, loaded.name()).map_err(err(SCENARIO))?;
+    let config_h = c_initialiser(&config, loaded.name(), &loaded.label);
+    let Actuation::Allocated(allocated) = loaded.built.config.actuation else {
+        return Err(format!("{SCENARIO} is not allocated"));
     };
-    let mut controller = d.controller(false).map_err(err("controller"))?;
-    let result = simulate(&config, &mut controller).map_err(err("simulation"))?;
-    let dt = config.control_period_s;
+    let parts = config
+        .parts()
+        .map_err(|code| format!("{SCENARIO}: the exported configuration is refused: {code:?}"))?;
+    let AnyController::Ptsmc(ptsmc) = &loaded.built.controller else {
+        return Err(format!("{SCENARIO}: the controller is not the PTSMC"));
+    };
+    if parts.allocator != allocated.config
+        || parts.rules != allocated.potential_rules()
+        || parts.controller != *ptsmc
+    {
+        return Err(format!(
+            "{SCENARIO}: the exported configuration is not the scenario's controller, allocator and potential rules"
+        ));
+    }
+
+    let mut config_sim = loaded.built.config;
+    config_sim.record_every = 1;
+    let mut controller = loaded.built.controller.clone();
+    let result = simulate(&config_sim, &mut controller).map_err(err("simulation"))?;
+    let dt = config_sim.control_period_s;
     let control_steps = usize::try_from(result.summary.control_steps).unwrap_or(usize::MAX);
     let records: Vec<Record> = result.records.into_iter().take(control_steps).collect();
     for (k, r) in records.iter().enumerate() {
@@ -61,14 +97,14 @@ pub fn record(window: usize) -> Result<Recording, String> {
             ));
         }
     }
-    let separation_s = config
+    let separation_s = config_sim
         .staging
         .and_then(|s| s.schedule.separation_time_s(1).ok())
-        .ok_or("the demo has no stage separation")?;
+        .ok_or("the scenario has no stage separation")?;
     let separation = (separation_s / dt) as usize;
     let crossing = records
         .iter()
-        .position(|r| Vector3::from(r.rho_m).norm() < DEMO_FINAL_DISTANCE_M)
+        .position(|r| Vector3::from(r.rho_m).norm() < allocated.final_distance_m)
         .ok_or("the run never came within the final distance")?;
     let half = window / 2;
     let window_starts = [0, separation - half, crossing - half];
@@ -78,40 +114,87 @@ pub fn record(window: usize) -> Result<Recording, String> {
             records.len()
         ));
     }
+    let mu = config_sim.mu_m3_s2;
     let mut frames = Vec::new();
     for (w, &start) in window_starts.iter().enumerate() {
         for (k, r) in records.iter().enumerate().skip(start).take(window) {
+            let target = mee(&r.target_mee)?
+                .to_cartesian(mu)
+                .map_err(err("target"))?;
+            let chaser = mee(&r.chaser_mee)?
+                .to_cartesian(mu)
+                .map_err(err("chaser"))?;
             frames.push(Frame {
                 window: u32::try_from(w).unwrap_or(u32::MAX),
                 step: u32::try_from(k).map_err(err("step"))?,
-                t_s: r.t_s,
-                target: r.target_mee,
-                chaser: r.chaser_mee,
-                mass_kg: r.mass_kg,
+                input: cdock_onboard::cdock_input {
+                    t_s: r.t_s,
+                    target_r_eci_m: target.r_m.into(),
+                    target_v_eci_mps: target.v_mps.into(),
+                    chaser_r_eci_m: chaser.r_m.into(),
+                    chaser_v_eci_mps: chaser.v_mps.into(),
+                    chaser_mass_kg: r.mass_kg,
+                },
             });
         }
     }
     Ok(Recording {
-        config,
+        loaded,
         allocated,
+        config,
+        config_h,
         records,
         control_steps,
         outcome: result.summary.outcome,
         end_time_s: result.summary.end_time_s,
         window_starts,
         frames,
-        voltage_max_v: VOLTAGE_MAX_V,
     })
 }
 
-/// The host's outputs for the frames: the simulation's controller and allocator kind,
-/// the allocator built afresh at each window start, then called in order.
-pub fn host_outputs(rec: &Recording) -> Result<Vec<StepReport>, String> {
-    let d = demo()
-        .and_then(|d| d.allocated(rec.voltage_max_v))
-        .map_err(err("demo"))?;
-    let mut controller = d.controller(false).map_err(err("controller"))?;
+/// The frames as the C initialiser `frames.h` of the board's program: `static const
+/// cdock_replay_frame CDOCK_FRAMES[]`, every double exact.
+pub fn frames_h(rec: &Recording) -> String {
+    let mut s = format!(
+        "/*\n * {} control instants recorded from a host run of {SCENARIO} (windows starting at\n * steps {:?}), written by cdock-firmware-host: window, control step, cdock_input (t_s,\n * target r and v, chaser r and v in ECI, chaser mass). Every double is exact.\n */\n#include \"replay.h\"\n\nstatic const cdock_replay_frame CDOCK_FRAMES[] = {{\n",
+        rec.frames.len(),
+        rec.window_starts
+    );
+    let v3 = |v: &[f64; 3]| {
+        format!(
+            "{{{}, {}, {}}}",
+            hex_float(v[0]),
+            hex_float(v[1]),
+            hex_float(v[2])
+        )
+    };
+    for f in &rec.frames {
+        let i = &f.input;
+        let _ = writeln!(
+            s,
+            "    {{{}u, {}u, {{{}, {}, {}, {}, {}, {}}}}},",
+            f.window,
+            f.step,
+            hex_float(i.t_s),
+            v3(&i.target_r_eci_m),
+            v3(&i.target_v_eci_mps),
+            v3(&i.chaser_r_eci_m),
+            v3(&i.chaser_v_eci_mps),
+            hex_float(i.chaser_mass_kg)
+        );
+    }
+    s.push_str("};\n");
+    s
+}
+
+/// The host's outputs for the frames, with std math (the simulation's): the scenario's
+/// controller and allocator, the allocator built afresh at each window start, then called
+/// in order with the simulation's per-step sequence (the controller on the recorded MEE,
+/// [`allocate_command`]).
+pub fn host_outputs(rec: &Recording) -> Result<Vec<Step>, String> {
+    let mut controller = rec.loaded.built.controller.clone();
     let rules = rec.allocated.potential_rules();
+    let mu = rec.loaded.built.config.mu_m3_s2;
     let mut allocator = None;
     let mut window = None;
     let mut out = Vec::with_capacity(rec.frames.len());
@@ -121,47 +204,57 @@ pub fn host_outputs(rec: &Recording) -> Result<Vec<StepReport>, String> {
             window = Some(f.window);
         }
         let alloc = allocator.as_mut().ok_or("no allocator")?;
-        let input = f.input().map_err(err("frame"))?;
+        let r = rec
+            .records
+            .get(f.step as usize)
+            .ok_or("step outside the run")?;
+        let input = ControlInput {
+            t_s: r.t_s,
+            target: mee(&r.target_mee)?,
+            chaser: mee(&r.chaser_mee)?,
+            mass_kg: r.mass_kg,
+        };
         let command = controller.step(&input).map_err(err("controller step"))?;
-        let allocation = allocate_command(alloc, &rules, rec.config.mu_m3_s2, &input, &command)
-            .map_err(err("allocation"))?;
-        out.push(StepReport {
+        let allocation =
+            allocate_command(alloc, &rules, mu, &input, &command).map_err(err("allocation"))?;
+        out.push(Step {
             window: f.window,
             step: f.step,
-            control_ticks: 0,
-            allocation_ticks: 0,
-            control: control_values(&command),
-            allocation: allocation_values(&allocation),
+            status: 0,
+            fields: output_fields(&cdock_output::new(&command, &allocation)),
+            ticks: 0,
+            stack: 0,
         });
     }
     Ok(out)
 }
 
 /// The simulation's recorded numbers of a control step that the host reference also
-/// computes: sigma, xi, the demand (control values 13..16, 7..13, 3..6) and `V_c, V_t,
-/// I_g`, the thruster currents, the mass flow (allocation values 0..3, 10.., 7).
-fn pairs(r: &Record, s: &StepReport) -> Vec<(f64, f64)> {
-    let c = &s.control;
-    let a = &s.allocation;
-    let zip = |sim: &[f64], replay: Option<&[f64]>| -> Vec<(f64, f64)> {
-        sim.iter()
-            .copied()
-            .zip(replay.unwrap_or(&[]).iter().copied())
-            .collect()
+/// computes, by the name of the output field: the demand, xi, sigma, `V_c`, `V_t`, `I_g`,
+/// the thruster currents and the mass flow.
+fn recorded(r: &Record) -> Vec<(String, f64)> {
+    let mut v = Vec::new();
+    let mut push = |name: &str, x: &[f64]| {
+        for (i, y) in x.iter().enumerate() {
+            v.push((format!("{name}[{i}]"), *y));
+        }
     };
-    let mut v = zip(&r.demand_rtn_mps2, c.get(3..6));
-    v.extend(zip(&r.xi, c.get(7..13)));
-    v.extend(zip(&r.sigma, c.get(13..16)));
+    push("demand_rtn_mps2", &r.demand_rtn_mps2);
+    push("xi", &r.xi);
+    push("sigma", &r.sigma);
     if let Some(act) = &r.actuator {
-        let head = [
-            act.chaser_potential_v,
-            act.target_potential_v,
-            act.gun_current_a,
-        ];
-        v.extend(zip(&head, a.get(0..3)));
-        let currents: Vec<f64> = act.thruster_currents_a.iter().flatten().copied().collect();
-        v.extend(zip(&currents, a.get(10..34)));
-        v.extend(zip(&[act.mass_flow_kg_s], a.get(7..8)));
+        let pos: Vec<f64> = act.thruster_currents_a.iter().map(|c| c[0]).collect();
+        let neg: Vec<f64> = act.thruster_currents_a.iter().map(|c| c[1]).collect();
+        push("thruster_positive_a", &pos);
+        push("thruster_negative_a", &neg);
+        for (name, x) in [
+            ("chaser_potential_v", act.chaser_potential_v),
+            ("target_potential_v", act.target_potential_v),
+            ("gun_current_a", act.gun_current_a),
+            ("mass_flow_kg_s", act.mass_flow_kg_s),
+        ] {
+            v.push((name.to_owned(), x));
+        }
     }
     v
 }
@@ -171,19 +264,29 @@ fn pairs(r: &Record, s: &StepReport) -> Vec<(f64, f64)> {
 /// calls), and returns for each window the largest relative difference from the
 /// simulation's numbers (later windows start with a fresh allocator, the simulation's
 /// had all the earlier steps).
-pub fn against_simulation(rec: &Recording, host: &[StepReport]) -> Result<Vec<f64>, String> {
+pub fn against_simulation(rec: &Recording, host: &[Step]) -> Result<Vec<f64>, String> {
     let mut worst = vec![0.0_f64; rec.window_starts.len()];
     for s in host {
         let k = s.step as usize;
         let r = rec.records.get(k).ok_or("step outside the run")?;
-        for (sim, replay) in pairs(r, s) {
+        let pairs = recorded(r);
+        if pairs.len() < 30 {
+            return Err(format!("step {k}: the record has no allocation"));
+        }
+        for (name, sim) in pairs {
+            let replay = s
+                .fields
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, b)| f64::from_bits(*b))
+                .ok_or_else(|| format!("the output has no field {name}"))?;
             let rel = crate::compare::relative(sim, replay);
             if let Some(w) = worst.get_mut(s.window as usize) {
                 *w = w.max(rel);
             }
             if s.window == 0 && sim.to_bits() != replay.to_bits() {
                 return Err(format!(
-                    "step {k}: the host replay gives {replay:e}, the simulation {sim:e}: the on-board sequence is not the simulation's"
+                    "step {k} {name}: the host replay gives {replay:e}, the simulation {sim:e}: the on-board sequence is not the simulation's"
                 ));
             }
         }

@@ -1,61 +1,80 @@
-//! The firmware's per-frame loop (`crates/cdock-firmware/src/main.rs`) on the host, with
-//! cdock-core built without `std`: its float functions come from the `libm` crate, as on
-//! the microcontroller, so the outputs are the ones the firmware must reproduce bit for
-//! bit. Reads the input blob named on the command line, prints one `S` line per frame
-//! (ticks 0) and `END`.
+//! The host reference of the board's C program (`crates/cdock-firmware`): the same
+//! sequence of calls on the host, in Rust, with cdock-core built without `std` (its float
+//! functions from the `libm` crate, as on the microcontroller), so its outputs are the ones
+//! the boards must reproduce bit for bit.
+//!
+//! `cdock-firmware-reference CONFIG.bin FRAMES.bin` reads the configuration (the bytes of
+//! the `cdock_config` that `cdock_onboard::export::onboard_config` gives for the scenario,
+//! the one `cdock export onboard` writes as C) and the frames (`protocol`), prints
+//! `CONFIG <hex>` (the bytes it used), then for every frame one `S` line and `END`. At the
+//! first frame of each window it builds the controller, the allocator and the potential
+//! rules afresh from the configuration (`cdock_config::parts`), as `cdock_init` does; at
+//! every frame it runs the PTSMC step on the ECI states
+//! (`Ptsmc::step_cartesian`) and allocates its command
+//! (`cdock_core::onboard::allocate_command_eci`), the calls `cdock_step` makes.
 
-// The wire format, shared with the firmware and the runner.
+// The wire format, shared with the runner.
 #[allow(dead_code)]
-#[path = "../../cdock-firmware/src/protocol.rs"]
 mod protocol;
 
 use std::process::ExitCode;
 
-use cdock_core::allocation::{ActiveSetAllocator, Allocator as _};
-use cdock_core::constants::MU_EARTH_M3_S2;
-use cdock_core::control::Controller as _;
-use cdock_core::demo::{demo_allocated_controller, demo_allocator_config, demo_potential_rules};
-use cdock_core::onboard::allocate_command;
+use cdock_core::allocation::ActiveSetAllocator;
+use cdock_core::onboard::allocate_command_eci;
+use cdock_core::orbit::CartesianState;
+use cdock_onboard::cdock_output;
+use nalgebra::Vector3;
 
-use protocol::{StepReport, allocation_values, control_values, frames, header, write_step};
+use protocol::{decode_config, decode_frames, hex, write_step};
 
 fn run() -> Result<(), String> {
-    let path = std::env::args()
-        .nth(1)
-        .ok_or("usage: cdock-firmware-reference INPUTS.bin")?;
-    let bytes = std::fs::read(&path).map_err(|e| format!("{path}: {e}"))?;
-    let h = header(&bytes).map_err(|e| e.to_string())?;
-    let core = |e: cdock_core::Error| e.to_string();
-    let mut controller = demo_allocated_controller().map_err(core)?;
-    let rules = demo_potential_rules();
-    let config = demo_allocator_config(h.voltage_max_v).map_err(core)?;
-    let mut allocator = ActiveSetAllocator::try_new(config).map_err(|e| e.to_string())?;
+    let mut args = std::env::args().skip(1);
+    let (Some(config_path), Some(frames_path), None) = (args.next(), args.next(), args.next())
+    else {
+        return Err("usage: cdock-firmware-reference CONFIG.bin FRAMES.bin".into());
+    };
+    let read = |p: &str| std::fs::read(p).map_err(|e| format!("{p}: {e}"));
+    let config = decode_config(&read(&config_path)?).map_err(|e| format!("{config_path}: {e}"))?;
+    let frames = decode_frames(&read(&frames_path)?).map_err(|e| format!("{frames_path}: {e}"))?;
+    let parts = config
+        .parts()
+        .map_err(|code| format!("{config_path}: the configuration is refused: {code:?}"))?;
+    let mut out = format!("CONFIG {}\n", hex(config.as_bytes()));
     let mut window = None;
-    let mut out = String::new();
-    let mut count = 0_u32;
-    for frame in frames(&bytes) {
-        if window != Some(frame.window) {
-            // A window starts cold, as on the target.
-            allocator.reset_warm_start();
-            window = Some(frame.window);
+    let mut allocator = None;
+    for f in &frames {
+        if window != Some(f.window) {
+            // A window starts from a fresh state, as after cdock_init.
+            allocator =
+                Some(ActiveSetAllocator::try_new(parts.allocator).map_err(|e| e.to_string())?);
+            window = Some(f.window);
         }
-        let input = frame.input().map_err(|e| e.to_string())?;
-        let command = controller.step(&input).map_err(|e| e.to_string())?;
-        let allocation = allocate_command(&mut allocator, &rules, MU_EARTH_M3_S2, &input, &command)
-            .map_err(|e| core(e.into()))?;
-        let report = StepReport {
-            window: frame.window,
-            step: frame.step,
-            control_ticks: 0,
-            allocation_ticks: 0,
-            control: control_values(&command),
-            allocation: allocation_values(&allocation),
+        let alloc = allocator.as_mut().ok_or("no allocator")?;
+        let i = &f.input;
+        let state = |r: &[f64; 3], v: &[f64; 3]| {
+            CartesianState::try_new(Vector3::from(*r), Vector3::from(*v))
+                .map_err(|e| format!("window {} step {}: {e}", f.window, f.step))
         };
-        write_step(&mut out, &report).map_err(|e| e.to_string())?;
-        count += 1;
+        let target = state(&i.target_r_eci_m, &i.target_v_eci_mps)?;
+        let chaser = state(&i.chaser_r_eci_m, &i.chaser_v_eci_mps)?;
+        let command = parts
+            .controller
+            .step_cartesian(i.t_s, &target, &chaser, i.chaser_mass_kg)
+            .map_err(|e| e.to_string())?;
+        let allocation = allocate_command_eci(
+            alloc,
+            &parts.rules,
+            &target,
+            &chaser,
+            i.chaser_mass_kg,
+            &command,
+        )
+        .map_err(|e| e.to_string())?;
+        let output = cdock_output::new(&command, &allocation);
+        write_step(&mut out, f.window, f.step, 0, &output).map_err(|e| e.to_string())?;
     }
     print!("{out}");
-    println!("END frames={count} expected={}", h.frames);
+    println!("END frames={} expected={}", frames.len(), frames.len());
     Ok(())
 }
 

@@ -1,17 +1,22 @@
-//! Bare-metal run of the cdock flight software on a Cortex-M (QEMU `mps2-an386`, Cortex-M4F,
-//! or `mps2-an500`, Cortex-M7): for every frame of a sequence recorded from a host run of
-//! the hybrid docking (embedded in the image, see `protocol`), the PTSMC step and the
-//! allocation of its command by the no_std active-set allocator, called in order on
-//! contiguous control steps as the simulation calls them ([`cdock_core::onboard`]),
-//! with the allocator started cold at the first frame of each window.
+//! Bare-metal run of the onboard C library on a Cortex-M (QEMU `mps2-an386`, Cortex-M4F,
+//! or `mps2-an500`, Cortex-M7): the C program `c/firmware.c` runs the replay loop of
+//! `crates/cdock-onboard/c/replay.c` (the one the host's C test runs) over control instants
+//! recorded from a host run of the hybrid docking, calling `cdock_init` at the start of each
+//! window and `cdock_step` at every instant, from the board's static library
+//! `libcdock_onboard.a`, with the configuration `cdock export onboard
+//! scenarios/hybrid.toml` writes (`config.h`). See `build.rs`.
 //!
-//! No heap: the on-board state ([`OnboardState`]: controller, allocator, potential rules)
-//! is built in place in a static ([`cortex_m::singleton!`], [`OnboardState::init_in`]),
-//! never on the stack. Reports go to the host over semihosting (`protocol`): each step's
-//! outputs as f64 bit patterns with the SysTick ticks of the controller step and of the
-//! allocation, the size of the state and the stack peak of each phase, then `END`.
-//! Any failure (an error, a panic, a hard fault, a stack that reached the end of its
-//! region) prints a line naming it and exits QEMU with a failure status.
+//! This Rust side is the start-up (cortex-m-rt), the measurements around the library's
+//! calls and the output: the replay calls back [`event`] before and after each
+//! `cdock_init` and before each `cdock_step`, and [`sink`] after each step. Before each call
+//! the stack's unused part is repainted and SysTick read; after it SysTick and the stack's
+//! high-water mark are read. Reports go to the host over semihosting: the bytes of the
+//! program's `CDOCK_CONFIG`, the state's size, for each `cdock_init` a line `INIT` with
+//! its ticks and stack, for each step a line `T` with its ticks and stack and the C
+//! program's report line `S` (every field of `cdock_output` as its bit pattern), then the
+//! stack peak of each phase and `END`. Any failure (a refused `cdock_init`, a panic, a hard
+//! fault, a stack that reached the end of its region) prints a line naming it and exits
+//! QEMU with a failure status.
 //!
 //! Counting: under QEMU's `-icount shift=0` every instruction advances virtual time by
 //! 1 ns and SysTick, on the 25 MHz core clock of these boards, ticks once per 40
@@ -25,29 +30,43 @@
 #![no_std]
 #![no_main]
 
-// Shared with the host runner: each side uses a part of it.
-#[allow(dead_code)]
-mod protocol;
-
+use core::ffi::{c_char, c_int, c_void};
 use core::fmt;
 use core::hint::black_box;
 
-use core::mem::{MaybeUninit, size_of};
-
-use cdock_core::allocation::{ActiveSetAllocator, Allocation, Allocator as _};
-use cdock_core::constants::MU_EARTH_M3_S2;
-use cdock_core::control::{ControlInput, ControlOutput, Controller as _, Ptsmc};
-use cdock_core::demo::{demo_allocated_controller, demo_allocator_config, demo_potential_rules};
-use cdock_core::onboard::{OnboardState, PotentialRules, allocate_command};
 use cortex_m::peripheral::SYST;
 use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::{ExceptionFrame, entry, exception};
-use cortex_m_semihosting::{debug, hprintln};
+use cortex_m_semihosting::{debug, hprint, hprintln};
 
-use protocol::{StepReport, allocation_values, control_values, frames, header, write_step};
+/// `cdock_replay_event` codes (`crates/cdock-onboard/c/replay.h`).
+const BEFORE_INIT: c_int = 0;
+/// After `cdock_init`.
+const AFTER_INIT: c_int = 1;
+/// Before `cdock_step`.
+const BEFORE_STEP: c_int = 2;
 
-/// The recorded inputs (`build.rs`).
-static INPUTS: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/inputs.bin"));
+/// `void (*)(void *ctx, int event)`.
+type EventFn = unsafe extern "C" fn(*mut c_void, c_int);
+/// `void (*)(void *ctx, const cdock_replay_frame *, cdock_status, const cdock_output *)`.
+type SinkFn = unsafe extern "C" fn(*mut c_void, *const c_void, i32, *const c_void);
+
+// The C program (c/firmware.c) and the library (cdock_onboard.h). The C structs stay
+// opaque here: the C side formats them.
+unsafe extern "C" {
+    fn cdock_firmware_run(event: Option<EventFn>, sink: Option<SinkFn>, ctx: *mut c_void) -> i32;
+    safe fn cdock_firmware_frame_count() -> usize;
+    safe fn cdock_firmware_workspace_size() -> usize;
+    fn cdock_firmware_config(size: *mut usize) -> *const u8;
+    fn cdock_firmware_format(
+        frame: *const c_void,
+        status: i32,
+        output: *const c_void,
+        len: *mut usize,
+    ) -> *const u8;
+    safe fn cdock_state_size() -> usize;
+    safe fn cdock_status_name(code: i32) -> *const c_char;
+}
 
 /// SysTick is a 24-bit down-counter.
 const SYST_MASK: u32 = 0x00FF_FFFF;
@@ -57,23 +76,28 @@ const CALIBRATION_LOOPS: u32 = 20_000_000;
 
 /// What can stop the run.
 enum Failure {
-    Inputs(protocol::ProtocolError),
-    Core(cdock_core::Error),
-    Orbit(cdock_core::orbit::OrbitError),
+    /// `cdock_init` refused the configuration: its status code.
+    Init(i32),
     NoPeripherals,
-    AllocatorTaken,
     StackOverflow,
     Report,
+    UnknownEvent(c_int),
 }
 
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Inputs(e) => write!(f, "{e}"),
-            Self::Core(e) => write!(f, "cdock-core: {e}"),
-            Self::Orbit(e) => write!(f, "input state: {e}"),
+            Self::Init(code) => {
+                // SAFETY: cdock_status_name returns a static NUL-terminated string, never
+                // null.
+                let name = unsafe { core::ffi::CStr::from_ptr(cdock_status_name(*code)) };
+                write!(
+                    f,
+                    "cdock_init refused the configuration: status {code} {}",
+                    name.to_str().unwrap_or("?")
+                )
+            }
             Self::NoPeripherals => write!(f, "core peripherals already taken"),
-            Self::AllocatorTaken => write!(f, "on-board state static already taken"),
             Self::StackOverflow => write!(
                 f,
                 "stack overflow: the stack came within {} bytes of the end of its region ({} bytes)",
@@ -81,47 +105,8 @@ impl fmt::Display for Failure {
                 cortex_m_stack::stack_size()
             ),
             Self::Report => write!(f, "report line too long"),
+            Self::UnknownEvent(e) => write!(f, "unknown replay event {e}"),
         }
-    }
-}
-
-impl From<cdock_core::Error> for Failure {
-    fn from(e: cdock_core::Error) -> Self {
-        Self::Core(e)
-    }
-}
-
-/// A line assembled on the stack and written with one semihosting call.
-struct Line {
-    buf: [u8; 2048],
-    len: usize,
-}
-
-impl Line {
-    fn new() -> Self {
-        Self {
-            buf: [0; 2048],
-            len: 0,
-        }
-    }
-
-    fn as_str(&self) -> &str {
-        self.buf
-            .get(..self.len)
-            .and_then(|b| core::str::from_utf8(b).ok())
-            .unwrap_or("")
-    }
-}
-
-impl fmt::Write for Line {
-    fn write_str(&mut self, s: &str) -> fmt::Result {
-        let end = self.len + s.len();
-        self.buf
-            .get_mut(self.len..end)
-            .ok_or(fmt::Error)?
-            .copy_from_slice(s.as_bytes());
-        self.len = end;
-        Ok(())
     }
 }
 
@@ -174,6 +159,109 @@ fn deep(limit: usize) -> u32 {
     }
 }
 
+/// What the callbacks measure, shared with them through the replay's `ctx` pointer.
+#[derive(Default)]
+struct Meter {
+    /// SysTick at the end of the last `BEFORE_*` event.
+    start: u32,
+    /// Largest stack of a `cdock_init`, bytes.
+    setup_peak: u32,
+    /// Largest stack of a `cdock_step`, bytes.
+    steps_peak: u32,
+    /// Steps reported.
+    steps: u32,
+    /// The first failure seen in a callback (the replay then still runs to its end).
+    failure: Option<Failure>,
+}
+
+/// The `cdock_replay_event` callback: before a call, repaints the stack and reads the
+/// clock; after `cdock_init`, reads both and prints the `INIT` line.
+///
+/// # Safety
+/// `ctx` is the `&mut Meter` that [`run`] handed to `cdock_firmware_run`, used by nothing
+/// else during the call.
+unsafe extern "C" fn event(ctx: *mut c_void, kind: c_int) {
+    // SAFETY: as the function's contract says.
+    let m = unsafe { &mut *ctx.cast::<Meter>() };
+    match kind {
+        BEFORE_INIT | BEFORE_STEP => {
+            cortex_m_stack::repaint_stack();
+            m.start = SYST::get_current();
+        }
+        AFTER_INIT => {
+            let end = SYST::get_current();
+            let (used, overflow) = stack_used();
+            if overflow {
+                fail(&Failure::StackOverflow);
+            }
+            m.setup_peak = m.setup_peak.max(used);
+            hprintln!("INIT ticks={} stack={}", ticks_between(m.start, end), used);
+        }
+        other => {
+            m.failure.get_or_insert(Failure::UnknownEvent(other));
+        }
+    }
+}
+
+/// The `cdock_replay_sink` callback, right after a `cdock_step`: reads the clock and the
+/// stack, then prints the `T` line and the C program's `S` line of the step.
+///
+/// # Safety
+/// As [`event`]; `frame` and `output` are the replay's, valid during the call.
+unsafe extern "C" fn sink(
+    ctx: *mut c_void,
+    frame: *const c_void,
+    status: i32,
+    output: *const c_void,
+) {
+    let end = SYST::get_current();
+    // SAFETY: as the function's contract says.
+    let m = unsafe { &mut *ctx.cast::<Meter>() };
+    let (used, overflow) = stack_used();
+    if overflow {
+        fail(&Failure::StackOverflow);
+    }
+    m.steps_peak = m.steps_peak.max(used);
+    m.steps += 1;
+    let mut len = 0_usize;
+    // SAFETY: `frame` and `output` are the replay's pointers for this step; the line is the
+    // C program's static buffer of `len` bytes, valid until the next call.
+    let line = unsafe {
+        let p = cdock_firmware_format(frame, status, output, &mut len);
+        core::slice::from_raw_parts(p, len)
+    };
+    match core::str::from_utf8(line) {
+        Ok(text) if len > 0 => {
+            hprintln!("T ticks={} stack={}", ticks_between(m.start, end), used);
+            hprint!("{}", text);
+        }
+        _ => {
+            m.failure.get_or_insert(Failure::Report);
+        }
+    }
+}
+
+/// The bytes of the program's `CDOCK_CONFIG` as one `CONFIG <hex>` line.
+fn print_config() {
+    let mut size = 0_usize;
+    // SAFETY: the C program returns its static configuration and writes its size.
+    let bytes = unsafe { core::slice::from_raw_parts(cdock_firmware_config(&mut size), size) };
+    hprint!("CONFIG ");
+    for chunk in bytes.chunks(64) {
+        let mut hex = [0_u8; 128];
+        for (pair, b) in hex.chunks_exact_mut(2).zip(chunk) {
+            let digit = |n: u8| b"0123456789abcdef".get(usize::from(n)).copied();
+            pair.copy_from_slice(&[digit(b >> 4).unwrap_or(b'?'), digit(b & 15).unwrap_or(b'?')]);
+        }
+        let text = hex
+            .get(..2 * chunk.len())
+            .and_then(|h| core::str::from_utf8(h).ok())
+            .unwrap_or("");
+        hprint!("{}", text);
+    }
+    hprintln!();
+}
+
 fn run() -> Result<(), Failure> {
     let mut cmdline_buf = [0_u8; 256];
     let cmdline = command_line(&mut cmdline_buf);
@@ -224,122 +312,39 @@ fn run() -> Result<(), Failure> {
         return Err(Failure::StackOverflow);
     }
 
-    let h = header(INPUTS).map_err(Failure::Inputs)?;
-    cortex_m_stack::repaint_stack();
-    let state = set_up(h.voltage_max_v)?;
-    let (setup_stack, overflow) = stack_used();
-    if overflow {
-        return Err(Failure::StackOverflow);
-    }
+    print_config();
     hprintln!(
-        "STATE bytes={} controller={} allocator={}",
-        size_of::<OnboardState>(),
-        size_of::<Ptsmc>(),
-        size_of::<ActiveSetAllocator>()
+        "STATE bytes={} workspace={}",
+        cdock_state_size(),
+        cdock_firmware_workspace_size()
     );
-    let (rules, mu) = (*state.rules(), state.mu_m3_s2());
-
-    let mut window = None;
-    let mut steps_stack = 0_u32;
-    let mut count = 0_u32;
-    for frame in frames(INPUTS) {
-        if window != Some(frame.window) {
-            // A window starts cold (no warm start from the previous window), in place:
-            // a fresh allocator would be built on the stack first.
-            state.allocator_mut().reset_warm_start();
-            window = Some(frame.window);
-        }
-        let input = frame.input().map_err(Failure::Orbit)?;
-        cortex_m_stack::repaint_stack();
-        let used = step(state, &rules, mu, &frame, &input)?;
-        steps_stack = steps_stack.max(used);
-        count += 1;
+    let mut meter = Meter::default();
+    // SAFETY: the callbacks get `meter` back through `ctx` and are its only users until the
+    // call returns.
+    let status = unsafe {
+        cdock_firmware_run(
+            Some(event),
+            Some(sink),
+            core::ptr::from_mut(&mut meter).cast(),
+        )
+    };
+    if status != 0 {
+        return Err(Failure::Init(status));
+    }
+    if let Some(f) = meter.failure {
+        return Err(f);
     }
     hprintln!(
         "STACK region={} setup_peak={} steps_peak={}",
         cortex_m_stack::stack_size(),
-        setup_stack,
-        steps_stack
+        meter.setup_peak,
+        meter.steps_peak
     );
-    hprintln!("END frames={} expected={}", count, h.frames);
-    Ok(())
-}
-
-/// One control step of `frame` (the controller step and the allocation, each timed by
-/// SysTick), its report printed; the stack used from the last repaint to the end of the
-/// allocation, bytes. Out of line, with the report assembled in [`print_step`] after the
-/// stack was read, so that the loop's frame stays small.
-#[inline(never)]
-fn step(
-    state: &mut OnboardState,
-    rules: &PotentialRules,
-    mu: f64,
-    frame: &protocol::Frame,
-    input: &ControlInput,
-) -> Result<u32, Failure> {
-    let t0 = SYST::get_current();
-    let command = black_box(state.controller_mut()).step(black_box(input));
-    let command = black_box(command).map_err(cdock_core::Error::from)?;
-    let t1 = SYST::get_current();
-    let allocation = allocate_command(
-        black_box(state.allocator_mut()),
-        black_box(rules),
-        mu,
-        black_box(input),
-        black_box(&command),
+    hprintln!(
+        "END frames={} expected={}",
+        meter.steps,
+        cdock_firmware_frame_count()
     );
-    let allocation = black_box(allocation).map_err(cdock_core::Error::from)?;
-    let t2 = SYST::get_current();
-
-    let (used, overflow) = stack_used();
-    if overflow {
-        return Err(Failure::StackOverflow);
-    }
-    print_step(
-        frame,
-        ticks_between(t0, t1),
-        ticks_between(t1, t2),
-        &command,
-        &allocation,
-    )?;
-    Ok(used)
-}
-
-/// The on-board state, built in place in its static: the stack holds the arguments, not
-/// the state (the set-up phase's stack peak shows it).
-#[inline(never)]
-fn set_up(voltage_max_v: f64) -> Result<&'static mut OnboardState, Failure> {
-    let controller = demo_allocated_controller()?;
-    let rules = demo_potential_rules();
-    let config = demo_allocator_config(voltage_max_v)?;
-    let slot: &'static mut MaybeUninit<OnboardState> =
-        cortex_m::singleton!(: MaybeUninit<OnboardState> = MaybeUninit::uninit())
-            .ok_or(Failure::AllocatorTaken)?;
-    OnboardState::init_in(slot, controller, &config, rules, MU_EARTH_M3_S2)
-        .map_err(|e| Failure::Core(e.into()))
-}
-
-/// One step's report line, assembled in this frame (not in the steps' caller, whose frame
-/// the steps' stack peak includes) and written with one semihosting call.
-#[inline(never)]
-fn print_step(
-    frame: &protocol::Frame,
-    control_ticks: u32,
-    allocation_ticks: u32,
-    command: &ControlOutput,
-    allocation: &Allocation,
-) -> Result<(), Failure> {
-    let report = StepReport {
-        window: frame.window,
-        step: frame.step,
-        control_ticks,
-        allocation_ticks,
-        control: control_values(command),
-        allocation: allocation_values(allocation),
-    };
-    let mut line = Line::new();
-    write_step(&mut line, &report).map_err(|_| Failure::Report)?;
-    cortex_m_semihosting::hprint!("{}", line.as_str());
     Ok(())
 }
 
@@ -353,14 +358,20 @@ fn report_failure(args: fmt::Arguments) {
     }
 }
 
+/// Reports `f` and exits QEMU with a failure status.
+fn fail(f: &Failure) -> ! {
+    report_failure(format_args!("FAILURE {f}"));
+    debug::exit(debug::EXIT_FAILURE);
+    loop {
+        cortex_m::asm::wfi();
+    }
+}
+
 #[entry]
 fn main() -> ! {
     match run() {
         Ok(()) => debug::exit(debug::EXIT_SUCCESS),
-        Err(e) => {
-            report_failure(format_args!("FAILURE {e}"));
-            debug::exit(debug::EXIT_FAILURE);
-        }
+        Err(e) => fail(&e),
     }
     loop {
         cortex_m::asm::wfi();
