@@ -147,9 +147,12 @@ fn run() -> Result<(), String> {
     let dir = root().join("target/firmware");
     let program = dir.join("program");
     std::fs::create_dir_all(&program).map_err(|e| format!("{}: {e}", program.display()))?;
+    // Written only when their content changes, so that an unchanged program is not rebuilt.
     let write = |name: &str, bytes: &[u8]| {
         let path = program.join(name);
-        std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+        if std::fs::read(&path).ok().as_deref() != Some(bytes) {
+            std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+        }
         Ok::<_, String>(path)
     };
     write("config.h", rec.config_h.as_bytes())?;
