@@ -1,6 +1,7 @@
 /*
  * The replay of recorded control steps through the onboard library, free of host calls
- * (no libc, no I/O): the same code runs on the host (replay_main.c) and on a board.
+ * (no libc, no I/O): the same code runs on the host (replay_main.c) and on the boards
+ * (crates/cdock-firmware/c/firmware.c, in QEMU).
  */
 #ifndef CDOCK_REPLAY_H
 #define CDOCK_REPLAY_H
