@@ -89,7 +89,13 @@ done
     --target-dir ../../target/firmware/clippy -- -D warnings)
 (cd crates/cdock-firmware-reference && cargo clippy --locked --release \
     --target-dir ../../target/firmware/reference -- -D warnings)
-cargo run --release -p cdock-firmware-host
+# The runner in the test profile with the workspace's features: the targets `cargo test`
+# above built, with the same features (dev-dependencies included), plus the runner's binary,
+# so only that binary is compiled here (its own
+# `cargo run --release -p cdock-firmware-host` would compile cdock-core and its dependencies
+# once more, minutes on a cold machine; the results are the same bits: no fast-math).
+cargo build --workspace --all-features --profile test --lib --bins --tests --examples
+target/debug/cdock-firmware-host
 echo "== firmware part took $((SECONDS - firmware_start)) s"
 
 echo "== the cdock command, as docs/cli.md builds it (the cargo build the pip command is compared with)"

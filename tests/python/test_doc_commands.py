@@ -52,6 +52,8 @@ EXEMPT = {
     "cargo run --release -p cdock-core --example paper_claims": "its library calls are"
     " crates/cdock-core/tests/paper_claims.rs, which checks the README's table",
     "cargo run --release -p cdock-core --example allocation_worst_case": "a timing",
+    "cargo run --release -p cdock-firmware-host": "scripts/test-all.sh runs the same runner"
+    " built in its test profile (target/debug/cdock-firmware-host: cargo test's artefacts)",
 }
 #: Most a campaign may take to show its first progress, s (bounded wait, not a timing).
 PATIENCE_S = 120.0
