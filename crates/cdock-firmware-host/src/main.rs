@@ -18,13 +18,17 @@
 //!    on-board state, the largest stack frames of the image (from the functions'
 //!    prologues, `frames`) and the image sizes; fails when a step's stack exceeds
 //!    [`STEP_STACK_LIMIT`] or the state [`STATE_LIMIT`] on either board;
-//! 5. checks that its own failure detection works: the M7 image with an injected panic,
+//! 5. checks that no panic is reachable from the C interface's functions in the boards'
+//!    build, or that the sites left are the committed, explained ones ([`panics`]; first,
+//!    and alone with `--panics`);
+//! 6. checks that its own failure detection works: the M7 image with an injected panic,
 //!    hard fault, stack overflow and endless loop must each be reported as a failure.
 //!
 //! Run it with `cargo run --release -p cdock-firmware-host` (it needs `qemu-system-arm`
 //! and the `thumbv7em-none-eabihf` target; `scripts/test-all.sh` installs both). Options:
 //! `--window N` (control steps per window, default 50), `--timeout S` (seconds per QEMU
-//! run, default 240).
+//! run, default 240), `--panics` (only the panic check; with `CDOCK_BLESS=1` it writes
+//! the list of sites).
 
 // The wire format, shared with the firmware (each side uses a part of it).
 #[allow(dead_code)]
@@ -34,6 +38,7 @@ mod protocol;
 mod board;
 mod compare;
 mod frames;
+mod panics;
 mod reference;
 
 use std::path::PathBuf;
@@ -59,12 +64,15 @@ const TOP_FRAMES: usize = 12;
 struct Options {
     window: usize,
     timeout_s: u64,
+    /// Only the panic check (`--panics`).
+    panics_only: bool,
 }
 
 fn options() -> Result<Options, String> {
     let mut o = Options {
         window: 50,
         timeout_s: 240,
+        panics_only: false,
     };
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -76,9 +84,10 @@ fn options() -> Result<Options, String> {
         match a.as_str() {
             "--window" => o.window = usize::try_from(value("--window")?).unwrap_or(50),
             "--timeout" => o.timeout_s = value("--timeout")?,
+            "--panics" => o.panics_only = true,
             other => {
                 return Err(format!(
-                    "unknown argument {other:?} (--window N, --timeout S)"
+                    "unknown argument {other:?} (--window N, --timeout S, --panics)"
                 ));
             }
         }
@@ -105,6 +114,11 @@ fn main() -> ExitCode {
 
 fn run() -> Result<(), String> {
     let o = options()?;
+    panics::check(&root())?;
+    if o.panics_only {
+        return Ok(());
+    }
+    println!();
     println!("qemu: {}", qemu_version()?);
 
     let start = std::time::Instant::now();

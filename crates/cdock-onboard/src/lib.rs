@@ -47,10 +47,29 @@ pub use io::{cdock_input, cdock_output};
 pub use state::{CDOCK_WORKSPACE_ALIGN, CDOCK_WORKSPACE_SIZE, STATE_SIZE};
 pub use status::cdock_status;
 
-#[cfg(target_os = "none")]
+#[cfg(all(target_os = "none", not(feature = "panic-link-check")))]
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
     loop {
         core::hint::spin_loop();
+    }
+}
+
+/// The link check (feature `panic-link-check`, crates/cdock-nopanic): the handler calls a
+/// function defined nowhere, so the link fails, naming this symbol, while any panic is
+/// reachable. It keeps the panic's source location alive, so that the optimiser keeps
+/// every panic site apart (with the location unused, all sites of a function share one
+/// call) and each maps to its own source line in the listing.
+#[cfg(all(target_os = "none", feature = "panic-link-check"))]
+#[panic_handler]
+#[allow(unsafe_code)]
+fn panic(info: &core::panic::PanicInfo) -> ! {
+    unsafe extern "C" {
+        fn cdock_onboard_panic_is_reachable() -> !;
+    }
+    core::hint::black_box(info.location());
+    // SAFETY: never defined: a program that still reaches this does not link.
+    unsafe {
+        cdock_onboard_panic_is_reachable()
     }
 }

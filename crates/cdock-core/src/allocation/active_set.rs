@@ -33,7 +33,7 @@
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::bound::{Cut, CutKind};
-use super::dense::{At, normal_basis};
+use super::dense::{At, columns_times, normal_basis};
 use super::driver::CertifiedAllocator;
 use super::hot_start::WorkingSet;
 use super::problem::{NX, VcProblem};
@@ -66,7 +66,8 @@ impl InPlaceSolver for ActiveSetSolver {
 /// Row `k` of the thrust matrix projected on `axis`, padded to the QP size.
 fn projected_row(p: &VcProblem, axis: &Vector3<f64>) -> SVector<f64, NV> {
     let mut row = SVector::<f64, NV>::zeros();
-    for k in 0..p.n {
+    // At most NX by construction; the `min` lets the optimiser drop the column checks.
+    for k in 0..p.n.min(NX) {
         row.put(k, 0, p.thrust.column(k).dot(axis));
     }
     row
@@ -125,8 +126,9 @@ impl VcSolver for ActiveSetSolver {
         let Some((x, coulomb, cut)) = least_residual(qp, p, tolerances)? else {
             return Ok(None);
         };
-        let n = p.n;
-        let residual = p.force - p.thrust.columns(0, n) * x.rows(0, n) - p.u * coulomb;
+        // At most NX by construction; the `min` lets the optimiser drop the views' checks.
+        let n = p.n.min(NX);
+        let residual = p.force - columns_times(&p.thrust, &x, n) - p.u * coulomb;
         let cost: f64 = (0..n)
             .map(|k| {
                 let (h, l) = p.least_residual_cost(k);
@@ -265,7 +267,8 @@ fn least_residual(
     tolerances: &Tolerances,
 ) -> Result<Option<(SVector<f64, NX>, f64, Cut)>, AllocationError> {
     let delta = tolerances.least_residual_weight;
-    let n = p.n;
+    // At most NX by construction; the `min` lets the optimiser drop the views' checks.
+    let n = p.n.min(NX);
     let free_coulomb = !p.coulomb_fixed();
     let nv = if free_coulomb { n + 1 } else { n };
     qp.reset(nv);
@@ -324,7 +327,7 @@ fn least_residual(
     // The multipliers: lambda = r (the residual, which the dualised r = F - T x - u f_c
     // makes the force rows' multiplier), nu from the charge row.
     let cut = Cut {
-        lambda: p.force - p.thrust.columns(0, n) * x.rows(0, n) - p.u * coulomb,
+        lambda: p.force - columns_times(&p.thrust, &x, n) - p.u * coulomb,
         nu: qp.multipliers().1,
         kind: CutKind::Residual,
     };

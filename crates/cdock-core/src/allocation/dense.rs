@@ -19,6 +19,68 @@
 
 use nalgebra::{Matrix4, SMatrix, SVector, Scalar, Vector3, Vector4};
 
+/// Sorts `v` in the order of `f64::total_cmp`, by insertion: the lists sorted on the step
+/// path are short (at most `MAX_GRID_POINTS` + `MAX_BREAKPOINTS` points) and mostly in
+/// order. Two values equal under `total_cmp` have the same bits, so the result is that of
+/// `sort_unstable_by(f64::total_cmp)` bit for bit, without core's sort and its panic on an
+/// inconsistent order, which the optimiser cannot remove.
+pub(crate) fn sort_total(v: &mut [f64]) {
+    for i in 1..v.len() {
+        let mut j = i;
+        // j <= i < v.len(): both indices are in range.
+        while j > 0 && v[j - 1].total_cmp(&v[j]).is_gt() {
+            v.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
+
+/// `x` limited to `[lo, hi]`: the operations of `f64::clamp` (`lo` when `x < lo`, then
+/// `hi` when above, else `x`, NaN kept), without its panic when `lo > hi` or either is NaN
+/// (then `hi` when `x` is beyond it), so the same bits wherever `f64::clamp` returns.
+#[inline]
+pub(crate) fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    let mut x = x;
+    if x < lo {
+        x = lo;
+    }
+    if x > hi {
+        x = hi;
+    }
+    x
+}
+
+/// Column `j` of `m`, copied; zeros out of range (the [`At`] convention).
+#[inline]
+pub(crate) fn column<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>, j: usize) -> SVector<f64, R> {
+    let mut out = SVector::<f64, R>::zeros();
+    if let Some(c) = m.column_iter().nth(j) {
+        out.copy_from(&c);
+    }
+    out
+}
+
+/// `m[:, ..n] x[..n]` (3-vector), with the operations and order of nalgebra's product of
+/// the views `m.columns(0, n) * x.rows(0, n)` (its `gemv`: the first column's term, then
+/// each further column's term added to the sum so far; zero for `n = 0`), so the same
+/// bits, without the product's dimension check, which the optimiser cannot see through
+/// (columns beyond `C` or `L` count as absent).
+#[inline]
+pub(crate) fn columns_times<const C: usize, const L: usize>(
+    m: &SMatrix<f64, 3, C>,
+    x: &SVector<f64, L>,
+    n: usize,
+) -> Vector3<f64> {
+    let mut y = Vector3::zeros();
+    for (j, (column, &xj)) in m.column_iter().zip(x.iter()).take(n).enumerate() {
+        for (yi, &mij) in y.iter_mut().zip(column.iter()) {
+            let term = mij * xj;
+            *yi = if j == 0 { term } else { term + *yi };
+        }
+    }
+    y
+}
+
 /// Element access by `(row, column)`; vectors use column 0.
 pub(crate) trait At<T> {
     /// Element `(i, j)`, or `T::default()` out of range.

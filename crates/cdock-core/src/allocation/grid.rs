@@ -237,7 +237,7 @@ fn grid(setup: &Setup<'_>) -> ([f64; MAX_POINTS], usize) {
         }
     }
     let used = points.get_mut(..count).unwrap_or(&mut []);
-    used.sort_unstable_by(f64::total_cmp);
+    super::dense::sort_total(used);
     // Remove duplicates in place.
     let mut unique = 0;
     for i in 0..used.len() {

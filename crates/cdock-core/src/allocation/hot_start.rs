@@ -11,7 +11,7 @@
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::bound::{Cut, CutKind};
-use super::dense::{At, normal_basis, weighted_least_norm};
+use super::dense::{At, column, columns_times, normal_basis, weighted_least_norm};
 use super::problem::{NX, Var, VcProblem};
 use super::settings::Tolerances;
 
@@ -110,7 +110,8 @@ impl WorkingSet {
         {
             return None;
         }
-        let n = p.n;
+        // At most NX by construction; the `min` lets the optimiser drop the views' checks.
+        let n = p.n.min(NX);
         let free = |k: usize| self.at_zero & (1 << k) == 0;
         // Rows of A (over the currents) and b: force rows first, then the charge row,
         // then the full groups.
@@ -135,7 +136,7 @@ impl WorkingSet {
         let target = p.force - p.u * f_bound.unwrap_or(0.0);
         for axis in axes.iter().take(force_rows) {
             for k in (0..n).filter(|&k| free(k)) {
-                a.put(rows, k, axis.dot(&p.thrust.column(k)));
+                a.put(rows, k, axis.dot(&column(&p.thrust, k)));
             }
             b.put(rows, 0, axis.dot(&target));
             rows += 1;
@@ -171,7 +172,7 @@ impl WorkingSet {
                 return None;
             }
         }
-        let thrust = p.thrust.columns(0, n) * x.rows(0, n);
+        let thrust = columns_times(&p.thrust, &x, n);
         let coulomb = match f_bound {
             Some(f) => f,
             None => {
@@ -193,7 +194,7 @@ impl WorkingSet {
         }
         // Currents at zero: their multiplier -(A^T mu)_k of x_k >= 0 must be >= 0.
         for k in (0..n).filter(|&k| !free(k)) {
-            let mut pull = lambda.dot(&p.thrust.column(k)) + nu * p.charge.at(k, 0);
+            let mut pull = lambda.dot(&column(&p.thrust, k)) + nu * p.charge.at(k, 0);
             for (g, grp) in p.groups().iter().enumerate() {
                 let member = grp.first == k || grp.second == Some(k);
                 if member && self.full & (1 << g) != 0 {

@@ -5,7 +5,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::dense::{At, least_norm_step};
+use super::dense::{At, clamp, least_norm_step};
 use super::problem::{NX, VcProblem};
 use super::settings::Tolerances;
 
@@ -36,19 +36,19 @@ impl VcProblem {
 
     /// Moves `x` into `[0, 1]` and the groups, `coulomb` into its range.
     fn clamp_into_bounds(&self, x: &mut SVector<f64, NX>, coulomb: &mut f64) {
-        for k in 0..self.n {
-            x[k] = x[k].clamp(0.0, 1.0);
+        for v in x.iter_mut().take(self.n) {
+            *v = v.clamp(0.0, 1.0);
         }
         for g in self.groups() {
             if let Some(second) = g.second {
-                let total = x[g.first] + x[second];
+                let total = x.at(g.first, 0) + x.at(second, 0);
                 if total > 1.0 {
-                    x[g.first] /= total;
-                    x[second] /= total;
+                    x.put(g.first, 0, x.at(g.first, 0) / total);
+                    x.put(second, 0, x.at(second, 0) / total);
                 }
             }
         }
-        *coulomb = coulomb.clamp(self.coulomb_lo, self.coulomb_hi.max(self.coulomb_lo));
+        *coulomb = clamp(*coulomb, self.coulomb_lo, self.coulomb_hi.max(self.coulomb_lo));
     }
 
     /// One least-norm correction of the equality residuals over the variables strictly
@@ -62,7 +62,8 @@ impl VcProblem {
         force_rows: bool,
         tolerances: &Tolerances,
     ) -> bool {
-        let n = self.n;
+        // At most NX by construction; the `min` lets the optimiser drop the views' checks.
+        let n = self.n.min(NX);
         let mut residual = nalgebra::Vector4::<f64>::zeros();
         residual.put(
             0,
@@ -81,7 +82,7 @@ impl VcProblem {
         // Free: strictly inside its own bounds and its group's.
         let mut free = SVector::<bool, NX>::repeat(false);
         for g in self.groups() {
-            let spare = 1.0 - x[g.first] - g.second.map_or(0.0, |k| x[k]);
+            let spare = 1.0 - x.at(g.first, 0) - g.second.map_or(0.0, |k| x.at(k, 0));
             for k in [Some(g.first), g.second].into_iter().flatten() {
                 free.put(k, 0, spare > 0.0 && x.at(k, 0) > 0.0 && x.at(k, 0) < 1.0);
             }

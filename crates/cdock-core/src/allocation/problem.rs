@@ -22,7 +22,7 @@
 
 use nalgebra::{ArrayStorage, SMatrix, SVector, Vector3};
 
-use super::dense::At;
+use super::dense::{At, clamp};
 use super::setup::Setup;
 use super::{Allocation, AllocationError, MAX_THRUSTERS, Objective, ThrusterCurrents};
 use crate::thruster::Polarity;
@@ -389,7 +389,7 @@ impl VcProblem {
                 c.negative_a *= factor;
             }
         }
-        let f_c = coulomb.clamp(self.coulomb_lo, self.coulomb_hi.max(self.coulomb_lo))
+        let f_c = clamp(coulomb, self.coulomb_lo, self.coulomb_hi.max(self.coulomb_lo))
             * setup.force_scale_n;
         let vt = setup.target_potential_v(f_c, self.vc_v);
         setup.allocation(self.vc_v, vt, &currents, gun, met)

@@ -23,7 +23,7 @@
 use nalgebra::{ArrayStorage, SMatrix, SVector, Vector3};
 
 use super::AllocationError;
-use super::dense::{At, cholesky_in_place, cholesky_solve};
+use super::dense::{At, cholesky_in_place, cholesky_solve, column};
 use super::problem::{MAX_GROUPS, NX};
 use super::settings::Tolerances;
 use super::traits::SolverWork;
@@ -207,6 +207,8 @@ impl Qp {
         self.me = 0;
         self.mi = 0;
         self.n_dense = 0;
+        // At most NV by construction; the `min` lets the optimiser drop the view's checks.
+        let n = n.min(NV);
         self.h.view_mut((0, 0), (n, n)).fill(0.0);
         self.g.fill(0.0);
     }
@@ -218,13 +220,14 @@ impl Qp {
         if norm <= self.zero_row {
             return rhs.abs() <= self.feasibility;
         }
-        if self.me < ME {
-            if let Some(slot) = self.eq_dual.get_mut(self.me) {
+        let me = self.me;
+        if me < ME {
+            if let Some(slot) = self.eq_dual.get_mut(me) {
                 *slot = (dual, norm);
             }
-            self.eq.set_column(self.me, &(row / norm));
-            self.eq_rhs.put(self.me, 0, rhs / norm);
-            self.me += 1;
+            self.eq.set_column(me, &(row / norm));
+            self.eq_rhs.put(me, 0, rhs / norm);
+            self.me = me + 1;
         }
         true
     }
@@ -265,7 +268,15 @@ impl Qp {
     /// `a_i^T v` for inequality `i`.
     fn ineq_dot(&self, i: usize, v: &SVector<f64, NV>) -> f64 {
         match self.normal(i) {
-            Normal::Dense(c) => self.ineq.view((0, c), (self.n, 1)).dot(&v.rows(0, self.n)),
+            // At most NV by construction; the `min` lets the optimiser drop the views'
+            // checks. `c < MD` (`push_ineq`); a column out of range would count as zero.
+            Normal::Dense(c) => {
+                let n = self.n.min(NV);
+                self.ineq
+                    .column_iter()
+                    .nth(c)
+                    .map_or(0.0, |col| col.rows(0, n).dot(&v.rows(0, n)))
+            }
             Normal::Unit(k) => v.at(k, 0),
         }
     }
@@ -304,8 +315,10 @@ impl Qp {
         let mut iq = 0;
 
         // Equalities: full steps, never dropped.
-        for i in 0..self.me {
-            let normal: SVector<f64, NV> = self.eq.column(i).into();
+        // At most ME by construction (`push_eq`); the `min` lets the optimiser drop the
+        // column checks.
+        for i in 0..self.me.min(ME) {
+            let normal = column(&self.eq, i);
             let violation = self.eq_rhs.at(i, 0) - normal.dot(&self.x);
             *steps += 1;
             self.step_direction(&normal, iq);
@@ -354,7 +367,7 @@ impl Qp {
             };
             let row = self.normal(p);
             let normal: SVector<f64, NV> = match row {
-                Normal::Dense(c) => self.ineq.column(c).into(),
+                Normal::Dense(c) => column(&self.ineq, c),
                 Normal::Unit(_) => SVector::zeros(),
             };
             self.u.put(iq, 0, 0.0);
@@ -476,7 +489,8 @@ impl Qp {
     /// lower triangle cleared: `h` holds `J` from here on. For a `diagonal` factor, the
     /// diagonal `J` directly.
     fn form_j(&mut self, diagonal: bool) {
-        let n = self.n;
+        // At most NV by construction; the `min` lets the optimiser drop the views' checks.
+        let n = self.n.min(NV);
         if diagonal {
             self.h.view_mut((0, 0), (n, n)).fill(0.0);
             for i in 0..n {

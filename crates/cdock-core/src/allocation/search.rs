@@ -506,7 +506,7 @@ fn segments(setup: &Setup<'_>) -> Result<([(f64, f64); MAX_SEGMENTS], usize), Al
         }
     }
     let used = points.get_mut(..count).unwrap_or(&mut []);
-    used.sort_unstable_by(f64::total_cmp);
+    super::dense::sort_total(used);
     let mut n = 0;
     let mut previous: Option<f64> = None;
     for &b in used.iter() {

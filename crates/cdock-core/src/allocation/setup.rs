@@ -285,7 +285,7 @@ impl<'a> Setup<'a> {
     /// models, or no Coulomb force at all), the admissible `V_t` closest to zero.
     pub fn target_potential_v(&self, f: f64, vc: f64) -> f64 {
         let (lo, hi) = self.target_interval_v(vc);
-        let clamp = |v: f64| v.clamp(lo, hi);
+        let clamp = |v: f64| super::dense::clamp(v, lo, hi);
         let a = self.q_tt;
         let b = 2.0 * self.q_tc * vc;
         let c = self.q_cc * vc * vc - f;
