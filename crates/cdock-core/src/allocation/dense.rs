@@ -52,7 +52,10 @@ pub(crate) fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
 
 /// Column `j` of `m`, copied; zeros out of range (the [`At`] convention).
 #[inline]
-pub(crate) fn column<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>, j: usize) -> SVector<f64, R> {
+pub(crate) fn column<const R: usize, const C: usize>(
+    m: &SMatrix<f64, R, C>,
+    j: usize,
+) -> SVector<f64, R> {
     let mut out = SVector::<f64, R>::zeros();
     if let Some(c) = m.column_iter().nth(j) {
         out.copy_from(&c);
@@ -252,6 +255,119 @@ pub(crate) fn least_norm_step<const C: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Awkward values: signed zeros, subnormals, large and small magnitudes, NaN.
+    const AWKWARD: [f64; 12] = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.5,
+        5e-324,
+        -2.2e-308,
+        1e300,
+        -3.7e-5,
+        0.1,
+        2.5,
+        -1e-300,
+        f64::NAN,
+    ];
+
+    /// A value of [`AWKWARD`] or a pseudo-random one (a fixed LCG), by `k`.
+    fn value(k: usize, state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        if k % 3 == 0 {
+            AWKWARD[(*state >> 33) as usize % AWKWARD.len()]
+        } else {
+            ((*state >> 11) as f64 / (1_u64 << 53) as f64 - 0.5) * 10f64.powi((k % 7) as i32 - 3)
+        }
+    }
+
+    /// `columns_times` gives the bits of nalgebra's product of the views
+    /// `m.columns(0, n) * x.rows(0, n)`, which it replaces, for every `n` from 0 to all
+    /// columns (signed zeros included: a sum that starts from the first term, not from +0).
+    #[test]
+    fn columns_times_is_nalgebras_product_bit_for_bit() {
+        let mut state = 7;
+        for trial in 0..400 {
+            let m = SMatrix::<f64, 3, 9>::from_fn(|i, j| value(trial + i + 3 * j, &mut state));
+            let x = SVector::<f64, 11>::from_fn(|i, _| value(trial + 2 * i + 1, &mut state));
+            for n in 0..=9 {
+                let want = m.columns(0, n) * x.rows(0, n);
+                let got = columns_times(&m, &x, n);
+                for i in 0..3 {
+                    assert_eq!(
+                        got[i].to_bits(),
+                        want[i].to_bits(),
+                        "trial {trial}, n {n}, row {i}"
+                    );
+                }
+            }
+        }
+        // -0.0 from the first column alone stays -0.0 (not +0 + -0 = +0).
+        let m = SMatrix::<f64, 3, 2>::from_column_slice(&[-0.0, 1.0, 0.0, 5.0, 5.0, 5.0]);
+        let x = SVector::<f64, 2>::new(1.0, 2.0);
+        assert_eq!(columns_times(&m, &x, 1)[0].to_bits(), (-0.0_f64).to_bits());
+        assert_eq!(columns_times(&m, &x, 0), Vector3::zeros());
+    }
+
+    /// `clamp` gives the bits of `f64::clamp` wherever that returns (`lo <= hi`, neither
+    /// NaN), NaN `x` included, and `hi` instead of its panic for crossed bounds.
+    #[test]
+    fn clamp_is_f64_clamp_bit_for_bit() {
+        let mut state = 11;
+        for k in 0..3000 {
+            let x = value(k, &mut state);
+            let a = value(k + 1, &mut state);
+            let b = value(k + 2, &mut state);
+            if a.is_nan() || b.is_nan() {
+                continue;
+            }
+            let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+            assert_eq!(
+                clamp(x, lo, hi).to_bits(),
+                x.clamp(lo, hi).to_bits(),
+                "{x} in [{lo}, {hi}]"
+            );
+        }
+        assert_eq!(clamp(0.5, 1.0, -1.0), -1.0);
+        assert_eq!(clamp(-0.0, 0.0, 1.0).to_bits(), (-0.0_f64).to_bits());
+    }
+
+    /// `sort_total` gives the bits of `sort_unstable_by(f64::total_cmp)`, on lists of
+    /// every length up to 90 (core's sort changes method above 20), with duplicates,
+    /// signed zeros and NaN.
+    #[test]
+    fn sort_total_is_cores_sort_bit_for_bit() {
+        let mut state = 3;
+        for len in 0..=90 {
+            for trial in 0..8 {
+                let mut v: Vec<f64> = (0..len).map(|k| value(k + trial, &mut state)).collect();
+                if trial % 2 == 0 {
+                    // Mostly in order, as the grid and its breakpoints are.
+                    v.sort_unstable_by(f64::total_cmp);
+                    v.truncate(len * 2 / 3);
+                    v.extend((0..len - v.len()).map(|k| value(k, &mut state)));
+                }
+                let mut want = v.clone();
+                want.sort_unstable_by(f64::total_cmp);
+                sort_total(&mut v);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&v), bits(&want), "len {len}, trial {trial}");
+            }
+        }
+    }
+
+    /// `column` copies nalgebra's column, and gives zeros out of range.
+    #[test]
+    fn column_copies_the_column() {
+        let m = SMatrix::<f64, 3, 4>::from_fn(|i, j| (10 * i + j) as f64);
+        for j in 0..4 {
+            assert_eq!(column(&m, j), m.column(j).clone_owned());
+        }
+        assert_eq!(column(&m, 4), Vector3::zeros());
+    }
 
     /// The factor and solve against a hand computation: `A = [[4, 2], [2, 3]]` has
     /// `L = [[2, 0], [1, sqrt 2]]`, and `A x = (2, 1)` has `x = (1/2, 0)`; a matrix that

@@ -48,7 +48,11 @@ impl VcProblem {
                 }
             }
         }
-        *coulomb = clamp(*coulomb, self.coulomb_lo, self.coulomb_hi.max(self.coulomb_lo));
+        *coulomb = clamp(
+            *coulomb,
+            self.coulomb_lo,
+            self.coulomb_hi.max(self.coulomb_lo),
+        );
     }
 
     /// One least-norm correction of the equality residuals over the variables strictly

@@ -389,8 +389,11 @@ impl VcProblem {
                 c.negative_a *= factor;
             }
         }
-        let f_c = clamp(coulomb, self.coulomb_lo, self.coulomb_hi.max(self.coulomb_lo))
-            * setup.force_scale_n;
+        let f_c = clamp(
+            coulomb,
+            self.coulomb_lo,
+            self.coulomb_hi.max(self.coulomb_lo),
+        ) * setup.force_scale_n;
         let vt = setup.target_potential_v(f_c, self.vc_v);
         setup.allocation(self.vc_v, vt, &currents, gun, met)
     }
