@@ -53,9 +53,11 @@ echo "== cargo test"
 cargo test --workspace --all-features
 
 echo "== firmware: the PTSMC step and the allocator on emulated Cortex-M4F and Cortex-M7 (QEMU)"
-# crates/cdock-firmware (bare metal) and crates/cdock-firmware-reference (its host twin
-# with libm) are their own workspaces: formatted and linted here, built and run by the
-# runner, which fails on any panic, hard fault, stack overflow, timeout or difference.
+# crates/cdock-firmware (bare metal), crates/cdock-firmware-reference (its host twin
+# with libm) and crates/cdock-nopanic (the link check that no panic is reachable from the
+# C interface) are their own workspaces: formatted and linted here, built and run by the
+# runner, which first does the panic check (README "No panic on the step path"), then
+# fails on any panic, hard fault, stack overflow, timeout or difference.
 firmware_start=$SECONDS
 if ! command -v qemu-system-arm >/dev/null 2>&1; then
     echo "qemu-system-arm is missing: installing the Debian package qemu-system-arm"
@@ -68,13 +70,15 @@ if ! command -v qemu-system-arm >/dev/null 2>&1; then
     fi
 fi
 qemu-system-arm --version | head -n 1
-for crate in cdock-firmware cdock-firmware-reference; do
+for crate in cdock-firmware cdock-firmware-reference cdock-nopanic; do
     (cd "crates/$crate" && cargo fmt --check)
 done
 (cd crates/cdock-firmware && cargo clippy --locked --release --target thumbv7em-none-eabihf \
     --target-dir ../../target/firmware/clippy -- -D warnings)
 (cd crates/cdock-firmware-reference && cargo clippy --locked --release \
     --target-dir ../../target/firmware/reference -- -D warnings)
+(cd crates/cdock-nopanic && cargo clippy --locked --release --target thumbv7em-none-eabihf \
+    --features listing,inject-panic --target-dir ../../target/nopanic -- -D warnings)
 cargo run --release -p cdock-firmware-host
 echo "== firmware part took $((SECONDS - firmware_start)) s"
 

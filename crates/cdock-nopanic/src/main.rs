@@ -17,8 +17,8 @@ use core::hint::black_box;
 use core::mem::MaybeUninit;
 
 use cdock_onboard::{
-    CDOCK_WORKSPACE_SIZE, cdock_config, cdock_init, cdock_input, cdock_output,
-    cdock_status_name, cdock_step,
+    CDOCK_WORKSPACE_SIZE, cdock_config, cdock_init, cdock_input, cdock_output, cdock_status_name,
+    cdock_step,
 };
 
 /// The workspace, 8-byte aligned as the header asks.

@@ -69,7 +69,5 @@ fn panic(info: &core::panic::PanicInfo) -> ! {
     }
     core::hint::black_box(info.location());
     // SAFETY: never defined: a program that still reaches this does not link.
-    unsafe {
-        cdock_onboard_panic_is_reachable()
-    }
+    unsafe { cdock_onboard_panic_is_reachable() }
 }
