@@ -1,31 +1,36 @@
-//! No panic on the step path (issue 23, item 6): builds `crates/cdock-nopanic`, a
-//! bare-metal program that calls `cdock_init`, `cdock_step` and `cdock_status_name` with
-//! arguments the optimiser cannot see, for thumbv7em-none-eabihf in the boards' profile
-//! (release, fat LTO, one codegen unit, panic = abort), and
+//! No panic on the step path (issue 23, item 6; README "No panic on the step path"):
+//! builds `crates/cdock-nopanic`, a bare-metal program that calls `cdock_init`,
+//! `cdock_step` and `cdock_status_name` with arguments the optimiser cannot see, for
+//! thumbv7em-none-eabihf in the boards' profile (release, fat LTO, one codegen unit,
+//! panic = abort), and
 //!
 //! 1. links it with cdock-onboard's link-check panic handler, which calls a symbol defined
-//!    nowhere: the link succeeds only when no panic is reachable. That is the check when
-//!    the committed list of sites ([`SITES`]) is empty;
-//! 2. otherwise (or when that link fails) links it once more with the symbol defined
-//!    (feature `listing`) and lists every panic site: each call, in a function of
-//!    cdock-core or cdock-onboard, of a function outside them from which the handler is
-//!    reachable in the image's call graph (direct `bl` / `b.w` / `b<c>` branches, decoded
-//!    from the Thumb-2 code between the `$t`/`$d` mapping symbols). The handler keeps
-//!    the panic's `Location` alive, so the optimiser cannot merge the calls of one
-//!    function into one. Each site is mapped through the DWARF line table to the
-//!    innermost inlined frame in the workspace's sources (`file:line:col`, the function),
-//!    with the function the panic comes from (`via`: the innermost frame, or the callee);
-//! 3. fails when the sites differ from [`SITES`], printing both and how to update it.
-//!    `CDOCK_BLESS=1` writes the file, keeping the reason of every site whose file,
-//!    function and `via` are unchanged; a new site gets `TODO`, which fails until it is
-//!    replaced by the reason it cannot fire.
+//!    nowhere: the link succeeds only when no panic is reachable. That is the check while
+//!    the committed list of sites ([`SITES`]) is empty (it is);
+//! 2. when that link fails, or while the list holds sites, links it once more with the
+//!    symbol defined (feature `listing`) and lists every panic site: a call, in a function
+//!    of cdock-core or cdock-onboard, of a function outside them from which the handler is
+//!    reachable in the image's call graph (direct `bl` / `b` / `b<c>` / `cbz` branches,
+//!    decoded from the Thumb-2 code between the `$t`/`$d` mapping symbols); for core's
+//!    panic functions, each check that branches to (or falls into) that call, since the
+//!    optimiser merges the calls of one function that pass the same panic location. The
+//!    handler keeps the location alive, so different locations stay apart. Each site is
+//!    mapped through the DWARF line table to the innermost inlined frame in the
+//!    workspace's sources (`file:line:col`, the function), with the function the panic
+//!    comes from (`via`: the innermost frame, or the callee);
+//! 3. with sites listed, fails when they differ from [`SITES`], printing both and how to
+//!    update it. `CDOCK_BLESS=1` writes the file, keeping the reason of every site whose
+//!    file, function and `via` are unchanged; a new site gets `TODO`, which fails until it
+//!    is replaced by the reason it cannot fire;
+//! 4. checks itself: with a panic injected (feature `inject-panic`), the link check must
+//!    fail and the listing must find the injected line.
 //!
 //! Calls through function pointers are not followed (the step path has none: no trait
 //! objects, no callbacks); the linked image is LTO-trimmed to what the three functions
 //! reach, so every function in it is on their path.
 
 use std::borrow::Cow;
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -707,10 +712,6 @@ fn read_committed(path: &Path) -> Result<Vec<(Site, String)>, String> {
 }
 
 fn write_committed(path: &Path, rows: &[(Site, String)]) -> Result<(), String> {
-    let mut by_file: BTreeMap<&Site, &String> = BTreeMap::new();
-    for (s, why) in rows {
-        by_file.insert(s, why);
-    }
     let mut text = String::from(
         "# The panic sites still reachable from cdock_init / cdock_step / cdock_status_name in the\n\
          # boards' build (crates/cdock-nopanic, checked by cdock-firmware-host, src/panics.rs),\n\

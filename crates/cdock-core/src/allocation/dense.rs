@@ -27,8 +27,11 @@ use nalgebra::{Matrix4, SMatrix, SVector, Scalar, Vector3, Vector4};
 pub(crate) fn sort_total(v: &mut [f64]) {
     for i in 1..v.len() {
         let mut j = i;
-        // j <= i < v.len(): both indices are in range.
-        while j > 0 && v[j - 1].total_cmp(&v[j]).is_gt() {
+        // 0 < j <= i < v.len(): both indices are in range (the `get`s always succeed).
+        while let (Some(a), Some(b)) = (j.checked_sub(1).and_then(|k| v.get(k)), v.get(j)) {
+            if !a.total_cmp(b).is_gt() {
+                break;
+            }
             v.swap(j - 1, j);
             j -= 1;
         }
