@@ -63,12 +63,14 @@ impl InPlaceSolver for ActiveSetSolver {
     }
 }
 
-/// Row `k` of the thrust matrix projected on `axis`, padded to the QP size.
+/// Row `k` of the thrust matrix projected on `axis`, padded to the QP size. Out of line:
+/// inlined into `solve_meet` five times, its unrolled loop would add some 470 B to the
+/// deepest stack.
+#[inline(never)]
 fn projected_row(p: &VcProblem, axis: &Vector3<f64>) -> SVector<f64, NV> {
     let mut row = SVector::<f64, NV>::zeros();
-    // At most NX by construction; the `min` lets the optimiser drop the column checks.
-    for k in 0..p.n.min(NX) {
-        row.put(k, 0, p.thrust.column(k).dot(axis));
+    for (slot, column) in row.iter_mut().zip(p.thrust.column_iter()).take(p.n) {
+        *slot = column.dot(axis);
     }
     row
 }

@@ -215,6 +215,10 @@ impl Qp {
 
     /// Adds `row^T x = rhs` (normalised). `Ok(false)`: a zero row with non-zero `rhs`,
     /// i.e. an inconsistent constraint.
+    ///
+    /// Out of line (as the optimiser chose before): inlined into `solve_meet`, its
+    /// normalised row would add 472 B to the deepest stack.
+    #[inline(never)]
     pub(crate) fn push_eq(&mut self, row: &SVector<f64, NV>, rhs: f64, dual: Dual) -> bool {
         let norm = row.norm();
         if norm <= self.zero_row {
