@@ -607,8 +607,8 @@ fn wide_flow(pc: u64, hw1: u32, hw2: u32) -> Flow {
         };
     }
     let pop_w_pc = hw1 == 0xE8BD && hw2 & 0x8000 != 0;
-    let ldr_pc = hw1 & 0xFFF0 == 0xF850 && hw2 & 0xF000 == 0xF000
-        || hw1 & 0xFFF0 == 0xF8D0 && hw2 & 0xF000 == 0xF000;
+    // LDR pc, [...] (T3, T4: Rt = pc).
+    let ldr_pc = (hw1 & 0xFFF0 == 0xF850 || hw1 & 0xFFF0 == 0xF8D0) && hw2 & 0xF000 == 0xF000;
     let tb = hw1 & 0xFFF0 == 0xE8D0 && hw2 & 0xFFE0 == 0xF000;
     if pop_w_pc || ldr_pc || tb {
         Flow::Leaves
