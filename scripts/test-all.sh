@@ -56,9 +56,11 @@ cargo test --workspace --all-features
 
 echo "== firmware: the onboard C library called from C on emulated Cortex-M4F and Cortex-M7 (QEMU)"
 # crates/cdock-firmware (bare metal: the C program with the static library of
-# crates/cdock-onboard) and crates/cdock-firmware-reference (the same calls on the host in
-# Rust with libm) are their own workspaces: formatted and linted here, built and run by the
-# runner, which fails on any panic, hard fault, stack overflow, timeout or difference.
+# crates/cdock-onboard), crates/cdock-firmware-reference (the same calls on the host in
+# Rust with libm) and crates/cdock-nopanic (the link check that no panic is reachable from
+# the C interface) are their own workspaces: formatted and linted here, built and run by the
+# runner, which first does the panic check (README "No panic on the step path"), then fails
+# on any panic, hard fault, stack overflow, timeout or difference.
 firmware_start=$SECONDS
 if ! command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     echo "arm-none-eabi-gcc is missing: installing the Debian package gcc-arm-none-eabi"
@@ -82,13 +84,15 @@ if ! command -v qemu-system-arm >/dev/null 2>&1; then
     fi
 fi
 qemu-system-arm --version | head -n 1
-for crate in cdock-firmware cdock-firmware-reference; do
+for crate in cdock-firmware cdock-firmware-reference cdock-nopanic; do
     (cd "crates/$crate" && cargo fmt --check)
 done
 (cd crates/cdock-firmware && cargo clippy --locked --release --target thumbv7em-none-eabihf \
     --target-dir ../../target/firmware/clippy -- -D warnings)
 (cd crates/cdock-firmware-reference && cargo clippy --locked --release \
     --target-dir ../../target/firmware/reference -- -D warnings)
+(cd crates/cdock-nopanic && cargo clippy --locked --release --target thumbv7em-none-eabihf \
+    --features listing,inject-panic --target-dir ../../target/nopanic -- -D warnings)
 # The runner in the test profile with the workspace's features: the targets `cargo test`
 # above built, with the same features (dev-dependencies included), plus the runner's binary,
 # so only that binary is compiled here (its own
