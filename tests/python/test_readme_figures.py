@@ -398,6 +398,40 @@ def test_the_error_class_tables_are_the_recorded_campaign() -> None:
     quotes(text, "alone it takes the held rate from {} % to {} %".format(*rates))
 
 
+def test_the_horizon_design_is_the_recorded_campaign() -> None:
+    """`cdock design scenarios/sweeps/dispersion.toml`'s recorded design.json, rendered as
+    the README's table; its first horizon is the dispersion's own (T1 + T2 = 20 h), whose
+    recorded held and saturated counts are those of the recorded (and rerun) cases."""
+    design = json.loads((RECORDS / "design.json").read_text(encoding="utf-8"))
+    cases = recorded_cases()
+    text = section("Dispersion: what the controller does not know")
+    evaluations = sorted(design["evaluations"], key=lambda e: e["horizon_s"])
+    first = design["evaluations"][0]
+    assert first["horizon_s"] == 72_000.0
+    assert first["held"] == sum(c["guarantee"] == "held" for c in cases)
+    hours = [f"{e['horizon_s'] / 3600:.4g} h" for e in evaluations]
+    quotes(
+        text,
+        "| T1 + T2 | " + " | ".join(hours) + " |",
+        "| held of 1000 | " + " | ".join(str(e["held"]) for e in evaluations) + " |",
+        f"**T1 + T2 = {design['horizon']['horizon_s'] / 3600:.2f} h**",
+        f"{len(evaluations)} horizons on the same {design['cases']} cases, "
+        f"{len(evaluations) * design['cases']} runs",
+        "[{:.2f} h, {:.2f} h]".format(
+            design["failed_below"]["horizon_s"] / 3600, design["horizon"]["horizon_s"] / 3600
+        ),
+        "| failures | " + " | ".join(failures(e["verdicts"]) for e in evaluations) + " |",
+    )
+
+
+def failures(verdicts: dict[str, int]) -> str:
+    """A horizon's cases whose guarantee did not hold, by why ("-": none)."""
+    kinds = {"void_saturated": "saturated", "missed": "missed", "undecided": "undecided"}
+    said = [f"{verdicts[k]} {name}" for k, name in kinds.items() if verdicts[k]]
+    assert verdicts["held"] + sum(verdicts[k] for k in kinds) == verdicts["cases"], verdicts
+    return ", ".join(said) or "-"
+
+
 def test_the_per_axis_ptsmc_figures() -> None:
     per_axis = cdock.Scenario(str(SCENARIOS / "per_axis.toml"))
     s = cdock.run(per_axis).summary
