@@ -245,7 +245,7 @@ fn run() -> Result<(), String> {
         );
     }
     println!();
-    print_cost(&runs);
+    print_cost(&runs)?;
     print_memory(&runs);
     for (b, _, cmp, _, _, _) in &runs {
         if !cmp.bit_identical() {
@@ -350,35 +350,62 @@ fn check_memory(runs: &[Run]) -> Result<(), String> {
     Ok(())
 }
 
-fn print_cost(runs: &[Run]) {
+/// `n` with its thousands set apart by a space, as the README prints integers.
+fn grouped(n: f64) -> String {
+    let digits = format!("{n:.0}");
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// Prints the cost table as the README's section "Flight reuse" shows it, and fails unless
+/// the README holds every row: its figures are this run's (the counts are deterministic
+/// under `-icount`).
+fn print_cost(runs: &[Run]) -> Result<(), String> {
     println!(
         "== cost on target of the C caller's calls (instructions = SysTick ticks x calibrated instructions/tick under -icount shift=0)"
     );
-    println!(
-        "| board | cdock_step (controller + allocation): median / worst | cdock_init: median / worst | stack peak (steps / set-up) | state (workspace) | flash | static RAM | worst step at clock |"
-    );
-    println!("|---|---|---|---|---|---|---|---|");
+    let header = "| board | `cdock_step`, instructions (median / worst) | `cdock_init` | stack peak (steps / set-up) | state (workspace) | flash | static RAM | worst step |";
+    println!("{header}\n|---|---|---|---|---|---|---|---|");
+    let readme =
+        std::fs::read_to_string(root().join("README.md")).map_err(|e| format!("README.md: {e}"))?;
+    let mut stale = Vec::new();
     for (b, r, _, _, s, _) in runs {
         let steps = r.step_instructions();
-        let inits = r.init_instructions();
         let worst = compare::max(&steps);
         let ms = worst / b.clock_hz * 1e3;
-        println!(
-            "| {} | {:.0} / {:.0} | {:.0} / {:.0} | {} B / {} B | {} B ({} B) | {} B | {} B | {:.2} ms at {:.0} MHz ({:.3} % of the 1 s period) |",
+        let bytes = |n: u64| format!("{} B", grouped(n as f64));
+        let row = format!(
+            "| {} | {} / {} | {} | {} / {} | {} ({}) | {} | {} | {ms:.2} ms at {:.0} MHz: {:.3} % of the 1 s period |",
             b.name,
-            compare::median(&steps),
-            worst,
-            compare::median(&inits),
-            compare::max(&inits),
-            r.stack_steps,
-            r.stack_setup,
-            r.state_bytes,
-            r.workspace_bytes,
-            s.flash,
-            s.ram,
-            ms,
+            grouped(compare::median(&steps)),
+            grouped(worst),
+            grouped(compare::max(&r.init_instructions())),
+            bytes(r.stack_steps),
+            bytes(r.stack_setup),
+            bytes(r.state_bytes),
+            bytes(r.workspace_bytes),
+            bytes(s.flash),
+            bytes(s.ram),
             b.clock_hz / 1e6,
             ms / 10.0
         );
+        println!("{row}");
+        if !readme.contains(&row) {
+            stale.push(row);
+        }
+    }
+    if stale.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "README.md's firmware table (section \"Flight reuse\") does not show this run's figures: its rows must read\n{}",
+            stale.join("\n")
+        ))
     }
 }
