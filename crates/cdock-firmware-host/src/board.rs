@@ -264,6 +264,22 @@ pub struct BoardRun {
     pub seconds: f64,
 }
 
+/// Runs a cargo `command` for the board `board` without the caller's target settings
+/// (`CARGO_TARGET_DIR`, `CARGO_BUILD_TARGET`); `what` names it in errors, `hint` says what
+/// a failure usually means.
+fn run_cargo(mut command: Command, board: &str, what: &str, hint: &str) -> Result<(), String> {
+    let status = command
+        .env_remove("CARGO_TARGET_DIR")
+        .env_remove("CARGO_BUILD_TARGET")
+        .status()
+        .map_err(|e| format!("{board}: {what}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{board}: {what} failed ({status}); {hint}"))
+    }
+}
+
 impl Board {
     /// Builds the board's static library of `crates/cdock-onboard` into
     /// `dir/<machine>/onboard` (`cargo rustc --crate-type staticlib`, so that fat LTO
@@ -271,7 +287,8 @@ impl Board {
     fn build_library(&self, root: &Path, dir: &Path) -> Result<PathBuf, String> {
         let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
         let target_dir = dir.join(self.machine).join("onboard");
-        let status = Command::new(cargo)
+        let mut command = Command::new(cargo);
+        command
             .current_dir(root)
             .args([
                 "rustc",
@@ -289,17 +306,13 @@ impl Board {
             .args(["--config", "profile.release.panic=\"abort\""])
             .arg("--target-dir")
             .arg(&target_dir)
-            .env("RUSTFLAGS", self.rustflags)
-            .env_remove("CARGO_TARGET_DIR")
-            .env_remove("CARGO_BUILD_TARGET")
-            .status()
-            .map_err(|e| format!("{}: cargo rustc -p cdock-onboard: {e}", self.name))?;
-        if !status.success() {
-            return Err(format!(
-                "{}: building libcdock_onboard.a failed ({status}); is the rustup target thumbv7em-none-eabihf installed?",
-                self.name
-            ));
-        }
+            .env("RUSTFLAGS", self.rustflags);
+        run_cargo(
+            command,
+            self.name,
+            "building libcdock_onboard.a (cargo rustc -p cdock-onboard)",
+            "is the rustup target thumbv7em-none-eabihf installed?",
+        )?;
         Ok(target_dir.join("thumbv7em-none-eabihf/release/libcdock_onboard.a"))
     }
 
@@ -312,7 +325,8 @@ impl Board {
         let target_dir = dir.join(self.machine);
         let crate_dir = root.join("crates/cdock-firmware");
         // From the crate's directory, so that its .cargo/config.toml applies too.
-        let status = Command::new(cargo)
+        let mut command = Command::new(cargo);
+        command
             .current_dir(&crate_dir)
             .args(["build", "--release", "--locked"])
             .args(["--target", "thumbv7em-none-eabihf", "--target-dir"])
@@ -323,17 +337,13 @@ impl Board {
             )
             .env("CDOCK_FIRMWARE_PROGRAM", program)
             .env("CDOCK_ONBOARD_LIB", &lib)
-            .env("CDOCK_FIRMWARE_CFLAGS", self.cflags)
-            .env_remove("CARGO_TARGET_DIR")
-            .env_remove("CARGO_BUILD_TARGET")
-            .status()
-            .map_err(|e| format!("{}: cargo build: {e}", self.name))?;
-        if !status.success() {
-            return Err(format!(
-                "{}: building the firmware failed ({status}); are the rustup target thumbv7em-none-eabihf and {C_COMPILER} installed?",
-                self.name
-            ));
-        }
+            .env("CDOCK_FIRMWARE_CFLAGS", self.cflags);
+        run_cargo(
+            command,
+            self.name,
+            "building the firmware (cargo build)",
+            &format!("are the rustup target thumbv7em-none-eabihf and {C_COMPILER} installed?"),
+        )?;
         Ok(target_dir.join("thumbv7em-none-eabihf/release/cdock-firmware"))
     }
 
