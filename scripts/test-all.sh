@@ -10,6 +10,9 @@
 # `pip install -e .`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# A build from scratch: incremental compilation only writes caches a fresh clone never reads
+# (and splits the workspace's crates into more codegen units), so it is off, as in most CI.
+export CARGO_INCREMENTAL=0
 
 echo "== set-up: rust components and the thumbv7em-none-eabihf target"
 rustup component add rustfmt clippy >/dev/null 2>&1 || true
@@ -22,13 +25,14 @@ echo "== cargo clippy (all targets and features, warnings are errors)"
 cargo clippy --workspace --all-targets --all-features -- -D warnings
 
 echo "== no_std check of cdock-core and build of cdock-onboard for thumbv7em-none-eabihf"
-# Type-checked for each feature set (no code generation: the firmware below builds and runs
-# the board code itself).
-cargo check -p cdock-core --no-default-features --features libm --target thumbv7em-none-eabihf
+# Type-checked for each further feature set (no code generation: the firmware below builds
+# and runs the board code itself). cdock-core with `libm` alone is the onboard library's
+# build just below.
 cargo check -p cdock-core --no-default-features --features libm,serde --target thumbv7em-none-eabihf
 cargo check -p cdock-core --no-default-features --features libm,alloc --target thumbv7em-none-eabihf
 cargo check -p cdock-core --features serde
-# The onboard C library's static library for the boards (libcdock_onboard.a).
+# The onboard C library's static library for the boards (libcdock_onboard.a), with cdock-core
+# built with `libm` and no default features.
 cargo build -p cdock-onboard --no-default-features --features libm --target thumbv7em-none-eabihf
 
 echo "== cross-target checks: the CLI and the Python extension (abi3: no target interpreter"
