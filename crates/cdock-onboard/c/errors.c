@@ -1,10 +1,11 @@
 /*
  * Every refusal of the onboard library from C: each bad configuration field (starting from
  * the exported configuration CDOCK_CONFIG of config.h, one field changed per case), each bad
- * pointer, workspace and input. Prints one line per case,
- * "CASE <label> got=<code> <name> want=<code> <name> ok|FAIL", then "DONE cases=N failed=M";
- * exits 1 if any case failed. A case also fails if a refused step leaves *output anything
- * but zeros.
+ * pointer, workspace, input and demand. Prints one line per case,
+ * "CASE <label> got=<code> <name> want=<code> <name> ok|FAIL", then the bits of one cold
+ * allocation ("ALLOCATION <field>=<hex> ...", the test compares them with cdock-core's) and
+ * "DONE cases=N failed=M"; exits 1 if any case failed. A case also fails if a refused step or
+ * allocation leaves *output anything but zeros.
  */
 #include <math.h>
 #include <stdio.h>
@@ -77,6 +78,48 @@ static void step_case(const char *label, void *ws, const cdock_input *in, cdock_
         change;                                                                              \
         step_case(label, WS, &in, want);                                                     \
     } while (0)
+
+/* A valid demand: 20 uN along -T and 2 uN along +R, the target 50 m ahead on +T. */
+static cdock_demand valid_demand(void) {
+    cdock_demand d;
+    memset(&d, 0, sizeof d);
+    d.force_rtn_n[0] = 2e-6;
+    d.force_rtn_n[1] = -2e-5;
+    d.target_from_chaser_rtn_m[1] = 50.0;
+    return d;
+}
+
+/* cdock_allocate of `d` on workspace `ws`, expecting `want`; a refusal must zero *output. */
+static void allocate_case(const char *label, void *ws, const cdock_demand *d, cdock_status want) {
+    cdock_output out;
+    cdock_status got;
+    memset(&out, 0xA5, sizeof out);
+    got = cdock_allocate(ws, d, &out);
+    if (got != CDOCK_OK && !all_zero(&out)) {
+        printf("CASE %s output not zeroed FAIL\n", label);
+        ++failed;
+    }
+    check(label, got, want);
+}
+
+#define DEMAND_CASE(label, change, want)                                                     \
+    do {                                                                                     \
+        cdock_demand d = valid_demand();                                                     \
+        change;                                                                              \
+        allocate_case(label, WS, &d, want);                                                  \
+    } while (0)
+
+/* A case that holds when `same` is non-zero. */
+static void same_case(const char *label, int same) {
+    check(label, same ? CDOCK_OK : CDOCK_ERR_ALLOCATION, CDOCK_OK);
+}
+
+/* Prints a double's bits. */
+static void print_bits(const char *name, double x) {
+    unsigned long long u;
+    memcpy(&u, &x, sizeof u);
+    printf(" %s=%016llx", name, u);
+}
 
 int main(void) {
     const double nan = NAN, inf = INFINITY;
@@ -270,6 +313,96 @@ int main(void) {
                CDOCK_ERR_ALLOCATION);
     /* The workspace is still usable after refused steps. */
     step_case("step_after_refusals", WS, &good, CDOCK_OK);
+
+    /* cdock_allocate: pointers and the workspace. */
+    {
+        cdock_demand d = valid_demand();
+        cdock_output a1, a2, s1, s2;
+        int k;
+        check("allocate_null_workspace", cdock_allocate(NULL, &d, &out), CDOCK_ERR_NULL_WORKSPACE);
+        check("allocate_null_demand", cdock_allocate(WS, NULL, &out), CDOCK_ERR_NULL_DEMAND);
+        check("allocate_null_output", cdock_allocate(WS, &d, NULL), CDOCK_ERR_NULL_OUTPUT);
+        allocate_case("allocate_misaligned_workspace", WS + 4, &d, CDOCK_ERR_WORKSPACE_MISALIGNED);
+        memset(WS, 0, sizeof WS);
+        allocate_case("allocate_zeroed_workspace", WS, &d, CDOCK_ERR_WORKSPACE_UNINITIALISED);
+
+        /* Bad demands. */
+        init_case("init_for_allocations", &CDOCK_CONFIG, CDOCK_OK);
+        DEMAND_CASE("demand_force_nan", d.force_rtn_n[2] = nan, CDOCK_ERR_DEMAND_FORCE);
+        DEMAND_CASE("demand_force_inf", d.force_rtn_n[0] = -inf, CDOCK_ERR_DEMAND_FORCE);
+        DEMAND_CASE("demand_position_nan", d.target_from_chaser_rtn_m[0] = nan,
+                    CDOCK_ERR_DEMAND_POSITION);
+        DEMAND_CASE("demand_position_inf", d.target_from_chaser_rtn_m[1] = inf,
+                    CDOCK_ERR_DEMAND_POSITION);
+        DEMAND_CASE("demand_spheres_intersect", d.target_from_chaser_rtn_m[1] = 0.5,
+                    CDOCK_ERR_DEMAND_POSITION);
+        DEMAND_CASE("demand_environment_current_nan", d.environment_current_a = nan,
+                    CDOCK_ERR_DEMAND_ENVIRONMENT_CURRENT);
+        DEMAND_CASE("demand_use_limit_2", d.use_potential_difference_limit = 2,
+                    CDOCK_ERR_DEMAND_USE_POTENTIAL_DIFFERENCE_LIMIT);
+        DEMAND_CASE("demand_limit_negative",
+                    (d.use_potential_difference_limit = CDOCK_POTENTIAL_DIFFERENCE_LIMITED,
+                     d.max_potential_difference_v = -1.0),
+                    CDOCK_ERR_DEMAND_POTENTIAL_DIFFERENCE_LIMIT);
+        DEMAND_CASE("demand_limit_nan",
+                    (d.use_potential_difference_limit = CDOCK_POTENTIAL_DIFFERENCE_LIMITED,
+                     d.max_potential_difference_v = nan),
+                    CDOCK_ERR_DEMAND_POTENTIAL_DIFFERENCE_LIMIT);
+        DEMAND_CASE("demand_limit_unused_when_free", d.max_potential_difference_v = nan, CDOCK_OK);
+        DEMAND_CASE("demand_limit_zero",
+                    (d.use_potential_difference_limit = CDOCK_POTENTIAL_DIFFERENCE_LIMITED,
+                     d.max_potential_difference_v = 0.0),
+                    CDOCK_OK);
+        DEMAND_CASE("demand_first_bad_field_named",
+                    (d.environment_current_a = nan, d.force_rtn_n[1] = nan), CDOCK_ERR_DEMAND_FORCE);
+
+        /* Cold whatever came before, and the next step as after cdock_init: an allocation
+         * right after cdock_init equals one after two steps, and a step after an allocation
+         * of (nearly) its own demand equals the first step after cdock_init, bit for bit
+         * (that both are cold searches is checked by src/state.rs's unit test). */
+        init_case("init_for_cold_checks", &CDOCK_CONFIG, CDOCK_OK);
+        check("allocate_after_init", cdock_allocate(WS, &d, &a1), CDOCK_OK);
+        init_case("init_again", &CDOCK_CONFIG, CDOCK_OK);
+        check("first_step", cdock_step(WS, &good, &s1), CDOCK_OK);
+        check("second_step", cdock_step(WS, &good, &s2), CDOCK_OK);
+        check("allocate_after_steps", cdock_allocate(WS, &d, &a2), CDOCK_OK);
+        same_case("allocation_is_cold_after_steps", memcmp(&a1, &a2, sizeof a1) == 0);
+        {
+            /* The first step's demand: its force (mass x command) and, to a few parts per
+             * million, the target's position in the chaser's RTN frame (50 m ahead). */
+            cdock_demand own = valid_demand();
+            for (k = 0; k < 3; ++k) {
+                own.force_rtn_n[k] = good.chaser_mass_kg * s1.accel_rtn_mps2[k];
+            }
+            own.target_from_chaser_rtn_m[0] = -50.0 * 50.0 / good.target_r_eci_m[0];
+            check("allocate_own_demand", cdock_allocate(WS, &own, &a2), CDOCK_OK);
+        }
+        check("step_after_allocation", cdock_step(WS, &good, &s2), CDOCK_OK);
+        same_case("step_after_allocation_is_cold", memcmp(&s1, &s2, sizeof s1) == 0);
+        same_case("allocation_controller_fields_zero",
+                  a1.accel_rtn_mps2[0] == 0.0 && a1.demand_rtn_mps2[1] == 0.0 &&
+                      a1.sigma[2] == 0.0 && a1.xi[5] == 0.0 && a1.saturated == 0u);
+
+        /* The allocation's bits, for the test's comparison with cdock-core. */
+        printf("ALLOCATION");
+        print_bits("chaser_potential_v", a1.chaser_potential_v);
+        print_bits("target_potential_v", a1.target_potential_v);
+        print_bits("gun_current_a", a1.gun_current_a);
+        for (k = 0; k < 6; ++k) {
+            char name[32];
+            snprintf(name, sizeof name, "thruster_positive_a[%d]", k);
+            print_bits(name, a1.thruster_positive_a[k]);
+            snprintf(name, sizeof name, "thruster_negative_a[%d]", k);
+            print_bits(name, a1.thruster_negative_a[k]);
+        }
+        for (k = 0; k < 3; ++k) {
+            char name[32];
+            snprintf(name, sizeof name, "force_rtn_n[%d]", k);
+            print_bits(name, a1.force_rtn_n[k]);
+        }
+        print_bits("objective", a1.objective);
+        printf(" allocation_status=%u thruster_count=%u\n", a1.allocation_status, a1.thruster_count);
+    }
 
     /* Names. */
     check("name_of_ok", strcmp(cdock_status_name(CDOCK_OK), "CDOCK_OK") == 0 ? CDOCK_OK : -1, CDOCK_OK);

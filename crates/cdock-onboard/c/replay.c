@@ -155,6 +155,11 @@ static uint64_t u32_of(const unsigned char *p) {
 
 size_t cdock_replay_format(char *buf, size_t cap, const cdock_replay_frame *frame,
                            cdock_status status, const cdock_output *output) {
+    return cdock_replay_format_line(buf, cap, 'S', frame->window, frame->step, status, output);
+}
+
+size_t cdock_replay_format_line(char *buf, size_t cap, char tag, uint32_t a, uint32_t b,
+                                cdock_status status, const cdock_output *output) {
     writer w;
     size_t i, k;
     const unsigned char *base = (const unsigned char *)output;
@@ -165,10 +170,11 @@ size_t cdock_replay_format(char *buf, size_t cap, const cdock_replay_frame *fram
     if (cap == 0) {
         return 0;
     }
-    puts_(&w, "S ");
-    put_u64_decimal(&w, frame->window);
+    put(&w, tag);
     put(&w, ' ');
-    put_u64_decimal(&w, frame->step);
+    put_u64_decimal(&w, a);
+    put(&w, ' ');
+    put_u64_decimal(&w, b);
     put(&w, ' ');
     put_i32_decimal(&w, status);
     for (i = 0; i < sizeof FIELDS / sizeof FIELDS[0]; ++i) {

@@ -48,4 +48,11 @@ cdock_status cdock_replay(const cdock_config *config, void *workspace, size_t wo
 size_t cdock_replay_format(char *buf, size_t cap, const cdock_replay_frame *frame,
                            cdock_status status, const cdock_output *output);
 
+/* As cdock_replay_format, with the line's tag and its two numbers given:
+ * "<tag> <a> <b> <status> <name>=<hex> ...\n" (cdock_replay_format writes tag 'S' with the
+ * frame's window and step; the board's cdock_allocate calls are reported as 'A' lines with
+ * the layout and the input's index). */
+size_t cdock_replay_format_line(char *buf, size_t cap, char tag, uint32_t a, uint32_t b,
+                                cdock_status status, const cdock_output *output);
+
 #endif /* CDOCK_REPLAY_H */

@@ -112,6 +112,17 @@
 #define CDOCK_ALLOCATION_CHARGE_UNBALANCED 2
 
 /**
+ * `cdock_demand::use_potential_difference_limit`: `|V_t - V_c|` is not limited.
+ */
+#define CDOCK_POTENTIAL_DIFFERENCE_FREE 0
+
+/**
+ * `cdock_demand::use_potential_difference_limit`: `|V_t - V_c|` is limited to
+ * `max_potential_difference_v`.
+ */
+#define CDOCK_POTENTIAL_DIFFERENCE_LIMITED 1
+
+/**
  * Bytes the caller provides for a workspace (at least): `size_of` of the state on every
  * target this crate builds for, checked at compile time.
  */
@@ -124,9 +135,10 @@
 #define CDOCK_WORKSPACE_ALIGN 8
 
 /**
- * What `cdock_init` or `cdock_step` did: `CDOCK_OK` (0), or why it refused or failed.
- * Codes 1-9 are the caller's pointers and workspace, 20-29 the input of a step, 40-49 a
- * step that failed inside, 100-199 the configuration field named by the code.
+ * What `cdock_init`, `cdock_step` or `cdock_allocate` did: `CDOCK_OK` (0), or why it
+ * refused or failed. Codes 1-9 are the caller's pointers and workspace, 20-29 the input of
+ * a step, 30-39 the demand of `cdock_allocate`, 40-49 a step or allocation that failed
+ * inside, 100-199 the configuration field named by the code.
  */
 enum cdock_status
 #ifdef __cplusplus
@@ -167,6 +179,10 @@ enum cdock_status
    */
   CDOCK_ERR_WORKSPACE_UNINITIALISED = 7,
   /**
+   * `demand` (of `cdock_allocate`) is a null pointer.
+   */
+  CDOCK_ERR_NULL_DEMAND = 8,
+  /**
    * `input->t_s` is not finite.
    */
   CDOCK_ERR_INPUT_TIME = 20,
@@ -190,12 +206,35 @@ enum cdock_status
    */
   CDOCK_ERR_INPUT_GEOMETRY = 24,
   /**
+   * A component of `demand->force_rtn_n` is not finite.
+   */
+  CDOCK_ERR_DEMAND_FORCE = 30,
+  /**
+   * A component of `demand->target_from_chaser_rtn_m` is not finite, or the centre
+   * distance is below `R_t + R_c` (the spheres of `config->coulomb` intersect).
+   */
+  CDOCK_ERR_DEMAND_POSITION = 31,
+  /**
+   * `demand->environment_current_a` is not finite (A).
+   */
+  CDOCK_ERR_DEMAND_ENVIRONMENT_CURRENT = 32,
+  /**
+   * `demand->use_potential_difference_limit` is neither
+   * `CDOCK_POTENTIAL_DIFFERENCE_FREE` (0) nor `CDOCK_POTENTIAL_DIFFERENCE_LIMITED` (1).
+   */
+  CDOCK_ERR_DEMAND_USE_POTENTIAL_DIFFERENCE_LIMIT = 33,
+  /**
+   * With `CDOCK_POTENTIAL_DIFFERENCE_LIMITED`, `demand->max_potential_difference_v` is
+   * not finite and >= 0 (V).
+   */
+  CDOCK_ERR_DEMAND_POTENTIAL_DIFFERENCE_LIMIT = 34,
+  /**
    * The controller step failed (a `Phi` evaluation overflowed at these errors).
    */
   CDOCK_ERR_CONTROL = 40,
   /**
-   * The allocation failed (for instance the spheres intersect at this geometry, or a
-   * solver failed); the allocator keeps its state.
+   * The allocation failed (for instance the spheres intersect at the geometry of a
+   * step, or a solver failed); the allocator keeps its state.
    */
   CDOCK_ERR_ALLOCATION = 41,
   /**
@@ -812,6 +851,41 @@ typedef struct cdock_output {
   uint32_t reserved;
 } cdock_output;
 
+/**
+ * One allocation request for `cdock_allocate`, for flight software with its own guidance
+ * law: the force to produce and the geometry, in the chaser's RTN frame.
+ */
+typedef struct cdock_demand {
+  /**
+   * Demanded force on the chaser, N, chaser RTN (each component finite).
+   */
+  double force_rtn_n[3];
+  /**
+   * Position of the target's centre relative to the chaser's centre, m, chaser RTN
+   * (finite; its length, the centre distance, at least `R_t + R_c` of the
+   * configuration's `coulomb` spheres).
+   */
+  double target_from_chaser_rtn_m[3];
+  /**
+   * Net positive current the chaser collects from the environment `I_env`, A (finite):
+   * the commanded currents balance it.
+   */
+  double environment_current_a;
+  /**
+   * Largest allowed `|V_t - V_c|`, V (finite, >= 0), used when
+   * `use_potential_difference_limit` is `CDOCK_POTENTIAL_DIFFERENCE_LIMITED`.
+   */
+  double max_potential_difference_v;
+  /**
+   * `CDOCK_POTENTIAL_DIFFERENCE_FREE` or `CDOCK_POTENTIAL_DIFFERENCE_LIMITED`.
+   */
+  uint32_t use_potential_difference_limit;
+  /**
+   * Unused; 0.
+   */
+  uint32_t reserved;
+} cdock_demand;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -854,6 +928,33 @@ cdock_status cdock_init(const struct cdock_config *config, void *workspace, size
 cdock_status cdock_step(void *workspace,
                         const struct cdock_input *input,
                         struct cdock_output *output);
+
+/**
+ * A cold allocation of `demand` (a force and the geometry, chaser RTN; the environment
+ * current; an optional potential-difference limit) with the allocator configuration of
+ * the initialised `workspace`, written to `*output`: for flight software that runs its own
+ * guidance law and needs only the allocation. The controller's fields of `*output`
+ * (`accel_rtn_mps2` to `reaching_rtn_mps2`, `saturated`) are zero. The configuration's
+ * potential rules do not apply: the demand's own limit and current do.
+ *
+ * The allocation is cold (the certified search over `V_c`, whatever came before: the
+ * result depends on `demand` alone), and it leaves the workspace without a warm start:
+ * the next `cdock_step` on it is cold too, as after `cdock_init`.
+ *
+ * Returns `CDOCK_OK`, or the first refusal in this order: `CDOCK_ERR_NULL_WORKSPACE`,
+ * `CDOCK_ERR_NULL_DEMAND`, `CDOCK_ERR_NULL_OUTPUT`, `CDOCK_ERR_WORKSPACE_MISALIGNED`,
+ * `CDOCK_ERR_WORKSPACE_UNINITIALISED`, the `CDOCK_ERR_DEMAND_*` code of the first bad
+ * field of `demand`, or `CDOCK_ERR_ALLOCATION` for an allocation that failed. On any
+ * status but `CDOCK_OK`, `*output` (when `output` is not null) is all zeros.
+ *
+ * # Safety
+ * `workspace` must be null or point to a workspace of at least `CDOCK_WORKSPACE_SIZE`
+ * bytes that nothing else uses during the call; `demand` null or pointing to a readable
+ * `cdock_demand`; `output` null or pointing to a writable `cdock_output`.
+ */
+cdock_status cdock_allocate(void *workspace,
+                            const struct cdock_demand *demand,
+                            struct cdock_output *output);
 
 /**
  * The name of status `code` (`"CDOCK_OK"`, `"CDOCK_ERR_CONFIG_T1"`, ...) as a static,

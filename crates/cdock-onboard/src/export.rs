@@ -229,7 +229,28 @@ pub fn c_initialiser(config: &cdock_config, name: &str, label: &str) -> String {
     );
     w.line("static const cdock_config CDOCK_CONFIG = {");
     w.depth += 1;
+    fields(&mut w, config);
+    w.depth -= 1;
+    w.line("};");
+    w.out
+}
 
+/// The designated initialiser of `config`'s fields (`.ptsmc = {...},` to `.rules = {...},`),
+/// one a line, indented by `depth` levels of four spaces, as [`c_initialiser`] writes them
+/// inside `CDOCK_CONFIG`'s braces: for a caller that writes several configurations (an
+/// array element `[k] = { <these lines> },`).
+#[must_use]
+pub fn c_fields(config: &cdock_config, depth: usize) -> String {
+    let mut w = Init {
+        out: String::new(),
+        depth,
+    };
+    fields(&mut w, config);
+    w.out
+}
+
+/// Writes the designated initialiser of `config`'s fields into `w`.
+fn fields(w: &mut Init, config: &cdock_config) {
     let p = &config.ptsmc;
     w.open("ptsmc");
     w.f64("t1_s", p.t1_s);
@@ -332,10 +353,6 @@ pub fn c_initialiser(config: &cdock_config, name: &str, label: &str) -> String {
     );
     w.u32("final_potentials", rules.final_potentials, &fp);
     w.close();
-
-    w.depth -= 1;
-    w.line("};");
-    w.out
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 use core::ffi::{c_char, c_void};
 
 use crate::config::cdock_config;
-use crate::io::{cdock_input, cdock_output};
+use crate::io::{cdock_demand, cdock_input, cdock_output};
 use crate::state::{
     CDOCK_WORKSPACE_ALIGN, CDOCK_WORKSPACE_SIZE, MAGIC, STATE_SIZE, State, state_init_in_place,
 };
@@ -90,23 +90,94 @@ pub unsafe extern "C" fn cdock_step(
         if output.is_null() {
             return Err(CDOCK_ERR_NULL_OUTPUT);
         }
-        let slot = workspace_slot(workspace)?;
-        // SAFETY: `slot` is non-null and aligned; the caller guarantees at least
-        // CDOCK_WORKSPACE_SIZE >= size_of::<State>() bytes, so the magic word (the first
-        // field) is readable. Read as a volatile u64: any bit pattern is a valid u64.
-        let magic = unsafe { core::ptr::addr_of!((*slot).magic).read_volatile() };
-        if magic != MAGIC {
-            return Err(CDOCK_ERR_WORKSPACE_UNINITIALISED);
-        }
-        // SAFETY: the magic word is only written by `state_init_in_place`, after the
-        // whole state, so the workspace holds a valid `State`; the caller guarantees no
-        // other use of it during the call.
-        let state = unsafe { &mut *slot };
+        // SAFETY: as this function's contract.
+        let state = unsafe { initialised_state(workspace)? };
         // SAFETY: non-null; the caller guarantees a readable `cdock_input` (plain data),
         // read unaligned.
         let input = unsafe { core::ptr::read_unaligned(input) };
         state.step(&input)
     })();
+    // SAFETY: as this function's contract.
+    unsafe { write_output(output, result) }
+}
+
+/// A cold allocation of `demand` (a force and the geometry, chaser RTN; the environment
+/// current; an optional potential-difference limit) with the allocator configuration of
+/// the initialised `workspace`, written to `*output`: for flight software that runs its own
+/// guidance law and needs only the allocation. The controller's fields of `*output`
+/// (`accel_rtn_mps2` to `reaching_rtn_mps2`, `saturated`) are zero. The configuration's
+/// potential rules do not apply: the demand's own limit and current do.
+///
+/// The allocation is cold (the certified search over `V_c`, whatever came before: the
+/// result depends on `demand` alone), and it leaves the workspace without a warm start:
+/// the next `cdock_step` on it is cold too, as after `cdock_init`.
+///
+/// Returns `CDOCK_OK`, or the first refusal in this order: `CDOCK_ERR_NULL_WORKSPACE`,
+/// `CDOCK_ERR_NULL_DEMAND`, `CDOCK_ERR_NULL_OUTPUT`, `CDOCK_ERR_WORKSPACE_MISALIGNED`,
+/// `CDOCK_ERR_WORKSPACE_UNINITIALISED`, the `CDOCK_ERR_DEMAND_*` code of the first bad
+/// field of `demand`, or `CDOCK_ERR_ALLOCATION` for an allocation that failed. On any
+/// status but `CDOCK_OK`, `*output` (when `output` is not null) is all zeros.
+///
+/// # Safety
+/// `workspace` must be null or point to a workspace of at least `CDOCK_WORKSPACE_SIZE`
+/// bytes that nothing else uses during the call; `demand` null or pointing to a readable
+/// `cdock_demand`; `output` null or pointing to a writable `cdock_output`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn cdock_allocate(
+    workspace: *mut c_void,
+    demand: *const cdock_demand,
+    output: *mut cdock_output,
+) -> cdock_status {
+    let result = (|| {
+        if workspace.is_null() {
+            return Err(CDOCK_ERR_NULL_WORKSPACE);
+        }
+        if demand.is_null() {
+            return Err(CDOCK_ERR_NULL_DEMAND);
+        }
+        if output.is_null() {
+            return Err(CDOCK_ERR_NULL_OUTPUT);
+        }
+        // SAFETY: as this function's contract.
+        let state = unsafe { initialised_state(workspace)? };
+        // SAFETY: non-null; the caller guarantees a readable `cdock_demand` (plain data),
+        // read unaligned.
+        let demand = unsafe { core::ptr::read_unaligned(demand) };
+        state.allocate(&demand)
+    })();
+    // SAFETY: as this function's contract.
+    unsafe { write_output(output, result) }
+}
+
+/// The state of the non-null `workspace`, if it is aligned and initialised.
+///
+/// # Safety
+/// `workspace` must point to at least `CDOCK_WORKSPACE_SIZE` bytes that nothing else uses
+/// while the returned reference lives.
+unsafe fn initialised_state<'a>(workspace: *mut c_void) -> Result<&'a mut State, cdock_status> {
+    let slot = workspace_slot(workspace)?;
+    // SAFETY: `slot` is non-null and aligned; the caller guarantees at least
+    // CDOCK_WORKSPACE_SIZE >= size_of::<State>() bytes, so the magic word (the first
+    // field) is readable. Read as a volatile u64: any bit pattern is a valid u64.
+    let magic = unsafe { core::ptr::addr_of!((*slot).magic).read_volatile() };
+    if magic != MAGIC {
+        return Err(CDOCK_ERR_WORKSPACE_UNINITIALISED);
+    }
+    // SAFETY: the magic word is only written by `state_init_in_place`, after the whole
+    // state, so the workspace holds a valid `State`; the caller guarantees no other use of
+    // it.
+    Ok(unsafe { &mut *slot })
+}
+
+/// Writes `result`'s output (all zeros on an error) to `output` unless it is null, and
+/// returns its status.
+///
+/// # Safety
+/// `output` must be null or point to a writable `cdock_output`.
+unsafe fn write_output(
+    output: *mut cdock_output,
+    result: Result<cdock_output, cdock_status>,
+) -> cdock_status {
     let (status, out) = match result {
         Ok(out) => (CDOCK_OK, out),
         Err(e) => (e, cdock_output::default()),

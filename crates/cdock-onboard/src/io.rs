@@ -1,5 +1,6 @@
 //! One step's input (`cdock_input`: what navigation measured) and output (`cdock_output`:
-//! the controller's command and its terms, the allocation of its force).
+//! the controller's command and its terms, the allocation of its force), and the request
+//! of an allocation alone (`cdock_demand`).
 
 use cdock_core::allocation::{Allocation, AllocationStatus};
 use cdock_core::control::ControlOutput;
@@ -34,6 +35,36 @@ pub struct cdock_input {
     pub chaser_v_eci_mps: [f64; 3],
     /// Chaser mass, kg (finite, > 0): the demanded force is `mass * accel`.
     pub chaser_mass_kg: f64,
+}
+
+/// `cdock_demand::use_potential_difference_limit`: `|V_t - V_c|` is not limited.
+pub const CDOCK_POTENTIAL_DIFFERENCE_FREE: u32 = 0;
+/// `cdock_demand::use_potential_difference_limit`: `|V_t - V_c|` is limited to
+/// `max_potential_difference_v`.
+pub const CDOCK_POTENTIAL_DIFFERENCE_LIMITED: u32 = 1;
+
+/// One allocation request for `cdock_allocate`, for flight software with its own guidance
+/// law: the force to produce and the geometry, in the chaser's RTN frame.
+#[allow(non_camel_case_types)]
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct cdock_demand {
+    /// Demanded force on the chaser, N, chaser RTN (each component finite).
+    pub force_rtn_n: [f64; 3],
+    /// Position of the target's centre relative to the chaser's centre, m, chaser RTN
+    /// (finite; its length, the centre distance, at least `R_t + R_c` of the
+    /// configuration's `coulomb` spheres).
+    pub target_from_chaser_rtn_m: [f64; 3],
+    /// Net positive current the chaser collects from the environment `I_env`, A (finite):
+    /// the commanded currents balance it.
+    pub environment_current_a: f64,
+    /// Largest allowed `|V_t - V_c|`, V (finite, >= 0), used when
+    /// `use_potential_difference_limit` is `CDOCK_POTENTIAL_DIFFERENCE_LIMITED`.
+    pub max_potential_difference_v: f64,
+    /// `CDOCK_POTENTIAL_DIFFERENCE_FREE` or `CDOCK_POTENTIAL_DIFFERENCE_LIMITED`.
+    pub use_potential_difference_limit: u32,
+    /// Unused; 0.
+    pub reserved: u32,
 }
 
 /// What one step commands: the controller's acceleration and its terms, then the
@@ -103,6 +134,23 @@ impl cdock_output {
     /// The output of a controller command `c` and its allocation `a`.
     #[must_use]
     pub fn new(c: &ControlOutput, a: &Allocation) -> Self {
+        Self {
+            accel_rtn_mps2: c.accel_rtn_mps2.into(),
+            demand_rtn_mps2: c.demand_rtn_mps2.into(),
+            xi: c.xi.into(),
+            sigma: c.sigma.into(),
+            equivalent_rtn_mps2: c.equivalent_rtn_mps2.into(),
+            switching_rtn_mps2: c.switching_rtn_mps2.into(),
+            reaching_rtn_mps2: c.reaching_rtn_mps2.into(),
+            saturated: u32::from(c.saturated),
+            ..Self::from_allocation(a)
+        }
+    }
+
+    /// The output of an allocation `a` alone (`cdock_allocate`): the controller's fields
+    /// (`accel_rtn_mps2` to `reaching_rtn_mps2`, `saturated`) are zero.
+    #[must_use]
+    pub fn from_allocation(a: &Allocation) -> Self {
         let (allocation_status, status_force_residual_n, status_charge_residual_a) = match a.status
         {
             AllocationStatus::Feasible => (CDOCK_ALLOCATION_FEASIBLE, 0.0, 0.0),
@@ -119,13 +167,6 @@ impl cdock_output {
             ),
         };
         Self {
-            accel_rtn_mps2: c.accel_rtn_mps2.into(),
-            demand_rtn_mps2: c.demand_rtn_mps2.into(),
-            xi: c.xi.into(),
-            sigma: c.sigma.into(),
-            equivalent_rtn_mps2: c.equivalent_rtn_mps2.into(),
-            switching_rtn_mps2: c.switching_rtn_mps2.into(),
-            reaching_rtn_mps2: c.reaching_rtn_mps2.into(),
             chaser_potential_v: a.chaser_potential_v,
             target_potential_v: a.target_potential_v,
             gun_current_a: a.gun_current_a,
@@ -140,10 +181,9 @@ impl cdock_output {
             objective: a.objective,
             status_force_residual_n,
             status_charge_residual_a,
-            saturated: u32::from(c.saturated),
             allocation_status,
             thruster_count: u32::try_from(a.thruster_count).unwrap_or(u32::MAX),
-            reserved: 0,
+            ..Self::default()
         }
     }
 }

@@ -11,14 +11,17 @@
 //! _Alignas(CDOCK_WORKSPACE_ALIGN) static unsigned char ws[CDOCK_WORKSPACE_SIZE];
 //! cdock_status s = cdock_init(&config, ws, sizeof ws);   /* names the bad field */
 //! s = cdock_step(ws, &input, &output);                    /* once per control step */
+//! s = cdock_allocate(ws, &demand, &output);               /* or a cold allocation alone */
 //! ```
 //!
 //! - [`config`]: `cdock_config` (controller, reference, thrusters, Coulomb model,
 //!   allocator settings, potential rules) and its validation, field by field;
-//! - [`io`]: `cdock_input` (ECI states of both craft, time, mass) and `cdock_output`
+//! - [`io`]: `cdock_input` (ECI states of both craft, time, mass), `cdock_demand` (a
+//!   force and the geometry in chaser RTN, for `cdock_allocate`) and `cdock_output`
 //!   (command, potentials, currents, forces, status and residuals);
 //! - [`status`]: the codes;
-//! - the functions `cdock_init`, `cdock_step`, `cdock_status_name`, `cdock_state_size`
+//! - the functions `cdock_init`, `cdock_step`, `cdock_allocate`, `cdock_status_name`,
+//!   `cdock_state_size`
 //!   (`src/ffi.rs`, the only `unsafe` code), the workspace's state (`src/state.rs`);
 //! - [`export`] (feature `scenario`): a scenario file's configuration and its C
 //!   initialiser (`cdock export onboard`).
@@ -42,8 +45,8 @@ mod state;
 pub mod status;
 
 pub use config::cdock_config;
-pub use ffi::{cdock_init, cdock_state_size, cdock_status_name, cdock_step};
-pub use io::{cdock_input, cdock_output};
+pub use ffi::{cdock_allocate, cdock_init, cdock_state_size, cdock_status_name, cdock_step};
+pub use io::{cdock_demand, cdock_input, cdock_output};
 pub use state::{CDOCK_WORKSPACE_ALIGN, CDOCK_WORKSPACE_SIZE, STATE_SIZE};
 pub use status::cdock_status;
 

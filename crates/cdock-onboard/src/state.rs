@@ -1,17 +1,22 @@
 //! What a workspace holds between steps ([`State`]: the controller, the allocator with
-//! its warm start, the potential rules, behind a magic word) and the step itself.
+//! its warm start, the potential rules, behind a magic word), the step itself and the
+//! allocation alone.
 //!
 //! The state is written into the caller's workspace in one place,
 //! [`state_init_in_place`]; everything else reaches it through `&mut State`.
 
-use cdock_core::allocation::ActiveSetAllocator;
+use cdock_core::allocation::{ActiveSetAllocator, AllocationError, Allocator as _, Demand};
 use cdock_core::control::{ControlError, Ptsmc};
+use cdock_core::coulomb::CoulombError;
 use cdock_core::onboard::{OnboardError, PotentialRules, allocate_command_eci};
 use cdock_core::orbit::CartesianState;
 use nalgebra::Vector3;
 
 use crate::config::Parts;
-use crate::io::{cdock_input, cdock_output};
+use crate::io::{
+    CDOCK_POTENTIAL_DIFFERENCE_FREE, CDOCK_POTENTIAL_DIFFERENCE_LIMITED, cdock_demand, cdock_input,
+    cdock_output,
+};
 use crate::status::cdock_status::{self, *};
 
 /// Bytes the caller provides for a workspace (at least): `size_of` of the state on every
@@ -131,5 +136,125 @@ impl State {
             _ => CDOCK_ERR_ALLOCATION,
         })?;
         Ok(cdock_output::new(&command, &allocation))
+    }
+
+    /// A cold allocation of `demand` alone (`cdock_allocate`): with the workspace's
+    /// allocator configuration, without the controller and the potential rules (the
+    /// demand's own environment current and potential-difference limit). The allocator's
+    /// warm start is dropped before and after, so the result depends on `demand` alone and
+    /// the next [`State::step`] is cold too.
+    pub(crate) fn allocate(&mut self, demand: &cdock_demand) -> Result<cdock_output, cdock_status> {
+        let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
+        if !finite3(&demand.force_rtn_n) {
+            return Err(CDOCK_ERR_DEMAND_FORCE);
+        }
+        if !finite3(&demand.target_from_chaser_rtn_m) {
+            return Err(CDOCK_ERR_DEMAND_POSITION);
+        }
+        if !demand.environment_current_a.is_finite() {
+            return Err(CDOCK_ERR_DEMAND_ENVIRONMENT_CURRENT);
+        }
+        let limit = match demand.use_potential_difference_limit {
+            CDOCK_POTENTIAL_DIFFERENCE_FREE => None,
+            CDOCK_POTENTIAL_DIFFERENCE_LIMITED => {
+                let dv = demand.max_potential_difference_v;
+                if !(dv.is_finite() && dv >= 0.0) {
+                    return Err(CDOCK_ERR_DEMAND_POTENTIAL_DIFFERENCE_LIMIT);
+                }
+                Some(dv)
+            }
+            _ => return Err(CDOCK_ERR_DEMAND_USE_POTENTIAL_DIFFERENCE_LIMIT),
+        };
+        let request = Demand {
+            force_rtn_n: Vector3::from(demand.force_rtn_n),
+            target_from_chaser_rtn_m: Vector3::from(demand.target_from_chaser_rtn_m),
+            max_potential_difference_v: limit,
+            environment_current_a: demand.environment_current_a,
+        };
+        self.allocator.reset_warm_start();
+        let result = self.allocator.allocate(&request);
+        self.allocator.reset_warm_start();
+        result
+            .map(|a| cdock_output::from_allocation(&a))
+            .map_err(|e| match e {
+                AllocationError::Coulomb(CoulombError::IntersectingSpheres { .. }) => {
+                    CDOCK_ERR_DEMAND_POSITION
+                }
+                _ => CDOCK_ERR_ALLOCATION,
+            })
+    }
+}
+
+#[cfg(all(test, feature = "scenario"))]
+mod tests {
+    use std::boxed::Box;
+
+    use cdock_core::onboard::target_from_chaser_rtn_m;
+    use cdock_core::scenario::Loaded;
+
+    use super::*;
+
+    /// A state of the exported hybrid scenario, in a heap slot (the test's workspace).
+    fn hybrid_state() -> Box<core::mem::MaybeUninit<State>> {
+        let text = include_str!("../../../scenarios/hybrid.toml");
+        let loaded = Loaded::from_text(text, "scenarios/hybrid.toml", "hybrid").unwrap();
+        let config = crate::export::onboard_config(&loaded.built, loaded.name()).unwrap();
+        let mut slot = Box::new(core::mem::MaybeUninit::<State>::uninit());
+        // SAFETY: the box is valid and aligned for a State.
+        #[allow(unsafe_code)]
+        unsafe { state_init_in_place(slot.as_mut_ptr(), config.parts().unwrap()) }.unwrap();
+        slot
+    }
+
+    /// `allocate` runs the cold search even right after a warm step, and leaves the next
+    /// step cold even when the certificate of its demand, the step's own, would have
+    /// proved that step's optimum (which a warm step after a step shows it can).
+    #[test]
+    fn allocate_is_cold_and_leaves_the_next_step_cold() {
+        let mut slot = hybrid_state();
+        // SAFETY: initialised by hybrid_state.
+        #[allow(unsafe_code)]
+        let state = unsafe { slot.assume_init_mut() };
+        let (r, v) = (42_164.0e3, 3_074.659_6);
+        let input = cdock_input {
+            t_s: 10.0,
+            target_r_eci_m: [r, 0.0, 0.0],
+            target_v_eci_mps: [0.0, v, 0.0],
+            chaser_r_eci_m: [r, -50.0, 0.0],
+            chaser_v_eci_mps: [0.0, v, 0.0],
+            chaser_mass_kg: 100.0,
+        };
+        let cold = |s: &State| s.allocator.last_search_stats().cold;
+        let first = state.step(&input).unwrap();
+        assert!(cold(state), "the first step after init is cold");
+        state.step(&input).unwrap();
+        assert!(!cold(state), "a repeated step is warm");
+        // The step's own demand, exactly as the step poses it.
+        let target = CartesianState::try_new(
+            Vector3::from(input.target_r_eci_m),
+            Vector3::from(input.target_v_eci_mps),
+        )
+        .unwrap();
+        let chaser = CartesianState::try_new(
+            Vector3::from(input.chaser_r_eci_m),
+            Vector3::from(input.chaser_v_eci_mps),
+        )
+        .unwrap();
+        let d = target_from_chaser_rtn_m(&target, &chaser).unwrap();
+        assert!(!state.rules.inside_final_distance(&d));
+        let force = Vector3::from(first.accel_rtn_mps2) * input.chaser_mass_kg;
+        let demand = cdock_demand {
+            force_rtn_n: force.into(),
+            target_from_chaser_rtn_m: d.into(),
+            environment_current_a: state.rules.environment_current_a,
+            ..cdock_demand::default()
+        };
+        let alone = state.allocate(&demand).unwrap();
+        assert!(cold(state), "an allocation after a warm step is cold");
+        assert_eq!(alone.chaser_potential_v.to_bits(), first.chaser_potential_v.to_bits());
+        assert_eq!(alone.objective.to_bits(), first.objective.to_bits());
+        let next = state.step(&input).unwrap();
+        assert!(cold(state), "the step after an allocation is cold");
+        assert_eq!(next, first);
     }
 }

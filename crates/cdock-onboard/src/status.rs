@@ -1,9 +1,10 @@
-//! The status codes of `cdock_init` and `cdock_step` (`cdock_status`, an `int32_t` in C)
-//! and their names (`cdock_status_name`).
+//! The status codes of `cdock_init`, `cdock_step` and `cdock_allocate` (`cdock_status`,
+//! an `int32_t` in C) and their names (`cdock_status_name`).
 
-/// What `cdock_init` or `cdock_step` did: `CDOCK_OK` (0), or why it refused or failed.
-/// Codes 1-9 are the caller's pointers and workspace, 20-29 the input of a step, 40-49 a
-/// step that failed inside, 100-199 the configuration field named by the code.
+/// What `cdock_init`, `cdock_step` or `cdock_allocate` did: `CDOCK_OK` (0), or why it
+/// refused or failed. Codes 1-9 are the caller's pointers and workspace, 20-29 the input of
+/// a step, 30-39 the demand of `cdock_allocate`, 40-49 a step or allocation that failed
+/// inside, 100-199 the configuration field named by the code.
 #[allow(non_camel_case_types)]
 #[repr(i32)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,6 +26,8 @@ pub enum cdock_status {
     /// The workspace does not hold an initialised state (no successful `cdock_init` on
     /// it, or the last `cdock_init` on it failed): its magic word is missing.
     CDOCK_ERR_WORKSPACE_UNINITIALISED = 7,
+    /// `demand` (of `cdock_allocate`) is a null pointer.
+    CDOCK_ERR_NULL_DEMAND = 8,
 
     /// `input->t_s` is not finite.
     CDOCK_ERR_INPUT_TIME = 20,
@@ -40,10 +43,24 @@ pub enum cdock_status {
     /// `r x v`) or the relative kinematics of the two states.
     CDOCK_ERR_INPUT_GEOMETRY = 24,
 
+    /// A component of `demand->force_rtn_n` is not finite.
+    CDOCK_ERR_DEMAND_FORCE = 30,
+    /// A component of `demand->target_from_chaser_rtn_m` is not finite, or the centre
+    /// distance is below `R_t + R_c` (the spheres of `config->coulomb` intersect).
+    CDOCK_ERR_DEMAND_POSITION = 31,
+    /// `demand->environment_current_a` is not finite (A).
+    CDOCK_ERR_DEMAND_ENVIRONMENT_CURRENT = 32,
+    /// `demand->use_potential_difference_limit` is neither
+    /// `CDOCK_POTENTIAL_DIFFERENCE_FREE` (0) nor `CDOCK_POTENTIAL_DIFFERENCE_LIMITED` (1).
+    CDOCK_ERR_DEMAND_USE_POTENTIAL_DIFFERENCE_LIMIT = 33,
+    /// With `CDOCK_POTENTIAL_DIFFERENCE_LIMITED`, `demand->max_potential_difference_v` is
+    /// not finite and >= 0 (V).
+    CDOCK_ERR_DEMAND_POTENTIAL_DIFFERENCE_LIMIT = 34,
+
     /// The controller step failed (a `Phi` evaluation overflowed at these errors).
     CDOCK_ERR_CONTROL = 40,
-    /// The allocation failed (for instance the spheres intersect at this geometry, or a
-    /// solver failed); the allocator keeps its state.
+    /// The allocation failed (for instance the spheres intersect at the geometry of a
+    /// step, or a solver failed); the allocator keeps its state.
     CDOCK_ERR_ALLOCATION = 41,
 
     /// `config->ptsmc.t1_s`, the predefined time (horizon) of the sliding phase, is not
@@ -156,7 +173,7 @@ pub enum cdock_status {
 impl cdock_status {
     /// Every code, in numeric order (`tests/header.rs` checks it against the header's
     /// enumerators).
-    pub const ALL: [Self; 60] = {
+    pub const ALL: [Self; 66] = {
         use cdock_status::*;
         [
             CDOCK_OK,
@@ -167,11 +184,17 @@ impl cdock_status {
             CDOCK_ERR_WORKSPACE_MISALIGNED,
             CDOCK_ERR_WORKSPACE_TOO_SMALL,
             CDOCK_ERR_WORKSPACE_UNINITIALISED,
+            CDOCK_ERR_NULL_DEMAND,
             CDOCK_ERR_INPUT_TIME,
             CDOCK_ERR_INPUT_TARGET_STATE,
             CDOCK_ERR_INPUT_CHASER_STATE,
             CDOCK_ERR_INPUT_MASS,
             CDOCK_ERR_INPUT_GEOMETRY,
+            CDOCK_ERR_DEMAND_FORCE,
+            CDOCK_ERR_DEMAND_POSITION,
+            CDOCK_ERR_DEMAND_ENVIRONMENT_CURRENT,
+            CDOCK_ERR_DEMAND_USE_POTENTIAL_DIFFERENCE_LIMIT,
+            CDOCK_ERR_DEMAND_POTENTIAL_DIFFERENCE_LIMIT,
             CDOCK_ERR_CONTROL,
             CDOCK_ERR_ALLOCATION,
             CDOCK_ERR_CONFIG_T1,
@@ -235,11 +258,21 @@ impl cdock_status {
             CDOCK_ERR_WORKSPACE_MISALIGNED => c"CDOCK_ERR_WORKSPACE_MISALIGNED",
             CDOCK_ERR_WORKSPACE_TOO_SMALL => c"CDOCK_ERR_WORKSPACE_TOO_SMALL",
             CDOCK_ERR_WORKSPACE_UNINITIALISED => c"CDOCK_ERR_WORKSPACE_UNINITIALISED",
+            CDOCK_ERR_NULL_DEMAND => c"CDOCK_ERR_NULL_DEMAND",
             CDOCK_ERR_INPUT_TIME => c"CDOCK_ERR_INPUT_TIME",
             CDOCK_ERR_INPUT_TARGET_STATE => c"CDOCK_ERR_INPUT_TARGET_STATE",
             CDOCK_ERR_INPUT_CHASER_STATE => c"CDOCK_ERR_INPUT_CHASER_STATE",
             CDOCK_ERR_INPUT_MASS => c"CDOCK_ERR_INPUT_MASS",
             CDOCK_ERR_INPUT_GEOMETRY => c"CDOCK_ERR_INPUT_GEOMETRY",
+            CDOCK_ERR_DEMAND_FORCE => c"CDOCK_ERR_DEMAND_FORCE",
+            CDOCK_ERR_DEMAND_POSITION => c"CDOCK_ERR_DEMAND_POSITION",
+            CDOCK_ERR_DEMAND_ENVIRONMENT_CURRENT => c"CDOCK_ERR_DEMAND_ENVIRONMENT_CURRENT",
+            CDOCK_ERR_DEMAND_USE_POTENTIAL_DIFFERENCE_LIMIT => {
+                c"CDOCK_ERR_DEMAND_USE_POTENTIAL_DIFFERENCE_LIMIT"
+            }
+            CDOCK_ERR_DEMAND_POTENTIAL_DIFFERENCE_LIMIT => {
+                c"CDOCK_ERR_DEMAND_POTENTIAL_DIFFERENCE_LIMIT"
+            }
             CDOCK_ERR_CONTROL => c"CDOCK_ERR_CONTROL",
             CDOCK_ERR_ALLOCATION => c"CDOCK_ERR_ALLOCATION",
             CDOCK_ERR_CONFIG_T1 => c"CDOCK_ERR_CONFIG_T1",

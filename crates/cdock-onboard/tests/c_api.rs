@@ -13,8 +13,9 @@
 //! - the same program replays two windows side by side in two workspaces, each equal to
 //!   its replay alone; it prints the bytes of the exported `CDOCK_CONFIG`, compared with
 //!   the Rust configuration of the same scenario.
-//! - `c/errors.c`: every bad configuration field, pointer, workspace and input gives its
-//!   documented code.
+//! - `c/errors.c`: every bad configuration field, pointer, workspace, input and demand gives
+//!   its documented code; `cdock_allocate` is cold whatever came before, leaves the next
+//!   step cold, and its allocation is cdock-core's, bit for bit.
 //!
 //! The static library is the `libcdock_onboard-*.a` cargo built beside this test's rlib
 //! (the newest in the deps folder: built from the current sources).
@@ -591,6 +592,65 @@ fn every_refusal_gives_its_code_from_c() {
         assert!(produced.contains(name), "no case gives {name}:\n{stdout}");
     }
     assert!(done.ends_with("failed=0"), "{done}");
+}
+
+/// `cdock_allocate` from C (the errors program's cold allocation of 2 uN along +R and
+/// -20 uN along T with the target 50 m ahead on +T) is cdock-core's own allocation, called
+/// directly on a new allocator of the exported configuration, bit for bit; the C program
+/// also checked that it is cold whatever came before and that the next step is cold.
+#[test]
+fn the_c_allocation_is_cdock_cores_bit_for_bit() {
+    use cdock_core::allocation::{ActiveSetAllocator, AllocationStatus, Allocator as _, Demand};
+    let s = setup();
+    let (ok, stdout) = run(&s.errors, &[]);
+    assert!(ok, "{stdout}");
+    let line = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("ALLOCATION "))
+        .expect("ALLOCATION line");
+    let got: BTreeMap<&str, &str> = line
+        .split(' ')
+        .filter_map(|kv| kv.split_once('='))
+        .collect();
+    let parts = s.config.parts().expect("the exported configuration");
+    let mut allocator = ActiveSetAllocator::try_new(parts.allocator).expect("allocator");
+    let a = allocator
+        .allocate(&Demand::new(
+            Vector3::new(2e-6, -2e-5, 0.0),
+            Vector3::new(0.0, 50.0, 0.0),
+        ))
+        .expect("allocation");
+    assert!(allocator.last_search_stats().cold, "a cold search");
+    assert_eq!(a.status, AllocationStatus::Feasible);
+    let mut want: Vec<(String, f64)> = vec![
+        ("chaser_potential_v".into(), a.chaser_potential_v),
+        ("target_potential_v".into(), a.target_potential_v),
+        ("gun_current_a".into(), a.gun_current_a),
+    ];
+    for (k, t) in a.thruster_currents_a.iter().take(6).enumerate() {
+        want.push((format!("thruster_positive_a[{k}]"), t.positive_a));
+        want.push((format!("thruster_negative_a[{k}]"), t.negative_a));
+    }
+    for k in 0..3 {
+        want.push((format!("force_rtn_n[{k}]"), a.force_rtn_n[k]));
+    }
+    want.push(("objective".into(), a.objective));
+    for (name, x) in &want {
+        let bits = u64::from_str_radix(got.get(name.as_str()).expect(name), 16).expect("hex");
+        assert_eq!(
+            bits,
+            x.to_bits(),
+            "{name}: C {:e}, cdock-core {x:e}",
+            f64::from_bits(bits)
+        );
+    }
+    assert_eq!(got.get("allocation_status"), Some(&"0"));
+    assert_eq!(got.get("thruster_count"), Some(&"6"));
+    // Not a trivial allocation: a potential and currents.
+    assert!(
+        a.chaser_potential_v.abs() > 1.0 && a.objective > 0.0,
+        "{a:?}"
+    );
 }
 
 /// Every field the initialiser writes reaches C exactly: a configuration with a distinct
