@@ -6,7 +6,8 @@
 //! runner:
 //!
 //! - `CDOCK_FIRMWARE_PROGRAM`: the folder holding `config.h` (`cdock export onboard`'s
-//!   `CDOCK_CONFIG`) and `frames.h` (`CDOCK_FRAMES`, the recorded control instants);
+//!   `CDOCK_CONFIG`), `frames.h` (`CDOCK_FRAMES`, the recorded control instants) and
+//!   `demands.h` (`CDOCK_LAYOUTS` and `CDOCK_DEMANDS`, the allocation sample);
 //! - `CDOCK_ONBOARD_LIB`: the path of `libcdock_onboard.a` for the board;
 //! - `CDOCK_FIRMWARE_CFLAGS`: the board's C flags (`-mcpu=...`, `-mfpu=...`).
 //!
@@ -44,6 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         onboard.join("include/cdock_onboard.h"),
         program.join("config.h"),
         program.join("frames.h"),
+        program.join("demands.h"),
     ];
     for f in sources.iter().chain(&headers) {
         if !f.is_file() {

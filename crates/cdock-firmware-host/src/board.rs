@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use object::{Object as _, ObjectSection as _, SectionFlags};
 
-use crate::protocol::{Step, parse_step};
+use crate::protocol::{Step, parse_line, parse_step, parse_work};
 
 /// One emulated board and how to build for it.
 pub struct Board {
@@ -135,10 +135,21 @@ pub struct Report {
     pub lines: Vec<String>,
     /// The `S` lines, each with the ticks and stack of the `T` line before it.
     pub steps: Vec<Step>,
+    /// The `A` lines (the allocation sample's `cdock_allocate` calls: `window` is the
+    /// layout, `step` the input's index), each with the ticks and stack of the `T` line
+    /// before it.
+    pub allocations: Vec<Step>,
+    /// The search counters of each allocation (`W` lines; the host reference only): layout,
+    /// index, counters in the order of `protocol::WORK_COUNTERS`.
+    pub work: Vec<(u32, u32, [u64; 10])>,
+    /// The `ALLOCATED` line: allocations reported and expected.
+    pub allocated: Option<(u64, u64)>,
     /// The ticks and stack of each `cdock_init` (`INIT` lines).
     pub inits: Vec<(u32, u32)>,
     /// The bytes of the program's `CDOCK_CONFIG`, hex (`CONFIG` line).
     pub config_hex: Option<String>,
+    /// The bytes of each of the program's `CDOCK_LAYOUTS`, hex (`LAYOUT` lines), in order.
+    pub layouts_hex: Vec<String>,
     /// CPUID register.
     pub cpuid: Option<u32>,
     /// Calibration: instructions and ticks.
@@ -148,6 +159,8 @@ pub struct Report {
     /// Peak stack of the set-up (`cdock_init`, the state built in place in the
     /// workspace), bytes.
     pub stack_setup: u64,
+    /// Peak stack of the sample's allocations (`cdock_allocate`), bytes.
+    pub stack_allocations: u64,
     /// Bytes of the workspace the state occupies (`cdock_state_size()` on the board).
     pub state_bytes: u64,
     /// Bytes of the workspace the program gives the library (`CDOCK_WORKSPACE_SIZE`).
@@ -173,6 +186,18 @@ impl Report {
                 (s.ticks, s.stack) = pending;
                 pending = (0, 0);
                 r.steps.push(s);
+            } else if let Some(mut s) = parse_line('A', line) {
+                (s.ticks, s.stack) = pending;
+                pending = (0, 0);
+                r.allocations.push(s);
+            } else if let Some(w) = parse_work(line) {
+                r.work.push(w);
+            } else if line.starts_with("ALLOCATED ") {
+                r.allocated = field(line, "count").zip(field(line, "expected"));
+            } else if let Some(rest) = line.strip_prefix("LAYOUT ") {
+                if let Some((_, hex)) = rest.split_once(' ') {
+                    r.layouts_hex.push(hex.to_owned());
+                }
             } else if line.starts_with("T ") {
                 pending = (small(field(line, "ticks")), small(field(line, "stack")));
             } else if line.starts_with("INIT ") {
@@ -192,11 +217,37 @@ impl Report {
             } else if line.starts_with("STACK") {
                 r.stack_steps = field(line, "steps_peak").unwrap_or(0);
                 r.stack_setup = field(line, "setup_peak").unwrap_or(0);
+                r.stack_allocations = field(line, "allocations_peak").unwrap_or(0);
                 r.stack_region = field(line, "region").unwrap_or(0);
             }
             r.lines.push(line.to_string());
         }
         r
+    }
+
+    /// The reports of the parts of one image's run (`part=K/N`, part 0 first) as one: part
+    /// 0's, with every part's allocations in the sample's order (layout, then index), their
+    /// counts summed and the stack peak of the allocations the largest; `None` unless every
+    /// part compiled the same configuration and layouts and calibrated the same clock.
+    pub fn join(parts: Vec<Self>) -> Option<Self> {
+        let mut it = parts.into_iter();
+        let mut r = it.next()?;
+        for p in it {
+            if p.config_hex != r.config_hex
+                || p.layouts_hex != r.layouts_hex
+                || p.calibration != r.calibration
+            {
+                return None;
+            }
+            r.allocations.extend(p.allocations);
+            r.stack_allocations = r.stack_allocations.max(p.stack_allocations);
+            r.allocated = match (r.allocated, p.allocated) {
+                (Some((a, b)), Some((c, d))) => Some((a + c, b + d)),
+                _ => None,
+            };
+        }
+        r.allocations.sort_by_key(|s| (s.window, s.step));
+        Some(r)
     }
 
     /// The last `n` lines (step lines shortened).
@@ -225,6 +276,15 @@ impl Report {
     pub fn step_instructions(&self) -> Vec<f64> {
         let k = self.instructions_per_tick();
         self.steps.iter().map(|s| f64::from(s.ticks) * k).collect()
+    }
+
+    /// Instructions of each `cdock_allocate` of the sample.
+    pub fn allocation_instructions(&self) -> Vec<f64> {
+        let k = self.instructions_per_tick();
+        self.allocations
+            .iter()
+            .map(|s| f64::from(s.ticks) * k)
+            .collect()
     }
 
     /// Instructions of each `cdock_init`.
@@ -428,25 +488,24 @@ impl Board {
     }
 }
 
-/// What the host reference printed: its steps and the bytes of the configuration it used
-/// (hex).
+/// What the host reference printed: its steps, its allocations of the sample with their
+/// search counters, and the bytes of the configuration it used (hex).
 pub struct Reference {
     /// One per frame.
     pub steps: Vec<Step>,
+    /// One per input of the sample.
+    pub allocations: Vec<Step>,
+    /// The search counters of each allocation (as [`Report::work`]).
+    pub work: Vec<(u32, u32, [u64; 10])>,
     /// The `CONFIG` line.
     pub config_hex: String,
 }
 
 /// Builds `crates/cdock-firmware-reference` (the board program's sequence of calls on the
 /// host in Rust, cdock-core without std: libm math) into `dir/reference` and runs it on
-/// the configuration file `config` and the frames file `frames`: the outputs the boards
-/// must reproduce bit for bit.
-pub fn libm_reference(
-    root: &Path,
-    dir: &Path,
-    config: &Path,
-    frames: &Path,
-) -> Result<Reference, String> {
+/// the files `inputs` (configuration, frames, the sample's layouts and demands): the outputs
+/// the boards must reproduce bit for bit.
+pub fn libm_reference(root: &Path, dir: &Path, inputs: [&Path; 4]) -> Result<Reference, String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let target_dir = dir.join("reference");
     let status = Command::new(cargo)
@@ -463,8 +522,7 @@ pub fn libm_reference(
         ));
     }
     let out = Command::new(target_dir.join("release/cdock-firmware-reference"))
-        .arg(config)
-        .arg(frames)
+        .args(inputs)
         .output()
         .map_err(|e| format!("cdock-firmware-reference: {e}"))?;
     let report = Report::parse(&String::from_utf8_lossy(&out.stdout));
@@ -477,6 +535,8 @@ pub fn libm_reference(
     }
     Ok(Reference {
         steps: report.steps,
+        allocations: report.allocations,
+        work: report.work,
         config_hex: report.config_hex.unwrap_or_default(),
     })
 }

@@ -28,6 +28,17 @@ pub fn median(x: &[f64]) -> f64 {
     }
 }
 
+/// The `q` quantile of `x` by nearest rank (`q` in `(0, 1]`): the smallest value with at
+/// least a fraction `q` of the values at or below it (for 1000 values and `q = 0.99`, the
+/// 990th smallest); NaN if empty.
+#[must_use]
+pub fn quantile(x: &[f64], q: f64) -> f64 {
+    let mut v = x.to_vec();
+    v.sort_by(f64::total_cmp);
+    let rank = (q * v.len() as f64).ceil() as usize;
+    v.get(rank.max(1) - 1).copied().unwrap_or(f64::NAN)
+}
+
 /// Largest of `x`, NaN if empty.
 #[must_use]
 pub fn max(x: &[f64]) -> f64 {
@@ -226,6 +237,14 @@ mod tests {
         assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), 2.5);
         assert!(median(&[]).is_nan());
         assert_eq!(max(&[1.0, 5.0, 2.0]), 5.0);
+        // Nearest rank, by hand: of 1..=1000 the 990th smallest is 990; of 1..=10, p99 is
+        // the largest and p50 the 5th.
+        let thousand: Vec<f64> = (1..=1000).rev().map(f64::from).collect();
+        assert_eq!(quantile(&thousand, 0.99), 990.0);
+        let ten: Vec<f64> = (1..=10).map(f64::from).collect();
+        assert_eq!(quantile(&ten, 0.99), 10.0);
+        assert_eq!(quantile(&ten, 0.5), 5.0);
+        assert!(quantile(&[], 0.99).is_nan());
     }
 
     /// An output with a distinct value in every field.

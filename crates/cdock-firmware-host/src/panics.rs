@@ -1,7 +1,7 @@
 //! No panic on the step path (issue 23, item 6; README "No panic on the step path"):
 //! builds `crates/cdock-nopanic`, a bare-metal program that calls `cdock_init`,
-//! `cdock_step` and `cdock_status_name` with arguments the optimiser cannot see, for
-//! thumbv7em-none-eabihf in the boards' profile (release, fat LTO, one codegen unit,
+//! `cdock_step`, `cdock_allocate` and `cdock_status_name` with arguments the optimiser
+//! cannot see, for thumbv7em-none-eabihf in the boards' profile (release, fat LTO, one codegen unit,
 //! panic = abort), and
 //!
 //! 1. links it with cdock-onboard's link-check panic handler, which calls a symbol defined
@@ -74,7 +74,7 @@ impl Site {
 pub fn check(root: &Path) -> Result<(), String> {
     let start = std::time::Instant::now();
     println!(
-        "== no panic on the step path (crates/cdock-nopanic: cdock_init, cdock_step, cdock_status_name; thumbv7em-none-eabihf, release, fat LTO, codegen-units 1, panic = abort)"
+        "== no panic on the step path (crates/cdock-nopanic: cdock_init, cdock_step, cdock_allocate, cdock_status_name; thumbv7em-none-eabihf, release, fat LTO, codegen-units 1, panic = abort)"
     );
     let committed = read_committed(&root.join(SITES))?;
     let bless = std::env::var_os("CDOCK_BLESS").is_some_and(|v| v == "1");
@@ -713,9 +713,10 @@ fn read_committed(path: &Path) -> Result<Vec<(Site, String)>, String> {
 
 fn write_committed(path: &Path, rows: &[(Site, String)]) -> Result<(), String> {
     let mut text = String::from(
-        "# The panic sites still reachable from cdock_init / cdock_step / cdock_status_name in the\n\
-         # boards' build (crates/cdock-nopanic, checked by cdock-firmware-host, src/panics.rs),\n\
-         # one a line: file:line:col | function | origin | why it cannot fire.\n\
+        "# The panic sites still reachable from cdock_init / cdock_step / cdock_allocate /\n\
+         # cdock_status_name in the boards' build (crates/cdock-nopanic, checked by\n\
+         # cdock-firmware-host, src/panics.rs), one a line:\n\
+         # file:line:col | function | origin | why it cannot fire.\n\
          # Written by CDOCK_BLESS=1 cargo run --release -p cdock-firmware-host -- --panics,\n\
          # which keeps the reasons; the README's \"No panic on the step path\" explains them.\n",
     );

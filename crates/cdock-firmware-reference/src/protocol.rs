@@ -9,12 +9,21 @@
 //!   mass (kg); the board gets the same frames as a C initialiser (`frames.h`);
 //! - the configuration file: the bytes of a `cdock_config`
 //!   ([`cdock_config::as_bytes`]);
+//! - the demands file, the allocation sample (little-endian): `CDAL`, version 1 (u32), the
+//!   count (u32), then per input its layout and its index in the sample (u32 each), the 8
+//!   f64 of its `cdock_demand` (force N, target position m, both chaser RTN; environment
+//!   current A; potential-difference limit V) and its two u32 (`use_potential_difference_limit`,
+//!   `reserved`); the board gets the same demands as a C initialiser (`demands.h`);
+//! - the layouts file: the bytes of the sample's `cdock_config`s, one after the other;
 //! - the report lines: `S <window> <step> <status> <name>=<hex> ...` per step, every field
 //!   of `cdock_output` by name with the 16 hex digits of its bit pattern (the format of
-//!   `cdock_replay_format`, `crates/cdock-onboard/c/replay.c`), `CONFIG <hex>` (the bytes
+//!   `cdock_replay_format`, `crates/cdock-onboard/c/replay.c`), `A <layout> <index> <status>
+//!   ...` per allocation of the sample (the same fields), `W <layout> <index> <name>=<n> ...`
+//!   the search's counters of an allocation (the reference only), `CONFIG <hex>` (the bytes
 //!   of the configuration used), and `END frames=N expected=N` last.
 
-use cdock_onboard::{cdock_config, cdock_input, cdock_output};
+use cdock_core::allocation::SearchStats;
+use cdock_onboard::{cdock_config, cdock_demand, cdock_input, cdock_output};
 
 /// The first four bytes of a frames file.
 pub const MAGIC: [u8; 4] = *b"CDRP";
@@ -24,6 +33,22 @@ pub const VERSION: u32 = 1;
 pub const HEADER_BYTES: usize = 4 + 4 + 4;
 /// Bytes of one frame: window and step (u32 each), then 14 f64.
 pub const FRAME_BYTES: usize = 4 + 4 + 14 * 8;
+/// The first four bytes of a demands file.
+pub const DEMANDS_MAGIC: [u8; 4] = *b"CDAL";
+/// Bytes of one input of a demands file: layout and index (u32 each), 8 f64, 2 u32.
+pub const DEMAND_BYTES: usize = 4 + 4 + 8 * 8 + 4 + 4;
+
+/// One input of the allocation sample: the layout it is allocated with (an index into the
+/// layouts file), its index in the sample, and the demand.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleDemand {
+    /// Layout.
+    pub layout: u32,
+    /// Index in the sample (`cdock_core::demo::allocation_sample`).
+    pub index: u32,
+    /// What `cdock_allocate` is given.
+    pub demand: cdock_demand,
+}
 
 /// One control instant: its window (the workspace is initialised afresh at the first
 /// frame of each), its control step `k` of the host run, and the step's input.
@@ -155,6 +180,158 @@ pub fn decode_frames(bytes: &[u8]) -> Result<Vec<Frame>, ProtocolError> {
     Ok(frames)
 }
 
+/// The demands file of `demands`.
+#[must_use]
+pub fn encode_demands(demands: &[SampleDemand]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(HEADER_BYTES + demands.len() * DEMAND_BYTES);
+    out.extend_from_slice(&DEMANDS_MAGIC);
+    out.extend_from_slice(&VERSION.to_le_bytes());
+    out.extend_from_slice(
+        &u32::try_from(demands.len())
+            .unwrap_or(u32::MAX)
+            .to_le_bytes(),
+    );
+    for s in demands {
+        let d = &s.demand;
+        out.extend_from_slice(&s.layout.to_le_bytes());
+        out.extend_from_slice(&s.index.to_le_bytes());
+        let values = d
+            .force_rtn_n
+            .into_iter()
+            .chain(d.target_from_chaser_rtn_m)
+            .chain([d.environment_current_a, d.max_potential_difference_v]);
+        for x in values {
+            out.extend_from_slice(&x.to_le_bytes());
+        }
+        out.extend_from_slice(&d.use_potential_difference_limit.to_le_bytes());
+        out.extend_from_slice(&d.reserved.to_le_bytes());
+    }
+    out
+}
+
+/// The inputs of a demands file.
+///
+/// # Errors
+/// [`ProtocolError`] for a bad header or length.
+pub fn decode_demands(bytes: &[u8]) -> Result<Vec<SampleDemand>, ProtocolError> {
+    if bytes.get(..4) != Some(&DEMANDS_MAGIC[..]) || u32_at(bytes, 4) != VERSION {
+        return Err(ProtocolError::BadHeader);
+    }
+    let count = u32_at(bytes, 8) as usize;
+    let expected = HEADER_BYTES + count * DEMAND_BYTES;
+    if bytes.len() != expected {
+        return Err(ProtocolError::BadLength {
+            got: bytes.len(),
+            expected,
+        });
+    }
+    let demands = bytes
+        .get(HEADER_BYTES..)
+        .unwrap_or(&[])
+        .chunks_exact(DEMAND_BYTES)
+        .map(|c| {
+            let f = |i: usize| f64_at(c, 8 + 8 * i);
+            SampleDemand {
+                layout: u32_at(c, 0),
+                index: u32_at(c, 4),
+                demand: cdock_demand {
+                    force_rtn_n: [f(0), f(1), f(2)],
+                    target_from_chaser_rtn_m: [f(3), f(4), f(5)],
+                    environment_current_a: f(6),
+                    max_potential_difference_v: f(7),
+                    use_potential_difference_limit: u32_at(c, 72),
+                    reserved: u32_at(c, 76),
+                },
+            }
+        })
+        .collect();
+    Ok(demands)
+}
+
+/// The configurations of a layouts file.
+///
+/// # Errors
+/// [`ProtocolError::BadLength`] unless it is a whole number of configurations.
+pub fn decode_layouts(bytes: &[u8]) -> Result<Vec<cdock_config>, ProtocolError> {
+    let size = size_of::<cdock_config>();
+    if bytes.is_empty() || bytes.len() % size != 0 {
+        return Err(ProtocolError::BadLength {
+            got: bytes.len(),
+            expected: size * (bytes.len() / size).max(1),
+        });
+    }
+    bytes
+        .chunks_exact(size)
+        .map(decode_config)
+        .collect::<Result<Vec<_>, _>>()
+}
+
+/// The names of the search's counters on a `W` line, in the order of [`work_counters`].
+pub const WORK_COUNTERS: [&str; 10] = [
+    "evaluations",
+    "visits",
+    "bounds",
+    "brent_iterations",
+    "passes",
+    "qp_solves",
+    "qp_steps",
+    "max_qp_steps",
+    "hot_tries",
+    "capped",
+];
+
+/// The counters of `s` in the order of [`WORK_COUNTERS`] (`capped` as 0 or 1).
+#[must_use]
+pub fn work_counters(s: &SearchStats) -> [u64; 10] {
+    [
+        s.evaluations,
+        s.visits,
+        s.bounds,
+        s.brent_iterations,
+        s.passes,
+        s.solver.qp_solves,
+        s.solver.qp_steps,
+        s.solver.max_qp_steps,
+        s.solver.hot_tries,
+        u64::from(s.capped),
+    ]
+}
+
+/// Writes the `W` line of an allocation's search counters.
+///
+/// # Errors
+/// The writer's.
+pub fn write_work<W: core::fmt::Write>(
+    w: &mut W,
+    layout: u32,
+    index: u32,
+    stats: &SearchStats,
+) -> core::fmt::Result {
+    write!(w, "W {layout} {index}")?;
+    for (name, n) in WORK_COUNTERS.iter().zip(work_counters(stats)) {
+        write!(w, " {name}={n}")?;
+    }
+    writeln!(w)
+}
+
+/// Parses a `W` line: layout, index and the counters in the order of [`WORK_COUNTERS`];
+/// `None` if it is not one.
+#[must_use]
+pub fn parse_work(line: &str) -> Option<(u32, u32, [u64; 10])> {
+    let mut it = line.strip_prefix("W ")?.split(' ');
+    let layout = it.next()?.parse().ok()?;
+    let index = it.next()?.parse().ok()?;
+    let mut counters = [0_u64; 10];
+    for (slot, name) in counters.iter_mut().zip(WORK_COUNTERS) {
+        let (key, value) = it.next()?.split_once('=')?;
+        if key != name {
+            return None;
+        }
+        *slot = value.parse().ok()?;
+    }
+    it.next().is_none().then_some((layout, index, counters))
+}
+
 /// The configuration of a configuration file ([`cdock_config::from_bytes`]).
 ///
 /// # Errors
@@ -222,7 +399,9 @@ pub fn output_fields(o: &cdock_output) -> Vec<(String, u64)> {
 }
 
 /// One step's report: window, step, status, every output field's bits by name, and on
-/// the board the SysTick ticks of `cdock_step` and the stack peak of the step.
+/// the board the SysTick ticks of `cdock_step` and the stack peak of the step. An
+/// allocation of the sample (`A` line) is reported the same way: `window` is its layout,
+/// `step` its index in the sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Step {
     /// Window.
@@ -250,7 +429,23 @@ pub fn write_step<W: core::fmt::Write>(
     status: i32,
     output: &cdock_output,
 ) -> core::fmt::Result {
-    write!(w, "S {window} {step} {status}")?;
+    write_line(w, 'S', window, step, status, output)
+}
+
+/// Writes a report line `<tag> <a> <b> <status> <name>=<hex> ...` (the format of
+/// `cdock_replay_format_line`): `S` for a step, `A` for an allocation of the sample.
+///
+/// # Errors
+/// The writer's.
+pub fn write_line<W: core::fmt::Write>(
+    w: &mut W,
+    tag: char,
+    a: u32,
+    b: u32,
+    status: i32,
+    output: &cdock_output,
+) -> core::fmt::Result {
+    write!(w, "{tag} {a} {b} {status}")?;
     for (name, bits) in output_fields(output) {
         write!(w, " {name}={bits:016x}")?;
     }
@@ -260,7 +455,14 @@ pub fn write_step<W: core::fmt::Write>(
 /// Parses an `S` line; `None` if it is not one.
 #[must_use]
 pub fn parse_step(line: &str) -> Option<Step> {
-    let mut it = line.strip_prefix("S ")?.split(' ');
+    parse_line('S', line)
+}
+
+/// Parses a report line with tag `tag` (`S` or `A`; [`write_line`]) into a [`Step`]
+/// (`window`, `step` its two numbers); `None` if it is not one.
+#[must_use]
+pub fn parse_line(tag: char, line: &str) -> Option<Step> {
+    let mut it = line.strip_prefix(tag)?.strip_prefix(' ')?.split(' ');
     let window = it.next()?.parse().ok()?;
     let step = it.next()?.parse().ok()?;
     let status = it.next()?.parse().ok()?;

@@ -10,13 +10,16 @@
 //! calls and the output: the replay calls back [`event`] before and after each
 //! `cdock_init` and before each `cdock_step`, and [`sink`] after each step. Before each call
 //! the stack's unused part is repainted and SysTick read; after it SysTick and the stack's
-//! high-water mark are read. Reports go to the host over semihosting: the bytes of the
-//! program's `CDOCK_CONFIG`, the state's size, for each `cdock_init` a line `INIT` with
-//! its ticks and stack, for each step a line `T` with its ticks and stack and the C
-//! program's report line `S` (every field of `cdock_output` as its bit pattern), then the
-//! stack peak of each phase and `END`. Any failure (a refused `cdock_init`, a panic, a hard
-//! fault, a stack that reached the end of its region) prints a line naming it and exits
-//! QEMU with a failure status.
+//! high-water mark are read. Then the C program allocates every demand of its allocation
+//! sample (`demands.h`: `cdock_allocate`, cold, with one of three layouts), measured in the
+//! same way. Reports go to the host over semihosting: the bytes of the program's
+//! `CDOCK_CONFIG` and of its three layouts, the state's size, for each `cdock_init` of the
+//! replay a line `INIT` with its ticks and stack, for each step a line `T` with its ticks and
+//! stack and the C program's report line `S` (every field of `cdock_output` as its bit
+//! pattern), for each allocation a `T` line and an `A` line (the same fields), then
+//! `ALLOCATED`, the stack peak of each phase and `END`. Any failure (a refused `cdock_init`,
+//! a panic, a hard fault, a stack that reached the end of its region) prints a line naming
+//! it and exits QEMU with a failure status.
 //!
 //! Counting: under QEMU's `-icount shift=0` every instruction advances virtual time by
 //! 1 ns and SysTick, on the 25 MHz core clock of these boards, ticks once per 40
@@ -25,7 +28,9 @@
 //!
 //! Fault injection for the runner's self-test (semihosting command line, QEMU `-append`):
 //! `fault=panic`, `fault=hardfault`, `fault=overflow` (a recursion 256 bytes past the end of the
-//! stack region), `fault=hang` (never ends: the runner's time limit must stop it).
+//! stack region), `fault=hang` (never ends: the runner's time limit must stop it). And
+//! `part=K/N`: only the allocations `i % N == K` of the sample, the replay in part 0 only (the
+//! runner runs the parts in parallel and joins their reports).
 
 #![no_std]
 #![no_main]
@@ -50,6 +55,8 @@ const BEFORE_STEP: c_int = 2;
 type EventFn = unsafe extern "C" fn(*mut c_void, c_int);
 /// `void (*)(void *ctx, const cdock_replay_frame *, cdock_status, const cdock_output *)`.
 type SinkFn = unsafe extern "C" fn(*mut c_void, *const c_void, i32, *const c_void);
+/// `void (*)(void *ctx, uint32_t layout, uint32_t index, cdock_status, const cdock_output *)`.
+type AllocationSinkFn = unsafe extern "C" fn(*mut c_void, u32, u32, i32, *const c_void);
 
 // The C program (c/firmware.c) and the library (cdock_onboard.h). The C structs stay
 // opaque here: the C side formats them.
@@ -60,6 +67,22 @@ unsafe extern "C" {
     fn cdock_firmware_config(size: *mut usize) -> *const u8;
     fn cdock_firmware_format(
         frame: *const c_void,
+        status: i32,
+        output: *const c_void,
+        len: *mut usize,
+    ) -> *const u8;
+    fn cdock_firmware_allocate(
+        event: Option<EventFn>,
+        sink: Option<AllocationSinkFn>,
+        ctx: *mut c_void,
+        part: usize,
+        parts: usize,
+    ) -> i32;
+    safe fn cdock_firmware_part_count(part: usize, parts: usize) -> usize;
+    fn cdock_firmware_layout(layout: usize, size: *mut usize) -> *const u8;
+    fn cdock_firmware_format_allocation(
+        layout: u32,
+        index: u32,
         status: i32,
         output: *const c_void,
         len: *mut usize,
@@ -82,6 +105,8 @@ enum Failure {
     StackOverflow,
     Report,
     UnknownEvent(c_int),
+    /// An allocation took 2^24 SysTick ticks or more (SysTick's range).
+    TooLong,
 }
 
 impl fmt::Display for Failure {
@@ -106,6 +131,10 @@ impl fmt::Display for Failure {
             ),
             Self::Report => write!(f, "report line too long"),
             Self::UnknownEvent(e) => write!(f, "unknown replay event {e}"),
+            Self::TooLong => write!(
+                f,
+                "an allocation took 2^24 SysTick ticks or more, beyond what the counter measures"
+            ),
         }
     }
 }
@@ -170,6 +199,13 @@ struct Meter {
     steps_peak: u32,
     /// Steps reported.
     steps: u32,
+    /// Largest stack of a `cdock_allocate`, bytes.
+    allocations_peak: u32,
+    /// Allocations reported.
+    allocations: u32,
+    /// Whether each measured call starts with SysTick cleared, so that its COUNTFLAG tells
+    /// a call of 2^24 ticks or more (the allocations; the replay's steps are far shorter).
+    guard: bool,
     /// The first failure seen in a callback (the replay then still runs to its end).
     failure: Option<Failure>,
 }
@@ -186,6 +222,11 @@ unsafe extern "C" fn event(ctx: *mut c_void, kind: c_int) {
     match kind {
         BEFORE_INIT | BEFORE_STEP => {
             cortex_m_stack::repaint_stack();
+            if m.guard {
+                // SAFETY: a write of SysTick's current-value register, which clears the
+                // counter and its COUNTFLAG (no other effect; this is the only user).
+                unsafe { (*SYST::PTR).cvr.write(0) };
+            }
             m.start = SYST::get_current();
         }
         AFTER_INIT => {
@@ -199,6 +240,36 @@ unsafe extern "C" fn event(ctx: *mut c_void, kind: c_int) {
         }
         other => {
             m.failure.get_or_insert(Failure::UnknownEvent(other));
+        }
+    }
+}
+
+/// Right after a measured call, with SysTick read at `end` (the sink's first action): the
+/// ticks since the `BEFORE_*` event and the stack used (a stack that came too near the end
+/// of its region fails the run).
+fn measure(m: &Meter, end: u32) -> (u32, u32) {
+    let (used, overflow) = stack_used();
+    if overflow {
+        fail(&Failure::StackOverflow);
+    }
+    (ticks_between(m.start, end), used)
+}
+
+/// Prints the `T` line of a measured call and the C program's report `line` of it (`len`
+/// bytes at `line`, 0 when it did not fit).
+///
+/// # Safety
+/// `line` points to `len` readable bytes.
+unsafe fn report(m: &mut Meter, (ticks, used): (u32, u32), line: *const u8, len: usize) {
+    // SAFETY: as the function's contract says.
+    let line = unsafe { core::slice::from_raw_parts(line, len) };
+    match core::str::from_utf8(line) {
+        Ok(text) if len > 0 => {
+            hprintln!("T ticks={} stack={}", ticks, used);
+            hprint!("{}", text);
+        }
+        _ => {
+            m.failure.get_or_insert(Failure::Report);
         }
     }
 }
@@ -217,36 +288,54 @@ unsafe extern "C" fn sink(
     let end = SYST::get_current();
     // SAFETY: as the function's contract says.
     let m = unsafe { &mut *ctx.cast::<Meter>() };
-    let (used, overflow) = stack_used();
-    if overflow {
-        fail(&Failure::StackOverflow);
-    }
-    m.steps_peak = m.steps_peak.max(used);
+    let measured = measure(m, end);
+    m.steps_peak = m.steps_peak.max(measured.1);
     m.steps += 1;
     let mut len = 0_usize;
     // SAFETY: `frame` and `output` are the replay's pointers for this step; the line is the
     // C program's static buffer of `len` bytes, valid until the next call.
-    let line = unsafe {
-        let p = cdock_firmware_format(frame, status, output, &mut len);
-        core::slice::from_raw_parts(p, len)
-    };
-    match core::str::from_utf8(line) {
-        Ok(text) if len > 0 => {
-            hprintln!("T ticks={} stack={}", ticks_between(m.start, end), used);
-            hprint!("{}", text);
-        }
-        _ => {
-            m.failure.get_or_insert(Failure::Report);
-        }
+    unsafe {
+        let line = cdock_firmware_format(frame, status, output, &mut len);
+        report(m, measured, line, len);
     }
 }
 
-/// The bytes of the program's `CDOCK_CONFIG` as one `CONFIG <hex>` line.
-fn print_config() {
-    let mut size = 0_usize;
-    // SAFETY: the C program returns its static configuration and writes its size.
-    let bytes = unsafe { core::slice::from_raw_parts(cdock_firmware_config(&mut size), size) };
-    hprint!("CONFIG ");
+/// The allocation sink of `cdock_firmware_allocate`, right after a `cdock_allocate`: reads
+/// the clock and the stack, then prints the `T` line and the C program's `A` line.
+///
+/// # Safety
+/// As [`event`]; `output` is the C program's, valid during the call.
+unsafe extern "C" fn sink_allocation(
+    ctx: *mut c_void,
+    layout: u32,
+    index: u32,
+    status: i32,
+    output: *const c_void,
+) {
+    let end = SYST::get_current();
+    // SAFETY: a read of SysTick's control register (its COUNTFLAG, bit 16, is then cleared;
+    // nothing else reads it).
+    let wrapped = unsafe { (*SYST::PTR).csr.read() } & (1 << 16) != 0;
+    // SAFETY: as the function's contract says.
+    let m = unsafe { &mut *ctx.cast::<Meter>() };
+    if wrapped {
+        fail(&Failure::TooLong);
+    }
+    let measured = measure(m, end);
+    m.allocations_peak = m.allocations_peak.max(measured.1);
+    m.allocations += 1;
+    let mut len = 0_usize;
+    // SAFETY: `output` is the C program's for this allocation; the line is its static buffer
+    // of `len` bytes, valid until the next call.
+    unsafe {
+        let line = cdock_firmware_format_allocation(layout, index, status, output, &mut len);
+        report(m, measured, line, len);
+    }
+}
+
+/// `bytes` as lowercase hex after `prefix`, on one line.
+fn print_hex(prefix: fmt::Arguments, bytes: &[u8]) {
+    hprint!("{}", prefix);
     for chunk in bytes.chunks(64) {
         let mut hex = [0_u8; 128];
         for (pair, b) in hex.chunks_exact_mut(2).zip(chunk) {
@@ -262,6 +351,26 @@ fn print_config() {
     hprintln!();
 }
 
+/// The bytes of the program's `CDOCK_CONFIG` as one `CONFIG <hex>` line, and of each of its
+/// `CDOCK_LAYOUTS` as a `LAYOUT <k> <hex>` line.
+fn print_config() {
+    let mut size = 0_usize;
+    // SAFETY: the C program returns its static configuration and writes its size.
+    let bytes = unsafe { core::slice::from_raw_parts(cdock_firmware_config(&mut size), size) };
+    print_hex(format_args!("CONFIG "), bytes);
+    for k in 0.. {
+        // SAFETY: the C program returns layout k's static configuration and writes its
+        // size, or null and 0 past the last.
+        let p = unsafe { cdock_firmware_layout(k, &mut size) };
+        if p.is_null() || size == 0 {
+            break;
+        }
+        // SAFETY: non-null: `size` bytes of a static.
+        let bytes = unsafe { core::slice::from_raw_parts(p, size) };
+        print_hex(format_args!("LAYOUT {k} "), bytes);
+    }
+}
+
 fn run() -> Result<(), Failure> {
     let mut cmdline_buf = [0_u8; 256];
     let cmdline = command_line(&mut cmdline_buf);
@@ -269,6 +378,15 @@ fn run() -> Result<(), Failure> {
         .split(' ')
         .find_map(|w| w.strip_prefix("fault="))
         .unwrap_or("");
+    // `part=K/N`: only the sample's allocations i with i % N == K, and the replay only in
+    // part 0 (the runner runs the parts in parallel); the whole program by default.
+    let (part, parts) = cmdline
+        .split(' ')
+        .find_map(|w| w.strip_prefix("part="))
+        .and_then(|p| p.split_once('/'))
+        .and_then(|(k, n)| Some((k.parse::<usize>().ok()?, n.parse::<usize>().ok()?)))
+        .filter(|&(k, n)| k < n)
+        .unwrap_or((0, 1));
 
     let mut peripherals = cortex_m::Peripherals::take().ok_or(Failure::NoPeripherals)?;
     let cpuid = peripherals.CPUID.base.read();
@@ -319,13 +437,41 @@ fn run() -> Result<(), Failure> {
         cdock_firmware_workspace_size()
     );
     let mut meter = Meter::default();
-    // SAFETY: the callbacks get `meter` back through `ctx` and are its only users until the
-    // call returns.
+    let frames = if part == 0 {
+        cdock_firmware_frame_count()
+    } else {
+        0
+    };
+    let status = if part == 0 {
+        // SAFETY: the callbacks get `meter` back through `ctx` and are its only users until
+        // the call returns.
+        unsafe {
+            cdock_firmware_run(
+                Some(event),
+                Some(sink),
+                core::ptr::from_mut(&mut meter).cast(),
+            )
+        }
+    } else {
+        0
+    };
+    if status != 0 {
+        return Err(Failure::Init(status));
+    }
+    if let Some(f) = meter.failure.take() {
+        return Err(f);
+    }
+    // The cold allocations of the sample (demands.h), each measured as a step is, with
+    // SysTick cleared before each.
+    meter.guard = true;
+    // SAFETY: as above.
     let status = unsafe {
-        cdock_firmware_run(
+        cdock_firmware_allocate(
             Some(event),
-            Some(sink),
+            Some(sink_allocation),
             core::ptr::from_mut(&mut meter).cast(),
+            part,
+            parts,
         )
     };
     if status != 0 {
@@ -335,16 +481,20 @@ fn run() -> Result<(), Failure> {
         return Err(f);
     }
     hprintln!(
-        "STACK region={} setup_peak={} steps_peak={}",
-        cortex_m_stack::stack_size(),
-        meter.setup_peak,
-        meter.steps_peak
+        "ALLOCATED count={} expected={} part={} parts={}",
+        meter.allocations,
+        cdock_firmware_part_count(part, parts),
+        part,
+        parts
     );
     hprintln!(
-        "END frames={} expected={}",
-        meter.steps,
-        cdock_firmware_frame_count()
+        "STACK region={} setup_peak={} steps_peak={} allocations_peak={}",
+        cortex_m_stack::stack_size(),
+        meter.setup_peak,
+        meter.steps_peak,
+        meter.allocations_peak
     );
+    hprintln!("END frames={} expected={}", meter.steps, frames);
     Ok(())
 }
 

@@ -251,7 +251,10 @@ mod tests {
         };
         let alone = state.allocate(&demand).unwrap();
         assert!(cold(state), "an allocation after a warm step is cold");
-        assert_eq!(alone.chaser_potential_v.to_bits(), first.chaser_potential_v.to_bits());
+        assert_eq!(
+            alone.chaser_potential_v.to_bits(),
+            first.chaser_potential_v.to_bits()
+        );
         assert_eq!(alone.objective.to_bits(), first.objective.to_bits());
         let next = state.step(&input).unwrap();
         assert!(cold(state), "the step after an allocation is cold");
