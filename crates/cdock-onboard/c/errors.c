@@ -308,6 +308,10 @@ int main(void) {
     INPUT_CASE("input_mass_nan", in.chaser_mass_kg = nan, CDOCK_ERR_INPUT_MASS);
     INPUT_CASE("input_chaser_at_rest_no_rtn_frame", in.chaser_v_eci_mps[1] = 0.0,
                CDOCK_ERR_INPUT_GEOMETRY);
+    /* Finite but far outside the controller's scales: a chaser 1 km/s faster than the
+     * target makes tau |sigma| about 1e5, and Phi_2's exp(|z|^(m2 q2)) would overflow. */
+    INPUT_CASE("input_velocity_error_overflows_phi", in.chaser_v_eci_mps[1] += 1000.0,
+               CDOCK_ERR_CONTROL);
     INPUT_CASE("input_spheres_intersect",
                (in.chaser_r_eci_m[0] = in.target_r_eci_m[0], in.chaser_r_eci_m[1] = -1.0),
                CDOCK_ERR_ALLOCATION);

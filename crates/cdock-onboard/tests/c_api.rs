@@ -576,8 +576,7 @@ fn every_refusal_gives_its_code_from_c() {
         .lines()
         .find(|l| l.starts_with("DONE"))
         .expect("DONE line");
-    // Every code of the crate but CDOCK_ERR_CONTROL (a Phi overflow, which no finite input
-    // near a docking reaches) and CDOCK_ERR_CONFIG_REJECTED (no combination of valid fields
+    // Every code of the crate but CDOCK_ERR_CONFIG_REJECTED (no combination of valid fields
     // that cdock-core refuses is known) is produced by a case.
     let produced: std::collections::BTreeSet<&str> = stdout
         .lines()
@@ -586,7 +585,7 @@ fn every_refusal_gives_its_code_from_c() {
         .collect();
     for code in cdock_onboard::cdock_status::ALL {
         let name = code.name().to_str().expect("ASCII");
-        if matches!(name, "CDOCK_ERR_CONTROL" | "CDOCK_ERR_CONFIG_REJECTED") {
+        if name == "CDOCK_ERR_CONFIG_REJECTED" {
             continue;
         }
         assert!(produced.contains(name), "no case gives {name}:\n{stdout}");
