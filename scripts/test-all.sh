@@ -99,10 +99,11 @@ done
     --features listing,inject-panic --target-dir ../../target/nopanic -- -D warnings)
 # The runner in the test profile with the workspace's features: the targets `cargo test`
 # above built, with the same features (dev-dependencies included), plus the runner's binary,
-# so only that binary is compiled here (its own
+# so only that binary is compiled here (not `--lib`: cdock-py's library is built by no test,
+# only its unit tests are; its own
 # `cargo run --release -p cdock-firmware-host` would compile cdock-core and its dependencies
 # once more, minutes on a cold machine; the results are the same bits: no fast-math).
-cargo build --workspace --all-features --profile test --lib --bins --tests --examples
+cargo build --workspace --all-features --profile test --bins --tests --examples
 target/debug/cdock-firmware-host
 echo "== firmware part took $((SECONDS - firmware_start)) s"
 
