@@ -11,7 +11,7 @@ use cdock_core::scenario::Loaded;
 use cdock_core::sim::{Actuation, Allocated, Outcome, Record, simulate};
 use cdock_onboard::cdock_config;
 use cdock_onboard::cdock_output;
-use cdock_onboard::export::{c_initialiser, hex_float, onboard_config};
+use cdock_onboard::export::{c_initialiser, hex_float, hex_floats, onboard_config};
 use nalgebra::{Vector3, Vector6};
 
 use crate::protocol::{Frame, Step, output_fields};
@@ -160,14 +160,6 @@ pub fn frames_h(rec: &Recording) -> String {
         rec.frames.len(),
         rec.window_starts
     );
-    let v3 = |v: &[f64; 3]| {
-        format!(
-            "{{{}, {}, {}}}",
-            hex_float(v[0]),
-            hex_float(v[1]),
-            hex_float(v[2])
-        )
-    };
     for f in &rec.frames {
         let i = &f.input;
         let _ = writeln!(
@@ -176,10 +168,10 @@ pub fn frames_h(rec: &Recording) -> String {
             f.window,
             f.step,
             hex_float(i.t_s),
-            v3(&i.target_r_eci_m),
-            v3(&i.target_v_eci_mps),
-            v3(&i.chaser_r_eci_m),
-            v3(&i.chaser_v_eci_mps),
+            hex_floats(&i.target_r_eci_m),
+            hex_floats(&i.target_v_eci_mps),
+            hex_floats(&i.chaser_r_eci_m),
+            hex_floats(&i.chaser_v_eci_mps),
             hex_float(i.chaser_mass_kg)
         );
     }

@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 use cdock_core::allocation::{AllocatorConfig, SearchStats, search_work_bound};
 use cdock_core::demo::{SampleInput, SampleKind, SampleLayout, allocation_sample, sample_configs};
 use cdock_onboard::config::{CDOCK_COULOMB_POINT, CDOCK_GUN_NONE};
-use cdock_onboard::export::{c_fields, hex_float};
+use cdock_onboard::export::{c_fields, hex_float, hex_floats};
 use cdock_onboard::io::{CDOCK_POTENTIAL_DIFFERENCE_FREE, CDOCK_POTENTIAL_DIFFERENCE_LIMITED};
 use cdock_onboard::{cdock_config, cdock_demand};
 use nalgebra::{SMatrix, SVector};
@@ -245,14 +245,6 @@ impl Sample {
             s.push_str("    },\n");
         }
         s.push_str("};\n\nstatic const cdock_firmware_demand CDOCK_DEMANDS[] = {\n");
-        let v3 = |v: &[f64; 3]| {
-            format!(
-                "{{{}, {}, {}}}",
-                hex_float(v[0]),
-                hex_float(v[1]),
-                hex_float(v[2])
-            )
-        };
         for d in &self.demands {
             let x = &d.demand;
             let _ = writeln!(
@@ -260,8 +252,8 @@ impl Sample {
                 "    {{{}u, {}u, {{{}, {}, {}, {}, {}u, 0u}}}},",
                 d.layout,
                 d.index,
-                v3(&x.force_rtn_n),
-                v3(&x.target_from_chaser_rtn_m),
+                hex_floats(&x.force_rtn_n),
+                hex_floats(&x.target_from_chaser_rtn_m),
                 hex_float(x.environment_current_a),
                 hex_float(x.max_potential_difference_v),
                 x.use_potential_difference_limit

@@ -152,6 +152,14 @@ pub fn hex_float(x: f64) -> String {
     }
 }
 
+/// `v` as a C array initialiser of exact hexadecimal literals (`{0x1p+0, -0x0p+0}`), each
+/// element as [`hex_float`] writes it.
+#[must_use]
+pub fn hex_floats(v: &[f64]) -> String {
+    let hex: std::vec::Vec<String> = v.iter().map(|x| hex_float(*x)).collect();
+    std::format!("{{{}}}", hex.join(", "))
+}
+
 /// Lines of a designated initialiser.
 struct Init {
     out: String,
@@ -182,11 +190,10 @@ impl Init {
     }
 
     fn vec(&mut self, name: &str, v: &[f64]) {
-        let hex: std::vec::Vec<String> = v.iter().map(|x| hex_float(*x)).collect();
         let dec: std::vec::Vec<String> = v.iter().map(|x| std::format!("{x:?}")).collect();
         self.line(&std::format!(
-            ".{name} = {{{}}}, /* {{{}}} */",
-            hex.join(", "),
+            ".{name} = {}, /* {{{}}} */",
+            hex_floats(v),
             dec.join(", ")
         ));
     }
@@ -357,7 +364,7 @@ fn fields(w: &mut Init, config: &cdock_config) {
 
 #[cfg(test)]
 mod tests {
-    use super::hex_float;
+    use super::{hex_float, hex_floats};
 
     /// Against Python's `float.hex()` (trailing zeros trimmed), computed by hand for the
     /// round ones: 20000 = 1.220703125 * 2^14 = 0x1.388p+14.
@@ -380,5 +387,6 @@ mod tests {
         }
         assert_eq!(hex_float(f64::NAN), "NAN");
         assert_eq!(hex_float(f64::NEG_INFINITY), "-INFINITY");
+        assert_eq!(hex_floats(&[20_000.0, -0.0]), "{0x1.388p+14, -0x0p+0}");
     }
 }
