@@ -97,12 +97,11 @@ done
     --target-dir ../../target/firmware/reference -- -D warnings)
 (cd crates/cdock-nopanic && cargo clippy --locked --release --target thumbv7em-none-eabihf \
     --features listing,inject-panic --target-dir ../../target/nopanic -- -D warnings)
-# The runner in the test profile with the workspace's features: the targets `cargo test`
-# above built, with the same features (dev-dependencies included), plus the runner's binary,
-# so only that binary is compiled here (not `--lib`: cdock-py's library is built by no test,
-# only its unit tests are; its own
+# The runner in the test profile with the workspace's features, i.e. the targets and
+# features `cargo test` above built, so only the runner's binary is compiled here. Its own
 # `cargo run --release -p cdock-firmware-host` would compile cdock-core and its dependencies
-# once more, minutes on a cold machine; the results are the same bits: no fast-math).
+# once more (minutes on a cold machine) for the same bits (no fast-math). No `--lib`: that
+# would also build cdock-py's library, which no test uses (cargo test builds its unit tests).
 cargo build --workspace --all-features --profile test --bins --tests --examples
 target/debug/cdock-firmware-host
 echo "== firmware part took $((SECONDS - firmware_start)) s"
